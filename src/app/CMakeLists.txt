@@ -1,0 +1,6 @@
+# The `moire` CLI: render, compare, info. Links every library; only code here talks to the user.
+add_executable(moire main.cpp)
+moire_target_defaults(moire)
+target_link_libraries(moire PRIVATE moire_core moire_io moire_ref moire_gpu CLI11::CLI11
+  OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+add_dependencies(moire moire_shaders)

@@ -1,0 +1,31 @@
+#pragma once
+// What a renderer's device can do, as `moire info` reports it and as settings are validated
+// against. The CPU reference reports what it implements.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace moire {
+
+struct DeviceCaps {
+  std::string name;
+  std::string driver;       // driver name and info
+  std::string apiVersion;   // "1.3.230"
+  std::string deviceType;   // "cpu", "discrete-gpu", ...
+  std::vector<int> colorSampleCounts{1};  // framebufferColorSampleCounts
+  std::vector<int> depthSampleCounts{1};  // framebufferDepthSampleCounts
+  bool sampleLocations = false;           // VK_EXT_sample_locations
+  bool samplerAnisotropy = false;
+  float maxSamplerAnisotropy = 1.0f;
+  int subPixelPrecisionBits = 8;
+  int subTexelPrecisionBits = 8;
+  int mipmapPrecisionBits = 4;
+  uint32_t maxImageDimension2D = 16384;
+
+  // Sample counts usable for a colour + depth render target.
+  std::vector<int> supportedSampleCounts() const;
+};
+
+std::string joinInts(const std::vector<int>& v, const char* sep = ", ");
+
+}  // namespace moire

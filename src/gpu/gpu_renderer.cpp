@@ -1,0 +1,1 @@
+#include "gpu/gpu_renderer.hpp"

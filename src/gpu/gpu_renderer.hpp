@@ -1,0 +1,46 @@
+#pragma once
+// The Vulkan 1.3 renderer (headless: dynamic rendering, synchronization2, offscreen float target).
+// Vulkan types stay inside src/gpu; this header exposes only moire's own types.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/renderer.hpp"
+
+namespace moire {
+
+struct GpuOptions {
+  // Physical device index as `moire info` lists them; absent: MOIRE_DEVICE, else lavapipe, else 0.
+  std::optional<int> deviceIndex;
+  // Enable VK_LAYER_KHRONOS_validation and collect every error/warning it reports.
+  // Also forced on by MOIRE_VALIDATION=1.
+  bool validation = false;
+  // Where shaders/ lives; empty: MOIRE_SHADER_DIR, else beside the executable, else the install
+  // prefix's share/moire/shaders.
+  std::string shaderDir;
+  // Where compiled SPIR-V is cached; empty: $XDG_CACHE_HOME/moire, else ~/.cache/moire.
+  std::string cacheDir;
+};
+
+class GpuRenderer : public Renderer {
+ public:
+  explicit GpuRenderer(const GpuOptions& options = {});
+  ~GpuRenderer() override;
+  std::string name() const override { return "gpu"; }
+  const DeviceCaps& caps() const override;
+  ImageF render(const Scene& scene, const RenderSettings& settings) override;
+
+  // Validation-layer errors and warnings seen so far (empty when validation is off).
+  std::vector<std::string> validationMessages() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Every physical device, without creating a logical device. Throws DeviceError when there is no
+// Vulkan loader/ICD at all (the message names the Debian packages to install).
+std::vector<DeviceCaps> enumerateDevices();
+
+}  // namespace moire

@@ -1,0 +1,15 @@
+#pragma once
+// glTF 2.0 (.gltf, .glb) -> moire::Scene. tinygltf stays inside gltf_loader.cpp.
+#include <string>
+
+#include "core/scene.hpp"
+
+namespace moire {
+
+// Loads the glTF at `path` with every image decoded (OpenImageIO). Throws InputError naming the
+// file and the field (JSON pointer-like, e.g. "meshes[0].primitives[1].attributes.POSITION") on a
+// missing file, corrupt JSON/GLB, a URI outside the glTF's own folder, an image that fails to
+// decode, or data that breaks the glTF spec.
+Scene loadGltf(const std::string& path);
+
+}  // namespace moire

@@ -1,0 +1,29 @@
+#pragma once
+// The scene file (JSON; every field in docs/SCENE_FORMAT.md): the glTF it renders plus
+// RenderSettings. `--set key=value` overrides go through the same validation as the file.
+#include <string>
+#include <vector>
+
+#include "core/settings.hpp"
+
+namespace moire {
+
+struct SceneFile {
+  std::string path;      // the scene file ("" when rendering a glTF directly)
+  std::string gltfPath;  // resolved: relative paths are relative to the scene file's folder
+  RenderSettings settings;
+};
+
+// `overrides` are "dotted.path=value" strings; value is parsed as JSON (a number, true/false,
+// [1,2,3], "text") and falls back to a plain string. Throws InputError naming the file and field
+// for unknown fields, wrong types, out-of-range values and malformed overrides.
+SceneFile loadSceneFile(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// A glTF given directly: default settings plus the overrides.
+SceneFile sceneFileForGltf(const std::string& gltfPath,
+                           const std::vector<std::string>& overrides = {});
+
+// Either of the two, decided by the extension (.json vs .gltf/.glb).
+SceneFile loadSceneOrGltf(const std::string& path, const std::vector<std::string>& overrides = {});
+
+}  // namespace moire

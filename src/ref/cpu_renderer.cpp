@@ -1,0 +1,1 @@
+#include "ref/cpu_renderer.hpp"

@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared helpers: where the assets and the test output live, validation checks, the parity harness.
+add_library(moire_test_support STATIC support/test_env.cpp)
+target_compile_options(moire_test_support PRIVATE ${MOIRE_WARNINGS})
+target_include_directories(moire_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(moire_test_support PUBLIC moire_core GTest::gtest)
+target_compile_definitions(moire_test_support PUBLIC
+  MOIRE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MOIRE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# One test executable per module; each folder owns its CMakeLists.txt.
+function(moire_add_gtest name)
+  add_executable(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE ${MOIRE_WARNINGS})
+  target_link_libraries(${name} PRIVATE moire_test_support GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "MOIRE_VALIDATION=1")
+endfunction()
+
+foreach(sub core io ref gpu parity cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
