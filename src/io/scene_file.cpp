@@ -1,1 +1,513 @@
+// The scene-file parser. Every field lives in one table (schema() below): its dotted path, type,
+// default, allowed values, documentation and the line that stores it into SceneFile. Validation,
+// defaults, `--set` overrides and docs/SCENE_FORMAT.md's table are all driven by that table, so a
+// new setting is one entry there (plus its member in core/settings.hpp).
 #include "io/scene_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+
+namespace moire {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+enum class Type { Int, Number, Bool, String, Vec3, Vec4 };
+
+// Allowed values of a number, or of each component of a vector.
+struct Check {
+  std::optional<double> lo, hi;
+  bool loOpen = false, hiOpen = false;  // exclusive bounds
+  std::vector<int> oneOf;               // non-empty: the value must be one of these
+  bool nonZero = false;                 // vectors: not all components zero
+};
+
+Check any() {
+  return {};
+}
+Check atLeast(double lo) {
+  return {lo, std::nullopt, false, false, {}, false};
+}
+Check above(double lo) {
+  return {lo, std::nullopt, true, false, {}, false};
+}
+Check closed(double lo, double hi) {
+  return {lo, hi, false, false, {}, false};
+}
+Check open(double lo, double hi) {
+  return {lo, hi, true, true, {}, false};
+}
+Check oneOf(std::vector<int> v) {
+  return {std::nullopt, std::nullopt, false, false, v, false};
+}
+Check nonZero() {
+  return {std::nullopt, std::nullopt, false, false, {}, true};
+}
+Check nonNegative() {
+  return atLeast(0.0);
+}
+
+// What happens when a field is absent.
+struct Default {
+  enum Kind { Value, Optional, Required } kind;
+  json value;
+};
+Default dflt(json v) {
+  return {Default::Value, std::move(v)};
+}
+const Default kOptional{Default::Optional, json()};
+const Default kRequired{Default::Required, json()};
+
+using Apply = void (*)(SceneFile&, const json&);
+
+struct Field {
+  const char* path;
+  Type type;
+  Default def;
+  Check check;
+  const char* doc;
+  Apply apply;
+};
+
+glm::vec3 vec3(const json& v) {
+  return {v[0].get<float>(), v[1].get<float>(), v[2].get<float>()};
+}
+glm::vec4 vec4(const json& v) {
+  return {v[0].get<float>(), v[1].get<float>(), v[2].get<float>(), v[3].get<float>()};
+}
+
+using S = SceneFile;
+using J = const json&;
+
+// THE schema. One entry per field; the order is the order of docs/SCENE_FORMAT.md's table.
+const std::vector<Field>& schema() {
+  static const std::vector<Field> kFields = {
+      {"gltf", Type::String, kRequired, any(),
+       "The glTF 2.0 model (.gltf or .glb), relative to the scene file's folder.",
+       [](S& f, J v) { f.gltfPath = v.get<std::string>(); }},
+      {"image.width", Type::Int, dflt(800), closed(1, 16384), "Output width in pixels.",
+       [](S& f, J v) { f.settings.width = v.get<int>(); }},
+      {"image.height", Type::Int, dflt(600), closed(1, 16384), "Output height in pixels.",
+       [](S& f, J v) { f.settings.height = v.get<int>(); }},
+      {"background", Type::Vec4, dflt({0.05, 0.06, 0.08, 1.0}), nonNegative(),
+       "Clear colour, linear RGBA (not sRGB-encoded).",
+       [](S& f, J v) { f.settings.background = vec4(v); }},
+      {"camera.index", Type::Int, kOptional, atLeast(0),
+       "A glTF camera by index. Absent (and no position): the glTF's first camera, else a camera "
+       "framing the scene.",
+       [](S& f, J v) { f.settings.camera.index = v.get<int>(); }},
+      {"camera.position", Type::Vec3, kOptional, any(),
+       "Eye of a look-at camera, world space; wins over camera.index.",
+       [](S& f, J v) { f.settings.camera.position = vec3(v); }},
+      {"camera.target", Type::Vec3, dflt({0.0, 0.0, 0.0}), any(),
+       "Point the look-at camera looks at, world space.",
+       [](S& f, J v) { f.settings.camera.target = vec3(v); }},
+      {"camera.up", Type::Vec3, dflt({0.0, 1.0, 0.0}), nonZero(),
+       "Up direction of the look-at camera.", [](S& f, J v) { f.settings.camera.up = vec3(v); }},
+      {"camera.fov", Type::Number, dflt(45.0), open(0, 180),
+       "Vertical field of view in degrees of the look-at and framing cameras.",
+       [](S& f, J v) { f.settings.camera.fovDegrees = v.get<float>(); }},
+      {"camera.near", Type::Number, kOptional, above(0),
+       "Overrides the near plane distance of whichever camera is used.",
+       [](S& f, J v) { f.settings.camera.znear = v.get<float>(); }},
+      {"camera.far", Type::Number, kOptional, above(0),
+       "Overrides the far plane distance; must be greater than camera.near.",
+       [](S& f, J v) { f.settings.camera.zfar = v.get<float>(); }},
+      {"light.enabled", Type::Bool, dflt(true), any(),
+       "Directional light on; off: base colour only (as unlit materials).",
+       [](S& f, J v) { f.settings.light.enabled = v.get<bool>(); }},
+      {"light.direction", Type::Vec3, dflt({-0.4, -1.0, -0.5}), nonZero(),
+       "Direction the light travels, world space.",
+       [](S& f, J v) { f.settings.light.direction = vec3(v); }},
+      {"light.color", Type::Vec3, dflt({1.0, 1.0, 1.0}), nonNegative(), "Light colour, linear RGB.",
+       [](S& f, J v) { f.settings.light.color = vec3(v); }},
+      {"light.intensity", Type::Number, dflt(1.0), nonNegative(), "Multiplies light.color.",
+       [](S& f, J v) { f.settings.light.intensity = v.get<float>(); }},
+      {"light.ambient", Type::Number, dflt(0.25), closed(0, 1),
+       "Constant term added to the Lambert term so unlit sides are not black.",
+       [](S& f, J v) { f.settings.light.ambient = v.get<float>(); }},
+      {"render.aa.samples", Type::Int, dflt(1), oneOf({1, 2, 4, 8, 16, 32, 64}),
+       "MSAA samples per pixel (1: no MSAA). The renderer checks that the device supports it.",
+       [](S& f, J v) { f.settings.aa.samples = v.get<int>(); }},
+  };
+  return kFields;
+}
+
+const Field* findField(const std::string& path) {
+  for (const Field& f : schema())
+    if (path == f.path) return &f;
+  return nullptr;
+}
+
+bool startsWith(const std::string& s, const std::string& prefix) {
+  return s.size() >= prefix.size() && s.compare(0, prefix.size(), prefix) == 0;
+}
+
+// A group is an object that holds fields ("camera", "render.aa").
+bool isGroup(const std::string& path) {
+  for (const Field& f : schema())
+    if (startsWith(f.path, path + ".")) return true;
+  return false;
+}
+
+// The names directly below `prefix` ("" = top level), in schema order.
+std::string childrenOf(const std::string& prefix) {
+  std::vector<std::string> names;
+  for (const Field& f : schema()) {
+    std::string p = f.path;
+    if (!prefix.empty()) {
+      if (!startsWith(p, prefix + ".")) continue;
+      p = p.substr(prefix.size() + 1);
+    }
+    p = p.substr(0, p.find('.'));
+    if (std::find(names.begin(), names.end(), p) == names.end()) names.push_back(p);
+  }
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+std::string allFields() {
+  std::string out;
+  for (const Field& f : schema()) out += (out.empty() ? "" : ", ") + std::string(f.path);
+  return out;
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> parts;
+  std::string cur;
+  std::istringstream in(s);
+  while (std::getline(in, cur, sep)) parts.push_back(cur);
+  if (!s.empty() && s.back() == sep) parts.emplace_back();
+  return parts;
+}
+
+std::string fmtNumber(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+std::string fmtJson(const json& v) {
+  if (v.is_array()) {
+    std::string out = "[";
+    for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + fmtJson(v[i]);
+    return out + "]";
+  }
+  return v.dump();
+}
+
+const char* typeName(Type t) {
+  switch (t) {
+    case Type::Int:
+      return "integer";
+    case Type::Number:
+      return "number";
+    case Type::Bool:
+      return "boolean";
+    case Type::String:
+      return "string";
+    case Type::Vec3:
+      return "array of 3 numbers";
+    case Type::Vec4:
+      return "array of 4 numbers";
+  }
+  return "?";
+}
+
+std::string describeCheck(const Field& f) {
+  const Check& c = f.check;
+  const bool vec = f.type == Type::Vec3 || f.type == Type::Vec4;
+  std::string out;
+  if (!c.oneOf.empty()) {
+    out = "one of ";
+    for (size_t i = 0; i < c.oneOf.size(); ++i) out += (i ? ", " : "") + std::to_string(c.oneOf[i]);
+  } else if (c.lo && c.hi) {
+    out = std::string(c.loOpen ? "(" : "[") + fmtNumber(*c.lo) + ", " + fmtNumber(*c.hi) +
+          (c.hiOpen ? ")" : "]");
+    if (vec) out = "each in " + out;
+  } else if (c.lo) {
+    out = std::string(c.loOpen ? "> " : ">= ") + fmtNumber(*c.lo);
+    if (vec) out = "each " + out;
+  } else if (c.hi) {
+    out = std::string(c.hiOpen ? "< " : "<= ") + fmtNumber(*c.hi);
+    if (vec) out = "each " + out;
+  }
+  if (c.nonZero) out += std::string(out.empty() ? "" : ", ") + "non-zero";
+  if (f.type == Type::String && out.empty()) out = "non-empty";
+  return out.empty() ? "any" : out;
+}
+
+// Where a value came from, for messages: the file, or a `--set` override.
+struct Context {
+  std::string file;
+  std::map<std::string, std::string> overrideOf;  // field path -> the override text
+
+  [[noreturn]] void fail(const std::string& path, const std::string& message) const {
+    auto it = overrideOf.find(path);
+    throw InputError(
+        file, path,
+        it == overrideOf.end() ? message : message + " (from --set " + it->second + ")");
+  }
+};
+
+// Rejects unknown fields and non-object groups. Values of known fields are checked later.
+void checkStructure(const json& obj, const std::string& prefix, const Context& ctx) {
+  for (const auto& [key, value] : obj.items()) {
+    const std::string path = prefix.empty() ? key : prefix + "." + key;
+    // A key with a dot would alias a nested field ("camera.fov" at the top level); refuse it.
+    if (key.find('.') == std::string::npos && !key.empty()) {
+      if (findField(path)) continue;
+      if (isGroup(path)) {
+        if (!value.is_object())
+          ctx.fail(path, "expected an object with fields " + childrenOf(path) + ", got " +
+                             fmtJson(value));
+        checkStructure(value, path, ctx);
+        continue;
+      }
+    }
+    ctx.fail(path, "unknown field; known fields here: " + childrenOf(prefix));
+  }
+}
+
+const json* lookup(const json& doc, const std::string& path) {
+  const json* cur = &doc;
+  for (const std::string& part : split(path, '.')) {
+    if (!cur->is_object()) return nullptr;
+    auto it = cur->find(part);
+    if (it == cur->end()) return nullptr;
+    cur = &*it;
+  }
+  return cur;
+}
+
+bool inRange(double v, const Check& c) {
+  if (c.lo && (c.loOpen ? !(v > *c.lo) : !(v >= *c.lo))) return false;
+  if (c.hi && (c.hiOpen ? !(v < *c.hi) : !(v <= *c.hi))) return false;
+  return true;
+}
+
+bool isFiniteNumber(const json& v) {
+  return v.is_number() && std::isfinite(v.get<double>());
+}
+
+void validate(const Field& f, const json& v, const Context& ctx) {
+  auto typeError = [&](const std::string& expected) {
+    ctx.fail(f.path, "expected " + expected + ", got " + fmtJson(v));
+  };
+  const Check& c = f.check;
+  switch (f.type) {
+    case Type::Bool:
+      if (!v.is_boolean()) typeError("true or false");
+      return;
+    case Type::String:
+      if (!v.is_string()) typeError("a string");
+      if (v.get<std::string>().empty()) ctx.fail(f.path, "must not be empty");
+      return;
+    case Type::Int:
+    case Type::Number: {
+      if (f.type == Type::Int ? !v.is_number_integer() : !isFiniteNumber(v))
+        typeError(f.type == Type::Int ? "an integer" : "a finite number");
+      const double d = v.get<double>();
+      if (!c.oneOf.empty() && std::find(c.oneOf.begin(), c.oneOf.end(), d) == c.oneOf.end())
+        ctx.fail(f.path, "value " + fmtJson(v) + " is not allowed; allowed: " + describeCheck(f));
+      if (!inRange(d, c) || (f.type == Type::Int && std::abs(d) > 2147483647.0))
+        ctx.fail(f.path, "value " + fmtJson(v) + " is out of range; allowed: " + describeCheck(f));
+      return;
+    }
+    case Type::Vec3:
+    case Type::Vec4: {
+      const size_t n = f.type == Type::Vec3 ? 3 : 4;
+      if (!v.is_array() || v.size() != n ||
+          !std::all_of(v.begin(), v.end(), [](const json& e) { return isFiniteNumber(e); }))
+        typeError(std::string("an ") + typeName(f.type));
+      bool allZero = true;
+      for (const json& e : v) {
+        if (!inRange(e.get<double>(), c))
+          ctx.fail(f.path,
+                   "value " + fmtJson(v) + " is out of range; allowed: " + describeCheck(f));
+        allZero = allZero && e.get<double>() == 0.0;
+      }
+      if (c.nonZero && allZero) ctx.fail(f.path, "value " + fmtJson(v) + " must be non-zero");
+      return;
+    }
+  }
+}
+
+std::string trim(const std::string& s) {
+  const size_t b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
+}
+
+// An override value: JSON first; vectors also as "1,2,3"; otherwise the plain text (string fields
+// always take the text, so `--set gltf=123.gltf` or `gltf=42` name files, not numbers).
+json parseOverrideValue(const std::string& text, Type type) {
+  json parsed;
+  bool isJson = true;
+  try {
+    parsed = json::parse(text);
+  } catch (const json::exception&) {
+    isJson = false;
+  }
+  if (type == Type::String) return isJson && parsed.is_string() ? parsed : json(text);
+  if (isJson) return parsed;
+  if ((type == Type::Vec3 || type == Type::Vec4) && text.find(',') != std::string::npos) {
+    json arr = json::array();
+    for (const std::string& part : split(text, ',')) {
+      const std::string t = trim(part);
+      char* end = nullptr;
+      const double d = std::strtod(t.c_str(), &end);
+      if (t.empty() || end != t.c_str() + t.size()) return json(text);
+      arr.push_back(d);
+    }
+    return arr;
+  }
+  return json(text);
+}
+
+void applyOverride(json& doc, const std::string& text, Context& ctx) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos)
+    throw InputError(ctx.file, text, "malformed override \"" + text + "\"; expected key=value");
+  const std::string key = trim(text.substr(0, eq));
+  const Field* f = findField(key);
+  if (!f)
+    throw InputError(ctx.file, key,
+                     "unknown field (from --set " + text + "); known fields: " + allFields());
+  ctx.overrideOf[key] = text;
+  json* cur = &doc;
+  std::string path;
+  const std::vector<std::string> parts = split(key, '.');
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    path += (i ? "." : "") + parts[i];
+    json& next = (*cur)[parts[i]];
+    if (next.is_null()) next = json::object();
+    if (!next.is_object())
+      ctx.fail(path,
+               "expected an object with fields " + childrenOf(path) + ", got " + fmtJson(next));
+    cur = &next;
+  }
+  (*cur)[parts.back()] = parseOverrideValue(text.substr(eq + 1), f->type);
+}
+
+// `gltfBase`: the folder a relative, file-given "gltf" is relative to. Override-given paths are
+// command-line paths, relative to the working directory like every other argument.
+SceneFile parseDocument(json doc, const std::string& file, const fs::path& gltfBase,
+                        const std::vector<std::string>& overrides) {
+  Context ctx{file, {}};
+  if (!doc.is_object())
+    throw InputError(file, "",
+                     "a scene file is a JSON object, got " + std::string(doc.type_name()));
+  for (const std::string& o : overrides) applyOverride(doc, o, ctx);
+  checkStructure(doc, "", ctx);
+
+  SceneFile out;
+  out.path = file;
+  for (const Field& f : schema()) {
+    const json* v = lookup(doc, f.path);
+    if (!v) {
+      if (f.def.kind == Default::Required) ctx.fail(f.path, "required field is missing");
+      if (f.def.kind == Default::Value) f.apply(out, f.def.value);
+      continue;
+    }
+    validate(f, *v, ctx);
+    f.apply(out, *v);
+  }
+
+  const CameraSettings& cam = out.settings.camera;
+  if (cam.znear && cam.zfar && !(*cam.zfar > *cam.znear))
+    ctx.fail("camera.far", "value " + fmtNumber(*cam.zfar) + " must be greater than camera.near (" +
+                               fmtNumber(*cam.znear) + ")");
+
+  // Not lexically normalised: "a/../b" differs from "b" when a is a symlink.
+  const fs::path gltf(out.gltfPath);
+  if (gltf.is_relative() && !gltfBase.empty() && !ctx.overrideOf.count("gltf"))
+    out.gltfPath = (gltfBase / gltf).string();
+  return out;
+}
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+}  // namespace
+
+SceneFile parseSceneFile(const std::string& jsonText, const std::string& path,
+                         const std::vector<std::string>& overrides) {
+  json doc;
+  try {
+    doc = json::parse(jsonText);
+  } catch (const json::parse_error& e) {
+    // nlohmann's message reads "[json.exception.parse_error.101] parse error at line 3, column 5:
+    // ..."; keep the part after the tag.
+    std::string msg = e.what();
+    const size_t tag = msg.find("] ");
+    if (tag != std::string::npos) msg = msg.substr(tag + 2);
+    throw InputError(path, "", "invalid JSON: " + msg);
+  }
+  return parseDocument(std::move(doc), path, fs::path(path).parent_path(), overrides);
+}
+
+SceneFile loadSceneFile(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path, "", "file not found");
+  if (!fs::is_regular_file(path, ec)) throw InputError(path, "", "not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw InputError(path, "", "cannot read the file");
+  return parseSceneFile(text.str(), path, overrides);
+}
+
+SceneFile sceneFileForGltf(const std::string& gltfPath, const std::vector<std::string>& overrides) {
+  // The glTF came from the command line: no scene file, no folder to resolve against.
+  return parseDocument(json{{"gltf", gltfPath}}, "", fs::path(), overrides);
+}
+
+SceneFile loadSceneOrGltf(const std::string& path, const std::vector<std::string>& overrides) {
+  const std::string ext = lowerExtension(path);
+  if (ext == ".json") return loadSceneFile(path, overrides);
+  if (ext == ".gltf" || ext == ".glb") return sceneFileForGltf(path, overrides);
+  throw InputError(path, "",
+                   "unsupported input \"" + ext +
+                       "\": expected a scene file (.json) or a glTF model (.gltf, .glb)");
+}
+
+std::string sceneFormatMarkdownTable() {
+  std::string out =
+      "| Field | Type | Default | Allowed | Description |\n"
+      "|-------|------|---------|---------|-------------|\n";
+  for (const Field& f : schema()) {
+    std::string def;
+    if (f.def.kind == Default::Required) def = "required";
+    if (f.def.kind == Default::Optional) def = "absent";
+    if (f.def.kind == Default::Value) def.append("`").append(fmtJson(f.def.value)).append("`");
+    out += "| `" + std::string(f.path) + "` | " + typeName(f.type) + " | " + def + " | " +
+           describeCheck(f) + " | " + f.doc + " |\n";
+  }
+  return out;
+}
+
+std::vector<std::string> sceneFieldPaths() {
+  std::vector<std::string> out;
+  for (const Field& f : schema()) out.emplace_back(f.path);
+  return out;
+}
+
+}  // namespace moire

@@ -26,4 +26,16 @@ SceneFile sceneFileForGltf(const std::string& gltfPath,
 // Either of the two, decided by the extension (.json vs .gltf/.glb).
 SceneFile loadSceneOrGltf(const std::string& path, const std::vector<std::string>& overrides = {});
 
+// Parses scene-file JSON held in memory, as loadSceneFile does for a file. `path` names the scene
+// file in messages and is the folder a relative "gltf" is resolved against.
+SceneFile parseSceneFile(const std::string& jsonText, const std::string& path,
+                         const std::vector<std::string>& overrides = {});
+
+// Every scene-file field as a Markdown table (field, type, default, allowed values, description),
+// generated from the parser's schema. docs/SCENE_FORMAT.md contains exactly this table.
+std::string sceneFormatMarkdownTable();
+
+// The dotted paths of every scene-file field, in schema order (for `--set` help and completion).
+std::vector<std::string> sceneFieldPaths();
+
 }  // namespace moire
