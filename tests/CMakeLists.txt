@@ -22,3 +22,9 @@ foreach(sub core io ref gpu parity cli)
     add_subdirectory(${sub})
   endif()
 endforeach()
+
+# The shipped scenes are generated: the committed files must be what tools/make_scenes.py writes.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Scenes.MatchTheirGenerator
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/make_scenes.py --check
+          --out ${PROJECT_SOURCE_DIR}/scenes)

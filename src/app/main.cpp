@@ -1,1 +1,216 @@
-int main() { return 0; }
+// moire: command-line entry point. Subcommands: render, compare, info.
+// Exit codes: 0 success; 1 `compare` found the images outside the thresholds; 2 any error
+// (bad input, device failure, bad flags). Errors print one line, "moire: error: ...".
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "gpu/gpu_renderer.hpp"
+#include "io/compare.hpp"
+#include "io/gltf_loader.hpp"
+#include "io/image_io.hpp"
+#include "io/scene_file.hpp"
+#include "ref/cpu_renderer.hpp"
+
+namespace fs = std::filesystem;
+using namespace moire;
+
+namespace {
+
+constexpr int kExitMismatch = 1;
+constexpr int kExitError = 2;
+
+// Checks the output path before any work, so a typo fails at once and nothing is written.
+void checkOutputPath(const std::string& out, const std::string& flag) {
+  const fs::path p(out);
+  const std::string ext = p.extension().string();
+  if (ext != ".png" && ext != ".exr")
+    throw InputError(out, flag, "unsupported output format '" + ext + "' (use .png or .exr)");
+  const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  if (!fs::is_directory(dir))
+    throw InputError(out, flag, "output folder '" + dir.string() + "' does not exist");
+}
+
+// "1920x1080" -> overrides image.width / image.height (validated like the scene file).
+std::vector<std::string> sizeOverrides(const std::string& size) {
+  const auto x = size.find('x');
+  if (x == std::string::npos || x == 0 || x + 1 >= size.size() ||
+      size.find_first_not_of("0123456789x") != std::string::npos)
+    throw InputError("", "--size", "'" + size + "' is not WIDTHxHEIGHT (for example 1280x720)");
+  return {"image.width=" + size.substr(0, x), "image.height=" + size.substr(x + 1)};
+}
+
+std::unique_ptr<Renderer> makeRenderer(const std::string& backend, std::optional<int> device,
+                                       int threads) {
+  if (backend == "cpu") return makeCpuRenderer(CpuOptions{threads});
+  GpuOptions o;
+  o.deviceIndex = device;
+  return std::make_unique<GpuRenderer>(o);
+}
+
+int cmdRender(const std::string& input, const std::string& output, const std::string& backend,
+              const std::string& size, std::optional<int> device,
+              std::vector<std::string> overrides, int threads) {
+  checkOutputPath(output, "-o");
+  if (!size.empty()) {
+    const auto s = sizeOverrides(size);
+    overrides.insert(overrides.end(), s.begin(), s.end());
+  }
+  const SceneFile sf = loadSceneOrGltf(input, overrides);
+  const Scene scene = loadGltf(sf.gltfPath);
+  auto renderer = makeRenderer(backend, device, threads);
+  ImageF image;
+  try {
+    image = renderer->render(scene, sf.settings);
+  } catch (const InputError& e) {
+    // Settings the device cannot do are reported against the scene file (or the glTF given).
+    if (e.file().empty())
+      throw InputError(sf.path.empty() ? sf.gltfPath : sf.path, e.field(),
+                       std::string(e.what()).substr(e.field().empty() ? 0 : e.field().size() + 2));
+    throw;
+  }
+  writeImage(image, output);
+  std::cout << output << "\n";
+  return 0;
+}
+
+int cmdCompare(const std::string& a, const std::string& b, const std::string& heatmap, bool json,
+               double maxAbs, double maxFailPercent) {
+  if (!heatmap.empty()) checkOutputPath(heatmap, "--heatmap");
+  const ImageF ia = readImageLinear(a), ib = readImageLinear(b);
+  const CompareMetrics m = compareImages(ia, ib, maxAbs, a, b);
+  if (!heatmap.empty()) writeImage(differenceHeatmap(ia, ib), heatmap);
+  // failCount counts pixels beyond --max-abs, so this is "at most P % of pixels beyond X".
+  const bool pass = m.failPercent <= maxFailPercent;
+  if (json) {
+    auto j = nlohmann::json::parse(m.toJson());
+    j["a"] = a;
+    j["b"] = b;
+    j["max_fail_percent"] = maxFailPercent;
+    j["pass"] = pass;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "A " << a << "\nB " << b << "\n" << m.toText() << (pass ? "PASS" : "FAIL")
+              << " (max abs <= " << maxAbs << " or at most " << maxFailPercent
+              << " % of pixels over it)\n";
+  }
+  return pass ? 0 : kExitMismatch;
+}
+
+nlohmann::json capsJson(const DeviceCaps& c, int index) {
+  return {{"index", index},
+          {"name", c.name},
+          {"driver", c.driver},
+          {"api_version", c.apiVersion},
+          {"device_type", c.deviceType},
+          {"color_sample_counts", c.colorSampleCounts},
+          {"depth_sample_counts", c.depthSampleCounts},
+          {"sample_locations", c.sampleLocations},
+          {"sampler_anisotropy", c.samplerAnisotropy},
+          {"max_sampler_anisotropy", c.maxSamplerAnisotropy},
+          {"sub_pixel_precision_bits", c.subPixelPrecisionBits},
+          {"sub_texel_precision_bits", c.subTexelPrecisionBits},
+          {"mipmap_precision_bits", c.mipmapPrecisionBits},
+          {"max_image_dimension_2d", c.maxImageDimension2D}};
+}
+
+int cmdInfo(bool json) {
+  const std::vector<DeviceCaps> devices = enumerateDevices();
+  if (json) {
+    nlohmann::json arr = nlohmann::json::array();
+    for (size_t i = 0; i < devices.size(); ++i) arr.push_back(capsJson(devices[i], static_cast<int>(i)));
+    std::cout << nlohmann::json{{"devices", arr}}.dump(2) << "\n";
+    return 0;
+  }
+  for (size_t i = 0; i < devices.size(); ++i) {
+    const DeviceCaps& c = devices[i];
+    std::cout << "device " << i << ": " << c.name << " (" << c.deviceType << ")\n"
+              << "  driver                      " << c.driver << "\n"
+              << "  Vulkan API                  " << c.apiVersion << "\n"
+              << "  MSAA sample counts, colour  " << joinInts(c.colorSampleCounts) << "\n"
+              << "  MSAA sample counts, depth   " << joinInts(c.depthSampleCounts) << "\n"
+              << "  VK_EXT_sample_locations     " << (c.sampleLocations ? "yes" : "no") << "\n"
+              << "  sampler anisotropy          "
+              << (c.samplerAnisotropy ? "yes, max " + std::to_string(static_cast<int>(c.maxSamplerAnisotropy)) : std::string("no")) << "\n"
+              << "  subPixelPrecisionBits       " << c.subPixelPrecisionBits << "\n"
+              << "  subTexelPrecisionBits       " << c.subTexelPrecisionBits << "\n"
+              << "  mipmapPrecisionBits         " << c.mipmapPrecisionBits << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"moire: a Vulkan reference renderer for texture mapping and anti-aliasing"};
+  app.require_subcommand(1);
+
+  std::string input, output, backend = "gpu", size;
+  std::vector<std::string> overrides;
+  std::optional<int> device;
+  int threads = 0;
+  auto* render = app.add_subcommand("render", "Render a scene file or a glTF to PNG or EXR");
+  render->add_option("input", input, "Scene file (.json) or glTF (.gltf, .glb)")->required();
+  render->add_option("-o,--output", output, "Output image (.png: 8-bit sRGB, .exr: linear float)")
+      ->required();
+  render->add_option("--backend", backend, "gpu (Vulkan) or cpu (the reference)")
+      ->check(CLI::IsMember({"gpu", "cpu"}));
+  render->add_option("--size", size, "Image size WIDTHxHEIGHT (overrides image.width/height)");
+  render->add_option("--device", device, "Vulkan device index (see `moire info`)");
+  render->add_option("--set", overrides, "Override a scene-file field: key=value (repeatable)");
+  render->add_option("--threads", threads, "CPU reference threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+
+  std::string a, b, heatmap;
+  bool json = false;
+  double maxAbs = 0.0, maxFailPercent = 0.0;
+  auto* compare = app.add_subcommand("compare", "Compare two images (exit 0 within thresholds, 1 not, 2 error)");
+  compare->add_option("a", a, "First image")->required();
+  compare->add_option("b", b, "Second image")->required();
+  compare->add_option("--heatmap", heatmap, "Write a difference heat map (.png or .exr)");
+  compare->add_flag("--json", json, "Print the metrics as JSON");
+  compare->add_option("--max-abs", maxAbs, "Per-channel difference a pixel may have (linear, 0..1)")
+      ->check(CLI::NonNegativeNumber);
+  compare->add_option("--max-fail-percent", maxFailPercent,
+                      "Percentage of pixels allowed beyond --max-abs")
+      ->check(CLI::Range(0.0, 100.0));
+
+  bool infoJson = false;
+  auto* info = app.add_subcommand("info", "List Vulkan devices and what they support");
+  info->add_flag("--json", infoJson, "Print as JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "moire: error: " << e.what() << "\n";
+    return kExitError;
+  }
+
+  try {
+    if (*render) return cmdRender(input, output, backend, size, device, overrides, threads);
+    if (*compare) return cmdCompare(a, b, heatmap, json, maxAbs, maxFailPercent);
+    if (*info) return cmdInfo(infoJson);
+  } catch (const InputError& e) {
+    std::cerr << "moire: error: " << e.what() << "\n";
+    return kExitError;
+  } catch (const DeviceError& e) {
+    std::cerr << "moire: error: " << e.what() << "\n";
+    return kExitError;
+  } catch (const std::exception& e) {
+    std::cerr << "moire: internal error: " << e.what() << "\n";
+    return kExitError;
+  }
+  return kExitError;
+}

@@ -1,0 +1,2 @@
+moire_add_gtest(moire_parity_tests parity_test.cpp parity_harness.cpp procedural.cpp)
+target_link_libraries(moire_parity_tests PRIVATE moire_gpu moire_ref moire_io)

@@ -1,0 +1,43 @@
+#pragma once
+// The parity harness: render one scene on the GPU path and on the CPU reference, compare in
+// linear float, and on failure write gpu.png, cpu.png and heatmap.png under
+// build/test-output/<test name>/ and print the metrics. Every device this creates runs with the
+// validation layer; any validation message fails the test.
+#include <string>
+
+#include "core/renderer.hpp"
+#include "io/compare.hpp"
+
+namespace moire::test {
+
+// A parity tolerance. `maxAbs` is the per-channel linear difference a pixel may have; at most
+// `maxFailPercent` percent of the pixels may exceed it, and none may exceed `hardMaxAbs`.
+// `reason` says why the numbers are what they are; it is printed with every result.
+struct ParityGate {
+  double maxAbs = 0.0;
+  double maxFailPercent = 0.0;
+  double hardMaxAbs = 1.0;
+  const char* reason = "";
+};
+
+struct ParityResult {
+  ImageF gpu, cpu;
+  CompareMetrics metrics;
+  double worstAbs = 0.0;  // == metrics.maxAbs
+  bool passed = false;
+};
+
+// One GPU renderer (validation on) and one CPU renderer shared by every test of the process.
+Renderer& gpuRenderer();
+Renderer& cpuRenderer();
+// Validation messages the GPU renderer reported since the last call (and clears them).
+std::vector<std::string> takeValidationMessages();
+
+// Renders on both paths and checks the gate with gtest assertions (EXPECT), writes the images on
+// failure, appends a line to build/test-output/parity-summary.tsv, and returns the result.
+ParityResult expectParity(const Scene& scene, const RenderSettings& settings, const ParityGate& gate);
+
+// Writes an image as PNG under build/test-output/<test name>/<file>.
+void writeTestImage(const ImageF& image, const std::string& file);
+
+}  // namespace moire::test

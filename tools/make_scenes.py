@@ -1,0 +1,288 @@
+#!/usr/bin/env python3
+"""Generates the scenes moire ships (scenes/*.json and the glTF files they use).
+
+Everything here is made by this script, so the shipped scenes carry no third-party license.
+Output is deterministic: `tools/make_scenes.py --check` regenerates into a temporary folder and
+fails if anything differs from what is committed (a ctest runs it).
+
+Standard library only (json, struct, zlib, math).
+"""
+import argparse
+import filecmp
+import json
+import math
+import os
+import struct
+import sys
+import tempfile
+import zlib
+
+# --------------------------------------------------------------------------------------------
+# PNG (RGBA8, no interlace), written by hand: PNG spec (ISO/IEC 15948) chunks IHDR, IDAT, IEND.
+
+
+def png_bytes(width, height, pixels):
+    """pixels: bytes of width*height*4 RGBA8, row 0 at the top."""
+    raw = bytearray()
+    stride = width * 4
+    for y in range(height):
+        raw.append(0)  # filter type None
+        raw += pixels[y * stride:(y + 1) * stride]
+
+    def chunk(tag, data):
+        c = struct.pack(">I", len(data)) + tag + data
+        return c + struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF)
+
+    ihdr = struct.pack(">IIBBBBB", width, height, 8, 6, 0, 0, 0)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) +
+            chunk(b"IDAT", zlib.compress(bytes(raw), 9)) + chunk(b"IEND", b""))
+
+
+def srgb8(linear):
+    """Exact sRGB encoding (IEC 61966-2-1) of a linear value, rounded to 8 bits."""
+    l = min(max(linear, 0.0), 1.0)
+    s = l * 12.92 if l <= 0.0031308 else 1.055 * l ** (1 / 2.4) - 0.055
+    return int(round(s * 255))
+
+
+def image(width, height, fn):
+    """fn(x, y) -> (r, g, b, a) in linear [0, 1]; stored sRGB-encoded (alpha linear)."""
+    px = bytearray()
+    for y in range(height):
+        for x in range(width):
+            r, g, b, a = fn(x, y)
+            px += bytes((srgb8(r), srgb8(g), srgb8(b), int(round(min(max(a, 0), 1) * 255))))
+    return png_bytes(width, height, bytes(px))
+
+
+def checker_texture(size=128, checks=8):
+    cell = size // checks
+    light, dark = 0.8, 0.04
+
+    def fn(x, y):
+        v = light if ((x // cell) + (y // cell)) % 2 == 0 else dark
+        return (v, v, v, 1.0)
+    return image(size, size, fn)
+
+
+def zone_plate_texture(size=256):
+    """A zone plate, cos(k r^2): its spatial frequency grows with the radius, so every filter's
+    aliasing shows as moire rings."""
+    k = math.pi / size
+
+    def fn(x, y):
+        dx, dy = x + 0.5 - size / 2, y + 0.5 - size / 2
+        v = 0.5 + 0.5 * math.cos(k * (dx * dx + dy * dy))
+        return (0.9 * v + 0.05, 0.6 * v + 0.05, 0.15 + 0.2 * v, 1.0)
+    return image(size, size, fn)
+
+
+def uv_grid_texture(size=256, cells=8):
+    """Coloured cells with dark grid lines: shows orientation, seams and texel density."""
+    cell = size // cells
+
+    def fn(x, y):
+        cx, cy = x // cell, y // cell
+        if x % cell in (0, cell - 1) or y % cell in (0, cell - 1):
+            return (0.02, 0.02, 0.02, 1.0)
+        hue = (cx + cells * cy) / (cells * cells)
+        r = 0.5 + 0.5 * math.cos(2 * math.pi * (hue + 0.0))
+        g = 0.5 + 0.5 * math.cos(2 * math.pi * (hue + 1 / 3))
+        b = 0.5 + 0.5 * math.cos(2 * math.pi * (hue + 2 / 3))
+        return (0.1 + 0.8 * r * r, 0.1 + 0.8 * g * g, 0.1 + 0.8 * b * b, 1.0)
+    return image(size, size, fn)
+
+# --------------------------------------------------------------------------------------------
+# Geometry
+
+
+def plane(half, uv_repeat):
+    """A square in y = 0, normal +y, counter-clockwise seen from above."""
+    p = [(-half, 0, -half), (half, 0, -half), (half, 0, half), (-half, 0, half)]
+    n = [(0, 1, 0)] * 4
+    t = [(0, 0), (uv_repeat, 0), (uv_repeat, uv_repeat), (0, uv_repeat)]
+    # Seen from +y with x right and z towards the viewer, 0-3-2 and 0-2-1 wind counter-clockwise.
+    idx = [0, 3, 2, 0, 2, 1]
+    return p, n, t, idx
+
+
+def cube(size, centre):
+    """Axis-aligned cube, 24 vertices, each face mapping the whole texture."""
+    h = size / 2
+    cx, cy, cz = centre
+    faces = [  # normal, u axis, v axis (v points down the texture)
+        ((1, 0, 0), (0, 0, -1), (0, -1, 0)), ((-1, 0, 0), (0, 0, 1), (0, -1, 0)),
+        ((0, 1, 0), (1, 0, 0), (0, 0, 1)), ((0, -1, 0), (1, 0, 0), (0, 0, -1)),
+        ((0, 0, 1), (1, 0, 0), (0, -1, 0)), ((0, 0, -1), (-1, 0, 0), (0, -1, 0)),
+    ]
+    p, n, t, idx = [], [], [], []
+    for nrm, u, v in faces:
+        base = len(p)
+        for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+            p.append(tuple(c + h * (nrm[i] + su * u[i] + sv * v[i])
+                           for i, c in enumerate((cx, cy, cz))))
+            n.append(nrm)
+            t.append(((su + 1) / 2, (sv + 1) / 2))
+        # u x v = -normal for these frames, so (0, 2, 1) is counter-clockwise seen from outside.
+        idx += [base, base + 2, base + 1, base, base + 3, base + 2]
+    return p, n, t, idx
+
+
+def uv_sphere(radius, centre, segments=48, rings=24):
+    p, n, t, idx = [], [], [], []
+    for r in range(rings + 1):
+        theta = math.pi * r / rings
+        for s in range(segments + 1):
+            phi = 2 * math.pi * s / segments
+            d = (math.sin(theta) * math.cos(phi), math.cos(theta), -math.sin(theta) * math.sin(phi))
+            p.append(tuple(centre[i] + radius * d[i] for i in range(3)))
+            n.append(d)
+            t.append((s / segments, r / rings))
+    for r in range(rings):
+        for s in range(segments):
+            a = r * (segments + 1) + s
+            b = a + segments + 1
+            idx += [a, b, a + 1, a + 1, b, b + 1]
+    return p, n, t, idx
+
+# --------------------------------------------------------------------------------------------
+# glTF 2.0 writer: one .bin, external PNG textures, one node per mesh.
+
+
+class Gltf:
+    def __init__(self):
+        self.doc = {"asset": {"version": "2.0", "generator": "moire tools/make_scenes.py"},
+                    "scene": 0, "scenes": [{"nodes": []}], "nodes": [], "meshes": [],
+                    "materials": [], "textures": [], "images": [], "samplers": [],
+                    "accessors": [], "bufferViews": [], "buffers": []}
+        self.bin = bytearray()
+        self.files = {}
+
+    def _view(self, data, target):
+        while len(self.bin) % 4:
+            self.bin.append(0)
+        self.doc["bufferViews"].append({"buffer": 0, "byteOffset": len(self.bin),
+                                        "byteLength": len(data), "target": target})
+        self.bin += data
+        return len(self.doc["bufferViews"]) - 1
+
+    def _accessor(self, values, kind, comps, ctype=5126, target=34962, bounds=False):
+        fmt = "<" + ("f" if ctype == 5126 else "I") * comps
+        data = b"".join(struct.pack(fmt, *(v if comps > 1 else (v,))) for v in values)
+        acc = {"bufferView": self._view(data, target), "componentType": ctype,
+               "count": len(values), "type": kind}
+        if bounds:
+            acc["min"] = [min(v[i] for v in values) for i in range(comps)]
+            acc["max"] = [max(v[i] for v in values) for i in range(comps)]
+        self.doc["accessors"].append(acc)
+        return len(self.doc["accessors"]) - 1
+
+    def sampler(self, mag=9729, min_=9987, wrap=10497):
+        self.doc["samplers"].append({"magFilter": mag, "minFilter": min_, "wrapS": wrap,
+                                     "wrapT": wrap})
+        return len(self.doc["samplers"]) - 1
+
+    def texture(self, name, png, sampler):
+        self.files[name] = png
+        self.doc["images"].append({"uri": name})
+        self.doc["textures"].append({"source": len(self.doc["images"]) - 1, "sampler": sampler})
+        return len(self.doc["textures"]) - 1
+
+    def material(self, name, texture=None, factor=(1, 1, 1, 1)):
+        m = {"name": name, "pbrMetallicRoughness": {"baseColorFactor": list(factor),
+                                                    "metallicFactor": 0.0}}
+        if texture is not None:
+            m["pbrMetallicRoughness"]["baseColorTexture"] = {"index": texture}
+        self.doc["materials"].append(m)
+        return len(self.doc["materials"]) - 1
+
+    def mesh(self, name, geom, material, rotation_y_deg=0.0):
+        p, n, t, idx = geom
+        prim = {"attributes": {"POSITION": self._accessor(p, "VEC3", 3, bounds=True),
+                               "NORMAL": self._accessor(n, "VEC3", 3),
+                               "TEXCOORD_0": self._accessor(t, "VEC2", 2)},
+                "indices": self._accessor(idx, "SCALAR", 1, ctype=5125, target=34963),
+                "material": material}
+        self.doc["meshes"].append({"name": name, "primitives": [prim]})
+        node = {"name": name, "mesh": len(self.doc["meshes"]) - 1}
+        if rotation_y_deg:
+            a = math.radians(rotation_y_deg) / 2
+            node["rotation"] = [0.0, math.sin(a), 0.0, math.cos(a)]
+        self.doc["nodes"].append(node)
+        self.doc["scenes"][0]["nodes"].append(len(self.doc["nodes"]) - 1)
+
+    def write(self, folder, stem):
+        os.makedirs(folder, exist_ok=True)
+        self.doc["buffers"] = [{"uri": stem + ".bin", "byteLength": len(self.bin)}]
+        for k in [k for k, v in self.doc.items() if v == []]:
+            del self.doc[k]
+        with open(os.path.join(folder, stem + ".gltf"), "w") as f:
+            json.dump(self.doc, f, indent=1, sort_keys=True)
+            f.write("\n")
+        with open(os.path.join(folder, stem + ".bin"), "wb") as f:
+            f.write(self.bin)
+        for name, data in self.files.items():
+            with open(os.path.join(folder, name), "wb") as f:
+                f.write(data)
+
+# --------------------------------------------------------------------------------------------
+# The scenes
+
+
+def default_scene(out):
+    """A textured cube and a zone-plate sphere standing on a checkerboard that recedes to the
+    horizon: magnification near the camera, strong minification and grazing angles far away."""
+    g = Gltf()
+    trilinear = g.sampler()
+    checker = g.texture("checker.png", checker_texture(), trilinear)
+    grid = g.texture("uv_grid.png", uv_grid_texture(), trilinear)
+    zone = g.texture("zone_plate.png", zone_plate_texture(), trilinear)
+    g.mesh("ground", plane(200.0, 100.0), g.material("checkerboard", checker))
+    g.mesh("cube", cube(1.0, (-0.9, 0.5, 0.0)), g.material("uv grid", grid), rotation_y_deg=30.0)
+    g.mesh("sphere", uv_sphere(0.6, (0.9, 0.6, 0.2)), g.material("zone plate", zone))
+    g.write(os.path.join(out, "default"), "default")
+    scene = {
+        "gltf": "default/default.gltf",
+        "image": {"width": 960, "height": 540},
+        "background": [0.30, 0.45, 0.70, 1.0],
+        "camera": {"position": [0.0, 1.1, 4.2], "target": [0.0, 0.55, 0.0], "fov": 45},
+        "light": {"direction": [-0.5, -1.0, -0.6], "ambient": 0.3},
+        "render": {"aa": {"samples": 1}},
+    }
+    with open(os.path.join(out, "default.json"), "w") as f:
+        json.dump(scene, f, indent=2)
+        f.write("\n")
+
+
+def generate(out):
+    default_scene(out)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "scenes"))
+    ap.add_argument("--check", action="store_true",
+                    help="regenerate into a temporary folder and compare with --out")
+    args = ap.parse_args()
+    if not args.check:
+        generate(args.out)
+        return 0
+    with tempfile.TemporaryDirectory() as tmp:
+        generate(tmp)
+        bad = []
+        for root, _, files in os.walk(tmp):
+            for name in files:
+                rel = os.path.relpath(os.path.join(root, name), tmp)
+                committed = os.path.join(args.out, rel)
+                if not os.path.exists(committed) or not filecmp.cmp(
+                        os.path.join(root, name), committed, shallow=False):
+                    bad.append(rel)
+        if bad:
+            print("scenes differ from tools/make_scenes.py output: " + ", ".join(sorted(bad)))
+            return 1
+        print("scenes match tools/make_scenes.py")
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
