@@ -10,4 +10,4 @@ mkdir -p docs/images
 "$bin" render scenes/default.json -o docs/images/default-cpu.png --backend cpu
 # The difference is small; scale the heat map so that 8 steps of 255 show as white.
 "$bin" compare docs/images/default-gpu.png docs/images/default-cpu.png \
-  --heatmap docs/images/default-diff.png --max-abs 0.0314 --max-fail-percent 100 || true
+  --heatmap docs/images/default-diff.png --heatmap-scale 0.0314 --max-abs 0.0314 --max-fail-percent 100 || true

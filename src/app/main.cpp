@@ -82,12 +82,12 @@ int cmdRender(const std::string& input, const std::string& output, const std::st
   return 0;
 }
 
-int cmdCompare(const std::string& a, const std::string& b, const std::string& heatmap, bool json,
-               double maxAbs, double maxFailPercent) {
+int cmdCompare(const std::string& a, const std::string& b, const std::string& heatmap,
+               double heatmapScale, bool json, double maxAbs, double maxFailPercent) {
   if (!heatmap.empty()) checkOutputPath(heatmap, "--heatmap");
   const ImageF ia = readImageLinear(a), ib = readImageLinear(b);
   const CompareMetrics m = compareImages(ia, ib, maxAbs, a, b);
-  if (!heatmap.empty()) writeImage(differenceHeatmap(ia, ib), heatmap);
+  if (!heatmap.empty()) writeImage(differenceHeatmap(ia, ib, heatmapScale), heatmap);
   // failCount counts pixels beyond --max-abs, so this is "at most P % of pixels beyond X".
   const bool pass = m.failPercent <= maxFailPercent;
   if (json) {
@@ -171,11 +171,14 @@ int main(int argc, char** argv) {
 
   std::string a, b, heatmap;
   bool json = false;
-  double maxAbs = 0.0, maxFailPercent = 0.0;
+  double maxAbs = 0.0, maxFailPercent = 0.0, heatmapScale = 0.0;
   auto* compare = app.add_subcommand("compare", "Compare two images (exit 0 within thresholds, 1 not, 2 error)");
   compare->add_option("a", a, "First image")->required();
   compare->add_option("b", b, "Second image")->required();
   compare->add_option("--heatmap", heatmap, "Write a difference heat map (.png or .exr)");
+  compare->add_option("--heatmap-scale", heatmapScale,
+                      "Difference shown as white in the heat map (default: the largest one)")
+      ->check(CLI::NonNegativeNumber);
   compare->add_flag("--json", json, "Print the metrics as JSON");
   compare->add_option("--max-abs", maxAbs, "Per-channel difference a pixel may have (linear, 0..1)")
       ->check(CLI::NonNegativeNumber);
@@ -200,7 +203,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*render) return cmdRender(input, output, backend, size, device, overrides, threads);
-    if (*compare) return cmdCompare(a, b, heatmap, json, maxAbs, maxFailPercent);
+    if (*compare) return cmdCompare(a, b, heatmap, heatmapScale, json, maxAbs, maxFailPercent);
     if (*info) return cmdInfo(infoJson);
   } catch (const InputError& e) {
     std::cerr << "moire: error: " << e.what() << "\n";
