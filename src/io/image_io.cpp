@@ -1,1 +1,264 @@
+// Image files through OpenImageIO. Textures are decoded from memory (the glTF loader hands over
+// the encoded bytes), render output is written atomically (temporary name, then rename).
 #include "io/image_io.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include "core/error.hpp"
+
+namespace moire {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+// OIIO picks the reader by the file name's extension first. Encoded bytes from a glTF come with a
+// URI that may have none (data URIs, buffer views), so name them by their signature instead.
+std::string nameForSignature(const std::vector<uint8_t>& b) {
+  auto starts = [&](std::initializer_list<uint8_t> sig) {
+    return b.size() >= sig.size() && std::equal(sig.begin(), sig.end(), b.begin());
+  };
+  if (starts({0x89, 'P', 'N', 'G'})) return "image.png";
+  if (starts({0xFF, 0xD8, 0xFF})) return "image.jpg";
+  if (starts({'R', 'I', 'F', 'F'})) return "image.webp";
+  if (starts({0x76, 0x2F, 0x31, 0x01})) return "image.exr";
+  if (starts({'#', '?'})) return "image.hdr";
+  return "image.png";  // unknown: let OIIO's fallback probe every reader
+}
+
+// Config shared by every reader: keep alpha unassociated. OIIO premultiplies PNG colour by alpha
+// on read unless told otherwise, but glTF textures are straight alpha (glTF 2.0 spec, 3.9.2: the
+// alpha channel is coverage, colour is not premultiplied).
+OIIO::ImageSpec readerConfig() {
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  return config;
+}
+
+std::string oiioError(const OIIO::ImageInput* in) {
+  std::string e = in ? in->geterror() : std::string();
+  if (e.empty()) e = OIIO::geterror();
+  return e.empty() ? "unknown error" : e;
+}
+
+// Reads the whole first subimage as `count` floats or 16/8-bit ints per pixel, in RGBA order.
+struct Pixels {
+  int width = 0, height = 0, channels = 0;
+  OIIO::TypeDesc::BASETYPE base = OIIO::TypeDesc::UINT8;
+  std::vector<uint8_t> u8;
+  std::vector<uint16_t> u16;
+  std::vector<float> f32;
+};
+
+Pixels readPixels(OIIO::ImageInput* in, const std::string& name, bool wantFloat) {
+  const OIIO::ImageSpec& spec = in->spec();
+  Pixels p;
+  p.width = spec.width;
+  p.height = spec.height;
+  p.channels = spec.nchannels;
+  if (p.width <= 0 || p.height <= 0 || p.channels <= 0)
+    throw InputError(name, "", "image has no pixels");
+  const size_t n = static_cast<size_t>(p.width) * static_cast<size_t>(p.height) *
+                   static_cast<size_t>(p.channels);
+  const auto src = static_cast<OIIO::TypeDesc::BASETYPE>(spec.format.basetype);
+  bool ok = false;
+  if (!wantFloat && (src == OIIO::TypeDesc::UINT8 || src == OIIO::TypeDesc::INT8)) {
+    p.base = OIIO::TypeDesc::UINT8;
+    p.u8.resize(n);
+    ok = in->read_image(0, 0, 0, p.channels, OIIO::TypeDesc::UINT8, p.u8.data());
+  } else if (!wantFloat && (src == OIIO::TypeDesc::UINT16 || src == OIIO::TypeDesc::INT16)) {
+    // Read 16 bits and round to 8 ourselves, so the conversion is known exactly.
+    p.base = OIIO::TypeDesc::UINT16;
+    p.u16.resize(n);
+    ok = in->read_image(0, 0, 0, p.channels, OIIO::TypeDesc::UINT16, p.u16.data());
+  } else {
+    p.base = OIIO::TypeDesc::FLOAT;
+    p.f32.resize(n);
+    ok = in->read_image(0, 0, 0, p.channels, OIIO::TypeDesc::FLOAT, p.f32.data());
+  }
+  if (!ok) throw InputError(name, "", "cannot decode image: " + oiioError(in));
+  return p;
+}
+
+uint8_t toByte(float v) {
+  if (!(v > 0.0f)) return 0;  // also NaN
+  if (v >= 1.0f) return 255;
+  return static_cast<uint8_t>(std::floor(v * 255.0f + 0.5f));
+}
+
+// Expands grey, grey+alpha and RGB to RGBA (glTF 2.0 spec, 3.8.4.4 gives channel meaning:
+// greyscale images replicate the one channel; absent alpha is 1).
+template <class T, class Out, class Conv>
+void expandRgba(const std::vector<T>& in, int channels, size_t pixels, Out one,
+                std::vector<Out>& out, Conv conv) {
+  out.resize(pixels * 4);
+  const size_t c = static_cast<size_t>(channels);
+  for (size_t i = 0; i < pixels; ++i) {
+    const T* s = &in[i * c];
+    Out* d = &out[i * 4];
+    if (c == 1 || c == 2) {
+      d[0] = d[1] = d[2] = conv(s[0]);
+      d[3] = c == 2 ? conv(s[1]) : one;
+    } else {
+      d[0] = conv(s[0]);
+      d[1] = conv(s[1]);
+      d[2] = conv(s[2]);
+      d[3] = c >= 4 ? conv(s[3]) : one;
+    }
+  }
+}
+
+Image toImage8(const Pixels& p, const std::string& name) {
+  Image img;
+  img.name = name;
+  img.width = p.width;
+  img.height = p.height;
+  img.format = PixelFormat::RGBA8_UNORM;  // the loader decides sRGB vs UNORM per texture
+  const size_t count = static_cast<size_t>(p.width) * static_cast<size_t>(p.height);
+  if (p.base == OIIO::TypeDesc::UINT8)
+    expandRgba(p.u8, p.channels, count, uint8_t{255}, img.data, [](uint8_t v) { return v; });
+  else if (p.base == OIIO::TypeDesc::UINT16)
+    expandRgba(p.u16, p.channels, count, uint8_t{255}, img.data, [](uint16_t v) {
+      return static_cast<uint8_t>((static_cast<uint32_t>(v) * 255u + 32767u) / 65535u);
+    });
+  else
+    expandRgba(p.f32, p.channels, count, uint8_t{255}, img.data, toByte);
+  return img;
+}
+
+Image decodeOpened(std::unique_ptr<OIIO::ImageInput> in, const std::string& name) {
+  if (!in) throw InputError(name, "", "cannot decode image: " + oiioError(nullptr));
+  Image img = toImage8(readPixels(in.get(), name, false), name);
+  in->close();
+  return img;
+}
+
+void requireFile(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path, "", "file not found");
+  if (!fs::is_regular_file(path, ec)) throw InputError(path, "", "not a regular file");
+}
+
+}  // namespace
+
+Image decodeImage8(const std::vector<uint8_t>& bytes, const std::string& name) {
+  if (bytes.empty()) throw InputError(name, "", "cannot decode image: no data");
+  // IOMemReader reads the caller's buffer in place: no copy, no temporary file.
+  // OIIO's readers find the proxy in the "oiio:ioproxy" config attribute (OIIO docs, "Custom I/O
+  // proxies"); the file name only selects the reader.
+  OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
+  OIIO::Filesystem::IOProxy* proxy = &reader;
+  OIIO::ImageSpec config = readerConfig();
+  config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+  return decodeOpened(OIIO::ImageInput::open(nameForSignature(bytes), &config), name);
+}
+
+Image readImage8(const std::string& path) {
+  requireFile(path);
+  const OIIO::ImageSpec config = readerConfig();
+  return decodeOpened(OIIO::ImageInput::open(path, &config), path);
+}
+
+ImageF readImageLinear(const std::string& path) {
+  requireFile(path);
+  const OIIO::ImageSpec config = readerConfig();
+  auto in = OIIO::ImageInput::open(path, &config);
+  if (!in) throw InputError(path, "", "cannot read image: " + oiioError(nullptr));
+  // Integer files (8- and 16-bit PNG, JPEG) hold sRGB-encoded colour by convention; float files
+  // (EXR, HDR) hold linear values.
+  const OIIO::TypeDesc fmt = in->spec().format;
+  const bool encoded = fmt.basetype != OIIO::TypeDesc::FLOAT &&
+                       fmt.basetype != OIIO::TypeDesc::HALF &&
+                       fmt.basetype != OIIO::TypeDesc::DOUBLE;
+  const Pixels p = readPixels(in.get(), path, true);
+  in->close();
+  ImageF out;
+  out.width = p.width;
+  out.height = p.height;
+  const size_t count = static_cast<size_t>(p.width) * static_cast<size_t>(p.height);
+  expandRgba(p.f32, p.channels, count, 1.0f, out.pixels, [](float v) { return v; });
+  if (encoded)
+    for (size_t i = 0; i < out.pixels.size(); ++i)
+      if (i % 4 != 3) out.pixels[i] = srgbToLinear(out.pixels[i]);  // alpha is never encoded
+  return out;
+}
+
+void writeImage(const ImageF& image, const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  if (ext != ".png" && ext != ".exr")
+    throw InputError(path, "", "unsupported output format \"" + ext + "\" (use .png or .exr)");
+  if (image.empty() || image.pixels.size() !=
+                           static_cast<size_t>(image.width) * static_cast<size_t>(image.height) * 4)
+    throw InputError(path, "", "nothing to write: the image is empty or malformed");
+  const fs::path target(path);
+  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec))
+    throw InputError(path, "", "output folder \"" + folder.string() + "\" does not exist");
+
+  // The temporary keeps the extension so OIIO picks the same writer.
+  const fs::path tmp =
+      folder / (target.stem().string() + ".tmp-" + std::to_string(::getpid()) + ext);
+  const bool png = ext == ".png";
+  OIIO::ImageSpec spec(image.width, image.height, 4,
+                       png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+  // Our alpha is straight (not premultiplied); without this OIIO's PNG writer would divide colour
+  // by alpha before writing.
+  spec.attribute("oiio:UnassociatedAlpha", 1);
+  spec.attribute("oiio:ColorSpace", png ? "sRGB" : "Linear");
+
+  std::vector<uint8_t> bytes;
+  if (png) {
+    bytes.resize(image.pixels.size());
+    for (size_t i = 0; i < bytes.size(); ++i) {
+      const float v = image.pixels[i];
+      bytes[i] = toByte(i % 4 == 3 ? v : linearToSrgb(v));  // linearToSrgb clamps to [0, 1]
+    }
+  }
+  const void* data =
+      png ? static_cast<const void*>(bytes.data()) : static_cast<const void*>(image.pixels.data());
+
+  auto fail = [&](const std::string& why) {
+    std::error_code rmErr;
+    fs::remove(tmp, rmErr);  // never leave a partial file behind
+    throw InputError(path, "", "cannot write image: " + why);
+  };
+  {
+    auto out = OIIO::ImageOutput::create(tmp.string());
+    if (!out) fail(OIIO::geterror());
+    if (!out->open(tmp.string(), spec)) fail(out->geterror());
+    if (!out->write_image(spec.format, data)) {
+      const std::string e = out->geterror();
+      out->close();
+      fail(e);
+    }
+    if (!out->close()) fail(out->geterror());
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) fail("cannot rename " + tmp.string() + ": " + ec.message());
+}
+
+bool looksLikeImage(const std::string& path) {
+  std::string ext = lowerExtension(path);
+  if (ext.empty()) return false;
+  ext = ext.substr(1);
+  for (const auto& [format, exts] : OIIO::get_extension_map())
+    if (std::find(exts.begin(), exts.end(), ext) != exts.end()) return true;
+  return false;
+}
+
+}  // namespace moire

@@ -8,14 +8,16 @@
 
 namespace moire {
 
-// Decodes an encoded image (PNG, JPEG, ...) held in memory to RGBA8 (grey/RGB expanded, alpha 1).
-// `name` is used in messages. Throws InputError on failure.
+// Decodes an encoded image (PNG, JPEG, ...) held in memory to RGBA8 (grey -> RRR1, grey+alpha ->
+// RRRA, RGB -> alpha 255; 16-bit and float sources rounded to 8 bits; alpha kept unassociated).
+// The result's format is RGBA8_UNORM: whether texels are sRGB is the caller's decision. `name`
+// is used in messages. Throws InputError on failure.
 Image decodeImage8(const std::vector<uint8_t>& bytes, const std::string& name);
-// Decodes an image file to RGBA8. Throws InputError on failure.
+// Decodes an image file to RGBA8 as decodeImage8 does. Throws InputError on failure.
 Image readImage8(const std::string& path);
 
 // Reads any image file into linear float RGBA: 8-bit files (PNG, JPEG) are taken as sRGB-encoded
-// and decoded to linear; float files (EXR, HDR) as linear. Throws InputError.
+// and decoded to linear; float files (EXR, HDR) as linear; alpha 1 when absent. Throws InputError.
 ImageF readImageLinear(const std::string& path);
 
 // Writes a linear float image: .png as 8-bit sRGB-encoded (exact transfer function, rounded),
@@ -23,5 +25,8 @@ ImageF readImageLinear(const std::string& path);
 // complete, so a failure leaves no partial file. Throws InputError for an unknown extension or a
 // folder that does not exist.
 void writeImage(const ImageF& image, const std::string& path);
+
+// True when the path's extension is one OpenImageIO can read (by name only; opens nothing).
+bool looksLikeImage(const std::string& path);
 
 }  // namespace moire

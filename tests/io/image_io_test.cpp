@@ -1,1 +1,170 @@
+// Image IO: texture decoding (channel expansion, 16-bit rounding, straight alpha), linear reads,
+// and atomic PNG/EXR output. PNG inputs come from tiny_png.hpp, output PNGs are decoded with
+// stb_image, so neither side of a check is the code under test.
+#include "io/image_io.hpp"
+
+#include <cmath>
+#include <cstring>
+
 #include <gtest/gtest.h>
+#include <stb_image.h>
+
+#include "expect_input_error.hpp"
+#include "io_test_util.hpp"
+#include "tiny_png.hpp"
+
+namespace moire {
+namespace {
+
+using test::encodePng;
+using test::TempDir;
+
+std::vector<uint8_t> bytesOf(const Image& img) {
+  return img.data;
+}
+
+TEST(IoImage, DecodeGreyExpandsToRrr1) {
+  const Image img = decodeImage8(encodePng(2, 1, 0, 8, {7, 200}), "grey.png");
+  EXPECT_EQ(img.width, 2);
+  EXPECT_EQ(img.height, 1);
+  EXPECT_EQ(img.name, "grey.png");
+  EXPECT_EQ(bytesOf(img), (std::vector<uint8_t>{7, 7, 7, 255, 200, 200, 200, 255}));
+}
+
+TEST(IoImage, DecodeGreyAlphaKeepsStraightAlpha) {
+  const Image img = decodeImage8(encodePng(1, 1, 4, 8, {100, 50}), "ga.png");
+  EXPECT_EQ(bytesOf(img), (std::vector<uint8_t>{100, 100, 100, 50}));
+}
+
+TEST(IoImage, DecodeRgbAndRgba) {
+  const Image rgb = decodeImage8(encodePng(1, 2, 2, 8, {1, 2, 3, 4, 5, 6}), "rgb.png");
+  EXPECT_EQ(rgb.width, 1);
+  EXPECT_EQ(rgb.height, 2);
+  EXPECT_EQ(bytesOf(rgb), (std::vector<uint8_t>{1, 2, 3, 255, 4, 5, 6, 255}));
+  // Colour must not be premultiplied by alpha (OIIO's PNG default) nor lost at alpha 0.
+  const Image rgba =
+      decodeImage8(encodePng(2, 1, 6, 8, {200, 100, 50, 128, 90, 80, 70, 0}), "rgba.png");
+  EXPECT_EQ(bytesOf(rgba), (std::vector<uint8_t>{200, 100, 50, 128, 90, 80, 70, 0}));
+}
+
+TEST(IoImage, Decode16BitRoundsToNearest) {
+  // v16 -> round(v16 * 255 / 65535): 257*k is exactly k; 128 -> 0.498 -> 0; 129 -> 0.502 -> 1;
+  // 65535 -> 255; 32896 (0x8080) -> 128.
+  const Image img =
+      decodeImage8(encodePng(2, 1, 2, 16, {257 * 3, 128, 129, 65535, 32896, 0}), "sixteen.png");
+  EXPECT_EQ(bytesOf(img), (std::vector<uint8_t>{3, 0, 1, 255, 255, 128, 0, 255}));
+}
+
+TEST(IoImage, DecodeGarbageNamesTheImage) {
+  EXPECT_INPUT_ERROR(decodeImage8({'n', 'o', 't', ' ', 'a', 'n', ' ', 'i', 'm', 'g'}, "bad.png"),
+                     "", "bad.png");
+  EXPECT_INPUT_ERROR(decodeImage8({}, "empty.png"), "", "empty.png");
+  // A PNG signature with a truncated body.
+  std::vector<uint8_t> cut = encodePng(4, 4, 2, 8, std::vector<uint16_t>(48, 9));
+  cut.resize(cut.size() / 2);
+  EXPECT_THROW(decodeImage8(cut, "cut.png"), InputError);
+}
+
+TEST(IoImage, ReadImage8FromFile) {
+  TempDir dir;
+  test::writeBytes(dir.file("a.png"), encodePng(1, 1, 6, 8, {10, 20, 30, 40}));
+  const Image img = readImage8(dir.file("a.png"));
+  EXPECT_EQ(bytesOf(img), (std::vector<uint8_t>{10, 20, 30, 40}));
+  EXPECT_INPUT_ERROR(readImage8(dir.file("missing.png")), "", "file not found");
+}
+
+TEST(IoImage, ReadLinearDecodesSrgbPng) {
+  TempDir dir;
+  test::writeBytes(dir.file("s.png"), encodePng(2, 1, 4, 8, {188, 51, 0, 255}));
+  const ImageF img = readImageLinear(dir.file("s.png"));
+  ASSERT_EQ(img.width, 2);
+  // 188/255 through the sRGB EOTF: ((0.73725 + 0.055) / 1.055)^2.4 = 0.50289.
+  EXPECT_NEAR(img.at(0, 0).r, 0.50289f, 1e-4f);
+  EXPECT_NEAR(img.at(0, 0).b, 0.50289f, 1e-4f);
+  EXPECT_NEAR(img.at(0, 0).a, 51.0f / 255.0f, 1e-6f);  // alpha is not sRGB-encoded
+  EXPECT_EQ(img.at(1, 0), glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+}
+
+TEST(IoImage, ReadLinearHdrAsset) {
+  MOIRE_REQUIRE_ASSET(hdr, "env/polyhaven/studio_small_03_1k.hdr");
+  const ImageF img = readImageLinear(hdr);
+  EXPECT_EQ(img.width, 1024);
+  EXPECT_EQ(img.height, 512);
+  float maxV = 0.0f;
+  for (size_t i = 0; i < img.pixels.size(); ++i) {
+    if (i % 4 == 3) {
+      ASSERT_EQ(img.pixels[i], 1.0f);  // RGB file: alpha filled with 1
+    } else {
+      maxV = std::max(maxV, img.pixels[i]);
+    }
+  }
+  EXPECT_GT(maxV, 1.0f);  // high dynamic range survives: no 8-bit clamp, no sRGB decode
+}
+
+TEST(IoImage, PngWriteIsSrgbEncodedAndRounded) {
+  TempDir dir;
+  ImageF img(3, 1);
+  img.set(0, 0, {0.5f, 0.0f, 1.0f, 1.0f});
+  img.set(1, 0, {2.0f, -1.0f, 0.0031308f * 0.5f, 0.5f});
+  img.set(2, 0, {0.2140f, 0.0f, 0.0f, 0.0f});
+  const std::string out = dir.file("out.png");
+  writeImage(img, out);
+  int w = 0, h = 0, n = 0;
+  const std::vector<uint8_t> file = test::readBytes(out);
+  uint8_t* px = stbi_load_from_memory(file.data(), static_cast<int>(file.size()), &w, &h, &n, 4);
+  ASSERT_NE(px, nullptr);
+  const std::vector<uint8_t> got(px, px + 12);
+  stbi_image_free(px);
+  EXPECT_EQ(w, 3);
+  EXPECT_EQ(h, 1);
+  EXPECT_EQ(n, 4);
+  // linear 0.5 -> sRGB 0.7354 -> 187.5 -> 188. Out-of-range values clamp. 0.0015654 is in the
+  // linear segment: 12.92 * 0.0015654 * 255 = 5.157 -> 5. Alpha 0.5 -> 127.5 -> 128 (not encoded).
+  // linear 0.2140 -> sRGB 0.49994 -> 127.49 -> 127. Colour at alpha 0 is kept (straight alpha).
+  EXPECT_EQ(got, (std::vector<uint8_t>{188, 0, 255, 255, 255, 0, 5, 128, 127, 0, 0, 0}));
+  EXPECT_EQ(test::listFolder(dir.path()), std::vector<std::string>{"out.png"});  // no temp left
+}
+
+TEST(IoImage, ExrRoundTripIsExact) {
+  TempDir dir;
+  ImageF img(2, 2);
+  img.set(0, 0, {0.5f, 1e-7f, 123456.789f, 1.0f});
+  img.set(1, 0, {-2.25f, 0.1f, 0.2f, 0.3f});
+  img.set(0, 1, {0.0f, 1.0f / 3.0f, 65504.5f, 0.0f});
+  img.set(1, 1, {3.0e-38f, 7.0f, 0.999999f, 2.0f});
+  const std::string out = dir.file("round.exr");
+  writeImage(img, out);
+  const ImageF back = readImageLinear(out);
+  ASSERT_EQ(back.width, 2);
+  ASSERT_EQ(back.height, 2);
+  ASSERT_EQ(back.pixels.size(), img.pixels.size());
+  EXPECT_EQ(std::memcmp(back.pixels.data(), img.pixels.data(), img.pixels.size() * 4), 0);
+  // Overwriting keeps the folder clean too.
+  writeImage(img, out);
+  EXPECT_EQ(test::listFolder(dir.path()), std::vector<std::string>{"round.exr"});
+}
+
+TEST(IoImage, WriteRefusalsLeaveNoFile) {
+  TempDir dir;
+  const ImageF img(2, 2, glm::vec4(0.5f));
+  EXPECT_INPUT_ERROR(writeImage(img, dir.file("out.bmp")), "", "use .png or .exr");
+  EXPECT_INPUT_ERROR(writeImage(img, dir.file("out")), "", "unsupported output format");
+  const std::string missing = dir.file("no/such/folder/out.png");
+  EXPECT_INPUT_ERROR(writeImage(img, missing), "", (dir.path() / "no/such/folder").string());
+  EXPECT_TRUE(test::listFolder(dir.path()).empty());
+  // The target is a folder: the rename fails and the temporary is removed.
+  std::filesystem::create_directories(dir.file("taken.png"));
+  EXPECT_THROW(writeImage(img, dir.file("taken.png")), InputError);
+  EXPECT_EQ(test::listFolder(dir.path()), std::vector<std::string>{"taken.png"});
+}
+
+TEST(IoImage, LooksLikeImage) {
+  EXPECT_TRUE(looksLikeImage("a/b.png"));
+  EXPECT_TRUE(looksLikeImage("x.EXR"));
+  EXPECT_TRUE(looksLikeImage("x.jpg"));
+  EXPECT_FALSE(looksLikeImage("scene.json"));
+  EXPECT_FALSE(looksLikeImage("noext"));
+}
+
+}  // namespace
+}  // namespace moire
