@@ -1,1 +1,920 @@
+// glTF 2.0 -> moire::Scene. tinygltf parses the JSON / GLB container; everything else is ours:
+// file access goes through FsCallbacks that refuse any path outside the glTF's folder, images are
+// kept encoded by tinygltf and decoded with OpenImageIO (image_io), and accessors are read and
+// bounds-checked here before a single byte is interpreted. Section numbers cite the glTF 2.0 spec.
 #include "io/gltf_loader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <numbers>
+#include <optional>
+#include <set>
+
+#include <tiny_gltf.h>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "io/image_io.hpp"
+
+namespace moire {
+namespace {
+
+namespace fs = std::filesystem;
+namespace tg = tinygltf;
+using json = nlohmann::json;
+
+// Extensions whose absence of support would change the rendering; anything else listed in
+// extensionsRequired is refused (3.12: a client MUST NOT load an asset it cannot support).
+const std::set<std::string> kSupportedRequired = {"KHR_texture_transform", "KHR_materials_unlit"};
+
+struct Context {
+  std::string file;     // the glTF as given, for messages
+  fs::path base;        // canonical folder of the glTF: the only place files come from
+  std::string refused;  // a path the file-system guard refused, if any
+  std::vector<std::vector<uint8_t>> encoded;  // per image: bytes tinygltf handed over
+  std::vector<bool> captured;
+
+  [[noreturn]] void fail(const std::string& field, const std::string& message) const {
+    throw InputError(file, field, message);
+  }
+  void warn(const std::string& field, const std::string& message) const {
+    std::cerr << "moire: warning: " << file << ": " << field << ": " << message << "\n";
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+// Files: URIs stay inside the glTF's folder.
+
+// True when `p` (after resolving "..", symlinks and relative parts) lies inside `base`. Works on
+// canonical paths so that "a/../../x" and a symlink pointing out are both caught.
+bool isInside(const fs::path& base, const fs::path& p) {
+  std::error_code ec;
+  const fs::path abs = fs::absolute(p, ec);
+  if (ec) return false;
+  const fs::path c = fs::weakly_canonical(abs, ec);
+  if (ec) return false;
+  auto [bi, ci] = std::mismatch(base.begin(), base.end(), c.begin(), c.end());
+  return bi == base.end();
+}
+
+// RFC 3986 percent-decoding (3.1.3: URIs are relative references, percent-encoded as needed).
+std::string percentDecode(const std::string& s) {
+  auto hex = [](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  };
+  std::string out;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '%' && i + 2 < s.size() && hex(s[i + 1]) >= 0 && hex(s[i + 2]) >= 0) {
+      out += static_cast<char>(hex(s[i + 1]) * 16 + hex(s[i + 2]));
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
+bool isDataUri(const std::string& uri) {
+  return uri.rfind("data:", 0) == 0;
+}
+
+// Checks one external URI before tinygltf sees the document, so the error can name its field.
+void checkUri(const std::string& uri, const std::string& field, const Context& ctx) {
+  if (isDataUri(uri)) return;
+  const size_t colon = uri.find(':');
+  const size_t slash = uri.find('/');
+  if (colon != std::string::npos && (slash == std::string::npos || colon < slash))
+    ctx.fail(field,
+             "URI \"" + uri + "\" has a scheme; only relative paths and data: URIs are allowed");
+  const std::string decoded = percentDecode(uri);
+  if (decoded.empty()) ctx.fail(field, "empty URI");
+  const fs::path rel(decoded);
+  if (rel.is_absolute() || decoded[0] == '/' || decoded[0] == '\\')
+    ctx.fail(field,
+             "absolute path \"" + uri +
+                 "\" refused: URIs must be relative to the glTF's folder and stay inside it");
+  const fs::path full = ctx.base / rel;
+  if (!isInside(ctx.base, full))
+    ctx.fail(field, "URI \"" + uri + "\" resolves outside the glTF's folder (" + ctx.base.string() +
+                        "); refused");
+  std::error_code ec;
+  if (!fs::is_regular_file(full, ec)) ctx.fail(field, "file not found: \"" + uri + "\"");
+}
+
+// The file-system guard: tinygltf reaches the disk only through these. Everything outside the
+// glTF's folder is refused before it is stat'ed or opened (tinygltf would also try "./<uri>").
+bool guardFileExists(const std::string& path, void* user) {
+  auto* ctx = static_cast<Context*>(user);
+  if (!isInside(ctx->base, path)) {
+    if (ctx->refused.empty()) ctx->refused = path;
+    return false;
+  }
+  std::error_code ec;
+  return fs::is_regular_file(path, ec);
+}
+
+std::string guardExpandFilePath(const std::string& path, void*) {
+  return path;  // no "~" or environment expansion: a URI means exactly what it says
+}
+
+bool guardReadWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                        void* user) {
+  auto* ctx = static_cast<Context*>(user);
+  if (!isInside(ctx->base, path)) {
+    if (ctx->refused.empty()) ctx->refused = path;
+    if (err) *err += "refused: outside the glTF's folder";
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    if (err) *err += "cannot open";
+    return false;
+  }
+  out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return true;
+}
+
+bool guardWriteWholeFile(std::string* err, const std::string&, const std::vector<unsigned char>&,
+                         void*) {
+  if (err) *err += "the loader never writes files";
+  return false;
+}
+
+// tinygltf's image callback: keep the encoded bytes; decoding happens after parsing, with OIIO.
+bool keepEncodedImage(tg::Image*, const int index, std::string*, std::string*, int, int,
+                      const unsigned char* bytes, int size, void* user) {
+  auto* ctx = static_cast<Context*>(user);
+  const auto i = static_cast<size_t>(index);
+  if (i >= ctx->encoded.size()) {
+    ctx->encoded.resize(i + 1);
+    ctx->captured.resize(i + 1, false);
+  }
+  ctx->encoded[i].assign(bytes, bytes + std::max(size, 0));
+  ctx->captured[i] = true;
+  return true;
+}
+
+std::vector<uint8_t> readFile(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path, "", "file not found");
+  if (!fs::is_regular_file(path, ec)) throw InputError(path, "", "not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  std::vector<uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw InputError(path, "", "cannot read the file");
+  return bytes;
+}
+
+uint32_t le32(const uint8_t* p) {
+  return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
+}
+
+// The JSON chunk of a GLB (4.4: 12-byte header, then chunk 0 = JSON), or "" when the container
+// is malformed (tinygltf then reports the details).
+std::string glbJson(const std::vector<uint8_t>& b) {
+  if (b.size() < 20) return {};
+  const uint32_t len = le32(&b[12]), type = le32(&b[16]);
+  if (type != 0x4E4F534Au || len > b.size() - 20) return {};
+  return std::string(reinterpret_cast<const char*>(&b[20]), len);
+}
+
+// An integer >= 0 at `key` (absent: `dflt`); nullopt for anything else.
+std::optional<uint64_t> unsignedField(const json& obj, const char* key, uint64_t dflt) {
+  if (!obj.is_object() || !obj.contains(key)) return dflt;
+  const json& v = obj[key];
+  if (v.is_number_unsigned()) return v.get<uint64_t>();
+  if (v.is_number_integer() && v.get<int64_t>() >= 0)
+    return static_cast<uint64_t>(v.get<int64_t>());
+  return std::nullopt;
+}
+
+// Checks every external URI and every bufferView range in the raw JSON, before tinygltf reads a
+// file or copies an image out of a buffer.
+void precheckDocument(const json& doc, const Context& ctx) {
+  auto arr = [&](const char* key) -> const json* {
+    auto it = doc.find(key);
+    return it != doc.end() && it->is_array() ? &*it : nullptr;
+  };
+  for (const char* key : {"buffers", "images"}) {
+    const json* a = arr(key);
+    if (!a) continue;
+    for (size_t i = 0; i < a->size(); ++i) {
+      const json& e = (*a)[i];
+      if (e.is_object() && e.contains("uri") && e["uri"].is_string())
+        checkUri(e["uri"].get<std::string>(), std::string(key) + "[" + std::to_string(i) + "].uri",
+                 ctx);
+    }
+  }
+  // tinygltf hands image bytes straight out of a bufferView without checking its range.
+  const json* buffers = arr("buffers");
+  const json* views = arr("bufferViews");
+  if (!views) return;
+  for (size_t i = 0; i < views->size(); ++i) {
+    const json& v = (*views)[i];
+    const std::string field = "bufferViews[" + std::to_string(i) + "]";
+    if (!v.is_object() || !v.contains("buffer")) continue;  // tinygltf reports it
+    const std::optional<uint64_t> bi = unsignedField(v, "buffer", 0);
+    if (!bi) ctx.fail(field + ".buffer", "must be an integer >= 0");
+    const uint64_t b = *bi;
+    if (!buffers || b >= buffers->size())
+      ctx.fail(field + ".buffer", "buffer " + std::to_string(b) + " does not exist");
+    const json& buf = (*buffers)[b];
+    const auto off = unsignedField(v, "byteOffset", 0), len = unsignedField(v, "byteLength", 0);
+    const auto blen = unsignedField(buf, "byteLength", 0);
+    if (!off || !len || !blen)
+      ctx.fail(field, "byteOffset, byteLength and the buffer's byteLength must be integers >= 0");
+    if (*off > *blen || *len > *blen - *off)
+      ctx.fail(field, "range [" + std::to_string(*off) + ", +" + std::to_string(*len) +
+                          ") exceeds buffers[" + std::to_string(b) + "].byteLength " +
+                          std::to_string(*blen));
+  }
+}
+
+std::string trimmed(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+// Parses the container with tinygltf, every file access guarded.
+tg::Model parseModel(const std::vector<uint8_t>& bytes, Context& ctx) {
+  const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  if (lowerExtension(ctx.file) == ".glb" && !glb)
+    ctx.fail("", "not a GLB file: the header does not start with \"glTF\"");
+  if (bytes.size() > 0xFFFFFFFFu) ctx.fail("", "file too large");
+
+  const std::string text = glb ? glbJson(bytes) : std::string(bytes.begin(), bytes.end());
+  json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (!doc.is_discarded() && doc.is_object()) precheckDocument(doc, ctx);
+  // Otherwise the JSON or the container is broken: tinygltf fails on it before touching files,
+  // and its message is the one to report.
+
+  tg::TinyGLTF loader;
+  loader.SetImageLoader(keepEncodedImage, &ctx);
+  loader.SetFsCallbacks(tg::FsCallbacks{guardFileExists, guardExpandFilePath, guardReadWholeFile,
+                                        guardWriteWholeFile, &ctx});
+  tg::Model model;
+  std::string err, warn;
+  const std::string baseDir = fs::path(ctx.file).parent_path().string();
+  const auto size = static_cast<unsigned int>(bytes.size());
+  const bool ok =
+      glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), size, baseDir)
+          : loader.LoadASCIIFromString(&model, &err, &warn,
+                                       reinterpret_cast<const char*>(bytes.data()), size, baseDir);
+  if (!ctx.refused.empty())
+    ctx.fail("", "refused to read \"" + ctx.refused + "\": outside the glTF's folder");
+  if (!ok) ctx.fail("", std::string(glb ? "invalid GLB: " : "invalid glTF: ") + trimmed(err));
+  if (!warn.empty()) ctx.warn("", trimmed(warn));
+  return model;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Accessors (3.6.2): bounds-checked reads of every component as double, normalized integers
+// decoded with the spec's equations (3.11: f = c / (2^n - 1), signed: max(c / (2^(n-1) - 1), -1)).
+
+int componentSize(int type) {
+  switch (type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return 4;
+    default:
+      return 0;
+  }
+}
+
+double readComponent(const uint8_t* p, int type, bool normalized) {
+  switch (type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE: {
+      const auto v = static_cast<int8_t>(*p);
+      return normalized ? std::max(v / 127.0, -1.0) : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return normalized ? *p / 255.0 : *p;
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+      int16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? std::max(v / 32767.0, -1.0) : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      uint16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? v / 65535.0 : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+      uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    default: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+  }
+}
+
+std::string accName(int index) {
+  return "accessors[" + std::to_string(index) + "]";
+}
+
+// A checked view of `count` elements of `elemSize` bytes, `stride` apart, in a buffer view.
+const uint8_t* viewRange(const tg::Model& m, int viewIndex, size_t offset, size_t count,
+                         size_t elemSize, size_t stride, const std::string& field,
+                         const std::string& what, const Context& ctx) {
+  if (viewIndex < 0 || static_cast<size_t>(viewIndex) >= m.bufferViews.size())
+    ctx.fail(field, what + ": bufferView " + std::to_string(viewIndex) + " does not exist");
+  const tg::BufferView& v = m.bufferViews[static_cast<size_t>(viewIndex)];
+  const std::string vname = "bufferViews[" + std::to_string(viewIndex) + "]";
+  if (v.buffer < 0 || static_cast<size_t>(v.buffer) >= m.buffers.size())
+    ctx.fail(field, vname + ": buffer " + std::to_string(v.buffer) + " does not exist");
+  const std::vector<unsigned char>& data = m.buffers[static_cast<size_t>(v.buffer)].data;
+  if (v.byteOffset > data.size() || v.byteLength > data.size() - v.byteOffset)
+    ctx.fail(field, vname + " exceeds buffers[" + std::to_string(v.buffer) + "] (" +
+                        std::to_string(data.size()) + " bytes)");
+  if (count == 0) return data.data();
+  // Last element ends at offset + (count - 1) * stride + elemSize; computed without overflow.
+  const size_t len = v.byteLength;
+  if (offset > len || elemSize > len - offset || (count - 1) > (len - offset - elemSize) / stride)
+    ctx.fail(field, what + ": " + std::to_string(count) + " elements of " +
+                        std::to_string(elemSize) + " bytes (stride " + std::to_string(stride) +
+                        ", offset " + std::to_string(offset) + ") exceed " + vname + " (" +
+                        std::to_string(len) + " bytes)");
+  return data.data() + v.byteOffset + offset;
+}
+
+struct AccessorData {
+  size_t count = 0;
+  int comps = 0;
+  std::vector<double> v;  // count * comps
+};
+
+AccessorData readAccessor(const tg::Model& m, int index, const std::string& field,
+                          const std::vector<int>& allowedTypes, const Context& ctx) {
+  if (index < 0 || static_cast<size_t>(index) >= m.accessors.size())
+    ctx.fail(field, "accessor " + std::to_string(index) + " does not exist");
+  const tg::Accessor& a = m.accessors[static_cast<size_t>(index)];
+  const std::string name = accName(index);
+  if (std::find(allowedTypes.begin(), allowedTypes.end(), a.type) == allowedTypes.end())
+    ctx.fail(field, name + " has an unsupported type for this attribute (3.7.2.1)");
+  const int csize = componentSize(a.componentType);
+  if (csize == 0)
+    ctx.fail(field, name + ": invalid componentType " + std::to_string(a.componentType));
+  AccessorData out;
+  out.count = a.count;
+  out.comps = tg::GetNumComponentsInType(static_cast<uint32_t>(a.type));
+  const size_t elem = static_cast<size_t>(csize) * static_cast<size_t>(out.comps);
+  const auto comps = static_cast<size_t>(out.comps);
+  // No bufferView: zeros, to be filled by the sparse substitution (3.6.2.3).
+  out.v.assign(out.count * comps, 0.0);
+  auto decode = [&](const uint8_t* p, size_t i) {
+    for (size_t c = 0; c < comps; ++c)
+      out.v[i * comps + c] =
+          readComponent(p + c * static_cast<size_t>(csize), a.componentType, a.normalized);
+  };
+  if (a.bufferView >= 0) {
+    if (static_cast<size_t>(a.bufferView) >= m.bufferViews.size())
+      ctx.fail(field, name + ": bufferView " + std::to_string(a.bufferView) + " does not exist");
+    const tg::BufferView& view = m.bufferViews[static_cast<size_t>(a.bufferView)];
+    const size_t stride = view.byteStride ? view.byteStride : elem;
+    if (stride < elem)
+      ctx.fail(field, name + ": byteStride " + std::to_string(stride) +
+                          " is smaller than an element (" + std::to_string(elem) + " bytes)");
+    const uint8_t* p =
+        viewRange(m, a.bufferView, a.byteOffset, out.count, elem, stride, field, name, ctx);
+    for (size_t i = 0; i < out.count; ++i) decode(p + i * stride, i);
+  } else if (!a.sparse.isSparse) {
+    ctx.fail(field, name + " has neither a bufferView nor sparse values");
+  }
+  if (a.sparse.isSparse) {
+    const auto n = static_cast<size_t>(std::max(a.sparse.count, 0));
+    const int icsize = componentSize(a.sparse.indices.componentType);
+    if (icsize == 0 || a.sparse.indices.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT)
+      ctx.fail(field, name + ".sparse.indices: invalid componentType");
+    const uint8_t* ip =
+        viewRange(m, a.sparse.indices.bufferView, static_cast<size_t>(a.sparse.indices.byteOffset),
+                  n, static_cast<size_t>(icsize), static_cast<size_t>(icsize), field,
+                  name + ".sparse.indices", ctx);
+    const uint8_t* vp =
+        viewRange(m, a.sparse.values.bufferView, static_cast<size_t>(a.sparse.values.byteOffset), n,
+                  elem, elem, field, name + ".sparse.values", ctx);
+    for (size_t k = 0; k < n; ++k) {
+      const auto i = static_cast<size_t>(readComponent(ip + k * static_cast<size_t>(icsize),
+                                                       a.sparse.indices.componentType, false));
+      if (i >= out.count)
+        ctx.fail(field, name + ".sparse.indices[" + std::to_string(k) + "] = " + std::to_string(i) +
+                            " is out of range (count " + std::to_string(out.count) + ")");
+      decode(vp + k * elem, i);
+    }
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Meshes (3.7.2)
+
+// Triangle list indices for a primitive's vertex sequence, per 3.7.2.1's topology table.
+std::vector<uint32_t> triangulate(const std::vector<uint32_t>& seq, int mode) {
+  std::vector<uint32_t> out;
+  const size_t n = seq.size();
+  if (mode == TINYGLTF_MODE_TRIANGLES) {
+    out.assign(seq.begin(), seq.begin() + static_cast<long>(n - n % 3));
+  } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+    // p_i = {v_i, v_{i+(1+i%2)}, v_{i+(2-i%2)}}: every other triangle flips to keep the winding.
+    for (size_t i = 0; i + 2 < n; ++i)
+      out.insert(out.end(), {seq[i], seq[i + 1 + i % 2], seq[i + 2 - i % 2]});
+  } else if (mode == TINYGLTF_MODE_TRIANGLE_FAN) {
+    // p_i = {v_{i+1}, v_{i+2}, v_0}
+    for (size_t i = 0; i + 2 < n; ++i) out.insert(out.end(), {seq[i + 1], seq[i + 2], seq[0]});
+  }
+  return out;
+}
+
+const char* modeName(int mode) {
+  switch (mode) {
+    case 0:
+      return "POINTS";
+    case 1:
+      return "LINES";
+    case 2:
+      return "LINE_LOOP";
+    case 3:
+      return "LINE_STRIP";
+    default:
+      return "unknown";
+  }
+}
+
+// Converts one primitive; false when it is skipped (not triangles, or no positions).
+bool convertPrimitive(const tg::Model& m, const tg::Primitive& src, const std::string& field,
+                      const Context& ctx, Primitive& dst) {
+  const int mode = src.mode < 0 ? TINYGLTF_MODE_TRIANGLES : src.mode;
+  if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+      mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+    ctx.warn(field, "mode " + std::to_string(mode) + " (" + modeName(mode) +
+                        ") is not rendered; primitive skipped");
+    return false;
+  }
+  auto attr = [&](const char* name) {
+    auto it = src.attributes.find(name);
+    return it == src.attributes.end() ? -1 : it->second;
+  };
+  const int posIndex = attr("POSITION");
+  if (posIndex < 0) {
+    // 3.7.2.1: "When positions are not specified, client implementations SHOULD skip [it]".
+    ctx.warn(field, "no POSITION attribute; primitive skipped");
+    return false;
+  }
+  if (src.material >= static_cast<int>(m.materials.size()))
+    ctx.fail(field + ".material", "material " + std::to_string(src.material) + " does not exist");
+  dst.material = src.material;
+
+  const std::string af = field + ".attributes.";
+  const AccessorData pos = readAccessor(m, posIndex, af + "POSITION", {TINYGLTF_TYPE_VEC3}, ctx);
+  const size_t n = pos.count;
+  for (size_t i = 0; i < pos.v.size(); ++i)
+    if (!std::isfinite(pos.v[i]) || std::abs(pos.v[i]) > 3.4e38)
+      ctx.fail(af + "POSITION",
+               "vertex " + std::to_string(i / 3) + " has a non-finite (NaN or Inf) position");
+  auto optional = [&](const char* name, const std::vector<int>& types) {
+    AccessorData d;
+    const int idx = attr(name);
+    if (idx < 0) return d;
+    d = readAccessor(m, idx, af + name, types, ctx);
+    // 3.7.2.1: all attribute accessors of a primitive MUST have the same count.
+    if (d.count != n)
+      ctx.fail(af + name, accName(idx) + " has " + std::to_string(d.count) +
+                              " elements but POSITION has " + std::to_string(n));
+    return d;
+  };
+  const AccessorData nrm = optional("NORMAL", {TINYGLTF_TYPE_VEC3});
+  const AccessorData uv0 = optional("TEXCOORD_0", {TINYGLTF_TYPE_VEC2});
+  const AccessorData uv1 = optional("TEXCOORD_1", {TINYGLTF_TYPE_VEC2});
+  const AccessorData col = optional("COLOR_0", {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4});
+
+  std::vector<Vertex> verts(n);
+  for (size_t i = 0; i < n; ++i) {
+    Vertex& v = verts[i];
+    v.position = glm::vec3(pos.v[i * 3], pos.v[i * 3 + 1], pos.v[i * 3 + 2]);
+    if (nrm.count) v.normal = glm::vec3(nrm.v[i * 3], nrm.v[i * 3 + 1], nrm.v[i * 3 + 2]);
+    if (uv0.count) v.uv0 = glm::vec2(uv0.v[i * 2], uv0.v[i * 2 + 1]);
+    if (uv1.count) v.uv1 = glm::vec2(uv1.v[i * 2], uv1.v[i * 2 + 1]);
+    if (col.count) {
+      const auto c = static_cast<size_t>(col.comps);
+      v.color = glm::vec4(col.v[i * c], col.v[i * c + 1], col.v[i * c + 2],
+                          c == 4 ? col.v[i * c + 3] : 1.0);
+    }
+  }
+
+  std::vector<uint32_t> seq;
+  if (src.indices >= 0) {
+    const std::string f = field + ".indices";
+    const tg::Accessor* ia = static_cast<size_t>(src.indices) < m.accessors.size()
+                                 ? &m.accessors[static_cast<size_t>(src.indices)]
+                                 : nullptr;
+    if (ia && ia->componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+        ia->componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        ia->componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+      ctx.fail(f, accName(src.indices) + ": indices must be unsigned byte, short or int (3.7.2.1)");
+    const AccessorData idx = readAccessor(m, src.indices, f, {TINYGLTF_TYPE_SCALAR}, ctx);
+    seq.resize(idx.count);
+    for (size_t i = 0; i < idx.count; ++i) {
+      if (idx.v[i] >= static_cast<double>(n))
+        ctx.fail(f, "index " + std::to_string(static_cast<uint64_t>(idx.v[i])) + " at position " +
+                        std::to_string(i) + " is out of range: the primitive has " +
+                        std::to_string(n) + " vertices");
+      seq[i] = static_cast<uint32_t>(idx.v[i]);
+    }
+  } else {
+    // Non-indexed: the vertices in order (3.7.2.1).
+    seq.resize(n);
+    for (size_t i = 0; i < n; ++i) seq[i] = static_cast<uint32_t>(i);
+  }
+  const std::vector<uint32_t> tris = triangulate(seq, mode);
+
+  if (nrm.count) {
+    dst.vertices = std::move(verts);
+    dst.indices = tris;
+  } else {
+    // 3.7.2.1: "When normals are not specified, client implementations MUST calculate flat
+    // normals": de-index so each triangle's corners carry its face normal.
+    dst.vertices.reserve(tris.size());
+    for (size_t t = 0; t + 2 < tris.size(); t += 3) {
+      Vertex a = verts[tris[t]], b = verts[tris[t + 1]], c = verts[tris[t + 2]];
+      const glm::vec3 cr = glm::cross(b.position - a.position, c.position - a.position);
+      const float len = glm::length(cr);
+      const glm::vec3 fn = len > 0.0f ? cr / len : glm::vec3(0.0f, 0.0f, 1.0f);
+      a.normal = b.normal = c.normal = fn;
+      for (const Vertex& v : {a, b, c}) {
+        dst.indices.push_back(static_cast<uint32_t>(dst.vertices.size()));
+        dst.vertices.push_back(v);
+      }
+    }
+  }
+  for (const Vertex& v : dst.vertices) dst.bounds.extend(v.position);
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Materials, textures, samplers (3.8, 3.9)
+
+std::optional<glm::vec2> vec2Of(const tg::Value& obj, const char* key) {
+  if (!obj.Has(key)) return std::nullopt;
+  const tg::Value& v = obj.Get(key);
+  if (!v.IsArray() || v.ArrayLen() != 2 || !v.Get(0).IsNumber() || !v.Get(1).IsNumber())
+    return std::nullopt;
+  return glm::vec2(v.Get(0).GetNumberAsDouble(), v.Get(1).GetNumberAsDouble());
+}
+
+TextureRef convertTextureRef(const tg::Model& m, const tg::TextureInfo& info,
+                             const std::string& field, const Context& ctx) {
+  TextureRef ref;
+  if (info.index < 0) return ref;
+  if (static_cast<size_t>(info.index) >= m.textures.size())
+    ctx.fail(field + ".index", "texture " + std::to_string(info.index) + " does not exist");
+  ref.texture = info.index;
+  ref.texCoord = info.texCoord;
+  auto ext = info.extensions.find("KHR_texture_transform");
+  if (ext != info.extensions.end() && ext->second.IsObject()) {
+    const tg::Value& t = ext->second;
+    const std::string tf = field + ".extensions.KHR_texture_transform";
+    if (auto o = vec2Of(t, "offset")) ref.transform.offset = *o;
+    if (auto s = vec2Of(t, "scale")) ref.transform.scale = *s;
+    if (t.Has("rotation") && t.Get("rotation").IsNumber())
+      ref.transform.rotation = static_cast<float>(t.Get("rotation").GetNumberAsDouble());
+    // The extension's texCoord overrides the textureInfo's (KHR_texture_transform README).
+    if (t.Has("texCoord") && t.Get("texCoord").IsNumber())
+      ref.texCoord = t.Get("texCoord").GetNumberAsInt();
+    for (float v : {ref.transform.offset.x, ref.transform.offset.y, ref.transform.rotation,
+                    ref.transform.scale.x, ref.transform.scale.y})
+      if (!std::isfinite(v)) ctx.fail(tf, "non-finite value");
+  }
+  if (ref.texCoord != 0 && ref.texCoord != 1)
+    ctx.fail(field + ".texCoord", "TEXCOORD_" + std::to_string(ref.texCoord) +
+                                      " is not supported; moire reads TEXCOORD_0 and TEXCOORD_1");
+  return ref;
+}
+
+Material convertMaterial(const tg::Model& m, const tg::Material& src, const std::string& field,
+                         const Context& ctx) {
+  Material mat;
+  mat.name = src.name;
+  const std::vector<double>& f = src.pbrMetallicRoughness.baseColorFactor;
+  if (f.size() != 4)
+    ctx.fail(field + ".pbrMetallicRoughness.baseColorFactor", "expected 4 numbers");
+  mat.baseColorFactor = glm::vec4(f[0], f[1], f[2], f[3]);
+  mat.baseColorTexture = convertTextureRef(m, src.pbrMetallicRoughness.baseColorTexture,
+                                           field + ".pbrMetallicRoughness.baseColorTexture", ctx);
+  // 3.9.4 (alpha coverage): OPAQUE ignores alpha, MASK compares with alphaCutoff (default 0.5),
+  // BLEND composites.
+  if (src.alphaMode == "OPAQUE")
+    mat.alphaMode = AlphaMode::Opaque;
+  else if (src.alphaMode == "MASK")
+    mat.alphaMode = AlphaMode::Mask;
+  else if (src.alphaMode == "BLEND")
+    mat.alphaMode = AlphaMode::Blend;
+  else
+    ctx.fail(field + ".alphaMode", "unknown alpha mode \"" + src.alphaMode + "\"");
+  if (!(src.alphaCutoff >= 0.0)) ctx.fail(field + ".alphaCutoff", "must be >= 0");
+  mat.alphaCutoff = static_cast<float>(src.alphaCutoff);
+  mat.doubleSided = src.doubleSided;
+  mat.unlit = src.extensions.count("KHR_materials_unlit") > 0;
+  return mat;
+}
+
+AddressMode toAddressMode(int wrap, const std::string& field, const Context& ctx) {
+  switch (wrap) {
+    case TINYGLTF_TEXTURE_WRAP_REPEAT:
+      return AddressMode::Repeat;
+    case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT:
+      return AddressMode::MirroredRepeat;
+    case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
+      return AddressMode::ClampToEdge;
+    default:
+      ctx.fail(field, "unknown wrap mode " + std::to_string(wrap));
+  }
+}
+
+// glTF sampler (3.8.4) -> Vulkan sampler state. Absent filters are left to the implementation by
+// glTF; moire's choice is magFilter LINEAR and minFilter LINEAR_MIPMAP_LINEAR (trilinear).
+// GL's non-mipmapped minification filters become mipmapMode NEAREST with maxLod 0.25, the
+// mapping the Vulkan spec recommends (VkSamplerCreateInfo notes) so that only level 0 is used.
+SamplerDesc convertSampler(const tg::Sampler& s, const std::string& field, const Context& ctx) {
+  SamplerDesc d;
+  d.addressModeU = toAddressMode(s.wrapS, field + ".wrapS", ctx);
+  d.addressModeV = toAddressMode(s.wrapT, field + ".wrapT", ctx);
+  switch (s.magFilter) {
+    case -1:
+    case TINYGLTF_TEXTURE_FILTER_LINEAR:
+      d.magFilter = Filter::Linear;
+      break;
+    case TINYGLTF_TEXTURE_FILTER_NEAREST:
+      d.magFilter = Filter::Nearest;
+      break;
+    default:
+      ctx.fail(field + ".magFilter", "unknown filter " + std::to_string(s.magFilter));
+  }
+  auto set = [&](Filter f, MipmapMode mm, float maxLod) {
+    d.minFilter = f;
+    d.mipmapMode = mm;
+    d.maxLod = maxLod;
+  };
+  switch (s.minFilter) {
+    case TINYGLTF_TEXTURE_FILTER_NEAREST:
+      set(Filter::Nearest, MipmapMode::Nearest, 0.25f);
+      break;
+    case TINYGLTF_TEXTURE_FILTER_LINEAR:
+      set(Filter::Linear, MipmapMode::Nearest, 0.25f);
+      break;
+    case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST:
+      set(Filter::Nearest, MipmapMode::Nearest, kLodClampNone);
+      break;
+    case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_NEAREST:
+      set(Filter::Linear, MipmapMode::Nearest, kLodClampNone);
+      break;
+    case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR:
+      set(Filter::Nearest, MipmapMode::Linear, kLodClampNone);
+      break;
+    case -1:
+    case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR:
+      set(Filter::Linear, MipmapMode::Linear, kLodClampNone);
+      break;
+    default:
+      ctx.fail(field + ".minFilter", "unknown filter " + std::to_string(s.minFilter));
+  }
+  return d;
+}
+
+Texture convertTexture(const tg::Model& m, const tg::Texture& t, const std::string& field,
+                       const Context& ctx) {
+  Texture tex;
+  if (t.source < 0)
+    ctx.fail(field + ".source", "texture has no image (image format extensions are unsupported)");
+  if (static_cast<size_t>(t.source) >= m.images.size())
+    ctx.fail(field + ".source", "image " + std::to_string(t.source) + " does not exist");
+  tex.image = t.source;
+  if (t.sampler >= 0) {
+    if (static_cast<size_t>(t.sampler) >= m.samplers.size())
+      ctx.fail(field + ".sampler", "sampler " + std::to_string(t.sampler) + " does not exist");
+    tex.sampler = convertSampler(m.samplers[static_cast<size_t>(t.sampler)],
+                                 "samplers[" + std::to_string(t.sampler) + "]", ctx);
+  } else {
+    tex.sampler = convertSampler(tg::Sampler{}, field + ".sampler", ctx);  // glTF's defaults
+  }
+  // Only baseColorTexture is sampled so far, and base colour is sRGB-encoded (3.9.2). A texture
+  // used for linear data later would become a second moire::Texture with srgb = false.
+  tex.srgb = true;
+  return tex;
+}
+
+Image decodeGltfImage(const tg::Image& img, size_t i, const Context& ctx) {
+  const std::string field = "images[" + std::to_string(i) + "]";
+  const bool external = !img.uri.empty() && !isDataUri(img.uri);
+  const std::string label = external              ? "\"" + img.uri + "\""
+                            : img.bufferView >= 0 ? "bufferView " + std::to_string(img.bufferView)
+                                                  : "data URI";
+  if (i >= ctx.captured.size() || !ctx.captured[i])
+    ctx.fail(external ? field + ".uri" : field, "image data (" + label + ") could not be read");
+  const std::string name = external ? img.uri : !img.name.empty() ? img.name : field;
+  try {
+    Image out = decodeImage8(ctx.encoded[i], name);
+    out.name = name;
+    return out;
+  } catch (const InputError& e) {
+    ctx.fail(field, "cannot decode image " + std::to_string(i) + " (" + label + "): " + e.what());
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Cameras (3.10) and nodes (3.5)
+
+Camera convertCamera(const tg::Camera& c, const std::string& field, const Context& ctx) {
+  Camera cam;
+  cam.name = c.name;
+  if (c.type == "perspective") {
+    const tg::PerspectiveCamera& p = c.perspective;
+    cam.type = Camera::Type::Perspective;
+    // 3.10.2 / schema: yfov > 0, znear > 0, zfar > znear, aspectRatio > 0 when given.
+    if (!(p.yfov > 0.0 && p.yfov < std::numbers::pi))
+      ctx.fail(field + ".perspective.yfov", "must be in (0, pi)");
+    if (!(p.znear > 0.0)) ctx.fail(field + ".perspective.znear", "must be > 0");
+    if (p.zfar != 0.0 && !(p.zfar > p.znear))
+      ctx.fail(field + ".perspective.zfar", "must be greater than znear");
+    if (p.aspectRatio < 0.0) ctx.fail(field + ".perspective.aspectRatio", "must be > 0");
+    cam.yfov = static_cast<float>(p.yfov);
+    cam.znear = static_cast<float>(p.znear);
+    if (p.aspectRatio > 0.0) cam.aspectRatio = static_cast<float>(p.aspectRatio);
+    if (p.zfar > 0.0) cam.zfar = static_cast<float>(p.zfar);
+  } else if (c.type == "orthographic") {
+    const tg::OrthographicCamera& o = c.orthographic;
+    cam.type = Camera::Type::Orthographic;
+    if (o.xmag == 0.0 || o.ymag == 0.0 || !std::isfinite(o.xmag) || !std::isfinite(o.ymag))
+      ctx.fail(field + ".orthographic", "xmag and ymag must be finite and non-zero");
+    if (!(o.znear >= 0.0)) ctx.fail(field + ".orthographic.znear", "must be >= 0");
+    if (!(o.zfar > o.znear)) ctx.fail(field + ".orthographic.zfar", "must be greater than znear");
+    cam.xmag = static_cast<float>(o.xmag);
+    cam.ymag = static_cast<float>(o.ymag);
+    cam.znear = static_cast<float>(o.znear);
+    cam.zfar = static_cast<float>(o.zfar);
+  } else {
+    ctx.fail(field + ".type", "unknown camera type \"" + c.type + "\"");
+  }
+  return cam;
+}
+
+Node convertNode(const tg::Model& m, const tg::Node& src, const std::string& field,
+                 const Context& ctx) {
+  Node n;
+  n.name = src.name;
+  // 3.5.2: either a column-major matrix or TRS, local = T * R * S.
+  if (!src.matrix.empty()) {
+    if (src.matrix.size() != 16) ctx.fail(field + ".matrix", "expected 16 numbers");
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) n.local[c][r] = static_cast<float>(src.matrix[size_t(c * 4 + r)]);
+  } else {
+    glm::mat4 t(1.0f), r(1.0f), s(1.0f);
+    if (!src.translation.empty()) {
+      if (src.translation.size() != 3) ctx.fail(field + ".translation", "expected 3 numbers");
+      t[3] = glm::vec4(src.translation[0], src.translation[1], src.translation[2], 1.0);
+    }
+    if (!src.rotation.empty()) {
+      if (src.rotation.size() != 4) ctx.fail(field + ".rotation", "expected 4 numbers");
+      // glTF stores (x, y, z, w); glm::quat's constructor takes w first.
+      const glm::quat q(static_cast<float>(src.rotation[3]), static_cast<float>(src.rotation[0]),
+                        static_cast<float>(src.rotation[1]), static_cast<float>(src.rotation[2]));
+      r = glm::mat4_cast(glm::normalize(q));
+    }
+    if (!src.scale.empty()) {
+      if (src.scale.size() != 3) ctx.fail(field + ".scale", "expected 3 numbers");
+      s = glm::scale(glm::mat4(1.0f), glm::vec3(src.scale[0], src.scale[1], src.scale[2]));
+    }
+    n.local = t * r * s;
+  }
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(n.local[c][r])) ctx.fail(field, "non-finite transform");
+  if (src.mesh >= static_cast<int>(m.meshes.size()))
+    ctx.fail(field + ".mesh", "mesh " + std::to_string(src.mesh) + " does not exist");
+  if (src.camera >= static_cast<int>(m.cameras.size()))
+    ctx.fail(field + ".camera", "camera " + std::to_string(src.camera) + " does not exist");
+  n.mesh = src.mesh;
+  n.camera = src.camera;
+  for (int c : src.children) {
+    if (c < 0 || c >= static_cast<int>(m.nodes.size()))
+      ctx.fail(field + ".children", "node " + std::to_string(c) + " does not exist");
+    n.children.push_back(c);
+  }
+  return n;
+}
+
+// 3.5.3: the node hierarchy MUST be a set of disjoint strict trees (no cycles, one parent each).
+// Returns each node's parent (-1 for roots).
+std::vector<int> checkForest(const std::vector<Node>& nodes, const Context& ctx) {
+  std::vector<int> parent(nodes.size(), -1);
+  for (size_t i = 0; i < nodes.size(); ++i)
+    for (int c : nodes[i].children) {
+      if (parent[static_cast<size_t>(c)] != -1 || c == static_cast<int>(i))
+        ctx.fail("nodes[" + std::to_string(i) + "].children",
+                 "node " + std::to_string(c) + " has more than one parent or is its own child");
+      parent[static_cast<size_t>(c)] = static_cast<int>(i);
+    }
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    int p = static_cast<int>(i);
+    for (size_t steps = 0; p != -1; ++steps, p = parent[static_cast<size_t>(p)])
+      if (steps > nodes.size())
+        ctx.fail("nodes[" + std::to_string(i) + "]", "the node hierarchy has a cycle");
+  }
+  return parent;
+}
+
+std::string idx(const char* array, size_t i) {
+  return std::string(array) + "[" + std::to_string(i) + "]";
+}
+
+Scene convertModel(const tg::Model& m, const Context& ctx) {
+  for (size_t i = 0; i < m.extensionsRequired.size(); ++i)
+    if (!kSupportedRequired.count(m.extensionsRequired[i]))
+      ctx.fail(idx("extensionsRequired", i),
+               "required extension " + m.extensionsRequired[i] +
+                   " is not supported (supported: KHR_texture_transform, KHR_materials_unlit)");
+  Scene scene;
+  scene.sourcePath = ctx.file;
+  for (size_t i = 0; i < m.images.size(); ++i)
+    scene.images.push_back(decodeGltfImage(m.images[i], i, ctx));
+  for (size_t i = 0; i < m.samplers.size(); ++i)
+    convertSampler(m.samplers[i], idx("samplers", i), ctx);  // validate even unused samplers
+  for (size_t i = 0; i < m.textures.size(); ++i)
+    scene.textures.push_back(convertTexture(m, m.textures[i], idx("textures", i), ctx));
+  for (size_t i = 0; i < m.materials.size(); ++i)
+    scene.materials.push_back(convertMaterial(m, m.materials[i], idx("materials", i), ctx));
+  for (size_t i = 0; i < m.meshes.size(); ++i) {
+    Mesh mesh;
+    mesh.name = m.meshes[i].name;
+    for (size_t p = 0; p < m.meshes[i].primitives.size(); ++p) {
+      Primitive prim;
+      const std::string field = idx("meshes", i) + "." + idx("primitives", p);
+      if (convertPrimitive(m, m.meshes[i].primitives[p], field, ctx, prim))
+        mesh.primitives.push_back(std::move(prim));
+    }
+    scene.meshes.push_back(std::move(mesh));
+  }
+  for (size_t i = 0; i < m.cameras.size(); ++i)
+    scene.cameras.push_back(convertCamera(m.cameras[i], idx("cameras", i), ctx));
+  for (size_t i = 0; i < m.nodes.size(); ++i)
+    scene.nodes.push_back(convertNode(m, m.nodes[i], idx("nodes", i), ctx));
+  const std::vector<int> parent = checkForest(scene.nodes, ctx);
+
+  // 3.5.1: render the default scene, else scene 0. Without any scene, moire renders every root.
+  const int sceneIndex = m.defaultScene >= 0 ? m.defaultScene : m.scenes.empty() ? -1 : 0;
+  if (sceneIndex >= static_cast<int>(m.scenes.size()))
+    ctx.fail("scene", "scene " + std::to_string(sceneIndex) + " does not exist");
+  if (sceneIndex >= 0) {
+    const tg::Scene& s = m.scenes[static_cast<size_t>(sceneIndex)];
+    for (int n : s.nodes) {
+      if (n < 0 || n >= static_cast<int>(scene.nodes.size()))
+        ctx.fail(idx("scenes", static_cast<size_t>(sceneIndex)) + ".nodes",
+                 "node " + std::to_string(n) + " does not exist");
+      scene.roots.push_back(n);
+    }
+  } else {
+    for (size_t i = 0; i < parent.size(); ++i)
+      if (parent[i] == -1) scene.roots.push_back(static_cast<int>(i));
+  }
+  return scene;
+}
+
+}  // namespace
+
+Scene loadGltf(const std::string& path) {
+  Context ctx;
+  ctx.file = path;
+  const std::vector<uint8_t> bytes = readFile(path);
+  std::error_code ec;
+  const fs::path folder = fs::absolute(path, ec).parent_path();
+  ctx.base = fs::canonical(folder, ec);
+  if (ec) throw InputError(path, "", "cannot resolve the glTF's folder: " + ec.message());
+  const tg::Model model = parseModel(bytes, ctx);
+  return convertModel(model, ctx);
+}
+
+}  // namespace moire
