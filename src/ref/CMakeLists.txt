@@ -1,7 +1,7 @@
 # moire_ref: the CPU reference renderer. Pure CPU: no Vulkan, no GLFW (tests/CMakeLists.txt has a
 # check that fails on a forbidden include). Strict IEEE arithmetic: no fast-math, no FMA
 # contraction, so results do not depend on the optimiser.
-add_library(moire_ref STATIC cpu_renderer.cpp)
+add_library(moire_ref STATIC cpu_renderer.cpp mip.cpp raster.cpp sampler.cpp)
 moire_target_defaults(moire_ref)
 target_compile_options(moire_ref PRIVATE -ffp-contract=off -fno-fast-math)
 target_link_libraries(moire_ref PUBLIC moire_core Threads::Threads)

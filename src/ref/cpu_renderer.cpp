@@ -1,1 +1,494 @@
 #include "ref/cpu_renderer.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+
+#include "core/camera.hpp"
+#include "core/error.hpp"
+#include "ref/mip.hpp"
+#include "ref/raster.hpp"
+#include "ref/sampler.hpp"
+
+namespace moire {
+
+namespace {
+
+using namespace moire::ref;
+
+// Varying layout (ClipVertex::v): world normal, texture coordinate, vertex colour.
+constexpr int kNormal = 0, kUv = 3, kColor = 5;
+static_assert(kColor + 4 == kNumVaryings);
+
+// Tiles are multiples of 2 px wide and high, so a 2x2 quad never straddles two tiles.
+constexpr int kTileSize = 64;
+static_assert(kTileSize % 2 == 0);
+
+// What the fragment stage needs of a draw item's material.
+struct DrawState {
+  glm::vec4 baseColorFactor{1.0f};
+  const MipChain* chain = nullptr;  // nullptr: no texture, the 1x1 white default
+  SamplerDesc sampler;
+  glm::mat3 uvMatrix{1.0f};
+  AlphaMode alphaMode = AlphaMode::Opaque;
+  float alphaCutoff = 0.5f;
+  bool doubleSided = false;
+  bool lit = true;
+};
+
+// A triangle after clipping and setup; its varyings follow the RasterTriangle's vertex order.
+struct SetupTri {
+  RasterTriangle rt;
+  std::array<std::array<float, kNumVaryings>, 3> var;
+  int state = 0;
+  bool front = true;
+};
+
+struct Frame {
+  int width = 0, height = 0, samples = 1;
+  int tilesX = 0, tilesY = 0;
+  glm::vec4 background{0.0f};
+  bool lightOn = true;
+  glm::vec3 toLight{0.0f};  // l = -normalize(light.direction)
+  glm::vec3 lightColor{1.0f};
+  float ambient = 0.0f;
+  std::vector<DrawState> states;
+  std::vector<SetupTri> tris;
+  std::vector<std::vector<uint32_t>> bins;  // per tile: triangle indices in draw order
+};
+
+// Per-worker tile storage, allocated once per worker and reused for every tile.
+struct TileBuffers {
+  std::vector<glm::vec4> color;  // per sample
+  std::vector<float> depth;      // per sample
+};
+
+std::string primitiveField(int mesh, int prim) {
+  return "meshes[" + std::to_string(mesh) + "].primitives[" + std::to_string(prim) + "]";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Geometry: transform, clip, project, set up, bin. Once per render, single-threaded, in draw
+// order, so the triangle list (and hence the image) does not depend on the thread count.
+
+class Setup {
+ public:
+  Setup(const Scene& scene, const RenderSettings& s, Frame& f) : scene_(scene), s_(s), f_(f) {}
+
+  void run() {
+    view_ = resolveView(scene_, s_);
+    const ViewSetup& view = view_;
+    const std::vector<DrawItem> items = flatten(scene_);
+    for (int idx : drawOrder(scene_, items, view.view)) {
+      const DrawItem& item = items[idx];
+      const Primitive& prim = scene_.meshes[item.mesh].primitives[item.primitive];
+      const Material& mat = materialOf(scene_, prim);
+      f_.states.push_back(makeState(mat));
+      addPrimitive(item, prim, mat, static_cast<int>(f_.states.size()) - 1);
+    }
+    bin();
+  }
+
+  std::map<std::pair<int, bool>, MipChain> chains;  // per (image, srgb), per render
+
+ private:
+  DrawState makeState(const Material& m) {
+    DrawState st;
+    st.baseColorFactor = m.baseColorFactor;
+    st.alphaMode = m.alphaMode;
+    st.alphaCutoff = m.alphaCutoff;
+    st.doubleSided = m.doubleSided;
+    st.lit = s_.light.enabled && !m.unlit;
+    if (m.baseColorTexture.valid()) {
+      const int t = m.baseColorTexture.texture;
+      if (t >= static_cast<int>(scene_.textures.size()))
+        throw InputError(scene_.sourcePath, "materials." + m.name + ".baseColorTexture",
+                         "texture " + std::to_string(t) + " does not exist");
+      const Texture& tex = scene_.textures[t];
+      if (tex.image < 0 || tex.image >= static_cast<int>(scene_.images.size()))
+        throw InputError(scene_.sourcePath, "textures[" + std::to_string(t) + "].source",
+                         "image " + std::to_string(tex.image) + " does not exist");
+      auto key = std::make_pair(tex.image, tex.srgb);
+      auto it = chains.find(key);
+      if (it == chains.end())
+        it = chains.emplace(key, buildMipChain(scene_.images[tex.image], tex.srgb)).first;
+      st.chain = &it->second;  // std::map nodes are stable
+      st.sampler = tex.sampler;
+      st.uvMatrix = m.baseColorTexture.transform.matrix();
+    }
+    return st;
+  }
+
+  void addPrimitive(const DrawItem& item, const Primitive& prim, const Material& mat, int state) {
+    // docs/RENDERING.md "Transform": clip = proj * view * world * vec4(position, 1).
+    const glm::mat4 mvp = view_.proj * view_.view * item.world;
+    const int texCoord = mat.baseColorTexture.texCoord;
+    verts_.resize(prim.vertices.size());
+    for (size_t i = 0; i < prim.vertices.size(); ++i) {
+      const Vertex& in = prim.vertices[i];
+      ClipVertex& o = verts_[i];
+      o.clip = mvp * glm::vec4(in.position, 1.0f);
+      // World-space normal, normalize(normalMatrix * normal) (docs/RENDERING.md); interpolated
+      // and normalized again per fragment. A zero normal stays zero (no NaN).
+      glm::vec3 n = item.normalMatrix * in.normal;
+      const float len = glm::length(n);
+      if (len > 0.0f) n /= len;
+      const glm::vec2 uv = texCoord == 1 ? in.uv1 : in.uv0;
+      o.v = {n.x, n.y, n.z, uv.x, uv.y, in.color.r, in.color.g, in.color.b, in.color.a};
+    }
+    const size_t n = prim.indices.size() / 3 * 3;
+    for (size_t i = 0; i < n; i += 3) {
+      uint32_t idx[3] = {prim.indices[i], prim.indices[i + 1], prim.indices[i + 2]};
+      for (uint32_t k : idx)
+        if (k >= prim.vertices.size())
+          throw InputError(scene_.sourcePath,
+                           primitiveField(item.mesh, item.primitive) + ".indices",
+                           "index " + std::to_string(k) + " is out of range (" +
+                               std::to_string(prim.vertices.size()) + " vertices)");
+      addTriangle(verts_[idx[0]], verts_[idx[1]], verts_[idx[2]], item.mirrored, mat.doubleSided,
+                  state);
+    }
+  }
+
+  void addTriangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, bool mirrored,
+                   bool doubleSided, int state) {
+    const ClipPolygon poly = clipTriangle(a, b, c);
+    if (poly.count < 3) return;
+    std::array<ScreenVertex, kMaxClipVertices> sv;
+    for (int i = 0; i < poly.count; ++i) sv[i] = toScreen(poly.verts[i].clip, f_.width, f_.height);
+    // Spec 28.7.1: facing from the signed area of the (clipped) polygon, a > 0 counter-clockwise.
+    // The fan triangles of a clipped polygon share its orientation; one that snapping flipped or
+    // flattened is a sliver and is dropped.
+    int64_t area2 = 0;
+    for (int i = 1; i + 1 < poly.count; ++i) area2 += twiceSignedArea(sv[0], sv[i], sv[i + 1]);
+    if (area2 == 0) return;
+    // glTF front faces are counter-clockwise; a mirrored item's are clockwise.
+    const bool front = mirrored ? area2 < 0 : area2 > 0;
+    if (!front && !doubleSided) return;  // back-face culling (spec "Polygon Culling")
+    for (int i = 1; i + 1 < poly.count; ++i) {
+      const int k[3] = {0, i, i + 1};
+      const int64_t sub = twiceSignedArea(sv[0], sv[i], sv[i + 1]);
+      if (sub == 0 || (sub > 0) != (area2 > 0)) continue;
+      SetupTri t;
+      if (!setupTriangle(sv[0], sv[i], sv[i + 1], f_.width, f_.height, t.rt)) continue;
+      const int order[3] = {k[0], t.rt.swapped ? k[2] : k[1], t.rt.swapped ? k[1] : k[2]};
+      for (int j = 0; j < 3; ++j) t.var[j] = poly.verts[order[j]].v;
+      t.state = state;
+      t.front = front;
+      f_.tris.push_back(t);
+    }
+  }
+
+  void bin() {
+    f_.tilesX = (f_.width + kTileSize - 1) / kTileSize;
+    f_.tilesY = (f_.height + kTileSize - 1) / kTileSize;
+    f_.bins.assign(static_cast<size_t>(f_.tilesX) * static_cast<size_t>(f_.tilesY), {});
+    for (size_t i = 0; i < f_.tris.size(); ++i) {
+      const RasterTriangle& r = f_.tris[i].rt;
+      for (int ty = r.minY / kTileSize; ty <= r.maxY / kTileSize; ++ty)
+        for (int tx = r.minX / kTileSize; tx <= r.maxX / kTileSize; ++tx)
+          f_.bins[static_cast<size_t>(ty * f_.tilesX + tx)].push_back(static_cast<uint32_t>(i));
+    }
+  }
+
+  const Scene& scene_;
+  const RenderSettings& s_;
+  Frame& f_;
+  ViewSetup view_;
+  std::vector<ClipVertex> verts_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Fragments: 2x2 quads, coverage and depth per sample, shading once per pixel.
+
+class TileRenderer {
+ public:
+  TileRenderer(const Frame& f, TileBuffers& buf) : f_(f), buf_(buf) {
+    loc_ = standardSampleLocationsFixed(f.samples).data();
+  }
+
+  void render(int tile, ImageF& out) {
+    const int tx = tile % f_.tilesX, ty = tile / f_.tilesX;
+    x0_ = tx * kTileSize;
+    y0_ = ty * kTileSize;
+    x1_ = std::min(x0_ + kTileSize, f_.width);  // exclusive
+    y1_ = std::min(y0_ + kTileSize, f_.height);
+    tw_ = x1_ - x0_;
+    const size_t n =
+        static_cast<size_t>(tw_) * static_cast<size_t>(y1_ - y0_) * static_cast<size_t>(f_.samples);
+    buf_.color.assign(n, f_.background);
+    buf_.depth.assign(n, 1.0f);  // depth attachment cleared to 1
+    for (uint32_t i : f_.bins[tile]) drawTriangle(f_.tris[i]);
+    resolve(out);
+  }
+
+ private:
+  void drawTriangle(const SetupTri& t) {
+    const RasterTriangle& r = t.rt;
+    const int cx0 = std::max(r.minX, x0_), cy0 = std::max(r.minY, y0_);
+    const int cx1 = std::min(r.maxX, x1_ - 1), cy1 = std::min(r.maxY, y1_ - 1);
+    if (cx1 < cx0 || cy1 < cy0) return;
+    // Quads are aligned to even framebuffer coordinates (tiles start on even coordinates).
+    for (int qy = cy0 & ~1; qy <= cy1; qy += 2)
+      for (int qx = cx0 & ~1; qx <= cx1; qx += 2) {
+        uint32_t masks[4];
+        float depth[4][kMaxSamples];
+        uint32_t any = 0;
+        for (int k = 0; k < 4; ++k) {
+          const int px = qx + (k & 1), py = qy + (k >> 1);
+          masks[k] =
+              (px >= cx0 && px <= cx1 && py >= cy0 && py <= cy1) ? cover(r, px, py, depth[k]) : 0u;
+          any |= masks[k];
+        }
+        if (any) shadeQuad(t, qx, qy, masks, depth);
+      }
+  }
+
+  // Coverage and depth at each sample (spec 28.7.1 and "Multisampling"): a sample is covered
+  // iff E_i + bias_i >= 0 for the three edges; its depth is the screen-space linear
+  // interpolation z = sum(l_i z_i), l_i = E_i / area2 (spec "Basic Polygon Rasterization",
+  // polygon depth).
+  uint32_t cover(const RasterTriangle& r, int px, int py, float* depth) const {
+    const int64_t bx = int64_t{px} * kSubPixelOne, by = int64_t{py} * kSubPixelOne;
+    int64_t e0[3];
+    edgeValues(r, bx, by, e0);
+    const double inv = 1.0 / static_cast<double>(r.area2);
+    uint32_t mask = 0;
+    for (int s = 0; s < f_.samples; ++s) {
+      int64_t e[3];
+      bool in = true;
+      for (int i = 0; i < 3; ++i) {
+        e[i] = e0[i] + r.a[i] * loc_[s].x + r.b[i] * loc_[s].y;
+        in = in && e[i] + r.bias[i] >= 0;
+      }
+      if (!in) continue;
+      mask |= 1u << s;
+      const double z = static_cast<double>(e[0]) * inv * r.v[0].z +
+                       static_cast<double>(e[1]) * inv * r.v[1].z +
+                       static_cast<double>(e[2]) * inv * r.v[2].z;
+      depth[s] = static_cast<float>(z);
+    }
+    return mask;
+  }
+
+  void shadeQuad(const SetupTri& t, int qx, int qy, const uint32_t masks[4],
+                 const float depth[4][kMaxSamples]) {
+    const RasterTriangle& r = t.rt;
+    const DrawState& st = f_.states[t.state];
+    // Perspective-correct barycentrics at the four pixel centres (spec "Basic Polygon
+    // Rasterization": f = (l_a / w_a) / sum(l_i / w_i) ...). Pixels of the quad outside the
+    // triangle are helper invocations: the same plane equations, extrapolated.
+    float w[4][3];
+    glm::vec2 uv[4];
+    for (int k = 0; k < 4; ++k) {
+      const int px = qx + (k & 1), py = qy + (k >> 1);
+      int64_t e[3];
+      edgeValues(r, int64_t{px} * kSubPixelOne + kSubPixelOne / 2,
+                 int64_t{py} * kSubPixelOne + kSubPixelOne / 2, e);
+      double p[3], sum = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        p[i] = static_cast<double>(e[i]) / static_cast<double>(r.area2) *
+               static_cast<double>(r.v[i].invW);
+        sum += p[i];
+      }
+      for (int i = 0; i < 3; ++i) w[k][i] = static_cast<float>(p[i] / sum);
+      const glm::vec2 uvN = interp2(t, w[k], kUv);
+      // KHR_texture_transform before the derivatives: uv = (M * vec3(uvN, 1)).xy.
+      uv[k] = glm::vec2(st.uvMatrix * glm::vec3(uvN, 1.0f));
+    }
+    // Coarse derivatives, one pair per quad (lavapipe; spec "Derivative Operations"):
+    // ddx = TR - TL, ddy = BL - TL, used for the LOD of all four pixels.
+    float lambda = 0.0f;
+    if (st.chain) {
+      const glm::vec2 ddx = uv[1] - uv[0], ddy = uv[2] - uv[0];
+      const MipLevel& base = st.chain->levels.front();
+      lambda = lodFromDerivatives(st.sampler, ddx, ddy, base.width, base.height);
+    }
+    const bool depthWrite = st.alphaMode != AlphaMode::Blend;
+    for (int k = 0; k < 4; ++k) {
+      if (!masks[k]) continue;
+      const int px = qx + (k & 1), py = qy + (k >> 1);
+      const size_t base = (static_cast<size_t>(py - y0_) * static_cast<size_t>(tw_) +
+                           static_cast<size_t>(px - x0_)) *
+                          static_cast<size_t>(f_.samples);
+      // Depth test LESS per covered sample (spec "Depth Test"). No side effects happen before
+      // the shader runs, so testing first and shading only if a sample passes is equivalent.
+      uint32_t pass = 0;
+      for (int s = 0; s < f_.samples; ++s)
+        if ((masks[k] >> s & 1u) && depth[k][s] < buf_.depth[base + static_cast<size_t>(s)])
+          pass |= 1u << s;
+      if (!pass) continue;
+      glm::vec4 src;
+      if (!shade(t, st, w[k], uv[k], lambda, src)) continue;  // discarded
+      for (int s = 0; s < f_.samples; ++s) {
+        if (!(pass >> s & 1u)) continue;
+        const size_t i = base + static_cast<size_t>(s);
+        if (depthWrite) buf_.depth[i] = depth[k][s];
+        glm::vec4& dst = buf_.color[i];
+        if (st.alphaMode == AlphaMode::Blend) {
+          // VK_BLEND_FACTOR_SRC_ALPHA / ONE_MINUS_SRC_ALPHA for colour, ONE / ONE_MINUS_SRC_ALPHA
+          // for alpha (docs/RENDERING.md "Shading").
+          const float ia = 1.0f - src.a;
+          dst = glm::vec4(src.r * src.a + dst.r * ia, src.g * src.a + dst.g * ia,
+                          src.b * src.a + dst.b * ia, src.a + dst.a * ia);
+        } else {
+          dst = src;
+        }
+      }
+    }
+  }
+
+  // One varying at perspective-correct weights w (sum 1): a_0 + w_1 (a_1 - a_0) + w_2 (a_2 - a_0),
+  // the plane form, so an attribute that is constant over the triangle comes out exactly (the
+  // weights' float sum is not exactly 1), as a GPU's plane-equation interpolation does.
+  static float interp(const SetupTri& t, const float w[3], int at) {
+    const float a0 = t.var[0][at];
+    return a0 + w[1] * (t.var[1][at] - a0) + w[2] * (t.var[2][at] - a0);
+  }
+  static glm::vec2 interp2(const SetupTri& t, const float w[3], int at) {
+    return {interp(t, w, at), interp(t, w, at + 1)};
+  }
+
+  // docs/RENDERING.md "Shading". Returns false when the fragment is discarded.
+  bool shade(const SetupTri& t, const DrawState& st, const float w[3], glm::vec2 uv, float lambda,
+             glm::vec4& out) const {
+    const glm::vec4 color(interp(t, w, kColor), interp(t, w, kColor + 1), interp(t, w, kColor + 2),
+                          interp(t, w, kColor + 3));
+    glm::vec3 n(interp(t, w, kNormal), interp(t, w, kNormal + 1), interp(t, w, kNormal + 2));
+    const glm::vec4 tex =
+        st.chain ? sampleAtLod(*st.chain, st.sampler, uv, lambda) : glm::vec4(1.0f);
+    glm::vec4 base = st.baseColorFactor * tex * color;
+    if (st.lit) {
+      const float len = glm::length(n);
+      if (len > 0.0f) n /= len;
+      if (!t.front) n = -n;  // back face of a double-sided material
+      const float ndotl = std::max(glm::dot(n, f_.toLight), 0.0f);
+      const glm::vec3 k = glm::vec3(f_.ambient) + f_.lightColor * ndotl;
+      base = glm::vec4(glm::vec3(base) * k, base.a);
+    }
+    switch (st.alphaMode) {
+      case AlphaMode::Opaque:
+        out = glm::vec4(glm::vec3(base), 1.0f);
+        return true;
+      case AlphaMode::Mask:
+        if (base.a < st.alphaCutoff) return false;
+        out = glm::vec4(glm::vec3(base), 1.0f);
+        return true;
+      case AlphaMode::Blend:
+        out = base;
+        return true;
+    }
+    return true;
+  }
+
+  // Resolve (spec "Multisample Resolve" / lavapipe: the float average of the samples).
+  void resolve(ImageF& out) const {
+    const float inv = 1.0f / static_cast<float>(f_.samples);
+    for (int y = y0_; y < y1_; ++y)
+      for (int x = x0_; x < x1_; ++x) {
+        const size_t base = (static_cast<size_t>(y - y0_) * static_cast<size_t>(tw_) +
+                             static_cast<size_t>(x - x0_)) *
+                            static_cast<size_t>(f_.samples);
+        glm::vec4 sum(0.0f);
+        for (int s = 0; s < f_.samples; ++s) sum += buf_.color[base + static_cast<size_t>(s)];
+        out.set(x, y, f_.samples == 1 ? sum : sum * inv);
+      }
+  }
+
+  const Frame& f_;
+  TileBuffers& buf_;
+  const glm::ivec2* loc_ = nullptr;
+  int x0_ = 0, y0_ = 0, x1_ = 0, y1_ = 0, tw_ = 0;
+};
+
+class CpuRenderer final : public Renderer {
+ public:
+  explicit CpuRenderer(const CpuOptions& o) : options_(o) {
+    caps_.name = "moire CPU reference";
+    caps_.driver = "moire ref (software)";
+    caps_.apiVersion = "1.3";
+    caps_.deviceType = "cpu";
+    caps_.colorSampleCounts = {1, 2, 4, 8, 16};
+    caps_.depthSampleCounts = {1, 2, 4, 8, 16};
+    caps_.sampleLocations = false;
+    caps_.samplerAnisotropy = false;
+    caps_.maxSamplerAnisotropy = 1.0f;
+    caps_.subPixelPrecisionBits = kSubPixelBits;
+    caps_.subTexelPrecisionBits = 8;
+    caps_.mipmapPrecisionBits = 4;
+    caps_.maxImageDimension2D = 16384;
+  }
+
+  std::string name() const override { return "cpu"; }
+  const DeviceCaps& caps() const override { return caps_; }
+
+  ImageF render(const Scene& scene, const RenderSettings& settings) override {
+    validateAgainstDevice(settings, caps_, "");
+    if (settings.width <= 0 || settings.height <= 0)
+      throw InputError("", "image",
+                       std::to_string(settings.width) + "x" + std::to_string(settings.height) +
+                           " is not a valid image size");
+    Frame f;
+    f.width = settings.width;
+    f.height = settings.height;
+    f.samples = settings.aa.samples;
+    f.background = settings.background;
+    f.lightOn = settings.light.enabled;
+    const glm::vec3 d = settings.light.direction;
+    f.toLight = glm::length(d) > 0.0f ? -glm::normalize(d) : glm::vec3(0.0f);
+    f.lightColor = settings.light.intensity * settings.light.color;
+    f.ambient = settings.light.ambient;
+    Setup setup(scene, settings, f);
+    setup.run();
+
+    ImageF out(f.width, f.height, f.background);
+    const int tiles = f.tilesX * f.tilesY;
+    int threads = options_.threads > 0 ? options_.threads
+                                       : static_cast<int>(std::thread::hardware_concurrency());
+    threads = std::clamp(threads, 1, std::max(1, tiles));
+    std::atomic<int> next{0};
+    std::exception_ptr error;
+    std::mutex errorMutex;
+    auto worker = [&] {
+      try {
+        TileBuffers buf;
+        TileRenderer tr(f, buf);
+        for (int t = next.fetch_add(1); t < tiles; t = next.fetch_add(1)) tr.render(t, out);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(errorMutex);
+        if (!error) error = std::current_exception();
+      }
+    };
+    if (threads == 1) {
+      worker();
+    } else {
+      std::vector<std::thread> pool;
+      pool.reserve(static_cast<size_t>(threads));
+      for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+      for (std::thread& th : pool) th.join();
+    }
+    if (error) std::rethrow_exception(error);
+    return out;
+  }
+
+ private:
+  CpuOptions options_;
+  DeviceCaps caps_;
+};
+
+}  // namespace
+
+std::unique_ptr<Renderer> makeCpuRenderer(const CpuOptions& options) {
+  return std::make_unique<CpuRenderer>(options);
+}
+
+}  // namespace moire

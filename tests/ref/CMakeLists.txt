@@ -1,0 +1,20 @@
+# Tests of the CPU reference renderer (src/ref). Expected values come from hand computation or the
+# Vulkan spec's tables, never from the code under test.
+moire_add_gtest(moire_ref_tests
+  raster_test.cpp
+  sampler_test.cpp
+  mip_test.cpp
+  renderer_test.cpp)
+target_link_libraries(moire_ref_tests PRIVATE moire_ref)
+
+# Layering check: core, io and ref are pure CPU libraries and must not include Vulkan, GLFW or volk.
+add_test(NAME RefIncludeCheck
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DDIRS=src/core,src/io,src/ref
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
+# The check itself must catch a forbidden include: run it on a generated file that has one.
+set(_fixture ${CMAKE_CURRENT_BINARY_DIR}/include_check_fixture)
+file(WRITE ${_fixture}/src/bad/bad.hpp "#pragma once\n  #  include <vulkan/vulkan.h>\n")
+add_test(NAME RefIncludeCheckCatchesVulkan
+  COMMAND ${CMAKE_COMMAND} -DROOT=${_fixture} -DDIRS=src/bad
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
+set_tests_properties(RefIncludeCheckCatchesVulkan PROPERTIES WILL_FAIL TRUE)
