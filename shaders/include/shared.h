@@ -1,0 +1,69 @@
+// Bindings, push constants and per-draw / per-frame data shared by the C++ side (src/gpu) and the
+// GLSL shaders, so that the two can never disagree on a layout (niagara's config.h pattern).
+// C++ checks the sizes and offsets with static_asserts in src/gpu/gpu_layout.hpp.
+#ifndef MOIRE_SHARED_H
+#define MOIRE_SHARED_H
+
+#ifdef __cplusplus
+#include <cstdint>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec4.hpp>
+namespace moire::gpu::shared {
+using uint = uint32_t;
+using vec4 = glm::vec4;
+using mat4 = glm::mat4;
+#endif
+
+// Descriptor set 0: per frame. Set 1: the base colour texture of the current draw.
+#define MOIRE_SET_FRAME 0
+#define MOIRE_BINDING_FRAME_UBO 0
+#define MOIRE_BINDING_DRAW_SSBO 1
+#define MOIRE_SET_MATERIAL 1
+#define MOIRE_BINDING_BASE_COLOR 0
+
+// Vertex input locations (moire::Vertex, 56 bytes).
+#define MOIRE_LOC_POSITION 0
+#define MOIRE_LOC_NORMAL 1
+#define MOIRE_LOC_UV0 2
+#define MOIRE_LOC_UV1 3
+#define MOIRE_LOC_COLOR 4
+
+// DrawData::alphaMode values (moire::AlphaMode order).
+#define MOIRE_ALPHA_OPAQUE 0u
+#define MOIRE_ALPHA_MASK 1u
+#define MOIRE_ALPHA_BLEND 2u
+
+// DrawData::flags bits.
+#define MOIRE_FLAG_UNLIT 1u
+#define MOIRE_FLAG_DOUBLE_SIDED 2u
+
+// Uniform buffer (std140). Every member is a vec4 or mat4 so std140 and C++ agree without padding.
+struct FrameData {
+  mat4 viewProj;        // proj * view (resolveView)
+  vec4 lightDirection;  // xyz: direction the light travels (world); w: 1 when the light is enabled
+  vec4 lightColor;      // rgb: light.color; a: light.intensity
+  vec4 lightAmbient;    // x: light.ambient
+};
+
+// One element per draw of the storage buffer (std430), indexed by PushConstants::drawIndex.
+struct DrawData {
+  mat4 world;         // DrawItem::world
+  mat4 normalMatrix;  // DrawItem::normalMatrix in the upper 3x3
+  mat4 uvTransform;   // TextureTransform::matrix() in the upper 3x3: uv' = (M * vec3(uv, 1)).xy
+  vec4 baseColorFactor;
+  uint texCoord;  // 0: TEXCOORD_0, 1: TEXCOORD_1
+  uint alphaMode;
+  float alphaCutoff;
+  uint flags;
+};
+
+struct PushConstants {
+  uint drawIndex;
+};
+
+#ifdef __cplusplus
+}  // namespace moire::gpu::shared
+#endif
+
+#endif  // MOIRE_SHARED_H

@@ -1,0 +1,40 @@
+#version 460
+// Shading (docs/RENDERING.md, "Shading"), in linear RGBA into an R32G32B32A32_SFLOAT target.
+// Blending itself is fixed-function state (the BLEND pipeline), not done here.
+#extension GL_GOOGLE_include_directive : require
+
+#include "bindings.glsl"
+
+layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_BASE_COLOR) uniform sampler2D baseColorTex;
+
+layout(location = 0) in vec3 vNormal;
+layout(location = 1) in vec2 vUv0;
+layout(location = 2) in vec2 vUv1;
+layout(location = 3) in vec4 vColor;
+
+layout(location = 0) out vec4 outColor;
+
+void main() {
+  DrawData d = draws[pc.drawIndex];
+
+  vec2 uvN = d.texCoord == 1u ? vUv1 : vUv0;
+  vec2 uv = (mat3(d.uvTransform) * vec3(uvN, 1.0)).xy;
+  // Sampled before any discard so that implicit derivatives stay defined for the whole quad.
+  vec4 tex = texture(baseColorTex, uv);
+  vec4 base = d.baseColorFactor * tex * vColor;
+
+  if (frame.lightDirection.w != 0.0 && (d.flags & MOIRE_FLAG_UNLIT) == 0u) {
+    vec3 n = normalize(vNormal);
+    if ((d.flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) n = -n;
+    vec3 l = -normalize(frame.lightDirection.xyz);
+    float intensity = frame.lightColor.a;
+    base.rgb *= frame.lightAmbient.x + intensity * frame.lightColor.rgb * max(dot(n, l), 0.0);
+  }
+
+  if (d.alphaMode == MOIRE_ALPHA_BLEND) {
+    outColor = base;
+  } else {
+    if (d.alphaMode == MOIRE_ALPHA_MASK && base.a < d.alphaCutoff) discard;
+    outColor = vec4(base.rgb, 1.0);
+  }
+}

@@ -1,0 +1,454 @@
+#include "gpu/vk_context.hpp"
+
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+
+namespace moire::gpu {
+
+const char* const kNoDeviceMessage =
+    "no Vulkan device found; on Debian install mesa-vulkan-drivers (lavapipe) and libvulkan1";
+
+namespace {
+
+constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
+
+bool envFlag(const char* name) {
+  const char* v = std::getenv(name);
+  return v && std::strcmp(v, "1") == 0;
+}
+
+// The two-call enumeration idiom (spec 2.7.2 "Enumerating"): VK_INCOMPLETE only means the array
+// grew between the calls, so retry instead of treating it as an error.
+template <class T, class F>
+std::vector<T> enumerate(F&& call) {
+  for (;;) {
+    uint32_t n = 0;
+    MOIRE_VK_CHECK(call(&n, static_cast<T*>(nullptr)));
+    std::vector<T> out(n);
+    const VkResult r = call(&n, out.data());
+    if (r == VK_INCOMPLETE) continue;
+    MOIRE_VK_CHECK(r);
+    out.resize(n);
+    return out;
+  }
+}
+
+std::vector<int> sampleCountList(VkSampleCountFlags flags) {
+  std::vector<int> out;
+  for (int c = 1; c <= 64; c *= 2)
+    if (flags & static_cast<VkSampleCountFlags>(c)) out.push_back(c);
+  return out;
+}
+
+const char* deviceTypeName(VkPhysicalDeviceType t) {
+  switch (t) {
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+      return "integrated-gpu";
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+      return "discrete-gpu";
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+      return "virtual-gpu";
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+      return "cpu";
+    default:
+      return "other";
+  }
+}
+
+std::string versionString(uint32_t v) {
+  return std::to_string(VK_API_VERSION_MAJOR(v)) + "." + std::to_string(VK_API_VERSION_MINOR(v)) +
+         "." + std::to_string(VK_API_VERSION_PATCH(v));
+}
+
+struct PhysicalInfo {
+  VkPhysicalDevice handle = VK_NULL_HANDLE;
+  VkPhysicalDeviceProperties properties{};
+  VkDriverId driverId{};
+  DeviceCaps caps;
+};
+
+PhysicalInfo describe(VkPhysicalDevice pd) {
+  PhysicalInfo info;
+  info.handle = pd;
+  // Driver name/ID are core 1.2 (VkPhysicalDeviceDriverProperties); every device the loader
+  // reports through a 1.3 instance answers vkGetPhysicalDeviceProperties2.
+  VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
+  VkPhysicalDeviceProperties2 props2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &driver};
+  vkGetPhysicalDeviceProperties2(pd, &props2);
+  VkPhysicalDeviceFeatures features{};
+  vkGetPhysicalDeviceFeatures(pd, &features);
+  info.properties = props2.properties;
+  info.driverId = driver.driverID;
+
+  const VkPhysicalDeviceLimits& l = props2.properties.limits;
+  DeviceCaps& c = info.caps;
+  c.name = props2.properties.deviceName;
+  c.driver = std::string(driver.driverName) + " " + driver.driverInfo;
+  c.apiVersion = versionString(props2.properties.apiVersion);
+  c.deviceType = deviceTypeName(props2.properties.deviceType);
+  c.colorSampleCounts = sampleCountList(l.framebufferColorSampleCounts);
+  c.depthSampleCounts = sampleCountList(l.framebufferDepthSampleCounts);
+  const auto exts = enumerate<VkExtensionProperties>([&](uint32_t* n, VkExtensionProperties* p) {
+    return vkEnumerateDeviceExtensionProperties(pd, nullptr, n, p);
+  });
+  c.sampleLocations = false;
+  for (const auto& e : exts)
+    if (std::strcmp(e.extensionName, VK_EXT_SAMPLE_LOCATIONS_EXTENSION_NAME) == 0)
+      c.sampleLocations = true;
+  c.samplerAnisotropy = features.samplerAnisotropy == VK_TRUE;
+  c.maxSamplerAnisotropy = c.samplerAnisotropy ? l.maxSamplerAnisotropy : 1.0f;
+  c.subPixelPrecisionBits = static_cast<int>(l.subPixelPrecisionBits);
+  c.subTexelPrecisionBits = static_cast<int>(l.subTexelPrecisionBits);
+  c.mipmapPrecisionBits = static_cast<int>(l.mipmapPrecisionBits);
+  c.maxImageDimension2D = l.maxImageDimension2D;
+  return info;
+}
+
+VKAPI_ATTR VkBool32 VKAPI_CALL debugCallback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                             VkDebugUtilsMessageTypeFlagsEXT types,
+                                             const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                             void* user) {
+  std::string m = (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) ? "error" : "warning";
+  m += (types & VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT)    ? " [validation]"
+       : (types & VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT) ? " [performance]"
+                                                                   : " [general]";
+  if (data && data->pMessageIdName) m += std::string(" ") + data->pMessageIdName;
+  m += ": ";
+  m += (data && data->pMessage) ? data->pMessage : "";
+  std::cerr << "moire: vulkan " << m << "\n";
+  static_cast<VkContext*>(user)->recordMessage(std::move(m));
+  // VK_FALSE: the call that triggered the message proceeds
+  // (VUID-PFN_vkDebugUtilsMessengerCallbackEXT says the application should always return VK_FALSE).
+  return VK_FALSE;
+}
+
+VkDebugUtilsMessengerCreateInfoEXT messengerInfo(VkContext* self) {
+  VkDebugUtilsMessengerCreateInfoEXT ci{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+  ci.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
+                       VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+  ci.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+                   VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                   VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+  ci.pfnUserCallback = debugCallback;
+  ci.pUserData = self;
+  return ci;
+}
+
+bool hasInstanceExtension(const std::vector<VkExtensionProperties>& exts, const char* name) {
+  for (const auto& e : exts)
+    if (std::strcmp(e.extensionName, name) == 0) return true;
+  return false;
+}
+
+// Creates a 1.3 instance; throws the no-device DeviceError when the loader finds no driver.
+VkInstance createInstance(bool validation, bool* debugUtils, VkContext* self) {
+  // vkEnumerateInstanceVersion is core 1.1; a 1.0 loader cannot create a 1.3 instance.
+  uint32_t loaderVersion = VK_API_VERSION_1_0;
+  MOIRE_VK_CHECK(vkEnumerateInstanceVersion(&loaderVersion));
+  if (loaderVersion < VK_API_VERSION_1_3)
+    throw DeviceError("the Vulkan loader is version " + versionString(loaderVersion) +
+                      "; moire needs Vulkan 1.3 (install a newer libvulkan1)");
+
+  std::vector<const char*> layers;
+  if (validation) {
+    const auto avail = enumerate<VkLayerProperties>(
+        [](uint32_t* n, VkLayerProperties* p) { return vkEnumerateInstanceLayerProperties(n, p); });
+    bool found = false;
+    for (const auto& l : avail)
+      if (std::strcmp(l.layerName, kValidationLayer) == 0) found = true;
+    if (!found)
+      throw DeviceError(std::string("validation requested but ") + kValidationLayer +
+                        " is not installed; on Debian install vulkan-validationlayers");
+    layers.push_back(kValidationLayer);
+  }
+
+  const auto exts = enumerate<VkExtensionProperties>([](uint32_t* n, VkExtensionProperties* p) {
+    return vkEnumerateInstanceExtensionProperties(nullptr, n, p);
+  });
+  std::vector<const char*> extensions;
+  *debugUtils = hasInstanceExtension(exts, VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+  if (*debugUtils) extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+  VkInstanceCreateFlags flags = 0;
+  // Portability drivers (MoltenVK) are only listed when the application opts in
+  // (VK_KHR_portability_enumeration); harmless elsewhere.
+  if (hasInstanceExtension(exts, VK_KHR_PORTABILITY_ENUMERATION_EXTENSION_NAME)) {
+    extensions.push_back(VK_KHR_PORTABILITY_ENUMERATION_EXTENSION_NAME);
+    flags |= VK_INSTANCE_CREATE_ENUMERATE_PORTABILITY_BIT_KHR;
+  }
+
+  VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+  app.pApplicationName = "moire";
+  app.pEngineName = "moire";
+  app.apiVersion = VK_API_VERSION_1_3;
+
+  // Chaining a messenger create info into vkCreateInstance also reports what happens during
+  // instance creation and destruction (VK_EXT_debug_utils, "Debug Messengers").
+  VkDebugUtilsMessengerCreateInfoEXT dbg = messengerInfo(self);
+  VkInstanceCreateInfo ci{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+  ci.pNext = (*debugUtils && self) ? &dbg : nullptr;
+  ci.flags = flags;
+  ci.pApplicationInfo = &app;
+  ci.enabledLayerCount = static_cast<uint32_t>(layers.size());
+  ci.ppEnabledLayerNames = layers.data();
+  ci.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
+  ci.ppEnabledExtensionNames = extensions.data();
+
+  VkInstance instance = VK_NULL_HANDLE;
+  const VkResult r = vkCreateInstance(&ci, nullptr, &instance);
+  // The loader answers VK_ERROR_INCOMPATIBLE_DRIVER when it finds no ICD at all.
+  if (r == VK_ERROR_INCOMPATIBLE_DRIVER || r == VK_ERROR_INITIALIZATION_FAILED)
+    throw DeviceError(std::string(kNoDeviceMessage) + " (vkCreateInstance: " + vkResultName(r) +
+                      ")");
+  MOIRE_VK_CHECK(r);
+  return instance;
+}
+
+std::vector<VkPhysicalDevice> physicalDevices(VkInstance instance) {
+  uint32_t n = 0;
+  const VkResult r = vkEnumeratePhysicalDevices(instance, &n, nullptr);
+  if (r == VK_ERROR_INITIALIZATION_FAILED || (r == VK_SUCCESS && n == 0))
+    throw DeviceError(kNoDeviceMessage);
+  MOIRE_VK_CHECK(r);
+  return enumerate<VkPhysicalDevice>(
+      [&](uint32_t* c, VkPhysicalDevice* p) { return vkEnumeratePhysicalDevices(instance, c, p); });
+}
+
+std::string deviceList(const std::vector<PhysicalInfo>& infos) {
+  std::string s;
+  for (size_t i = 0; i < infos.size(); ++i) {
+    if (i) s += ", ";
+    s += std::to_string(i) + ": " + infos[i].caps.name + " (" + infos[i].caps.deviceType + ")";
+  }
+  return s;
+}
+
+int pickDevice(const ContextOptions& o, const std::vector<PhysicalInfo>& infos) {
+  std::optional<int> idx = o.deviceIndex;
+  std::string from = "--device";
+  if (!idx) {
+    if (const char* env = std::getenv("MOIRE_DEVICE"); env && *env) {
+      char* end = nullptr;
+      const long v = std::strtol(env, &end, 10);
+      if (*end != '\0')
+        throw InputError("", "--device",
+                         std::string("MOIRE_DEVICE=") + env +
+                             " is not a device index; devices: " + deviceList(infos));
+      idx = static_cast<int>(v);
+      from = "--device (MOIRE_DEVICE)";
+    }
+  }
+  if (idx) {
+    if (*idx < 0 || *idx >= static_cast<int>(infos.size()))
+      throw InputError(
+          "", from,
+          "device " + std::to_string(*idx) + " does not exist; devices: " + deviceList(infos));
+    return *idx;
+  }
+  for (size_t i = 0; i < infos.size(); ++i)
+    if (infos[i].driverId == VK_DRIVER_ID_MESA_LLVMPIPE) return static_cast<int>(i);
+  return 0;
+}
+
+}  // namespace
+
+std::vector<DeviceCaps> enumerateDeviceCaps() {
+  bool debugUtils = false;
+  VkInstance instance = createInstance(false, &debugUtils, nullptr);
+  std::vector<DeviceCaps> out;
+  try {
+    for (VkPhysicalDevice pd : physicalDevices(instance)) out.push_back(describe(pd).caps);
+  } catch (...) {
+    vkDestroyInstance(instance, nullptr);
+    throw;
+  }
+  vkDestroyInstance(instance, nullptr);
+  return out;
+}
+
+VkContext::VkContext(const ContextOptions& options) {
+  validation_ = options.validation || envFlag("MOIRE_VALIDATION");
+  bool debugUtils = false;
+  instance_ = createInstance(validation_, &debugUtils, this);
+  try {
+    if (debugUtils) {
+      auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+          vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
+      const VkDebugUtilsMessengerCreateInfoEXT ci = messengerInfo(this);
+      if (create) MOIRE_VK_CHECK(create(instance_, &ci, nullptr, &messenger_));
+      setObjectName_ = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
+          vkGetInstanceProcAddr(instance_, "vkSetDebugUtilsObjectNameEXT"));
+    }
+
+    std::vector<PhysicalInfo> infos;
+    for (VkPhysicalDevice pd : physicalDevices(instance_)) infos.push_back(describe(pd));
+    const PhysicalInfo& chosen = infos[static_cast<size_t>(pickDevice(options, infos))];
+    physical_ = chosen.handle;
+    properties_ = chosen.properties;
+    caps_ = chosen.caps;
+    vkGetPhysicalDeviceMemoryProperties(physical_, &memory_);
+    if (properties_.apiVersion < VK_API_VERSION_1_3)
+      throw DeviceError(caps_.name + " supports Vulkan " + caps_.apiVersion +
+                        "; moire needs Vulkan 1.3");
+
+    // Features moire uses: dynamic rendering and synchronization2 (core 1.3, still optional to
+    // enable, VkPhysicalDeviceVulkan13Features), samplerAnisotropy where the device has it.
+    VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+    VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES,
+                                         &f12};
+    VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f13};
+    vkGetPhysicalDeviceFeatures2(physical_, &f2);
+    if (!f13.dynamicRendering || !f13.synchronization2)
+      throw DeviceError(caps_.name + " lacks dynamicRendering or synchronization2");
+    anisotropy_ = f2.features.samplerAnisotropy == VK_TRUE;
+    mirrorClampToEdge_ = f12.samplerMirrorClampToEdge == VK_TRUE;
+
+    // MIRROR_CLAMP_TO_EDGE needs samplerMirrorClampToEdge
+    // (VUID-VkSamplerCreateInfo-addressModeU-01079).
+    VkPhysicalDeviceVulkan12Features en12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+    en12.samplerMirrorClampToEdge = mirrorClampToEdge_ ? VK_TRUE : VK_FALSE;
+    VkPhysicalDeviceVulkan13Features en13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES,
+                                          &en12};
+    en13.dynamicRendering = VK_TRUE;
+    en13.synchronization2 = VK_TRUE;
+    VkPhysicalDeviceFeatures2 en2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &en13};
+    en2.features.samplerAnisotropy = anisotropy_ ? VK_TRUE : VK_FALSE;
+
+    // One graphics queue: graphics queues also do transfers (spec 5.1 "Queue Family Properties":
+    // graphics implies transfer support), which is all moire needs.
+    uint32_t nq = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(physical_, &nq, nullptr);
+    std::vector<VkQueueFamilyProperties> families(nq);
+    vkGetPhysicalDeviceQueueFamilyProperties(physical_, &nq, families.data());
+    bool found = false;
+    for (uint32_t i = 0; i < nq && !found; ++i)
+      if (families[i].queueFlags & VK_QUEUE_GRAPHICS_BIT) {
+        queueFamily_ = i;
+        found = true;
+      }
+    if (!found) throw DeviceError(caps_.name + " has no graphics queue");
+
+    const float priority = 1.0f;
+    VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+    qci.queueFamilyIndex = queueFamily_;
+    qci.queueCount = 1;
+    qci.pQueuePriorities = &priority;
+    VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &en2};
+    dci.queueCreateInfoCount = 1;
+    dci.pQueueCreateInfos = &qci;
+    MOIRE_VK_CHECK(vkCreateDevice(physical_, &dci, nullptr, &device_));
+    vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);
+    name(VK_OBJECT_TYPE_DEVICE, device_, "moire device");
+    name(VK_OBJECT_TYPE_QUEUE, queue_, "moire graphics queue");
+
+    VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pci.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
+    pci.queueFamilyIndex = queueFamily_;
+    MOIRE_VK_CHECK(vkCreateCommandPool(device_, &pci, nullptr, &commandPool_));
+    name(VK_OBJECT_TYPE_COMMAND_POOL, commandPool_, "moire one-shot pool");
+  } catch (...) {
+    destroy();
+    throw;
+  }
+}
+
+VkContext::~VkContext() {
+  destroy();
+}
+
+void VkContext::destroy() {
+  if (device_) {
+    vkDeviceWaitIdle(device_);  // result ignored: nothing useful to do with an error here
+    if (commandPool_) vkDestroyCommandPool(device_, commandPool_, nullptr);
+    vkDestroyDevice(device_, nullptr);
+  }
+  if (messenger_) {
+    auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+        vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
+    if (destroy) destroy(instance_, messenger_, nullptr);
+  }
+  if (instance_) vkDestroyInstance(instance_, nullptr);
+  commandPool_ = VK_NULL_HANDLE;
+  device_ = VK_NULL_HANDLE;
+  messenger_ = VK_NULL_HANDLE;
+  instance_ = VK_NULL_HANDLE;
+}
+
+std::vector<std::string> VkContext::messages() const {
+  std::lock_guard<std::mutex> lock(messagesMutex_);
+  return messages_;
+}
+
+void VkContext::recordMessage(std::string m) {
+  std::lock_guard<std::mutex> lock(messagesMutex_);
+  messages_.push_back(std::move(m));
+}
+
+uint32_t VkContext::memoryType(uint32_t typeBits, VkMemoryPropertyFlags required,
+                               VkMemoryPropertyFlags preferred) const {
+  // Spec 11.2.1 "Device Memory Properties": memory types are ordered so that the first match is
+  // the best one for the given properties.
+  for (int pass = 0; pass < 2; ++pass) {
+    const VkMemoryPropertyFlags want = pass == 0 ? (required | preferred) : required;
+    for (uint32_t i = 0; i < memory_.memoryTypeCount; ++i)
+      if ((typeBits & (1u << i)) && (memory_.memoryTypes[i].propertyFlags & want) == want) return i;
+  }
+  throw DeviceError("no Vulkan memory type with the required properties");
+}
+
+bool VkContext::memoryTypeHas(uint32_t type, VkMemoryPropertyFlags flags) const {
+  return (memory_.memoryTypes[type].propertyFlags & flags) == flags;
+}
+
+void VkContext::setName(VkObjectType type, uint64_t handle, const std::string& n) const {
+  if (!setObjectName_ || !device_ || handle == 0) return;
+  VkDebugUtilsObjectNameInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT};
+  info.objectType = type;
+  info.objectHandle = handle;
+  info.pObjectName = n.c_str();
+  MOIRE_VK_CHECK(setObjectName_(device_, &info));
+}
+
+VkCommandBuffer VkContext::beginOneShot() {
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = commandPool_;
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  MOIRE_VK_CHECK(vkAllocateCommandBuffers(device_, &ai, &cmd));
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  const VkResult r = vkBeginCommandBuffer(cmd, &bi);
+  if (r != VK_SUCCESS) {
+    vkFreeCommandBuffers(device_, commandPool_, 1, &cmd);
+    throwVkError(r, "vkBeginCommandBuffer", __FILE__, __LINE__);
+  }
+  return cmd;
+}
+
+void VkContext::endOneShotAndWait(VkCommandBuffer cmd) {
+  struct FreeCmd {
+    VkDevice d;
+    VkCommandPool p;
+    VkCommandBuffer c;
+    ~FreeCmd() { vkFreeCommandBuffers(d, p, 1, &c); }
+  } freeCmd{device_, commandPool_, cmd};
+  MOIRE_VK_CHECK(vkEndCommandBuffer(cmd));
+  VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  VkFence rawFence = VK_NULL_HANDLE;
+  MOIRE_VK_CHECK(vkCreateFence(device_, &fci, nullptr, &rawFence));
+  OwnedFence fence(device_, rawFence);
+  // vkQueueSubmit2 (synchronization2, core 1.3).
+  VkCommandBufferSubmitInfo cbi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+  cbi.commandBuffer = cmd;
+  VkSubmitInfo2 si{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+  si.commandBufferInfoCount = 1;
+  si.pCommandBufferInfos = &cbi;
+  MOIRE_VK_CHECK(vkQueueSubmit2(queue_, 1, &si, fence.get()));
+  // The fence wait also makes device writes to host-coherent memory available and visible to
+  // the host once paired with the HOST-stage barrier recorded by the caller (spec 7.9 "Host
+  // Write Ordering Guarantees" / 7.3 "Fences").
+  MOIRE_VK_CHECK(vkWaitForFences(device_, 1, &rawFence, VK_TRUE, UINT64_MAX));
+}
+
+}  // namespace moire::gpu
