@@ -1,1 +1,703 @@
 #include "gpu/gpu_renderer.hpp"
+
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <utility>
+
+#include "core/camera.hpp"
+#include "core/error.hpp"
+#include "gpu/gpu_layout.hpp"
+#include "gpu/resources.hpp"
+#include "gpu/shader_compiler.hpp"
+#include "gpu/vk_context.hpp"
+
+namespace fs = std::filesystem;
+
+namespace moire {
+
+using namespace gpu;
+
+namespace {
+
+constexpr VkFormat kColorFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+
+struct Pipelines {
+  OwnedPipeline opaque;  // OPAQUE and MASK: no blending, depth writes
+  OwnedPipeline blend;   // BLEND: src*a + dst*(1-a), depth writes off
+};
+
+// Render targets, kept across renders of the same size and sample count.
+struct Targets {
+  uint32_t width = 0, height = 0;
+  int samples = 0;
+  GpuImage color;    // single-sample float image read back (the resolve target under MSAA)
+  GpuImage colorMs;  // multisampled colour (samples > 1 only)
+  GpuImage depth;
+  Buffer readback;
+};
+
+// A primitive's place in the shared vertex and index buffers.
+struct Range {
+  uint32_t firstIndex = 0, indexCount = 0;
+  int32_t vertexOffset = 0;
+};
+
+glm::mat4 mat4FromMat3(const glm::mat3& m) {
+  glm::mat4 out(0.0f);
+  for (int c = 0; c < 3; ++c) out[c] = glm::vec4(m[c], 0.0f);
+  out[3][3] = 1.0f;
+  return out;
+}
+
+}  // namespace
+
+struct GpuRenderer::Impl {
+  // Declared first so that it is destroyed last: every other member holds objects of its device.
+  std::unique_ptr<VkContext> ctx;
+  std::string shaderDir, cacheDir;
+  OwnedSetLayout frameLayout, materialLayout;
+  OwnedPipelineLayout pipelineLayout;
+  OwnedShaderModule vert, frag;
+  std::map<int, Pipelines> pipelines;  // by sample count
+  Targets targets;
+  GpuImage white;
+  OwnedSampler whiteSampler;
+
+  explicit Impl(const GpuOptions& o);
+  OwnedShaderModule loadShader(const std::string& file, ShaderStage stage);
+  OwnedPipeline makePipeline(int samples, bool blend);
+  Pipelines& pipelinesFor(int samples);
+  void ensureTargets(uint32_t w, uint32_t h, int samples);
+  ImageF render(const Scene& scene, const RenderSettings& s);
+  std::vector<Image> mipChain(const Image& image, bool srgb);
+};
+
+GpuRenderer::Impl::Impl(const GpuOptions& o) {
+  ContextOptions co;
+  co.deviceIndex = o.deviceIndex;
+  co.validation = o.validation;
+  ctx = std::make_unique<VkContext>(co);
+  shaderDir = resolveShaderDir(o.shaderDir);
+  cacheDir = resolveCacheDir(o.cacheDir);
+  VkDevice dev = ctx->device();
+
+  // Set 0: frame UBO + per-draw SSBO (both stages); set 1: the draw's base colour texture.
+  {
+    VkDescriptorSetLayoutBinding b[2]{};
+    b[0].binding = MOIRE_BINDING_FRAME_UBO;
+    b[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    b[0].descriptorCount = 1;
+    b[0].stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    b[1].binding = MOIRE_BINDING_DRAW_SSBO;
+    b[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    b[1].descriptorCount = 1;
+    b[1].stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    ci.bindingCount = 2;
+    ci.pBindings = b;
+    VkDescriptorSetLayout raw = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(dev, &ci, nullptr, &raw));
+    frameLayout = OwnedSetLayout(dev, raw);
+    ctx->name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, raw, "set 0: frame + draws");
+  }
+  {
+    VkDescriptorSetLayoutBinding b{};
+    b.binding = MOIRE_BINDING_BASE_COLOR;
+    b.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    b.descriptorCount = 1;
+    b.stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+    VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    ci.bindingCount = 1;
+    ci.pBindings = &b;
+    VkDescriptorSetLayout raw = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(dev, &ci, nullptr, &raw));
+    materialLayout = OwnedSetLayout(dev, raw);
+    ctx->name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, raw, "set 1: base colour texture");
+  }
+  {
+    VkDescriptorSetLayout sets[2] = {frameLayout.get(), materialLayout.get()};
+    VkPushConstantRange pcr{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                            sizeof(PushConstants)};
+    VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    ci.setLayoutCount = 2;
+    ci.pSetLayouts = sets;
+    ci.pushConstantRangeCount = 1;
+    ci.pPushConstantRanges = &pcr;
+    VkPipelineLayout raw = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(vkCreatePipelineLayout(dev, &ci, nullptr, &raw));
+    pipelineLayout = OwnedPipelineLayout(dev, raw);
+    ctx->name(VK_OBJECT_TYPE_PIPELINE_LAYOUT, raw, "mesh pipeline layout");
+  }
+  vert = loadShader("mesh.vert", ShaderStage::Vertex);
+  frag = loadShader("mesh.frag", ShaderStage::Fragment);
+
+  // The 1x1 white texture sampled by materials without a base colour texture.
+  Image w;
+  w.name = "white";
+  w.width = w.height = 1;
+  w.data = {255, 255, 255, 255};
+  std::vector<Buffer> staging;
+  ctx->submitNow([&](VkCommandBuffer cmd) {
+    white = recordTextureUpload(*ctx, cmd, w, false, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                                staging, "white texture");
+  });
+  whiteSampler = createSampler(*ctx, SamplerDesc{}, "white sampler");
+}
+
+OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderStage stage) {
+  ShaderCompileOptions o;
+  o.includeDirs = {(fs::path(shaderDir) / "include").string()};
+  o.cacheDir = cacheDir;
+  const CompiledShader c = compileShaderFile((fs::path(shaderDir) / file).string(), stage, o);
+  VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+  ci.codeSize = c.spirv.size() * sizeof(uint32_t);
+  ci.pCode = c.spirv.data();
+  VkShaderModule raw = VK_NULL_HANDLE;
+  MOIRE_VK_CHECK(vkCreateShaderModule(ctx->device(), &ci, nullptr, &raw));
+  ctx->name(VK_OBJECT_TYPE_SHADER_MODULE, raw, file);
+  return OwnedShaderModule(ctx->device(), raw);
+}
+
+OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, bool blend) {
+  VkPipelineShaderStageCreateInfo stages[2]{};
+  stages[0].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+  stages[0].module = vert.get();
+  stages[0].pName = "main";
+  stages[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+  stages[1].module = frag.get();
+  stages[1].pName = "main";
+
+  const VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
+  const VkVertexInputAttributeDescription attrs[5] = {
+      {MOIRE_LOC_POSITION, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+      {MOIRE_LOC_NORMAL, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
+      {MOIRE_LOC_UV0, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv0)},
+      {MOIRE_LOC_UV1, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv1)},
+      {MOIRE_LOC_COLOR, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(Vertex, color)},
+  };
+  VkPipelineVertexInputStateCreateInfo vi{
+      VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  vi.vertexBindingDescriptionCount = 1;
+  vi.pVertexBindingDescriptions = &binding;
+  vi.vertexAttributeDescriptionCount = 5;
+  vi.pVertexAttributeDescriptions = attrs;
+
+  VkPipelineInputAssemblyStateCreateInfo ia{
+      VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+  ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+
+  // Viewport and scissor are dynamic so one pipeline serves every image size.
+  VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+  vp.viewportCount = 1;
+  vp.scissorCount = 1;
+
+  // Clipping against 0 <= z <= w stays on (depthClampEnable false, spec 27.4 "Primitive
+  // Clipping"). cullMode / frontFace are dynamic (VK_DYNAMIC_STATE_CULL_MODE / FRONT_FACE, core
+  // 1.3) and set per draw; the values here are ignored.
+  VkPipelineRasterizationStateCreateInfo rs{
+      VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+  rs.polygonMode = VK_POLYGON_MODE_FILL;
+  rs.cullMode = VK_CULL_MODE_BACK_BIT;
+  rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  rs.lineWidth = 1.0f;
+
+  // MSAA: coverage and depth per sample, shading once per pixel (sampleShadingEnable false),
+  // spec 28.4 "Multisampling" / 28.5 "Sample Shading".
+  VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+  ms.rasterizationSamples = static_cast<VkSampleCountFlagBits>(samples);
+  ms.sampleShadingEnable = VK_FALSE;
+
+  VkPipelineDepthStencilStateCreateInfo ds{
+      VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+  ds.depthTestEnable = VK_TRUE;
+  ds.depthWriteEnable = blend ? VK_FALSE : VK_TRUE;
+  ds.depthCompareOp = VK_COMPARE_OP_LESS;
+
+  // BLEND: colour = src.rgb * src.a + dst.rgb * (1 - src.a); alpha = src.a + dst.a * (1 - src.a)
+  // (spec 29.1.1 "Blend Factors").
+  VkPipelineColorBlendAttachmentState att{};
+  att.blendEnable = blend ? VK_TRUE : VK_FALSE;
+  att.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+  att.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+  att.colorBlendOp = VK_BLEND_OP_ADD;
+  att.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+  att.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+  att.alphaBlendOp = VK_BLEND_OP_ADD;
+  att.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                       VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+  VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+  cb.attachmentCount = 1;
+  cb.pAttachments = &att;
+
+  const VkDynamicState dyn[4] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
+                                 VK_DYNAMIC_STATE_CULL_MODE, VK_DYNAMIC_STATE_FRONT_FACE};
+  VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+  dy.dynamicStateCount = 4;
+  dy.pDynamicStates = dyn;
+
+  // Dynamic rendering: the attachment formats replace a render pass (VkPipelineRenderingCreateInfo,
+  // VUID-VkGraphicsPipelineCreateInfo-renderPass-06574 family).
+  VkPipelineRenderingCreateInfo ri{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+  ri.colorAttachmentCount = 1;
+  ri.pColorAttachmentFormats = &kColorFormat;
+  ri.depthAttachmentFormat = kDepthFormat;
+
+  VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &ri};
+  ci.stageCount = 2;
+  ci.pStages = stages;
+  ci.pVertexInputState = &vi;
+  ci.pInputAssemblyState = &ia;
+  ci.pViewportState = &vp;
+  ci.pRasterizationState = &rs;
+  ci.pMultisampleState = &ms;
+  ci.pDepthStencilState = &ds;
+  ci.pColorBlendState = &cb;
+  ci.pDynamicState = &dy;
+  ci.layout = pipelineLayout.get();
+  VkPipeline raw = VK_NULL_HANDLE;
+  MOIRE_VK_CHECK(vkCreateGraphicsPipelines(ctx->device(), VK_NULL_HANDLE, 1, &ci, nullptr, &raw));
+  ctx->name(VK_OBJECT_TYPE_PIPELINE, raw,
+            std::string(blend ? "mesh blend" : "mesh opaque") + " x" + std::to_string(samples));
+  return OwnedPipeline(ctx->device(), raw);
+}
+
+Pipelines& GpuRenderer::Impl::pipelinesFor(int samples) {
+  auto it = pipelines.find(samples);
+  if (it != pipelines.end()) return it->second;
+  Pipelines p;
+  p.opaque = makePipeline(samples, false);
+  p.blend = makePipeline(samples, true);
+  return pipelines.emplace(samples, std::move(p)).first->second;
+}
+
+void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples) {
+  if (targets.width == w && targets.height == h && targets.samples == samples) return;
+  {
+    // Move the old targets out and let them die here, each handle before its memory (a
+    // member-wise move assignment would free the memory first).
+    Targets old = std::move(targets);
+  }
+  targets = Targets{};
+  const auto count = static_cast<VkSampleCountFlagBits>(samples);
+  // Format support: colour attachment with blending and transfer source for the float target,
+  // depth attachment for D32 (both are required formats, spec 34.3 "Required Format Support"),
+  // and the sample count for these exact images (vkGetPhysicalDeviceImageFormatProperties).
+  auto checkSamples = [&](VkFormat f, VkImageUsageFlags usage, const char* what) {
+    VkImageFormatProperties ip{};
+    const VkResult r = vkGetPhysicalDeviceImageFormatProperties(
+        ctx->physicalDevice(), f, VK_IMAGE_TYPE_2D, VK_IMAGE_TILING_OPTIMAL, usage, 0, &ip);
+    if (r == VK_ERROR_FORMAT_NOT_SUPPORTED || !(ip.sampleCounts & count) ||
+        ip.maxExtent.width < w || ip.maxExtent.height < h)
+      throw DeviceError(std::string("the device cannot render ") + std::to_string(w) + "x" +
+                        std::to_string(h) + " " + what + " images with " + std::to_string(samples) +
+                        " samples");
+    MOIRE_VK_CHECK(r);
+  };
+  const VkImageUsageFlags colorUsage =
+      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  checkSamples(kColorFormat, colorUsage, "R32G32B32A32_SFLOAT");
+  checkSamples(kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, "D32_SFLOAT");
+  if (samples > 1)
+    checkSamples(kColorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, "R32G32B32A32_SFLOAT");
+
+  ImageDesc c;
+  c.width = w;
+  c.height = h;
+  c.format = kColorFormat;
+  c.usage = colorUsage;
+  targets.color = createImage(*ctx, c, "colour target");
+  if (samples > 1) {
+    c.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+    c.samples = count;
+    targets.colorMs = createImage(*ctx, c, "colour target (multisampled)");
+  }
+  ImageDesc d;
+  d.width = w;
+  d.height = h;
+  d.format = kDepthFormat;
+  d.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+  d.samples = count;
+  d.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
+  targets.depth = createImage(*ctx, d, "depth target");
+  targets.readback = createBuffer(*ctx, VkDeviceSize{w} * h * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                  true, "readback");
+  targets.width = w;
+  targets.height = h;
+  targets.samples = samples;
+}
+
+ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
+  validateAgainstDevice(s, ctx->caps(), "");
+  if (s.width <= 0 || s.height <= 0)
+    throw InputError("", "image",
+                     std::to_string(s.width) + "x" + std::to_string(s.height) + " is not a size");
+  const auto W = static_cast<uint32_t>(s.width), H = static_cast<uint32_t>(s.height);
+  VkDevice dev = ctx->device();
+
+  // docs/RENDERING.md "Transform": the view, the flattened items and the contract's draw order.
+  const ViewSetup view = resolveView(scene, s);
+  const std::vector<DrawItem> items = flatten(scene);
+  const std::vector<int> order = drawOrder(scene, items, view.view);
+
+  // Geometry: every drawn primitive once in one vertex and one index buffer.
+  std::vector<Vertex> vertices;
+  std::vector<uint32_t> indices;
+  std::map<std::pair<int, int>, Range> ranges;
+  for (int i : order) {
+    const DrawItem& it = items[static_cast<size_t>(i)];
+    const auto key = std::make_pair(it.mesh, it.primitive);
+    if (ranges.count(key)) continue;
+    const Primitive& p =
+        scene.meshes[static_cast<size_t>(it.mesh)].primitives[static_cast<size_t>(it.primitive)];
+    // Out-of-range indices would read outside the vertex buffer (undefined without
+    // robustBufferAccess), so they are an input error here.
+    for (uint32_t x : p.indices)
+      if (x >= p.vertices.size())
+        throw InputError(scene.sourcePath,
+                         "meshes[" + std::to_string(it.mesh) + "].primitives[" +
+                             std::to_string(it.primitive) + "]",
+                         "index " + std::to_string(x) + " out of range of " +
+                             std::to_string(p.vertices.size()) + " vertices");
+    Range r;
+    r.firstIndex = static_cast<uint32_t>(indices.size());
+    r.indexCount = static_cast<uint32_t>(p.indices.size() / 3 * 3);
+    r.vertexOffset = static_cast<int32_t>(vertices.size());
+    vertices.insert(vertices.end(), p.vertices.begin(), p.vertices.end());
+    indices.insert(indices.end(), p.indices.begin(), p.indices.begin() + r.indexCount);
+    ranges[key] = r;
+  }
+
+  // Textures: slot 0 is the white texture; one VkImage per (image, srgb) pair, one sampler and
+  // one descriptor set per scene texture.
+  std::map<int, size_t> textureSlot;            // scene texture -> slot
+  std::vector<std::pair<int, bool>> slotImage;  // slot - 1 -> (image, srgb)
+  std::vector<int> slotTexture;                 // slot - 1 -> scene texture
+  std::vector<size_t> drawSlot;
+  for (int i : order) {
+    const DrawItem& it = items[static_cast<size_t>(i)];
+    const Primitive& p =
+        scene.meshes[static_cast<size_t>(it.mesh)].primitives[static_cast<size_t>(it.primitive)];
+    const Material& m = materialOf(scene, p);
+    size_t slot = 0;
+    if (m.baseColorTexture.valid()) {
+      const int t = m.baseColorTexture.texture;
+      if (t >= static_cast<int>(scene.textures.size()) ||
+          scene.textures[static_cast<size_t>(t)].image < 0 ||
+          scene.textures[static_cast<size_t>(t)].image >= static_cast<int>(scene.images.size()))
+        throw InputError(scene.sourcePath, "materials[" + std::to_string(p.material) + "]",
+                         "base colour texture " + std::to_string(t) + " does not exist");
+      auto [pos, added] = textureSlot.emplace(t, slotTexture.size() + 1);
+      if (added) {
+        slotTexture.push_back(t);
+        const Texture& tex = scene.textures[static_cast<size_t>(t)];
+        slotImage.emplace_back(tex.image, tex.srgb);
+      }
+      slot = pos->second;
+    }
+    drawSlot.push_back(slot);
+  }
+
+  std::vector<Buffer> staging;
+  std::map<std::pair<int, bool>, GpuImage> images;
+  std::vector<OwnedSampler> samplers;
+  for (int t : slotTexture)
+    samplers.push_back(createSampler(*ctx, scene.textures[static_cast<size_t>(t)].sampler,
+                                     "texture " + std::to_string(t) + " sampler"));
+
+  // Per-draw and per-frame data.
+  std::vector<DrawData> draws;
+  for (size_t k = 0; k < order.size(); ++k) {
+    const DrawItem& it = items[static_cast<size_t>(order[k])];
+    const Primitive& p =
+        scene.meshes[static_cast<size_t>(it.mesh)].primitives[static_cast<size_t>(it.primitive)];
+    const Material& m = materialOf(scene, p);
+    DrawData d{};
+    d.world = it.world;
+    d.normalMatrix = mat4FromMat3(it.normalMatrix);
+    d.uvTransform = mat4FromMat3(m.baseColorTexture.transform.matrix());
+    d.baseColorFactor = m.baseColorFactor;
+    d.texCoord = m.baseColorTexture.texCoord == 1 ? 1u : 0u;
+    d.alphaMode = static_cast<uint32_t>(m.alphaMode);
+    d.alphaCutoff = m.alphaCutoff;
+    d.flags = (m.unlit ? MOIRE_FLAG_UNLIT : 0u) | (m.doubleSided ? MOIRE_FLAG_DOUBLE_SIDED : 0u);
+    draws.push_back(d);
+  }
+  FrameData frame{};
+  frame.viewProj = view.proj * view.view;
+  frame.lightDirection = glm::vec4(s.light.direction, s.light.enabled ? 1.0f : 0.0f);
+  frame.lightColor = glm::vec4(s.light.color, s.light.intensity);
+  frame.lightAmbient = glm::vec4(s.light.ambient, 0.0f, 0.0f, 0.0f);
+
+  // Host-visible, coherent buffers: host writes before vkQueueSubmit2 are visible to the device
+  // without a barrier (spec 7.9 "Host Write Ordering Guarantees").
+  Buffer vbo = createBuffer(*ctx, vertices.size() * sizeof(Vertex),
+                            VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true, "vertices");
+  Buffer ibo = createBuffer(*ctx, indices.size() * sizeof(uint32_t),
+                            VK_BUFFER_USAGE_INDEX_BUFFER_BIT, true, "indices");
+  Buffer ssbo = createBuffer(*ctx, draws.size() * sizeof(DrawData),
+                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, "draw data");
+  Buffer ubo =
+      createBuffer(*ctx, sizeof(FrameData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, "frame data");
+  if (!vertices.empty()) std::memcpy(vbo.mapped, vertices.data(), vertices.size() * sizeof(Vertex));
+  if (!indices.empty()) std::memcpy(ibo.mapped, indices.data(), indices.size() * sizeof(uint32_t));
+  if (!draws.empty()) std::memcpy(ssbo.mapped, draws.data(), draws.size() * sizeof(DrawData));
+  std::memcpy(ubo.mapped, &frame, sizeof frame);
+
+  ensureTargets(W, H, s.aa.samples);
+  Pipelines& pipes = pipelinesFor(s.aa.samples);
+
+  // Descriptors, in a pool that lives for this render only.
+  const auto nTex = static_cast<uint32_t>(slotTexture.size() + 1);
+  const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
+                                         {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1},
+                                         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, nTex}};
+  VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  pci.maxSets = 1 + nTex;
+  pci.poolSizeCount = 3;
+  pci.pPoolSizes = sizes;
+  VkDescriptorPool rawPool = VK_NULL_HANDLE;
+  MOIRE_VK_CHECK(vkCreateDescriptorPool(dev, &pci, nullptr, &rawPool));
+  OwnedDescriptorPool pool(dev, rawPool);
+  ctx->name(VK_OBJECT_TYPE_DESCRIPTOR_POOL, rawPool, "frame descriptor pool");
+
+  std::vector<VkDescriptorSetLayout> layouts(1 + nTex, materialLayout.get());
+  layouts[0] = frameLayout.get();
+  std::vector<VkDescriptorSet> sets(layouts.size());
+  VkDescriptorSetAllocateInfo dai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  dai.descriptorPool = rawPool;
+  dai.descriptorSetCount = static_cast<uint32_t>(layouts.size());
+  dai.pSetLayouts = layouts.data();
+  MOIRE_VK_CHECK(vkAllocateDescriptorSets(dev, &dai, sets.data()));
+
+  std::vector<Buffer>* stagingPtr = &staging;
+  ctx->submitNow([&](VkCommandBuffer cmd) {
+    // 1. Texture uploads and their mip chains, ending in SHADER_READ_ONLY_OPTIMAL.
+    for (const auto& key : slotImage)
+      if (!images.count(key))
+        images.emplace(
+            key, recordTextureUpload(
+                     *ctx, cmd, scene.images[static_cast<size_t>(key.first)], key.second,
+                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, *stagingPtr,
+                     "image " + std::to_string(key.first) + (key.second ? " (srgb)" : " (unorm)")));
+
+    // Descriptor writes may happen while recording: the sets are not bound yet and are consumed
+    // only at submission (spec 14.2.4 "Descriptor Set Updates" allow updates until bound).
+    VkDescriptorBufferInfo uboInfo{ubo.buffer.get(), 0, VK_WHOLE_SIZE};
+    VkDescriptorBufferInfo ssboInfo{ssbo.buffer.get(), 0, VK_WHOLE_SIZE};
+    std::vector<VkDescriptorImageInfo> imageInfos(nTex);
+    imageInfos[0] = {whiteSampler.get(), white.view.get(),
+                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    for (size_t k = 0; k < slotTexture.size(); ++k)
+      imageInfos[k + 1] = {samplers[k].get(), images.at(slotImage[k]).view.get(),
+                           VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    std::vector<VkWriteDescriptorSet> writes;
+    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstSet = sets[0];
+    w.descriptorCount = 1;
+    w.dstBinding = MOIRE_BINDING_FRAME_UBO;
+    w.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    w.pBufferInfo = &uboInfo;
+    writes.push_back(w);
+    w.dstBinding = MOIRE_BINDING_DRAW_SSBO;
+    w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    w.pBufferInfo = &ssboInfo;
+    writes.push_back(w);
+    for (uint32_t k = 0; k < nTex; ++k) {
+      VkWriteDescriptorSet t{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+      t.dstSet = sets[1 + k];
+      t.dstBinding = MOIRE_BINDING_BASE_COLOR;
+      t.descriptorCount = 1;
+      t.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+      t.pImageInfo = &imageInfos[k];
+      writes.push_back(t);
+    }
+    vkUpdateDescriptorSets(dev, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
+
+    // 2. Attachments to their attachment layouts. The previous render's readback (COPY) and
+    //    attachment use are the only earlier accesses; UNDEFINED discards the old contents,
+    //    which the clear overwrites anyway.
+    const bool msaa = s.aa.samples > 1;
+    barrier(cmd, {targets.color.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                  VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                  VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL});
+    if (msaa)
+      barrier(cmd, {targets.colorMs.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                    VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
+                    VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                    VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL});
+    const VkPipelineStageFlags2 fragTests =
+        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+    barrier(cmd, {targets.depth.image.get(), VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, fragTests,
+                  VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, fragTests,
+                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                  VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL});
+
+    // 3. Dynamic rendering (spec 8.10 "Render Pass... vkCmdBeginRendering"). Under MSAA the
+    //    multisampled colour is resolved with AVERAGE into the float image at the end of
+    //    rendering (VkRenderingAttachmentInfo::resolveMode).
+    VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    color.imageView = msaa ? targets.colorMs.view.get() : targets.color.view.get();
+    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    if (msaa) {
+      color.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+      color.resolveImageView = targets.color.view.get();
+      color.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    }
+    color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    color.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+    color.clearValue.color = {{s.background.r, s.background.g, s.background.b, s.background.a}};
+    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth.imageView = targets.depth.view.get();
+    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    depth.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ri.renderArea = {{0, 0}, {W, H}};
+    ri.layerCount = 1;
+    ri.colorAttachmentCount = 1;
+    ri.pColorAttachments = &color;
+    ri.pDepthAttachment = &depth;
+    vkCmdBeginRendering(cmd, &ri);
+
+    // Plain viewport (0, 0, w, h, 0, 1): the projection already flips y (docs "Transform").
+    const VkViewport viewport{0.0f, 0.0f, static_cast<float>(W), static_cast<float>(H), 0.0f, 1.0f};
+    const VkRect2D scissor{{0, 0}, {W, H}};
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    if (!order.empty()) {
+      const VkDeviceSize zero = 0;
+      VkBuffer vb = vbo.buffer.get();
+      vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
+      vkCmdBindIndexBuffer(cmd, ibo.buffer.get(), 0, VK_INDEX_TYPE_UINT32);
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout.get(),
+                              MOIRE_SET_FRAME, 1, &sets[0], 0, nullptr);
+    }
+    VkPipeline bound = VK_NULL_HANDLE;
+    for (size_t k = 0; k < order.size(); ++k) {
+      const DrawItem& it = items[static_cast<size_t>(order[k])];
+      const Range& r = ranges.at({it.mesh, it.primitive});
+      if (r.indexCount == 0) continue;
+      const bool blend = draws[k].alphaMode == MOIRE_ALPHA_BLEND;
+      VkPipeline want = blend ? pipes.blend.get() : pipes.opaque.get();
+      if (want != bound) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, want);
+        bound = want;
+      }
+      // glTF front faces are counter-clockwise; a mirrored world matrix flips the winding
+      // (glTF 2.0 3.7.4), and the y-flipped projection keeps Vulkan's sign (spec 28.7.1).
+      vkCmdSetCullMode(cmd, (draws[k].flags & MOIRE_FLAG_DOUBLE_SIDED) ? VK_CULL_MODE_NONE
+                                                                       : VK_CULL_MODE_BACK_BIT);
+      vkCmdSetFrontFace(cmd,
+                        it.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout.get(),
+                              MOIRE_SET_MATERIAL, 1, &sets[1 + drawSlot[k]], 0, nullptr);
+      const PushConstants pc{static_cast<uint32_t>(k)};
+      vkCmdPushConstants(cmd, pipelineLayout.get(),
+                         VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof pc,
+                         &pc);
+      vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
+    }
+    vkCmdEndRendering(cmd);
+
+    // 4. Readback: colour (or the resolve, written in COLOR_ATTACHMENT_OUTPUT) -> buffer -> host.
+    barrier(cmd, {targets.color.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.imageExtent = {W, H, 1};
+    vkCmdCopyImageToBuffer(cmd, targets.color.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                           targets.readback.buffer.get(), 1, &copy);
+    transferToHostBarrier(cmd, targets.readback.buffer.get());
+  });
+
+  // Vulkan's image row 0 is framebuffer y = 0, the top row: the copy is already in ImageF order.
+  ImageF out(s.width, s.height);
+  std::memcpy(out.pixels.data(), targets.readback.mapped, out.pixels.size() * sizeof(float));
+  return out;
+}
+
+std::vector<Image> GpuRenderer::Impl::mipChain(const Image& image, bool srgb) {
+  std::vector<Buffer> staging;
+  GpuImage tex;
+  std::vector<Image> levels;
+  Buffer readback;
+  ctx->submitNow([&](VkCommandBuffer cmd) {
+    tex = recordTextureUpload(*ctx, cmd, image, srgb, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging,
+                              "mip chain test image");
+    std::vector<VkBufferImageCopy> copies;
+    VkDeviceSize offset = 0;
+    for (uint32_t i = 0; i < tex.levels; ++i) {
+      Image l;
+      l.name = image.name + " level " + std::to_string(i);
+      l.width = static_cast<int>(std::max(1u, tex.width >> i));
+      l.height = static_cast<int>(std::max(1u, tex.height >> i));
+      l.format = srgb ? PixelFormat::RGBA8_SRGB : PixelFormat::RGBA8_UNORM;
+      VkBufferImageCopy c{};
+      c.bufferOffset = offset;
+      c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, i, 0, 1};
+      c.imageExtent = {static_cast<uint32_t>(l.width), static_cast<uint32_t>(l.height), 1};
+      copies.push_back(c);
+      offset += VkDeviceSize{4} * static_cast<uint32_t>(l.width) * static_cast<uint32_t>(l.height);
+      levels.push_back(std::move(l));
+    }
+    readback = createBuffer(*ctx, offset, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "mip readback");
+    vkCmdCopyImageToBuffer(cmd, tex.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                           readback.buffer.get(), static_cast<uint32_t>(copies.size()),
+                           copies.data());
+    transferToHostBarrier(cmd, readback.buffer.get());
+  });
+  size_t offset = 0;
+  for (Image& l : levels) {
+    const size_t n = static_cast<size_t>(l.width) * static_cast<size_t>(l.height) * 4;
+    l.data.resize(n);
+    std::memcpy(l.data.data(), static_cast<const uint8_t*>(readback.mapped) + offset, n);
+    offset += n;
+  }
+  return levels;
+}
+
+GpuRenderer::GpuRenderer(const GpuOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+GpuRenderer::~GpuRenderer() = default;
+
+const DeviceCaps& GpuRenderer::caps() const {
+  return impl_->ctx->caps();
+}
+
+ImageF GpuRenderer::render(const Scene& scene, const RenderSettings& settings) {
+  return impl_->render(scene, settings);
+}
+
+std::vector<std::string> GpuRenderer::validationMessages() const {
+  return impl_->ctx->messages();
+}
+bool GpuRenderer::validationEnabled() const {
+  return impl_->ctx->validationEnabled();
+}
+const std::string& GpuRenderer::shaderDir() const {
+  return impl_->shaderDir;
+}
+const std::string& GpuRenderer::cacheDir() const {
+  return impl_->cacheDir;
+}
+
+std::vector<Image> GpuRenderer::textureMipChain(const Image& image, bool srgb) {
+  return impl_->mipChain(image, srgb);
+}
+
+std::vector<DeviceCaps> enumerateDevices() {
+  return enumerateDeviceCaps();
+}
+
+}  // namespace moire

@@ -33,6 +33,16 @@ class GpuRenderer : public Renderer {
 
   // Validation-layer errors and warnings seen so far (empty when validation is off).
   std::vector<std::string> validationMessages() const;
+  // Whether VK_LAYER_KHRONOS_validation is enabled (GpuOptions::validation or MOIRE_VALIDATION=1).
+  bool validationEnabled() const;
+  // The shaders folder and the SPIR-V cache folder in use ("" when there is no cache).
+  const std::string& shaderDir() const;
+  const std::string& cacheDir() const;
+
+  // Test hook: uploads `image` as a texture exactly as render() does (R8G8B8A8_SRGB when srgb,
+  // else R8G8B8A8_UNORM; mip chain by vkCmdBlitImage) and reads every level back, level 0 first.
+  // Each returned Image holds the raw RGBA8 texels of one level (format RGBA8_SRGB / RGBA8_UNORM).
+  std::vector<Image> textureMipChain(const Image& image, bool srgb);
 
  private:
   struct Impl;

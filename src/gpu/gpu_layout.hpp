@@ -1,0 +1,45 @@
+#pragma once
+// The C++ view of shaders/include/shared.h, with the layout checks that keep it identical to what
+// GLSL sees: FrameData is std140 (uniform block), DrawData std430 (storage block), both made only
+// of 16-byte members (or four 4-byte scalars at the end), so std140/std430 and C++ agree.
+#include <cstddef>
+
+#include "core/scene.hpp"
+#include "shared.h"
+
+namespace moire::gpu {
+
+using shared::DrawData;
+using shared::FrameData;
+using shared::PushConstants;
+
+static_assert(sizeof(FrameData) == 64 + 3 * 16);
+static_assert(offsetof(FrameData, lightDirection) == 64);
+static_assert(offsetof(FrameData, lightAmbient) == 96);
+static_assert(sizeof(DrawData) == 3 * 64 + 16 + 16);
+static_assert(offsetof(DrawData, normalMatrix) == 64);
+static_assert(offsetof(DrawData, uvTransform) == 128);
+static_assert(offsetof(DrawData, baseColorFactor) == 192);
+static_assert(offsetof(DrawData, texCoord) == 208);
+static_assert(offsetof(DrawData, flags) == 220);
+// std430 array stride of DrawData is its size rounded to 16 (its base alignment).
+static_assert(sizeof(DrawData) % 16 == 0);
+static_assert(sizeof(PushConstants) == 4);
+// Push constants must fit the guaranteed minimum (maxPushConstantsSize >= 128, spec table
+// "Required Limits").
+static_assert(sizeof(PushConstants) <= 128);
+
+// moire::Vertex as the vertex input reads it (docs: position@0, normal@12, uv0@24, uv1@32,
+// color@40, stride 56).
+static_assert(offsetof(Vertex, position) == 0);
+static_assert(offsetof(Vertex, normal) == 12);
+static_assert(offsetof(Vertex, uv0) == 24);
+static_assert(offsetof(Vertex, uv1) == 32);
+static_assert(offsetof(Vertex, color) == 40);
+static_assert(sizeof(Vertex) == 56);
+
+static_assert(static_cast<unsigned>(AlphaMode::Opaque) == MOIRE_ALPHA_OPAQUE);
+static_assert(static_cast<unsigned>(AlphaMode::Mask) == MOIRE_ALPHA_MASK);
+static_assert(static_cast<unsigned>(AlphaMode::Blend) == MOIRE_ALPHA_BLEND);
+
+}  // namespace moire::gpu
