@@ -1,0 +1,12 @@
+# GPU path tests: device/caps, rendering of hand-built scenes on lavapipe, shader compiler and
+# SPIR-V cache, GPU mip generation, MSAA. Every test that makes a device fails on any validation
+# message (MOIRE_VALIDATION=1 comes from moire_add_gtest; the fixtures also force it on).
+moire_add_gtest(moire_gpu_tests
+  gpu_device_test.cpp
+  gpu_render_test.cpp
+  gpu_texture_test.cpp
+  gpu_shader_test.cpp
+  gpu_msaa_test.cpp)
+target_link_libraries(moire_gpu_tests PRIVATE moire_gpu)
+# The renderer finds <build>/shaders beside the test binary: keep that copy current.
+add_dependencies(moire_gpu_tests moire_shaders)

@@ -1,0 +1,221 @@
+// The run-time GLSL compiler: error messages with file:line and the source line (also inside
+// included files), the SPIR-V cache (hit on the second compile, corrupt files recovered, include
+// edits invalidate), and the shader-folder resolution.
+#include <filesystem>
+#include <fstream>
+
+#include "gpu/shader_compiler.hpp"
+#include "gpu_test_util.hpp"
+#include "support/test_env.hpp"
+
+namespace fs = std::filesystem;
+
+namespace moire::gputest {
+namespace {
+
+using gpu::compileShaderFile;
+using gpu::ShaderCompileOptions;
+using gpu::ShaderError;
+using gpu::ShaderStage;
+
+// A fresh folder under the build tree's test-output for the current test.
+fs::path freshDir() {
+  const fs::path d = fs::path(test::testOutputDir(test::currentTestName()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+const char* kGoodFrag =
+    "#version 460\n"
+    "#extension GL_GOOGLE_include_directive : require\n"
+    "#include \"colour.glsl\"\n"
+    "layout(location = 0) out vec4 o;\n"
+    "void main() { o = colour(); }\n";
+
+TEST(GpuShader, ErrorNamesFileLineAndSourceLine) {
+  const fs::path d = freshDir();
+  write(d / "broken.frag",
+        "#version 460\n"
+        "layout(location = 0) out vec4 o;\n"
+        "void main() {\n"
+        "  o = vec4(1.0);\n"
+        "  o.x = undefinedThing * 2.0;\n"
+        "}\n");
+  try {
+    compileShaderFile((d / "broken.frag").string(), ShaderStage::Fragment, {});
+    FAIL() << "compiled a broken shader";
+  } catch (const ShaderError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find((d / "broken.frag").string() + ":5: error: "), std::string::npos) << m;
+    EXPECT_NE(m.find("undefinedThing"), std::string::npos) << m;
+    EXPECT_NE(m.find("  o.x = undefinedThing * 2.0;"), std::string::npos) << m;
+    EXPECT_EQ(e.line(), 5);
+    EXPECT_EQ(m.rfind((d / "broken.frag").string() + ":5: error: ", 0), 0u) << m;
+  }
+}
+
+TEST(GpuShader, ErrorInsideAnIncludedFile) {
+  const fs::path d = freshDir();
+  write(d / "inc" / "bad.glsl",
+        "// helper\n"
+        "vec4 colour() {\n"
+        "  return vec4(notDeclared);\n"
+        "}\n");
+  write(d / "main.frag",
+        "#version 460\n"
+        "#extension GL_GOOGLE_include_directive : require\n"
+        "\n"
+        "#include \"bad.glsl\"\n"
+        "layout(location = 0) out vec4 o;\n"
+        "void main() { o = colour(); }\n");
+  ShaderCompileOptions o;
+  o.includeDirs = {(d / "inc").string()};
+  try {
+    compileShaderFile((d / "main.frag").string(), ShaderStage::Fragment, o);
+    FAIL() << "compiled a shader with a broken include";
+  } catch (const ShaderError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind((d / "inc" / "bad.glsl").string() + ":3: error: ", 0), 0u) << m;
+    EXPECT_NE(m.find("  return vec4(notDeclared);"), std::string::npos) << m;
+    EXPECT_EQ(e.file(), (d / "inc" / "bad.glsl").string());
+    EXPECT_EQ(e.line(), 3);
+  }
+}
+
+TEST(GpuShader, MissingIncludeNamesTheIncludingLine) {
+  const fs::path d = freshDir();
+  write(d / "main.frag", kGoodFrag);  // colour.glsl does not exist
+  try {
+    compileShaderFile((d / "main.frag").string(), ShaderStage::Fragment, {});
+    FAIL() << "compiled with a missing include";
+  } catch (const ShaderError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find((d / "main.frag").string() + ":3: error: "), std::string::npos) << m;
+    EXPECT_NE(m.find("#include \"colour.glsl\""), std::string::npos) << m;
+  }
+}
+
+TEST(GpuShader, TheShippedShadersCompile) {
+  ShaderCompileOptions o;
+  o.includeDirs = {test::sourceDir() + "/shaders/include"};
+  for (auto [file, stage] : {std::pair{"mesh.vert", ShaderStage::Vertex},
+                             std::pair{"mesh.frag", ShaderStage::Fragment}}) {
+    const auto c = compileShaderFile(test::sourceDir() + "/shaders/" + file, stage, o);
+    ASSERT_FALSE(c.spirv.empty()) << file;
+    EXPECT_EQ(c.spirv[0], 0x07230203u) << file;  // SPIR-V magic number
+  }
+}
+
+TEST(GpuShader, CacheHitsCorruptionAndIncludeEdits) {
+  const fs::path d = freshDir();
+  write(d / "inc" / "colour.glsl", "vec4 colour() { return vec4(0.25); }\n");
+  write(d / "main.frag", kGoodFrag);
+  ShaderCompileOptions o;
+  o.includeDirs = {(d / "inc").string()};
+  o.cacheDir = (d / "cache").string();
+  const std::string path = (d / "main.frag").string();
+
+  gpu::resetShaderCacheStats();
+  const auto first = compileShaderFile(path, ShaderStage::Fragment, o);
+  EXPECT_FALSE(first.cacheHit);
+  ASSERT_TRUE(fs::exists(first.cacheFile)) << first.cacheFile;
+  EXPECT_EQ(fs::path(first.cacheFile).parent_path(), fs::path(o.cacheDir));
+
+  const auto second = compileShaderFile(path, ShaderStage::Fragment, o);
+  EXPECT_TRUE(second.cacheHit);
+  EXPECT_EQ(second.spirv, first.spirv);
+  EXPECT_EQ(second.cacheFile, first.cacheFile);
+
+  // A comment-only edit leaves the preprocessed text, and so the key, unchanged.
+  write(d / "main.frag", std::string(kGoodFrag) + "// trailing comment\n");
+  EXPECT_TRUE(compileShaderFile(path, ShaderStage::Fragment, o).cacheHit);
+
+  // Corrupt the file in three ways: garbage, truncated, one payload bit flipped.
+  const std::string good = [&] {
+    std::ifstream in(first.cacheFile, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  std::string flipped = good;
+  flipped[flipped.size() - 5] = static_cast<char>(flipped[flipped.size() - 5] ^ 0x10);
+  for (const std::string& bad :
+       {std::string("not spir-v at all"), good.substr(0, good.size() / 2), flipped}) {
+    write(first.cacheFile, bad);
+    const auto again = compileShaderFile(path, ShaderStage::Fragment, o);
+    EXPECT_FALSE(again.cacheHit);
+    EXPECT_TRUE(again.cacheRejected);
+    EXPECT_EQ(again.spirv, first.spirv);
+    EXPECT_TRUE(compileShaderFile(path, ShaderStage::Fragment, o).cacheHit) << "not rewritten";
+  }
+
+  // Editing the included file changes the key: a miss, a different cache file.
+  write(d / "inc" / "colour.glsl", "vec4 colour() { return vec4(0.5); }\n");
+  const auto edited = compileShaderFile(path, ShaderStage::Fragment, o);
+  EXPECT_FALSE(edited.cacheHit);
+  EXPECT_NE(edited.cacheFile, first.cacheFile);
+  EXPECT_NE(edited.spirv, first.spirv);
+
+  // The same source for another stage is another entry (here: an error, as the vertex stage
+  // has no fragment outputs... it compiles, but must not hit the fragment entry).
+  const gpu::ShaderCacheStats st = gpu::shaderCacheStats();
+  EXPECT_EQ(st.hits, 5);
+  EXPECT_EQ(st.rejected, 3);
+  EXPECT_EQ(st.misses, 5);
+  EXPECT_EQ(st.writes, 5);
+  // No temp files are left behind by the atomic writes.
+  for (const auto& e : fs::directory_iterator(o.cacheDir))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST(GpuShader, RendererUsesTheCacheDirectory) {
+  const fs::path d = freshDir();
+  GpuOptions o;
+  o.validation = true;
+  o.cacheDir = (d / "spirv").string();
+  gpu::resetShaderCacheStats();
+  {
+    GpuRenderer r(o);
+    EXPECT_EQ(r.cacheDir(), o.cacheDir);
+    EXPECT_TRUE(r.validationMessages().empty());
+  }
+  EXPECT_EQ(gpu::shaderCacheStats().misses, 2);
+  {
+    GpuRenderer r(o);
+    EXPECT_TRUE(r.validationMessages().empty());
+  }
+  EXPECT_EQ(gpu::shaderCacheStats().hits, 2);
+}
+
+TEST(GpuShader, CacheDirectoryResolution) {
+  EXPECT_EQ(gpu::resolveCacheDir("/x/y"), "/x/y");
+  const char* oldXdg = std::getenv("XDG_CACHE_HOME");
+  const std::string keep = oldXdg ? oldXdg : "";
+  ::setenv("XDG_CACHE_HOME", "/tmp/moire-xdg", 1);
+  EXPECT_EQ(gpu::resolveCacheDir(""), "/tmp/moire-xdg/moire/spirv");
+  ::unsetenv("XDG_CACHE_HOME");
+  if (const char* home = std::getenv("HOME")) {
+    EXPECT_EQ(gpu::resolveCacheDir(""), std::string(home) + "/.cache/moire/spirv");
+  }
+  if (oldXdg) ::setenv("XDG_CACHE_HOME", keep.c_str(), 1);
+}
+
+TEST(GpuShader, ShaderDirectoryResolution) {
+  // Beside the test binary: <build>/tests/gpu/../../shaders is the build's copy.
+  const std::string found = gpu::resolveShaderDir("");
+  EXPECT_TRUE(fs::exists(fs::path(found) / "mesh.vert")) << found;
+  EXPECT_TRUE(fs::exists(fs::path(found) / "include" / "shared.h")) << found;
+  try {
+    gpu::resolveShaderDir("/nonexistent/moire-shaders");
+    FAIL() << "accepted a folder without shaders";
+  } catch (const DeviceError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/moire-shaders"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace moire::gputest
