@@ -57,7 +57,6 @@ struct Frame {
   int width = 0, height = 0, samples = 1;
   int tilesX = 0, tilesY = 0;
   glm::vec4 background{0.0f};
-  bool lightOn = true;
   glm::vec3 toLight{0.0f};  // l = -normalize(light.direction)
   glm::vec3 lightColor{1.0f};
   float ambient = 0.0f;
@@ -173,7 +172,7 @@ class Setup {
     if (area2 == 0) return;
     // glTF front faces are counter-clockwise; a mirrored item's are clockwise.
     const bool front = mirrored ? area2 < 0 : area2 > 0;
-    if (!front && !doubleSided) return;  // back-face culling (spec "Polygon Culling")
+    if (!front && !doubleSided) return;  // back-face culling (spec 28.7.1, cullMode BACK)
     for (int i = 1; i + 1 < poly.count; ++i) {
       const int k[3] = {0, i, i + 1};
       const int64_t sub = twiceSignedArea(sv[0], sv[i], sv[i + 1]);
@@ -442,7 +441,6 @@ class CpuRenderer final : public Renderer {
     f.height = settings.height;
     f.samples = settings.aa.samples;
     f.background = settings.background;
-    f.lightOn = settings.light.enabled;
     const glm::vec3 d = settings.light.direction;
     f.toLight = glm::length(d) > 0.0f ? -glm::normalize(d) : glm::vec3(0.0f);
     f.lightColor = settings.light.intensity * settings.light.color;

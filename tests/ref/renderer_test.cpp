@@ -157,9 +157,17 @@ TEST(RefRenderer, BlendUsesSourceAlphaOver) {
   Scene s = orthoScene();
   addQuad(s, {-8, -8}, {8, 8}, 0, addMaterial(s, {1, 0, 0, 0.25f}, AlphaMode::Blend));
   const ImageF img = makeCpuRenderer()->render(s, settings(kW, kH, {0.2f, 0.4f, 0.6f, 1.0f}));
-  // rgb = src * 0.25 + dst * 0.75 = (0.25 + 0.15, 0.3, 0.45); a = 0.25 + 1 * 0.75 = 1.
-  expectPixel(img, 16, 16, {0.4f, 0.3f, 0.45f, 1.0f});
-  expectPixel(img, 2, 2, {0.2f, 0.4f, 0.6f, 1.0f}, 0.0f);
+  // rgb = src * 0.25 + dst * 0.75 = (0.25 + 0.15, 0.3, 0.45); a = 0.25 + 1 * 0.75 = 1. Every
+  // pixel of the quad (8..23 squared) is blended exactly once, also along the shared diagonal
+  // x + y = 31, whose pixel centres lie exactly on the edge (the top-left rule gives them to one
+  // of the two triangles; covering them twice would darken them).
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const bool in = x >= 8 && x <= 23 && y >= 8 && y <= 23;
+      expectPixel(img, x, y,
+                  in ? glm::vec4(0.4f, 0.3f, 0.45f, 1.0f) : glm::vec4(0.2f, 0.4f, 0.6f, 1.0f),
+                  in ? 1e-6f : 0.0f);
+    }
 }
 
 TEST(RefRenderer, BlendedSurfacesCompositeBackToFront) {
@@ -346,6 +354,31 @@ TEST(RefRenderer, AttributesArePerspectiveCorrect) {
     // Tolerance: vertices snap by up to 1/512 px, float interpolation.
     EXPECT_NEAR(img.at(32, y).r, (d - 1.0) / 8.0, 2e-3) << "row " << y;
   }
+}
+
+// A triangle reaching far outside the view (x = +-1e7 world units, 6e5 viewports away) is clipped
+// to the guard band without overflow; the visible part renders, every value finite.
+TEST(RefRenderer, HugeTrianglesRenderTheirVisiblePart) {
+  Scene s = orthoScene();
+  const int m = addMaterial(s, {0, 1, 0, 1});
+  Primitive p;
+  p.material = m;
+  for (glm::vec3 pos :
+       {glm::vec3(-1e7f, -1e7f, 0), glm::vec3(1e7f, -1e7f, 0), glm::vec3(0, 1e7f, 0)}) {
+    Vertex v;
+    v.position = pos;
+    p.vertices.push_back(v);
+    p.bounds.extend(pos);
+  }
+  p.indices = {0, 1, 2};
+  s.meshes.push_back({"huge", {p}});
+  Node n;
+  n.mesh = static_cast<int>(s.meshes.size()) - 1;
+  s.nodes.push_back(n);
+  s.roots.push_back(static_cast<int>(s.nodes.size()) - 1);
+  const ImageF img = makeCpuRenderer()->render(s, settings());
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) expectPixel(img, x, y, {0, 1, 0, 1}, 0.0f);
 }
 
 Image checker(int n) {
