@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstring>
 #include <filesystem>
@@ -369,11 +370,14 @@ std::string resolveShaderDir(const std::string& option) {
     }
     tried.push_back(dir / ".." / "share" / "moire" / "shaders");
   }
-  for (const fs::path& p : tried)
+  std::vector<std::string> unique;
+  for (const fs::path& p : tried) {
     if (holdsShaders(p)) return p.lexically_normal().string();
+    const std::string n = p.lexically_normal().string();
+    if (std::find(unique.begin(), unique.end(), n) == unique.end()) unique.push_back(n);
+  }
   std::string list;
-  for (const fs::path& p : tried)
-    list += (list.empty() ? "" : ", ") + p.lexically_normal().string();
+  for (const std::string& n : unique) list += (list.empty() ? "" : ", ") + n;
   throw DeviceError("cannot find the shaders folder (mesh.vert); set MOIRE_SHADER_DIR. Tried: " +
                     (list.empty() ? std::string("(no executable path)") : list));
 }
