@@ -8,19 +8,16 @@
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_BASE_COLOR) uniform sampler2D baseColorTex;
 
 layout(location = 0) in vec3 vNormal;
-layout(location = 1) in vec2 vUv0;
-layout(location = 2) in vec2 vUv1;
-layout(location = 3) in vec4 vColor;
+layout(location = 1) in vec2 vUv;  // selected and transformed in mesh.vert (see there why)
+layout(location = 2) in vec4 vColor;
 
 layout(location = 0) out vec4 outColor;
 
 void main() {
   DrawData d = draws[pc.drawIndex];
 
-  vec2 uvN = d.texCoord == 1u ? vUv1 : vUv0;
-  vec2 uv = (mat3(d.uvTransform) * vec3(uvN, 1.0)).xy;
   // Sampled before any discard so that implicit derivatives stay defined for the whole quad.
-  vec4 tex = texture(baseColorTex, uv);
+  vec4 tex = texture(baseColorTex, vUv);
   vec4 base = d.baseColorFactor * tex * vColor;
 
   if (frame.lightDirection.w != 0.0 && (d.flags & MOIRE_FLAG_UNLIT) == 0u) {

@@ -15,15 +15,19 @@ layout(location = MOIRE_LOC_COLOR) in vec4 inColor;
 // No `centroid`: with sample shading off the fragment is shaded once at the pixel centre
 // (docs/RENDERING.md, MSAA), which is where non-centroid inputs are interpolated.
 layout(location = 0) out vec3 vNormal;
-layout(location = 1) out vec2 vUv0;
-layout(location = 2) out vec2 vUv1;
-layout(location = 3) out vec4 vColor;
+// The base colour texture coordinate, already selected (TEXCOORD_n) and transformed
+// (KHR_texture_transform). The transform is affine, so transforming here and interpolating equals
+// interpolating and transforming (docs/RENDERING.md). It must not be done in the fragment shader
+// from the storage buffer: lavapipe masks storage-buffer loads in helper invocations (they read
+// 0), which breaks the 2x2-quad derivatives, and so the LOD, on every quad a triangle edge crosses.
+layout(location = 1) out vec2 vUv;
+layout(location = 2) out vec4 vColor;
 
 void main() {
   DrawData d = draws[pc.drawIndex];
   gl_Position = frame.viewProj * (d.world * vec4(inPosition, 1.0));
   vNormal = normalize(mat3(d.normalMatrix) * inNormal);
-  vUv0 = inUv0;
-  vUv1 = inUv1;
+  const vec2 uvN = d.texCoord == 1u ? inUv1 : inUv0;
+  vUv = (mat3(d.uvTransform) * vec3(uvN, 1.0)).xy;
   vColor = inColor;
 }
