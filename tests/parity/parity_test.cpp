@@ -35,9 +35,10 @@ TEST(Parity, CheckerPlaneNearest) {
   RenderSettings s = settingsFor(320, 240, false);
   s.camera.position = glm::vec3(0, 1.0f, 3.0f);
   s.camera.target = glm::vec3(0, 0.6f, -10.0f);
-  const ParityGate gate{2 * kStep, 0.5, 1.0,
-                        "nearest: 2 steps, and up to 0.5 % of pixels at texel edges may take the "
-                        "neighbouring texel (REFERENCE-NOTES, nearest)"};
+  // Measured on lavapipe 22.3.6: 0.02 % of pixels beyond 2 steps (a whole checker contrast).
+  const ParityGate gate{2 * kStep, 0.1, 1.0,
+                        "nearest: 2 steps; up to 0.1 % of pixels, those within 2^-7 texel of a texel "
+                        "edge, may take the neighbouring texel (REFERENCE-NOTES, nearest)"};
   expectParity(checkerPlaneScene(Filter::Nearest, MipmapMode::Nearest, false), s, gate);
 }
 
@@ -45,12 +46,10 @@ TEST(Parity, CheckerPlaneTrilinear) {
   RenderSettings s = settingsFor(320, 240, false);
   s.camera.position = glm::vec3(0, 1.0f, 3.0f);
   s.camera.target = glm::vec3(0, 0.6f, -10.0f);
-  // Trilinear: 4 steps plus the LOD envelope. lavapipe's log2 reads low by up to 0.043 levels
-  // and it quantizes the mip blend weight to 8 bits, so near the horizon, where adjacent levels
-  // differ strongly, a fraction of pixels differs by more.
-  const ParityGate gate{4 * kStep, 1.0, 24 * kStep,
-                        "trilinear: 4 steps; up to 1 % of pixels within the LOD envelope "
-                        "(approximate log2, 0.043 levels) up to 24 steps"};
+  // Trilinear: lavapipe's approximate log2 (up to 0.043 levels low) moves the mip blend weight,
+  // but on this checker the levels blend smoothly, so 4 steps hold everywhere (measured 3.6).
+  const ParityGate gate{4 * kStep, 0.0, 4 * kStep,
+                        "trilinear: 4 steps (8-bit weights, approximate log2), no pixel beyond"};
   expectParity(checkerPlaneScene(Filter::Linear, MipmapMode::Linear, true), s, gate);
 }
 
@@ -98,7 +97,13 @@ TEST(Parity, FanMeetingAtAPixelCentre) {
 TEST(Parity, GeometryCrossingTheNearPlane) {
   const Scene scene = nearPlaneScene();
   const RenderSettings s = settingsFor(256, 192);
-  const ParityResult r = expectParity(scene, s, kLinearGate);
+  // The floor recedes at a grazing angle, where the LOD envelope (quad derivatives, approximate
+  // log2) moves the trilinear weight of the grid's sharp lines: measured 0.11 % of pixels beyond
+  // 4 steps, the worst at 5.9 steps.
+  const ParityGate gate{4 * kStep, 0.25, 8 * kStep,
+                        "trilinear at grazing angles: 4 steps; 0.25 % of pixels in the LOD "
+                        "envelope up to 8 steps"};
+  const ParityResult r = expectParity(scene, s, gate);
   for (const ImageF* img : {&r.gpu, &r.cpu}) {
     for (float v : img->pixels) ASSERT_TRUE(std::isfinite(v));
     const glm::vec4 bottom = img->at(128, 191), left = img->at(0, 96);
@@ -123,21 +128,35 @@ TEST_P(ParityModel, MatchesReference) {
   expectParity(scene, settingsFor(320, 240), mc.gate);
 }
 
-// Textured models: trilinear minification over quads with the LOD envelope, as the checker plane.
-constexpr ParityGate kModelGate{4 * kStep, 0.5, 32 * kStep,
-                                "trilinear models: 4 steps; 0.5 % of pixels in the LOD envelope "
-                                "or on texel edges of nearest samplers"};
+// Models whose samplers filter linearly within a level (glTF defaults, LINEAR): 4 steps as the
+// procedural scenes, with a handful of pixels for the LOD envelope at minified sharp edges
+// (VertexColorTest: 1 pixel at 4.5 steps).
+constexpr ParityGate kLinearModelGate{4 * kStep, 0.01, 8 * kStep,
+                                      "linear samplers: 4 steps; 0.01 % of pixels in the LOD "
+                                      "envelope up to 8 steps"};
+// NEAREST_MIPMAP_LINEAR samplers (BoxTextured, TextureSettingsTest): the texel a pixel takes
+// flips where the coordinate is within 2^-7 texel of a texel edge, a full texture contrast on
+// these sharp-edged images (measured 0.09-0.11 % of pixels).
+constexpr ParityGate kNearestModelGate{4 * kStep, 0.25, 1.0,
+                                       "nearest-within-level samplers: 4 steps; 0.25 % of pixels "
+                                       "at texel edges may take the neighbouring texel"};
+// AlphaBlendModeTest: MASK materials discard where the sampled alpha crosses the cutoff, and a
+// JPEG-textured stand minified 6x: pixels at the cutoff flip between background and surface
+// (measured 0.34 %).
+constexpr ParityGate kAlphaModelGate{4 * kStep, 0.5, 1.0,
+                                     "alpha cutoff: 4 steps; 0.5 % of pixels where the sampled "
+                                     "alpha is at the cutoff may flip"};
 
 INSTANTIATE_TEST_SUITE_P(
     Models, ParityModel,
-    ::testing::Values(ModelCase{"BoxTextured", kModelGate},
-                      ModelCase{"BoxTexturedNonPowerOfTwo", kModelGate},
-                      ModelCase{"TextureCoordinateTest", kModelGate},
-                      ModelCase{"TextureSettingsTest", kModelGate},
-                      ModelCase{"VertexColorTest", kModelGate},
-                      ModelCase{"AlphaBlendModeTest", kModelGate},
-                      ModelCase{"MultiUVTest", kModelGate},
-                      ModelCase{"TextureTransformTest", kModelGate}),
+    ::testing::Values(ModelCase{"BoxTextured", kNearestModelGate},
+                      ModelCase{"BoxTexturedNonPowerOfTwo", kNearestModelGate},
+                      ModelCase{"TextureCoordinateTest", kLinearModelGate},
+                      ModelCase{"TextureSettingsTest", kNearestModelGate},
+                      ModelCase{"VertexColorTest", kLinearModelGate},
+                      ModelCase{"AlphaBlendModeTest", kAlphaModelGate},
+                      ModelCase{"MultiUVTest", kLinearModelGate},
+                      ModelCase{"TextureTransformTest", kLinearModelGate}),
     [](const ::testing::TestParamInfo<ModelCase>& info) { return std::string(info.param.name); });
 
 }  // namespace
