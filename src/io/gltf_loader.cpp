@@ -536,6 +536,8 @@ bool convertPrimitive(const tg::Model& m, const tg::Primitive& src, const std::s
         ia->componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
         ia->componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
       ctx.fail(f, accName(src.indices) + ": indices must be unsigned byte, short or int (3.7.2.1)");
+    if (ia && ia->normalized)
+      ctx.fail(f, accName(src.indices) + ": indices must not be normalized");
     const AccessorData idx = readAccessor(m, src.indices, f, {TINYGLTF_TYPE_SCALAR}, ctx);
     seq.resize(idx.count);
     for (size_t i = 0; i < idx.count; ++i) {
