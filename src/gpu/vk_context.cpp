@@ -116,7 +116,6 @@ VKAPI_ATTR VkBool32 VKAPI_CALL debugCallback(VkDebugUtilsMessageSeverityFlagBits
   if (data && data->pMessageIdName) m += std::string(" ") + data->pMessageIdName;
   m += ": ";
   m += (data && data->pMessage) ? data->pMessage : "";
-  std::cerr << "moire: vulkan " << m << "\n";
   static_cast<VkContext*>(user)->recordMessage(std::move(m));
   // VK_FALSE: the call that triggered the message proceeds
   // (VUID-PFN_vkDebugUtilsMessengerCallbackEXT says the application should always return VK_FALSE).
@@ -270,6 +269,9 @@ VkContext::VkContext(const ContextOptions& options) {
   validation_ = options.validation || envFlag("MOIRE_VALIDATION");
   bool debugUtils = false;
   instance_ = createInstance(validation_, &debugUtils, this);
+  // Messages are recorded from the start but printed only once an instance exists: when the
+  // loader finds no driver, its own messages would bury the one DeviceError the user needs.
+  echoMessages_ = true;
   try {
     if (debugUtils) {
       auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
@@ -381,6 +383,7 @@ std::vector<std::string> VkContext::messages() const {
 
 void VkContext::recordMessage(std::string m) {
   std::lock_guard<std::mutex> lock(messagesMutex_);
+  if (echoMessages_) std::cerr << "moire: vulkan " << m << "\n";
   messages_.push_back(std::move(m));
 }
 

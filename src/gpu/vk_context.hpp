@@ -140,6 +140,7 @@ class VkContext {
 
   mutable std::mutex messagesMutex_;
   std::vector<std::string> messages_;
+  bool echoMessages_ = false;  // print each message to stderr as it arrives
 };
 
 // Every physical device's capabilities, from a temporary instance without layers.

@@ -43,7 +43,10 @@ CompareMetrics compareImages(const ImageF& a, const ImageF& b, double threshold,
   const OIIO::ImageBuf A = wrap(a), B = wrap(b);
   const auto r = OIIO::ImageBufAlgo::compare(A, B, static_cast<float>(threshold),
                                              static_cast<float>(threshold));
-  if (r.error) throw InputError(nameA, "", "OpenImageIO compare failed: " + A.geterror() + B.geterror());
+  // OIIO 2.4 sets CompareResults::error whenever a pixel fails the threshold, not only when the
+  // comparison itself failed, so only the buffers' own errors count as errors here.
+  if (A.has_error() || B.has_error())
+    throw InputError(nameA, "", "OpenImageIO compare failed: " + A.geterror() + B.geterror());
   m.maxAbs = r.maxerror;
   m.meanAbs = r.meanerror;
   m.rms = r.rms_error;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 
@@ -140,6 +141,43 @@ Image toImage8(const Pixels& p, const std::string& name) {
   return img;
 }
 
+// libpng (inside OIIO's PNG reader) prints "libpng error: ..." straight to stderr before OIIO
+// turns the failure into an error string, which would give the user two messages for one bad
+// image. While a decoder runs, stderr goes to a temporary file; on success anything it printed
+// (libpng warnings) is passed on, on failure it is dropped because the InputError carries OIIO's
+// text of the same failure. Image decoding runs on one thread (the loader), so swapping fd 2 is
+// safe here.
+class StderrCapture {
+ public:
+  StderrCapture() {
+    std::fflush(stderr);
+    tmp_ = std::tmpfile();
+    saved_ = tmp_ ? dup(STDERR_FILENO) : -1;
+    if (saved_ >= 0) dup2(fileno(tmp_), STDERR_FILENO);
+  }
+  ~StderrCapture() { restore(false); }
+  void passOn() { restore(true); }
+
+ private:
+  void restore(bool forward) {
+    if (saved_ < 0) return;
+    std::fflush(stderr);
+    dup2(saved_, STDERR_FILENO);
+    close(saved_);
+    saved_ = -1;
+    if (forward) {
+      std::rewind(tmp_);
+      char buf[4096];
+      size_t n;
+      while ((n = std::fread(buf, 1, sizeof buf, tmp_)) > 0) std::fwrite(buf, 1, n, stderr);
+    }
+    std::fclose(tmp_);
+    tmp_ = nullptr;
+  }
+  std::FILE* tmp_ = nullptr;
+  int saved_ = -1;
+};
+
 Image decodeOpened(std::unique_ptr<OIIO::ImageInput> in, const std::string& name) {
   if (!in) throw InputError(name, "", "cannot decode image: " + oiioError(nullptr));
   Image img = toImage8(readPixels(in.get(), name, false), name);
@@ -164,18 +202,25 @@ Image decodeImage8(const std::vector<uint8_t>& bytes, const std::string& name) {
   OIIO::Filesystem::IOProxy* proxy = &reader;
   OIIO::ImageSpec config = readerConfig();
   config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-  return decodeOpened(OIIO::ImageInput::open(nameForSignature(bytes), &config), name);
+  StderrCapture quiet;
+  Image img = decodeOpened(OIIO::ImageInput::open(nameForSignature(bytes), &config), name);
+  quiet.passOn();
+  return img;
 }
 
 Image readImage8(const std::string& path) {
   requireFile(path);
   const OIIO::ImageSpec config = readerConfig();
-  return decodeOpened(OIIO::ImageInput::open(path, &config), path);
+  StderrCapture quiet;
+  Image img = decodeOpened(OIIO::ImageInput::open(path, &config), path);
+  quiet.passOn();
+  return img;
 }
 
 ImageF readImageLinear(const std::string& path) {
   requireFile(path);
   const OIIO::ImageSpec config = readerConfig();
+  StderrCapture quiet;
   auto in = OIIO::ImageInput::open(path, &config);
   if (!in) throw InputError(path, "", "cannot read image: " + oiioError(nullptr));
   // Integer files (8- and 16-bit PNG, JPEG) hold sRGB-encoded colour by convention; float files
@@ -186,6 +231,7 @@ ImageF readImageLinear(const std::string& path) {
                        fmt.basetype != OIIO::TypeDesc::DOUBLE;
   const Pixels p = readPixels(in.get(), path, true);
   in->close();
+  quiet.passOn();
   ImageF out;
   out.width = p.width;
   out.height = p.height;

@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
+struct ProcResult {
   int exitCode = -1;
   bool signalled = false;
   std::string out, err;
@@ -39,13 +39,13 @@ class Cli : public ::testing::Test {
   }
 
   // Runs `moire ARGS` in dir_ with extra environment assignments (VAR=value ...).
-  Run moire(const std::string& args, const std::string& env = "") {
+  ProcResult moire(const std::string& args, const std::string& env = "") {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
     const std::string cmd = "cd '" + dir_.string() + "' && env MOIRE_VALIDATION=1 " + env + " '" +
                             MOIRE_BIN + "' " + args + " >'" + out.string() + "' 2>'" +
                             err.string() + "' </dev/null";
     const int status = std::system(cmd.c_str());
-    Run r;
+    ProcResult r;
     r.signalled = WIFSIGNALED(status);
     r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     r.out = slurp(out);
@@ -70,7 +70,7 @@ class Cli : public ::testing::Test {
   }
 
   // One clear message: a single "moire: error:" line naming what is given.
-  void expectError(const Run& r, std::initializer_list<std::string> mentions) {
+  void expectError(const ProcResult& r, std::initializer_list<std::string> mentions) {
     EXPECT_FALSE(r.signalled) << "crashed";
     EXPECT_EQ(r.exitCode, 2) << r.err;
     EXPECT_EQ(r.err.rfind("moire: error: ", 0), 0u) << r.err;
@@ -109,7 +109,7 @@ TEST(CliData, TriangleBufferDecodes) {
 
 TEST_F(Cli, RendersTheDefaultSceneOnBothBackends) {
   const std::string scene = moire::test::sourceDir() + "/scenes/default.json";
-  Run r = moire("render '" + scene + "' -o gpu.png --size 160x90");
+  ProcResult r = moire("render '" + scene + "' -o gpu.png --size 160x90");
   EXPECT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(r.err, "") << "a clean render prints nothing on stderr (validation is on)";
   EXPECT_NE(r.out.find("gpu.png"), std::string::npos);
@@ -127,7 +127,7 @@ TEST_F(Cli, RendersTheDefaultSceneOnBothBackends) {
 
 TEST_F(Cli, RendersAGltfDirectlyWithSetOverrides) {
   MOIRE_REQUIRE_ASSET(model, "models/BoxTextured/glTF/BoxTextured.gltf");
-  Run r = moire("render '" + model + "' -o box.png --size 64x48 --set camera.fov=40 --set light.enabled=false");
+  ProcResult r = moire("render '" + model + "' -o box.png --size 64x48 --set camera.fov=40 --set light.enabled=false");
   EXPECT_EQ(r.exitCode, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir_ / "box.png"));
 }
@@ -138,7 +138,7 @@ TEST_F(Cli, CompareExitCodesAndHeatmap) {
   ASSERT_EQ(moire("render '" + scene + "' -o b.png --size 64x36 --backend cpu --set camera.fov=60").exitCode, 0);
   ASSERT_EQ(moire("render '" + scene + "' -o c.png --size 32x18 --backend cpu").exitCode, 0);
   EXPECT_EQ(moire("compare a.png a.png").exitCode, 0);
-  Run r = moire("compare a.png b.png --heatmap d.png");
+  ProcResult r = moire("compare a.png b.png --heatmap d.png");
   EXPECT_EQ(r.exitCode, 1) << r.out;
   EXPECT_NE(r.out.find("FAIL"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir_ / "d.png"));
@@ -150,7 +150,7 @@ TEST_F(Cli, CompareExitCodesAndHeatmap) {
 }
 
 TEST_F(Cli, InfoListsLavapipe) {
-  Run r = moire("info --json");
+  ProcResult r = moire("info --json");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_FALSE(j["devices"].empty());
@@ -224,7 +224,7 @@ TEST_F(Cli, GlslCompileErrorNamesFileAndLine) {
   frag.insert(at, "this is not glsl;\n");
   std::ofstream(shaders / "mesh.frag", std::ios::binary) << frag;
   write("tri.gltf", triangleGltf());
-  const Run r = moire("render tri.gltf -o out.png",
+  const ProcResult r = moire("render tri.gltf -o out.png",
                       "MOIRE_SHADER_DIR='" + shaders.string() + "' XDG_CACHE_HOME='" + (dir_ / "cache").string() + "'");
   expectError(r, {"mesh.frag:" + std::to_string(line), "this is not glsl"});
   EXPECT_FALSE(fs::exists(dir_ / "out.png"));
@@ -232,7 +232,7 @@ TEST_F(Cli, GlslCompileErrorNamesFileAndLine) {
 
 TEST_F(Cli, UnsupportedSampleCountListsTheSupportedOnes) {
   write("tri.gltf", triangleGltf());
-  const Run r = moire("render tri.gltf -o out.png --set render.aa.samples=8");
+  const ProcResult r = moire("render tri.gltf -o out.png --set render.aa.samples=8");
   expectError(r, {"tri.gltf", "render.aa.samples", "1, 4"});
   expectNoOutputs({"tri.gltf"});
 }
