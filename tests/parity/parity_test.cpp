@@ -118,6 +118,9 @@ struct ModelCase {
   ParityGate gate;
 };
 
+// gtest prints the parameter in test listings; the model's name says it all.
+void PrintTo(const ModelCase& c, std::ostream* os) { *os << c.name; }
+
 class ParityModel : public ::testing::TestWithParam<ModelCase> {};
 
 TEST_P(ParityModel, MatchesReference) {
