@@ -28,3 +28,9 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Scenes.MatchTheirGenerator
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/make_scenes.py --check
           --out ${PROJECT_SOURCE_DIR}/scenes)
+
+# Formatting blocks like a failing test: every C++ file of the project matches .clang-format.
+find_program(CLANG_FORMAT clang-format REQUIRED)
+add_test(NAME Format.ClangFormat
+  COMMAND sh -c "git ls-files -z 'src/*.cpp' 'src/*.hpp' 'tests/*.cpp' 'tests/*.hpp' 'shaders/include/*.h' | xargs -0 '${CLANG_FORMAT}' --dry-run --Werror"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

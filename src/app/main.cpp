@@ -98,9 +98,9 @@ int cmdCompare(const std::string& a, const std::string& b, const std::string& he
     j["pass"] = pass;
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << "A " << a << "\nB " << b << "\n" << m.toText() << (pass ? "PASS" : "FAIL")
-              << " (max abs <= " << maxAbs << " or at most " << maxFailPercent
-              << " % of pixels over it)\n";
+    std::cout << "A " << a << "\nB " << b << "\n"
+              << m.toText() << (pass ? "PASS" : "FAIL") << " (max abs <= " << maxAbs
+              << " or at most " << maxFailPercent << " % of pixels over it)\n";
   }
   return pass ? 0 : kExitMismatch;
 }
@@ -126,7 +126,8 @@ int cmdInfo(bool json) {
   const std::vector<DeviceCaps> devices = enumerateDevices();
   if (json) {
     nlohmann::json arr = nlohmann::json::array();
-    for (size_t i = 0; i < devices.size(); ++i) arr.push_back(capsJson(devices[i], static_cast<int>(i)));
+    for (size_t i = 0; i < devices.size(); ++i)
+      arr.push_back(capsJson(devices[i], static_cast<int>(i)));
     std::cout << nlohmann::json{{"devices", arr}}.dump(2) << "\n";
     return 0;
   }
@@ -139,7 +140,10 @@ int cmdInfo(bool json) {
               << "  MSAA sample counts, depth   " << joinInts(c.depthSampleCounts) << "\n"
               << "  VK_EXT_sample_locations     " << (c.sampleLocations ? "yes" : "no") << "\n"
               << "  sampler anisotropy          "
-              << (c.samplerAnisotropy ? "yes, max " + std::to_string(static_cast<int>(c.maxSamplerAnisotropy)) : std::string("no")) << "\n"
+              << (c.samplerAnisotropy
+                      ? "yes, max " + std::to_string(static_cast<int>(c.maxSamplerAnisotropy))
+                      : std::string("no"))
+              << "\n"
               << "  subPixelPrecisionBits       " << c.subPixelPrecisionBits << "\n"
               << "  subTexelPrecisionBits       " << c.subTexelPrecisionBits << "\n"
               << "  mipmapPrecisionBits         " << c.mipmapPrecisionBits << "\n";
@@ -172,18 +176,21 @@ int main(int argc, char** argv) {
   std::string a, b, heatmap;
   bool json = false;
   double maxAbs = 0.0, maxFailPercent = 0.0, heatmapScale = 0.0;
-  auto* compare = app.add_subcommand("compare", "Compare two images (exit 0 within thresholds, 1 not, 2 error)");
+  auto* compare = app.add_subcommand(
+      "compare", "Compare two images (exit 0 within thresholds, 1 not, 2 error)");
   compare->add_option("a", a, "First image")->required();
   compare->add_option("b", b, "Second image")->required();
   compare->add_option("--heatmap", heatmap, "Write a difference heat map (.png or .exr)");
-  compare->add_option("--heatmap-scale", heatmapScale,
-                      "Difference shown as white in the heat map (default: the largest one)")
+  compare
+      ->add_option("--heatmap-scale", heatmapScale,
+                   "Difference shown as white in the heat map (default: the largest one)")
       ->check(CLI::NonNegativeNumber);
   compare->add_flag("--json", json, "Print the metrics as JSON");
   compare->add_option("--max-abs", maxAbs, "Per-channel difference a pixel may have (linear, 0..1)")
       ->check(CLI::NonNegativeNumber);
-  compare->add_option("--max-fail-percent", maxFailPercent,
-                      "Percentage of pixels allowed beyond --max-abs")
+  compare
+      ->add_option("--max-fail-percent", maxFailPercent,
+                   "Percentage of pixels allowed beyond --max-abs")
       ->check(CLI::Range(0.0, 100.0));
 
   bool infoJson = false;

@@ -92,7 +92,8 @@ ViewSetup resolveView(const Scene& scene, const RenderSettings& s) {
                              c.zfar ? c.zfar : cam.zfar);
     } else {
       v.orthographic = true;
-      v.proj = orthographicVk(cam.xmag, cam.ymag, znear, c.zfar.value_or(cam.zfar.value_or(100.0f)));
+      v.proj =
+          orthographicVk(cam.xmag, cam.ymag, znear, c.zfar.value_or(cam.zfar.value_or(100.0f)));
     }
     v.source = "gltf";
     return v;
@@ -105,8 +106,8 @@ ViewSetup resolveView(const Scene& scene, const RenderSettings& s) {
   const float dist = radius / std::sin(halfMin);
   const glm::vec3 centre = bounds.valid() ? bounds.center() : glm::vec3(0.0f);
   const glm::vec3 dir = glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f));
-  lookAtCamera(centre + dir * dist, centre, glm::vec3(0, 1, 0), std::max(1e-4f, dist - 1.5f * radius) * 0.5f,
-               dist + 2.0f * radius);
+  lookAtCamera(centre + dir * dist, centre, glm::vec3(0, 1, 0),
+               std::max(1e-4f, dist - 1.5f * radius) * 0.5f, dist + 2.0f * radius);
   v.source = "framing";
   return v;
 }

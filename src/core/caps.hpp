@@ -9,9 +9,9 @@ namespace moire {
 
 struct DeviceCaps {
   std::string name;
-  std::string driver;       // driver name and info
-  std::string apiVersion;   // "1.3.230"
-  std::string deviceType;   // "cpu", "discrete-gpu", ...
+  std::string driver;                     // driver name and info
+  std::string apiVersion;                 // "1.3.230"
+  std::string deviceType;                 // "cpu", "discrete-gpu", ...
   std::vector<int> colorSampleCounts{1};  // framebufferColorSampleCounts
   std::vector<int> depthSampleCounts{1};  // framebufferDepthSampleCounts
   bool sampleLocations = false;           // VK_EXT_sample_locations

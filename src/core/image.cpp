@@ -15,12 +15,14 @@ ImageF::ImageF(int w, int h, glm::vec4 fill)
 }
 
 glm::vec4 ImageF::at(int x, int y) const {
-  const size_t i = (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)) * 4;
+  const size_t i =
+      (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)) * 4;
   return {pixels[i], pixels[i + 1], pixels[i + 2], pixels[i + 3]};
 }
 
 void ImageF::set(int x, int y, glm::vec4 v) {
-  const size_t i = (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)) * 4;
+  const size_t i =
+      (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)) * 4;
   pixels[i] = v.r;
   pixels[i + 1] = v.g;
   pixels[i + 2] = v.b;
@@ -29,14 +31,19 @@ void ImageF::set(int x, int y, glm::vec4 v) {
 
 const char* toString(PixelFormat f) {
   switch (f) {
-    case PixelFormat::RGBA8_UNORM: return "RGBA8_UNORM";
-    case PixelFormat::RGBA8_SRGB: return "RGBA8_SRGB";
-    case PixelFormat::RGBA32_SFLOAT: return "RGBA32_SFLOAT";
+    case PixelFormat::RGBA8_UNORM:
+      return "RGBA8_UNORM";
+    case PixelFormat::RGBA8_SRGB:
+      return "RGBA8_SRGB";
+    case PixelFormat::RGBA32_SFLOAT:
+      return "RGBA32_SFLOAT";
   }
   return "?";
 }
 
-int bytesPerPixel(PixelFormat f) { return f == PixelFormat::RGBA32_SFLOAT ? 16 : 4; }
+int bytesPerPixel(PixelFormat f) {
+  return f == PixelFormat::RGBA32_SFLOAT ? 16 : 4;
+}
 
 float srgbToLinear(float s) {
   return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);

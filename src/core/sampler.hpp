@@ -6,9 +6,9 @@
 
 namespace moire {
 
-enum class Filter { Nearest, Linear };                                  // VkFilter
-enum class MipmapMode { Nearest, Linear };                              // VkSamplerMipmapMode
-enum class AddressMode {                                                // VkSamplerAddressMode
+enum class Filter { Nearest, Linear };      // VkFilter
+enum class MipmapMode { Nearest, Linear };  // VkSamplerMipmapMode
+enum class AddressMode {                    // VkSamplerAddressMode
   Repeat,
   MirroredRepeat,
   ClampToEdge,

@@ -46,9 +46,12 @@ glm::mat3 TextureTransform::matrix() const {
 
 const char* toString(AlphaMode m) {
   switch (m) {
-    case AlphaMode::Opaque: return "OPAQUE";
-    case AlphaMode::Mask: return "MASK";
-    case AlphaMode::Blend: return "BLEND";
+    case AlphaMode::Opaque:
+      return "OPAQUE";
+    case AlphaMode::Mask:
+      return "MASK";
+    case AlphaMode::Blend:
+      return "BLEND";
   }
   return "?";
 }
@@ -92,8 +95,9 @@ std::vector<CameraInstance> cameraInstances(const Scene& scene) {
   };
   for (int r : scene.roots) visit(r, glm::mat4(1.0f), 0);
   // glTF cameras are referenced by index; keep the order of the cameras array for "first camera".
-  std::stable_sort(out.begin(), out.end(),
-                   [](const CameraInstance& a, const CameraInstance& b) { return a.camera < b.camera; });
+  std::stable_sort(out.begin(), out.end(), [](const CameraInstance& a, const CameraInstance& b) {
+    return a.camera < b.camera;
+  });
   return out;
 }
 

@@ -95,11 +95,11 @@ struct Camera {
   enum class Type { Perspective, Orthographic };
   std::string name;
   Type type = Type::Perspective;
-  float yfov = 0.8f;                   // radians (perspective)
-  std::optional<float> aspectRatio;    // absent: the viewport's
+  float yfov = 0.8f;                 // radians (perspective)
+  std::optional<float> aspectRatio;  // absent: the viewport's
   float znear = 0.1f;
-  std::optional<float> zfar;           // absent: infinite projection (perspective only)
-  float xmag = 1.0f, ymag = 1.0f;      // orthographic half extents
+  std::optional<float> zfar;       // absent: infinite projection (perspective only)
+  float xmag = 1.0f, ymag = 1.0f;  // orthographic half extents
 };
 
 struct Node {

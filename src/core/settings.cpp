@@ -15,9 +15,9 @@ void validateAgainstDevice(const RenderSettings& s, const DeviceCaps& caps,
                          "; supported sample counts: " + joinInts(counts));
   const auto maxDim = static_cast<int64_t>(caps.maxImageDimension2D);
   if (s.width > maxDim || s.height > maxDim)
-    throw InputError(file, "image", std::to_string(s.width) + "x" + std::to_string(s.height) +
-                                        " exceeds the device's maxImageDimension2D of " +
-                                        std::to_string(maxDim));
+    throw InputError(file, "image",
+                     std::to_string(s.width) + "x" + std::to_string(s.height) +
+                         " exceeds the device's maxImageDimension2D of " + std::to_string(maxDim));
 }
 
 }  // namespace moire

@@ -20,7 +20,7 @@ struct CameraSettings {
   std::optional<glm::vec3> position;
   glm::vec3 target{0.0f};
   glm::vec3 up{0.0f, 1.0f, 0.0f};
-  float fovDegrees = 45.0f;  // vertical field of view of the look-at / framing camera
+  float fovDegrees = 45.0f;    // vertical field of view of the look-at / framing camera
   std::optional<float> znear;  // overrides the camera's near plane
   std::optional<float> zfar;   // overrides the camera's far plane
 };
@@ -28,7 +28,7 @@ struct CameraSettings {
 struct LightSettings {
   bool enabled = true;
   glm::vec3 direction{-0.4f, -1.0f, -0.5f};  // direction the light travels, world space
-  glm::vec3 color{1.0f};                      // linear, times intensity
+  glm::vec3 color{1.0f};                     // linear, times intensity
   float intensity = 1.0f;
   float ambient = 0.25f;  // constant term so unlit sides are not black
 };
@@ -48,6 +48,7 @@ struct RenderSettings {
 
 // Checks what depends on the device; throws InputError naming the field (and listing what is
 // supported) when the device cannot do it. `file` is the scene file for the message.
-void validateAgainstDevice(const RenderSettings& s, const DeviceCaps& caps, const std::string& file);
+void validateAgainstDevice(const RenderSettings& s, const DeviceCaps& caps,
+                           const std::string& file);
 
 }  // namespace moire

@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <limits>
 
-#include <glm/vec3.hpp>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <glm/vec3.hpp>
 
 #include "core/error.hpp"
 
@@ -61,14 +61,14 @@ CompareMetrics compareImages(const ImageF& a, const ImageF& b, double threshold,
 }
 
 std::string CompareMetrics::toJson() const {
-  return std::string("{\"width\": ") + std::to_string(width) + ", \"height\": " +
-         std::to_string(height) + ", \"max_abs\": " + fmt(maxAbs) + ", \"mean_abs\": " +
-         fmt(meanAbs) + ", \"rms\": " + fmt(rms) + ", \"psnr\": " +
-         (std::isinf(psnr) ? std::string("null") : fmt(psnr)) + ", \"threshold\": " +
-         fmt(threshold) + ", \"fail_count\": " + std::to_string(failCount) +
+  return std::string("{\"width\": ") + std::to_string(width) +
+         ", \"height\": " + std::to_string(height) + ", \"max_abs\": " + fmt(maxAbs) +
+         ", \"mean_abs\": " + fmt(meanAbs) + ", \"rms\": " + fmt(rms) +
+         ", \"psnr\": " + (std::isinf(psnr) ? std::string("null") : fmt(psnr)) +
+         ", \"threshold\": " + fmt(threshold) + ", \"fail_count\": " + std::to_string(failCount) +
          ", \"fail_percent\": " + fmt(failPercent) + ", \"worst_pixel\": [" +
-         std::to_string(worstX) + ", " + std::to_string(worstY) + "], \"worst_channel\": " +
-         std::to_string(worstChannel) + "}";
+         std::to_string(worstX) + ", " + std::to_string(worstY) +
+         "], \"worst_channel\": " + std::to_string(worstChannel) + "}";
 }
 
 std::string CompareMetrics::toText() const {
@@ -97,8 +97,9 @@ ImageF differenceHeatmap(const ImageF& a, const ImageF& b, double fullScale) {
   ImageF out(w, h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const float t = std::clamp(d[static_cast<size_t>(y) * static_cast<size_t>(w) +
-                                   static_cast<size_t>(x)] / scale, 0.0f, 1.0f);
+      const float t = std::clamp(
+          d[static_cast<size_t>(y) * static_cast<size_t>(w) + static_cast<size_t>(x)] / scale, 0.0f,
+          1.0f);
       // Piecewise-linear ramp black -> blue -> red -> yellow -> white (in linear light).
       static const glm::vec3 stops[5] = {{0, 0, 0}, {0, 0, 1}, {1, 0, 0}, {1, 1, 0}, {1, 1, 1}};
       const float f = t * 4.0f;

@@ -74,7 +74,8 @@ class Cli : public ::testing::Test {
     EXPECT_FALSE(r.signalled) << "crashed";
     EXPECT_EQ(r.exitCode, 2) << r.err;
     EXPECT_EQ(r.err.rfind("moire: error: ", 0), 0u) << r.err;
-    for (const std::string& m : mentions) EXPECT_NE(r.err.find(m), std::string::npos) << "message lacks '" << m << "': " << r.err;
+    for (const std::string& m : mentions)
+      EXPECT_NE(r.err.find(m), std::string::npos) << "message lacks '" << m << "': " << r.err;
   }
 
   fs::path dir_;
@@ -87,23 +88,28 @@ std::string triangleGltf(const std::string& bufferUri = "", const std::string& i
   const std::string data =
       "data:application/octet-stream;base64,"
       "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAAAAIA/";
-  std::string j = R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)";
+  std::string j =
+      R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)";
   j += R"("meshes":[{"primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":1})";
   if (!imageUri.empty()) j += R"(,"material":0)";
   j += "}]}],";
-  j += R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},)";
+  j +=
+      R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},)";
   j += R"({"bufferView":1,"componentType":5126,"count":3,"type":"VEC2"}],)";
-  j += R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":24}],)";
+  j +=
+      R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":24}],)";
   j += R"("buffers":[{"byteLength":60,"uri":")" + (bufferUri.empty() ? data : bufferUri) + "\"}]";
   if (!imageUri.empty())
-    j += R"(,"materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}],"textures":[{"source":0}],"images":[{"uri":")" +
-         imageUri + "\"}]";
+    j +=
+        R"(,"materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}],"textures":[{"source":0}],"images":[{"uri":")" +
+        imageUri + "\"}]";
   return j + "}";
 }
 
 TEST(CliData, TriangleBufferDecodes) {
   // Guards the hand-made base64 above: 60 bytes = 15 floats.
-  const std::string b64 = "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAAAAIA/";
+  const std::string b64 =
+      "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAAAAIA/";
   EXPECT_EQ(b64.size() / 4 * 3, 60u);
 }
 
@@ -116,6 +122,7 @@ TEST_F(Cli, RendersTheDefaultSceneOnBothBackends) {
   EXPECT_TRUE(fs::exists(dir_ / "gpu.png"));
   r = moire("render '" + scene + "' -o cpu.exr --size 160x90 --backend cpu");
   EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.err, "");
   EXPECT_TRUE(fs::exists(dir_ / "cpu.exr"));
   // The same picture: compare exits 0 within a loose gate (the parity suite has the tight ones).
   r = moire("compare gpu.png cpu.exr --max-abs 0.1 --max-fail-percent 1 --json");
@@ -127,15 +134,19 @@ TEST_F(Cli, RendersTheDefaultSceneOnBothBackends) {
 
 TEST_F(Cli, RendersAGltfDirectlyWithSetOverrides) {
   MOIRE_REQUIRE_ASSET(model, "models/BoxTextured/glTF/BoxTextured.gltf");
-  ProcResult r = moire("render '" + model + "' -o box.png --size 64x48 --set camera.fov=40 --set light.enabled=false");
+  ProcResult r = moire("render '" + model +
+                       "' -o box.png --size 64x48 --set camera.fov=40 --set light.enabled=false");
   EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.err, "") << "a clean render prints nothing on stderr (validation is on)";
   EXPECT_TRUE(fs::exists(dir_ / "box.png"));
 }
 
 TEST_F(Cli, CompareExitCodesAndHeatmap) {
   const std::string scene = moire::test::sourceDir() + "/scenes/default.json";
   ASSERT_EQ(moire("render '" + scene + "' -o a.png --size 64x36 --backend cpu").exitCode, 0);
-  ASSERT_EQ(moire("render '" + scene + "' -o b.png --size 64x36 --backend cpu --set camera.fov=60").exitCode, 0);
+  ASSERT_EQ(moire("render '" + scene + "' -o b.png --size 64x36 --backend cpu --set camera.fov=60")
+                .exitCode,
+            0);
   ASSERT_EQ(moire("render '" + scene + "' -o c.png --size 32x18 --backend cpu").exitCode, 0);
   EXPECT_EQ(moire("compare a.png a.png").exitCode, 0);
   ProcResult r = moire("compare a.png b.png --heatmap d.png");
@@ -224,8 +235,9 @@ TEST_F(Cli, GlslCompileErrorNamesFileAndLine) {
   frag.insert(at, "this is not glsl;\n");
   std::ofstream(shaders / "mesh.frag", std::ios::binary) << frag;
   write("tri.gltf", triangleGltf());
-  const ProcResult r = moire("render tri.gltf -o out.png",
-                      "MOIRE_SHADER_DIR='" + shaders.string() + "' XDG_CACHE_HOME='" + (dir_ / "cache").string() + "'");
+  const ProcResult r = moire("render tri.gltf -o out.png", "MOIRE_SHADER_DIR='" + shaders.string() +
+                                                               "' XDG_CACHE_HOME='" +
+                                                               (dir_ / "cache").string() + "'");
   expectError(r, {"mesh.frag:" + std::to_string(line), "this is not glsl"});
   EXPECT_FALSE(fs::exists(dir_ / "out.png"));
 }
@@ -239,7 +251,8 @@ TEST_F(Cli, UnsupportedSampleCountListsTheSupportedOnes) {
 
 TEST_F(Cli, NoVulkanDeviceSaysWhatToInstall) {
   write("tri.gltf", triangleGltf());
-  const std::string noIcd = "VK_DRIVER_FILES=/nonexistent/icd.json VK_ICD_FILENAMES=/nonexistent/icd.json";
+  const std::string noIcd =
+      "VK_DRIVER_FILES=/nonexistent/icd.json VK_ICD_FILENAMES=/nonexistent/icd.json";
   expectError(moire("render tri.gltf -o out.png", noIcd), {"mesa-vulkan-drivers"});
   expectError(moire("info", noIcd), {"mesa-vulkan-drivers"});
   expectNoOutputs({"tri.gltf"});

@@ -53,7 +53,8 @@ TEST(CoreCamera, PerspectiveMapsNearToZeroFarToOneAndUpToTheTop) {
   const glm::mat4 p = perspectiveVk(glm::radians(90.0f), 2.0f, 0.5f, 10.0f);
   EXPECT_NEAR(ndc(p, {0, 0, -0.5f}).z, 0.0f, 1e-6f);
   EXPECT_NEAR(ndc(p, {0, 0, -10.0f}).z, 1.0f, 1e-6f);
-  // tan(45 deg) = 1: a point at y = d on the frustum edge is at the top, y_ndc = -1 (Vulkan y down).
+  // tan(45 deg) = 1: a point at y = d on the frustum edge is at the top, y_ndc = -1 (Vulkan y
+  // down).
   EXPECT_NEAR(ndc(p, {0, 3, -3}).y, -1.0f, 1e-6f);
   EXPECT_NEAR(ndc(p, {6, 0, -3}).x, 1.0f, 1e-6f);  // aspect 2
 }
@@ -92,7 +93,10 @@ Scene twoQuads() {
     Node n;
     n.mesh = i;
     // Blended quad 1 nearer the camera (z = -2) than blended quad 2 (z = -8).
-    n.local = glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, i == 1 ? -2.0f : i == 2 ? -8.0f : -5.0f));
+    n.local = glm::translate(glm::mat4(1.0f), glm::vec3(0, 0,
+                                                        i == 1   ? -2.0f
+                                                        : i == 2 ? -8.0f
+                                                                 : -5.0f));
     s.nodes.push_back(n);
     s.roots.push_back(i);
   }
@@ -129,7 +133,8 @@ TEST(CoreCamera, FramingCameraSeesTheWholeScene) {
   for (const DrawItem& it : flatten(s))
     for (int c = 0; c < 8; ++c) {
       const Aabb& b = it.worldBounds;
-      const glm::vec3 p((c & 1) ? b.max.x : b.min.x, (c & 2) ? b.max.y : b.min.y, (c & 4) ? b.max.z : b.min.z);
+      const glm::vec3 p((c & 1) ? b.max.x : b.min.x, (c & 2) ? b.max.y : b.min.y,
+                        (c & 4) ? b.max.z : b.min.z);
       const glm::vec3 n = ndc(v.proj * v.view, p);
       EXPECT_LE(std::abs(n.x), 1.0f);
       EXPECT_LE(std::abs(n.y), 1.0f);

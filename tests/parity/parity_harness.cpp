@@ -37,8 +37,8 @@ Renderer& cpuRenderer() {
 std::vector<std::string> takeValidationMessages() {
   gpuRenderer();
   const std::vector<std::string> all = gGpu->validationMessages();
-  std::vector<std::string> fresh(all.begin() + static_cast<std::ptrdiff_t>(std::min(gSeenMessages, all.size())),
-                                 all.end());
+  std::vector<std::string> fresh(
+      all.begin() + static_cast<std::ptrdiff_t>(std::min(gSeenMessages, all.size())), all.end());
   gSeenMessages = all.size();
   return fresh;
 }
@@ -76,8 +76,7 @@ ParityResult expectParity(const Scene& scene, const RenderSettings& settings,
     writeTestImage(differenceHeatmap(r.gpu, r.cpu), "heatmap.png");
   }
   EXPECT_TRUE(r.passed) << "parity failed for " << name << " (" << gate.reason << ")\n"
-                        << r.metrics.toText() << "images in "
-                        << testOutputDir(name);
+                        << r.metrics.toText() << "images in " << testOutputDir(name);
   return r;
 }
 

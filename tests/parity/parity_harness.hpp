@@ -35,7 +35,8 @@ std::vector<std::string> takeValidationMessages();
 
 // Renders on both paths and checks the gate with gtest assertions (EXPECT), writes the images on
 // failure, appends a line to build/test-output/parity-summary.tsv, and returns the result.
-ParityResult expectParity(const Scene& scene, const RenderSettings& settings, const ParityGate& gate);
+ParityResult expectParity(const Scene& scene, const RenderSettings& settings,
+                          const ParityGate& gate);
 
 // Writes an image as PNG under build/test-output/<test name>/<file>.
 void writeTestImage(const ImageF& image, const std::string& file);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "io/gltf_loader.hpp"
+#include "io/scene_file.hpp"
 #include "parity/parity_harness.hpp"
 #include "parity/procedural.hpp"
 #include "support/test_env.hpp"
@@ -30,15 +31,17 @@ TEST(Parity, TexturedQuad) {
 
 // Nearest filtering: a pixel whose texture coordinate falls within 2^-7 texel of a texel edge may
 // take either neighbour (subTexelPrecisionBits 8 on lavapipe vs float in the reference), so a few
-// pixels may differ by a whole checker contrast; far away, the LOD envelope also picks either level.
+// pixels may differ by a whole checker contrast; far away, the LOD envelope also picks either
+// level.
 TEST(Parity, CheckerPlaneNearest) {
   RenderSettings s = settingsFor(320, 240, false);
   s.camera.position = glm::vec3(0, 1.0f, 3.0f);
   s.camera.target = glm::vec3(0, 0.6f, -10.0f);
   // Measured on lavapipe 22.3.6: 0.02 % of pixels beyond 2 steps (a whole checker contrast).
-  const ParityGate gate{2 * kStep, 0.1, 1.0,
-                        "nearest: 2 steps; up to 0.1 % of pixels, those within 2^-7 texel of a texel "
-                        "edge, may take the neighbouring texel (REFERENCE-NOTES, nearest)"};
+  const ParityGate gate{
+      2 * kStep, 0.1, 1.0,
+      "nearest: 2 steps; up to 0.1 % of pixels, those within 2^-7 texel of a texel "
+      "edge, may take the neighbouring texel (REFERENCE-NOTES, nearest)"};
   expectParity(checkerPlaneScene(Filter::Nearest, MipmapMode::Nearest, false), s, gate);
 }
 
@@ -72,7 +75,8 @@ TEST(Parity, FanMeetingAtAPixelCentre) {
   // Colours a pixel may have when covered exactly once: 0.5 * triangle colour over black.
   std::vector<glm::vec3> once;
   const Primitive& p = scene.meshes[0].primitives[0];
-  for (size_t t = 0; t < p.vertices.size(); t += 3) once.push_back(0.5f * glm::vec3(p.vertices[t].color));
+  for (size_t t = 0; t < p.vertices.size(); t += 3)
+    once.push_back(0.5f * glm::vec3(p.vertices[t].color));
   for (const ImageF* img : {&r.gpu, &r.cpu}) {
     const char* path = img == &r.gpu ? "gpu" : "cpu";
     int wrong = 0;
@@ -81,12 +85,14 @@ TEST(Parity, FanMeetingAtAPixelCentre) {
         const bool inside = x >= cx - half && x < cx + half && y >= cy - half && y < cy + half;
         const glm::vec3 c(img->at(x, y));
         bool ok = false;
-        if (!inside) ok = glm::length(c) < 1e-6f;
+        if (!inside)
+          ok = glm::length(c) < 1e-6f;
         else
           for (const glm::vec3& o : once) ok = ok || glm::length(c - o) < 1e-4f;
         if (!ok && ++wrong <= 5)
-          ADD_FAILURE() << path << " pixel (" << x << ", " << y << ") " << (inside ? "inside" : "outside")
-                        << " has (" << c.r << ", " << c.g << ", " << c.b << ")";
+          ADD_FAILURE() << path << " pixel (" << x << ", " << y << ") "
+                        << (inside ? "inside" : "outside") << " has (" << c.r << ", " << c.g << ", "
+                        << c.b << ")";
       }
     EXPECT_EQ(wrong, 0) << path << ": pixels drawn twice, missed or drawn outside the fan";
   }
@@ -112,6 +118,19 @@ TEST(Parity, GeometryCrossingTheNearPlane) {
   }
 }
 
+// The shipped default scene (scenes/default.json) at a quarter of its size: magnified and
+// strongly minified checker, a zone plate, grazing angles. Measured on lavapipe 22.3.6 at 960x540:
+// max 6.1 steps, mean 0.08 steps.
+TEST(Parity, DefaultScene) {
+  const SceneFile sf =
+      loadSceneFile(sourceDir() + "/scenes/default.json", {"image.width=480", "image.height=270"});
+  const Scene scene = loadGltf(sf.gltfPath);
+  const ParityGate gate{4 * kStep, 0.25, 10 * kStep,
+                        "trilinear at grazing angles and on the zone plate: 4 steps; 0.25 % of "
+                        "pixels in the LOD envelope up to 10 steps"};
+  expectParity(scene, sf.settings, gate);
+}
+
 // glTF sample models from ../shared/assets (CI has them; there, a missing one fails).
 struct ModelCase {
   const char* name;
@@ -119,7 +138,9 @@ struct ModelCase {
 };
 
 // gtest prints the parameter in test listings; the model's name says it all.
-void PrintTo(const ModelCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const ModelCase& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class ParityModel : public ::testing::TestWithParam<ModelCase> {};
 
@@ -150,17 +171,18 @@ constexpr ParityGate kAlphaModelGate{4 * kStep, 0.5, 1.0,
                                      "alpha cutoff: 4 steps; 0.5 % of pixels where the sampled "
                                      "alpha is at the cutoff may flip"};
 
-INSTANTIATE_TEST_SUITE_P(
-    Models, ParityModel,
-    ::testing::Values(ModelCase{"BoxTextured", kNearestModelGate},
-                      ModelCase{"BoxTexturedNonPowerOfTwo", kNearestModelGate},
-                      ModelCase{"TextureCoordinateTest", kLinearModelGate},
-                      ModelCase{"TextureSettingsTest", kNearestModelGate},
-                      ModelCase{"VertexColorTest", kLinearModelGate},
-                      ModelCase{"AlphaBlendModeTest", kAlphaModelGate},
-                      ModelCase{"MultiUVTest", kLinearModelGate},
-                      ModelCase{"TextureTransformTest", kLinearModelGate}),
-    [](const ::testing::TestParamInfo<ModelCase>& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Models, ParityModel,
+                         ::testing::Values(ModelCase{"BoxTextured", kNearestModelGate},
+                                           ModelCase{"BoxTexturedNonPowerOfTwo", kNearestModelGate},
+                                           ModelCase{"TextureCoordinateTest", kLinearModelGate},
+                                           ModelCase{"TextureSettingsTest", kNearestModelGate},
+                                           ModelCase{"VertexColorTest", kLinearModelGate},
+                                           ModelCase{"AlphaBlendModeTest", kAlphaModelGate},
+                                           ModelCase{"MultiUVTest", kLinearModelGate},
+                                           ModelCase{"TextureTransformTest", kLinearModelGate}),
+                         [](const ::testing::TestParamInfo<ModelCase>& info) {
+                           return std::string(info.param.name);
+                         });
 
 }  // namespace
 }  // namespace moire::test

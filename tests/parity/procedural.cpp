@@ -17,7 +17,8 @@ Image makeImage(int w, int h, const std::function<glm::u8vec4(int, int)>& texel,
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const glm::u8vec4 c = texel(x, y);
-      uint8_t* p = &img.data[(static_cast<size_t>(y) * static_cast<size_t>(w) + static_cast<size_t>(x)) * 4];
+      uint8_t* p =
+          &img.data[(static_cast<size_t>(y) * static_cast<size_t>(w) + static_cast<size_t>(x)) * 4];
       p[0] = c.r, p[1] = c.g, p[2] = c.b, p[3] = c.a;
     }
   return img;
@@ -25,8 +26,8 @@ Image makeImage(int w, int h, const std::function<glm::u8vec4(int, int)>& texel,
 
 Image checkerImage(int size, int checks, glm::u8vec4 a, glm::u8vec4 b) {
   const int cell = std::max(1, size / checks);
-  return makeImage(size, size, [&](int x, int y) { return ((x / cell + y / cell) % 2) ? b : a; },
-                   "checker");
+  return makeImage(
+      size, size, [&](int x, int y) { return ((x / cell + y / cell) % 2) ? b : a; }, "checker");
 }
 
 Image gridImage(int size, int cells, int hueShift) {
@@ -36,7 +37,8 @@ Image gridImage(int size, int cells, int hueShift) {
       [&](int x, int y) -> glm::u8vec4 {
         if (x % cell == 0 || y % cell == 0) return {20, 20, 20, 255};
         const int i = (x / cell + cells * (y / cell) + hueShift) % (cells * cells);
-        return {static_cast<uint8_t>(40 + (i * 67) % 216), static_cast<uint8_t>(40 + (i * 131) % 216),
+        return {static_cast<uint8_t>(40 + (i * 67) % 216),
+                static_cast<uint8_t>(40 + (i * 131) % 216),
                 static_cast<uint8_t>(40 + (i * 29) % 216), 255};
       },
       "grid");
@@ -163,8 +165,8 @@ Scene multiTextureCubeScene() {
   s.meshes.push_back(std::move(mesh));
   Node node;
   node.mesh = 0;
-  node.local = glm::rotate(glm::rotate(glm::mat4(1.0f), 0.6f, glm::vec3(0, 1, 0)), 0.4f,
-                           glm::vec3(1, 0, 0));
+  node.local =
+      glm::rotate(glm::rotate(glm::mat4(1.0f), 0.6f, glm::vec3(0, 1, 0)), 0.4f, glm::vec3(1, 0, 0));
   s.nodes.push_back(node);
   s.roots.push_back(0);
   return s;
@@ -184,9 +186,9 @@ Scene fanScene(int width, int height, int cx, int cy, int half) {
   // centres (integer offsets from a centre), the hardest case for the fill rule.
   std::vector<glm::vec2> ring;
   const int h = half, q = half / 2;
-  const int pts[16][2] = {{h, 0},  {h, q},   {h, h},   {q, h},   {0, h},  {-q, h},
-                          {-h, h}, {-h, q},  {-h, 0},  {-h, -q}, {-h, -h}, {-q, -h},
-                          {0, -h}, {q, -h},  {h, -h},  {h, -q}};
+  const int pts[16][2] = {{h, 0},  {h, q},  {h, h},  {q, h},   {0, h},   {-q, h},
+                          {-h, h}, {-h, q}, {-h, 0}, {-h, -q}, {-h, -h}, {-q, -h},
+                          {0, -h}, {q, -h}, {h, -h}, {h, -q}};
   for (auto& p : pts) ring.push_back(c + glm::vec2(p[0], p[1]));
   Primitive prim;
   prim.material = mat;

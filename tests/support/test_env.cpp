@@ -7,8 +7,12 @@ namespace fs = std::filesystem;
 
 namespace moire::test {
 
-std::string sourceDir() { return MOIRE_SOURCE_DIR; }
-std::string binaryDir() { return MOIRE_BINARY_DIR; }
+std::string sourceDir() {
+  return MOIRE_SOURCE_DIR;
+}
+std::string binaryDir() {
+  return MOIRE_BINARY_DIR;
+}
 
 std::string assetsDir() {
   if (const char* env = std::getenv("MOIRE_ASSETS"); env && *env && fs::is_directory(env))

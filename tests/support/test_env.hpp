@@ -24,9 +24,9 @@ std::string binaryDir();
 }  // namespace moire::test
 
 // Resolves an asset into `var`; a missing asset fails under CI and skips elsewhere.
-#define MOIRE_REQUIRE_ASSET(var, rel)                                                        \
-  std::string var = ::moire::test::assetPath(rel);                                           \
-  if (var.empty()) {                                                                         \
-    if (::moire::test::inCi()) FAIL() << "asset missing under CI: " << (rel);                \
+#define MOIRE_REQUIRE_ASSET(var, rel)                                                       \
+  std::string var = ::moire::test::assetPath(rel);                                          \
+  if (var.empty()) {                                                                        \
+    if (::moire::test::inCi()) FAIL() << "asset missing under CI: " << (rel);               \
     GTEST_SKIP() << "asset not found: " << (rel) << " (set MOIRE_ASSETS or add ../shared)"; \
   }
