@@ -18,6 +18,9 @@ include(cmake/Deps.cmake)
 set(MOIRE_WARNINGS -Wall -Wextra -Werror -Wno-missing-field-initializers)
 if(MOIRE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12's -Wmaybe-uninitialized misfires inside libstdc++'s <regex> and <functional> when the
+  # sanitizers instrument them (GCC bug 105562 and friends); the Release build keeps the warning.
+  list(APPEND MOIRE_WARNINGS -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
