@@ -3,5 +3,7 @@
 # contraction, so results do not depend on the optimiser.
 add_library(moire_ref STATIC cpu_renderer.cpp mip.cpp raster.cpp sampler.cpp)
 moire_target_defaults(moire_ref)
+# Environment maps (issue 4): parameterizations, lookups and conversions.
+target_sources(moire_ref PRIVATE envmap.cpp)
 target_compile_options(moire_ref PRIVATE -ffp-contract=off -fno-fast-math)
 target_link_libraries(moire_ref PUBLIC moire_core Threads::Threads)
