@@ -6,3 +6,4 @@ target_link_libraries(moire PRIVATE moire_core moire_io moire_ref moire_gpu CLI1
 add_dependencies(moire moire_shaders)
 # build/<preset>/moire, beside build/<preset>/shaders, as the README shows it.
 set_target_properties(moire PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_sources(moire PRIVATE envmap_cmd.cpp)  # moire envmap ... (issue 4)

@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "app/envmap_cmd.hpp"
 #include "core/error.hpp"
 #include "gpu/gpu_renderer.hpp"
 #include "io/compare.hpp"
@@ -197,6 +198,8 @@ int main(int argc, char** argv) {
   auto* info = app.add_subcommand("info", "List Vulkan devices and what they support");
   info->add_flag("--json", infoJson, "Print as JSON");
 
+  auto* envmap = addEnvmapCommand(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -212,6 +215,7 @@ int main(int argc, char** argv) {
     if (*render) return cmdRender(input, output, backend, size, device, overrides, threads);
     if (*compare) return cmdCompare(a, b, heatmap, heatmapScale, json, maxAbs, maxFailPercent);
     if (*info) return cmdInfo(infoJson);
+    if (*envmap) return runEnvmapCommand();
   } catch (const InputError& e) {
     std::cerr << "moire: error: " << e.what() << "\n";
     return kExitError;

@@ -6,3 +6,4 @@ target_include_directories(moire_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(moire_io PUBLIC moire_core PRIVATE TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO
   nlohmann_json::nlohmann_json ${STB_LIBRARY})
 target_sources(moire_io PRIVATE compare.cpp)
+target_sources(moire_io PRIVATE envmap_io.cpp)  # environment maps (issue 4)

@@ -8,3 +8,6 @@ target_include_directories(moire_io_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(moire_io_tests PRIVATE ${STB_LIBRARY})
 # nlohmann::json builds the hand-made glTF documents.
 target_link_libraries(moire_io_tests PRIVATE nlohmann_json::nlohmann_json)
+# Environment-map files and CPU conversions (issue 4).
+target_sources(moire_io_tests PRIVATE envmap_io_test.cpp)
+target_link_libraries(moire_io_tests PRIVATE moire_ref)

@@ -1,0 +1,12 @@
+#pragma once
+// `moire envmap ...`: environment-map tools (issue 4). Kept out of main.cpp.
+#include <CLI/CLI.hpp>
+
+namespace moire {
+
+// Adds the `envmap` subcommand (with `convert`) to `app`; returns it.
+CLI::App* addEnvmapCommand(CLI::App& app);
+// Runs whichever envmap subcommand was parsed. Throws InputError / DeviceError like the others.
+int runEnvmapCommand();
+
+}  // namespace moire
