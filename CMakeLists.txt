@@ -17,11 +17,14 @@ include(cmake/Deps.cmake)
 # Warnings as errors on project code only (third-party headers are included as SYSTEM).
 set(MOIRE_WARNINGS -Wall -Wextra -Werror -Wno-missing-field-initializers)
 if(MOIRE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # vptr checks need RTTI of every polymorphic class; Debian builds glslang with -fno-rtti, so its
+  # typeinfo symbols do not exist and the vptr check cannot link against it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   # GCC 12's -Wmaybe-uninitialized misfires inside libstdc++'s <regex> and <functional> when the
   # sanitizers instrument them (GCC bug 105562 and friends); the Release build keeps the warning.
   list(APPEND MOIRE_WARNINGS -Wno-maybe-uninitialized)
-  add_link_options(-fsanitize=address,undefined)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
 function(moire_target_defaults tgt)
