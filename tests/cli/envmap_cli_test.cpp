@@ -1,0 +1,62 @@
+// `moire envmap convert` end to end: a map converted and read back, and bad input gets one clear
+// message and exit code 2 with nothing written.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "support/test_env.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = 0;
+  std::string err;
+};
+
+Result run(const fs::path& dir, const std::string& args) {
+  const fs::path err = dir / "stderr.txt";
+  const std::string cmd = "cd '" + dir.string() + "' && '" + MOIRE_BIN + "' " + args +
+                          " >/dev/null 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream f(err);
+  std::stringstream s;
+  s << f.rdbuf();
+  r.err = s.str();
+  return r;
+}
+
+}  // namespace
+
+TEST(EnvmapCli, ConvertsAndRefusesBadInput) {
+  MOIRE_REQUIRE_ASSET(src, "env/openexr-images/OrientationLatLong.exr");
+  const fs::path dir = moire::test::testOutputDir(moire::test::currentTestName());
+  for (const std::string to : {"cube", "sphere", "paraboloid", "latlong"}) {
+    const Result r =
+        run(dir, "envmap convert '" + src + "' --to " + to + " --size 16 -o " + to + ".exr");
+    EXPECT_EQ(r.code, 0) << to << ": " << r.err;
+    EXPECT_TRUE(fs::exists(dir / (to + ".exr"))) << to;
+  }
+  const Result faces = run(dir, "envmap convert cube.exr --to cube -o 'f_{face}.png'");
+  EXPECT_EQ(faces.code, 0) << faces.err;
+  EXPECT_TRUE(fs::exists(dir / "f_nz.png"));
+
+  const Result missing = run(dir, "envmap convert nothere.exr --to cube -o out.exr");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("nothere.exr"), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(dir / "out.exr"));
+  const Result badType = run(dir, "envmap convert cube.exr --to donut -o out.exr");
+  EXPECT_EQ(badType.code, 2);
+  EXPECT_NE(badType.err.find("--to"), std::string::npos) << badType.err;
+  const Result badExt = run(dir, "envmap convert cube.exr --to latlong -o out.tiff");
+  EXPECT_EQ(badExt.code, 2);
+  EXPECT_NE(badExt.err.find("out.tiff"), std::string::npos) << badExt.err;
+  EXPECT_FALSE(fs::exists(dir / "out.tiff"));
+}
