@@ -4,12 +4,16 @@
 #extension GL_GOOGLE_include_directive : require
 
 #include "bindings.glsl"
+#include "filters.glsl"
 
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_BASE_COLOR) uniform sampler2D baseColorTex;
 
 layout(location = 0) in vec3 vNormal;
 layout(location = 1) in vec2 vUv;  // selected and transformed in mesh.vert (see there why)
 layout(location = 2) in vec4 vColor;
+layout(location = 3) noperspective in vec2 vUvAffine;  // render.texture.interpolation = affine
+layout(location = 4) flat in uvec4 vTexMode;            // DrawData::texMode, via mesh.vert
+layout(location = 5) flat in vec4 vTexLod;              // DrawData::texLod, via mesh.vert
 
 layout(location = 0) out vec4 outColor;
 
@@ -17,7 +21,22 @@ void main() {
   DrawData d = draws[pc.drawIndex];
 
   // Sampled before any discard so that implicit derivatives stay defined for the whole quad.
-  vec4 tex = texture(baseColorTex, vUv);
+  // Every input of the derivatives is an interpolated or flat input (never a storage-buffer
+  // load, see mesh.vert), and they are taken in uniform control flow.
+  const uint mode = vTexMode.x;
+  const vec2 uv = (mode & MOIRE_TEX_AFFINE) != 0u ? vUvAffine : vUv;
+  vec4 tex = texture(baseColorTex, uv);
+  // Coarse derivatives, one pair per 2x2 quad, as the sampler takes them (docs/RENDERING.md LOD).
+  const vec2 ddx = dFdxCoarse(uv), ddy = dFdyCoarse(uv);
+  const TexState ts = texState(vTexMode, vTexLod);
+  const uint debugMode = (mode >> MOIRE_TEX_DEBUG_SHIFT) & 15u;
+  if (debugMode != MOIRE_DEBUG_NONE) {
+    // render.texture.debug: the visualisation replaces the shading (opaque, unlit).
+    outColor = mfDebug(baseColorTex, debugMode, ts, ddx, ddy);
+    return;
+  }
+  if ((mode & MOIRE_TEX_SHADER) != 0u)
+    tex = mfFilter(baseColorTex, (mode >> MOIRE_TEX_FILTER_SHIFT) & 15u, ts, uv, ddx, ddy);
   vec4 base = d.baseColorFactor * tex * vColor;
 
   if (frame.lightDirection.w != 0.0 && (d.flags & MOIRE_FLAG_UNLIT) == 0u) {

@@ -22,6 +22,12 @@ layout(location = 0) out vec3 vNormal;
 // 0), which breaks the 2x2-quad derivatives, and so the LOD, on every quad a triangle edge crosses.
 layout(location = 1) out vec2 vUv;
 layout(location = 2) out vec4 vColor;
+// render.texture: the same coordinate interpolated in screen space (interpolation = affine), and
+// the per-draw texture state as flat inputs, which helper invocations receive like every lane
+// (a storage-buffer load in the fragment shader would read 0 there on lavapipe, see vUv).
+layout(location = 3) noperspective out vec2 vUvAffine;
+layout(location = 4) flat out uvec4 vTexMode;
+layout(location = 5) flat out vec4 vTexLod;
 
 void main() {
   DrawData d = draws[pc.drawIndex];
@@ -30,4 +36,7 @@ void main() {
   const vec2 uvN = d.texCoord == 1u ? inUv1 : inUv0;
   vUv = (mat3(d.uvTransform) * vec3(uvN, 1.0)).xy;
   vColor = inColor;
+  vUvAffine = vUv;
+  vTexMode = d.texMode;
+  vTexLod = d.texLod;
 }

@@ -12,6 +12,7 @@
 namespace moire::gpu::shared {
 using uint = uint32_t;
 using vec4 = glm::vec4;
+using uvec4 = glm::uvec4;
 using mat4 = glm::mat4;
 #endif
 
@@ -33,6 +34,13 @@ using mat4 = glm::mat4;
 #define MOIRE_ALPHA_OPAQUE 0u
 #define MOIRE_ALPHA_MASK 1u
 #define MOIRE_ALPHA_BLEND 2u
+
+// DrawData::texMode.x bits (render.texture, resolved per material by core resolveTexture).
+#define MOIRE_TEX_AFFINE 1u        // interpolation = affine (noperspective texture coordinate)
+#define MOIRE_TEX_SHADER 2u        // filter_impl = shader: filters.glsl instead of the sampler
+#define MOIRE_TEX_FILTER_SHIFT 4u  // 4 bits: moire::TextureFilter
+#define MOIRE_TEX_DEBUG_SHIFT 8u   // 4 bits: moire::TextureDebug
+// DrawData::texMode.y: wrapU (bits 0-3), wrapV (4-7), border colour (8-11) as moire's enums.
 
 // DrawData::flags bits.
 #define MOIRE_FLAG_UNLIT 1u
@@ -56,6 +64,8 @@ struct DrawData {
   uint alphaMode;
   float alphaCutoff;
   uint flags;
+  uvec4 texMode;  // x: MOIRE_TEX_* bits; y: address modes and border colour
+  vec4 texLod;    // x: mipLodBias, y: minLod, z: maxLod, w: shader-side max anisotropy
 };
 
 struct PushConstants {

@@ -14,6 +14,7 @@
 
 #include "core/image.hpp"
 #include "core/sampler.hpp"
+#include "core/texture_settings.hpp"
 
 namespace moire {
 
@@ -81,6 +82,8 @@ struct Material {
   float alphaCutoff = 0.5f;
   bool doubleSided = false;
   bool unlit = false;  // KHR_materials_unlit: no Lambert term
+  // The glTF material's "extras": {"moire": {"texture": {...}}}: wins over render.texture.
+  TextureSettings textureOverrides;
 };
 
 // An image as sampled: which image, with which sampler, decoded as sRGB or as UNORM. The same glTF

@@ -9,6 +9,7 @@
 #include <glm/vec4.hpp>
 
 #include "core/caps.hpp"
+#include "core/texture_settings.hpp"
 
 namespace moire {
 
@@ -37,13 +38,15 @@ struct AaSettings {
   int samples = 1;  // hardware MSAA sample count (the device must support it)
 };
 
+
 struct RenderSettings {
   int width = 800;
   int height = 600;
   glm::vec4 background{0.05f, 0.06f, 0.08f, 1.0f};  // linear RGBA
   CameraSettings camera;
   LightSettings light;
-  AaSettings aa;  // scene file: render.aa
+  AaSettings aa;            // scene file: render.aa
+  TextureSettings texture;  // scene file: render.texture (absent: as the glTF says)
 };
 
 // Checks what depends on the device; throws InputError naming the field (and listing what is

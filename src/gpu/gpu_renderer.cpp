@@ -2,7 +2,9 @@
 
 #include <cstring>
 #include <filesystem>
+#include <iostream>
 #include <map>
+#include <set>
 #include <utility>
 
 #include "core/camera.hpp"
@@ -372,10 +374,13 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   }
 
   // Textures: slot 0 is the white texture; one VkImage per (image, srgb) pair, one sampler and
-  // one descriptor set per scene texture.
-  std::map<int, size_t> textureSlot;            // scene texture -> slot
-  std::vector<std::pair<int, bool>> slotImage;  // slot - 1 -> (image, srgb)
-  std::vector<int> slotTexture;                 // slot - 1 -> scene texture
+  // one descriptor set per (scene texture, material): render.texture overrides may differ per
+  // material (core resolveTexture).
+  std::map<std::pair<int, int>, size_t> textureSlot;  // (scene texture, material) -> slot
+  std::vector<std::pair<int, bool>> slotImage;        // slot - 1 -> (image, srgb)
+  std::vector<int> slotTexture;                       // slot - 1 -> scene texture
+  std::vector<ResolvedTexture> slotResolved;          // slot - 1 -> its sampler and modes
+  std::set<std::string> notes;
   std::vector<size_t> drawSlot;
   for (int i : order) {
     const DrawItem& it = items[static_cast<size_t>(i)];
@@ -390,11 +395,23 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
           scene.textures[static_cast<size_t>(t)].image >= static_cast<int>(scene.images.size()))
         throw InputError(scene.sourcePath, "materials[" + std::to_string(p.material) + "]",
                          "base colour texture " + std::to_string(t) + " does not exist");
-      auto [pos, added] = textureSlot.emplace(t, slotTexture.size() + 1);
+      auto [pos, added] =
+          textureSlot.emplace(std::make_pair(t, p.material), slotTexture.size() + 1);
       if (added) {
         slotTexture.push_back(t);
         const Texture& tex = scene.textures[static_cast<size_t>(t)];
         slotImage.emplace_back(tex.image, tex.srgb);
+        ResolvedTexture r = resolveTexture(&tex, m, s.texture, ctx->caps());
+        if (r.groundTruth)
+          throw InputError(
+              "",
+              p.material >= 0 && m.textureOverrides.filter
+                  ? "materials[" + std::to_string(p.material) + "].extras.moire.texture.filter"
+                  : "render.texture.filter",
+              "ground_truth is the CPU reference's supersampled ideal; the GPU path "
+              "cannot render it (use --backend cpu)");
+        if (!r.note.empty()) notes.insert(r.note);
+        slotResolved.push_back(std::move(r));
       }
       slot = pos->second;
     }
@@ -404,9 +421,10 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   std::vector<Buffer> staging;
   std::map<std::pair<int, bool>, GpuImage> images;
   std::vector<OwnedSampler> samplers;
-  for (int t : slotTexture)
-    samplers.push_back(createSampler(*ctx, scene.textures[static_cast<size_t>(t)].sampler,
-                                     "texture " + std::to_string(t) + " sampler"));
+  for (size_t k = 0; k < slotTexture.size(); ++k)
+    samplers.push_back(createSampler(*ctx, slotResolved[k].sampler,
+                                     "texture " + std::to_string(slotTexture[k]) + " sampler"));
+  for (const std::string& n : notes) std::cerr << "moire: note: " << n << "\n";
 
   // Per-draw and per-frame data.
   std::vector<DrawData> draws;
@@ -424,6 +442,18 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
     d.alphaMode = static_cast<uint32_t>(m.alphaMode);
     d.alphaCutoff = m.alphaCutoff;
     d.flags = (m.unlit ? MOIRE_FLAG_UNLIT : 0u) | (m.doubleSided ? MOIRE_FLAG_DOUBLE_SIDED : 0u);
+    if (drawSlot[k] > 0) {
+      const ResolvedTexture& r = slotResolved[drawSlot[k] - 1];
+      const SamplerDesc& sd = r.sampler;
+      d.texMode.x = (r.interpolation == TexInterpolation::Affine ? MOIRE_TEX_AFFINE : 0u) |
+                    (r.impl == FilterImpl::Shader ? MOIRE_TEX_SHADER : 0u) |
+                    static_cast<uint32_t>(r.filter) << MOIRE_TEX_FILTER_SHIFT |
+                    static_cast<uint32_t>(r.debug) << MOIRE_TEX_DEBUG_SHIFT;
+      d.texMode.y = static_cast<uint32_t>(sd.addressModeU) |
+                    static_cast<uint32_t>(sd.addressModeV) << 4 |
+                    static_cast<uint32_t>(sd.borderColor) << 8;
+      d.texLod = glm::vec4(sd.mipLodBias, sd.minLod, sd.maxLod, r.shaderMaxAnisotropy);
+    }
     draws.push_back(d);
   }
   FrameData frame{};

@@ -22,6 +22,7 @@
 
 #include "core/error.hpp"
 #include "io/image_io.hpp"
+#include "io/scene_file.hpp"
 
 namespace moire {
 namespace {
@@ -617,6 +618,38 @@ TextureRef convertTextureRef(const tg::Model& m, const tg::TextureInfo& info,
   return ref;
 }
 
+// tinygltf's parsed JSON value back to JSON, for the scene-file schema's checks.
+nlohmann::json toJson(const tg::Value& v) {
+  if (v.IsObject()) {
+    nlohmann::json o = nlohmann::json::object();
+    for (const std::string& k : v.Keys()) o[k] = toJson(v.Get(k));
+    return o;
+  }
+  if (v.IsArray()) {
+    nlohmann::json a = nlohmann::json::array();
+    for (size_t i = 0; i < v.ArrayLen(); ++i) a.push_back(toJson(v.Get(static_cast<int>(i))));
+    return a;
+  }
+  if (v.IsBool()) return v.Get<bool>();
+  if (v.IsInt()) return v.Get<int>();
+  if (v.IsNumber()) return v.GetNumberAsDouble();
+  if (v.IsString()) return v.Get<std::string>();
+  return nullptr;
+}
+
+// moire's material extension: "extras": {"moire": {"texture": {render.texture fields}}}
+// (docs/SCENE_FORMAT.md, "Per-material texture settings"). Other keys of extras are the
+// author's and are left alone.
+TextureSettings textureOverridesOf(const tg::Material& src, const std::string& field,
+                                   const Context& ctx) {
+  if (!src.extras.IsObject() || !src.extras.Has("moire")) return {};
+  const tg::Value& moire = src.extras.Get("moire");
+  if (!moire.IsObject()) ctx.fail(field + ".extras.moire", "expected an object");
+  if (!moire.Has("texture")) return {};
+  return parseTextureOverrides(toJson(moire.Get("texture")).dump(), ctx.file,
+                               field + ".extras.moire.texture");
+}
+
 Material convertMaterial(const tg::Model& m, const tg::Material& src, const std::string& field,
                          const Context& ctx) {
   Material mat;
@@ -641,6 +674,7 @@ Material convertMaterial(const tg::Model& m, const tg::Material& src, const std:
   mat.alphaCutoff = static_cast<float>(src.alphaCutoff);
   mat.doubleSided = src.doubleSided;
   mat.unlit = src.extensions.count("KHR_materials_unlit") > 0;
+  mat.textureOverrides = textureOverridesOf(src, field, ctx);
   return mat;
 }
 

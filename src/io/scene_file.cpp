@@ -31,6 +31,7 @@ struct Check {
   bool loOpen = false, hiOpen = false;  // exclusive bounds
   std::vector<int> oneOf;               // non-empty: the value must be one of these
   bool nonZero = false;                 // vectors: not all components zero
+  std::vector<std::string> names;       // strings: non-empty: the value must be one of these
 };
 
 Check any() {
@@ -56,6 +57,17 @@ Check nonZero() {
 }
 Check nonNegative() {
   return atLeast(0.0);
+}
+Check oneOfNames(std::vector<std::string> v) {
+  Check c;
+  c.names = std::move(v);
+  return c;
+}
+
+// The position of a string field's value in its oneOfNames list (validated before apply).
+int nameIndex(const Check& c, const json& v) {
+  const auto it = std::find(c.names.begin(), c.names.end(), v.get<std::string>());
+  return static_cast<int>(it - c.names.begin());
 }
 
 // What happens when a field is absent.
@@ -89,6 +101,49 @@ glm::vec4 vec4(const json& v) {
 
 using S = SceneFile;
 using J = const json&;
+
+
+// render.texture: name lists in enum order (core/texture_settings.hpp, core/sampler.hpp).
+const Check& texInterpolationCheck() {
+  static const Check c = oneOfNames({"perspective", "affine"});
+  return c;
+}
+const Check& texWrapCheck() {
+  static const Check c = oneOfNames(
+      {"repeat", "mirrored_repeat", "clamp_to_edge", "clamp_to_border", "mirror_clamp_to_edge"});
+  return c;
+}
+const Check& texBorderCheck() {
+  static const Check c = oneOfNames({"transparent_black", "opaque_black", "opaque_white"});
+  return c;
+}
+const Check& texMagCheck() {
+  static const Check c = oneOfNames({"nearest", "linear"});
+  return c;
+}
+const Check& texMinCheck() {
+  static const Check c =
+      oneOfNames({"nearest", "linear", "nearest_mip_nearest", "linear_mip_nearest",
+                  "nearest_mip_linear", "linear_mip_linear"});
+  return c;
+}
+const Check& texImplCheck() {
+  static const Check c = oneOfNames({"hardware", "shader"});
+  return c;
+}
+const Check& texFilterCheck() {
+  static const Check c =
+      oneOfNames({"nearest", "bilinear", "trilinear", "anisotropic", "ewa", "ground_truth"});
+  return c;
+}
+const Check& texDebugCheck() {
+  static const Check c = oneOfNames({"none", "mip_level", "anisotropy", "texel_density"});
+  return c;
+}
+template <class E>
+E nameOf(const Check& c, J v) {
+  return static_cast<E>(nameIndex(c, v));
+}
 
 // THE schema. One entry per field; the order is the order of docs/SCENE_FORMAT.md's table.
 const std::vector<Field>& schema() {
@@ -140,6 +195,55 @@ const std::vector<Field>& schema() {
       {"render.aa.samples", Type::Int, dflt(1), oneOf({1, 2, 4, 8, 16, 32, 64}),
        "MSAA samples per pixel (1: no MSAA). The renderer checks that the device supports it.",
        [](S& f, J v) { f.settings.aa.samples = v.get<int>(); }},
+      {"render.texture.interpolation", Type::String, kOptional, texInterpolationCheck(),
+       "Texture coordinate interpolation: perspective-correct (absent) or affine in screen space "
+       "(GLSL noperspective).",
+       [](S& f, J v) {
+         f.settings.texture.interpolation = nameOf<TexInterpolation>(texInterpolationCheck(), v);
+       }},
+      {"render.texture.wrap_u", Type::String, kOptional, texWrapCheck(),
+       "Overrides the glTF sampler's wrapS (mirror_clamp_to_edge needs the device feature "
+       "samplerMirrorClampToEdge).",
+       [](S& f, J v) { f.settings.texture.wrapU = nameOf<AddressMode>(texWrapCheck(), v); }},
+      {"render.texture.wrap_v", Type::String, kOptional, texWrapCheck(),
+       "Overrides the glTF sampler's wrapT.",
+       [](S& f, J v) { f.settings.texture.wrapV = nameOf<AddressMode>(texWrapCheck(), v); }},
+      {"render.texture.border_color", Type::String, kOptional, texBorderCheck(),
+       "Border colour of clamp_to_border (absent: transparent_black).",
+       [](S& f, J v) {
+         f.settings.texture.borderColor = nameOf<BorderColor>(texBorderCheck(), v);
+       }},
+      {"render.texture.mag_filter", Type::String, kOptional, texMagCheck(),
+       "Overrides the glTF sampler's magFilter.",
+       [](S& f, J v) { f.settings.texture.magFilter = nameOf<Filter>(texMagCheck(), v); }},
+      {"render.texture.min_filter", Type::String, kOptional, texMinCheck(),
+       "Overrides the glTF sampler's minFilter (linear_mip_linear = trilinear; the non-mipmapped "
+       "ones use level 0 only).",
+       [](S& f, J v) { f.settings.texture.minFilter = nameOf<MinFilterMode>(texMinCheck(), v); }},
+      {"render.texture.lod_bias", Type::Number, kOptional, closed(-16, 16),
+       "mipLodBias, added to the computed LOD before the clamp.",
+       [](S& f, J v) { f.settings.texture.lodBias = v.get<float>(); }},
+      {"render.texture.min_lod", Type::Number, kOptional, closed(0, 1000),
+       "minLod: the LOD is clamped to at least this.",
+       [](S& f, J v) { f.settings.texture.minLod = v.get<float>(); }},
+      {"render.texture.max_lod", Type::Number, kOptional, closed(0, 1000),
+       "maxLod: the LOD is clamped to at most this (must be >= min_lod).",
+       [](S& f, J v) { f.settings.texture.maxLod = v.get<float>(); }},
+      {"render.texture.max_anisotropy", Type::Int, kOptional, closed(1, 16),
+       "Hardware anisotropic filtering (1: off); clamped to the device's maxSamplerAnisotropy, "
+       "with a note on stderr.",
+       [](S& f, J v) { f.settings.texture.maxAnisotropy = v.get<int>(); }},
+      {"render.texture.filter_impl", Type::String, kOptional, texImplCheck(),
+       "hardware (absent): the sampler filters; shader: render.texture.filter, written with "
+       "texelFetch in the shader.",
+       [](S& f, J v) { f.settings.texture.filterImpl = nameOf<FilterImpl>(texImplCheck(), v); }},
+      {"render.texture.filter", Type::String, kOptional, texFilterCheck(),
+       "The shader-side filter (filter_impl = shader; absent: trilinear). ground_truth: 16x16 "
+       "supersampled magnification lookups per pixel, CPU backend only, whatever filter_impl.",
+       [](S& f, J v) { f.settings.texture.filter = nameOf<TextureFilter>(texFilterCheck(), v); }},
+      {"render.texture.debug", Type::String, kOptional, texDebugCheck(),
+       "Visualise instead of shading: the mip level, the anisotropy ratio or texels per pixel.",
+       [](S& f, J v) { f.settings.texture.debug = nameOf<TextureDebug>(texDebugCheck(), v); }},
   };
   return kFields;
 }
@@ -231,7 +335,10 @@ std::string describeCheck(const Field& f) {
   const Check& c = f.check;
   const bool vec = f.type == Type::Vec3 || f.type == Type::Vec4;
   std::string out;
-  if (!c.oneOf.empty()) {
+  if (!c.names.empty()) {
+    out = "one of ";
+    for (size_t i = 0; i < c.names.size(); ++i) out += (i ? ", " : "") + c.names[i];
+  } else if (!c.oneOf.empty()) {
     out = "one of ";
     for (size_t i = 0; i < c.oneOf.size(); ++i) out += (i ? ", " : "") + std::to_string(c.oneOf[i]);
   } else if (c.lo && c.hi) {
@@ -315,6 +422,9 @@ void validate(const Field& f, const json& v, const Context& ctx) {
     case Type::String:
       if (!v.is_string()) typeError("a string");
       if (v.get<std::string>().empty()) ctx.fail(f.path, "must not be empty");
+      if (!c.names.empty() &&
+          std::find(c.names.begin(), c.names.end(), v.get<std::string>()) == c.names.end())
+        ctx.fail(f.path, "value " + fmtJson(v) + " is not allowed; allowed: " + describeCheck(f));
       return;
     case Type::Int:
     case Type::Number: {
@@ -432,6 +542,12 @@ SceneFile parseDocument(json doc, const std::string& file, const fs::path& gltfB
     ctx.fail("camera.far", "value " + fmtNumber(*cam.zfar) + " must be greater than camera.near (" +
                                fmtNumber(*cam.znear) + ")");
 
+  const TextureSettings& tex = out.settings.texture;
+  if (tex.minLod && tex.maxLod && !(*tex.maxLod >= *tex.minLod))
+    ctx.fail("render.texture.max_lod", "value " + fmtNumber(*tex.maxLod) +
+                                           " must be >= render.texture.min_lod (" +
+                                           fmtNumber(*tex.minLod) + ")");
+
   // Not lexically normalised: "a/../b" differs from "b" when a is a symlink.
   const fs::path gltf(out.gltfPath);
   if (gltf.is_relative() && !gltfBase.empty() && !ctx.overrideOf.count("gltf"))
@@ -502,6 +618,29 @@ std::string sceneFormatMarkdownTable() {
            describeCheck(f) + " | " + f.doc + " |\n";
   }
   return out;
+}
+
+TextureSettings parseTextureOverrides(const std::string& jsonText, const std::string& file,
+                                      const std::string& field) {
+  json obj;
+  try {
+    obj = json::parse(jsonText);
+  } catch (const json::parse_error&) {
+    throw InputError(file, field, "invalid JSON");
+  }
+  if (!obj.is_object())
+    throw InputError(file, field, "expected an object with fields " + childrenOf("render.texture"));
+  // The same table and checks as a scene file's render.texture, reported under `field`.
+  try {
+    return parseDocument(json{{"gltf", "-"}, {"render", {{"texture", obj}}}}, "", fs::path(), {})
+        .settings.texture;
+  } catch (const InputError& e) {
+    const std::string prefix = "render.texture";
+    std::string sub = e.field();
+    sub = startsWith(sub, prefix) ? sub.substr(prefix.size()) : "." + sub;
+    const std::string msg = std::string(e.what()).substr(e.field().size() + 2);
+    throw InputError(file, field + sub, msg);
+  }
 }
 
 std::vector<std::string> sceneFieldPaths() {

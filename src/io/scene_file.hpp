@@ -38,4 +38,10 @@ std::string sceneFormatMarkdownTable();
 // The dotted paths of every scene-file field, in schema order (for `--set` help and completion).
 std::vector<std::string> sceneFieldPaths();
 
+// A material's texture overrides (glTF material "extras": {"moire": {"texture": {...}}}): the
+// JSON object, checked against the render.texture fields of the schema; errors name `field`
+// (e.g. "materials[2].extras.moire.texture") instead of render.texture.
+TextureSettings parseTextureOverrides(const std::string& jsonText, const std::string& file,
+                                      const std::string& field);
+
 }  // namespace moire

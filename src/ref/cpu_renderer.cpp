@@ -4,8 +4,10 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <iostream>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -15,6 +17,7 @@
 
 #include "core/camera.hpp"
 #include "core/error.hpp"
+#include "ref/filters.hpp"
 #include "ref/mip.hpp"
 #include "ref/raster.hpp"
 #include "ref/sampler.hpp"
@@ -38,6 +41,7 @@ struct DrawState {
   glm::vec4 baseColorFactor{1.0f};
   const MipChain* chain = nullptr;  // nullptr: no texture, the 1x1 white default
   SamplerDesc sampler;
+  ResolvedTexture tex;  // render.texture as resolved for this material (core/texture_settings)
   glm::mat3 uvMatrix{1.0f};
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;
@@ -81,7 +85,13 @@ std::string primitiveField(int mesh, int prim) {
 
 class Setup {
  public:
-  Setup(const Scene& scene, const RenderSettings& s, Frame& f) : scene_(scene), s_(s), f_(f) {}
+  Setup(const Scene& scene, const RenderSettings& s, Frame& f) : scene_(scene), s_(s), f_(f) {
+    // The reference models lavapipe's anisotropic filter (an EWA, ref/filters) up to 16; caps()
+    // keeps reporting samplerAnisotropy false since that scheme is not the spec's.
+    textureCaps_.name = "the CPU reference";
+    textureCaps_.samplerAnisotropy = true;
+    textureCaps_.maxSamplerAnisotropy = 16.0f;
+  }
 
   void run() {
     view_ = resolveView(scene_, s_);
@@ -98,6 +108,7 @@ class Setup {
   }
 
   std::map<std::pair<int, bool>, MipChain> chains;  // per (image, srgb), per render
+  std::set<std::string> notes;                      // resolveTexture's notes, once each
 
  private:
   DrawState makeState(const Material& m) {
@@ -121,7 +132,9 @@ class Setup {
       if (it == chains.end())
         it = chains.emplace(key, buildMipChain(scene_.images[tex.image], tex.srgb)).first;
       st.chain = &it->second;  // std::map nodes are stable
-      st.sampler = tex.sampler;
+      st.tex = resolveTexture(&tex, m, s_.texture, textureCaps_);
+      st.sampler = st.tex.sampler;
+      if (!st.tex.note.empty()) notes.insert(st.tex.note);
       st.uvMatrix = m.baseColorTexture.transform.matrix();
     }
     return st;
@@ -202,6 +215,7 @@ class Setup {
   const Scene& scene_;
   const RenderSettings& s_;
   Frame& f_;
+  DeviceCaps textureCaps_;
   ViewSetup view_;
   std::vector<ClipVertex> verts_;
 };
@@ -281,7 +295,6 @@ class TileRenderer {
 
   void shadeQuad(const SetupTri& t, int qx, int qy, const uint32_t masks[4],
                  const float depth[4][kMaxSamples]) {
-    const RasterTriangle& r = t.rt;
     const DrawState& st = f_.states[t.state];
     // Perspective-correct barycentrics at the four pixel centres (spec "Basic Polygon
     // Rasterization": f = (l_a / w_a) / sum(l_i / w_i) ...). Pixels of the quad outside the
@@ -290,25 +303,14 @@ class TileRenderer {
     glm::vec2 uv[4];
     for (int k = 0; k < 4; ++k) {
       const int px = qx + (k & 1), py = qy + (k >> 1);
-      int64_t e[3];
-      edgeValues(r, int64_t{px} * kSubPixelOne + kSubPixelOne / 2,
-                 int64_t{py} * kSubPixelOne + kSubPixelOne / 2, e);
-      double p[3], sum = 0.0;
-      for (int i = 0; i < 3; ++i) {
-        p[i] = static_cast<double>(e[i]) / static_cast<double>(r.area2) *
-               static_cast<double>(r.v[i].invW);
-        sum += p[i];
-      }
-      for (int i = 0; i < 3; ++i) w[k][i] = static_cast<float>(p[i] / sum);
-      const glm::vec2 uvN = interp2(t, w[k], kUv);
-      // KHR_texture_transform before the derivatives: uv = (M * vec3(uvN, 1)).xy.
-      uv[k] = glm::vec2(st.uvMatrix * glm::vec3(uvN, 1.0f));
+      uv[k] = uvAt(t, st, int64_t{px} * kSubPixelOne + kSubPixelOne / 2,
+                   int64_t{py} * kSubPixelOne + kSubPixelOne / 2, w[k]);
     }
     // Coarse derivatives, one pair per quad (lavapipe; spec "Derivative Operations"):
     // ddx = TR - TL, ddy = BL - TL, used for the LOD of all four pixels.
     float lambda = 0.0f;
+    const glm::vec2 ddx = uv[1] - uv[0], ddy = uv[2] - uv[0];
     if (st.chain) {
-      const glm::vec2 ddx = uv[1] - uv[0], ddy = uv[2] - uv[0];
       const MipLevel& base = st.chain->levels.front();
       lambda = lodFromDerivatives(st.sampler, ddx, ddy, base.width, base.height);
     }
@@ -327,7 +329,7 @@ class TileRenderer {
           pass |= 1u << s;
       if (!pass) continue;
       glm::vec4 src;
-      if (!shade(t, st, w[k], uv[k], lambda, src)) continue;  // discarded
+      if (!shade(t, st, w[k], {uv[k], ddx, ddy, lambda, px, py}, src)) continue;  // discarded
       for (int s = 0; s < f_.samples; ++s) {
         if (!(pass >> s & 1u)) continue;
         const size_t i = base + static_cast<size_t>(s);
@@ -357,14 +359,89 @@ class TileRenderer {
     return {interp(t, w, at), interp(t, w, at + 1)};
   }
 
+  // The transformed texture coordinate at a point given in 1/256 px, and the perspective-correct
+  // weights there (spec "Basic Polygon Rasterization": f = (l_a / w_a) / sum(l_i / w_i) ...).
+  // Points outside the triangle (helper invocations, supersamples) extrapolate the same planes.
+  // render.texture.interpolation = affine interpolates the texture coordinate with the
+  // screen-space weights l_i = E_i / area2 instead (GLSL noperspective); the other varyings stay
+  // perspective-correct.
+  static glm::vec2 uvAt(const SetupTri& t, const DrawState& st, int64_t fx, int64_t fy,
+                        float w[3]) {
+    const RasterTriangle& r = t.rt;
+    int64_t e[3];
+    edgeValues(r, fx, fy, e);
+    double p[3], sum = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      p[i] = static_cast<double>(e[i]) / static_cast<double>(r.area2) *
+             static_cast<double>(r.v[i].invW);
+      sum += p[i];
+    }
+    for (int i = 0; i < 3; ++i) w[i] = static_cast<float>(p[i] / sum);
+    glm::vec2 uvN;
+    if (st.tex.interpolation == TexInterpolation::Affine) {
+      float l[3];
+      for (int i = 0; i < 3; ++i)
+        l[i] = static_cast<float>(static_cast<double>(e[i]) / static_cast<double>(r.area2));
+      uvN = interp2(t, l, kUv);
+    } else {
+      uvN = interp2(t, w, kUv);
+    }
+    // KHR_texture_transform before the derivatives: uv = (M * vec3(uvN, 1)).xy.
+    return glm::vec2(st.uvMatrix * glm::vec3(uvN, 1.0f));
+  }
+
+  // What a fragment knows about its texture footprint.
+  struct TexFrag {
+    glm::vec2 uv, ddx, ddy;
+    float lambda;
+    int px, py;
+  };
+
+  // render.texture.filter = ground_truth: the integral of the texture over the pixel's square,
+  // estimated with 16x16 stratified samples (the centres of a 16x16 grid: 1/16 px apart, which
+  // the 1/256 px fixed point holds exactly), each a magnification lookup (bilinear, level 0) at
+  // the sample's own interpolated coordinate, averaged.
+  static glm::vec4 groundTruth(const SetupTri& t, const DrawState& st, int px, int py) {
+    constexpr int kGrid = 16;
+    constexpr int64_t kStepFx = kSubPixelOne / kGrid;
+    glm::vec4 sum(0.0f);
+    float w[3];
+    for (int j = 0; j < kGrid; ++j)
+      for (int i = 0; i < kGrid; ++i) {
+        const glm::vec2 uv = uvAt(t, st, int64_t{px} * kSubPixelOne + i * kStepFx + kStepFx / 2,
+                                  int64_t{py} * kSubPixelOne + j * kStepFx + kStepFx / 2, w);
+        sum += filterBilinear(st.chain->levels.front(), st.sampler, uv);
+      }
+    return sum / static_cast<float>(kGrid * kGrid);
+  }
+
+  static glm::vec4 sampleTexture(const SetupTri& t, const DrawState& st, const TexFrag& f) {
+    if (!st.chain) return glm::vec4(1.0f);
+    const MipChain& c = *st.chain;
+    if (st.tex.groundTruth) return groundTruth(t, st, f.px, f.py);
+    if (st.tex.impl == FilterImpl::Shader)
+      return shaderFilter(c, st.sampler, st.tex.filter, f.uv, f.ddx, f.ddy,
+                          st.tex.shaderMaxAnisotropy);
+    // Hardware anisotropic filtering is implementation-defined (spec "Texel Anisotropic
+    // Filtering"); lavapipe's is an EWA on one level (REFERENCE-NOTES), modelled by filterEwa.
+    if (st.sampler.anisotropyEnable && f.lambda > 0.0f)
+      return filterEwa(c, st.sampler, f.uv, f.ddx, f.ddy, st.sampler.maxAnisotropy);
+    return sampleAtLod(c, st.sampler, f.uv, f.lambda);
+  }
+
   // docs/RENDERING.md "Shading". Returns false when the fragment is discarded.
-  bool shade(const SetupTri& t, const DrawState& st, const float w[3], glm::vec2 uv, float lambda,
+  bool shade(const SetupTri& t, const DrawState& st, const float w[3], const TexFrag& f,
              glm::vec4& out) const {
+    if (st.chain && st.tex.debug != TextureDebug::None) {
+      // render.texture.debug: the visualisation replaces the shading (opaque, unlit).
+      const MipLevel& l0 = st.chain->levels.front();
+      out = debugColor(st.tex.debug, st.sampler, f.ddx, f.ddy, l0.width, l0.height);
+      return true;
+    }
     const glm::vec4 color(interp(t, w, kColor), interp(t, w, kColor + 1), interp(t, w, kColor + 2),
                           interp(t, w, kColor + 3));
     glm::vec3 n(interp(t, w, kNormal), interp(t, w, kNormal + 1), interp(t, w, kNormal + 2));
-    const glm::vec4 tex =
-        st.chain ? sampleAtLod(*st.chain, st.sampler, uv, lambda) : glm::vec4(1.0f);
+    const glm::vec4 tex = sampleTexture(t, st, f);
     glm::vec4 base = st.baseColorFactor * tex * color;
     if (st.lit) {
       const float len = glm::length(n);
@@ -447,6 +524,7 @@ class CpuRenderer final : public Renderer {
     f.ambient = settings.light.ambient;
     Setup setup(scene, settings, f);
     setup.run();
+    for (const std::string& n : setup.notes) std::cerr << "moire: note: " << n << "\n";
 
     ImageF out(f.width, f.height, f.background);
     const int tiles = f.tilesX * f.tilesY;

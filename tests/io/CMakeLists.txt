@@ -11,3 +11,5 @@ target_link_libraries(moire_io_tests PRIVATE nlohmann_json::nlohmann_json)
 # Environment-map files and CPU conversions (issue 4).
 target_sources(moire_io_tests PRIVATE envmap_io_test.cpp)
 target_link_libraries(moire_io_tests PRIVATE moire_ref)
+# Texture settings and their per-material overrides (issue 3).
+target_sources(moire_io_tests PRIVATE texture_settings_test.cpp)

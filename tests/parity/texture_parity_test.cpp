@@ -1,0 +1,259 @@
+// Parity for render.texture (issue 3): affine interpolation, wrap modes with border colours and
+// mirror-clamp-to-edge, LOD bias and clamp, hardware anisotropy (judged as the conformance tests
+// do, and perceptually against the reference's EWA), the filters written in the shader against
+// the CPU reference's own versions, and the debug visualisations. Gates: REFERENCE-NOTES, each
+// calibrated on lavapipe 22.3.6 (measured values in the [parity] lines).
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "core/error.hpp"
+#include "io/gltf_loader.hpp"
+#include "parity/parity_harness.hpp"
+#include "parity/procedural.hpp"
+#include "support/test_env.hpp"
+
+namespace moire::test {
+namespace {
+
+constexpr double kStep = 1.0 / 255.0;
+
+// The grazing checker floor of the parity suite, trilinear, at a small size.
+RenderSettings floorSettings() {
+  RenderSettings s = settingsFor(200, 150, false);
+  s.camera.position = glm::vec3(0, 1.0f, 3.0f);
+  s.camera.target = glm::vec3(0, 0.6f, -10.0f);
+  return s;
+}
+Scene floorScene() {
+  return checkerPlaneScene(Filter::Linear, MipmapMode::Linear, true);
+}
+
+// A magnified quad whose texture coordinate runs over [-1, 2] (KHR_texture_transform), so every
+// wrap mode shows its three periods; UNORM texels, so lavapipe's float path is exact to 1 step.
+Scene wrapScene() {
+  Scene s;
+  s.sourcePath = "procedural:wrap-quad";
+  const int tex = addTexture(s, gridImage(16, 4), SamplerDesc{}, false);
+  const int mat = addMaterial(s, tex);
+  s.materials[static_cast<size_t>(mat)].baseColorTexture.transform.offset = glm::vec2(-1.0f);
+  s.materials[static_cast<size_t>(mat)].baseColorTexture.transform.scale = glm::vec2(3.0f);
+  addPrimitive(s, quad({-1, -1, 0}, {2, 0, 0}, {0, 2, 0}, {1, 1}, mat),
+               glm::rotate(glm::mat4(1.0f), 0.3f, glm::vec3(1, 0.2f, 0)));
+  return s;
+}
+
+double meanAbsDiff(const ImageF& a, const ImageF& b) {
+  double sum = 0.0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) sum += std::abs(a.pixels[i] - b.pixels[i]);
+  return sum / static_cast<double>(a.pixels.size());
+}
+// The p-th percentile of the per-pixel max channel difference.
+double percentileDiff(const ImageF& a, const ImageF& b, double p) {
+  std::vector<float> d;
+  for (size_t i = 0; i + 3 < a.pixels.size(); i += 4) {
+    float m = 0.0f;
+    for (size_t c = 0; c < 4; ++c) m = std::max(m, std::abs(a.pixels[i + c] - b.pixels[i + c]));
+    d.push_back(m);
+  }
+  std::sort(d.begin(), d.end());
+  return d[static_cast<size_t>(p * static_cast<double>(d.size() - 1))];
+}
+
+// A tilted quad that stays in front of the near plane (clipping a noperspective attribute is
+// done in window space by the GPU, which the reference does not model: see the issue's notes).
+TEST(TextureParity, AffineInterpolation) {
+  RenderSettings s = settingsFor(256, 192);
+  s.texture.interpolation = TexInterpolation::Affine;
+  const ParityResult r = expectParity(
+      texturedQuadScene(), s, {4 * kStep, 0.0, 4 * kStep, "affine bilinear/trilinear: 4 steps"});
+  // The affine image must differ from the perspective-correct one (it distorts visibly).
+  const ImageF persp = cpuRenderer().render(texturedQuadScene(), settingsFor(256, 192));
+  EXPECT_GT(meanAbsDiff(r.cpu, persp), 0.005);
+}
+
+struct WrapCase {
+  const char* name;
+  AddressMode mode;
+  BorderColor border;
+  double gate;
+};
+
+class TextureWrap : public ::testing::TestWithParam<WrapCase> {};
+
+TEST_P(TextureWrap, MatchesReference) {
+  const WrapCase& c = GetParam();
+  RenderSettings s = settingsFor(160, 120, false);
+  s.camera.position = glm::vec3(0, 0, 2.6f);
+  s.texture.wrapU = c.mode;
+  s.texture.wrapV = c.mode;
+  s.texture.borderColor = c.border;
+  expectParity(wrapScene(), s,
+               {c.gate, 0.01, 1.0,
+                "bilinear magnified, UNORM: mirror/border 1 step (lavapipe's float path), "
+                "repeat/clamp 4 (8-bit weights); 1 px on the quad's silhouette differs in every "
+                "mode including the default repeat (coverage, not wrapping)"});
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Modes, TextureWrap,
+    ::testing::Values(
+        WrapCase{"Repeat", AddressMode::Repeat, BorderColor::TransparentBlack, 4 * kStep},
+        WrapCase{"MirroredRepeat", AddressMode::MirroredRepeat, BorderColor::TransparentBlack,
+                 1 * kStep},
+        WrapCase{"ClampToEdge", AddressMode::ClampToEdge, BorderColor::TransparentBlack, 4 * kStep},
+        WrapCase{"BorderOpaqueWhite", AddressMode::ClampToBorder, BorderColor::OpaqueWhite,
+                 1 * kStep},
+        WrapCase{"BorderOpaqueBlack", AddressMode::ClampToBorder, BorderColor::OpaqueBlack,
+                 1 * kStep},
+        WrapCase{"MirrorClampToEdge", AddressMode::MirrorClampToEdge, BorderColor::TransparentBlack,
+                 1 * kStep}),
+    [](const ::testing::TestParamInfo<WrapCase>& i) { return std::string(i.param.name); });
+
+TEST(TextureParity, LodBiasAndClamp) {
+  RenderSettings s = floorSettings();
+  s.texture.lodBias = 1.5f;
+  s.texture.minLod = 1.0f;
+  s.texture.maxLod = 3.0f;
+  const ParityResult r = expectParity(
+      floorScene(), s,
+      {4 * kStep, 1.5, 0.2,
+       "trilinear with bias/clamp: 4 steps; 1.5 % in the LOD envelope (approximate log2)"});
+  const ImageF plain = cpuRenderer().render(floorScene(), floorSettings());
+  EXPECT_GT(meanAbsDiff(r.cpu, plain), 0.005) << "bias and clamp changed nothing";
+}
+
+// Hardware anisotropic filtering is implementation-defined (spec "Texel Anisotropic
+// Filtering"). As the conformance tests: the aniso image is fuzzily similar to the iso one and
+// differs from it somewhere; and perceptually close to the reference's EWA.
+TEST(TextureParity, HardwareAnisotropy) {
+  const RenderSettings iso = floorSettings();
+  RenderSettings aniso = iso;
+  aniso.texture.maxAnisotropy = 16;
+  const ImageF gIso = gpuRenderer().render(floorScene(), iso);
+  const ImageF gAniso = gpuRenderer().render(floorScene(), aniso);
+  for (const std::string& m : takeValidationMessages()) ADD_FAILURE() << "validation: " << m;
+  const double isoMean = meanAbsDiff(gIso, gAniso);
+  const double isoMax = percentileDiff(gIso, gAniso, 1.0);
+  std::cout << "[aniso] gpu aniso vs iso: mean " << isoMean << ", max " << isoMax << "\n";
+  EXPECT_LT(isoMean, 0.05) << "not fuzzily similar to the isotropic image";
+  EXPECT_GT(isoMax, 8 * kStep) << "anisotropy changed nothing";
+  const ImageF cAniso = cpuRenderer().render(floorScene(), aniso);
+  const double mean = meanAbsDiff(gAniso, cAniso), p95 = percentileDiff(gAniso, cAniso, 0.95);
+  std::cout << "[aniso] gpu aniso vs cpu EWA: mean " << mean << ", p95 " << p95 << "\n";
+  // Perceptual-ish gate (REFERENCE-NOTES: FLIP mean 0.05, p95 0.15): linear mean abs 0.02,
+  // p95 0.1.
+  EXPECT_LT(mean, 0.02);
+  EXPECT_LT(p95, 0.1);
+  if (HasFailure()) {
+    writeTestImage(gAniso, "gpu.png");
+    writeTestImage(cAniso, "cpu.png");
+  }
+}
+
+struct FilterCase {
+  const char* name;
+  TextureFilter filter;
+  ParityGate gate;
+};
+
+class ShaderFilter : public ::testing::TestWithParam<FilterCase> {};
+
+TEST_P(ShaderFilter, MatchesReference) {
+  RenderSettings s = floorSettings();
+  s.texture.filterImpl = FilterImpl::Shader;
+  s.texture.filter = GetParam().filter;
+  expectParity(floorScene(), s, GetParam().gate);
+}
+
+// The same formulas on both sides over the same blit-built levels: texelFetch's sRGB decode
+// (lavapipe's polynomial, +-0.35 step) and float rounding leave 2 steps. Nearest: pixels whose
+// coordinate lies on a texel edge may take the neighbour (the interpolated uv differs in the last
+// bits); the mip-level choices (trilinear's floor, EWA's rounding) flip where lambda sits on a
+// boundary.
+constexpr ParityGate kTight{2 * kStep, 0.0, 2 * kStep, "shader filter: 2 steps, no pixel beyond"};
+constexpr ParityGate kTightMinified{2 * kStep, 0.1, 1.0,
+                                    "shader filter: 2 steps; 0.1 % at the horizon and the fan "
+                                    "diagonal where the quad derivatives differ"};
+INSTANTIATE_TEST_SUITE_P(
+    Filters, ShaderFilter,
+    ::testing::Values(
+        FilterCase{"Nearest",
+                   TextureFilter::Nearest,
+                   {2 * kStep, 1.0, 1.0, "nearest: 2 steps; 1 % at texel edges (aliasing)"}},
+        FilterCase{"Bilinear",
+                   TextureFilter::Bilinear,
+                   {2 * kStep, 5.0, 1.0,
+                    "bilinear without mips aliases at the horizon: a last-bit uv difference "
+                    "picks other texels on 5 % of pixels (tight on the magnified quad below)"}},
+        FilterCase{"Trilinear", TextureFilter::Trilinear, kTightMinified},
+        FilterCase{"Anisotropic", TextureFilter::Anisotropic, kTightMinified},
+        FilterCase{"Ewa",
+                   TextureFilter::Ewa,
+                   {2 * kStep, 0.5, 1.0, "EWA: 2 steps; 0.5 % where the level rounds"}}),
+    [](const ::testing::TestParamInfo<FilterCase>& i) { return std::string(i.param.name); });
+
+struct DebugCase {
+  const char* name;
+  TextureDebug mode;
+  double maxAbs;
+};
+class TextureDebugView : public ::testing::TestWithParam<DebugCase> {};
+
+TEST_P(TextureDebugView, MatchesReference) {
+  RenderSettings s = floorSettings();
+  s.texture.debug = GetParam().mode;
+  // Colours from the same footprint formulas; level boundaries may flip (palette colours); the
+  // anisotropy ratio at the horizon amplifies last-bit derivative differences (measured 28 steps).
+  expectParity(floorScene(), s,
+               {GetParam().maxAbs, 0.5, 1.0,
+                "debug colours: 2 steps (anisotropy: 32); 0.5 % where a level rounds"});
+}
+INSTANTIATE_TEST_SUITE_P(
+    Modes, TextureDebugView,
+    ::testing::Values(DebugCase{"MipLevel", TextureDebug::MipLevel, 2 * kStep},
+                      DebugCase{"Anisotropy", TextureDebug::Anisotropy, 32 * kStep},
+                      DebugCase{"TexelDensity", TextureDebug::TexelDensity, 2 * kStep}),
+    [](const ::testing::TestParamInfo<DebugCase>& i) { return std::string(i.param.name); });
+
+// The shader filters where the texture is magnified (the tight case): every filter, wrapped.
+TEST(TextureParity, ShaderFiltersMagnified) {
+  for (TextureFilter f : {TextureFilter::Bilinear, TextureFilter::Trilinear,
+                          TextureFilter::Anisotropic, TextureFilter::Ewa}) {
+    SCOPED_TRACE(toString(f));
+    RenderSettings s = settingsFor(160, 120, false);
+    s.camera.position = glm::vec3(0, 0, 2.6f);
+    s.texture.filterImpl = FilterImpl::Shader;
+    s.texture.filter = f;
+    s.texture.wrapU = AddressMode::MirroredRepeat;
+    s.texture.wrapV = AddressMode::ClampToBorder;
+    expectParity(wrapScene(), s,
+                 {2 * kStep, 0.05, 1.0,
+                  "shader filter magnified: 2 steps; 0.05 % (measured 4 px): the silhouette "
+                  "pixel of TextureWrap and pixels on the border's edge"});
+  }
+}
+
+TEST(TextureParity, GroundTruthIsCpuOnly) {
+  RenderSettings s = floorSettings();
+  s.texture.filter = TextureFilter::GroundTruth;
+  try {
+    gpuRenderer().render(floorScene(), s);
+    ADD_FAILURE() << "the GPU path rendered ground_truth";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "render.texture.filter");
+  }
+  // The CPU's ground truth is close to the best filter and far from point sampling.
+  const ImageF gt = cpuRenderer().render(floorScene(), s);
+  s.texture.filter = TextureFilter::Ewa;
+  s.texture.filterImpl = FilterImpl::Shader;
+  const ImageF ewa = cpuRenderer().render(floorScene(), s);
+  s.texture.filter = TextureFilter::Nearest;
+  const ImageF point = cpuRenderer().render(floorScene(), s);
+  EXPECT_LT(meanAbsDiff(gt, ewa), meanAbsDiff(gt, point));
+}
+
+}  // namespace
+}  // namespace moire::test
