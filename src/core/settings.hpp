@@ -2,9 +2,12 @@
 // Render settings: everything a scene file says besides the glTF itself. The scene-file parser
 // (src/io/scene_file) fills this from JSON with validation; renderers only read it. Later issues
 // extend the `render` part (texture filtering, environment, anti-aliasing, post-processing).
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
@@ -34,10 +37,37 @@ struct LightSettings {
   float ambient = 0.25f;  // constant term so unlit sides are not black
 };
 
-struct AaSettings {
-  int samples = 1;  // hardware MSAA sample count (the device must support it)
+// Geometry anti-aliasing (scene file: render.aa; docs/FEATURES.md "Geometry AA"). The defaults
+// are plain hardware MSAA with the spec's standard sample locations, shaded once per pixel.
+enum class AaMethod { None, Msaa, Fsaa };
+// Where the sample positions come from: the standard table (pattern standard on hardware MSAA),
+// VK_EXT_sample_locations, or one pass per sample with a sub-pixel projection offset.
+enum class SampleLocationsMode { Auto, Extension, Emulated };
+enum class SamplePattern {
+  Standard,
+  OrderedGrid,
+  Rgss,
+  NRooks,
+  Queens8,
+  Jittered,
+  Poisson,
+  Custom
 };
 
+struct AaSettings {
+  AaMethod method = AaMethod::Msaa;  // none forces 1 sample; fsaa renders fsaaFactor times larger
+  int samples = 1;                   // MSAA sample count (hardware: the device must support it)
+  int fsaaFactor = 2;                // fsaa: render at k x the size, box-filter k x k blocks down
+  bool sampleShading = false;        // sampleShadingEnable (spec 28.5 "Sample Shading")
+  float minSampleShading = 1.0f;     // minSampleShading
+  bool centroid = false;             // GLSL `centroid` on every interpolated input
+  SampleLocationsMode sampleLocations = SampleLocationsMode::Auto;
+  SamplePattern pattern = SamplePattern::Standard;
+  std::vector<glm::vec2> positions;  // pattern custom: one per sample, in [0, 1)^2 from top-left
+  uint32_t seed = 1;                 // jittered, poisson, n_rooks
+  // Samples actually taken per pixel by the rasterizer (none: 1).
+  int rasterSamples() const { return method == AaMethod::None ? 1 : samples; }
+};
 
 struct RenderSettings {
   int width = 800;
@@ -48,6 +78,12 @@ struct RenderSettings {
   AaSettings aa;            // scene file: render.aa
   TextureSettings texture;  // scene file: render.texture (absent: as the glTF says)
 };
+
+// Which route render.aa's sample positions take on a device: hardware MSAA with the standard
+// locations, VK_EXT_sample_locations, or the per-sample-pass emulation. Throws InputError for
+// sample_locations = extension on a device without the extension.
+enum class LocationsPath { Hardware, Extension, Emulated };
+LocationsPath locationsPath(const AaSettings& aa, const DeviceCaps& caps, const std::string& file);
 
 // Checks what depends on the device; throws InputError naming the field (and listing what is
 // supported) when the device cannot do it. `file` is the scene file for the message.

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/sample_patterns.hpp"
 
 namespace moire {
 namespace {
@@ -23,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-enum class Type { Int, Number, Bool, String, Vec3, Vec4 };
+enum class Type { Int, Number, Bool, String, Vec3, Vec4, Vec2List };
 
 // Allowed values of a number, or of each component of a vector.
 struct Check {
@@ -57,6 +58,9 @@ Check nonZero() {
 }
 Check nonNegative() {
   return atLeast(0.0);
+}
+Check halfOpen(double lo, double hi) {
+  return {lo, hi, false, true, {}, false};
 }
 Check oneOfNames(std::vector<std::string> v) {
   Check c;
@@ -102,7 +106,20 @@ glm::vec4 vec4(const json& v) {
 using S = SceneFile;
 using J = const json&;
 
-
+// render.aa: name lists in enum order (core/settings.hpp AaMethod, SampleLocationsMode,
+// SamplePattern).
+const Check& aaMethodCheck() {
+  static const Check c = oneOfNames({"none", "msaa", "fsaa"});
+  return c;
+}
+const Check& aaLocationsCheck() {
+  static const Check c = oneOfNames({"auto", "extension", "emulated"});
+  return c;
+}
+const Check& aaPatternCheck() {
+  static const Check c = oneOfNames(samplePatternNames());
+  return c;
+}
 // render.texture: name lists in enum order (core/texture_settings.hpp, core/sampler.hpp).
 const Check& texInterpolationCheck() {
   static const Check c = oneOfNames({"perspective", "affine"});
@@ -195,6 +212,47 @@ const std::vector<Field>& schema() {
       {"render.aa.samples", Type::Int, dflt(1), oneOf({1, 2, 4, 8, 16, 32, 64}),
        "MSAA samples per pixel (1: no MSAA). The renderer checks that the device supports it.",
        [](S& f, J v) { f.settings.aa.samples = v.get<int>(); }},
+      {"render.aa.method", Type::String, dflt("msaa"), aaMethodCheck(),
+       "Geometry AA: none (1 sample whatever render.aa.samples says), msaa (render.aa.samples per "
+       "pixel), fsaa (render at render.aa.fsaa_factor times the size, box-filter down; "
+       "render.aa.samples still applies to the large image).",
+       [](S& f, J v) { f.settings.aa.method = nameOf<AaMethod>(aaMethodCheck(), v); }},
+      {"render.aa.fsaa_factor", Type::Int, dflt(2), closed(2, 16),
+       "FSAA scale k: k x k rendered pixels per output pixel.",
+       [](S& f, J v) { f.settings.aa.fsaaFactor = v.get<int>(); }},
+      {"render.aa.sample_shading", Type::Bool, dflt(false), any(),
+       "Sample-rate shading (sampleShadingEnable): the colour is computed per sample at the "
+       "sample's position instead of once per pixel.",
+       [](S& f, J v) { f.settings.aa.sampleShading = v.get<bool>(); }},
+      {"render.aa.min_sample_shading", Type::Number, dflt(1.0), closed(0, 1),
+       "minSampleShading: at least ceil(samples * value) shading invocations per pixel (lavapipe "
+       "and the CPU reference: every sample when that is > 1, else one).",
+       [](S& f, J v) { f.settings.aa.minSampleShading = v.get<float>(); }},
+      {"render.aa.centroid", Type::Bool, dflt(false), any(),
+       "Centroid interpolation of every varying: a pixel whose centre is not covered is shaded "
+       "at a covered sample (docs/FEATURES.md says which).",
+       [](S& f, J v) { f.settings.aa.centroid = v.get<bool>(); }},
+      {"render.aa.sample_locations", Type::String, dflt("auto"), aaLocationsCheck(),
+       "How a non-standard pattern reaches the GPU: VK_EXT_sample_locations (extension), one "
+       "pass per sample with a sub-pixel projection offset (emulated), or auto (the extension "
+       "when the device has it, else emulated). pattern standard with auto: plain MSAA.",
+       [](S& f, J v) {
+         f.settings.aa.sampleLocations = nameOf<SampleLocationsMode>(aaLocationsCheck(), v);
+       }},
+      {"render.aa.pattern", Type::String, dflt("standard"), aaPatternCheck(),
+       "Sample positions: the spec's standard table, an ordered n x n grid, a rotated grid, "
+       "N-rooks, 8-queens, jittered, Poisson disk, or render.aa.positions (custom).",
+       [](S& f, J v) { f.settings.aa.pattern = nameOf<SamplePattern>(aaPatternCheck(), v); }},
+      {"render.aa.positions", Type::Vec2List, kOptional, halfOpen(0, 1),
+       "pattern custom: one [x, y] per sample, pixels from the pixel's top-left corner.",
+       [](S& f, J v) {
+         f.settings.aa.positions.clear();
+         for (const json& e : v)
+           f.settings.aa.positions.emplace_back(e[0].get<float>(), e[1].get<float>());
+       }},
+      {"render.aa.seed", Type::Int, dflt(1), atLeast(0),
+       "Seed of the random patterns (n_rooks, jittered, poisson).",
+       [](S& f, J v) { f.settings.aa.seed = static_cast<uint32_t>(v.get<int>()); }},
       {"render.texture.interpolation", Type::String, kOptional, texInterpolationCheck(),
        "Texture coordinate interpolation: perspective-correct (absent) or affine in screen space "
        "(GLSL noperspective).",
@@ -327,13 +385,15 @@ const char* typeName(Type t) {
       return "array of 3 numbers";
     case Type::Vec4:
       return "array of 4 numbers";
+    case Type::Vec2List:
+      return "array of [x, y] pairs";
   }
   return "?";
 }
 
 std::string describeCheck(const Field& f) {
   const Check& c = f.check;
-  const bool vec = f.type == Type::Vec3 || f.type == Type::Vec4;
+  const bool vec = f.type == Type::Vec3 || f.type == Type::Vec4 || f.type == Type::Vec2List;
   std::string out;
   if (!c.names.empty()) {
     out = "one of ";
@@ -453,6 +513,18 @@ void validate(const Field& f, const json& v, const Context& ctx) {
       if (c.nonZero && allZero) ctx.fail(f.path, "value " + fmtJson(v) + " must be non-zero");
       return;
     }
+    case Type::Vec2List: {
+      auto pairOk = [](const json& e) {
+        return e.is_array() && e.size() == 2 && isFiniteNumber(e[0]) && isFiniteNumber(e[1]);
+      };
+      if (!v.is_array() || v.empty() || !std::all_of(v.begin(), v.end(), pairOk))
+        typeError("a non-empty array of [x, y] pairs");
+      for (const json& e : v)
+        if (!inRange(e[0].get<double>(), c) || !inRange(e[1].get<double>(), c))
+          ctx.fail(f.path,
+                   "value " + fmtJson(e) + " is out of range; allowed: " + describeCheck(f));
+      return;
+    }
   }
 }
 
@@ -547,6 +619,19 @@ SceneFile parseDocument(json doc, const std::string& file, const fs::path& gltfB
     ctx.fail("render.texture.max_lod", "value " + fmtNumber(*tex.maxLod) +
                                            " must be >= render.texture.min_lod (" +
                                            fmtNumber(*tex.minLod) + ")");
+
+  // render.aa.pattern must be able to have render.aa.samples samples.
+  const AaSettings& aa = out.settings.aa;
+  if (aa.pattern == SamplePattern::Custom && aa.positions.empty())
+    ctx.fail("render.aa.positions", "pattern custom needs render.aa.positions");
+  if (aa.pattern != SamplePattern::Custom && !aa.positions.empty())
+    ctx.fail("render.aa.positions", "is used only with render.aa.pattern custom");
+  try {
+    (void)samplePattern(aa);
+  } catch (const std::invalid_argument& e) {
+    ctx.fail(aa.pattern == SamplePattern::Custom ? "render.aa.positions" : "render.aa.pattern",
+             std::string(e.what()) + " (render.aa.samples = " + std::to_string(aa.samples) + ")");
+  }
 
   // Not lexically normalised: "a/../b" differs from "b" when a is a symlink.
   const fs::path gltf(out.gltfPath);

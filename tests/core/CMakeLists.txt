@@ -1,1 +1,2 @@
 moire_add_gtest(moire_core_tests core_test.cpp)
+moire_add_gtest(moire_sample_patterns_tests sample_patterns_test.cpp)
