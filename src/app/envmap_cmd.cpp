@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "gpu/envmap_gpu.hpp"
 #include "io/envmap_io.hpp"
 #include "ref/envmap.hpp"
 
@@ -63,12 +64,16 @@ int runConvert(const ConvertArgs& a) {
   const EnvMapType to = parseType(a.to, "--to");
   std::optional<EnvMapType> from;
   if (!a.from.empty()) from = parseType(a.from, "--from");
-  if (a.backend != "cpu")
-    throw InputError("", "--backend",
-                     "'" + a.backend + "': envmap convert runs on the CPU reference only so far");
   const EnvMap in = readEnvMap(a.input, from);
   const int size = a.size > 0 ? a.size : defaultSize(in, to);
-  const EnvMap out = ref::convertEnv(in, to, size);
+  EnvMap out;
+  if (a.backend == "gpu") {
+    // shaders/envmap_convert.comp; validation follows MOIRE_VALIDATION as for render.
+    GpuEnvmapConverter gpu;
+    out = gpu.convert(in, to, size);
+  } else {
+    out = ref::convertEnv(in, to, size);
+  }
   writeEnvMap(out, a.output);
   std::cout << a.output << "\n";
   return 0;
@@ -92,7 +97,8 @@ CLI::App* addEnvmapCommand(CLI::App& app) {
   c->add_option("--size", g_convert.size,
                 "Face size in texels (lat-long: height; default: the input's resolution)")
       ->check(CLI::PositiveNumber);
-  c->add_option("--backend", g_convert.backend, "cpu (the reference)")
+  c->add_option("--backend", g_convert.backend,
+                "cpu (the reference, default) or gpu (a compute shader)")
       ->check(CLI::IsMember({"gpu", "cpu"}));
   c->add_option("-o,--output", g_convert.output,
                 "Output (.exr, .hdr, .png; cube: {face} -> six files, .exr -> OpenEXR's cube "

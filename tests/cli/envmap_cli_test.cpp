@@ -60,3 +60,22 @@ TEST(EnvmapCli, ConvertsAndRefusesBadInput) {
   EXPECT_NE(badExt.err.find("out.tiff"), std::string::npos) << badExt.err;
   EXPECT_FALSE(fs::exists(dir / "out.tiff"));
 }
+
+// --backend gpu: shaders/envmap_convert.comp runs (tests run with MOIRE_VALIDATION=1, so a
+// validation message would reach stderr) and the result reads back as the requested map type.
+TEST(EnvmapCli, ConvertsOnTheGpuWithCleanStderr) {
+  MOIRE_REQUIRE_ASSET(src, "env/openexr-images/OrientationLatLong.exr");
+  const fs::path dir = moire::test::testOutputDir(moire::test::currentTestName());
+  for (const std::string to : {"cube", "sphere", "paraboloid", "latlong"}) {
+    const Result r = run(dir, "envmap convert '" + src + "' --to " + to +
+                                  " --size 16 --backend gpu -o " + to + ".exr");
+    EXPECT_EQ(r.code, 0) << to << ": " << r.err;
+    EXPECT_EQ(r.err, "") << to;
+    EXPECT_TRUE(fs::exists(dir / (to + ".exr"))) << to;
+  }
+  // A cube source goes through the native cube view.
+  const Result back = run(dir, "envmap convert cube.exr --to latlong --backend gpu -o back.exr");
+  EXPECT_EQ(back.code, 0) << back.err;
+  EXPECT_EQ(back.err, "");
+  EXPECT_TRUE(fs::exists(dir / "back.exr"));
+}

@@ -4,3 +4,6 @@ target_link_libraries(moire_parity_tests PRIVATE moire_gpu moire_ref moire_io)
 moire_add_gtest(moire_texture_parity_tests texture_parity_test.cpp parity_harness.cpp
   procedural.cpp)
 target_link_libraries(moire_texture_parity_tests PRIVATE moire_gpu moire_ref moire_io)
+# Environment-map conversion parity, GPU compute vs CPU (issue 4), its own executable.
+moire_add_gtest(moire_envmap_parity_tests envmap_parity_test.cpp)
+target_link_libraries(moire_envmap_parity_tests PRIVATE moire_gpu moire_ref moire_io)

@@ -1,0 +1,404 @@
+#include "gpu/envmap_gpu.hpp"
+
+#include <cstring>
+#include <filesystem>
+
+#include <glm/vec4.hpp>
+
+#include "core/error.hpp"
+#include "gpu/resources.hpp"
+#include "gpu/shader_compiler.hpp"
+#include "gpu/vk_context.hpp"
+
+namespace fs = std::filesystem;
+
+namespace moire {
+
+using namespace gpu;
+
+namespace {
+
+// The push constants of shaders/envmap_convert.comp (std430: five 16-byte members).
+struct ConvertPush {
+  glm::ivec4 types;  // source type, destination type, destination width, height
+  glm::vec4 srcToViewer, srcUp, dstToViewer, dstUp;
+};
+static_assert(sizeof(ConvertPush) == 80, "ConvertPush must match its push constant block");
+
+constexpr VkFormat kEnvFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+constexpr uint32_t kGroup = 8;  // local_size_x and _y of envmap_convert.comp
+
+// MOIRE_ENV_* in shaders/include/envmap.glsl.
+int shaderType(EnvMapType t) {
+  switch (t) {
+    case EnvMapType::LatLong:
+      return 0;
+    case EnvMapType::Sphere:
+      return 1;
+    case EnvMapType::Cube:
+      return 2;
+    case EnvMapType::Paraboloid:
+      return 3;
+  }
+  return 0;
+}
+
+int faceCount(EnvMapType t) {
+  return t == EnvMapType::Cube ? 6 : t == EnvMapType::Paraboloid ? 2 : 1;
+}
+
+// An image with `layers` array layers and one level: a cube-compatible image with a CUBE view
+// when `cube`, else a 2D array view (createImage in resources.cpp makes single-layer 2D images).
+GpuImage createLayered(VkContext& ctx, uint32_t w, uint32_t h, uint32_t layers, bool cube,
+                       VkImageUsageFlags usage, const std::string& name) {
+  GpuImage img;
+  img.format = kEnvFormat;
+  img.width = w;
+  img.height = h;
+  VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+  // VUID-VkImageViewCreateInfo-image-01003: a CUBE view needs CUBE_COMPATIBLE, square, 6 layers.
+  ci.flags = cube ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
+  ci.imageType = VK_IMAGE_TYPE_2D;
+  ci.format = kEnvFormat;
+  ci.extent = {w, h, 1};
+  ci.mipLevels = 1;
+  ci.arrayLayers = layers;
+  ci.samples = VK_SAMPLE_COUNT_1_BIT;
+  ci.tiling = VK_IMAGE_TILING_OPTIMAL;
+  ci.usage = usage;
+  ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  VkImage raw = VK_NULL_HANDLE;
+  MOIRE_VK_CHECK(vkCreateImage(ctx.device(), &ci, nullptr, &raw));
+  img.image = OwnedImage(ctx.device(), raw);
+  ctx.name(VK_OBJECT_TYPE_IMAGE, raw, name);
+
+  VkMemoryRequirements req{};
+  vkGetImageMemoryRequirements(ctx.device(), raw, &req);
+  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  ai.allocationSize = req.size;
+  ai.memoryTypeIndex = ctx.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  VkDeviceMemory mem = VK_NULL_HANDLE;
+  MOIRE_VK_CHECK(vkAllocateMemory(ctx.device(), &ai, nullptr, &mem));
+  img.memory = OwnedMemory(ctx.device(), mem);
+  ctx.name(VK_OBJECT_TYPE_DEVICE_MEMORY, mem, name + " memory");
+  MOIRE_VK_CHECK(vkBindImageMemory(ctx.device(), raw, mem, 0));
+
+  VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+  vi.image = raw;
+  vi.viewType = cube ? VK_IMAGE_VIEW_TYPE_CUBE : VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+  vi.format = kEnvFormat;
+  vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, layers};
+  VkImageView view = VK_NULL_HANDLE;
+  MOIRE_VK_CHECK(vkCreateImageView(ctx.device(), &vi, nullptr, &view));
+  img.view = OwnedImageView(ctx.device(), view);
+  ctx.name(VK_OBJECT_TYPE_IMAGE_VIEW, view, name + " view");
+  return img;
+}
+
+// One image barrier over every layer (synchronization2, spec 7.6.2); resources.cpp's barrier()
+// covers layer 0 only.
+void layersBarrier(VkCommandBuffer cmd, VkImage image, VkPipelineStageFlags2 srcStage,
+                   VkAccessFlags2 srcAccess, VkImageLayout oldLayout,
+                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess,
+                   VkImageLayout newLayout) {
+  VkImageMemoryBarrier2 ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+  ib.srcStageMask = srcStage;
+  ib.srcAccessMask = srcAccess;
+  ib.dstStageMask = dstStage;
+  ib.dstAccessMask = dstAccess;
+  ib.oldLayout = oldLayout;
+  ib.newLayout = newLayout;
+  ib.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  ib.image = image;
+  ib.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, VK_REMAINING_ARRAY_LAYERS};
+  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+  di.imageMemoryBarrierCount = 1;
+  di.pImageMemoryBarriers = &ib;
+  vkCmdPipelineBarrier2(cmd, &di);
+}
+
+void checkMap(const EnvMap& in) {
+  const int n = faceCount(in.type);
+  if (int(in.faces.size()) != n)
+    throw InputError("", "envmap",
+                     std::string(toString(in.type)) + " map needs " + std::to_string(n) +
+                         " images, got " + std::to_string(in.faces.size()));
+  for (const ImageF& f : in.faces)
+    if (f.width != in.faces[0].width || f.height != in.faces[0].height || f.empty())
+      throw InputError("", "envmap", "the images of a map must be non-empty and of one size");
+  if (in.type == EnvMapType::Cube && in.faces[0].width != in.faces[0].height)
+    throw InputError("", "envmap", "cube faces must be square");
+}
+
+}  // namespace
+
+struct GpuEnvmapConverter::Impl {
+  std::unique_ptr<VkContext> ctx;
+  std::string shaderDir, cacheDir;
+  OwnedSetLayout setLayout;
+  OwnedPipelineLayout layout;
+  OwnedShaderModule module;
+  OwnedPipeline pipeline;
+  // Lat-long: REPEAT across the u seam, CLAMP_TO_EDGE at the poles; the others CLAMP_TO_EDGE
+  // (the cube's address modes are ignored: seamless filtering, spec 16.5.4). Bilinear, LOD 0.
+  OwnedSampler repeatU, clamp;
+  GpuImage dummyFlat, dummyCube;  // the unused source binding's placeholder (1x1)
+
+  explicit Impl(const GpuOptions& o) {
+    ContextOptions co;
+    co.deviceIndex = o.deviceIndex;
+    co.validation = o.validation;
+    ctx = std::make_unique<VkContext>(co);
+    shaderDir = resolveShaderDir(o.shaderDir);
+    cacheDir = resolveCacheDir(o.cacheDir);
+    init();
+  }
+
+  void init() {
+    VkContext& c = *ctx;
+    // Linear filtering of R32G32B32A32_SFLOAT is optional (spec 34.3, "Required Format
+    // Support"): say so instead of failing validation.
+    VkFormatProperties fp{};
+    vkGetPhysicalDeviceFormatProperties(c.physicalDevice(), kEnvFormat, &fp);
+    const VkFormatFeatureFlags need =
+        VK_FORMAT_FEATURE_STORAGE_IMAGE_BIT | VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT |
+        VK_FORMAT_FEATURE_TRANSFER_SRC_BIT | VK_FORMAT_FEATURE_TRANSFER_DST_BIT;
+    if ((fp.optimalTilingFeatures & need) != need)
+      throw DeviceError(
+          "envmap convert on the GPU needs R32G32B32A32_SFLOAT storage images with linear "
+          "filtering, which " +
+          c.caps().name + " does not support");
+    VkDevice dev = c.device();
+    VkDescriptorSetLayoutBinding b[3]{};
+    const VkDescriptorType types[3] = {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                                       VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                                       VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
+    for (uint32_t i = 0; i < 3; ++i) {
+      b[i].binding = i;
+      b[i].descriptorType = types[i];
+      b[i].descriptorCount = 1;
+      b[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
+    }
+    VkDescriptorSetLayoutCreateInfo sci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    sci.bindingCount = 3;
+    sci.pBindings = b;
+    VkDescriptorSetLayout rawSet = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(dev, &sci, nullptr, &rawSet));
+    setLayout = OwnedSetLayout(dev, rawSet);
+    c.name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, rawSet, "envmap convert set");
+
+    VkPushConstantRange pcr{VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(ConvertPush)};
+    VkPipelineLayoutCreateInfo lci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    lci.setLayoutCount = 1;
+    lci.pSetLayouts = &rawSet;
+    lci.pushConstantRangeCount = 1;
+    lci.pPushConstantRanges = &pcr;
+    VkPipelineLayout rawLayout = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(vkCreatePipelineLayout(dev, &lci, nullptr, &rawLayout));
+    layout = OwnedPipelineLayout(dev, rawLayout);
+    c.name(VK_OBJECT_TYPE_PIPELINE_LAYOUT, rawLayout, "envmap convert layout");
+
+    ShaderCompileOptions so;
+    so.includeDirs = {(fs::path(shaderDir) / "include").string()};
+    so.cacheDir = cacheDir;
+    const CompiledShader cs = compileShaderFile(
+        (fs::path(shaderDir) / "envmap_convert.comp").string(), ShaderStage::Compute, so);
+    VkShaderModuleCreateInfo mci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    mci.codeSize = cs.spirv.size() * sizeof(uint32_t);
+    mci.pCode = cs.spirv.data();
+    VkShaderModule rawModule = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(vkCreateShaderModule(dev, &mci, nullptr, &rawModule));
+    module = OwnedShaderModule(dev, rawModule);
+    c.name(VK_OBJECT_TYPE_SHADER_MODULE, rawModule, "envmap_convert.comp");
+
+    VkComputePipelineCreateInfo pci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    pci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    pci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    pci.stage.module = rawModule;
+    pci.stage.pName = "main";
+    pci.layout = rawLayout;
+    VkPipeline rawPipe = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &pci, nullptr, &rawPipe));
+    pipeline = OwnedPipeline(dev, rawPipe);
+    c.name(VK_OBJECT_TYPE_PIPELINE, rawPipe, "envmap convert");
+
+    SamplerDesc sd;
+    sd.magFilter = sd.minFilter = Filter::Linear;
+    sd.mipmapMode = MipmapMode::Nearest;
+    sd.maxLod = 0.0f;
+    sd.addressModeU = AddressMode::Repeat;
+    sd.addressModeV = sd.addressModeW = AddressMode::ClampToEdge;
+    repeatU = createSampler(c, sd, "envmap repeat-u sampler");
+    sd.addressModeU = AddressMode::ClampToEdge;
+    clamp = createSampler(c, sd, "envmap clamp sampler");
+
+    // Placeholders, cleared once so that they are valid to sample (the shader never reads them
+    // on its taken branch, but the descriptors must still be valid: spec 14.2.4).
+    dummyFlat = createLayered(c, 1, 1, 1, false,
+                              VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                              "envmap placeholder 2d");
+    dummyCube = createLayered(c, 1, 1, 6, true,
+                              VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                              "envmap placeholder cube");
+    c.submitNow([&](VkCommandBuffer cmd) {
+      for (VkImage im : {dummyFlat.image.get(), dummyCube.image.get()}) {
+        layersBarrier(cmd, im, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_NONE,
+                      VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                      VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+        const VkClearColorValue zero{};
+        const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0,
+                                            VK_REMAINING_ARRAY_LAYERS};
+        vkCmdClearColorImage(cmd, im, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
+        layersBarrier(cmd, im, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+      }
+    });
+  }
+
+  EnvMap convert(const EnvMap& in, EnvMapType to, int size, const SphereFrame& frame) {
+    if (size <= 0) throw InputError("", "--size", "the face size must be positive");
+    checkMap(in);
+    VkContext& c = *ctx;
+    VkDevice dev = c.device();
+    const bool srcCube = in.type == EnvMapType::Cube;
+    const auto sw = static_cast<uint32_t>(in.faces[0].width);
+    const auto sh = static_cast<uint32_t>(in.faces[0].height);
+    const auto sLayers = static_cast<uint32_t>(in.faces.size());
+    const uint32_t dw = to == EnvMapType::LatLong ? 2u * uint32_t(size) : uint32_t(size);
+    const uint32_t dh = uint32_t(size);
+    const auto dLayers = static_cast<uint32_t>(faceCount(to));
+    const VkPhysicalDeviceLimits& lim = c.limits();
+    const uint32_t maxDim = srcCube ? lim.maxImageDimensionCube : lim.maxImageDimension2D;
+    if (sw > maxDim || sh > maxDim || dw > lim.maxImageDimension2D)
+      throw InputError("", "--size", "the map is larger than " + c.caps().name + " allows");
+
+    GpuImage src = createLayered(c, sw, sh, sLayers, srcCube,
+                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                 "envmap source");
+    GpuImage dst = createLayered(c, dw, dh, dLayers, false,
+                                 VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                                 "envmap destination");
+    const VkDeviceSize srcFace = VkDeviceSize{16} * sw * sh, dstFace = VkDeviceSize{16} * dw * dh;
+    Buffer upload =
+        createBuffer(c, srcFace * sLayers, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "envmap upload");
+    Buffer readback = createBuffer(c, dstFace * dLayers, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true,
+                                   "envmap readback");
+    for (uint32_t l = 0; l < sLayers; ++l)
+      std::memcpy(static_cast<char*>(upload.mapped) + l * srcFace, in.faces[l].pixels.data(),
+                  srcFace);
+
+    // Descriptors: the source in its own binding, the placeholder in the other.
+    const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2},
+                                           {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1}};
+    VkDescriptorPoolCreateInfo dpci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    dpci.maxSets = 1;
+    dpci.poolSizeCount = 2;
+    dpci.pPoolSizes = sizes;
+    VkDescriptorPool rawPool = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(vkCreateDescriptorPool(dev, &dpci, nullptr, &rawPool));
+    OwnedDescriptorPool pool(dev, rawPool);
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    VkDescriptorSetLayout sl = setLayout.get();
+    VkDescriptorSetAllocateInfo dai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    dai.descriptorPool = rawPool;
+    dai.descriptorSetCount = 1;
+    dai.pSetLayouts = &sl;
+    MOIRE_VK_CHECK(vkAllocateDescriptorSets(dev, &dai, &set));
+    VkSampler flatSampler = in.type == EnvMapType::LatLong ? repeatU.get() : clamp.get();
+    const VkDescriptorImageInfo flatInfo{flatSampler,
+                                         srcCube ? dummyFlat.view.get() : src.view.get(),
+                                         VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    const VkDescriptorImageInfo cubeInfo{clamp.get(),
+                                         srcCube ? src.view.get() : dummyCube.view.get(),
+                                         VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    const VkDescriptorImageInfo dstInfo{VK_NULL_HANDLE, dst.view.get(), VK_IMAGE_LAYOUT_GENERAL};
+    const VkDescriptorImageInfo* infos[3] = {&flatInfo, &cubeInfo, &dstInfo};
+    VkWriteDescriptorSet w[3]{};
+    for (uint32_t i = 0; i < 3; ++i) {
+      w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+      w[i].dstSet = set;
+      w[i].dstBinding = i;
+      w[i].descriptorCount = 1;
+      w[i].descriptorType =
+          i < 2 ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER : VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+      w[i].pImageInfo = infos[i];
+    }
+    vkUpdateDescriptorSets(dev, 3, w, 0, nullptr);
+
+    ConvertPush push{};
+    push.types = glm::ivec4(shaderType(in.type), shaderType(to), int(dw), int(dh));
+    push.srcToViewer = glm::vec4(in.sphere.toViewer, 0.0f);
+    push.srcUp = glm::vec4(in.sphere.up, 0.0f);
+    push.dstToViewer = glm::vec4(frame.toViewer, 0.0f);
+    push.dstUp = glm::vec4(frame.up, 0.0f);
+
+    constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    constexpr VkPipelineStageFlags2 kCopy = VK_PIPELINE_STAGE_2_COPY_BIT;
+    c.submitNow([&](VkCommandBuffer cmd) {
+      // Upload every layer; UNDEFINED discards (the image is new).
+      layersBarrier(cmd, src.image.get(), kCopy, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, kCopy,
+                    VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+      VkBufferImageCopy up{};
+      up.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, sLayers};
+      up.imageExtent = {sw, sh, 1};
+      vkCmdCopyBufferToImage(cmd, upload.buffer.get(), src.image.get(),
+                             VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &up);
+      // The copy's writes -> the shader's sampled reads.
+      layersBarrier(cmd, src.image.get(), kCopy, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kCompute,
+                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+      // Storage writes need GENERAL (spec 12.4 "Image Layouts").
+      layersBarrier(cmd, dst.image.get(), kCompute, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+                    kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL);
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.get());
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout.get(), 0, 1, &set, 0,
+                              nullptr);
+      vkCmdPushConstants(cmd, layout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+      vkCmdDispatch(cmd, (dw + kGroup - 1) / kGroup, (dh + kGroup - 1) / kGroup, dLayers);
+      // The shader's writes -> the readback copy.
+      layersBarrier(cmd, dst.image.get(), kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_GENERAL, kCopy, VK_ACCESS_2_TRANSFER_READ_BIT,
+                    VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+      VkBufferImageCopy down{};
+      down.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, dLayers};
+      down.imageExtent = {dw, dh, 1};
+      vkCmdCopyImageToBuffer(cmd, dst.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                             readback.buffer.get(), 1, &down);
+      transferToHostBarrier(cmd, readback.buffer.get());
+    });
+
+    EnvMap out;
+    out.type = to;
+    out.sphere = frame;
+    for (uint32_t l = 0; l < dLayers; ++l) {
+      ImageF img(static_cast<int>(dw), static_cast<int>(dh));
+      std::memcpy(img.pixels.data(), static_cast<const char*>(readback.mapped) + l * dstFace,
+                  dstFace);
+      out.faces.push_back(std::move(img));
+    }
+    return out;
+  }
+};
+
+GpuEnvmapConverter::GpuEnvmapConverter(const GpuOptions& options)
+    : impl_(std::make_unique<Impl>(options)) {}
+GpuEnvmapConverter::~GpuEnvmapConverter() = default;
+
+EnvMap GpuEnvmapConverter::convert(const EnvMap& in, EnvMapType to, int size,
+                                   const SphereFrame& frame) {
+  return impl_->convert(in, to, size, frame);
+}
+
+const DeviceCaps& GpuEnvmapConverter::caps() const {
+  return impl_->ctx->caps();
+}
+
+std::vector<std::string> GpuEnvmapConverter::validationMessages() const {
+  return impl_->ctx->messages();
+}
+
+}  // namespace moire

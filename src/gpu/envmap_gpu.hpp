@@ -1,0 +1,39 @@
+#pragma once
+// Environment-map conversion on the GPU: shaders/envmap_convert.comp on its own Vulkan device,
+// compute pipeline and descriptor layout. The source is uploaded natively as RGBA32F (a cube map
+// through a VK_IMAGE_VIEW_TYPE_CUBE view with seamless filtering, the other types as a 2D array of
+// their images), the destination is written with imageStore and read back into an EnvMap.
+// Vulkan types stay inside src/gpu; this header exposes only moire's own types.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/caps.hpp"
+#include "core/envmap.hpp"
+#include "gpu/gpu_renderer.hpp"
+
+namespace moire {
+
+class GpuEnvmapConverter {
+ public:
+  // The device, validation, shader and cache folders as for GpuRenderer.
+  explicit GpuEnvmapConverter(const GpuOptions& options = {});
+  ~GpuEnvmapConverter();
+  GpuEnvmapConverter(const GpuEnvmapConverter&) = delete;
+  GpuEnvmapConverter& operator=(const GpuEnvmapConverter&) = delete;
+
+  // The GPU counterpart of ref::convertEnv: every destination texel centre's direction looked up
+  // in `in` with one bilinear LOD-0 tap. `size` is the face size (lat-long: height); a sphere
+  // destination uses `frame`. Throws InputError for a malformed map, DeviceError for the device.
+  EnvMap convert(const EnvMap& in, EnvMapType to, int size, const SphereFrame& frame = {});
+
+  const DeviceCaps& caps() const;
+  // Validation-layer errors and warnings seen so far (empty when validation is off).
+  std::vector<std::string> validationMessages() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace moire
