@@ -62,15 +62,16 @@ struct GpuRenderer::Impl {
   OwnedSetLayout frameLayout, materialLayout;
   OwnedPipelineLayout pipelineLayout;
   OwnedShaderModule vert, frag;
-  std::map<int, Pipelines> pipelines;  // by sample count
+  // By sample count and the sample-shading fraction (0: sample shading off).
+  std::map<std::pair<int, float>, Pipelines> pipelines;
   Targets targets;
   GpuImage white;
   OwnedSampler whiteSampler;
 
   explicit Impl(const GpuOptions& o);
   OwnedShaderModule loadShader(const std::string& file, ShaderStage stage);
-  OwnedPipeline makePipeline(int samples, bool blend);
-  Pipelines& pipelinesFor(int samples);
+  OwnedPipeline makePipeline(int samples, float minSampleShading, bool blend);
+  Pipelines& pipelinesFor(int samples, float minSampleShading);
   void ensureTargets(uint32_t w, uint32_t h, int samples);
   ImageF render(const Scene& scene, const RenderSettings& s);
   std::vector<Image> mipChain(const Image& image, bool srgb);
@@ -162,7 +163,7 @@ OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderS
   return OwnedShaderModule(ctx->device(), raw);
 }
 
-OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, bool blend) {
+OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, float minSampleShading, bool blend) {
   VkPipelineShaderStageCreateInfo stages[2]{};
   stages[0].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -207,11 +208,13 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, bool blend) {
   rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
   rs.lineWidth = 1.0f;
 
-  // MSAA: coverage and depth per sample, shading once per pixel (sampleShadingEnable false),
+  // MSAA: coverage and depth per sample, shading once per pixel unless render.aa.sample_shading
+  // (minSampleShading > 0 here) asks for ceil(samples * minSampleShading) invocations per pixel,
   // spec 28.4 "Multisampling" / 28.5 "Sample Shading".
   VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
   ms.rasterizationSamples = static_cast<VkSampleCountFlagBits>(samples);
-  ms.sampleShadingEnable = VK_FALSE;
+  ms.sampleShadingEnable = minSampleShading > 0.0f ? VK_TRUE : VK_FALSE;
+  ms.minSampleShading = minSampleShading;
 
   VkPipelineDepthStencilStateCreateInfo ds{
       VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
@@ -267,13 +270,14 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, bool blend) {
   return OwnedPipeline(ctx->device(), raw);
 }
 
-Pipelines& GpuRenderer::Impl::pipelinesFor(int samples) {
-  auto it = pipelines.find(samples);
+Pipelines& GpuRenderer::Impl::pipelinesFor(int samples, float minSampleShading) {
+  const auto key = std::make_pair(samples, minSampleShading);
+  auto it = pipelines.find(key);
   if (it != pipelines.end()) return it->second;
   Pipelines p;
-  p.opaque = makePipeline(samples, false);
-  p.blend = makePipeline(samples, true);
-  return pipelines.emplace(samples, std::move(p)).first->second;
+  p.opaque = makePipeline(samples, minSampleShading, false);
+  p.blend = makePipeline(samples, minSampleShading, true);
+  return pipelines.emplace(key, std::move(p)).first->second;
 }
 
 void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples) {
@@ -334,6 +338,32 @@ void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples) {
 
 ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   validateAgainstDevice(s, ctx->caps(), "");
+  // Not written yet on this path (issue 5); refused rather than silently ignored.
+  if (s.aa.centroid)
+    throw InputError("", "render.aa.centroid", "centroid is not implemented on the GPU path yet");
+  if (locationsPath(s.aa, ctx->caps(), "") != LocationsPath::Hardware)
+    throw InputError("", "render.aa.pattern",
+                     "non-standard sample locations are not implemented on the GPU path yet");
+  if (s.aa.method == AaMethod::Fsaa) {
+    // FSAA the trivial way: render at k times the size, then a k x k box filter. The filter
+    // runs on the host after the readback (a float average), not in a compute pass.
+    RenderSettings big = s;
+    const int k = s.aa.fsaaFactor;
+    big.width *= k;
+    big.height *= k;
+    big.aa.method = AaMethod::Msaa;
+    const ImageF hi = render(scene, big);
+    ImageF out(s.width, s.height);
+    const float inv = 1.0f / static_cast<float>(k * k);
+    for (int y = 0; y < s.height; ++y)
+      for (int x = 0; x < s.width; ++x) {
+        glm::vec4 sum(0.0f);
+        for (int j = 0; j < k; ++j)
+          for (int i = 0; i < k; ++i) sum += hi.at(x * k + i, y * k + j);
+        out.set(x, y, sum * inv);
+      }
+    return out;
+  }
   if (s.width <= 0 || s.height <= 0)
     throw InputError("", "image",
                      std::to_string(s.width) + "x" + std::to_string(s.height) + " is not a size");
@@ -477,8 +507,12 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   if (!draws.empty()) std::memcpy(ssbo.mapped, draws.data(), draws.size() * sizeof(DrawData));
   std::memcpy(ubo.mapped, &frame, sizeof frame);
 
-  ensureTargets(W, H, s.aa.samples);
-  Pipelines& pipes = pipelinesFor(s.aa.samples);
+  const int samples = s.aa.rasterSamples();
+  ensureTargets(W, H, samples);
+  // Sample shading off is 0 in the key; minSampleShading 0 with the flag on shades once per
+  // pixel anyway (ceil(N * 0) <= 1), so the two are the same pipeline state in effect.
+  Pipelines& pipes = pipelinesFor(
+      samples, s.aa.sampleShading && samples > 1 ? std::max(s.aa.minSampleShading, 1e-6f) : 0.0f);
 
   // Descriptors, in a pool that lives for this render only.
   const auto nTex = static_cast<uint32_t>(slotTexture.size() + 1);
@@ -550,7 +584,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
     // 2. Attachments to their attachment layouts. The previous render's readback (COPY) and
     //    attachment use are the only earlier accesses; UNDEFINED discards the old contents,
     //    which the clear overwrites anyway.
-    const bool msaa = s.aa.samples > 1;
+    const bool msaa = samples > 1;
     barrier(cmd, {targets.color.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
                   VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
                   VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,

@@ -315,6 +315,9 @@ VkContext::VkContext(const ContextOptions& options) {
     en13.synchronization2 = VK_TRUE;
     VkPhysicalDeviceFeatures2 en2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &en13};
     en2.features.samplerAnisotropy = anisotropy_ ? VK_TRUE : VK_FALSE;
+    // render.aa.sample_shading (VkPipelineMultisampleStateCreateInfo::sampleShadingEnable needs
+    // it, VUID-VkPipelineMultisampleStateCreateInfo-sampleShadingEnable-00784).
+    en2.features.sampleRateShading = f2.features.sampleRateShading;
 
     // One graphics queue: graphics queues also do transfers (spec 5.1 "Queue Family Properties":
     // graphics implies transfer support), which is all moire needs.

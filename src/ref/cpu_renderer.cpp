@@ -17,6 +17,7 @@
 
 #include "core/camera.hpp"
 #include "core/error.hpp"
+#include "core/sample_patterns.hpp"
 #include "ref/filters.hpp"
 #include "ref/mip.hpp"
 #include "ref/raster.hpp"
@@ -59,6 +60,11 @@ struct SetupTri {
 
 struct Frame {
   int width = 0, height = 0, samples = 1;
+  // render.aa: the sample positions in 1/256 px (core samplePattern, the shared contract), and
+  // how often the fragment stage runs.
+  std::vector<glm::ivec2> loc;
+  bool perSample = false;  // sample-rate shading: once per covered sample, at the sample
+  bool centroid = false;
   int tilesX = 0, tilesY = 0;
   glm::vec4 background{0.0f};
   glm::vec3 toLight{0.0f};  // l = -normalize(light.direction)
@@ -74,6 +80,25 @@ struct TileBuffers {
   std::vector<glm::vec4> color;  // per sample
   std::vector<float> depth;      // per sample
 };
+
+// render.aa.method = fsaa: the mean of each k x k block (a box filter over the output pixel).
+ImageF boxDownsample(const ImageF& big, int k) {
+  ImageF out(big.width / k, big.height / k);
+  const double inv = 1.0 / (static_cast<double>(k) * k);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x) {
+      double acc[4] = {0, 0, 0, 0};
+      for (int j = 0; j < k; ++j)
+        for (int i = 0; i < k; ++i) {
+          const glm::vec4 p = big.at(x * k + i, y * k + j);
+          for (int c = 0; c < 4; ++c) acc[c] += p[c];
+        }
+      out.set(x, y,
+              glm::vec4(static_cast<float>(acc[0] * inv), static_cast<float>(acc[1] * inv),
+                        static_cast<float>(acc[2] * inv), static_cast<float>(acc[3] * inv)));
+    }
+  return out;
+}
 
 std::string primitiveField(int mesh, int prim) {
   return "meshes[" + std::to_string(mesh) + "].primitives[" + std::to_string(prim) + "]";
@@ -225,9 +250,7 @@ class Setup {
 
 class TileRenderer {
  public:
-  TileRenderer(const Frame& f, TileBuffers& buf) : f_(f), buf_(buf) {
-    loc_ = standardSampleLocationsFixed(f.samples).data();
-  }
+  TileRenderer(const Frame& f, TileBuffers& buf) : f_(f), buf_(buf) { loc_ = f.loc.data(); }
 
   void render(int tile, ImageF& out) {
     const int tx = tile % f_.tilesX, ty = tile / f_.tilesX;
@@ -295,16 +318,46 @@ class TileRenderer {
 
   void shadeQuad(const SetupTri& t, int qx, int qy, const uint32_t masks[4],
                  const float depth[4][kMaxSamples]) {
+    if (f_.perSample) {
+      for (int s = 0; s < f_.samples; ++s) shadeQuadAt(t, qx, qy, masks, depth, s);
+      return;
+    }
+    shadeQuadAt(t, qx, qy, masks, depth, -1);
+  }
+
+  // Where pixel (px, py) is shaded, in 1/256 px: its centre; sample `sample` under sample-rate
+  // shading; with centroid interpolation a covered point (spec "Interpolation Decorations":
+  // Centroid must be a point inside both the pixel and the primitive). The reference takes the
+  // centre when every sample is covered, else the covered sample of lowest index: llvmpipe's rule
+  // (gallivm lp_bld_interp.c calc_centroid_offsets), checked by tests/parity/aa_parity_test.cpp.
+  // A pixel of the quad with no coverage (a helper) uses its centre.
+  glm::i64vec2 shadingPoint(int px, int py, uint32_t mask, int sample) const {
+    const int64_t bx = int64_t{px} * kSubPixelOne, by = int64_t{py} * kSubPixelOne;
+    if (sample >= 0) return {bx + loc_[sample].x, by + loc_[sample].y};
+    const uint32_t all = f_.samples >= 32 ? ~0u : (1u << f_.samples) - 1u;
+    if (f_.centroid && mask != 0 && mask != all) {
+      int s = 0;
+      while (!(mask >> s & 1u)) ++s;
+      return {bx + loc_[s].x, by + loc_[s].y};
+    }
+    return {bx + kSubPixelOne / 2, by + kSubPixelOne / 2};
+  }
+
+  // One shading pass over the quad: sample < 0 shades once per pixel and writes every covered
+  // sample that passes; sample >= 0 shades at that sample and writes only it (spec 28.5 "Sample
+  // Shading"). The derivatives come from the same kind of point in the four pixels.
+  void shadeQuadAt(const SetupTri& t, int qx, int qy, const uint32_t masks[4],
+                   const float depth[4][kMaxSamples], int sample) {
     const DrawState& st = f_.states[t.state];
-    // Perspective-correct barycentrics at the four pixel centres (spec "Basic Polygon
+    // Perspective-correct barycentrics at the four shading points (spec "Basic Polygon
     // Rasterization": f = (l_a / w_a) / sum(l_i / w_i) ...). Pixels of the quad outside the
     // triangle are helper invocations: the same plane equations, extrapolated.
     float w[4][3];
     glm::vec2 uv[4];
     for (int k = 0; k < 4; ++k) {
       const int px = qx + (k & 1), py = qy + (k >> 1);
-      uv[k] = uvAt(t, st, int64_t{px} * kSubPixelOne + kSubPixelOne / 2,
-                   int64_t{py} * kSubPixelOne + kSubPixelOne / 2, w[k]);
+      const glm::i64vec2 p = shadingPoint(px, py, masks[k], sample);
+      uv[k] = uvAt(t, st, p.x, p.y, w[k]);
     }
     // Coarse derivatives, one pair per quad (lavapipe; spec "Derivative Operations"):
     // ddx = TR - TL, ddy = BL - TL, used for the LOD of all four pixels.
@@ -324,8 +377,9 @@ class TileRenderer {
       // Depth test LESS per covered sample (spec "Depth Test"). No side effects happen before
       // the shader runs, so testing first and shading only if a sample passes is equivalent.
       uint32_t pass = 0;
+      const uint32_t only = sample >= 0 ? 1u << sample : ~0u;
       for (int s = 0; s < f_.samples; ++s)
-        if ((masks[k] >> s & 1u) && depth[k][s] < buf_.depth[base + static_cast<size_t>(s)])
+        if ((masks[k] & only) >> s & 1u && depth[k][s] < buf_.depth[base + static_cast<size_t>(s)])
           pass |= 1u << s;
       if (!pass) continue;
       glm::vec4 src;
@@ -509,6 +563,16 @@ class CpuRenderer final : public Renderer {
 
   ImageF render(const Scene& scene, const RenderSettings& settings) override {
     validateAgainstDevice(settings, caps_, "");
+    if (settings.aa.method == AaMethod::Fsaa) {
+      // FSAA the trivial way: the same render at k times the size (same camera, so the same
+      // view), then each k x k block averaged (a box filter over the output pixel).
+      RenderSettings big = settings;
+      const int k = settings.aa.fsaaFactor;
+      big.width *= k;
+      big.height *= k;
+      big.aa.method = AaMethod::Msaa;
+      return boxDownsample(render(scene, big), k);
+    }
     if (settings.width <= 0 || settings.height <= 0)
       throw InputError("", "image",
                        std::to_string(settings.width) + "x" + std::to_string(settings.height) +
@@ -516,7 +580,19 @@ class CpuRenderer final : public Renderer {
     Frame f;
     f.width = settings.width;
     f.height = settings.height;
-    f.samples = settings.aa.samples;
+    f.samples = settings.aa.rasterSamples();
+    if (f.samples > kMaxSamples)
+      throw InputError("", "render.aa.samples",
+                       std::to_string(f.samples) + " samples: the CPU reference stores at most " +
+                           std::to_string(kMaxSamples) + " per pixel");
+    for (const glm::vec2 p : samplePattern(settings.aa))
+      f.loc.emplace_back(static_cast<int>(p.x * kSubPixelOne),
+                         static_cast<int>(p.y * kSubPixelOne));
+    // Sample-rate shading: at least ceil(N * minSampleShading) invocations per pixel (spec 28.5);
+    // like lavapipe (REFERENCE-NOTES), every sample when that exceeds 1, else once per pixel.
+    f.perSample = settings.aa.sampleShading && f.samples > 1 &&
+                  std::ceil(static_cast<float>(f.samples) * settings.aa.minSampleShading) > 1.0f;
+    f.centroid = settings.aa.centroid;
     f.background = settings.background;
     const glm::vec3 d = settings.light.direction;
     f.toLight = glm::length(d) > 0.0f ? -glm::normalize(d) : glm::vec3(0.0f);
