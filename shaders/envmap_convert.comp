@@ -2,8 +2,9 @@
 // Environment-map conversion on the GPU (`moire envmap convert --backend gpu`): one invocation per
 // destination texel. Its centre's direction comes from the destination parameterization's inverse
 // (shaders/include/envmap.glsl), the source is sampled in that direction with one bilinear LOD-0
-// tap (explicit LOD: a compute shader has no derivatives, spec 16.5.7 "Texel Filtering"), and the
-// result is written with imageStore. The same rule as ref::convertEnv, written independently.
+// tap at an explicit LOD (a compute shader has no derivatives; spec 16.5.7 "Texel Filtering":
+// LOD 0 by default, trilinear between the source's blitted mip levels for a blurred conversion),
+// and the result is written with imageStore. The same rule as ref::convertEnv, written independently.
 //   Source: a cube map through a VK_IMAGE_VIEW_TYPE_CUBE view (seamless filtering, spec 16.5.4
 //   "Cube Map Edge Handling"), else a 2D array (lat-long and sphere one layer, paraboloid two: each
 //   layer clamps at its own edge, as the CPU's per-image CLAMP_TO_EDGE does). The unused one of the
@@ -25,6 +26,7 @@ layout(push_constant) uniform Push {
   vec4 srcUp;
   vec4 dstToViewer;    // destination sphere frame (xyz)
   vec4 dstUp;
+  vec4 lod;            // x: the explicit source LOD (0: level 0 only)
 }
 pc;
 
@@ -37,13 +39,13 @@ vec3 texelDir(int type, int face, vec2 uv) {
 }
 
 vec4 lookup(int type, vec3 d) {
-  if (type == MOIRE_ENV_LATLONG) return textureLod(srcFlat, vec3(envLatlongUv(d), 0.0), 0.0);
+  if (type == MOIRE_ENV_LATLONG) return textureLod(srcFlat, vec3(envLatlongUv(d), 0.0), pc.lod.x);
   if (type == MOIRE_ENV_SPHERE) {
     const vec2 uv = envSphereUv(d, envSphereBasis(pc.srcToViewer.xyz, pc.srcUp.xyz));
-    return textureLod(srcFlat, vec3(uv, 0.0), 0.0);
+    return textureLod(srcFlat, vec3(uv, 0.0), pc.lod.x);
   }
-  if (type == MOIRE_ENV_CUBE) return textureLod(srcCube, d, 0.0);
-  return textureLod(srcFlat, envParaboloidCoord(d), 0.0);
+  if (type == MOIRE_ENV_CUBE) return textureLod(srcCube, d, pc.lod.x);
+  return textureLod(srcFlat, envParaboloidCoord(d), pc.lod.x);
 }
 
 void main() {

@@ -1,4 +1,5 @@
-// `moire envmap convert IN --to TYPE [--from TYPE] [--size N] [--backend gpu|cpu] -o OUT`.
+// `moire envmap convert IN --to TYPE [--from TYPE] [--size N] [--lod L] [--backend gpu|cpu]
+//  -o OUT`.
 #include "app/envmap_cmd.hpp"
 
 #include <iostream>
@@ -17,6 +18,7 @@ namespace {
 struct ConvertArgs {
   std::string input, output, to, from, backend = "cpu";
   int size = 0;
+  float lod = 0.0f;
 };
 ConvertArgs g_convert;
 CLI::App* g_convertCmd = nullptr;
@@ -70,9 +72,9 @@ int runConvert(const ConvertArgs& a) {
   if (a.backend == "gpu") {
     // shaders/envmap_convert.comp; validation follows MOIRE_VALIDATION as for render.
     GpuEnvmapConverter gpu;
-    out = gpu.convert(in, to, size);
+    out = gpu.convert(in, to, size, {}, a.lod);
   } else {
-    out = ref::convertEnv(in, to, size);
+    out = ref::convertEnvLod(in, to, size, a.lod);
   }
   writeEnvMap(out, a.output);
   std::cout << a.output << "\n";
@@ -97,6 +99,9 @@ CLI::App* addEnvmapCommand(CLI::App& app) {
   c->add_option("--size", g_convert.size,
                 "Face size in texels (lat-long: height; default: the input's resolution)")
       ->check(CLI::PositiveNumber);
+  c->add_option("--lod", g_convert.lod,
+                "Read the input at this mip LOD (trilinear; 0, the default: no blur)")
+      ->check(CLI::NonNegativeNumber);
   c->add_option("--backend", g_convert.backend,
                 "cpu (the reference, default) or gpu (a compute shader)")
       ->check(CLI::IsMember({"gpu", "cpu"}));

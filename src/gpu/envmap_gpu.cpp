@@ -1,5 +1,6 @@
 #include "gpu/envmap_gpu.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 
@@ -22,8 +23,9 @@ namespace {
 struct ConvertPush {
   glm::ivec4 types;  // source type, destination type, destination width, height
   glm::vec4 srcToViewer, srcUp, dstToViewer, dstUp;
+  glm::vec4 lod;  // x: the explicit source LOD
 };
-static_assert(sizeof(ConvertPush) == 80, "ConvertPush must match its push constant block");
+static_assert(sizeof(ConvertPush) == 96, "ConvertPush must match its push constant block");
 
 constexpr VkFormat kEnvFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
 constexpr uint32_t kGroup = 8;  // local_size_x and _y of envmap_convert.comp
@@ -50,8 +52,9 @@ int faceCount(EnvMapType t) {
 // An image with `layers` array layers and one level: a cube-compatible image with a CUBE view
 // when `cube`, else a 2D array view (createImage in resources.cpp makes single-layer 2D images).
 GpuImage createLayered(VkContext& ctx, uint32_t w, uint32_t h, uint32_t layers, bool cube,
-                       VkImageUsageFlags usage, const std::string& name) {
+                       VkImageUsageFlags usage, const std::string& name, uint32_t levels = 1) {
   GpuImage img;
+  img.levels = levels;
   img.format = kEnvFormat;
   img.width = w;
   img.height = h;
@@ -61,7 +64,7 @@ GpuImage createLayered(VkContext& ctx, uint32_t w, uint32_t h, uint32_t layers, 
   ci.imageType = VK_IMAGE_TYPE_2D;
   ci.format = kEnvFormat;
   ci.extent = {w, h, 1};
-  ci.mipLevels = 1;
+  ci.mipLevels = levels;
   ci.arrayLayers = layers;
   ci.samples = VK_SAMPLE_COUNT_1_BIT;
   ci.tiling = VK_IMAGE_TILING_OPTIMAL;
@@ -88,7 +91,7 @@ GpuImage createLayered(VkContext& ctx, uint32_t w, uint32_t h, uint32_t layers, 
   vi.image = raw;
   vi.viewType = cube ? VK_IMAGE_VIEW_TYPE_CUBE : VK_IMAGE_VIEW_TYPE_2D_ARRAY;
   vi.format = kEnvFormat;
-  vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, layers};
+  vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, levels, 0, layers};
   VkImageView view = VK_NULL_HANDLE;
   MOIRE_VK_CHECK(vkCreateImageView(ctx.device(), &vi, nullptr, &view));
   img.view = OwnedImageView(ctx.device(), view);
@@ -96,12 +99,13 @@ GpuImage createLayered(VkContext& ctx, uint32_t w, uint32_t h, uint32_t layers, 
   return img;
 }
 
-// One image barrier over every layer (synchronization2, spec 7.6.2); resources.cpp's barrier()
-// covers layer 0 only.
+// One image barrier over every layer of levels [baseLevel, baseLevel + levelCount)
+// (synchronization2, spec 7.6.2); resources.cpp's barrier() covers layer 0 only.
 void layersBarrier(VkCommandBuffer cmd, VkImage image, VkPipelineStageFlags2 srcStage,
                    VkAccessFlags2 srcAccess, VkImageLayout oldLayout,
                    VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess,
-                   VkImageLayout newLayout) {
+                   VkImageLayout newLayout, uint32_t baseLevel = 0,
+                   uint32_t levelCount = VK_REMAINING_MIP_LEVELS) {
   VkImageMemoryBarrier2 ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
   ib.srcStageMask = srcStage;
   ib.srcAccessMask = srcAccess;
@@ -112,7 +116,8 @@ void layersBarrier(VkCommandBuffer cmd, VkImage image, VkPipelineStageFlags2 src
   ib.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   ib.image = image;
-  ib.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, VK_REMAINING_ARRAY_LAYERS};
+  ib.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, baseLevel, levelCount, 0,
+                         VK_REMAINING_ARRAY_LAYERS};
   VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
   di.imageMemoryBarrierCount = 1;
   di.pImageMemoryBarriers = &ib;
@@ -142,7 +147,8 @@ struct GpuEnvmapConverter::Impl {
   OwnedShaderModule module;
   OwnedPipeline pipeline;
   // Lat-long: REPEAT across the u seam, CLAMP_TO_EDGE at the poles; the others CLAMP_TO_EDGE
-  // (the cube's address modes are ignored: seamless filtering, spec 16.5.4). Bilinear, LOD 0.
+  // (the cube's address modes are ignored: seamless filtering, spec 16.5.4). Bilinear within a
+  // level, LINEAR between levels (the shader always gives an explicit LOD).
   OwnedSampler repeatU, clamp;
   GpuImage dummyFlat, dummyCube;  // the unused source binding's placeholder (1x1)
 
@@ -226,8 +232,7 @@ struct GpuEnvmapConverter::Impl {
 
     SamplerDesc sd;
     sd.magFilter = sd.minFilter = Filter::Linear;
-    sd.mipmapMode = MipmapMode::Nearest;
-    sd.maxLod = 0.0f;
+    sd.mipmapMode = MipmapMode::Linear;
     sd.addressModeU = AddressMode::Repeat;
     sd.addressModeV = sd.addressModeW = AddressMode::ClampToEdge;
     repeatU = createSampler(c, sd, "envmap repeat-u sampler");
@@ -259,8 +264,9 @@ struct GpuEnvmapConverter::Impl {
     });
   }
 
-  EnvMap convert(const EnvMap& in, EnvMapType to, int size, const SphereFrame& frame) {
+  EnvMap convert(const EnvMap& in, EnvMapType to, int size, const SphereFrame& frame, float lod) {
     if (size <= 0) throw InputError("", "--size", "the face size must be positive");
+    if (!(lod >= 0.0f)) throw InputError("", "--lod", "the LOD must be zero or positive");
     checkMap(in);
     VkContext& c = *ctx;
     VkDevice dev = c.device();
@@ -276,9 +282,25 @@ struct GpuEnvmapConverter::Impl {
     if (sw > maxDim || sh > maxDim || dw > lim.maxImageDimension2D)
       throw InputError("", "--size", "the map is larger than " + c.caps().name + " allows");
 
-    GpuImage src = createLayered(c, sw, sh, sLayers, srcCube,
-                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                                 "envmap source");
+    // A mip chain only when a LOD above 0 is asked for: LOD-0 conversions stay one level.
+    const uint32_t levels = lod > 0.0f ? mipLevelCount(sw, sh) : 1u;
+    if (levels > 1) {
+      // vkCmdBlitImage with VK_FILTER_LINEAR (VUID-vkCmdBlitImage-srcImage-01999, -02001).
+      VkFormatProperties fp{};
+      vkGetPhysicalDeviceFormatProperties(c.physicalDevice(), kEnvFormat, &fp);
+      const VkFormatFeatureFlags need = VK_FORMAT_FEATURE_BLIT_SRC_BIT |
+                                        VK_FORMAT_FEATURE_BLIT_DST_BIT |
+                                        VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
+      if ((fp.optimalTilingFeatures & need) != need)
+        throw DeviceError("envmap mip chains need R32G32B32A32_SFLOAT blits, which " +
+                          c.caps().name + " does not support");
+    }
+    GpuImage src =
+        createLayered(c, sw, sh, sLayers, srcCube,
+                      VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+                          (levels > 1 ? VkImageUsageFlags{VK_IMAGE_USAGE_TRANSFER_SRC_BIT}
+                                      : VkImageUsageFlags{0}),
+                      "envmap source", levels);
     GpuImage dst = createLayered(c, dw, dh, dLayers, false,
                                  VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                                  "envmap destination");
@@ -335,22 +357,56 @@ struct GpuEnvmapConverter::Impl {
     push.srcUp = glm::vec4(in.sphere.up, 0.0f);
     push.dstToViewer = glm::vec4(frame.toViewer, 0.0f);
     push.dstUp = glm::vec4(frame.up, 0.0f);
+    push.lod = glm::vec4(lod, 0.0f, 0.0f, 0.0f);
 
     constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
     constexpr VkPipelineStageFlags2 kCopy = VK_PIPELINE_STAGE_2_COPY_BIT;
+    constexpr VkPipelineStageFlags2 kBlit = VK_PIPELINE_STAGE_2_BLIT_BIT;
     c.submitNow([&](VkCommandBuffer cmd) {
       // Upload every layer; UNDEFINED discards (the image is new).
-      layersBarrier(cmd, src.image.get(), kCopy, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, kCopy,
-                    VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+      // Every level to TRANSFER_DST: level 0 for the copy, the others for the blits.
+      layersBarrier(cmd, src.image.get(), kCopy, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+                    kCopy | kBlit, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
       VkBufferImageCopy up{};
       up.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, sLayers};
       up.imageExtent = {sw, sh, 1};
       vkCmdCopyBufferToImage(cmd, upload.buffer.get(), src.image.get(),
                              VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &up);
-      // The copy's writes -> the shader's sampled reads.
-      layersBarrier(cmd, src.image.get(), kCopy, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+      // Level i from level i - 1 by a LINEAR blit over all layers (each face on its own), as
+      // recordTextureUpload does for material textures; then every level to the shader.
+      for (uint32_t l = 1; l < levels; ++l) {
+        // Level l - 1's writes (the copy or the previous blit) -> this blit's reads.
+        layersBarrier(cmd, src.image.get(), kCopy | kBlit, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kBlit, VK_ACCESS_2_TRANSFER_READ_BIT,
+                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, l - 1, 1);
+        VkImageBlit2 region{VK_STRUCTURE_TYPE_IMAGE_BLIT_2};
+        region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, l - 1, 0, sLayers};
+        region.srcOffsets[1] = {int32_t(std::max(1u, sw >> (l - 1))),
+                                int32_t(std::max(1u, sh >> (l - 1))), 1};
+        region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, l, 0, sLayers};
+        region.dstOffsets[1] = {int32_t(std::max(1u, sw >> l)), int32_t(std::max(1u, sh >> l)), 1};
+        VkBlitImageInfo2 bi{VK_STRUCTURE_TYPE_BLIT_IMAGE_INFO_2};
+        bi.srcImage = src.image.get();
+        bi.srcImageLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+        bi.dstImage = src.image.get();
+        bi.dstImageLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+        bi.regionCount = 1;
+        bi.pRegions = &region;
+        bi.filter = VK_FILTER_LINEAR;
+        vkCmdBlitImage2(cmd, &bi);
+        // Level l - 1 is done: to the shader.
+        layersBarrier(cmd, src.image.get(), kBlit, VK_ACCESS_2_NONE,
+                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, kCompute,
+                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                      l - 1, 1);
+      }
+      // The last level (level 0 without a chain): the copy's or the blit's writes -> the
+      // shader's sampled reads.
+      layersBarrier(cmd, src.image.get(), kCopy | kBlit, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kCompute,
-                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                    levels - 1, 1);
       // Storage writes need GENERAL (spec 12.4 "Image Layouts").
       layersBarrier(cmd, dst.image.get(), kCompute, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
                     kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL);
@@ -389,8 +445,8 @@ GpuEnvmapConverter::GpuEnvmapConverter(const GpuOptions& options)
 GpuEnvmapConverter::~GpuEnvmapConverter() = default;
 
 EnvMap GpuEnvmapConverter::convert(const EnvMap& in, EnvMapType to, int size,
-                                   const SphereFrame& frame) {
-  return impl_->convert(in, to, size, frame);
+                                   const SphereFrame& frame, float lod) {
+  return impl_->convert(in, to, size, frame, lod);
 }
 
 const DeviceCaps& GpuEnvmapConverter::caps() const {

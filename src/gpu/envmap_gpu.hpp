@@ -24,8 +24,11 @@ class GpuEnvmapConverter {
 
   // The GPU counterpart of ref::convertEnv: every destination texel centre's direction looked up
   // in `in` with one bilinear LOD-0 tap. `size` is the face size (lat-long: height); a sphere
-  // destination uses `frame`. Throws InputError for a malformed map, DeviceError for the device.
-  EnvMap convert(const EnvMap& in, EnvMapType to, int size, const SphereFrame& frame = {});
+  // destination uses `frame`. lod > 0: the source gets a mip chain (vkCmdBlitImage, LINEAR, level
+  // from level) and is read trilinearly at that explicit LOD (ref::convertEnvLod's counterpart).
+  // Throws InputError for a malformed map, DeviceError for the device.
+  EnvMap convert(const EnvMap& in, EnvMapType to, int size, const SphereFrame& frame = {},
+                 float lod = 0.0f);
 
   const DeviceCaps& caps() const;
   // Validation-layer errors and warnings seen so far (empty when validation is off).

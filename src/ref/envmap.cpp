@@ -8,6 +8,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "ref/mip.hpp"
+
 namespace moire::ref {
 
 namespace {
@@ -268,6 +270,66 @@ EnvMap convertEnv(const EnvMap& in, EnvMapType to, int size, const SphereFrame& 
     for (int y = 0; y < ext.y; ++y)
       for (int x = 0; x < ext.x; ++x)
         img.set(x, y, sampleEnv(in, envTexelDir(to, f, x, y, ext, frame)));
+    out.faces.push_back(std::move(img));
+  }
+  return out;
+}
+
+std::vector<EnvMap> envMipChain(const EnvMap& env) {
+  std::vector<EnvMap> chain{env};
+  if (env.faces.empty()) return chain;
+  const int w = env.faces[0].width, h = env.faces[0].height;
+  const int levels = mipLevelCount(w, h);
+  for (int l = 1; l < levels; ++l) {
+    const glm::ivec2 size = mipLevelSize(w, h, l);
+    EnvMap next;
+    next.type = env.type;
+    next.sphere = env.sphere;
+    for (const ImageF& prev : chain.back().faces) {
+      MipLevel src;
+      src.width = prev.width;
+      src.height = prev.height;
+      src.texels.resize(static_cast<size_t>(prev.width) * static_cast<size_t>(prev.height));
+      for (int y = 0; y < prev.height; ++y)
+        for (int x = 0; x < prev.width; ++x)
+          src.texels[static_cast<size_t>(y) * static_cast<size_t>(prev.width) +
+                     static_cast<size_t>(x)] = prev.at(x, y);
+      const MipLevel dst = blitLinear(src, size.x, size.y, TexelEncoding::Float32);
+      ImageF img(size.x, size.y);
+      for (int y = 0; y < size.y; ++y)
+        for (int x = 0; x < size.x; ++x) img.set(x, y, dst.at(x, y));
+      next.faces.push_back(std::move(img));
+    }
+    chain.push_back(std::move(next));
+  }
+  return chain;
+}
+
+glm::vec4 sampleEnvLod(const std::vector<EnvMap>& chain, glm::vec3 dir, float lod) {
+  const int q = static_cast<int>(chain.size()) - 1;
+  const float lambda = std::clamp(lod, 0.0f, float(q));
+  const int dl = static_cast<int>(std::floor(lambda));
+  const int dh = std::min(dl + 1, q);
+  const float delta = lambda - float(dl);
+  const glm::vec4 a = sampleEnv(chain[static_cast<size_t>(dl)], dir);
+  if (delta == 0.0f) return a;
+  return (1.0f - delta) * a + delta * sampleEnv(chain[static_cast<size_t>(dh)], dir);
+}
+
+EnvMap convertEnvLod(const EnvMap& in, EnvMapType to, int size, float lod,
+                     const SphereFrame& frame) {
+  if (lod <= 0.0f) return convertEnv(in, to, size, frame);
+  if (size <= 0) throw std::invalid_argument("convertEnvLod: size must be positive");
+  const std::vector<EnvMap> chain = envMipChain(in);
+  EnvMap out;
+  out.type = to;
+  out.sphere = frame;
+  const glm::ivec2 ext = envFaceExtent(to, size);
+  for (int f = 0; f < envFaceCount(to); ++f) {
+    ImageF img(ext.x, ext.y);
+    for (int y = 0; y < ext.y; ++y)
+      for (int x = 0; x < ext.x; ++x)
+        img.set(x, y, sampleEnvLod(chain, envTexelDir(to, f, x, y, ext, frame), lod));
     out.faces.push_back(std::move(img));
   }
   return out;

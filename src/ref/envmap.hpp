@@ -3,6 +3,8 @@
 // lookups in each, and conversion between them. Written from the papers and the Vulkan spec,
 // independently of the GLSL in shaders/include/envmap.glsl. Texture coordinates are Vulkan's:
 // (0,0) is the top-left corner of texel (0,0), texel centres at (i + 0.5) / size.
+#include <vector>
+
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -66,6 +68,21 @@ glm::vec4 sampleEnv(const EnvMap& env, glm::vec3 dir);
 // least the input's angular resolution, or blur first). `size` is the face size (lat-long: height,
 // width 2 * size). Sphere output keeps `frame`.
 EnvMap convertEnv(const EnvMap& in, EnvMapType to, int size, const SphereFrame& frame = {});
+
+// Mip-mapped lookups (roughness-blurred reflections, minifying conversions). The chain is built
+// the way the GPU path builds it: each image of level i is a vkCmdBlitImage with VK_FILTER_LINEAR
+// of the same image of level i - 1 (ref::blitLinear; spec "Image Copies with Scaling"), sizes
+// max(1, floor(n / 2^i)) (spec "Image Miplevel Sizing"); cube faces are filtered each on its own
+// (a blit does not cross faces), seamless filtering applies when sampling each level.
+// chain[0] is `env` itself.
+std::vector<EnvMap> envMipChain(const EnvMap& env);
+// Trilinear lookup at an explicit LOD (spec "Texel Filtering", mipmapMode LINEAR): lambda clamped
+// to [0, levels - 1], d_l = floor(lambda), d_h = min(d_l + 1, levels - 1), delta = frac(lambda),
+// the bilinear lookups of the two levels (as sampleEnv) mixed by delta.
+glm::vec4 sampleEnvLod(const std::vector<EnvMap>& chain, glm::vec3 dir, float lod);
+// convertEnv reading the source at mip LOD `lod` (a blurred conversion). lod 0: convertEnv.
+EnvMap convertEnvLod(const EnvMap& in, EnvMapType to, int size, float lod,
+                     const SphereFrame& frame = {});
 
 // Width and height of one image of a map of type `t` with face size `size`.
 glm::ivec2 envFaceExtent(EnvMapType t, int size);

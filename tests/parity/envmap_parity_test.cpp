@@ -278,3 +278,61 @@ TEST(EnvmapParity, OrientationMapsOnTheGpu) {
   check(gpu().convert(cube, EnvMapType::LatLong, 512), ll, "cube file -> latlong");
   expectNoValidationMessages();
 }
+
+// Mip-mapped lookups: every (from, to) pair read at explicit LOD 1.5 (trilinear between the
+// source's blitted levels 1 and 2), GPU (vkCmdBlitImage chain, textureLod) vs CPU (ref::blitLinear
+// chain, sampleEnvLod). Same gates and bands as at LOD 0 (the band widths in level-0 texels, a
+// conservative choice: a level-1 texel is twice as wide, so texels just outside the band still
+// read near a seam; the main gate is kept anyway). With an explicit LOD there is no derivative
+// envelope; a float blit of an exact 2:1 level is a 2x2 box on both sides.
+TEST(EnvmapParity, MipMappedLookupsEveryPair) {
+  MOIRE_REQUIRE_ASSET(path, "env/polyhaven/venice_sunset_1k.hdr");
+  const EnvMap base = baseLatLong(path);
+  const float lod = 1.5f;
+  for (EnvMapType from : kTypes) {
+    const EnvMap src =
+        from == EnvMapType::LatLong ? base : ref::convertEnv(base, from, sizeFor(from));
+    for (EnvMapType to : kTypes) {
+      const int size = sizeFor(to) / 2;
+      const EnvMap g = gpu().convert(src, to, size, {}, lod);
+      expectNoValidationMessages();
+      const EnvMap c = ref::convertEnvLod(src, to, size, lod);
+      ASSERT_EQ(g.faces.size(), c.faces.size());
+      const float gate = (from == EnvMapType::Cube ? 1.0f : 4.0f) / 255.0f;
+      Band interior, singular;
+      const int srcW = src.faces[0].width, srcH = src.faces[0].height;
+      for (size_t f = 0; f < c.faces.size(); ++f) {
+        const int w = c.faces[f].width, h = c.faces[f].height;
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) {
+            const glm::vec2 uv((x + 0.5f) / w, (y + 0.5f) / h);
+            const glm::vec3 d = ref::envTexelDir(to, int(f), x, y, {w, h}, {});
+            const float e = maxChannelDiff(g.faces[f].at(x, y), c.faces[f].at(x, y));
+            if (nearSingular(to, uv, w, h) || nearSingular(from, sourceUv(from, d), srcW, srcH))
+              singular.add(e, gate);
+            else
+              interior.add(e, gate);
+          }
+      }
+      std::printf(
+          "envmap parity lod %.1f %-10s -> %-10s interior max %.2f/255 (%d px, %d over); singular "
+          "band max %.2f/255 (%d px, %.3f %% over)\n",
+          lod, toString(from), toString(to), interior.max * 255, interior.count, interior.over,
+          singular.max * 255, singular.count, singular.overPercent());
+      const std::string pair = std::string(toString(from)) + " -> " + toString(to);
+      EXPECT_EQ(interior.over, 0) << pair << " interior max " << interior.max * 255 << "/255";
+      EXPECT_GT(interior.count, 0) << pair;
+      EXPECT_LE(singular.overPercent(), 0.5) << pair << " singular max " << singular.max * 255;
+      EXPECT_LE(singular.max, 0.25f) << pair;
+      // The lookup really is blurred: the LOD-1.5 map differs from the LOD-0 one by several gates
+      // somewhere, so a GPU path that ignored the LOD would fail the parity gate.
+      const EnvMap sharp = ref::convertEnv(src, to, size);
+      float blur = 0.0f;
+      for (size_t f = 0; f < c.faces.size(); ++f)
+        for (int y = 0; y < c.faces[f].height; ++y)
+          for (int x = 0; x < c.faces[f].width; ++x)
+            blur = std::max(blur, maxChannelDiff(sharp.faces[f].at(x, y), c.faces[f].at(x, y)));
+      EXPECT_GT(blur, 4.0f * gate) << pair;
+    }
+  }
+}

@@ -257,3 +257,44 @@ TEST(EnvConvert, LatLongToCubeFaceCentresAreTheAxisColours) {
     EXPECT_LT(glm::length(glm::vec3(v) - want), 0.08f) << "face " << f;
   }
 }
+
+// Mip chains of environment maps (envMipChain) and explicit-LOD lookups (sampleEnvLod), against
+// hand-computed values: an exact 2:1 blit level is the 2x2 box average, a 2:1 level of a 2x1 image
+// averages its two texels, and the LOD clamps to the last level.
+TEST(EnvMip, ChainLevelsAreBoxAveragesAndLodBlends) {
+  EnvMap ll;
+  ll.type = EnvMapType::LatLong;
+  ll.faces.emplace_back(4, 2);
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 4; ++x) ll.faces[0].set(x, y, glm::vec4(float(x + 4 * y), 0, 0, 1));
+  const std::vector<EnvMap> chain = envMipChain(ll);
+  ASSERT_EQ(chain.size(), 3u);  // 4x2, 2x1, 1x1
+  ASSERT_EQ(chain[1].faces[0].width, 2);
+  ASSERT_EQ(chain[1].faces[0].height, 1);
+  // Level 1: (0 + 1 + 4 + 5) / 4 = 2.5 and (2 + 3 + 6 + 7) / 4 = 4.5; level 2: (2.5 + 4.5) / 2.
+  EXPECT_FLOAT_EQ(chain[1].faces[0].at(0, 0).x, 2.5f);
+  EXPECT_FLOAT_EQ(chain[1].faces[0].at(1, 0).x, 4.5f);
+  EXPECT_FLOAT_EQ(chain[2].faces[0].at(0, 0).x, 3.5f);
+  const glm::vec3 d(0.3f, 0.2f, 0.9f);
+  // A quarter of the way from level 0 to level 1.
+  const glm::vec4 want = 0.75f * sampleEnv(chain[0], d) + 0.25f * sampleEnv(chain[1], d);
+  EXPECT_NEAR(sampleEnvLod(chain, d, 0.25f).x, want.x, 1e-5f);
+  // Past the last level: the 1x1 level everywhere.
+  EXPECT_FLOAT_EQ(sampleEnvLod(chain, d, 10.0f).x, 3.5f);
+  EXPECT_FLOAT_EQ(sampleEnvLod(chain, -d, 2.0f).x, 3.5f);
+  // LOD 0 is the plain lookup.
+  EXPECT_FLOAT_EQ(sampleEnvLod(chain, d, 0.0f).x, sampleEnv(ll, d).x);
+}
+
+TEST(EnvMip, CubeFacesAreFilteredEachOnItsOwn) {
+  EnvMap cube;
+  cube.type = EnvMapType::Cube;
+  for (int f = 0; f < 6; ++f) cube.faces.emplace_back(4, 4, glm::vec4(float(f), 0, 0, 1));
+  const std::vector<EnvMap> chain = envMipChain(cube);
+  ASSERT_EQ(chain.size(), 3u);
+  for (int f = 0; f < 6; ++f) EXPECT_FLOAT_EQ(chain[2].faces[f].at(0, 0).x, float(f));
+  // At the 1x1 level a direction at a face centre reads its face alone; at a cube corner the
+  // three faces that meet there are averaged (seamless filtering, lavapipe's corner rule).
+  EXPECT_FLOAT_EQ(sampleEnvLod(chain, {0, 0, -1}, 2.0f).x, 5.0f);
+  EXPECT_NEAR(sampleEnvLod(chain, {1, 1, 1}, 2.0f).x, (0.0f + 2.0f + 4.0f) / 3.0f, 1e-5f);
+}
