@@ -254,8 +254,31 @@ def default_scene(out):
         f.write("\n")
 
 
+def checker_floor_scene(out):
+    """The grazing checkerboard of `moire texture-quality` (issue 3): a floor of 8x8-check tiles
+    seen from 0.3 units above it, so one image holds magnification at the bottom, minification
+    towards the horizon and anisotropy ratios up to 16 and beyond; unlit, so the pixels are the
+    filtered texture."""
+    g = Gltf()
+    trilinear = g.sampler()
+    checker = g.texture("checker.png", checker_texture(), trilinear)
+    g.mesh("floor", plane(60.0, 60.0), g.material("checkerboard", checker))
+    g.write(os.path.join(out, "checker_floor"), "checker_floor")
+    scene = {
+        "gltf": "checker_floor/checker_floor.gltf",
+        "image": {"width": 320, "height": 180},
+        "background": [0.30, 0.45, 0.70, 1.0],
+        "camera": {"position": [0.0, 0.3, 2.0], "target": [0.0, 0.0, -6.0], "fov": 50},
+        "light": {"enabled": False},
+    }
+    with open(os.path.join(out, "checker_floor.json"), "w") as f:
+        json.dump(scene, f, indent=2)
+        f.write("\n")
+
+
 def generate(out):
     default_scene(out)
+    checker_floor_scene(out)
 
 
 def main():

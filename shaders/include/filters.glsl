@@ -79,6 +79,13 @@ float mfEta(vec2 rho, float maxAniso) {
   return min(mx / mn, maxAniso);
 }
 
+// Level sizes by the spec's rule (max(1, floor(w / 2^i)), "Image Miplevel Sizing") from level
+// 0's: on lavapipe 22.3.6 textureSize(t, level) with a level that varies between invocations
+// returned another level's size on some quads (texelFetch then read out of range: black quads).
+ivec2 mfLevelSize(sampler2D t, int level) {
+  return max(textureSize(t, 0) >> level, ivec2(1));
+}
+
 vec4 mfNearest(sampler2D t, TexState s, vec2 uv) {
   ivec2 sz = textureSize(t, 0);
   return mfTexel(t, s, 0, sz, mfFloorInt(uv.x * float(sz.x)), mfFloorInt(uv.y * float(sz.y)));
@@ -87,7 +94,7 @@ vec4 mfNearest(sampler2D t, TexState s, vec2 uv) {
 // Bilinear by the course's formulas: integer texel address i = floor(u * w - 1/2) and the
 // fractional weight alpha = (u * w - 1/2) - i, texels addressed per the wrap mode.
 vec4 mfBilinear(sampler2D t, TexState s, int level, vec2 uv) {
-  ivec2 sz = textureSize(t, level);
+  ivec2 sz = mfLevelSize(t, level);
   float u = uv.x * float(sz.x) - 0.5, v = uv.y * float(sz.y) - 0.5;
   int i = mfFloorInt(u), j = mfFloorInt(v);
   float a = isinf(u) || isnan(u) ? 0.0 : u - floor(u);
@@ -139,7 +146,7 @@ vec4 mfEwa(sampler2D t, TexState s, vec2 uv, vec2 ddx, vec2 ddy) {
   float lambda = mfBiasClamp(s, log2(max(rho.x, rho.y) / eta));
   int q = textureQueryLevels(t) - 1;
   int level = lambda <= 0.5 ? 0 : min(int(ceil(lambda + 0.5)) - 1, q);
-  ivec2 sz = textureSize(t, level);
+  ivec2 sz = mfLevelSize(t, level);
   float w = float(sz.x), h = float(sz.y);
   float ux = ddx.x * w, vx = ddx.y * h, uy = ddy.x * w, vy = ddy.y * h;
   float rx = sqrt(ux * ux + vx * vx), ry = sqrt(uy * uy + vy * vy);

@@ -7,3 +7,4 @@ add_dependencies(moire moire_shaders)
 # build/<preset>/moire, beside build/<preset>/shaders, as the README shows it.
 set_target_properties(moire PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_sources(moire PRIVATE envmap_cmd.cpp)  # moire envmap ... (issue 4)
+target_sources(moire PRIVATE texture_quality_cmd.cpp)  # moire texture-quality (issue 3)

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/envmap_cmd.hpp"
+#include "app/texture_quality_cmd.hpp"
 #include "core/error.hpp"
 #include "gpu/gpu_renderer.hpp"
 #include "io/compare.hpp"
@@ -199,6 +200,7 @@ int main(int argc, char** argv) {
   info->add_flag("--json", infoJson, "Print as JSON");
 
   auto* envmap = addEnvmapCommand(app);
+  auto* textureQuality = addTextureQualityCommand(app);
 
   try {
     app.parse(argc, argv);
@@ -216,6 +218,7 @@ int main(int argc, char** argv) {
     if (*compare) return cmdCompare(a, b, heatmap, heatmapScale, json, maxAbs, maxFailPercent);
     if (*info) return cmdInfo(infoJson);
     if (*envmap) return runEnvmapCommand();
+    if (*textureQuality) return runTextureQualityCommand();
   } catch (const InputError& e) {
     std::cerr << "moire: error: " << e.what() << "\n";
     return kExitError;

@@ -169,14 +169,11 @@ TEST_P(ShaderFilter, MatchesReference) {
 }
 
 // The same formulas on both sides over the same blit-built levels: texelFetch's sRGB decode
-// (lavapipe's polynomial, +-0.35 step) and float rounding leave 2 steps. Nearest: pixels whose
-// coordinate lies on a texel edge may take the neighbour (the interpolated uv differs in the last
-// bits); the mip-level choices (trilinear's floor, EWA's rounding) flip where lambda sits on a
-// boundary.
+// (lavapipe's polynomial, +-0.35 step) and float rounding leave 2 steps (trilinear measured 0.58).
+// Nearest and bilinear without mips alias at the horizon, where a last-bit difference of the
+// interpolated coordinate picks another texel. The anisotropic probes and EWA's level (rounded
+// from lambda) and Gaussian weights (lavapipe's approximate exp) add a few steps on a few pixels.
 constexpr ParityGate kTight{2 * kStep, 0.0, 2 * kStep, "shader filter: 2 steps, no pixel beyond"};
-constexpr ParityGate kTightMinified{2 * kStep, 0.1, 1.0,
-                                    "shader filter: 2 steps; 0.1 % at the horizon and the fan "
-                                    "diagonal where the quad derivatives differ"};
 INSTANTIATE_TEST_SUITE_P(
     Filters, ShaderFilter,
     ::testing::Values(
@@ -188,11 +185,16 @@ INSTANTIATE_TEST_SUITE_P(
                    {2 * kStep, 5.0, 1.0,
                     "bilinear without mips aliases at the horizon: a last-bit uv difference "
                     "picks other texels on 5 % of pixels (tight on the magnified quad below)"}},
-        FilterCase{"Trilinear", TextureFilter::Trilinear, kTightMinified},
-        FilterCase{"Anisotropic", TextureFilter::Anisotropic, kTightMinified},
+        FilterCase{"Trilinear", TextureFilter::Trilinear, kTight},
+        FilterCase{"Anisotropic",
+                   TextureFilter::Anisotropic,
+                   {2 * kStep, 0.05, 6 * kStep,
+                    "anisotropic: 2 steps; 0.05 % up to 6 (measured 7 px, 4.2 steps)"}},
         FilterCase{"Ewa",
                    TextureFilter::Ewa,
-                   {2 * kStep, 0.5, 1.0, "EWA: 2 steps; 0.5 % where the level rounds"}}),
+                   {2 * kStep, 0.6, 16 * kStep,
+                    "EWA: 2 steps; 0.6 % up to 16 where the level rounds (measured 0.44 %, "
+                    "14.5 steps)"}}),
     [](const ::testing::TestParamInfo<FilterCase>& i) { return std::string(i.param.name); });
 
 struct DebugCase {
@@ -254,6 +256,50 @@ TEST(TextureParity, GroundTruthIsCpuOnly) {
   const ImageF point = cpuRenderer().render(floorScene(), s);
   EXPECT_LT(meanAbsDiff(gt, ewa), meanAbsDiff(gt, point));
 }
+
+}  // namespace
+}  // namespace moire::test
+
+namespace moire::test {
+namespace {
+
+// glTF sample models (../shared/assets; under CI a missing one fails) with the shader-side
+// trilinear filter and with hardware anisotropy, the minified 2048^2 textures of WaterBottle and
+// Avocado included.
+class TextureModel : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(TextureModel, ShaderTrilinearAndHardwareAnisotropy) {
+  const std::string name = GetParam();
+  MOIRE_REQUIRE_ASSET(path, "models/" + name + "/glTF/" + name + ".gltf");
+  const Scene scene = loadGltf(path);
+  RenderSettings s = settingsFor(320, 240);
+  s.texture.filterImpl = FilterImpl::Shader;
+  s.texture.filter = TextureFilter::Trilinear;
+  // Silhouette and alpha-cutoff pixels follow the foundation's model gates; inside, the shader
+  // trilinear of both paths agrees to 2 steps (+1 for sRGB, REFERENCE-NOTES).
+  expectParity(scene, s,
+               {3 * kStep, 0.5, 1.0,
+                "shader trilinear on models: 3 steps; 0.5 % at silhouettes and alpha cutoffs "
+                "(as the foundation's model gates)"});
+  RenderSettings a = settingsFor(320, 240);
+  a.texture.maxAnisotropy = 16;
+  const ImageF g = gpuRenderer().render(scene, a);
+  for (const std::string& m : takeValidationMessages()) ADD_FAILURE() << "validation: " << m;
+  const ImageF c = cpuRenderer().render(scene, a);
+  const double mean = meanAbsDiff(g, c), p95 = percentileDiff(g, c, 0.95);
+  std::cout << "[aniso] " << name << " gpu aniso vs cpu EWA: mean " << mean << ", p95 " << p95
+            << "\n";
+  EXPECT_LT(mean, 0.02);
+  EXPECT_LT(p95, 0.1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, TextureModel,
+                         ::testing::Values("TextureSettingsTest", "TextureLinearInterpolationTest",
+                                           "TextureEncodingTest", "BoxTexturedNonPowerOfTwo",
+                                           "WaterBottle", "Avocado"),
+                         [](const ::testing::TestParamInfo<const char*>& i) {
+                           return std::string(i.param);
+                         });
 
 }  // namespace
 }  // namespace moire::test

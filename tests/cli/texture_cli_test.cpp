@@ -1,0 +1,80 @@
+// render.texture from the command line: ground truth on the CPU backend, refused on the GPU with
+// the field named and nothing written, and `moire texture-quality --json` end to end.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/test_env.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = 0;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+Result run(const fs::path& dir, const std::string& args) {
+  const std::string cmd = "cd '" + dir.string() + "' && '" + MOIRE_BIN + "' " + args + " >'" +
+                          (dir / "stdout.txt").string() + "' 2>'" + (dir / "stderr.txt").string() +
+                          "'";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "stdout.txt"),
+          slurp(dir / "stderr.txt")};
+}
+
+}  // namespace
+
+TEST(TextureCli, GroundTruthOnCpuOnly) {
+  const fs::path dir = moire::test::testOutputDir(moire::test::currentTestName());
+  const std::string scene = moire::test::sourceDir() + "/scenes/checker_floor.json";
+  fs::remove(dir / "gt.png");
+  fs::remove(dir / "gpu.png");
+  const Result cpu = run(dir, "render '" + scene +
+                                  "' -o gt.png --backend cpu --size 64x36 "
+                                  "--set render.texture.filter=ground_truth");
+  EXPECT_EQ(cpu.code, 0) << cpu.err;
+  EXPECT_EQ(cpu.err, "");
+  EXPECT_TRUE(fs::exists(dir / "gt.png"));
+  const Result gpu =
+      run(dir, "render '" + scene +
+                   "' -o gpu.png --size 64x36 --set render.texture.filter=ground_truth");
+  EXPECT_EQ(gpu.code, 2);
+  EXPECT_NE(gpu.err.find("render.texture.filter: ground_truth"), std::string::npos) << gpu.err;
+  EXPECT_FALSE(fs::exists(dir / "gpu.png"));
+}
+
+TEST(TextureCli, TextureQualityJson) {
+  const fs::path dir = moire::test::testOutputDir(moire::test::currentTestName());
+  const std::string scene = moire::test::sourceDir() + "/scenes/checker_floor.json";
+  const Result r = run(dir, "texture-quality '" + scene + "' --json --size 96x54");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["filters"].size(), 9u);
+  double point = 0, trilinear = 0, aniso = 0;
+  for (const auto& f : j["filters"]) {
+    EXPECT_GT(f["time_gpu_s"].get<double>(), 0.0);
+    if (f["filter"] == "point") point = f["psnr_cpu"].get<double>();
+    if (f["filter"] == "trilinear") trilinear = f["psnr_cpu"].get<double>();
+    if (f["filter"] == "shader-aniso16") aniso = f["psnr_cpu"].get<double>();
+  }
+  // The course's ordering on the grazing floor: point < trilinear < anisotropic.
+  EXPECT_LT(point, trilinear);
+  EXPECT_LT(trilinear, aniso);
+  const Result bad = run(dir, "texture-quality nothere.json");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("nothere.json"), std::string::npos) << bad.err;
+}
