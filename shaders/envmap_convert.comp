@@ -8,7 +8,8 @@
 //   Source: a cube map through a VK_IMAGE_VIEW_TYPE_CUBE view (seamless filtering, spec 16.5.4
 //   "Cube Map Edge Handling"), else a 2D array (lat-long and sphere one layer, paraboloid two: each
 //   layer clamps at its own edge, as the CPU's per-image CLAMP_TO_EDGE does). The unused one of the
-//   two bindings holds a 1x1 placeholder.
+//   two bindings holds a 1x1 placeholder. On request a cube source is also read by the manual
+//   lookup (envCubeCoord into a 2D-array view of its six faces) that shows the math.
 //   Destination: a 2D array storage image, one layer per face (cube: Vulkan's layer order).
 #extension GL_GOOGLE_include_directive : require
 
@@ -26,7 +27,7 @@ layout(push_constant) uniform Push {
   vec4 srcUp;
   vec4 dstToViewer;    // destination sphere frame (xyz)
   vec4 dstUp;
-  vec4 lod;            // x: the explicit source LOD (0: level 0 only)
+  vec4 lod;            // x: the explicit source LOD (0: level 0 only); y: manual cube lookup
 }
 pc;
 
@@ -44,7 +45,12 @@ vec4 lookup(int type, vec3 d) {
     const vec2 uv = envSphereUv(d, envSphereBasis(pc.srcToViewer.xyz, pc.srcUp.xyz));
     return textureLod(srcFlat, vec3(uv, 0.0), pc.lod.x);
   }
-  if (type == MOIRE_ENV_CUBE) return textureLod(srcCube, d, pc.lod.x);
+  if (type == MOIRE_ENV_CUBE) {
+    // The manual lookup (pc.lod.y != 0): face and (s, t) by the spec's table, then a 2D fetch
+    // from that face's layer, clamped at the face's edges (no seamless filtering).
+    if (pc.lod.y != 0.0) return textureLod(srcFlat, envCubeCoord(d), pc.lod.x);
+    return textureLod(srcCube, d, pc.lod.x);
+  }
   return textureLod(srcFlat, envParaboloidCoord(d), pc.lod.x);
 }
 

@@ -23,7 +23,7 @@ namespace {
 struct ConvertPush {
   glm::ivec4 types;  // source type, destination type, destination width, height
   glm::vec4 srcToViewer, srcUp, dstToViewer, dstUp;
-  glm::vec4 lod;  // x: the explicit source LOD
+  glm::vec4 lod;  // x: the explicit source LOD; y: 1 = manual cube lookup into the six faces
 };
 static_assert(sizeof(ConvertPush) == 96, "ConvertPush must match its push constant block");
 
@@ -264,7 +264,8 @@ struct GpuEnvmapConverter::Impl {
     });
   }
 
-  EnvMap convert(const EnvMap& in, EnvMapType to, int size, const SphereFrame& frame, float lod) {
+  EnvMap convert(const EnvMap& in, EnvMapType to, int size, const SphereFrame& frame, float lod,
+                 bool manualCube) {
     if (size <= 0) throw InputError("", "--size", "the face size must be positive");
     if (!(lod >= 0.0f)) throw InputError("", "--lod", "the LOD must be zero or positive");
     checkMap(in);
@@ -301,6 +302,20 @@ struct GpuEnvmapConverter::Impl {
                           (levels > 1 ? VkImageUsageFlags{VK_IMAGE_USAGE_TRANSFER_SRC_BIT}
                                       : VkImageUsageFlags{0}),
                       "envmap source", levels);
+    // The manual cube lookup reads the same cube image as six 2D layers (a cube-compatible image
+    // may have a 2D_ARRAY view: VkImageViewCreateInfo, "image view type compatibility").
+    OwnedImageView facesView;
+    if (srcCube && manualCube) {
+      VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+      vi.image = src.image.get();
+      vi.viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+      vi.format = kEnvFormat;
+      vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, levels, 0, 6};
+      VkImageView raw = VK_NULL_HANDLE;
+      MOIRE_VK_CHECK(vkCreateImageView(dev, &vi, nullptr, &raw));
+      facesView = OwnedImageView(dev, raw);
+      c.name(VK_OBJECT_TYPE_IMAGE_VIEW, raw, "envmap source faces view");
+    }
     GpuImage dst = createLayered(c, dw, dh, dLayers, false,
                                  VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                                  "envmap destination");
@@ -331,9 +346,10 @@ struct GpuEnvmapConverter::Impl {
     dai.pSetLayouts = &sl;
     MOIRE_VK_CHECK(vkAllocateDescriptorSets(dev, &dai, &set));
     VkSampler flatSampler = in.type == EnvMapType::LatLong ? repeatU.get() : clamp.get();
-    const VkDescriptorImageInfo flatInfo{flatSampler,
-                                         srcCube ? dummyFlat.view.get() : src.view.get(),
-                                         VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    const VkDescriptorImageInfo flatInfo{
+        flatSampler,
+        srcCube ? (facesView ? facesView.get() : dummyFlat.view.get()) : src.view.get(),
+        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     const VkDescriptorImageInfo cubeInfo{clamp.get(),
                                          srcCube ? src.view.get() : dummyCube.view.get(),
                                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
@@ -357,7 +373,7 @@ struct GpuEnvmapConverter::Impl {
     push.srcUp = glm::vec4(in.sphere.up, 0.0f);
     push.dstToViewer = glm::vec4(frame.toViewer, 0.0f);
     push.dstUp = glm::vec4(frame.up, 0.0f);
-    push.lod = glm::vec4(lod, 0.0f, 0.0f, 0.0f);
+    push.lod = glm::vec4(lod, facesView ? 1.0f : 0.0f, 0.0f, 0.0f);
 
     constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
     constexpr VkPipelineStageFlags2 kCopy = VK_PIPELINE_STAGE_2_COPY_BIT;
@@ -445,8 +461,8 @@ GpuEnvmapConverter::GpuEnvmapConverter(const GpuOptions& options)
 GpuEnvmapConverter::~GpuEnvmapConverter() = default;
 
 EnvMap GpuEnvmapConverter::convert(const EnvMap& in, EnvMapType to, int size,
-                                   const SphereFrame& frame, float lod) {
-  return impl_->convert(in, to, size, frame, lod);
+                                   const SphereFrame& frame, float lod, bool manualCube) {
+  return impl_->convert(in, to, size, frame, lod, manualCube);
 }
 
 const DeviceCaps& GpuEnvmapConverter::caps() const {

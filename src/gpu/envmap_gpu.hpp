@@ -26,9 +26,12 @@ class GpuEnvmapConverter {
   // in `in` with one bilinear LOD-0 tap. `size` is the face size (lat-long: height); a sphere
   // destination uses `frame`. lod > 0: the source gets a mip chain (vkCmdBlitImage, LINEAR, level
   // from level) and is read trilinearly at that explicit LOD (ref::convertEnvLod's counterpart).
+  // manualCube: a cube source is read through envCubeCoord (envmap.glsl: the spec's face
+  // selection written out) from a 2D-array view of its six faces, each clamped at its own edges
+  // (not seamless: it shows the math; the native VK_IMAGE_VIEW_TYPE_CUBE lookup is the default).
   // Throws InputError for a malformed map, DeviceError for the device.
   EnvMap convert(const EnvMap& in, EnvMapType to, int size, const SphereFrame& frame = {},
-                 float lod = 0.0f);
+                 float lod = 0.0f, bool manualCube = false);
 
   const DeviceCaps& caps() const;
   // Validation-layer errors and warnings seen so far (empty when validation is off).

@@ -336,3 +336,54 @@ TEST(EnvmapParity, MipMappedLookupsEveryPair) {
     }
   }
 }
+
+// The manual cube lookup (envCubeCoord in envmap.glsl: the spec's face-selection table written
+// out, then a 2D fetch from that face's layer) against the CPU's seamless lookup, for a cube
+// source converted to every map type. In the face interior (the source lookup more than one texel
+// from every face edge) seamless and per-face clamped filtering read the same four texels: gate 4
+// steps (shader math, bilinear CLAMP_TO_EDGE), and the native cube lookup on the GPU within 1
+// step of it. In the edge band the manual lookup clamps at the face (not seamless, so it differs
+// from the reference there: reported, and required to differ somewhere on this detailed map,
+// which shows that the band is where seamless filtering matters).
+TEST(EnvmapParity, ManualCubeLookupMatchesInTheFaceInterior) {
+  MOIRE_REQUIRE_ASSET(path, "env/polyhaven/venice_sunset_1k.hdr");
+  const EnvMap base = baseLatLong(path);
+  const EnvMap src = ref::convertEnv(base, EnvMapType::Cube, sizeFor(EnvMapType::Cube));
+  const int n = src.faces[0].width;
+  for (EnvMapType to : kTypes) {
+    const int size = sizeFor(to);
+    const EnvMap manual = gpu().convert(src, to, size, {}, 0.0f, true);
+    const EnvMap native = gpu().convert(src, to, size);
+    expectNoValidationMessages();
+    const EnvMap c = ref::convertEnv(src, to, size);
+    Band interior, nativeVsManual, edge;
+    for (size_t f = 0; f < c.faces.size(); ++f) {
+      const int w = c.faces[f].width, h = c.faces[f].height;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const glm::vec3 d = ref::envTexelDir(to, int(f), x, y, {w, h}, {});
+          const float e = maxChannelDiff(manual.faces[f].at(x, y), c.faces[f].at(x, y));
+          if (nearCubeEdge(ref::cubeCoord(d).st, n)) {
+            edge.add(e, 4.0f / 255.0f);
+          } else {
+            interior.add(e, 4.0f / 255.0f);
+            nativeVsManual.add(maxChannelDiff(manual.faces[f].at(x, y), native.faces[f].at(x, y)),
+                               1.0f / 255.0f);
+          }
+        }
+    }
+    std::printf(
+        "manual cube -> %-10s interior max %.2f/255 (%d px, %d over); native vs manual max "
+        "%.2f/255; edge band max %.2f/255 (%d px, %d over 4/255)\n",
+        toString(to), interior.max * 255, interior.count, interior.over, nativeVsManual.max * 255,
+        edge.max * 255, edge.count, edge.over);
+    EXPECT_EQ(interior.over, 0) << toString(to);
+    EXPECT_EQ(nativeVsManual.over, 0) << toString(to);
+    // A cube of the source's own size puts every texel centre on a source texel centre (no
+    // neighbour is weighted, so no edge is crossed); every other type crosses the edges.
+    if (to != EnvMapType::Cube) {
+      EXPECT_GT(edge.max, 1.0f / 255.0f) << toString(to) << ": the manual lookup is not seamless";
+    }
+    EXPECT_LE(edge.max, 1.0f) << toString(to);
+  }
+}
