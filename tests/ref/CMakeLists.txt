@@ -7,6 +7,7 @@ moire_add_gtest(moire_ref_tests
   renderer_test.cpp)
 target_link_libraries(moire_ref_tests PRIVATE moire_ref)
 target_sources(moire_ref_tests PRIVATE envmap_test.cpp)
+target_sources(moire_ref_tests PRIVATE filters_test.cpp)  # texture filters (issue 3)
 
 # Layering check: core, io and ref are pure CPU libraries and must not include Vulkan, GLFW or volk.
 add_test(NAME RefIncludeCheck
