@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include "core/error.hpp"
 #include "gpu/envmap_gpu.hpp"
 #include "io/envmap_io.hpp"
 #include "io/image_io.hpp"
@@ -386,4 +387,65 @@ TEST(EnvmapParity, ManualCubeLookupMatchesInTheFaceInterior) {
     }
     EXPECT_LE(edge.max, 1.0f) << toString(to);
   }
+}
+
+// A sphere map with a frame other than the default (viewer off-axis, up tilted): the frame reaches
+// the shader for a sphere source (EnvMap::sphere) and a sphere destination (the frame argument).
+// Same gates as the pair test; texels near the rim are the separate band.
+TEST(EnvmapParity, SphereFrameOtherThanTheDefault) {
+  MOIRE_REQUIRE_ASSET(path, "env/polyhaven/venice_sunset_1k.hdr");
+  const EnvMap base = baseLatLong(path);
+  SphereFrame frame;
+  frame.toViewer = glm::normalize(glm::vec3(0.6f, 0.3f, -0.7f));
+  frame.up = glm::normalize(glm::vec3(0.2f, 1.0f, 0.1f));
+  const EnvMap gSphere = gpu().convert(base, EnvMapType::Sphere, 256, frame);
+  const EnvMap cSphere = ref::convertEnv(base, EnvMapType::Sphere, 256, frame);
+  const EnvMap gBack = gpu().convert(cSphere, EnvMapType::LatLong, 128);
+  const EnvMap cBack = ref::convertEnv(cSphere, EnvMapType::LatLong, 128);
+  expectNoValidationMessages();
+  // The frame matters: the default-frame map differs from this one.
+  const EnvMap plain = ref::convertEnv(base, EnvMapType::Sphere, 256);
+  float frameEffect = 0.0f;
+  Band toSphere, fromSphere;
+  const float gate = 4.0f / 255.0f;
+  for (int y = 0; y < 256; ++y)
+    for (int x = 0; x < 256; ++x) {
+      const glm::vec2 uv((x + 0.5f) / 256, (y + 0.5f) / 256);
+      frameEffect =
+          std::max(frameEffect, maxChannelDiff(plain.faces[0].at(x, y), cSphere.faces[0].at(x, y)));
+      if (nearSingular(EnvMapType::Sphere, uv, 256, 256)) continue;
+      toSphere.add(maxChannelDiff(gSphere.faces[0].at(x, y), cSphere.faces[0].at(x, y)), gate);
+    }
+  for (int y = 0; y < 128; ++y)
+    for (int x = 0; x < 256; ++x) {
+      const glm::vec2 uv((x + 0.5f) / 256, (y + 0.5f) / 128);
+      const glm::vec3 d = ref::latlongDir(uv);
+      if (nearSingular(EnvMapType::LatLong, uv, 256, 128) ||
+          nearSingular(EnvMapType::Sphere, ref::sphereUv(d, frame), 256, 256))
+        continue;
+      fromSphere.add(maxChannelDiff(gBack.faces[0].at(x, y), cBack.faces[0].at(x, y)), gate);
+    }
+  std::printf(
+      "sphere frame: latlong -> sphere max %.2f/255 (%d px), sphere -> latlong max "
+      "%.2f/255 (%d px), frame effect %.3f\n",
+      toSphere.max * 255, toSphere.count, fromSphere.max * 255, fromSphere.count, frameEffect);
+  EXPECT_GT(frameEffect, 0.1f);
+  EXPECT_EQ(toSphere.over, 0);
+  EXPECT_EQ(fromSphere.over, 0);
+  EXPECT_GT(fromSphere.count, 20000);
+}
+
+// Malformed maps and sizes: one clear InputError, no device error, no validation message.
+TEST(EnvmapParity, BadInputIsRefused) {
+  EnvMap cube;
+  cube.type = EnvMapType::Cube;
+  for (int f = 0; f < 5; ++f) cube.faces.emplace_back(4, 4);
+  EXPECT_THROW(gpu().convert(cube, EnvMapType::LatLong, 8), InputError);
+  cube.faces.emplace_back(4, 2);
+  EXPECT_THROW(gpu().convert(cube, EnvMapType::LatLong, 8), InputError);
+  EnvMap ll;
+  ll.faces.emplace_back(8, 4);
+  EXPECT_THROW(gpu().convert(ll, EnvMapType::Cube, 0), InputError);
+  EXPECT_THROW(gpu().convert(ll, EnvMapType::Cube, 4, {}, -1.0f), InputError);
+  expectNoValidationMessages();
 }
