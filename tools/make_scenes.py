@@ -145,6 +145,26 @@ def uv_sphere(radius, centre, segments=48, rings=24):
             idx += [a, b, a + 1, a + 1, b, b + 1]
     return p, n, t, idx
 
+def quad_xy(centre, half_w, half_h):
+    """A rectangle in the plane z = centre z facing +z, the whole texture mapped on it."""
+    cx, cy, cz = centre
+    p = [(cx - half_w, cy + half_h, cz), (cx + half_w, cy + half_h, cz),
+         (cx + half_w, cy - half_h, cz), (cx - half_w, cy - half_h, cz)]
+    n = [(0, 0, 1)] * 4
+    t = [(0, 0), (1, 0), (1, 1), (0, 1)]
+    return p, n, t, [0, 3, 2, 0, 2, 1]
+
+
+def fence_texture(size=128, bars=6):
+    """Diagonal bars, opaque, with fully transparent gaps: alpha-tested edges that MSAA leaves
+    aliased (the test happens once per pixel) and post-processing AA smooths."""
+    period = size // bars
+
+    def fn(x, y):
+        on = ((x + y) % period) < period // 2
+        return (0.95, 0.85, 0.3, 1.0 if on else 0.0)
+    return image(size, size, fn)
+
 # --------------------------------------------------------------------------------------------
 # glTF 2.0 writer: one .bin, external PNG textures, one node per mesh.
 
@@ -188,11 +208,15 @@ class Gltf:
         self.doc["textures"].append({"source": len(self.doc["images"]) - 1, "sampler": sampler})
         return len(self.doc["textures"]) - 1
 
-    def material(self, name, texture=None, factor=(1, 1, 1, 1)):
+    def material(self, name, texture=None, factor=(1, 1, 1, 1), mask_cutoff=None):
         m = {"name": name, "pbrMetallicRoughness": {"baseColorFactor": list(factor),
                                                     "metallicFactor": 0.0}}
         if texture is not None:
             m["pbrMetallicRoughness"]["baseColorTexture"] = {"index": texture}
+        if mask_cutoff is not None:  # alpha-tested and visible from both sides
+            m["alphaMode"] = "MASK"
+            m["alphaCutoff"] = mask_cutoff
+            m["doubleSided"] = True
         self.doc["materials"].append(m)
         return len(self.doc["materials"]) - 1
 
@@ -276,8 +300,40 @@ def checker_floor_scene(out):
         f.write("\n")
 
 
+def post_aa_scene(out, stem, sphere_segments, sphere_rings):
+    """The default scene's objects plus an alpha-tested fence in front: where post-processing AA
+    (render.post) is measured. The heavy variant only tessellates the sphere finer (ten times the
+    triangles of the whole scene) so its cost can be compared at the same image size."""
+    g = Gltf()
+    trilinear = g.sampler()
+    checker = g.texture("checker.png", checker_texture(), trilinear)
+    grid = g.texture("uv_grid.png", uv_grid_texture(), trilinear)
+    zone = g.texture("zone_plate.png", zone_plate_texture(), trilinear)
+    fence = g.texture("fence.png", fence_texture(), trilinear)
+    g.mesh("ground", plane(200.0, 100.0), g.material("checkerboard", checker))
+    g.mesh("cube", cube(1.0, (-0.9, 0.5, 0.0)), g.material("uv grid", grid), rotation_y_deg=30.0)
+    g.mesh("sphere", uv_sphere(0.6, (0.9, 0.6, 0.2), sphere_segments, sphere_rings),
+           g.material("zone plate", zone))
+    g.mesh("fence", quad_xy((0.0, 0.45, 1.2), 0.45, 0.3), g.material("fence", fence,
+                                                                     mask_cutoff=0.5))
+    g.write(os.path.join(out, stem), stem)
+    scene = {
+        "gltf": stem + "/" + stem + ".gltf",
+        "image": {"width": 960, "height": 540},
+        "background": [0.30, 0.45, 0.70, 1.0],
+        "camera": {"position": [0.0, 1.1, 4.2], "target": [0.0, 0.55, 0.0], "fov": 45},
+        "light": {"direction": [-0.5, -1.0, -0.6], "ambient": 0.3},
+        "render": {"post": {"method": "fxaa"}},
+    }
+    with open(os.path.join(out, stem + ".json"), "w") as f:
+        json.dump(scene, f, indent=2)
+        f.write("\n")
+
+
 def generate(out):
     default_scene(out)
+    post_aa_scene(out, "post_aa", 48, 24)
+    post_aa_scene(out, "post_aa_heavy", 216, 108)
     checker_floor_scene(out)
 
 

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/envmap_cmd.hpp"
+#include "app/post_cmd.hpp"
 #include "app/texture_quality_cmd.hpp"
 #include "core/error.hpp"
 #include "gpu/gpu_renderer.hpp"
@@ -200,6 +201,7 @@ int main(int argc, char** argv) {
   info->add_flag("--json", infoJson, "Print as JSON");
 
   auto* envmap = addEnvmapCommand(app);
+  addPostCommands(app);  // moire post, moire aa-quality (issue 6)
   auto* textureQuality = addTextureQualityCommand(app);
 
   try {
@@ -218,6 +220,7 @@ int main(int argc, char** argv) {
     if (*compare) return cmdCompare(a, b, heatmap, heatmapScale, json, maxAbs, maxFailPercent);
     if (*info) return cmdInfo(infoJson);
     if (*envmap) return runEnvmapCommand();
+    if (const int rc = runPostCommands(); rc >= 0) return rc;
     if (*textureQuality) return runTextureQualityCommand();
   } catch (const InputError& e) {
     std::cerr << "moire: error: " << e.what() << "\n";

@@ -1,7 +1,8 @@
 # moire_core: scene, settings, images, camera and the Renderer interface. Pure CPU: no Vulkan,
 # no GLFW, no file formats.
 add_library(moire_core STATIC camera.cpp caps.cpp image.cpp sampler.cpp scene.cpp settings.cpp
-            texture_settings.cpp)
+            texture_settings.cpp
+            post.cpp)
 moire_target_defaults(moire_core)
 target_link_libraries(moire_core PUBLIC glm::glm)
 # render.aa.pattern positions (issue 5).

@@ -69,6 +69,27 @@ struct AaSettings {
   int rasterSamples() const { return method == AaMethod::None ? 1 : samples; }
 };
 
+// Post-processing anti-aliasing (scene file: render.post). Runs on the renderer's output after
+// rasterization (and MSAA resolve); docs/FEATURES.md "Post-processing AA" says where the colour
+// space changes. method None leaves the image exactly as rendered.
+enum class PostMethod { None, Fxaa };
+enum class FxaaLuma { Alpha, Green };  // FXAA 3.11: luma in alpha (computed first) or green
+
+struct FxaaSettings {
+  int preset = 12;                   // FXAA_QUALITY__PRESET: 10..15, 20..29, 39 (fxaaPresetSteps)
+  float edgeThreshold = 0.166f;      // fxaaQualityEdgeThreshold
+  float edgeThresholdMin = 0.0833f;  // fxaaQualityEdgeThresholdMin
+  float subpix = 0.75f;              // fxaaQualitySubpix
+  FxaaLuma luma = FxaaLuma::Alpha;
+  bool debugEdges = false;  // show the pixels FXAA treats as edges and their direction instead
+};
+
+struct PostSettings {
+  PostMethod method = PostMethod::None;
+  FxaaSettings fxaa;
+  bool overlay = false;  // a HUD label composited after the AA pass (never blurred by it)
+};
+
 struct RenderSettings {
   int width = 800;
   int height = 600;
@@ -77,6 +98,7 @@ struct RenderSettings {
   LightSettings light;
   AaSettings aa;            // scene file: render.aa
   TextureSettings texture;  // scene file: render.texture (absent: as the glTF says)
+  PostSettings post;        // scene file: render.post
 };
 
 // Which route render.aa's sample positions take on a device: hardware MSAA with the standard

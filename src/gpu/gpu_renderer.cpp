@@ -10,6 +10,7 @@
 #include "core/camera.hpp"
 #include "core/error.hpp"
 #include "gpu/gpu_layout.hpp"
+#include "gpu/post_pass.hpp"
 #include "gpu/resources.hpp"
 #include "gpu/shader_compiler.hpp"
 #include "gpu/vk_context.hpp"
@@ -67,6 +68,7 @@ struct GpuRenderer::Impl {
   Targets targets;
   GpuImage white;
   OwnedSampler whiteSampler;
+  std::unique_ptr<PostPass> post;  // render.post, created on first use
 
   explicit Impl(const GpuOptions& o);
   OwnedShaderModule loadShader(const std::string& file, ShaderStage stage);
@@ -75,6 +77,10 @@ struct GpuRenderer::Impl {
   void ensureTargets(uint32_t w, uint32_t h, int samples);
   ImageF render(const Scene& scene, const RenderSettings& s);
   std::vector<Image> mipChain(const Image& image, bool srgb);
+  PostPass& postPass() {
+    if (!post) post = std::make_unique<PostPass>(*ctx, shaderDir, cacheDir);
+    return *post;
+  }
 };
 
 GpuRenderer::Impl::Impl(const GpuOptions& o) {
@@ -689,7 +695,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   // Vulkan's image row 0 is framebuffer y = 0, the top row: the copy is already in ImageF order.
   ImageF out(s.width, s.height);
   std::memcpy(out.pixels.data(), targets.readback.mapped, out.pixels.size() * sizeof(float));
-  return out;
+  return postPass().run(out, s.post);  // render.post (src/gpu/post_pass.cpp); none: `out` as is
 }
 
 std::vector<Image> GpuRenderer::Impl::mipChain(const Image& image, bool srgb) {
@@ -758,6 +764,10 @@ const std::string& GpuRenderer::cacheDir() const {
 
 std::vector<Image> GpuRenderer::textureMipChain(const Image& image, bool srgb) {
   return impl_->mipChain(image, srgb);
+}
+
+ImageF GpuRenderer::postProcess(const ImageF& linear, const PostSettings& s) {
+  return impl_->postPass().run(linear, s);
 }
 
 std::vector<DeviceCaps> enumerateDevices() {

@@ -44,6 +44,10 @@ class GpuRenderer : public Renderer {
   // Each returned Image holds the raw RGBA8 texels of one level (format RGBA8_SRGB / RGBA8_UNORM).
   std::vector<Image> textureMipChain(const Image& image, bool srgb);
 
+  // The post-processing pass alone (render.post: FXAA, overlay) on a given linear image, exactly
+  // as render() runs it on its own output; for parity tests and `moire post`.
+  ImageF postProcess(const ImageF& linear, const PostSettings& s);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -313,6 +313,9 @@ VkContext::VkContext(const ContextOptions& options) {
                                           &en12};
     en13.dynamicRendering = VK_TRUE;
     en13.synchronization2 = VK_TRUE;
+    // maintenance4 (required in 1.3): glslang's SPIR-V 1.6 compute shaders declare their local
+    // size with LocalSizeId (VUID-RuntimeSpirv-LocalSizeId-06434).
+    en13.maintenance4 = f13.maintenance4;
     VkPhysicalDeviceFeatures2 en2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &en13};
     en2.features.samplerAnisotropy = anisotropy_ ? VK_TRUE : VK_FALSE;
     // render.aa.sample_shading (VkPipelineMultisampleStateCreateInfo::sampleShadingEnable needs

@@ -106,6 +106,16 @@ glm::vec4 vec4(const json& v) {
 using S = SceneFile;
 using J = const json&;
 
+// Name lists of the enum-valued strings, in enum order (PostMethod, FxaaLuma).
+const Check& fxaaMethodCheck() {
+  static const Check c = oneOfNames({"none", "fxaa"});
+  return c;
+}
+const Check& fxaaLumaCheck() {
+  static const Check c = oneOfNames({"alpha", "green"});
+  return c;
+}
+
 // render.aa: name lists in enum order (core/settings.hpp AaMethod, SampleLocationsMode,
 // SamplePattern).
 const Check& aaMethodCheck() {
@@ -253,6 +263,38 @@ const std::vector<Field>& schema() {
       {"render.aa.seed", Type::Int, dflt(1), atLeast(0),
        "Seed of the random patterns (n_rooks, jittered, poisson).",
        [](S& f, J v) { f.settings.aa.seed = static_cast<uint32_t>(v.get<int>()); }},
+      {"render.post.method", Type::String, dflt("none"), fxaaMethodCheck(),
+       "Post-processing AA after rasterization: none, or FXAA 3.11 (quality) on the sRGB-encoded "
+       "image.",
+       [](S& f, J v) {
+         f.settings.post.method = static_cast<PostMethod>(nameIndex(fxaaMethodCheck(), v));
+       }},
+      {"render.post.fxaa.preset", Type::Int, dflt(12),
+       oneOf({10, 11, 12, 13, 14, 15, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 39}),
+       "FXAA_QUALITY__PRESET: search steps along the edge (10: 3 steps ... 39: 12 steps).",
+       [](S& f, J v) { f.settings.post.fxaa.preset = v.get<int>(); }},
+      {"render.post.fxaa.edge_threshold", Type::Number, dflt(0.166), closed(0, 1),
+       "Minimum local contrast, relative to the local luma maximum, that FXAA treats as an edge.",
+       [](S& f, J v) { f.settings.post.fxaa.edgeThreshold = v.get<float>(); }},
+      {"render.post.fxaa.edge_threshold_min", Type::Number, dflt(0.0833), closed(0, 1),
+       "Absolute minimum local contrast FXAA treats as an edge (keeps dark areas untouched).",
+       [](S& f, J v) { f.settings.post.fxaa.edgeThresholdMin = v.get<float>(); }},
+      {"render.post.fxaa.subpix", Type::Number, dflt(0.75), closed(0, 1),
+       "Amount of sub-pixel aliasing removal (0: off, 1: softest).",
+       [](S& f, J v) { f.settings.post.fxaa.subpix = v.get<float>(); }},
+      {"render.post.fxaa.luma", Type::String, dflt("alpha"), fxaaLumaCheck(),
+       "Luma FXAA reads: alpha (Rec. 601 luma of the sRGB-encoded colour, computed in a first "
+       "pass) or the green channel.",
+       [](S& f, J v) {
+         f.settings.post.fxaa.luma = static_cast<FxaaLuma>(nameIndex(fxaaLumaCheck(), v));
+       }},
+      {"render.post.fxaa.debug_edges", Type::Bool, dflt(false), any(),
+       "Show the pixels FXAA treats as edges instead of the image: gold for horizontal edges, blue "
+       "for vertical ones, the rest as dimmed grey luma.",
+       [](S& f, J v) { f.settings.post.fxaa.debugEdges = v.get<bool>(); }},
+      {"render.post.overlay", Type::Bool, dflt(false), any(),
+       "A HUD label naming the post method, composited after the AA pass so it is not blurred.",
+       [](S& f, J v) { f.settings.post.overlay = v.get<bool>(); }},
       {"render.texture.interpolation", Type::String, kOptional, texInterpolationCheck(),
        "Texture coordinate interpolation: perspective-correct (absent) or affine in screen space "
        "(GLSL noperspective).",

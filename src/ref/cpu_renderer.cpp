@@ -20,6 +20,7 @@
 #include "core/sample_patterns.hpp"
 #include "ref/filters.hpp"
 #include "ref/mip.hpp"
+#include "ref/post.hpp"
 #include "ref/raster.hpp"
 #include "ref/sampler.hpp"
 
@@ -629,7 +630,7 @@ class CpuRenderer final : public Renderer {
       for (std::thread& th : pool) th.join();
     }
     if (error) std::rethrow_exception(error);
-    return out;
+    return postProcess(out, settings.post);  // render.post: FXAA / overlay, else `out` as is
   }
 
  private:

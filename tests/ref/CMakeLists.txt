@@ -4,7 +4,8 @@ moire_add_gtest(moire_ref_tests
   raster_test.cpp
   sampler_test.cpp
   mip_test.cpp
-  renderer_test.cpp)
+  renderer_test.cpp
+  fxaa_test.cpp)
 target_link_libraries(moire_ref_tests PRIVATE moire_ref)
 target_sources(moire_ref_tests PRIVATE envmap_test.cpp)
 target_sources(moire_ref_tests PRIVATE filters_test.cpp)  # texture filters (issue 3)

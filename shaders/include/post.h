@@ -1,0 +1,38 @@
+// Layout of the post-processing pass (src/gpu/post_pass.cpp, shaders/post_*.comp, fxaa.comp),
+// shared by C++ and GLSL like shared.h. Every member is a vec4 / ivec4 so std430 push constants
+// and C++ agree without padding (static_asserts in post_pass.cpp).
+#ifndef MOIRE_POST_H
+#define MOIRE_POST_H
+
+#ifdef __cplusplus
+#include <glm/vec4.hpp>
+namespace moire::gpu::post {
+using vec4 = glm::vec4;
+using ivec4 = glm::ivec4;
+#endif
+
+// One descriptor set for all three dispatches.
+#define MOIRE_POST_BINDING_SRC 0      // rgba32f storage image: the renderer's linear output
+#define MOIRE_POST_BINDING_ENC 1      // rgba32f storage image: sRGB-encoded rgb + luma
+#define MOIRE_POST_BINDING_ENC_TEX 2  // the same image, sampled (linear, clamp to edge)
+#define MOIRE_POST_BINDING_DST 3      // rgba32f storage image: the pass output
+#define MOIRE_POST_BINDING_GLYPHS 4   // storage buffer: 7 row masks per HUD character
+
+#define MOIRE_POST_FLAG_LUMA_GREEN 1
+#define MOIRE_POST_FLAG_DEBUG_EDGES 2
+
+#define MOIRE_POST_GROUP 8  // local size of every post dispatch, in x and y
+
+struct PostPush {
+  ivec4 size;     // x: width, y: height, z: MOIRE_POST_FLAG_* bits, w: FXAA step count
+  vec4 params;    // x: edge_threshold, y: edge_threshold_min, z: subpix
+  vec4 steps[3];  // FXAA_QUALITY__P0..P11 (core/post.hpp fxaaPresetSteps)
+  ivec4 hud;      // x, y, w, h of the HUD rectangle
+  ivec4 hudText;  // x: textX, y: textY, z: scale, w: character count
+};
+
+#ifdef __cplusplus
+}  // namespace moire::gpu::post
+#endif
+
+#endif

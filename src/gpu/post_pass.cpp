@@ -1,0 +1,307 @@
+#include "gpu/post_pass.hpp"
+
+#include <cstring>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "core/post.hpp"
+#include "gpu/shader_compiler.hpp"
+#include "post.h"
+
+namespace fs = std::filesystem;
+
+namespace moire::gpu {
+
+namespace {
+
+using post::PostPush;
+static_assert(sizeof(PostPush) == 112, "PostPush must match its std430 push constant layout");
+static_assert(offsetof(PostPush, steps) == 32 && offsetof(PostPush, hud) == 80);
+
+// Float storage + linear filtering keeps the encoded values unquantised between the passes.
+constexpr VkFormat kPostFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+
+// Images and host buffers, kept across runs of the same size.
+struct PostTargets {
+  uint32_t width = 0, height = 0;
+  GpuImage src, enc, dst;
+  Buffer upload, readback;
+};
+
+}  // namespace
+
+struct PostPass::Impl {
+  VkContext& ctx;
+  std::string shaderDir, cacheDir;
+  OwnedSetLayout setLayout;
+  OwnedPipelineLayout layout;
+  OwnedShaderModule prepareModule, fxaaModule, overlayModule;
+  OwnedPipeline prepare, fxaa, overlay;
+  OwnedSampler sampler;
+  PostTargets t;
+
+  Impl(VkContext& c, std::string sd, std::string cd)
+      : ctx(c), shaderDir(std::move(sd)), cacheDir(std::move(cd)) {}
+
+  OwnedShaderModule load(const std::string& file) {
+    ShaderCompileOptions o;
+    o.includeDirs = {(fs::path(shaderDir) / "include").string()};
+    o.cacheDir = cacheDir;
+    const CompiledShader c =
+        compileShaderFile((fs::path(shaderDir) / file).string(), ShaderStage::Compute, o);
+    VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    ci.codeSize = c.spirv.size() * sizeof(uint32_t);
+    ci.pCode = c.spirv.data();
+    VkShaderModule raw = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(vkCreateShaderModule(ctx.device(), &ci, nullptr, &raw));
+    ctx.name(VK_OBJECT_TYPE_SHADER_MODULE, raw, file);
+    return OwnedShaderModule(ctx.device(), raw);
+  }
+
+  OwnedPipeline makePipeline(VkShaderModule module, const char* name) {
+    VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    ci.stage.module = module;
+    ci.stage.pName = "main";
+    ci.layout = layout.get();
+    VkPipeline raw = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &raw));
+    ctx.name(VK_OBJECT_TYPE_PIPELINE, raw, name);
+    return OwnedPipeline(ctx.device(), raw);
+  }
+
+  void init() {
+    // The float format must be a storage image and linearly filterable here (neither is a
+    // required feature for R32G32B32A32_SFLOAT filtering, spec 34.3): say so instead of failing
+    // validation.
+    VkFormatProperties fp{};
+    vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice(), kPostFormat, &fp);
+    const VkFormatFeatureFlags need =
+        VK_FORMAT_FEATURE_STORAGE_IMAGE_BIT | VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT |
+        VK_FORMAT_FEATURE_TRANSFER_SRC_BIT | VK_FORMAT_FEATURE_TRANSFER_DST_BIT;
+    if ((fp.optimalTilingFeatures & need) != need)
+      throw DeviceError(
+          "render.post needs R32G32B32A32_SFLOAT storage images with linear filtering, which " +
+          ctx.caps().name + " does not support");
+    VkDevice dev = ctx.device();
+    VkDescriptorSetLayoutBinding b[5]{};
+    const VkDescriptorType types[5] = {
+        VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+        VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+        VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+    const uint32_t bindings[5] = {MOIRE_POST_BINDING_SRC, MOIRE_POST_BINDING_ENC,
+                                  MOIRE_POST_BINDING_ENC_TEX, MOIRE_POST_BINDING_DST,
+                                  MOIRE_POST_BINDING_GLYPHS};
+    for (int i = 0; i < 5; ++i) {
+      b[i].binding = bindings[i];
+      b[i].descriptorType = types[i];
+      b[i].descriptorCount = 1;
+      b[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
+    }
+    VkDescriptorSetLayoutCreateInfo sci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    sci.bindingCount = 5;
+    sci.pBindings = b;
+    VkDescriptorSetLayout rawSet = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(dev, &sci, nullptr, &rawSet));
+    setLayout = OwnedSetLayout(dev, rawSet);
+    ctx.name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, rawSet, "post set");
+
+    VkPushConstantRange pcr{VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(PostPush)};
+    VkPipelineLayoutCreateInfo lci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    lci.setLayoutCount = 1;
+    lci.pSetLayouts = &rawSet;
+    lci.pushConstantRangeCount = 1;
+    lci.pPushConstantRanges = &pcr;
+    VkPipelineLayout rawLayout = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(vkCreatePipelineLayout(dev, &lci, nullptr, &rawLayout));
+    layout = OwnedPipelineLayout(dev, rawLayout);
+    ctx.name(VK_OBJECT_TYPE_PIPELINE_LAYOUT, rawLayout, "post pipeline layout");
+
+    prepareModule = load("post_prepare.comp");
+    fxaaModule = load("fxaa.comp");
+    overlayModule = load("post_overlay.comp");
+    prepare = makePipeline(prepareModule.get(), "post prepare");
+    fxaa = makePipeline(fxaaModule.get(), "fxaa");
+    overlay = makePipeline(overlayModule.get(), "post overlay");
+
+    // Bilinear, clamp to edge, level 0 only: FXAA's FxaaTexTop / FxaaTexOff.
+    SamplerDesc sd;
+    sd.magFilter = sd.minFilter = Filter::Linear;
+    sd.mipmapMode = MipmapMode::Nearest;
+    sd.addressModeU = sd.addressModeV = sd.addressModeW = AddressMode::ClampToEdge;
+    sd.maxLod = 0.0f;
+    sampler = createSampler(ctx, sd, "post sampler");
+  }
+
+  void ensureTargets(uint32_t w, uint32_t h) {
+    if (t.width == w && t.height == h) return;
+    {
+      PostTargets old = std::move(t);  // handles before memory, as in GpuRenderer
+    }
+    t = PostTargets{};
+    t.width = w;
+    t.height = h;
+    ImageDesc d;
+    d.width = w;
+    d.height = h;
+    d.format = kPostFormat;
+    d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+              VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    t.src = createImage(ctx, d, "post input");
+    t.dst = createImage(ctx, d, "post output");
+    d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+    t.enc = createImage(ctx, d, "post encoded");
+    const VkDeviceSize bytes = VkDeviceSize{16} * w * h;
+    t.upload = createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "post upload");
+    t.readback = createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "post readback");
+  }
+
+  ImageF run(const ImageF& in, const PostSettings& s) {
+    if (!postActive(s) || in.empty()) return in;
+    if (!layout) init();
+    const auto W = static_cast<uint32_t>(in.width), H = static_cast<uint32_t>(in.height);
+    ensureTargets(W, H);
+    std::memcpy(t.upload.mapped, in.pixels.data(), in.pixels.size() * sizeof(float));
+
+    const bool doFxaa = s.method == PostMethod::Fxaa;
+    PostPush push{};
+    push.size = glm::ivec4(in.width, in.height, 0, 0);
+    if (doFxaa) {
+      const std::vector<float>& steps = fxaaPresetSteps(s.fxaa.preset);
+      push.size.z = (s.fxaa.luma == FxaaLuma::Green ? MOIRE_POST_FLAG_LUMA_GREEN : 0) |
+                    (s.fxaa.debugEdges ? MOIRE_POST_FLAG_DEBUG_EDGES : 0);
+      push.size.w = static_cast<int>(steps.size());
+      push.params = glm::vec4(s.fxaa.edgeThreshold, s.fxaa.edgeThresholdMin, s.fxaa.subpix, 0.0f);
+      for (size_t k = 0; k < steps.size(); ++k)
+        push.steps[k / 4][static_cast<int>(k % 4)] = steps[k];
+    }
+    const HudLayout hud = hudLayout(postLabel(s));
+    push.hud = glm::ivec4(hud.x, hud.y, hud.w, hud.h);
+    push.hudText = glm::ivec4(hud.textX, hud.textY, hud.scale, static_cast<int>(hud.text.size()));
+    std::vector<uint32_t> rows;
+    for (char c : hud.text)
+      for (uint8_t r : glyphRows(c)) rows.push_back(r);
+    Buffer glyphs = createBuffer(ctx, std::max<size_t>(4, rows.size() * 4),
+                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, "post glyphs");
+    if (!rows.empty()) std::memcpy(glyphs.mapped, rows.data(), rows.size() * 4);
+
+    // Descriptors: one set; without FXAA the overlay draws on the input image itself.
+    VkDevice dev = ctx.device();
+    const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 3},
+                                           {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1},
+                                           {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}};
+    VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    pci.maxSets = 1;
+    pci.poolSizeCount = 3;
+    pci.pPoolSizes = sizes;
+    VkDescriptorPool rawPool = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(vkCreateDescriptorPool(dev, &pci, nullptr, &rawPool));
+    OwnedDescriptorPool pool(dev, rawPool);
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    VkDescriptorSetLayout sl = setLayout.get();
+    VkDescriptorSetAllocateInfo dai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    dai.descriptorPool = rawPool;
+    dai.descriptorSetCount = 1;
+    dai.pSetLayouts = &sl;
+    MOIRE_VK_CHECK(vkAllocateDescriptorSets(dev, &dai, &set));
+    GpuImage& out = doFxaa ? t.dst : t.src;
+    // Storage and sampled accesses all use GENERAL (spec 12.4 "Image Layouts": valid for both).
+    const VkDescriptorImageInfo srcInfo{VK_NULL_HANDLE, t.src.view.get(), VK_IMAGE_LAYOUT_GENERAL};
+    const VkDescriptorImageInfo encInfo{VK_NULL_HANDLE, t.enc.view.get(), VK_IMAGE_LAYOUT_GENERAL};
+    const VkDescriptorImageInfo texInfo{sampler.get(), t.enc.view.get(), VK_IMAGE_LAYOUT_GENERAL};
+    const VkDescriptorImageInfo dstInfo{VK_NULL_HANDLE, out.view.get(), VK_IMAGE_LAYOUT_GENERAL};
+    const VkDescriptorBufferInfo glyphInfo{glyphs.buffer.get(), 0, VK_WHOLE_SIZE};
+    VkWriteDescriptorSet w[5]{};
+    const VkDescriptorImageInfo* infos[4] = {&srcInfo, &encInfo, &texInfo, &dstInfo};
+    const VkDescriptorType types[4] = {
+        VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+        VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
+    const uint32_t bindings[4] = {MOIRE_POST_BINDING_SRC, MOIRE_POST_BINDING_ENC,
+                                  MOIRE_POST_BINDING_ENC_TEX, MOIRE_POST_BINDING_DST};
+    for (int i = 0; i < 4; ++i) {
+      w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+      w[i].dstSet = set;
+      w[i].dstBinding = bindings[i];
+      w[i].descriptorCount = 1;
+      w[i].descriptorType = types[i];
+      w[i].pImageInfo = infos[i];
+    }
+    w[4].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    w[4].dstSet = set;
+    w[4].dstBinding = MOIRE_POST_BINDING_GLYPHS;
+    w[4].descriptorCount = 1;
+    w[4].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    w[4].pBufferInfo = &glyphInfo;
+    vkUpdateDescriptorSets(dev, 5, w, 0, nullptr);
+
+    const auto groups = [](uint32_t n) { return (n + MOIRE_POST_GROUP - 1) / MOIRE_POST_GROUP; };
+    constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    ctx.submitNow([&](VkCommandBuffer cmd) {
+      // Upload: the previous run's accesses finished before its fence; UNDEFINED discards.
+      barrier(cmd,
+              {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, VK_PIPELINE_STAGE_2_COPY_BIT,
+               VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
+               VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL});
+      VkBufferImageCopy copy{};
+      copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      copy.imageExtent = {W, H, 1};
+      vkCmdCopyBufferToImage(cmd, t.upload.buffer.get(), t.src.image.get(),
+                             VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+      // The copy's writes -> compute reads (and the overlay's writes when it draws on src).
+      barrier(cmd,
+              {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, VK_PIPELINE_STAGE_2_COPY_BIT,
+               VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kCompute,
+               VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+               VK_IMAGE_LAYOUT_GENERAL});
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout.get(), 0, 1, &set, 0,
+                              nullptr);
+      vkCmdPushConstants(cmd, layout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+      if (doFxaa) {
+        barrier(cmd, {t.enc.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
+                      VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, kCompute,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
+        barrier(cmd, {t.dst.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
+                      VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, kCompute,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, prepare.get());
+        vkCmdDispatch(cmd, groups(W), groups(H), 1);
+        // prepare's storage writes -> fxaa's sampled reads and texel fetches.
+        barrier(cmd, {t.enc.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL, kCompute,
+                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_GENERAL});
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fxaa.get());
+        vkCmdDispatch(cmd, groups(W), groups(H), 1);
+      }
+      if (s.overlay) {
+        // The AA result is complete before the HUD overwrites part of it (write-after-write).
+        barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL, kCompute,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, overlay.get());
+        vkCmdDispatch(cmd, groups(static_cast<uint32_t>(hud.w)),
+                      groups(static_cast<uint32_t>(hud.h)), 1);
+      }
+      barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
+                    VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL,
+                    VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                    VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
+      vkCmdCopyImageToBuffer(cmd, out.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                             t.readback.buffer.get(), 1, &copy);
+      transferToHostBarrier(cmd, t.readback.buffer.get());
+    });
+    ImageF result(in.width, in.height);
+    std::memcpy(result.pixels.data(), t.readback.mapped, result.pixels.size() * sizeof(float));
+    return result;
+  }
+};
+
+PostPass::PostPass(VkContext& ctx, const std::string& shaderDir, const std::string& cacheDir)
+    : impl_(std::make_unique<Impl>(ctx, shaderDir, cacheDir)) {}
+PostPass::~PostPass() = default;
+
+ImageF PostPass::run(const ImageF& linear, const PostSettings& s) {
+  return impl_->run(linear, s);
+}
+
+}  // namespace moire::gpu
