@@ -24,7 +24,19 @@ void main() {
   // Every input of the derivatives is an interpolated or flat input (never a storage-buffer
   // load, see mesh.vert), and they are taken in uniform control flow.
   const uint mode = vTexMode.x;
-  const vec2 uv = (mode & MOIRE_TEX_AFFINE) != 0u ? vUvAffine : vUv;
+  // Emulated sample locations, MSAA semantics (docs/RENDERING.md): this pass rasterizes with the
+  // scene moved by minus the sample's offset, so the pixel centre lies at frame.aaOffset.xy from
+  // here; interpolateAtOffset (GLSL 4.50 8.13.2) shades there. The branch is uniform (a UBO).
+  vec2 uvP = vUv, uvA = vUvAffine;
+  vec3 normalIn = vNormal;
+  vec4 colorIn = vColor;
+  if (frame.aaOffset.z != 0.0) {
+    uvP = interpolateAtOffset(vUv, frame.aaOffset.xy);
+    uvA = interpolateAtOffset(vUvAffine, frame.aaOffset.xy);
+    normalIn = interpolateAtOffset(vNormal, frame.aaOffset.xy);
+    colorIn = interpolateAtOffset(vColor, frame.aaOffset.xy);
+  }
+  const vec2 uv = (mode & MOIRE_TEX_AFFINE) != 0u ? uvA : uvP;
   vec4 tex = texture(baseColorTex, uv);
   // Coarse derivatives, one pair per 2x2 quad, as the sampler takes them (docs/RENDERING.md LOD).
   const vec2 ddx = dFdxCoarse(uv), ddy = dFdyCoarse(uv);
@@ -37,10 +49,10 @@ void main() {
   }
   if ((mode & MOIRE_TEX_SHADER) != 0u)
     tex = mfFilter(baseColorTex, (mode >> MOIRE_TEX_FILTER_SHIFT) & 15u, ts, uv, ddx, ddy);
-  vec4 base = d.baseColorFactor * tex * vColor;
+  vec4 base = d.baseColorFactor * tex * colorIn;
 
   if (frame.lightDirection.w != 0.0 && (d.flags & MOIRE_FLAG_UNLIT) == 0u) {
-    vec3 n = normalize(vNormal);
+    vec3 n = normalize(normalIn);
     if ((d.flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) n = -n;
     vec3 l = -normalize(frame.lightDirection.xyz);
     float intensity = frame.lightColor.a;

@@ -330,8 +330,96 @@ def post_aa_scene(out, stem, sphere_segments, sphere_rings):
         f.write("\n")
 
 
+# Geometry-AA scenes (issue 5, docs/FEATURES.md "Geometry AA"): white unlit shapes on black under
+# an orthographic camera with one world unit per pixel (world (x, y) = framebuffer
+# (x - W/2, H/2 - y)), so every edge sits at an exact, chosen sub-pixel position.
+AA_W, AA_H = 128, 64
+
+
+def aa_shapes(tris):
+    """tris: triangles as three framebuffer (x, y) points each -> (p, n, t, idx)."""
+    p, n, t, idx = [], [], [], []
+    for tri in tris:
+        for x, y in tri:
+            p.append((x - AA_W / 2, AA_H / 2 - y, 0.0))
+            n.append((0, 0, 1))
+            t.append((0, 0))
+        idx += [len(p) - 3, len(p) - 2, len(p) - 1]
+    return p, n, t, idx
+
+
+def aa_quad(a, b, c, d):
+    return [(a, b, c), (a, c, d)]
+
+
+def aa_edge_tris(case):
+    if case == "near_horizontal":
+        # y = 20.25 + x / 32: it crosses the ordered 2x2 grid's rows (y = k + 1/4, k + 3/4) at
+        # integer x, so no pixel splits a row: the grid shows one intermediate grey only, while
+        # RGSS (four rows) shows three. Samples stay >= 2/256 px off the edge.
+        return aa_quad((-32, 19.25), (160, 25.25), (160, 96), (-32, 96))
+    if case == "near_vertical":
+        # The same edge transposed: x = 60.25 + y / 32.
+        return aa_quad((59.25, -32), (63.25, 96), (-32, 96), (-32, -32))
+    if case == "diagonal45":
+        # y = x - 32 + 3/8: a 45-degree edge, where every pattern's samples sort along it.
+        return [((-32, -63.625), (160, 128.375), (-32, 128.375))]
+    if case == "thin":
+        tris = []
+        # Slivers 1/8 .. 1 px wide at their base, long, at several angles, and 1/2 px wires.
+        for i, w in enumerate((0.125, 0.25, 0.5, 1.0)):
+            x = 8 + 16 * i
+            tris.append(((x, 4), (x + w, 4), (x + 10, 60)))
+        for i, (dx, dy) in enumerate(((60, 3), (60, 12), (50, 30), (20, 50))):
+            x0, y0 = 68.0, 4.0 + 14 * i if i < 3 else 4.0
+            x1, y1 = x0 + dx, y0 + dy
+            ln = math.hypot(dx, dy)
+            ox, oy = -dy / ln * 0.25, dx / ln * 0.25  # half of a 1/2 px width, normal to the wire
+            tris += aa_quad((x0 - ox, y0 - oy), (x1 - ox, y1 - oy), (x1 + ox, y1 + oy),
+                            (x0 + ox, y0 + oy))
+        return tris
+    if case == "wheel":
+        # 48 spokes meeting at one point (a Siemens star): the spokes get thinner than a pixel
+        # towards the centre, where every method breaks down.
+        cx, cy, r, k = 64.25, 32.25, 30.0, 48
+        tris = []
+        for i in range(0, k, 2):
+            a0, a1 = 2 * math.pi * i / k, 2 * math.pi * (i + 1) / k
+            tris.append(((cx, cy), (cx + r * math.cos(a0), cy + r * math.sin(a0)),
+                         (cx + r * math.cos(a1), cy + r * math.sin(a1))))
+        return tris
+    raise ValueError(case)
+
+
+AA_CASES = ("near_horizontal", "near_vertical", "diagonal45", "thin", "wheel")
+
+
+def aa_edge_scene(out, case):
+    """One of the course's geometry-AA cases as scenes/aa_<case>.json."""
+    stem = "aa_" + case
+    g = Gltf()
+    g.mesh(case, aa_shapes(aa_edge_tris(case)), g.material("white"))
+    g.doc["materials"][0]["doubleSided"] = True  # the winding of the shapes does not matter
+    g.doc["cameras"] = [{"type": "orthographic", "orthographic": {
+        "xmag": AA_W / 2, "ymag": AA_H / 2, "znear": 1.0, "zfar": 100.0}}]
+    g.doc["nodes"].append({"name": "camera", "camera": 0, "translation": [0.0, 0.0, 10.0]})
+    g.doc["scenes"][0]["nodes"].append(len(g.doc["nodes"]) - 1)
+    g.write(os.path.join(out, stem), stem)
+    scene = {
+        "gltf": stem + "/" + stem + ".gltf",
+        "image": {"width": AA_W, "height": AA_H},
+        "background": [0.0, 0.0, 0.0, 1.0],
+        "light": {"enabled": False},
+    }
+    with open(os.path.join(out, stem + ".json"), "w") as f:
+        json.dump(scene, f, indent=2)
+        f.write("\n")
+
+
 def generate(out):
     default_scene(out)
+    for case in AA_CASES:
+        aa_edge_scene(out, case)
     post_aa_scene(out, "post_aa", 48, 24)
     post_aa_scene(out, "post_aa_heavy", 216, 108)
     checker_floor_scene(out)

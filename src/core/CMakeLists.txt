@@ -6,4 +6,4 @@ add_library(moire_core STATIC camera.cpp caps.cpp image.cpp sampler.cpp scene.cp
 moire_target_defaults(moire_core)
 target_link_libraries(moire_core PUBLIC glm::glm)
 # render.aa.pattern positions (issue 5).
-target_sources(moire_core PRIVATE sample_patterns.cpp)
+target_sources(moire_core PRIVATE sample_patterns.cpp aa_metrics.cpp)

@@ -13,7 +13,8 @@ using shared::DrawData;
 using shared::FrameData;
 using shared::PushConstants;
 
-static_assert(sizeof(FrameData) == 64 + 3 * 16);
+static_assert(sizeof(FrameData) == 64 + 4 * 16);
+static_assert(offsetof(FrameData, aaOffset) == 112);
 static_assert(offsetof(FrameData, lightDirection) == 64);
 static_assert(offsetof(FrameData, lightAmbient) == 96);
 static_assert(sizeof(DrawData) == 3 * 64 + 16 + 16 + 2 * 16);

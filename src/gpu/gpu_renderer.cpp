@@ -1,5 +1,6 @@
 #include "gpu/gpu_renderer.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -9,6 +10,7 @@
 
 #include "core/camera.hpp"
 #include "core/error.hpp"
+#include "core/sample_patterns.hpp"
 #include "gpu/gpu_layout.hpp"
 #include "gpu/post_pass.hpp"
 #include "gpu/resources.hpp"
@@ -76,6 +78,12 @@ struct GpuRenderer::Impl {
   Pipelines& pipelinesFor(int samples, float minSampleShading);
   void ensureTargets(uint32_t w, uint32_t h, int samples);
   ImageF render(const Scene& scene, const RenderSettings& s);
+  ImageF renderEmulated(const Scene& scene, const RenderSettings& s);
+  // One pass of renderEmulated: the sample's offset from the pixel centre in pixels (the
+  // projection moves the scene by minus this), and whether inputs are interpolated back at the
+  // pixel centre (MSAA semantics). Zero / false for every other render.
+  glm::vec2 passOffset{0.0f};
+  bool passAtCentre = false;
   std::vector<Image> mipChain(const Image& image, bool srgb);
   PostPass& postPass() {
     if (!post) post = std::make_unique<PostPass>(*ctx, shaderDir, cacheDir);
@@ -347,9 +355,12 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   // Not written yet on this path (issue 5); refused rather than silently ignored.
   if (s.aa.centroid)
     throw InputError("", "render.aa.centroid", "centroid is not implemented on the GPU path yet");
-  if (locationsPath(s.aa, ctx->caps(), "") != LocationsPath::Hardware)
-    throw InputError("", "render.aa.pattern",
-                     "non-standard sample locations are not implemented on the GPU path yet");
+  const LocationsPath lp = locationsPath(s.aa, ctx->caps(), "");
+  if (lp == LocationsPath::Extension)
+    throw InputError("", "render.aa.sample_locations",
+                     "the VK_EXT_sample_locations path is not implemented yet; use emulated");
+  if (lp == LocationsPath::Emulated && s.aa.method != AaMethod::Fsaa)
+    return renderEmulated(scene, s);
   if (s.aa.method == AaMethod::Fsaa) {
     // FSAA the trivial way: render at k times the size, then a k x k box filter. The filter
     // runs on the host after the readback (a float average), not in a compute pass.
@@ -493,7 +504,14 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
     draws.push_back(d);
   }
   FrameData frame{};
-  frame.viewProj = view.proj * view.view;
+  // Emulated sample locations (docs/RENDERING.md): x_fb = (x_clip / w + 1) * W / 2, so adding
+  // -2 dx / W times w_clip to x_clip moves the scene by -dx px and the pixel centre samples the
+  // scene at centre + dx; likewise y (the projection already points y down). Identity otherwise.
+  glm::mat4 offset(1.0f);
+  offset[3][0] = -2.0f * passOffset.x / static_cast<float>(s.width);
+  offset[3][1] = -2.0f * passOffset.y / static_cast<float>(s.height);
+  frame.viewProj = offset * view.proj * view.view;
+  frame.aaOffset = glm::vec4(-passOffset, passAtCentre ? 1.0f : 0.0f, 0.0f);
   frame.lightDirection = glm::vec4(s.light.direction, s.light.enabled ? 1.0f : 0.0f);
   frame.lightColor = glm::vec4(s.light.color, s.light.intensity);
   frame.lightAmbient = glm::vec4(s.light.ambient, 0.0f, 0.0f, 0.0f);
@@ -696,6 +714,42 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   ImageF out(s.width, s.height);
   std::memcpy(out.pixels.data(), targets.readback.mapped, out.pixels.size() * sizeof(float));
   return postPass().run(out, s.post);  // render.post (src/gpu/post_pass.cpp); none: `out` as is
+}
+
+// render.aa.sample_locations = emulated: one single-sample pass per sample of the pattern, each
+// with the projection offset to that sample and its own depth buffer, averaged on the host (the
+// resolve: a box filter over the samples, spec 28.4's resolve for float formats is the mean).
+// Shading: once per pixel at the pixel centre (mesh.frag interpolateAtOffset, MSAA semantics), or
+// at each sample's position when sample shading asks for more than one invocation per pixel
+// (supersampling semantics, the CPU reference's rule).
+ImageF GpuRenderer::Impl::renderEmulated(const Scene& scene, const RenderSettings& s) {
+  const std::vector<glm::vec2> pos = samplePattern(s.aa);
+  const int n = static_cast<int>(pos.size());
+  const bool perSample = s.aa.sampleShading && n > 1 &&
+                         std::ceil(static_cast<float>(n) * s.aa.minSampleShading) > 1.0f;
+  RenderSettings one = s;
+  one.aa = AaSettings{};
+  one.aa.method = AaMethod::None;
+  one.post = PostSettings{};
+  ImageF sum(s.width, s.height, glm::vec4(0.0f));
+  for (const glm::vec2 p : pos) {
+    passOffset = p - glm::vec2(0.5f);
+    passAtCentre = !perSample;
+    ImageF pass;
+    try {
+      pass = render(scene, one);
+    } catch (...) {
+      passOffset = glm::vec2(0.0f);
+      passAtCentre = false;
+      throw;
+    }
+    for (size_t i = 0; i < sum.pixels.size(); ++i) sum.pixels[i] += pass.pixels[i];
+  }
+  passOffset = glm::vec2(0.0f);
+  passAtCentre = false;
+  const float inv = 1.0f / static_cast<float>(n);
+  for (float& v : sum.pixels) v *= inv;
+  return postPass().run(sum, s.post);
 }
 
 std::vector<Image> GpuRenderer::Impl::mipChain(const Image& image, bool srgb) {

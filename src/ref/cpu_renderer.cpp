@@ -644,4 +644,12 @@ std::unique_ptr<Renderer> makeCpuRenderer(const CpuOptions& options) {
   return std::make_unique<CpuRenderer>(options);
 }
 
+ImageF renderAaGroundTruth(const Scene& scene, RenderSettings settings, int k) {
+  settings.aa = AaSettings{};
+  settings.aa.method = AaMethod::Fsaa;
+  settings.aa.fsaaFactor = k;
+  settings.post = PostSettings{};
+  return CpuRenderer(CpuOptions{}).render(scene, settings);
+}
+
 }  // namespace moire

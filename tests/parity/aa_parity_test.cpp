@@ -6,11 +6,19 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "core/aa_metrics.hpp"
+#include "core/sample_patterns.hpp"
+#include "io/gltf_loader.hpp"
+#include "io/scene_file.hpp"
 #include "parity/parity_harness.hpp"
 #include "parity/procedural.hpp"
+#include "ref/cpu_renderer.hpp"
+#include "support/test_env.hpp"
 
 namespace moire::test {
 namespace {
@@ -26,6 +34,18 @@ double maxDiff(const ImageF& a, const ImageF& b) {
   for (size_t i = 0; i < a.pixels.size(); ++i)
     m = std::max(m, static_cast<double>(std::abs(a.pixels[i] - b.pixels[i])));
   return m;
+}
+
+// Percent of pixels where some channel differs by more than `t`.
+double percentBeyond(const ImageF& a, const ImageF& b, double t) {
+  size_t n = 0;
+  for (size_t i = 0; i < a.pixels.size(); i += 4) {
+    double d = 0.0;
+    for (size_t c = 0; c < 4; ++c)
+      d = std::max(d, static_cast<double>(std::abs(a.pixels[i + c] - b.pixels[i + c])));
+    n += d > t ? 1 : 0;
+  }
+  return 100.0 * static_cast<double>(n) / static_cast<double>(a.pixels.size() / 4);
 }
 
 TEST(AaParity, FsaaBoxFilterAnyFactor) {
@@ -90,6 +110,117 @@ TEST(AaParity, SampleRateShadingMsaa4) {
   // Same coverage and resolve: the per-sample reference stays within the textured gate of
   // the once-per-pixel GPU image except where the texture varies inside a pixel.
   EXPECT_LT(maxDiff(cpuPer, gpuPer), 16 * kStep);
+}
+
+// Emulated sample locations (render.aa.sample_locations = emulated): one single-sample pass per
+// sample with the projection offset, averaged. With the standard 4x pattern and shading at the
+// pixel centre it computes what hardware 4x MSAA computes: same coverage (both snap to 1/256,
+// the pattern's offsets are multiples of 1/256, so the offset projection moves vertices exactly),
+// same depth per sample, the colour interpolated at the pixel centre.
+RenderSettings emulated(RenderSettings s, SamplePattern p, int samples) {
+  s.aa.samples = samples;
+  s.aa.pattern = p;
+  s.aa.sampleLocations = SampleLocationsMode::Emulated;
+  return s;
+}
+
+constexpr ParityGate kEmuTexGate{4 * kStep, 0.2, 5 * kStep,
+                                 "textured, emulated vs CPU: 4 steps as kTexGate inside; at the "
+                                 "quad's edge pixels the centre is outside the triangle and "
+                                 "lavapipe's interpolateAtOffset extrapolates it: measured up to "
+                                 "4.8 steps on <= 0.12 % of the pixels"};
+constexpr ParityGate kEmuExactGate{1e-5, 0.0, 1e-5,
+                                   "untextured fan, emulated vs CPU: same coverage rule and "
+                                   "positions, the mean of N passes vs the reference's resolve: "
+                                   "float rounding only"};
+
+TEST(AaEmulation, Standard4MatchesHardwareMsaa4OnLavapipe) {
+  for (const bool textured : {false, true}) {
+    SCOPED_TRACE(textured ? "textured quad" : "fan");
+    const Scene scene = textured ? texturedQuadScene() : fanScene(64, 64, 31, 30, 12);
+    RenderSettings hw = textured ? settingsFor(96, 72) : settingsFor(64, 64, false);
+    hw.aa.samples = 4;
+    const ImageF hardware = gpuRenderer().render(scene, hw);
+    const ImageF emu = gpuRenderer().render(scene, emulated(hw, SamplePattern::Standard, 4));
+    EXPECT_TRUE(takeValidationMessages().empty());
+    // Gate (lavapipe 22.3.6): coverage and depth agree exactly, so the fan (flat colours) is
+    // float rounding only. On the textured quad the colour at the centre comes from
+    // interpolateAtOffset instead of the centre interpolation: a last-bit difference of the
+    // coordinate moves lavapipe's 8-bit bilinear weights by a step inside the quad; at the
+    // quad's edge pixels the centre lies outside the triangle (extrapolated), where measured
+    // differences reach 3.6 steps; 0.9 % of the pixels differ by more than 1 step (gate 1.5 %).
+    EXPECT_LT(maxDiff(hardware, emu), textured ? 4 * kStep : 1e-5);
+    EXPECT_LE(percentBeyond(hardware, emu, 1.01 * kStep), textured ? 1.5 : 0.0);
+    // The emulation is not a no-op: it differs from one sample at the centre.
+    RenderSettings one = hw;
+    one.aa.samples = 1;
+    EXPECT_GT(maxDiff(gpuRenderer().render(scene, one), emu), 0.05);
+    // And both agree with the CPU reference.
+    expectParity(scene, hw, textured ? kTexGate : kExactGate);
+    expectParity(scene, emulated(hw, SamplePattern::Standard, 4),
+                 textured ? kEmuTexGate : kEmuExactGate);
+  }
+}
+
+TEST(AaEmulation, CustomPatternsMatchTheReference) {
+  const Scene fan = fanScene(64, 64, 31, 30, 12);
+  const Scene quad = texturedQuadScene();
+  for (const auto& [p, n] :
+       std::vector<std::pair<SamplePattern, int>>{{SamplePattern::Rgss, 4},
+                                                  {SamplePattern::OrderedGrid, 4},
+                                                  {SamplePattern::NRooks, 4},
+                                                  {SamplePattern::NRooks, 8},
+                                                  {SamplePattern::OrderedGrid, 9}}) {
+    SCOPED_TRACE(samplePatternNames()[static_cast<size_t>(p)] + " " + std::to_string(n));
+    const RenderSettings s = emulated(settingsFor(64, 64, false), p, n);
+    const ParityResult r = expectParity(fan, s, kEmuExactGate);
+    // n_rooks is not point-symmetric: a wrong sign of the projection offset would move every
+    // edge's coverage, so this parity also pins the direction of the offset.
+    EXPECT_GT(maxDiff(r.gpu, cpuRenderer().render(fan, settingsFor(64, 64, false))), 0.05);
+    expectParity(quad, emulated(settingsFor(96, 72), p, n), kEmuTexGate);
+  }
+}
+
+TEST(AaEmulation, PerSampleShadingShadesAtTheSamplePosition) {
+  // Supersampling semantics: sample shading with min 1 shades every pass at its own sample
+  // position, which is what the reference does per covered sample (spec 28.5).
+  const Scene scene = texturedQuadScene();
+  RenderSettings s = emulated(settingsFor(96, 72), SamplePattern::Rgss, 4);
+  const ImageF centre = gpuRenderer().render(scene, s);
+  s.aa.sampleShading = true;
+  s.aa.minSampleShading = 1.0f;
+  const ParityResult r = expectParity(scene, s, kTexGate);
+  // Interior pixels of the magnified texture change (unlike lavapipe's hardware sample shading).
+  EXPECT_GT(maxDiff(centre, r.gpu), 0.02);
+}
+
+// The course's claim on scenes/aa_near_horizontal.json and aa_near_vertical.json (tools/
+// make_scenes.py places the edge so that it crosses the ordered grid's rows at integer x): an
+// ordered 2x2 grid has two distinct rows, so the edge shows one intermediate grey; RGSS has four
+// rows and shows three. Counted on the CPU reference and on the GPU emulation (and the
+// hardware's standard 4x pattern, which is a rotated grid too).
+TEST(AaEmulation, OrderedGridOneGreyLevelRgssThree) {
+  for (const char* name : {"aa_near_horizontal", "aa_near_vertical"}) {
+    SCOPED_TRACE(name);
+    const SceneFile sf = loadSceneFile(sourceDir() + "/scenes/" + name + ".json", {});
+    const Scene scene = loadGltf(sf.gltfPath);
+    const RenderSettings ordered = emulated(sf.settings, SamplePattern::OrderedGrid, 4);
+    const RenderSettings rgss = emulated(sf.settings, SamplePattern::Rgss, 4);
+    EXPECT_EQ(edgeGreyLevels(cpuRenderer().render(scene, ordered)), 1);
+    EXPECT_EQ(edgeGreyLevels(gpuRenderer().render(scene, ordered)), 1);
+    EXPECT_EQ(edgeGreyLevels(cpuRenderer().render(scene, rgss)), 3);
+    EXPECT_EQ(edgeGreyLevels(gpuRenderer().render(scene, rgss)), 3);
+    RenderSettings hw = sf.settings;
+    hw.aa.samples = 4;
+    EXPECT_EQ(edgeGreyLevels(gpuRenderer().render(scene, hw)), 3);
+    EXPECT_TRUE(takeValidationMessages().empty());
+    // The ground truth (1024 stratified samples) resolves the edge into many levels, and RGSS
+    // is closer to it than the ordered grid.
+    const ImageF truth = renderAaGroundTruth(scene, sf.settings);
+    EXPECT_GE(edgeGreyLevels(truth, 1), 20);
+    EXPECT_GT(psnrRgb(cpuRenderer().render(scene, rgss), truth),
+              psnrRgb(cpuRenderer().render(scene, ordered), truth));
+  }
 }
 
 }  // namespace
