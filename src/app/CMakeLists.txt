@@ -7,5 +7,6 @@ add_dependencies(moire moire_shaders)
 # build/<preset>/moire, beside build/<preset>/shaders, as the README shows it.
 set_target_properties(moire PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_sources(moire PRIVATE envmap_cmd.cpp)  # moire envmap ... (issue 4)
-target_sources(moire PRIVATE texture_quality_cmd.cpp)  # moire texture-quality (issue 3)
+target_sources(moire PRIVATE aa_quality_cmd.cpp)  # aa-quality --geometry, patterns (issue 5)
 target_sources(moire PRIVATE post_cmd.cpp)  # moire post, moire aa-quality (issue 6)
+target_sources(moire PRIVATE texture_quality_cmd.cpp)  # moire texture-quality (issue 3)

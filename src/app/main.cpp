@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "app/aa_quality_cmd.hpp"
 #include "app/envmap_cmd.hpp"
 #include "app/post_cmd.hpp"
 #include "app/texture_quality_cmd.hpp"
@@ -204,6 +205,8 @@ int main(int argc, char** argv) {
   addPostCommands(app);  // moire post, moire aa-quality (issue 6)
   auto* textureQuality = addTextureQualityCommand(app);
 
+  addGeometryAaCommands(app);  // aa-quality --geometry, patterns (issue 5); after the others
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -220,6 +223,7 @@ int main(int argc, char** argv) {
     if (*compare) return cmdCompare(a, b, heatmap, heatmapScale, json, maxAbs, maxFailPercent);
     if (*info) return cmdInfo(infoJson);
     if (*envmap) return runEnvmapCommand();
+    if (const int rc = runGeometryAaCommands(); rc >= 0) return rc;
     if (const int rc = runPostCommands(); rc >= 0) return rc;
     if (*textureQuality) return runTextureQualityCommand();
   } catch (const InputError& e) {

@@ -1,0 +1,245 @@
+#include "app/aa_quality_cmd.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/aa_metrics.hpp"
+#include "core/error.hpp"
+#include "core/sample_patterns.hpp"
+#include "gpu/gpu_renderer.hpp"
+#include "io/gltf_loader.hpp"
+#include "io/image_io.hpp"
+#include "io/scene_file.hpp"
+#include "ref/cpu_renderer.hpp"
+
+namespace moire {
+namespace {
+
+CLI::App* g_quality = nullptr;
+CLI::App* g_patterns = nullptr;
+bool g_geometry = false;
+bool g_json = false;
+int g_truthK = 32;
+int g_runs = 3;
+std::vector<std::string> g_ownScenes;  // only when aa-quality is created here
+std::string g_patternsOut;
+
+struct Method {
+  std::string name;
+  AaSettings aa;
+};
+
+AaSettings emulatedAa(SamplePattern p, int n) {
+  AaSettings a;
+  a.samples = n;
+  a.pattern = p;
+  a.sampleLocations = SampleLocationsMode::Emulated;
+  return a;
+}
+
+// The list: no AA, hardware MSAA 4x, FSAA 2/3/4, the emulation with the standard 4x
+// pattern (equal to the hardware) and with ordered grid / RGSS / N-rooks at 4 samples.
+std::vector<Method> methods() {
+  std::vector<Method> m;
+  AaSettings none;
+  none.method = AaMethod::None;
+  m.push_back({"none", none});
+  AaSettings msaa;
+  msaa.samples = 4;
+  m.push_back({"msaa 4 (hardware, standard)", msaa});
+  for (int k : {2, 3, 4}) {
+    AaSettings f;
+    f.method = AaMethod::Fsaa;
+    f.fsaaFactor = k;
+    m.push_back({"fsaa " + std::to_string(k), f});
+  }
+  m.push_back({"emulated standard 4", emulatedAa(SamplePattern::Standard, 4)});
+  m.push_back({"emulated ordered_grid 4", emulatedAa(SamplePattern::OrderedGrid, 4)});
+  m.push_back({"emulated rgss 4", emulatedAa(SamplePattern::Rgss, 4)});
+  m.push_back({"emulated n_rooks 4", emulatedAa(SamplePattern::NRooks, 4)});
+  return m;
+}
+
+int samplesPerPixel(const AaSettings& a) {
+  return a.method == AaMethod::Fsaa ? a.fsaaFactor * a.fsaaFactor : a.rasterSamples();
+}
+
+// Median wall-clock milliseconds of `runs` calls (after the caller's warm-up).
+double medianMs(int runs, const std::function<void()>& f) {
+  std::vector<double> t;
+  for (int i = 0; i < runs; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    t.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+double maxSteps(const ImageF& a, const ImageF& b) {
+  double m = 0.0;
+  for (size_t i = 0; i < a.pixels.size(); i += 4)
+    for (size_t c = 0; c < 3; ++c)
+      m = std::max(m, static_cast<double>(std::abs(a.pixels[i + c] - b.pixels[i + c])));
+  return m * 255.0;
+}
+
+int runQuality(const std::vector<std::string>& scenes) {
+  if (scenes.empty()) throw InputError("", "scenes", "give at least one scene file");
+  GpuRenderer gpu;
+  auto cpu = makeCpuRenderer();
+  nlohmann::json out;
+  out["device"] = gpu.caps().name;
+  out["ground_truth"] = "CPU reference, " + std::to_string(g_truthK) + "x" +
+                        std::to_string(g_truthK) + " stratified samples per pixel, box filter";
+  out["runs"] = g_runs;
+  for (const std::string& path : scenes) {
+    const SceneFile sf = loadSceneOrGltf(path, {});
+    const Scene scene = loadGltf(sf.gltfPath);
+    RenderSettings base = sf.settings;
+    base.post = PostSettings{};
+    const ImageF truth = renderAaGroundTruth(scene, base, g_truthK);
+    nlohmann::json js;
+    js["scene"] = path;
+    js["width"] = base.width;
+    js["height"] = base.height;
+    js["truth_edge_grey_levels"] = edgeGreyLevels(truth, 1);  // every level: a dense ramp
+    for (const Method& m : methods()) {
+      RenderSettings s = base;
+      s.aa = m.aa;
+      const ImageF g = gpu.render(scene, s);  // also the warm-up of the timing
+      const ImageF c = cpu->render(scene, s);
+      nlohmann::json r;
+      r["method"] = m.name;
+      r["samples_per_pixel"] = samplesPerPixel(m.aa);
+      r["psnr_gpu_db"] = psnrRgb(g, truth);
+      r["psnr_cpu_db"] = psnrRgb(c, truth);
+      r["edge_grey_levels_gpu"] = edgeGreyLevels(g);
+      r["edge_grey_levels_cpu"] = edgeGreyLevels(c);
+      r["parity_max_steps"] = maxSteps(g, c);
+      r["gpu_ms"] = medianMs(g_runs, [&] { gpu.render(scene, s); });
+      r["cpu_ms"] = medianMs(g_runs, [&] { cpu->render(scene, s); });
+      js["methods"].push_back(r);
+    }
+    out["scenes"].push_back(js);
+  }
+  if (g_json) {
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("device: %s; ground truth: %s; times: median of %d runs (wall clock)\n",
+              out["device"].get<std::string>().c_str(),
+              out["ground_truth"].get<std::string>().c_str(), g_runs);
+  for (const auto& js : out["scenes"]) {
+    std::printf(
+        "\n## %s (%dx%d; ground truth: %d edge grey levels)\n\n"
+        "| method | samples/px | PSNR GPU (dB) | PSNR CPU (dB) | edge greys GPU | edge greys CPU "
+        "| GPU vs CPU max (steps) | GPU ms | CPU ms |\n|---|---|---|---|---|---|---|---|---|\n",
+        js["scene"].get<std::string>().c_str(), js["width"].get<int>(), js["height"].get<int>(),
+        js["truth_edge_grey_levels"].get<int>());
+    for (const auto& r : js["methods"]) {
+      auto db = [](const nlohmann::json& v) {
+        return v.is_number() ? v.get<double>() : std::numeric_limits<double>::infinity();
+      };
+      std::printf("| %s | %d | %.2f | %.2f | %d | %d | %.2f | %.1f | %.1f |\n",
+                  r["method"].get<std::string>().c_str(), r["samples_per_pixel"].get<int>(),
+                  db(r["psnr_gpu_db"]), db(r["psnr_cpu_db"]), r["edge_grey_levels_gpu"].get<int>(),
+                  r["edge_grey_levels_cpu"].get<int>(), r["parity_max_steps"].get<double>(),
+                  r["gpu_ms"].get<double>(), r["cpu_ms"].get<double>());
+    }
+  }
+  return 0;
+}
+
+// Each pattern's positions inside one pixel, drawn as a 128 x 128 cell with a 1/8 px grid and a
+// disc per sample, left to right in the order of docs/FEATURES.md.
+int runPatterns(const std::string& output) {
+  struct P {
+    SamplePattern p;
+    int n;
+  };
+  const std::vector<P> list = {{SamplePattern::Standard, 4},  {SamplePattern::Standard, 8},
+                               {SamplePattern::Standard, 16}, {SamplePattern::OrderedGrid, 4},
+                               {SamplePattern::Rgss, 4},      {SamplePattern::Rgss, 16},
+                               {SamplePattern::NRooks, 8},    {SamplePattern::Queens8, 8},
+                               {SamplePattern::Jittered, 16}, {SamplePattern::Poisson, 16}};
+  constexpr int kCell = 128, kGap = 8;
+  const int cols = 5, rows = static_cast<int>((list.size() + cols - 1) / cols);
+  ImageF img(kGap + cols * (kCell + kGap), kGap + rows * (kCell + kGap),
+             glm::vec4(0.02f, 0.02f, 0.02f, 1.0f));
+  for (size_t i = 0; i < list.size(); ++i) {
+    const int ox = kGap + static_cast<int>(i % cols) * (kCell + kGap);
+    const int oy = kGap + static_cast<int>(i / cols) * (kCell + kGap);
+    AaSettings a;
+    a.samples = list[i].n;
+    a.pattern = list[i].p;
+    const std::vector<glm::vec2> pos = samplePattern(a);
+    for (int y = 0; y < kCell; ++y)
+      for (int x = 0; x < kCell; ++x) {
+        const bool line = x % (kCell / 8) == 0 || y % (kCell / 8) == 0;
+        const bool centre = std::abs(x - kCell / 2) <= 1 && std::abs(y - kCell / 2) <= 1;
+        glm::vec4 c =
+            line ? glm::vec4(0.12f, 0.12f, 0.14f, 1.0f) : glm::vec4(0.3f, 0.3f, 0.32f, 1.0f);
+        if (centre) c = glm::vec4(0.9f, 0.1f, 0.1f, 1.0f);  // the pixel centre
+        for (const glm::vec2 p : pos) {
+          const float dx = (static_cast<float>(x) + 0.5f) - p.x * kCell;
+          const float dy = (static_cast<float>(y) + 0.5f) - p.y * kCell;
+          if (dx * dx + dy * dy <= 16.0f) c = glm::vec4(1.0f);
+        }
+        img.set(ox + x, oy + y, c);
+      }
+  }
+  writeImage(img, output);
+  return 0;
+}
+
+}  // namespace
+
+void addGeometryAaCommands(CLI::App& app) {
+  // Extend the post-processing AA command (src/app/post_cmd.cpp) when it exists; otherwise
+  // create `aa-quality` here with its positional scene list.
+  try {
+    g_quality = app.get_subcommand("aa-quality");
+  } catch (const CLI::OptionNotFound&) {
+    g_quality = app.add_subcommand("aa-quality", "Measure anti-aliasing against a ground truth");
+    g_quality->add_option("scenes", g_ownScenes, "Scene files (e.g. scenes/aa_wheel.json)")
+        ->required();
+  }
+  g_quality->add_flag("--geometry", g_geometry,
+                      "Geometry AA table: none, MSAA, FSAA, emulated sample patterns vs a "
+                      "1024-sample CPU ground truth (PSNR, edge grey levels, parity, time)");
+  g_quality->add_flag("--json", g_json, "With --geometry: print JSON instead of the table");
+  g_quality
+      ->add_option("--truth-samples", g_truthK,
+                   "With --geometry: ground truth k x k samples per pixel (default 32)")
+      ->check(CLI::Range(4, 64));
+  g_quality->add_option("--geometry-runs", g_runs, "With --geometry: timed runs per cell")
+      ->check(CLI::Range(1, 100));
+  g_patterns = app.add_subcommand("patterns", "Draw each render.aa.pattern's sample positions");
+  g_patterns->add_option("-o,--output", g_patternsOut, "Output image (.png or .exr)")->required();
+}
+
+int runGeometryAaCommands() {
+  if (g_patterns && *g_patterns) return runPatterns(g_patternsOut);
+  if (g_quality && *g_quality && (g_geometry || g_json)) {
+    std::vector<std::string> scenes = g_ownScenes;
+    if (scenes.empty()) scenes = g_quality->get_option("scenes")->as<std::vector<std::string>>();
+    return runQuality(scenes);
+  }
+  if (g_quality && *g_quality && !g_ownScenes.empty())
+    throw InputError("", "aa-quality", "give --geometry (the geometry AA table)");
+  return -1;
+}
+
+}  // namespace moire

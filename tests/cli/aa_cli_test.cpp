@@ -1,0 +1,94 @@
+// Geometry AA from the command line (issue 5): `moire aa-quality --geometry --json` end to end on
+// a shipped scene, `moire patterns`, and custom sample locations through --set.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/test_env.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = 0;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+Result run(const fs::path& dir, const std::string& args) {
+  const std::string cmd = "cd '" + dir.string() + "' && '" + MOIRE_BIN + "' " + args + " >'" +
+                          (dir / "stdout.txt").string() + "' 2>'" + (dir / "stderr.txt").string() +
+                          "'";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "stdout.txt"),
+          slurp(dir / "stderr.txt")};
+}
+
+}  // namespace
+
+TEST(AaCli, GeometryQualityJson) {
+  const fs::path dir = moire::test::testOutputDir(moire::test::currentTestName());
+  const std::string scene = moire::test::sourceDir() + "/scenes/aa_near_horizontal.json";
+  const Result r =
+      run(dir, "aa-quality --geometry --json --geometry-runs 1 --truth-samples 16 '" + scene + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["scenes"].size(), 1u);
+  double none = 0, msaa = 0, ordered = 0, rgss = 0;
+  for (const auto& m : j["scenes"][0]["methods"]) {
+    const std::string name = m["method"];
+    if (name == "none") none = m["psnr_cpu_db"];
+    if (name.rfind("msaa 4", 0) == 0) msaa = m["psnr_cpu_db"];
+    if (name == "emulated ordered_grid 4") {
+      ordered = m["psnr_cpu_db"];
+      EXPECT_EQ(m["edge_grey_levels_cpu"], 1);
+      EXPECT_EQ(m["edge_grey_levels_gpu"], 1);
+    }
+    if (name == "emulated rgss 4") {
+      rgss = m["psnr_cpu_db"];
+      EXPECT_EQ(m["edge_grey_levels_cpu"], 3);
+    }
+    EXPECT_LT(m["parity_max_steps"].get<double>(), 1.0) << name;
+  }
+  // The course's claims on a near-horizontal edge: any AA beats none, RGSS beats the grid.
+  EXPECT_GT(msaa, none + 6.0);
+  EXPECT_GT(rgss, ordered + 3.0);
+}
+
+TEST(AaCli, PatternsAndEmulatedRender) {
+  const fs::path dir = moire::test::testOutputDir(moire::test::currentTestName());
+  fs::remove(dir / "patterns.png");
+  const Result p = run(dir, "patterns -o patterns.png");
+  EXPECT_EQ(p.code, 0) << p.err;
+  EXPECT_TRUE(fs::exists(dir / "patterns.png"));
+  const std::string scene = moire::test::sourceDir() + "/scenes/aa_wheel.json";
+  fs::remove(dir / "wheel.png");
+  const Result e =
+      run(dir, "render '" + scene +
+                   "' -o wheel.png --set render.aa.samples=4 "
+                   "--set render.aa.pattern=rgss --set render.aa.sample_locations=emulated");
+  EXPECT_EQ(e.code, 0) << e.err;
+  EXPECT_EQ(e.err, "");
+  EXPECT_TRUE(fs::exists(dir / "wheel.png"));
+  // lavapipe has no VK_EXT_sample_locations: asking for it is one clear message, no output.
+  fs::remove(dir / "ext.png");
+  const Result x =
+      run(dir, "render '" + scene +
+                   "' -o ext.png --set render.aa.samples=4 "
+                   "--set render.aa.pattern=rgss --set render.aa.sample_locations=extension");
+  EXPECT_EQ(x.code, 2);
+  EXPECT_NE(x.err.find("render.aa.sample_locations"), std::string::npos) << x.err;
+  EXPECT_FALSE(fs::exists(dir / "ext.png"));
+}

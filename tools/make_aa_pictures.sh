@@ -1,0 +1,29 @@
+#!/bin/sh
+# Regenerates docs/images/aa/*.png (geometry AA, issue 5: every shipped aa_* scene without AA,
+# with hardware MSAA 4x, the emulated ordered 2x2 grid and RGSS, FSAA 4, and the CPU ground
+# truth; the sample patterns) and prints the quality table docs/FEATURES.md shows.
+# Usage: tools/make_aa_pictures.sh [path/to/moire]   (default build/release/moire)
+set -eu
+cd "$(dirname "$0")/.."
+BIN=${1:-build/release/moire}
+OUT=docs/images/aa
+mkdir -p "$OUT"
+"$BIN" patterns -o "$OUT/patterns.png"
+for s in near_horizontal near_vertical diagonal45 thin wheel; do
+  scene=scenes/aa_$s.json
+  "$BIN" render "$scene" -o "$OUT/$s-none.png" --set render.aa.method=none
+  "$BIN" render "$scene" -o "$OUT/$s-msaa4.png" --set render.aa.samples=4
+  for p in ordered_grid rgss; do
+    "$BIN" render "$scene" -o "$OUT/$s-emulated-$p.png" --set render.aa.samples=4 \
+      --set render.aa.pattern=$p --set render.aa.sample_locations=emulated
+  done
+  "$BIN" render "$scene" -o "$OUT/$s-fsaa4.png" --set render.aa.method=fsaa \
+    --set render.aa.fsaa_factor=4
+  # The picture of the ground truth: the CPU reference with FSAA 16 x MSAA 4 (1024 samples per
+  # pixel, box filter; render.aa.fsaa_factor stops at 16). The table's ground truth is
+  # renderAaGroundTruth: 32 x 32 stratified samples, one per cell.
+  "$BIN" render "$scene" -o "$OUT/$s-ground_truth.png" --backend cpu \
+    --set render.aa.method=fsaa --set render.aa.fsaa_factor=16 --set render.aa.samples=4
+done
+"$BIN" aa-quality --geometry scenes/aa_near_horizontal.json scenes/aa_near_vertical.json \
+  scenes/aa_diagonal45.json scenes/aa_thin.json scenes/aa_wheel.json
