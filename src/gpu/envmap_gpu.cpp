@@ -49,79 +49,40 @@ int faceCount(EnvMapType t) {
   return t == EnvMapType::Cube ? 6 : t == EnvMapType::Paraboloid ? 2 : 1;
 }
 
-// An image with `layers` array layers and one level: a cube-compatible image with a CUBE view
-// when `cube`, else a 2D array view (createImage in resources.cpp makes single-layer 2D images).
+// An image with `layers` array layers: a cube-compatible image with a CUBE view when `cube`,
+// else a 2D array view.
 GpuImage createLayered(VkContext& ctx, uint32_t w, uint32_t h, uint32_t layers, bool cube,
                        VkImageUsageFlags usage, const std::string& name, uint32_t levels = 1) {
-  GpuImage img;
-  img.levels = levels;
-  img.format = kEnvFormat;
-  img.width = w;
-  img.height = h;
-  VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
-  // VUID-VkImageViewCreateInfo-image-01003: a CUBE view needs CUBE_COMPATIBLE, square, 6 layers.
-  ci.flags = cube ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
-  ci.imageType = VK_IMAGE_TYPE_2D;
-  ci.format = kEnvFormat;
-  ci.extent = {w, h, 1};
-  ci.mipLevels = levels;
-  ci.arrayLayers = layers;
-  ci.samples = VK_SAMPLE_COUNT_1_BIT;
-  ci.tiling = VK_IMAGE_TILING_OPTIMAL;
-  ci.usage = usage;
-  ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-  ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  VkImage raw = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(vkCreateImage(ctx.device(), &ci, nullptr, &raw));
-  img.image = OwnedImage(ctx.device(), raw);
-  ctx.name(VK_OBJECT_TYPE_IMAGE, raw, name);
-
-  VkMemoryRequirements req{};
-  vkGetImageMemoryRequirements(ctx.device(), raw, &req);
-  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  ai.allocationSize = req.size;
-  ai.memoryTypeIndex = ctx.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  VkDeviceMemory mem = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(vkAllocateMemory(ctx.device(), &ai, nullptr, &mem));
-  img.memory = OwnedMemory(ctx.device(), mem);
-  ctx.name(VK_OBJECT_TYPE_DEVICE_MEMORY, mem, name + " memory");
-  MOIRE_VK_CHECK(vkBindImageMemory(ctx.device(), raw, mem, 0));
-
-  VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-  vi.image = raw;
-  vi.viewType = cube ? VK_IMAGE_VIEW_TYPE_CUBE : VK_IMAGE_VIEW_TYPE_2D_ARRAY;
-  vi.format = kEnvFormat;
-  vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, levels, 0, layers};
-  VkImageView view = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(vkCreateImageView(ctx.device(), &vi, nullptr, &view));
-  img.view = OwnedImageView(ctx.device(), view);
-  ctx.name(VK_OBJECT_TYPE_IMAGE_VIEW, view, name + " view");
-  return img;
+  ImageDesc d;
+  d.width = w;
+  d.height = h;
+  d.levels = levels;
+  d.layers = layers;
+  d.format = kEnvFormat;
+  d.usage = usage;
+  d.flags = cube ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
+  d.viewType = cube ? VK_IMAGE_VIEW_TYPE_CUBE : VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+  return createImage(ctx, d, name);
 }
 
-// One image barrier over every layer of levels [baseLevel, baseLevel + levelCount)
-// (synchronization2, spec 7.6.2); resources.cpp's barrier() covers layer 0 only.
+// One image barrier over every layer of levels [baseLevel, baseLevel + levelCount).
 void layersBarrier(VkCommandBuffer cmd, VkImage image, VkPipelineStageFlags2 srcStage,
                    VkAccessFlags2 srcAccess, VkImageLayout oldLayout,
                    VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess,
                    VkImageLayout newLayout, uint32_t baseLevel = 0,
                    uint32_t levelCount = VK_REMAINING_MIP_LEVELS) {
-  VkImageMemoryBarrier2 ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-  ib.srcStageMask = srcStage;
-  ib.srcAccessMask = srcAccess;
-  ib.dstStageMask = dstStage;
-  ib.dstAccessMask = dstAccess;
-  ib.oldLayout = oldLayout;
-  ib.newLayout = newLayout;
-  ib.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  ib.image = image;
-  ib.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, baseLevel, levelCount, 0,
-                         VK_REMAINING_ARRAY_LAYERS};
-  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-  di.imageMemoryBarrierCount = 1;
-  di.pImageMemoryBarriers = &ib;
-  vkCmdPipelineBarrier2(cmd, &di);
+  ImageBarrier b;
+  b.image = image;
+  b.baseLevel = baseLevel;
+  b.levelCount = levelCount;
+  b.layerCount = VK_REMAINING_ARRAY_LAYERS;
+  b.srcStage = srcStage;
+  b.srcAccess = srcAccess;
+  b.oldLayout = oldLayout;
+  b.dstStage = dstStage;
+  b.dstAccess = dstAccess;
+  b.newLayout = newLayout;
+  barrier(cmd, b);
 }
 
 void checkMap(const EnvMap& in) {

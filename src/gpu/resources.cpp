@@ -44,11 +44,12 @@ GpuImage createImage(VkContext& ctx, const ImageDesc& d, const std::string& name
   img.levels = d.levels;
   img.samples = d.samples;
   VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+  ci.flags = d.flags;
   ci.imageType = VK_IMAGE_TYPE_2D;
   ci.format = d.format;
   ci.extent = {d.width, d.height, 1};
   ci.mipLevels = d.levels;
-  ci.arrayLayers = 1;
+  ci.arrayLayers = d.layers;
   ci.samples = d.samples;
   ci.tiling = VK_IMAGE_TILING_OPTIMAL;
   ci.usage = d.usage;
@@ -72,9 +73,9 @@ GpuImage createImage(VkContext& ctx, const ImageDesc& d, const std::string& name
 
   VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
   vi.image = raw;
-  vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+  vi.viewType = d.viewType;
   vi.format = d.format;
-  vi.subresourceRange = {d.aspect, 0, d.levels, 0, 1};
+  vi.subresourceRange = {d.aspect, 0, d.levels, 0, d.layers};
   VkImageView view = VK_NULL_HANDLE;
   MOIRE_VK_CHECK(vkCreateImageView(ctx.device(), &vi, nullptr, &view));
   img.view = OwnedImageView(ctx.device(), view);
@@ -93,7 +94,7 @@ void barrier(VkCommandBuffer cmd, const ImageBarrier& b) {
   ib.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   ib.image = b.image;
-  ib.subresourceRange = {b.aspect, b.baseLevel, b.levelCount, 0, 1};
+  ib.subresourceRange = {b.aspect, b.baseLevel, b.levelCount, 0, b.layerCount};
   VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
   di.imageMemoryBarrierCount = 1;
   di.pImageMemoryBarriers = &ib;

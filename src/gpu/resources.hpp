@@ -37,13 +37,17 @@ struct GpuImage {
 
 struct ImageDesc {
   uint32_t width = 1, height = 1, levels = 1;
+  uint32_t layers = 1;
   VkFormat format = VK_FORMAT_R8G8B8A8_UNORM;
   VkImageUsageFlags usage = 0;
   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
   VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT;
+  VkImageCreateFlags flags =
+      0;  // CUBE_COMPATIBLE for a cube view (VUID-VkImageViewCreateInfo-image-01003)
+  VkImageViewType viewType = VK_IMAGE_VIEW_TYPE_2D;
 };
 
-// A 2D optimal-tiling image in device-local memory with a view of all its levels.
+// A 2D optimal-tiling image in device-local memory with a view of all its levels and layers.
 GpuImage createImage(VkContext& ctx, const ImageDesc& desc, const std::string& name);
 
 // One vkCmdPipelineBarrier2 with one image memory barrier (synchronization2, spec 7.6.2).
@@ -57,6 +61,7 @@ struct ImageBarrier {
   VkPipelineStageFlags2 dstStage = VK_PIPELINE_STAGE_2_NONE;
   VkAccessFlags2 dstAccess = VK_ACCESS_2_NONE;
   VkImageLayout newLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  uint32_t layerCount = 1;  // last, so positional initialisers elsewhere stay valid
 };
 void barrier(VkCommandBuffer cmd, const ImageBarrier& b);
 // A buffer barrier from transfer writes to host reads, before the host reads a readback buffer.
