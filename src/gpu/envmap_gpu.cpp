@@ -138,34 +138,15 @@ struct GpuEnvmapConverter::Impl {
           "filtering, which " +
           c.caps().name + " does not support");
     VkDevice dev = c.device();
-    VkDescriptorSetLayoutBinding b[3]{};
-    const VkDescriptorType types[3] = {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                                       VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                                       VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
-    for (uint32_t i = 0; i < 3; ++i) {
-      b[i].binding = i;
-      b[i].descriptorType = types[i];
-      b[i].descriptorCount = 1;
-      b[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
-    }
-    VkDescriptorSetLayoutCreateInfo sci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    sci.bindingCount = 3;
-    sci.pBindings = b;
-    VkDescriptorSetLayout rawSet = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(dev, &sci, nullptr, &rawSet));
-    setLayout = OwnedSetLayout(dev, rawSet);
-    c.name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, rawSet, "envmap convert set");
-
-    VkPushConstantRange pcr{VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(ConvertPush)};
-    VkPipelineLayoutCreateInfo lci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    lci.setLayoutCount = 1;
-    lci.pSetLayouts = &rawSet;
-    lci.pushConstantRangeCount = 1;
-    lci.pPushConstantRanges = &pcr;
-    VkPipelineLayout rawLayout = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreatePipelineLayout(dev, &lci, nullptr, &rawLayout));
-    layout = OwnedPipelineLayout(dev, rawLayout);
-    c.name(VK_OBJECT_TYPE_PIPELINE_LAYOUT, rawLayout, "envmap convert layout");
+    // Bindings 0, 1: the source as a 2D array and as a cube (the unused one a 1x1 placeholder);
+    // binding 2: the destination storage image.
+    ComputeLayout cl = createComputeLayout(c,
+                                           {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+                                            {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+                                            {2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE}},
+                                           sizeof(ConvertPush), "envmap convert");
+    setLayout = std::move(cl.set);
+    layout = std::move(cl.layout);
 
     ShaderCompileOptions so;
     so.includeDirs = {(fs::path(shaderDir) / "include").string()};
@@ -185,7 +166,7 @@ struct GpuEnvmapConverter::Impl {
     pci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
     pci.stage.module = rawModule;
     pci.stage.pName = "main";
-    pci.layout = rawLayout;
+    pci.layout = layout.get();
     VkPipeline rawPipe = VK_NULL_HANDLE;
     MOIRE_VK_CHECK(vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &pci, nullptr, &rawPipe));
     pipeline = OwnedPipeline(dev, rawPipe);

@@ -84,39 +84,16 @@ struct PostPass::Impl {
       throw DeviceError(
           "render.post needs R32G32B32A32_SFLOAT storage images with linear filtering, which " +
           ctx.caps().name + " does not support");
-    VkDevice dev = ctx.device();
-    VkDescriptorSetLayoutBinding b[5]{};
-    const VkDescriptorType types[5] = {
-        VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
-        VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
-        VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
-    const uint32_t bindings[5] = {MOIRE_POST_BINDING_SRC, MOIRE_POST_BINDING_ENC,
-                                  MOIRE_POST_BINDING_ENC_TEX, MOIRE_POST_BINDING_DST,
-                                  MOIRE_POST_BINDING_GLYPHS};
-    for (int i = 0; i < 5; ++i) {
-      b[i].binding = bindings[i];
-      b[i].descriptorType = types[i];
-      b[i].descriptorCount = 1;
-      b[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
-    }
-    VkDescriptorSetLayoutCreateInfo sci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    sci.bindingCount = 5;
-    sci.pBindings = b;
-    VkDescriptorSetLayout rawSet = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(dev, &sci, nullptr, &rawSet));
-    setLayout = OwnedSetLayout(dev, rawSet);
-    ctx.name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, rawSet, "post set");
-
-    VkPushConstantRange pcr{VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(PostPush)};
-    VkPipelineLayoutCreateInfo lci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    lci.setLayoutCount = 1;
-    lci.pSetLayouts = &rawSet;
-    lci.pushConstantRangeCount = 1;
-    lci.pPushConstantRanges = &pcr;
-    VkPipelineLayout rawLayout = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreatePipelineLayout(dev, &lci, nullptr, &rawLayout));
-    layout = OwnedPipelineLayout(dev, rawLayout);
-    ctx.name(VK_OBJECT_TYPE_PIPELINE_LAYOUT, rawLayout, "post pipeline layout");
+    ComputeLayout cl = createComputeLayout(
+        ctx,
+        {{MOIRE_POST_BINDING_SRC, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+         {MOIRE_POST_BINDING_ENC, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+         {MOIRE_POST_BINDING_ENC_TEX, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+         {MOIRE_POST_BINDING_DST, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+         {MOIRE_POST_BINDING_GLYPHS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}},
+        sizeof(PostPush), "post");
+    setLayout = std::move(cl.set);
+    layout = std::move(cl.layout);
 
     prepareModule = load("post_prepare.comp");
     fxaaModule = load("fxaa.comp");

@@ -83,6 +83,38 @@ GpuImage createImage(VkContext& ctx, const ImageDesc& d, const std::string& name
   return img;
 }
 
+ComputeLayout createComputeLayout(
+    VkContext& ctx, const std::vector<std::pair<uint32_t, VkDescriptorType>>& bindings,
+    uint32_t pushSize, const std::string& name) {
+  std::vector<VkDescriptorSetLayoutBinding> b(bindings.size());
+  for (size_t i = 0; i < bindings.size(); ++i) {
+    b[i].binding = bindings[i].first;
+    b[i].descriptorType = bindings[i].second;
+    b[i].descriptorCount = 1;
+    b[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
+  }
+  VkDescriptorSetLayoutCreateInfo sci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  sci.bindingCount = static_cast<uint32_t>(b.size());
+  sci.pBindings = b.data();
+  VkDescriptorSetLayout rawSet = VK_NULL_HANDLE;
+  MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(ctx.device(), &sci, nullptr, &rawSet));
+  ComputeLayout out;
+  out.set = OwnedSetLayout(ctx.device(), rawSet);
+  ctx.name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, rawSet, name + " set");
+
+  const VkPushConstantRange pcr{VK_SHADER_STAGE_COMPUTE_BIT, 0, pushSize};
+  VkPipelineLayoutCreateInfo lci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  lci.setLayoutCount = 1;
+  lci.pSetLayouts = &rawSet;
+  lci.pushConstantRangeCount = pushSize ? 1 : 0;
+  lci.pPushConstantRanges = &pcr;
+  VkPipelineLayout rawLayout = VK_NULL_HANDLE;
+  MOIRE_VK_CHECK(vkCreatePipelineLayout(ctx.device(), &lci, nullptr, &rawLayout));
+  out.layout = OwnedPipelineLayout(ctx.device(), rawLayout);
+  ctx.name(VK_OBJECT_TYPE_PIPELINE_LAYOUT, rawLayout, name + " layout");
+  return out;
+}
+
 void barrier(VkCommandBuffer cmd, const ImageBarrier& b) {
   VkImageMemoryBarrier2 ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
   ib.srcStageMask = b.srcStage;

@@ -2,6 +2,7 @@
 // Buffers, images, samplers and texture upload (with the mip chain generated on the GPU).
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <vulkan/vulkan.h>
@@ -82,6 +83,16 @@ VkFormat textureFormat(bool srgb);
 GpuImage recordTextureUpload(VkContext& ctx, VkCommandBuffer cmd, const Image& img, bool srgb,
                              VkImageLayout finalLayout, std::vector<Buffer>& staging,
                              const std::string& name);
+
+// A compute pass's layouts: one descriptor set with `bindings` (binding number, type; each one
+// descriptor visible to compute) and `pushSize` bytes of compute push constants.
+struct ComputeLayout {
+  OwnedSetLayout set;
+  OwnedPipelineLayout layout;
+};
+ComputeLayout createComputeLayout(
+    VkContext& ctx, const std::vector<std::pair<uint32_t, VkDescriptorType>>& bindings,
+    uint32_t pushSize, const std::string& name);
 
 // SamplerDesc -> VkSamplerCreateInfo field for field; anisotropy only when the device feature is
 // enabled, maxAnisotropy clamped to the device limit.
