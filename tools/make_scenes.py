@@ -332,7 +332,10 @@ def post_aa_scene(out, stem, sphere_segments, sphere_rings):
 
 # Geometry-AA scenes (issue 5, docs/FEATURES.md "Geometry AA"): white unlit shapes on black under
 # an orthographic camera with one world unit per pixel (world (x, y) = framebuffer
-# (x - W/2, H/2 - y)), so every edge sits at an exact, chosen sub-pixel position.
+# (x - W/2, H/2 - y)), so every edge sits at an exact, chosen sub-pixel position. Every vertex lies
+# inside the image or on its border: a device may clip primitives that reach outside the viewport
+# in float, which moves an edge by up to half a snapping step (measured on lavapipe: a sample
+# 1/2048 px from an edge that continued past the border fell on the other side).
 AA_W, AA_H = 128, 64
 
 
@@ -357,13 +360,13 @@ def aa_edge_tris(case):
         # y = 20.25 + x / 32: it crosses the ordered 2x2 grid's rows (y = k + 1/4, k + 3/4) at
         # integer x, so no pixel splits a row: the grid shows one intermediate grey only, while
         # RGSS (four rows) shows three. Samples stay >= 2/256 px off the edge.
-        return aa_quad((-32, 19.25), (160, 25.25), (160, 96), (-32, 96))
+        return aa_quad((0, 20.25), (128, 24.25), (128, 64), (0, 64))
     if case == "near_vertical":
         # The same edge transposed: x = 60.25 + y / 32.
-        return aa_quad((59.25, -32), (63.25, 96), (-32, 96), (-32, -32))
+        return aa_quad((60.25, 0), (62.25, 64), (0, 64), (0, 0))
     if case == "diagonal45":
         # y = x - 32 + 3/8: a 45-degree edge, where every pattern's samples sort along it.
-        return [((-32, -63.625), (160, 128.375), (-32, 128.375))]
+        return aa_quad((0, 0), (31.625, 0), (95.625, 64), (0, 64))
     if case == "thin":
         tris = []
         # Slivers 1/8 .. 1 px wide at their base, long, at several angles, and 1/2 px wires.

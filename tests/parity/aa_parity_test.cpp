@@ -223,5 +223,25 @@ TEST(AaEmulation, OrderedGridOneGreyLevelRgssThree) {
   }
 }
 
+// Every shipped geometry-AA scene, emulated patterns and hardware 4x, against the reference:
+// flat white on black, so any coverage difference is a whole sample (0.25 at 4x). The scenes keep
+// every vertex inside the image: lavapipe clips primitives that reach outside the viewport in
+// float, which flipped a sample 1/2048 px from an edge in an earlier version of the scenes.
+TEST(AaEmulation, ShippedScenesMatchTheReference) {
+  for (const char* name :
+       {"aa_near_horizontal", "aa_near_vertical", "aa_diagonal45", "aa_thin", "aa_wheel"}) {
+    const SceneFile sf = loadSceneFile(sourceDir() + "/scenes/" + name + ".json", {});
+    const Scene scene = loadGltf(sf.gltfPath);
+    for (const SamplePattern p :
+         {SamplePattern::OrderedGrid, SamplePattern::Rgss, SamplePattern::NRooks}) {
+      SCOPED_TRACE(std::string(name) + " " + samplePatternNames()[static_cast<size_t>(p)]);
+      expectParity(scene, emulated(sf.settings, p, 4), kEmuExactGate);
+    }
+    RenderSettings hw = sf.settings;
+    hw.aa.samples = 4;
+    expectParity(scene, hw, kExactGate);
+  }
+}
+
 }  // namespace
 }  // namespace moire::test
