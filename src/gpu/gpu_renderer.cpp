@@ -369,6 +369,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
     big.width *= k;
     big.height *= k;
     big.aa.method = AaMethod::Msaa;
+    big.post = PostSettings{};
     const ImageF hi = render(scene, big);
     ImageF out(s.width, s.height);
     const float inv = 1.0f / static_cast<float>(k * k);
@@ -379,7 +380,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
           for (int i = 0; i < k; ++i) sum += hi.at(x * k + i, y * k + j);
         out.set(x, y, sum * inv);
       }
-    return out;
+    return postPass().run(out, s.post);
   }
   if (s.width <= 0 || s.height <= 0)
     throw InputError("", "image",

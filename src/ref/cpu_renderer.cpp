@@ -572,7 +572,8 @@ class CpuRenderer final : public Renderer {
       big.width *= k;
       big.height *= k;
       big.aa.method = AaMethod::Msaa;
-      return boxDownsample(render(scene, big), k);
+      big.post = PostSettings{};
+      return postProcess(boxDownsample(render(scene, big), k), settings.post);
     }
     if (settings.width <= 0 || settings.height <= 0)
       throw InputError("", "image",
