@@ -5,37 +5,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/sample_patterns.hpp"
+
 namespace moire::ref {
 
 const std::vector<glm::vec2>& standardSampleLocations(int samples) {
-  // Vulkan 1.3 spec, Rasterization > Multisampling, table "Standard sample locations" (the same
-  // positions as D3D's standard patterns; coordinates from the pixel's top-left corner).
-  static const std::vector<glm::vec2> k1{{0.5f, 0.5f}};
-  static const std::vector<glm::vec2> k2{{0.75f, 0.75f}, {0.25f, 0.25f}};
-  static const std::vector<glm::vec2> k4{
-      {0.375f, 0.125f}, {0.875f, 0.375f}, {0.125f, 0.625f}, {0.625f, 0.875f}};
-  static const std::vector<glm::vec2> k8{{0.5625f, 0.3125f}, {0.4375f, 0.6875f}, {0.8125f, 0.5625f},
-                                         {0.3125f, 0.1875f}, {0.1875f, 0.8125f}, {0.0625f, 0.4375f},
-                                         {0.6875f, 0.9375f}, {0.9375f, 0.0625f}};
-  static const std::vector<glm::vec2> k16{
-      {0.5625f, 0.5625f}, {0.4375f, 0.3125f}, {0.3125f, 0.625f},  {0.75f, 0.4375f},
-      {0.1875f, 0.375f},  {0.625f, 0.8125f},  {0.8125f, 0.6875f}, {0.6875f, 0.1875f},
-      {0.375f, 0.875f},   {0.5f, 0.0625f},    {0.25f, 0.125f},    {0.125f, 0.75f},
-      {0.0f, 0.5f},       {0.9375f, 0.25f},   {0.875f, 0.9375f},  {0.0625f, 0.0f}};
-  switch (samples) {
-    case 1:
-      return k1;
-    case 2:
-      return k2;
-    case 4:
-      return k4;
-    case 8:
-      return k8;
-    case 16:
-      return k16;
-  }
-  throw std::invalid_argument("no standard sample locations for " + std::to_string(samples) +
-                              " samples");
+  // The positions are a contract shared with the GPU path (the Vulkan spec's table "Standard
+  // sample locations"), so they live once in core; rasterizing at them is this file's own work.
+  return standardPattern(samples);
 }
 
 const std::vector<glm::ivec2>& standardSampleLocationsFixed(int samples) {
