@@ -62,6 +62,12 @@ void main() {
   if (d.alphaMode == MOIRE_ALPHA_BLEND) {
     outColor = base;
   } else {
+    // MASK with render.aa.alpha_to_coverage: no discard; the alpha written here becomes the
+    // coverage (spec "Multisample Coverage") and is stored as written (no alphaToOne).
+    if ((d.flags & MOIRE_FLAG_ALPHA_TO_COVERAGE) != 0u) {
+      outColor = base;
+      return;
+    }
     if (d.alphaMode == MOIRE_ALPHA_MASK && base.a < d.alphaCutoff) discard;
     outColor = vec4(base.rgb, 1.0);
   }

@@ -25,5 +25,18 @@ for s in near_horizontal near_vertical diagonal45 thin wheel; do
   "$BIN" render "$scene" -o "$OUT/$s-ground_truth.png" --backend cpu \
     --set render.aa.method=fsaa --set render.aa.fsaa_factor=16 --set render.aa.samples=4
 done
+# Alpha-tested geometry: the cut-out tree with the alpha test alone (MSAA 4 tests alpha once per
+# pixel), alpha to coverage, sample-rate shading (CPU reference: shaded per sample), FSAA 4.
+scene=scenes/aa_foliage.json
+"$BIN" render "$scene" -o "$OUT/foliage-msaa4.png" --set render.aa.samples=4
+"$BIN" render "$scene" -o "$OUT/foliage-a2c.png" --set render.aa.samples=4 \
+  --set render.aa.alpha_to_coverage=true
+"$BIN" render "$scene" -o "$OUT/foliage-sample_shading-cpu.png" --backend cpu \
+  --set render.aa.samples=4 --set render.aa.sample_shading=true
+"$BIN" render "$scene" -o "$OUT/foliage-fsaa4.png" --set render.aa.method=fsaa \
+  --set render.aa.fsaa_factor=4
+"$BIN" render "$scene" -o "$OUT/foliage-ground_truth.png" --backend cpu \
+  --set render.aa.method=fsaa --set render.aa.fsaa_factor=16 --set render.aa.samples=4
+"$BIN" aa-quality --geometry scenes/aa_foliage.json
 "$BIN" aa-quality --geometry scenes/aa_near_horizontal.json scenes/aa_near_vertical.json \
   scenes/aa_diagonal45.json scenes/aa_thin.json scenes/aa_wheel.json

@@ -419,7 +419,68 @@ def aa_edge_scene(out, case):
         f.write("\n")
 
 
+def tree_texture(size=256):
+    """A cut-out tree (issue 5, alpha-tested geometry): trunk, branches 2 .. 6 texels wide and a
+    canopy of discs, alpha 1 inside and 0 outside, so every silhouette edge is an alpha-test
+    edge. Made here, no third-party content."""
+    def seg_dist(px, py, ax, ay, bx, by):
+        vx, vy = bx - ax, by - ay
+        t = max(0.0, min(1.0, ((px - ax) * vx + (py - ay) * vy) / (vx * vx + vy * vy)))
+        return math.hypot(px - ax - t * vx, py - ay - t * vy)
+    c = size / 256.0
+    trunk = (128 * c, 250 * c, 128 * c, 120 * c, 7 * c)
+    branches = [(128, 170, 60, 110, 3), (128, 150, 200, 95, 3), (128, 130, 90, 60, 2.5),
+                (128, 125, 170, 50, 2.5), (100, 128, 40, 140, 1.5), (150, 140, 220, 150, 1.5),
+                (128, 120, 128, 30, 2)]
+    discs = [(60, 100, 26), (200, 88, 28), (95, 55, 24), (165, 45, 25), (128, 28, 20),
+             (128, 90, 30), (38, 138, 12), (222, 148, 12)]
+
+    def fn(x, y):
+        px, py = x + 0.5, y + 0.5
+        ax, ay, bx, by, w = trunk
+        if seg_dist(px, py, ax, ay, bx, by) <= w * (1.0 + (py - 120 * c) / (260 * c)):
+            return (0.35, 0.22, 0.1, 1.0)
+        for ax, ay, bx, by, w in branches:
+            if seg_dist(px, py, ax * c, ay * c, bx * c, by * c) <= w * c:
+                return (0.35, 0.22, 0.1, 1.0)
+        for dx, dy, r in discs:
+            d = math.hypot(px - dx * c, py - dy * c)
+            # Ragged canopy: the radius wobbles with the angle, and holes let the sky through.
+            a = math.atan2(py - dy * c, px - dx * c)
+            if d <= r * c * (0.85 + 0.15 * math.sin(7 * a + dx)) and (x * 7 + y * 13) % 23 > 2:
+                g = 0.3 + 0.4 * ((x * 3 + y * 5) % 7) / 7.0
+                return (0.1, g, 0.08, 1.0)
+        return (0.0, 0.0, 0.0, 0.0)
+    return image(size, size, fn)
+
+
+def foliage_scene(out):
+    """scenes/aa_foliage.json: one MASK quad with the cut-out tree, seen head-on by an
+    orthographic camera; the texture is minified about 2x, so the thin branches and the canopy's
+    holes are sub-pixel alpha-test edges: alpha test vs alpha to coverage vs sample shading vs
+    FSAA (docs/FEATURES.md, Geometry AA)."""
+    stem = "aa_foliage"
+    g = Gltf()
+    tex = g.texture(stem + "_tree.png", tree_texture(), g.sampler())
+    g.mesh("tree", quad_xy((0.0, 0.0, 0.0), 60.0, 60.0), g.material("tree", tex, mask_cutoff=0.5))
+    g.doc["cameras"] = [{"type": "orthographic", "orthographic": {
+        "xmag": 64.0, "ymag": 64.0, "znear": 1.0, "zfar": 100.0}}]
+    g.doc["nodes"].append({"name": "camera", "camera": 0, "translation": [0.0, 0.0, 10.0]})
+    g.doc["scenes"][0]["nodes"].append(len(g.doc["nodes"]) - 1)
+    g.write(os.path.join(out, stem), stem)
+    scene = {
+        "gltf": stem + "/" + stem + ".gltf",
+        "image": {"width": 128, "height": 128},
+        "background": [0.55, 0.7, 0.9, 1.0],
+        "light": {"enabled": False},
+    }
+    with open(os.path.join(out, stem + ".json"), "w") as f:
+        json.dump(scene, f, indent=2)
+        f.write("\n")
+
+
 def generate(out):
+    foliage_scene(out)
     default_scene(out)
     for case in AA_CASES:
         aa_edge_scene(out, case)

@@ -45,6 +45,7 @@ using mat4 = glm::mat4;
 // DrawData::flags bits.
 #define MOIRE_FLAG_UNLIT 1u
 #define MOIRE_FLAG_DOUBLE_SIDED 2u
+#define MOIRE_FLAG_ALPHA_TO_COVERAGE 4u  // MASK drawn with alphaToCoverageEnable: no discard
 
 // Uniform buffer (std140). Every member is a vec4 or mat4 so std140 and C++ agree without padding.
 struct FrameData {

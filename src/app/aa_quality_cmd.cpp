@@ -70,6 +70,23 @@ std::vector<Method> methods() {
   return m;
 }
 
+// Alpha-tested geometry (scenes with a MASK material): MSAA 4 with alpha to coverage and with
+// sample-rate shading, against MSAA alone (which tests alpha once per pixel) and FSAA above.
+std::vector<Method> maskMethods() {
+  AaSettings a2c;
+  a2c.samples = 4;
+  a2c.alphaToCoverage = true;
+  AaSettings perSample;
+  perSample.samples = 4;
+  perSample.sampleShading = true;
+  return {{"msaa 4 + alpha to coverage", a2c}, {"msaa 4 + sample shading", perSample}};
+}
+
+bool hasMask(const Scene& scene) {
+  return std::any_of(scene.materials.begin(), scene.materials.end(),
+                     [](const Material& m) { return m.alphaMode == AlphaMode::Mask; });
+}
+
 int samplesPerPixel(const AaSettings& a) {
   return a.method == AaMethod::Fsaa ? a.fsaaFactor * a.fsaaFactor : a.rasterSamples();
 }
@@ -115,7 +132,10 @@ int runQuality(const std::vector<std::string>& scenes) {
     js["width"] = base.width;
     js["height"] = base.height;
     js["truth_edge_grey_levels"] = edgeGreyLevels(truth, 1);  // every level: a dense ramp
-    for (const Method& m : methods()) {
+    std::vector<Method> list = methods();
+    if (hasMask(scene))
+      for (Method& m : maskMethods()) list.push_back(std::move(m));
+    for (const Method& m : list) {
       RenderSettings s = base;
       s.aa = m.aa;
       const ImageF g = gpu.render(scene, s);  // also the warm-up of the timing

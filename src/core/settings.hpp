@@ -61,6 +61,11 @@ struct AaSettings {
   bool sampleShading = false;        // sampleShadingEnable (spec 28.5 "Sample Shading")
   float minSampleShading = 1.0f;     // minSampleShading
   bool centroid = false;             // GLSL `centroid` on every interpolated input
+  // alphaToCoverageEnable for MASK materials when rasterSamples() > 1 (spec "Fragment
+  // Operations", "Multisample Coverage"): the fragment keeps its alpha and covers the samples s
+  // with alpha > s / N instead of being discarded below alphaCutoff (docs/RENDERING.md "Alpha to
+  // coverage").
+  bool alphaToCoverage = false;
   SampleLocationsMode sampleLocations = SampleLocationsMode::Auto;
   SamplePattern pattern = SamplePattern::Standard;
   std::vector<glm::vec2> positions;  // pattern custom: one per sample, in [0, 1)^2 from top-left

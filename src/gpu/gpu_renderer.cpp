@@ -31,6 +31,7 @@ constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 struct Pipelines {
   OwnedPipeline opaque;  // OPAQUE and MASK: no blending, depth writes
   OwnedPipeline blend;   // BLEND: src*a + dst*(1-a), depth writes off
+  OwnedPipeline a2c;     // MASK with render.aa.alpha_to_coverage (made when first needed)
 };
 
 // Render targets, kept across renders of the same size and sample count.
@@ -74,7 +75,7 @@ struct GpuRenderer::Impl {
 
   explicit Impl(const GpuOptions& o);
   OwnedShaderModule loadShader(const std::string& file, ShaderStage stage);
-  OwnedPipeline makePipeline(int samples, float minSampleShading, bool blend);
+  OwnedPipeline makePipeline(int samples, float minSampleShading, bool blend, bool a2c = false);
   Pipelines& pipelinesFor(int samples, float minSampleShading);
   void ensureTargets(uint32_t w, uint32_t h, int samples);
   ImageF render(const Scene& scene, const RenderSettings& s);
@@ -177,7 +178,8 @@ OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderS
   return OwnedShaderModule(ctx->device(), raw);
 }
 
-OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, float minSampleShading, bool blend) {
+OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, float minSampleShading, bool blend,
+                                              bool a2c) {
   VkPipelineShaderStageCreateInfo stages[2]{};
   stages[0].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -229,6 +231,9 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, float minSampleShadin
   ms.rasterizationSamples = static_cast<VkSampleCountFlagBits>(samples);
   ms.sampleShadingEnable = minSampleShading > 0.0f ? VK_TRUE : VK_FALSE;
   ms.minSampleShading = minSampleShading;
+  // render.aa.alpha_to_coverage: the coverage mask from alpha is implementation-dependent (spec
+  // "Multisample Coverage"); on lavapipe sample s stays covered iff alpha > s / N.
+  ms.alphaToCoverageEnable = a2c ? VK_TRUE : VK_FALSE;
 
   VkPipelineDepthStencilStateCreateInfo ds{
       VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
@@ -280,7 +285,10 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, float minSampleShadin
   VkPipeline raw = VK_NULL_HANDLE;
   MOIRE_VK_CHECK(vkCreateGraphicsPipelines(ctx->device(), VK_NULL_HANDLE, 1, &ci, nullptr, &raw));
   ctx->name(VK_OBJECT_TYPE_PIPELINE, raw,
-            std::string(blend ? "mesh blend" : "mesh opaque") + " x" + std::to_string(samples));
+            std::string(blend ? "mesh blend"
+                        : a2c ? "mesh a2c"
+                              : "mesh opaque") +
+                " x" + std::to_string(samples));
   return OwnedPipeline(ctx->device(), raw);
 }
 
@@ -359,8 +367,14 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   if (lp == LocationsPath::Extension)
     throw InputError("", "render.aa.sample_locations",
                      "the VK_EXT_sample_locations path is not implemented yet; use emulated");
-  if (lp == LocationsPath::Emulated && s.aa.method != AaMethod::Fsaa)
+  if (lp == LocationsPath::Emulated && s.aa.method != AaMethod::Fsaa) {
+    // Each emulated pass has one sample, so the hardware cannot make a mask from alpha there.
+    if (s.aa.alphaToCoverage && s.aa.rasterSamples() > 1)
+      throw InputError("", "render.aa.alpha_to_coverage",
+                       "is not implemented with emulated sample locations (one sample per pass); "
+                       "use pattern standard");
     return renderEmulated(scene, s);
+  }
   if (s.aa.method == AaMethod::Fsaa) {
     // FSAA the trivial way: render at k times the size, then a k x k box filter. The filter
     // runs on the host after the readback (a float average), not in a compute pass.
@@ -490,6 +504,9 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
     d.alphaMode = static_cast<uint32_t>(m.alphaMode);
     d.alphaCutoff = m.alphaCutoff;
     d.flags = (m.unlit ? MOIRE_FLAG_UNLIT : 0u) | (m.doubleSided ? MOIRE_FLAG_DOUBLE_SIDED : 0u);
+    // Alpha to coverage needs more than one sample; with one it stays the alphaCutoff discard.
+    if (m.alphaMode == AlphaMode::Mask && s.aa.alphaToCoverage && s.aa.rasterSamples() > 1)
+      d.flags |= MOIRE_FLAG_ALPHA_TO_COVERAGE;
     if (drawSlot[k] > 0) {
       const ResolvedTexture& r = slotResolved[drawSlot[k] - 1];
       const SamplerDesc& sd = r.sampler;
@@ -536,8 +553,9 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   ensureTargets(W, H, samples);
   // Sample shading off is 0 in the key; minSampleShading 0 with the flag on shades once per
   // pixel anyway (ceil(N * 0) <= 1), so the two are the same pipeline state in effect.
-  Pipelines& pipes = pipelinesFor(
-      samples, s.aa.sampleShading && samples > 1 ? std::max(s.aa.minSampleShading, 1e-6f) : 0.0f);
+  const float pipesMinSampleShading =
+      s.aa.sampleShading && samples > 1 ? std::max(s.aa.minSampleShading, 1e-6f) : 0.0f;
+  Pipelines& pipes = pipelinesFor(samples, pipesMinSampleShading);
 
   // Descriptors, in a pool that lives for this render only.
   const auto nTex = static_cast<uint32_t>(slotTexture.size() + 1);
@@ -676,7 +694,9 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
       const Range& r = ranges.at({it.mesh, it.primitive});
       if (r.indexCount == 0) continue;
       const bool blend = draws[k].alphaMode == MOIRE_ALPHA_BLEND;
-      VkPipeline want = blend ? pipes.blend.get() : pipes.opaque.get();
+      const bool a2c = (draws[k].flags & MOIRE_FLAG_ALPHA_TO_COVERAGE) != 0u;
+      if (a2c && !pipes.a2c) pipes.a2c = makePipeline(samples, pipesMinSampleShading, false, true);
+      VkPipeline want = blend ? pipes.blend.get() : a2c ? pipes.a2c.get() : pipes.opaque.get();
       if (want != bound) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, want);
         bound = want;

@@ -242,6 +242,11 @@ const std::vector<Field>& schema() {
        "Centroid interpolation of every varying: a pixel whose centre is not covered is shaded "
        "at a covered sample (docs/FEATURES.md says which).",
        [](S& f, J v) { f.settings.aa.centroid = v.get<bool>(); }},
+      {"render.aa.alpha_to_coverage", Type::Bool, dflt(false), any(),
+       "Alpha to coverage for MASK materials when more than 1 sample is taken: the alpha covers "
+       "sample s iff alpha > s / samples (the lavapipe rule, docs/RENDERING.md) instead of the "
+       "alpha_cutoff discard.",
+       [](S& f, J v) { f.settings.aa.alphaToCoverage = v.get<bool>(); }},
       {"render.aa.sample_locations", Type::String, dflt("auto"), aaLocationsCheck(),
        "How a non-standard pattern reaches the GPU: VK_EXT_sample_locations (extension), one "
        "pass per sample with a sub-pixel projection offset (emulated), or auto (the extension "

@@ -66,6 +66,7 @@ struct Frame {
   std::vector<glm::ivec2> loc;
   bool perSample = false;  // sample-rate shading: once per covered sample, at the sample
   bool centroid = false;
+  bool alphaToCoverage = false;  // render.aa.alpha_to_coverage with more than 1 sample
   int tilesX = 0, tilesY = 0;
   glm::vec4 background{0.0f};
   glm::vec3 toLight{0.0f};  // l = -normalize(light.direction)
@@ -385,6 +386,16 @@ class TileRenderer {
       if (!pass) continue;
       glm::vec4 src;
       if (!shade(t, st, w[k], {uv[k], ddx, ddy, lambda, px, py}, src)) continue;  // discarded
+      if (st.alphaMode == AlphaMode::Mask && f_.alphaToCoverage) {
+        // Alpha to coverage (spec "Multisample Coverage": the mask from alpha is
+        // implementation-dependent). Modelled on lavapipe: sample s stays covered iff
+        // alpha > s * (1 / N) in float, the same at every pixel (no dither); applied before
+        // the depth write, as the spec orders it.
+        const float step = 1.0f / static_cast<float>(f_.samples);
+        for (int s = 0; s < f_.samples; ++s)
+          if (!(src.a > step * static_cast<float>(s))) pass &= ~(1u << s);
+        if (!pass) continue;
+      }
       for (int s = 0; s < f_.samples; ++s) {
         if (!(pass >> s & 1u)) continue;
         const size_t i = base + static_cast<size_t>(s);
@@ -511,6 +522,12 @@ class TileRenderer {
         out = glm::vec4(glm::vec3(base), 1.0f);
         return true;
       case AlphaMode::Mask:
+        // With alpha to coverage the alpha is kept (stored as is, no alphaToOne) and becomes
+        // the coverage in shadeQuadAt instead of the alphaCutoff discard.
+        if (f_.alphaToCoverage) {
+          out = base;
+          return true;
+        }
         if (base.a < st.alphaCutoff) return false;
         out = glm::vec4(glm::vec3(base), 1.0f);
         return true;
@@ -595,6 +612,7 @@ class CpuRenderer final : public Renderer {
     f.perSample = settings.aa.sampleShading && f.samples > 1 &&
                   std::ceil(static_cast<float>(f.samples) * settings.aa.minSampleShading) > 1.0f;
     f.centroid = settings.aa.centroid;
+    f.alphaToCoverage = settings.aa.alphaToCoverage && f.samples > 1;
     f.background = settings.background;
     const glm::vec3 d = settings.light.direction;
     f.toLight = glm::length(d) > 0.0f ? -glm::normalize(d) : glm::vec3(0.0f);

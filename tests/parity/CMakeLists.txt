@@ -13,3 +13,6 @@ target_link_libraries(moire_aa_parity_tests PRIVATE moire_gpu moire_ref moire_io
 # Post-processing AA parity, both paths fed the same image (issue 6), its own executable.
 moire_add_gtest(moire_post_parity_tests post_parity_test.cpp parity_harness.cpp procedural.cpp)
 target_link_libraries(moire_post_parity_tests PRIVATE moire_gpu moire_ref moire_io)
+# Alpha to coverage parity (issue 5, alpha-tested geometry), its own executable.
+moire_add_gtest(moire_a2c_parity_tests alpha_coverage_test.cpp parity_harness.cpp procedural.cpp)
+target_link_libraries(moire_a2c_parity_tests PRIVATE moire_gpu moire_ref moire_io)
