@@ -7,6 +7,13 @@
 
 namespace moire {
 
+MipSpec mipSpec(const TextureSettings& scene) {
+  MipSpec m;
+  if (scene.mipGeneration) m.generation = *scene.mipGeneration;
+  if (scene.mipFilter) m.filter = *scene.mipFilter;
+  return m;
+}
+
 TextureSettings overlay(const TextureSettings& base, const TextureSettings& over) {
   TextureSettings r = base;
   auto take = [](auto& dst, const auto& src) {

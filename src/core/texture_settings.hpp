@@ -33,6 +33,17 @@ enum class MinFilterMode {
 enum class FilterImpl { Hardware, Shader };
 enum class TextureFilter { Nearest, Bilinear, Trilinear, Anisotropic, Ewa, GroundTruth };
 enum class TextureDebug { None, MipLevel, Anisotropy, TexelDensity };
+// How a texture's mip chain is generated on the GPU (docs/FEATURES.md "Mip generation"): blit is
+// the vkCmdBlitImage chain (the default), compute the shaders/mip_downsample.comp chain with the
+// filter `MipFilter` (the CPU reference builds the same chains, src/ref/mip.cpp).
+enum class MipGeneration { Blit, Compute };
+enum class MipFilter { Box, Lanczos };
+// The mip settings as both renderers use them (scene-wide: render.texture only).
+struct MipSpec {
+  MipGeneration generation = MipGeneration::Blit;
+  MipFilter filter = MipFilter::Box;
+  bool operator==(const MipSpec&) const = default;
+};
 
 struct TextureSettings {
   std::optional<TexInterpolation> interpolation;
@@ -45,9 +56,14 @@ struct TextureSettings {
   std::optional<FilterImpl> filterImpl;
   std::optional<TextureFilter> filter;
   std::optional<TextureDebug> debug;
+  std::optional<MipGeneration> mipGeneration;  // scene-wide (render.texture only)
+  std::optional<MipFilter> mipFilter;          // with mipGeneration == Compute
 
   bool operator==(const TextureSettings&) const = default;
 };
+
+// The scene's mip settings (absent: blit; compute without a filter: box).
+MipSpec mipSpec(const TextureSettings& scene);
 
 // `over`'s set fields win over `base`'s (a material's overrides over the scene's settings).
 TextureSettings overlay(const TextureSettings& base, const TextureSettings& over);

@@ -8,3 +8,4 @@ target_sources(moire_gpu PRIVATE vk_check.cpp vk_context.cpp shader_compiler.cpp
 # shared.h (bindings and push constants) is included by both the C++ side and the shaders.
 target_include_directories(moire_gpu PRIVATE ${PROJECT_SOURCE_DIR}/shaders/include)
 target_sources(moire_gpu PRIVATE envmap_gpu.cpp)  # envmap convert --backend gpu (issue 4)
+target_sources(moire_gpu PRIVATE mip_compute.cpp)  # render.texture.mip_generation = compute (issue 3)

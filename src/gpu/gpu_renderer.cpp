@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "core/sample_patterns.hpp"
 #include "gpu/gpu_layout.hpp"
+#include "gpu/mip_compute.hpp"
 #include "gpu/post_pass.hpp"
 #include "gpu/resources.hpp"
 #include "gpu/shader_compiler.hpp"
@@ -85,7 +86,13 @@ struct GpuRenderer::Impl {
   // pixel centre (MSAA semantics). Zero / false for every other render.
   glm::vec2 passOffset{0.0f};
   bool passAtCentre = false;
-  std::vector<Image> mipChain(const Image& image, bool srgb);
+  std::vector<Image> mipChain(const Image& image, bool srgb, const MipSpec& mip);
+  std::unique_ptr<MipCompute> mips;  // render.texture.mip_generation = compute, on first use
+  MipCompute* mipCompute(const MipSpec& m) {
+    if (m.generation != MipGeneration::Compute) return nullptr;
+    if (!mips) mips = std::make_unique<MipCompute>(*ctx, shaderDir, cacheDir);
+    return mips.get();
+  }
   PostPass& postPass() {
     if (!post) post = std::make_unique<PostPass>(*ctx, shaderDir, cacheDir);
     return *post;
@@ -589,7 +596,8 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
             key, recordTextureUpload(
                      *ctx, cmd, scene.images[static_cast<size_t>(key.first)], key.second,
                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, *stagingPtr,
-                     "image " + std::to_string(key.first) + (key.second ? " (srgb)" : " (unorm)")));
+                     "image " + std::to_string(key.first) + (key.second ? " (srgb)" : " (unorm)"),
+                     mipCompute(mipSpec(s.texture)), mipSpec(s.texture).filter));
 
     // Descriptor writes may happen while recording: the sets are not bound yet and are consumed
     // only at submission (spec 14.2.4 "Descriptor Set Updates" allow updates until bound).
@@ -730,6 +738,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
                            targets.readback.buffer.get(), 1, &copy);
     transferToHostBarrier(cmd, targets.readback.buffer.get());
   });
+  if (mips) mips->releaseRecorded();  // the submission has completed
 
   // Vulkan's image row 0 is framebuffer y = 0, the top row: the copy is already in ImageF order.
   ImageF out(s.width, s.height);
@@ -773,14 +782,14 @@ ImageF GpuRenderer::Impl::renderEmulated(const Scene& scene, const RenderSetting
   return postPass().run(sum, s.post);
 }
 
-std::vector<Image> GpuRenderer::Impl::mipChain(const Image& image, bool srgb) {
+std::vector<Image> GpuRenderer::Impl::mipChain(const Image& image, bool srgb, const MipSpec& mip) {
   std::vector<Buffer> staging;
   GpuImage tex;
   std::vector<Image> levels;
   Buffer readback;
   ctx->submitNow([&](VkCommandBuffer cmd) {
     tex = recordTextureUpload(*ctx, cmd, image, srgb, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging,
-                              "mip chain test image");
+                              "mip chain test image", mipCompute(mip), mip.filter);
     std::vector<VkBufferImageCopy> copies;
     VkDeviceSize offset = 0;
     for (uint32_t i = 0; i < tex.levels; ++i) {
@@ -803,6 +812,7 @@ std::vector<Image> GpuRenderer::Impl::mipChain(const Image& image, bool srgb) {
                            copies.data());
     transferToHostBarrier(cmd, readback.buffer.get());
   });
+  if (mips) mips->releaseRecorded();
   size_t offset = 0;
   for (Image& l : levels) {
     const size_t n = static_cast<size_t>(l.width) * static_cast<size_t>(l.height) * 4;
@@ -837,8 +847,8 @@ const std::string& GpuRenderer::cacheDir() const {
   return impl_->cacheDir;
 }
 
-std::vector<Image> GpuRenderer::textureMipChain(const Image& image, bool srgb) {
-  return impl_->mipChain(image, srgb);
+std::vector<Image> GpuRenderer::textureMipChain(const Image& image, bool srgb, const MipSpec& mip) {
+  return impl_->mipChain(image, srgb, mip);
 }
 
 ImageF GpuRenderer::postProcess(const ImageF& linear, const PostSettings& s) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/renderer.hpp"
+#include "core/texture_settings.hpp"
 
 namespace moire {
 
@@ -40,9 +41,10 @@ class GpuRenderer : public Renderer {
   const std::string& cacheDir() const;
 
   // Test hook: uploads `image` as a texture exactly as render() does (R8G8B8A8_SRGB when srgb,
-  // else R8G8B8A8_UNORM; mip chain by vkCmdBlitImage) and reads every level back, level 0 first.
-  // Each returned Image holds the raw RGBA8 texels of one level (format RGBA8_SRGB / RGBA8_UNORM).
-  std::vector<Image> textureMipChain(const Image& image, bool srgb);
+  // else R8G8B8A8_UNORM; mip chain by vkCmdBlitImage, or by the compute shader when
+  // mip.generation is Compute) and reads every level back, level 0 first. Each returned Image
+  // holds the raw RGBA8 texels of one level (format RGBA8_SRGB / RGBA8_UNORM).
+  std::vector<Image> textureMipChain(const Image& image, bool srgb, const MipSpec& mip = {});
 
   // The post-processing pass alone (render.post: FXAA, overlay) on a given linear image, exactly
   // as render() runs it on its own output; for parity tests and `moire post`.

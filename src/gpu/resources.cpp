@@ -1,5 +1,7 @@
 #include "gpu/resources.hpp"
 
+#include "gpu/mip_compute.hpp"
+
 #include <algorithm>
 #include <cstring>
 
@@ -164,7 +166,7 @@ VkFormat textureFormat(bool srgb) {
 
 GpuImage recordTextureUpload(VkContext& ctx, VkCommandBuffer cmd, const Image& img, bool srgb,
                              VkImageLayout finalLayout, std::vector<Buffer>& staging,
-                             const std::string& name) {
+                             const std::string& name, MipCompute* compute, MipFilter filter) {
   if (img.format == PixelFormat::RGBA32_SFLOAT)
     throw InputError(img.name, "image",
                      "a float image cannot be a base colour texture (textures are RGBA8)");
@@ -203,6 +205,23 @@ GpuImage recordTextureUpload(VkContext& ctx, VkCommandBuffer cmd, const Image& i
   d.usage = VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
             VK_IMAGE_USAGE_SAMPLED_BIT;
   GpuImage out = createImage(ctx, d, name);
+  const bool forShader = finalLayout == VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  const VkPipelineStageFlags2 dstStage =
+      forShader ? VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT : VK_PIPELINE_STAGE_2_COPY_BIT;
+  const VkAccessFlags2 dstAccess =
+      forShader ? VK_ACCESS_2_SHADER_READ_BIT : VK_ACCESS_2_TRANSFER_READ_BIT;
+
+  if (compute) {
+    // Every level is written by one buffer-to-image copy after the compute dispatches.
+    barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, d.levels, VK_PIPELINE_STAGE_2_NONE,
+                  VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL});
+    compute->record(cmd, img, srgb, filter, out, staging, name);
+    barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, d.levels,
+                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, dstStage, dstAccess, finalLayout});
+    return out;
+  }
 
   Buffer& stage = staging.emplace_back(createBuffer(
       ctx, img.data.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, name + " staging"));
@@ -246,11 +265,6 @@ GpuImage recordTextureUpload(VkContext& ctx, VkCommandBuffer cmd, const Image& i
     vkCmdBlitImage2(cmd, &bi);
   }
 
-  const bool forShader = finalLayout == VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-  const VkPipelineStageFlags2 dstStage =
-      forShader ? VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT : VK_PIPELINE_STAGE_2_COPY_BIT;
-  const VkAccessFlags2 dstAccess =
-      forShader ? VK_ACCESS_2_SHADER_READ_BIT : VK_ACCESS_2_TRANSFER_READ_BIT;
   if (d.levels > 1)
     barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, d.levels - 1,
                   VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_NONE,

@@ -167,6 +167,14 @@ const Check& texDebugCheck() {
   static const Check c = oneOfNames({"none", "mip_level", "anisotropy", "texel_density"});
   return c;
 }
+const Check& mipGenerationCheck() {
+  static const Check c = oneOfNames({"blit", "compute"});
+  return c;
+}
+const Check& mipFilterCheck() {
+  static const Check c = oneOfNames({"box", "lanczos"});
+  return c;
+}
 template <class E>
 E nameOf(const Check& c, J v) {
   return static_cast<E>(nameIndex(c, v));
@@ -349,6 +357,16 @@ const std::vector<Field>& schema() {
       {"render.texture.debug", Type::String, kOptional, texDebugCheck(),
        "Visualise instead of shading: the mip level, the anisotropy ratio or texels per pixel.",
        [](S& f, J v) { f.settings.texture.debug = nameOf<TextureDebug>(texDebugCheck(), v); }},
+      {"render.texture.mip_generation", Type::String, kOptional, mipGenerationCheck(),
+       "How the GPU builds mip chains: blit (absent; a vkCmdBlitImage chain) or compute "
+       "(shaders/mip_downsample.comp with mip_filter). Scene-wide; the CPU builds the same chain.",
+       [](S& f, J v) {
+         f.settings.texture.mipGeneration = nameOf<MipGeneration>(mipGenerationCheck(), v);
+       }},
+      {"render.texture.mip_filter", Type::String, kOptional, mipFilterCheck(),
+       "The compute chain's filter (mip_generation = compute only): box (absent; exact area "
+       "average, 3 taps on odd sizes) or lanczos (Lanczos-3 windowed sinc).",
+       [](S& f, J v) { f.settings.texture.mipFilter = nameOf<MipFilter>(mipFilterCheck(), v); }},
   };
   return kFields;
 }
@@ -666,6 +684,9 @@ SceneFile parseDocument(json doc, const std::string& file, const fs::path& gltfB
     ctx.fail("render.texture.max_lod", "value " + fmtNumber(*tex.maxLod) +
                                            " must be >= render.texture.min_lod (" +
                                            fmtNumber(*tex.minLod) + ")");
+  if (tex.mipFilter && tex.mipGeneration != MipGeneration::Compute)
+    ctx.fail("render.texture.mip_filter",
+             "is used only with render.texture.mip_generation compute");
 
   // render.aa.pattern must be able to have render.aa.samples samples.
   const AaSettings& aa = out.settings.aa;
@@ -764,8 +785,16 @@ TextureSettings parseTextureOverrides(const std::string& jsonText, const std::st
     throw InputError(file, field, "expected an object with fields " + childrenOf("render.texture"));
   // The same table and checks as a scene file's render.texture, reported under `field`.
   try {
-    return parseDocument(json{{"gltf", "-"}, {"render", {{"texture", obj}}}}, "", fs::path(), {})
-        .settings.texture;
+    const TextureSettings t =
+        parseDocument(json{{"gltf", "-"}, {"render", {{"texture", obj}}}}, "", fs::path(), {})
+            .settings.texture;
+    // A texture's mip chain is shared by every material that uses its image.
+    if (t.mipGeneration || t.mipFilter)
+      // Reported as file + field + ".mip_*" by the catch below.
+      throw InputError(
+          "", t.mipGeneration ? "render.texture.mip_generation" : "render.texture.mip_filter",
+          "is scene-wide: set it in render.texture");
+    return t;
   } catch (const InputError& e) {
     const std::string prefix = "render.texture";
     std::string sub = e.field();

@@ -157,7 +157,10 @@ class Setup {
       auto key = std::make_pair(tex.image, tex.srgb);
       auto it = chains.find(key);
       if (it == chains.end())
-        it = chains.emplace(key, buildMipChain(scene_.images[tex.image], tex.srgb)).first;
+        it = chains
+                 .emplace(key,
+                          buildMipChain(scene_.images[tex.image], tex.srgb, mipSpec(s_.texture)))
+                 .first;
       st.chain = &it->second;  // std::map nodes are stable
       st.tex = resolveTexture(&tex, m, s_.texture, textureCaps_);
       st.sampler = st.tex.sampler;

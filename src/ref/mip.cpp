@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <glm/vec4.hpp>
+
 #include "core/error.hpp"
 
 namespace moire::ref {
@@ -135,7 +137,93 @@ MipLevel blitLinear(const MipLevel& src, int dstW, int dstH, TexelEncoding enc) 
   return makeLevelLinear(dstW, dstH, out, enc);
 }
 
-MipChain buildMipChain(const Image& image, bool srgb) {
+namespace {
+
+// One destination texel's taps along one axis: source index (clamped) and weight.
+struct Taps {
+  int n = 0;
+  std::array<int, 24> index{};
+  std::array<double, 24> weight{};
+};
+
+Taps boxTaps(int x, int srcN, int dstN) {
+  // Work in units of 1/dstN so the interval ends are integers: [x*srcN, (x+1)*srcN] against
+  // [j*dstN, (j+1)*dstN]; the overlap divided by srcN is the weight (exact fractions k/srcN).
+  Taps t;
+  const long lo = static_cast<long>(x) * srcN, hi = static_cast<long>(x + 1) * srcN;
+  for (long j = lo / dstN; j * dstN < hi; ++j) {
+    const long overlap = std::min((j + 1) * dstN, hi) - std::max(j * dstN, lo);
+    if (overlap <= 0) continue;
+    t.index[static_cast<size_t>(t.n)] = static_cast<int>(j);
+    t.weight[static_cast<size_t>(t.n)] = static_cast<double>(overlap) / srcN;
+    ++t.n;
+  }
+  return t;
+}
+
+double lanczos3(double t) {
+  constexpr double kPi = 3.14159265358979323846;
+  if (std::abs(t) < 1e-9) return 1.0;
+  if (std::abs(t) >= 3.0) return 0.0;
+  const double a = kPi * t;
+  return 3.0 * std::sin(a) * std::sin(a / 3.0) / (a * a);
+}
+
+Taps lanczosTaps(int x, int srcN, int dstN) {
+  Taps t;
+  const double s = static_cast<double>(srcN) / dstN;
+  const double c = (x + 0.5) * s;  // the destination centre in source texel units
+  double sum = 0.0;
+  for (int j = static_cast<int>(std::floor(c - 3.0 * s));
+       j <= static_cast<int>(std::ceil(c + 3.0 * s)); ++j) {
+    const double w = lanczos3((j + 0.5 - c) / s);
+    if (w == 0.0) continue;
+    t.index[static_cast<size_t>(t.n)] = std::clamp(j, 0, srcN - 1);  // clamp to edge
+    t.weight[static_cast<size_t>(t.n)] = w;
+    sum += w;
+    ++t.n;
+  }
+  for (int k = 0; k < t.n; ++k) t.weight[static_cast<size_t>(k)] /= sum;
+  return t;
+}
+
+template <class TapsFn>
+MipLevel separable(const MipLevel& src, int dstW, int dstH, TexelEncoding enc, TapsFn taps) {
+  std::vector<glm::vec4> out(static_cast<size_t>(dstW) * static_cast<size_t>(dstH));
+  for (int y = 0; y < dstH; ++y) {
+    const Taps ty = taps(y, src.height, dstH);
+    for (int x = 0; x < dstW; ++x) {
+      const Taps tx = taps(x, src.width, dstW);
+      glm::dvec4 acc(0.0);
+      for (int b = 0; b < ty.n; ++b)
+        for (int a = 0; a < tx.n; ++a)
+          acc += tx.weight[static_cast<size_t>(a)] * ty.weight[static_cast<size_t>(b)] *
+                 glm::dvec4(
+                     src.at(tx.index[static_cast<size_t>(a)], ty.index[static_cast<size_t>(b)]));
+      out[static_cast<size_t>(y) * static_cast<size_t>(dstW) + static_cast<size_t>(x)] =
+          glm::vec4(acc);
+    }
+  }
+  return makeLevelLinear(dstW, dstH, out, enc);
+}
+
+}  // namespace
+
+MipLevel downsampleBox(const MipLevel& src, int dstW, int dstH, TexelEncoding enc) {
+  return separable(src, dstW, dstH, enc, boxTaps);
+}
+MipLevel downsampleLanczos(const MipLevel& src, int dstW, int dstH, TexelEncoding enc) {
+  return separable(src, dstW, dstH, enc, lanczosTaps);
+}
+
+MipLevel downsampleLevel(const MipLevel& src, int dstW, int dstH, TexelEncoding enc,
+                         const MipSpec& mip) {
+  if (mip.generation == MipGeneration::Blit) return blitLinear(src, dstW, dstH, enc);
+  return mip.filter == MipFilter::Lanczos ? downsampleLanczos(src, dstW, dstH, enc)
+                                          : downsampleBox(src, dstW, dstH, enc);
+}
+
+MipChain buildMipChain(const Image& image, bool srgb, const MipSpec& mip) {
   MipChain chain;
   if (image.format == PixelFormat::RGBA32_SFLOAT)
     chain.encoding = TexelEncoding::Float32;
@@ -155,7 +243,7 @@ MipChain buildMipChain(const Image& image, bool srgb) {
   const int n = mipLevelCount(image.width, image.height);
   for (int i = 1; i < n; ++i) {
     const glm::ivec2 s = mipLevelSize(image.width, image.height, i);
-    chain.levels.push_back(blitLinear(chain.levels.back(), s.x, s.y, chain.encoding));
+    chain.levels.push_back(downsampleLevel(chain.levels.back(), s.x, s.y, chain.encoding, mip));
   }
   return chain;
 }

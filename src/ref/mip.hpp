@@ -9,6 +9,7 @@
 #include <glm/vec4.hpp>
 
 #include "core/image.hpp"
+#include "core/texture_settings.hpp"
 
 namespace moire::ref {
 
@@ -59,8 +60,27 @@ MipLevel makeLevelLinear(int width, int height, const std::vector<glm::vec4>& li
 // encoded back to the format (sRGB filtered in linear, then re-encoded).
 MipLevel blitLinear(const MipLevel& src, int dstW, int dstH, TexelEncoding enc);
 
-// The full chain of an image (sRGB when `srgb` and the image is 8-bit). Throws InputError when
-// the image's data does not match its size.
-MipChain buildMipChain(const Image& image, bool srgb);
+// The compute chain's filters (docs/FEATURES.md "Mip generation"; GPU:
+// shaders/mip_downsample.comp). Both are separable, work on linear values (sRGB decoded first,
+// re-encoded after) and map the destination texel x of a dstW-wide level onto the source interval
+// [x*s, (x+1)*s], s = srcW/dstW (s is 1, 2 or 2 + 1/dstW under the spec's max(1, floor(n/2))
+// sizing). Box: each source texel j weighs |[j, j+1] ∩ [x*s, (x+1)*s]| / s, the exact area average
+// over the destination texel's footprint: 2 taps of 1/2 for an even source, 3 taps
+// ((dstW - x), dstW, (x + 1)) / srcW for an odd one (e.g. 1/3 each for 3 -> 1).
+MipLevel downsampleBox(const MipLevel& src, int dstW, int dstH, TexelEncoding enc);
+// Lanczos-3 (Duchon 1979, "Lanczos Filtering in One and Two Dimensions", J. Appl. Meteor. 18;
+// Turkowski 1990, "Filters for Common Resampling Tasks", Graphics Gems I): the kernel
+// L(t) = sinc(t) sinc(t/3) for |t| < 3, stretched by s (t = (j + 0.5 - (x + 0.5) s) / s), source
+// indices clamped to the edge, weights normalised to sum 1 (so constants stay constant).
+MipLevel downsampleLanczos(const MipLevel& src, int dstW, int dstH, TexelEncoding enc);
+
+// The full chain of an image (sRGB when `srgb` and the image is 8-bit), built the way `mip` says:
+// blit (blitLinear per level) or compute with its filter. Throws InputError when the image's data
+// does not match its size.
+MipChain buildMipChain(const Image& image, bool srgb, const MipSpec& mip = {});
+// One level of the chain from the previous one, as `mip` builds it (the per-level parity tests
+// downsample the GPU's previous level with this).
+MipLevel downsampleLevel(const MipLevel& src, int dstW, int dstH, TexelEncoding enc,
+                         const MipSpec& mip);
 
 }  // namespace moire::ref

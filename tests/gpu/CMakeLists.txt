@@ -10,3 +10,7 @@ moire_add_gtest(moire_gpu_tests
 target_link_libraries(moire_gpu_tests PRIVATE moire_gpu)
 # The renderer finds <build>/shaders beside the test binary: keep that copy current.
 add_dependencies(moire_gpu_tests moire_shaders)
+# Mip generation by the compute shader vs the CPU reference's chains (issue 3).
+moire_add_gtest(moire_gpu_mip_tests gpu_mip_compute_test.cpp)
+target_link_libraries(moire_gpu_mip_tests PRIVATE moire_gpu moire_ref moire_io)
+add_dependencies(moire_gpu_mip_tests moire_shaders)
