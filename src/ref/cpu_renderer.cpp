@@ -23,6 +23,7 @@
 #include "ref/post.hpp"
 #include "ref/raster.hpp"
 #include "ref/sampler.hpp"
+#include "ref/supersample.hpp"
 
 namespace moire {
 
@@ -82,25 +83,6 @@ struct TileBuffers {
   std::vector<glm::vec4> color;  // per sample
   std::vector<float> depth;      // per sample
 };
-
-// render.aa.method = fsaa: the mean of each k x k block (a box filter over the output pixel).
-ImageF boxDownsample(const ImageF& big, int k) {
-  ImageF out(big.width / k, big.height / k);
-  const double inv = 1.0 / (static_cast<double>(k) * k);
-  for (int y = 0; y < out.height; ++y)
-    for (int x = 0; x < out.width; ++x) {
-      double acc[4] = {0, 0, 0, 0};
-      for (int j = 0; j < k; ++j)
-        for (int i = 0; i < k; ++i) {
-          const glm::vec4 p = big.at(x * k + i, y * k + j);
-          for (int c = 0; c < 4; ++c) acc[c] += p[c];
-        }
-      out.set(x, y,
-              glm::vec4(static_cast<float>(acc[0] * inv), static_cast<float>(acc[1] * inv),
-                        static_cast<float>(acc[2] * inv), static_cast<float>(acc[3] * inv)));
-    }
-  return out;
-}
 
 std::string primitiveField(int mesh, int prim) {
   return "meshes[" + std::to_string(mesh) + "].primitives[" + std::to_string(prim) + "]";
@@ -593,7 +575,8 @@ class CpuRenderer final : public Renderer {
       big.height *= k;
       big.aa.method = AaMethod::Msaa;
       big.post = PostSettings{};
-      return postProcess(boxDownsample(render(scene, big), k), settings.post);
+      // render.aa.method = fsaa: the mean of each k x k block, a box filter over the output pixel.
+      return postProcess(ref::boxDownsample(render(scene, big), k), settings.post);
     }
     if (settings.width <= 0 || settings.height <= 0)
       throw InputError("", "image",
