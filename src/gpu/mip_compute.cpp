@@ -48,30 +48,6 @@ MipCompute::MipCompute(VkContext& ctx, const std::string& shaderDir, const std::
   pipeline_ = OwnedPipeline(ctx.device(), rawPipeline);
 }
 
-namespace {
-
-// A buffer barrier over the whole buffer (synchronization2, spec 7.6.3).
-void bufferBarrier(VkCommandBuffer cmd, VkBuffer buffer, VkPipelineStageFlags2 srcStage,
-                   VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
-                   VkAccessFlags2 dstAccess) {
-  VkBufferMemoryBarrier2 bb{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
-  bb.srcStageMask = srcStage;
-  bb.srcAccessMask = srcAccess;
-  bb.dstStageMask = dstStage;
-  bb.dstAccessMask = dstAccess;
-  bb.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  bb.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  bb.buffer = buffer;
-  bb.offset = 0;
-  bb.size = VK_WHOLE_SIZE;
-  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-  di.bufferMemoryBarrierCount = 1;
-  di.pBufferMemoryBarriers = &bb;
-  vkCmdPipelineBarrier2(cmd, &di);
-}
-
-}  // namespace
-
 void MipCompute::record(VkCommandBuffer cmd, const Image& img, bool srgb, MipFilter filter,
                         GpuImage& out, std::vector<Buffer>& staging, const std::string& name) {
   // Level i is max(1, floor(n / 2^i)) (spec 12.3.3 "Image Miplevel Sizing"); level i starts

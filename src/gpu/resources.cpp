@@ -135,14 +135,14 @@ void barrier(VkCommandBuffer cmd, const ImageBarrier& b) {
   vkCmdPipelineBarrier2(cmd, &di);
 }
 
-void transferToHostBarrier(VkCommandBuffer cmd, VkBuffer buffer) {
-  // Device writes become visible to host reads only through a HOST-stage barrier followed by the
-  // fence wait (spec 7.1.3 "Availability, Visibility"; 7.9 "Host Write Ordering Guarantees").
+void bufferBarrier(VkCommandBuffer cmd, VkBuffer buffer, VkPipelineStageFlags2 srcStage,
+                   VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
+                   VkAccessFlags2 dstAccess) {
   VkBufferMemoryBarrier2 bb{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
-  bb.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-  bb.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-  bb.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
-  bb.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
+  bb.srcStageMask = srcStage;
+  bb.srcAccessMask = srcAccess;
+  bb.dstStageMask = dstStage;
+  bb.dstAccessMask = dstAccess;
   bb.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   bb.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   bb.buffer = buffer;
@@ -152,6 +152,13 @@ void transferToHostBarrier(VkCommandBuffer cmd, VkBuffer buffer) {
   di.bufferMemoryBarrierCount = 1;
   di.pBufferMemoryBarriers = &bb;
   vkCmdPipelineBarrier2(cmd, &di);
+}
+
+void transferToHostBarrier(VkCommandBuffer cmd, VkBuffer buffer) {
+  // Device writes become visible to host reads only through a HOST-stage barrier followed by the
+  // fence wait (spec 7.1.3 "Availability, Visibility"; 7.9 "Host Write Ordering Guarantees").
+  bufferBarrier(cmd, buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
 }
 
 uint32_t mipLevelCount(uint32_t w, uint32_t h) {

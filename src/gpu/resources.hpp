@@ -68,6 +68,10 @@ struct ImageBarrier {
   uint32_t layerCount = 1;  // last, so positional initialisers elsewhere stay valid
 };
 void barrier(VkCommandBuffer cmd, const ImageBarrier& b);
+// One buffer memory barrier over the whole buffer (synchronization2, spec 7.6.3).
+void bufferBarrier(VkCommandBuffer cmd, VkBuffer buffer, VkPipelineStageFlags2 srcStage,
+                   VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
+                   VkAccessFlags2 dstAccess);
 // A buffer barrier from transfer writes to host reads, before the host reads a readback buffer.
 void transferToHostBarrier(VkCommandBuffer cmd, VkBuffer buffer);
 
