@@ -11,17 +11,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "run_moire.hpp"
 #include "support/test_env.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct ProcResult {
-  int exitCode = -1;
-  bool signalled = false;
-  std::string out, err;
-};
+using ProcResult = moire::test::MoireRun;
 
 std::string slurp(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -40,19 +37,7 @@ class Cli : public ::testing::Test {
 
   // Runs `moire ARGS` in dir_ with extra environment assignments (VAR=value ...).
   ProcResult moire(const std::string& args, const std::string& env = "") {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = "cd '" + dir_.string() + "' && env MOIRE_VALIDATION=1 " + env + " '" +
-                            MOIRE_BIN + "' " + args + " >'" + out.string() + "' 2>'" +
-                            err.string() + "' </dev/null";
-    const int status = std::system(cmd.c_str());
-    ProcResult r;
-    r.signalled = WIFSIGNALED(status);
-    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return r;
+    return moire::test::runMoire(dir_, args, env);
   }
 
   void write(const std::string& name, const std::string& text) {
@@ -72,7 +57,7 @@ class Cli : public ::testing::Test {
   // One clear message: a single "moire: error:" line naming what is given.
   void expectError(const ProcResult& r, std::initializer_list<std::string> mentions) {
     EXPECT_FALSE(r.signalled) << "crashed";
-    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_EQ(r.err.rfind("moire: error: ", 0), 0u) << r.err;
     for (const std::string& m : mentions)
       EXPECT_NE(r.err.find(m), std::string::npos) << "message lacks '" << m << "': " << r.err;
@@ -116,17 +101,17 @@ TEST(CliData, TriangleBufferDecodes) {
 TEST_F(Cli, RendersTheDefaultSceneOnBothBackends) {
   const std::string scene = moire::test::sourceDir() + "/scenes/default.json";
   ProcResult r = moire("render '" + scene + "' -o gpu.png --size 160x90");
-  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "") << "a clean render prints nothing on stderr (validation is on)";
   EXPECT_NE(r.out.find("gpu.png"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir_ / "gpu.png"));
   r = moire("render '" + scene + "' -o cpu.exr --size 160x90 --backend cpu");
-  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   EXPECT_TRUE(fs::exists(dir_ / "cpu.exr"));
   // The same picture: compare exits 0 within a loose gate (the parity suite has the tight ones).
   r = moire("compare gpu.png cpu.exr --max-abs 0.1 --max-fail-percent 1 --json");
-  EXPECT_EQ(r.exitCode, 0) << r.out << r.err;
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["width"], 160);
   EXPECT_TRUE(j["pass"].get<bool>());
@@ -136,24 +121,24 @@ TEST_F(Cli, RendersAGltfDirectlyWithSetOverrides) {
   MOIRE_REQUIRE_ASSET(model, "models/BoxTextured/glTF/BoxTextured.gltf");
   ProcResult r = moire("render '" + model +
                        "' -o box.png --size 64x48 --set camera.fov=40 --set light.enabled=false");
-  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "") << "a clean render prints nothing on stderr (validation is on)";
   EXPECT_TRUE(fs::exists(dir_ / "box.png"));
 }
 
 TEST_F(Cli, CompareExitCodesAndHeatmap) {
   const std::string scene = moire::test::sourceDir() + "/scenes/default.json";
-  ASSERT_EQ(moire("render '" + scene + "' -o a.png --size 64x36 --backend cpu").exitCode, 0);
-  ASSERT_EQ(moire("render '" + scene + "' -o b.png --size 64x36 --backend cpu --set camera.fov=60")
-                .exitCode,
-            0);
-  ASSERT_EQ(moire("render '" + scene + "' -o c.png --size 32x18 --backend cpu").exitCode, 0);
-  EXPECT_EQ(moire("compare a.png a.png").exitCode, 0);
+  ASSERT_EQ(moire("render '" + scene + "' -o a.png --size 64x36 --backend cpu").code, 0);
+  ASSERT_EQ(
+      moire("render '" + scene + "' -o b.png --size 64x36 --backend cpu --set camera.fov=60").code,
+      0);
+  ASSERT_EQ(moire("render '" + scene + "' -o c.png --size 32x18 --backend cpu").code, 0);
+  EXPECT_EQ(moire("compare a.png a.png").code, 0);
   ProcResult r = moire("compare a.png b.png --heatmap d.png");
-  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("FAIL"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir_ / "d.png"));
-  EXPECT_EQ(moire("compare a.png b.png --max-abs 1").exitCode, 0);
+  EXPECT_EQ(moire("compare a.png b.png --max-abs 1").code, 0);
   r = moire("compare a.png c.png");
   expectError(r, {"c.png", "differs"});
   r = moire("compare a.png missing.png");
@@ -162,7 +147,7 @@ TEST_F(Cli, CompareExitCodesAndHeatmap) {
 
 TEST_F(Cli, InfoListsLavapipe) {
   ProcResult r = moire("info --json");
-  ASSERT_EQ(r.exitCode, 0) << r.err;
+  ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_FALSE(j["devices"].empty());
   bool lavapipe = false;
@@ -176,7 +161,7 @@ TEST_F(Cli, InfoListsLavapipe) {
     }
   EXPECT_TRUE(lavapipe);
   r = moire("info");
-  EXPECT_EQ(r.exitCode, 0);
+  EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("subTexelPrecisionBits"), std::string::npos);
 }
 
@@ -257,7 +242,7 @@ TEST_F(Cli, NoVulkanDeviceSaysWhatToInstall) {
   expectError(moire("info", noIcd), {"mesa-vulkan-drivers"});
   expectNoOutputs({"tri.gltf"});
   // The CPU reference needs no device.
-  EXPECT_EQ(moire("render tri.gltf -o cpu.png --backend cpu --size 16x16", noIcd).exitCode, 0);
+  EXPECT_EQ(moire("render tri.gltf -o cpu.png --backend cpu --size 16x16", noIcd).code, 0);
 }
 
 TEST_F(Cli, BadOutputPathsAndFlags) {

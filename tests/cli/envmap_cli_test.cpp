@@ -8,29 +8,17 @@
 
 #include <gtest/gtest.h>
 
+#include "run_moire.hpp"
 #include "support/test_env.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = 0;
-  std::string err;
-};
+using Result = moire::test::MoireRun;
 
 Result run(const fs::path& dir, const std::string& args) {
-  const fs::path err = dir / "stderr.txt";
-  const std::string cmd = "cd '" + dir.string() + "' && '" + MOIRE_BIN + "' " + args +
-                          " >/dev/null 2>'" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream f(err);
-  std::stringstream s;
-  s << f.rdbuf();
-  r.err = s.str();
-  return r;
+  return moire::test::runMoire(dir, args);
 }
 
 }  // namespace
