@@ -35,6 +35,16 @@ void main() {
     uvA = interpolateAtOffset(vUvAffine, frame.aaOffset.xy);
     normalIn = interpolateAtOffset(vNormal, frame.aaOffset.xy);
     colorIn = interpolateAtOffset(vColor, frame.aaOffset.xy);
+  } else if (frame.aaOffset.w != 0.0) {
+    // render.aa.centroid: the same inputs at the centroid, a point inside both the pixel and the
+    // primitive (GLSL 4.50 8.13.2 interpolateAtCentroid, SPIR-V InterpolateAtCentroid, Vulkan
+    // "Interpolation Decorations"). A uniform switch instead of `centroid` qualifiers keeps one
+    // shader; the derivatives then come from the centroid values of the quad, as with the
+    // qualifier. Where the centroid lies is the implementation's choice: docs/RENDERING.md.
+    uvP = interpolateAtCentroid(vUv);
+    uvA = interpolateAtCentroid(vUvAffine);
+    normalIn = interpolateAtCentroid(vNormal);
+    colorIn = interpolateAtCentroid(vColor);
   }
   const vec2 uv = (mode & MOIRE_TEX_AFFINE) != 0u ? uvA : uvP;
   vec4 tex = texture(baseColorTex, uv);

@@ -13,7 +13,8 @@ layout(location = MOIRE_LOC_UV1) in vec2 inUv1;
 layout(location = MOIRE_LOC_COLOR) in vec4 inColor;
 
 // No `centroid`: with sample shading off the fragment is shaded once at the pixel centre
-// (docs/RENDERING.md, MSAA), which is where non-centroid inputs are interpolated.
+// (docs/RENDERING.md, MSAA), which is where non-centroid inputs are interpolated;
+// render.aa.centroid moves that point with interpolateAtCentroid in mesh.frag.
 layout(location = 0) out vec3 vNormal;
 // The base colour texture coordinate, already selected (TEXCOORD_n) and transformed
 // (KHR_texture_transform). The transform is affine, so transforming here and interpolating equals

@@ -56,6 +56,7 @@ struct FrameData {
   // render.aa emulated sample locations (docs/RENDERING.md "Emulated sample locations"): xy is
   // the offset from this pass's sample back to the pixel centre, in pixels (interpolateAtOffset);
   // z is 1 when inputs are interpolated there (MSAA semantics), 0 otherwise (every other render).
+  // w is 1 for render.aa.centroid: inputs are interpolated at the centroid (interpolateAtCentroid).
   vec4 aaOffset;
 };
 

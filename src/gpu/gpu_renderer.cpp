@@ -367,14 +367,17 @@ void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples) {
 
 ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   validateAgainstDevice(s, ctx->caps(), "");
-  // Not written yet on this path (issue 5); refused rather than silently ignored.
-  if (s.aa.centroid)
-    throw InputError("", "render.aa.centroid", "centroid is not implemented on the GPU path yet");
   const LocationsPath lp = locationsPath(s.aa, ctx->caps(), "");
   if (lp == LocationsPath::Extension)
     throw InputError("", "render.aa.sample_locations",
                      "the VK_EXT_sample_locations path is not implemented yet; use emulated");
   if (lp == LocationsPath::Emulated && s.aa.method != AaMethod::Fsaa) {
+    // Each emulated pass rasterizes one sample at the pixel centre: there is no partial coverage
+    // inside a pass for the centroid to move towards.
+    if (s.aa.centroid && s.aa.rasterSamples() > 1)
+      throw InputError("", "render.aa.centroid",
+                       "is not implemented with emulated sample locations (one sample per pass); "
+                       "use pattern standard");
     // Each emulated pass has one sample, so the hardware cannot make a mask from alpha there.
     if (s.aa.alphaToCoverage && s.aa.rasterSamples() > 1)
       throw InputError("", "render.aa.alpha_to_coverage",
@@ -536,7 +539,8 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   offset[3][0] = -2.0f * passOffset.x / static_cast<float>(s.width);
   offset[3][1] = -2.0f * passOffset.y / static_cast<float>(s.height);
   frame.viewProj = offset * view.proj * view.view;
-  frame.aaOffset = glm::vec4(-passOffset, passAtCentre ? 1.0f : 0.0f, 0.0f);
+  frame.aaOffset = glm::vec4(-passOffset, passAtCentre ? 1.0f : 0.0f,
+                             s.aa.centroid && s.aa.rasterSamples() > 1 ? 1.0f : 0.0f);
   frame.lightDirection = glm::vec4(s.light.direction, s.light.enabled ? 1.0f : 0.0f);
   frame.lightColor = glm::vec4(s.light.color, s.light.intensity);
   frame.lightAmbient = glm::vec4(s.light.ambient, 0.0f, 0.0f, 0.0f);

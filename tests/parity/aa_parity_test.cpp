@@ -243,5 +243,84 @@ TEST(AaEmulation, ShippedScenesMatchTheReference) {
   }
 }
 
+// The centroid test's quad (world = pixel units, see addPixelCamera): rotated so its edges cross
+// pixels at every sub-pixel offset.
+constexpr glm::vec3 kCentroidOrigin(-21.3f, -18.7f, 0.0f);
+constexpr glm::vec3 kCentroidU(41.0f, 7.0f, 0.0f);
+constexpr glm::vec3 kCentroidV(-6.0f, 37.0f, 0.0f);
+
+// render.aa.centroid (issue 5, "the texture-at-the-edge effect"): a quad with a NEAREST, REPEAT
+// texture whose first column is red and last column blue, at 4x MSAA. A pixel on the quad's
+// u = 0 edge whose centre lies outside the quad is still shaded at the centre, where u < 0 wraps
+// to the blue column: blue bleeds onto the red edge. With centroid interpolation the pixel is
+// shaded at a covered sample (u >= 0), so the bleed is gone, on both paths.
+Scene centroidScene(int w, int h) {
+  Scene s;
+  s.sourcePath = "procedural:centroid";
+  addPixelCamera(s, w, h);
+  SamplerDesc nearest;
+  nearest.magFilter = nearest.minFilter = Filter::Nearest;
+  nearest.mipmapMode = MipmapMode::Nearest;
+  const Image img = makeImage(
+      4, 4,
+      [](int x, int) {
+        return x == 0   ? glm::u8vec4(255, 0, 0, 255)
+               : x == 3 ? glm::u8vec4(0, 0, 255, 255)
+                        : glm::u8vec4(0, 255, 0, 255);
+      },
+      "red | green green | blue");
+  const int mat = addMaterial(s, addTexture(s, img, nearest, false));
+  addPrimitive(s, quad(kCentroidOrigin, kCentroidU, kCentroidV, glm::vec2(1.0f), mat));
+  return s;
+}
+
+TEST(AaParity, CentroidRemovesWrapBleedAtEdges) {
+  constexpr int W = 64, H = 64;
+  const Scene scene = centroidScene(W, H);
+  RenderSettings s = settingsFor(W, H, false);
+  s.background = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+  s.aa.samples = 4;
+  // Gate: both paths snap and cover alike and interpolate at the same point (the centre, or the
+  // covered sample of lowest index, docs/RENDERING.md "Centroid"); NEAREST picks one of the
+  // three colours, so a pixel is exact unless its coordinate lies within lavapipe's 8-bit
+  // sub-texel precision of a texel edge, where either texel is allowed (REFERENCE-NOTES
+  // "nearest"): one sample's worth (1/4) of a full colour change, on at most 2 % of the pixels.
+  const ParityGate gate{1e-5, 2.0, 0.26,
+                        "nearest 4x: exact but where a shading point lies within 2^-8 texel of a "
+                        "texel edge (either texel allowed), one sample's worth"};
+  const ParityResult centre = expectParity(scene, s, gate);
+  s.aa.centroid = true;
+  const ParityResult centroid = expectParity(scene, s, gate);
+
+  // Pixels whose centre lies just outside / on the u = 0 edge, away from the v edges.
+  const glm::vec2 e0(kCentroidU), e1(kCentroidV), o(kCentroidOrigin);
+  const float det = e0.x * e1.y - e0.y * e1.x;
+  int edgePixels = 0, bleedCentre[2] = {0, 0}, bleedCentroid[2] = {0, 0};
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const glm::vec2 p = glm::vec2(x + 0.5f - W / 2.0f, H / 2.0f - (y + 0.5f)) - o;
+      const float a = (p.x * e1.y - p.y * e1.x) / det, b = (e0.x * p.y - e0.y * p.x) / det;
+      if (a > 0.0f || a < -1.0f / glm::length(e0) || b < 0.2f || b > 0.8f) continue;
+      ++edgePixels;
+      const ImageF* img[2][2] = {{&centre.gpu, &centre.cpu}, {&centroid.gpu, &centroid.cpu}};
+      for (int k = 0; k < 2; ++k) {
+        bleedCentre[k] += img[0][k]->at(x, y).b > 0.01f ? 1 : 0;
+        bleedCentroid[k] += img[1][k]->at(x, y).b > 0.01f ? 1 : 0;
+      }
+    }
+  ASSERT_GT(edgePixels, 10);
+  for (int k = 0; k < 2; ++k) {
+    SCOPED_TRACE(k == 0 ? "gpu" : "cpu");
+    // Without centroid, those of these pixels that have a covered sample are shaded at u < 0
+    // (measured: 7 of 21 on both paths; the rest lie up to 1 px out and cover nothing).
+    EXPECT_GE(bleedCentre[k], edgePixels / 4);
+    EXPECT_EQ(bleedCentroid[k], 0);
+  }
+  // Centroid changes only partially covered pixels: the interior is identical.
+  EXPECT_GT(maxDiff(centre.gpu, centroid.gpu), 0.2);
+  for (int y = 24; y < 40; ++y)
+    for (int x = 24; x < 40; ++x) EXPECT_EQ(centre.gpu.at(x, y), centroid.gpu.at(x, y));
+}
+
 }  // namespace
 }  // namespace moire::test
