@@ -110,20 +110,32 @@ int cmdCompare(const std::string& a, const std::string& b, const std::string& he
 }
 
 nlohmann::json capsJson(const DeviceCaps& c, int index) {
-  return {{"index", index},
-          {"name", c.name},
-          {"driver", c.driver},
-          {"api_version", c.apiVersion},
-          {"device_type", c.deviceType},
-          {"color_sample_counts", c.colorSampleCounts},
-          {"depth_sample_counts", c.depthSampleCounts},
-          {"sample_locations", c.sampleLocations},
-          {"sampler_anisotropy", c.samplerAnisotropy},
-          {"max_sampler_anisotropy", c.maxSamplerAnisotropy},
-          {"sub_pixel_precision_bits", c.subPixelPrecisionBits},
-          {"sub_texel_precision_bits", c.subTexelPrecisionBits},
-          {"mipmap_precision_bits", c.mipmapPrecisionBits},
-          {"max_image_dimension_2d", c.maxImageDimension2D}};
+  return {
+      {"index", index},
+      {"name", c.name},
+      {"driver", c.driver},
+      {"api_version", c.apiVersion},
+      {"device_type", c.deviceType},
+      {"color_sample_counts", c.colorSampleCounts},
+      {"depth_sample_counts", c.depthSampleCounts},
+      {"sample_locations", c.sampleLocations},
+      {"sample_location_limits",
+       c.sampleLocations
+           ? nlohmann::json{{"sample_counts", c.sampleLocationLimits.sampleCounts},
+                            {"max_grid_size",
+                             {c.sampleLocationLimits.maxGridWidth,
+                              c.sampleLocationLimits.maxGridHeight}},
+                            {"coordinate_range",
+                             {c.sampleLocationLimits.rangeMin, c.sampleLocationLimits.rangeMax}},
+                            {"sub_pixel_bits", c.sampleLocationLimits.subPixelBits},
+                            {"variable", c.sampleLocationLimits.variable}}
+           : nlohmann::json(nullptr)},
+      {"sampler_anisotropy", c.samplerAnisotropy},
+      {"max_sampler_anisotropy", c.maxSamplerAnisotropy},
+      {"sub_pixel_precision_bits", c.subPixelPrecisionBits},
+      {"sub_texel_precision_bits", c.subTexelPrecisionBits},
+      {"mipmap_precision_bits", c.mipmapPrecisionBits},
+      {"max_image_dimension_2d", c.maxImageDimension2D}};
 }
 
 int cmdInfo(bool json) {
@@ -142,7 +154,12 @@ int cmdInfo(bool json) {
               << "  Vulkan API                  " << c.apiVersion << "\n"
               << "  MSAA sample counts, colour  " << joinInts(c.colorSampleCounts) << "\n"
               << "  MSAA sample counts, depth   " << joinInts(c.depthSampleCounts) << "\n"
-              << "  VK_EXT_sample_locations     " << (c.sampleLocations ? "yes" : "no") << "\n"
+              << "  VK_EXT_sample_locations     "
+              << (c.sampleLocations
+                      ? "yes, counts " + joinInts(c.sampleLocationLimits.sampleCounts) + ", 1/" +
+                            std::to_string(1 << c.sampleLocationLimits.subPixelBits) + " px"
+                      : std::string("no"))
+              << "\n"
               << "  sampler anisotropy          "
               << (c.samplerAnisotropy
                       ? "yes, max " + std::to_string(static_cast<int>(c.maxSamplerAnisotropy))

@@ -15,6 +15,14 @@ struct DeviceCaps {
   std::vector<int> colorSampleCounts{1};  // framebufferColorSampleCounts
   std::vector<int> depthSampleCounts{1};  // framebufferDepthSampleCounts
   bool sampleLocations = false;           // VK_EXT_sample_locations
+  // VkPhysicalDeviceSampleLocationsPropertiesEXT (meaningful when sampleLocations is true).
+  struct SampleLocationLimits {
+    std::vector<int> sampleCounts;                 // sampleLocationSampleCounts
+    uint32_t maxGridWidth = 0, maxGridHeight = 0;  // maxSampleLocationGridSize
+    float rangeMin = 0.0f, rangeMax = 0.0f;        // sampleLocationCoordinateRange
+    int subPixelBits = 0;                          // sampleLocationSubPixelBits
+    bool variable = false;                         // variableSampleLocations
+  } sampleLocationLimits;
   bool samplerAnisotropy = false;
   float maxSamplerAnisotropy = 1.0f;
   int subPixelPrecisionBits = 8;

@@ -111,6 +111,10 @@ struct RenderSettings {
 // sample_locations = extension on a device without the extension.
 enum class LocationsPath { Hardware, Extension, Emulated };
 LocationsPath locationsPath(const AaSettings& aa, const DeviceCaps& caps, const std::string& file);
+// Why VK_EXT_sample_locations cannot reproduce aa's pattern exactly on this device (the count is
+// not in sampleLocationSampleCounts, a position is outside sampleLocationCoordinateRange or off
+// the 2^-sampleLocationSubPixelBits grid), or "" when it can.
+std::string extensionLimitation(const AaSettings& aa, const DeviceCaps& caps);
 
 // Checks what depends on the device; throws InputError naming the field (and listing what is
 // supported) when the device cannot do it. `file` is the scene file for the message.

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <map>
 #include <set>
+#include <tuple>
 #include <utility>
 
 #include "core/camera.hpp"
@@ -39,6 +40,7 @@ struct Pipelines {
 struct Targets {
   uint32_t width = 0, height = 0;
   int samples = 0;
+  bool customLocations = false;  // depth made SAMPLE_LOCATIONS_COMPATIBLE
   GpuImage color;    // single-sample float image read back (the resolve target under MSAA)
   GpuImage colorMs;  // multisampled colour (samples > 1 only)
   GpuImage depth;
@@ -67,8 +69,10 @@ struct GpuRenderer::Impl {
   OwnedSetLayout frameLayout, materialLayout;
   OwnedPipelineLayout pipelineLayout;
   OwnedShaderModule vert, frag;
-  // By sample count and the sample-shading fraction (0: sample shading off).
-  std::map<std::pair<int, float>, Pipelines> pipelines;
+  // By sample count, the sample-shading fraction (0: sample shading off) and the custom sample
+  // locations of VK_EXT_sample_locations (x0, y0, x1, ...; empty: the standard locations).
+  using PipeKey = std::tuple<int, float, std::vector<float>>;
+  std::map<PipeKey, Pipelines> pipelines;
   Targets targets;
   GpuImage white;
   OwnedSampler whiteSampler;
@@ -76,9 +80,11 @@ struct GpuRenderer::Impl {
 
   explicit Impl(const GpuOptions& o);
   OwnedShaderModule loadShader(const std::string& file, ShaderStage stage);
-  OwnedPipeline makePipeline(int samples, float minSampleShading, bool blend, bool a2c = false);
-  Pipelines& pipelinesFor(int samples, float minSampleShading);
-  void ensureTargets(uint32_t w, uint32_t h, int samples);
+  OwnedPipeline makePipeline(const PipeKey& key, bool blend, bool a2c = false);
+  Pipelines& pipelinesFor(const PipeKey& key);
+  // customLocations: the depth target is made
+  // VK_IMAGE_CREATE_SAMPLE_LOCATIONS_COMPATIBLE_DEPTH_BIT_EXT.
+  void ensureTargets(uint32_t w, uint32_t h, int samples, bool customLocations = false);
   ImageF render(const Scene& scene, const RenderSettings& s);
   ImageF renderEmulated(const Scene& scene, const RenderSettings& s);
   // One pass of renderEmulated: the sample's offset from the pixel centre in pixels (the
@@ -185,8 +191,8 @@ OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderS
   return OwnedShaderModule(ctx->device(), raw);
 }
 
-OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, float minSampleShading, bool blend,
-                                              bool a2c) {
+OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bool a2c) {
+  const auto& [samples, minSampleShading, locations] = key;
   VkPipelineShaderStageCreateInfo stages[2]{};
   stages[0].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -241,6 +247,28 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, float minSampleShadin
   // render.aa.alpha_to_coverage: the coverage mask from alpha is implementation-dependent (spec
   // "Multisample Coverage"); on lavapipe sample s stays covered iff alpha > s / N.
   ms.alphaToCoverageEnable = a2c ? VK_TRUE : VK_FALSE;
+  // render.aa.sample_locations = extension: the pattern as static pipeline state
+  // (VK_EXT_sample_locations, spec "Custom Sample Locations"). A 1 x 1 pixel grid (every
+  // maxSampleLocationGridSize allows it), the same positions in every pixel, in [0, 1] from the
+  // pixel's top-left corner like the CPU reference's; core/settings extensionLimitation has
+  // already checked the count against sampleLocationSampleCounts and each position against
+  // sampleLocationCoordinateRange and the sampleLocationSubPixelBits grid. Static state, set once
+  // per pipeline, so variableSampleLocations = false is no restriction: nothing changes the
+  // locations inside a rendering instance.
+  std::vector<VkSampleLocationEXT> sampleLocs;
+  VkPipelineSampleLocationsStateCreateInfoEXT slci{
+      VK_STRUCTURE_TYPE_PIPELINE_SAMPLE_LOCATIONS_STATE_CREATE_INFO_EXT};
+  if (!locations.empty()) {
+    for (size_t i = 0; i + 1 < locations.size(); i += 2)
+      sampleLocs.push_back({locations[i], locations[i + 1]});
+    slci.sampleLocationsEnable = VK_TRUE;
+    slci.sampleLocationsInfo.sType = VK_STRUCTURE_TYPE_SAMPLE_LOCATIONS_INFO_EXT;
+    slci.sampleLocationsInfo.sampleLocationsPerPixel = static_cast<VkSampleCountFlagBits>(samples);
+    slci.sampleLocationsInfo.sampleLocationGridSize = {1, 1};
+    slci.sampleLocationsInfo.sampleLocationsCount = static_cast<uint32_t>(sampleLocs.size());
+    slci.sampleLocationsInfo.pSampleLocations = sampleLocs.data();
+    ms.pNext = &slci;
+  }
 
   VkPipelineDepthStencilStateCreateInfo ds{
       VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
@@ -299,18 +327,19 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, float minSampleShadin
   return OwnedPipeline(ctx->device(), raw);
 }
 
-Pipelines& GpuRenderer::Impl::pipelinesFor(int samples, float minSampleShading) {
-  const auto key = std::make_pair(samples, minSampleShading);
+Pipelines& GpuRenderer::Impl::pipelinesFor(const PipeKey& key) {
   auto it = pipelines.find(key);
   if (it != pipelines.end()) return it->second;
   Pipelines p;
-  p.opaque = makePipeline(samples, minSampleShading, false);
-  p.blend = makePipeline(samples, minSampleShading, true);
+  p.opaque = makePipeline(key, false);
+  p.blend = makePipeline(key, true);
   return pipelines.emplace(key, std::move(p)).first->second;
 }
 
-void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples) {
-  if (targets.width == w && targets.height == h && targets.samples == samples) return;
+void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples, bool customLocations) {
+  if (targets.width == w && targets.height == h && targets.samples == samples &&
+      targets.customLocations == customLocations)
+    return;
   {
     // Move the old targets out and let them die here, each handle before its memory (a
     // member-wise move assignment would free the memory first).
@@ -357,20 +386,23 @@ void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples) {
   d.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
   d.samples = count;
   d.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
+  // A depth attachment rendered with custom sample locations must be made for them
+  // (VUID-VkGraphicsPipelineCreateInfo-sampleLocationsEnable-01524 family,
+  // VK_IMAGE_CREATE_SAMPLE_LOCATIONS_COMPATIBLE_DEPTH_BIT_EXT). Its contents are cleared at the
+  // start of every render (loadOp CLEAR from UNDEFINED), so no transition needs the locations.
+  if (customLocations) d.flags |= VK_IMAGE_CREATE_SAMPLE_LOCATIONS_COMPATIBLE_DEPTH_BIT_EXT;
   targets.depth = createImage(*ctx, d, "depth target");
   targets.readback = createBuffer(*ctx, VkDeviceSize{w} * h * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                   true, "readback");
   targets.width = w;
   targets.height = h;
   targets.samples = samples;
+  targets.customLocations = customLocations;
 }
 
 ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   validateAgainstDevice(s, ctx->caps(), "");
   const LocationsPath lp = locationsPath(s.aa, ctx->caps(), "");
-  if (lp == LocationsPath::Extension)
-    throw InputError("", "render.aa.sample_locations",
-                     "the VK_EXT_sample_locations path is not implemented yet; use emulated");
   if (lp == LocationsPath::Emulated && s.aa.method != AaMethod::Fsaa) {
     // Each emulated pass rasterizes one sample at the pixel centre: there is no partial coverage
     // inside a pass for the centroid to move towards.
@@ -561,12 +593,20 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   std::memcpy(ubo.mapped, &frame, sizeof frame);
 
   const int samples = s.aa.rasterSamples();
-  ensureTargets(W, H, samples);
+  // VK_EXT_sample_locations: the pattern's positions go into the pipelines (makePipeline).
+  std::vector<float> locations;
+  if (samples > 1 && locationsPath(s.aa, ctx->caps(), "") == LocationsPath::Extension)
+    for (const glm::vec2& p : samplePattern(s.aa)) {
+      locations.push_back(p.x);
+      locations.push_back(p.y);
+    }
+  ensureTargets(W, H, samples, !locations.empty());
   // Sample shading off is 0 in the key; minSampleShading 0 with the flag on shades once per
   // pixel anyway (ceil(N * 0) <= 1), so the two are the same pipeline state in effect.
   const float pipesMinSampleShading =
       s.aa.sampleShading && samples > 1 ? std::max(s.aa.minSampleShading, 1e-6f) : 0.0f;
-  Pipelines& pipes = pipelinesFor(samples, pipesMinSampleShading);
+  const PipeKey pipeKey{samples, pipesMinSampleShading, locations};
+  Pipelines& pipes = pipelinesFor(pipeKey);
 
   // Descriptors, in a pool that lives for this render only.
   const auto nTex = static_cast<uint32_t>(slotTexture.size() + 1);
@@ -707,7 +747,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
       if (r.indexCount == 0) continue;
       const bool blend = draws[k].alphaMode == MOIRE_ALPHA_BLEND;
       const bool a2c = (draws[k].flags & MOIRE_FLAG_ALPHA_TO_COVERAGE) != 0u;
-      if (a2c && !pipes.a2c) pipes.a2c = makePipeline(samples, pipesMinSampleShading, false, true);
+      if (a2c && !pipes.a2c) pipes.a2c = makePipeline(pipeKey, false, true);
       VkPipeline want = blend ? pipes.blend.get() : a2c ? pipes.a2c.get() : pipes.opaque.get();
       if (want != bound) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, want);

@@ -96,6 +96,23 @@ PhysicalInfo describe(VkPhysicalDevice pd) {
   for (const auto& e : exts)
     if (std::strcmp(e.extensionName, VK_EXT_SAMPLE_LOCATIONS_EXTENSION_NAME) == 0)
       c.sampleLocations = true;
+  if (c.sampleLocations) {
+    // The limits that decide whether a pattern can go through the extension exactly
+    // (core/settings extensionLimitation); chained only where the extension exists
+    // (VUID-VkPhysicalDeviceProperties2-pNext-pNext lists it as an extension structure).
+    VkPhysicalDeviceSampleLocationsPropertiesEXT sl{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SAMPLE_LOCATIONS_PROPERTIES_EXT};
+    VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &sl};
+    vkGetPhysicalDeviceProperties2(pd, &p2);
+    DeviceCaps::SampleLocationLimits& sll = c.sampleLocationLimits;
+    sll.sampleCounts = sampleCountList(sl.sampleLocationSampleCounts);
+    sll.maxGridWidth = sl.maxSampleLocationGridSize.width;
+    sll.maxGridHeight = sl.maxSampleLocationGridSize.height;
+    sll.rangeMin = sl.sampleLocationCoordinateRange[0];
+    sll.rangeMax = sl.sampleLocationCoordinateRange[1];
+    sll.subPixelBits = static_cast<int>(sl.sampleLocationSubPixelBits);
+    sll.variable = sl.variableSampleLocations == VK_TRUE;
+  }
   c.samplerAnisotropy = features.samplerAnisotropy == VK_TRUE;
   c.maxSamplerAnisotropy = c.samplerAnisotropy ? l.maxSamplerAnisotropy : 1.0f;
   c.subPixelPrecisionBits = static_cast<int>(l.subPixelPrecisionBits);
@@ -344,6 +361,11 @@ VkContext::VkContext(const ContextOptions& options) {
     VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &en2};
     dci.queueCreateInfoCount = 1;
     dci.pQueueCreateInfos = &qci;
+    // render.aa.sample_locations = extension (gpu_renderer.cpp): enabled wherever offered.
+    std::vector<const char*> deviceExtensions;
+    if (caps_.sampleLocations) deviceExtensions.push_back(VK_EXT_SAMPLE_LOCATIONS_EXTENSION_NAME);
+    dci.enabledExtensionCount = static_cast<uint32_t>(deviceExtensions.size());
+    dci.ppEnabledExtensionNames = deviceExtensions.data();
     MOIRE_VK_CHECK(vkCreateDevice(physical_, &dci, nullptr, &device_));
     vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);
     name(VK_OBJECT_TYPE_DEVICE, device_, "moire device");

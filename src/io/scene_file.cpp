@@ -258,7 +258,8 @@ const std::vector<Field>& schema() {
       {"render.aa.sample_locations", Type::String, dflt("auto"), aaLocationsCheck(),
        "How a non-standard pattern reaches the GPU: VK_EXT_sample_locations (extension), one "
        "pass per sample with a sub-pixel projection offset (emulated), or auto (the extension "
-       "when the device has it, else emulated). pattern standard with auto: plain MSAA.",
+       "when the device has it and its sample location limits take the pattern exactly, else "
+       "emulated). pattern standard with auto: plain MSAA.",
        [](S& f, J v) {
          f.settings.aa.sampleLocations = nameOf<SampleLocationsMode>(aaLocationsCheck(), v);
        }},

@@ -78,10 +78,53 @@ TEST(IoAaSettings, DeviceChecks) {
   s.aa.samples = 4;
   s.aa.pattern = SamplePattern::Rgss;
   EXPECT_EQ(locationsPath(s.aa, lvp, ""), LocationsPath::Emulated);
-  lvp.sampleLocations = true;
+  lvp.sampleLocations = true;  // with limits that take RGSS 4 exactly
+  lvp.sampleLocationLimits.sampleCounts = {4};
+  lvp.sampleLocationLimits.rangeMax = 1.0f;
+  lvp.sampleLocationLimits.subPixelBits = 8;
   EXPECT_EQ(locationsPath(s.aa, lvp, ""), LocationsPath::Extension);
   s.aa.pattern = SamplePattern::Standard;
   EXPECT_EQ(locationsPath(s.aa, lvp, ""), LocationsPath::Hardware);
+}
+
+// Where VK_EXT_sample_locations can take a pattern exactly (core/settings extensionLimitation),
+// on a made-up device with the limits of a typical desktop driver: counts 1-16, a 1/16 px grid,
+// coordinates in [0, 0.9375].
+TEST(IoAaSettings, ExtensionLimitsDecideThePath) {
+  DeviceCaps gpu;
+  gpu.name = "desktop";
+  gpu.colorSampleCounts = gpu.depthSampleCounts = {1, 2, 4, 8, 16};
+  gpu.sampleLocations = true;
+  gpu.sampleLocationLimits.sampleCounts = {2, 4, 8};
+  gpu.sampleLocationLimits.maxGridWidth = gpu.sampleLocationLimits.maxGridHeight = 1;
+  gpu.sampleLocationLimits.rangeMin = 0.0f;
+  gpu.sampleLocationLimits.rangeMax = 0.9375f;
+  gpu.sampleLocationLimits.subPixelBits = 4;
+  RenderSettings s;
+  s.aa.samples = 4;
+  s.aa.pattern = SamplePattern::OrderedGrid;  // (1/4, 3/4) grid: on the 1/16 grid
+  EXPECT_EQ(extensionLimitation(s.aa, gpu), "");
+  EXPECT_EQ(locationsPath(s.aa, gpu, ""), LocationsPath::Extension);
+  // 16 samples: not in sampleLocationSampleCounts, so auto emulates and extension says why.
+  s.aa.samples = 16;
+  EXPECT_EQ(locationsPath(s.aa, gpu, ""), LocationsPath::Emulated);
+  s.aa.sampleLocations = SampleLocationsMode::Extension;
+  EXPECT_INPUT_ERROR(locationsPath(s.aa, gpu, "f.json"), "render.aa.sample_locations",
+                     "sampleLocationSampleCounts (2, 4, 8)");
+  // A position off the 1/16 grid (1/256 snapping keeps 0.5 + 1/256).
+  s.aa.samples = 2;
+  s.aa.pattern = SamplePattern::Custom;
+  s.aa.positions = {{0.25f, 0.25f}, {0.5f + 1.0f / 256.0f, 0.75f}};
+  EXPECT_INPUT_ERROR(locationsPath(s.aa, gpu, "f.json"), "render.aa.sample_locations",
+                     "sampleLocationSubPixelBits = 4");
+  s.aa.sampleLocations = SampleLocationsMode::Auto;
+  EXPECT_EQ(locationsPath(s.aa, gpu, ""), LocationsPath::Emulated);
+  // Outside sampleLocationCoordinateRange.
+  s.aa.positions = {{0.25f, 0.25f}, {0.96875f, 0.75f}};
+  EXPECT_NE(extensionLimitation(s.aa, gpu).find("sampleLocationCoordinateRange"),
+            std::string::npos);
+  s.aa.positions = {{0.25f, 0.25f}, {0.9375f, 0.75f}};
+  EXPECT_EQ(locationsPath(s.aa, gpu, ""), LocationsPath::Extension);
 }
 
 }  // namespace

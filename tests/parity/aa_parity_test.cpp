@@ -322,5 +322,39 @@ TEST(AaParity, CentroidRemovesWrapBleedAtEdges) {
     for (int x = 24; x < 40; ++x) EXPECT_EQ(centre.gpu.at(x, y), centroid.gpu.at(x, y));
 }
 
+// render.aa.sample_locations = extension (VK_EXT_sample_locations). lavapipe 22.3.6 does not
+// implement the extension, so on the CI machine this test is skipped and says so; on a device
+// with it, every pattern the device can represent exactly must equal the CPU reference and the
+// emulation (same snapped positions, same fill rule), flat colours to float rounding.
+TEST(AaExtension, CustomLocationsMatchTheReferenceWhereOffered) {
+  const DeviceCaps caps = gpuRenderer().caps();
+  if (!caps.sampleLocations)
+    GTEST_SKIP() << caps.name << " does not offer VK_EXT_sample_locations (lavapipe does not "
+                 << "implement it); the extension path runs only on devices that do";
+  const Scene fan = fanScene(64, 64, 31, 30, 12);
+  int tried = 0;
+  for (const auto& [p, n] :
+       std::vector<std::pair<SamplePattern, int>>{{SamplePattern::Rgss, 4},
+                                                  {SamplePattern::OrderedGrid, 4},
+                                                  {SamplePattern::NRooks, 8},
+                                                  {SamplePattern::Rgss, 16}}) {
+    RenderSettings s = emulated(settingsFor(64, 64, false), p, n);
+    s.aa.sampleLocations = SampleLocationsMode::Extension;
+    if (!extensionLimitation(s.aa, caps).empty()) continue;
+    SCOPED_TRACE(samplePatternNames()[static_cast<size_t>(p)] + " " + std::to_string(n));
+    ++tried;
+    const ParityResult r = expectParity(fan, s, kEmuExactGate);
+    RenderSettings e = s;
+    e.aa.sampleLocations = SampleLocationsMode::Emulated;
+    EXPECT_LT(maxDiff(r.gpu, gpuRenderer().render(fan, e)), 1e-5);
+    // The locations are in effect: the image differs from the standard pattern's.
+    RenderSettings standard = s;
+    standard.aa.pattern = SamplePattern::Standard;
+    EXPECT_GT(maxDiff(r.gpu, gpuRenderer().render(fan, standard)), 0.05);
+    EXPECT_TRUE(takeValidationMessages().empty());
+  }
+  EXPECT_GT(tried, 0) << "no pattern fits " << caps.name << "'s sample location limits";
+}
+
 }  // namespace
 }  // namespace moire::test
