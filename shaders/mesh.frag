@@ -46,6 +46,15 @@ void main() {
     normalIn = interpolateAtCentroid(vNormal);
     colorIn = interpolateAtCentroid(vColor);
   }
+#ifdef MOIRE_PER_SAMPLE
+  // Sample-rate shading (render.aa.sample_shading, more than one invocation per pixel): every
+  // input at this invocation's sample position (GLSL 4.50 8.13.2 interpolateAtSample), what the
+  // `sample` qualifier would give; the renderer compiles this variant only for such pipelines.
+  uvP = interpolateAtSample(vUv, gl_SampleID);
+  uvA = interpolateAtSample(vUvAffine, gl_SampleID);
+  normalIn = interpolateAtSample(vNormal, gl_SampleID);
+  colorIn = interpolateAtSample(vColor, gl_SampleID);
+#endif
   const vec2 uv = (mode & MOIRE_TEX_AFFINE) != 0u ? uvA : uvP;
   vec4 tex = texture(baseColorTex, uv);
   // Coarse derivatives, one pair per 2x2 quad, as the sampler takes them (docs/RENDERING.md LOD).

@@ -37,6 +37,7 @@ std::string g_patternsOut;
 struct Method {
   std::string name;
   AaSettings aa;
+  bool cpuOnly = false;  // csaa: the GPU path refuses it, its GPU columns are empty
 };
 
 AaSettings emulatedAa(SamplePattern p, int n) {
@@ -67,6 +68,18 @@ std::vector<Method> methods() {
   m.push_back({"emulated ordered_grid 4", emulatedAa(SamplePattern::OrderedGrid, 4)});
   m.push_back({"emulated rgss 4", emulatedAa(SamplePattern::Rgss, 4)});
   m.push_back({"emulated n_rooks 4", emulatedAa(SamplePattern::NRooks, 4)});
+  // CSAA / EQAA (CPU reference only): 16 coverage samples on the standard 16 positions with 4
+  // and 2 stored colours, against MSAA 16 on the same positions.
+  AaSettings msaa16;
+  msaa16.samples = 16;
+  m.push_back({"msaa 16 (cpu)", msaa16, true});
+  for (int colours : {4, 2}) {
+    AaSettings c;
+    c.method = AaMethod::Csaa;
+    c.samples = 16;
+    c.colorSamples = colours;
+    m.push_back({"csaa 16/" + std::to_string(colours) + " (cpu)", c, true});
+  }
   return m;
 }
 
@@ -138,18 +151,24 @@ int runQuality(const std::vector<std::string>& scenes) {
     for (const Method& m : list) {
       RenderSettings s = base;
       s.aa = m.aa;
-      const ImageF g = gpu.render(scene, s);  // also the warm-up of the timing
-      const ImageF c = cpu->render(scene, s);
+      const ImageF c = cpu->render(scene, s);  // also the warm-up of the timing
       nlohmann::json r;
       r["method"] = m.name;
       r["samples_per_pixel"] = samplesPerPixel(m.aa);
-      r["psnr_gpu_db"] = psnrRgb(g, truth);
       r["psnr_cpu_db"] = psnrRgb(c, truth);
-      r["edge_grey_levels_gpu"] = edgeGreyLevels(g);
       r["edge_grey_levels_cpu"] = edgeGreyLevels(c);
+      r["cpu_ms"] = medianMs(g_runs, [&] { cpu->render(scene, s); });
+      if (m.cpuOnly) {
+        r["psnr_gpu_db"] = r["edge_grey_levels_gpu"] = r["parity_max_steps"] = r["gpu_ms"] =
+            nullptr;
+        js["methods"].push_back(r);
+        continue;
+      }
+      const ImageF g = gpu.render(scene, s);
+      r["psnr_gpu_db"] = psnrRgb(g, truth);
+      r["edge_grey_levels_gpu"] = edgeGreyLevels(g);
       r["parity_max_steps"] = maxSteps(g, c);
       r["gpu_ms"] = medianMs(g_runs, [&] { gpu.render(scene, s); });
-      r["cpu_ms"] = medianMs(g_runs, [&] { cpu->render(scene, s); });
       js["methods"].push_back(r);
     }
     out["scenes"].push_back(js);
@@ -172,6 +191,13 @@ int runQuality(const std::vector<std::string>& scenes) {
       auto db = [](const nlohmann::json& v) {
         return v.is_number() ? v.get<double>() : std::numeric_limits<double>::infinity();
       };
+      if (r["gpu_ms"].is_null()) {  // CPU-only method
+        std::printf("| %s | %d | - | %.2f | - | %d | - | - | %.1f |\n",
+                    r["method"].get<std::string>().c_str(), r["samples_per_pixel"].get<int>(),
+                    db(r["psnr_cpu_db"]), r["edge_grey_levels_cpu"].get<int>(),
+                    r["cpu_ms"].get<double>());
+        continue;
+      }
       std::printf("| %s | %d | %.2f | %.2f | %d | %d | %.2f | %.1f | %.1f |\n",
                   r["method"].get<std::string>().c_str(), r["samples_per_pixel"].get<int>(),
                   db(r["psnr_gpu_db"]), db(r["psnr_cpu_db"]), r["edge_grey_levels_gpu"].get<int>(),

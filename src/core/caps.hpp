@@ -15,6 +15,9 @@ struct DeviceCaps {
   std::vector<int> colorSampleCounts{1};  // framebufferColorSampleCounts
   std::vector<int> depthSampleCounts{1};  // framebufferDepthSampleCounts
   bool sampleLocations = false;           // VK_EXT_sample_locations
+  // VK_AMD_mixed_attachment_samples or VK_NV_framebuffer_mixed_samples (CSAA / EQAA hardware).
+  bool mixedSamples = false;
+  bool csaa = false;  // renders render.aa.method = csaa (the CPU reference; no GPU path yet)
   // VkPhysicalDeviceSampleLocationsPropertiesEXT (meaningful when sampleLocations is true).
   struct SampleLocationLimits {
     std::vector<int> sampleCounts;                 // sampleLocationSampleCounts

@@ -39,7 +39,9 @@ struct LightSettings {
 
 // Geometry anti-aliasing (scene file: render.aa; docs/FEATURES.md "Geometry AA"). The defaults
 // are plain hardware MSAA with the spec's standard sample locations, shaded once per pixel.
-enum class AaMethod { None, Msaa, Fsaa };
+// csaa: CSAA / EQAA, `samples` coverage samples sharing `colorSamples` stored colour/depth
+// entries per pixel (CPU reference; docs/RENDERING.md "CSAA / EQAA").
+enum class AaMethod { None, Msaa, Fsaa, Csaa };
 // Where the sample positions come from: the standard table (pattern standard on hardware MSAA),
 // VK_EXT_sample_locations, or one pass per sample with a sub-pixel projection offset.
 enum class SampleLocationsMode { Auto, Extension, Emulated };
@@ -58,6 +60,7 @@ struct AaSettings {
   AaMethod method = AaMethod::Msaa;  // none forces 1 sample; fsaa renders fsaaFactor times larger
   int samples = 1;                   // MSAA sample count (hardware: the device must support it)
   int fsaaFactor = 2;                // fsaa: render at k x the size, box-filter k x k blocks down
+  int colorSamples = 4;              // csaa: stored colour/depth entries per pixel (< samples)
   bool sampleShading = false;        // sampleShadingEnable (spec 28.5 "Sample Shading")
   float minSampleShading = 1.0f;     // minSampleShading
   bool centroid = false;             // GLSL `centroid` on every interpolated input

@@ -69,6 +69,10 @@ struct GpuRenderer::Impl {
   OwnedSetLayout frameLayout, materialLayout;
   OwnedPipelineLayout pipelineLayout;
   OwnedShaderModule vert, frag;
+  // mesh.frag with MOIRE_PER_SAMPLE: inputs at gl_SampleID's position, for sample shading (made
+  // on first use; a separate module because any static use of SampleId forces sample shading,
+  // spec "Sample Shading").
+  OwnedShaderModule fragPerSample;
   // By sample count, the sample-shading fraction (0: sample shading off) and the custom sample
   // locations of VK_EXT_sample_locations (x0, y0, x1, ...; empty: the standard locations).
   using PipeKey = std::tuple<int, float, std::vector<float>>;
@@ -79,7 +83,8 @@ struct GpuRenderer::Impl {
   std::unique_ptr<PostPass> post;  // render.post, created on first use
 
   explicit Impl(const GpuOptions& o);
-  OwnedShaderModule loadShader(const std::string& file, ShaderStage stage);
+  OwnedShaderModule loadShader(const std::string& file, ShaderStage stage,
+                               const std::string& preamble = "");
   OwnedPipeline makePipeline(const PipeKey& key, bool blend, bool a2c = false);
   Pipelines& pipelinesFor(const PipeKey& key);
   // customLocations: the depth target is made
@@ -177,8 +182,10 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
   whiteSampler = createSampler(*ctx, SamplerDesc{}, "white sampler");
 }
 
-OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderStage stage) {
+OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderStage stage,
+                                                const std::string& preamble) {
   ShaderCompileOptions o;
+  o.preamble = preamble;
   o.includeDirs = {(fs::path(shaderDir) / "include").string()};
   o.cacheDir = cacheDir;
   const CompiledShader c = compileShaderFile((fs::path(shaderDir) / file).string(), stage, o);
@@ -193,6 +200,14 @@ OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderS
 
 OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bool a2c) {
   const auto& [samples, minSampleShading, locations] = key;
+  // Sample shading that shades more than once per pixel (ceil(N * minSampleShading) > 1, spec
+  // "Sample Shading") takes the per-sample variant of mesh.frag: without the Sample decoration
+  // or interpolateAtSample the spec lets inputs be interpolated anywhere in the pixel, and
+  // lavapipe takes the centre for every sample, which makes the N shadings identical.
+  const bool perSample =
+      minSampleShading > 0.0f && std::ceil(static_cast<float>(samples) * minSampleShading) > 1.0f;
+  if (perSample && !fragPerSample)
+    fragPerSample = loadShader("mesh.frag", ShaderStage::Fragment, "#define MOIRE_PER_SAMPLE 1\n");
   VkPipelineShaderStageCreateInfo stages[2]{};
   stages[0].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -200,7 +215,7 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bo
   stages[0].pName = "main";
   stages[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-  stages[1].module = frag.get();
+  stages[1].module = perSample ? fragPerSample.get() : frag.get();
   stages[1].pName = "main";
 
   const VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};

@@ -223,8 +223,9 @@ bool writeCache(const fs::path& p, uint64_t lo, uint64_t hi, const std::vector<u
 }
 
 void setupShader(glslang::TShader& sh, EShLanguage lang, const char* const* text, const int* len,
-                 const char* const* name, const std::string& entry) {
+                 const char* const* name, const std::string& entry, const std::string& preamble) {
   sh.setStringsWithLengthsAndNames(text, len, name, 1);
+  if (!preamble.empty()) sh.setPreamble(preamble.c_str());
   sh.setEntryPoint(entry.c_str());
   sh.setEnvInput(glslang::EShSourceGlsl, lang, glslang::EShClientVulkan, 100);
   sh.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_3);
@@ -267,7 +268,7 @@ CompiledShader compileShaderFile(const std::string& path, ShaderStage stage,
   // 1. Preprocess: the cache key is the text after #include and macro expansion, so an edit in
   //    an included file invalidates the entry while a comment-only edit does not.
   glslang::TShader pre(lang);
-  setupShader(pre, lang, &text, &len, &name, options.entryPoint);
+  setupShader(pre, lang, &text, &len, &name, options.entryPoint, options.preamble);
   std::string preprocessed;
   if (!pre.preprocess(limits, 460, ENoProfile, false, false, messages, &preprocessed, includer))
     throwShaderError(pre.getInfoLog(), mainName, sources);
@@ -278,7 +279,8 @@ CompiledShader compileShaderFile(const std::string& path, ShaderStage stage,
     const std::string key =
         preprocessed + '\0' + toString(stage) + '\0' + std::to_string(GLSLANG_VERSION_MAJOR) + "." +
         std::to_string(GLSLANG_VERSION_MINOR) + "." + std::to_string(GLSLANG_VERSION_PATCH) +
-        GLSLANG_VERSION_FLAVOR + '\0' + options.entryPoint + '\0' + "vulkan1.3/spv1.6";
+        GLSLANG_VERSION_FLAVOR + '\0' + options.entryPoint + '\0' + "vulkan1.3/spv1.6" + '\0' +
+        options.preamble;
     lo = fnv1a(key.data(), key.size(), 0xcbf29ce484222325ull);
     hi = fnv1a(key.data(), key.size(), 0x84222325cbf29ce4ull);
     char hex[40];
@@ -301,7 +303,7 @@ CompiledShader compileShaderFile(const std::string& path, ShaderStage stage,
 
   // 2. Compile and link (a single-stage program still needs linking for the entry point checks).
   glslang::TShader shader(lang);
-  setupShader(shader, lang, &text, &len, &name, options.entryPoint);
+  setupShader(shader, lang, &text, &len, &name, options.entryPoint, options.preamble);
   if (!shader.parse(limits, 460, false, messages, includer))
     throwShaderError(shader.getInfoLog(), mainName, sources);
   glslang::TProgram program;

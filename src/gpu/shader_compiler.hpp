@@ -33,6 +33,9 @@ struct ShaderCompileOptions {
   // SPIR-V cache folder; empty: no cache.
   std::string cacheDir;
   std::string entryPoint = "main";
+  // Text placed before the first line of the source (after #version), e.g. "#define X 1\n";
+  // glslang's preamble, so line numbers in messages stay those of the file.
+  std::string preamble;
 };
 
 struct CompiledShader {

@@ -96,6 +96,9 @@ PhysicalInfo describe(VkPhysicalDevice pd) {
   for (const auto& e : exts)
     if (std::strcmp(e.extensionName, VK_EXT_SAMPLE_LOCATIONS_EXTENSION_NAME) == 0)
       c.sampleLocations = true;
+    else if (std::strcmp(e.extensionName, VK_AMD_MIXED_ATTACHMENT_SAMPLES_EXTENSION_NAME) == 0 ||
+             std::strcmp(e.extensionName, VK_NV_FRAMEBUFFER_MIXED_SAMPLES_EXTENSION_NAME) == 0)
+      c.mixedSamples = true;
   if (c.sampleLocations) {
     // The limits that decide whether a pattern can go through the extension exactly
     // (core/settings extensionLimitation); chained only where the extension exists

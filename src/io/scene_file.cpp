@@ -119,7 +119,7 @@ const Check& fxaaLumaCheck() {
 // render.aa: name lists in enum order (core/settings.hpp AaMethod, SampleLocationsMode,
 // SamplePattern).
 const Check& aaMethodCheck() {
-  static const Check c = oneOfNames({"none", "msaa", "fsaa"});
+  static const Check c = oneOfNames({"none", "msaa", "fsaa", "csaa"});
   return c;
 }
 const Check& aaLocationsCheck() {
@@ -233,8 +233,13 @@ const std::vector<Field>& schema() {
       {"render.aa.method", Type::String, dflt("msaa"), aaMethodCheck(),
        "Geometry AA: none (1 sample whatever render.aa.samples says), msaa (render.aa.samples per "
        "pixel), fsaa (render at render.aa.fsaa_factor times the size, box-filter down; "
-       "render.aa.samples still applies to the large image).",
+       "render.aa.samples still applies to the large image), csaa (CSAA / EQAA: render.aa.samples "
+       "coverage samples sharing render.aa.color_samples stored colours; CPU reference only).",
        [](S& f, J v) { f.settings.aa.method = nameOf<AaMethod>(aaMethodCheck(), v); }},
+      {"render.aa.color_samples", Type::Int, dflt(4), closed(1, 15),
+       "csaa: colour/depth entries stored per pixel, fewer than render.aa.samples; a pixel with "
+       "more distinct surfaces than entries loses coverage (docs/RENDERING.md).",
+       [](S& f, J v) { f.settings.aa.colorSamples = v.get<int>(); }},
       {"render.aa.fsaa_factor", Type::Int, dflt(2), closed(2, 16),
        "FSAA scale k: k x k rendered pixels per output pixel.",
        [](S& f, J v) { f.settings.aa.fsaaFactor = v.get<int>(); }},
@@ -691,6 +696,15 @@ SceneFile parseDocument(json doc, const std::string& file, const fs::path& gltfB
 
   // render.aa.pattern must be able to have render.aa.samples samples.
   const AaSettings& aa = out.settings.aa;
+  if (aa.method == AaMethod::Csaa) {
+    if (aa.colorSamples >= aa.samples)
+      ctx.fail("render.aa.color_samples",
+               std::to_string(aa.colorSamples) + " must be fewer than render.aa.samples (" +
+                   std::to_string(aa.samples) + ") for csaa; equal counts are msaa");
+    if (aa.sampleShading)
+      ctx.fail("render.aa.sample_shading",
+               "csaa shades once per pixel; sample shading gives every sample its own colour");
+  }
   if (aa.pattern == SamplePattern::Custom && aa.positions.empty())
     ctx.fail("render.aa.positions", "pattern custom needs render.aa.positions");
   if (aa.pattern != SamplePattern::Custom && !aa.positions.empty())

@@ -68,6 +68,9 @@ struct Frame {
   bool perSample = false;  // sample-rate shading: once per covered sample, at the sample
   bool centroid = false;
   bool alphaToCoverage = false;  // render.aa.alpha_to_coverage with more than 1 sample
+  // render.aa.method = csaa: the `samples` positions are coverage samples sharing this many
+  // stored colour/depth entries per pixel (0: every sample stores its own, plain MSAA).
+  int colorSlots = 0;
   int tilesX = 0, tilesY = 0;
   glm::vec4 background{0.0f};
   glm::vec3 toLight{0.0f};  // l = -normalize(light.direction)
@@ -82,7 +85,12 @@ struct Frame {
 struct TileBuffers {
   std::vector<glm::vec4> color;  // per sample
   std::vector<float> depth;      // per sample
+  // CSAA / EQAA: per coverage sample, the entry (0 .. colorSlots - 1) it points to, or
+  // kUnknownSlot. color / depth above then hold a copy of that entry's values per sample, so the
+  // depth test and the resolve read them as with MSAA.
+  std::vector<int8_t> slot;
 };
+constexpr int8_t kUnknownSlot = -1;
 
 std::string primitiveField(int mesh, int prim) {
   return "meshes[" + std::to_string(mesh) + "].primitives[" + std::to_string(prim) + "]";
@@ -250,6 +258,8 @@ class TileRenderer {
         static_cast<size_t>(tw_) * static_cast<size_t>(y1_ - y0_) * static_cast<size_t>(f_.samples);
     buf_.color.assign(n, f_.background);
     buf_.depth.assign(n, 1.0f);  // depth attachment cleared to 1
+    // CSAA: every coverage sample starts on entry 0, the cleared background.
+    if (f_.colorSlots > 0) buf_.slot.assign(n, 0);
     for (uint32_t i : f_.bins[tile]) drawTriangle(f_.tris[i]);
     resolve(out);
   }
@@ -381,6 +391,10 @@ class TileRenderer {
           if (!(src.a > step * static_cast<float>(s))) pass &= ~(1u << s);
         if (!pass) continue;
       }
+      if (f_.colorSlots > 0) {
+        writeShared(base, pass, src, depth[k], depthWrite, st.alphaMode == AlphaMode::Blend);
+        continue;
+      }
       for (int s = 0; s < f_.samples; ++s) {
         if (!(pass >> s & 1u)) continue;
         const size_t i = base + static_cast<size_t>(s);
@@ -396,6 +410,75 @@ class TileRenderer {
           dst = src;
         }
       }
+    }
+  }
+
+  static glm::vec4 blendOver(const glm::vec4& src, const glm::vec4& dst) {
+    const float ia = 1.0f - src.a;
+    return {src.r * src.a + dst.r * ia, src.g * src.a + dst.g * ia, src.b * src.a + dst.b * ia,
+            src.a + dst.a * ia};
+  }
+
+  // CSAA / EQAA (render.aa.method = csaa): the fragment's passing coverage samples `pass` need
+  // entries for their new values. The model (docs/RENDERING.md "CSAA / EQAA"): the samples that
+  // pass are first taken off their entries; an entry no other sample points to is free. The new
+  // values form groups (opaque: one colour; blend: one per old entry, src over that entry's
+  // colour); each group reuses its old entry if that is now free, else takes the free entry of
+  // lowest index, else -- more distinct surfaces in the pixel than entries -- its samples become
+  // unknown: they keep no colour and the resolve leaves them out (AMD's FMASK "unknown" pointer;
+  // the course's failure case). An entry's depth is the group's depth at its first sample (one
+  // depth per entry, not per coverage sample).
+  void writeShared(size_t base, uint32_t pass, const glm::vec4& src, const float* fragDepth,
+                   bool depthWrite, bool blend) {
+    const int n = f_.samples, m = f_.colorSlots;
+    int8_t* slot = &buf_.slot[base];
+    int refs[kMaxSamples] = {};
+    for (int s = 0; s < n; ++s)
+      if (!(pass >> s & 1u) && slot[s] >= 0) ++refs[slot[s]];
+    bool taken[kMaxSamples] = {};
+    int8_t before[kMaxSamples];  // the entries before this fragment (groups are formed on these)
+    std::copy(slot, slot + n, before);
+    // Groups by old entry (kUnknownSlot last); opaque merges them all into one.
+    const int kGroups = kMaxSamples + 1;
+    for (int g = 0; g < kGroups; ++g) {
+      const int8_t old = g < kMaxSamples ? static_cast<int8_t>(g) : kUnknownSlot;
+      uint32_t members = 0;
+      for (int s = 0; s < n; ++s)
+        if (pass >> s & 1u && (!blend || before[s] == old)) members |= 1u << s;
+      if (!members) continue;
+      int first = 0;
+      while (!(members >> first & 1u)) ++first;
+      const size_t i0 = base + static_cast<size_t>(first);
+      // Blending onto an unknown sample has no destination: it stays unknown.
+      const bool unknownDst = blend && old == kUnknownSlot;
+      const glm::vec4 value = blend ? blendOver(src, buf_.color[i0]) : src;
+      const float z = depthWrite ? fragDepth[first] : buf_.depth[i0];
+      int8_t to = kUnknownSlot;
+      if (!unknownDst) {
+        if (blend && refs[old] == 0 && !taken[old]) to = old;
+        if (!blend)
+          for (int s = 0; s < n && to < 0; ++s)  // an old entry of these samples, now free
+            if (members >> s & 1u && slot[s] >= 0 && refs[slot[s]] == 0 && !taken[slot[s]])
+              to = slot[s];
+        for (int e = 0; e < m && to < 0; ++e)
+          if (refs[e] == 0 && !taken[e]) {
+            bool used = false;  // still pointed to by a sample of a later group
+            for (int s = 0; s < n; ++s)
+              used = used || (before[s] == e && slot[s] == e && !(members >> s & 1u) &&
+                              pass >> s & 1u);
+            if (!used) to = static_cast<int8_t>(e);
+          }
+      }
+      if (to >= 0) taken[to] = true;
+      for (int s = 0; s < n; ++s) {
+        if (!(members >> s & 1u)) continue;
+        const size_t i = base + static_cast<size_t>(s);
+        slot[s] = to;
+        buf_.color[i] = value;
+        // An unknown sample holds no depth either: later fragments pass there.
+        buf_.depth[i] = to >= 0 ? z : 1.0f;
+      }
+      if (!blend) break;
     }
   }
 
@@ -532,6 +615,19 @@ class TileRenderer {
                              static_cast<size_t>(x - x0_)) *
                             static_cast<size_t>(f_.samples);
         glm::vec4 sum(0.0f);
+        if (f_.colorSlots > 0) {
+          // CSAA: each entry weighted by the coverage samples that point to it, unknown samples
+          // left out (all unknown cannot happen: the last group always finds an entry when
+          // every sample of the pixel passes, since then every entry is free).
+          int known = 0;
+          for (int s = 0; s < f_.samples; ++s)
+            if (buf_.slot[base + static_cast<size_t>(s)] >= 0) {
+              sum += buf_.color[base + static_cast<size_t>(s)];
+              ++known;
+            }
+          out.set(x, y, known ? sum / static_cast<float>(known) : f_.background);
+          continue;
+        }
         for (int s = 0; s < f_.samples; ++s) sum += buf_.color[base + static_cast<size_t>(s)];
         out.set(x, y, f_.samples == 1 ? sum : sum * inv);
       }
@@ -553,6 +649,7 @@ class CpuRenderer final : public Renderer {
     caps_.colorSampleCounts = {1, 2, 4, 8, 16};
     caps_.depthSampleCounts = {1, 2, 4, 8, 16};
     caps_.sampleLocations = false;
+    caps_.csaa = true;
     caps_.samplerAnisotropy = false;
     caps_.maxSamplerAnisotropy = 1.0f;
     caps_.subPixelPrecisionBits = kSubPixelBits;
@@ -599,6 +696,13 @@ class CpuRenderer final : public Renderer {
                   std::ceil(static_cast<float>(f.samples) * settings.aa.minSampleShading) > 1.0f;
     f.centroid = settings.aa.centroid;
     f.alphaToCoverage = settings.aa.alphaToCoverage && f.samples > 1;
+    f.colorSlots = settings.aa.method == AaMethod::Csaa ? settings.aa.colorSamples : 0;
+    if (settings.aa.method == AaMethod::Csaa &&
+        (f.colorSlots < 1 || f.colorSlots >= f.samples || f.perSample))
+      throw InputError("", "render.aa.color_samples",
+                       "csaa needs 1 <= color_samples < samples (" +
+                           std::to_string(settings.aa.colorSamples) + ", " +
+                           std::to_string(f.samples) + ") and no sample shading");
     f.background = settings.background;
     const glm::vec3 d = settings.light.direction;
     f.toLight = glm::length(d) > 0.0f ? -glm::normalize(d) : glm::vec3(0.0f);

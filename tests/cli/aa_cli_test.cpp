@@ -32,7 +32,7 @@ TEST(AaCli, GeometryQualityJson) {
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["scenes"].size(), 1u);
-  double none = 0, msaa = 0, ordered = 0, rgss = 0;
+  double none = 0, msaa = 0, ordered = 0, rgss = 0, msaa16 = 0, csaa4 = 0, csaa2 = 0;
   for (const auto& m : j["scenes"][0]["methods"]) {
     const std::string name = m["method"];
     if (name == "none") none = m["psnr_cpu_db"];
@@ -46,8 +46,23 @@ TEST(AaCli, GeometryQualityJson) {
       rgss = m["psnr_cpu_db"];
       EXPECT_EQ(m["edge_grey_levels_cpu"], 3);
     }
+    if (name == "msaa 16 (cpu)") msaa16 = m["psnr_cpu_db"];
+    if (name == "csaa 16/4 (cpu)") csaa4 = m["psnr_cpu_db"];
+    if (name == "csaa 16/2 (cpu)") csaa2 = m["psnr_cpu_db"];
+    if (m["gpu_ms"].is_null()) {  // CPU-only rows (csaa): no GPU columns
+      EXPECT_TRUE(m["parity_max_steps"].is_null()) << name;
+      continue;
+    }
     EXPECT_LT(m["parity_max_steps"].get<double>(), 1.0) << name;
   }
+  // CSAA: the scene's pixels hold at most three surfaces (background, and the two triangles
+  // of a quad along its diagonal), so 16 coverage samples with 4 stored colours equal MSAA 16,
+  // which beats MSAA 4; with 2 colours the diagonal loses coverage, the edge keeps it: still
+  // better than MSAA 4 (measured 42.4 dB vs 45.2 for MSAA 16).
+  EXPECT_GT(msaa16, msaa + 3.0);
+  EXPECT_DOUBLE_EQ(csaa4, msaa16);
+  EXPECT_GT(csaa2, msaa);
+  EXPECT_LT(csaa2, msaa16);
   // The course's claims on a near-horizontal edge: any AA beats none, RGSS beats the grid.
   EXPECT_GT(msaa, none + 6.0);
   EXPECT_GT(rgss, ordered + 3.0);
@@ -77,4 +92,16 @@ TEST(AaCli, PatternsAndEmulatedRender) {
   EXPECT_EQ(x.code, 2);
   EXPECT_NE(x.err.find("render.aa.sample_locations"), std::string::npos) << x.err;
   EXPECT_FALSE(fs::exists(dir / "ext.png"));
+  // CSAA is CPU-only: the GPU backend says so, the CPU backend renders it.
+  fs::remove(dir / "csaa.png");
+  const std::string csaa =
+      " --set render.aa.method=csaa --set render.aa.samples=16 "
+      "--set render.aa.color_samples=4";
+  const Result g = run(dir, "render '" + scene + "' -o csaa.png" + csaa);
+  EXPECT_EQ(g.code, 2);
+  EXPECT_NE(g.err.find("CPU reference only"), std::string::npos) << g.err;
+  EXPECT_FALSE(fs::exists(dir / "csaa.png"));
+  const Result c = run(dir, "render '" + scene + "' -o csaa.png --backend cpu" + csaa);
+  EXPECT_EQ(c.code, 0) << c.err;
+  EXPECT_TRUE(fs::exists(dir / "csaa.png"));
 }

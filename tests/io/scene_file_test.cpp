@@ -2,6 +2,7 @@
 // generated field table in docs/SCENE_FORMAT.md.
 #include "io/scene_file.hpp"
 
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -228,6 +229,17 @@ TEST(IoSceneFile, DocsContainGeneratedTable) {
   std::stringstream text;
   text << in.rdbuf();
   const std::string table = sceneFormatMarkdownTable();
+  // MOIRE_UPDATE_DOCS=1 (tools/update_scene_format.sh) rewrites the table in place instead: the
+  // lines from the table's header to the first blank line after it.
+  if (std::getenv("MOIRE_UPDATE_DOCS") && text.str().find(table) == std::string::npos) {
+    std::string doc = text.str();
+    const size_t b = doc.find("| Field | Type |");
+    ASSERT_NE(b, std::string::npos);
+    const size_t e = doc.find("\n\n", b);
+    doc.replace(b, e == std::string::npos ? std::string::npos : e + 1 - b, table);
+    std::ofstream(test::sourceDir() + "/docs/SCENE_FORMAT.md") << doc;
+    GTEST_SKIP() << "docs/SCENE_FORMAT.md rewritten (MOIRE_UPDATE_DOCS)";
+  }
   EXPECT_NE(text.str().find(table), std::string::npos)
       << "docs/SCENE_FORMAT.md is out of date; replace its field table with:\n"
       << table;

@@ -8,7 +8,8 @@ target_link_libraries(moire_texture_parity_tests PRIVATE moire_gpu moire_ref moi
 moire_add_gtest(moire_envmap_parity_tests envmap_parity_test.cpp)
 target_link_libraries(moire_envmap_parity_tests PRIVATE moire_gpu moire_ref moire_io)
 # Geometry anti-aliasing parity (issue 5), its own executable.
-moire_add_gtest(moire_aa_parity_tests aa_parity_test.cpp parity_harness.cpp procedural.cpp)
+moire_add_gtest(moire_aa_parity_tests aa_parity_test.cpp csaa_test.cpp parity_harness.cpp
+  procedural.cpp)
 target_link_libraries(moire_aa_parity_tests PRIVATE moire_gpu moire_ref moire_io)
 # Post-processing AA parity, both paths fed the same image (issue 6), its own executable.
 moire_add_gtest(moire_post_parity_tests post_parity_test.cpp parity_harness.cpp procedural.cpp)

@@ -99,17 +99,17 @@ TEST(AaParity, SampleRateShadingMsaa4) {
   const ParityResult quarter = expectParity(scene, s, kTexGate);
   EXPECT_LT(maxDiff(quarter.gpu, once.gpu), 1e-6);
   EXPECT_LT(maxDiff(quarter.cpu, once.cpu), 1e-6);
-  // ceil(4 * 1) = 4: the reference shades every sample at its position, which changes interior
-  // pixels of the magnified texture; lavapipe's image is unchanged (measured, see above).
+  // ceil(4 * 1) = 4: both paths shade every sample at its position (the GPU through the
+  // per-sample variant of mesh.frag, interpolateAtSample), which changes interior pixels of the
+  // magnified texture; the two agree within the textured gate.
   s.aa.minSampleShading = 1.0f;
-  const ImageF cpuPer = cpuRenderer().render(scene, s);
-  const ImageF gpuPer = gpuRenderer().render(scene, s);
-  EXPECT_TRUE(takeValidationMessages().empty());
-  EXPECT_GT(maxDiff(once.cpu, cpuPer), 0.02);
-  EXPECT_LT(maxDiff(once.gpu, gpuPer), 1e-6);
-  // Same coverage and resolve: the per-sample reference stays within the textured gate of
-  // the once-per-pixel GPU image except where the texture varies inside a pixel.
-  EXPECT_LT(maxDiff(cpuPer, gpuPer), 16 * kStep);
+  const ParityResult per = expectParity(scene, s, kTexGate);
+  EXPECT_GT(maxDiff(once.cpu, per.cpu), 0.02);
+  EXPECT_GT(maxDiff(once.gpu, per.gpu), 0.02);
+  // ceil(4 * 0.5) = 2 > 1: lavapipe shades all or nothing, and so does the reference.
+  s.aa.minSampleShading = 0.5f;
+  const ParityResult half = expectParity(scene, s, kTexGate);
+  EXPECT_LT(maxDiff(half.gpu, per.gpu), 1e-6);
 }
 
 // Emulated sample locations (render.aa.sample_locations = emulated): one single-sample pass per
