@@ -31,12 +31,35 @@ scene=scenes/aa_foliage.json
 "$BIN" render "$scene" -o "$OUT/foliage-msaa4.png" --set render.aa.samples=4
 "$BIN" render "$scene" -o "$OUT/foliage-a2c.png" --set render.aa.samples=4 \
   --set render.aa.alpha_to_coverage=true
-"$BIN" render "$scene" -o "$OUT/foliage-sample_shading-cpu.png" --backend cpu \
+"$BIN" render "$scene" -o "$OUT/foliage-sample_shading.png" \
   --set render.aa.samples=4 --set render.aa.sample_shading=true
 "$BIN" render "$scene" -o "$OUT/foliage-fsaa4.png" --set render.aa.method=fsaa \
   --set render.aa.fsaa_factor=4
 "$BIN" render "$scene" -o "$OUT/foliage-ground_truth.png" --backend cpu \
   --set render.aa.method=fsaa --set render.aa.fsaa_factor=16 --set render.aa.samples=4
 "$BIN" aa-quality --geometry scenes/aa_foliage.json
+# AlphaBlendModeTest (Khronos sample model, ../shared/assets, not shipped): its MASK planes
+# (cutoffs 0.25, 0.5, 0.75) and BLEND plane at 192 x 108, through a scene file made here.
+assets=${MOIRE_ASSETS:-../shared/assets}
+abm=$(mktemp -d)
+trap 'rm -rf "$abm"' EXIT
+cat >"$abm/abm.json" <<JSON
+{
+  "gltf": "$(cd "$assets" && pwd)/models/AlphaBlendModeTest/glTF/AlphaBlendModeTest.gltf",
+  "image": {"width": 192, "height": 108},
+  "light": {"enabled": false},
+  "camera": {"position": [0, 1.15, 6.0], "target": [0, 1.1, 0]}
+}
+JSON
+"$BIN" render "$abm/abm.json" -o "$OUT/abm-msaa4.png" --set render.aa.samples=4
+"$BIN" render "$abm/abm.json" -o "$OUT/abm-a2c.png" --set render.aa.samples=4 \
+  --set render.aa.alpha_to_coverage=true
+"$BIN" render "$abm/abm.json" -o "$OUT/abm-sample_shading.png" --set render.aa.samples=4 \
+  --set render.aa.sample_shading=true
+"$BIN" render "$abm/abm.json" -o "$OUT/abm-fsaa4.png" --set render.aa.method=fsaa \
+  --set render.aa.fsaa_factor=4
+"$BIN" render "$abm/abm.json" -o "$OUT/abm-ground_truth.png" --backend cpu \
+  --set render.aa.method=fsaa --set render.aa.fsaa_factor=16 --set render.aa.samples=4
+"$BIN" aa-quality --geometry "$abm/abm.json"
 "$BIN" aa-quality --geometry scenes/aa_near_horizontal.json scenes/aa_near_vertical.json \
   scenes/aa_diagonal45.json scenes/aa_thin.json scenes/aa_wheel.json
