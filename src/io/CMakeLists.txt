@@ -7,3 +7,6 @@ target_link_libraries(moire_io PUBLIC moire_core PRIVATE TinyGLTF::TinyGLTF Open
   nlohmann_json::nlohmann_json ${STB_LIBRARY})
 target_sources(moire_io PRIVATE compare.cpp)
 target_sources(moire_io PRIVATE envmap_io.cpp)  # environment maps (issue 4)
+# NVIDIA FLIP through the `flip` command (issue 3); tools/dev installs it into .venv/.
+target_sources(moire_io PRIVATE flip.cpp)
+target_compile_definitions(moire_io PRIVATE MOIRE_FLIP_DEFAULT="${PROJECT_SOURCE_DIR}/.venv/bin/flip")

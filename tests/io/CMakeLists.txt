@@ -15,3 +15,6 @@ target_link_libraries(moire_io_tests PRIVATE moire_ref)
 target_sources(moire_io_tests PRIVATE texture_settings_test.cpp)
 # render.aa (issue 5).
 target_sources(moire_io_tests PRIVATE aa_settings_test.cpp)
+# NVIDIA FLIP through its command (issue 3), its own executable.
+moire_add_gtest(moire_flip_tests flip_test.cpp)
+target_link_libraries(moire_flip_tests PRIVATE moire_io)
