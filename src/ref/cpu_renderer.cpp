@@ -18,6 +18,7 @@
 #include "core/camera.hpp"
 #include "core/error.hpp"
 #include "core/sample_patterns.hpp"
+#include "ref/envelope.hpp"
 #include "ref/filters.hpp"
 #include "ref/mip.hpp"
 #include "ref/post.hpp"
@@ -60,8 +61,18 @@ struct SetupTri {
   bool front = true;
 };
 
+// judgeFilteredImage: the image being judged and each pixel's verdict, written by the fragment
+// that wrote the pixel last (tiles own disjoint pixels, so no locking).
+enum Verdict : uint8_t { kUntouched = 0, kQuick, kInEnvelope, kInvalid, kInvalidNoEnvelope };
+struct EnvelopeJob {
+  const ImageF* image = nullptr;
+  EnvelopeLimits limits;
+  std::vector<uint8_t> verdict;  // per pixel
+};
+
 struct Frame {
   int width = 0, height = 0, samples = 1;
+  EnvelopeJob* env = nullptr;
   // render.aa: the sample positions in 1/256 px (core samplePattern, the shared contract), and
   // how often the fragment stage runs.
   std::vector<glm::ivec2> loc;
@@ -371,6 +382,7 @@ class TileRenderer {
       if (!pass) continue;
       glm::vec4 src;
       if (!shade(t, st, w[k], {uv[k], ddx, ddy, lambda, px, py}, src)) continue;  // discarded
+      const glm::vec4 before = buf_.color[base];
       if (st.alphaMode == AlphaMode::Mask && f_.alphaToCoverage) {
         // Alpha to coverage (spec "Multisample Coverage": the mask from alpha is
         // implementation-dependent). Modelled on lavapipe: sample s stays covered iff
@@ -396,7 +408,54 @@ class TileRenderer {
           dst = src;
         }
       }
+      if (f_.env) judge(t, st, w[k], uv, k, px, py, before, buf_.color[base]);
     }
+  }
+
+  static glm::vec4 blendOver(glm::vec4 src, glm::vec4 dst) {
+    const float ia = 1.0f - src.a;
+    return {src.r * src.a + dst.r * ia, src.g * src.a + dst.g * ia, src.b * src.a + dst.b * ia,
+            src.a + dst.a * ia};
+  }
+
+  // judgeFilteredImage: the pixel's quick check against the value just written, else the
+  // envelope of ref/envelope.hpp pushed through the rest of the shading. `finish` is affine in
+  // the texture value per channel, so a segment of texture values maps to a segment of colours;
+  // a blended fragment is judged over the reference's destination colour (the blend of a
+  // segment is not a segment; its two blended ends are used).
+  void judge(const SetupTri& t, const DrawState& st, const float w[3], const glm::vec2 quadUv[4],
+             int k, int x, int y, glm::vec4 dstBefore, glm::vec4 value) const {
+    EnvelopeJob& e = *f_.env;
+    uint8_t& v =
+        e.verdict[static_cast<size_t>(y) * static_cast<size_t>(f_.width) + static_cast<size_t>(x)];
+    const glm::vec4 g = e.image->at(x, y);
+    const float thr = e.limits.threshold;
+    if (segmentWithin(g, value, value, thr)) {
+      v = kQuick;
+      return;
+    }
+    const bool hasEnvelope = st.chain && st.tex.debug == TextureDebug::None &&
+                             !st.tex.groundTruth && st.tex.impl == FilterImpl::Hardware &&
+                             !st.sampler.anisotropyEnable && !st.sampler.unnormalizedCoordinates;
+    if (!hasEnvelope) {
+      v = kInvalidNoEnvelope;
+      return;
+    }
+    std::vector<TexSegment> segs;
+    allowedLookups(*st.chain, st.sampler, quadUv[k], quadUv, e.limits, segs);
+    for (const TexSegment& sg : segs) {
+      glm::vec4 a, b;
+      if (!finish(t, st, w, sg.a, a) || !finish(t, st, w, sg.b, b)) continue;  // discarded
+      if (st.alphaMode == AlphaMode::Blend) {
+        a = blendOver(a, dstBefore);
+        b = blendOver(b, dstBefore);
+      }
+      if (segmentWithin(g, a, b, thr)) {
+        v = kInEnvelope;
+        return;
+      }
+    }
+    v = kInvalid;
   }
 
   // One varying at perspective-correct weights w (sum 1): a_0 + w_1 (a_1 - a_0) + w_2 (a_2 - a_0),
@@ -489,10 +548,16 @@ class TileRenderer {
       out = debugColor(st.tex.debug, st.sampler, f.ddx, f.ddy, l0.width, l0.height);
       return true;
     }
+    return finish(t, st, w, sampleTexture(t, st, f), out);
+  }
+
+  // The shading after the texture lookup: base colour factor x texture x vertex colour, light,
+  // alpha mode. Returns false when the fragment is discarded.
+  bool finish(const SetupTri& t, const DrawState& st, const float w[3], const glm::vec4& tex,
+              glm::vec4& out) const {
     const glm::vec4 color(interp(t, w, kColor), interp(t, w, kColor + 1), interp(t, w, kColor + 2),
                           interp(t, w, kColor + 3));
     glm::vec3 n(interp(t, w, kNormal), interp(t, w, kNormal + 1), interp(t, w, kNormal + 2));
-    const glm::vec4 tex = sampleTexture(t, st, f);
     glm::vec4 base = st.baseColorFactor * tex * color;
     if (st.lit) {
       const float len = glm::length(n);
@@ -565,6 +630,11 @@ class CpuRenderer final : public Renderer {
   const DeviceCaps& caps() const override { return caps_; }
 
   ImageF render(const Scene& scene, const RenderSettings& settings) override {
+    return render(scene, settings, nullptr);
+  }
+
+  // With `env`, every written pixel is also judged against env->image (judgeFilteredImage).
+  ImageF render(const Scene& scene, const RenderSettings& settings, EnvelopeJob* env) {
     validateAgainstDevice(settings, caps_, "");
     if (settings.aa.method == AaMethod::Fsaa) {
       // FSAA the trivial way: the same render at k times the size (same camera, so the same
@@ -586,6 +656,7 @@ class CpuRenderer final : public Renderer {
     f.width = settings.width;
     f.height = settings.height;
     f.samples = settings.aa.rasterSamples();
+    f.env = env;
     if (f.samples > kMaxSamples)
       throw InputError("", "render.aa.samples",
                        std::to_string(f.samples) + " samples: the CPU reference stores at most " +
@@ -648,6 +719,50 @@ class CpuRenderer final : public Renderer {
 std::unique_ptr<Renderer> makeCpuRenderer(const CpuOptions& options) {
   return std::make_unique<CpuRenderer>(options);
 }
+
+namespace ref {
+
+EnvelopeReport judgeFilteredImage(const Scene& scene, const RenderSettings& settings,
+                                  const ImageF& image, const EnvelopeLimits& limits) {
+  if (settings.aa.method == AaMethod::Fsaa || settings.aa.rasterSamples() != 1)
+    throw InputError("", "render.aa", "the filtering envelope judges single-sample renders only");
+  if (settings.post.method != PostMethod::None || settings.post.overlay)
+    throw InputError("", "render.post", "the filtering envelope judges renders without post");
+  if (image.width != settings.width || image.height != settings.height)
+    throw InputError("", "image",
+                     "the judged image is " + std::to_string(image.width) + "x" +
+                         std::to_string(image.height) + ", the settings " +
+                         std::to_string(settings.width) + "x" + std::to_string(settings.height));
+  EnvelopeJob job;
+  job.image = &image;
+  job.limits = limits;
+  job.verdict.assign(static_cast<size_t>(image.width) * static_cast<size_t>(image.height),
+                     kUntouched);
+  EnvelopeReport r;
+  r.reference = CpuRenderer(CpuOptions{}).render(scene, settings, &job);
+  r.pixels = static_cast<long long>(job.verdict.size());
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      uint8_t v = job.verdict[static_cast<size_t>(y) * static_cast<size_t>(image.width) +
+                              static_cast<size_t>(x)];
+      // No fragment: the background, which only the quick threshold can explain.
+      if (v == kUntouched)
+        v = segmentWithin(image.at(x, y), r.reference.at(x, y), r.reference.at(x, y),
+                          limits.threshold)
+                ? kQuick
+                : kInvalidNoEnvelope;
+      if (v != kQuick) ++r.quickFailed;
+      if (v == kInvalid || v == kInvalidNoEnvelope) {
+        ++r.invalid;
+        if (v == kInvalidNoEnvelope) ++r.notJudged;
+        r.invalidPixels.emplace_back(x, y);
+        r.invalidValues.push_back(image.at(x, y));
+      }
+    }
+  return r;
+}
+
+}  // namespace ref
 
 ImageF renderAaGroundTruth(const Scene& scene, RenderSettings settings, int k) {
   settings.aa = AaSettings{};

@@ -80,4 +80,39 @@ ParityResult expectParity(const Scene& scene, const RenderSettings& settings,
   return r;
 }
 
+EnvelopeResult expectEnvelope(const Scene& scene, const RenderSettings& settings,
+                              const EnvelopeGate& gate) {
+  EnvelopeResult r;
+  r.gpu = gpuRenderer().render(scene, settings);
+  for (const std::string& m : takeValidationMessages()) ADD_FAILURE() << "validation: " << m;
+  const ref::EnvelopeLimits lim =
+      ref::EnvelopeLimits::of(gpuRenderer().caps(), static_cast<float>(gate.threshold));
+  r.report = ref::judgeFilteredImage(scene, settings, r.gpu, lim);
+  r.metrics = compareImages(r.gpu, r.report.reference, gate.threshold, "gpu", "cpu");
+  const std::string name = currentTestName();
+  std::cout << "[envelope] " << name << ": " << r.report.toText() << "; max "
+            << r.metrics.maxAbs * 255 << "/255, mean " << r.metrics.meanAbs << "; threshold "
+            << gate.threshold * 255 << "/255, subTexelPrecisionBits " << lim.subTexelPrecisionBits
+            << ", mipmapPrecisionBits " << lim.mipmapPrecisionBits << "; " << gate.reason << "\n";
+  {
+    static std::mutex mu;
+    std::lock_guard<std::mutex> lock(mu);
+    testOutputDir("");
+    std::ofstream tsv(binaryDir() + "/test-output/parity-summary.tsv", std::ios::app);
+    tsv << name << "\t" << r.metrics.maxAbs << "\t" << r.metrics.meanAbs << "\t"
+        << r.metrics.failPercent << "\t" << gate.threshold << "\tenvelope invalid "
+        << r.report.invalid << "\n";
+  }
+  if (r.report.invalid != 0 || std::getenv("MOIRE_TEST_IMAGES")) {
+    writeTestImage(r.gpu, "gpu.png");
+    writeTestImage(r.report.reference, "cpu.png");
+    writeTestImage(differenceHeatmap(r.gpu, r.report.reference), "heatmap.png");
+    writeTestImage(r.report.invalidMask(), "invalid.png");
+  }
+  EXPECT_EQ(r.report.invalid, 0) << "pixels outside the filtering envelope in " << name << " ("
+                                 << gate.reason << "): " << r.report.toText() << "\nimages in "
+                                 << testOutputDir(name);
+  return r;
+}
+
 }  // namespace moire::test

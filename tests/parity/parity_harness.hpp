@@ -7,6 +7,7 @@
 
 #include "core/renderer.hpp"
 #include "io/compare.hpp"
+#include "ref/envelope.hpp"
 
 namespace moire::test {
 
@@ -37,6 +38,25 @@ std::vector<std::string> takeValidationMessages();
 // failure, appends a line to build/test-output/parity-summary.tsv, and returns the result.
 ParityResult expectParity(const Scene& scene, const RenderSettings& settings,
                           const ParityGate& gate);
+
+// The conformance tests' rule (REFERENCE-NOTES "How the conformance tests judge filtering"):
+// zero pixels outside the envelope the reference computes from the GPU's
+// subTexelPrecisionBits and mipmapPrecisionBits, the quad's derivatives and both nearest-mip
+// roundings (ref/envelope.hpp). `threshold` is the colour threshold in linear units on the shaded
+// value; `reason` says why.
+struct EnvelopeGate {
+  double threshold = 0.0;
+  const char* reason = "";
+};
+struct EnvelopeResult {
+  ImageF gpu;
+  ref::EnvelopeReport report;
+  CompareMetrics metrics;  // GPU vs the reference's ideal image, for the summary
+};
+// Renders on the GPU and judges the image with ref::judgeFilteredImage (EXPECT zero invalid),
+// writes gpu.png, cpu.png, heatmap.png and invalid.png on failure, appends a summary line.
+EnvelopeResult expectEnvelope(const Scene& scene, const RenderSettings& settings,
+                              const EnvelopeGate& gate);
 
 // Writes an image as PNG under build/test-output/<test name>/<file>.
 void writeTestImage(const ImageF& image, const std::string& file);

@@ -18,6 +18,15 @@ namespace {
 
 constexpr double kStep = 1.0 / 255.0;  // one 8-bit step, in linear units
 
+// The filtering envelope's colour thresholds (REFERENCE-NOTES, "How the conformance tests judge
+// filtering": about 2 steps of 255 for nearest-only, about 4 for linear), +1 for sRGB textures
+// (lavapipe's polynomial decode, +-0.35 step). Beyond the threshold a pixel must be explained by
+// an allowed coordinate error, LOD or quad derivative (ref/envelope.hpp): zero pixels may not be.
+constexpr EnvelopeGate kNearestEnvelope{3 * kStep,
+                                        "nearest, sRGB texels: 2 + 1 steps, then the envelope"};
+constexpr EnvelopeGate kLinearEnvelope{5 * kStep,
+                                       "linear, sRGB texels: 4 + 1 steps, then the envelope"};
+
 // Untextured and magnified-texture scenes: both paths snap to 1/256 px with the same fill rule, so
 // coverage is identical; colours differ by float rounding and by lavapipe's approximate sRGB decode
 // (about +-0.35 of a step) and 8-bit bilinear weights (REFERENCE-NOTES: 4 steps for linear).
@@ -29,20 +38,15 @@ TEST(Parity, TexturedQuad) {
   expectParity(texturedQuadScene(), settingsFor(256, 192), kLinearGate);
 }
 
-// Nearest filtering: a pixel whose texture coordinate falls within 2^-7 texel of a texel edge may
-// take either neighbour (subTexelPrecisionBits 8 on lavapipe vs float in the reference), so a few
-// pixels may differ by a whole checker contrast; far away, the LOD envelope also picks either
-// level.
+// Nearest filtering: a pixel whose texture coordinate falls within 2^-subTexelPrecisionBits texel
+// of a texel edge may take either neighbour, so a few pixels differ by a whole checker contrast
+// (measured 0.02 % beyond 2 steps); the envelope explains each of them or the test fails.
 TEST(Parity, CheckerPlaneNearest) {
   RenderSettings s = settingsFor(320, 240, false);
   s.camera.position = glm::vec3(0, 1.0f, 3.0f);
   s.camera.target = glm::vec3(0, 0.6f, -10.0f);
-  // Measured on lavapipe 22.3.6: 0.02 % of pixels beyond 2 steps (a whole checker contrast).
-  const ParityGate gate{
-      2 * kStep, 0.1, 1.0,
-      "nearest: 2 steps; up to 0.1 % of pixels, those within 2^-7 texel of a texel "
-      "edge, may take the neighbouring texel (REFERENCE-NOTES, nearest)"};
-  expectParity(checkerPlaneScene(Filter::Nearest, MipmapMode::Nearest, false), s, gate);
+  expectEnvelope(checkerPlaneScene(Filter::Nearest, MipmapMode::Nearest, false), s,
+                 kNearestEnvelope);
 }
 
 TEST(Parity, CheckerPlaneTrilinear) {
@@ -54,6 +58,21 @@ TEST(Parity, CheckerPlaneTrilinear) {
   const ParityGate gate{4 * kStep, 0.0, 4 * kStep,
                         "trilinear: 4 steps (8-bit weights, approximate log2), no pixel beyond"};
   expectParity(checkerPlaneScene(Filter::Linear, MipmapMode::Linear, true), s, gate);
+  expectEnvelope(checkerPlaneScene(Filter::Linear, MipmapMode::Linear, true), s, kLinearEnvelope);
+}
+
+// Every nearest / linear combination of min filter and mipmap mode on the grazing floor, judged
+// by the envelope alone.
+TEST(Parity, CheckerPlaneMipModesInEnvelope) {
+  RenderSettings s = settingsFor(320, 240, false);
+  s.camera.position = glm::vec3(0, 1.0f, 3.0f);
+  s.camera.target = glm::vec3(0, 0.6f, -10.0f);
+  for (const Filter f : {Filter::Nearest, Filter::Linear})
+    for (const MipmapMode m : {MipmapMode::Nearest, MipmapMode::Linear}) {
+      SCOPED_TRACE(std::string(toString(f)) + " / mipmap " + toString(m));
+      expectEnvelope(checkerPlaneScene(f, m, true), s,
+                     f == Filter::Nearest ? kNearestEnvelope : kLinearEnvelope);
+    }
 }
 
 TEST(Parity, CubeWithATexturePerFace) {
@@ -103,14 +122,11 @@ TEST(Parity, FanMeetingAtAPixelCentre) {
 TEST(Parity, GeometryCrossingTheNearPlane) {
   const Scene scene = nearPlaneScene();
   const RenderSettings s = settingsFor(256, 192);
-  // The floor recedes at a grazing angle, where the LOD envelope (quad derivatives, approximate
-  // log2) moves the trilinear weight of the grid's sharp lines: measured 0.11 % of pixels beyond
-  // 4 steps, the worst at 5.9 steps.
-  const ParityGate gate{4 * kStep, 0.25, 8 * kStep,
-                        "trilinear at grazing angles: 4 steps; 0.25 % of pixels in the LOD "
-                        "envelope up to 8 steps"};
-  const ParityResult r = expectParity(scene, s, gate);
-  for (const ImageF* img : {&r.gpu, &r.cpu}) {
+  // The floor recedes at a grazing angle, where the LOD (quad derivatives, approximate log2)
+  // moves the trilinear weight of the grid's sharp lines (measured 0.11 % of pixels beyond 4
+  // steps, the worst at 5.9): the envelope must explain every one.
+  const EnvelopeResult r = expectEnvelope(scene, s, kLinearEnvelope);
+  for (const ImageF* img : {&r.gpu, &r.report.reference}) {
     for (float v : img->pixels) ASSERT_TRUE(std::isfinite(v));
     const glm::vec4 bottom = img->at(128, 191), left = img->at(0, 96);
     EXPECT_GT(glm::length(glm::vec3(bottom) - glm::vec3(s.background)), 0.02f) << "floor missing";
@@ -125,16 +141,19 @@ TEST(Parity, DefaultScene) {
   const SceneFile sf =
       loadSceneFile(sourceDir() + "/scenes/default.json", {"image.width=480", "image.height=270"});
   const Scene scene = loadGltf(sf.gltfPath);
-  const ParityGate gate{4 * kStep, 0.25, 10 * kStep,
-                        "trilinear at grazing angles and on the zone plate: 4 steps; 0.25 % of "
-                        "pixels in the LOD envelope up to 10 steps"};
-  expectParity(scene, sf.settings, gate);
+  // Trilinear at grazing angles and on the zone plate (measured 0.25 % beyond 4 steps, up to
+  // 10): every such pixel must lie in the envelope.
+  expectEnvelope(scene, sf.settings, kLinearEnvelope);
 }
 
 // glTF sample models from ../shared/assets (CI has them; there, a missing one fails).
 struct ModelCase {
   const char* name;
   ParityGate gate;
+  // Judged by the envelope (zero invalid) instead of `gate`; false where alpha-cutoff flips
+  // (MASK) decide pixels, which the envelope does not model.
+  bool envelope = false;
+  EnvelopeGate envelopeGate{};
 };
 
 // gtest prints the parameter in test listings; the model's name says it all.
@@ -149,7 +168,10 @@ TEST_P(ParityModel, MatchesReference) {
   const std::string rel = std::string("models/") + mc.name + "/glTF/" + mc.name + ".gltf";
   MOIRE_REQUIRE_ASSET(path, rel);
   const Scene scene = loadGltf(path);
-  expectParity(scene, settingsFor(320, 240), mc.gate);
+  if (mc.envelope)
+    expectEnvelope(scene, settingsFor(320, 240), mc.envelopeGate);
+  else
+    expectParity(scene, settingsFor(320, 240), mc.gate);
 }
 
 // Models whose samplers filter linearly within a level (glTF defaults, LINEAR): 4 steps as the
@@ -171,18 +193,18 @@ constexpr ParityGate kAlphaModelGate{4 * kStep, 0.5, 1.0,
                                      "alpha cutoff: 4 steps; 0.5 % of pixels where the sampled "
                                      "alpha is at the cutoff may flip"};
 
-INSTANTIATE_TEST_SUITE_P(Models, ParityModel,
-                         ::testing::Values(ModelCase{"BoxTextured", kNearestModelGate},
-                                           ModelCase{"BoxTexturedNonPowerOfTwo", kNearestModelGate},
-                                           ModelCase{"TextureCoordinateTest", kLinearModelGate},
-                                           ModelCase{"TextureSettingsTest", kNearestModelGate},
-                                           ModelCase{"VertexColorTest", kLinearModelGate},
-                                           ModelCase{"AlphaBlendModeTest", kAlphaModelGate},
-                                           ModelCase{"MultiUVTest", kLinearModelGate},
-                                           ModelCase{"TextureTransformTest", kLinearModelGate}),
-                         [](const ::testing::TestParamInfo<ModelCase>& info) {
-                           return std::string(info.param.name);
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Models, ParityModel,
+    ::testing::Values(ModelCase{"BoxTextured", kNearestModelGate, true, kNearestEnvelope},
+                      ModelCase{"BoxTexturedNonPowerOfTwo", kNearestModelGate, true,
+                                kNearestEnvelope},
+                      ModelCase{"TextureCoordinateTest", kLinearModelGate, true, kLinearEnvelope},
+                      ModelCase{"TextureSettingsTest", kNearestModelGate, true, kNearestEnvelope},
+                      ModelCase{"VertexColorTest", kLinearModelGate, true, kLinearEnvelope},
+                      ModelCase{"AlphaBlendModeTest", kAlphaModelGate},
+                      ModelCase{"MultiUVTest", kLinearModelGate, true, kLinearEnvelope},
+                      ModelCase{"TextureTransformTest", kLinearModelGate, true, kLinearEnvelope}),
+    [](const ::testing::TestParamInfo<ModelCase>& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace moire::test

@@ -21,3 +21,5 @@ add_test(NAME RefIncludeCheckCatchesVulkan
   COMMAND ${CMAKE_COMMAND} -DROOT=${_fixture} -DDIRS=src/bad
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
 set_tests_properties(RefIncludeCheckCatchesVulkan PROPERTIES WILL_FAIL TRUE)
+# The filtering envelope (issue 3); procedural scenes from the parity suite (pure CPU).
+target_sources(moire_ref_tests PRIVATE envelope_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../parity/procedural.cpp)
