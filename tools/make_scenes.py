@@ -300,6 +300,53 @@ def checker_floor_scene(out):
         f.write("\n")
 
 
+def mip_filters_scene(out):
+    """The mip filters' scene (issue 3, render.texture.mip_generation / mip_filter): the checker
+    floor's view of a 250x250 zone plate, a non-power-of-two size whose chain has odd levels
+    (125 -> 62, 31 -> 15, ...) where the blit chain resamples bilinearly and the compute box
+    takes 3 taps, and whose rings reach the Nyquist frequency at the edge, where the box filter
+    aliases into moire rings in level 1 and Lanczos-3 does not."""
+    g = Gltf()
+    trilinear = g.sampler()
+    zone = g.texture("zone_plate_250.png", zone_plate_texture(250), trilinear)
+    g.mesh("floor", plane(60.0, 30.0), g.material("zone plate", zone))
+    g.write(os.path.join(out, "mip_filters"), "mip_filters")
+    scene = {
+        "gltf": "mip_filters/mip_filters.gltf",
+        "image": {"width": 320, "height": 180},
+        "background": [0.30, 0.45, 0.70, 1.0],
+        "camera": {"position": [0.0, 0.3, 2.0], "target": [0.0, 0.0, -6.0], "fov": 50},
+        "light": {"enabled": False},
+    }
+    with open(os.path.join(out, "mip_filters.json"), "w") as f:
+        json.dump(scene, f, indent=2)
+        f.write("\n")
+
+
+def affine_quad_scene(out):
+    """The affine-interpolation demo (issue 3, render.texture.interpolation): one large
+    checkerboard quad (two triangles) seen at a steep angle, wholly in front of the near plane.
+    The scene file sets `affine`, where the texture bends along the diagonal shared by the two
+    triangles; `--set render.texture.interpolation=perspective` shows the correct image."""
+    g = Gltf()
+    trilinear = g.sampler()
+    checker = g.texture("checker.png", checker_texture(), trilinear)
+    g.mesh("wall", quad_xy((0.0, 0.0, 0.0), 2.0, 1.0), g.material("checkerboard", checker),
+           rotation_y_deg=65.0)
+    g.write(os.path.join(out, "affine_quad"), "affine_quad")
+    scene = {
+        "gltf": "affine_quad/affine_quad.gltf",
+        "image": {"width": 320, "height": 240},
+        "background": [0.30, 0.45, 0.70, 1.0],
+        "camera": {"position": [0.0, 0.0, 3.5], "target": [0.0, 0.0, 0.0], "fov": 50},
+        "light": {"enabled": False},
+        "render": {"texture": {"interpolation": "affine"}},
+    }
+    with open(os.path.join(out, "affine_quad.json"), "w") as f:
+        json.dump(scene, f, indent=2)
+        f.write("\n")
+
+
 def post_aa_scene(out, stem, sphere_segments, sphere_rings):
     """The default scene's objects plus an alpha-tested fence in front: where post-processing AA
     (render.post) is measured. The heavy variant only tessellates the sphere finer (ten times the
@@ -487,6 +534,8 @@ def generate(out):
     post_aa_scene(out, "post_aa", 48, 24)
     post_aa_scene(out, "post_aa_heavy", 216, 108)
     checker_floor_scene(out)
+    mip_filters_scene(out)
+    affine_quad_scene(out)
 
 
 def main():

@@ -10,7 +10,9 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/error.hpp"
+#include "io/flip.hpp"
 #include "io/gltf_loader.hpp"
+#include "io/scene_file.hpp"
 #include "parity/parity_harness.hpp"
 #include "parity/procedural.hpp"
 #include "support/test_env.hpp"
@@ -74,6 +76,22 @@ TEST(TextureParity, AffineInterpolation) {
   EXPECT_GT(meanAbsDiff(r.cpu, persp), 0.005);
 }
 
+// The shipped demo (scenes/affine_quad.json, which sets affine): both interpolations judged by the
+// filtering envelope, and the affine image visibly distorted.
+TEST(TextureParity, AffineDemoSceneBothInterpolations) {
+  const SceneFile sf = loadSceneFile(sourceDir() + "/scenes/affine_quad.json");
+  const Scene scene = loadGltf(sf.gltfPath);
+  ASSERT_EQ(sf.settings.texture.interpolation, TexInterpolation::Affine);
+  const EnvelopeResult affine =
+      expectEnvelope(scene, sf.settings, {5 * kStep, "trilinear, sRGB: 4 + 1 steps"});
+  RenderSettings p = sf.settings;
+  p.texture.interpolation = TexInterpolation::Perspective;
+  const EnvelopeResult persp =
+      expectEnvelope(scene, p, {5 * kStep, "trilinear, sRGB: 4 + 1 steps"});
+  // Measured mean abs difference 0.1 (checks bent along the shared diagonal).
+  EXPECT_GT(meanAbsDiff(affine.gpu, persp.gpu), 0.02);
+}
+
 struct WrapCase {
   const char* name;
   AddressMode mode;
@@ -117,12 +135,30 @@ TEST(TextureParity, LodBiasAndClamp) {
   s.texture.lodBias = 1.5f;
   s.texture.minLod = 1.0f;
   s.texture.maxLod = 3.0f;
-  const ParityResult r = expectParity(
-      floorScene(), s,
-      {4 * kStep, 1.5, 0.2,
-       "trilinear with bias/clamp: 4 steps; 1.5 % in the LOD envelope (approximate log2)"});
+  // Measured 0.97 % of pixels beyond 4 steps (approximate log2 where the clamp and bias move
+  // the blend): each must lie in the envelope.
+  const EnvelopeResult r = expectEnvelope(
+      floorScene(), s, {5 * kStep, "trilinear, sRGB texels, bias and clamp: 4 + 1 steps"});
   const ImageF plain = cpuRenderer().render(floorScene(), floorSettings());
-  EXPECT_GT(meanAbsDiff(r.cpu, plain), 0.005) << "bias and clamp changed nothing";
+  EXPECT_GT(meanAbsDiff(r.report.reference, plain), 0.005) << "bias and clamp changed nothing";
+}
+
+// The envelope must be able to fail on the device's images: a GPU render with a LOD bias of 2,
+// judged as if it had none, and the GPU's point-sampled floor judged as trilinear.
+TEST(TextureParity, EnvelopeRejectsWrongGpuImages) {
+  const ref::EnvelopeLimits lim = ref::EnvelopeLimits::of(gpuRenderer().caps(), 5 * kStep);
+  RenderSettings biased = floorSettings();
+  biased.texture.lodBias = 2.0f;
+  const ImageF g = gpuRenderer().render(floorScene(), biased);
+  const ref::EnvelopeReport r = ref::judgeFilteredImage(floorScene(), floorSettings(), g, lim);
+  std::cout << "[envelope] gpu bias 2 judged as bias 0: " << r.toText() << "\n";
+  EXPECT_GT(r.invalid, r.pixels / 100);
+  const Scene point = checkerPlaneScene(Filter::Nearest, MipmapMode::Nearest, false);
+  const ImageF gp = gpuRenderer().render(point, floorSettings());
+  for (const std::string& m : takeValidationMessages()) ADD_FAILURE() << "validation: " << m;
+  const ref::EnvelopeReport rp = ref::judgeFilteredImage(floorScene(), floorSettings(), gp, lim);
+  std::cout << "[envelope] gpu point sampling judged as trilinear: " << rp.toText() << "\n";
+  EXPECT_GT(rp.invalid, rp.pixels / 100);
 }
 
 // Hardware anisotropic filtering is implementation-defined (spec "Texel Anisotropic
@@ -142,11 +178,23 @@ TEST(TextureParity, HardwareAnisotropy) {
   EXPECT_GT(isoMax, 8 * kStep) << "anisotropy changed nothing";
   const ImageF cAniso = cpuRenderer().render(floorScene(), aniso);
   const double mean = meanAbsDiff(gAniso, cAniso), p95 = percentileDiff(gAniso, cAniso, 0.95);
-  std::cout << "[aniso] gpu aniso vs cpu EWA: mean " << mean << ", p95 " << p95 << "\n";
-  // Perceptual-ish gate (REFERENCE-NOTES: FLIP mean 0.05, p95 0.15): linear mean abs 0.02,
-  // p95 0.1.
-  EXPECT_LT(mean, 0.02);
-  EXPECT_LT(p95, 0.1);
+  const FlipStats flip = flipCompare(cAniso, gAniso);
+  const FlipStats flipIso = flipCompare(cAniso, gIso);
+  std::cout << "[aniso] gpu aniso vs cpu EWA: mean abs " << mean << ", p95 abs " << p95
+            << "; FLIP mean " << flip.mean << ", p95 " << flip.p95 << ", max " << flip.max
+            << " (gpu iso vs cpu EWA: FLIP mean " << flipIso.mean << ", p95 " << flipIso.p95
+            << ")\n";
+  // Perceptual gate, REFERENCE-NOTES: FLIP mean <= 0.05, p95 <= 0.15 against the reference's
+  // scheme. Kept at those values, not tightened to lavapipe's numbers (measured FLIP mean 0.010,
+  // p95 0.063, max 0.28: lavapipe runs the same EWA with its own approximate exp and level
+  // choice), because the scheme is implementation-defined and another conforming driver must
+  // pass. The absolute gate alone would also pass the isotropic image (measured mean 0.019,
+  // p95 0.129), so the anisotropic image must also be closer to the EWA than the isotropic one
+  // is: otherwise anisotropy did not move the image towards integrating the footprint.
+  EXPECT_LE(flip.mean, 0.05);
+  EXPECT_LE(flip.p95, 0.15);
+  EXPECT_LT(flip.mean, flipIso.mean) << "aniso is no closer to the EWA than iso";
+  EXPECT_LT(flip.p95, flipIso.p95) << "aniso is no closer to the EWA than iso";
   if (HasFailure()) {
     writeTestImage(gAniso, "gpu.png");
     writeTestImage(cAniso, "cpu.png");
@@ -238,6 +286,51 @@ TEST(TextureParity, ShaderFiltersMagnified) {
   }
 }
 
+// Odd texture sizes on both paths (issue 3: 1xN, Nx1, non-power-of-two, non-square): four
+// tilted quads, each with its own texture, minified and magnified, trilinear over the blit
+// chain and over the compute chain (box and Lanczos), judged by the envelope.
+Scene oddSizeScene() {
+  Scene s;
+  s.sourcePath = "procedural:odd-sizes";
+  const glm::ivec2 sizes[4] = {{1, 37}, {37, 1}, {5, 3}, {33, 17}};
+  for (int i = 0; i < 4; ++i) {
+    const glm::ivec2 n = sizes[i];
+    const Image img = makeImage(
+        n.x, n.y,
+        [&](int x, int y) {
+          // A hash, so every level differs from its neighbours (a smooth image would hide a
+          // wrong level or a wrong tap).
+          const unsigned h = (static_cast<unsigned>(x) * 73856093u) ^
+                             (static_cast<unsigned>(y) * 19349663u) ^
+                             (static_cast<unsigned>(i) << 7);
+          return glm::u8vec4(h * 2654435761u >> 24, h * 40503u >> 8 & 255u, (x * 255) / n.x, 255);
+        },
+        "odd" + std::to_string(n.x) + "x" + std::to_string(n.y));
+    const int tex = addTexture(s, img, SamplerDesc{}, i % 2 == 0);
+    const int mat = addMaterial(s, tex);
+    const float x0 = -2.0f + static_cast<float>(i);
+    // uv over [0, 6]: every texture repeats and is minified towards the top of the quad.
+    addPrimitive(s, quad({x0, -1.0f, 0.0f}, {0.9f, 0, 0}, {0, 0, -30.0f}, {6, 6}, mat));
+  }
+  return s;
+}
+
+TEST(TextureParity, OddSizedTexturesInEnvelope) {
+  RenderSettings s = settingsFor(200, 150, false);
+  s.camera.position = glm::vec3(0, 0.0f, 2.5f);
+  s.camera.target = glm::vec3(0, -1.0f, -10.0f);
+  for (const char* gen : {"blit", "compute-box", "compute-lanczos"}) {
+    SCOPED_TRACE(gen);
+    RenderSettings r = s;
+    if (std::string(gen) != "blit") {
+      r.texture.mipGeneration = MipGeneration::Compute;
+      r.texture.mipFilter = std::string(gen) == "compute-box" ? MipFilter::Box : MipFilter::Lanczos;
+    }
+    expectEnvelope(oddSizeScene(), r,
+                   {5 * kStep, "trilinear, half sRGB: 4 + 1 steps, then the envelope"});
+  }
+}
+
 TEST(TextureParity, GroundTruthIsCpuOnly) {
   RenderSettings s = floorSettings();
   s.texture.filter = TextureFilter::GroundTruth;
@@ -287,10 +380,13 @@ TEST_P(TextureModel, ShaderTrilinearAndHardwareAnisotropy) {
   for (const std::string& m : takeValidationMessages()) ADD_FAILURE() << "validation: " << m;
   const ImageF c = cpuRenderer().render(scene, a);
   const double mean = meanAbsDiff(g, c), p95 = percentileDiff(g, c, 0.95);
-  std::cout << "[aniso] " << name << " gpu aniso vs cpu EWA: mean " << mean << ", p95 " << p95
+  const FlipStats flip = flipCompare(c, g);
+  std::cout << "[aniso] " << name << " gpu aniso vs cpu EWA: mean abs " << mean << ", p95 abs "
+            << p95 << "; FLIP mean " << flip.mean << ", p95 " << flip.p95 << ", max " << flip.max
             << "\n";
-  EXPECT_LT(mean, 0.02);
-  EXPECT_LT(p95, 0.1);
+  // REFERENCE-NOTES' perceptual gate for anisotropic filtering.
+  EXPECT_LE(flip.mean, 0.05);
+  EXPECT_LE(flip.p95, 0.15);
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, TextureModel,
