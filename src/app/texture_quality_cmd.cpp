@@ -1,5 +1,6 @@
 #include "app/texture_quality_cmd.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include "core/error.hpp"
 #include "gpu/gpu_renderer.hpp"
 #include "io/compare.hpp"
+#include "io/flip.hpp"
 #include "io/gltf_loader.hpp"
 #include "io/image_io.hpp"
 #include "io/scene_file.hpp"
@@ -31,7 +33,8 @@ struct Options {
   std::string scene = "scenes/checker_floor.json";
   bool json = false;
   std::string size;
-  std::string images;  // folder for <filter>-gpu.png / -cpu.png / ground_truth.png
+  std::string images;     // folder for <filter>-gpu.png / -cpu.png / ground_truth.png
+  std::string mipImages;  // file for the mip-filter picture (mip_filters in FEATURES.md)
   std::optional<int> device;
 };
 Options g_opt;
@@ -55,6 +58,16 @@ const std::vector<FilterRun>& filterRuns() {
       {"trilinear",
        "hardware LINEAR_MIPMAP_LINEAR",
        {"render.texture.mag_filter=linear", "render.texture.min_filter=linear_mip_linear"}},
+      // The mip filters (render.texture.mip_generation / mip_filter) under trilinear: the blit
+      // chain above, then the compute shader's exact box and Lanczos-3.
+      {"trilinear-compute-box",
+       "hardware trilinear, mips by compute, box",
+       {"render.texture.mag_filter=linear", "render.texture.min_filter=linear_mip_linear",
+        "render.texture.mip_generation=compute", "render.texture.mip_filter=box"}},
+      {"trilinear-compute-lanczos",
+       "hardware trilinear, mips by compute, Lanczos-3",
+       {"render.texture.mag_filter=linear", "render.texture.min_filter=linear_mip_linear",
+        "render.texture.mip_generation=compute", "render.texture.mip_filter=lanczos"}},
       {"aniso16",
        "hardware trilinear + maxAnisotropy 16",
        {"render.texture.mag_filter=linear", "render.texture.min_filter=linear_mip_linear",
@@ -72,6 +85,11 @@ const std::vector<FilterRun>& filterRuns() {
        "shader: N = ceil(min(rho_max/rho_min, 16)) trilinear probes",
        {"render.texture.filter_impl=shader", "render.texture.filter=anisotropic",
         "render.texture.max_anisotropy=16"}},
+      {"shader-aniso16-lanczos",
+       "shader: N-probe anisotropic on compute Lanczos-3 mips",
+       {"render.texture.filter_impl=shader", "render.texture.filter=anisotropic",
+        "render.texture.max_anisotropy=16", "render.texture.mip_generation=compute",
+        "render.texture.mip_filter=lanczos"}},
       {"shader-ewa",
        "shader: Heckbert EWA, Gaussian, max anisotropy 16",
        {"render.texture.filter_impl=shader", "render.texture.filter=ewa",
@@ -106,6 +124,41 @@ std::string fmt(double v, int prec) {
   return buf;
 }
 
+// The mip-filter picture: rows blit / compute box / compute Lanczos-3, columns levels 1..4 of the
+// GPU's chain (read back), each magnified by nearest-neighbour replication to level 1's size.
+void writeMipPicture(GpuRenderer& gpu, const Scene& scene, const std::string& path) {
+  if (scene.textures.empty() || scene.textures[0].image < 0)
+    throw InputError(g_opt.scene, "textures", "the scene has no texture for --mip-picture");
+  const Texture& tex = scene.textures[0];
+  const Image& img = scene.images[static_cast<size_t>(tex.image)];
+  const MipSpec specs[3] = {{MipGeneration::Blit, MipFilter::Box},
+                            {MipGeneration::Compute, MipFilter::Box},
+                            {MipGeneration::Compute, MipFilter::Lanczos}};
+  constexpr int kLevels = 4, kGap = 4;
+  const int cw = std::max(1, img.width / 2), ch = std::max(1, img.height / 2);
+  ImageF out(kLevels * cw + (kLevels - 1) * kGap, 3 * ch + 2 * kGap,
+             glm::vec4(0.2f, 0.2f, 0.2f, 1));
+  for (int row = 0; row < 3; ++row) {
+    const std::vector<Image> chain = gpu.textureMipChain(img, tex.srgb, specs[row]);
+    for (int l = 1; l <= kLevels && l < static_cast<int>(chain.size()); ++l) {
+      const Image& lv = chain[static_cast<size_t>(l)];
+      const int scale = 1 << (l - 1);
+      for (int y = 0; y < std::min(ch, lv.height * scale); ++y)
+        for (int x = 0; x < std::min(cw, lv.width * scale); ++x) {
+          const size_t i = (static_cast<size_t>(y / scale) * static_cast<size_t>(lv.width) +
+                            static_cast<size_t>(x / scale)) *
+                           4;
+          // The stored bytes as they are (the PNG writer encodes linear to sRGB, so decode).
+          const glm::vec4 v(srgbToLinear(lv.data[i] / 255.0f),
+                            srgbToLinear(lv.data[i + 1] / 255.0f),
+                            srgbToLinear(lv.data[i + 2] / 255.0f), 1.0f);
+          out.set((l - 1) * (cw + kGap) + x, row * (ch + kGap) + y, v);
+        }
+    }
+  }
+  writeImage(out, path);
+}
+
 }  // namespace
 
 CLI::App* addTextureQualityCommand(CLI::App& app) {
@@ -118,6 +171,10 @@ CLI::App* addTextureQualityCommand(CLI::App& app) {
   g_cmd->add_option("--size", g_opt.size, "Image size WIDTHxHEIGHT");
   g_cmd->add_option("--images", g_opt.images, "Write every image as PNG into this folder");
   g_cmd->add_option("--device", g_opt.device, "Vulkan device index (see `moire info`)");
+  g_cmd->add_option("--mip-picture", g_opt.mipImages,
+                    "Write levels 1-4 of the scene's first texture as the GPU builds them (rows: "
+                    "blit, compute box, compute Lanczos-3; each level magnified to level 1's "
+                    "size) into this PNG");
   return g_cmd;
 }
 
@@ -131,6 +188,7 @@ int runTextureQualityCommand() {
   go.deviceIndex = g_opt.device;
   GpuRenderer gpu(go);
   std::unique_ptr<Renderer> cpu = makeCpuRenderer();
+  if (!g_opt.mipImages.empty()) writeMipPicture(gpu, scene, g_opt.mipImages);
 
   auto withSet = [&](const std::vector<std::string>& set) {
     std::vector<std::string> o = base;
@@ -144,14 +202,20 @@ int runTextureQualityCommand() {
     if (!g_opt.images.empty()) writeImage(img, (fs::path(g_opt.images) / (name + ".png")).string());
   };
   save(truth, "ground_truth");
+  // NVIDIA FLIP (io/flip): optional, the columns stay empty without it.
+  const bool haveFlip = findFlip().has_value();
+  if (!haveFlip)
+    std::cerr << "moire: note: NVIDIA FLIP not found (tools/dev setup installs it into .venv/, "
+                 "or set MOIRE_FLIP): FLIP columns left empty\n";
 
   nlohmann::json rows = nlohmann::json::array();
   if (!g_opt.json) {
     std::cout << "scene " << g_opt.scene << " (" << sf.settings.width << "x" << sf.settings.height
               << "), GPU " << gpu.caps().name << " (" << gpu.caps().driver
               << "), ground truth: CPU 16x16 supersampled bilinear, " << fmt(tTruth, 2) << " s\n";
-    std::printf("%-17s %9s %9s %9s %9s %10s %10s %8s %8s\n", "filter", "PSNR gpu", "mean gpu",
-                "PSNR cpu", "mean cpu", "parity max", "parity mean", "t gpu s", "t cpu s");
+    std::printf("%-25s %8s %8s %8s %8s %8s %8s %10s %11s %7s %7s\n", "filter", "PSNR gpu",
+                "FLIP gpu", "mean gpu", "PSNR cpu", "FLIP cpu", "mean cpu", "parity max",
+                "parity mean", "t gpu s", "t cpu s");
   }
   for (const FilterRun& run : filterRuns()) {
     const RenderSettings s = withSet(run.set);
@@ -162,6 +226,14 @@ int runTextureQualityCommand() {
     const CompareMetrics eg = compareImages(g, truth, 0.0, "gpu", "truth");
     const CompareMetrics ec = compareImages(c, truth, 0.0, "cpu", "truth");
     const CompareMetrics par = compareImages(g, c, 0.0, "gpu", "cpu");
+    std::optional<FlipStats> fg, fc;
+    if (haveFlip) {
+      fg = flipCompare(truth, g);
+      fc = flipCompare(truth, c);
+    }
+    auto flipText = [](const std::optional<FlipStats>& f) {
+      return f ? fmt(f->mean, 4) : std::string("-");
+    };
     save(g, std::string(run.name) + "-gpu");
     save(c, std::string(run.name) + "-cpu");
     if (g_opt.json) {
@@ -171,13 +243,18 @@ int runTextureQualityCommand() {
                       {"mean_abs_gpu", eg.meanAbs},
                       {"psnr_cpu", std::isinf(ec.psnr) ? 999.0 : ec.psnr},
                       {"mean_abs_cpu", ec.meanAbs},
+                      {"flip_mean_gpu", fg ? nlohmann::json(fg->mean) : nlohmann::json()},
+                      {"flip_p95_gpu", fg ? nlohmann::json(fg->p95) : nlohmann::json()},
+                      {"flip_mean_cpu", fc ? nlohmann::json(fc->mean) : nlohmann::json()},
+                      {"flip_p95_cpu", fc ? nlohmann::json(fc->p95) : nlohmann::json()},
                       {"parity_max_abs", par.maxAbs},
                       {"parity_mean_abs", par.meanAbs},
                       {"time_gpu_s", tg},
                       {"time_cpu_s", tc}});
     } else {
-      std::printf("%-17s %9s %9s %9s %9s %10s %10s %8s %8s\n", run.name, fmt(eg.psnr, 2).c_str(),
-                  fmt(eg.meanAbs, 4).c_str(), fmt(ec.psnr, 2).c_str(), fmt(ec.meanAbs, 4).c_str(),
+      std::printf("%-25s %8s %8s %8s %8s %8s %8s %10s %11s %7s %7s\n", run.name,
+                  fmt(eg.psnr, 2).c_str(), flipText(fg).c_str(), fmt(eg.meanAbs, 4).c_str(),
+                  fmt(ec.psnr, 2).c_str(), flipText(fc).c_str(), fmt(ec.meanAbs, 4).c_str(),
                   fmt(par.maxAbs, 4).c_str(), fmt(par.meanAbs, 5).c_str(), fmt(tg, 3).c_str(),
                   fmt(tc, 3).c_str());
     }

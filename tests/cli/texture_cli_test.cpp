@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "io/image_io.hpp"
 #include "run_moire.hpp"
 #include "support/test_env.hpp"
 
@@ -46,20 +47,43 @@ TEST(TextureCli, GroundTruthOnCpuOnly) {
 TEST(TextureCli, TextureQualityJson) {
   const fs::path dir = moire::test::testOutputDir(moire::test::currentTestName());
   const std::string scene = moire::test::sourceDir() + "/scenes/checker_floor.json";
-  const Result r = run(dir, "texture-quality '" + scene + "' --json --size 96x54");
+  fs::remove(dir / "mips.png");
+  const Result r =
+      run(dir, "texture-quality '" + scene + "' --json --size 96x54 --mip-picture mips.png");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j["filters"].size(), 9u);
+  ASSERT_EQ(j["filters"].size(), 12u);
   double point = 0, trilinear = 0, aniso = 0;
+  double flipPoint = 0, flipTrilinear = 0, flipAniso = 0;
   for (const auto& f : j["filters"]) {
     EXPECT_GT(f["time_gpu_s"].get<double>(), 0.0);
-    if (f["filter"] == "point") point = f["psnr_cpu"].get<double>();
-    if (f["filter"] == "trilinear") trilinear = f["psnr_cpu"].get<double>();
-    if (f["filter"] == "shader-aniso16") aniso = f["psnr_cpu"].get<double>();
+    // NVIDIA FLIP (tools/dev installs it): a number for every filter on both paths.
+    ASSERT_TRUE(f["flip_mean_gpu"].is_number()) << r.err;
+    ASSERT_TRUE(f["flip_mean_cpu"].is_number());
+    if (f["filter"] == "point") {
+      point = f["psnr_cpu"].get<double>();
+      flipPoint = f["flip_mean_cpu"].get<double>();
+    }
+    if (f["filter"] == "trilinear") {
+      trilinear = f["psnr_cpu"].get<double>();
+      flipTrilinear = f["flip_mean_cpu"].get<double>();
+    }
+    if (f["filter"] == "shader-aniso16") {
+      aniso = f["psnr_cpu"].get<double>();
+      flipAniso = f["flip_mean_cpu"].get<double>();
+    }
   }
-  // The course's ordering on the grazing floor: point < trilinear < anisotropic.
+  // The course's ordering on the grazing floor: point < trilinear < anisotropic, in PSNR and
+  // (lower is better) in FLIP.
   EXPECT_LT(point, trilinear);
   EXPECT_LT(trilinear, aniso);
+  EXPECT_GT(flipPoint, flipTrilinear);
+  EXPECT_GT(flipTrilinear, flipAniso);
+  // The mip picture: 4 levels of the 128x128 checker at level 1's size (64) with 4 px gaps, 3
+  // rows.
+  const moire::ImageF mips = moire::readImageLinear((dir / "mips.png").string());
+  EXPECT_EQ(mips.width, 4 * 64 + 3 * 4);
+  EXPECT_EQ(mips.height, 3 * 64 + 2 * 4);
   const Result bad = run(dir, "texture-quality nothere.json");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("nothere.json"), std::string::npos) << bad.err;
