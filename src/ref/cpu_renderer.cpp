@@ -434,15 +434,38 @@ class TileRenderer {
       v = kQuick;
       return;
     }
-    const bool hasEnvelope = st.chain && st.tex.debug == TextureDebug::None &&
-                             !st.tex.groundTruth && st.tex.impl == FilterImpl::Hardware &&
-                             !st.sampler.anisotropyEnable && !st.sampler.unnormalizedCoordinates;
-    if (!hasEnvelope) {
+    const bool plain = st.chain && st.tex.debug == TextureDebug::None && !st.tex.groundTruth &&
+                       !st.sampler.unnormalizedCoordinates;
+    const bool hardware =
+        plain && st.tex.impl == FilterImpl::Hardware && !st.sampler.anisotropyEnable;
+    const bool shaderPoint =
+        plain && st.tex.impl == FilterImpl::Shader &&
+        (st.tex.filter == TextureFilter::Nearest || st.tex.filter == TextureFilter::Bilinear);
+    if (!hardware && !shaderPoint) {
       v = kInvalidNoEnvelope;
       return;
     }
     std::vector<TexSegment> segs;
-    allowedLookups(*st.chain, st.sampler, quadUv[k], quadUv, e.limits, segs);
+    if (hardware) {
+      allowedLookups(*st.chain, st.sampler, quadUv[k], quadUv, e.limits, segs);
+    } else {
+      const glm::vec2 ddx = quadUv[1] - quadUv[0], ddy = quadUv[2] - quadUv[0];
+      const MipLevel& base = st.chain->levels.front();
+      auto lookup = [&](glm::vec2 c) {
+        return shaderFilter(*st.chain, st.sampler, st.tex.filter, c, ddx, ddy,
+                            st.tex.shaderMaxAnisotropy);
+      };
+      if (st.tex.filter == TextureFilter::Bilinear) {
+        // Continuous over the box: its exact per-channel range.
+        segs.push_back(bilinearRange(lookup, base, st.sampler, quadUv[k],
+                                     interpolationReach(quadUv, e.limits)));
+      } else {
+        for (const glm::vec2 off : interpolationOffsets(quadUv, base, e.limits)) {
+          const glm::vec4 v = lookup(quadUv[k] + off);
+          segs.push_back({v, v});
+        }
+      }
+    }
     for (const TexSegment& sg : segs) {
       glm::vec4 a, b;
       if (!finish(t, st, w, sg.a, a) || !finish(t, st, w, sg.b, b)) continue;  // discarded
@@ -450,7 +473,8 @@ class TileRenderer {
         a = blendOver(a, dstBefore);
         b = blendOver(b, dstBefore);
       }
-      if (segmentWithin(g, a, b, thr)) {
+      // finish() scales each channel by a factor >= 0, so a range maps to a range.
+      if (sg.range ? rangeWithin(g, a, b, thr) : segmentWithin(g, a, b, thr)) {
         v = kInEnvelope;
         return;
       }

@@ -33,14 +33,14 @@ void levelPoints(const MipLevel& level, const SamplerDesc& desc, Filter filter, 
 }
 
 // The interpolation error's offsets (shared by every level of one lookup): a grid over
-// [-e, e] with at most half a level-0 texel between points (so NEAREST reaches every texel
-// the box touches), at most 17 x 17; a single point when e is below 1/64 texel (the
-// sub-texel box covers it).
-std::vector<glm::vec2> interpolationOffsets(glm::vec2 e, const MipLevel& base) {
+// [-e, e] with at most `step` level-0 texels between points (half a texel lets NEAREST reach
+// every texel the box touches), at most 2 maxHalf + 1 per axis; a single point when e is below
+// 1/64 texel (the sub-texel box covers it).
+std::vector<glm::vec2> offsetGrid(glm::vec2 e, const MipLevel& base, float step, int maxHalf) {
   const glm::vec2 texels = e * glm::vec2(base.width, base.height);
-  auto count = [](float t) {
+  auto count = [&](float t) {
     if (!(t > 1.0f / 64)) return 1;
-    return 2 * std::min(8, static_cast<int>(std::ceil(t / 0.5f))) + 1;
+    return 2 * std::min(maxHalf, static_cast<int>(std::ceil(t / step))) + 1;
   };
   const int nx = count(texels.x), ny = count(texels.y);
   std::vector<glm::vec2> out;
@@ -97,6 +97,56 @@ void allowedAt(const MipChain& chain, const SamplerDesc& desc, glm::vec2 uv, glm
   }
 }
 
+// The range of one level's lookups over the box uv +- (reach + the level's sub-texel error).
+TexSegment levelRange(const MipLevel& level, const SamplerDesc& desc, Filter filter, glm::vec2 uv,
+                      glm::vec2 reach, const EnvelopeLimits& lim) {
+  const float e = std::ldexp(1.0f, -lim.subTexelPrecisionBits);
+  const glm::vec2 box =
+      reach + glm::vec2(e / static_cast<float>(level.width), e / static_cast<float>(level.height));
+  if (filter == Filter::Nearest) return texelRange(level, desc, uv, box, false);
+  return bilinearRange([&](glm::vec2 c) { return sampleLevel(level, desc, Filter::Linear, c); },
+                       level, desc, uv, box);
+}
+
+// allowedAt when the interpolation error spans more than a sliver of a texel: per-channel
+// ranges instead of points and segments (looser: the channels and the mip blend are bounded
+// independently, which is exact for grey textures).
+void allowedRanges(const MipChain& chain, const SamplerDesc& desc, glm::vec2 uv, glm::vec2 reach,
+                   glm::vec2 range, const EnvelopeLimits& lim, std::vector<TexSegment>& out) {
+  const float lMin = finalLod(desc, range.x), lMax = finalLod(desc, range.y);
+  if (lMin <= 0.0f)
+    out.push_back(levelRange(chain.levels.front(), desc, desc.magFilter, uv, reach, lim));
+  if (!(lMax > 0.0f)) return;
+  const int qMax = chain.levelCount() - 1;
+  const float dA = std::clamp(std::max(lMin, 0.0f), 0.0f, static_cast<float>(qMax));
+  const float dB = std::clamp(lMax, 0.0f, static_cast<float>(qMax));
+  auto level = [&](int l) {
+    return levelRange(chain.levels[static_cast<size_t>(l)], desc, desc.minFilter, uv, reach, lim);
+  };
+  if (desc.mipmapMode == MipmapMode::Nearest) {
+    const int first = std::clamp(static_cast<int>(std::ceil(dA + 0.5f)) - 1, 0, qMax);
+    const int last = std::clamp(static_cast<int>(std::floor(dB + 0.5f)), 0, qMax);
+    for (int l = first; l <= last; ++l) out.push_back(level(l));
+    return;
+  }
+  for (int hiL = static_cast<int>(std::floor(dA)); hiL <= static_cast<int>(std::floor(dB)); ++hiL) {
+    const int loL = std::min(hiL + 1, qMax);
+    const float a = std::max(dA, static_cast<float>(hiL)) - static_cast<float>(hiL);
+    const float b = std::min(dB, static_cast<float>(hiL + 1)) - static_cast<float>(hiL);
+    const TexSegment h = level(hiL);
+    if (loL == hiL) {
+      out.push_back(h);
+      continue;
+    }
+    const TexSegment l = level(loL);
+    // (1 - delta) tau_hi + delta tau_lo is increasing in both per channel: its range over the
+    // two boxes and delta in [a, b] is spanned by the ends at delta = a and b.
+    const glm::vec4 loA = h.a + a * (l.a - h.a), loB = h.a + b * (l.a - h.a);
+    const glm::vec4 hiA = h.b + a * (l.b - h.b), hiB = h.b + b * (l.b - h.b);
+    out.push_back({glm::min(loA, loB), glm::max(hiA, hiB), true});
+  }
+}
+
 }  // namespace
 
 EnvelopeLimits EnvelopeLimits::of(const DeviceCaps& caps, float threshold) {
@@ -134,6 +184,21 @@ void allowedLookups(const MipChain& chain, const SamplerDesc& desc, glm::vec2 uv
                     std::vector<TexSegment>& out) {
   const MipLevel& base = chain.levels.front();
   const glm::vec2 range = lodRange(quadUv, base.width, base.height, lim);
+  const glm::vec2 reach = interpolationReach(quadUv, lim);
+  // Below 1/64 texel of level 0 the sub-texel box already covers the interpolation error.
+  if (reach.x * static_cast<float>(base.width) > 1.0f / 64 ||
+      reach.y * static_cast<float>(base.height) > 1.0f / 64)
+    allowedRanges(chain, desc, uv, reach, range, lim, out);
+  else
+    allowedAt(chain, desc, uv, range, lim, out);
+}
+
+std::vector<glm::vec2> interpolationOffsets(const glm::vec2 quadUv[4], const MipLevel& base,
+                                            const EnvelopeLimits& lim, float step, int maxHalf) {
+  return offsetGrid(interpolationReach(quadUv, lim), base, step, maxHalf);
+}
+
+glm::vec2 interpolationReach(const glm::vec2 quadUv[4], const EnvelopeLimits& lim) {
   // The largest |duv/dx| + |duv/dy| of the quad's derivative choices, scaled to the
   // interpolation precision.
   glm::vec2 reach(0.0f);
@@ -142,8 +207,36 @@ void allowedLookups(const MipChain& chain, const SamplerDesc& desc, glm::vec2 uv
       reach = glm::max(reach, glm::abs(dx) + glm::abs(dy));
   reach *= std::ldexp(1.0f, -lim.subPixelPrecisionBits);
   if (!std::isfinite(reach.x + reach.y)) reach = glm::vec2(0.0f);
-  for (const glm::vec2 off : interpolationOffsets(reach, base))
-    allowedAt(chain, desc, uv + off, range, lim, out);
+  return reach;
+}
+
+TexSegment texelRange(const MipLevel& level, const SamplerDesc& desc, glm::vec2 uv, glm::vec2 e,
+                      bool linear) {
+  const float w = static_cast<float>(level.width), h = static_cast<float>(level.height);
+  // Texel coordinates of the box (spec "Texel Coordinate Systems"); LINEAR reads
+  // floor(u - 1/2) .. floor(u - 1/2) + 1, NEAREST floor(u).
+  const float sh = linear ? 0.5f : 0.0f;
+  const double i0 = std::floor((uv.x - e.x) * w - sh),
+               i1 = std::floor((uv.x + e.x) * w - sh) + (linear ? 1 : 0);
+  const double j0 = std::floor((uv.y - e.y) * h - sh),
+               j1 = std::floor((uv.y + e.y) * h - sh) + (linear ? 1 : 0);
+  // A span at least two sizes wide reaches every texel (and, clamped, both edges' beyond).
+  auto span = [](double a, double b, int n) {
+    return std::make_pair(static_cast<int>(std::max(a, -2.0 * n)),
+                          static_cast<int>(std::min(b, a + 2.0 * n + 2.0)));
+  };
+  const auto [x0, x1] = span(i0, i1, level.width);
+  const auto [y0, y1] = span(j0, j1, level.height);
+  glm::vec4 lo(kInf), hi(-kInf);
+  for (int j = y0; j <= y1; ++j)
+    for (int i = x0; i <= x1; ++i) {
+      const int wi = wrapTexel(desc.addressModeU, i, level.width);
+      const int wj = wrapTexel(desc.addressModeV, j, level.height);
+      const glm::vec4 t = (wi < 0 || wj < 0) ? borderColor(desc.borderColor) : level.at(wi, wj);
+      lo = glm::min(lo, t);
+      hi = glm::max(hi, t);
+    }
+  return {lo, hi, true};
 }
 
 bool segmentWithin(glm::vec4 g, glm::vec4 a, glm::vec4 b, float threshold) {
@@ -162,6 +255,39 @@ bool segmentWithin(glm::vec4 g, glm::vec4 a, glm::vec4 b, float threshold) {
     t1 = std::min(t1, hi);
     if (!(t0 <= t1)) return false;
   }
+  return true;
+}
+
+TexSegment bilinearRange(const std::function<glm::vec4(glm::vec2)>& f, const MipLevel& level,
+                         const SamplerDesc& desc, glm::vec2 uv, glm::vec2 e) {
+  auto cuts = [](float c, float r, int n, std::vector<float>& out) {
+    // The box's ends and every texel-centre line (i + 1/2) / n strictly inside, normalized.
+    const float a = c - r, b = c + r, fn = static_cast<float>(n);
+    const double first = std::ceil(static_cast<double>(a) * n - 0.5);
+    const double last = std::floor(static_cast<double>(b) * n - 0.5);
+    if (last - first > 64) return false;
+    out.push_back(a);
+    for (double i = first; i <= last; ++i) out.push_back((static_cast<float>(i) + 0.5f) / fn);
+    out.push_back(b);
+    return true;
+  };
+  std::vector<float> xs, ys;
+  if (!cuts(uv.x, e.x, level.width, xs) || !cuts(uv.y, e.y, level.height, ys))
+    return texelRange(level, desc, uv, e, true);
+  glm::vec4 lo(kInf), hi(-kInf);
+  for (const float y : ys)
+    for (const float x : xs) {
+      const glm::vec4 v = f(glm::vec2(x, y));
+      lo = glm::min(lo, v);
+      hi = glm::max(hi, v);
+    }
+  return {lo, hi, true};
+}
+
+bool rangeWithin(glm::vec4 g, glm::vec4 a, glm::vec4 b, float threshold) {
+  for (int c = 0; c < 4; ++c)
+    if (!(g[c] >= std::min(a[c], b[c]) - threshold && g[c] <= std::max(a[c], b[c]) + threshold))
+      return false;
   return true;
 }
 

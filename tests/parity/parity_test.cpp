@@ -73,6 +73,10 @@ TEST(Parity, CheckerPlaneMipModesInEnvelope) {
       expectEnvelope(checkerPlaneScene(f, m, true), s,
                      f == Filter::Nearest ? kNearestEnvelope : kLinearEnvelope);
     }
+  // LINEAR without mips (maxLod 0.25, glTF's LINEAR min filter): bilinear on level 0 even at
+  // the horizon, where the interpolation error spans texels (ranges, ref/envelope.hpp).
+  SCOPED_TRACE("linear, no mips");
+  expectEnvelope(checkerPlaneScene(Filter::Linear, MipmapMode::Nearest, false), s, kLinearEnvelope);
 }
 
 TEST(Parity, CubeWithATexturePerFace) {

@@ -201,6 +201,33 @@ TEST(TextureParity, HardwareAnisotropy) {
   }
 }
 
+// Non-power-of-two textures (scenes/mip_filters.json, a 250x250 zone plate): the same perceptual
+// gate. lavapipe 22.3.6 fails it (docs/FEATURES.md, "lavapipe's hardware anisotropy on
+// non-power-of-two textures": measured at 160x90 FLIP mean 0.092, p95 0.35 against the EWA;
+// at 320x180, 21.5 dB against the ground truth), so on that driver the test pins the deviation
+// instead; when a driver update fixes it, this test fails and should become the plain gate.
+TEST(TextureParity, HardwareAnisotropyNonPowerOfTwo) {
+  SceneFile sf = loadSceneFile(sourceDir() + "/scenes/mip_filters.json",
+                               {"image.width=160", "image.height=90"});
+  const Scene scene = loadGltf(sf.gltfPath);
+  sf.settings.texture.maxAnisotropy = 16;
+  const ImageF g = gpuRenderer().render(scene, sf.settings);
+  for (const std::string& m : takeValidationMessages()) ADD_FAILURE() << "validation: " << m;
+  const ImageF c = cpuRenderer().render(scene, sf.settings);
+  const FlipStats flip = flipCompare(c, g);
+  const DeviceCaps& caps = gpuRenderer().caps();
+  const bool knownBad = caps.name.find("llvmpipe") != std::string::npos &&
+                        caps.driver.find("Mesa 22.3") != std::string::npos;
+  std::cout << "[aniso] npot gpu aniso vs cpu EWA: FLIP mean " << flip.mean << ", p95 " << flip.p95
+            << " (" << caps.driver << (knownBad ? ": known deviation" : "") << ")\n";
+  if (knownBad) {
+    EXPECT_GT(flip.mean, 0.05) << "lavapipe's NPOT anisotropy now passes: make this the gate";
+  } else {
+    EXPECT_LE(flip.mean, 0.05);
+    EXPECT_LE(flip.p95, 0.15);
+  }
+}
+
 struct FilterCase {
   const char* name;
   TextureFilter filter;
@@ -214,6 +241,22 @@ TEST_P(ShaderFilter, MatchesReference) {
   s.texture.filterImpl = FilterImpl::Shader;
   s.texture.filter = GetParam().filter;
   expectParity(floorScene(), s, GetParam().gate);
+}
+
+// The shader's nearest and bilinear read level 0 at the interpolated coordinate with the same
+// float arithmetic on both paths: the pixels the percentage gates above let through (0.6 % and
+// 3.4 % at the horizon) must each be explained by the coordinate's interpolation error.
+TEST(TextureParity, ShaderNearestAndBilinearInEnvelope) {
+  for (const TextureFilter f : {TextureFilter::Nearest, TextureFilter::Bilinear}) {
+    SCOPED_TRACE(toString(f));
+    RenderSettings s = floorSettings();
+    s.texture.filterImpl = FilterImpl::Shader;
+    s.texture.filter = f;
+    expectEnvelope(floorScene(), s,
+                   {3 * kStep,
+                    "shader nearest / bilinear, sRGB texels (texelFetch decode): 2 + 1 "
+                    "steps, then the interpolation error"});
+  }
 }
 
 // The same formulas on both sides over the same blit-built levels: texelFetch's sRGB decode

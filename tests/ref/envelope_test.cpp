@@ -9,6 +9,7 @@
 #include "ref/cpu_renderer.hpp"
 #include "ref/envelope.hpp"
 #include "ref/mip.hpp"
+#include "ref/sampler.hpp"
 
 namespace moire::ref {
 namespace {
@@ -77,6 +78,26 @@ TEST(Envelope, NearestAcceptsTheNeighbourOnlyWithinTheCoordinateError) {
   EXPECT_EQ(values(0.5f - 1.0f / 1024), std::make_pair(true, true));
   // 1 - 1/64: only the black texel.
   EXPECT_EQ(values(0.5f - 1.0f / 128), std::make_pair(true, false));
+}
+
+TEST(Envelope, BilinearRangeIsExactOverTheBox) {
+  const MipChain c = twoTexels();
+  SamplerDesc d;
+  d.addressModeU = d.addressModeV = AddressMode::ClampToEdge;
+  const MipLevel& l = c.levels.front();
+  auto f = [&](glm::vec2 uv) { return sampleLevel(l, d, Filter::Linear, uv); };
+  // Texel coordinate u in [0.75, 1.25] (u = 0.5 +- 1/8 of the 2-texel width): between the
+  // centres 0.5 (black) and 1.5 (white) the value is u - 0.5, so [0.25, 0.75].
+  const TexSegment r = bilinearRange(f, l, d, glm::vec2(0.5f, 0.5f), glm::vec2(0.125f, 0.1f));
+  EXPECT_TRUE(r.range);
+  EXPECT_NEAR(r.a.r, 0.25f, 1e-6f);
+  EXPECT_NEAR(r.b.r, 0.75f, 1e-6f);
+  EXPECT_TRUE(rangeWithin(glm::vec4(0.5f, 0.5f, 0.5f, 1.0f), r.a, r.b, 0.0f));
+  EXPECT_FALSE(rangeWithin(glm::vec4(0.8f, 0.8f, 0.8f, 1.0f), r.a, r.b, 0.01f));
+  // The box's interior extremes count too: [0.25, 1.75] reaches the white centre, 1.
+  const TexSegment wide = bilinearRange(f, l, d, glm::vec2(0.5f, 0.5f), glm::vec2(0.375f, 0.1f));
+  EXPECT_NEAR(wide.a.r, 0.0f, 1e-6f);
+  EXPECT_NEAR(wide.b.r, 1.0f, 1e-6f);
 }
 
 // The grazing checker floor of the parity suite, trilinear.
