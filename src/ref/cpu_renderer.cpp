@@ -765,10 +765,22 @@ EnvelopeReport judgeFilteredImage(const Scene& scene, const RenderSettings& sett
   EnvelopeReport r;
   r.reference = CpuRenderer(CpuOptions{}).render(scene, settings, &job);
   r.pixels = static_cast<long long>(job.verdict.size());
+  auto verdictAt = [&](int x, int y) {
+    return job.verdict[static_cast<size_t>(y) * static_cast<size_t>(image.width) +
+                       static_cast<size_t>(x)];
+  };
+  // On the rim of what the reference covered: its 3x3 neighbourhood has pixels with and
+  // without a fragment (coverage, not filtering, decides such a pixel).
+  auto onSilhouette = [&](int x, int y) {
+    bool covered = false, empty = false;
+    for (int j = std::max(0, y - 1); j <= std::min(image.height - 1, y + 1); ++j)
+      for (int i = std::max(0, x - 1); i <= std::min(image.width - 1, x + 1); ++i)
+        (verdictAt(i, j) == kUntouched ? empty : covered) = true;
+    return covered && empty;
+  };
   for (int y = 0; y < image.height; ++y)
     for (int x = 0; x < image.width; ++x) {
-      uint8_t v = job.verdict[static_cast<size_t>(y) * static_cast<size_t>(image.width) +
-                              static_cast<size_t>(x)];
+      uint8_t v = verdictAt(x, y);
       // No fragment: the background, which only the quick threshold can explain.
       if (v == kUntouched)
         v = segmentWithin(image.at(x, y), r.reference.at(x, y), r.reference.at(x, y),
@@ -779,6 +791,7 @@ EnvelopeReport judgeFilteredImage(const Scene& scene, const RenderSettings& sett
       if (v == kInvalid || v == kInvalidNoEnvelope) {
         ++r.invalid;
         if (v == kInvalidNoEnvelope) ++r.notJudged;
+        if (onSilhouette(x, y)) ++r.silhouette;
         r.invalidPixels.emplace_back(x, y);
         r.invalidValues.push_back(image.at(x, y));
       }

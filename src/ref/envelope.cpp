@@ -303,6 +303,7 @@ std::string EnvelopeReport::toText() const {
   s << invalid << " invalid of " << pixels << " px (" << quickFailed
     << " beyond the quick threshold";
   if (notJudged) s << ", " << notJudged << " of the invalid without an envelope";
+  if (silhouette) s << ", " << silhouette << " of the invalid on a silhouette";
   s << ")";
   for (size_t i = 0; i < std::min<size_t>(invalidPixels.size(), 5); ++i) {
     const glm::ivec2 p = invalidPixels[i];

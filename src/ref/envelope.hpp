@@ -111,6 +111,7 @@ struct EnvelopeReport {
   long long quickFailed = 0;  // beyond the threshold of the reference value
   long long invalid = 0;      // of those, no allowed combination explains the pixel
   long long notJudged = 0;    // of the invalid: fragments whose filter has no envelope here
+  long long silhouette = 0;   // of the invalid: on the rim of the reference's coverage
   std::vector<glm::ivec2> invalidPixels;
   std::vector<glm::vec4> invalidValues;  // the judged image's value at each invalid pixel
   ImageF invalidMask() const;            // white where invalid, the reference darkened elsewhere

@@ -47,6 +47,9 @@ ParityResult expectParity(const Scene& scene, const RenderSettings& settings,
 struct EnvelopeGate {
   double threshold = 0.0;
   const char* reason = "";
+  // Invalid pixels allowed on the rim of the reference's coverage (rasterization decides them,
+  // not filtering); 0 unless the test says why.
+  long long maxSilhouette = 0;
 };
 struct EnvelopeResult {
   ImageF gpu;

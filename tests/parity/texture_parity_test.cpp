@@ -130,6 +130,34 @@ INSTANTIATE_TEST_SUITE_P(
                  1 * kStep}),
     [](const ::testing::TestParamInfo<WrapCase>& i) { return std::string(i.param.name); });
 
+// Wrap modes per axis (spec "Wrapping Operation" applies addressModeU and V independently).
+TEST(TextureParity, WrapPerAxis) {
+  struct Axes {
+    AddressMode u, v;
+  };
+  for (const Axes a : {Axes{AddressMode::MirroredRepeat, AddressMode::ClampToBorder},
+                       Axes{AddressMode::ClampToEdge, AddressMode::Repeat},
+                       Axes{AddressMode::MirrorClampToEdge, AddressMode::MirroredRepeat}}) {
+    SCOPED_TRACE(std::string(toString(a.u)) + " x " + toString(a.v));
+    RenderSettings s = settingsFor(160, 120, false);
+    s.camera.position = glm::vec3(0, 0, 2.6f);
+    s.texture.wrapU = a.u;
+    s.texture.wrapV = a.v;
+    s.texture.borderColor = BorderColor::OpaqueWhite;
+    // Judged by the envelope (1 step on lavapipe's float path for mirror / border modes, 4 on
+    // its 8-bit fixed-point path for repeat x clamp to edge); the quad's silhouette pixel of
+    // TextureWrap is coverage.
+    const bool fixedPoint = a.v == AddressMode::Repeat;
+    const EnvelopeResult r = expectEnvelope(
+        wrapScene(), s,
+        {(fixedPoint ? 4 : 1) * kStep, "per-axis wrap, UNORM, magnified; 1 silhouette px", 1});
+    RenderSettings same = s;
+    same.texture.wrapV = a.u;
+    EXPECT_GT(meanAbsDiff(r.report.reference, cpuRenderer().render(wrapScene(), same)), 0.002)
+        << "V's mode made no difference";
+  }
+}
+
 TEST(TextureParity, LodBiasAndClamp) {
   RenderSettings s = floorSettings();
   s.texture.lodBias = 1.5f;
@@ -430,6 +458,14 @@ TEST_P(TextureModel, ShaderTrilinearAndHardwareAnisotropy) {
   // REFERENCE-NOTES' perceptual gate for anisotropic filtering.
   EXPECT_LE(flip.mean, 0.05);
   EXPECT_LE(flip.p95, 0.15);
+  // The models' own glTF samplers on the hardware path, judged by the filtering envelope.
+  // Measured: TextureEncodingTest has 3 pixels on a quad's edge that the GPU leaves background
+  // (coverage, as the foundation's model gates allow at silhouettes).
+  expectEnvelope(scene, settingsFor(320, 240),
+                 {5 * kStep,
+                  "the models' samplers, sRGB: 4 + 1 steps, then the envelope; up to 4 px of "
+                  "silhouette coverage",
+                  4});
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, TextureModel,
