@@ -13,11 +13,17 @@ mkdir -p docs/images/texture docs/images/texture/mip_filters
 "$BIN" texture-quality scenes/checker_floor.json --images docs/images/texture
 "$BIN" texture-quality scenes/mip_filters.json --images docs/images/texture/mip_filters \
   --mip-picture docs/images/texture/mip-filters.png
+# Magnification near the camera (the zone plate's texels are about 6 px wide in the bottom rows):
+# point sampling shows blocky texels, bilinear does not. The bottom 64 rows, cropped.
+for f in point bilinear; do
+  oiiotool docs/images/texture/mip_filters/$f-gpu.png --cut 320x64+0+116 \
+    -o docs/images/texture/mip_filters/$f-magnified.png
+done
 # Only the mip-filter renders of the second scene are shown; keep the folder small.
 find docs/images/texture/mip_filters -name '*.png' \
   ! -name 'trilinear-gpu.png' ! -name 'trilinear-compute-box-gpu.png' \
   ! -name 'trilinear-compute-lanczos-gpu.png' ! -name 'ground_truth.png' \
-  ! -name 'aniso16-gpu.png' ! -name 'aniso16-cpu.png' -delete
+  ! -name 'aniso16-gpu.png' ! -name 'aniso16-cpu.png' ! -name '*-magnified.png' -delete
 # The affine-interpolation demo, perspective-correct and affine.
 "$BIN" render scenes/affine_quad.json -o docs/images/texture/affine_quad-affine.png >/dev/null
 "$BIN" render scenes/affine_quad.json --set render.texture.interpolation=perspective \
