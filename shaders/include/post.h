@@ -17,15 +17,26 @@ using ivec4 = glm::ivec4;
 #define MOIRE_POST_BINDING_ENC_TEX 2  // the same image, sampled (linear, clamp to edge)
 #define MOIRE_POST_BINDING_DST 3      // rgba32f storage image: the pass output
 #define MOIRE_POST_BINDING_GLYPHS 4   // storage buffer: 7 row masks per HUD character
+// SMAA 1x (shaders/smaa_*.comp): rgba32f storage images.
+#define MOIRE_POST_BINDING_SMAA_EDGES 5    // r: left edge, g: top edge
+#define MOIRE_POST_BINDING_SMAA_WEIGHTS 6  // r, g: top line near / far; b, a: left line
+#define MOIRE_POST_BINDING_SMAA_AREA 7     // core/smaa.hpp smaaAreaTable (x, y in r, g)
+#define MOIRE_POST_BINDING_SMAA_SEARCH 8   // core/smaa.hpp smaaSearchTable
+#define MOIRE_POST_BINDING_DEPTH 9         // depth in r, for depth edge detection
+#define MOIRE_SMAA_AREA_SIDE 67            // core/smaa.hpp kSmaaAreaSide (static_assert)
 
 #define MOIRE_POST_FLAG_LUMA_GREEN 1
 #define MOIRE_POST_FLAG_DEBUG_EDGES 2
+#define MOIRE_POST_FLAG_SMAA_COLOR 4  // SMAA colour edge detection (else luma)
+#define MOIRE_POST_FLAG_SMAA_DEPTH 8  // SMAA depth edge detection
 
 #define MOIRE_POST_GROUP 8  // local size of every post dispatch, in x and y
 
 struct PostPush {
-  ivec4 size;     // x: width, y: height, z: MOIRE_POST_FLAG_* bits, w: FXAA step count
-  vec4 params;    // x: edge_threshold, y: edge_threshold_min, z: subpix
+  ivec4 size;     // x: width, y: height, z: MOIRE_POST_FLAG_* bits, w: FXAA step count, or
+                  // SMAA max search steps
+  vec4 params;    // FXAA x: edge_threshold, y: edge_threshold_min, z: subpix; SMAA x: threshold
+                  // in integer units (exact in a float, < 2^24), y: depth threshold
   vec4 steps[3];  // FXAA_QUALITY__P0..P11 (core/post.hpp fxaaPresetSteps)
   ivec4 hud;      // x, y, w, h of the HUD rectangle
   ivec4 hudText;  // x: textX, y: textY, z: scale, w: character count

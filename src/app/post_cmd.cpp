@@ -27,7 +27,7 @@ namespace moire {
 namespace {
 
 struct PostArgs {
-  std::string input, output, backend = "gpu";
+  std::string input, output, backend = "gpu", depth;
   std::vector<std::string> overrides;
 } g_post;
 
@@ -57,12 +57,27 @@ int runPost(const PostArgs& a) {
     throw InputError(a.output, "-o", "unsupported output format '" + ext + "' (use .png or .exr)");
   const PostSettings s = postSettingsFrom(a.overrides);
   const ImageF in = readImageLinear(a.input);
+  // SMAA depth edges: the depth image's red channel (an .exr keeps it as written).
+  const bool needDepth = s.method == PostMethod::Smaa && s.smaa.edgeMode == SmaaEdgeMode::Depth;
+  if (needDepth && a.depth.empty())
+    throw InputError("", "render.post.smaa.edge_detection",
+                     "depth needs --depth FILE (an image whose red channel is the depth)");
+  ImageF depth;
+  if (!a.depth.empty()) {
+    depth = readImageLinear(a.depth);
+    if (depth.width != in.width || depth.height != in.height)
+      throw InputError(a.depth, "--depth",
+                       std::to_string(depth.width) + "x" + std::to_string(depth.height) +
+                           " is not the input's size " + std::to_string(in.width) + "x" +
+                           std::to_string(in.height));
+  }
+  const ImageF* d = a.depth.empty() ? nullptr : &depth;
   ImageF result;
   if (a.backend == "cpu") {
-    result = ref::postProcess(in, s);
+    result = ref::postProcess(in, s, d);
   } else {
     GpuRenderer gpu;
-    result = gpu.postProcess(in, s);
+    result = gpu.postProcess(in, s, d);
   }
   writeImage(result, a.output);
   std::cout << a.output << "\n";
@@ -259,6 +274,8 @@ void addPostCommands(CLI::App& app) {
   p->add_option("--backend", g_post.backend, "gpu (default) or cpu")
       ->check(CLI::IsMember({"gpu", "cpu"}));
   p->add_option("--set", g_post.overrides, "render.post.KEY=VALUE (repeatable)");
+  p->add_option("--depth", g_post.depth,
+                "Depth image for render.post.smaa.edge_detection=depth (red channel; .exr)");
   g_postCmd = p;
 
   auto* q = app.add_subcommand("aa-quality",

@@ -77,7 +77,7 @@ struct AaSettings {
 // Post-processing anti-aliasing (scene file: render.post). Runs on the renderer's output after
 // rasterization (and MSAA resolve); docs/FEATURES.md "Post-processing AA" says where the colour
 // space changes. method None leaves the image exactly as rendered.
-enum class PostMethod { None, Fxaa };
+enum class PostMethod { None, Fxaa, Smaa };
 enum class FxaaLuma { Alpha, Green };  // FXAA 3.11: luma in alpha (computed first) or green
 
 struct FxaaSettings {
@@ -89,9 +89,22 @@ struct FxaaSettings {
   bool debugEdges = false;  // show the pixels FXAA treats as edges and their direction instead
 };
 
+// SMAA 1x (core/smaa.hpp): preset values unless overridden (a negative threshold or 0 steps
+// mean "the preset's").
+enum class SmaaPreset { Low, Medium, High, Ultra };
+enum class SmaaEdgeMode { Luma, Color, Depth };
+struct SmaaSettings {
+  SmaaPreset preset = SmaaPreset::High;
+  SmaaEdgeMode edgeMode = SmaaEdgeMode::Luma;
+  float threshold = -1.0f;  // SMAA_THRESHOLD override
+  int searchSteps = 0;      // SMAA_MAX_SEARCH_STEPS override, 1..32
+  bool debugEdges = false;  // show the detected edges (left red, top green) instead
+};
+
 struct PostSettings {
   PostMethod method = PostMethod::None;
   FxaaSettings fxaa;
+  SmaaSettings smaa;
   bool overlay = false;  // a HUD label composited after the AA pass (never blurred by it)
 };
 

@@ -851,8 +851,9 @@ std::vector<Image> GpuRenderer::textureMipChain(const Image& image, bool srgb, c
   return impl_->mipChain(image, srgb, mip);
 }
 
-ImageF GpuRenderer::postProcess(const ImageF& linear, const PostSettings& s) {
-  return impl_->postPass().run(linear, s);
+ImageF GpuRenderer::postProcess(const ImageF& linear, const PostSettings& s, const ImageF* depth,
+                                SmaaPassImages* passes) {
+  return impl_->postPass().run(linear, s, depth, passes);
 }
 
 std::vector<DeviceCaps> enumerateDevices() {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/renderer.hpp"
+#include "core/smaa.hpp"
 #include "core/texture_settings.hpp"
 
 namespace moire {
@@ -48,7 +49,10 @@ class GpuRenderer : public Renderer {
 
   // The post-processing pass alone (render.post: FXAA, overlay) on a given linear image, exactly
   // as render() runs it on its own output; for parity tests and `moire post`.
-  ImageF postProcess(const ImageF& linear, const PostSettings& s);
+  // `depth` (red channel) feeds SMAA's depth edge detection; `passes` receives SMAA's edge and
+  // weight images (gpu/post_pass.hpp).
+  ImageF postProcess(const ImageF& linear, const PostSettings& s, const ImageF* depth = nullptr,
+                     SmaaPassImages* passes = nullptr);
 
  private:
   struct Impl;

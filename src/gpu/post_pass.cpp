@@ -1,10 +1,13 @@
 #include "gpu/post_pass.hpp"
 
+#include <algorithm>
 #include <cstring>
+#include <stdexcept>
 #include <filesystem>
 
 #include "core/error.hpp"
 #include "core/post.hpp"
+#include "core/smaa.hpp"
 #include "gpu/shader_compiler.hpp"
 #include "post.h"
 
@@ -17,6 +20,7 @@ namespace {
 using post::PostPush;
 static_assert(sizeof(PostPush) == 112, "PostPush must match its std430 push constant layout");
 static_assert(offsetof(PostPush, steps) == 32 && offsetof(PostPush, hud) == 80);
+static_assert(MOIRE_SMAA_AREA_SIDE == kSmaaAreaSide, "shaders/include/post.h vs core/smaa.hpp");
 
 // Float storage + linear filtering keeps the encoded values unquantised between the passes.
 constexpr VkFormat kPostFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
@@ -25,7 +29,8 @@ constexpr VkFormat kPostFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
 struct PostTargets {
   uint32_t width = 0, height = 0;
   GpuImage src, enc, dst;
-  Buffer upload, readback;
+  GpuImage edges, weights, depth;  // SMAA
+  Buffer upload, readback, depthUpload, edgesReadback, weightsReadback;
 };
 
 }  // namespace
@@ -36,8 +41,10 @@ struct PostPass::Impl {
   OwnedSetLayout setLayout;
   OwnedPipelineLayout layout;
   OwnedShaderModule prepareModule, fxaaModule, overlayModule;
-  OwnedPipeline prepare, fxaa, overlay;
+  OwnedShaderModule smaaEdgesModule, smaaWeightsModule, smaaBlendModule;
+  OwnedPipeline prepare, fxaa, overlay, smaaEdges, smaaWeights, smaaBlend;
   OwnedSampler sampler;
+  GpuImage areaTex, searchTex;  // core/smaa.hpp tables, uploaded once, then GENERAL
   PostTargets t;
 
   Impl(VkContext& c, std::string sd, std::string cd)
@@ -90,7 +97,12 @@ struct PostPass::Impl {
          {MOIRE_POST_BINDING_ENC, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
          {MOIRE_POST_BINDING_ENC_TEX, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
          {MOIRE_POST_BINDING_DST, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-         {MOIRE_POST_BINDING_GLYPHS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}},
+         {MOIRE_POST_BINDING_GLYPHS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+         {MOIRE_POST_BINDING_SMAA_EDGES, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+         {MOIRE_POST_BINDING_SMAA_WEIGHTS, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+         {MOIRE_POST_BINDING_SMAA_AREA, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+         {MOIRE_POST_BINDING_SMAA_SEARCH, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+         {MOIRE_POST_BINDING_DEPTH, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE}},
         sizeof(PostPush), "post");
     setLayout = std::move(cl.set);
     layout = std::move(cl.layout);
@@ -101,6 +113,13 @@ struct PostPass::Impl {
     prepare = makePipeline(prepareModule.get(), "post prepare");
     fxaa = makePipeline(fxaaModule.get(), "fxaa");
     overlay = makePipeline(overlayModule.get(), "post overlay");
+    smaaEdgesModule = load("smaa_edges.comp");
+    smaaWeightsModule = load("smaa_weights.comp");
+    smaaBlendModule = load("smaa_blend.comp");
+    smaaEdges = makePipeline(smaaEdgesModule.get(), "smaa edges");
+    smaaWeights = makePipeline(smaaWeightsModule.get(), "smaa weights");
+    smaaBlend = makePipeline(smaaBlendModule.get(), "smaa blend");
+    uploadTables();
 
     // Bilinear, clamp to edge, level 0 only: FXAA's FxaaTexTop / FxaaTexOff.
     SamplerDesc sd;
@@ -109,6 +128,51 @@ struct PostPass::Impl {
     sd.addressModeU = sd.addressModeV = sd.addressModeW = AddressMode::ClampToEdge;
     sd.maxLod = 0.0f;
     sampler = createSampler(ctx, sd, "post sampler");
+  }
+
+  // The area and search tables as rgba32f storage images (read by texel: no filtering, so the
+  // GPU sees exactly the values the CPU reference reads). Left in GENERAL for every later run.
+  void uploadTables() {
+    const SmaaTable* tables[2] = {&smaaAreaTable(), &smaaSearchTable()};
+    GpuImage* images[2] = {&areaTex, &searchTex};
+    const char* names[2] = {"smaa area table", "smaa search table"};
+    Buffer staging[2];
+    for (int i = 0; i < 2; ++i) {
+      const SmaaTable& t = *tables[i];
+      ImageDesc d;
+      d.width = static_cast<uint32_t>(t.width);
+      d.height = static_cast<uint32_t>(t.height);
+      d.format = kPostFormat;
+      d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+      *images[i] = createImage(ctx, d, names[i]);
+      std::vector<float> rgba(static_cast<size_t>(t.width) * static_cast<size_t>(t.height) * 4,
+                              0.0f);
+      for (size_t k = 0; k < rgba.size() / 4; ++k)
+        for (int c = 0; c < t.channels; ++c)
+          rgba[k * 4 + static_cast<size_t>(c)] =
+              t.data[k * static_cast<size_t>(t.channels) + static_cast<size_t>(c)];
+      staging[i] = createBuffer(ctx, rgba.size() * sizeof(float), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                true, std::string(names[i]) + " upload");
+      std::memcpy(staging[i].mapped, rgba.data(), rgba.size() * sizeof(float));
+    }
+    ctx.submitNow([&](VkCommandBuffer cmd) {
+      for (int i = 0; i < 2; ++i) {
+        barrier(cmd, {images[i]->image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                      VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+                      VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL});
+        VkBufferImageCopy copy{};
+        copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        copy.imageExtent = {static_cast<uint32_t>(tables[i]->width),
+                            static_cast<uint32_t>(tables[i]->height), 1};
+        vkCmdCopyBufferToImage(cmd, staging[i].buffer.get(), images[i]->image.get(),
+                               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+        barrier(cmd, {images[i]->image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                      VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_GENERAL});
+      }
+    });
   }
 
   void ensureTargets(uint32_t w, uint32_t h) {
@@ -129,17 +193,35 @@ struct PostPass::Impl {
     t.dst = createImage(ctx, d, "post output");
     d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
     t.enc = createImage(ctx, d, "post encoded");
+    d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    t.edges = createImage(ctx, d, "smaa edges");
+    t.weights = createImage(ctx, d, "smaa weights");
+    d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    t.depth = createImage(ctx, d, "post depth");
     const VkDeviceSize bytes = VkDeviceSize{16} * w * h;
     t.upload = createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "post upload");
+    t.depthUpload =
+        createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "post depth upload");
     t.readback = createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "post readback");
+    t.edgesReadback =
+        createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "smaa edges readback");
+    t.weightsReadback =
+        createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "smaa weights readback");
   }
 
-  ImageF run(const ImageF& in, const PostSettings& s) {
+  ImageF run(const ImageF& in, const PostSettings& s, const ImageF* depth,
+             SmaaPassImages* passes) {
     if (!postActive(s) || in.empty()) return in;
+    const bool doSmaa = s.method == PostMethod::Smaa;
+    const bool depthEdges = doSmaa && s.smaa.edgeMode == SmaaEdgeMode::Depth;
+    if (depthEdges && (!depth || depth->width != in.width || depth->height != in.height))
+      throw std::invalid_argument("SMAA depth edge detection needs a depth image of the same size");
     if (!layout) init();
     const auto W = static_cast<uint32_t>(in.width), H = static_cast<uint32_t>(in.height);
     ensureTargets(W, H);
     std::memcpy(t.upload.mapped, in.pixels.data(), in.pixels.size() * sizeof(float));
+    if (depthEdges)
+      std::memcpy(t.depthUpload.mapped, depth->pixels.data(), depth->pixels.size() * sizeof(float));
 
     const bool doFxaa = s.method == PostMethod::Fxaa;
     PostPush push{};
@@ -153,6 +235,15 @@ struct PostPass::Impl {
       for (size_t k = 0; k < steps.size(); ++k)
         push.steps[k / 4][static_cast<int>(k % 4)] = steps[k];
     }
+    if (doSmaa) {
+      const SmaaPresetValues v = smaaEffective(s.smaa);
+      push.size.z = (s.smaa.edgeMode == SmaaEdgeMode::Color ? MOIRE_POST_FLAG_SMAA_COLOR : 0) |
+                    (depthEdges ? MOIRE_POST_FLAG_SMAA_DEPTH : 0) |
+                    (s.smaa.debugEdges ? MOIRE_POST_FLAG_DEBUG_EDGES : 0);
+      push.size.w = v.searchSteps;
+      push.params = glm::vec4(static_cast<float>(smaaThresholdUnits(v.threshold)),
+                              smaaDepthThreshold(v.threshold), 0.0f, 0.0f);
+    }
     const HudLayout hud = hudLayout(postLabel(s));
     push.hud = glm::ivec4(hud.x, hud.y, hud.w, hud.h);
     push.hudText = glm::ivec4(hud.textX, hud.textY, hud.scale, static_cast<int>(hud.text.size()));
@@ -165,7 +256,7 @@ struct PostPass::Impl {
 
     // Descriptors: one set; without FXAA the overlay draws on the input image itself.
     VkDevice dev = ctx.device();
-    const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 3},
+    const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 8},
                                            {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1},
                                            {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}};
     VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
@@ -182,21 +273,32 @@ struct PostPass::Impl {
     dai.descriptorSetCount = 1;
     dai.pSetLayouts = &sl;
     MOIRE_VK_CHECK(vkAllocateDescriptorSets(dev, &dai, &set));
-    GpuImage& out = doFxaa ? t.dst : t.src;
+    GpuImage& out = doFxaa || doSmaa ? t.dst : t.src;
     // Storage and sampled accesses all use GENERAL (spec 12.4 "Image Layouts": valid for both).
     const VkDescriptorImageInfo srcInfo{VK_NULL_HANDLE, t.src.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     const VkDescriptorImageInfo encInfo{VK_NULL_HANDLE, t.enc.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     const VkDescriptorImageInfo texInfo{sampler.get(), t.enc.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     const VkDescriptorImageInfo dstInfo{VK_NULL_HANDLE, out.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     const VkDescriptorBufferInfo glyphInfo{glyphs.buffer.get(), 0, VK_WHOLE_SIZE};
-    VkWriteDescriptorSet w[5]{};
-    const VkDescriptorImageInfo* infos[4] = {&srcInfo, &encInfo, &texInfo, &dstInfo};
-    const VkDescriptorType types[4] = {
-        VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
-        VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
-    const uint32_t bindings[4] = {MOIRE_POST_BINDING_SRC, MOIRE_POST_BINDING_ENC,
-                                  MOIRE_POST_BINDING_ENC_TEX, MOIRE_POST_BINDING_DST};
-    for (int i = 0; i < 4; ++i) {
+    const auto general = [](const GpuImage& i) {
+      return VkDescriptorImageInfo{VK_NULL_HANDLE, i.view.get(), VK_IMAGE_LAYOUT_GENERAL};
+    };
+    const VkDescriptorImageInfo edgesInfo = general(t.edges), weightsInfo = general(t.weights);
+    const VkDescriptorImageInfo areaInfo = general(areaTex), searchInfo = general(searchTex);
+    const VkDescriptorImageInfo depthInfo = general(t.depth);
+    constexpr int kImages = 9;
+    VkWriteDescriptorSet w[kImages + 1]{};
+    const VkDescriptorImageInfo* infos[kImages] = {&srcInfo,   &encInfo,     &texInfo,
+                                                   &dstInfo,   &edgesInfo,   &weightsInfo,
+                                                   &areaInfo,  &searchInfo,  &depthInfo};
+    VkDescriptorType types[kImages];
+    std::fill(types, types + kImages, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE);
+    types[2] = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    const uint32_t bindings[kImages] = {
+        MOIRE_POST_BINDING_SRC,          MOIRE_POST_BINDING_ENC,          MOIRE_POST_BINDING_ENC_TEX,
+        MOIRE_POST_BINDING_DST,          MOIRE_POST_BINDING_SMAA_EDGES,   MOIRE_POST_BINDING_SMAA_WEIGHTS,
+        MOIRE_POST_BINDING_SMAA_AREA,    MOIRE_POST_BINDING_SMAA_SEARCH,  MOIRE_POST_BINDING_DEPTH};
+    for (int i = 0; i < kImages; ++i) {
       w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
       w[i].dstSet = set;
       w[i].dstBinding = bindings[i];
@@ -204,13 +306,13 @@ struct PostPass::Impl {
       w[i].descriptorType = types[i];
       w[i].pImageInfo = infos[i];
     }
-    w[4].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    w[4].dstSet = set;
-    w[4].dstBinding = MOIRE_POST_BINDING_GLYPHS;
-    w[4].descriptorCount = 1;
-    w[4].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    w[4].pBufferInfo = &glyphInfo;
-    vkUpdateDescriptorSets(dev, 5, w, 0, nullptr);
+    w[kImages].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    w[kImages].dstSet = set;
+    w[kImages].dstBinding = MOIRE_POST_BINDING_GLYPHS;
+    w[kImages].descriptorCount = 1;
+    w[kImages].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    w[kImages].pBufferInfo = &glyphInfo;
+    vkUpdateDescriptorSets(dev, kImages + 1, w, 0, nullptr);
 
     const auto groups = [](uint32_t n) { return (n + MOIRE_POST_GROUP - 1) / MOIRE_POST_GROUP; };
     constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
@@ -250,6 +352,7 @@ struct PostPass::Impl {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fxaa.get());
         vkCmdDispatch(cmd, groups(W), groups(H), 1);
       }
+      if (doSmaa) recordSmaa(cmd, W, H, depthEdges, passes != nullptr, copy);
       if (s.overlay) {
         // The AA result is complete before the HUD overwrites part of it (write-after-write).
         barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
@@ -269,7 +372,76 @@ struct PostPass::Impl {
     });
     ImageF result(in.width, in.height);
     std::memcpy(result.pixels.data(), t.readback.mapped, result.pixels.size() * sizeof(float));
+    if (doSmaa && passes) {
+      passes->edges = ImageF(in.width, in.height);
+      passes->weights = ImageF(in.width, in.height);
+      std::memcpy(passes->edges.pixels.data(), t.edgesReadback.mapped,
+                  result.pixels.size() * sizeof(float));
+      std::memcpy(passes->weights.pixels.data(), t.weightsReadback.mapped,
+                  result.pixels.size() * sizeof(float));
+    }
     return result;
+  }
+
+  // SMAA's three dispatches (descriptors and push constants already bound). The edge and weight
+  // images are rewritten in full each run, so their old contents are discarded (UNDEFINED).
+  void recordSmaa(VkCommandBuffer cmd, uint32_t W, uint32_t H, bool depthEdges, bool readPasses,
+                  const VkBufferImageCopy& copy) {
+    constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    const auto groups = [](uint32_t n) { return (n + MOIRE_POST_GROUP - 1) / MOIRE_POST_GROUP; };
+    const auto fresh = [&](GpuImage& i) {
+      barrier(cmd, {i.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                    kCompute | VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
+                    VK_IMAGE_LAYOUT_UNDEFINED, kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_GENERAL});
+    };
+    fresh(t.edges);
+    fresh(t.weights);
+    fresh(t.dst);
+    if (depthEdges) {
+      barrier(cmd, {t.depth.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                    kCompute | VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
+                    VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
+                    VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL});
+      vkCmdCopyBufferToImage(cmd, t.depthUpload.buffer.get(), t.depth.image.get(),
+                             VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+      barrier(cmd, {t.depth.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                    VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kCompute,
+                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_GENERAL});
+    } else {
+      // Statically used by smaa_edges.comp even when not read: it must be in its layout.
+      barrier(cmd, {t.depth.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
+                    VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, kCompute,
+                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_GENERAL});
+    }
+    const auto written = [&](GpuImage& i) {  // a dispatch's writes -> the next one's reads
+      barrier(cmd, {i.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
+                    VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL,
+                    kCompute, VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_GENERAL});
+    };
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, smaaEdges.get());
+    vkCmdDispatch(cmd, groups(W), groups(H), 1);
+    written(t.edges);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, smaaWeights.get());
+    vkCmdDispatch(cmd, groups(W), groups(H), 1);
+    written(t.weights);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, smaaBlend.get());
+    vkCmdDispatch(cmd, groups(W), groups(H), 1);
+    if (readPasses) {
+      // After the last reads by the weight and blend passes: TRANSFER_SRC for the copies.
+      for (GpuImage* i : {&t.edges, &t.weights})
+        barrier(cmd, {i->image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
+                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                      VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
+      vkCmdCopyImageToBuffer(cmd, t.edges.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                             t.edgesReadback.buffer.get(), 1, &copy);
+      vkCmdCopyImageToBuffer(cmd, t.weights.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                             t.weightsReadback.buffer.get(), 1, &copy);
+      transferToHostBarrier(cmd, t.edgesReadback.buffer.get());
+      transferToHostBarrier(cmd, t.weightsReadback.buffer.get());
+    }
   }
 };
 
@@ -277,8 +449,9 @@ PostPass::PostPass(VkContext& ctx, const std::string& shaderDir, const std::stri
     : impl_(std::make_unique<Impl>(ctx, shaderDir, cacheDir)) {}
 PostPass::~PostPass() = default;
 
-ImageF PostPass::run(const ImageF& linear, const PostSettings& s) {
-  return impl_->run(linear, s);
+ImageF PostPass::run(const ImageF& linear, const PostSettings& s, const ImageF* depth,
+                     SmaaPassImages* passes) {
+  return impl_->run(linear, s, depth, passes);
 }
 
 }  // namespace moire::gpu

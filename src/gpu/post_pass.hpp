@@ -1,12 +1,14 @@
 #pragma once
-// The GPU post-processing pass (render.post): three compute dispatches in one submission —
+// The GPU post-processing pass (render.post): compute dispatches in one submission —
 // shaders/post_prepare.comp (linear -> sRGB-encoded + luma), shaders/fxaa.comp (FXAA 3.11
-// quality) and shaders/post_overlay.comp (the HUD, after the AA). Input and output are the
+// quality), or shaders/smaa_edges / smaa_weights / smaa_blend.comp (SMAA 1x, with the tables of
+// core/smaa.hpp uploaded once as images), then shaders/post_overlay.comp (the HUD, after the AA). Input and output are the
 // renderers' linear float RGBA, so the pass can run on any image (GpuRenderer::postProcess).
 #include <memory>
 #include <string>
 
 #include "core/image.hpp"
+#include "core/smaa.hpp"
 #include "core/settings.hpp"
 #include "gpu/resources.hpp"
 #include "gpu/vk_context.hpp"
@@ -17,8 +19,11 @@ class PostPass {
  public:
   PostPass(VkContext& ctx, const std::string& shaderDir, const std::string& cacheDir);
   ~PostPass();
-  // Runs the pass on `linear` (returned unchanged when postActive(s) is false).
-  ImageF run(const ImageF& linear, const PostSettings& s);
+  // Runs the pass on `linear` (returned unchanged when postActive(s) is false). `depth` (red
+  // channel, same size) feeds SMAA's depth edge detection; `passes`, when given and the method is
+  // SMAA, receives the edge and weight images.
+  ImageF run(const ImageF& linear, const PostSettings& s, const ImageF* depth = nullptr,
+             SmaaPassImages* passes = nullptr);
 
  private:
   struct Impl;

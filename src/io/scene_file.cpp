@@ -108,7 +108,15 @@ using J = const json&;
 
 // Name lists of the enum-valued strings, in enum order (PostMethod, FxaaLuma).
 const Check& fxaaMethodCheck() {
-  static const Check c = oneOfNames({"none", "fxaa"});
+  static const Check c = oneOfNames({"none", "fxaa", "smaa"});
+  return c;
+}
+const Check& smaaPresetCheck() {  // SmaaPreset order
+  static const Check c = oneOfNames({"low", "medium", "high", "ultra"});
+  return c;
+}
+const Check& smaaEdgeCheck() {  // SmaaEdgeMode order
+  static const Check c = oneOfNames({"luma", "color", "depth"});
   return c;
 }
 const Check& fxaaLumaCheck() {
@@ -277,8 +285,8 @@ const std::vector<Field>& schema() {
        "Seed of the random patterns (n_rooks, jittered, poisson).",
        [](S& f, J v) { f.settings.aa.seed = static_cast<uint32_t>(v.get<int>()); }},
       {"render.post.method", Type::String, dflt("none"), fxaaMethodCheck(),
-       "Post-processing AA after rasterization: none, or FXAA 3.11 (quality) on the sRGB-encoded "
-       "image.",
+       "Post-processing AA after rasterization: none, FXAA 3.11 (quality) on the sRGB-encoded "
+       "image, or SMAA 1x (render.post.smaa.*).",
        [](S& f, J v) {
          f.settings.post.method = static_cast<PostMethod>(nameIndex(fxaaMethodCheck(), v));
        }},
@@ -305,6 +313,28 @@ const std::vector<Field>& schema() {
        "Show the pixels FXAA treats as edges instead of the image: gold for horizontal edges, blue "
        "for vertical ones, the rest as dimmed grey luma.",
        [](S& f, J v) { f.settings.post.fxaa.debugEdges = v.get<bool>(); }},
+      {"render.post.smaa.preset", Type::String, dflt("high"), smaaPresetCheck(),
+       "SMAA preset: low (threshold 0.15, 4 search steps), medium (0.1, 8), high (0.1, 16; "
+       "diagonal search 8 in SMAA, not implemented here), ultra (0.05, 32; diagonal 16, likewise).",
+       [](S& f, J v) {
+         f.settings.post.smaa.preset = static_cast<SmaaPreset>(nameIndex(smaaPresetCheck(), v));
+       }},
+      {"render.post.smaa.edge_detection", Type::String, dflt("luma"), smaaEdgeCheck(),
+       "SMAA edge detection: luma (Rec. 709 luma of the 8-bit sRGB levels), color (largest "
+       "channel difference) or depth (needs a depth image: only `moire post --depth`).",
+       [](S& f, J v) {
+         f.settings.post.smaa.edgeMode = static_cast<SmaaEdgeMode>(nameIndex(smaaEdgeCheck(), v));
+       }},
+      {"render.post.smaa.threshold", Type::Number, kOptional, closed(0, 1),
+       "SMAA_THRESHOLD override (absent: the preset's); depth edges use a tenth of it.",
+       [](S& f, J v) { f.settings.post.smaa.threshold = v.get<float>(); }},
+      {"render.post.smaa.max_search_steps", Type::Int, kOptional, closed(1, 32),
+       "SMAA_MAX_SEARCH_STEPS override (absent: the preset's); each step covers two pixels.",
+       [](S& f, J v) { f.settings.post.smaa.searchSteps = v.get<int>(); }},
+      {"render.post.smaa.debug_edges", Type::Bool, dflt(false), any(),
+       "Show the edges SMAA detects instead of the image: left edges red, top edges green, both "
+       "yellow, the rest dimmed.",
+       [](S& f, J v) { f.settings.post.smaa.debugEdges = v.get<bool>(); }},
       {"render.post.overlay", Type::Bool, dflt(false), any(),
        "A HUD label naming the post method, composited after the AA pass so it is not blurred.",
        [](S& f, J v) { f.settings.post.overlay = v.get<bool>(); }},

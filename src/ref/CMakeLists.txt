@@ -10,3 +10,5 @@ target_compile_options(moire_ref PRIVATE -ffp-contract=off -fno-fast-math)
 target_link_libraries(moire_ref PUBLIC moire_core Threads::Threads)
 # Texture filters written by hand (issue 3): filter_impl = shader, EWA, debug colours.
 target_sources(moire_ref PRIVATE filters.cpp)
+# SMAA 1x (issue 6): edges, blending weights, neighbourhood blending.
+target_sources(moire_ref PRIVATE smaa.cpp)

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/post.hpp"
+#include "ref/smaa.hpp"
 
 namespace moire::ref {
 
@@ -227,9 +228,11 @@ void compositeOverlay(ImageF& image, const std::string& text) {
     }
 }
 
-ImageF postProcess(const ImageF& linear, const PostSettings& s) {
+ImageF postProcess(const ImageF& linear, const PostSettings& s, const ImageF* depth) {
   if (!postActive(s)) return linear;
-  ImageF out = s.method == PostMethod::Fxaa ? fxaa(linear, s.fxaa) : linear;
+  ImageF out = s.method == PostMethod::Fxaa   ? fxaa(linear, s.fxaa)
+               : s.method == PostMethod::Smaa ? smaa(linear, s.smaa, depth)
+                                              : linear;
   if (s.overlay) compositeOverlay(out, postLabel(s));
   return out;
 }

@@ -9,8 +9,9 @@
 namespace moire::ref {
 
 // The whole pass as the renderers run it: FXAA (when s.method is Fxaa), then the overlay (when
-// s.overlay). Returns `linear` unchanged when neither is on.
-ImageF postProcess(const ImageF& linear, const PostSettings& s);
+// s.overlay). Returns `linear` unchanged when neither is on. `depth` (red channel) feeds SMAA's
+// depth edge detection (ref/smaa.hpp).
+ImageF postProcess(const ImageF& linear, const PostSettings& s, const ImageF* depth = nullptr);
 
 // FXAA alone. Pixels FXAA leaves alone (early exit or a zero offset) are copied bit for bit;
 // alpha is always passed through.

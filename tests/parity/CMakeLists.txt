@@ -16,3 +16,6 @@ target_link_libraries(moire_post_parity_tests PRIVATE moire_gpu moire_ref moire_
 # Alpha to coverage parity (issue 5, alpha-tested geometry), its own executable.
 moire_add_gtest(moire_a2c_parity_tests alpha_coverage_test.cpp parity_harness.cpp procedural.cpp)
 target_link_libraries(moire_a2c_parity_tests PRIVATE moire_gpu moire_ref moire_io)
+# SMAA 1x parity per pass, both paths fed the same image (issue 6), its own executable.
+moire_add_gtest(moire_smaa_parity_tests smaa_parity_test.cpp parity_harness.cpp procedural.cpp)
+target_link_libraries(moire_smaa_parity_tests PRIVATE moire_gpu moire_ref moire_io)
