@@ -2,7 +2,7 @@
 # no GLFW, no file formats.
 add_library(moire_core STATIC camera.cpp caps.cpp image.cpp sampler.cpp scene.cpp settings.cpp
             texture_settings.cpp
-            post.cpp smaa.cpp)
+            post.cpp smaa.cpp edge_mask.cpp)
 moire_target_defaults(moire_core)
 target_link_libraries(moire_core PUBLIC glm::glm)
 # render.aa.pattern positions (issue 5).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 namespace moire {
 
@@ -29,10 +30,10 @@ SmaaPresetValues smaaEffective(const SmaaSettings& s) {
 }
 
 int smaaThresholdUnits(float threshold) {
-  // delta >= t  <=>  delta_units >= t * 255 * 10000, delta_units an integer: the smallest integer
-  // not below the product. Computed in double so 0.1 * 2550000 lands on 255000 exactly.
-  const double u = static_cast<double>(threshold) * 255.0 * kSmaaUnitsPerLevel;
-  return static_cast<int>(std::ceil(u - 1e-6));
+  // delta >= t  <=>  delta_units >= t * 255 * 10000. The threshold is a decimal given as a float
+  // (0.1f is 0.100000001): rounded to the nearest unit (1e-4 of a level), 0.1 is 255000 units,
+  // so a difference of exactly 25.5 levels counts as an edge, as the decimal 0.1 says.
+  return static_cast<int>(std::lround(static_cast<double>(threshold) * 255.0 * kSmaaUnitsPerLevel));
 }
 
 namespace {

@@ -43,8 +43,8 @@ inline constexpr int kSmaaLcaFactor = 2;
 // luma or of a colour channel is kSmaaUnitsPerLevel units.
 inline constexpr int kSmaaLumaWeights[3] = {2126, 7152, 722};
 inline constexpr int kSmaaUnitsPerLevel = 10000;
-// The threshold (a fraction of full scale, SMAA_THRESHOLD) in those units: an edge iff
-// delta_units >= smaaThresholdUnits(t), i.e. delta >= t exactly.
+// The threshold (a fraction of full scale, SMAA_THRESHOLD) in those units, rounded to the
+// nearest: an edge iff delta_units >= smaaThresholdUnits(t).
 int smaaThresholdUnits(float threshold);
 // Depth edges use SMAA_DEPTH_THRESHOLD = 0.1 * SMAA_THRESHOLD on the raw depth values.
 inline float smaaDepthThreshold(float threshold) {

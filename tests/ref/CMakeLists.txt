@@ -21,3 +21,6 @@ add_test(NAME RefIncludeCheckCatchesVulkan
   COMMAND ${CMAKE_COMMAND} -DROOT=${_fixture} -DDIRS=src/bad
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
 set_tests_properties(RefIncludeCheckCatchesVulkan PROPERTIES WILL_FAIL TRUE)
+# SMAA tables and CPU reference, and its quality on a shipped scene (issue 6).
+moire_add_gtest(moire_smaa_tests smaa_test.cpp)
+target_link_libraries(moire_smaa_tests PRIVATE moire_ref moire_io)
