@@ -1,7 +1,8 @@
 #version 460
 // SMAA 1x pass 1: edge detection (Jimenez et al. 2012, section 3.1; SMAA.hlsl's luma, colour
-// and depth edge detection) on the input quantised to 8-bit sRGB levels, with integer
-// differences so the CPU reference (src/ref/smaa.cpp) decides every edge the same way.
+// and depth edge detection) on the input quantised to 8-bit sRGB levels (against the same
+// midpoint table as the CPU), with integer differences, so the CPU reference
+// (src/ref/smaa.cpp) decides every edge the same way.
 #extension GL_GOOGLE_include_directive : require
 
 #include "post_common.glsl"
@@ -10,15 +11,31 @@ layout(set = 0, binding = MOIRE_POST_BINDING_SRC, rgba32f) uniform readonly imag
 layout(set = 0, binding = MOIRE_POST_BINDING_DEPTH, rgba32f) uniform readonly image2D depthImg;
 layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_EDGES, rgba32f) uniform writeonly image2D
     edgesImg;
+layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_LEVELS, rgba32f) uniform readonly image2D
+    levelsImg;  // core/smaa.hpp smaaLevelThresholds in .r, x = 0..254
 
 ivec2 clampPx(ivec2 p) {
   return clamp(p, ivec2(0), pc.size.xy - 1);
 }
-// 8-bit sRGB level, round half up (core/smaa.hpp: what an RGBA8_SRGB target holds).
+float threshold(int k) {
+  return imageLoad(levelsImg, ivec2(k, 0)).r;
+}
+// 8-bit sRGB level (what an RGBA8_SRGB target holds): the rounded encode as a first guess, then
+// one correction step to the count of level midpoints at or below the value, which is what the
+// CPU reference computes. One step suffices: the float encode is off by far less than a level,
+// so the guess is at most one level away. (A while loop here, 18 copies once inlined, took
+// lavapipe's LLVM some 12 s of CPU to compile.)
+int level(float c) {
+  int l = clamp(int(floor(srgbEncode(c) * 255.0 + 0.5)), 0, 255);
+  if (l > 0 && c < threshold(l - 1))
+    --l;
+  else if (l < 255 && c >= threshold(l))
+    ++l;
+  return l;
+}
 ivec3 levels(ivec2 p) {
   const vec3 c = imageLoad(srcImg, clampPx(p)).rgb;
-  const vec3 e = vec3(srgbEncode(c.r), srgbEncode(c.g), srgbEncode(c.b));
-  return ivec3(floor(e * 255.0 + 0.5));
+  return ivec3(level(c.r), level(c.g), level(c.b));
 }
 // Difference in threshold units: Rec. 709 luma (2126, 7152, 722) or the largest channel step
 // times 10000 (MOIRE_POST_FLAG_SMAA_COLOR).

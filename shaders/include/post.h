@@ -23,6 +23,7 @@ using ivec4 = glm::ivec4;
 #define MOIRE_POST_BINDING_SMAA_AREA 7     // core/smaa.hpp smaaAreaTable (x, y in r, g)
 #define MOIRE_POST_BINDING_SMAA_SEARCH 8   // core/smaa.hpp smaaSearchTable
 #define MOIRE_POST_BINDING_DEPTH 9         // depth in r, for depth edge detection
+#define MOIRE_POST_BINDING_SMAA_LEVELS 10  // core/smaa.hpp smaaLevelThresholds, 255 x 1
 #define MOIRE_SMAA_AREA_SIDE 67            // core/smaa.hpp kSmaaAreaSide (static_assert)
 
 #define MOIRE_POST_FLAG_LUMA_GREEN 1

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/camera.hpp"
+#include "core/edge_mask.hpp"
 #include "core/error.hpp"
 #include "core/post.hpp"
 #include "gpu/gpu_renderer.hpp"
@@ -147,7 +148,16 @@ struct Method {
   std::string name;
   int samples = 1;
   PostSettings post;
+  bool fsaa2 = false;  // render.aa.method = fsaa, factor 2
 };
+
+PostSettings smaaPost(SmaaPreset p, SmaaEdgeMode m = SmaaEdgeMode::Luma) {
+  PostSettings s;
+  s.method = PostMethod::Smaa;
+  s.smaa.preset = p;
+  s.smaa.edgeMode = m;
+  return s;
+}
 
 std::vector<Method> methods() {
   std::vector<Method> m;
@@ -158,10 +168,17 @@ std::vector<Method> methods() {
     f.post.fxaa.preset = preset;
     m.push_back(f);
   }
+  m.push_back({"smaa low", 1, smaaPost(SmaaPreset::Low)});
+  m.push_back({"smaa medium", 1, smaaPost(SmaaPreset::Medium)});
+  m.push_back({"smaa high", 1, smaaPost(SmaaPreset::High)});
+  m.push_back({"smaa ultra", 1, smaaPost(SmaaPreset::Ultra)});
+  m.push_back({"smaa high, colour edges", 1, smaaPost(SmaaPreset::High, SmaaEdgeMode::Color)});
   m.push_back({"msaa 4x", 4, {}});
   Method mf{"msaa 4x + fxaa 12", 4, {}};
   mf.post.method = PostMethod::Fxaa;
   m.push_back(mf);
+  m.push_back({"msaa 4x + smaa high", 4, smaaPost(SmaaPreset::High)});
+  m.push_back({"fsaa 2x (4 samples)", 1, {}, true});
   return m;
 }
 
@@ -200,6 +217,19 @@ int runQuality(const QualityArgs& a) {
         path.c_str(), tris, base.width, base.height, a.supersample,
         4 * a.supersample * a.supersample);
     const ImageF truth = ref::renderSupersampled(*cpu, scene, base, a.supersample, 4);
+    // Geometric edges (core/edge_mask.hpp): pixels whose supersampled ID render holds more than
+    // one primitive (alpha-tested cut-outs included), dilated by one pixel.
+    RenderSettings idSettings = base;
+    idSettings.width *= a.supersample;
+    idSettings.height *= a.supersample;
+    idSettings.aa = AaSettings{};
+    idSettings.aa.method = AaMethod::None;
+    idSettings.background = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+    const std::vector<uint8_t> edges =
+        geometricEdgeMask(cpu->render(idScene(scene), idSettings), a.supersample, 1);
+    size_t edgeCount = 0;
+    for (uint8_t e : edges) edgeCount += e;
+    std::printf("geometric-edge pixels: %zu of %d\n", edgeCount, base.width * base.height);
     // Regions of the post_aa scenes (core of the measurement; harmless elsewhere): the alpha-
     // tested fence quad and the inside of the cube's front face (magnified texture detail).
     const Rect fence = project(
@@ -213,13 +243,18 @@ int runQuality(const QualityArgs& a) {
         {face - 0.25f * u + glm::vec3(0, 0.25f, 0), face + 0.25f * u + glm::vec3(0, 0.25f, 0),
          face - 0.25f * u - glm::vec3(0, 0.25f, 0), face + 0.25f * u - glm::vec3(0, 0.25f, 0)});
     std::printf(
-        "| method | error, whole image | error, alpha-tested fence | error, cube face "
-        "texture | GPU vs CPU worst (steps) | GPU vs CPU beyond 2 steps |\n"
-        "|---|---|---|---|---|---|\n");
+        "| method | error, whole image | error, geometric edges | error, alpha-tested fence "
+        "box | error, cube face texture | GPU vs CPU worst (steps) | GPU vs CPU beyond 2 "
+        "steps |\n"
+        "|---|---|---|---|---|---|---|\n");
     for (const Method& m : methods()) {
       RenderSettings s = base;
       s.aa.samples = m.samples;
       s.post = m.post;
+      if (m.fsaa2) {
+        s.aa.method = AaMethod::Fsaa;
+        s.aa.fsaaFactor = 2;
+      }
       const ImageF g = gpu.render(scene, s);
       const ImageF c = cpu->render(scene, s);
       // Parity of the post pass itself: both fed the same (CPU-rendered, pre-post) image.
@@ -229,8 +264,9 @@ int runQuality(const QualityArgs& a) {
       double worst = 0.0;
       const double beyond =
           parityPercent(gpu.postProcess(in, s.post), ref::postProcess(in, s.post), &worst);
-      std::printf("| %s | %.2f | %.2f | %.2f | %.1f | %.3f %% |\n", m.name.c_str(),
+      std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.1f | %.3f %% |\n", m.name.c_str(),
                   meanErrorSteps(c, truth, 0, 0, c.width, c.height),
+                  maskedErrorSteps(c, truth, edges),
                   meanErrorSteps(c, truth, fence.x0, fence.y0, fence.x1, fence.y1),
                   meanErrorSteps(c, truth, cube.x0, cube.y0, cube.x1, cube.y1), worst, beyond);
       (void)g;
@@ -239,10 +275,12 @@ int runQuality(const QualityArgs& a) {
     // Cost at each size: the post pass alone (same input on both paths) and whole renders.
     std::printf(
         "\n| size | pixels | GPU render, none (ms) | GPU render, fxaa 12 (ms) | GPU post "
-        "pass alone (ms) | CPU render, none (ms) | CPU FXAA alone (ms) |\n"
-        "|---|---|---|---|---|---|---|\n");
+        "pass alone (ms) | CPU render, none (ms) | CPU FXAA alone (ms) | GPU render, smaa high "
+        "(ms) | GPU SMAA high alone (ms) | CPU SMAA high alone (ms) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n");
     PostSettings fx;
     fx.method = PostMethod::Fxaa;
+    const PostSettings sm = smaaPost(SmaaPreset::High);
     for (const std::string& size : a.sizes) {
       const auto [w, h] = parseSize(size);
       RenderSettings s = base;
@@ -257,8 +295,14 @@ int runQuality(const QualityArgs& a) {
       const double gPost = medianMs(a.runs, [&] { gpu.postProcess(in, fx); });
       const double cNone = medianMs(a.runs, [&] { cpu->render(scene, s); });
       const double cPost = medianMs(a.runs, [&] { ref::postProcess(in, fx); });
-      std::printf("| %dx%d | %d | %.1f | %.1f | %.1f | %.1f | %.1f |\n", w, h, w * h, gNone, gFx,
-                  gPost, cNone, cPost);
+      RenderSettings ss = s;
+      ss.post = sm;
+      gpu.render(scene, ss);  // warm up the SMAA pipelines and tables
+      const double gSm = medianMs(a.runs, [&] { gpu.render(scene, ss); });
+      const double gSmPost = medianMs(a.runs, [&] { gpu.postProcess(in, sm); });
+      const double cSmPost = medianMs(a.runs, [&] { ref::postProcess(in, sm); });
+      std::printf("| %dx%d | %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n", w, h,
+                  w * h, gNone, gFx, gPost, cNone, cPost, gSm, gSmPost, cSmPost);
     }
   }
   return 0;
@@ -268,7 +312,7 @@ int runQuality(const QualityArgs& a) {
 
 void addPostCommands(CLI::App& app) {
   auto* p = app.add_subcommand(
-      "post", "Run the post-processing pass (render.post: FXAA, overlay) alone on an image");
+      "post", "Run the post-processing pass (render.post: FXAA, SMAA, overlay) alone on an image");
   p->add_option("input", g_post.input, "Input image (.png, .exr; PNG is sRGB-decoded)")->required();
   p->add_option("-o,--output", g_post.output, "Output image (.png or .exr)")->required();
   p->add_option("--backend", g_post.backend, "gpu (default) or cpu")

@@ -14,15 +14,14 @@ Scene idScene(const Scene& scene) {
   for (Mesh& m : s.meshes)
     for (Primitive& p : m.primitives) {
       Material mat;
-      const Material* src =
-          p.material >= 0 && p.material < static_cast<int>(scene.materials.size())
-              ? &scene.materials[static_cast<size_t>(p.material)]
-              : nullptr;
+      const Material* src = p.material >= 0 && p.material < static_cast<int>(scene.materials.size())
+                                ? &scene.materials[static_cast<size_t>(p.material)]
+                                : nullptr;
       // Colours on a 6-level grid per channel, none of them 0: 215 distinct IDs before repeating.
       const int i = id++ % 215 + 1;
-      mat.baseColorFactor = glm::vec4(static_cast<float>(i % 6) / 5.0f,
-                                      static_cast<float>((i / 6) % 6) / 5.0f,
-                                      static_cast<float>((i / 36) % 6) / 5.0f, 1.0f);
+      mat.baseColorFactor =
+          glm::vec4(static_cast<float>(i % 6) / 5.0f, static_cast<float>((i / 6) % 6) / 5.0f,
+                    static_cast<float>((i / 36) % 6) / 5.0f, 1.0f);
       mat.unlit = true;
       mat.doubleSided = src ? src->doubleSided : false;
       if (src && src->alphaMode == AlphaMode::Mask) {
@@ -37,8 +36,8 @@ Scene idScene(const Scene& scene) {
   // Texture colours forced to white (alpha kept): the ID colour is the factor alone.
   for (Image& img : s.images)
     if (img.format != PixelFormat::RGBA32_SFLOAT) {
-      for (size_t i = 0; i + 3 < img.data.size(); i += 4) img.data[i] = img.data[i + 1] =
-          img.data[i + 2] = 255;
+      for (size_t i = 0; i + 3 < img.data.size(); i += 4)
+        img.data[i] = img.data[i + 1] = img.data[i + 2] = 255;
     } else {
       const float one = 1.0f;
       for (size_t i = 0; i + 15 < img.data.size(); i += 16)
@@ -84,7 +83,8 @@ double maskedErrorSteps(const ImageF& a, const ImageF& b, const std::vector<uint
   for (size_t p = 0; p < mask.size(); ++p) {
     if (!mask[p]) continue;
     for (size_t c = 0; c < 3; ++c)
-      sum += 255.0 * std::abs(linearToSrgb(a.pixels[p * 4 + c]) - linearToSrgb(b.pixels[p * 4 + c]));
+      sum +=
+          255.0 * std::abs(linearToSrgb(a.pixels[p * 4 + c]) - linearToSrgb(b.pixels[p * 4 + c]));
     n += 3;
   }
   return n ? sum / static_cast<double>(n) : 0.0;

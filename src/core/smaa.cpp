@@ -36,6 +36,20 @@ int smaaThresholdUnits(float threshold) {
   return static_cast<int>(std::lround(static_cast<double>(threshold) * 255.0 * kSmaaUnitsPerLevel));
 }
 
+const std::vector<float>& smaaLevelThresholds() {
+  static const std::vector<float> t = [] {
+    std::vector<float> v(255);
+    for (int k = 0; k < 255; ++k) {
+      // The sRGB EOTF (IEC 61966-2-1) in double at the midpoint between levels k and k + 1.
+      const double e = (k + 0.5) / 255.0;
+      const double l = e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
+      v[static_cast<size_t>(k)] = static_cast<float>(l);
+    }
+    return v;
+  }();
+  return t;
+}
+
 namespace {
 
 // Area of the pixel [x0, x0 + 1] between y = 0 and the segment (s0, h0) - (s1, h1), restricted
@@ -112,9 +126,9 @@ const SmaaTable& smaaAreaTable() {
         for (int d1 = 0; d1 < kSmaaAreaSide; ++d1)
           for (int d2 = 0; d2 < kSmaaAreaSide; ++d2) {
             const SmaaTexel p = smaaAreaTexel(e1, e2, d1, d2);
-            const size_t i =
-                (static_cast<size_t>(p.y) * static_cast<size_t>(a.width) + static_cast<size_t>(p.x)) *
-                2;
+            const size_t i = (static_cast<size_t>(p.y) * static_cast<size_t>(a.width) +
+                              static_cast<size_t>(p.x)) *
+                             2;
             smaaArea(e1, e2, d1, d2, a.data[i], a.data[i + 1]);
           }
     return a;

@@ -43,6 +43,12 @@ inline constexpr int kSmaaLcaFactor = 2;
 // luma or of a colour channel is kSmaaUnitsPerLevel units.
 inline constexpr int kSmaaLumaWeights[3] = {2126, 7152, 722};
 inline constexpr int kSmaaUnitsPerLevel = 10000;
+// The 8-bit sRGB level of a linear value is the number of level midpoints at or below it:
+// smaaLevelThresholds()[k] is the linear value of encoded (k + 0.5) / 255 (k = 0..254, rounded
+// once to float, ascending). Both paths count against this one table rather than round their
+// own sRGB encode, so a value within float error of a midpoint gets the same level on both.
+const std::vector<float>& smaaLevelThresholds();
+
 // The threshold (a fraction of full scale, SMAA_THRESHOLD) in those units, rounded to the
 // nearest: an edge iff delta_units >= smaaThresholdUnits(t).
 int smaaThresholdUnits(float threshold);

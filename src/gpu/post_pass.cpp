@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cstring>
-#include <stdexcept>
 #include <filesystem>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/post.hpp"
@@ -44,7 +44,7 @@ struct PostPass::Impl {
   OwnedShaderModule smaaEdgesModule, smaaWeightsModule, smaaBlendModule;
   OwnedPipeline prepare, fxaa, overlay, smaaEdges, smaaWeights, smaaBlend;
   OwnedSampler sampler;
-  GpuImage areaTex, searchTex;  // core/smaa.hpp tables, uploaded once, then GENERAL
+  GpuImage areaTex, searchTex, levelsTex;  // core/smaa.hpp tables, uploaded once, GENERAL
   PostTargets t;
 
   Impl(VkContext& c, std::string sd, std::string cd)
@@ -102,7 +102,8 @@ struct PostPass::Impl {
          {MOIRE_POST_BINDING_SMAA_WEIGHTS, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
          {MOIRE_POST_BINDING_SMAA_AREA, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
          {MOIRE_POST_BINDING_SMAA_SEARCH, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-         {MOIRE_POST_BINDING_DEPTH, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE}},
+         {MOIRE_POST_BINDING_DEPTH, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+         {MOIRE_POST_BINDING_SMAA_LEVELS, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE}},
         sizeof(PostPush), "post");
     setLayout = std::move(cl.set);
     layout = std::move(cl.layout);
@@ -133,11 +134,16 @@ struct PostPass::Impl {
   // The area and search tables as rgba32f storage images (read by texel: no filtering, so the
   // GPU sees exactly the values the CPU reference reads). Left in GENERAL for every later run.
   void uploadTables() {
-    const SmaaTable* tables[2] = {&smaaAreaTable(), &smaaSearchTable()};
-    GpuImage* images[2] = {&areaTex, &searchTex};
-    const char* names[2] = {"smaa area table", "smaa search table"};
-    Buffer staging[2];
-    for (int i = 0; i < 2; ++i) {
+    SmaaTable levels;
+    levels.width = 255;
+    levels.height = 1;
+    levels.channels = 1;
+    levels.data = smaaLevelThresholds();
+    const SmaaTable* tables[3] = {&smaaAreaTable(), &smaaSearchTable(), &levels};
+    GpuImage* images[3] = {&areaTex, &searchTex, &levelsTex};
+    const char* names[3] = {"smaa area table", "smaa search table", "smaa level thresholds"};
+    Buffer staging[3];
+    for (int i = 0; i < 3; ++i) {
       const SmaaTable& t = *tables[i];
       ImageDesc d;
       d.width = static_cast<uint32_t>(t.width);
@@ -156,7 +162,7 @@ struct PostPass::Impl {
       std::memcpy(staging[i].mapped, rgba.data(), rgba.size() * sizeof(float));
     }
     ctx.submitNow([&](VkCommandBuffer cmd) {
-      for (int i = 0; i < 2; ++i) {
+      for (int i = 0; i < 3; ++i) {
         barrier(cmd, {images[i]->image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
                       VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
                       VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
@@ -209,8 +215,7 @@ struct PostPass::Impl {
         createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "smaa weights readback");
   }
 
-  ImageF run(const ImageF& in, const PostSettings& s, const ImageF* depth,
-             SmaaPassImages* passes) {
+  ImageF run(const ImageF& in, const PostSettings& s, const ImageF* depth, SmaaPassImages* passes) {
     if (!postActive(s) || in.empty()) return in;
     const bool doSmaa = s.method == PostMethod::Smaa;
     const bool depthEdges = doSmaa && s.smaa.edgeMode == SmaaEdgeMode::Depth;
@@ -256,7 +261,7 @@ struct PostPass::Impl {
 
     // Descriptors: one set; without FXAA the overlay draws on the input image itself.
     VkDevice dev = ctx.device();
-    const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 8},
+    const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 9},
                                            {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1},
                                            {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}};
     VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
@@ -285,19 +290,21 @@ struct PostPass::Impl {
     };
     const VkDescriptorImageInfo edgesInfo = general(t.edges), weightsInfo = general(t.weights);
     const VkDescriptorImageInfo areaInfo = general(areaTex), searchInfo = general(searchTex);
-    const VkDescriptorImageInfo depthInfo = general(t.depth);
-    constexpr int kImages = 9;
+    const VkDescriptorImageInfo depthInfo = general(t.depth), levelsInfo = general(levelsTex);
+    constexpr int kImages = 10;
     VkWriteDescriptorSet w[kImages + 1]{};
-    const VkDescriptorImageInfo* infos[kImages] = {&srcInfo,   &encInfo,     &texInfo,
-                                                   &dstInfo,   &edgesInfo,   &weightsInfo,
-                                                   &areaInfo,  &searchInfo,  &depthInfo};
+    const VkDescriptorImageInfo* infos[kImages] = {&srcInfo,   &encInfo,     &texInfo,  &dstInfo,
+                                                   &edgesInfo, &weightsInfo, &areaInfo, &searchInfo,
+                                                   &depthInfo, &levelsInfo};
     VkDescriptorType types[kImages];
     std::fill(types, types + kImages, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE);
     types[2] = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
     const uint32_t bindings[kImages] = {
-        MOIRE_POST_BINDING_SRC,          MOIRE_POST_BINDING_ENC,          MOIRE_POST_BINDING_ENC_TEX,
-        MOIRE_POST_BINDING_DST,          MOIRE_POST_BINDING_SMAA_EDGES,   MOIRE_POST_BINDING_SMAA_WEIGHTS,
-        MOIRE_POST_BINDING_SMAA_AREA,    MOIRE_POST_BINDING_SMAA_SEARCH,  MOIRE_POST_BINDING_DEPTH};
+        MOIRE_POST_BINDING_SRC,        MOIRE_POST_BINDING_ENC,
+        MOIRE_POST_BINDING_ENC_TEX,    MOIRE_POST_BINDING_DST,
+        MOIRE_POST_BINDING_SMAA_EDGES, MOIRE_POST_BINDING_SMAA_WEIGHTS,
+        MOIRE_POST_BINDING_SMAA_AREA,  MOIRE_POST_BINDING_SMAA_SEARCH,
+        MOIRE_POST_BINDING_DEPTH,      MOIRE_POST_BINDING_SMAA_LEVELS};
     for (int i = 0; i < kImages; ++i) {
       w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
       w[i].dstSet = set;
@@ -390,10 +397,10 @@ struct PostPass::Impl {
     constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
     const auto groups = [](uint32_t n) { return (n + MOIRE_POST_GROUP - 1) / MOIRE_POST_GROUP; };
     const auto fresh = [&](GpuImage& i) {
-      barrier(cmd, {i.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
-                    kCompute | VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
-                    VK_IMAGE_LAYOUT_UNDEFINED, kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                    VK_IMAGE_LAYOUT_GENERAL});
+      barrier(cmd,
+              {i.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+               kCompute | VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+               kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
     };
     fresh(t.edges);
     fresh(t.weights);
@@ -405,10 +412,10 @@ struct PostPass::Impl {
                     VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL});
       vkCmdCopyBufferToImage(cmd, t.depthUpload.buffer.get(), t.depth.image.get(),
                              VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
-      barrier(cmd, {t.depth.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
-                    VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kCompute,
-                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_GENERAL});
+      barrier(cmd,
+              {t.depth.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, VK_PIPELINE_STAGE_2_COPY_BIT,
+               VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kCompute,
+               VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_GENERAL});
     } else {
       // Statically used by smaa_edges.comp even when not read: it must be in its layout.
       barrier(cmd, {t.depth.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
@@ -417,8 +424,8 @@ struct PostPass::Impl {
     }
     const auto written = [&](GpuImage& i) {  // a dispatch's writes -> the next one's reads
       barrier(cmd, {i.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
-                    VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL,
-                    kCompute, VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_GENERAL});
+                    VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL, kCompute,
+                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_GENERAL});
     };
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, smaaEdges.get());
     vkCmdDispatch(cmd, groups(W), groups(H), 1);

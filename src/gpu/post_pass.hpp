@@ -2,14 +2,15 @@
 // The GPU post-processing pass (render.post): compute dispatches in one submission —
 // shaders/post_prepare.comp (linear -> sRGB-encoded + luma), shaders/fxaa.comp (FXAA 3.11
 // quality), or shaders/smaa_edges / smaa_weights / smaa_blend.comp (SMAA 1x, with the tables of
-// core/smaa.hpp uploaded once as images), then shaders/post_overlay.comp (the HUD, after the AA). Input and output are the
-// renderers' linear float RGBA, so the pass can run on any image (GpuRenderer::postProcess).
+// core/smaa.hpp uploaded once as images), then shaders/post_overlay.comp (the HUD, after the AA).
+// Input and output are the renderers' linear float RGBA, so the pass can run on any image
+// (GpuRenderer::postProcess).
 #include <memory>
 #include <string>
 
 #include "core/image.hpp"
-#include "core/smaa.hpp"
 #include "core/settings.hpp"
+#include "core/smaa.hpp"
 #include "gpu/resources.hpp"
 #include "gpu/vk_context.hpp"
 

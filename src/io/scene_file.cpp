@@ -353,9 +353,8 @@ const std::vector<Field>& schema() {
        [](S& f, J v) { f.settings.texture.wrapV = nameOf<AddressMode>(texWrapCheck(), v); }},
       {"render.texture.border_color", Type::String, kOptional, texBorderCheck(),
        "Border colour of clamp_to_border (absent: transparent_black).",
-       [](S& f, J v) {
-         f.settings.texture.borderColor = nameOf<BorderColor>(texBorderCheck(), v);
-       }},
+       [](S& f,
+          J v) { f.settings.texture.borderColor = nameOf<BorderColor>(texBorderCheck(), v); }},
       {"render.texture.mag_filter", Type::String, kOptional, texMagCheck(),
        "Overrides the glTF sampler's magFilter.",
        [](S& f, J v) { f.settings.texture.magFilter = nameOf<Filter>(texMagCheck(), v); }},

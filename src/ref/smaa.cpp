@@ -24,9 +24,14 @@ struct Levels {
 };
 
 int level(float linear) {
-  // Tone mapping is a clamp; the sRGB OETF (IEC 61966-2-1); round half up to 8 bits.
+  // Tone mapping is a clamp; the sRGB OETF (IEC 61966-2-1) rounded to 8 bits gives a first
+  // guess, corrected to the count of level midpoints at or below the value (core/smaa.hpp).
+  const std::vector<float>& t = smaaLevelThresholds();
   const float e = linearToSrgb(std::clamp(linear, 0.0f, 1.0f));
-  return static_cast<int>(std::floor(e * 255.0f + 0.5f));
+  int l = std::clamp(static_cast<int>(std::floor(e * 255.0f + 0.5f)), 0, 255);
+  while (l > 0 && linear < t[static_cast<size_t>(l - 1)]) --l;
+  while (l < 255 && linear >= t[static_cast<size_t>(l)]) ++l;
+  return l;
 }
 
 Levels quantise(const ImageF& in) {
@@ -69,9 +74,8 @@ struct Edges {
 
 const glm::vec4& searchEntry(int along, int cross) {
   const SmaaTable& t = smaaSearchTable();
-  return *reinterpret_cast<const glm::vec4*>(&t.data[(static_cast<size_t>(cross) * 16 +
-                                                      static_cast<size_t>(along)) *
-                                                     4]);
+  return *reinterpret_cast<const glm::vec4*>(
+      &t.data[(static_cast<size_t>(cross) * 16 + static_cast<size_t>(along)) * 4]);
 }
 
 // One line's weights. `line(i)` is the line's own edge bit of pixel i along it (i: x for a
@@ -82,8 +86,7 @@ glm::vec2 lineWeights(int i, int steps, Line line, LineFar lineFar, CrossNear cr
                       CrossFar crossFar) {
   const auto code = [&](int a) {
     const int along = smaaSearchCode(lineFar(a), lineFar(a + 1), line(a), line(a + 1));
-    const int cross =
-        smaaSearchCode(crossFar(a), crossFar(a + 1), crossNear(a), crossNear(a + 1));
+    const int cross = smaaSearchCode(crossFar(a), crossFar(a + 1), crossNear(a), crossNear(a + 1));
     return searchEntry(along, cross);
   };
   // Towards the start: blocks (b - 1, b) with b = i, i - 2, ...; SMAASearchXLeft's loop of at

@@ -2,10 +2,10 @@
 // both fed the SAME input image, compared pass by pass, plus SMAA's invariants on the GPU path.
 //
 // Gates and why:
-// - Edges: exact. Both paths quantise to 8-bit sRGB levels and compare integer differences
-//   (core/smaa.hpp), so an edge can only differ if the float sRGB encode of a channel lands on
-//   the other side of a rounding midpoint on one path. The inputs here sit on 8-bit sRGB levels
-//   (what an RGBA8_SRGB target holds), 1e-4 of a level from any midpoint: no such pixel.
+// - Edges: exact. Both paths quantise to 8-bit sRGB levels by counting the same table of level
+//   midpoints (core/smaa.hpp smaaLevelThresholds) and compare integer differences, so no float
+//   encode difference can move an edge — checked on raw renders and on values placed at and one
+//   ulp either side of every midpoint.
 // - Weights: exact. Identical edges give identical searches (integer positions, the same search
 //   table) and the weight is an area-table texel read by index on both paths.
 // - Final image: 1e-5 absolute in linear float. The blend is three lerps and a normalisation in
@@ -113,9 +113,30 @@ TEST(SmaaParity, SameInputRandomShapesEveryPresetAndMode) {
 }
 
 TEST(SmaaParity, SameInputRenderedScene) {
-  const ImageF in = onSrgbLevels(cpuRenderer().render(multiTextureCubeScene(), settingsFor(200, 150)));
+  // The raw float render, not on 8-bit levels.
+  const ImageF in = cpuRenderer().render(multiTextureCubeScene(), settingsFor(200, 150));
   expectSmaaParity(in, smaaSettings(SmaaPreset::High), "cube render, high");
-  expectSmaaParity(in, smaaSettings(SmaaPreset::Ultra, SmaaEdgeMode::Color), "cube render, ultra color");
+  expectSmaaParity(in, smaaSettings(SmaaPreset::Ultra, SmaaEdgeMode::Color),
+                   "cube render, ultra color");
+}
+
+TEST(SmaaParity, SameInputAtLevelMidpoints) {
+  // Columns alternate between values at, just below and just above each level midpoint: where a
+  // float sRGB encode could round either way. Rows shift the pattern so both edge kinds occur.
+  const std::vector<float>& t = smaaLevelThresholds();
+  ImageF in(96, 96);
+  for (int y = 0; y < 96; ++y)
+    for (int x = 0; x < 96; ++x) {
+      const size_t k = static_cast<size_t>((x * 7 + y * 13) % 255);
+      const int which = (x + 2 * y) % 3;
+      const float v = which == 0   ? t[k]
+                      : which == 1 ? std::nextafter(t[k], 0.0f)
+                                   : std::nextafter(t[k], 1.0f);
+      in.set(x, y, glm::vec4(v, t[(k + 40) % 255], v, 1.0f));
+    }
+  expectSmaaParity(in, smaaSettings(SmaaPreset::Ultra), "level midpoints, luma");
+  expectSmaaParity(in, smaaSettings(SmaaPreset::Ultra, SmaaEdgeMode::Color),
+                   "level midpoints, colour");
 }
 
 TEST(SmaaParity, SameInputOverridesAndLongLines) {

@@ -134,13 +134,32 @@ TEST(RefSmaa, StaircaseWeightsAreTheLShapeAreas) {
   const ImageF w = ref::smaaWeights(e, SmaaSettings{});
   // Line of top edges in row 4: x = 6 .. 19, 14 pixels, L from (0, -0.5) to (7, 0): pixel i
   // spans heights -0.5 (7 - i) / 7 .. -0.5 (6 - i) / 7, area (13 - 2 i) / 28 near side.
-  for (int i = 0; i < 7; ++i)
-    EXPECT_NEAR(w.at(6 + i, 4).r, (13.0 - 2.0 * i) / 28.0, 1e-6) << i;
+  for (int i = 0; i < 7; ++i) EXPECT_NEAR(w.at(6 + i, 4).r, (13.0 - 2.0 * i) / 28.0, 1e-6) << i;
   for (int i = 7; i < 14; ++i) EXPECT_EQ(w.at(6 + i, 4).r, 0.0f) << i;
   // The blend: pixel (6, 4) takes 13/28 of the black pixel above it.
   const ImageF out = ref::smaaBlend(in, w);
   EXPECT_NEAR(out.at(6, 4).r, 1.0 - 13.0 / 28.0, 1e-6);
   EXPECT_EQ(out.at(15, 4), in.at(15, 4));
+}
+
+TEST(RefSmaa, DiagonalStaircaseGetsTheEighthCorners) {
+  // A 45-degree staircase (white below y = x + 0.5 at pixel centres): every top edge is a line of
+  // one pixel with a near-side crossing at its start and a far-side one at its end, a Z whose
+  // pixel holds 1/8 on each side (two triangles 0.5 x 0.5 / 2) — the corner a 45-degree line
+  // cuts off each staircase pixel. So the white pixel under the step takes 1/8 of the black one
+  // above, and that one 1/8 of the white one. (SMAA's separate diagonal search is not
+  // implemented in moire; on exact 45-degree edges it would reconstruct the same line.)
+  ImageF in(24, 24, glm::vec4(0, 0, 0, 1));
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 24; ++x)
+      if (y > x) in.set(x, y, glm::vec4(1.0f));
+  const ImageF out = ref::postProcess(in, smaa());
+  for (int x = 4; x < 18; ++x) {
+    EXPECT_NEAR(out.at(x, x + 1).r, 0.875f, 1e-6) << x;  // white, first below the step
+    EXPECT_NEAR(out.at(x, x).r, 0.125f, 1e-6) << x;      // black, above it
+    EXPECT_EQ(out.at(x, x + 3), in.at(x, x + 3));
+    EXPECT_EQ(out.at(x + 3, x), in.at(x + 3, x));
+  }
 }
 
 TEST(RefSmaa, FlatAndBelowThresholdUnchanged) {
