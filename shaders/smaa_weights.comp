@@ -76,11 +76,60 @@ vec2 lineWeights(ivec2 p, bool horz) {
       .rg;
 }
 
+// Diagonal lines (core/smaa.hpp smaaDiagArea): `mirror` false for a line rising to the right
+// (cells with a top and a left edge), true for one falling (a top and a right edge). A cell is
+// an outer corner: no edge on its other two sides.
+int riser(ivec2 q, bool mirror) {
+  return mirror ? leftEdge(q + ivec2(1, 0)) : leftEdge(q);
+}
+bool cell(ivec2 q, bool mirror) {
+  const int other = mirror ? leftEdge(q) : leftEdge(q + ivec2(1, 0));
+  return topEdge(q) != 0 && riser(q, mirror) != 0 && other == 0 && topEdge(q + ivec2(0, 1)) == 0;
+}
+bool diagWeights(ivec2 p, bool mirror, out vec2 w) {
+  w = vec2(0.0);
+  const int steps = int(pc.params.z);
+  const int hx = mirror ? -1 : 1;
+  const ivec2 up = ivec2(hx, -1), h = ivec2(hx, 0), down = ivec2(0, 1);
+  if (!cell(p, mirror)) return false;
+  int d1 = 0, d2 = 0;
+  while (d1 < steps && cell(p - (d1 + 1) * up, mirror)) ++d1;
+  while (d2 < steps && cell(p + (d2 + 1) * up, mirror)) ++d2;
+  if (d1 + d2 + 1 < 4) return false;  // kSmaaMinDiagCells
+  const ivec2 cs = p - d1 * up, ce = p + d2 * up;
+  // kDiagOpen 0, kDiagFlat 1, kDiagSteep 2; both or a search stopped at its limit: open.
+  int e1 = 0, e2 = 0;
+  if (d1 < steps) e1 = topEdge(cs - h + down) | (riser(cs + down, mirror) << 1);
+  if (d2 < steps) e2 = topEdge(ce + h) | (riser(ce + up, mirror) << 1);
+  if (e1 == 3) e1 = 0;
+  if (e2 == 3) e2 = 0;
+  // core/smaa.hpp smaaDiagAreaTexel.
+  w = imageLoad(areaImg, ivec2(4 * MOIRE_SMAA_AREA_SIDE + e2 * MOIRE_SMAA_DIAG_SIDE + d2,
+                               e1 * MOIRE_SMAA_DIAG_SIDE + d1))
+          .rg;
+  return true;
+}
+
 void main() {
   const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   if (any(greaterThanEqual(p, pc.size.xy))) return;
   vec4 w = vec4(0.0);
-  if (topEdge(p) != 0) w.rg = lineWeights(p, true);
-  if (leftEdge(p) != 0) w.ba = lineWeights(p, false);
+  // Diagonals first; a pixel on one skips the orthogonal processing (SMAA's priority).
+  bool diagonal = false;
+  if (pc.params.z > 0.5 && topEdge(p) != 0) {
+    vec2 d;
+    if (diagWeights(p, false, d)) {
+      w.rg += d;
+      diagonal = true;
+    }
+    if (diagWeights(p, true, d)) {
+      w.rg += d;
+      diagonal = true;
+    }
+  }
+  if (!diagonal) {
+    if (topEdge(p) != 0) w.rg = lineWeights(p, true);
+    if (leftEdge(p) != 0) w.ba = lineWeights(p, false);
+  }
   imageStore(weightsImg, p, w);
 }

@@ -25,6 +25,7 @@ using ivec4 = glm::ivec4;
 #define MOIRE_POST_BINDING_DEPTH 9         // depth in r, for depth edge detection
 #define MOIRE_POST_BINDING_SMAA_LEVELS 10  // core/smaa.hpp smaaLevelThresholds, 255 x 1
 #define MOIRE_SMAA_AREA_SIDE 67            // core/smaa.hpp kSmaaAreaSide (static_assert)
+#define MOIRE_SMAA_DIAG_SIDE 17            // core/smaa.hpp kSmaaDiagSide (static_assert)
 
 #define MOIRE_POST_FLAG_LUMA_GREEN 1
 #define MOIRE_POST_FLAG_DEBUG_EDGES 2
@@ -37,7 +38,8 @@ struct PostPush {
   ivec4 size;     // x: width, y: height, z: MOIRE_POST_FLAG_* bits, w: FXAA step count, or
                   // SMAA max search steps
   vec4 params;    // FXAA x: edge_threshold, y: edge_threshold_min, z: subpix; SMAA x: threshold
-                  // in integer units (exact in a float, < 2^24), y: depth threshold
+                  // in integer units (exact in a float, < 2^24), y: depth threshold, z: max
+                  // diagonal search steps (0: off)
   vec4 steps[3];  // FXAA_QUALITY__P0..P11 (core/post.hpp fxaaPresetSteps)
   ivec4 hud;      // x, y, w, h of the HUD rectangle
   ivec4 hudText;  // x: textX, y: textY, z: scale, w: character count

@@ -89,8 +89,8 @@ struct FxaaSettings {
   bool debugEdges = false;  // show the pixels FXAA treats as edges and their direction instead
 };
 
-// SMAA 1x (core/smaa.hpp): preset values unless overridden (a negative threshold or 0 steps
-// mean "the preset's").
+// SMAA 1x (core/smaa.hpp): preset values unless overridden (a negative threshold, 0 search
+// steps or -1 diagonal steps mean "the preset's").
 enum class SmaaPreset { Low, Medium, High, Ultra };
 enum class SmaaEdgeMode { Luma, Color, Depth };
 struct SmaaSettings {
@@ -98,6 +98,7 @@ struct SmaaSettings {
   SmaaEdgeMode edgeMode = SmaaEdgeMode::Luma;
   float threshold = -1.0f;  // SMAA_THRESHOLD override
   int searchSteps = 0;      // SMAA_MAX_SEARCH_STEPS override, 1..32
+  int diagSteps = -1;       // SMAA_MAX_SEARCH_STEPS_DIAG override, 0 (off)..16
   bool debugEdges = false;  // show the detected edges (left red, top green) instead
 };
 

@@ -26,6 +26,7 @@ SmaaPresetValues smaaEffective(const SmaaSettings& s) {
   SmaaPresetValues v = smaaPresetValues(s.preset);
   if (s.threshold >= 0.0f) v.threshold = s.threshold;
   if (s.searchSteps > 0) v.searchSteps = std::min(s.searchSteps, kSmaaMaxSearchSteps);
+  if (s.diagSteps >= 0) v.diagSteps = std::min(s.diagSteps, kSmaaMaxDiagSteps);
   return v;
 }
 
@@ -115,10 +116,52 @@ void smaaArea(int e1, int e2, int d1, int d2, float& nearArea, float& farArea) {
   farArea = static_cast<float>(pos);
 }
 
+namespace {
+
+// Area of the unit square [x0, x0 + 1] x [y0, y0 + 1] below the line v = m u + c: the integral
+// of clamp(m u + c - y0, 0, 1) over the square's width, piecewise linear between the points
+// where the clamp starts or stops, so the trapezoid rule on each piece is exact.
+double squareBelow(double m, double c, double x0, double y0) {
+  std::vector<double> knots = {x0, x0 + 1.0};
+  if (m != 0.0)
+    for (double level : {0.0, 1.0}) {
+      const double u = (y0 + level - c) / m;
+      if (u > x0 && u < x0 + 1.0) knots.push_back(u);
+    }
+  std::sort(knots.begin(), knots.end());
+  const auto f = [&](double u) { return std::clamp(m * u + c - y0, 0.0, 1.0); };
+  double a = 0.0;
+  for (size_t i = 0; i + 1 < knots.size(); ++i)
+    a += 0.5 * (f(knots[i]) + f(knots[i + 1])) * (knots[i + 1] - knots[i]);
+  return a;
+}
+
+}  // namespace
+
+void smaaDiagArea(int e1, int e2, int d1, int d2, float& nearArea, float& farArea) {
+  // Reference points (u, v) of the two ends, the run's cells spanning u = -d1 .. d2 + 1.
+  const double us = -static_cast<double>(d1), ue = static_cast<double>(d2);
+  double su = us - 1.0, sv = us - 0.5;  // open: on v = u + 0.5, one cell before the run
+  if (e1 == kDiagFlat) sv = us;         // middle of the double tread at height us
+  if (e1 == kDiagSteep) {
+    su = us;  // middle of the double riser at u = us
+    sv = us;
+  }
+  double eu = ue + 1.0, ev = ue + 1.5;  // open
+  if (e2 == kDiagFlat) ev = ue + 1.0;   // middle of the double tread at height ue + 1
+  if (e2 == kDiagSteep) ev = ue + 2.0;  // middle of the double riser at u = ue + 1
+  const double m = (ev - sv) / (eu - su), c = sv - m * su;
+  // The pixel [0, 1]^2 is below-right of the line: its part above it is on the far side; the
+  // pixel above it, [0, 1] x [1, 2], is above-left: its part below the line is on the near side.
+  nearArea = static_cast<float>(1.0 - squareBelow(m, c, 0.0, 0.0));
+  farArea = static_cast<float>(squareBelow(m, c, 0.0, 1.0));
+}
+
 const SmaaTable& smaaAreaTable() {
   static const SmaaTable t = [] {
     SmaaTable a;
-    a.width = a.height = 4 * kSmaaAreaSide;
+    a.width = 4 * kSmaaAreaSide + 4 * kSmaaDiagSide;
+    a.height = 4 * kSmaaAreaSide;
     a.channels = 2;
     a.data.assign(static_cast<size_t>(a.width) * static_cast<size_t>(a.height) * 2, 0.0f);
     for (int e1 = 0; e1 < 4; ++e1)
@@ -130,6 +173,16 @@ const SmaaTable& smaaAreaTable() {
                               static_cast<size_t>(p.x)) *
                              2;
             smaaArea(e1, e2, d1, d2, a.data[i], a.data[i + 1]);
+          }
+    for (int e1 = 0; e1 < 4; ++e1)
+      for (int e2 = 0; e2 < 4; ++e2)
+        for (int d1 = 0; d1 < kSmaaDiagSide; ++d1)
+          for (int d2 = 0; d2 < kSmaaDiagSide; ++d2) {
+            const SmaaTexel p = smaaDiagAreaTexel(e1, e2, d1, d2);
+            const size_t i = (static_cast<size_t>(p.y) * static_cast<size_t>(a.width) +
+                              static_cast<size_t>(p.x)) *
+                             2;
+            smaaDiagArea(e1, e2, d1, d2, a.data[i], a.data[i + 1]);
           }
     return a;
   }();

@@ -20,7 +20,7 @@ namespace moire {
 struct SmaaPresetValues {
   float threshold;
   int searchSteps;
-  int diagSteps;  // SMAA_MAX_SEARCH_STEPS_DIAG, for the record: moire has no diagonal patterns
+  int diagSteps;  // SMAA_MAX_SEARCH_STEPS_DIAG: staircase cells searched each way, 0 = off
 };
 SmaaPresetValues smaaPresetValues(SmaaPreset p);
 // The settings with the preset's values filled in where no override was given.
@@ -32,6 +32,11 @@ inline constexpr int kSmaaMaxSearchSteps = 32;
 // k full steps of two pixels and at most two more inside the last block (see smaaSearchTable).
 inline constexpr int kSmaaMaxDistance = 2 * kSmaaMaxSearchSteps + 2;
 inline constexpr int kSmaaAreaSide = kSmaaMaxDistance + 1;  // distances 0..kSmaaMaxDistance
+// Diagonal lines (HIGH, ULTRA): at most this many staircase cells either side of the pixel.
+inline constexpr int kSmaaMaxDiagSteps = 16;
+inline constexpr int kSmaaDiagSide = kSmaaMaxDiagSteps + 1;  // distances 0..16
+// SMAA treats a staircase as a diagonal line from this many cells on ("d.x + d.y > 2").
+inline constexpr int kSmaaMinDiagCells = 4;
 
 // SMAA's local contrast adaptation factor (SMAA_LOCAL_CONTRAST_ADAPTATION_FACTOR 2.0): an edge is
 // dropped when a neighbouring edge is more than this many times stronger.
@@ -67,7 +72,9 @@ enum SmaaCrossing : int { kCrossNone = 0, kCrossFar = 1, kCrossNear = 2, kCrossB
 // the line and the reconstructed silhouette (MLAA, Reshetov 2009; SMAA section 3). x: the area on
 // the near side (how much the pixel owning the edge takes from its neighbour across the line),
 // y: the area on the far side (how much the neighbour takes from it). Row-major image of
-// 4 * kSmaaAreaSide texels square, two floats per texel; smaaAreaTexel gives the texel.
+// 4 * kSmaaAreaSide texels square, two floats per texel; smaaAreaTexel gives the texel. The
+// diagonal areas (smaaDiagArea) sit to its right, 4 * kSmaaDiagSide square (smaaDiagAreaTexel),
+// as SMAA's AreaTex holds its orthogonal and diagonal halves side by side.
 struct SmaaTable {
   int width = 0, height = 0, channels = 0;
   std::vector<float> data;  // row-major, `channels` floats per texel
@@ -84,9 +91,28 @@ struct SmaaTexel {
 inline SmaaTexel smaaAreaTexel(int e1, int e2, int d1, int d2) {
   return {e2 * kSmaaAreaSide + d2, e1 * kSmaaAreaSide + d1};
 }
+inline SmaaTexel smaaDiagAreaTexel(int e1, int e2, int d1, int d2) {
+  return {4 * kSmaaAreaSide + e2 * kSmaaDiagSide + d2, e1 * kSmaaDiagSide + d1};
+}
 // The area for one pixel straight from the definition (the table is this, sampled): near and
 // far side areas of pixel `d1` of a line with the given end crossings and distances.
 void smaaArea(int e1, int e2, int d1, int d2, float& nearArea, float& farArea);
+
+// Diagonal lines (SMAA section 3.2, "diagonal patterns"; the geometry is moire's own): a
+// staircase of cells, each with a top edge and a riser (its left edge for a line rising to the
+// right, its right edge for one falling), d1 cells before the pixel and d2 after it. Seen with
+// the line rising to the right in a frame where the pixel is the unit square [0, 1]^2 and cell k
+// is [k, k + 1]^2, the staircase's own 45-degree line is v = u + 0.5; what lies beyond each end
+// bends it: a flat continuation (a second tread: kDiagFlat) or a steep one (a second riser:
+// kDiagSteep), unknown when neither, both, or the search stopped at its step limit (kDiagOpen).
+// The reconstructed silhouette is the straight line through one reference point per end — the
+// middle of the double tread or double riser beyond it, or the 45-degree line's point one cell
+// out when the end is open — so a run between two flat ends has slope n / (n + 1), between two
+// steep ends (n + 1) / n, and open ends keep 45 degrees. x: the area of the pixel on the far
+// side of that line (what it takes from the pixel above it), y: the area of the pixel above on
+// the near side (what that one takes from it).
+enum SmaaDiagEnd : int { kDiagOpen = 0, kDiagFlat = 1, kDiagSteep = 2, kDiagBoth = 3 };
+void smaaDiagArea(int e1, int e2, int d1, int d2, float& nearArea, float& farArea);
 
 // The search table: 16 x 16 texels, four floats each, indexed by the edge bits of the two-pixel
 // block a search step reads (x: the four "along" bits, y: the four "crossing" bits, see

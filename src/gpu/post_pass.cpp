@@ -21,6 +21,8 @@ using post::PostPush;
 static_assert(sizeof(PostPush) == 112, "PostPush must match its std430 push constant layout");
 static_assert(offsetof(PostPush, steps) == 32 && offsetof(PostPush, hud) == 80);
 static_assert(MOIRE_SMAA_AREA_SIDE == kSmaaAreaSide, "shaders/include/post.h vs core/smaa.hpp");
+static_assert(MOIRE_SMAA_DIAG_SIDE == kSmaaDiagSide, "shaders/include/post.h vs core/smaa.hpp");
+static_assert(kSmaaMinDiagCells == 4, "shaders/smaa_weights.comp hard-codes it");
 
 // Float storage + linear filtering keeps the encoded values unquantised between the passes.
 constexpr VkFormat kPostFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
@@ -246,8 +248,9 @@ struct PostPass::Impl {
                     (depthEdges ? MOIRE_POST_FLAG_SMAA_DEPTH : 0) |
                     (s.smaa.debugEdges ? MOIRE_POST_FLAG_DEBUG_EDGES : 0);
       push.size.w = v.searchSteps;
-      push.params = glm::vec4(static_cast<float>(smaaThresholdUnits(v.threshold)),
-                              smaaDepthThreshold(v.threshold), 0.0f, 0.0f);
+      push.params =
+          glm::vec4(static_cast<float>(smaaThresholdUnits(v.threshold)),
+                    smaaDepthThreshold(v.threshold), static_cast<float>(v.diagSteps), 0.0f);
     }
     const HudLayout hud = hudLayout(postLabel(s));
     push.hud = glm::ivec4(hud.x, hud.y, hud.w, hud.h);

@@ -314,8 +314,8 @@ const std::vector<Field>& schema() {
        "for vertical ones, the rest as dimmed grey luma.",
        [](S& f, J v) { f.settings.post.fxaa.debugEdges = v.get<bool>(); }},
       {"render.post.smaa.preset", Type::String, dflt("high"), smaaPresetCheck(),
-       "SMAA preset: low (threshold 0.15, 4 search steps), medium (0.1, 8), high (0.1, 16; "
-       "diagonal search 8 in SMAA, not implemented here), ultra (0.05, 32; diagonal 16, likewise).",
+       "SMAA preset: low (threshold 0.15, 4 search steps), medium (0.1, 8), high (0.1, 16, "
+       "diagonal patterns with 8 steps), ultra (0.05, 32, diagonal 16).",
        [](S& f, J v) {
          f.settings.post.smaa.preset = static_cast<SmaaPreset>(nameIndex(smaaPresetCheck(), v));
        }},
@@ -331,6 +331,10 @@ const std::vector<Field>& schema() {
       {"render.post.smaa.max_search_steps", Type::Int, kOptional, closed(1, 32),
        "SMAA_MAX_SEARCH_STEPS override (absent: the preset's); each step covers two pixels.",
        [](S& f, J v) { f.settings.post.smaa.searchSteps = v.get<int>(); }},
+      {"render.post.smaa.max_search_steps_diag", Type::Int, kOptional, closed(0, 16),
+       "SMAA_MAX_SEARCH_STEPS_DIAG override (absent: the preset's, 0 for low and medium): "
+       "staircase cells searched each way for diagonal lines; 0 turns diagonal patterns off.",
+       [](S& f, J v) { f.settings.post.smaa.diagSteps = v.get<int>(); }},
       {"render.post.smaa.debug_edges", Type::Bool, dflt(false), any(),
        "Show the edges SMAA detects instead of the image: left edges red, top edges green, both "
        "yellow, the rest dimmed.",

@@ -114,6 +114,51 @@ glm::vec2 lineWeights(int i, int steps, Line line, LineFar lineFar, CrossNear cr
   return {area.at(p.x, p.y, 0), area.at(p.x, p.y, 1)};
 }
 
+// Diagonal lines through pixel (x, y) (core/smaa.hpp smaaDiagArea): `mirror` false for a line
+// rising to the right (cells with a top and a left edge, stepping (1, -1)), true for one falling
+// to the right (a top and a right edge, stepping (-1, -1) towards its upper end): the same
+// staircase seen in a mirror. Returns whether the pixel is on such a line of at least
+// kSmaaMinDiagCells cells; `w` gets its two areas.
+bool diagWeights(const Edges& e, int x, int y, int steps, bool mirror, glm::vec2& w) {
+  const int hx = mirror ? -1 : 1;         // "right" along the tread
+  const glm::ivec2 up(hx, -1);            // one cell towards the line's upper end
+  const auto riser = [&](glm::ivec2 q) {  // the cell's riser: left edge, or right when mirrored
+    return mirror ? e.left(q.x + 1, q.y) : e.left(q.x, q.y);
+  };
+  // A staircase cell is an outer corner: a top edge and a riser, and no edge on its other two
+  // sides, so a checkerboard or a one-pixel-wide line is not taken for a staircase (moire's
+  // choice; such pixels keep their orthogonal processing).
+  const auto cell = [&](glm::ivec2 q) {
+    const bool otherSide = mirror ? e.left(q.x, q.y) : e.left(q.x + 1, q.y);
+    return e.top(q.x, q.y) && riser(q) && !otherSide && !e.top(q.x, q.y + 1);
+  };
+  const glm::ivec2 p(x, y);
+  if (!cell(p)) return false;
+  int d1 = 0, d2 = 0;
+  while (d1 < steps && cell(p - (d1 + 1) * up)) ++d1;
+  while (d2 < steps && cell(p + (d2 + 1) * up)) ++d2;
+  if (d1 + d2 + 1 < kSmaaMinDiagCells) return false;
+  const glm::ivec2 cs = p - d1 * up, ce = p + d2 * up;
+  const glm::ivec2 h(hx, 0), down(0, 1);
+  // What lies beyond each end: a second tread (flat) or a second riser (steep); unknown where
+  // the search stopped at its limit, as SMAA drops the crossing edges of an end it did not find.
+  int e1 = kDiagOpen, e2 = kDiagOpen;
+  if (d1 < steps) {
+    const glm::ivec2 t = cs - h + down;
+    e1 = (e.top(t.x, t.y) ? kDiagFlat : 0) | (riser(cs + down) ? kDiagSteep : 0);
+  }
+  if (d2 < steps) {
+    const glm::ivec2 t = ce + h;
+    e2 = (e.top(t.x, t.y) ? kDiagFlat : 0) | (riser(ce + up) ? kDiagSteep : 0);
+  }
+  if (e1 == kDiagBoth) e1 = kDiagOpen;
+  if (e2 == kDiagBoth) e2 = kDiagOpen;
+  const SmaaTable& area = smaaAreaTable();
+  const SmaaTexel t = smaaDiagAreaTexel(e1, e2, d1, d2);
+  w = {area.at(t.x, t.y, 0), area.at(t.x, t.y, 1)};
+  return true;
+}
+
 }  // namespace
 
 ImageF smaaEdges(const ImageF& linear, const SmaaSettings& s, const ImageF* depth) {
@@ -165,6 +210,22 @@ ImageF smaaWeights(const ImageF& edges, const SmaaSettings& s) {
   for (int y = 0; y < edges.height; ++y)
     for (int x = 0; x < edges.width; ++x) {
       glm::vec4 w(0.0f);
+      // Diagonals first (SMAABlendingWeightCalculationPS): a pixel on one gets its areas in
+      // r / g (blended with the pixel above) and no orthogonal processing at all.
+      bool diagonal = false;
+      if (v.diagSteps > 0 && e.top(x, y))
+        for (bool mirror : {false, true}) {
+          glm::vec2 d;
+          if (diagWeights(e, x, y, v.diagSteps, mirror, d)) {
+            w.r += d.x;
+            w.g += d.y;
+            diagonal = true;
+          }
+        }
+      if (diagonal) {
+        out.set(x, y, w);
+        continue;
+      }
       if (e.top(x, y)) {
         // Horizontal line between rows y - 1 (far) and y (near); crossings are left edges.
         const glm::vec2 a = lineWeights(

@@ -150,6 +150,26 @@ TEST(SmaaParity, SameInputOverridesAndLongLines) {
   expectSmaaParity(in, s, "slope 1/23, low with 32 steps, threshold 0.05");
 }
 
+TEST(SmaaParity, SameInputNearDiagonalEdges) {
+  // Staircases near 45 degrees, both ways round: the diagonal patterns of HIGH and ULTRA engage
+  // (their weights differ from the same preset with diagonals off, on both paths alike).
+  for (float slope : {0.9f, 1.1f})
+    for (bool falling : {false, true}) {
+      ImageF in = slopeImage(96, 96, falling ? 4.0f : 92.0f, falling ? slope : -slope);
+      for (SmaaPreset p : {SmaaPreset::High, SmaaPreset::Ultra})
+        expectSmaaParity(in, smaaSettings(p),
+                         "slope " + std::to_string(falling ? slope : -slope) + " preset " +
+                             std::to_string(static_cast<int>(p)));
+      PostSettings off = smaaSettings(SmaaPreset::High);
+      off.smaa.diagSteps = 0;
+      SmaaPassImages on, noDiag;
+      gpu().postProcess(in, smaaSettings(SmaaPreset::High), nullptr, &on);
+      gpu().postProcess(in, off, nullptr, &noDiag);
+      EXPECT_NE(on.weights.pixels, noDiag.weights.pixels) << "diagonal patterns found nothing";
+    }
+  expectNoValidationMessages();
+}
+
 TEST(SmaaParity, SameInputDepthEdges) {
   // Depth: a ramp with a step, so depth edges differ from the colour's edges.
   const ImageF color = onSrgbLevels(randomShapesImage(96, 64, 7));

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <string>
 
 #include "core/edge_mask.hpp"
@@ -159,6 +160,51 @@ TEST(RefSmaa, DiagonalStaircaseGetsTheEighthCorners) {
     EXPECT_NEAR(out.at(x, x).r, 0.125f, 1e-6) << x;      // black, above it
     EXPECT_EQ(out.at(x, x + 3), in.at(x, x + 3));
     EXPECT_EQ(out.at(x + 3, x), in.at(x + 3, x));
+  }
+}
+
+// White below the line y = y0 + slope * x, black above, with each pixel's exact coverage
+// (64 x 64 samples) as the truth, and the aliased image (one sample at the centre).
+struct HalfPlane {
+  ImageF aliased, truth;
+};
+HalfPlane halfPlane(int w, int h, float y0, float slope) {
+  HalfPlane r{ImageF(w, h), ImageF(w, h)};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      int in = 0;
+      for (int j = 0; j < 64; ++j)
+        for (int i = 0; i < 64; ++i)
+          in += (y + (j + 0.5f) / 64.0f > y0 + slope * (x + (i + 0.5f) / 64.0f)) ? 1 : 0;
+      const float c = static_cast<float>(in) / 4096.0f;
+      r.truth.set(x, y, glm::vec4(glm::vec3(c), 1.0f));
+      const bool centre = y + 0.5f > y0 + slope * (x + 0.5f);
+      r.aliased.set(x, y, glm::vec4(glm::vec3(centre ? 1.0f : 0.0f), 1.0f));
+    }
+  return r;
+}
+double meanAbs(const ImageF& a, const ImageF& b) {
+  double s = 0.0;
+  for (size_t i = 0; i < a.pixels.size(); i += 4) s += std::abs(a.pixels[i] - b.pixels[i]);
+  return s / static_cast<double>(a.pixels.size() / 4);
+}
+
+// Diagonal patterns (HIGH's 8 steps) against the orthogonal ones alone on near-45-degree edges,
+// both ways round, against each pixel's exact coverage. Measured: the diagonal patterns cut the
+// orthogonal error by 31 to 83 %; the gate asks for 20 % (why: a real gain, not noise — the
+// same settings with diagonals off would fail it, being equal).
+TEST(RefSmaa, DiagonalPatternsBeatOrthogonalNearDiagonals) {
+  for (float slope : {0.8f, 0.9f, 0.95f, 1.05f, 1.1f, 1.25f, -0.9f, -1.1f}) {
+    const HalfPlane hp = halfPlane(96, 96, slope > 0 ? 2.0f : 94.0f, slope);
+    PostSettings on = smaa(SmaaPreset::High), off = on;
+    off.smaa.diagSteps = 0;
+    const double none = meanAbs(hp.aliased, hp.truth);
+    const double eOn = meanAbs(ref::postProcess(hp.aliased, on), hp.truth);
+    const double eOff = meanAbs(ref::postProcess(hp.aliased, off), hp.truth);
+    std::cout << "[smaa diag] slope " << slope << ": mean error none " << none << ", orthogonal "
+              << eOff << ", with diagonals " << eOn << "\n";
+    EXPECT_LT(eOff, none) << slope;
+    EXPECT_LT(eOn, 0.8 * eOff) << slope;
   }
 }
 
