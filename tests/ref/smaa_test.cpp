@@ -66,6 +66,35 @@ TEST(SmaaTables, AreaSumsToTheTriangleAndMirrors) {
   }
 }
 
+glm::vec2 diagArea(int e1, int e2, int d1, int d2) {
+  const SmaaTable& t = smaaAreaTable();
+  const SmaaTexel p = smaaDiagAreaTexel(e1, e2, d1, d2);
+  return {t.at(p.x, p.y, 0), t.at(p.x, p.y, 1)};
+}
+
+TEST(SmaaTables, DiagonalAreasOfHandWorkedLines) {
+  // Open ends: the staircase's own 45-degree line v = u + 0.5 cuts a 0.5 x 0.5 corner (1/8) off
+  // the pixel and off the one above it, wherever the pixel sits in the run.
+  for (int d1 : {0, 3, 16})
+    for (int d2 : {1, 5, 16}) {
+      EXPECT_NEAR(diagArea(kDiagOpen, kDiagOpen, d1, d2).x, 0.125f, 1e-6) << d1 << " " << d2;
+      EXPECT_NEAR(diagArea(kDiagOpen, kDiagOpen, d1, d2).y, 0.125f, 1e-6) << d1 << " " << d2;
+    }
+  // Flat at both ends, one cell before and two after (n = 4): through (-2, -1) and (3, 3),
+  // v = 0.8 u + 0.6. Above it in [0,1]^2: the integral of 0.4 - 0.8 u over [0, 0.5] = 0.1; below
+  // it in [0,1] x [1,2]: the integral of 0.8 u - 0.4 over [0.5, 1] = 0.1.
+  EXPECT_NEAR(diagArea(kDiagFlat, kDiagFlat, 1, 2).x, 0.1f, 1e-6);
+  EXPECT_NEAR(diagArea(kDiagFlat, kDiagFlat, 1, 2).y, 0.1f, 1e-6);
+  // Steep at both ends: through (-1, -1) and (3, 4), v = 1.25 u + 0.25: above it in [0,1]^2,
+  // the integral of 0.75 - 1.25 u over [0, 0.6] = 0.225; below it in [0,1] x [1,2], the
+  // integral of 1.25 u - 0.75 over [0.6, 1] = 0.1.
+  EXPECT_NEAR(diagArea(kDiagSteep, kDiagSteep, 1, 2).x, 0.225f, 1e-6);
+  EXPECT_NEAR(diagArea(kDiagSteep, kDiagSteep, 1, 2).y, 0.1f, 1e-6);
+  // The orthogonal half is untouched by the diagonal one beside it.
+  EXPECT_EQ(smaaAreaTable().width, 4 * kSmaaAreaSide + 4 * kSmaaDiagSide);
+  EXPECT_FLOAT_EQ(area(kCrossNear, kCrossNone, 0, 1).x, 0.25f);
+}
+
 TEST(SmaaTables, SearchDecodesTheBlock) {
   const SmaaTable& t = smaaSearchTable();
   const auto at = [&](int along, int cross) {
@@ -148,14 +177,20 @@ TEST(RefSmaa, DiagonalStaircaseGetsTheEighthCorners) {
   // one pixel with a near-side crossing at its start and a far-side one at its end, a Z whose
   // pixel holds 1/8 on each side (two triangles 0.5 x 0.5 / 2) — the corner a 45-degree line
   // cuts off each staircase pixel. So the white pixel under the step takes 1/8 of the black one
-  // above, and that one 1/8 of the white one. (SMAA's separate diagonal search is not
-  // implemented in moire; on exact 45-degree edges it would reconstruct the same line.)
+  // above, and that one 1/8 of the white one. HIGH's diagonal patterns find the same line here
+  // (a staircase run with open ends keeps 45 degrees), so the result is the same with them.
   ImageF in(24, 24, glm::vec4(0, 0, 0, 1));
   for (int y = 0; y < 24; ++y)
     for (int x = 0; x < 24; ++x)
       if (y > x) in.set(x, y, glm::vec4(1.0f));
+  PostSettings ortho = smaa();
+  ortho.smaa.diagSteps = 0;
   const ImageF out = ref::postProcess(in, smaa());
+  const ImageF orthoOut = ref::postProcess(in, ortho);
   for (int x = 4; x < 18; ++x) {
+    // Away from the ends (the image corners), where the two differ in how the line ends.
+    EXPECT_EQ(orthoOut.at(x, x), out.at(x, x)) << x;
+    EXPECT_EQ(orthoOut.at(x, x + 1), out.at(x, x + 1)) << x;
     EXPECT_NEAR(out.at(x, x + 1).r, 0.875f, 1e-6) << x;  // white, first below the step
     EXPECT_NEAR(out.at(x, x).r, 0.125f, 1e-6) << x;      // black, above it
     EXPECT_EQ(out.at(x, x + 3), in.at(x, x + 3));
