@@ -12,3 +12,5 @@ target_link_libraries(moire_ref PUBLIC moire_core Threads::Threads)
 target_sources(moire_ref PRIVATE filters.cpp)
 # The conformance tests' filtering envelope (issue 3): what a parity test may accept per pixel.
 target_sources(moire_ref PRIVATE envelope.cpp)
+# SMAA 1x (issue 6): edges, blending weights, neighbourhood blending.
+target_sources(moire_ref PRIVATE smaa.cpp)

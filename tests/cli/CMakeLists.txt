@@ -7,3 +7,4 @@ target_sources(moire_cli_tests PRIVATE texture_cli_test.cpp)  # render.texture (
 target_sources(moire_cli_tests PRIVATE aa_cli_test.cpp)  # aa-quality --geometry, patterns (issue 5)
 target_sources(moire_cli_tests PRIVATE run_moire.cpp)  # the one way tests start moire
 target_link_libraries(moire_cli_tests PRIVATE moire_io)  # readImageLinear (texture-quality --mip-picture)
+target_sources(moire_cli_tests PRIVATE smaa_cli_test.cpp)  # render.post.method = smaa (issue 6)

@@ -23,3 +23,6 @@ add_test(NAME RefIncludeCheckCatchesVulkan
 set_tests_properties(RefIncludeCheckCatchesVulkan PROPERTIES WILL_FAIL TRUE)
 # The filtering envelope (issue 3); procedural scenes from the parity suite (pure CPU).
 target_sources(moire_ref_tests PRIVATE envelope_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../parity/procedural.cpp)
+# SMAA tables and CPU reference, and its quality on a shipped scene (issue 6).
+moire_add_gtest(moire_smaa_tests smaa_test.cpp)
+target_link_libraries(moire_smaa_tests PRIVATE moire_ref moire_io)
