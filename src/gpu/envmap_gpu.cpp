@@ -117,9 +117,10 @@ struct GpuEnvmapConverter::Impl {
     ContextOptions co;
     co.deviceIndex = o.deviceIndex;
     co.validation = o.validation;
+    cacheDir = resolveCacheDir(o.cacheDir);
+    co.pipelineCacheFile = pipelineCachePath(cacheDir);
     ctx = std::make_unique<VkContext>(co);
     shaderDir = resolveShaderDir(o.shaderDir);
-    cacheDir = resolveCacheDir(o.cacheDir);
     init();
   }
 
@@ -168,7 +169,7 @@ struct GpuEnvmapConverter::Impl {
     pci.stage.pName = "main";
     pci.layout = layout.get();
     VkPipeline rawPipe = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &pci, nullptr, &rawPipe));
+    MOIRE_VK_CHECK(vkCreateComputePipelines(dev, c.pipelineCache(), 1, &pci, nullptr, &rawPipe));
     pipeline = OwnedPipeline(dev, rawPipe);
     c.name(VK_OBJECT_TYPE_PIPELINE, rawPipe, "envmap convert");
 
@@ -372,7 +373,9 @@ struct GpuEnvmapConverter::Impl {
       vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout.get(), 0, 1, &set, 0,
                               nullptr);
       vkCmdPushConstants(cmd, layout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+      c.passBegin(cmd, "envmap conversion");
       vkCmdDispatch(cmd, (dw + kGroup - 1) / kGroup, (dh + kGroup - 1) / kGroup, dLayers);
+      c.passEnd(cmd, "envmap conversion");
       // The shader's writes -> the readback copy.
       layersBarrier(cmd, dst.image.get(), kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                     VK_IMAGE_LAYOUT_GENERAL, kCopy, VK_ACCESS_2_TRANSFER_READ_BIT,
@@ -405,6 +408,16 @@ GpuEnvmapConverter::~GpuEnvmapConverter() = default;
 EnvMap GpuEnvmapConverter::convert(const EnvMap& in, EnvMapType to, int size,
                                    const SphereFrame& frame, float lod, bool manualCube) {
   return impl_->convert(in, to, size, frame, lod, manualCube);
+}
+
+void GpuEnvmapConverter::setProfiling(bool on) {
+  impl_->ctx->setProfiling(on);
+}
+
+std::vector<GpuPassTime> GpuEnvmapConverter::takePassTimes() {
+  std::vector<GpuPassTime> out;
+  for (const gpu::PassTime& t : impl_->ctx->takePassTimes()) out.push_back({t.pass, t.ms});
+  return out;
 }
 
 const DeviceCaps& GpuEnvmapConverter::caps() const {

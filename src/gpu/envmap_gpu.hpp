@@ -33,6 +33,11 @@ class GpuEnvmapConverter {
   EnvMap convert(const EnvMap& in, EnvMapType to, int size, const SphereFrame& frame = {},
                  float lod = 0.0f, bool manualCube = false);
 
+  // GPU pass timing (as GpuRenderer::setProfiling): the conversion dispatch is "envmap
+  // conversion".
+  void setProfiling(bool on);
+  std::vector<GpuPassTime> takePassTimes();
+
   const DeviceCaps& caps() const;
   // Validation-layer errors and warnings seen so far (empty when validation is off).
   std::vector<std::string> validationMessages() const;

@@ -24,6 +24,24 @@ struct GpuOptions {
   std::string cacheDir;
 };
 
+// GPU time of one pass from timestamp queries, summed over the submissions since the last
+// takePassTimes. Passes: "submission" (whole command buffers), "texture upload",
+// "mip generation", "geometry", "resolve", "readback", "post upload", "fxaa", "overlay",
+// "post readback", "envmap conversion".
+struct GpuPassTime {
+  std::string pass;
+  double ms = 0.0;
+};
+
+// Device memory allocated by moire's Vulkan code in this process (all devices together).
+struct GpuMemoryStats {
+  uint64_t currentBytes = 0;
+  uint64_t peakBytes = 0;  // since the last resetGpuMemoryPeak
+  uint64_t allocations = 0;
+};
+GpuMemoryStats gpuMemoryStats();
+void resetGpuMemoryPeak();
+
 class GpuRenderer : public Renderer {
  public:
   explicit GpuRenderer(const GpuOptions& options = {});
@@ -34,6 +52,16 @@ class GpuRenderer : public Renderer {
 
   // Validation-layer errors and warnings seen so far (empty when validation is off).
   std::vector<std::string> validationMessages() const;
+
+  // GPU pass timing for `moire bench` (timestamp queries; see GpuPassTime). Off by default; the
+  // passes are not measured when the queue has no timestamps (timestampsSupported()).
+  void setProfiling(bool on);
+  bool timestampsSupported() const;
+  uint32_t timestampValidBits() const;
+  double timestampPeriodNs() const;
+  std::vector<GpuPassTime> takePassTimes();
+  // Whether the VkPipelineCache was loaded from a valid file at start-up.
+  bool pipelineCacheLoaded() const;
   // Whether VK_LAYER_KHRONOS_validation is enabled (GpuOptions::validation or MOIRE_VALIDATION=1).
   bool validationEnabled() const;
   // The shaders folder and the SPIR-V cache folder in use ("" when there is no cache).

@@ -43,7 +43,7 @@ MipCompute::MipCompute(VkContext& ctx, const std::string& shaderDir, const std::
   pci.layout = layout_.get();
   VkPipeline rawPipeline = VK_NULL_HANDLE;
   MOIRE_VK_CHECK(
-      vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &pci, nullptr, &rawPipeline));
+      vkCreateComputePipelines(ctx.device(), ctx.pipelineCache(), 1, &pci, nullptr, &rawPipeline));
   ctx.name(VK_OBJECT_TYPE_PIPELINE, rawPipeline, "mip downsample");
   pipeline_ = OwnedPipeline(ctx.device(), rawPipeline);
 }

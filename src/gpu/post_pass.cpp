@@ -66,7 +66,8 @@ struct PostPass::Impl {
     ci.stage.pName = "main";
     ci.layout = layout.get();
     VkPipeline raw = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &raw));
+    MOIRE_VK_CHECK(
+        vkCreateComputePipelines(ctx.device(), ctx.pipelineCache(), 1, &ci, nullptr, &raw));
     ctx.name(VK_OBJECT_TYPE_PIPELINE, raw, name);
     return OwnedPipeline(ctx.device(), raw);
   }
@@ -216,6 +217,7 @@ struct PostPass::Impl {
     constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
     ctx.submitNow([&](VkCommandBuffer cmd) {
       // Upload: the previous run's accesses finished before its fence; UNDEFINED discards.
+      ctx.passBegin(cmd, "post upload");
       barrier(cmd,
               {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, VK_PIPELINE_STAGE_2_COPY_BIT,
                VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
@@ -231,10 +233,12 @@ struct PostPass::Impl {
                VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kCompute,
                VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                VK_IMAGE_LAYOUT_GENERAL});
+      ctx.passEnd(cmd, "post upload");
       vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout.get(), 0, 1, &set, 0,
                               nullptr);
       vkCmdPushConstants(cmd, layout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
       if (doFxaa) {
+        ctx.passBegin(cmd, "fxaa");  // both dispatches: prepare (encode + luma) and FXAA
         barrier(cmd, {t.enc.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
                       VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, kCompute,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
@@ -249,16 +253,20 @@ struct PostPass::Impl {
                       VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_GENERAL});
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fxaa.get());
         vkCmdDispatch(cmd, groups(W), groups(H), 1);
+        ctx.passEnd(cmd, "fxaa");
       }
       if (s.overlay) {
         // The AA result is complete before the HUD overwrites part of it (write-after-write).
         barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL, kCompute,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
+        ctx.passBegin(cmd, "overlay");
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, overlay.get());
         vkCmdDispatch(cmd, groups(static_cast<uint32_t>(hud.w)),
                       groups(static_cast<uint32_t>(hud.h)), 1);
+        ctx.passEnd(cmd, "overlay");
       }
+      ctx.passBegin(cmd, "post readback");
       barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL,
                     VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
@@ -266,6 +274,7 @@ struct PostPass::Impl {
       vkCmdCopyImageToBuffer(cmd, out.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                              t.readback.buffer.get(), 1, &copy);
       transferToHostBarrier(cmd, t.readback.buffer.get());
+      ctx.passEnd(cmd, "post readback");
     });
     ImageF result(in.width, in.height);
     std::memcpy(result.pixels.data(), t.readback.mapped, result.pixels.size() * sizeof(float));

@@ -29,7 +29,7 @@ Buffer createBuffer(VkContext& ctx, VkDeviceSize size, VkBufferUsageFlags usage,
                                                            VK_MEMORY_PROPERTY_HOST_COHERENT_BIT)
                   : ctx.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
   VkDeviceMemory mem = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(vkAllocateMemory(ctx.device(), &ai, nullptr, &mem));
+  MOIRE_VK_CHECK(allocateTracked(ctx.device(), ai, &mem));
   b.memory = OwnedMemory(ctx.device(), mem);
   ctx.name(VK_OBJECT_TYPE_DEVICE_MEMORY, mem, name + " memory");
   MOIRE_VK_CHECK(vkBindBufferMemory(ctx.device(), raw, mem, 0));
@@ -68,7 +68,7 @@ GpuImage createImage(VkContext& ctx, const ImageDesc& d, const std::string& name
   ai.allocationSize = req.size;
   ai.memoryTypeIndex = ctx.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
   VkDeviceMemory mem = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(vkAllocateMemory(ctx.device(), &ai, nullptr, &mem));
+  MOIRE_VK_CHECK(allocateTracked(ctx.device(), ai, &mem));
   img.memory = OwnedMemory(ctx.device(), mem);
   ctx.name(VK_OBJECT_TYPE_DEVICE_MEMORY, mem, name + " memory");
   MOIRE_VK_CHECK(vkBindImageMemory(ctx.device(), raw, mem, 0));
@@ -223,7 +223,9 @@ GpuImage recordTextureUpload(VkContext& ctx, VkCommandBuffer cmd, const Image& i
     barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, d.levels, VK_PIPELINE_STAGE_2_NONE,
                   VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
                   VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL});
+    ctx.passBegin(cmd, "mip generation");  // the compute path uploads every level itself
     compute->record(cmd, img, srgb, filter, out, staging, name);
+    ctx.passEnd(cmd, "mip generation");
     barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, d.levels,
                   VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, dstStage, dstAccess, finalLayout});
@@ -241,8 +243,11 @@ GpuImage recordTextureUpload(VkContext& ctx, VkCommandBuffer cmd, const Image& i
   VkBufferImageCopy copy{};
   copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
   copy.imageExtent = {w, h, 1};
+  ctx.passBegin(cmd, "texture upload");
   vkCmdCopyBufferToImage(cmd, stage.buffer.get(), out.image.get(),
                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+  ctx.passEnd(cmd, "texture upload");
+  ctx.passBegin(cmd, "mip generation");
 
   // Level sizes max(1, floor(n / 2^i)) (spec 12.3.3). The blit filters the source at the
   // destination texel centres scaled to the source (spec 20.5 "Image Copies with Scaling"):
@@ -271,6 +276,7 @@ GpuImage recordTextureUpload(VkContext& ctx, VkCommandBuffer cmd, const Image& i
     bi.filter = VK_FILTER_LINEAR;
     vkCmdBlitImage2(cmd, &bi);
   }
+  ctx.passEnd(cmd, "mip generation");
 
   if (d.levels > 1)
     barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, d.levels - 1,

@@ -340,6 +340,11 @@ std::string resolveCacheDir(const std::string& option) {
   return {};
 }
 
+std::string pipelineCachePath(const std::string& cacheDir) {
+  if (cacheDir.empty()) return {};
+  return (fs::path(cacheDir) / "pipeline_cache.bin").string();
+}
+
 std::string resolveShaderDir(const std::string& option) {
   auto holdsShaders = [](const fs::path& d) {
     std::error_code ec;

@@ -61,6 +61,10 @@ void resetShaderCacheStats();
 // $HOME/.cache/moire/spirv; "" when none of them can be formed.
 std::string resolveCacheDir(const std::string& option);
 
+// The persisted VkPipelineCache beside the SPIR-V cache: <cacheDir>/pipeline_cache.bin, "" when
+// cacheDir is "" (no caches at all).
+std::string pipelineCachePath(const std::string& cacheDir);
+
 // The shaders/ folder (the one holding mesh.vert): `option`, else $MOIRE_SHADER_DIR, else
 // <exe dir>/../../shaders, <exe dir>/shaders, the nearest ancestor of the exe dir holding
 // shaders/mesh.vert, <exe dir>/../share/moire/shaders. Throws DeviceError naming every place tried.

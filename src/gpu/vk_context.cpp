@@ -1,8 +1,15 @@
 #include "gpu/vk_context.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
+#include <unordered_map>
+
+#include <unistd.h>
 
 namespace moire::gpu {
 
@@ -335,6 +342,9 @@ VkContext::VkContext(const ContextOptions& options) {
         found = true;
       }
     if (!found) throw DeviceError(caps_.name + " has no graphics queue");
+    // Timestamps need timestampValidBits > 0 on the queue family (spec 18.5 "Timestamp
+    // Queries", VUID-vkCmdWriteTimestamp2-timestampValidBits-03863).
+    timestampValidBits_ = families[queueFamily_].timestampValidBits;
 
     const float priority = 1.0f;
     VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
@@ -354,6 +364,7 @@ VkContext::VkContext(const ContextOptions& options) {
     pci.queueFamilyIndex = queueFamily_;
     MOIRE_VK_CHECK(vkCreateCommandPool(device_, &pci, nullptr, &commandPool_));
     name(VK_OBJECT_TYPE_COMMAND_POOL, commandPool_, "moire one-shot pool");
+    createPipelineCache(options.pipelineCacheFile);
   } catch (...) {
     destroy();
     throw;
@@ -367,6 +378,11 @@ VkContext::~VkContext() {
 void VkContext::destroy() {
   if (device_) {
     vkDeviceWaitIdle(device_);  // result ignored: nothing useful to do with an error here
+    if (pipelineCache_) {
+      savePipelineCache();
+      vkDestroyPipelineCache(device_, pipelineCache_, nullptr);
+    }
+    if (queryPool_) vkDestroyQueryPool(device_, queryPool_, nullptr);
     if (commandPool_) vkDestroyCommandPool(device_, commandPool_, nullptr);
     vkDestroyDevice(device_, nullptr);
   }
@@ -377,6 +393,8 @@ void VkContext::destroy() {
   }
   if (instance_) vkDestroyInstance(instance_, nullptr);
   commandPool_ = VK_NULL_HANDLE;
+  pipelineCache_ = VK_NULL_HANDLE;
+  queryPool_ = VK_NULL_HANDLE;
   device_ = VK_NULL_HANDLE;
   messenger_ = VK_NULL_HANDLE;
   instance_ = VK_NULL_HANDLE;
@@ -432,7 +450,52 @@ VkCommandBuffer VkContext::beginOneShot() {
     vkFreeCommandBuffers(device_, commandPool_, 1, &cmd);
     throwVkError(r, "vkBeginCommandBuffer", __FILE__, __LINE__);
   }
+  recorded_.clear();
+  queriesUsed_ = 0;
+  if (profiling_ && queryPool_) {
+    // Queries must be reset before they are written (VUID-vkCmdWriteTimestamp2-None-03864);
+    // outside any render pass instance, first in the command buffer.
+    vkCmdResetQueryPool(cmd, queryPool_, 0, kMaxQueries);
+    recorded_.push_back({"submission", writeTimestamp(cmd)});
+  }
   return cmd;
+}
+
+uint32_t VkContext::writeTimestamp(VkCommandBuffer cmd) {
+  if (queriesUsed_ >= kMaxQueries) return UINT32_MAX;  // out of queries: that pass goes unmeasured
+  const uint32_t q = queriesUsed_++;
+  // ALL_COMMANDS: the timestamp is taken once every earlier command has finished (spec 18.5).
+  vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, queryPool_, q);
+  return q;
+}
+
+void VkContext::setProfiling(bool on) {
+  profiling_ = on;
+  if (on && !queryPool_ && timestampValidBits_ > 0) {
+    VkQueryPoolCreateInfo ci{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    ci.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    ci.queryCount = kMaxQueries;
+    MOIRE_VK_CHECK(vkCreateQueryPool(device_, &ci, nullptr, &queryPool_));
+    name(VK_OBJECT_TYPE_QUERY_POOL, queryPool_, "pass timestamps");
+  }
+}
+
+void VkContext::passBegin(VkCommandBuffer cmd, const std::string& pass) {
+  if (!profiling_ || !queryPool_) return;
+  recorded_.push_back({pass, writeTimestamp(cmd)});
+}
+
+void VkContext::passEnd(VkCommandBuffer cmd, const std::string& pass) {
+  if (!profiling_ || !queryPool_) return;
+  for (auto it = recorded_.rbegin(); it != recorded_.rend(); ++it)
+    if (it->pass == pass && it->end == UINT32_MAX) {
+      it->end = writeTimestamp(cmd);
+      return;
+    }
+}
+
+std::vector<PassTime> VkContext::takePassTimes() {
+  return std::exchange(passTimes_, {});
 }
 
 void VkContext::endOneShotAndWait(VkCommandBuffer cmd) {
@@ -442,6 +505,8 @@ void VkContext::endOneShotAndWait(VkCommandBuffer cmd) {
     VkCommandBuffer c;
     ~FreeCmd() { vkFreeCommandBuffers(d, p, 1, &c); }
   } freeCmd{device_, commandPool_, cmd};
+  const bool timed = profiling_ && queryPool_ && !recorded_.empty();
+  if (timed) recorded_[0].end = writeTimestamp(cmd);
   MOIRE_VK_CHECK(vkEndCommandBuffer(cmd));
   VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
   VkFence rawFence = VK_NULL_HANDLE;
@@ -458,6 +523,141 @@ void VkContext::endOneShotAndWait(VkCommandBuffer cmd) {
   // the host once paired with the HOST-stage barrier recorded by the caller (spec 7.9 "Host
   // Write Ordering Guarantees" / 7.3 "Fences").
   MOIRE_VK_CHECK(vkWaitForFences(device_, 1, &rawFence, VK_TRUE, UINT64_MAX));
+  if (!timed || queriesUsed_ == 0) return;
+  std::vector<uint64_t> ticks(queriesUsed_);
+  MOIRE_VK_CHECK(vkGetQueryPoolResults(
+      device_, queryPool_, 0, queriesUsed_, ticks.size() * sizeof(uint64_t), ticks.data(),
+      sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+  // Only the low timestampValidBits bits count (spec 18.5); the difference is taken modulo
+  // 2^bits so a wrap between the two stamps still gives the right span. timestampPeriod is
+  // nanoseconds per tick.
+  const uint64_t mask =
+      timestampValidBits_ >= 64 ? ~uint64_t{0} : (uint64_t{1} << timestampValidBits_) - 1;
+  const double period = properties_.limits.timestampPeriod;
+  for (const OpenPass& p : recorded_) {
+    if (p.begin >= queriesUsed_ || p.end >= queriesUsed_) continue;
+    const double ms = static_cast<double>((ticks[p.end] - ticks[p.begin]) & mask) * period * 1e-6;
+    auto it = std::find_if(passTimes_.begin(), passTimes_.end(),
+                           [&](const PassTime& t) { return t.pass == p.pass; });
+    if (it == passTimes_.end())
+      passTimes_.push_back({p.pass, ms});
+    else
+      it->ms += ms;
+  }
+  recorded_.clear();
+}
+
+bool validPipelineCacheHeader(const std::vector<uint8_t>& data,
+                              const VkPhysicalDeviceProperties& device) {
+  // VkPipelineCacheHeaderVersionOne (spec 10.7.4 "Pipeline Cache Header"): headerSize (32 for
+  // version one), headerVersion, vendorID, deviceID, pipelineCacheUUID[VK_UUID_SIZE], in the
+  // implementation's byte order. Anything else (a truncated file, another driver's or GPU's
+  // cache, garbage) is ignored rather than handed to the driver.
+  constexpr size_t kHeader = 16 + VK_UUID_SIZE;
+  if (data.size() < kHeader) return false;
+  uint32_t headerSize = 0, version = 0, vendor = 0, deviceId = 0;
+  std::memcpy(&headerSize, data.data(), 4);
+  std::memcpy(&version, data.data() + 4, 4);
+  std::memcpy(&vendor, data.data() + 8, 4);
+  std::memcpy(&deviceId, data.data() + 12, 4);
+  return headerSize >= kHeader && headerSize <= data.size() &&
+         version == VK_PIPELINE_CACHE_HEADER_VERSION_ONE && vendor == device.vendorID &&
+         deviceId == device.deviceID &&
+         std::memcmp(data.data() + 16, device.pipelineCacheUUID, VK_UUID_SIZE) == 0;
+}
+
+void VkContext::createPipelineCache(const std::string& file) {
+  pipelineCacheFile_ = file;
+  std::vector<uint8_t> data;
+  if (!file.empty()) {
+    std::ifstream in(file, std::ios::binary);
+    if (in) data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  pipelineCacheLoaded_ = validPipelineCacheHeader(data, properties_);
+  VkPipelineCacheCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
+  if (pipelineCacheLoaded_) {
+    ci.initialDataSize = data.size();
+    ci.pInitialData = data.data();
+  }
+  VkResult r = vkCreatePipelineCache(device_, &ci, nullptr, &pipelineCache_);
+  if (r != VK_SUCCESS && pipelineCacheLoaded_) {
+    // The driver may still refuse data it wrote itself (another build): start empty.
+    pipelineCacheLoaded_ = false;
+    ci.initialDataSize = 0;
+    ci.pInitialData = nullptr;
+    r = vkCreatePipelineCache(device_, &ci, nullptr, &pipelineCache_);
+  }
+  MOIRE_VK_CHECK(r);
+  name(VK_OBJECT_TYPE_PIPELINE_CACHE, pipelineCache_, "moire pipeline cache");
+}
+
+void VkContext::savePipelineCache() const {
+  if (!pipelineCache_ || pipelineCacheFile_.empty()) return;
+  try {
+    size_t n = 0;
+    if (vkGetPipelineCacheData(device_, pipelineCache_, &n, nullptr) != VK_SUCCESS || n == 0)
+      return;
+    std::vector<uint8_t> data(n);
+    if (vkGetPipelineCacheData(device_, pipelineCache_, &n, data.data()) != VK_SUCCESS) return;
+    data.resize(n);
+    namespace fs = std::filesystem;
+    const fs::path path(pipelineCacheFile_);
+    std::error_code ec;
+    if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
+    // Temp file + rename: a concurrent reader sees the old file or the new one, never half.
+    const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      if (!out) return;
+      out.write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(n));
+      if (!out) {
+        out.close();
+        fs::remove(tmp, ec);
+        return;
+      }
+    }
+    fs::rename(tmp, path, ec);
+    if (ec) fs::remove(tmp, ec);
+  } catch (...) {
+    // A cache that cannot be written costs the next start-up time, nothing else.
+  }
+}
+
+namespace {
+std::mutex gMemoryMutex;
+std::unordered_map<uint64_t, VkDeviceSize> gAllocations;
+DeviceMemoryStats gMemory;
+}  // namespace
+
+VkResult allocateTracked(VkDevice device, const VkMemoryAllocateInfo& info, VkDeviceMemory* out) {
+  const VkResult r = vkAllocateMemory(device, &info, nullptr, out);
+  if (r != VK_SUCCESS) return r;
+  std::lock_guard<std::mutex> lock(gMemoryMutex);
+  gAllocations[reinterpret_cast<uint64_t>(*out)] = info.allocationSize;
+  gMemory.currentBytes += info.allocationSize;
+  gMemory.peakBytes = std::max(gMemory.peakBytes, gMemory.currentBytes);
+  ++gMemory.allocations;
+  return r;
+}
+
+void freeTracked(VkDevice device, VkDeviceMemory memory, const VkAllocationCallbacks* callbacks) {
+  vkFreeMemory(device, memory, callbacks);
+  std::lock_guard<std::mutex> lock(gMemoryMutex);
+  auto it = gAllocations.find(reinterpret_cast<uint64_t>(memory));
+  if (it == gAllocations.end()) return;
+  gMemory.currentBytes -= it->second;
+  --gMemory.allocations;
+  gAllocations.erase(it);
+}
+
+DeviceMemoryStats deviceMemoryStats() {
+  std::lock_guard<std::mutex> lock(gMemoryMutex);
+  return gMemory;
+}
+
+void resetDeviceMemoryPeak() {
+  std::lock_guard<std::mutex> lock(gMemoryMutex);
+  gMemory.peakBytes = gMemory.currentBytes;
 }
 
 }  // namespace moire::gpu

@@ -49,8 +49,12 @@ class Owned {
   T handle_{};
 };
 
+// Device memory goes through allocateTracked / freeTracked so `moire bench` can report what is
+// allocated (deviceMemoryStats below).
+void freeTracked(VkDevice device, VkDeviceMemory memory, const VkAllocationCallbacks* callbacks);
+
 using OwnedBuffer = Owned<VkBuffer, vkDestroyBuffer>;
-using OwnedMemory = Owned<VkDeviceMemory, vkFreeMemory>;
+using OwnedMemory = Owned<VkDeviceMemory, freeTracked>;
 using OwnedImage = Owned<VkImage, vkDestroyImage>;
 using OwnedImageView = Owned<VkImageView, vkDestroyImageView>;
 using OwnedSampler = Owned<VkSampler, vkDestroySampler>;
@@ -65,7 +69,35 @@ using OwnedFence = Owned<VkFence, vkDestroyFence>;
 struct ContextOptions {
   std::optional<int> deviceIndex;  // else MOIRE_DEVICE, else lavapipe, else 0
   bool validation = false;         // or MOIRE_VALIDATION=1
+  // Where the VkPipelineCache is loaded from and saved to on destruction ("" : no persisted
+  // cache, an empty in-memory one). A file whose VkPipelineCacheHeaderVersionOne does not match
+  // this device is ignored (and replaced on save).
+  std::string pipelineCacheFile;
 };
+
+// vkAllocateMemory, counted in the process-wide statistics below.
+VkResult allocateTracked(VkDevice device, const VkMemoryAllocateInfo& info, VkDeviceMemory* out);
+
+// Device memory allocated through allocateTracked and not yet freed, process-wide.
+struct DeviceMemoryStats {
+  uint64_t currentBytes = 0;
+  uint64_t peakBytes = 0;    // since the last resetDeviceMemoryPeak
+  uint64_t allocations = 0;  // live allocations
+};
+DeviceMemoryStats deviceMemoryStats();
+void resetDeviceMemoryPeak();  // peak := current
+
+// GPU time of one named pass, from timestamp queries (summed over every submission since the
+// last takePassTimes). "submission" is the span of whole command buffers.
+struct PassTime {
+  std::string pass;
+  double ms = 0.0;
+};
+
+// What a VkPipelineCache file's header says (spec "Pipeline Cache Header",
+// VkPipelineCacheHeaderVersionOne); validPipelineCacheHeader compares it with the device.
+bool validPipelineCacheHeader(const std::vector<uint8_t>& data,
+                              const VkPhysicalDeviceProperties& device);
 
 // The message of the DeviceError thrown when there is no Vulkan implementation to talk to.
 extern const char* const kNoDeviceMessage;
@@ -105,6 +137,25 @@ class VkContext {
     setName(type, reinterpret_cast<uint64_t>(handle), n);
   }
 
+  // GPU pass timing (moire bench). While profiling is on and the queue has timestamps
+  // (timestampValidBits > 0), passBegin/passEnd write vkCmdWriteTimestamp2 pairs into a query
+  // pool; submitNow reads them after its fence and adds them per pass name. No-ops otherwise.
+  void setProfiling(bool on);
+  bool profiling() const { return profiling_; }
+  bool timestampsSupported() const { return timestampValidBits_ > 0; }
+  uint32_t timestampValidBits() const { return timestampValidBits_; }
+  float timestampPeriod() const { return properties_.limits.timestampPeriod; }
+  void passBegin(VkCommandBuffer cmd, const std::string& pass);
+  void passEnd(VkCommandBuffer cmd, const std::string& pass);
+  std::vector<PassTime> takePassTimes();
+
+  // The pipeline cache every pipeline of this device is created with (see ContextOptions).
+  VkPipelineCache pipelineCache() const { return pipelineCache_; }
+  // Whether the cache was loaded from a file whose header matched this device.
+  bool pipelineCacheLoaded() const { return pipelineCacheLoaded_; }
+  // Writes the cache to ContextOptions::pipelineCacheFile (temp file + rename); never throws.
+  void savePipelineCache() const;
+
   // Records with `record` into a fresh primary command buffer, submits it and waits.
   template <class F>
   void submitNow(F&& record) {
@@ -122,6 +173,25 @@ class VkContext {
   void destroy();
   VkCommandBuffer beginOneShot();
   void endOneShotAndWait(VkCommandBuffer cmd);
+  uint32_t writeTimestamp(VkCommandBuffer cmd);
+  void createPipelineCache(const std::string& file);
+
+  // Profiling: one pool reset at the start of each one-shot command buffer.
+  static constexpr uint32_t kMaxQueries = 128;
+  bool profiling_ = false;
+  uint32_t timestampValidBits_ = 0;
+  VkQueryPool queryPool_ = VK_NULL_HANDLE;
+  uint32_t queriesUsed_ = 0;
+  struct OpenPass {
+    std::string pass;
+    uint32_t begin = 0, end = UINT32_MAX;
+  };
+  std::vector<OpenPass> recorded_;  // passes of the command buffer being recorded
+  std::vector<PassTime> passTimes_;
+
+  VkPipelineCache pipelineCache_ = VK_NULL_HANDLE;
+  bool pipelineCacheLoaded_ = false;
+  std::string pipelineCacheFile_;
 
   VkInstance instance_ = VK_NULL_HANDLE;
   VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;

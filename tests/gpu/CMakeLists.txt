@@ -14,3 +14,5 @@ add_dependencies(moire_gpu_tests moire_shaders)
 moire_add_gtest(moire_gpu_mip_tests gpu_mip_compute_test.cpp)
 target_link_libraries(moire_gpu_mip_tests PRIVATE moire_gpu moire_ref moire_io)
 add_dependencies(moire_gpu_mip_tests moire_shaders)
+# moire bench support: pipeline cache, timestamps, memory accounting (issue 9).
+target_sources(moire_gpu_tests PRIVATE gpu_bench_support_test.cpp)
