@@ -17,6 +17,12 @@ layout(location = 5) flat in vec4 vTexLod;              // DrawData::texLod, via
 
 layout(location = 0) out vec4 outColor;
 
+// False in the pipeline of draws that use the hardware sampler only (src/gpu/gpu_renderer.cpp
+// Pipelines): the shader filters and debug views below are then removed at pipeline creation.
+// llvmpipe executes a branch on a flat input for every pixel with the lanes masked off, so
+// without this every draw paid for every filter in filters.glsl (docs/PERFORMANCE.md).
+layout(constant_id = 0) const bool kShaderPaths = true;
+
 void main() {
   DrawData d = draws[pc.drawIndex];
 
@@ -40,15 +46,17 @@ void main() {
   vec4 tex = texture(baseColorTex, uv);
   // Coarse derivatives, one pair per 2x2 quad, as the sampler takes them (docs/RENDERING.md LOD).
   const vec2 ddx = dFdxCoarse(uv), ddy = dFdyCoarse(uv);
-  const TexState ts = texState(vTexMode, vTexLod);
-  const uint debugMode = (mode >> MOIRE_TEX_DEBUG_SHIFT) & 15u;
-  if (debugMode != MOIRE_DEBUG_NONE) {
-    // render.texture.debug: the visualisation replaces the shading (opaque, unlit).
-    outColor = mfDebug(baseColorTex, debugMode, ts, ddx, ddy);
-    return;
+  if (kShaderPaths) {
+    const TexState ts = texState(vTexMode, vTexLod);
+    const uint debugMode = (mode >> MOIRE_TEX_DEBUG_SHIFT) & 15u;
+    if (debugMode != MOIRE_DEBUG_NONE) {
+      // render.texture.debug: the visualisation replaces the shading (opaque, unlit).
+      outColor = mfDebug(baseColorTex, debugMode, ts, ddx, ddy);
+      return;
+    }
+    if ((mode & MOIRE_TEX_SHADER) != 0u)
+      tex = mfFilter(baseColorTex, (mode >> MOIRE_TEX_FILTER_SHIFT) & 15u, ts, uv, ddx, ddy);
   }
-  if ((mode & MOIRE_TEX_SHADER) != 0u)
-    tex = mfFilter(baseColorTex, (mode >> MOIRE_TEX_FILTER_SHIFT) & 15u, ts, uv, ddx, ddy);
   vec4 base = d.baseColorFactor * tex * colorIn;
 
   if (frame.lightDirection.w != 0.0 && (d.flags & MOIRE_FLAG_UNLIT) == 0u) {

@@ -10,6 +10,7 @@
 
 #include "core/camera.hpp"
 #include "core/error.hpp"
+#include "core/post.hpp"
 #include "core/sample_patterns.hpp"
 #include "gpu/gpu_layout.hpp"
 #include "gpu/mip_compute.hpp"
@@ -29,10 +30,14 @@ namespace {
 constexpr VkFormat kColorFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
+// Index [0]: mesh.frag with kShaderPaths = false (hardware sampler only: the shader filters and
+// debug views are compiled out); [1]: with them. llvmpipe runs both sides of a branch on a flat
+// input with masked lanes, so the uber-shader made every draw pay for every shader filter
+// (docs/PERFORMANCE.md: 1080p MSAA 4x geometry went from about 1.1 s to ... ms).
 struct Pipelines {
-  OwnedPipeline opaque;  // OPAQUE and MASK: no blending, depth writes
-  OwnedPipeline blend;   // BLEND: src*a + dst*(1-a), depth writes off
-  OwnedPipeline a2c;     // MASK with render.aa.alpha_to_coverage (made when first needed)
+  OwnedPipeline opaque[2];  // OPAQUE and MASK: no blending, depth writes
+  OwnedPipeline blend[2];   // BLEND: src*a + dst*(1-a), depth writes off
+  OwnedPipeline a2c[2];     // MASK with render.aa.alpha_to_coverage
 };
 
 // Render targets, kept across renders of the same size and sample count.
@@ -76,7 +81,8 @@ struct GpuRenderer::Impl {
 
   explicit Impl(const GpuOptions& o);
   OwnedShaderModule loadShader(const std::string& file, ShaderStage stage);
-  OwnedPipeline makePipeline(int samples, float minSampleShading, bool blend, bool a2c = false);
+  OwnedPipeline makePipeline(int samples, float minSampleShading, bool blend, bool a2c,
+                             bool shaderPaths);
   Pipelines& pipelinesFor(int samples, float minSampleShading);
   void ensureTargets(uint32_t w, uint32_t h, int samples);
   ImageF render(const Scene& scene, const RenderSettings& s);
@@ -103,9 +109,10 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
   ContextOptions co;
   co.deviceIndex = o.deviceIndex;
   co.validation = o.validation;
+  cacheDir = resolveCacheDir(o.cacheDir);
+  co.pipelineCacheFile = pipelineCachePath(cacheDir);
   ctx = std::make_unique<VkContext>(co);
   shaderDir = resolveShaderDir(o.shaderDir);
-  cacheDir = resolveCacheDir(o.cacheDir);
   VkDevice dev = ctx->device();
 
   // Set 0: frame UBO + per-draw SSBO (both stages); set 1: the draw's base colour texture.
@@ -186,7 +193,15 @@ OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderS
 }
 
 OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, float minSampleShading, bool blend,
-                                              bool a2c) {
+                                              bool a2c, bool shaderPaths) {
+  // mesh.frag constant_id 0 = kShaderPaths (a VkBool32, spec 10.9 "Specialization Constants").
+  const VkBool32 spec = shaderPaths ? VK_TRUE : VK_FALSE;
+  const VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
+  VkSpecializationInfo si{};
+  si.mapEntryCount = 1;
+  si.pMapEntries = &entry;
+  si.dataSize = sizeof spec;
+  si.pData = &spec;
   VkPipelineShaderStageCreateInfo stages[2]{};
   stages[0].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -196,6 +211,7 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, float minSampleShadin
   stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
   stages[1].module = frag.get();
   stages[1].pName = "main";
+  stages[1].pSpecializationInfo = &si;
 
   const VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
   const VkVertexInputAttributeDescription attrs[5] = {
@@ -290,12 +306,13 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, float minSampleShadin
   ci.pDynamicState = &dy;
   ci.layout = pipelineLayout.get();
   VkPipeline raw = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(vkCreateGraphicsPipelines(ctx->device(), VK_NULL_HANDLE, 1, &ci, nullptr, &raw));
+  MOIRE_VK_CHECK(
+      vkCreateGraphicsPipelines(ctx->device(), ctx->pipelineCache(), 1, &ci, nullptr, &raw));
   ctx->name(VK_OBJECT_TYPE_PIPELINE, raw,
             std::string(blend ? "mesh blend"
                         : a2c ? "mesh a2c"
                               : "mesh opaque") +
-                " x" + std::to_string(samples));
+                " x" + std::to_string(samples) + (shaderPaths ? " shader filters" : ""));
   return OwnedPipeline(ctx->device(), raw);
 }
 
@@ -303,10 +320,8 @@ Pipelines& GpuRenderer::Impl::pipelinesFor(int samples, float minSampleShading) 
   const auto key = std::make_pair(samples, minSampleShading);
   auto it = pipelines.find(key);
   if (it != pipelines.end()) return it->second;
-  Pipelines p;
-  p.opaque = makePipeline(samples, minSampleShading, false);
-  p.blend = makePipeline(samples, minSampleShading, true);
-  return pipelines.emplace(key, std::move(p)).first->second;
+  // The variants are made when a draw first needs them (the draw loop).
+  return pipelines.emplace(key, Pipelines{}).first->second;
 }
 
 void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples) {
@@ -401,6 +416,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
           for (int i = 0; i < k; ++i) sum += hi.at(x * k + i, y * k + j);
         out.set(x, y, sum * inv);
       }
+    if (!postActive(s.post)) return out;  // moved, not copied (peak memory)
     return postPass().run(out, s.post);
   }
   if (s.width <= 0 || s.height <= 0)
@@ -675,6 +691,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
     depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
     depth.clearValue.depthStencil = {1.0f, 0};
+    ctx->passBegin(cmd, "geometry");
     VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
     ri.renderArea = {{0, 0}, {W, H}};
     ri.layerCount = 1;
@@ -703,8 +720,11 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
       if (r.indexCount == 0) continue;
       const bool blend = draws[k].alphaMode == MOIRE_ALPHA_BLEND;
       const bool a2c = (draws[k].flags & MOIRE_FLAG_ALPHA_TO_COVERAGE) != 0u;
-      if (a2c && !pipes.a2c) pipes.a2c = makePipeline(samples, pipesMinSampleShading, false, true);
-      VkPipeline want = blend ? pipes.blend.get() : a2c ? pipes.a2c.get() : pipes.opaque.get();
+      // The shader filters and debug views live only in the kShaderPaths variant.
+      const int sp = (draws[k].texMode.x & (MOIRE_TEX_SHADER | 15u << MOIRE_TEX_DEBUG_SHIFT)) != 0u;
+      OwnedPipeline& p = blend ? pipes.blend[sp] : a2c ? pipes.a2c[sp] : pipes.opaque[sp];
+      if (!p) p = makePipeline(samples, pipesMinSampleShading, blend, a2c && !blend, sp != 0);
+      VkPipeline want = p.get();
       if (want != bound) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, want);
         bound = want;
@@ -723,7 +743,14 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
                          &pc);
       vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
     }
+    // The resolve happens at the end of the render pass instance: timestamps around
+    // vkCmdEndRendering measure it (on a tiler such as llvmpipe the rasterization of the last
+    // bins may land there too; docs/PERFORMANCE.md says what lavapipe shows).
+    ctx->passEnd(cmd, "geometry");
+    if (msaa) ctx->passBegin(cmd, "resolve");
     vkCmdEndRendering(cmd);
+    if (msaa) ctx->passEnd(cmd, "resolve");
+    ctx->passBegin(cmd, "readback");
 
     // 4. Readback: colour (or the resolve, written in COLOR_ATTACHMENT_OUTPUT) -> buffer -> host.
     barrier(cmd, {targets.color.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
@@ -737,13 +764,17 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
     vkCmdCopyImageToBuffer(cmd, targets.color.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                            targets.readback.buffer.get(), 1, &copy);
     transferToHostBarrier(cmd, targets.readback.buffer.get());
+    ctx->passEnd(cmd, "readback");
   });
   if (mips) mips->releaseRecorded();  // the submission has completed
 
   // Vulkan's image row 0 is framebuffer y = 0, the top row: the copy is already in ImageF order.
   ImageF out(s.width, s.height);
   std::memcpy(out.pixels.data(), targets.readback.mapped, out.pixels.size() * sizeof(float));
-  return postPass().run(out, s.post);  // render.post (src/gpu/post_pass.cpp); none: `out` as is
+  // render.post (src/gpu/post_pass.cpp). Without it `out` is returned as is: moved, not copied
+  // (PostPass::run's copy of a 1080p float image was 33 MB of peak RSS).
+  if (!postActive(s.post)) return out;
+  return postPass().run(out, s.post);
 }
 
 // render.aa.sample_locations = emulated: one single-sample pass per sample of the pattern, each
@@ -779,6 +810,7 @@ ImageF GpuRenderer::Impl::renderEmulated(const Scene& scene, const RenderSetting
   passAtCentre = false;
   const float inv = 1.0f / static_cast<float>(n);
   for (float& v : sum.pixels) v *= inv;
+  if (!postActive(s.post)) return sum;
   return postPass().run(sum, s.post);
 }
 
@@ -853,6 +885,35 @@ std::vector<Image> GpuRenderer::textureMipChain(const Image& image, bool srgb, c
 
 ImageF GpuRenderer::postProcess(const ImageF& linear, const PostSettings& s) {
   return impl_->postPass().run(linear, s);
+}
+
+void GpuRenderer::setProfiling(bool on) {
+  impl_->ctx->setProfiling(on);
+}
+bool GpuRenderer::timestampsSupported() const {
+  return impl_->ctx->timestampsSupported();
+}
+uint32_t GpuRenderer::timestampValidBits() const {
+  return impl_->ctx->timestampValidBits();
+}
+double GpuRenderer::timestampPeriodNs() const {
+  return impl_->ctx->timestampPeriod();
+}
+std::vector<GpuPassTime> GpuRenderer::takePassTimes() {
+  std::vector<GpuPassTime> out;
+  for (const PassTime& t : impl_->ctx->takePassTimes()) out.push_back({t.pass, t.ms});
+  return out;
+}
+bool GpuRenderer::pipelineCacheLoaded() const {
+  return impl_->ctx->pipelineCacheLoaded();
+}
+
+GpuMemoryStats gpuMemoryStats() {
+  const DeviceMemoryStats m = deviceMemoryStats();
+  return {m.currentBytes, m.peakBytes, m.allocations};
+}
+void resetGpuMemoryPeak() {
+  resetDeviceMemoryPeak();
 }
 
 std::vector<DeviceCaps> enumerateDevices() {
