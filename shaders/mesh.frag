@@ -22,6 +22,9 @@ layout(location = 0) out vec4 outColor;
 // llvmpipe executes a branch on a flat input for every pixel with the lanes masked off, so
 // without this every draw paid for every filter in filters.glsl (docs/PERFORMANCE.md).
 layout(constant_id = 0) const bool kShaderPaths = true;
+// True only in the pipelines of emulated sample-location passes shaded at the pixel centre
+// (renderEmulated); elsewhere the interpolateAtOffset block below is compiled out.
+layout(constant_id = 1) const bool kAtCentre = true;
 
 void main() {
   DrawData d = draws[pc.drawIndex];
@@ -36,7 +39,7 @@ void main() {
   vec2 uvP = vUv, uvA = vUvAffine;
   vec3 normalIn = vNormal;
   vec4 colorIn = vColor;
-  if (frame.aaOffset.z != 0.0) {
+  if (kAtCentre && frame.aaOffset.z != 0.0) {
     uvP = interpolateAtOffset(vUv, frame.aaOffset.xy);
     uvA = interpolateAtOffset(vUvAffine, frame.aaOffset.xy);
     normalIn = interpolateAtOffset(vNormal, frame.aaOffset.xy);

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <map>
 #include <set>
+#include <tuple>
 #include <utility>
 
 #include "core/camera.hpp"
@@ -73,7 +74,9 @@ struct GpuRenderer::Impl {
   OwnedPipelineLayout pipelineLayout;
   OwnedShaderModule vert, frag;
   // By sample count and the sample-shading fraction (0: sample shading off).
-  std::map<std::pair<int, float>, Pipelines> pipelines;
+  // By sample count, the sample-shading fraction and whether the pass is an emulated pass shaded
+  // at the pixel centre (mesh.frag kAtCentre).
+  std::map<std::tuple<int, float, bool>, Pipelines> pipelines;
   Targets targets;
   GpuImage white;
   OwnedSampler whiteSampler;
@@ -82,8 +85,8 @@ struct GpuRenderer::Impl {
   explicit Impl(const GpuOptions& o);
   OwnedShaderModule loadShader(const std::string& file, ShaderStage stage);
   OwnedPipeline makePipeline(int samples, float minSampleShading, bool blend, bool a2c,
-                             bool shaderPaths);
-  Pipelines& pipelinesFor(int samples, float minSampleShading);
+                             bool shaderPaths, bool atCentre);
+  Pipelines& pipelinesFor(int samples, float minSampleShading, bool atCentre);
   void ensureTargets(uint32_t w, uint32_t h, int samples);
   ImageF render(const Scene& scene, const RenderSettings& s);
   ImageF renderEmulated(const Scene& scene, const RenderSettings& s);
@@ -193,15 +196,17 @@ OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderS
 }
 
 OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, float minSampleShading, bool blend,
-                                              bool a2c, bool shaderPaths) {
-  // mesh.frag constant_id 0 = kShaderPaths (a VkBool32, spec 10.9 "Specialization Constants").
-  const VkBool32 spec = shaderPaths ? VK_TRUE : VK_FALSE;
-  const VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
+                                              bool a2c, bool shaderPaths, bool atCentre) {
+  // mesh.frag constant_id 0 = kShaderPaths, 1 = kAtCentre (VkBool32 each, spec 10.9
+  // "Specialization Constants").
+  const VkBool32 spec[2] = {shaderPaths ? VK_TRUE : VK_FALSE, atCentre ? VK_TRUE : VK_FALSE};
+  const VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(VkBool32)},
+                                               {1, sizeof(VkBool32), sizeof(VkBool32)}};
   VkSpecializationInfo si{};
-  si.mapEntryCount = 1;
-  si.pMapEntries = &entry;
+  si.mapEntryCount = 2;
+  si.pMapEntries = entries;
   si.dataSize = sizeof spec;
-  si.pData = &spec;
+  si.pData = spec;
   VkPipelineShaderStageCreateInfo stages[2]{};
   stages[0].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -316,8 +321,8 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(int samples, float minSampleShadin
   return OwnedPipeline(ctx->device(), raw);
 }
 
-Pipelines& GpuRenderer::Impl::pipelinesFor(int samples, float minSampleShading) {
-  const auto key = std::make_pair(samples, minSampleShading);
+Pipelines& GpuRenderer::Impl::pipelinesFor(int samples, float minSampleShading, bool atCentre) {
+  const auto key = std::make_tuple(samples, minSampleShading, atCentre);
   auto it = pipelines.find(key);
   if (it != pipelines.end()) return it->second;
   // The variants are made when a draw first needs them (the draw loop).
@@ -578,7 +583,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   // pixel anyway (ceil(N * 0) <= 1), so the two are the same pipeline state in effect.
   const float pipesMinSampleShading =
       s.aa.sampleShading && samples > 1 ? std::max(s.aa.minSampleShading, 1e-6f) : 0.0f;
-  Pipelines& pipes = pipelinesFor(samples, pipesMinSampleShading);
+  Pipelines& pipes = pipelinesFor(samples, pipesMinSampleShading, passAtCentre);
 
   // Descriptors, in a pool that lives for this render only.
   const auto nTex = static_cast<uint32_t>(slotTexture.size() + 1);
@@ -723,7 +728,9 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
       // The shader filters and debug views live only in the kShaderPaths variant.
       const int sp = (draws[k].texMode.x & (MOIRE_TEX_SHADER | 15u << MOIRE_TEX_DEBUG_SHIFT)) != 0u;
       OwnedPipeline& p = blend ? pipes.blend[sp] : a2c ? pipes.a2c[sp] : pipes.opaque[sp];
-      if (!p) p = makePipeline(samples, pipesMinSampleShading, blend, a2c && !blend, sp != 0);
+      if (!p)
+        p = makePipeline(samples, pipesMinSampleShading, blend, a2c && !blend, sp != 0,
+                         passAtCentre);
       VkPipeline want = p.get();
       if (want != bound) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, want);
