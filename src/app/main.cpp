@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/aa_quality_cmd.hpp"
+#include "app/bench_cmd.hpp"
 #include "app/envmap_cmd.hpp"
 #include "app/post_cmd.hpp"
 #include "app/texture_quality_cmd.hpp"
@@ -206,6 +207,7 @@ int main(int argc, char** argv) {
   auto* textureQuality = addTextureQualityCommand(app);
 
   addGeometryAaCommands(app);  // aa-quality --geometry, patterns (issue 5); after the others
+  addBenchCommand(app);        // moire bench (issue 9)
 
   try {
     app.parse(argc, argv);
@@ -226,6 +228,7 @@ int main(int argc, char** argv) {
     if (const int rc = runGeometryAaCommands(); rc >= 0) return rc;
     if (const int rc = runPostCommands(); rc >= 0) return rc;
     if (*textureQuality) return runTextureQualityCommand();
+    if (const int rc = runBenchCommand(); rc >= 0) return rc;
   } catch (const InputError& e) {
     std::cerr << "moire: error: " << e.what() << "\n";
     return kExitError;

@@ -7,3 +7,5 @@ moire_target_defaults(moire_core)
 target_link_libraries(moire_core PUBLIC glm::glm)
 # render.aa.pattern positions (issue 5).
 target_sources(moire_core PRIVATE sample_patterns.cpp aa_metrics.cpp)
+# multiplyTriangles for moire bench's ten-times-the-triangles rows (issue 9).
+target_sources(moire_core PRIVATE tessellate.cpp)

@@ -1,0 +1,847 @@
+#include "app/bench_cmd.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "core/tessellate.hpp"
+#include "gpu/envmap_gpu.hpp"
+#include "gpu/gpu_renderer.hpp"
+#include "io/gltf_loader.hpp"
+#include "io/scene_file.hpp"
+#include "ref/cpu_renderer.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace moire {
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// The configurations. One line each: a name, what it is, and the scene-file fields (as --set
+// would give them) that select it. A configuration the device cannot do (an MSAA count it lacks)
+// is reported as skipped with the renderer's own message, so the list can name every count.
+// New features add one line here (SMAA: {"smaa", "...", {"render.post.method=smaa"}}).
+struct BenchConfig {
+  const char* name;
+  const char* what;
+  std::vector<std::string> set;
+  bool inDefault;  // run when no --config is given (the list)
+};
+
+// clang-format off
+#define MOIRE_TRILINEAR "render.texture.mag_filter=linear", "render.texture.min_filter=linear_mip_linear"
+const std::vector<BenchConfig>& benchConfigs() {
+  static const std::vector<BenchConfig> configs = {
+      {"none_bilinear", "no AA, bilinear (level 0)", {"render.aa.method=none", "render.texture.mag_filter=linear", "render.texture.min_filter=linear"}, true},
+      {"none_trilinear", "no AA, trilinear", {"render.aa.method=none", MOIRE_TRILINEAR}, true},
+      {"aniso16_hw", "no AA, trilinear + hardware anisotropic 16", {"render.aa.method=none", MOIRE_TRILINEAR, "render.texture.max_anisotropy=16"}, true},
+      {"aniso16_shader", "no AA, shader N-probe anisotropic 16", {"render.aa.method=none", "render.texture.filter_impl=shader", "render.texture.filter=anisotropic", "render.texture.max_anisotropy=16"}, true},
+      {"msaa2", "MSAA 2x, trilinear", {"render.aa.samples=2", MOIRE_TRILINEAR}, false},
+      {"msaa4", "MSAA 4x, trilinear", {"render.aa.samples=4", MOIRE_TRILINEAR}, true},
+      {"msaa8", "MSAA 8x, trilinear", {"render.aa.samples=8", MOIRE_TRILINEAR}, false},
+      {"msaa4_fxaa", "MSAA 4x + FXAA, trilinear", {"render.aa.samples=4", MOIRE_TRILINEAR, "render.post.method=fxaa"}, true},
+      {"fxaa", "no AA + FXAA, trilinear", {"render.aa.method=none", MOIRE_TRILINEAR, "render.post.method=fxaa"}, false},
+      {"fsaa2", "FSAA 2x2 (4 samples/pixel), trilinear", {"render.aa.method=fsaa", "render.aa.fsaa_factor=2", MOIRE_TRILINEAR}, true},
+      {"fsaa3", "FSAA 3x3 (9 samples/pixel), trilinear", {"render.aa.method=fsaa", "render.aa.fsaa_factor=3", MOIRE_TRILINEAR}, false},
+      {"sample_shading4", "MSAA 4x with sample-rate shading, trilinear", {"render.aa.samples=4", "render.aa.sample_shading=true", MOIRE_TRILINEAR}, false},
+      {"emulated_rgss4", "emulated custom sample locations (RGSS 4x), trilinear", {"render.aa.samples=4", "render.aa.sample_locations=emulated", "render.aa.pattern=rgss", MOIRE_TRILINEAR}, true},
+      // {"smaa", "no AA + SMAA", {"render.aa.method=none", MOIRE_TRILINEAR, "render.post.method=smaa"}, true},
+      // {"envmap_reflective", "...", {<the scene's environment fields>}, true},
+  };
+  return configs;
+}
+#undef MOIRE_TRILINEAR
+// clang-format on
+
+struct Options {
+  std::vector<std::string> scenes;
+  std::vector<std::string> configs;
+  std::vector<std::string> sizes;
+  std::vector<int> triangles;
+  int frames = 5;
+  int cpuFrames = 1;
+  int threads = 0;
+  bool noCpu = false;
+  bool json = false;
+  bool scaling = false, startup = false, rss = false, mips = false, envmap = false, all = false;
+  int startupRuns = 3;
+  int mipSize = 2048;
+  int envSize = 512;
+  std::string rssSize = "1920x1080";
+  std::optional<int> device;
+};
+Options g_opt;
+CLI::App* g_cmd = nullptr;
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+double minimum(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
+}
+json stats(const std::vector<double>& v) {
+  return {{"median", median(v)}, {"min", minimum(v)}};
+}
+
+// Peak resident set size of this process (VmHWM, /proc/self/status), bytes; 0 if unknown.
+uint64_t peakRssBytes() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
+  return 0;
+}
+// Writing 5 to clear_refs resets VmHWM to the current RSS (proc(5)), so each configuration's
+// peak is its own; false when the kernel refuses (then peaks only grow).
+bool resetPeakRss() {
+  std::ofstream out("/proc/self/clear_refs");
+  out << "5";
+  out.flush();
+  return static_cast<bool>(out);
+}
+
+std::pair<int, int> parseSize(const std::string& size) {
+  const auto x = size.find('x');
+  if (x == std::string::npos || x == 0 || x + 1 >= size.size() ||
+      size.find_first_not_of("0123456789x") != std::string::npos ||
+      size.find('x', x + 1) != std::string::npos)
+    throw InputError("", "--size", "'" + size + "' is not WIDTHxHEIGHT (for example 1920x1080)");
+  const int w = std::stoi(size.substr(0, x)), h = std::stoi(size.substr(x + 1));
+  if (w <= 0 || h <= 0 || w > 16384 || h > 16384)
+    throw InputError("", "--size", "'" + size + "' must be 1..16384 on each side");
+  return {w, h};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Progress on a terminal: a bar on stderr, shown only once the run has lasted a second.
+class Progress {
+ public:
+  Progress(int total, bool enabled) : total_(total), enabled_(enabled && isatty(2)) {}
+  void step(const std::string& label) {
+    ++done_;
+    if (!enabled_ || msSince(start_) < 1000.0) return;
+    constexpr int kWidth = 30;
+    const int filled = total_ > 0 ? std::min(kWidth, done_ * kWidth / total_) : kWidth;
+    std::cerr << "\r[" << std::string(static_cast<size_t>(filled), '#')
+              << std::string(static_cast<size_t>(kWidth - filled), ' ') << "] " << done_ << "/"
+              << total_ << " " << label.substr(0, 40) << "\033[K" << std::flush;
+    shown_ = true;
+  }
+  void finish() {
+    if (shown_) std::cerr << "\r\033[K" << std::flush;
+  }
+
+ private:
+  int total_, done_ = 0;
+  bool enabled_, shown_ = false;
+  Clock::time_point start_ = Clock::now();
+};
+
+// ---------------------------------------------------------------------------------------------
+// Memory bandwidth: the best of several memcpy of a buffer far larger than the caches, counted
+// as read + write bytes (2 x size), on one thread and on every hardware thread (each copying
+// its own slice). The larger is the bound full-screen passes are compared with.
+json measureBandwidth() {
+  constexpr size_t kBytes = size_t{256} << 20;
+  std::vector<char> a(kBytes, 1), b(kBytes, 2);  // written, so the pages are resident
+  const auto run = [&](int threads) {
+    double best = 1e30;
+    for (int rep = 0; rep < 5; ++rep) {
+      const auto t0 = Clock::now();
+      if (threads == 1) {
+        std::memcpy(b.data(), a.data(), kBytes);
+      } else {
+        std::vector<std::thread> pool;
+        const size_t slice = kBytes / static_cast<size_t>(threads);
+        for (int i = 0; i < threads; ++i)
+          pool.emplace_back([&, i] {
+            std::memcpy(b.data() + static_cast<size_t>(i) * slice,
+                        a.data() + static_cast<size_t>(i) * slice, slice);
+          });
+        for (auto& t : pool) t.join();
+      }
+      best = std::min(best, msSince(t0));
+      a[static_cast<size_t>(rep) * 4096] = b[static_cast<size_t>(rep) * 8192];  // keep it live
+    }
+    return 2.0 * static_cast<double>(kBytes) / (best * 1e-3) / 1e9;  // GB/s
+  };
+  const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const double one = run(1), all = run(hw);
+  return {{"buffer_bytes", kBytes},
+          {"gb_per_s_1_thread", one},
+          {"threads", hw},
+          {"gb_per_s_all_threads", all},
+          {"gb_per_s", std::max(one, all)}};
+}
+
+// Bytes a full-screen pass reads and writes (its images, once each), for the bandwidth bound.
+// fxaa: prepare reads the RGBA32F input and writes the RGBA32F encoded image, FXAA reads it and
+// writes the RGBA32F output (src/gpu/post_pass.cpp). resolve: N RGBA32F samples read, one
+// RGBA32F pixel written.
+std::optional<double> passBytes(const std::string& pass, int w, int h, int samples) {
+  const double px = static_cast<double>(w) * h;
+  if (pass == "fxaa") return px * 16.0 * 4.0;
+  if (pass == "resolve") return px * 16.0 * (samples + 1);
+  return std::nullopt;
+}
+
+// ---------------------------------------------------------------------------------------------
+json machineJson() {
+  json m;
+  std::ifstream cpu("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpu, line))
+    if (line.rfind("model name", 0) == 0) {
+      m["cpu"] = line.substr(line.find(':') + 2);
+      break;
+    }
+  m["hardware_threads"] = std::thread::hardware_concurrency();
+  std::ifstream la("/proc/loadavg");
+  double l1 = 0, l5 = 0, l15 = 0;
+  if (la >> l1 >> l5 >> l15) m["load_average"] = {l1, l5, l15};
+  std::ifstream os("/etc/os-release");
+  while (std::getline(os, line))
+    if (line.rfind("PRETTY_NAME=", 0) == 0) m["os"] = line.substr(13, line.size() - 14);
+  return m;
+}
+
+struct Loaded {
+  SceneFile file;
+  Scene scene;
+};
+
+int spp(const RenderSettings& s) {
+  const int k = s.aa.method == AaMethod::Fsaa ? s.aa.fsaaFactor : 1;
+  return s.aa.rasterSamples() * k * k;
+}
+
+// One scene x size x triangle factor x configuration.
+json benchOne(GpuRenderer& gpu, Renderer* cpu, const Loaded& l, const std::string& sceneName,
+              const BenchConfig& c, int w, int h, int factor, double bandwidth,
+              Progress& progress) {
+  json r;
+  r["scene"] = sceneName;
+  r["config"] = c.name;
+  r["what"] = c.what;
+  r["set"] = c.set;
+  r["width"] = w;
+  r["height"] = h;
+  r["triangle_factor"] = factor;
+  r["triangles"] = triangleCount(l.scene);
+  std::vector<std::string> set = c.set;
+  set.push_back("image.width=" + std::to_string(w));
+  set.push_back("image.height=" + std::to_string(h));
+  const SceneFile sf = loadSceneOrGltf(l.file.path.empty() ? l.file.gltfPath : l.file.path, set);
+  const RenderSettings& s = sf.settings;
+  r["samples_per_pixel"] = spp(s);
+  const std::string label = sceneName + " " + c.name + " " + std::to_string(w) + "x" +
+                            std::to_string(h) + (factor > 1 ? " x" + std::to_string(factor) : "");
+
+  // GPU: a warm-up frame (pipelines, targets, first-touch of memory), then the measured frames.
+  resetPeakRss();
+  try {
+    gpu.render(l.scene, s);
+  } catch (const InputError& e) {
+    r["status"] = "skipped";
+    r["reason"] = e.what();
+    r["gpu"] = nullptr;
+    r["cpu"] = nullptr;
+    for (int i = 0; i < g_opt.frames + (cpu ? g_opt.cpuFrames : 0); ++i) progress.step(label);
+    return r;
+  }
+  gpu.takePassTimes();
+  resetGpuMemoryPeak();
+  std::vector<double> frame, wall;
+  std::map<std::string, std::vector<double>> passes;
+  for (int i = 0; i < g_opt.frames; ++i) {
+    const auto t0 = Clock::now();
+    gpu.render(l.scene, s);
+    wall.push_back(msSince(t0));
+    double total = 0.0;
+    for (const GpuPassTime& p : gpu.takePassTimes()) {
+      passes[p.pass].push_back(p.ms);
+      if (p.pass == "submission") total += p.ms;
+    }
+    frame.push_back(total);
+    progress.step(label);
+  }
+  json g;
+  g["frames"] = g_opt.frames;
+  g["frame_ms"] = stats(frame);  // GPU time: the timestamp span of every submission of a frame
+  g["wall_ms"] = stats(wall);    // render() on the host: recording, submit, wait, readback, post
+  json pj = json::object();
+  json bound = json::object();
+  for (const auto& [name, v] : passes) {
+    pj[name] = {{"median_ms", median(v)}, {"min_ms", minimum(v)}};
+    const int samples = s.aa.method == AaMethod::Fsaa ? s.aa.samples : s.aa.rasterSamples();
+    const int k = s.aa.method == AaMethod::Fsaa ? s.aa.fsaaFactor : 1;
+    // The resolve of an FSAA frame runs on the k-times image.
+    const int pw = name == "resolve" ? w * k : w, ph = name == "resolve" ? h * k : h;
+    if (const auto bytes = passBytes(name, pw, ph, samples); bytes && bandwidth > 0.0) {
+      const double boundMs = *bytes / (bandwidth * 1e9) * 1e3;
+      bound[name] = {{"bytes", *bytes}, {"bound_ms", boundMs}, {"multiple", median(v) / boundMs}};
+    }
+  }
+  g["passes"] = pj;
+  g["bandwidth_bound"] = bound;
+  const GpuMemoryStats mem = gpuMemoryStats();
+  g["device_memory_peak_bytes"] = mem.peakBytes;
+  g["device_memory_current_bytes"] = mem.currentBytes;
+  g["peak_rss_bytes"] = peakRssBytes();
+  r["gpu"] = g;
+
+  // CPU reference: the same frame.
+  if (cpu) {
+    resetPeakRss();
+    std::vector<double> t;
+    try {
+      for (int i = 0; i < g_opt.cpuFrames; ++i) {
+        const auto t0 = Clock::now();
+        cpu->render(l.scene, s);
+        t.push_back(msSince(t0));
+        progress.step(label + " (cpu)");
+      }
+      r["cpu"] = {
+          {"frames", g_opt.cpuFrames},
+          {"threads", g_opt.threads > 0 ? g_opt.threads
+                                        : static_cast<int>(std::thread::hardware_concurrency())},
+          {"ms", stats(t)},
+          {"peak_rss_bytes", peakRssBytes()}};
+      r["cpu_over_gpu_wall"] = median(t) / std::max(1e-9, median(wall));
+    } catch (const InputError& e) {
+      r["cpu"] = {{"skipped", e.what()}};
+    }
+  } else {
+    r["cpu"] = nullptr;
+  }
+  r["status"] = "ok";
+  return r;
+}
+
+// CPU reference: 1 vs 2 threads, and the least-squares fit t = a + b * (pixels x samples) over
+// four sizes (1/4, 1/2, 3/4, 1 of the bench size on each side).
+json cpuScaling(const Loaded& l, const BenchConfig& c, int w, int h, Progress& progress) {
+  const std::string path = l.file.path.empty() ? l.file.gltfPath : l.file.path;
+  const auto settingsAt = [&](int ww, int hh) {
+    std::vector<std::string> set = c.set;
+    set.push_back("image.width=" + std::to_string(ww));
+    set.push_back("image.height=" + std::to_string(hh));
+    return loadSceneOrGltf(path, set).settings;
+  };
+  const auto timeIt = [&](Renderer& r, const RenderSettings& s) {
+    std::vector<double> t;
+    for (int i = 0; i < std::max(1, g_opt.cpuFrames); ++i) {
+      const auto t0 = Clock::now();
+      r.render(l.scene, s);
+      t.push_back(msSince(t0));
+    }
+    progress.step("cpu scaling");
+    return minimum(t);
+  };
+  json out;
+  out["config"] = c.name;
+  const RenderSettings full = settingsAt(w, h);
+  json th = json::array();
+  double t1 = 0, t2 = 0;
+  for (int n : {1, 2}) {
+    auto r = makeCpuRenderer(CpuOptions{n});
+    const double t = timeIt(*r, full);
+    (n == 1 ? t1 : t2) = t;
+    th.push_back({{"threads", n}, {"ms", t}});
+  }
+  out["width"] = w;
+  out["height"] = h;
+  out["threads"] = th;
+  out["speedup_2_over_1"] = t1 / std::max(1e-9, t2);
+
+  auto r = makeCpuRenderer(CpuOptions{g_opt.threads});
+  std::vector<double> xs, ys;
+  json pts = json::array();
+  for (int q = 1; q <= 4; ++q) {
+    const int ww = std::max(1, w * q / 4), hh = std::max(1, h * q / 4);
+    const RenderSettings s = settingsAt(ww, hh);
+    const double x = static_cast<double>(ww) * hh * spp(s);
+    const double t = timeIt(*r, s);
+    xs.push_back(x);
+    ys.push_back(t);
+    pts.push_back({{"width", ww}, {"height", hh}, {"pixels_x_samples", x}, {"ms", t}});
+  }
+  // Ordinary least squares: b = cov(x, y) / var(x), a = mean(y) - b mean(x); R^2 = 1 - SSres/SStot.
+  const double n = static_cast<double>(xs.size());
+  double mx = 0, my = 0;
+  for (size_t i = 0; i < xs.size(); ++i) mx += xs[i] / n, my += ys[i] / n;
+  double sxy = 0, sxx = 0, syy = 0;
+  for (size_t i = 0; i < xs.size(); ++i) {
+    sxy += (xs[i] - mx) * (ys[i] - my);
+    sxx += (xs[i] - mx) * (xs[i] - mx);
+    syy += (ys[i] - my) * (ys[i] - my);
+  }
+  const double b = sxx > 0 ? sxy / sxx : 0.0, a = my - b * mx;
+  double ssRes = 0;
+  for (size_t i = 0; i < xs.size(); ++i) {
+    const double e = ys[i] - (a + b * xs[i]);
+    ssRes += e * e;
+    pts[i]["fit_ms"] = a + b * xs[i];
+  }
+  out["fit"] = {{"points", pts},
+                {"intercept_ms", a},
+                {"ns_per_pixel_sample", b * 1e6},
+                {"r2", syy > 0 ? 1.0 - ssRes / syy : 1.0}};
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Child `moire` processes, for start-up and the peak RSS of a whole render.
+struct ChildRun {
+  double wallMs = 0;
+  uint64_t maxRssBytes = 0;
+};
+
+ChildRun runChild(const std::vector<std::string>& args, const std::vector<std::string>& env,
+                  const fs::path& logFile) {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw DeviceError("moire bench: cannot find its own executable (/proc/self/exe)");
+  std::vector<std::string> envs;
+  for (char** e = environ; *e; ++e) {
+    const std::string v(*e);
+    bool overridden = false;
+    for (const std::string& o : env)
+      if (v.compare(0, o.find('=') + 1, o, 0, o.find('=') + 1) == 0) overridden = true;
+    if (!overridden) envs.push_back(v);
+  }
+  envs.insert(envs.end(), env.begin(), env.end());
+  std::vector<char*> argv{const_cast<char*>(exe.c_str())};
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  std::vector<char*> envp;
+  for (std::string& e : envs) envp.push_back(e.data());
+  envp.push_back(nullptr);
+
+  const auto t0 = Clock::now();
+  const pid_t pid = fork();
+  if (pid < 0) throw DeviceError("moire bench: fork failed");
+  if (pid == 0) {
+    const int fd = ::open(logFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+    }
+    execve(argv[0], argv.data(), envp.data());
+    _exit(127);
+  }
+  int status = 0;
+  rusage ru{};
+  if (wait4(pid, &status, 0, &ru) < 0) throw DeviceError("moire bench: wait4 failed");
+  ChildRun out;
+  out.wallMs = msSince(t0);
+  out.maxRssBytes = static_cast<uint64_t>(ru.ru_maxrss) * 1024;  // KiB on Linux (getrusage(2))
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::ifstream in(logFile);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    throw DeviceError("moire bench: child `moire " + args.front() + "` failed: " + ss.str());
+  }
+  return out;
+}
+
+fs::path makeTempDir() {
+  std::string tmpl = (fs::temp_directory_path() / "moire-bench-XXXXXX").string();
+  if (!mkdtemp(tmpl.data())) throw DeviceError("moire bench: cannot create a temporary folder");
+  return tmpl;
+}
+
+// Start-up: the same tiny `moire render` with empty caches, then again (SPIR-V cache and
+// VkPipelineCache warm), then with only the SPIR-V cache (pipeline cache deleted). At 64x64 the
+// drawing itself is a few milliseconds, so the wall time is the start-up.
+json startupBench(const std::string& scenePath, Progress& progress) {
+  const fs::path tmp = makeTempDir();
+  std::vector<double> cold, warm, spirvOnly;
+  bool pipelineFile = false;
+  for (int rep = 0; rep < g_opt.startupRuns; ++rep) {
+    const fs::path cache = tmp / ("cache" + std::to_string(rep));
+    const std::vector<std::string> env{"XDG_CACHE_HOME=" + cache.string()};
+    const std::vector<std::string> args{"render", scenePath, "--size",
+                                        "64x64",  "-o",      (tmp / "startup.png").string()};
+    cold.push_back(runChild(args, env, tmp / "child.log").wallMs);
+    progress.step("start-up");
+    warm.push_back(runChild(args, env, tmp / "child.log").wallMs);
+    progress.step("start-up");
+    std::error_code ec;
+    const fs::path pc = cache / "moire" / "spirv" / "pipeline_cache.bin";
+    pipelineFile = pipelineFile || fs::exists(pc, ec);
+    fs::remove(pc, ec);
+    spirvOnly.push_back(runChild(args, env, tmp / "child.log").wallMs);
+    progress.step("start-up");
+  }
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  return {{"scene", scenePath},
+          {"size", "64x64"},
+          {"runs", g_opt.startupRuns},
+          {"cold_ms", stats(cold)},
+          {"warm_ms", stats(warm)},
+          {"spirv_cache_only_ms", stats(spirvOnly)},
+          {"pipeline_cache_written", pipelineFile},
+          {"cold_over_warm", median(cold) / std::max(1e-9, median(warm))}};
+}
+
+// Peak RSS of a whole `moire render` at the given size with MSAA 4x, on each backend.
+json rssBench(const std::string& scenePath, Progress& progress) {
+  const fs::path tmp = makeTempDir();
+  json out;
+  out["scene"] = scenePath;
+  out["size"] = g_opt.rssSize;
+  out["set"] = {"render.aa.samples=4"};
+  for (const char* backend : {"gpu", "cpu"}) {
+    const ChildRun c =
+        runChild({"render", scenePath, "--size", g_opt.rssSize, "--set", "render.aa.samples=4",
+                  "--backend", backend, "-o", (tmp / "rss.png").string()},
+                 {}, tmp / "child.log");
+    out[backend] = {{"peak_rss_bytes", c.maxRssBytes}, {"wall_ms", c.wallMs}};
+    progress.step("peak rss");
+  }
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  return out;
+}
+
+// Mip generation of an NxN RGBA8 texture on the GPU path, blit chain and compute box, from the
+// "mip generation" timestamps (upload and readback excluded).
+json mipBench(GpuRenderer& gpu, Progress& progress) {
+  Image img;
+  img.name = "bench mip texture";
+  img.width = img.height = g_opt.mipSize;
+  img.data.resize(static_cast<size_t>(g_opt.mipSize) * g_opt.mipSize * 4);
+  uint32_t x = 12345u;  // xorshift: a noisy texture, nothing a filter could shortcut
+  for (uint8_t& v : img.data) {
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    v = static_cast<uint8_t>(x);
+  }
+  json out;
+  out["size"] = g_opt.mipSize;
+  out["format"] = "R8G8B8A8_UNORM";
+  for (const auto& [name, spec] :
+       {std::pair<const char*, MipSpec>{"blit", {MipGeneration::Blit, MipFilter::Box}},
+        std::pair<const char*, MipSpec>{"compute_box", {MipGeneration::Compute, MipFilter::Box}}}) {
+    gpu.textureMipChain(img, false, spec);  // warm-up
+    gpu.takePassTimes();
+    std::vector<double> t;
+    for (int i = 0; i < std::max(3, g_opt.frames); ++i) {
+      gpu.textureMipChain(img, false, spec);
+      for (const GpuPassTime& p : gpu.takePassTimes())
+        if (p.pass == "mip generation") t.push_back(p.ms);
+    }
+    out[name] = {{"ms", stats(t)}};
+    progress.step("mip generation");
+  }
+  return out;
+}
+
+// Environment conversion: a lat-long map (2S x S) to a cube of S/2 faces on the GPU.
+json envmapBench(Progress& progress) {
+  GpuOptions o;
+  o.deviceIndex = g_opt.device;
+  GpuEnvmapConverter conv(o);
+  conv.setProfiling(true);
+  EnvMap in;
+  in.type = EnvMapType::LatLong;
+  ImageF img(2 * g_opt.envSize, g_opt.envSize);
+  for (int y = 0; y < img.height; ++y)
+    for (int xx = 0; xx < img.width; ++xx)
+      img.set(xx, y,
+              glm::vec4(static_cast<float>(xx % 17) / 16.0f, static_cast<float>(y % 13) / 12.0f,
+                        0.5f, 1.0f));
+  in.faces.push_back(std::move(img));
+  const int face = std::max(1, g_opt.envSize / 2);
+  conv.convert(in, EnvMapType::Cube, face);  // warm-up
+  conv.takePassTimes();
+  std::vector<double> t;
+  for (int i = 0; i < std::max(3, g_opt.frames); ++i) {
+    conv.convert(in, EnvMapType::Cube, face);
+    for (const GpuPassTime& p : conv.takePassTimes())
+      if (p.pass == "envmap conversion") t.push_back(p.ms);
+  }
+  progress.step("envmap");
+  return {{"from",
+           "latlong " + std::to_string(2 * g_opt.envSize) + "x" + std::to_string(g_opt.envSize)},
+          {"to", "cube " + std::to_string(face)},
+          {"ms", stats(t)}};
+}
+
+// ---------------------------------------------------------------------------------------------
+std::string fmt(double v, int prec = 1) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(prec) << v;
+  return o.str();
+}
+std::string mb(uint64_t bytes) {
+  return fmt(static_cast<double>(bytes) / (1024.0 * 1024.0), 0);
+}
+
+void printTable(const json& j) {
+  std::cout << "moire bench: " << j["device"]["name"].get<std::string>() << " ("
+            << j["device"]["driver"].get<std::string>() << "), "
+            << j["machine"].value("cpu", std::string("?")) << ", load "
+            << j["machine"]["load_average"].dump() << "\n"
+            << "memcpy bandwidth " << fmt(j["bandwidth"]["gb_per_s"].get<double>())
+            << " GB/s (read + write; 1 thread " << fmt(j["bandwidth"]["gb_per_s_1_thread"]) << ", "
+            << j["bandwidth"]["threads"] << " threads "
+            << fmt(j["bandwidth"]["gb_per_s_all_threads"]) << ")\n"
+            << "GPU: median (min) of " << j["frames"]
+            << " frames after 1 warm-up; frame = GPU timestamps of the frame's submissions, wall "
+               "= render() incl. submit + wait + readback; CPU: reference, same frame\n\n";
+  std::cout << std::left << std::setw(14) << "scene" << std::setw(17) << "config" << std::setw(11)
+            << "size" << std::right << std::setw(8) << "tris" << std::setw(16) << "GPU frame ms"
+            << std::setw(9) << "wall" << std::setw(9) << "geom" << std::setw(9) << "resolve"
+            << std::setw(9) << "fxaa" << std::setw(9) << "mips" << std::setw(10) << "CPU ms"
+            << std::setw(8) << "CPU/GPU" << std::setw(9) << "devMB" << std::setw(8) << "rssMB"
+            << "\n";
+  for (const json& r : j["results"]) {
+    std::cout << std::left << std::setw(14) << r["scene"].get<std::string>().substr(0, 13)
+              << std::setw(17) << r["config"].get<std::string>() << std::setw(11)
+              << (std::to_string(r["width"].get<int>()) + "x" +
+                  std::to_string(r["height"].get<int>()))
+              << std::right << std::setw(8) << r["triangles"].get<size_t>();
+    if (r["status"] != "ok") {
+      std::cout << "  skipped: " << r["reason"].get<std::string>() << "\n";
+      continue;
+    }
+    const json& g = r["gpu"];
+    const auto pass = [&](const char* n) {
+      return g["passes"].contains(n) ? fmt(g["passes"][n]["median_ms"].get<double>())
+                                     : std::string("-");
+    };
+    std::cout << std::setw(16)
+              << (fmt(g["frame_ms"]["median"]) + " (" + fmt(g["frame_ms"]["min"]) + ")")
+              << std::setw(9) << fmt(g["wall_ms"]["median"]) << std::setw(9) << pass("geometry")
+              << std::setw(9) << pass("resolve") << std::setw(9) << pass("fxaa") << std::setw(9)
+              << pass("mip generation");
+    if (r["cpu"].is_object() && r["cpu"].contains("ms"))
+      std::cout << std::setw(10) << fmt(r["cpu"]["ms"]["median"]) << std::setw(8)
+                << fmt(r["cpu_over_gpu_wall"], 2);
+    else
+      std::cout << std::setw(10) << "-" << std::setw(8) << "-";
+    std::cout << std::setw(9) << mb(g["device_memory_peak_bytes"]) << std::setw(8)
+              << mb(g["peak_rss_bytes"]) << "\n";
+    for (const auto& [name, b] : g["bandwidth_bound"].items())
+      std::cout << "    " << name << ": " << fmt(b["multiple"], 2) << "x the bandwidth bound ("
+                << fmt(b["bound_ms"], 2) << " ms for " << mb(b["bytes"]) << " MB)\n";
+  }
+  if (j.contains("cpu_scaling")) {
+    const json& c = j["cpu_scaling"];
+    std::cout << "\nCPU reference (" << c["config"].get<std::string>() << ", " << c["width"] << "x"
+              << c["height"] << "): 1 thread " << fmt(c["threads"][0]["ms"]) << " ms, 2 threads "
+              << fmt(c["threads"][1]["ms"]) << " ms, speed-up " << fmt(c["speedup_2_over_1"], 2)
+              << "x\n  fit t = " << fmt(c["fit"]["intercept_ms"], 2) << " ms + "
+              << fmt(c["fit"]["ns_per_pixel_sample"], 2)
+              << " ns x pixels x samples, R^2 = " << fmt(c["fit"]["r2"], 4) << "\n";
+    for (const json& p : c["fit"]["points"])
+      std::cout << "    " << p["width"] << "x" << p["height"] << ": " << fmt(p["ms"]) << " ms (fit "
+                << fmt(p["fit_ms"]) << ")\n";
+  }
+  if (j.contains("startup")) {
+    const json& s = j["startup"];
+    std::cout << "\nstart-up (moire render at 64x64, median of " << s["runs"] << "): cold caches "
+              << fmt(s["cold_ms"]["median"]) << " ms, warm " << fmt(s["warm_ms"]["median"])
+              << " ms (" << fmt(s["cold_over_warm"], 2) << "x), SPIR-V cache only "
+              << fmt(s["spirv_cache_only_ms"]["median"]) << " ms\n";
+  }
+  if (j.contains("render_rss")) {
+    const json& s = j["render_rss"];
+    std::cout << "\npeak RSS of moire render " << s["size"].get<std::string>() << " MSAA 4x: gpu "
+              << mb(s["gpu"]["peak_rss_bytes"]) << " MB, cpu " << mb(s["cpu"]["peak_rss_bytes"])
+              << " MB\n";
+  }
+  if (j.contains("mip_generation")) {
+    const json& m = j["mip_generation"];
+    std::cout << "\nmip generation " << m["size"] << "^2 RGBA8: blit "
+              << fmt(m["blit"]["ms"]["median"]) << " ms, compute box "
+              << fmt(m["compute_box"]["ms"]["median"]) << " ms\n";
+  }
+  if (j.contains("envmap")) {
+    const json& e = j["envmap"];
+    std::cout << "\nenvmap conversion " << e["from"].get<std::string>() << " -> "
+              << e["to"].get<std::string>() << ": " << fmt(e["ms"]["median"], 2) << " ms\n";
+  }
+}
+
+}  // namespace
+
+CLI::App* addBenchCommand(CLI::App& app) {
+  g_cmd = app.add_subcommand("bench", "Measure frame times, passes, memory and start-up");
+  g_cmd->add_option("scenes", g_opt.scenes, "Scene files or glTFs (default scenes/default.json)");
+  std::string names;
+  for (const BenchConfig& c : benchConfigs())
+    names += std::string(names.empty() ? "" : ", ") + c.name;
+  g_cmd->add_option(
+      "--config", g_opt.configs,
+      "Configuration (repeatable; 'all' for every one; default: the issue's list): " + names);
+  g_cmd->add_option("--frames", g_opt.frames, "Measured GPU frames after one warm-up")
+      ->check(CLI::Range(1, 10000));
+  g_cmd->add_option("--cpu-frames", g_opt.cpuFrames, "Measured CPU reference frames")
+      ->check(CLI::Range(1, 1000));
+  g_cmd->add_option("--size", g_opt.sizes,
+                    "Image size WIDTHxHEIGHT (repeatable; default 1920x1080)");
+  g_cmd
+      ->add_option("--triangles", g_opt.triangles,
+                   "Triangle multiplier: each triangle split into N (repeatable; default 1)")
+      ->check(CLI::Range(1, 1000));
+  g_cmd->add_option("--threads", g_opt.threads, "CPU reference threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  g_cmd->add_flag("--no-cpu", g_opt.noCpu, "Skip the CPU reference");
+  g_cmd->add_flag("--json", g_opt.json, "Print JSON instead of a table");
+  g_cmd->add_flag("--scaling", g_opt.scaling,
+                  "CPU reference: 1 vs 2 threads, cost vs pixels x samples at four sizes");
+  g_cmd->add_flag("--startup", g_opt.startup, "Start-up of moire render, cold vs warm caches");
+  g_cmd->add_option("--startup-runs", g_opt.startupRuns, "Repetitions of the start-up runs")
+      ->check(CLI::Range(1, 100));
+  g_cmd->add_flag("--rss", g_opt.rss, "Peak RSS of moire render with MSAA 4x (--rss-size)");
+  g_cmd->add_option("--rss-size", g_opt.rssSize, "Size for --rss (default 1920x1080)");
+  g_cmd->add_flag("--mips", g_opt.mips, "Mip generation of an NxN RGBA8 texture (--mip-size)");
+  g_cmd->add_option("--mip-size", g_opt.mipSize, "Texture size for --mips (default 2048)")
+      ->check(CLI::Range(1, 16384));
+  g_cmd->add_flag("--envmap", g_opt.envmap, "Envmap conversion lat-long 2SxS -> cube S/2");
+  g_cmd->add_option("--envmap-size", g_opt.envSize, "S for --envmap (default 512)")
+      ->check(CLI::Range(2, 8192));
+  g_cmd->add_flag("--all", g_opt.all, "Every section: --scaling --startup --rss --mips --envmap");
+  g_cmd->add_option("--device", g_opt.device, "Vulkan device index (see `moire info`)");
+  return g_cmd;
+}
+
+int runBenchCommand() {
+  if (!*g_cmd) return -1;
+  Options& o = g_opt;
+  if (o.all) o.scaling = o.startup = o.rss = o.mips = o.envmap = true;
+  if (o.scenes.empty()) o.scenes = {"scenes/default.json"};
+  if (o.sizes.empty()) o.sizes = {"1920x1080"};
+  if (o.triangles.empty()) o.triangles = {1};
+  parseSize(o.rssSize);
+  std::vector<std::pair<int, int>> sizes;
+  for (const std::string& s : o.sizes) sizes.push_back(parseSize(s));
+
+  std::vector<const BenchConfig*> configs;
+  for (const std::string& name : o.configs) {
+    if (name == "all") {
+      for (const BenchConfig& c : benchConfigs()) configs.push_back(&c);
+      continue;
+    }
+    const auto it = std::find_if(benchConfigs().begin(), benchConfigs().end(),
+                                 [&](const BenchConfig& c) { return name == c.name; });
+    if (it == benchConfigs().end()) {
+      std::string names;
+      for (const BenchConfig& c : benchConfigs())
+        names += std::string(names.empty() ? "" : ", ") + c.name;
+      throw InputError("", "--config", "unknown configuration '" + name + "' (" + names + ", all)");
+    }
+    configs.push_back(&*it);
+  }
+  if (configs.empty())
+    for (const BenchConfig& c : benchConfigs())
+      if (c.inDefault) configs.push_back(&c);
+
+  // Load every scene first: a bad file fails before any measurement.
+  std::vector<Loaded> scenes;
+  for (const std::string& p : o.scenes) {
+    Loaded l;
+    l.file = loadSceneOrGltf(p);
+    l.scene = loadGltf(l.file.gltfPath);
+    scenes.push_back(std::move(l));
+  }
+
+  json j;
+  j["moire_bench"] = 1;
+  j["machine"] = machineJson();
+  j["bandwidth"] = measureBandwidth();
+  const double bw = j["bandwidth"]["gb_per_s"];
+
+  GpuOptions go;
+  go.deviceIndex = o.device;
+  GpuRenderer gpu(go);
+  gpu.setProfiling(true);
+  const DeviceCaps& caps = gpu.caps();
+  j["device"] = {{"name", caps.name},
+                 {"driver", caps.driver},
+                 {"api_version", caps.apiVersion},
+                 {"timestamps", gpu.timestampsSupported()},
+                 {"timestamp_valid_bits", gpu.timestampValidBits()},
+                 {"timestamp_period_ns", gpu.timestampPeriodNs()},
+                 {"color_sample_counts", caps.colorSampleCounts}};
+  std::unique_ptr<Renderer> cpu;
+  if (!o.noCpu) cpu = makeCpuRenderer(CpuOptions{o.threads});
+
+  const int perRun = o.frames + (cpu ? o.cpuFrames : 0);
+  const int steps =
+      static_cast<int>(scenes.size() * sizes.size() * o.triangles.size() * configs.size()) *
+          perRun +
+      (o.scaling ? 6 : 0) + (o.startup ? 3 * o.startupRuns : 0) + (o.rss ? 2 : 0) +
+      (o.mips ? 2 : 0) + (o.envmap ? 1 : 0);
+  Progress progress(steps, true);  // shown on a terminal only (stderr), after 1 s
+
+  j["frames"] = o.frames;
+  j["warmup_frames"] = 1;
+  j["results"] = json::array();
+  for (size_t si = 0; si < scenes.size(); ++si)
+    for (int factor : o.triangles) {
+      Loaded l;
+      l.file = scenes[si].file;
+      l.scene = multiplyTriangles(scenes[si].scene, factor);
+      const std::string name = fs::path(o.scenes[si]).stem().string();
+      for (const auto& [w, h] : sizes)
+        for (const BenchConfig* c : configs)
+          j["results"].push_back(benchOne(gpu, cpu.get(), l, name, *c, w, h, factor, bw, progress));
+    }
+  if (o.scaling)
+    j["cpu_scaling"] =
+        cpuScaling(scenes[0], *configs[0], sizes[0].first, sizes[0].second, progress);
+  if (o.startup) j["startup"] = startupBench(o.scenes[0], progress);
+  if (o.rss) j["render_rss"] = rssBench(o.scenes[0], progress);
+  if (o.mips) j["mip_generation"] = mipBench(gpu, progress);
+  if (o.envmap) j["envmap"] = envmapBench(progress);
+  j["machine"]["load_average_end"] = machineJson()["load_average"];
+  progress.finish();
+
+  if (o.json)
+    std::cout << j.dump(2) << "\n";
+  else
+    printTable(j);
+  return 0;
+}
+
+}  // namespace moire
