@@ -1,33 +1,17 @@
 #version 460
 // Post pass 2: FXAA 3.11, quality algorithm (T. Lottes, "FXAA 3.11", NVIDIA 2011), on the
-// sRGB-encoded image post_prepare.comp wrote. One invocation per pixel, sampling at pixel centres.
+// sRGB-encoded image post_prepare.comp wrote, sampling at pixel centres. One invocation per pixel
+// that fxaa_detect.comp listed (an indirect dispatch); the others were written there.
 // The CPU reference (src/ref/post.cpp) is an independent implementation of the same description.
 #extension GL_GOOGLE_include_directive : require
 
-#include "post_common.glsl"
+#include "fxaa_common.glsl"
 
-layout(set = 0, binding = MOIRE_POST_BINDING_SRC, rgba32f) uniform readonly image2D srcImg;
-layout(set = 0, binding = MOIRE_POST_BINDING_ENC_TEX) uniform sampler2D encTex;
-layout(set = 0, binding = MOIRE_POST_BINDING_DST, rgba32f) uniform writeonly image2D dstImg;
-
-bool lumaGreen() {
-  return (pc.size.z & MOIRE_POST_FLAG_LUMA_GREEN) != 0;
-}
-float lumaOf(vec4 c) {
-  return lumaGreen() ? c.g : c.a;
-}
-// A neighbour at a pixel centre: the same value a bilinear fetch at that centre returns, with
-// CLAMP_TO_EDGE (FxaaTexOff in FXAA 3.11).
-float lumaAt(ivec2 p) {
-  return lumaOf(texelFetch(encTex, clamp(p, ivec2(0), pc.size.xy - 1), 0));
-}
 float stepLength(int k) {
   return pc.steps[k / 4][k % 4];
 }
 
-void main() {
-  const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  if (any(greaterThanEqual(p, pc.size.xy))) return;
+void fxaaPixel(ivec2 p) {
   const vec4 src = imageLoad(srcImg, p);
   const bool debug = (pc.size.z & MOIRE_POST_FLAG_DEBUG_EDGES) != 0;
   const vec2 rcpFrame = 1.0 / vec2(pc.size.xy);
@@ -39,11 +23,9 @@ void main() {
   float lumaN = lumaAt(p + ivec2(0, -1));
   const float lumaW = lumaAt(p + ivec2(-1, 0));
 
-  // Early exit below max(edgeThresholdMin, edgeThreshold * lumaMax) of the cross.
-  const float rangeMax = max(max(max(lumaN, lumaW), max(lumaE, lumaS)), lumaM);
-  const float rangeMin = min(min(min(lumaN, lumaW), min(lumaE, lumaS)), lumaM);
-  const float range = rangeMax - rangeMin;
-  if (range < max(pc.params.y, rangeMax * pc.params.x)) {
+  // Early exit (fxaa_detect.comp did not list such pixels; kept so the pass stands alone).
+  float range;
+  if (fxaaEarlyExit(lumaM, lumaN, lumaW, lumaE, lumaS, range)) {
     imageStore(dstImg, p, debug ? vec4(srgbDecode(vec3(0.5 * lumaM)), src.a) : src);
     return;
   }
@@ -143,4 +125,12 @@ void main() {
     posM.x += offset * lengthSign;
   const vec4 c = textureLod(encTex, posM, 0.0);  // the one bilinear fetch
   imageStore(dstImg, p, vec4(srgbDecode(c.rgb), src.a));
+}
+
+void main() {
+  const uint i = gl_WorkGroupID.x * uint(MOIRE_POST_GROUP * MOIRE_POST_GROUP) +
+                 gl_LocalInvocationIndex;
+  if (i >= edgeCount) return;
+  const uint packed = edgePixels[i];
+  fxaaPixel(ivec2(packed & 0xFFFFu, packed >> 16));
 }

@@ -17,6 +17,7 @@ using ivec4 = glm::ivec4;
 #define MOIRE_POST_BINDING_ENC_TEX 2  // the same image, sampled (linear, clamp to edge)
 #define MOIRE_POST_BINDING_DST 3      // rgba32f storage image: the pass output
 #define MOIRE_POST_BINDING_GLYPHS 4   // storage buffer: 7 row masks per HUD character
+#define MOIRE_POST_BINDING_EDGES 5    // storage + indirect buffer: FXAA's edge-pixel list
 
 #define MOIRE_POST_FLAG_LUMA_GREEN 1
 #define MOIRE_POST_FLAG_DEBUG_EDGES 2

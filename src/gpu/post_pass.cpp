@@ -26,6 +26,7 @@ struct PostTargets {
   uint32_t width = 0, height = 0;
   GpuImage src, enc, dst;
   Buffer upload, readback;
+  Buffer edges;  // FXAA's edge-pixel list: 4 words (indirect dispatch, count) + 1 per pixel
 };
 
 }  // namespace
@@ -35,8 +36,8 @@ struct PostPass::Impl {
   std::string shaderDir, cacheDir;
   OwnedSetLayout setLayout;
   OwnedPipelineLayout layout;
-  OwnedShaderModule prepareModule, fxaaModule, overlayModule;
-  OwnedPipeline prepare, fxaa, overlay;
+  OwnedShaderModule prepareModule, detectModule, fxaaModule, overlayModule;
+  OwnedPipeline prepare, detect, fxaa, overlay;
   OwnedSampler sampler;
   PostTargets t;
 
@@ -91,15 +92,18 @@ struct PostPass::Impl {
          {MOIRE_POST_BINDING_ENC, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
          {MOIRE_POST_BINDING_ENC_TEX, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
          {MOIRE_POST_BINDING_DST, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-         {MOIRE_POST_BINDING_GLYPHS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}},
+         {MOIRE_POST_BINDING_GLYPHS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+         {MOIRE_POST_BINDING_EDGES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}},
         sizeof(PostPush), "post");
     setLayout = std::move(cl.set);
     layout = std::move(cl.layout);
 
     prepareModule = load("post_prepare.comp");
+    detectModule = load("fxaa_detect.comp");
     fxaaModule = load("fxaa.comp");
     overlayModule = load("post_overlay.comp");
     prepare = makePipeline(prepareModule.get(), "post prepare");
+    detect = makePipeline(detectModule.get(), "fxaa detect");
     fxaa = makePipeline(fxaaModule.get(), "fxaa");
     overlay = makePipeline(overlayModule.get(), "post overlay");
 
@@ -133,6 +137,11 @@ struct PostPass::Impl {
     const VkDeviceSize bytes = VkDeviceSize{16} * w * h;
     t.upload = createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "post upload");
     t.readback = createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "post readback");
+    t.edges =
+        createBuffer(ctx, VkDeviceSize{4} * (4 + VkDeviceSize{w} * h),
+                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
+                         VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                     false, "fxaa edge pixels");
   }
 
   ImageF run(const ImageF& in, const PostSettings& s) {
@@ -168,7 +177,7 @@ struct PostPass::Impl {
     VkDevice dev = ctx.device();
     const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 3},
                                            {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1},
-                                           {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}};
+                                           {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2}};
     VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pci.maxSets = 1;
     pci.poolSizeCount = 3;
@@ -190,7 +199,8 @@ struct PostPass::Impl {
     const VkDescriptorImageInfo texInfo{sampler.get(), t.enc.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     const VkDescriptorImageInfo dstInfo{VK_NULL_HANDLE, out.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     const VkDescriptorBufferInfo glyphInfo{glyphs.buffer.get(), 0, VK_WHOLE_SIZE};
-    VkWriteDescriptorSet w[5]{};
+    const VkDescriptorBufferInfo edgesInfo{t.edges.buffer.get(), 0, VK_WHOLE_SIZE};
+    VkWriteDescriptorSet w[6]{};
     const VkDescriptorImageInfo* infos[4] = {&srcInfo, &encInfo, &texInfo, &dstInfo};
     const VkDescriptorType types[4] = {
         VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
@@ -211,7 +221,10 @@ struct PostPass::Impl {
     w[4].descriptorCount = 1;
     w[4].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     w[4].pBufferInfo = &glyphInfo;
-    vkUpdateDescriptorSets(dev, 5, w, 0, nullptr);
+    w[5] = w[4];
+    w[5].dstBinding = MOIRE_POST_BINDING_EDGES;
+    w[5].pBufferInfo = &edgesInfo;
+    vkUpdateDescriptorSets(dev, 6, w, 0, nullptr);
 
     const auto groups = [](uint32_t n) { return (n + MOIRE_POST_GROUP - 1) / MOIRE_POST_GROUP; };
     constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
@@ -238,7 +251,7 @@ struct PostPass::Impl {
                               nullptr);
       vkCmdPushConstants(cmd, layout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
       if (doFxaa) {
-        ctx.passBegin(cmd, "fxaa");  // both dispatches: prepare (encode + luma) and FXAA
+        ctx.passBegin(cmd, "fxaa");  // prepare (encode + luma), detect and FXAA
         barrier(cmd, {t.enc.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
                       VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, kCompute,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
@@ -251,8 +264,25 @@ struct PostPass::Impl {
         barrier(cmd, {t.enc.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL, kCompute,
                       VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_GENERAL});
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fxaa.get());
+        // The edge list starts empty: {groupsX 0, groupsY 1, groupsZ 1, count 0}.
+        const uint32_t header[4] = {0, 1, 1, 0};
+        vkCmdUpdateBuffer(cmd, t.edges.buffer.get(), 0, sizeof header, header);
+        bufferBarrier(cmd, t.edges.buffer.get(), VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                      VK_ACCESS_2_TRANSFER_WRITE_BIT, kCompute,
+                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+        // Every pixel's early exit; the edge pixels are listed (fxaa_detect.comp says why).
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, detect.get());
         vkCmdDispatch(cmd, groups(W), groups(H), 1);
+        // The list -> the indirect dispatch's parameters and fxaa's reads; detect's output
+        // writes -> fxaa's writes of the other pixels (no overlap, ordered anyway).
+        bufferBarrier(cmd, t.edges.buffer.get(), kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | kCompute,
+                      VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+        barrier(cmd, {t.dst.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL, kCompute,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fxaa.get());
+        vkCmdDispatchIndirect(cmd, t.edges.buffer.get(), 0);
         ctx.passEnd(cmd, "fxaa");
       }
       if (s.overlay) {
