@@ -429,6 +429,7 @@ json cpuScaling(const Loaded& l, const BenchConfig& c, int w, int h, Progress& p
 struct ChildRun {
   double wallMs = 0;
   uint64_t maxRssBytes = 0;
+  std::map<std::string, double> phases;  // "moire: timing: PHASE MS" lines (MOIRE_TIMING=1)
 };
 
 ChildRun runChild(const std::vector<std::string>& args, const std::vector<std::string>& env,
@@ -476,6 +477,16 @@ ChildRun runChild(const std::vector<std::string>& args, const std::vector<std::s
     ss << in.rdbuf();
     throw DeviceError("moire bench: child `moire " + args.front() + "` failed: " + ss.str());
   }
+  std::ifstream log(logFile);
+  std::string line;
+  const std::string tag = "moire: timing: ";
+  while (std::getline(log, line))
+    if (line.rfind(tag, 0) == 0) {
+      std::istringstream f(line.substr(tag.size()));
+      std::string phase;
+      double v = 0;
+      if (f >> phase >> v) out.phases[phase] = v;
+    }
   return out;
 }
 
@@ -488,36 +499,64 @@ fs::path makeTempDir() {
 // Start-up: the same tiny `moire render` with empty caches, then again (SPIR-V cache and
 // VkPipelineCache warm), then with only the SPIR-V cache (pipeline cache deleted). At 64x64 the
 // drawing itself is a few milliseconds, so the wall time is the start-up.
+// XDG_CACHE_HOME also holds Mesa's own shader cache (mesa_shader_cache: llvmpipe's compiled
+// shaders), so "cold" is the first run on a machine and "warm" the second, as a user sees them.
+// Each run reports its phases since process start (MOIRE_TIMING=1): main (the dynamic loader and
+// the static initialisers of the linked libraries), renderer_ready (instance, device, shader
+// modules: the SPIR-V cache), image_rendered (pipelines: the pipeline caches; and the frame).
 json startupBench(const std::string& scenePath, Progress& progress) {
   const fs::path tmp = makeTempDir();
-  std::vector<double> cold, warm, spirvOnly;
+  struct Series {
+    std::vector<double> wall;
+    std::map<std::string, std::vector<double>> phases;
+    void add(const ChildRun& c) {
+      wall.push_back(c.wallMs);
+      for (const auto& [k, v] : c.phases) phases[k].push_back(v);
+      if (c.phases.count("main") && c.phases.count("image_rendered"))
+        phases["main_to_image"].push_back(c.phases.at("image_rendered") - c.phases.at("main"));
+    }
+    json toJson() const {
+      json p = json::object();
+      for (const auto& [k, v] : phases) p[k] = stats(v);
+      return {{"wall_ms", stats(wall)}, {"phases_ms", p}};
+    }
+  } cold, warm, spirvOnly;
   bool pipelineFile = false;
   for (int rep = 0; rep < g_opt.startupRuns; ++rep) {
     const fs::path cache = tmp / ("cache" + std::to_string(rep));
-    const std::vector<std::string> env{"XDG_CACHE_HOME=" + cache.string()};
+    const std::vector<std::string> env{"XDG_CACHE_HOME=" + cache.string(), "MOIRE_TIMING=1"};
     const std::vector<std::string> args{"render", scenePath, "--size",
                                         "64x64",  "-o",      (tmp / "startup.png").string()};
-    cold.push_back(runChild(args, env, tmp / "child.log").wallMs);
+    cold.add(runChild(args, env, tmp / "child.log"));
     progress.step("start-up");
-    warm.push_back(runChild(args, env, tmp / "child.log").wallMs);
+    warm.add(runChild(args, env, tmp / "child.log"));
     progress.step("start-up");
     std::error_code ec;
     const fs::path pc = cache / "moire" / "spirv" / "pipeline_cache.bin";
     pipelineFile = pipelineFile || fs::exists(pc, ec);
     fs::remove(pc, ec);
-    spirvOnly.push_back(runChild(args, env, tmp / "child.log").wallMs);
+    spirvOnly.add(runChild(args, env, tmp / "child.log"));
     progress.step("start-up");
   }
   std::error_code ec;
   fs::remove_all(tmp, ec);
+  const auto ratio = [&](const char* phase) {
+    const auto& c = cold.phases[phase];
+    const auto& w = warm.phases[phase];
+    return c.empty() || w.empty() ? 0.0 : median(c) / std::max(1e-9, median(w));
+  };
   return {{"scene", scenePath},
           {"size", "64x64"},
           {"runs", g_opt.startupRuns},
-          {"cold_ms", stats(cold)},
-          {"warm_ms", stats(warm)},
-          {"spirv_cache_only_ms", stats(spirvOnly)},
+          {"cold", cold.toJson()},
+          {"warm", warm.toJson()},
+          {"spirv_cache_only", spirvOnly.toJson()},
+          {"cold_ms", stats(cold.wall)},
+          {"warm_ms", stats(warm.wall)},
+          {"spirv_cache_only_ms", stats(spirvOnly.wall)},
           {"pipeline_cache_written", pipelineFile},
-          {"cold_over_warm", median(cold) / std::max(1e-9, median(warm))}};
+          {"cold_over_warm", median(cold.wall) / std::max(1e-9, median(warm.wall))},
+          {"cold_over_warm_main_to_image", ratio("main_to_image")}};
 }
 
 // Peak RSS of a whole `moire render` at the given size with MSAA 4x, on each backend.
@@ -682,6 +721,14 @@ void printTable(const json& j) {
               << fmt(s["cold_ms"]["median"]) << " ms, warm " << fmt(s["warm_ms"]["median"])
               << " ms (" << fmt(s["cold_over_warm"], 2) << "x), SPIR-V cache only "
               << fmt(s["spirv_cache_only_ms"]["median"]) << " ms\n";
+    for (const char* k : {"cold", "warm", "spirv_cache_only"}) {
+      std::cout << "  " << k << ":";
+      for (const auto& [phase, v] : s[k]["phases_ms"].items())
+        std::cout << " " << phase << " " << fmt(v["median"]);
+      std::cout << "\n";
+    }
+    std::cout << "  main -> image, cold / warm: " << fmt(s["cold_over_warm_main_to_image"], 2)
+              << "x\n";
   }
   if (j.contains("render_rss")) {
     const json& s = j["render_rss"];

@@ -2,12 +2,19 @@
 // Exit codes: 0 success; 1 `compare` found the images outside the thresholds; 2 any error
 // (bad input, device failure, bad flags). Errors print one line, "moire: error: ...".
 #include <cstdio>
+#include <cstdlib>
+#include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -53,6 +60,30 @@ std::vector<std::string> sizeOverrides(const std::string& size) {
   return {"image.width=" + size.substr(0, x), "image.height=" + size.substr(x + 1)};
 }
 
+// MOIRE_TIMING=1 (used by `moire bench --startup`): milliseconds since the process started
+// (/proc/self/stat starttime, clock ticks since boot, against CLOCK_BOOTTIME), printed to stderr
+// at each phase of `moire render` as "moire: timing: PHASE MS".
+void timingMark(const char* phase) {
+  static const bool on = [] {
+    const char* v = std::getenv("MOIRE_TIMING");
+    return v && std::string(v) == "1";
+  }();
+  if (!on) return;
+  std::ifstream in("/proc/self/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Field 22 (starttime) counts from the field after the command name's closing parenthesis.
+  std::istringstream rest(stat.substr(stat.rfind(')') + 2));
+  std::string f;
+  for (int i = 3; i <= 22 && rest >> f; ++i) {
+  }
+  timespec now{};
+  clock_gettime(CLOCK_BOOTTIME, &now);
+  const double startMs = std::stod(f) * 1000.0 / static_cast<double>(sysconf(_SC_CLK_TCK));
+  const double nowMs =
+      static_cast<double>(now.tv_sec) * 1e3 + static_cast<double>(now.tv_nsec) / 1e6;
+  std::cerr << "moire: timing: " << phase << " " << (nowMs - startMs) << "\n";
+}
+
 std::unique_ptr<Renderer> makeRenderer(const std::string& backend, std::optional<int> device,
                                        int threads) {
   if (backend == "cpu") return makeCpuRenderer(CpuOptions{threads});
@@ -69,12 +100,16 @@ int cmdRender(const std::string& input, const std::string& output, const std::st
     const auto s = sizeOverrides(size);
     overrides.insert(overrides.end(), s.begin(), s.end());
   }
+  timingMark("main");
   const SceneFile sf = loadSceneOrGltf(input, overrides);
   const Scene scene = loadGltf(sf.gltfPath);
+  timingMark("scene_loaded");
   auto renderer = makeRenderer(backend, device, threads);
+  timingMark("renderer_ready");  // device, shader modules (the SPIR-V cache)
   ImageF image;
   try {
-    image = renderer->render(scene, sf.settings);
+    image = renderer->render(scene, sf.settings);  // pipelines (VkPipelineCache), the frame
+    timingMark("image_rendered");
   } catch (const InputError& e) {
     // Settings the device cannot do are reported against the scene file (or the glTF given).
     if (e.file().empty())

@@ -103,6 +103,10 @@ TEST(BenchCli, TinyJsonHasTheDocumentedStructure) {
   expectStats(j["startup"]["warm_ms"], "startup warm");
   expectStats(j["startup"]["spirv_cache_only_ms"], "startup spirv only");
   EXPECT_TRUE(j["startup"]["pipeline_cache_written"].get<bool>());
+  for (const char* k : {"cold", "warm", "spirv_cache_only"})
+    for (const char* phase : {"main", "scene_loaded", "renderer_ready", "image_rendered"})
+      expectStats(j["startup"][k]["phases_ms"][phase], std::string(k) + " " + phase);
+  EXPECT_TRUE(j["startup"]["cold_over_warm_main_to_image"].is_number());
 
   EXPECT_GT(j["render_rss"]["gpu"]["peak_rss_bytes"].get<double>(), 0.0);
   EXPECT_GT(j["render_rss"]["cpu"]["peak_rss_bytes"].get<double>(), 0.0);
