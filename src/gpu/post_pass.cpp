@@ -33,6 +33,7 @@ struct PostTargets {
   GpuImage src, enc, dst;
   GpuImage edges, weights, depth;  // SMAA
   Buffer upload, readback, depthUpload, edgesReadback, weightsReadback;
+  Buffer fxaaEdges;  // FXAA's edge-pixel list: 4 words (indirect dispatch, count) + 1 per pixel
 };
 
 }  // namespace
@@ -42,9 +43,9 @@ struct PostPass::Impl {
   std::string shaderDir, cacheDir;
   OwnedSetLayout setLayout;
   OwnedPipelineLayout layout;
-  OwnedShaderModule prepareModule, fxaaModule, overlayModule;
+  OwnedShaderModule prepareModule, detectModule, fxaaModule, overlayModule;
   OwnedShaderModule smaaEdgesModule, smaaWeightsModule, smaaBlendModule;
-  OwnedPipeline prepare, fxaa, overlay, smaaEdges, smaaWeights, smaaBlend;
+  OwnedPipeline prepare, detect, fxaa, overlay, smaaEdges, smaaWeights, smaaBlend;
   OwnedSampler sampler;
   GpuImage areaTex, searchTex, levelsTex;  // core/smaa.hpp tables, uploaded once, GENERAL
   PostTargets t;
@@ -75,7 +76,8 @@ struct PostPass::Impl {
     ci.stage.pName = "main";
     ci.layout = layout.get();
     VkPipeline raw = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &raw));
+    MOIRE_VK_CHECK(
+        vkCreateComputePipelines(ctx.device(), ctx.pipelineCache(), 1, &ci, nullptr, &raw));
     ctx.name(VK_OBJECT_TYPE_PIPELINE, raw, name);
     return OwnedPipeline(ctx.device(), raw);
   }
@@ -105,15 +107,18 @@ struct PostPass::Impl {
          {MOIRE_POST_BINDING_SMAA_AREA, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
          {MOIRE_POST_BINDING_SMAA_SEARCH, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
          {MOIRE_POST_BINDING_DEPTH, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-         {MOIRE_POST_BINDING_SMAA_LEVELS, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE}},
+         {MOIRE_POST_BINDING_SMAA_LEVELS, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+         {MOIRE_POST_BINDING_EDGES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}},
         sizeof(PostPush), "post");
     setLayout = std::move(cl.set);
     layout = std::move(cl.layout);
 
     prepareModule = load("post_prepare.comp");
+    detectModule = load("fxaa_detect.comp");
     fxaaModule = load("fxaa.comp");
     overlayModule = load("post_overlay.comp");
     prepare = makePipeline(prepareModule.get(), "post prepare");
+    detect = makePipeline(detectModule.get(), "fxaa detect");
     fxaa = makePipeline(fxaaModule.get(), "fxaa");
     overlay = makePipeline(overlayModule.get(), "post overlay");
     smaaEdgesModule = load("smaa_edges.comp");
@@ -215,6 +220,11 @@ struct PostPass::Impl {
         createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "smaa edges readback");
     t.weightsReadback =
         createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "smaa weights readback");
+    t.fxaaEdges =
+        createBuffer(ctx, VkDeviceSize{4} * (4 + VkDeviceSize{w} * h),
+                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
+                         VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                     false, "fxaa edge pixels");
   }
 
   ImageF run(const ImageF& in, const PostSettings& s, const ImageF* depth, SmaaPassImages* passes) {
@@ -266,7 +276,7 @@ struct PostPass::Impl {
     VkDevice dev = ctx.device();
     const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 9},
                                            {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1},
-                                           {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}};
+                                           {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2}};
     VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pci.maxSets = 1;
     pci.poolSizeCount = 3;
@@ -291,11 +301,12 @@ struct PostPass::Impl {
     const auto general = [](const GpuImage& i) {
       return VkDescriptorImageInfo{VK_NULL_HANDLE, i.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     };
+    const VkDescriptorBufferInfo fxaaEdgesInfo{t.fxaaEdges.buffer.get(), 0, VK_WHOLE_SIZE};
     const VkDescriptorImageInfo edgesInfo = general(t.edges), weightsInfo = general(t.weights);
     const VkDescriptorImageInfo areaInfo = general(areaTex), searchInfo = general(searchTex);
     const VkDescriptorImageInfo depthInfo = general(t.depth), levelsInfo = general(levelsTex);
     constexpr int kImages = 10;
-    VkWriteDescriptorSet w[kImages + 1]{};
+    VkWriteDescriptorSet w[kImages + 2]{};
     const VkDescriptorImageInfo* infos[kImages] = {&srcInfo,   &encInfo,     &texInfo,  &dstInfo,
                                                    &edgesInfo, &weightsInfo, &areaInfo, &searchInfo,
                                                    &depthInfo, &levelsInfo};
@@ -322,12 +333,16 @@ struct PostPass::Impl {
     w[kImages].descriptorCount = 1;
     w[kImages].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     w[kImages].pBufferInfo = &glyphInfo;
-    vkUpdateDescriptorSets(dev, kImages + 1, w, 0, nullptr);
+    w[kImages + 1] = w[kImages];
+    w[kImages + 1].dstBinding = MOIRE_POST_BINDING_EDGES;
+    w[kImages + 1].pBufferInfo = &fxaaEdgesInfo;
+    vkUpdateDescriptorSets(dev, kImages + 2, w, 0, nullptr);
 
     const auto groups = [](uint32_t n) { return (n + MOIRE_POST_GROUP - 1) / MOIRE_POST_GROUP; };
     constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
     ctx.submitNow([&](VkCommandBuffer cmd) {
       // Upload: the previous run's accesses finished before its fence; UNDEFINED discards.
+      ctx.passBegin(cmd, "post upload");
       barrier(cmd,
               {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, VK_PIPELINE_STAGE_2_COPY_BIT,
                VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
@@ -343,10 +358,12 @@ struct PostPass::Impl {
                VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kCompute,
                VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                VK_IMAGE_LAYOUT_GENERAL});
+      ctx.passEnd(cmd, "post upload");
       vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout.get(), 0, 1, &set, 0,
                               nullptr);
       vkCmdPushConstants(cmd, layout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
       if (doFxaa) {
+        ctx.passBegin(cmd, "fxaa");  // prepare (encode + luma), detect and FXAA
         barrier(cmd, {t.enc.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
                       VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, kCompute,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
@@ -359,8 +376,26 @@ struct PostPass::Impl {
         barrier(cmd, {t.enc.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL, kCompute,
                       VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_GENERAL});
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fxaa.get());
+        // The edge list starts empty: {groupsX 0, groupsY 1, groupsZ 1, count 0}.
+        const uint32_t header[4] = {0, 1, 1, 0};
+        vkCmdUpdateBuffer(cmd, t.fxaaEdges.buffer.get(), 0, sizeof header, header);
+        bufferBarrier(cmd, t.fxaaEdges.buffer.get(), VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                      VK_ACCESS_2_TRANSFER_WRITE_BIT, kCompute,
+                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+        // Every pixel's early exit; the edge pixels are listed (fxaa_detect.comp says why).
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, detect.get());
         vkCmdDispatch(cmd, groups(W), groups(H), 1);
+        // The list -> the indirect dispatch's parameters and fxaa's reads; detect's output
+        // writes -> fxaa's writes of the other pixels (no overlap, ordered anyway).
+        bufferBarrier(cmd, t.fxaaEdges.buffer.get(), kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | kCompute,
+                      VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+        barrier(cmd, {t.dst.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL, kCompute,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fxaa.get());
+        vkCmdDispatchIndirect(cmd, t.fxaaEdges.buffer.get(), 0);
+        ctx.passEnd(cmd, "fxaa");
       }
       if (doSmaa) recordSmaa(cmd, W, H, depthEdges, passes != nullptr, copy);
       if (s.overlay) {
@@ -368,10 +403,13 @@ struct PostPass::Impl {
         barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL, kCompute,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
+        ctx.passBegin(cmd, "overlay");
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, overlay.get());
         vkCmdDispatch(cmd, groups(static_cast<uint32_t>(hud.w)),
                       groups(static_cast<uint32_t>(hud.h)), 1);
+        ctx.passEnd(cmd, "overlay");
       }
+      ctx.passBegin(cmd, "post readback");
       barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL,
                     VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
@@ -379,6 +417,7 @@ struct PostPass::Impl {
       vkCmdCopyImageToBuffer(cmd, out.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                              t.readback.buffer.get(), 1, &copy);
       transferToHostBarrier(cmd, t.readback.buffer.get());
+      ctx.passEnd(cmd, "post readback");
     });
     ImageF result(in.width, in.height);
     std::memcpy(result.pixels.data(), t.readback.mapped, result.pixels.size() * sizeof(float));

@@ -8,3 +8,4 @@ target_sources(moire_cli_tests PRIVATE aa_cli_test.cpp)  # aa-quality --geometry
 target_sources(moire_cli_tests PRIVATE run_moire.cpp)  # the one way tests start moire
 target_link_libraries(moire_cli_tests PRIVATE moire_io)  # readImageLinear (texture-quality --mip-picture)
 target_sources(moire_cli_tests PRIVATE smaa_cli_test.cpp)  # render.post.method = smaa (issue 6)
+target_sources(moire_cli_tests PRIVATE bench_cli_test.cpp)  # moire bench (issue 9)
