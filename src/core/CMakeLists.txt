@@ -7,3 +7,5 @@ moire_target_defaults(moire_core)
 target_link_libraries(moire_core PUBLIC glm::glm)
 # render.aa.pattern positions (issue 5).
 target_sources(moire_core PRIVATE sample_patterns.cpp aa_metrics.cpp)
+# Load limits (issue 10).
+target_sources(moire_core PRIVATE limits.cpp)

@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/limits.hpp"
 #include "io/image_io.hpp"
 #include "io/scene_file.hpp"
 
@@ -41,6 +42,7 @@ struct Context {
   std::string refused;  // a path the file-system guard refused, if any
   std::vector<std::vector<uint8_t>> encoded;  // per image: bytes tinygltf handed over
   std::vector<bool> captured;
+  AssetBudget* budget = nullptr;  // what this asset has allocated (LoadLimits::maxAssetMemory)
 
   [[noreturn]] void fail(const std::string& field, const std::string& message) const {
     throw InputError(file, field, message);
@@ -90,7 +92,9 @@ bool isDataUri(const std::string& uri) {
 }
 
 // Checks one external URI before tinygltf sees the document, so the error can name its field.
-void checkUri(const std::string& uri, const std::string& field, const Context& ctx) {
+// `maxBytes`: the largest file the URI may name (tinygltf reads a referenced file whole).
+void checkUri(const std::string& uri, const std::string& field, const Context& ctx,
+              uint64_t maxBytes, const char* limitFlag) {
   if (isDataUri(uri)) return;
   const size_t colon = uri.find(':');
   const size_t slash = uri.find('/');
@@ -100,23 +104,27 @@ void checkUri(const std::string& uri, const std::string& field, const Context& c
   const std::string decoded = percentDecode(uri);
   if (decoded.empty()) ctx.fail(field, "empty URI");
   const fs::path rel(decoded);
-  if (rel.is_absolute() || decoded[0] == '/' || decoded[0] == '\\')
+  if (!loadLimits().allowExternalUris &&
+      (rel.is_absolute() || decoded[0] == '/' || decoded[0] == '\\'))
     ctx.fail(field,
              "absolute path \"" + uri +
                  "\" refused: URIs must be relative to the glTF's folder and stay inside it");
   const fs::path full = ctx.base / rel;
-  if (!isInside(ctx.base, full))
+  if (!loadLimits().allowExternalUris && !isInside(ctx.base, full))
     ctx.fail(field, "URI \"" + uri + "\" resolves outside the glTF's folder (" + ctx.base.string() +
                         "); refused");
   std::error_code ec;
   if (!fs::is_regular_file(full, ec)) ctx.fail(field, "file not found: \"" + uri + "\"");
+  if (const uintmax_t size = fs::file_size(full, ec); !ec && size > maxBytes)
+    ctx.fail(field, "\"" + uri + "\" is " + std::to_string(size) + " bytes, over " + limitFlag +
+                        " " + std::to_string(maxBytes));
 }
 
 // The file-system guard: tinygltf reaches the disk only through these. Everything outside the
 // glTF's folder is refused before it is stat'ed or opened (tinygltf would also try "./<uri>").
 bool guardFileExists(const std::string& path, void* user) {
   auto* ctx = static_cast<Context*>(user);
-  if (!isInside(ctx->base, path)) {
+  if (!loadLimits().allowExternalUris && !isInside(ctx->base, path)) {
     if (ctx->refused.empty()) ctx->refused = path;
     return false;
   }
@@ -131,7 +139,7 @@ std::string guardExpandFilePath(const std::string& path, void*) {
 bool guardReadWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
                         void* user) {
   auto* ctx = static_cast<Context*>(user);
-  if (!isInside(ctx->base, path)) {
+  if (!loadLimits().allowExternalUris && !isInside(ctx->base, path)) {
     if (ctx->refused.empty()) ctx->refused = path;
     if (err) *err += "refused: outside the glTF's folder";
     return false;
@@ -179,13 +187,41 @@ uint32_t le32(const uint8_t* p) {
   return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
 }
 
-// The JSON chunk of a GLB (4.4: 12-byte header, then chunk 0 = JSON), or "" when the container
-// is malformed (tinygltf then reports the details).
-std::string glbJson(const std::vector<uint8_t>& b) {
-  if (b.size() < 20) return {};
-  const uint32_t len = le32(&b[12]), type = le32(&b[16]);
-  if (type != 0x4E4F534Au || len > b.size() - 20) return {};
-  return std::string(reinterpret_cast<const char*>(&b[20]), len);
+// The JSON chunk of a GLB, after checking the container byte by byte (glTF 2.0 spec 4.4: a 12-byte
+// header magic/version/length, then chunks of length, type and data, lengths multiples of 4,
+// chunk 0 JSON, an optional chunk 1 BIN). Messages give the byte offset of the field at fault.
+std::string glbJson(const std::vector<uint8_t>& b, const Context& ctx) {
+  const auto size = static_cast<uint64_t>(b.size());
+  if (size < 12) ctx.fail("", "GLB header needs 12 bytes, the file has " + std::to_string(size));
+  if (const uint32_t version = le32(&b[4]); version != 2)
+    ctx.fail("", "GLB version " + std::to_string(version) + " at byte 4; moire reads version 2");
+  if (const uint32_t length = le32(&b[8]); length != size)
+    ctx.fail("", "GLB header length " + std::to_string(length) +
+                     " at byte 8 differs from the file size " + std::to_string(size));
+  uint64_t at = 12;
+  std::string json;
+  for (int chunk = 0; at < size; ++chunk) {
+    const std::string where =
+        "GLB chunk " + std::to_string(chunk) + " at byte " + std::to_string(at);
+    if (size - at < 8) ctx.fail("", where + ": 8-byte chunk header cut off by the end of the file");
+    const uint32_t len = le32(&b[at]), type = le32(&b[at + 4]);
+    if (len > size - at - 8)
+      ctx.fail("", where + ": chunk length " + std::to_string(len) + " runs past the end (" +
+                       std::to_string(size - at - 8) + " bytes left)");
+    if (len % 4 != 0)
+      ctx.fail("",
+               where + ": chunk length " + std::to_string(len) + " is not a multiple of 4 (4.4.3)");
+    if (chunk == 0) {
+      if (type != 0x4E4F534Au) ctx.fail("", where + ": the first chunk must be JSON");
+      if (len == 0) ctx.fail("", where + ": JSON chunk length 0");
+      json.assign(reinterpret_cast<const char*>(&b[at + 8]), len);
+    } else if (chunk == 1 && type != 0x004E4942u) {
+      ctx.fail("", where + ": the second chunk must be BIN");
+    }
+    at += 8 + uint64_t{len};
+  }
+  if (json.empty()) ctx.fail("", "GLB has no JSON chunk (the file ends at byte 12)");
+  return json;
 }
 
 // An integer >= 0 at `key` (absent: `dflt`); nullopt for anything else.
@@ -196,6 +232,29 @@ std::optional<uint64_t> unsignedField(const json& obj, const char* key, uint64_t
   if (v.is_number_integer() && v.get<int64_t>() >= 0)
     return static_cast<uint64_t>(v.get<int64_t>());
   return std::nullopt;
+}
+
+// The decoded size of a base64 data URI (RFC 2397 with RFC 4648 base64), or nullopt when it is
+// not valid base64. tinygltf decodes it later; this check lets the error name the field.
+std::optional<uint64_t> base64Size(const std::string& uri) {
+  const size_t comma = uri.find(',');
+  if (comma == std::string::npos ||
+      uri.compare(comma - std::min<size_t>(comma, 7), std::min<size_t>(comma, 7), ";base64") != 0)
+    return std::nullopt;
+  const size_t n = uri.size() - comma - 1;
+  size_t pad = 0;
+  for (size_t i = comma + 1; i < uri.size(); ++i) {
+    const char c = uri[i];
+    const bool alpha = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                       c == '+' || c == '/';
+    if (c == '=' && i + 2 >= uri.size()) {
+      ++pad;
+      continue;
+    }
+    if (!alpha || pad) return std::nullopt;
+  }
+  if (n % 4 != 0) return std::nullopt;
+  return n / 4 * 3 - pad;
 }
 
 // Checks every external URI and every bufferView range in the raw JSON, before tinygltf reads a
@@ -210,9 +269,33 @@ void precheckDocument(const json& doc, const Context& ctx) {
     if (!a) continue;
     for (size_t i = 0; i < a->size(); ++i) {
       const json& e = (*a)[i];
-      if (e.is_object() && e.contains("uri") && e["uri"].is_string())
-        checkUri(e["uri"].get<std::string>(), std::string(key) + "[" + std::to_string(i) + "].uri",
-                 ctx);
+      const std::string field = std::string(key) + "[" + std::to_string(i) + "]";
+      const bool isBuffer = key[0] == 'b';
+      std::optional<uint64_t> byteLength;
+      if (isBuffer) {
+        // Before anything is read or decoded: a 60-byte file may claim a 1 TiB buffer.
+        byteLength = unsignedField(e, "byteLength", 0);
+        if (!byteLength) ctx.fail(field + ".byteLength", "must be an integer >= 0");
+        if (*byteLength > loadLimits().maxBufferBytes)
+          ctx.fail(field + ".byteLength", std::to_string(*byteLength) +
+                                              " bytes is over --max-buffer-bytes " +
+                                              std::to_string(loadLimits().maxBufferBytes));
+        ctx.budget->charge(*byteLength, field + ".byteLength", "buffer");
+      }
+      if (!e.is_object() || !e.contains("uri") || !e["uri"].is_string()) continue;
+      const std::string uri = e["uri"].get<std::string>();
+      if (isDataUri(uri)) {
+        const std::optional<uint64_t> n = base64Size(uri);
+        if (!n) ctx.fail(field + ".uri", "data URI is not valid base64 (RFC 4648)");
+        if (byteLength && *n < *byteLength)
+          ctx.fail(field + ".uri", "data URI holds " + std::to_string(*n) +
+                                       " bytes, fewer than byteLength " +
+                                       std::to_string(*byteLength));
+      }
+      if (isBuffer)
+        checkUri(uri, field + ".uri", ctx, loadLimits().maxBufferBytes, "--max-buffer-bytes");
+      else
+        checkUri(uri, field + ".uri", ctx, loadLimits().maxAssetMemory, "--max-asset-memory");
     }
   }
   // tinygltf hands image bytes straight out of a bufferView without checking its range.
@@ -259,11 +342,21 @@ tg::Model parseModel(const std::vector<uint8_t>& bytes, Context& ctx) {
     ctx.fail("", "not a GLB file: the header does not start with \"glTF\"");
   if (bytes.size() > 0xFFFFFFFFu) ctx.fail("", "file too large");
 
-  const std::string text = glb ? glbJson(bytes) : std::string(bytes.begin(), bytes.end());
-  json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (!doc.is_discarded() && doc.is_object()) precheckDocument(doc, ctx);
-  // Otherwise the JSON or the container is broken: tinygltf fails on it before touching files,
-  // and its message is the one to report.
+  const std::string text = glb ? glbJson(bytes, ctx) : std::string(bytes.begin(), bytes.end());
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    // e.byte is 1-based in nlohmann; report the offset in the file (the GLB JSON chunk starts at
+    // byte 20).
+    std::string msg = e.what();
+    const size_t tag = msg.find("] ");
+    if (tag != std::string::npos) msg = msg.substr(tag + 2);
+    ctx.fail("", "invalid JSON at byte " + std::to_string(e.byte - 1 + (glb ? 20 : 0)) + " of " +
+                     std::to_string(bytes.size()) + ": " + msg);
+  }
+  if (!doc.is_object()) ctx.fail("", "the top level of a glTF must be a JSON object");
+  precheckDocument(doc, ctx);
 
   tg::TinyGLTF loader;
   loader.SetImageLoader(keepEncodedImage, &ctx);
@@ -386,6 +479,27 @@ AccessorData readAccessor(const tg::Model& m, int index, const std::string& fiel
   out.comps = tg::GetNumComponentsInType(static_cast<uint32_t>(a.type));
   const size_t elem = static_cast<size_t>(csize) * static_cast<size_t>(out.comps);
   const auto comps = static_cast<size_t>(out.comps);
+  // The range is checked before anything is allocated: a count of 2^60 must not reach a vector.
+  const uint8_t* src = nullptr;
+  size_t stride = elem;
+  if (a.bufferView >= 0) {
+    if (static_cast<size_t>(a.bufferView) >= m.bufferViews.size())
+      ctx.fail(field, name + ": bufferView " + std::to_string(a.bufferView) + " does not exist");
+    const tg::BufferView& view = m.bufferViews[static_cast<size_t>(a.bufferView)];
+    stride = view.byteStride ? view.byteStride : elem;
+    if (stride < elem)
+      ctx.fail(field, name + ": byteStride " + std::to_string(stride) +
+                          " is smaller than an element (" + std::to_string(elem) + " bytes)");
+    src = viewRange(m, a.bufferView, a.byteOffset, out.count, elem, stride, field, name, ctx);
+  } else if (!a.sparse.isSparse) {
+    ctx.fail(field, name + " has neither a bufferView nor sparse values");
+  }
+  // Decoded as doubles: count * comps * 8 bytes, against the asset's memory limit.
+  if (out.count > loadLimits().maxAssetMemory / (comps * sizeof(double)))
+    ctx.fail(field, name + ": count " + std::to_string(out.count) + " x " + std::to_string(comps) +
+                        " components is over --max-asset-memory " +
+                        std::to_string(loadLimits().maxAssetMemory) + " bytes");
+  ctx.budget->charge(out.count * comps * sizeof(double), field, name);
   // No bufferView: zeros, to be filled by the sparse substitution (3.6.2.3).
   out.v.assign(out.count * comps, 0.0);
   auto decode = [&](const uint8_t* p, size_t i) {
@@ -393,20 +507,8 @@ AccessorData readAccessor(const tg::Model& m, int index, const std::string& fiel
       out.v[i * comps + c] =
           readComponent(p + c * static_cast<size_t>(csize), a.componentType, a.normalized);
   };
-  if (a.bufferView >= 0) {
-    if (static_cast<size_t>(a.bufferView) >= m.bufferViews.size())
-      ctx.fail(field, name + ": bufferView " + std::to_string(a.bufferView) + " does not exist");
-    const tg::BufferView& view = m.bufferViews[static_cast<size_t>(a.bufferView)];
-    const size_t stride = view.byteStride ? view.byteStride : elem;
-    if (stride < elem)
-      ctx.fail(field, name + ": byteStride " + std::to_string(stride) +
-                          " is smaller than an element (" + std::to_string(elem) + " bytes)");
-    const uint8_t* p =
-        viewRange(m, a.bufferView, a.byteOffset, out.count, elem, stride, field, name, ctx);
-    for (size_t i = 0; i < out.count; ++i) decode(p + i * stride, i);
-  } else if (!a.sparse.isSparse) {
-    ctx.fail(field, name + " has neither a bufferView nor sparse values");
-  }
+  if (src)
+    for (size_t i = 0; i < out.count; ++i) decode(src + i * stride, i);
   if (a.sparse.isSparse) {
     const auto n = static_cast<size_t>(std::max(a.sparse.count, 0));
     const int icsize = componentSize(a.sparse.indices.componentType);
@@ -491,6 +593,28 @@ bool convertPrimitive(const tg::Model& m, const tg::Primitive& src, const std::s
   dst.material = src.material;
 
   const std::string af = field + ".attributes.";
+  // 3.7.2.1's attribute table: POSITION and NORMAL are float; TEXCOORD_n and COLOR_n are float
+  // or normalized unsigned byte / short (other types need KHR_mesh_quantization, unsupported).
+  auto requireComponents = [&](const char* name, bool normalizedIntsToo) {
+    const int idx = attr(name);
+    if (idx < 0 || static_cast<size_t>(idx) >= m.accessors.size()) return;
+    const tg::Accessor& a = m.accessors[static_cast<size_t>(idx)];
+    const bool isFloat = a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
+    const bool normInt =
+        a.normalized && (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                         a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
+    if (!isFloat && !(normalizedIntsToo && normInt))
+      ctx.fail(af + name,
+               accName(idx) + ": componentType " + std::to_string(a.componentType) +
+                   (a.normalized ? " (normalized)" : "") + " is not allowed for " + name +
+                   " (3.7.2.1: " +
+                   (normalizedIntsToo ? "float or normalized unsigned byte/short" : "float") + ")");
+  };
+  requireComponents("POSITION", false);
+  requireComponents("NORMAL", false);
+  requireComponents("TEXCOORD_0", true);
+  requireComponents("TEXCOORD_1", true);
+  requireComponents("COLOR_0", true);
   const AccessorData pos = readAccessor(m, posIndex, af + "POSITION", {TINYGLTF_TYPE_VEC3}, ctx);
   const size_t n = pos.count;
   for (size_t i = 0; i < pos.v.size(); ++i)
@@ -775,8 +899,10 @@ Image decodeGltfImage(const tg::Image& img, size_t i, const Context& ctx) {
   try {
     Image out = decodeImage8(ctx.encoded[i], name);
     out.name = name;
+    ctx.budget->charge(out.data.size(), field, "decoded image " + std::to_string(i));
     return out;
   } catch (const InputError& e) {
+    if (e.field() == field) throw;  // the asset budget's own error
     ctx.fail(field, "cannot decode image " + std::to_string(i) + " (" + label + "): " + e.what());
   }
 }
@@ -942,9 +1068,14 @@ Scene convertModel(const tg::Model& m, const Context& ctx) {
 }  // namespace
 
 Scene loadGltf(const std::string& path) {
+  return parseGltf(readFile(path), path);
+}
+
+Scene parseGltf(const std::vector<uint8_t>& bytes, const std::string& path) {
   Context ctx;
   ctx.file = path;
-  const std::vector<uint8_t> bytes = readFile(path);
+  AssetBudget budget(path);
+  ctx.budget = &budget;
   std::error_code ec;
   const fs::path folder = fs::absolute(path, ec).parent_path();
   ctx.base = fs::canonical(folder, ec);

@@ -1,6 +1,8 @@
 #pragma once
 // glTF 2.0 (.gltf, .glb) -> moire::Scene. tinygltf stays inside gltf_loader.cpp.
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/scene.hpp"
 
@@ -11,5 +13,9 @@ namespace moire {
 // missing file, corrupt JSON/GLB, a URI outside the glTF's own folder, an image that fails to
 // decode, or data that breaks the glTF spec.
 Scene loadGltf(const std::string& path);
+
+// The same on bytes already in memory, as if read from `path` (its folder is where URIs resolve,
+// its extension or the "glTF" magic decides GLB). For the fuzzer (tests/fuzz).
+Scene parseGltf(const std::vector<uint8_t>& bytes, const std::string& path);
 
 }  // namespace moire

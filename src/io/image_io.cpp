@@ -14,6 +14,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include "core/error.hpp"
+#include "core/limits.hpp"
 
 namespace moire {
 namespace {
@@ -72,9 +73,24 @@ Pixels readPixels(OIIO::ImageInput* in, const std::string& name, bool wantFloat)
   p.height = spec.height;
   p.channels = spec.nchannels;
   if (p.width <= 0 || p.height <= 0 || p.channels <= 0)
-    throw InputError(name, "", "image has no pixels");
+    throw InputError(name, "",
+                     "image has no pixels (" + std::to_string(p.width) + " x " +
+                         std::to_string(p.height) + ", " + std::to_string(p.channels) +
+                         " channels)");
+  // The header's size is checked before a byte is allocated: a 40-byte PNG may claim
+  // 65536 x 65536 (16 GiB as RGBA8).
+  const uint32_t maxSize = loadLimits().maxImageSize;
+  if (static_cast<uint32_t>(p.width) > maxSize || static_cast<uint32_t>(p.height) > maxSize)
+    throw InputError(name, "",
+                     "image is " + std::to_string(p.width) + " x " + std::to_string(p.height) +
+                         ", larger than --max-image-size " + std::to_string(maxSize));
   const size_t n = static_cast<size_t>(p.width) * static_cast<size_t>(p.height) *
                    static_cast<size_t>(p.channels);
+  if (n > loadLimits().maxAssetMemory / sizeof(float))
+    throw InputError(name, "",
+                     std::to_string(p.width) + " x " + std::to_string(p.height) + " x " +
+                         std::to_string(p.channels) + " channels is over --max-asset-memory " +
+                         std::to_string(loadLimits().maxAssetMemory) + " bytes");
   const auto src = static_cast<OIIO::TypeDesc::BASETYPE>(spec.format.basetype);
   bool ok = false;
   if (!wantFloat && (src == OIIO::TypeDesc::UINT8 || src == OIIO::TypeDesc::INT8)) {

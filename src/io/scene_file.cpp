@@ -728,7 +728,10 @@ SceneFile parseSceneFile(const std::string& jsonText, const std::string& path,
     std::string msg = e.what();
     const size_t tag = msg.find("] ");
     if (tag != std::string::npos) msg = msg.substr(tag + 2);
-    throw InputError(path, "", "invalid JSON: " + msg);
+    // e.byte is nlohmann's 1-based position of the character it stopped at.
+    throw InputError(
+        path, "",
+        "invalid JSON at byte " + std::to_string(e.byte == 0 ? 0 : e.byte - 1) + ": " + msg);
   }
   return parseDocument(std::move(doc), path, fs::path(path).parent_path(), overrides);
 }

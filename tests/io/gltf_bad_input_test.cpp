@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/limits.hpp"
 #include "expect_input_error.hpp"
 #include "gltf_test_util.hpp"
 #include "io/gltf_loader.hpp"
@@ -57,7 +58,9 @@ TEST(IoGltfBad, TruncatedJson) {
   TempDir dir;
   const std::string text = test::triangleDoc("tri.bin").dump();
   test::writeText(dir.file("t.gltf"), text.substr(0, text.size() / 2));
-  EXPECT_INPUT_ERROR(loadGltf(dir.file("t.gltf")), "", "invalid glTF");
+  // The offset is where the JSON stops: the end of the cut text.
+  EXPECT_INPUT_ERROR(loadGltf(dir.file("t.gltf")), "",
+                     "invalid JSON at byte " + std::to_string(text.size() / 2));
   test::writeText(dir.file("e.gltf"), "");
   EXPECT_THROW(loadGltf(dir.file("e.gltf")), InputError);
 }
@@ -69,7 +72,9 @@ TEST(IoGltfBad, BrokenGlb) {
   std::vector<uint8_t> glb = test::makeGlb(test::triangleDoc(""), test::triangleBin());
   glb.resize(glb.size() - 30);  // cut into the BIN chunk
   test::writeBytes(dir.file("cut.glb"), glb);
-  EXPECT_INPUT_ERROR(loadGltf(dir.file("cut.glb")), "", "invalid GLB");
+  // The header's length field (byte 8) still counts the 30 bytes cut off.
+  EXPECT_INPUT_ERROR(loadGltf(dir.file("cut.glb")), "",
+                     "GLB header length " + std::to_string(glb.size() + 30) + " at byte 8");
 }
 
 json withImage(json doc, const std::string& uri) {
@@ -152,6 +157,52 @@ TEST_F(IoGltfEscape, InsideIsFine) {
   EXPECT_NO_THROW(loadGltf(writeModel(dir, test::triangleDoc("inner.bin"))));
   EXPECT_NO_THROW(loadGltf(writeModel(dir, test::triangleDoc("sub/../tri.bin"))));
   EXPECT_FALSE(watch.touched());
+}
+
+// --allow-external-uris (LoadLimits::allowExternalUris): the same URIs load, and the outside
+// file is then read (so the refusals above are the flag's doing, not an accident).
+TEST_F(IoGltfEscape, AllowExternalUrisLetsThemThrough) {
+  LoadLimits l;
+  l.allowExternalUris = true;
+  const ScopedLoadLimits scoped(l);
+  EXPECT_NO_THROW(loadGltf(writeModel(dir, test::triangleDoc("../secret.bin"))));
+  EXPECT_TRUE(watch.touched());
+  EXPECT_NO_THROW(loadGltf(writeModel(dir, test::triangleDoc(dir.file("secret.bin")))));
+  // Schemes stay refused: the flag widens where files may be, not what a URI may be.
+  EXPECT_INPUT_ERROR(
+      loadGltf(writeModel(dir, test::triangleDoc("file://" + dir.file("secret.bin")))),
+      "buffers[0].uri", "scheme");
+}
+
+// The load limits: each is checked before the allocation it guards, and names its flag.
+TEST(IoGltfLimits, BufferImageAndAssetLimits) {
+  TempDir dir;
+  const std::string tri = writeModel(dir, test::triangleDoc("tri.bin"));
+  EXPECT_NO_THROW(loadGltf(tri));
+  {
+    LoadLimits l;
+    l.maxBufferBytes = test::triangleBin().size() - 1;
+    const ScopedLoadLimits scoped(l);
+    EXPECT_INPUT_ERROR(loadGltf(tri), "buffers[0].byteLength", "over --max-buffer-bytes");
+  }
+  {
+    LoadLimits l;
+    l.maxAssetMemory = test::triangleBin().size();  // the buffer fits, the decoded vertices not
+    const ScopedLoadLimits scoped(l);
+    EXPECT_INPUT_ERROR(loadGltf(tri), "meshes[0].primitives[0].attributes.POSITION",
+                       "over --max-asset-memory");
+  }
+  test::writeBytes(dir.file("model/tex.png"),
+                   test::encodePng(4, 2, 2, 8, std::vector<uint16_t>(24, 7)));
+  const std::string textured =
+      writeModel(dir, withImage(test::triangleDoc("tri.bin"), "tex.png"), "t.gltf");
+  EXPECT_NO_THROW(loadGltf(textured));
+  {
+    LoadLimits l;
+    l.maxImageSize = 3;  // the texture is 4 x 2
+    const ScopedLoadLimits scoped(l);
+    EXPECT_INPUT_ERROR(loadGltf(textured), "images[0]", "4 x 2, larger than --max-image-size 3");
+  }
 }
 
 TEST(IoGltfBad, IndexOutOfRange) {
