@@ -325,6 +325,8 @@ void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples) {
     VkImageFormatProperties ip{};
     const VkResult r = vkGetPhysicalDeviceImageFormatProperties(
         ctx->physicalDevice(), f, VK_IMAGE_TYPE_2D, VK_IMAGE_TILING_OPTIMAL, usage, 0, &ip);
+    // Out of memory is reported as such, not as "cannot render" from the zeroed properties.
+    if (r != VK_SUCCESS && r != VK_ERROR_FORMAT_NOT_SUPPORTED) MOIRE_VK_CHECK(r);
     if (r == VK_ERROR_FORMAT_NOT_SUPPORTED || !(ip.sampleCounts & count) ||
         ip.maxExtent.width < w || ip.maxExtent.height < h)
       throw DeviceError(std::string("the device cannot render ") + std::to_string(w) + "x" +

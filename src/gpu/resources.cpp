@@ -1,9 +1,11 @@
 #include "gpu/resources.hpp"
 
-#include "gpu/mip_compute.hpp"
-
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
+#include <string>
+
+#include "gpu/mip_compute.hpp"
 
 namespace moire::gpu {
 
@@ -29,7 +31,7 @@ Buffer createBuffer(VkContext& ctx, VkDeviceSize size, VkBufferUsageFlags usage,
                                                            VK_MEMORY_PROPERTY_HOST_COHERENT_BIT)
                   : ctx.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
   VkDeviceMemory mem = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(vkAllocateMemory(ctx.device(), &ai, nullptr, &mem));
+  MOIRE_VK_CHECK(allocateMemoryTracked(ctx.device(), &ai, nullptr, &mem));
   b.memory = OwnedMemory(ctx.device(), mem);
   ctx.name(VK_OBJECT_TYPE_DEVICE_MEMORY, mem, name + " memory");
   MOIRE_VK_CHECK(vkBindBufferMemory(ctx.device(), raw, mem, 0));
@@ -68,7 +70,7 @@ GpuImage createImage(VkContext& ctx, const ImageDesc& d, const std::string& name
   ai.allocationSize = req.size;
   ai.memoryTypeIndex = ctx.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
   VkDeviceMemory mem = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(vkAllocateMemory(ctx.device(), &ai, nullptr, &mem));
+  MOIRE_VK_CHECK(allocateMemoryTracked(ctx.device(), &ai, nullptr, &mem));
   img.memory = OwnedMemory(ctx.device(), mem);
   ctx.name(VK_OBJECT_TYPE_DEVICE_MEMORY, mem, name + " memory");
   MOIRE_VK_CHECK(vkBindImageMemory(ctx.device(), raw, mem, 0));
@@ -129,6 +131,16 @@ void barrier(VkCommandBuffer cmd, const ImageBarrier& b) {
   ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   ib.image = b.image;
   ib.subresourceRange = {b.aspect, b.baseLevel, b.levelCount, 0, b.layerCount};
+  // MOIRE_FAULT=sync_hazard: the barriers still change layouts but wait for nothing, a hazard
+  // only synchronization validation sees; proves `tools/dev test-sync` really enables it.
+  static const bool hazard = [] {
+    const char* f = std::getenv("MOIRE_FAULT");
+    return f && std::string(f) == "sync_hazard";
+  }();
+  if (hazard) {
+    ib.srcStageMask = VK_PIPELINE_STAGE_2_NONE;
+    ib.srcAccessMask = VK_ACCESS_2_NONE;
+  }
   VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
   di.imageMemoryBarrierCount = 1;
   di.pImageMemoryBarriers = &ib;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <list>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -64,34 +65,65 @@ class Includer : public glslang::TShader::Includer {
     std::vector<fs::path> tries;
     if (includer && *includer) tries.push_back(fs::path(includer).parent_path() / header);
     for (const auto& d : dirs_) tries.push_back(fs::path(d) / header);
-    return open(tries);
+    return open(header, tries);
   }
   IncludeResult* includeSystem(const char* header, const char*, size_t) override {
     std::vector<fs::path> tries;
     for (const auto& d : dirs_) tries.push_back(fs::path(d) / header);
-    return open(tries);
+    return open(header, tries);
   }
-  void releaseInclude(IncludeResult* r) override { delete r; }
+  void releaseInclude(IncludeResult* r) override {
+    // glslang releases an include when the preprocessor has finished reading it, so the names
+    // still open form the chain of includes being expanded right now.
+    if (r && !r->headerName.empty()) {
+      const auto it = std::find(open_.rbegin(), open_.rend(), r->headerName);
+      if (it != open_.rend()) open_.erase(std::next(it).base());
+    }
+    delete r;
+  }
 
  private:
-  IncludeResult* open(const std::vector<fs::path>& tries) {
+  // An IncludeResult with an empty name is glslang's way to fail an #include with a message
+  // (ShaderLang.h, TShader::Includer::IncludeResult).
+  IncludeResult* failure(const std::string& message) {
+    errors_.push_back(message);
+    return new IncludeResult("", errors_.back().data(), errors_.back().size(), nullptr);
+  }
+
+  IncludeResult* open(const char* header, const std::vector<fs::path>& tries) {
+    // Include guards are not required, so an include cycle would expand forever: refuse a file
+    // that is already being expanded, and any chain deeper than glslang's own limit would be.
+    constexpr size_t kMaxDepth = 32;
+    if (open_.size() >= kMaxDepth)
+      return failure("includes nested deeper than " + std::to_string(kMaxDepth));
     for (const fs::path& p : tries) {
       std::error_code ec;
       if (!fs::is_regular_file(p, ec)) continue;
       bool ok = false;
       const std::string name = p.lexically_normal().string();
+      if (std::find(open_.begin(), open_.end(), name) != open_.end()) {
+        std::string chain;
+        for (const std::string& o : open_) chain += fs::path(o).filename().string() + " -> ";
+        return failure("include cycle: " + chain + fs::path(name).filename().string() + " (" +
+                       name + ")");
+      }
       std::string text = readText(p, &ok);
       if (!ok) continue;
-      // std::map nodes are stable, so the pointer handed to glslang stays valid.
-      std::string& stored = (*sources_)[name] = std::move(text);
-      return new IncludeResult(name, stored.data(), stored.size(), nullptr);
+      // std::map nodes are stable, so the pointer handed to glslang stays valid; a file included
+      // twice keeps its first text, which an earlier IncludeResult may still point at.
+      auto [it, inserted] = sources_->try_emplace(name, std::move(text));
+      open_.push_back(name);
+      return new IncludeResult(name, it->second.data(), it->second.size(), nullptr);
     }
-    // A null result makes glslang report "could not process include directive" at the line of
-    // the #include, which is the location the user needs.
-    return nullptr;
+    // The #include's line is in glslang's message; say what was looked for and where.
+    std::string where;
+    for (const fs::path& p : tries) where += (where.empty() ? "" : ", ") + p.string();
+    return failure(std::string("\"") + header + "\" not found (tried " + where + ")");
   }
 
   std::vector<std::string> dirs_;
+  std::vector<std::string> open_;  // the include chain being expanded
+  std::list<std::string> errors_;  // messages handed to glslang (stable addresses)
   std::map<std::string, std::string>* sources_;
 };
 

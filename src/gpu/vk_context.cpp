@@ -1,8 +1,13 @@
 #include "gpu/vk_context.hpp"
 
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <map>
 
 namespace moire::gpu {
 
@@ -10,6 +15,28 @@ const char* const kNoDeviceMessage =
     "no Vulkan device found; on Debian install mesa-vulkan-drivers (lavapipe) and libvulkan1";
 
 namespace {
+
+// Validation messages that arrived while a context was destroyed: the object-lifetime checks
+// report every object still alive at vkDestroyDevice (VUID-vkDestroyDevice-device-05137) only
+// then, after any test could look at messages(). With validation on, the process fails at exit
+// when there were any, so a leak fails the test that leaked (issue 10).
+std::atomic<int> gTeardownMessages{0};
+
+void failOnTeardownMessages() {
+  if (const int n = gTeardownMessages.load(); n > 0) {
+    std::fprintf(stderr,
+                 "moire: vulkan validation reported %d message(s) while destroying the device "
+                 "(leaked or in-use objects, above); failing the process\n",
+                 n);
+    std::fflush(stderr);
+    _exit(3);
+  }
+}
+
+void armTeardownCheck() {
+  static std::once_flag once;
+  std::call_once(once, [] { std::atexit(failOnTeardownMessages); });
+}
 
 constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
 
@@ -251,6 +278,38 @@ int pickDevice(const ContextOptions& o, const std::vector<PhysicalInfo>& infos) 
 
 }  // namespace
 
+namespace {
+std::mutex gMemoryMutex;
+std::map<VkDeviceMemory, VkDeviceSize> gMemory;
+}  // namespace
+
+VkResult allocateMemoryTracked(VkDevice device, const VkMemoryAllocateInfo* info,
+                               const VkAllocationCallbacks* allocator, VkDeviceMemory* memory) {
+  const VkResult r = vkAllocateMemory(device, info, allocator, memory);
+  if (r == VK_SUCCESS) {
+    std::lock_guard<std::mutex> lock(gMemoryMutex);
+    gMemory[*memory] = info->allocationSize;
+  }
+  return r;
+}
+
+void freeMemoryTracked(VkDevice device, VkDeviceMemory memory,
+                       const VkAllocationCallbacks* allocator) {
+  {
+    std::lock_guard<std::mutex> lock(gMemoryMutex);
+    gMemory.erase(memory);
+  }
+  vkFreeMemory(device, memory, allocator);
+}
+
+DeviceMemoryUse liveDeviceMemory() {
+  std::lock_guard<std::mutex> lock(gMemoryMutex);
+  DeviceMemoryUse u;
+  for (const auto& [m, size] : gMemory) u.bytes += size;
+  u.allocations = gMemory.size();
+  return u;
+}
+
 std::vector<DeviceCaps> enumerateDeviceCaps() {
   bool debugUtils = false;
   VkInstance instance = createInstance(false, &debugUtils, nullptr);
@@ -354,6 +413,17 @@ VkContext::VkContext(const ContextOptions& options) {
     pci.queueFamilyIndex = queueFamily_;
     MOIRE_VK_CHECK(vkCreateCommandPool(device_, &pci, nullptr, &commandPool_));
     name(VK_OBJECT_TYPE_COMMAND_POOL, commandPool_, "moire one-shot pool");
+    if (validation_) armTeardownCheck();
+    // MOIRE_FAULT=leak: one buffer never destroyed, to prove that the teardown check fails the
+    // process (tests/cli/fault_cli_test.cpp).
+    if (const char* f = std::getenv("MOIRE_FAULT"); f && std::strcmp(f, "leak") == 0) {
+      VkBufferCreateInfo bci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+      bci.size = 16;
+      bci.usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+      VkBuffer leaked = VK_NULL_HANDLE;
+      MOIRE_VK_CHECK(vkCreateBuffer(device_, &bci, nullptr, &leaked));
+      name(VK_OBJECT_TYPE_BUFFER, leaked, "deliberately leaked (MOIRE_FAULT=leak)");
+    }
   } catch (...) {
     destroy();
     throw;
@@ -365,6 +435,11 @@ VkContext::~VkContext() {
 }
 
 void VkContext::destroy() {
+  size_t before = 0;
+  {
+    std::lock_guard<std::mutex> lock(messagesMutex_);
+    before = messages_.size();
+  }
   if (device_) {
     vkDeviceWaitIdle(device_);  // result ignored: nothing useful to do with an error here
     if (commandPool_) vkDestroyCommandPool(device_, commandPool_, nullptr);
@@ -376,6 +451,11 @@ void VkContext::destroy() {
     if (destroy) destroy(instance_, messenger_, nullptr);
   }
   if (instance_) vkDestroyInstance(instance_, nullptr);
+  {
+    std::lock_guard<std::mutex> lock(messagesMutex_);
+    if (validation_ && messages_.size() > before)
+      gTeardownMessages += static_cast<int>(messages_.size() - before);
+  }
   commandPool_ = VK_NULL_HANDLE;
   device_ = VK_NULL_HANDLE;
   messenger_ = VK_NULL_HANDLE;
@@ -415,7 +495,11 @@ void VkContext::setName(VkObjectType type, uint64_t handle, const std::string& n
   info.objectType = type;
   info.objectHandle = handle;
   info.pObjectName = n.c_str();
-  MOIRE_VK_CHECK(setObjectName_(device_, &info));
+  // Checked, but never thrown: callers name an object right after creating it, before an owner
+  // holds it, and a debug name must not turn into a leak. The name only helps messages, so a
+  // failure (VK_ERROR_OUT_OF_HOST_MEMORY is its one error code) is dropped on purpose.
+  const VkResult r = setObjectName_(device_, &info);
+  (void)r;
 }
 
 VkCommandBuffer VkContext::beginOneShot() {
@@ -440,7 +524,9 @@ void VkContext::endOneShotAndWait(VkCommandBuffer cmd) {
     VkDevice d;
     VkCommandPool p;
     VkCommandBuffer c;
-    ~FreeCmd() { vkFreeCommandBuffers(d, p, 1, &c); }
+    ~FreeCmd() {
+      if (c) vkFreeCommandBuffers(d, p, 1, &c);
+    }
   } freeCmd{device_, commandPool_, cmd};
   MOIRE_VK_CHECK(vkEndCommandBuffer(cmd));
   VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
@@ -457,7 +543,31 @@ void VkContext::endOneShotAndWait(VkCommandBuffer cmd) {
   // The fence wait also makes device writes to host-coherent memory available and visible to
   // the host once paired with the HOST-stage barrier recorded by the caller (spec 7.9 "Host
   // Write Ordering Guarantees" / 7.3 "Fences").
-  MOIRE_VK_CHECK(vkWaitForFences(device_, 1, &rawFence, VK_TRUE, UINT64_MAX));
+  //
+  // The wait is bounded (`--timeout`): a render that does not finish fails with a message
+  // instead of hanging the process.
+  const double seconds = fenceTimeoutSeconds();
+  const uint64_t ns =
+      seconds <= 0.0 || seconds > 1.0e9 ? UINT64_MAX : static_cast<uint64_t>(seconds * 1.0e9);
+  VkResult r = injectedTimeout() ? VK_TIMEOUT : injectedFault();
+  if (r == VK_SUCCESS) r = vkWaitForFences(device_, 1, &rawFence, VK_TRUE, ns);
+  if (r == VK_TIMEOUT) {
+    // The work may still be running and using the command buffer and the caller's resources,
+    // which are destroyed while the error unwinds. Give it one more period to finish so they are
+    // not destroyed in use (VUID-vkFreeCommandBuffers-pCommandBuffers-00047); a device that is
+    // truly hung is reset by the kernel driver, which turns the wait into VK_ERROR_DEVICE_LOST.
+    const VkResult again = vkWaitForFences(device_, 1, &rawFence, VK_TRUE, ns);
+    if (again != VK_SUCCESS) freeCmd.c = VK_NULL_HANDLE;  // still in use: freed with the pool
+    throw DeviceError("the GPU did not finish within " + std::to_string(seconds) +
+                      " s (--timeout / MOIRE_TIMEOUT); nothing was written. VK_TIMEOUT from "
+                      "vkWaitForFences at " __FILE__);
+  }
+  if (r != VK_SUCCESS) {
+    // Lost or out of memory: let whatever still runs drain (a lost device answers at once) so
+    // the unwinding destroys nothing in use.
+    vkDeviceWaitIdle(device_);
+    throwVkError(r, "vkWaitForFences", __FILE__, __LINE__);
+  }
 }
 
 }  // namespace moire::gpu

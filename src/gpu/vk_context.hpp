@@ -15,6 +15,7 @@
 #include <vulkan/vulkan.h>
 
 #include "core/caps.hpp"
+#include "gpu/memory_stats.hpp"
 #include "gpu/vk_check.hpp"
 
 namespace moire::gpu {
@@ -49,8 +50,15 @@ class Owned {
   T handle_{};
 };
 
+// Device memory goes through these two so the process knows how much is live (the soak test
+// asserts that it stays constant over 1000 renders, issue 10).
+VkResult allocateMemoryTracked(VkDevice device, const VkMemoryAllocateInfo* info,
+                               const VkAllocationCallbacks* allocator, VkDeviceMemory* memory);
+void freeMemoryTracked(VkDevice device, VkDeviceMemory memory,
+                       const VkAllocationCallbacks* allocator);
+
 using OwnedBuffer = Owned<VkBuffer, vkDestroyBuffer>;
-using OwnedMemory = Owned<VkDeviceMemory, vkFreeMemory>;
+using OwnedMemory = Owned<VkDeviceMemory, freeMemoryTracked>;
 using OwnedImage = Owned<VkImage, vkDestroyImage>;
 using OwnedImageView = Owned<VkImageView, vkDestroyImageView>;
 using OwnedSampler = Owned<VkSampler, vkDestroySampler>;
