@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -15,8 +16,10 @@
 #include "app/aa_quality_cmd.hpp"
 #include "app/envmap_cmd.hpp"
 #include "app/post_cmd.hpp"
+#include "app/reliability_cmd.hpp"
 #include "app/texture_quality_cmd.hpp"
 #include "core/error.hpp"
+#include "core/limits.hpp"
 #include "gpu/gpu_renderer.hpp"
 #include "io/compare.hpp"
 #include "io/gltf_loader.hpp"
@@ -69,6 +72,17 @@ int cmdRender(const std::string& input, const std::string& output, const std::st
     overrides.insert(overrides.end(), s.begin(), s.end());
   }
   const SceneFile sf = loadSceneOrGltf(input, overrides);
+  // Issue 10: errors about what the scene file names are reported against the scene file.
+  const std::string from = sf.path.empty() ? sf.gltfPath : sf.path;
+  const uint32_t maxSize = loadLimits().maxImageSize;
+  if (static_cast<uint32_t>(sf.settings.width) > maxSize ||
+      static_cast<uint32_t>(sf.settings.height) > maxSize)
+    throw InputError(
+        from, static_cast<uint32_t>(sf.settings.width) > maxSize ? "image.width" : "image.height",
+        std::to_string(sf.settings.width) + "x" + std::to_string(sf.settings.height) +
+            " is over --max-image-size " + std::to_string(maxSize));
+  if (std::error_code ec; !sf.path.empty() && !fs::exists(sf.gltfPath, ec))
+    throw InputError(sf.path, "gltf", "\"" + sf.gltfPath + "\": file not found");
   const Scene scene = loadGltf(sf.gltfPath);
   auto renderer = makeRenderer(backend, device, threads);
   ImageF image;
@@ -206,6 +220,8 @@ int main(int argc, char** argv) {
   auto* textureQuality = addTextureQualityCommand(app);
 
   addGeometryAaCommands(app);  // aa-quality --geometry, patterns (issue 5); after the others
+  addReliabilityFlags(app);    // limits, --timeout (issue 10)
+  addSoakCommand(app);         // hidden `moire soak` (issue 10)
 
   try {
     app.parse(argc, argv);
@@ -214,11 +230,31 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "moire: error: " << e.what() << "\n";
+    // "A subcommand is required" for `moire paint x`: name the word that is not a command.
+    if (app.get_subcommands().empty()) {
+      std::string names;
+      for (const CLI::App* sub : app.get_subcommands({}))
+        if (!sub->get_group().empty()) names += (names.empty() ? "" : ", ") + sub->get_name();
+      if (argc > 1 && argv[1][0] != '-')
+        std::cerr << "moire: error: unknown command '" << argv[1] << "' (commands: " << names
+                  << ")\n";
+      else
+        std::cerr << "moire: error: a command is required (commands: " << names << ")\n";
+      return kExitError;
+    }
+    // CLI11's range checks print the upper bound of NonNegativeNumber/PositiveNumber as
+    // DBL_MAX written out in full (300 digits); say what is meant instead.
+    static const std::regex unbounded(R"(not in range (-?[0-9]+)(?:\.0+)? to 1797[0-9]+\.0+)");
+    std::cerr << "moire: error: "
+              << std::regex_replace(std::string(e.what()), unbounded,
+                                    "is out of range: must be at least $1")
+              << "\n";
     return kExitError;
   }
 
   try {
+    applyReliabilityFlags();
+    if (const int rc = runSoakCommand(); rc >= 0) return rc;
     if (*render) return cmdRender(input, output, backend, size, device, overrides, threads);
     if (*compare) return cmdCompare(a, b, heatmap, heatmapScale, json, maxAbs, maxFailPercent);
     if (*info) return cmdInfo(infoJson);
