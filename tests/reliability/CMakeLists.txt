@@ -1,0 +1,66 @@
+# Issue 10: malformed inputs, Vulkan faults, soak and determinism, all through the `moire`
+# binary (so they run unchanged under the asan preset). docs/TESTING.md says what each checks.
+set(MOIRE_RELIABILITY ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The corpus is generated: the committed files must be what tools/make_bad_corpus.py writes.
+add_test(NAME Corpus.MatchesItsGenerator
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/make_bad_corpus.py --check
+          --out ${PROJECT_SOURCE_DIR}/tests/data/bad)
+# Every malformed input: exit 2, one "moire: error:" line naming file and field, nothing left.
+add_test(NAME Corpus.BadInputs
+  COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_corpus.py $<TARGET_FILE:moire>
+          ${PROJECT_SOURCE_DIR}/tests/data/bad ${PROJECT_SOURCE_DIR}/shaders)
+set_tests_properties(Corpus.BadInputs PROPERTIES TIMEOUT 600)
+
+# Fault injection (MOIRE_FAULT): every injection point of a small render for device loss, a
+# spread of them for the two out-of-memory results, every fence wait for the time-out, and the
+# deliberate leak that the teardown check must turn into a failure. Strides keep the run near
+# 1 minute on 2 cores; docs/TESTING.md gives the full-sweep result.
+set(MOIRE_FAULT_SCENE ${PROJECT_SOURCE_DIR}/scenes/default.json)
+foreach(spec "device_lost;3;1" "oom;7;2" "host_oom;11;5" "timeout;1;1")
+  list(GET spec 0 kind)
+  list(GET spec 1 stride)
+  list(GET spec 2 offset)
+  add_test(NAME Faults.${kind}
+    COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_faults.py $<TARGET_FILE:moire>
+            ${MOIRE_FAULT_SCENE} ${kind} --stride ${stride} --offset ${offset})
+  set_tests_properties(Faults.${kind} PROPERTIES TIMEOUT 600)
+endforeach()
+add_test(NAME Faults.LeakFailsTheProcess
+  COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_faults.py $<TARGET_FILE:moire>
+          ${MOIRE_FAULT_SCENE} leak)
+
+# Synchronization validation is really on when VK_LAYER_ENABLES asks for it (tools/dev
+# test-sync relies on that): a clean render stays clean, barriers that wait for nothing are
+# reported as SYNC-HAZARD.
+add_test(NAME Faults.SyncValidationSeesAHazard
+  COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_faults.py $<TARGET_FILE:moire>
+          ${MOIRE_FAULT_SCENE} sync_hazard)
+
+# 10 processes per path, byte-identical EXR output; the CPU reference threaded and not.
+foreach(spec "gpu;;default" "gpu;render.aa.samples=4;msaa4" "cpu;--threads=1;single"
+        "cpu;--threads=4;threads4")
+  list(GET spec 0 backend)
+  list(GET spec 1 extra)
+  list(GET spec 2 label)
+  set(args)
+  if(extra MATCHES "^--threads=(.*)")
+    set(args --threads ${CMAKE_MATCH_1})
+  elseif(extra)
+    set(args --set ${extra})
+  endif()
+  add_test(NAME Determinism.${backend}_${label}
+    COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_determinism.py $<TARGET_FILE:moire>
+            ${MOIRE_FAULT_SCENE} ${backend} ${args})
+endforeach()
+
+# 1000 renders in one process: resident memory grows < 5 MB, device memory constant, every
+# output identical to the first (moire soak exits 1 otherwise).
+add_test(NAME Soak.Gpu1000Renders
+  COMMAND $<TARGET_FILE:moire> soak ${MOIRE_FAULT_SCENE} --renders 1000 --size 16x16
+          --max-rss-growth-mb 5 --json)
+set_tests_properties(Soak.Gpu1000Renders PROPERTIES TIMEOUT 600 ENVIRONMENT "MOIRE_VALIDATION=0")
+add_test(NAME Soak.Cpu1000Renders
+  COMMAND $<TARGET_FILE:moire> soak ${MOIRE_FAULT_SCENE} --backend cpu --threads 2 --renders 1000
+          --size 16x16 --max-rss-growth-mb 5 --json)
+set_tests_properties(Soak.Cpu1000Renders PROPERTIES TIMEOUT 600)
