@@ -27,6 +27,18 @@ if(MOIRE_SANITIZE)
   add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
+# libFuzzer targets (issue 10, docs/TESTING.md): clang only; every library is instrumented for
+# coverage, ASan and UBSan, the fuzzers link libFuzzer's main. Preset "fuzz".
+option(MOIRE_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(MOIRE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MOIRE_FUZZ needs clang (cmake --preset fuzz)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr
+                      -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
+endif()
+
 function(moire_target_defaults tgt)
   target_compile_options(${tgt} PRIVATE ${MOIRE_WARNINGS})
   target_include_directories(${tgt} PUBLIC ${PROJECT_SOURCE_DIR}/src)
@@ -44,6 +56,10 @@ add_custom_target(moire_shaders ALL
   COMMENT "Copying shaders beside the build")
 install(TARGETS moire RUNTIME DESTINATION bin)
 install(DIRECTORY shaders/ DESTINATION share/moire/shaders)
+
+if(MOIRE_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(MOIRE_BUILD_TESTS)
   enable_testing()
