@@ -11,3 +11,4 @@ target_sources(moire PRIVATE aa_quality_cmd.cpp)  # aa-quality --geometry, patte
 target_sources(moire PRIVATE post_cmd.cpp)  # moire post, moire aa-quality (issue 6)
 target_sources(moire PRIVATE texture_quality_cmd.cpp)  # moire texture-quality (issue 3)
 target_sources(moire PRIVATE bench_cmd.cpp)  # moire bench (issue 9)
+target_sources(moire PRIVATE reliability_cmd.cpp)  # limits, --timeout, soak (issue 10)

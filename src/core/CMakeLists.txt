@@ -9,3 +9,5 @@ target_link_libraries(moire_core PUBLIC glm::glm)
 target_sources(moire_core PRIVATE sample_patterns.cpp aa_metrics.cpp)
 # multiplyTriangles for moire bench's ten-times-the-triangles rows (issue 9).
 target_sources(moire_core PRIVATE tessellate.cpp)
+# Load limits (issue 10).
+target_sources(moire_core PRIVATE limits.cpp)

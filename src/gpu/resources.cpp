@@ -1,9 +1,11 @@
 #include "gpu/resources.hpp"
 
-#include "gpu/mip_compute.hpp"
-
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
+#include <string>
+
+#include "gpu/mip_compute.hpp"
 
 namespace moire::gpu {
 
@@ -129,6 +131,16 @@ void barrier(VkCommandBuffer cmd, const ImageBarrier& b) {
   ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   ib.image = b.image;
   ib.subresourceRange = {b.aspect, b.baseLevel, b.levelCount, 0, b.layerCount};
+  // MOIRE_FAULT=sync_hazard: the barriers still change layouts but wait for nothing, a hazard
+  // only synchronization validation sees; proves `tools/dev test-sync` really enables it.
+  static const bool hazard = [] {
+    const char* f = std::getenv("MOIRE_FAULT");
+    return f && std::string(f) == "sync_hazard";
+  }();
+  if (hazard) {
+    ib.srcStageMask = VK_PIPELINE_STAGE_2_NONE;
+    ib.srcAccessMask = VK_ACCESS_2_NONE;
+  }
   VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
   di.imageMemoryBarrierCount = 1;
   di.pImageMemoryBarriers = &ib;

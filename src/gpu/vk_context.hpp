@@ -15,6 +15,7 @@
 #include <vulkan/vulkan.h>
 
 #include "core/caps.hpp"
+#include "gpu/memory_stats.hpp"
 #include "gpu/vk_check.hpp"
 
 namespace moire::gpu {
