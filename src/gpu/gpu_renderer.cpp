@@ -1,5 +1,6 @@
 #include "gpu/gpu_renderer.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -80,6 +81,8 @@ struct GpuRenderer::Impl {
   Pipelines& pipelinesFor(int samples, float minSampleShading);
   void ensureTargets(uint32_t w, uint32_t h, int samples);
   ImageF render(const Scene& scene, const RenderSettings& s);
+  void checkSupported(const RenderSettings& s) const;
+  void reloadShaders();
   ImageF renderEmulated(const Scene& scene, const RenderSettings& s);
   // One pass of renderEmulated: the sample's offset from the pixel centre in pixels (the
   // projection moves the scene by minus this), and whether inputs are interpolated back at the
@@ -93,6 +96,31 @@ struct GpuRenderer::Impl {
     if (!mips) mips = std::make_unique<MipCompute>(*ctx, shaderDir, cacheDir);
     return mips.get();
   }
+  // Timestamps of the last render: 0 start, 1 uploads + mips done, 2 rendering done, 3 readback
+  // copy done (vkCmdWriteTimestamp2, spec 18.5 "Timestamp Queries").
+  static constexpr uint32_t kQueries = 4;
+  Owned<VkQueryPool, vkDestroyQueryPool> queries;
+  double timestampPeriodNs = 0.0;
+  uint64_t timestampMask = 0;
+  std::vector<PassTime> passTimes;
+  void timestamp(VkCommandBuffer cmd, uint32_t i) {
+    if (queries)
+      vkCmdWriteTimestamp2(
+          cmd, i == 0 ? VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT : VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+          queries.get(), i);
+  }
+  void readTimestamps() {
+    passTimes.clear();
+    if (!queries) return;
+    uint64_t t[kQueries]{};
+    MOIRE_VK_CHECK(vkGetQueryPoolResults(ctx->device(), queries.get(), 0, kQueries, sizeof t, t,
+                                         sizeof(uint64_t),
+                                         VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    const char* names[kQueries - 1] = {"upload + mips", "raster", "readback"};
+    for (uint32_t i = 0; i + 1 < kQueries; ++i)
+      passTimes.push_back({names[i], static_cast<double>((t[i + 1] - t[i]) & timestampMask) *
+                                         timestampPeriodNs * 1e-6});
+  }
   PostPass& postPass() {
     if (!post) post = std::make_unique<PostPass>(*ctx, shaderDir, cacheDir);
     return *post;
@@ -103,6 +131,8 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
   ContextOptions co;
   co.deviceIndex = o.deviceIndex;
   co.validation = o.validation;
+  co.instanceExtensions = o.instanceExtensions;
+  co.deviceExtensions = o.deviceExtensions;
   ctx = std::make_unique<VkContext>(co);
   shaderDir = resolveShaderDir(o.shaderDir);
   cacheDir = resolveCacheDir(o.cacheDir);
@@ -169,6 +199,24 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
                                 staging, "white texture");
   });
   whiteSampler = createSampler(*ctx, SamplerDesc{}, "white sampler");
+
+  // Timestamps need timestampValidBits > 0 on the queue family (spec 18.5); period in ns/tick.
+  uint32_t nq = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(ctx->physicalDevice(), &nq, nullptr);
+  std::vector<VkQueueFamilyProperties> families(nq);
+  vkGetPhysicalDeviceQueueFamilyProperties(ctx->physicalDevice(), &nq, families.data());
+  const uint32_t bits = families[ctx->queueFamily()].timestampValidBits;
+  if (bits > 0 && ctx->limits().timestampPeriod > 0.0f) {
+    timestampMask = bits >= 64 ? ~uint64_t{0} : (uint64_t{1} << bits) - 1;
+    timestampPeriodNs = ctx->limits().timestampPeriod;
+    VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    qi.queryCount = kQueries;
+    VkQueryPool raw = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(vkCreateQueryPool(dev, &qi, nullptr, &raw));
+    queries = Owned<VkQueryPool, vkDestroyQueryPool>(dev, raw);
+    ctx->name(VK_OBJECT_TYPE_QUERY_POOL, raw, "pass timestamps");
+  }
 }
 
 OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderStage stage) {
@@ -365,7 +413,7 @@ void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples) {
   targets.samples = samples;
 }
 
-ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
+void GpuRenderer::Impl::checkSupported(const RenderSettings& s) const {
   validateAgainstDevice(s, ctx->caps(), "");
   // Not written yet on this path (issue 5); refused rather than silently ignored.
   if (s.aa.centroid)
@@ -374,14 +422,19 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   if (lp == LocationsPath::Extension)
     throw InputError("", "render.aa.sample_locations",
                      "the VK_EXT_sample_locations path is not implemented yet; use emulated");
-  if (lp == LocationsPath::Emulated && s.aa.method != AaMethod::Fsaa) {
-    // Each emulated pass has one sample, so the hardware cannot make a mask from alpha there.
-    if (s.aa.alphaToCoverage && s.aa.rasterSamples() > 1)
-      throw InputError("", "render.aa.alpha_to_coverage",
-                       "is not implemented with emulated sample locations (one sample per pass); "
-                       "use pattern standard");
+  // Each emulated pass has one sample, so the hardware cannot make a mask from alpha there.
+  if (lp == LocationsPath::Emulated && s.aa.method != AaMethod::Fsaa && s.aa.alphaToCoverage &&
+      s.aa.rasterSamples() > 1)
+    throw InputError("", "render.aa.alpha_to_coverage",
+                     "is not implemented with emulated sample locations (one sample per pass); "
+                     "use pattern standard");
+}
+
+ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
+  checkSupported(s);
+  const LocationsPath lp = locationsPath(s.aa, ctx->caps(), "");
+  if (lp == LocationsPath::Emulated && s.aa.method != AaMethod::Fsaa)
     return renderEmulated(scene, s);
-  }
   if (s.aa.method == AaMethod::Fsaa) {
     // FSAA the trivial way: render at k times the size, then a k x k box filter. The filter
     // runs on the host after the readback (a float average), not in a compute pass.
@@ -589,6 +642,8 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
 
   std::vector<Buffer>* stagingPtr = &staging;
   ctx->submitNow([&](VkCommandBuffer cmd) {
+    if (queries) vkCmdResetQueryPool(cmd, queries.get(), 0, kQueries);
+    timestamp(cmd, 0);
     // 1. Texture uploads and their mip chains, ending in SHADER_READ_ONLY_OPTIMAL.
     for (const auto& key : slotImage)
       if (!images.count(key))
@@ -632,6 +687,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
     }
     vkUpdateDescriptorSets(dev, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
 
+    timestamp(cmd, 1);
     // 2. Attachments to their attachment layouts. The previous render's readback (COPY) and
     //    attachment use are the only earlier accesses; UNDEFINED discards the old contents,
     //    which the clear overwrites anyway.
@@ -724,6 +780,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
       vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
     }
     vkCmdEndRendering(cmd);
+    timestamp(cmd, 2);
 
     // 4. Readback: colour (or the resolve, written in COLOR_ATTACHMENT_OUTPUT) -> buffer -> host.
     barrier(cmd, {targets.color.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
@@ -737,13 +794,23 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
     vkCmdCopyImageToBuffer(cmd, targets.color.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                            targets.readback.buffer.get(), 1, &copy);
     transferToHostBarrier(cmd, targets.readback.buffer.get());
+    timestamp(cmd, 3);
   });
   if (mips) mips->releaseRecorded();  // the submission has completed
 
   // Vulkan's image row 0 is framebuffer y = 0, the top row: the copy is already in ImageF order.
   ImageF out(s.width, s.height);
   std::memcpy(out.pixels.data(), targets.readback.mapped, out.pixels.size() * sizeof(float));
-  return postPass().run(out, s.post);  // render.post (src/gpu/post_pass.cpp); none: `out` as is
+
+  readTimestamps();
+  if (s.post.method == PostMethod::None && !s.post.overlay) return postPass().run(out, s.post);
+  // The post pass submits on its own; it is timed on the host around its submission and wait.
+  const auto t0 = std::chrono::steady_clock::now();
+  ImageF done = postPass().run(out, s.post);  // render.post (src/gpu/post_pass.cpp)
+  passTimes.push_back(
+      {"post (host)",
+       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()});
+  return done;
 }
 
 // render.aa.sample_locations = emulated: one single-sample pass per sample of the pattern, each
@@ -853,6 +920,31 @@ std::vector<Image> GpuRenderer::textureMipChain(const Image& image, bool srgb, c
 
 ImageF GpuRenderer::postProcess(const ImageF& linear, const PostSettings& s) {
   return impl_->postPass().run(linear, s);
+}
+
+void GpuRenderer::Impl::reloadShaders() {
+  // Both compile before anything is replaced, so a ShaderError leaves the old state intact.
+  OwnedShaderModule v = loadShader("mesh.vert", ShaderStage::Vertex);
+  OwnedShaderModule f = loadShader("mesh.frag", ShaderStage::Fragment);
+  MOIRE_VK_CHECK(vkDeviceWaitIdle(ctx->device()));
+  vert = std::move(v);
+  frag = std::move(f);
+  pipelines.clear();
+  post.reset();
+  mips.reset();
+}
+
+void GpuRenderer::checkSupported(const RenderSettings& settings) const {
+  impl_->checkSupported(settings);
+}
+void GpuRenderer::reloadShaders() {
+  impl_->reloadShaders();
+}
+std::vector<PassTime> GpuRenderer::lastPassTimes() const {
+  return impl_->passTimes;
+}
+gpu::VkContext& GpuRenderer::context() {
+  return *impl_->ctx;
 }
 
 std::vector<DeviceCaps> enumerateDevices() {

@@ -11,6 +11,10 @@
 
 namespace moire {
 
+namespace gpu {
+class VkContext;
+}
+
 struct GpuOptions {
   // Physical device index as `moire info` lists them; absent: MOIRE_DEVICE, else lavapipe, else 0.
   std::optional<int> deviceIndex;
@@ -22,6 +26,16 @@ struct GpuOptions {
   std::string shaderDir;
   // Where compiled SPIR-V is cached; empty: $XDG_CACHE_HOME/moire, else ~/.cache/moire.
   std::string cacheDir;
+  // Extra Vulkan extensions (the viewer's surface and swapchain ones); see gpu::ContextOptions.
+  std::vector<std::string> instanceExtensions;
+  std::vector<std::string> deviceExtensions;
+};
+
+// The GPU time of one pass of the last render (timestamp queries, VkPhysicalDeviceLimits::
+// timestampPeriod), in milliseconds.
+struct PassTime {
+  std::string pass;
+  double ms = 0.0;
 };
 
 class GpuRenderer : public Renderer {
@@ -49,6 +63,23 @@ class GpuRenderer : public Renderer {
   // The post-processing pass alone (render.post: FXAA, overlay) on a given linear image, exactly
   // as render() runs it on its own output; for parity tests and `moire post`.
   ImageF postProcess(const ImageF& linear, const PostSettings& s);
+
+  // Throws InputError when this device or this path cannot render `settings` (the same checks,
+  // and the same messages, render() starts with). The viewer greys out options by it.
+  void checkSupported(const RenderSettings& settings) const;
+
+  // Recompiles mesh.vert / mesh.frag from shaderDir() and drops every cached pipeline (mesh, post,
+  // mip compute) so the next render builds them from the files on disk. Throws ShaderError (file
+  // and line) and leaves the current shaders and pipelines in use when a file does not compile.
+  void reloadShaders();
+
+  // The GPU time of each pass of the last render() (upload + mips, raster, readback; the post
+  // pass as one host-timed entry); empty when the queue has no timestamps.
+  std::vector<PassTime> lastPassTimes() const;
+
+  // The device, for code that shares it (the viewer presents with it). Vulkan types stay behind
+  // this forward declaration; only code that includes gpu/vk_context.hpp can use it.
+  gpu::VkContext& context();
 
  private:
   struct Impl;

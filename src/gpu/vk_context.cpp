@@ -141,7 +141,8 @@ bool hasInstanceExtension(const std::vector<VkExtensionProperties>& exts, const 
 }
 
 // Creates a 1.3 instance; throws the no-device DeviceError when the loader finds no driver.
-VkInstance createInstance(bool validation, bool* debugUtils, VkContext* self) {
+VkInstance createInstance(bool validation, bool* debugUtils, VkContext* self,
+                          const std::vector<std::string>& extra = {}) {
   // vkEnumerateInstanceVersion is core 1.1; a 1.0 loader cannot create a 1.3 instance.
   uint32_t loaderVersion = VK_API_VERSION_1_0;
   MOIRE_VK_CHECK(vkEnumerateInstanceVersion(&loaderVersion));
@@ -174,6 +175,11 @@ VkInstance createInstance(bool validation, bool* debugUtils, VkContext* self) {
   if (hasInstanceExtension(exts, VK_KHR_PORTABILITY_ENUMERATION_EXTENSION_NAME)) {
     extensions.push_back(VK_KHR_PORTABILITY_ENUMERATION_EXTENSION_NAME);
     flags |= VK_INSTANCE_CREATE_ENUMERATE_PORTABILITY_BIT_KHR;
+  }
+  for (const std::string& e : extra) {
+    if (!hasInstanceExtension(exts, e.c_str()))
+      throw DeviceError("the Vulkan loader lacks the instance extension " + e);
+    extensions.push_back(e.c_str());
   }
 
   VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
@@ -268,7 +274,7 @@ std::vector<DeviceCaps> enumerateDeviceCaps() {
 VkContext::VkContext(const ContextOptions& options) {
   validation_ = options.validation || envFlag("MOIRE_VALIDATION");
   bool debugUtils = false;
-  instance_ = createInstance(validation_, &debugUtils, this);
+  instance_ = createInstance(validation_, &debugUtils, this, options.instanceExtensions);
   // Messages are recorded from the start but printed only once an instance exists: when the
   // loader finds no driver, its own messages would bury the one DeviceError the user needs.
   echoMessages_ = true;
@@ -341,9 +347,13 @@ VkContext::VkContext(const ContextOptions& options) {
     qci.queueFamilyIndex = queueFamily_;
     qci.queueCount = 1;
     qci.pQueuePriorities = &priority;
+    std::vector<const char*> deviceExts;
+    for (const std::string& e : options.deviceExtensions) deviceExts.push_back(e.c_str());
     VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &en2};
     dci.queueCreateInfoCount = 1;
     dci.pQueueCreateInfos = &qci;
+    dci.enabledExtensionCount = static_cast<uint32_t>(deviceExts.size());
+    dci.ppEnabledExtensionNames = deviceExts.data();
     MOIRE_VK_CHECK(vkCreateDevice(physical_, &dci, nullptr, &device_));
     vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);
     name(VK_OBJECT_TYPE_DEVICE, device_, "moire device");

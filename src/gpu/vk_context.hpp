@@ -65,6 +65,10 @@ using OwnedFence = Owned<VkFence, vkDestroyFence>;
 struct ContextOptions {
   std::optional<int> deviceIndex;  // else MOIRE_DEVICE, else lavapipe, else 0
   bool validation = false;         // or MOIRE_VALIDATION=1
+  // Extra extensions the caller needs (the viewer: VK_KHR_surface + the window system's surface
+  // extension, VK_KHR_swapchain). Missing ones fail device creation with a DeviceError.
+  std::vector<std::string> instanceExtensions;
+  std::vector<std::string> deviceExtensions;
 };
 
 // The message of the DeviceError thrown when there is no Vulkan implementation to talk to.
