@@ -25,6 +25,8 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 enum class Type { Int, Number, Bool, String, Vec3, Vec4, Vec2List };
+// sceneFieldSchema() converts by value: the public enum lists the same names in the same order.
+static_assert(static_cast<int>(Type::Vec2List) == static_cast<int>(SceneFieldInfo::Type::Vec2List));
 
 // Allowed values of a number, or of each component of a vector.
 struct Check {
@@ -802,6 +804,28 @@ TextureSettings parseTextureOverrides(const std::string& jsonText, const std::st
     const std::string msg = std::string(e.what()).substr(e.field().size() + 2);
     throw InputError(file, field + sub, msg);
   }
+}
+
+std::vector<SceneFieldInfo> sceneFieldSchema() {
+  std::vector<SceneFieldInfo> out;
+  for (const Field& f : schema()) {
+    SceneFieldInfo i;
+    i.path = f.path;
+    i.type = static_cast<SceneFieldInfo::Type>(f.type);
+    if (f.def.kind == Default::Value) i.defaultJson = f.def.value.dump();
+    i.required = f.def.kind == Default::Required;
+    i.hasLo = f.check.lo.has_value();
+    i.hasHi = f.check.hi.has_value();
+    i.lo = f.check.lo.value_or(0.0);
+    i.hi = f.check.hi.value_or(0.0);
+    i.loOpen = f.check.loOpen;
+    i.hiOpen = f.check.hiOpen;
+    i.oneOf = f.check.oneOf;
+    i.names = f.check.names;
+    i.doc = f.doc;
+    out.push_back(std::move(i));
+  }
+  return out;
 }
 
 std::vector<std::string> sceneFieldPaths() {

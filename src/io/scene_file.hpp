@@ -38,6 +38,23 @@ std::string sceneFormatMarkdownTable();
 // The dotted paths of every scene-file field, in schema order (for `--set` help and completion).
 std::vector<std::string> sceneFieldPaths();
 
+// One scene-file field as the schema table describes it, for code that builds UI from the schema
+// (the viewer's panel): a new schema entry shows up there without further code.
+struct SceneFieldInfo {
+  enum class Type { Int, Number, Bool, String, Vec3, Vec4, Vec2List };
+  std::string path;
+  Type type = Type::Int;
+  std::string defaultJson;  // the default as JSON text; "" when the field has none
+  bool required = false;
+  bool hasLo = false, hasHi = false, loOpen = false, hiOpen = false;
+  double lo = 0.0, hi = 0.0;       // numbers, and each component of vectors
+  std::vector<int> oneOf;          // integers: allowed values (empty: any in range)
+  std::vector<std::string> names;  // strings: allowed values (empty: any text)
+  std::string doc;
+};
+// Every field, in schema order.
+std::vector<SceneFieldInfo> sceneFieldSchema();
+
 // A material's texture overrides (glTF material "extras": {"moire": {"texture": {...}}}): the
 // JSON object, checked against the render.texture fields of the schema; errors name `field`
 // (e.g. "materials[2].extras.moire.texture") instead of render.texture.
