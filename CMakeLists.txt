@@ -36,6 +36,7 @@ add_subdirectory(src/core)
 add_subdirectory(src/io)
 add_subdirectory(src/ref)
 add_subdirectory(src/gpu)
+add_subdirectory(src/viewer)  # moire view (issue 8): the only GLFW / ImGui user
 add_subdirectory(src/app)
 
 # Shaders travel beside the binary so it finds them from any working directory.

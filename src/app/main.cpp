@@ -16,6 +16,7 @@
 #include "app/envmap_cmd.hpp"
 #include "app/post_cmd.hpp"
 #include "app/texture_quality_cmd.hpp"
+#include "app/view_cmd.hpp"
 #include "core/error.hpp"
 #include "gpu/gpu_renderer.hpp"
 #include "io/compare.hpp"
@@ -206,6 +207,7 @@ int main(int argc, char** argv) {
   auto* textureQuality = addTextureQualityCommand(app);
 
   addGeometryAaCommands(app);  // aa-quality --geometry, patterns (issue 5); after the others
+  addViewCommand(app);         // moire view (issue 8)
 
   try {
     app.parse(argc, argv);
@@ -226,6 +228,7 @@ int main(int argc, char** argv) {
     if (const int rc = runGeometryAaCommands(); rc >= 0) return rc;
     if (const int rc = runPostCommands(); rc >= 0) return rc;
     if (*textureQuality) return runTextureQualityCommand();
+    if (const int rc = runViewCommand(); rc >= 0) return rc;
   } catch (const InputError& e) {
     std::cerr << "moire: error: " << e.what() << "\n";
     return kExitError;
