@@ -17,7 +17,7 @@ function(moire_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "MOIRE_VALIDATION=1")
 endfunction()
 
-foreach(sub core io ref gpu parity cli)
+foreach(sub core io ref gpu parity cli viewer)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
