@@ -190,6 +190,11 @@ class Viewer {
   void renderImages();
   bool drawFrame(bool captureWindow);
   void writeStatus();
+  double frameAverage() const {
+    double sum = 0.0;
+    for (double v : frameMs_) sum += v;
+    return frameMs_.empty() ? 0.0 : sum / static_cast<double>(frameMs_.size());
+  }
   json unsupported();
   void writeRenderScreenshot(const std::string& path);
   void writeWindowScreenshot(const std::string& path);
@@ -1091,6 +1096,8 @@ void Viewer::pollCommands() {
       if (c == "zoom") orbit_.zoom(a);
       cameraOverride_ = true;
       dirty_ = true;
+    } else if (c == "continuous") {
+      continuous_ = rest != "off";
     } else if (c == "reset-camera") {
       resetCamera();
       dirty_ = true;
@@ -1545,6 +1552,7 @@ void Viewer::writeStatus() {
             {"framebuffer", {fw, fh}},
             {"present_mode", presentModeName(presentMode_)},
             {"frame_ms", frameMs_.empty() ? 0.0 : frameMs_.back()},
+            {"frame_ms_avg", frameAverage()},
             {"render_ms", renderMs_},
             {"composite_ms", compositeMs_},
             {"passes", passes},
