@@ -11,7 +11,7 @@ layout(push_constant) uniform Composite {
   vec4 rect;        // the image's rectangle in window pixels: x, y, width, height
   vec4 lens;        // cursor x, y, radius in pixels, zoom (0: lens off)
   vec4 background;  // linear RGB outside the image
-  ivec4 mode;       // x: 0 A, 1 wipe A|B, 2 heat map |A-B|, 3 B alone
+  ivec4 mode;       // x: 0 A, 1 wipe A|B, 2 heat map |A-B|, 3 B alone; y: 1 sRGB swapchain
   vec4 params;      // x: wipe position (0..1 of the image width), y: difference shown white
 }
 pc;
@@ -19,6 +19,8 @@ pc;
 layout(location = 0) out vec4 outColor;
 
 float encodeSrgb(float l) {
+  // An _SRGB swapchain (only when the surface offers no UNORM format) encodes on store.
+  if (pc.mode.y == 1) return clamp(l, 0.0, 1.0);
   if (!(l > 0.0)) return 0.0;
   if (l >= 1.0) return 1.0;
   return l <= 0.0031308 ? l * 12.92 : 1.055 * pow(l, 1.0 / 2.4) - 0.055;

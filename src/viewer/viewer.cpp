@@ -178,6 +178,15 @@ class Viewer {
   void pollWatches();
   void pollCommands();
   void processDrops();
+  // Without vsync: MAILBOX (no tearing, newest frame wins), else IMMEDIATE, else FIFO.
+  std::string noVsyncMode() const {
+    auto has = [&](VkPresentModeKHR m) {
+      return std::find(presentModes_.begin(), presentModes_.end(), m) != presentModes_.end();
+    };
+    return has(VK_PRESENT_MODE_MAILBOX_KHR)     ? "mailbox"
+           : has(VK_PRESENT_MODE_IMMEDIATE_KHR) ? "immediate"
+                                                : "fifo";
+  }
   void setBSource(BSource b) {
     if (b == bSource_) return;
     bSource_ = b;
@@ -401,9 +410,6 @@ void Viewer::initVulkan() {
   presentModes_.resize(np);
   MOIRE_VK_CHECK(vkGetPhysicalDeviceSurfacePresentModesKHR(ctx_->physicalDevice(), surface_, &np,
                                                            presentModes_.data()));
-  auto has = [&](VkPresentModeKHR m) {
-    return std::find(presentModes_.begin(), presentModes_.end(), m) != presentModes_.end();
-  };
   presentMode_ = VK_PRESENT_MODE_FIFO_KHR;  // always supported (spec 34.7, VkPresentModeKHR)
   if (!opt_.presentMode.empty()) {
     bool found = false;
@@ -415,9 +421,8 @@ void Viewer::initVulkan() {
     if (!found)
       throw InputError("", "--present-mode", opt_.presentMode + " is not offered by this surface");
   } else if (!opt_.vsync) {
-    presentMode_ = has(VK_PRESENT_MODE_MAILBOX_KHR)     ? VK_PRESENT_MODE_MAILBOX_KHR
-                   : has(VK_PRESENT_MODE_IMMEDIATE_KHR) ? VK_PRESENT_MODE_IMMEDIATE_KHR
-                                                        : VK_PRESENT_MODE_FIFO_KHR;
+    for (VkPresentModeKHR m : presentModes_)
+      if (noVsyncMode() == presentModeName(m)) presentMode_ = m;
   }
 
   createRenderPass();
@@ -1096,6 +1101,19 @@ void Viewer::pollCommands() {
       if (c == "zoom") orbit_.zoom(a);
       cameraOverride_ = true;
       dirty_ = true;
+    } else if (c == "present-mode" || c == "vsync") {
+      // vsync on: FIFO (always offered); off: as --no-vsync; or a mode by name. Rebuilds.
+      const std::string want = c == "vsync" ? (rest == "off" ? noVsyncMode() : "fifo") : rest;
+      bool found = false;
+      for (VkPresentModeKHR m : presentModes_)
+        if (want == presentModeName(m)) {
+          presentMode_ = m;
+          found = true;
+        }
+      if (found)
+        recreate_ = true;
+      else
+        std::cerr << "moire: present mode \"" << want << "\" is not offered" << std::endl;
     } else if (c == "continuous") {
       continuous_ = rest != "off";
     } else if (c == "reset-camera") {
@@ -1418,6 +1436,7 @@ bool Viewer::drawFrame(bool captureWindow) {
   pc.background[3] = 1.0f;
   const bool bReady = haveB_ && texB_.valid;
   pc.mode[0] = bReady ? static_cast<int32_t>(view_) : 0;
+  pc.mode[1] = swapIsSrgb_ ? 1 : 0;  // the swapchain encodes: the shader writes linear values
   pc.params[0] = wipe_;
   pc.params[1] = heatScale_;
 

@@ -162,8 +162,9 @@ TEST_F(Viewer, ScreenshotMatchesTheHeadlessRender) {
   EXPECT_TRUE(noValidationMessages(v.err)) << v.err;
   auto r = moire("render '" + scene_ + "' --size 320x180 -o render.exr");
   ASSERT_EQ(r.code, 0) << r.err;
-  r = moire("render '" + scene_ + "' --size 320x180 -o render.png");
-  ASSERT_EQ(r.code, 0) << r.err;
+  // The PNG `moire render -o render.png` writes: the same float image through io's PNG writer.
+  moire::writeImage(moire::readImageLinear((dir_ / "render.exr").string()),
+                    (dir_ / "render.png").string());
 
   // Exact frame: the same GpuRenderer on the same device with the same settings is
   // deterministic, so the gate is 0 (stricter than the resolve gate of 1 step).
@@ -435,6 +436,36 @@ TEST_F(Viewer, CameraSceneReloadAndDrops) {
   ASSERT_EQ(s6.width, env.width);
   EXPECT_EQ(differing(s6, env), 0) << "a lat-long PNG is shown as it is";
 
+  ASSERT_TRUE(v.command("quit"));
+  EXPECT_EQ(v.wait(20.0), 0) << v.err();
+  EXPECT_TRUE(noValidationMessages(v.err())) << v.err();
+}
+
+TEST_F(Viewer, VsyncAndPresentModesSwitchLive) {
+  // Starts with vsync (FIFO, the default), then switches mode by mode; each switch rebuilds the
+  // swapchain and the frames keep coming. lavapipe's X11 surface offers all four modes.
+  Background v(dir_, "view '" + scene_ + "' " + kSize +
+                         " --no-panel --window 320x180 --status status.json --commands commands.txt"
+                         " --timeout 60");
+  ASSERT_TRUE(v.waitStatus([](const json& s) { return s["frame"].get<int>() >= 2; }, 30.0))
+      << v.err();
+  EXPECT_EQ(v.status()["present_mode"], "fifo");
+  int builds = v.status()["swapchain_builds"].get<int>();
+  for (const std::string mode : {"immediate", "mailbox", "fifo_relaxed", "fifo"}) {
+    ASSERT_TRUE(v.command("present-mode " + mode));
+    ASSERT_TRUE(v.waitStatus(
+        [&](const json& s) {
+          return s["present_mode"] == mode && s["swapchain_builds"].get<int>() == builds + 1;
+        },
+        10.0))
+        << mode << " " << v.status().dump();
+    const int frame = v.status()["frame"].get<int>();
+    ASSERT_TRUE(
+        v.waitStatus([&](const json& s) { return s["frame"].get<int>() >= frame + 2; }, 10.0));
+    ++builds;
+  }
+  ASSERT_TRUE(v.command("vsync off"));
+  ASSERT_TRUE(v.waitStatus([](const json& s) { return s["present_mode"] == "mailbox"; }, 10.0));
   ASSERT_TRUE(v.command("quit"));
   EXPECT_EQ(v.wait(20.0), 0) << v.err();
   EXPECT_TRUE(noValidationMessages(v.err())) << v.err();
