@@ -34,7 +34,7 @@ vec3 heat(float t) {
 }
 
 void main() {
-  vec2 p = gl_FragCoord.xy;  // pixel centres at +0.5 (spec 15.6 "Fragment Shader Inputs")
+  vec2 p = gl_FragCoord.xy;  // pixel centres at +0.5 (spec "Built-In Variables", FragCoord)
   bool lensRing = false;
   if (pc.lens.w > 0.0) {
     const float d = distance(p, pc.lens.xy);

@@ -97,7 +97,7 @@ struct GpuRenderer::Impl {
     return mips.get();
   }
   // Timestamps of the last render: 0 start, 1 uploads + mips done, 2 rendering done, 3 readback
-  // copy done (vkCmdWriteTimestamp2, spec 18.5 "Timestamp Queries").
+  // copy done (vkCmdWriteTimestamp2, spec "Timestamp Queries").
   static constexpr uint32_t kQueries = 4;
   Owned<VkQueryPool, vkDestroyQueryPool> queries;
   double timestampPeriodNs = 0.0;
@@ -200,7 +200,7 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
   });
   whiteSampler = createSampler(*ctx, SamplerDesc{}, "white sampler");
 
-  // Timestamps need timestampValidBits > 0 on the queue family (spec 18.5); period in ns/tick.
+  // Timestamps need timestampValidBits > 0 on the queue family (spec "Timestamp Queries"); period in ns/tick.
   uint32_t nq = 0;
   vkGetPhysicalDeviceQueueFamilyProperties(ctx->physicalDevice(), &nq, nullptr);
   std::vector<VkQueueFamilyProperties> families(nq);

@@ -178,6 +178,7 @@ class Viewer {
   void pollWatches();
   void pollCommands();
   void processDrops();
+  void takeCpuResult();
   // Without vsync: MAILBOX (no tearing, newest frame wins), else IMMEDIATE, else FIFO.
   std::string noVsyncMode() const {
     auto has = [&](VkPresentModeKHR m) {
@@ -229,6 +230,10 @@ class Viewer {
   std::vector<VkFramebuffer> framebuffers_;
   std::vector<VkSemaphore> renderDone_;  // one per swapchain image (reused only after its present)
   bool recreate_ = false;
+  bool canCapture_ = false;
+  std::vector<std::string> pendingShots_;  // `screenshot` commands of this frame
+  int sceneReloads_ = 0;
+  int settleFrames_ = 3;  // the swapchain images can be copied from
   int recreations_ = 0;
 
   VkRenderPass renderPass_ = VK_NULL_HANDLE;
@@ -410,7 +415,8 @@ void Viewer::initVulkan() {
   presentModes_.resize(np);
   MOIRE_VK_CHECK(vkGetPhysicalDeviceSurfacePresentModesKHR(ctx_->physicalDevice(), surface_, &np,
                                                            presentModes_.data()));
-  presentMode_ = VK_PRESENT_MODE_FIFO_KHR;  // always supported (spec 34.7, VkPresentModeKHR)
+  presentMode_ =
+      VK_PRESENT_MODE_FIFO_KHR;  // always supported (spec "Surface Queries": FIFO is required)
   if (!opt_.presentMode.empty()) {
     bool found = false;
     for (VkPresentModeKHR m : presentModes_)
@@ -529,8 +535,8 @@ void Viewer::createRenderPass() {
   sp.colorAttachmentCount = 1;
   sp.pColorAttachments = &ref;
   // The acquire semaphore is waited at COLOR_ATTACHMENT_OUTPUT; the layout transition out of
-  // UNDEFINED must come after that wait (the classic WSI dependency, spec 34.10 vkAcquireNextImage
-  // example "Synchronization with the presentation engine").
+  // UNDEFINED must come after that wait (spec "WSI Swapchain", vkAcquireNextImageKHR: the image
+  // may still be read by the presentation engine until the semaphore signals).
   VkSubpassDependency dep{};
   dep.srcSubpass = VK_SUBPASS_EXTERNAL;
   dep.dstSubpass = 0;
@@ -634,7 +640,8 @@ bool Viewer::createSwapchain() {
   int fw = 0, fh = 0;
   glfwGetFramebufferSize(window_, &fw, &fh);
   VkExtent2D e = caps.currentExtent;
-  // 0xFFFFFFFF: the surface takes the swapchain's size (spec 34.5 VkSurfaceCapabilitiesKHR).
+  // 0xFFFFFFFF: the surface takes the swapchain's size (spec "Surface Queries",
+  // VkSurfaceCapabilitiesKHR::currentExtent).
   if (e.width == 0xFFFFFFFFu) {
     e.width = std::clamp(static_cast<uint32_t>(std::max(fw, 0)), caps.minImageExtent.width,
                          caps.maxImageExtent.width);
@@ -654,8 +661,12 @@ bool Viewer::createSwapchain() {
   ci.imageColorSpace = VK_COLOR_SPACE_SRGB_NONLINEAR_KHR;
   ci.imageExtent = e;
   ci.imageArrayLayers = 1;
-  ci.imageUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
-                  (caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+  // TRANSFER_SRC for --screenshot-window where the surface allows it (COLOR_ATTACHMENT is always
+  // among supportedUsageFlags).
+  canCapture_ = (caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_SRC_BIT) != 0;
+  ci.imageUsage =
+      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
+      (canCapture_ ? VkImageUsageFlags{VK_IMAGE_USAGE_TRANSFER_SRC_BIT} : VkImageUsageFlags{0});
   ci.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
   ci.preTransform = caps.currentTransform;
   ci.compositeAlpha = (caps.supportedCompositeAlpha & VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR)
@@ -1022,6 +1033,7 @@ void Viewer::pollWatches() {
         docA_ = doc;
         ++docVersion_;
         sceneError_.clear();
+        ++sceneReloads_;
         std::cout << "moire: scene file reloaded" << std::endl;
       } catch (const std::exception& e) {
         sceneError_ = e.what();
@@ -1054,7 +1066,8 @@ void Viewer::pollCommands() {
     if (c == "quit") {
       quit_ = true;
     } else if (c == "screenshot") {
-      writeRenderScreenshot(rest);
+      // Written after this frame's render, so it shows every change made before it.
+      pendingShots_.push_back(rest);
     } else if (c == "screenshot-window") {
       wantWindowShot_ = true;
       windowShotPath_ = rest;
@@ -1463,7 +1476,11 @@ bool Viewer::drawFrame(bool captureWindow) {
   vkCmdEndRenderPass(cmd_);
   vkCmdWriteTimestamp2(cmd_, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, queries_.get(), 1);
 
-  const bool capture = captureWindow && windowReadback_.buffer;
+  if (captureWindow && !canCapture_)
+    std::cerr << "moire: error: this surface's images cannot be copied (no TRANSFER_SRC usage); "
+                 "no window screenshot"
+              << std::endl;
+  const bool capture = captureWindow && canCapture_;
   if (capture) {
     // The presented image, exactly: PRESENT_SRC -> TRANSFER_SRC -> copy -> PRESENT_SRC.
     barrier(cmd_, {swapImages_[index], VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
@@ -1577,6 +1594,7 @@ void Viewer::writeStatus() {
             {"passes", passes},
             {"image", {imageA_.width, imageA_.height}},
             {"scene", scenePath_},
+            {"scene_reloads", sceneReloads_},
             {"gltf", loadedGltf_},
             {"showing_environment", showEnv_ && env_.has_value()},
             {"camera_eye", {orbit_.eye().x, orbit_.eye().y, orbit_.eye().z}},
@@ -1666,6 +1684,24 @@ int Viewer::resizeTest() {
   return fails == 0 ? 0 : 1;
 }
 
+// A finished CPU reference render becomes image B when it is the one asked for last.
+void Viewer::takeCpuResult() {
+  if (!cpu_) return;
+  if (auto r = cpu_->take(); r && r->job == cpuJob_) {
+    cpuError_ = r->error;
+    cpuMs_ = r->ms;
+    if (r->error.empty()) {
+      imageB_ = std::move(r->image);
+      haveB_ = true;
+      ensureTexture(texB_, static_cast<uint32_t>(imageB_.width),
+                    static_cast<uint32_t>(imageB_.height), "viewer: image B");
+      std::memcpy(texB_.staging.mapped, imageB_.pixels.data(),
+                  imageB_.pixels.size() * sizeof(float));
+      texB_.pending = true;
+    }
+  }
+}
+
 int Viewer::run() {
   // Window size: the image (scene's image.width/height) plus the panel, unless given.
   {
@@ -1695,7 +1731,23 @@ int Viewer::run() {
   const auto start = std::chrono::steady_clock::now();
   lastFrame_ = start;
   while (!quit_ && !glfwWindowShouldClose(window_)) {
-    glfwPollEvents();
+    // Idle (nothing to render or upload, no script driving it): sleep until an event, waking
+    // every 50 ms for the file watches and the CPU reference, instead of spinning a core that
+    // the reference thread could use. A few frames after each wake let ImGui settle.
+    const bool busy = dirty_ || continuous_ || texA_.pending || texB_.pending || opt_.frames > 0 ||
+                      !opt_.commandFile.empty() || settleFrames_ > 0;
+    if (busy) {
+      glfwPollEvents();
+      if (settleFrames_ > 0) --settleFrames_;
+    } else {
+      const auto t0 = std::chrono::steady_clock::now();
+      glfwWaitEventsTimeout(0.05);
+      const bool event = std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(45);
+      pollWatches();
+      takeCpuResult();
+      if (!event && !dirty_ && !texA_.pending && !texB_.pending) continue;
+      settleFrames_ = 3;
+    }
     int fw = 0, fh = 0;
     glfwGetFramebufferSize(window_, &fw, &fh);
     if (fw == 0 || fh == 0) {
@@ -1712,21 +1764,7 @@ int Viewer::run() {
     pollWatches();
     pollCommands();
     processDrops();
-    if (cpu_) {
-      if (auto r = cpu_->take(); r && r->job == cpuJob_) {
-        cpuError_ = r->error;
-        cpuMs_ = r->ms;
-        if (r->error.empty()) {
-          imageB_ = std::move(r->image);
-          haveB_ = true;
-          ensureTexture(texB_, static_cast<uint32_t>(imageB_.width),
-                        static_cast<uint32_t>(imageB_.height), "viewer: image B");
-          std::memcpy(texB_.staging.mapped, imageB_.pixels.data(),
-                      imageB_.pixels.size() * sizeof(float));
-          texB_.pending = true;
-        }
-      }
-    }
+    takeCpuResult();
     ImGui_ImplVulkan_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
@@ -1734,6 +1772,8 @@ int Viewer::run() {
     buildPanel();
     ImGui::Render();
     renderImages();
+    for (const std::string& p : pendingShots_) writeRenderScreenshot(p);
+    pendingShots_.clear();
 
     const bool last = opt_.frames > 0 && frame_ + 1 >= opt_.frames;
     bool capture = wantWindowShot_;

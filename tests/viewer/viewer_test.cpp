@@ -401,9 +401,9 @@ TEST_F(Viewer, CameraSceneReloadAndDrops) {
   // The scene file edited on disk is reloaded: a red background.
   doc["background"] = {1.0, 0.0, 0.0, 1.0};
   std::ofstream(sceneFile, std::ios::trunc) << doc.dump(1);
-  ASSERT_TRUE(
-      waitFor([&] { return v.out().find("scene file reloaded") != std::string::npos; }, 10.0));
-  ASSERT_TRUE(v.waitStatus([](const json& s) { return s["frame"].get<int>() > 0; }, 1.0));
+  ASSERT_TRUE(v.waitStatus([](const json& s) { return s["scene_reloads"].get<int>() >= 1; }, 10.0))
+      << v.status().dump();
+  EXPECT_NE(v.out().find("scene file reloaded"), std::string::npos);
   const moire::Image s3 = shot("s3.png");
   EXPECT_EQ(rgb(s3, 5, 5), (std::array<int, 3>{255, 0, 0}));
   // A broken edit is reported (file named) and the last good scene stays on screen.
