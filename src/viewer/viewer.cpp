@@ -847,7 +847,7 @@ void Viewer::shutdown() {
 
 void Viewer::loadInput(const std::string& path) {
   if (path.empty()) {
-    docA_ = json{{"gltf", ""}};
+    docA_ = json{{"gltf", "-"}};  // "-": no model (the parser needs a non-empty path)
     scenePath_.clear();
   } else if (isSceneFile(path)) {
     (void)loadSceneFile(path);  // the file's own errors, with their file and field
@@ -861,7 +861,7 @@ void Viewer::loadInput(const std::string& path) {
     scenePath_.clear();
   } else if (isEnvMap(path)) {
     setEnvMap(path);
-    docA_ = json{{"gltf", ""}};
+    docA_ = json{{"gltf", "-"}};  // "-": no model (the parser needs a non-empty path)
     scenePath_.clear();
   } else {
     throw InputError(path, "",
