@@ -1167,7 +1167,9 @@ void Viewer::handleInput() {
   prevKeys_[2] = l;
 
   if (io.WantCaptureMouse) return;
-  const ImVec2 m = io.MousePos;
+  // ImGui's mouse is in window coordinates, the image rectangle in framebuffer pixels.
+  const ImVec2 m(io.MousePos.x * io.DisplayFramebufferScale.x,
+                 io.MousePos.y * io.DisplayFramebufferScale.y);
   const bool inImage = m.x >= imageRect_[0] && m.y >= imageRect_[1] &&
                        m.x < imageRect_[0] + imageRect_[2] && m.y < imageRect_[1] + imageRect_[3];
   bool moved = false;
@@ -1193,7 +1195,8 @@ void Viewer::handleInput() {
 void Viewer::buildPanel() {
   if (!opt_.panel) return;
   ImGui::SetNextWindowPos(ImVec2(0, 0));
-  ImGui::SetNextWindowSize(ImVec2(kPanelWidth, static_cast<float>(extent_.height)));
+  ImGui::SetNextWindowSize(ImVec2(
+      kPanelWidth, static_cast<float>(extent_.height) / ImGui::GetIO().DisplayFramebufferScale.y));
   ImGui::Begin("moire", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   const DeviceCaps& caps = gpu_->caps();
@@ -1422,7 +1425,8 @@ bool Viewer::drawFrame(bool captureWindow) {
   }
 
   // The image's place: the area right of the panel, 1:1 when it fits, else scaled down to fit.
-  const float areaX = opt_.panel ? kPanelWidth : 0.0f;
+  const ImVec2 fbScale = ImGui::GetIO().DisplayFramebufferScale;  // window -> framebuffer
+  const float areaX = opt_.panel ? kPanelWidth * fbScale.x : 0.0f;
   const float areaW = std::max(1.0f, static_cast<float>(extent_.width) - areaX);
   const float areaH = static_cast<float>(extent_.height);
   const float iw = static_cast<float>(texA_.image.width),
@@ -1435,7 +1439,9 @@ bool Viewer::drawFrame(bool captureWindow) {
 
   CompositePush pc{};
   std::copy(imageRect_, imageRect_ + 4, pc.rect);
-  const ImVec2 mouse = cursorOverride_ ? *cursorOverride_ : ImGui::GetIO().MousePos;
+  const ImVec2 mouse = cursorOverride_ ? *cursorOverride_
+                                       : ImVec2(ImGui::GetIO().MousePos.x * fbScale.x,
+                                                ImGui::GetIO().MousePos.y * fbScale.y);
   const bool lensOn =
       lens_ && (cursorOverride_ || !ImGui::GetIO().WantCaptureMouse) && mouse.x >= 0.0f;
   pc.lens[0] = mouse.x;
