@@ -5,7 +5,7 @@ find_package(PkgConfig REQUIRED)
 # Debian's libimgui-dev ships the core and the backends (imgui_impl_glfw, imgui_impl_vulkan 1.86)
 # in one static library.
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET GLOBAL imgui)
-add_library(moire_viewer STATIC viewer.cpp schema_panel.cpp shader_watch.cpp cpu_worker.cpp
+add_library(moire_viewer STATIC viewer.cpp presenter.cpp schema_panel.cpp shader_watch.cpp cpu_worker.cpp
   orbit_camera.cpp)
 moire_target_defaults(moire_viewer)
 target_include_directories(moire_viewer SYSTEM PRIVATE /usr/include/imgui/backends)

@@ -1,4 +1,6 @@
-// `moire view`: window, swapchain, composite pass, panel, hot reload, compare, lens, screenshots.
+// `moire view`: the application side — window, scene and settings, panel, hot reload, compare,
+// lens, screenshots, status and command files. The swapchain and the composite pass are
+// viewer/presenter.cpp.
 //
 // Frame structure (one frame in flight: the renderer itself submits and waits, so overlapping
 // frames would gain nothing on one queue):
@@ -6,7 +8,7 @@
 //   2. ImGui panel -> edits of the scene document (JSON) -> re-parse by io/scene_file
 //   3. when something changed: GpuRenderer::render (A, and B for an A/B compare); the CPU
 //      reference is asked for a render on its own thread and shown when it arrives
-//   4. one command buffer: upload A/B into sampled float images, composite (wipe / heat map /
+//   4. Presenter::draw, one command buffer: upload A/B into sampled float images, composite (wipe / heat map /
 //      lens) + ImGui into the swapchain image, optional copy of it for --screenshot-window
 //   5. submit, present; OUT_OF_DATE / SUBOPTIMAL / a new framebuffer size recreate the swapchain
 #include "viewer/viewer.hpp"
@@ -45,6 +47,7 @@
 #include "ref/envmap.hpp"
 #include "viewer/cpu_worker.hpp"
 #include "viewer/orbit_camera.hpp"
+#include "viewer/presenter.hpp"
 #include "viewer/schema_panel.hpp"
 #include "viewer/shader_watch.hpp"
 
@@ -57,17 +60,6 @@ using namespace moire::gpu;
 namespace {
 
 constexpr float kPanelWidth = 400.0f;
-constexpr VkFormat kTextureFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
-
-// Push constants of shaders/viewer_composite.frag, std430-compatible (5 x 16 bytes).
-struct CompositePush {
-  float rect[4];
-  float lens[4];
-  float background[4];
-  int32_t mode[4];
-  float params[4];
-};
-static_assert(sizeof(CompositePush) == 80);
 
 enum class ViewMode { A = 0, Wipe = 1, Heat = 2, B = 3 };
 enum class BSource { SettingsB = 0, CpuReference = 1 };
@@ -101,21 +93,6 @@ bool isEnvMap(const std::string& p) {
   return e == ".hdr" || e == ".exr" || e == ".png" || e == ".jpg" || e == ".jpeg";
 }
 
-const char* presentModeName(VkPresentModeKHR m) {
-  switch (m) {
-    case VK_PRESENT_MODE_IMMEDIATE_KHR:
-      return "immediate";
-    case VK_PRESENT_MODE_MAILBOX_KHR:
-      return "mailbox";
-    case VK_PRESENT_MODE_FIFO_KHR:
-      return "fifo";
-    case VK_PRESENT_MODE_FIFO_RELAXED_KHR:
-      return "fifo_relaxed";
-    default:
-      return "other";
-  }
-}
-
 // "key=value" -> the document, value as JSON when it parses (as `--set` does), else a string.
 void applySet(json& doc, const std::string& text) {
   const size_t eq = text.find('=');
@@ -138,13 +115,6 @@ void writeTextAtomically(const std::string& path, const std::string& text) {
   fs::rename(tmp, path, ec);
 }
 
-struct Texture {
-  GpuImage image;
-  Buffer staging;
-  bool pending = false;  // staging holds new texels to copy
-  bool valid = false;    // ever uploaded (the layout is SHADER_READ_ONLY_OPTIMAL)
-};
-
 class Viewer {
  public:
   explicit Viewer(const ViewerOptions& o) : opt_(o) {}
@@ -158,12 +128,6 @@ class Viewer {
   void initVulkan();
   void initImgui();
   void shutdown();
-  void createRenderPass();
-  void createComposite();  // (re)builds the composite pipeline from the shader folder
-  bool createSwapchain();  // false while the window has no area (minimised)
-  void destroySwapchain();
-  void ensureTexture(Texture& t, uint32_t w, uint32_t h, const char* name);
-  void writeDescriptors();
 
   // Scene and settings.
   void loadInput(const std::string& path);
@@ -179,15 +143,6 @@ class Viewer {
   void pollCommands();
   void processDrops();
   void takeCpuResult();
-  // Without vsync: MAILBOX (no tearing, newest frame wins), else IMMEDIATE, else FIFO.
-  std::string noVsyncMode() const {
-    auto has = [&](VkPresentModeKHR m) {
-      return std::find(presentModes_.begin(), presentModes_.end(), m) != presentModes_.end();
-    };
-    return has(VK_PRESENT_MODE_MAILBOX_KHR)     ? "mailbox"
-           : has(VK_PRESENT_MODE_IMMEDIATE_KHR) ? "immediate"
-                                                : "fifo";
-  }
   void setBSource(BSource b) {
     if (b == bSource_) return;
     bSource_ = b;
@@ -207,7 +162,6 @@ class Viewer {
   }
   json unsupported();
   void writeRenderScreenshot(const std::string& path);
-  void writeWindowScreenshot(const std::string& path);
   int resizeTest();
 
   ViewerOptions opt_;
@@ -215,45 +169,12 @@ class Viewer {
   std::unique_ptr<GpuRenderer> gpu_;
   VkContext* ctx_ = nullptr;
   GLFWwindow* window_ = nullptr;
-  VkSurfaceKHR surface_ = VK_NULL_HANDLE;
-
-  // Swapchain.
-  VkSwapchainKHR swapchain_ = VK_NULL_HANDLE;
-  VkFormat swapFormat_ = VK_FORMAT_UNDEFINED;
-  bool swapIsSrgb_ = false;
-  VkExtent2D extent_{0, 0};
-  VkPresentModeKHR presentMode_ = VK_PRESENT_MODE_FIFO_KHR;
-  std::vector<VkPresentModeKHR> presentModes_;
-  uint32_t minImageCount_ = 2;
-  std::vector<VkImage> swapImages_;
-  std::vector<VkImageView> swapViews_;
-  std::vector<VkFramebuffer> framebuffers_;
-  std::vector<VkSemaphore> renderDone_;  // one per swapchain image (reused only after its present)
-  bool recreate_ = false;
-  bool canCapture_ = false;
+  std::unique_ptr<Presenter> presenter_;  // after gpu_: destroyed before the device
+  OwnedDescriptorPool imguiPool_;
+  bool imguiReady_ = false;
   std::vector<std::string> pendingShots_;  // `screenshot` commands of this frame
   int sceneReloads_ = 0;
-  int settleFrames_ = 3;  // the swapchain images can be copied from
-  int recreations_ = 0;
-
-  VkRenderPass renderPass_ = VK_NULL_HANDLE;
-  OwnedSetLayout compositeSetLayout_;
-  OwnedPipelineLayout compositeLayout_;
-  OwnedPipeline compositePipeline_;
-  OwnedDescriptorPool descriptorPool_;  // the composite set
-  VkDescriptorSet compositeSet_ = VK_NULL_HANDLE;
-  OwnedDescriptorPool imguiPool_;
-  OwnedSampler nearest_;
-  OwnedCommandPool framePool_;
-  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
-  OwnedFence frameFence_;
-  VkSemaphore acquired_ = VK_NULL_HANDLE;
-  Owned<VkQueryPool, vkDestroyQueryPool> queries_;
-  double timestampNs_ = 0.0;
-  Buffer windowReadback_;
-  bool imguiReady_ = false;
-
-  Texture texA_, texB_;
+  int settleFrames_ = 3;  // frames drawn after an event before the loop sleeps again
 
   // Scene state.
   std::string scenePath_;  // the scene file ("" for a glTF or nothing)
@@ -303,16 +224,16 @@ class Viewer {
   std::deque<double> frameMs_;
   std::chrono::steady_clock::time_point lastFrame_{};
   std::vector<PassTime> passTimes_;
-  double renderMs_ = 0.0, compositeMs_ = 0.0;
+  double renderMs_ = 0.0;
   int frame_ = 0;
   bool quit_ = false;
   bool wantWindowShot_ = false;
   std::string windowShotPath_;
   std::string lastMessage_;
   std::vector<std::string> drops_;
-  std::optional<ImVec2> cursorOverride_;
+  std::optional<ImVec2> cursorOverride_;  // `cursor x y` command: the lens follows it
   uint64_t unsupportedVersion_ = 0;
-  json unsupported_ = json::array();  // `cursor x y` command: the lens follows it
+  json unsupported_ = json::array();
   bool prevKeys_[3] = {false, false, false};
 };
 
@@ -383,387 +304,9 @@ void Viewer::initVulkan() {
   go.deviceExtensions = {VK_KHR_SWAPCHAIN_EXTENSION_NAME};
   gpu_ = std::make_unique<GpuRenderer>(go);
   ctx_ = &gpu_->context();
-  VkDevice dev = ctx_->device();
 
-  MOIRE_VK_CHECK(glfwCreateWindowSurface(ctx_->instance(), window_, nullptr, &surface_));
-  VkBool32 ok = VK_FALSE;
-  MOIRE_VK_CHECK(vkGetPhysicalDeviceSurfaceSupportKHR(ctx_->physicalDevice(), ctx_->queueFamily(),
-                                                      surface_, &ok));
-  if (!ok)
-    throw DeviceError(ctx_->caps().name + ": its graphics queue cannot present to this window");
-
-  uint32_t nf = 0;
-  MOIRE_VK_CHECK(
-      vkGetPhysicalDeviceSurfaceFormatsKHR(ctx_->physicalDevice(), surface_, &nf, nullptr));
-  std::vector<VkSurfaceFormatKHR> formats(nf);
-  MOIRE_VK_CHECK(
-      vkGetPhysicalDeviceSurfaceFormatsKHR(ctx_->physicalDevice(), surface_, &nf, formats.data()));
-  // UNORM: the composite shader encodes sRGB itself (the PNG writer's curve) and ImGui's colours,
-  // authored as sRGB values, are stored unchanged.
-  swapFormat_ = formats.empty() ? VK_FORMAT_B8G8R8A8_UNORM : formats.front().format;
-  for (const auto& f : formats)
-    if ((f.format == VK_FORMAT_B8G8R8A8_UNORM || f.format == VK_FORMAT_R8G8B8A8_UNORM) &&
-        f.colorSpace == VK_COLOR_SPACE_SRGB_NONLINEAR_KHR) {
-      swapFormat_ = f.format;
-      break;
-    }
-  swapIsSrgb_ = swapFormat_ == VK_FORMAT_B8G8R8A8_SRGB || swapFormat_ == VK_FORMAT_R8G8B8A8_SRGB;
-
-  uint32_t np = 0;
-  MOIRE_VK_CHECK(
-      vkGetPhysicalDeviceSurfacePresentModesKHR(ctx_->physicalDevice(), surface_, &np, nullptr));
-  presentModes_.resize(np);
-  MOIRE_VK_CHECK(vkGetPhysicalDeviceSurfacePresentModesKHR(ctx_->physicalDevice(), surface_, &np,
-                                                           presentModes_.data()));
-  presentMode_ =
-      VK_PRESENT_MODE_FIFO_KHR;  // always supported (spec "Surface Queries": FIFO is required)
-  if (!opt_.presentMode.empty()) {
-    bool found = false;
-    for (VkPresentModeKHR m : presentModes_)
-      if (opt_.presentMode == presentModeName(m)) {
-        presentMode_ = m;
-        found = true;
-      }
-    if (!found)
-      throw InputError("", "--present-mode", opt_.presentMode + " is not offered by this surface");
-  } else if (!opt_.vsync) {
-    for (VkPresentModeKHR m : presentModes_)
-      if (noVsyncMode() == presentModeName(m)) presentMode_ = m;
-  }
-
-  createRenderPass();
-
-  {
-    VkCommandPoolCreateInfo ci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-    ci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    ci.queueFamilyIndex = ctx_->queueFamily();
-    VkCommandPool raw = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateCommandPool(dev, &ci, nullptr, &raw));
-    framePool_ = OwnedCommandPool(dev, raw);
-    VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    ai.commandPool = raw;
-    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    ai.commandBufferCount = 1;
-    MOIRE_VK_CHECK(vkAllocateCommandBuffers(dev, &ai, &cmd_));
-    VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    fi.flags = VK_FENCE_CREATE_SIGNALED_BIT;
-    VkFence f = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateFence(dev, &fi, nullptr, &f));
-    frameFence_ = OwnedFence(dev, f);
-    VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-    MOIRE_VK_CHECK(vkCreateSemaphore(dev, &si, nullptr, &acquired_));
-    ctx_->name(VK_OBJECT_TYPE_SEMAPHORE, acquired_, "viewer: image acquired");
-  }
-  {
-    VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
-    qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
-    qi.queryCount = 2;
-    VkQueryPool raw = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateQueryPool(dev, &qi, nullptr, &raw));
-    queries_ = Owned<VkQueryPool, vkDestroyQueryPool>(dev, raw);
-    timestampNs_ = ctx_->limits().timestampPeriod;
-  }
-  SamplerDesc sd;  // nearest everywhere: the composite pass reads texels with texelFetch
-  sd.magFilter = Filter::Nearest;
-  sd.minFilter = Filter::Nearest;
-  nearest_ = createSampler(*ctx_, sd, "viewer: nearest");
-
-  {
-    VkDescriptorSetLayoutBinding b[2]{};
-    for (uint32_t i = 0; i < 2; ++i) {
-      b[i].binding = i;
-      b[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-      b[i].descriptorCount = 1;
-      b[i].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
-    }
-    VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    ci.bindingCount = 2;
-    ci.pBindings = b;
-    VkDescriptorSetLayout raw = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(dev, &ci, nullptr, &raw));
-    compositeSetLayout_ = OwnedSetLayout(dev, raw);
-    VkPushConstantRange pcr{VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(CompositePush)};
-    VkPipelineLayoutCreateInfo li{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    li.setLayoutCount = 1;
-    li.pSetLayouts = &raw;
-    li.pushConstantRangeCount = 1;
-    li.pPushConstantRanges = &pcr;
-    VkPipelineLayout pl = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreatePipelineLayout(dev, &li, nullptr, &pl));
-    compositeLayout_ = OwnedPipelineLayout(dev, pl);
-
-    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2};
-    VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pi.maxSets = 1;
-    pi.poolSizeCount = 1;
-    pi.pPoolSizes = &size;
-    VkDescriptorPool pool = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateDescriptorPool(dev, &pi, nullptr, &pool));
-    descriptorPool_ = OwnedDescriptorPool(dev, pool);
-    VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    ai.descriptorPool = pool;
-    ai.descriptorSetCount = 1;
-    ai.pSetLayouts = &raw;
-    MOIRE_VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &compositeSet_));
-  }
-  createComposite();
-
-  // 1x1 placeholders so the descriptors are valid before the first render.
-  ImageF black(1, 1, glm::vec4(0.0f));
-  for (Texture* t : {&texA_, &texB_}) {
-    ensureTexture(*t, 1, 1, t == &texA_ ? "viewer: image A" : "viewer: image B");
-    std::memcpy(t->staging.mapped, black.pixels.data(), 16);
-    t->pending = true;
-  }
-  writeDescriptors();
-  if (!createSwapchain()) recreate_ = true;
-}
-
-void Viewer::createRenderPass() {
-  VkAttachmentDescription a{};
-  a.format = swapFormat_;
-  a.samples = VK_SAMPLE_COUNT_1_BIT;
-  a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  a.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-  a.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  a.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  a.finalLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
-  VkAttachmentReference ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
-  VkSubpassDescription sp{};
-  sp.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
-  sp.colorAttachmentCount = 1;
-  sp.pColorAttachments = &ref;
-  // The acquire semaphore is waited at COLOR_ATTACHMENT_OUTPUT; the layout transition out of
-  // UNDEFINED must come after that wait (spec "WSI Swapchain", vkAcquireNextImageKHR: the image
-  // may still be read by the presentation engine until the semaphore signals).
-  VkSubpassDependency dep{};
-  dep.srcSubpass = VK_SUBPASS_EXTERNAL;
-  dep.dstSubpass = 0;
-  dep.srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
-  dep.dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
-  dep.srcAccessMask = 0;
-  dep.dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
-  VkRenderPassCreateInfo ci{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
-  ci.attachmentCount = 1;
-  ci.pAttachments = &a;
-  ci.subpassCount = 1;
-  ci.pSubpasses = &sp;
-  ci.dependencyCount = 1;
-  ci.pDependencies = &dep;
-  MOIRE_VK_CHECK(vkCreateRenderPass(ctx_->device(), &ci, nullptr, &renderPass_));
-  ctx_->name(VK_OBJECT_TYPE_RENDER_PASS, renderPass_, "viewer: composite + ImGui");
-}
-
-// Builds the composite pipeline from viewer_composite.{vert,frag} in the shader folder. Throws
-// ShaderError without touching the running pipeline when a file does not compile.
-void Viewer::createComposite() {
-  VkDevice dev = ctx_->device();
-  ShaderCompileOptions o;
-  o.includeDirs = {(fs::path(gpu_->shaderDir()) / "include").string()};
-  o.cacheDir = gpu_->cacheDir();
-  auto module = [&](const char* file, ShaderStage stage) {
-    const CompiledShader c =
-        compileShaderFile((fs::path(gpu_->shaderDir()) / file).string(), stage, o);
-    VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    ci.codeSize = c.spirv.size() * sizeof(uint32_t);
-    ci.pCode = c.spirv.data();
-    VkShaderModule raw = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateShaderModule(dev, &ci, nullptr, &raw));
-    return OwnedShaderModule(dev, raw);
-  };
-  OwnedShaderModule vs = module("viewer_composite.vert", ShaderStage::Vertex);
-  OwnedShaderModule fs = module("viewer_composite.frag", ShaderStage::Fragment);
-  VkPipelineShaderStageCreateInfo st[2]{};
-  st[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
-           nullptr,
-           0,
-           VK_SHADER_STAGE_VERTEX_BIT,
-           vs.get(),
-           "main",
-           nullptr};
-  st[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
-           nullptr,
-           0,
-           VK_SHADER_STAGE_FRAGMENT_BIT,
-           fs.get(),
-           "main",
-           nullptr};
-  VkPipelineVertexInputStateCreateInfo vi{
-      VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-  VkPipelineInputAssemblyStateCreateInfo ia{
-      VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-  ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-  VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-  vp.viewportCount = 1;
-  vp.scissorCount = 1;
-  VkPipelineRasterizationStateCreateInfo rs{
-      VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-  rs.polygonMode = VK_POLYGON_MODE_FILL;
-  rs.cullMode = VK_CULL_MODE_NONE;
-  rs.lineWidth = 1.0f;
-  VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-  ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-  VkPipelineColorBlendAttachmentState att{};
-  att.colorWriteMask = 0xF;
-  VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-  cb.attachmentCount = 1;
-  cb.pAttachments = &att;
-  const VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-  VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-  dy.dynamicStateCount = 2;
-  dy.pDynamicStates = dyn;
-  VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-  ci.stageCount = 2;
-  ci.pStages = st;
-  ci.pVertexInputState = &vi;
-  ci.pInputAssemblyState = &ia;
-  ci.pViewportState = &vp;
-  ci.pRasterizationState = &rs;
-  ci.pMultisampleState = &ms;
-  ci.pColorBlendState = &cb;
-  ci.pDynamicState = &dy;
-  ci.layout = compositeLayout_.get();
-  ci.renderPass = renderPass_;
-  VkPipeline raw = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(vkCreateGraphicsPipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &raw));
-  ctx_->name(VK_OBJECT_TYPE_PIPELINE, raw, "viewer: composite");
-  MOIRE_VK_CHECK(vkDeviceWaitIdle(dev));
-  compositePipeline_ = OwnedPipeline(dev, raw);
-}
-
-bool Viewer::createSwapchain() {
-  VkDevice dev = ctx_->device();
-  VkSurfaceCapabilitiesKHR caps{};
-  MOIRE_VK_CHECK(
-      vkGetPhysicalDeviceSurfaceCapabilitiesKHR(ctx_->physicalDevice(), surface_, &caps));
-  int fw = 0, fh = 0;
-  glfwGetFramebufferSize(window_, &fw, &fh);
-  VkExtent2D e = caps.currentExtent;
-  // 0xFFFFFFFF: the surface takes the swapchain's size (spec "Surface Queries",
-  // VkSurfaceCapabilitiesKHR::currentExtent).
-  if (e.width == 0xFFFFFFFFu) {
-    e.width = std::clamp(static_cast<uint32_t>(std::max(fw, 0)), caps.minImageExtent.width,
-                         caps.maxImageExtent.width);
-    e.height = std::clamp(static_cast<uint32_t>(std::max(fh, 0)), caps.minImageExtent.height,
-                          caps.maxImageExtent.height);
-  }
-  // A minimised window has a zero extent, and a zero-sized swapchain is invalid
-  // (VUID-VkSwapchainCreateInfoKHR-imageExtent-01689): wait until it has an area again.
-  if (e.width == 0 || e.height == 0 || fw == 0 || fh == 0) return false;
-
-  uint32_t count = std::max(caps.minImageCount + 1, 2u);
-  if (caps.maxImageCount > 0) count = std::min(count, caps.maxImageCount);
-  VkSwapchainCreateInfoKHR ci{VK_STRUCTURE_TYPE_SWAPCHAIN_CREATE_INFO_KHR};
-  ci.surface = surface_;
-  ci.minImageCount = count;
-  ci.imageFormat = swapFormat_;
-  ci.imageColorSpace = VK_COLOR_SPACE_SRGB_NONLINEAR_KHR;
-  ci.imageExtent = e;
-  ci.imageArrayLayers = 1;
-  // TRANSFER_SRC for --screenshot-window where the surface allows it (COLOR_ATTACHMENT is always
-  // among supportedUsageFlags).
-  canCapture_ = (caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_SRC_BIT) != 0;
-  ci.imageUsage =
-      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
-      (canCapture_ ? VkImageUsageFlags{VK_IMAGE_USAGE_TRANSFER_SRC_BIT} : VkImageUsageFlags{0});
-  ci.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
-  ci.preTransform = caps.currentTransform;
-  ci.compositeAlpha = (caps.supportedCompositeAlpha & VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR)
-                          ? VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR
-                          : static_cast<VkCompositeAlphaFlagBitsKHR>(
-                                caps.supportedCompositeAlpha & (~caps.supportedCompositeAlpha + 1));
-  ci.presentMode = presentMode_;
-  ci.clipped = VK_TRUE;
-  VkSwapchainKHR old = swapchain_;
-  ci.oldSwapchain = old;
-  VkSwapchainKHR sc = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(vkCreateSwapchainKHR(dev, &ci, nullptr, &sc));
-  destroySwapchain();  // the old one (retired by oldSwapchain) and its views and framebuffers
-  swapchain_ = sc;
-  extent_ = e;
-  minImageCount_ = count;
-  uint32_t n = 0;
-  MOIRE_VK_CHECK(vkGetSwapchainImagesKHR(dev, sc, &n, nullptr));
-  swapImages_.resize(n);
-  MOIRE_VK_CHECK(vkGetSwapchainImagesKHR(dev, sc, &n, swapImages_.data()));
-  for (uint32_t i = 0; i < n; ++i) {
-    VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-    vi.image = swapImages_[i];
-    vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
-    vi.format = swapFormat_;
-    vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    VkImageView v = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateImageView(dev, &vi, nullptr, &v));
-    swapViews_.push_back(v);
-    VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
-    fi.renderPass = renderPass_;
-    fi.attachmentCount = 1;
-    fi.pAttachments = &v;
-    fi.width = e.width;
-    fi.height = e.height;
-    fi.layers = 1;
-    VkFramebuffer fb = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateFramebuffer(dev, &fi, nullptr, &fb));
-    framebuffers_.push_back(fb);
-    VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-    VkSemaphore s = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateSemaphore(dev, &si, nullptr, &s));
-    renderDone_.push_back(s);
-  }
-  windowReadback_ = createBuffer(*ctx_, VkDeviceSize{4} * e.width * e.height,
-                                 VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "viewer: window readback");
-  if (imguiReady_) ImGui_ImplVulkan_SetMinImageCount(std::max(count, 2u));
-  ++recreations_;
-  recreate_ = false;
-  return true;
-}
-
-// Destroys the views, framebuffers and semaphores of the current swapchain images, and the
-// swapchain itself unless a new one already replaced it (createSwapchain keeps the new handle).
-void Viewer::destroySwapchain() {
-  VkDevice dev = ctx_->device();
-  MOIRE_VK_CHECK(vkDeviceWaitIdle(dev));
-  for (VkFramebuffer f : framebuffers_) vkDestroyFramebuffer(dev, f, nullptr);
-  for (VkImageView v : swapViews_) vkDestroyImageView(dev, v, nullptr);
-  for (VkSemaphore s : renderDone_) vkDestroySemaphore(dev, s, nullptr);
-  framebuffers_.clear();
-  swapViews_.clear();
-  renderDone_.clear();
-  swapImages_.clear();
-  if (swapchain_) vkDestroySwapchainKHR(dev, swapchain_, nullptr);
-  swapchain_ = VK_NULL_HANDLE;
-}
-
-void Viewer::ensureTexture(Texture& t, uint32_t w, uint32_t h, const char* name) {
-  if (t.image.image && t.image.width == w && t.image.height == h) return;
-  MOIRE_VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
-  ImageDesc d;
-  d.width = w;
-  d.height = h;
-  d.format = kTextureFormat;
-  d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-  t.image = createImage(*ctx_, d, name);
-  t.staging = createBuffer(*ctx_, VkDeviceSize{16} * w * h, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true,
-                           std::string(name) + " staging");
-  t.valid = false;
-  if (compositeSet_ && texA_.image.image && texB_.image.image) writeDescriptors();
-}
-
-void Viewer::writeDescriptors() {
-  VkDescriptorImageInfo info[2] = {
-      {nearest_.get(), texA_.image.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-      {nearest_.get(), texB_.image.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
-  VkWriteDescriptorSet w[2]{};
-  for (uint32_t i = 0; i < 2; ++i) {
-    w[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    w[i].dstSet = compositeSet_;
-    w[i].dstBinding = i;
-    w[i].descriptorCount = 1;
-    w[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    w[i].pImageInfo = &info[i];
-  }
-  vkUpdateDescriptorSets(ctx_->device(), 2, w, 0, nullptr);
+  presenter_ = std::make_unique<Presenter>(*ctx_, window_, opt_.presentMode, opt_.vsync);
+  presenter_->buildComposite(gpu_->shaderDir(), gpu_->cacheDir());
 }
 
 void Viewer::initImgui() {
@@ -790,13 +333,14 @@ void Viewer::initImgui() {
   ii.QueueFamily = ctx_->queueFamily();
   ii.Queue = ctx_->queue();
   ii.DescriptorPool = pool;
-  ii.MinImageCount = std::max(minImageCount_, 2u);
-  ii.ImageCount = std::max(static_cast<uint32_t>(swapImages_.size()), ii.MinImageCount);
+  ii.MinImageCount = std::max(presenter_->minImageCount(), 2u);
+  ii.ImageCount = std::max(presenter_->imageCount(), ii.MinImageCount);
   ii.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
   ii.CheckVkResultFn = checkImgui;
-  if (!ImGui_ImplVulkan_Init(&ii, renderPass_))
+  if (!ImGui_ImplVulkan_Init(&ii, presenter_->renderPass()))
     throw DeviceError("Dear ImGui's Vulkan backend failed to initialise");
   imguiReady_ = true;
+  presenter_->setImguiReady(true);
   ctx_->submitNow([](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
   ImGui_ImplVulkan_DestroyFontUploadObjects();
 }
@@ -811,32 +355,11 @@ void Viewer::shutdown() {
       ImGui::DestroyContext();
       imguiReady_ = false;
     }
-    destroySwapchain();
-    VkDevice dev = ctx_->device();
-    if (renderPass_) vkDestroyRenderPass(dev, renderPass_, nullptr);
-    renderPass_ = VK_NULL_HANDLE;
-    if (acquired_) vkDestroySemaphore(dev, acquired_, nullptr);
-    acquired_ = VK_NULL_HANDLE;
-    compositePipeline_.reset();
-    compositeLayout_.reset();
-    compositeSetLayout_.reset();
-    descriptorPool_.reset();
+    presenter_.reset();
     imguiPool_.reset();
-    nearest_.reset();
-    framePool_.reset();
-    frameFence_.reset();
-    queries_.reset();
-    windowReadback_ = Buffer{};
-    texA_ = Texture{};
-    texB_ = Texture{};
-    if (surface_) vkDestroySurfaceKHR(ctx_->instance(), surface_, nullptr);
-    surface_ = VK_NULL_HANDLE;
   }
-  if (gpu_) {
-    // Every validation message seen in this run, again at the end: a test reads stderr.
-    gpu_.reset();
-    ctx_ = nullptr;
-  }
+  gpu_.reset();
+  ctx_ = nullptr;
   if (window_) glfwDestroyWindow(window_);
   window_ = nullptr;
   glfwTerminate();
@@ -1003,7 +526,7 @@ void Viewer::pollWatches() {
     if (err.empty()) {
       try {
         gpu_->reloadShaders();
-        createComposite();
+        presenter_->buildComposite(gpu_->shaderDir(), gpu_->cacheDir());
       } catch (const std::exception& e) {
         err = e.what();
       }
@@ -1116,16 +639,9 @@ void Viewer::pollCommands() {
       dirty_ = true;
     } else if (c == "present-mode" || c == "vsync") {
       // vsync on: FIFO (always offered); off: as --no-vsync; or a mode by name. Rebuilds.
-      const std::string want = c == "vsync" ? (rest == "off" ? noVsyncMode() : "fifo") : rest;
-      bool found = false;
-      for (VkPresentModeKHR m : presentModes_)
-        if (want == presentModeName(m)) {
-          presentMode_ = m;
-          found = true;
-        }
-      if (found)
-        recreate_ = true;
-      else
+      const std::string want =
+          c == "vsync" ? (rest == "off" ? presenter_->noVsyncMode() : "fifo") : rest;
+      if (!presenter_->setPresentMode(want))
         std::cerr << "moire: present mode \"" << want << "\" is not offered" << std::endl;
     } else if (c == "continuous") {
       continuous_ = rest != "off";
@@ -1195,8 +711,8 @@ void Viewer::handleInput() {
 void Viewer::buildPanel() {
   if (!opt_.panel) return;
   ImGui::SetNextWindowPos(ImVec2(0, 0));
-  ImGui::SetNextWindowSize(ImVec2(
-      kPanelWidth, static_cast<float>(extent_.height) / ImGui::GetIO().DisplayFramebufferScale.y));
+  ImGui::SetNextWindowSize(ImVec2(kPanelWidth, static_cast<float>(presenter_->extent().height) /
+                                                   ImGui::GetIO().DisplayFramebufferScale.y));
   ImGui::Begin("moire", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   const DeviceCaps& caps = gpu_->caps();
@@ -1214,15 +730,15 @@ void Viewer::buildPanel() {
     ImGui::Text("frame %.2f ms avg, %.2f ms max (%zu frames)", avg, worst, frameMs_.size());
     ImGui::Text("render (host) %.2f ms", renderMs_);
     for (const PassTime& p : passTimes_) ImGui::Text("  gpu %-14s %7.3f ms", p.pass.c_str(), p.ms);
-    ImGui::Text("  gpu %-14s %7.3f ms", "composite+ui", compositeMs_);
-    ImGui::Text("present %s, swapchain %ux%u (%d builds)", presentModeName(presentMode_),
-                extent_.width, extent_.height, recreations_);
-    if (ImGui::BeginCombo("present mode", presentModeName(presentMode_))) {
-      for (VkPresentModeKHR pm : presentModes_)
-        if (ImGui::Selectable(presentModeName(pm), pm == presentMode_) && pm != presentMode_) {
-          presentMode_ = pm;
-          recreate_ = true;
-        }
+    ImGui::Text("  gpu %-14s %7.3f ms", "composite+ui", presenter_->compositeMs());
+    const VkExtent2D e = presenter_->extent();
+    const char* mode = presentModeName(presenter_->presentMode());
+    ImGui::Text("present %s, swapchain %ux%u (%d builds)", mode, e.width, e.height,
+                presenter_->builds());
+    if (ImGui::BeginCombo("present mode", mode)) {
+      for (VkPresentModeKHR pm : presenter_->presentModes())
+        if (ImGui::Selectable(presentModeName(pm), pm == presenter_->presentMode()))
+          presenter_->setPresentMode(presentModeName(pm));
       ImGui::EndCombo();
     }
     ImGui::Checkbox("render every frame", &continuous_);
@@ -1339,10 +855,7 @@ void Viewer::renderImages() {
   }
   renderMs_ =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  ensureTexture(texA_, static_cast<uint32_t>(imageA_.width), static_cast<uint32_t>(imageA_.height),
-                "viewer: image A");
-  std::memcpy(texA_.staging.mapped, imageA_.pixels.data(), imageA_.pixels.size() * sizeof(float));
-  texA_.pending = true;
+  presenter_->upload(0, imageA_);
 
   const bool wantB = view_ != ViewMode::A;
   if (!wantB) return;
@@ -1370,67 +883,20 @@ void Viewer::renderImages() {
     }
     return;  // B arrives later (renderImages is not waiting for it)
   }
-  if (haveB_) {
-    ensureTexture(texB_, static_cast<uint32_t>(imageB_.width),
-                  static_cast<uint32_t>(imageB_.height), "viewer: image B");
-    std::memcpy(texB_.staging.mapped, imageB_.pixels.data(), imageB_.pixels.size() * sizeof(float));
-    texB_.pending = true;
-  }
+  if (haveB_) presenter_->upload(1, imageB_);
 }
 
+// Places the image (right of the panel, 1:1 when it fits, else scaled down to fit), fills the
+// composite pass's push constants from the view state and hands the frame to the presenter.
 bool Viewer::drawFrame(bool captureWindow) {
-  VkDevice dev = ctx_->device();
-  VkFence fence = frameFence_.get();
-  MOIRE_VK_CHECK(vkWaitForFences(dev, 1, &fence, VK_TRUE, UINT64_MAX));
-  if (recreate_ && !createSwapchain()) return false;
-
-  uint32_t index = 0;
-  VkResult r =
-      vkAcquireNextImageKHR(dev, swapchain_, UINT64_MAX, acquired_, VK_NULL_HANDLE, &index);
-  if (r == VK_ERROR_OUT_OF_DATE_KHR) {
-    recreate_ = true;  // nothing was acquired, the semaphore stays unsignalled
-    return false;
-  }
-  if (r == VK_SUBOPTIMAL_KHR)
-    recreate_ = true;  // still presentable: draw, then rebuild
-  else
-    MOIRE_VK_CHECK(r);
-
-  MOIRE_VK_CHECK(vkResetFences(dev, 1, &fence));
-  MOIRE_VK_CHECK(vkResetCommandBuffer(cmd_, 0));
-  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  MOIRE_VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
-  vkCmdResetQueryPool(cmd_, queries_.get(), 0, 2);
-  vkCmdWriteTimestamp2(cmd_, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries_.get(), 0);
-
-  // Uploads: staging -> the sampled float images.
-  for (Texture* t : {&texA_, &texB_}) {
-    if (!t->pending) continue;
-    barrier(cmd_, {t->image.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
-                   VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE,
-                   VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
-                   VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL});
-    VkBufferImageCopy c{};
-    c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    c.imageExtent = {t->image.width, t->image.height, 1};
-    vkCmdCopyBufferToImage(cmd_, t->staging.buffer.get(), t->image.image.get(),
-                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &c);
-    barrier(cmd_, {t->image.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
-                   VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                   VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
-    t->pending = false;
-    t->valid = true;
-  }
-
-  // The image's place: the area right of the panel, 1:1 when it fits, else scaled down to fit.
-  const ImVec2 fbScale = ImGui::GetIO().DisplayFramebufferScale;  // window -> framebuffer
+  const VkExtent2D extent = presenter_->extent();
+  const ImGuiIO& io = ImGui::GetIO();
+  const ImVec2 fbScale = io.DisplayFramebufferScale;  // window -> framebuffer pixels
   const float areaX = opt_.panel ? kPanelWidth * fbScale.x : 0.0f;
-  const float areaW = std::max(1.0f, static_cast<float>(extent_.width) - areaX);
-  const float areaH = static_cast<float>(extent_.height);
-  const float iw = static_cast<float>(texA_.image.width),
-              ih = static_cast<float>(texA_.image.height);
+  const float areaW = std::max(1.0f, static_cast<float>(extent.width) - areaX);
+  const float areaH = static_cast<float>(extent.height);
+  const float iw = static_cast<float>(presenter_->imageWidth(0));
+  const float ih = static_cast<float>(presenter_->imageHeight(0));
   const float scale = std::min(1.0f, std::min(areaW / iw, areaH / ih));
   imageRect_[2] = std::max(1.0f, std::floor(iw * scale));
   imageRect_[3] = std::max(1.0f, std::floor(ih * scale));
@@ -1439,11 +905,10 @@ bool Viewer::drawFrame(bool captureWindow) {
 
   CompositePush pc{};
   std::copy(imageRect_, imageRect_ + 4, pc.rect);
-  const ImVec2 mouse = cursorOverride_ ? *cursorOverride_
-                                       : ImVec2(ImGui::GetIO().MousePos.x * fbScale.x,
-                                                ImGui::GetIO().MousePos.y * fbScale.y);
-  const bool lensOn =
-      lens_ && (cursorOverride_ || !ImGui::GetIO().WantCaptureMouse) && mouse.x >= 0.0f;
+  const ImVec2 mouse = cursorOverride_
+                           ? *cursorOverride_
+                           : ImVec2(io.MousePos.x * fbScale.x, io.MousePos.y * fbScale.y);
+  const bool lensOn = lens_ && (cursorOverride_ || !io.WantCaptureMouse) && mouse.x >= 0.0f;
   pc.lens[0] = mouse.x;
   pc.lens[1] = mouse.y;
   pc.lens[2] = lensRadius_;
@@ -1453,110 +918,17 @@ bool Viewer::drawFrame(bool captureWindow) {
   pc.background[1] = bg.g;
   pc.background[2] = bg.b;
   pc.background[3] = 1.0f;
-  const bool bReady = haveB_ && texB_.valid;
+  const bool bReady = haveB_ && presenter_->holds(1);
   pc.mode[0] = bReady ? static_cast<int32_t>(view_) : 0;
-  pc.mode[1] = swapIsSrgb_ ? 1 : 0;  // the swapchain encodes: the shader writes linear values
   pc.params[0] = wipe_;
   pc.params[1] = heatScale_;
 
-  VkClearValue clear{};
-  clear.color = {{0.0f, 0.0f, 0.0f, 1.0f}};
-  VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-  rp.renderPass = renderPass_;
-  rp.framebuffer = framebuffers_[index];
-  rp.renderArea = {{0, 0}, extent_};
-  rp.clearValueCount = 1;
-  rp.pClearValues = &clear;
-  vkCmdBeginRenderPass(cmd_, &rp, VK_SUBPASS_CONTENTS_INLINE);
-  VkViewport vp{0.0f, 0.0f, static_cast<float>(extent_.width), static_cast<float>(extent_.height),
-                0.0f, 1.0f};
-  VkRect2D sc{{0, 0}, extent_};
-  vkCmdSetViewport(cmd_, 0, 1, &vp);
-  vkCmdSetScissor(cmd_, 0, 1, &sc);
-  vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, compositePipeline_.get());
-  vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, compositeLayout_.get(), 0, 1,
-                          &compositeSet_, 0, nullptr);
-  vkCmdPushConstants(cmd_, compositeLayout_.get(), VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof pc, &pc);
-  vkCmdDraw(cmd_, 3, 1, 0, 0);
-  ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd_);
-  vkCmdEndRenderPass(cmd_);
-  vkCmdWriteTimestamp2(cmd_, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, queries_.get(), 1);
-
-  if (captureWindow && !canCapture_)
-    std::cerr << "moire: error: this surface's images cannot be copied (no TRANSFER_SRC usage); "
-                 "no window screenshot"
-              << std::endl;
-  const bool capture = captureWindow && canCapture_;
-  if (capture) {
-    // The presented image, exactly: PRESENT_SRC -> TRANSFER_SRC -> copy -> PRESENT_SRC.
-    barrier(cmd_, {swapImages_[index], VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
-                   VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                   VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
-                   VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-                   VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
-    VkBufferImageCopy c{};
-    c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    c.imageExtent = {extent_.width, extent_.height, 1};
-    vkCmdCopyImageToBuffer(cmd_, swapImages_[index], VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                           windowReadback_.buffer.get(), 1, &c);
-    barrier(cmd_,
-            {swapImages_[index], VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, VK_PIPELINE_STAGE_2_COPY_BIT,
-             VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
-             VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR});
-    transferToHostBarrier(cmd_, windowReadback_.buffer.get());
-  }
-  MOIRE_VK_CHECK(vkEndCommandBuffer(cmd_));
-
-  const VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
-  VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-  si.waitSemaphoreCount = 1;
-  si.pWaitSemaphores = &acquired_;
-  si.pWaitDstStageMask = &waitStage;
-  si.commandBufferCount = 1;
-  si.pCommandBuffers = &cmd_;
-  si.signalSemaphoreCount = 1;
-  si.pSignalSemaphores = &renderDone_[index];
-  MOIRE_VK_CHECK(vkQueueSubmit(ctx_->queue(), 1, &si, fence));
-
-  VkPresentInfoKHR pi{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
-  pi.waitSemaphoreCount = 1;
-  pi.pWaitSemaphores = &renderDone_[index];
-  pi.swapchainCount = 1;
-  pi.pSwapchains = &swapchain_;
-  pi.pImageIndices = &index;
-  r = vkQueuePresentKHR(ctx_->queue(), &pi);
-  if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR)
-    recreate_ = true;
-  else
-    MOIRE_VK_CHECK(r);
-  int fw = 0, fh = 0;
-  glfwGetFramebufferSize(window_, &fw, &fh);
-  if (static_cast<uint32_t>(fw) != extent_.width || static_cast<uint32_t>(fh) != extent_.height)
-    recreate_ = true;
-
-  MOIRE_VK_CHECK(vkWaitForFences(dev, 1, &fence, VK_TRUE, UINT64_MAX));
-  uint64_t ts[2]{};
-  if (vkGetQueryPoolResults(dev, queries_.get(), 0, 2, sizeof ts, ts, sizeof(uint64_t),
-                            VK_QUERY_RESULT_64_BIT) == VK_SUCCESS)
-    compositeMs_ = static_cast<double>(ts[1] - ts[0]) * timestampNs_ * 1e-6;
-  if (capture) {
-    ImageF shot(static_cast<int>(extent_.width), static_cast<int>(extent_.height));
-    const auto* px = static_cast<const uint8_t*>(windowReadback_.mapped);
-    const bool bgra =
-        swapFormat_ == VK_FORMAT_B8G8R8A8_UNORM || swapFormat_ == VK_FORMAT_B8G8R8A8_SRGB;
-    for (size_t i = 0; i < static_cast<size_t>(extent_.width) * extent_.height; ++i) {
-      const uint8_t* p = px + 4 * i;
-      const float rgb[3] = {p[bgra ? 2 : 0] / 255.0f, p[1] / 255.0f, p[bgra ? 0 : 2] / 255.0f};
-      // Stored bytes are sRGB-encoded; writeImage encodes linear values, so decode first (the
-      // round trip returns each byte unchanged: the 256 codes are far apart in float).
-      for (int c = 0; c < 3; ++c)
-        shot.pixels[4 * i + static_cast<size_t>(c)] = srgbToLinear(rgb[c]);
-      shot.pixels[4 * i + 3] = 1.0f;
-    }
-    const std::string path = windowShotPath_;
-    writeImage(shot, path);
-    lastMessage_ = "wrote " + path;
-    std::cout << "moire: wrote " << path << std::endl;
+  ImageF shot;
+  if (!presenter_->draw(pc, ImGui::GetDrawData(), captureWindow, &shot)) return false;
+  if (captureWindow && shot.width > 0) {
+    writeImage(shot, windowShotPath_);
+    lastMessage_ = "wrote " + windowShotPath_;
+    std::cout << "moire: wrote " << windowShotPath_ << std::endl;
   }
   return true;
 }
@@ -1589,14 +961,14 @@ void Viewer::writeStatus() {
             {"scene_error", sceneError_},
             {"settings_error", settingsError_},
             {"render_error", renderError_},
-            {"swapchain", {extent_.width, extent_.height}},
-            {"swapchain_builds", recreations_},
+            {"swapchain", {presenter_->extent().width, presenter_->extent().height}},
+            {"swapchain_builds", presenter_->builds()},
             {"framebuffer", {fw, fh}},
-            {"present_mode", presentModeName(presentMode_)},
+            {"present_mode", presentModeName(presenter_->presentMode())},
             {"frame_ms", frameMs_.empty() ? 0.0 : frameMs_.back()},
             {"frame_ms_avg", frameAverage()},
             {"render_ms", renderMs_},
-            {"composite_ms", compositeMs_},
+            {"composite_ms", presenter_->compositeMs()},
             {"passes", passes},
             {"image", {imageA_.width, imageA_.height}},
             {"scene", scenePath_},
@@ -1653,14 +1025,15 @@ int Viewer::resizeTest() {
       drawFrame(false);
       ++frame_;
       glfwGetFramebufferSize(window_, &fw, &fh);
-      if (fw == w && fh == h && extent_.width == static_cast<uint32_t>(w) &&
-          extent_.height == static_cast<uint32_t>(h) && !recreate_)
+      const VkExtent2D e = presenter_->extent();
+      if (fw == w && fh == h && e.width == static_cast<uint32_t>(w) &&
+          e.height == static_cast<uint32_t>(h) && !presenter_->rebuildPending())
         break;
     }
-    const bool ok =
-        extent_.width == static_cast<uint32_t>(w) && extent_.height == static_cast<uint32_t>(h);
+    const VkExtent2D e = presenter_->extent();
+    const bool ok = e.width == static_cast<uint32_t>(w) && e.height == static_cast<uint32_t>(h);
     std::cout << "resize " << w << "x" << h << ": framebuffer " << fw << "x" << fh << ", swapchain "
-              << extent_.width << "x" << extent_.height << (ok ? " ok" : " MISMATCH") << std::endl;
+              << e.width << "x" << e.height << (ok ? " ok" : " MISMATCH") << std::endl;
     if (!ok) ++fails;
   };
   int w0 = 0, h0 = 0;
@@ -1685,8 +1058,8 @@ int Viewer::resizeTest() {
   glfwIconifyWindow(window_);
   glfwRestoreWindow(window_);
   settle(w0, h0);
-  std::cout << "resize test: " << recreations_ << " swapchain builds, " << fails << " mismatches"
-            << std::endl;
+  std::cout << "resize test: " << presenter_->builds() << " swapchain builds, " << fails
+            << " mismatches" << std::endl;
   return fails == 0 ? 0 : 1;
 }
 
@@ -1699,11 +1072,7 @@ void Viewer::takeCpuResult() {
     if (r->error.empty()) {
       imageB_ = std::move(r->image);
       haveB_ = true;
-      ensureTexture(texB_, static_cast<uint32_t>(imageB_.width),
-                    static_cast<uint32_t>(imageB_.height), "viewer: image B");
-      std::memcpy(texB_.staging.mapped, imageB_.pixels.data(),
-                  imageB_.pixels.size() * sizeof(float));
-      texB_.pending = true;
+      presenter_->upload(1, imageB_);
     }
   }
 }
@@ -1740,7 +1109,7 @@ int Viewer::run() {
     // Idle (nothing to render or upload, no script driving it): sleep until an event, waking
     // every 50 ms for the file watches and the CPU reference, instead of spinning a core that
     // the reference thread could use. A few frames after each wake let ImGui settle.
-    const bool busy = dirty_ || continuous_ || texA_.pending || texB_.pending || opt_.frames > 0 ||
+    const bool busy = dirty_ || continuous_ || presenter_->pending() || opt_.frames > 0 ||
                       !opt_.commandFile.empty() || settleFrames_ > 0;
     if (busy) {
       glfwPollEvents();
@@ -1751,7 +1120,7 @@ int Viewer::run() {
       const bool event = std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(45);
       pollWatches();
       takeCpuResult();
-      if (!event && !dirty_ && !texA_.pending && !texB_.pending) continue;
+      if (!event && !dirty_ && !presenter_->pending()) continue;
       settleFrames_ = 3;
     }
     int fw = 0, fh = 0;
