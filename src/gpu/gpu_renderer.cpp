@@ -11,8 +11,10 @@
 
 #include "core/camera.hpp"
 #include "core/error.hpp"
+#include "core/post.hpp"
 #include "core/sample_patterns.hpp"
 #include "gpu/gpu_layout.hpp"
+#include "gpu/gpu_renderer_internals.hpp"
 #include "gpu/mip_compute.hpp"
 #include "gpu/post_pass.hpp"
 #include "gpu/resources.hpp"
@@ -200,7 +202,8 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
   });
   whiteSampler = createSampler(*ctx, SamplerDesc{}, "white sampler");
 
-  // Timestamps need timestampValidBits > 0 on the queue family (spec "Timestamp Queries"); period in ns/tick.
+  // Timestamps need timestampValidBits > 0 on the queue family (spec "Timestamp Queries"); period
+  // in ns/tick.
   uint32_t nq = 0;
   vkGetPhysicalDeviceQueueFamilyProperties(ctx->physicalDevice(), &nq, nullptr);
   std::vector<VkQueueFamilyProperties> families(nq);
@@ -803,7 +806,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   std::memcpy(out.pixels.data(), targets.readback.mapped, out.pixels.size() * sizeof(float));
 
   readTimestamps();
-  if (s.post.method == PostMethod::None && !s.post.overlay) return postPass().run(out, s.post);
+  if (!postActive(s.post)) return postPass().run(out, s.post);
   // The post pass submits on its own; it is timed on the host around its submission and wait.
   const auto t0 = std::chrono::steady_clock::now();
   ImageF done = postPass().run(out, s.post);  // render.post (src/gpu/post_pass.cpp)
@@ -943,8 +946,8 @@ void GpuRenderer::reloadShaders() {
 std::vector<PassTime> GpuRenderer::lastPassTimes() const {
   return impl_->passTimes;
 }
-gpu::VkContext& GpuRenderer::context() {
-  return *impl_->ctx;
+gpu::VkContext& GpuRenderer::Internals::context(GpuRenderer& r) {
+  return *r.impl_->ctx;
 }
 
 std::vector<DeviceCaps> enumerateDevices() {

@@ -11,10 +11,6 @@
 
 namespace moire {
 
-namespace gpu {
-class VkContext;
-}
-
 struct GpuOptions {
   // Physical device index as `moire info` lists them; absent: MOIRE_DEVICE, else lavapipe, else 0.
   std::optional<int> deviceIndex;
@@ -77,9 +73,10 @@ class GpuRenderer : public Renderer {
   // pass as one host-timed entry); empty when the queue has no timestamps.
   std::vector<PassTime> lastPassTimes() const;
 
-  // The device, for code that shares it (the viewer presents with it). Vulkan types stay behind
-  // this forward declaration; only code that includes gpu/vk_context.hpp can use it.
-  gpu::VkContext& context();
+  // Access to the device for code that shares it (the viewer presents with it):
+  // gpu/gpu_renderer_internals.hpp. Declared here without naming any Vulkan type or namespace.
+  struct Internals;
+  friend struct Internals;
 
  private:
   struct Impl;

@@ -8,7 +8,8 @@
 //   2. ImGui panel -> edits of the scene document (JSON) -> re-parse by io/scene_file
 //   3. when something changed: GpuRenderer::render (A, and B for an A/B compare); the CPU
 //      reference is asked for a render on its own thread and shown when it arrives
-//   4. Presenter::draw, one command buffer: upload A/B into sampled float images, composite (wipe / heat map /
+//   4. Presenter::draw, one command buffer: upload A/B into sampled float images, composite (wipe /
+//   heat map /
 //      lens) + ImGui into the swapchain image, optional copy of it for --screenshot-window
 //   5. submit, present; OUT_OF_DATE / SUBOPTIMAL / a new framebuffer size recreate the swapchain
 #include "viewer/viewer.hpp"
@@ -37,6 +38,7 @@
 #include "core/camera.hpp"
 #include "core/error.hpp"
 #include "gpu/gpu_renderer.hpp"
+#include "gpu/gpu_renderer_internals.hpp"
 #include "gpu/resources.hpp"
 #include "gpu/shader_compiler.hpp"
 #include "gpu/vk_context.hpp"
@@ -303,7 +305,7 @@ void Viewer::initVulkan() {
   for (uint32_t i = 0; i < n; ++i) go.instanceExtensions.emplace_back(exts[i]);
   go.deviceExtensions = {VK_KHR_SWAPCHAIN_EXTENSION_NAME};
   gpu_ = std::make_unique<GpuRenderer>(go);
-  ctx_ = &gpu_->context();
+  ctx_ = &GpuRenderer::Internals::context(*gpu_);
 
   presenter_ = std::make_unique<Presenter>(*ctx_, window_, opt_.presentMode, opt_.vsync);
   presenter_->buildComposite(gpu_->shaderDir(), gpu_->cacheDir());
