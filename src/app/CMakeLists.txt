@@ -12,3 +12,5 @@ target_sources(moire PRIVATE post_cmd.cpp)  # moire post, moire aa-quality (issu
 target_sources(moire PRIVATE texture_quality_cmd.cpp)  # moire texture-quality (issue 3)
 target_sources(moire PRIVATE bench_cmd.cpp)  # moire bench (issue 9)
 target_sources(moire PRIVATE reliability_cmd.cpp)  # limits, --timeout, soak (issue 10)
+target_sources(moire PRIVATE view_cmd.cpp)  # moire view (issue 8)
+target_link_libraries(moire PRIVATE moire_viewer)

@@ -26,6 +26,7 @@
 #include "app/post_cmd.hpp"
 #include "app/reliability_cmd.hpp"
 #include "app/texture_quality_cmd.hpp"
+#include "app/view_cmd.hpp"
 #include "core/error.hpp"
 #include "core/limits.hpp"
 #include "gpu/gpu_renderer.hpp"
@@ -276,6 +277,7 @@ int main(int argc, char** argv) {
   addBenchCommand(app);        // moire bench (issue 9)
   addReliabilityFlags(app);    // limits, --timeout (issue 10)
   addSoakCommand(app);         // hidden `moire soak` (issue 10)
+  addViewCommand(app);         // moire view (issue 8)
 
   try {
     app.parse(argc, argv);
@@ -317,6 +319,7 @@ int main(int argc, char** argv) {
     if (const int rc = runPostCommands(); rc >= 0) return rc;
     if (*textureQuality) return runTextureQualityCommand();
     if (const int rc = runBenchCommand(); rc >= 0) return rc;
+    if (const int rc = runViewCommand(); rc >= 0) return rc;
   } catch (const InputError& e) {
     std::cerr << "moire: error: " << e.what() << "\n";
     return kExitError;

@@ -1,5 +1,6 @@
 #include "gpu/gpu_renderer.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include "core/post.hpp"
 #include "core/sample_patterns.hpp"
 #include "gpu/gpu_layout.hpp"
+#include "gpu/gpu_renderer_internals.hpp"
 #include "gpu/mip_compute.hpp"
 #include "gpu/post_pass.hpp"
 #include "gpu/resources.hpp"
@@ -97,6 +99,8 @@ struct GpuRenderer::Impl {
   // VK_IMAGE_CREATE_SAMPLE_LOCATIONS_COMPATIBLE_DEPTH_BIT_EXT.
   void ensureTargets(uint32_t w, uint32_t h, int samples, bool customLocations = false);
   ImageF render(const Scene& scene, const RenderSettings& s);
+  void checkSupported(const RenderSettings& s) const;
+  void reloadShaders();
   ImageF renderEmulated(const Scene& scene, const RenderSettings& s);
   // One pass of renderEmulated: the sample's offset from the pixel centre in pixels (the
   // projection moves the scene by minus this), and whether inputs are interpolated back at the
@@ -110,6 +114,8 @@ struct GpuRenderer::Impl {
     if (!mips) mips = std::make_unique<MipCompute>(*ctx, shaderDir, cacheDir);
     return mips.get();
   }
+  // The per-pass GPU times of the last render (lastPassTimes; filled only with profiling on).
+  std::vector<GpuPassTime> passTimes;
   PostPass& postPass() {
     if (!post) post = std::make_unique<PostPass>(*ctx, shaderDir, cacheDir);
     return *post;
@@ -122,6 +128,8 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
   co.validation = o.validation;
   cacheDir = resolveCacheDir(o.cacheDir);
   co.pipelineCacheFile = pipelineCachePath(cacheDir);
+  co.instanceExtensions = o.instanceExtensions;
+  co.deviceExtensions = o.deviceExtensions;
   ctx = std::make_unique<VkContext>(co);
   shaderDir = resolveShaderDir(o.shaderDir);
   VkDevice dev = ctx->device();
@@ -435,7 +443,7 @@ void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples, bool 
   targets.customLocations = customLocations;
 }
 
-ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
+void GpuRenderer::Impl::checkSupported(const RenderSettings& s) const {
   validateAgainstDevice(s, ctx->caps(), "");
   const LocationsPath lp = locationsPath(s.aa, ctx->caps(), "");
   if (lp == LocationsPath::Emulated && s.aa.method != AaMethod::Fsaa) {
@@ -450,8 +458,14 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
       throw InputError("", "render.aa.alpha_to_coverage",
                        "is not implemented with emulated sample locations (one sample per pass); "
                        "use pattern standard");
-    return renderEmulated(scene, s);
   }
+}
+
+ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
+  checkSupported(s);
+  const LocationsPath lp = locationsPath(s.aa, ctx->caps(), "");
+  if (lp == LocationsPath::Emulated && s.aa.method != AaMethod::Fsaa)
+    return renderEmulated(scene, s);
   if (s.aa.method == AaMethod::Fsaa) {
     // FSAA the trivial way: render at k times the size, then a k x k box filter. The filter
     // runs on the host after the readback (a float average), not in a compute pass.
@@ -836,6 +850,9 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   // Vulkan's image row 0 is framebuffer y = 0, the top row: the copy is already in ImageF order.
   ImageF out(s.width, s.height);
   std::memcpy(out.pixels.data(), targets.readback.mapped, out.pixels.size() * sizeof(float));
+  // The viewer's per-pass times (lastPassTimes): what the timestamps measured, when profiling.
+  passTimes.clear();
+  for (const gpu::PassTime& t : ctx->takePassTimes()) passTimes.push_back({t.pass, t.ms});
   // render.post (src/gpu/post_pass.cpp). Without it `out` is returned as is: moved, not copied
   // (PostPass::run's copy of a 1080p float image was 33 MB of peak RSS).
   if (!postActive(s.post)) return out;
@@ -967,7 +984,7 @@ double GpuRenderer::timestampPeriodNs() const {
 }
 std::vector<GpuPassTime> GpuRenderer::takePassTimes() {
   std::vector<GpuPassTime> out;
-  for (const PassTime& t : impl_->ctx->takePassTimes()) out.push_back({t.pass, t.ms});
+  for (const gpu::PassTime& t : impl_->ctx->takePassTimes()) out.push_back({t.pass, t.ms});
   return out;
 }
 bool GpuRenderer::pipelineCacheLoaded() const {
@@ -980,6 +997,31 @@ GpuMemoryStats gpuMemoryStats() {
 }
 void resetGpuMemoryPeak() {
   resetDeviceMemoryPeak();
+}
+
+void GpuRenderer::Impl::reloadShaders() {
+  // Both compile before anything is replaced, so a ShaderError leaves the old state intact.
+  OwnedShaderModule v = loadShader("mesh.vert", ShaderStage::Vertex);
+  OwnedShaderModule f = loadShader("mesh.frag", ShaderStage::Fragment);
+  MOIRE_VK_CHECK(vkDeviceWaitIdle(ctx->device()));
+  vert = std::move(v);
+  frag = std::move(f);
+  pipelines.clear();
+  post.reset();
+  mips.reset();
+}
+
+void GpuRenderer::checkSupported(const RenderSettings& settings) const {
+  impl_->checkSupported(settings);
+}
+void GpuRenderer::reloadShaders() {
+  impl_->reloadShaders();
+}
+std::vector<GpuPassTime> GpuRenderer::lastPassTimes() const {
+  return impl_->passTimes;
+}
+gpu::VkContext& GpuRenderer::Internals::context(GpuRenderer& r) {
+  return *r.impl_->ctx;
 }
 
 std::vector<DeviceCaps> enumerateDevices() {

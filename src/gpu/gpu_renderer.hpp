@@ -23,6 +23,9 @@ struct GpuOptions {
   std::string shaderDir;
   // Where compiled SPIR-V is cached; empty: $XDG_CACHE_HOME/moire, else ~/.cache/moire.
   std::string cacheDir;
+  // Extra Vulkan extensions (the viewer's surface and swapchain ones); see gpu::ContextOptions.
+  std::vector<std::string> instanceExtensions;
+  std::vector<std::string> deviceExtensions;
 };
 
 // GPU time of one pass from timestamp queries, summed over the submissions since the last
@@ -81,6 +84,24 @@ class GpuRenderer : public Renderer {
   // weight images (gpu/post_pass.hpp).
   ImageF postProcess(const ImageF& linear, const PostSettings& s, const ImageF* depth = nullptr,
                      SmaaPassImages* passes = nullptr);
+
+  // Throws InputError when this device or this path cannot render `settings` (the same checks,
+  // and the same messages, render() starts with). The viewer greys out options by it.
+  void checkSupported(const RenderSettings& settings) const;
+
+  // Recompiles mesh.vert / mesh.frag from shaderDir() and drops every cached pipeline (mesh, post,
+  // mip compute) so the next render builds them from the files on disk. Throws ShaderError (file
+  // and line) and leaves the current shaders and pipelines in use when a file does not compile.
+  void reloadShaders();
+
+  // The GPU time of each pass of the last render() (GpuPassTime's passes; the post pass
+  // included); empty unless setProfiling(true) and the queue has timestamps.
+  std::vector<GpuPassTime> lastPassTimes() const;
+
+  // Access to the device for code that shares it (the viewer presents with it):
+  // gpu/gpu_renderer_internals.hpp. Declared here without naming any Vulkan type or namespace.
+  struct Internals;
+  friend struct Internals;
 
  private:
   struct Impl;

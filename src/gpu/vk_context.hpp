@@ -74,6 +74,10 @@ struct ContextOptions {
   // cache, an empty in-memory one). A file whose VkPipelineCacheHeaderVersionOne does not match
   // this device is ignored (and replaced on save).
   std::string pipelineCacheFile;
+  // Extra extensions the caller needs (the viewer: VK_KHR_surface + the window system's surface
+  // extension, VK_KHR_swapchain). Missing ones fail device creation with a DeviceError.
+  std::vector<std::string> instanceExtensions;
+  std::vector<std::string> deviceExtensions;
 };
 
 // vkAllocateMemory, counted in the process-wide statistics below.
