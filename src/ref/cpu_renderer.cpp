@@ -493,6 +493,8 @@ class TileRenderer {
       }
       if (!blend) break;
     }
+  }
+
   // judgeFilteredImage: the pixel's quick check against the value just written, else the
   // envelope of ref/envelope.hpp pushed through the rest of the shading. `finish` is affine in
   // the texture value per channel, so a segment of texture values maps to a segment of colours;

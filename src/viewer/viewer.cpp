@@ -849,7 +849,7 @@ void Viewer::renderImages() {
       passTimes_.clear();
     } else {
       imageA_ = gpu_->render(*scene_, sa);
-      passTimes_ = gpu_->lastGpuPassTimes();
+      passTimes_ = gpu_->lastPassTimes();
     }
     renderError_.clear();
   } catch (const std::exception& e) {
