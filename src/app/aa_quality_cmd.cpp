@@ -17,6 +17,7 @@
 #include "core/error.hpp"
 #include "core/sample_patterns.hpp"
 #include "gpu/gpu_renderer.hpp"
+#include "io/flip.hpp"
 #include "io/gltf_loader.hpp"
 #include "io/image_io.hpp"
 #include "io/scene_file.hpp"
@@ -134,6 +135,16 @@ int runQuality(const std::vector<std::string>& scenes) {
   out["ground_truth"] = "CPU reference, " + std::to_string(g_truthK) + "x" +
                         std::to_string(g_truthK) + " stratified samples per pixel, box filter";
   out["runs"] = g_runs;
+  // NVIDIA FLIP (io/flip, LDR on the sRGB-encoded images): tools/dev installs it; without it the
+  // FLIP columns are empty and say so.
+  const bool haveFlip = findFlip().has_value();
+  if (!haveFlip)
+    std::cerr << "moire: note: NVIDIA FLIP not found (tools/dev setup installs it into .venv/, "
+                 "or set MOIRE_FLIP): FLIP columns left empty\n";
+  auto flipMean = [&](const ImageF& truth, const ImageF& img) -> nlohmann::json {
+    if (!haveFlip) return nullptr;
+    return flipCompare(truth, img).mean;
+  };
   for (const std::string& path : scenes) {
     const SceneFile sf = loadSceneOrGltf(path, {});
     const Scene scene = loadGltf(sf.gltfPath);
@@ -156,16 +167,18 @@ int runQuality(const std::vector<std::string>& scenes) {
       r["method"] = m.name;
       r["samples_per_pixel"] = samplesPerPixel(m.aa);
       r["psnr_cpu_db"] = psnrRgb(c, truth);
+      r["flip_cpu"] = flipMean(truth, c);
       r["edge_grey_levels_cpu"] = edgeGreyLevels(c);
       r["cpu_ms"] = medianMs(g_runs, [&] { cpu->render(scene, s); });
       if (m.cpuOnly) {
-        r["psnr_gpu_db"] = r["edge_grey_levels_gpu"] = r["parity_max_steps"] = r["gpu_ms"] =
-            nullptr;
+        r["psnr_gpu_db"] = r["flip_gpu"] = r["edge_grey_levels_gpu"] = r["parity_max_steps"] =
+            r["gpu_ms"] = nullptr;
         js["methods"].push_back(r);
         continue;
       }
       const ImageF g = gpu.render(scene, s);
       r["psnr_gpu_db"] = psnrRgb(g, truth);
+      r["flip_gpu"] = flipMean(truth, g);
       r["edge_grey_levels_gpu"] = edgeGreyLevels(g);
       r["parity_max_steps"] = maxSteps(g, c);
       r["gpu_ms"] = medianMs(g_runs, [&] { gpu.render(scene, s); });
@@ -183,24 +196,32 @@ int runQuality(const std::vector<std::string>& scenes) {
   for (const auto& js : out["scenes"]) {
     std::printf(
         "\n## %s (%dx%d; ground truth: %d edge grey levels)\n\n"
-        "| method | samples/px | PSNR GPU (dB) | PSNR CPU (dB) | edge greys GPU | edge greys CPU "
-        "| GPU vs CPU max (steps) | GPU ms | CPU ms |\n|---|---|---|---|---|---|---|---|---|\n",
+        "| method | samples/px | PSNR GPU (dB) | PSNR CPU (dB) | FLIP GPU | FLIP CPU | edge greys GPU "
+        "| edge greys CPU | GPU vs CPU max (steps) | GPU ms | CPU ms |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n",
         js["scene"].get<std::string>().c_str(), js["width"].get<int>(), js["height"].get<int>(),
         js["truth_edge_grey_levels"].get<int>());
     for (const auto& r : js["methods"]) {
       auto db = [](const nlohmann::json& v) {
         return v.is_number() ? v.get<double>() : std::numeric_limits<double>::infinity();
       };
+      auto flip = [](const nlohmann::json& v) {
+        char b[32];
+        if (v.is_null()) return std::string("-");
+        std::snprintf(b, sizeof b, "%.4f", v.get<double>());
+        return std::string(b);
+      };
       if (r["gpu_ms"].is_null()) {  // CPU-only method
-        std::printf("| %s | %d | - | %.2f | - | %d | - | - | %.1f |\n",
+        std::printf("| %s | %d | - | %.2f | - | %s | - | %d | - | - | %.1f |\n",
                     r["method"].get<std::string>().c_str(), r["samples_per_pixel"].get<int>(),
-                    db(r["psnr_cpu_db"]), r["edge_grey_levels_cpu"].get<int>(),
-                    r["cpu_ms"].get<double>());
+                    db(r["psnr_cpu_db"]), flip(r["flip_cpu"]).c_str(),
+                    r["edge_grey_levels_cpu"].get<int>(), r["cpu_ms"].get<double>());
         continue;
       }
-      std::printf("| %s | %d | %.2f | %.2f | %d | %d | %.2f | %.1f | %.1f |\n",
+      std::printf("| %s | %d | %.2f | %.2f | %s | %s | %d | %d | %.2f | %.1f | %.1f |\n",
                   r["method"].get<std::string>().c_str(), r["samples_per_pixel"].get<int>(),
-                  db(r["psnr_gpu_db"]), db(r["psnr_cpu_db"]), r["edge_grey_levels_gpu"].get<int>(),
+                  db(r["psnr_gpu_db"]), db(r["psnr_cpu_db"]), flip(r["flip_gpu"]).c_str(),
+                  flip(r["flip_cpu"]).c_str(), r["edge_grey_levels_gpu"].get<int>(),
                   r["edge_grey_levels_cpu"].get<int>(), r["parity_max_steps"].get<double>(),
                   r["gpu_ms"].get<double>(), r["cpu_ms"].get<double>());
     }

@@ -49,6 +49,12 @@ TEST(AaCli, GeometryQualityJson) {
     if (name == "msaa 16 (cpu)") msaa16 = m["psnr_cpu_db"];
     if (name == "csaa 16/4 (cpu)") csaa4 = m["psnr_cpu_db"];
     if (name == "csaa 16/2 (cpu)") csaa2 = m["psnr_cpu_db"];
+    // FLIP (tools/dev installs it; CI has it): a number in [0, 1] on each path that has one.
+    EXPECT_TRUE(m["flip_cpu"].is_number()) << name;
+    if (m["flip_cpu"].is_number()) {
+      EXPECT_GE(m["flip_cpu"].get<double>(), 0.0);
+      EXPECT_LE(m["flip_cpu"].get<double>(), 1.0);
+    }
     if (m["gpu_ms"].is_null()) {  // CPU-only rows (csaa): no GPU columns
       EXPECT_TRUE(m["parity_max_steps"].is_null()) << name;
       continue;
@@ -63,6 +69,14 @@ TEST(AaCli, GeometryQualityJson) {
   EXPECT_DOUBLE_EQ(csaa4, msaa16);
   EXPECT_GT(csaa2, msaa);
   EXPECT_LT(csaa2, msaa16);
+  // FLIP agrees with PSNR on the ordering of no AA and MSAA 4 on this edge.
+  double flipNone = 1, flipMsaa = 1;
+  for (const auto& m : j["scenes"][0]["methods"]) {
+    if (!m["flip_cpu"].is_number()) continue;
+    if (m["method"] == "none") flipNone = m["flip_cpu"];
+    if (m["method"] == "msaa 4 (hardware, standard)") flipMsaa = m["flip_cpu"];
+  }
+  EXPECT_LT(flipMsaa, flipNone);
   // The course's claims on a near-horizontal edge: any AA beats none, RGSS beats the grid.
   EXPECT_GT(msaa, none + 6.0);
   EXPECT_GT(rgss, ordered + 3.0);
