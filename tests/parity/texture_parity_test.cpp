@@ -108,11 +108,11 @@ TEST_P(TextureWrap, MatchesReference) {
   s.texture.wrapU = c.mode;
   s.texture.wrapV = c.mode;
   s.texture.borderColor = c.border;
-  expectParity(wrapScene(), s,
-               {c.gate, 0.01, 1.0,
-                "bilinear magnified, UNORM: mirror/border 1 step (lavapipe's float path), "
-                "repeat/clamp 4 (8-bit weights); 1 px on the quad's silhouette differs in every "
-                "mode including the default repeat (coverage, not wrapping)"});
+  // Bilinear magnified, UNORM: mirror / border 1 step (lavapipe's float path), repeat / clamp
+  // 4 (its 8-bit weights), then the filtering envelope; 1 px on the quad's silhouette differs in
+  // every mode including the default repeat (coverage, not wrapping).
+  expectEnvelope(wrapScene(), s,
+                 {c.gate, "wrap modes, bilinear magnified: the step gate, then the envelope", 1});
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -289,21 +289,14 @@ TEST(TextureParity, ShaderNearestAndBilinearInEnvelope) {
 
 // The same formulas on both sides over the same blit-built levels: texelFetch's sRGB decode
 // (lavapipe's polynomial, +-0.35 step) and float rounding leave 2 steps (trilinear measured 0.58).
-// Nearest and bilinear without mips alias at the horizon, where a last-bit difference of the
-// interpolated coordinate picks another texel. The anisotropic probes and EWA's level (rounded
-// from lambda) and Gaussian weights (lavapipe's approximate exp) add a few steps on a few pixels.
+// Nearest and bilinear (no mips) are judged by the envelope below: at the horizon they alias,
+// 0.6 % and 3.4 % of the pixels differ by up to 200 steps. The anisotropic probes and EWA's level
+// (rounded from lambda) and Gaussian weights (lavapipe's approximate exp) add a few steps on a few
+// pixels.
 constexpr ParityGate kTight{2 * kStep, 0.0, 2 * kStep, "shader filter: 2 steps, no pixel beyond"};
 INSTANTIATE_TEST_SUITE_P(
     Filters, ShaderFilter,
     ::testing::Values(
-        FilterCase{"Nearest",
-                   TextureFilter::Nearest,
-                   {2 * kStep, 1.0, 1.0, "nearest: 2 steps; 1 % at texel edges (aliasing)"}},
-        FilterCase{"Bilinear",
-                   TextureFilter::Bilinear,
-                   {2 * kStep, 5.0, 1.0,
-                    "bilinear without mips aliases at the horizon: a last-bit uv difference "
-                    "picks other texels on 5 % of pixels (tight on the magnified quad below)"}},
         FilterCase{"Trilinear", TextureFilter::Trilinear, kTight},
         FilterCase{"Anisotropic",
                    TextureFilter::Anisotropic,
