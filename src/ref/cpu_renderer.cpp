@@ -441,13 +441,27 @@ class TileRenderer {
     const bool shaderPoint =
         plain && st.tex.impl == FilterImpl::Shader &&
         (st.tex.filter == TextureFilter::Nearest || st.tex.filter == TextureFilter::Bilinear);
-    if (!hardware && !shaderPoint) {
+    // The shader's anisotropic and EWA filters: the same float formulas on both paths, but
+    // discrete decisions (major axis, probe count, EWA level) that the GPU's rounding may take
+    // the other way when their quantity is within 2^-10 (relative) of its boundary.
+    const bool shaderChoice =
+        plain && st.tex.impl == FilterImpl::Shader &&
+        (st.tex.filter == TextureFilter::Anisotropic || st.tex.filter == TextureFilter::Ewa);
+    if (!hardware && !shaderPoint && !shaderChoice) {
       v = kInvalidNoEnvelope;
       return;
     }
     std::vector<TexSegment> segs;
     if (hardware) {
       allowedLookups(*st.chain, st.sampler, quadUv[k], quadUv, e.limits, segs);
+    } else if (shaderChoice) {
+      const glm::vec2 ddx = quadUv[1] - quadUv[0], ddy = quadUv[2] - quadUv[0];
+      for (const FilterChoice& c : nearbyChoices(*st.chain, st.sampler, st.tex.filter, ddx, ddy,
+                                                 st.tex.shaderMaxAnisotropy, 1.0f / 1024)) {
+        const glm::vec4 t = shaderFilter(*st.chain, st.sampler, st.tex.filter, quadUv[k], ddx, ddy,
+                                         st.tex.shaderMaxAnisotropy, c);
+        segs.push_back({t, t});
+      }
     } else {
       const glm::vec2 ddx = quadUv[1] - quadUv[0], ddy = quadUv[2] - quadUv[0];
       const MipLevel& base = st.chain->levels.front();

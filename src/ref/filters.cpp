@@ -93,15 +93,18 @@ glm::vec4 filterTrilinear(const MipChain& chain, const SamplerDesc& s, glm::vec2
   return filterTrilinearAt(chain, s, uv, isotropicLod(s, ddx, ddy, l0.width, l0.height));
 }
 
-glm::vec4 filterAnisotropic(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv,
-                            glm::vec2 ddx, glm::vec2 ddy, float maxAniso) {
+namespace {
+
+glm::vec4 anisotropicWith(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv, glm::vec2 ddx,
+                          glm::vec2 ddy, float maxAniso, const FilterChoice& c) {
   const MipLevel& l0 = chain.levels.front();
   const Footprint f = footprint(ddx, ddy, l0.width, l0.height);
   const float eta = anisotropyRatio(f, maxAniso);
-  const int n = std::max(1, static_cast<int>(std::ceil(eta)));
+  const int n = c.probes > 0 ? c.probes : std::max(1, static_cast<int>(std::ceil(eta)));
   const float rhoMax = std::max(f.rhoX, f.rhoY);
   const float lambda = biasAndClamp(s, std::log2(rhoMax / eta));
-  const glm::vec2 major = f.rhoX >= f.rhoY ? ddx : ddy;
+  const bool xMajor = c.major >= 0 ? c.major == 0 : f.rhoX >= f.rhoY;
+  const glm::vec2 major = xMajor ? ddx : ddy;
   glm::vec4 sum(0.0f);
   for (int i = 0; i < n; ++i) {
     const float t = (static_cast<float>(i) + 0.5f) / static_cast<float>(n) - 0.5f;
@@ -110,8 +113,8 @@ glm::vec4 filterAnisotropic(const MipChain& chain, const SamplerDesc& s, glm::ve
   return sum / static_cast<float>(n);
 }
 
-glm::vec4 filterEwa(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv, glm::vec2 ddx,
-                    glm::vec2 ddy, float maxAniso) {
+glm::vec4 ewaWith(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv, glm::vec2 ddx,
+                  glm::vec2 ddy, float maxAniso, const FilterChoice& c) {
   const MipLevel& l0 = chain.levels.front();
   const Footprint f = footprint(ddx, ddy, l0.width, l0.height);
   const float eta = anisotropyRatio(f, maxAniso);
@@ -119,7 +122,9 @@ glm::vec4 filterEwa(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv, g
   const int q = chain.levelCount() - 1;
   // The level nearest to lambda (spec "Image Level(s) Selection", NEAREST: x.5 rounds down).
   const int level =
-      lambda <= 0.5f ? 0 : std::min(static_cast<int>(std::ceil(lambda + 0.5f)) - 1, q);
+      c.level >= 0
+          ? std::min(c.level, q)
+          : (lambda <= 0.5f ? 0 : std::min(static_cast<int>(std::ceil(lambda + 0.5f)) - 1, q));
   const MipLevel& l = chain.levels[static_cast<size_t>(level)];
   const float w = static_cast<float>(l.width), h = static_cast<float>(l.height);
   float ux = ddx.x * w, vx = ddx.y * h, uy = ddy.x * w, vy = ddy.y * h;
@@ -157,6 +162,18 @@ glm::vec4 filterEwa(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv, g
   return wsum > 0.0f ? sum / wsum : texel(l, s, floorInt(cu + 0.5f), floorInt(cv + 0.5f));
 }
 
+}  // namespace
+
+glm::vec4 filterAnisotropic(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv,
+                            glm::vec2 ddx, glm::vec2 ddy, float maxAniso) {
+  return anisotropicWith(chain, s, uv, ddx, ddy, maxAniso, FilterChoice{});
+}
+
+glm::vec4 filterEwa(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv, glm::vec2 ddx,
+                    glm::vec2 ddy, float maxAniso) {
+  return ewaWith(chain, s, uv, ddx, ddy, maxAniso, FilterChoice{});
+}
+
 glm::vec4 shaderFilter(const MipChain& chain, const SamplerDesc& s, TextureFilter f, glm::vec2 uv,
                        glm::vec2 ddx, glm::vec2 ddy, float maxAniso) {
   switch (f) {
@@ -173,6 +190,44 @@ glm::vec4 shaderFilter(const MipChain& chain, const SamplerDesc& s, TextureFilte
       return filterEwa(chain, s, uv, ddx, ddy, maxAniso);
   }
   return glm::vec4(0.0f);
+}
+
+glm::vec4 shaderFilter(const MipChain& chain, const SamplerDesc& s, TextureFilter f, glm::vec2 uv,
+                       glm::vec2 ddx, glm::vec2 ddy, float maxAniso, const FilterChoice& choice) {
+  if (f == TextureFilter::Anisotropic)
+    return anisotropicWith(chain, s, uv, ddx, ddy, maxAniso, choice);
+  if (f == TextureFilter::Ewa) return ewaWith(chain, s, uv, ddx, ddy, maxAniso, choice);
+  return shaderFilter(chain, s, f, uv, ddx, ddy, maxAniso);
+}
+
+std::vector<FilterChoice> nearbyChoices(const MipChain& chain, const SamplerDesc& s,
+                                        TextureFilter f, glm::vec2 ddx, glm::vec2 ddy,
+                                        float maxAniso, float tolerance) {
+  std::vector<FilterChoice> out{FilterChoice{}};
+  if (f != TextureFilter::Anisotropic && f != TextureFilter::Ewa) return out;
+  const MipLevel& l0 = chain.levels.front();
+  const Footprint fp = footprint(ddx, ddy, l0.width, l0.height);
+  const float eta = anisotropyRatio(fp, maxAniso);
+  std::vector<int> majors{-1}, probes{0}, levels{-1};
+  // rho_x >= rho_y decides the major axis.
+  if (std::abs(fp.rhoX - fp.rhoY) <= tolerance * std::max(fp.rhoX, fp.rhoY)) majors = {0, 1};
+  if (f == TextureFilter::Anisotropic) {
+    // ceil(eta): near an integer k, k or k + 1 probes.
+    const float k = std::round(eta);
+    if (k >= 1.0f && std::abs(eta - k) <= tolerance * eta)
+      probes = {static_cast<int>(k), static_cast<int>(k) + 1};
+  } else {
+    // lambda rounded to a level: near x.5, either neighbour.
+    const float lambda = biasAndClamp(s, std::log2(std::max(fp.rhoX, fp.rhoY) / eta));
+    const float r = std::floor(lambda) + 0.5f;
+    if (lambda > 0.0f && std::abs(lambda - r) <= tolerance * std::max(1.0f, std::abs(lambda)))
+      levels = {static_cast<int>(std::floor(lambda)), static_cast<int>(std::floor(lambda)) + 1};
+  }
+  for (int m : majors)
+    for (int p : probes)
+      for (int l : levels)
+        if (m >= 0 || p > 0 || l >= 0) out.push_back({m, p, l});
+  return out;
 }
 
 glm::vec4 debugPalette(int level) {

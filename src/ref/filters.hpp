@@ -9,6 +9,8 @@
 // Footprint: the texture-coordinate derivatives (ddx, ddy, normalized units, one pair per 2x2
 // quad) scaled to texels of level 0 form the Jacobian J = [[ux uy] [vx vy]]; rho_x = |J e_x|,
 // rho_y = |J e_y| (spec "Scale Factor Operation").
+#include <vector>
+
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
@@ -51,6 +53,25 @@ glm::vec4 filterEwa(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv, g
 // render.texture.filter for filter_impl = shader (not ground_truth, which the renderer does).
 glm::vec4 shaderFilter(const MipChain& chain, const SamplerDesc& s, TextureFilter f, glm::vec2 uv,
                        glm::vec2 ddx, glm::vec2 ddy, float maxAniso);
+
+// The discrete decisions of the anisotropic and EWA filters, each taken from a float quantity
+// compared with a boundary: which derivative is the major axis (rho_x >= rho_y), how many
+// probes (ceil(eta)), which level EWA reads (lambda rounded). The GPU computes the same
+// quantities in its own float arithmetic, so near a boundary it may decide the other way;
+// the filtering envelope (ref/envelope) evaluates the filter with each nearby decision.
+// -1 / 0: decide as filterAnisotropic / filterEwa do.
+struct FilterChoice {
+  int major = -1;  // 0: ddx, 1: ddy
+  int probes = 0;
+  int level = -1;
+};
+glm::vec4 shaderFilter(const MipChain& chain, const SamplerDesc& s, TextureFilter f, glm::vec2 uv,
+                       glm::vec2 ddx, glm::vec2 ddy, float maxAniso, const FilterChoice& choice);
+// Every combination of the decisions whose quantity lies within a relative `tolerance` of its
+// boundary (rho_x vs rho_y, eta vs an integer, lambda vs x.5), the default decision first.
+std::vector<FilterChoice> nearbyChoices(const MipChain& chain, const SamplerDesc& s,
+                                        TextureFilter f, glm::vec2 ddx, glm::vec2 ddy,
+                                        float maxAniso, float tolerance);
 
 // render.texture.debug colours (docs/FEATURES.md "Visualisation"), from the same footprint:
 // mip_level: lambda (isotropic, with bias and clamp) rounded to a level, a distinct colour per

@@ -274,6 +274,22 @@ TEST_P(ShaderFilter, MatchesReference) {
 // The shader's nearest and bilinear read level 0 at the interpolated coordinate with the same
 // float arithmetic on both paths: the pixels the percentage gates above let through (0.6 % and
 // 3.4 % at the horizon) must each be explained by the coordinate's interpolation error.
+// The shader's N-probe anisotropic filter: an average of trilinear probes, so the linear
+// filters' 4 steps (+1 sRGB), then its decisions near their boundaries (major axis, probe count:
+// ref/filters.hpp FilterChoice). Measured: its 7 px beyond 2 steps (max 4.2) are all within.
+// EWA keeps its percentage gate above: with its level choice modelled too, 24 of 30000 px
+// remain 5-6 steps off, where a texel at the ellipse's edge (Q ~ F, weight e^-2) is in on one
+// path and out on the other, a decision per texel that the envelope does not enumerate.
+TEST(TextureParity, ShaderAnisotropicInEnvelope) {
+  RenderSettings s = floorSettings();
+  s.texture.filterImpl = FilterImpl::Shader;
+  s.texture.filter = TextureFilter::Anisotropic;
+  expectEnvelope(floorScene(), s,
+                 {5 * kStep,
+                  "shader anisotropic, sRGB: 4 + 1 steps, then the decisions within "
+                  "2^-10 of their boundaries"});
+}
+
 TEST(TextureParity, ShaderNearestAndBilinearInEnvelope) {
   for (const TextureFilter f : {TextureFilter::Nearest, TextureFilter::Bilinear}) {
     SCOPED_TRACE(toString(f));
@@ -289,24 +305,20 @@ TEST(TextureParity, ShaderNearestAndBilinearInEnvelope) {
 
 // The same formulas on both sides over the same blit-built levels: texelFetch's sRGB decode
 // (lavapipe's polynomial, +-0.35 step) and float rounding leave 2 steps (trilinear measured 0.58).
-// Nearest and bilinear (no mips) are judged by the envelope below: at the horizon they alias,
-// 0.6 % and 3.4 % of the pixels differ by up to 200 steps. The anisotropic probes and EWA's level
-// (rounded from lambda) and Gaussian weights (lavapipe's approximate exp) add a few steps on a few
-// pixels.
+// Nearest, bilinear (no mips) and the N-probe anisotropic filter are judged by the envelope
+// below: at the horizon the first two alias, 0.6 % and 3.4 % of the pixels differ by up to 200
+// steps. EWA's level (rounded from lambda), its texels at the ellipse's edge and its Gaussian
+// weights (lavapipe's approximate exp) add a few steps on a few pixels.
 constexpr ParityGate kTight{2 * kStep, 0.0, 2 * kStep, "shader filter: 2 steps, no pixel beyond"};
 INSTANTIATE_TEST_SUITE_P(
     Filters, ShaderFilter,
-    ::testing::Values(
-        FilterCase{"Trilinear", TextureFilter::Trilinear, kTight},
-        FilterCase{"Anisotropic",
-                   TextureFilter::Anisotropic,
-                   {2 * kStep, 0.05, 6 * kStep,
-                    "anisotropic: 2 steps; 0.05 % up to 6 (measured 7 px, 4.2 steps)"}},
-        FilterCase{"Ewa",
-                   TextureFilter::Ewa,
-                   {2 * kStep, 0.6, 16 * kStep,
-                    "EWA: 2 steps; 0.6 % up to 16 where the level rounds (measured 0.44 %, "
-                    "14.5 steps)"}}),
+    ::testing::Values(FilterCase{"Trilinear", TextureFilter::Trilinear, kTight},
+                      FilterCase{
+                          "Ewa",
+                          TextureFilter::Ewa,
+                          {2 * kStep, 0.6, 16 * kStep,
+                           "EWA: 2 steps; 0.6 % up to 16 where the level rounds (measured 0.44 %, "
+                           "14.5 steps)"}}),
     [](const ::testing::TestParamInfo<FilterCase>& i) { return std::string(i.param.name); });
 
 struct DebugCase {
