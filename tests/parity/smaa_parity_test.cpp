@@ -205,6 +205,33 @@ TEST(SmaaGpu, FlatAndLowContrastImagesAreUnchanged) {
   expectNoValidationMessages();
 }
 
+TEST(SmaaGpu, OutputStaysInside3x3InputRange) {
+  // Each pixel blends with at most its two neighbours on one axis, by weights in [0, 1].
+  const ImageF in = randomShapesImage(128, 96, 9);
+  for (SmaaPreset p : {SmaaPreset::Low, SmaaPreset::Ultra}) {
+    const ImageF out = gpu().postProcess(in, smaaSettings(p, SmaaEdgeMode::Color));
+    int changed = 0, outside = 0;
+    for (int y = 0; y < in.height; ++y)
+      for (int x = 0; x < in.width; ++x) {
+        changed += out.at(x, y) == in.at(x, y) ? 0 : 1;
+        for (int c = 0; c < 4; ++c) {
+          float lo = 1e9f, hi = -1e9f;
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const glm::vec4 q =
+                  in.at(std::clamp(x + dx, 0, in.width - 1), std::clamp(y + dy, 0, in.height - 1));
+              lo = std::min(lo, q[c]);
+              hi = std::max(hi, q[c]);
+            }
+          outside += out.at(x, y)[c] < lo - 1e-6f || out.at(x, y)[c] > hi + 1e-6f ? 1 : 0;
+        }
+      }
+    EXPECT_GT(changed, 100);
+    EXPECT_EQ(outside, 0);
+  }
+  expectNoValidationMessages();
+}
+
 TEST(SmaaGpu, StaircaseIsBlendedOnlyNextToTheEdge) {
   const ImageF in = onSrgbLevels(slopeImage(96, 48, 8.0f, 0.25f));
   const ImageF out = gpu().postProcess(in, smaaSettings());
