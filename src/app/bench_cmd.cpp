@@ -272,6 +272,8 @@ json benchOne(GpuRenderer& gpu, Renderer* cpu, const Loaded& l, const std::strin
                             std::to_string(h) + (factor > 1 ? " x" + std::to_string(factor) : "");
 
   // GPU: a warm-up frame (pipelines, targets, first-touch of memory), then the measured frames.
+  // The previous configuration's targets go first, so memory figures are this one's.
+  gpu.releaseCachedTargets();
   resetPeakRss();
   try {
     gpu.render(l.scene, s);

@@ -911,6 +911,13 @@ std::vector<GpuPassTime> GpuRenderer::takePassTimes() {
   for (const PassTime& t : impl_->ctx->takePassTimes()) out.push_back({t.pass, t.ms});
   return out;
 }
+void GpuRenderer::releaseCachedTargets() {
+  {
+    Targets old = std::move(impl_->targets);  // handles before memory (see ensureTargets)
+  }
+  impl_->targets = Targets{};
+  impl_->post.reset();
+}
 bool GpuRenderer::pipelineCacheLoaded() const {
   return impl_->ctx->pipelineCacheLoaded();
 }

@@ -60,6 +60,10 @@ class GpuRenderer : public Renderer {
   uint32_t timestampValidBits() const;
   double timestampPeriodNs() const;
   std::vector<GpuPassTime> takePassTimes();
+  // Frees the render targets and the post pass's images kept for the next render of the same
+  // size (moire bench: each configuration's device memory is then its own). The next render
+  // re-creates them.
+  void releaseCachedTargets();
   // Whether the VkPipelineCache was loaded from a valid file at start-up.
   bool pipelineCacheLoaded() const;
   // Whether VK_LAYER_KHRONOS_validation is enabled (GpuOptions::validation or MOIRE_VALIDATION=1).

@@ -17,6 +17,7 @@
 
 #include "core/camera.hpp"
 #include "core/error.hpp"
+#include "core/post.hpp"
 #include "core/sample_patterns.hpp"
 #include "ref/filters.hpp"
 #include "ref/mip.hpp"
@@ -635,7 +636,9 @@ class CpuRenderer final : public Renderer {
       for (std::thread& th : pool) th.join();
     }
     if (error) std::rethrow_exception(error);
-    return postProcess(out, settings.post);  // render.post: FXAA / overlay, else `out` as is
+    // render.post: FXAA / overlay; without it `out` is moved out, not copied (peak memory).
+    if (!postActive(settings.post)) return out;
+    return postProcess(out, settings.post);
   }
 
  private:
