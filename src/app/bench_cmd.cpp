@@ -71,7 +71,7 @@ const std::vector<BenchConfig>& benchConfigs() {
       {"fsaa3", "FSAA 3x3 (9 samples/pixel), trilinear", {"render.aa.method=fsaa", "render.aa.fsaa_factor=3", MOIRE_TRILINEAR}, false},
       {"sample_shading4", "MSAA 4x with sample-rate shading, trilinear", {"render.aa.samples=4", "render.aa.sample_shading=true", MOIRE_TRILINEAR}, false},
       {"emulated_rgss4", "emulated custom sample locations (RGSS 4x), trilinear", {"render.aa.samples=4", "render.aa.sample_locations=emulated", "render.aa.pattern=rgss", MOIRE_TRILINEAR}, true},
-      // {"smaa", "no AA + SMAA", {"render.aa.method=none", MOIRE_TRILINEAR, "render.post.method=smaa"}, true},
+      {"smaa", "no AA + SMAA", {"render.aa.method=none", MOIRE_TRILINEAR, "render.post.method=smaa"}, true},
       // {"envmap_reflective", "...", {<the scene's environment fields>}, true},
   };
   return configs;
@@ -216,6 +216,10 @@ std::optional<double> passBytes(const std::string& pass, int w, int h, int sampl
   const double px = static_cast<double>(w) * h;
   if (pass == "fxaa") return px * 16.0 * 4.0;
   if (pass == "resolve") return px * 16.0 * (samples + 1);
+  // smaa: edges (read the input, write the edge image), weights (read edges, write weights),
+  // blending (read the input and the weights, write the output), every image RGBA32F; the small
+  // area / search tables are left out.
+  if (pass == "smaa") return px * 16.0 * 7.0;
   return std::nullopt;
 }
 
@@ -272,6 +276,8 @@ json benchOne(GpuRenderer& gpu, Renderer* cpu, const Loaded& l, const std::strin
                             std::to_string(h) + (factor > 1 ? " x" + std::to_string(factor) : "");
 
   // GPU: a warm-up frame (pipelines, targets, first-touch of memory), then the measured frames.
+  // The previous configuration's targets go first, so memory figures are this one's.
+  gpu.releaseCachedTargets();
   resetPeakRss();
   try {
     gpu.render(l.scene, s);

@@ -397,7 +397,11 @@ struct PostPass::Impl {
         vkCmdDispatchIndirect(cmd, t.fxaaEdges.buffer.get(), 0);
         ctx.passEnd(cmd, "fxaa");
       }
-      if (doSmaa) recordSmaa(cmd, W, H, depthEdges, passes != nullptr, copy);
+      if (doSmaa) {
+        ctx.passBegin(cmd, "smaa");  // edges, blending weights, neighbourhood blending
+        recordSmaa(cmd, W, H, depthEdges, passes != nullptr, copy);
+        ctx.passEnd(cmd, "smaa");
+      }
       if (s.overlay) {
         // The AA result is complete before the HUD overwrites part of it (write-after-write).
         barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
