@@ -470,3 +470,20 @@ TEST_F(Viewer, VsyncAndPresentModesSwitchLive) {
   EXPECT_EQ(v.wait(20.0), 0) << v.err();
   EXPECT_TRUE(noValidationMessages(v.err())) << v.err();
 }
+
+TEST_F(Viewer, OpensAnEnvironmentMapAsLatLong) {
+  // A cube map given on the command line is shown as the CPU reference's lat-long conversion at
+  // the cube's face size: exactly what `moire envmap convert --backend cpu` writes.
+  MOIRE_REQUIRE_ASSET(cube, "env/openexr-images/WavyLinesCube.exr");
+  auto v = moire("view '" + cube + "' --frames 2 --no-vsync --screenshot view.exr");
+  ASSERT_EQ(v.code, 0) << v.err;
+  EXPECT_TRUE(noValidationMessages(v.err)) << v.err;
+  auto c = moire("envmap convert '" + cube + "' --to latlong --size 256 --backend cpu -o ll.exr");
+  ASSERT_EQ(c.code, 0) << c.err;
+  const moire::ImageF a = moire::readImageLinear((dir_ / "view.exr").string());
+  const moire::ImageF b = moire::readImageLinear((dir_ / "ll.exr").string());
+  ASSERT_EQ(a.width, 512);
+  ASSERT_EQ(a.height, 256);
+  const moire::CompareMetrics m = moire::compareImages(a, b, 0.0);
+  EXPECT_EQ(m.maxAbs, 0.0) << m.toText();  // same function, same input: identical
+}
