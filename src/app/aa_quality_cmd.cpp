@@ -196,7 +196,8 @@ int runQuality(const std::vector<std::string>& scenes) {
   for (const auto& js : out["scenes"]) {
     std::printf(
         "\n## %s (%dx%d; ground truth: %d edge grey levels)\n\n"
-        "| method | samples/px | PSNR GPU (dB) | PSNR CPU (dB) | FLIP GPU | FLIP CPU | edge greys GPU "
+        "| method | samples/px | PSNR GPU (dB) | PSNR CPU (dB) | FLIP GPU | FLIP CPU | edge greys "
+        "GPU "
         "| edge greys CPU | GPU vs CPU max (steps) | GPU ms | CPU ms |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|\n",
         js["scene"].get<std::string>().c_str(), js["width"].get<int>(), js["height"].get<int>(),

@@ -801,8 +801,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
       // The shader filters and debug views live only in the kShaderPaths variant.
       const int sp = (draws[k].texMode.x & (MOIRE_TEX_SHADER | 15u << MOIRE_TEX_DEBUG_SHIFT)) != 0u;
       OwnedPipeline& p = blend ? pipes.blend[sp] : a2c ? pipes.a2c[sp] : pipes.opaque[sp];
-      if (!p)
-        p = makePipeline(pipeKey, blend, a2c && !blend, sp != 0);
+      if (!p) p = makePipeline(pipeKey, blend, a2c && !blend, sp != 0);
       VkPipeline want = p.get();
       if (want != bound) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, want);

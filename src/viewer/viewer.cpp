@@ -732,7 +732,8 @@ void Viewer::buildPanel() {
     const double avg = frameMs_.empty() ? 0.0 : sum / static_cast<double>(frameMs_.size());
     ImGui::Text("frame %.2f ms avg, %.2f ms max (%zu frames)", avg, worst, frameMs_.size());
     ImGui::Text("render (host) %.2f ms", renderMs_);
-    for (const GpuPassTime& p : passTimes_) ImGui::Text("  gpu %-14s %7.3f ms", p.pass.c_str(), p.ms);
+    for (const GpuPassTime& p : passTimes_)
+      ImGui::Text("  gpu %-14s %7.3f ms", p.pass.c_str(), p.ms);
     ImGui::Text("  gpu %-14s %7.3f ms", "composite+ui", presenter_->compositeMs());
     const VkExtent2D e = presenter_->extent();
     const char* mode = presentModeName(presenter_->presentMode());

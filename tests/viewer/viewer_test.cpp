@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -336,7 +337,7 @@ TEST_F(Viewer, PanelGreysOutWhatLavapipeCannotDo) {
   auto v = moire("view '" + scene_ + "' " + kSize + " --frames 2 --no-vsync --status status.json");
   ASSERT_EQ(v.code, 0) << v.err;
   const json s = json::parse(slurp(dir_ / "status.json"));
-  bool eight = false, centroid = false;
+  bool eight = false, centroid = false, csaa = false;
   for (const json& u : s["unsupported"]) {
     const std::string field = u["field"], reason = u["reason"];
     if (field == "render.aa.samples" && u["value"] == 8) {
@@ -344,13 +345,23 @@ TEST_F(Viewer, PanelGreysOutWhatLavapipeCannotDo) {
       EXPECT_NE(reason.find("supported sample counts: 1, 4"), std::string::npos) << reason;
     }
     if (field == "render.aa.centroid") centroid = true;
+    if (field == "render.aa.method" && u["value"] == "csaa") {
+      csaa = true;
+      EXPECT_NE(reason.find("CPU reference only"), std::string::npos) << reason;
+    }
     EXPECT_FALSE(field == "render.aa.samples" && u["value"] == 4) << "lavapipe does 4x MSAA";
   }
   EXPECT_TRUE(eight) << s["unsupported"].dump(1);
-  EXPECT_TRUE(centroid) << "the GPU path refuses centroid (not implemented)";
-  // GPU timestamps of the renderer's passes were read back.
-  ASSERT_EQ(s["passes"].size(), 3u) << s.dump();
-  for (const json& p : s["passes"]) EXPECT_GE(p["ms"].get<double>(), 0.0);
+  EXPECT_FALSE(centroid) << "the GPU path renders centroid";
+  EXPECT_TRUE(csaa) << "csaa is CPU-only: " << s["unsupported"].dump(1);
+  // GPU timestamps of the renderer's passes were read back (gpu::VkContext pass names).
+  std::set<std::string> names;
+  for (const json& p : s["passes"]) {
+    EXPECT_GE(p["ms"].get<double>(), 0.0);
+    names.insert(p["pass"].get<std::string>());
+  }
+  EXPECT_TRUE(names.count("geometry")) << s["passes"].dump();
+  EXPECT_TRUE(names.count("readback")) << s["passes"].dump();
 }
 
 TEST_F(Viewer, BadInputIsOneErrorLine) {
