@@ -4,7 +4,8 @@
 // (shaders/include/envmap.glsl), the source is sampled in that direction with one bilinear LOD-0
 // tap at an explicit LOD (a compute shader has no derivatives; spec 16.5.7 "Texel Filtering":
 // LOD 0 by default, trilinear between the source's blitted mip levels for a blurred conversion),
-// and the result is written with imageStore. The same rule as ref::convertEnv, written independently.
+// and the result is written with imageStore. The same rule as ref::convertEnv, written
+// independently.
 //   Source: a cube map through a VK_IMAGE_VIEW_TYPE_CUBE view (seamless filtering, spec 16.5.4
 //   "Cube Map Edge Handling"), else a 2D array (lat-long and sphere one layer, paraboloid two: each
 //   layer clamps at its own edge, as the CPU's per-image CLAMP_TO_EDGE does). The unused one of the
@@ -22,12 +23,12 @@ layout(set = 0, binding = 1) uniform samplerCube srcCube;
 layout(set = 0, binding = 2, rgba32f) uniform writeonly image2DArray dst;
 
 layout(push_constant) uniform Push {
-  ivec4 types;         // x: source map type, y: destination map type (MOIRE_ENV_*), zw: dst size
-  vec4 srcToViewer;    // source sphere frame (xyz)
+  ivec4 types;       // x: source map type, y: destination map type (MOIRE_ENV_*), zw: dst size
+  vec4 srcToViewer;  // source sphere frame (xyz)
   vec4 srcUp;
-  vec4 dstToViewer;    // destination sphere frame (xyz)
+  vec4 dstToViewer;  // destination sphere frame (xyz)
   vec4 dstUp;
-  vec4 lod;            // x: the explicit source LOD (0: level 0 only); y: manual cube lookup
+  vec4 lod;  // x: the explicit source LOD (0: level 0 only); y: manual cube lookup
 }
 pc;
 

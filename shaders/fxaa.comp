@@ -108,8 +108,8 @@ void fxaaPixel(ivec2 p) {
   const float dstP = horzSpan ? posP.x - posM.x : posP.y - posM.y;
   const bool directionN = dstN < dstP;
   const float dst = min(dstN, dstP);
-  const bool goodSpan = directionN ? ((lumaEndN < 0.0) != lumaMLTZero)
-                                   : ((lumaEndP < 0.0) != lumaMLTZero);
+  const bool goodSpan =
+      directionN ? ((lumaEndN < 0.0) != lumaMLTZero) : ((lumaEndP < 0.0) != lumaMLTZero);
   const float pixelOffset = 0.5 - dst / (dstN + dstP);
 
   const float subpixF = (3.0 - 2.0 * subpixC) * subpixC * subpixC;
@@ -128,8 +128,8 @@ void fxaaPixel(ivec2 p) {
 }
 
 void main() {
-  const uint i = gl_WorkGroupID.x * uint(MOIRE_POST_GROUP * MOIRE_POST_GROUP) +
-                 gl_LocalInvocationIndex;
+  const uint i =
+      gl_WorkGroupID.x * uint(MOIRE_POST_GROUP * MOIRE_POST_GROUP) + gl_LocalInvocationIndex;
   if (i >= edgeCount) return;
   const uint packed = edgePixels[i];
   fxaaPixel(ivec2(packed & 0xFFFFu, packed >> 16));

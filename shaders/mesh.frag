@@ -12,8 +12,8 @@ layout(location = 0) in vec3 vNormal;
 layout(location = 1) in vec2 vUv;  // selected and transformed in mesh.vert (see there why)
 layout(location = 2) in vec4 vColor;
 layout(location = 3) noperspective in vec2 vUvAffine;  // render.texture.interpolation = affine
-layout(location = 4) flat in uvec4 vTexMode;            // DrawData::texMode, via mesh.vert
-layout(location = 5) flat in vec4 vTexLod;              // DrawData::texLod, via mesh.vert
+layout(location = 4) flat in uvec4 vTexMode;           // DrawData::texMode, via mesh.vert
+layout(location = 5) flat in vec4 vTexLod;             // DrawData::texLod, via mesh.vert
 
 layout(location = 0) out vec4 outColor;
 

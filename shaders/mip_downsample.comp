@@ -94,7 +94,8 @@ void main() {
   vec4 acc = vec4(0.0);
   for (int b = 0; b < ny; ++b) {
     vec4 row = vec4(0.0);
-    for (int a = 0; a < nx; ++a) row += wx[a] * decode(texels[p.params.x + iy[b] * p.size.x + ix[a]]);
+    for (int a = 0; a < nx; ++a)
+      row += wx[a] * decode(texels[p.params.x + iy[b] * p.size.x + ix[a]]);
     acc += wy[b] * row;
   }
   texels[p.params.y + d.y * p.size.z + d.x] = encode(acc);

@@ -13,8 +13,7 @@ void main() {
   if (any(greaterThanEqual(p, pc.size.xy))) return;
   const vec4 c = imageLoad(srcImg, p);
   const vec3 e = vec3(srgbEncode(c.r), srgbEncode(c.g), srgbEncode(c.b));
-  const float a = (pc.size.z & MOIRE_POST_FLAG_LUMA_GREEN) != 0
-                      ? c.a
-                      : 0.299 * e.r + 0.587 * e.g + 0.114 * e.b;
+  const float a =
+      (pc.size.z & MOIRE_POST_FLAG_LUMA_GREEN) != 0 ? c.a : 0.299 * e.r + 0.587 * e.g + 0.114 * e.b;
   imageStore(encImg, p, vec4(e, a));
 }

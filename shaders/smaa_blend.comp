@@ -6,10 +6,9 @@
 #include "post_common.glsl"
 
 layout(set = 0, binding = MOIRE_POST_BINDING_SRC, rgba32f) uniform readonly image2D srcImg;
-layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_EDGES, rgba32f) uniform readonly image2D
-    edgesImg;
-layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_WEIGHTS, rgba32f) uniform readonly image2D
-    weightsImg;
+layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_EDGES, rgba32f) uniform readonly image2D edgesImg;
+layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_WEIGHTS,
+       rgba32f) uniform readonly image2D weightsImg;
 layout(set = 0, binding = MOIRE_POST_BINDING_DST, rgba32f) uniform writeonly image2D dstImg;
 
 vec4 weightAt(ivec2 q) {

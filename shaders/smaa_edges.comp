@@ -9,10 +9,10 @@
 
 layout(set = 0, binding = MOIRE_POST_BINDING_SRC, rgba32f) uniform readonly image2D srcImg;
 layout(set = 0, binding = MOIRE_POST_BINDING_DEPTH, rgba32f) uniform readonly image2D depthImg;
-layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_EDGES, rgba32f) uniform writeonly image2D
-    edgesImg;
-layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_LEVELS, rgba32f) uniform readonly image2D
-    levelsImg;  // core/smaa.hpp smaaLevelThresholds in .r, x = 0..254
+layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_EDGES,
+       rgba32f) uniform writeonly image2D edgesImg;
+layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_LEVELS, rgba32f)
+    uniform readonly image2D levelsImg;  // core/smaa.hpp smaaLevelThresholds in .r, x = 0..254
 
 ivec2 clampPx(ivec2 p) {
   return clamp(p, ivec2(0), pc.size.xy - 1);

@@ -8,13 +8,12 @@
 
 #include "post_common.glsl"
 
-layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_EDGES, rgba32f) uniform readonly image2D
-    edgesImg;
+layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_EDGES, rgba32f) uniform readonly image2D edgesImg;
 layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_AREA, rgba32f) uniform readonly image2D areaImg;
-layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_SEARCH, rgba32f) uniform readonly image2D
-    searchImg;
-layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_WEIGHTS, rgba32f) uniform writeonly image2D
-    weightsImg;
+layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_SEARCH,
+       rgba32f) uniform readonly image2D searchImg;
+layout(set = 0, binding = MOIRE_POST_BINDING_SMAA_WEIGHTS,
+       rgba32f) uniform writeonly image2D weightsImg;
 
 // Edge bits, zero outside the image (no line runs past the border).
 int leftEdge(ivec2 p) {

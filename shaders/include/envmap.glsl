@@ -1,8 +1,8 @@
 // Environment-map parameterizations on the GPU: direction <-> texture coordinate for lat-long,
 // sphere, cube and dual-paraboloid maps. Written from the papers and the Vulkan spec independently
 // of the C++ in src/ref/envmap.cpp; the conventions (docs/FEATURES.md, "Environment maps") are the
-// contract both follow. World directions, +y up, right-handed; texture coordinates Vulkan's (0,0 the
-// top-left corner of texel 0,0).
+// contract both follow. World directions, +y up, right-handed; texture coordinates Vulkan's (0,0
+// the top-left corner of texel 0,0).
 #ifndef MOIRE_ENVMAP_GLSL
 #define MOIRE_ENVMAP_GLSL
 
@@ -65,16 +65,37 @@ vec3 envCubeCoord(vec3 r) {
   float sc, tc, ma, face;
   if (a.x >= a.y && a.x >= a.z) {
     ma = a.x;
-    if (r.x >= 0.0) { face = 0.0; sc = -r.z; tc = -r.y; }
-    else            { face = 1.0; sc = r.z;  tc = -r.y; }
+    if (r.x >= 0.0) {
+      face = 0.0;
+      sc = -r.z;
+      tc = -r.y;
+    } else {
+      face = 1.0;
+      sc = r.z;
+      tc = -r.y;
+    }
   } else if (a.y >= a.z) {
     ma = a.y;
-    if (r.y >= 0.0) { face = 2.0; sc = r.x; tc = r.z; }
-    else            { face = 3.0; sc = r.x; tc = -r.z; }
+    if (r.y >= 0.0) {
+      face = 2.0;
+      sc = r.x;
+      tc = r.z;
+    } else {
+      face = 3.0;
+      sc = r.x;
+      tc = -r.z;
+    }
   } else {
     ma = a.z;
-    if (r.z >= 0.0) { face = 4.0; sc = r.x;  tc = -r.y; }
-    else            { face = 5.0; sc = -r.x; tc = -r.y; }
+    if (r.z >= 0.0) {
+      face = 4.0;
+      sc = r.x;
+      tc = -r.y;
+    } else {
+      face = 5.0;
+      sc = -r.x;
+      tc = -r.y;
+    }
   }
   if (ma == 0.0) return vec3(0.0);
   return vec3(0.5 * (sc / ma + 1.0), 0.5 * (tc / ma + 1.0), face);
@@ -82,12 +103,18 @@ vec3 envCubeCoord(vec3 r) {
 vec3 envCubeDir(int face, vec2 st) {
   float sc = 2.0 * st.x - 1.0, tc = 2.0 * st.y - 1.0;
   vec3 d;
-  if (face == 0) d = vec3(1.0, -tc, -sc);
-  else if (face == 1) d = vec3(-1.0, -tc, sc);
-  else if (face == 2) d = vec3(sc, 1.0, tc);
-  else if (face == 3) d = vec3(sc, -1.0, -tc);
-  else if (face == 4) d = vec3(sc, -tc, 1.0);
-  else d = vec3(-sc, -tc, -1.0);
+  if (face == 0)
+    d = vec3(1.0, -tc, -sc);
+  else if (face == 1)
+    d = vec3(-1.0, -tc, sc);
+  else if (face == 2)
+    d = vec3(sc, 1.0, tc);
+  else if (face == 3)
+    d = vec3(sc, -1.0, -tc);
+  else if (face == 4)
+    d = vec3(sc, -tc, 1.0);
+  else
+    d = vec3(-sc, -tc, -1.0);
   return normalize(d);
 }
 

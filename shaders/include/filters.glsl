@@ -192,17 +192,17 @@ vec4 mfFilter(sampler2D t, uint which, TexState s, vec2 uv, vec2 ddx, vec2 ddy) 
 
 // render.texture.debug (ref::debugColor).
 vec4 mfPalette(int level) {
-  const vec4 c[8] = vec4[8](vec4(0.9, 0.1, 0.1, 1.0), vec4(0.95, 0.55, 0.05, 1.0),
-                            vec4(0.9, 0.9, 0.1, 1.0), vec4(0.1, 0.8, 0.1, 1.0),
-                            vec4(0.1, 0.8, 0.8, 1.0), vec4(0.1, 0.2, 0.95, 1.0),
-                            vec4(0.6, 0.1, 0.9, 1.0), vec4(0.95, 0.95, 0.95, 1.0));
+  const vec4 c[8] =
+      vec4[8](vec4(0.9, 0.1, 0.1, 1.0), vec4(0.95, 0.55, 0.05, 1.0), vec4(0.9, 0.9, 0.1, 1.0),
+              vec4(0.1, 0.8, 0.1, 1.0), vec4(0.1, 0.8, 0.8, 1.0), vec4(0.1, 0.2, 0.95, 1.0),
+              vec4(0.6, 0.1, 0.9, 1.0), vec4(0.95, 0.95, 0.95, 1.0));
   return c[clamp(level, 0, 7)];
 }
 vec4 mfHeat(float t) {
   if (!(t >= 0.0)) t = 0.0;
   t = min(t, 1.0) * 4.0;
-  const vec3 stops[5] = vec3[5](vec3(0, 0, 1), vec3(0, 1, 1), vec3(0, 1, 0), vec3(1, 1, 0),
-                                vec3(1, 0, 0));
+  const vec3 stops[5] =
+      vec3[5](vec3(0, 0, 1), vec3(0, 1, 1), vec3(0, 1, 0), vec3(1, 1, 0), vec3(1, 0, 0));
   int i = min(int(t), 3);
   float f = t - float(i);
   return vec4(stops[i] + f * (stops[i + 1] - stops[i]), 1.0);

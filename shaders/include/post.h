@@ -26,7 +26,7 @@ using ivec4 = glm::ivec4;
 #define MOIRE_POST_BINDING_SMAA_LEVELS 10  // core/smaa.hpp smaaLevelThresholds, 255 x 1
 #define MOIRE_SMAA_AREA_SIDE 67            // core/smaa.hpp kSmaaAreaSide (static_assert)
 #define MOIRE_SMAA_DIAG_SIDE 17            // core/smaa.hpp kSmaaDiagSide (static_assert)
-#define MOIRE_POST_BINDING_EDGES 11  // storage + indirect buffer: FXAA's edge-pixel list
+#define MOIRE_POST_BINDING_EDGES 11        // storage + indirect buffer: FXAA's edge-pixel list
 
 #define MOIRE_POST_FLAG_LUMA_GREEN 1
 #define MOIRE_POST_FLAG_DEBUG_EDGES 2

@@ -10,8 +10,8 @@
 #include <iterator>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 

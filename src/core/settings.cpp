@@ -14,14 +14,13 @@ void validateAgainstDevice(const RenderSettings& s, const DeviceCaps& caps,
   if (s.aa.method == AaMethod::Csaa && !caps.csaa)
     // CSAA / EQAA needs colour attachments with fewer samples than the rasterizer; Vulkan has
     // that only through the mixed-sample extensions, which the GPU path does not drive yet.
-    throw InputError(file, "render.aa.method",
-                     "csaa runs on the CPU reference only (--backend cpu): " +
-                         (caps.mixedSamples
-                              ? "the GPU path does not use " + caps.name +
-                                    "'s mixed-sample extension yet"
-                              : caps.name +
-                                    " offers neither VK_AMD_mixed_attachment_samples nor "
-                                    "VK_NV_framebuffer_mixed_samples"));
+    throw InputError(
+        file, "render.aa.method",
+        "csaa runs on the CPU reference only (--backend cpu): " +
+            (caps.mixedSamples
+                 ? "the GPU path does not use " + caps.name + "'s mixed-sample extension yet"
+                 : caps.name + " offers neither VK_AMD_mixed_attachment_samples nor "
+                               "VK_NV_framebuffer_mixed_samples"));
   const std::vector<int> counts = caps.supportedSampleCounts();
   // The emulation renders one single-sample pass per sample: any count works there.
   const bool emulated = locationsPath(s.aa, caps, file) == LocationsPath::Emulated;

@@ -114,8 +114,6 @@ struct GpuRenderer::Impl {
     if (!mips) mips = std::make_unique<MipCompute>(*ctx, shaderDir, cacheDir);
     return mips.get();
   }
-  // The per-pass GPU times of the last render (lastPassTimes; filled only with profiling on).
-  std::vector<GpuPassTime> passTimes;
   PostPass& postPass() {
     if (!post) post = std::make_unique<PostPass>(*ctx, shaderDir, cacheDir);
     return *post;
@@ -849,9 +847,6 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   // Vulkan's image row 0 is framebuffer y = 0, the top row: the copy is already in ImageF order.
   ImageF out(s.width, s.height);
   std::memcpy(out.pixels.data(), targets.readback.mapped, out.pixels.size() * sizeof(float));
-  // The viewer's per-pass times (lastPassTimes): what the timestamps measured, when profiling.
-  passTimes.clear();
-  for (const gpu::PassTime& t : ctx->takePassTimes()) passTimes.push_back({t.pass, t.ms});
   // render.post (src/gpu/post_pass.cpp). Without it `out` is returned as is: moved, not copied
   // (PostPass::run's copy of a 1080p float image was 33 MB of peak RSS).
   if (!postActive(s.post)) return out;
@@ -1023,8 +1018,10 @@ void GpuRenderer::checkSupported(const RenderSettings& settings) const {
 void GpuRenderer::reloadShaders() {
   impl_->reloadShaders();
 }
-std::vector<GpuPassTime> GpuRenderer::lastPassTimes() const {
-  return impl_->passTimes;
+std::vector<GpuPassTime> GpuRenderer::lastPassTimes() {
+  // The passes measured since the last call (takePassTimes): for the viewer, which calls it once
+  // per rendered frame.
+  return takePassTimes();
 }
 gpu::VkContext& GpuRenderer::Internals::context(GpuRenderer& r) {
   return *r.impl_->ctx;

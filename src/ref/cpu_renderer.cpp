@@ -478,8 +478,8 @@ class TileRenderer {
           if (refs[e] == 0 && !taken[e]) {
             bool used = false;  // still pointed to by a sample of a later group
             for (int s = 0; s < n; ++s)
-              used = used || (before[s] == e && slot[s] == e && !(members >> s & 1u) &&
-                              pass >> s & 1u);
+              used = used ||
+                     (before[s] == e && slot[s] == e && !(members >> s & 1u) && pass >> s & 1u);
             if (!used) to = static_cast<int8_t>(e);
           }
       }

@@ -45,7 +45,7 @@ TEST(IoAaSettings, FieldsParse) {
 
 TEST(IoAaSettings, BadValuesNameTheField) {
   EXPECT_INPUT_ERROR(parse(R"({"fsaa_factor": 1})"), "render.aa.fsaa_factor", "out of range");
-  EXPECT_INPUT_ERROR(parse(R"({"method": "csaa"})"), "render.aa.method", "not allowed");
+  EXPECT_INPUT_ERROR(parse(R"({"method": "ssaa"})"), "render.aa.method", "not allowed");
   EXPECT_INPUT_ERROR(parse(R"({"pattern": "queens8", "samples": 4})"), "render.aa.pattern",
                      "queens8 has 8 samples");
   EXPECT_INPUT_ERROR(parse(R"({"pattern": "ordered_grid", "samples": 8})"), "render.aa.pattern",

@@ -95,7 +95,7 @@ TEST(SchemaForPanel, ListsEveryFieldWithItsChoices) {
   for (const auto& f : schema) {
     if (f.path == "render.aa.method") {
       sawMethod = true;
-      EXPECT_EQ(f.names, (std::vector<std::string>{"none", "msaa", "fsaa"}));
+      EXPECT_EQ(f.names, (std::vector<std::string>{"none", "msaa", "fsaa", "csaa"}));
       EXPECT_EQ(f.defaultJson, "\"msaa\"");
     }
     if (f.path == "render.aa.samples") {
