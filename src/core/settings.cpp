@@ -26,11 +26,6 @@ void validateAgainstDevice(const RenderSettings& s, const DeviceCaps& caps,
                            " exceeds the device's maxImageDimension2D of " +
                            std::to_string(caps.maxImageDimension2D));
   }
-  if (s.post.method == PostMethod::Smaa && s.post.smaa.edgeMode == SmaaEdgeMode::Depth)
-    throw InputError(
-        file, "render.post.smaa.edge_detection",
-        "depth needs a depth image, which only `moire post --depth` supplies: the "
-        "renderers do not hand their depth buffer to the post pass; use luma or color");
   const auto maxDim = static_cast<int64_t>(caps.maxImageDimension2D);
   if (s.width > maxDim || s.height > maxDim)
     throw InputError(file, "image",

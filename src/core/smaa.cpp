@@ -228,4 +228,11 @@ const SmaaTable& smaaSearchTable() {
   return t;
 }
 
+ImageF smaaFsaaDepth(const ImageF& big, int k) {
+  ImageF out(big.width / k, big.height / k);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x) out.set(x, y, big.at(x * k, y * k));
+  return out;
+}
+
 }  // namespace moire

@@ -135,4 +135,15 @@ struct SmaaPassImages {
   ImageF edges, weights;
 };
 
+// Depth edges in scene renders (docs/FEATURES.md SMAA): whether render.post asks for the
+// frame's depth, and what FSAA hands on — both paths use these.
+inline bool smaaNeedsDepth(const PostSettings& p) {
+  return p.method == PostMethod::Smaa && p.smaa.edgeMode == SmaaEdgeMode::Depth;
+}
+
+// FSAA renders k times larger; the depth of an output pixel is the depth of the top-left
+// large pixel of its k x k block (sample 0 there). Decision: one real surface's depth, never a
+// mean or min that lies on no surface and would put edges where no silhouette is.
+ImageF smaaFsaaDepth(const ImageF& big, int k);
+
 }  // namespace moire

@@ -11,6 +11,7 @@
 #include "core/camera.hpp"
 #include "core/error.hpp"
 #include "core/sample_patterns.hpp"
+#include "core/smaa.hpp"
 #include "gpu/gpu_layout.hpp"
 #include "gpu/mip_compute.hpp"
 #include "gpu/post_pass.hpp"
@@ -43,6 +44,11 @@ struct Targets {
   GpuImage colorMs;  // multisampled colour (samples > 1 only)
   GpuImage depth;
   Buffer readback;
+  // SMAA depth edges only (render.post.smaa.edge_detection = depth): the depth read back, from
+  // `depth` itself when single-sample, else from a SAMPLE_ZERO resolve into `depthResolve`.
+  bool depthOut = false;
+  GpuImage depthResolve;
+  Buffer depthReadback;
 };
 
 // A primitive's place in the shared vertex and index buffers.
@@ -78,9 +84,12 @@ struct GpuRenderer::Impl {
   OwnedShaderModule loadShader(const std::string& file, ShaderStage stage);
   OwnedPipeline makePipeline(int samples, float minSampleShading, bool blend, bool a2c = false);
   Pipelines& pipelinesFor(int samples, float minSampleShading);
-  void ensureTargets(uint32_t w, uint32_t h, int samples);
+  void ensureTargets(uint32_t w, uint32_t h, int samples, bool depthOut);
   ImageF render(const Scene& scene, const RenderSettings& s);
-  ImageF renderEmulated(const Scene& scene, const RenderSettings& s);
+  // The frame before render.post; `depth` (when not null) receives the depth of sample 0 of
+  // each pixel in red (docs/FEATURES.md SMAA "Depth edges in scene renders").
+  ImageF renderFrame(const Scene& scene, const RenderSettings& s, ImageF* depth);
+  ImageF renderEmulated(const Scene& scene, const RenderSettings& s, ImageF* depth);
   // One pass of renderEmulated: the sample's offset from the pixel centre in pixels (the
   // projection moves the scene by minus this), and whether inputs are interpolated back at the
   // pixel centre (MSAA semantics). Zero / false for every other render.
@@ -309,8 +318,12 @@ Pipelines& GpuRenderer::Impl::pipelinesFor(int samples, float minSampleShading) 
   return pipelines.emplace(key, std::move(p)).first->second;
 }
 
-void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples) {
-  if (targets.width == w && targets.height == h && targets.samples == samples) return;
+void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples, bool depthOut) {
+  // Targets able to hand out depth serve a render that needs none too (an emulated render with
+  // depth edges asks for depth in its first pass only; no rebuild per pass).
+  if (targets.width == w && targets.height == h && targets.samples == samples &&
+      (targets.depthOut || !depthOut))
+    return;
   {
     // Move the old targets out and let them die here, each handle before its memory (a
     // member-wise move assignment would free the memory first).
@@ -335,7 +348,13 @@ void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples) {
   const VkImageUsageFlags colorUsage =
       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   checkSamples(kColorFormat, colorUsage, "R32G32B32A32_SFLOAT");
-  checkSamples(kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, "D32_SFLOAT");
+  // The depth attachment is a transfer source only when it is read back single-sample; the
+  // no-depth-output path keeps its usage (and so its layout choices on real hardware) as is.
+  const VkImageUsageFlags depthUsage =
+      VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT |
+      (depthOut && samples == 1 ? VkImageUsageFlags{VK_IMAGE_USAGE_TRANSFER_SRC_BIT}
+                                : VkImageUsageFlags{0});
+  checkSamples(kDepthFormat, depthUsage, "D32_SFLOAT");
   if (samples > 1)
     checkSamples(kColorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, "R32G32B32A32_SFLOAT");
 
@@ -354,18 +373,53 @@ void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples) {
   d.width = w;
   d.height = h;
   d.format = kDepthFormat;
-  d.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+  d.usage = depthUsage;
   d.samples = count;
   d.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
   targets.depth = createImage(*ctx, d, "depth target");
+  if (depthOut) {
+    if (samples > 1) {
+      // Depth resolve in dynamic rendering (Vulkan 1.2 core; spec "Render Pass",
+      // VkRenderingAttachmentInfo::resolveMode): the spec requires SAMPLE_ZERO in
+      // supportedDepthResolveModes ("Limits", VkPhysicalDeviceDepthStencilResolveProperties);
+      // checked anyway so a driver without it fails clearly instead of at validation.
+      VkPhysicalDeviceDepthStencilResolveProperties dsr{
+          VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DEPTH_STENCIL_RESOLVE_PROPERTIES};
+      VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+      p2.pNext = &dsr;
+      vkGetPhysicalDeviceProperties2(ctx->physicalDevice(), &p2);
+      if (!(dsr.supportedDepthResolveModes & VK_RESOLVE_MODE_SAMPLE_ZERO_BIT))
+        throw DeviceError(
+            "the device offers no SAMPLE_ZERO depth resolve, which SMAA depth edges "
+            "with MSAA need");
+      d.samples = VK_SAMPLE_COUNT_1_BIT;
+      d.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+      checkSamples(kDepthFormat, d.usage, "D32_SFLOAT (depth resolve)");
+      targets.depthResolve = createImage(*ctx, d, "depth resolve target");
+    }
+    // The depth aspect of D32_SFLOAT copies as one 32-bit float per texel (spec "Copying Data
+    // Between Buffers and Images", depth/stencil aspect copies).
+    targets.depthReadback = createBuffer(*ctx, VkDeviceSize{w} * h * 4,
+                                         VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "depth readback");
+  }
   targets.readback = createBuffer(*ctx, VkDeviceSize{w} * h * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                   true, "readback");
   targets.width = w;
   targets.height = h;
   targets.samples = samples;
+  targets.depthOut = depthOut;
 }
 
 ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
+  // render.post.smaa.edge_detection = depth: the frame's depth goes with it; otherwise none is
+  // read back (no extra work on the ordinary path).
+  ImageF depth;
+  ImageF* const want = smaaNeedsDepth(s.post) ? &depth : nullptr;
+  const ImageF frame = renderFrame(scene, s, want);
+  return postPass().run(frame, s.post, want);  // render.post (post_pass.cpp); none: `frame`
+}
+
+ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& s, ImageF* depth) {
   validateAgainstDevice(s, ctx->caps(), "");
   // Not written yet on this path (issue 5); refused rather than silently ignored.
   if (s.aa.centroid)
@@ -380,7 +434,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
       throw InputError("", "render.aa.alpha_to_coverage",
                        "is not implemented with emulated sample locations (one sample per pass); "
                        "use pattern standard");
-    return renderEmulated(scene, s);
+    return renderEmulated(scene, s, depth);
   }
   if (s.aa.method == AaMethod::Fsaa) {
     // FSAA the trivial way: render at k times the size, then a k x k box filter. The filter
@@ -391,7 +445,9 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
     big.height *= k;
     big.aa.method = AaMethod::Msaa;
     big.post = PostSettings{};
-    const ImageF hi = render(scene, big);
+    ImageF hiDepth;
+    const ImageF hi = renderFrame(scene, big, depth ? &hiDepth : nullptr);
+    if (depth) *depth = smaaFsaaDepth(hiDepth, k);
     ImageF out(s.width, s.height);
     const float inv = 1.0f / static_cast<float>(k * k);
     for (int y = 0; y < s.height; ++y)
@@ -401,7 +457,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
           for (int i = 0; i < k; ++i) sum += hi.at(x * k + i, y * k + j);
         out.set(x, y, sum * inv);
       }
-    return postPass().run(out, s.post);
+    return out;
   }
   if (s.width <= 0 || s.height <= 0)
     throw InputError("", "image",
@@ -557,7 +613,8 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   std::memcpy(ubo.mapped, &frame, sizeof frame);
 
   const int samples = s.aa.rasterSamples();
-  ensureTargets(W, H, samples);
+  const bool depthOut = depth != nullptr;
+  ensureTargets(W, H, samples, depthOut);
   // Sample shading off is 0 in the key; minSampleShading 0 with the flag on shades once per
   // pixel anyway (ceil(N * 0) <= 1), so the two are the same pipeline state in effect.
   const float pipesMinSampleShading =
@@ -669,12 +726,29 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
     color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     color.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
     color.clearValue.color = {{s.background.r, s.background.g, s.background.b, s.background.a}};
+    if (depthOut && msaa)
+      // Resolve writes happen in COLOR_ATTACHMENT_OUTPUT with COLOR_ATTACHMENT_WRITE access,
+      // "whether the attachments are color or depth/stencil attachments" (spec "Render Pass",
+      // multisample resolve operations).
+      barrier(cmd,
+              {targets.depthResolve.image.get(), VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1,
+               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
+               VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL});
     VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     depth.imageView = targets.depth.view.get();
     depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
     depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    // Read back single-sample: STORE; under MSAA the SAMPLE_ZERO resolve writes the copy source
+    // and the multisampled depth itself is still not needed after the pass.
+    depth.storeOp =
+        depthOut && !msaa ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE;
     depth.clearValue.depthStencil = {1.0f, 0};
+    if (depthOut && msaa) {
+      depth.resolveMode = VK_RESOLVE_MODE_SAMPLE_ZERO_BIT;
+      depth.resolveImageView = targets.depthResolve.view.get();
+      depth.resolveImageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    }
     VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
     ri.renderArea = {{0, 0}, {W, H}};
     ri.layerCount = 1;
@@ -737,13 +811,36 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
     vkCmdCopyImageToBuffer(cmd, targets.color.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                            targets.readback.buffer.get(), 1, &copy);
     transferToHostBarrier(cmd, targets.readback.buffer.get());
+    if (depthOut) {
+      // Depth: the attachment (written in the fragment tests) or its resolve (written in
+      // COLOR_ATTACHMENT_OUTPUT) -> buffer -> host.
+      const GpuImage& src = msaa ? targets.depthResolve : targets.depth;
+      barrier(cmd, {src.image.get(), VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1,
+                    msaa ? VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT : fragTests,
+                    msaa ? VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT
+                         : VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                    VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
+      VkBufferImageCopy dc{};
+      dc.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+      dc.imageExtent = {W, H, 1};
+      vkCmdCopyImageToBuffer(cmd, src.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                             targets.depthReadback.buffer.get(), 1, &dc);
+      transferToHostBarrier(cmd, targets.depthReadback.buffer.get());
+    }
   });
   if (mips) mips->releaseRecorded();  // the submission has completed
 
   // Vulkan's image row 0 is framebuffer y = 0, the top row: the copy is already in ImageF order.
   ImageF out(s.width, s.height);
   std::memcpy(out.pixels.data(), targets.readback.mapped, out.pixels.size() * sizeof(float));
-  return postPass().run(out, s.post);  // render.post (src/gpu/post_pass.cpp); none: `out` as is
+  if (depth) {
+    *depth = ImageF(s.width, s.height, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    const auto* z = static_cast<const float*>(targets.depthReadback.mapped);
+    for (size_t i = 0; i < static_cast<size_t>(s.width) * static_cast<size_t>(s.height); ++i)
+      depth->pixels[4 * i] = z[i];
+  }
+  return out;
 }
 
 // render.aa.sample_locations = emulated: one single-sample pass per sample of the pattern, each
@@ -752,7 +849,8 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
 // Shading: once per pixel at the pixel centre (mesh.frag interpolateAtOffset, MSAA semantics), or
 // at each sample's position when sample shading asks for more than one invocation per pixel
 // (supersampling semantics, the CPU reference's rule).
-ImageF GpuRenderer::Impl::renderEmulated(const Scene& scene, const RenderSettings& s) {
+ImageF GpuRenderer::Impl::renderEmulated(const Scene& scene, const RenderSettings& s,
+                                         ImageF* depth) {
   const std::vector<glm::vec2> pos = samplePattern(s.aa);
   const int n = static_cast<int>(pos.size());
   const bool perSample = s.aa.sampleShading && n > 1 &&
@@ -762,12 +860,13 @@ ImageF GpuRenderer::Impl::renderEmulated(const Scene& scene, const RenderSetting
   one.aa.method = AaMethod::None;
   one.post = PostSettings{};
   ImageF sum(s.width, s.height, glm::vec4(0.0f));
-  for (const glm::vec2 p : pos) {
-    passOffset = p - glm::vec2(0.5f);
+  for (size_t k = 0; k < pos.size(); ++k) {
+    passOffset = pos[k] - glm::vec2(0.5f);
     passAtCentre = !perSample;
     ImageF pass;
     try {
-      pass = render(scene, one);
+      // Sample 0's pass is the depth of sample 0, what SAMPLE_ZERO resolves on the MSAA path.
+      pass = renderFrame(scene, one, k == 0 ? depth : nullptr);
     } catch (...) {
       passOffset = glm::vec2(0.0f);
       passAtCentre = false;
@@ -779,7 +878,7 @@ ImageF GpuRenderer::Impl::renderEmulated(const Scene& scene, const RenderSetting
   passAtCentre = false;
   const float inv = 1.0f / static_cast<float>(n);
   for (float& v : sum.pixels) v *= inv;
-  return postPass().run(sum, s.post);
+  return sum;
 }
 
 std::vector<Image> GpuRenderer::Impl::mipChain(const Image& image, bool srgb, const MipSpec& mip) {

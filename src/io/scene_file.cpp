@@ -321,7 +321,8 @@ const std::vector<Field>& schema() {
        }},
       {"render.post.smaa.edge_detection", Type::String, dflt("luma"), smaaEdgeCheck(),
        "SMAA edge detection: luma (Rec. 709 luma of the 8-bit sRGB levels), color (largest "
-       "channel difference) or depth (needs a depth image: only `moire post --depth`).",
+       "channel difference) or depth (a scene render's depth of sample 0 per pixel; `moire "
+       "post` needs --depth).",
        [](S& f, J v) {
          f.settings.post.smaa.edgeMode = static_cast<SmaaEdgeMode>(nameIndex(smaaEdgeCheck(), v));
        }},

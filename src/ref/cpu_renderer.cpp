@@ -18,6 +18,7 @@
 #include "core/camera.hpp"
 #include "core/error.hpp"
 #include "core/sample_patterns.hpp"
+#include "core/smaa.hpp"
 #include "ref/filters.hpp"
 #include "ref/mip.hpp"
 #include "ref/post.hpp"
@@ -237,7 +238,12 @@ class Setup {
 
 class TileRenderer {
  public:
-  TileRenderer(const Frame& f, TileBuffers& buf) : f_(f), buf_(buf) { loc_ = f.loc.data(); }
+  // `depth` (when not null) receives sample 0's depth per pixel in red (1 where nothing wrote
+  // depth): what the GPU path's SAMPLE_ZERO depth resolve gives, for SMAA depth edges.
+  TileRenderer(const Frame& f, TileBuffers& buf, ImageF* depth = nullptr)
+      : f_(f), buf_(buf), depthOut_(depth) {
+    loc_ = f.loc.data();
+  }
 
   void render(int tile, ImageF& out) {
     const int tx = tile % f_.tilesX, ty = tile / f_.tilesX;
@@ -534,11 +540,13 @@ class TileRenderer {
         glm::vec4 sum(0.0f);
         for (int s = 0; s < f_.samples; ++s) sum += buf_.color[base + static_cast<size_t>(s)];
         out.set(x, y, f_.samples == 1 ? sum : sum * inv);
+        if (depthOut_) depthOut_->set(x, y, glm::vec4(buf_.depth[base], 0.0f, 0.0f, 1.0f));
       }
   }
 
   const Frame& f_;
   TileBuffers& buf_;
+  ImageF* depthOut_ = nullptr;
   const glm::ivec2* loc_ = nullptr;
   int x0_ = 0, y0_ = 0, x1_ = 0, y1_ = 0, tw_ = 0;
 };
@@ -566,6 +574,16 @@ class CpuRenderer final : public Renderer {
 
   ImageF render(const Scene& scene, const RenderSettings& settings) override {
     validateAgainstDevice(settings, caps_, "");
+    // render.post.smaa.edge_detection = depth: the frame's depth goes to the post pass, as
+    // `moire post --depth` hands it in; otherwise none is kept.
+    ImageF depth;
+    ImageF* const want = smaaNeedsDepth(settings.post) ? &depth : nullptr;
+    const ImageF frame = renderFrame(scene, settings, want);
+    return postProcess(frame, settings.post, want);  // render.post, else `frame` as is
+  }
+
+ private:
+  ImageF renderFrame(const Scene& scene, const RenderSettings& settings, ImageF* depth) {
     if (settings.aa.method == AaMethod::Fsaa) {
       // FSAA the trivial way: the same render at k times the size (same camera, so the same
       // view), then each k x k block averaged (a box filter over the output pixel).
@@ -575,8 +593,12 @@ class CpuRenderer final : public Renderer {
       big.height *= k;
       big.aa.method = AaMethod::Msaa;
       big.post = PostSettings{};
-      // render.aa.method = fsaa: the mean of each k x k block, a box filter over the output pixel.
-      return postProcess(ref::boxDownsample(render(scene, big), k), settings.post);
+      // render.aa.method = fsaa: the mean of each k x k block, a box filter over the output pixel;
+      // the depth: the block's top-left large pixel (core smaaFsaaDepth, the GPU path's rule).
+      ImageF bigDepth;
+      const ImageF hi = renderFrame(scene, big, depth ? &bigDepth : nullptr);
+      if (depth) *depth = smaaFsaaDepth(bigDepth, k);
+      return ref::boxDownsample(hi, k);
     }
     if (settings.width <= 0 || settings.height <= 0)
       throw InputError("", "image",
@@ -609,6 +631,7 @@ class CpuRenderer final : public Renderer {
     for (const std::string& n : setup.notes) std::cerr << "moire: note: " << n << "\n";
 
     ImageF out(f.width, f.height, f.background);
+    if (depth) *depth = ImageF(f.width, f.height, glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
     const int tiles = f.tilesX * f.tilesY;
     int threads = options_.threads > 0 ? options_.threads
                                        : static_cast<int>(std::thread::hardware_concurrency());
@@ -619,7 +642,7 @@ class CpuRenderer final : public Renderer {
     auto worker = [&] {
       try {
         TileBuffers buf;
-        TileRenderer tr(f, buf);
+        TileRenderer tr(f, buf, depth);
         for (int t = next.fetch_add(1); t < tiles; t = next.fetch_add(1)) tr.render(t, out);
       } catch (...) {
         std::lock_guard<std::mutex> lock(errorMutex);
@@ -635,10 +658,9 @@ class CpuRenderer final : public Renderer {
       for (std::thread& th : pool) th.join();
     }
     if (error) std::rethrow_exception(error);
-    return postProcess(out, settings.post);  // render.post: FXAA / overlay, else `out` as is
+    return out;
   }
 
- private:
   CpuOptions options_;
   DeviceCaps caps_;
 };

@@ -1,5 +1,6 @@
 // SMAA from the command line (issue 6): render.post.method = smaa through --set on a shipped
-// scene, `moire post` on both backends with colour and depth edges, and bad input.
+// scene (also with depth edges), `moire post` on both backends with colour and depth edges, and
+// bad input.
 #include <filesystem>
 #include <string>
 
@@ -41,21 +42,20 @@ TEST(SmaaCli, RenderAndPostOnBothBackends) {
                                 " --depth plain.exr --set render.post.method=smaa"
                                 " --set render.post.smaa.edge_detection=depth");
     EXPECT_EQ(d.code, 0) << d.err;
+    // Depth edges in a scene render: the renderer hands its depth buffer to the post pass.
+    const std::string rd = std::string("render-depth-") + backend + ".png";
+    const auto z = run(dir, "render '" + scene + "' -o " + rd + " --backend " + backend +
+                                " --set render.post.method=smaa"
+                                " --set render.post.smaa.edge_detection=depth");
+    EXPECT_EQ(z.code, 0) << z.err;
+    EXPECT_TRUE(fs::exists(dir / rd));
   }
 }
 
 TEST(SmaaCli, BadInputIsOneClearError) {
   const fs::path dir = moire::test::testOutputDir(moire::test::currentTestName());
   const std::string scene = moire::test::sourceDir() + "/scenes/aa_foliage.json";
-  // Depth edges in a scene render: the renderers do not pass a depth buffer to the post pass.
-  auto r = run(dir, "render '" + scene +
-                        "' -o x.png --set render.post.method=smaa "
-                        "--set render.post.smaa.edge_detection=depth");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("moire: error:"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("render.post.smaa.edge_detection"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(dir / "x.png"));
-  r = run(dir, "render '" + scene + "' -o x.png --set render.post.smaa.preset=extreme");
+  auto r = run(dir, "render '" + scene + "' -o x.png --set render.post.smaa.preset=extreme");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("render.post.smaa.preset"), std::string::npos) << r.err;
   r = run(dir, "render '" + scene + "' -o x.png --set render.post.smaa.max_search_steps=33");

@@ -19,3 +19,6 @@ target_link_libraries(moire_a2c_parity_tests PRIVATE moire_gpu moire_ref moire_i
 # SMAA 1x parity per pass, both paths fed the same image (issue 6), its own executable.
 moire_add_gtest(moire_smaa_parity_tests smaa_parity_test.cpp parity_harness.cpp procedural.cpp)
 target_link_libraries(moire_smaa_parity_tests PRIVATE moire_gpu moire_ref moire_io)
+# SMAA depth edges in scene renders, both paths (issue 6 follow-up), its own executable.
+moire_add_gtest(moire_smaa_depth_tests smaa_depth_test.cpp parity_harness.cpp procedural.cpp)
+target_link_libraries(moire_smaa_depth_tests PRIVATE moire_gpu moire_ref moire_io)
