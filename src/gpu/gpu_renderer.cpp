@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "core/post.hpp"
 #include "core/sample_patterns.hpp"
+#include "core/smaa.hpp"
 #include "gpu/gpu_layout.hpp"
 #include "gpu/gpu_renderer_internals.hpp"
 #include "gpu/mip_compute.hpp"
@@ -52,6 +53,11 @@ struct Targets {
   GpuImage colorMs;  // multisampled colour (samples > 1 only)
   GpuImage depth;
   Buffer readback;
+  // SMAA depth edges only (render.post.smaa.edge_detection = depth): the depth read back, from
+  // `depth` itself when single-sample, else from a SAMPLE_ZERO resolve into `depthResolve`.
+  bool depthOut = false;
+  GpuImage depthResolve;
+  Buffer depthReadback;
 };
 
 // A primitive's place in the shared vertex and index buffers.
@@ -96,12 +102,16 @@ struct GpuRenderer::Impl {
   OwnedPipeline makePipeline(const PipeKey& key, bool blend, bool a2c, bool shaderPaths);
   Pipelines& pipelinesFor(const PipeKey& key);
   // customLocations: the depth target is made
-  // VK_IMAGE_CREATE_SAMPLE_LOCATIONS_COMPATIBLE_DEPTH_BIT_EXT.
-  void ensureTargets(uint32_t w, uint32_t h, int samples, bool customLocations = false);
+  // VK_IMAGE_CREATE_SAMPLE_LOCATIONS_COMPATIBLE_DEPTH_BIT_EXT; depthOut: the depth can be read
+  // back (render.post.smaa.edge_detection = depth).
+  void ensureTargets(uint32_t w, uint32_t h, int samples, bool customLocations, bool depthOut);
   ImageF render(const Scene& scene, const RenderSettings& s);
+  // The frame before render.post; `depth` (when not null) receives the depth of sample 0 of
+  // each pixel in red (docs/FEATURES.md SMAA "Depth edges in scene renders").
+  ImageF renderFrame(const Scene& scene, const RenderSettings& s, ImageF* depth);
   void checkSupported(const RenderSettings& s) const;
   void reloadShaders();
-  ImageF renderEmulated(const Scene& scene, const RenderSettings& s);
+  ImageF renderEmulated(const Scene& scene, const RenderSettings& s, ImageF* depth);
   // One pass of renderEmulated: the sample's offset from the pixel centre in pixels (the
   // projection moves the scene by minus this), and whether inputs are interpolated back at the
   // pixel centre (MSAA semantics). Zero / false for every other render.
@@ -375,9 +385,12 @@ Pipelines& GpuRenderer::Impl::pipelinesFor(const PipeKey& key) {
   return pipelines.emplace(key, Pipelines{}).first->second;
 }
 
-void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples, bool customLocations) {
+void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples, bool customLocations,
+                                      bool depthOut) {
+  // Targets able to hand out depth serve a render that needs none too (an emulated render with
+  // depth edges asks for depth in its first pass only; no rebuild per pass).
   if (targets.width == w && targets.height == h && targets.samples == samples &&
-      targets.customLocations == customLocations)
+      targets.customLocations == customLocations && (targets.depthOut || !depthOut))
     return;
   {
     // Move the old targets out and let them die here, each handle before its memory (a
@@ -405,7 +418,13 @@ void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples, bool 
   const VkImageUsageFlags colorUsage =
       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   checkSamples(kColorFormat, colorUsage, "R32G32B32A32_SFLOAT");
-  checkSamples(kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, "D32_SFLOAT");
+  // The depth attachment is a transfer source only when it is read back single-sample; the
+  // no-depth-output path keeps its usage (and so its layout choices on real hardware) as is.
+  const VkImageUsageFlags depthUsage =
+      VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT |
+      (depthOut && samples == 1 ? VkImageUsageFlags{VK_IMAGE_USAGE_TRANSFER_SRC_BIT}
+                                : VkImageUsageFlags{0});
+  checkSamples(kDepthFormat, depthUsage, "D32_SFLOAT");
   if (samples > 1)
     checkSamples(kColorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, "R32G32B32A32_SFLOAT");
 
@@ -424,7 +443,7 @@ void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples, bool 
   d.width = w;
   d.height = h;
   d.format = kDepthFormat;
-  d.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+  d.usage = depthUsage;
   d.samples = count;
   d.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
   // A depth attachment rendered with custom sample locations must be made for them
@@ -433,12 +452,50 @@ void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples, bool 
   // start of every render (loadOp CLEAR from UNDEFINED), so no transition needs the locations.
   if (customLocations) d.flags |= VK_IMAGE_CREATE_SAMPLE_LOCATIONS_COMPATIBLE_DEPTH_BIT_EXT;
   targets.depth = createImage(*ctx, d, "depth target");
+  if (depthOut) {
+    if (samples > 1) {
+      // Depth resolve in dynamic rendering (Vulkan 1.2 core; spec "Render Pass",
+      // VkRenderingAttachmentInfo::resolveMode): the spec requires SAMPLE_ZERO in
+      // supportedDepthResolveModes ("Limits", VkPhysicalDeviceDepthStencilResolveProperties);
+      // checked anyway so a driver without it fails clearly instead of at validation.
+      VkPhysicalDeviceDepthStencilResolveProperties dsr{
+          VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DEPTH_STENCIL_RESOLVE_PROPERTIES};
+      VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+      p2.pNext = &dsr;
+      vkGetPhysicalDeviceProperties2(ctx->physicalDevice(), &p2);
+      if (!(dsr.supportedDepthResolveModes & VK_RESOLVE_MODE_SAMPLE_ZERO_BIT))
+        throw DeviceError(
+            "the device offers no SAMPLE_ZERO depth resolve, which SMAA depth edges "
+            "with MSAA need");
+      d.samples = VK_SAMPLE_COUNT_1_BIT;
+      d.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+      checkSamples(kDepthFormat, d.usage, "D32_SFLOAT (depth resolve)");
+      targets.depthResolve = createImage(*ctx, d, "depth resolve target");
+    }
+    // The depth aspect of D32_SFLOAT copies as one 32-bit float per texel (spec "Copying Data
+    // Between Buffers and Images", depth/stencil aspect copies).
+    targets.depthReadback = createBuffer(*ctx, VkDeviceSize{w} * h * 4,
+                                         VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "depth readback");
+  }
   targets.readback = createBuffer(*ctx, VkDeviceSize{w} * h * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                   true, "readback");
   targets.width = w;
   targets.height = h;
   targets.samples = samples;
   targets.customLocations = customLocations;
+  targets.depthOut = depthOut;
+}
+
+ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
+  // render.post.smaa.edge_detection = depth: the frame's depth goes with it; otherwise none is
+  // read back (no extra work on the ordinary path).
+  ImageF depth;
+  ImageF* const want = smaaNeedsDepth(s.post) ? &depth : nullptr;
+  ImageF frame = renderFrame(scene, s, want);
+  // Without render.post `frame` is returned as is: moved, not copied (PostPass::run's copy of a
+  // 1080p float image was 33 MB of peak RSS).
+  if (!postActive(s.post)) return frame;
+  return postPass().run(frame, s.post, want);  // render.post (post_pass.cpp)
 }
 
 void GpuRenderer::Impl::checkSupported(const RenderSettings& s) const {
@@ -459,11 +516,11 @@ void GpuRenderer::Impl::checkSupported(const RenderSettings& s) const {
   }
 }
 
-ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
+ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& s, ImageF* depth) {
   checkSupported(s);
   const LocationsPath lp = locationsPath(s.aa, ctx->caps(), "");
   if (lp == LocationsPath::Emulated && s.aa.method != AaMethod::Fsaa)
-    return renderEmulated(scene, s);
+    return renderEmulated(scene, s, depth);
   if (s.aa.method == AaMethod::Fsaa) {
     // FSAA the trivial way: render at k times the size, then a k x k box filter. The filter
     // runs on the host after the readback (a float average), not in a compute pass.
@@ -473,7 +530,9 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
     big.height *= k;
     big.aa.method = AaMethod::Msaa;
     big.post = PostSettings{};
-    const ImageF hi = render(scene, big);
+    ImageF hiDepth;
+    const ImageF hi = renderFrame(scene, big, depth ? &hiDepth : nullptr);
+    if (depth) *depth = smaaFsaaDepth(hiDepth, k);
     ImageF out(s.width, s.height);
     const float inv = 1.0f / static_cast<float>(k * k);
     for (int y = 0; y < s.height; ++y)
@@ -483,8 +542,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
           for (int i = 0; i < k; ++i) sum += hi.at(x * k + i, y * k + j);
         out.set(x, y, sum * inv);
       }
-    if (!postActive(s.post)) return out;  // moved, not copied (peak memory)
-    return postPass().run(out, s.post);
+    return out;
   }
   if (s.width <= 0 || s.height <= 0)
     throw InputError("", "image",
@@ -648,7 +706,8 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
       locations.push_back(p.x);
       locations.push_back(p.y);
     }
-  ensureTargets(W, H, samples, !locations.empty());
+  const bool depthOut = depth != nullptr;
+  ensureTargets(W, H, samples, !locations.empty(), depthOut);
   // Sample shading off is 0 in the key; minSampleShading 0 with the flag on shades once per
   // pixel anyway (ceil(N * 0) <= 1), so the two are the same pipeline state in effect.
   const float pipesMinSampleShading =
@@ -761,12 +820,29 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
     color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     color.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
     color.clearValue.color = {{s.background.r, s.background.g, s.background.b, s.background.a}};
+    if (depthOut && msaa)
+      // Resolve writes happen in COLOR_ATTACHMENT_OUTPUT with COLOR_ATTACHMENT_WRITE access,
+      // "whether the attachments are color or depth/stencil attachments" (spec "Render Pass",
+      // multisample resolve operations).
+      barrier(cmd,
+              {targets.depthResolve.image.get(), VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1,
+               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
+               VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL});
     VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     depth.imageView = targets.depth.view.get();
     depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
     depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    // Read back single-sample: STORE; under MSAA the SAMPLE_ZERO resolve writes the copy source
+    // and the multisampled depth itself is still not needed after the pass.
+    depth.storeOp =
+        depthOut && !msaa ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE;
     depth.clearValue.depthStencil = {1.0f, 0};
+    if (depthOut && msaa) {
+      depth.resolveMode = VK_RESOLVE_MODE_SAMPLE_ZERO_BIT;
+      depth.resolveImageView = targets.depthResolve.view.get();
+      depth.resolveImageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    }
     ctx->passBegin(cmd, "geometry");
     VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
     ri.renderArea = {{0, 0}, {W, H}};
@@ -840,6 +916,23 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
     vkCmdCopyImageToBuffer(cmd, targets.color.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                            targets.readback.buffer.get(), 1, &copy);
     transferToHostBarrier(cmd, targets.readback.buffer.get());
+    if (depthOut) {
+      // Depth: the attachment (written in the fragment tests) or its resolve (written in
+      // COLOR_ATTACHMENT_OUTPUT) -> buffer -> host.
+      const GpuImage& src = msaa ? targets.depthResolve : targets.depth;
+      barrier(cmd, {src.image.get(), VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1,
+                    msaa ? VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT : fragTests,
+                    msaa ? VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT
+                         : VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                    VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
+      VkBufferImageCopy dc{};
+      dc.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+      dc.imageExtent = {W, H, 1};
+      vkCmdCopyImageToBuffer(cmd, src.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                             targets.depthReadback.buffer.get(), 1, &dc);
+      transferToHostBarrier(cmd, targets.depthReadback.buffer.get());
+    }
     ctx->passEnd(cmd, "readback");
   });
   if (mips) mips->releaseRecorded();  // the submission has completed
@@ -847,10 +940,13 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   // Vulkan's image row 0 is framebuffer y = 0, the top row: the copy is already in ImageF order.
   ImageF out(s.width, s.height);
   std::memcpy(out.pixels.data(), targets.readback.mapped, out.pixels.size() * sizeof(float));
-  // render.post (src/gpu/post_pass.cpp). Without it `out` is returned as is: moved, not copied
-  // (PostPass::run's copy of a 1080p float image was 33 MB of peak RSS).
-  if (!postActive(s.post)) return out;
-  return postPass().run(out, s.post);
+  if (depth) {
+    *depth = ImageF(s.width, s.height, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    const auto* z = static_cast<const float*>(targets.depthReadback.mapped);
+    for (size_t i = 0; i < static_cast<size_t>(s.width) * static_cast<size_t>(s.height); ++i)
+      depth->pixels[4 * i] = z[i];
+  }
+  return out;
 }
 
 // render.aa.sample_locations = emulated: one single-sample pass per sample of the pattern, each
@@ -859,7 +955,8 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
 // Shading: once per pixel at the pixel centre (mesh.frag interpolateAtOffset, MSAA semantics), or
 // at each sample's position when sample shading asks for more than one invocation per pixel
 // (supersampling semantics, the CPU reference's rule).
-ImageF GpuRenderer::Impl::renderEmulated(const Scene& scene, const RenderSettings& s) {
+ImageF GpuRenderer::Impl::renderEmulated(const Scene& scene, const RenderSettings& s,
+                                         ImageF* depth) {
   const std::vector<glm::vec2> pos = samplePattern(s.aa);
   const int n = static_cast<int>(pos.size());
   const bool perSample = s.aa.sampleShading && n > 1 &&
@@ -869,12 +966,13 @@ ImageF GpuRenderer::Impl::renderEmulated(const Scene& scene, const RenderSetting
   one.aa.method = AaMethod::None;
   one.post = PostSettings{};
   ImageF sum(s.width, s.height, glm::vec4(0.0f));
-  for (const glm::vec2 p : pos) {
-    passOffset = p - glm::vec2(0.5f);
+  for (size_t k = 0; k < pos.size(); ++k) {
+    passOffset = pos[k] - glm::vec2(0.5f);
     passAtCentre = !perSample;
     ImageF pass;
     try {
-      pass = render(scene, one);
+      // Sample 0's pass is the depth of sample 0, what SAMPLE_ZERO resolves on the MSAA path.
+      pass = renderFrame(scene, one, k == 0 ? depth : nullptr);
     } catch (...) {
       passOffset = glm::vec2(0.0f);
       passAtCentre = false;
@@ -886,8 +984,7 @@ ImageF GpuRenderer::Impl::renderEmulated(const Scene& scene, const RenderSetting
   passAtCentre = false;
   const float inv = 1.0f / static_cast<float>(n);
   for (float& v : sum.pixels) v *= inv;
-  if (!postActive(s.post)) return sum;
-  return postPass().run(sum, s.post);
+  return sum;
 }
 
 std::vector<Image> GpuRenderer::Impl::mipChain(const Image& image, bool srgb, const MipSpec& mip) {
