@@ -21,3 +21,6 @@ endforeach()
 # Packaging trap 2: tinygltf's header includes stb_image from libstb-dev (/usr/include/stb).
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
+
+# Sparse solvers for `moire param solve` (issue 7).
+find_package(Eigen3 REQUIRED NO_MODULE)

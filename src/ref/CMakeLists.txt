@@ -10,3 +10,6 @@ target_compile_options(moire_ref PRIVATE -ffp-contract=off -fno-fast-math)
 target_link_libraries(moire_ref PUBLIC moire_core Threads::Threads)
 # Texture filters written by hand (issue 3): filter_impl = shader, EWA, debug colours.
 target_sources(moire_ref PRIVATE filters.cpp)
+# Parameterizations (issue 7): distortion metrics and the Tutte/harmonic/LSCM solvers (Eigen).
+target_sources(moire_ref PRIVATE param_distortion.cpp param_solve.cpp)
+target_link_libraries(moire_ref PRIVATE Eigen3::Eigen)

@@ -21,3 +21,7 @@ add_test(NAME RefIncludeCheckCatchesVulkan
   COMMAND ${CMAKE_COMMAND} -DROOT=${_fixture} -DDIRS=src/bad
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
 set_tests_properties(RefIncludeCheckCatchesVulkan PROPERTIES WILL_FAIL TRUE)
+
+# Parameterizations (issue 7): distortion metrics, disk check, Tutte/harmonic/LSCM, glTF output.
+moire_add_gtest(moire_param_tests param_test.cpp)
+target_link_libraries(moire_param_tests PRIVATE moire_ref moire_io)
