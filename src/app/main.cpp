@@ -14,6 +14,7 @@
 
 #include "app/aa_quality_cmd.hpp"
 #include "app/envmap_cmd.hpp"
+#include "app/param_cmd.hpp"
 #include "app/post_cmd.hpp"
 #include "app/texture_quality_cmd.hpp"
 #include "core/error.hpp"
@@ -205,6 +206,7 @@ int main(int argc, char** argv) {
   addPostCommands(app);  // moire post, moire aa-quality (issue 6)
   auto* textureQuality = addTextureQualityCommand(app);
 
+  addParamCommand(app);        // moire param stats|solve (issue 7)
   addGeometryAaCommands(app);  // aa-quality --geometry, patterns (issue 5); after the others
 
   try {
@@ -226,6 +228,7 @@ int main(int argc, char** argv) {
     if (const int rc = runGeometryAaCommands(); rc >= 0) return rc;
     if (const int rc = runPostCommands(); rc >= 0) return rc;
     if (*textureQuality) return runTextureQualityCommand();
+    if (const int rc = runParamCommand(); rc >= 0) return rc;
   } catch (const InputError& e) {
     std::cerr << "moire: error: " << e.what() << "\n";
     return kExitError;

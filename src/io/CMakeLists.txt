@@ -7,3 +7,4 @@ target_link_libraries(moire_io PUBLIC moire_core PRIVATE TinyGLTF::TinyGLTF Open
   nlohmann_json::nlohmann_json ${STB_LIBRARY})
 target_sources(moire_io PRIVATE compare.cpp)
 target_sources(moire_io PRIVATE envmap_io.cpp)  # environment maps (issue 4)
+target_sources(moire_io PRIVATE gltf_writer.cpp)  # moire param solve output (issue 7)

@@ -6,3 +6,30 @@ target_sources(moire_cli_tests PRIVATE envmap_cli_test.cpp)  # moire envmap (iss
 target_sources(moire_cli_tests PRIVATE texture_cli_test.cpp)  # render.texture (issue 3)
 target_sources(moire_cli_tests PRIVATE aa_cli_test.cpp)  # aa-quality --geometry, patterns (issue 5)
 target_sources(moire_cli_tests PRIVATE run_moire.cpp)  # the one way tests start moire
+
+# moire param stats|solve (issue 7).
+target_sources(moire_cli_tests PRIVATE param_cli_test.cpp)
+# The solver's output and the procedural inputs pass the Khronos glTF validator (npm, installed by
+# tools/dev into tools/node/node_modules). Missing node or validator: skip locally, fail under CI.
+set(_pv_dir ${CMAKE_CURRENT_BINARY_DIR}/param_validator)
+add_test(NAME Param.GltfValidator
+  COMMAND sh -c "if ! command -v node >/dev/null; then echo 'node is not installed (tools/dev setup)'; \
+case \"$CI\" in ''|0|false) exit 77;; *) exit 1;; esac; fi; mkdir -p '${_pv_dir}' && \
+for m in tutte harmonic lscm; do '$<TARGET_FILE:moire>' param solve scenes/param/hemisphere.gltf --method $m -o '${_pv_dir}'/$m.gltf >/dev/null || exit 1; done && \
+'$<TARGET_FILE:moire>' param solve scenes/param/bumpy_patch.gltf --method lscm -o '${_pv_dir}'/bumpy_lscm.gltf >/dev/null && \
+node tools/gltf_validate.mjs '${_pv_dir}'/tutte.gltf '${_pv_dir}'/harmonic.gltf '${_pv_dir}'/lscm.gltf '${_pv_dir}'/bumpy_lscm.gltf scenes/param/*.gltf"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Param.GltfValidator PROPERTIES SKIP_RETURN_CODE 77)
+# The validator check must be able to fail: a POSITION accessor without min/max is an error.
+file(WRITE ${_pv_dir}/bad.gltf "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":36,\
+\"uri\":\"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA\"}],\
+\"bufferViews\":[{\"buffer\":0,\"byteLength\":36}],\"accessors\":[{\"bufferView\":0,\
+\"componentType\":5126,\"count\":3,\"type\":\"VEC3\"}],\"meshes\":[{\"primitives\":[{\"attributes\":\
+{\"POSITION\":0}}]}]}\n")
+add_test(NAME Param.GltfValidatorCatchesErrors
+  COMMAND node ${PROJECT_SOURCE_DIR}/tools/gltf_validate.mjs --expect-invalid ${_pv_dir}/bad.gltf)
+set_tests_properties(Param.GltfValidatorCatchesErrors PROPERTIES SKIP_RETURN_CODE 77)
+# The shipped procedural meshes are what tools/make_param_meshes.py writes.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Param.MeshesMatchTheirGenerator
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/make_param_meshes.py --check)
