@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <filesystem>
+
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
@@ -21,6 +23,8 @@
 
 namespace moire {
 
+namespace fs = std::filesystem;
+
 namespace {
 
 struct Options {
@@ -29,6 +33,7 @@ struct Options {
   std::optional<int> mesh, primitive;
   bool json = false;
   int heatmapSize = 512;
+  int checker = 0;  // solve: checks per side of a checker texture written beside the output
 };
 Options g_opt;
 CLI::App* g_param = nullptr;
@@ -124,7 +129,6 @@ void paintHeatmap(ImageF& img, const std::vector<glm::dvec2>& uv, const std::vec
   const int w = img.width, h = img.height;
   for (std::size_t t = 0; t < d.triangles.size(); ++t) {
     const auto& td = d.triangles[t];
-    if (td.area3d <= 0.0) continue;
     const glm::vec4 colour = (td.degenerate || td.flipped) ? glm::vec4(1.0f, 0.0f, 1.0f, 1.0f)
                                                            : heatColour(metricOf(td));
     glm::dvec2 p[3];
@@ -218,7 +222,10 @@ int runSolve() {
       const double len = glm::length(nsum[v]);
       o.positions.emplace_back(welded.mesh.positions[v]);
       o.normals.emplace_back(len > 0.0 ? nsum[v] / len : glm::dvec3(0.0, 0.0, 1.0));
-      o.uvs.emplace_back(uv[v]);
+      // The solvers keep the winding (counter-clockwise triangles stay counter-clockwise in
+      // (u, v) with v up); glTF's v runs down the image (glTF 2.0 spec, 3.7.2.1: (0, 0) is the
+      // upper left corner), so v -> 1 - v shows the texture unmirrored on front faces.
+      o.uvs.emplace_back(uv[v].x, 1.0 - uv[v].y);
     }
     o.indices = welded.mesh.indices;
     outPrims.push_back(std::move(o));
@@ -240,7 +247,24 @@ int runSolve() {
     printDistortion("before", before);
     printDistortion("after", after);
   }
-  writeGltf(g_opt.output, outPrims, "moire param solve " + std::string(param::toString(method)));
+  std::string image;
+  if (g_opt.checker > 0) {
+    // A checker shows the new parameterization when the output is rendered: squares stay squares
+    // where the map is conformal, and keep their size where it preserves area.
+    const fs::path out(g_opt.output);
+    image = out.stem().string() + "_checker.png";
+    constexpr int kSize = 512;
+    ImageF tex(kSize, kSize);
+    for (int y = 0; y < kSize; ++y)
+      for (int x = 0; x < kSize; ++x) {
+        const bool odd = ((x * g_opt.checker / kSize) + (y * g_opt.checker / kSize)) % 2;
+        tex.set(x, y,
+                odd ? glm::vec4(0.8f, 0.75f, 0.6f, 1.0f) : glm::vec4(0.05f, 0.1f, 0.3f, 1.0f));
+      }
+    writeImage(tex, (out.parent_path() / image).string());
+  }
+  writeGltf(g_opt.output, outPrims, "moire param solve " + std::string(param::toString(method)),
+            image);
   if (g_opt.json)
     std::cout << report.dump(1) << "\n";
   else
@@ -276,6 +300,10 @@ void addParamCommand(CLI::App& app) {
       ->check(CLI::IsMember({"tutte", "harmonic", "lscm"}));
   g_solve->add_option("-o,--output", g_opt.output, "Output glTF (NAME.gltf + NAME.bin)")
       ->required();
+  g_solve
+      ->add_option("--checker", g_opt.checker,
+                   "Give the output a checker texture of N x N squares (NAME_checker.png)")
+      ->check(CLI::Range(1, 256));
 }
 
 int runParamCommand() {

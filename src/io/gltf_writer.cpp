@@ -48,7 +48,7 @@ void writeAtomically(const fs::path& path, const std::string& bytes) {
 }  // namespace
 
 void writeGltf(const std::string& path, const std::vector<GltfWritePrimitive>& primitives,
-               const std::string& meshName) {
+               const std::string& meshName, const std::string& baseColorImage) {
   const fs::path out(path);
   const fs::path binPath = out.parent_path() / (out.stem().string() + ".bin");
   std::vector<unsigned char> bin;
@@ -103,6 +103,7 @@ void writeGltf(const std::string& path, const std::vector<GltfWritePrimitive>& p
                          {"count", prim.indices.size()},
                          {"type", "SCALAR"}});
     prims.push_back({{"attributes", attributes}, {"indices", accessors.size() - 1}, {"mode", 4}});
+    if (!baseColorImage.empty()) prims.back()["material"] = 0;
   }
   json doc = json::object();
   doc["asset"] = {{"version", "2.0"}, {"generator", "moire param solve"}};
@@ -114,6 +115,18 @@ void writeGltf(const std::string& path, const std::vector<GltfWritePrimitive>& p
   doc["bufferViews"] = bufferViews;
   doc["buffers"] = json::array(
       {json::object({{"byteLength", bin.size()}, {"uri", binPath.filename().string()}})});
+  if (!baseColorImage.empty()) {
+    // LINEAR_MIPMAP_LINEAR / LINEAR, REPEAT (glTF 2.0 spec, 5.26 sampler).
+    doc["samplers"] = json::array(
+        {{{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 10497}, {"wrapT", 10497}}});
+    doc["images"] = json::array({json::object({{"uri", baseColorImage}})});
+    doc["textures"] = json::array({json::object({{"sampler", 0}, {"source", 0}})});
+    doc["materials"] = json::array({json::object(
+        {{"name", "checker"},
+         {"doubleSided", true},
+         {"pbrMetallicRoughness", json::object({{"baseColorTexture", json::object({{"index", 0}})},
+                                                {"metallicFactor", 0.0}})}})});
+  }
   writeAtomically(binPath, std::string(bin.begin(), bin.end()));
   writeAtomically(out, doc.dump(1) + "\n");
 }

@@ -19,8 +19,10 @@ struct GltfWritePrimitive {
   std::vector<uint32_t> indices;   // 3 per triangle
 };
 
+// `baseColorImage`: when not empty, a relative URI of an image every primitive shows as its base
+// colour (one double-sided, non-metallic material, repeat wrap, trilinear).
 // Throws InputError naming `path` when it cannot be written or a primitive is inconsistent.
 void writeGltf(const std::string& path, const std::vector<GltfWritePrimitive>& primitives,
-               const std::string& meshName);
+               const std::string& meshName, const std::string& baseColorImage = "");
 
 }  // namespace moire

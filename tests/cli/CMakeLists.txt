@@ -16,7 +16,7 @@ add_test(NAME Param.GltfValidator
   COMMAND sh -c "if ! command -v node >/dev/null; then echo 'node is not installed (tools/dev setup)'; \
 case \"$CI\" in ''|0|false) exit 77;; *) exit 1;; esac; fi; mkdir -p '${_pv_dir}' && \
 for m in tutte harmonic lscm; do '$<TARGET_FILE:moire>' param solve scenes/param/hemisphere.gltf --method $m -o '${_pv_dir}'/$m.gltf >/dev/null || exit 1; done && \
-'$<TARGET_FILE:moire>' param solve scenes/param/bumpy_patch.gltf --method lscm -o '${_pv_dir}'/bumpy_lscm.gltf >/dev/null && \
+'$<TARGET_FILE:moire>' param solve scenes/param/bumpy_patch.gltf --method lscm --checker 8 -o '${_pv_dir}'/bumpy_lscm.gltf >/dev/null && \
 node tools/gltf_validate.mjs '${_pv_dir}'/tutte.gltf '${_pv_dir}'/harmonic.gltf '${_pv_dir}'/lscm.gltf '${_pv_dir}'/bumpy_lscm.gltf scenes/param/*.gltf"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Param.GltfValidator PROPERTIES SKIP_RETURN_CODE 77)

@@ -93,10 +93,18 @@ TEST(ParamCli, SolveLowersDistortionAndWritesALoadableGltf) {
                 1e-4);
   }
   EXPECT_LT(after["lscm"]["angle_mean"].get<double>(), after["tutte"]["angle_mean"].get<double>());
-  // The written glTF renders (CPU reference, so no device is needed here).
+  // The written glTF renders (CPU reference, so no device is needed here), also with the
+  // --checker texture it references.
   const auto render =
       moire::test::runMoire(dir, "render lscm.gltf --backend cpu --size 32x32 -o lscm.png");
   EXPECT_EQ(render.code, 0) << render.err;
+  const auto checker = moire::test::runMoire(
+      dir, "param solve " + mesh("bumpy_patch") + " --method lscm --checker 8 -o bump.gltf");
+  EXPECT_EQ(checker.code, 0) << checker.err;
+  EXPECT_TRUE(fs::exists(dir / "bump_checker.png"));
+  const auto renderChecker =
+      moire::test::runMoire(dir, "render bump.gltf --backend cpu --size 32x32 -o bump.png");
+  EXPECT_EQ(renderChecker.code, 0) << renderChecker.err;
 }
 
 TEST(ParamCli, SolveRefusesMeshesThatAreNotDisks) {

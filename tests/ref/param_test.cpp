@@ -227,6 +227,16 @@ TEST(ParamSolve, LscmReproducesAFlatMeshConformally) {
   EXPECT_EQ(d.flipped, 0u);
 }
 
+TEST(ParamSolve, KeepsTheWindingOrientation) {
+  // Counter-clockwise triangles get counter-clockwise texture triangles (positive signed area in
+  // (u, v)) from every method: a mirrored map would have the same distortion numbers but turn
+  // the texture over (and its tangent frames).
+  for (const Method method : {Method::Tutte, Method::Harmonic, Method::Lscm}) {
+    const auto d = solveAndMeasure(grid(6, 0.3), method);
+    for (const auto& t : d.triangles) ASSERT_GT(t.areaUv, 0.0) << moire::param::toString(method);
+  }
+}
+
 TEST(ParamSolve, FixedBoundaryMapsAreBijectiveAndLscmIsMoreConformal) {
   const IndexedMesh bump = grid(16, 0.6);
   const IndexedMesh seamed = latLong(12, 32, M_PI / 2);
