@@ -127,3 +127,27 @@ TEST(ParamCli, SolveRefusesMeshesThatAreNotDisks) {
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.err.find("nothere.gltf"), std::string::npos) << missing.err;
 }
+
+// A real model: ToyCar's "Fabric" primitive (meshes[1], 17605 triangles) is a disk once its 14 seam
+// duplicates are welded. LSCM is near conformal on it (a conformal map gives exactly 1; the
+// triangulation leaves a few percent) and beats the artist's UVs, which have one flipped triangle.
+TEST(ParamCli, LscmOnARealModel) {
+  MOIRE_REQUIRE_ASSET(model, "models/ToyCar/glTF/ToyCar.gltf");
+  const fs::path dir = moire::test::testOutputDir(moire::test::currentTestName());
+  const json r = parse(moire::test::runMoire(
+      dir, "param solve '" + model + "' --mesh 1 --method lscm --json -o fabric.gltf"));
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0]["welded_vertices"].get<int>(), 14);
+  EXPECT_EQ(r[0]["before"]["flipped"].get<int>(), 1);
+  EXPECT_EQ(r[0]["after"]["flipped"].get<int>(), 0);
+  EXPECT_LT(r[0]["after"]["angle_mean"].get<double>(), 1.1);
+  EXPECT_LT(r[0]["after"]["angle_mean"].get<double>(), r[0]["before"]["angle_mean"].get<double>());
+  EXPECT_LT(r[0]["after"]["stretch_l2"].get<double>(), r[0]["before"]["stretch_l2"].get<double>());
+  // Mesh 0 of the same file is not a disk: boundary loops touch at 13 vertices.
+  const auto body =
+      moire::test::runMoire(dir, "param solve '" + model + "' --mesh 0 --method lscm -o body.gltf");
+  EXPECT_EQ(body.code, 2);
+  EXPECT_NE(body.err.find("meshes[0].primitives[0]: 13 non-manifold boundary vertex"),
+            std::string::npos)
+      << body.err;
+}
