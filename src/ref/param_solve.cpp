@@ -125,6 +125,35 @@ Topology topology(const IndexedMesh& mesh) {
       if (!next.emplace(from, to).second) ++t.nonManifoldVertices;
     }
   }
+  // Vertex manifoldness: the triangles around a vertex must form one fan (triangles joined through
+  // edges at that vertex). Two fans meeting at one vertex pinch the surface there; the Euler
+  // characteristic alone can mislabel that (a disk and a sphere sharing a vertex have
+  // V - E + F = 2 and one boundary loop).
+  {
+    std::vector<std::vector<uint32_t>> star(nv);
+    for (std::size_t f = 0; f < t.faces; ++f)
+      for (int k = 0; k < 3; ++k) star[mesh.indices[3 * f + k]].push_back(static_cast<uint32_t>(f));
+    std::vector<uint32_t> fanParent;
+    for (uint32_t v = 0; v < nv; ++v) {
+      const auto& faces = star[v];
+      if (faces.size() < 2) continue;
+      fanParent.resize(faces.size());
+      std::iota(fanParent.begin(), fanParent.end(), 0u);
+      // Faces around v that share another vertex u share the edge (v, u).
+      std::map<uint32_t, uint32_t> firstWith;  // other vertex -> first local face holding it
+      for (uint32_t local = 0; local < faces.size(); ++local)
+        for (int k = 0; k < 3; ++k) {
+          const uint32_t u = mesh.indices[3 * faces[local] + k];
+          if (u == v) continue;
+          auto [it, inserted] = firstWith.emplace(u, local);
+          if (!inserted) fanParent[findRoot(fanParent, local)] = findRoot(fanParent, it->second);
+        }
+      std::size_t fans = 0;
+      for (uint32_t local = 0; local < faces.size(); ++local)
+        if (findRoot(fanParent, local) == local) ++fans;
+      if (fans > 1) ++t.pinchedVertices;
+    }
+  }
   std::map<uint32_t, bool> seen;
   for (const auto& [start, unused] : next) {
     (void)unused;
@@ -157,6 +186,9 @@ std::string diskProblem(const Topology& t) {
   if (t.inconsistentEdges)
     return "inconsistent winding on " + std::to_string(t.inconsistentEdges) +
            " edge(s) (non-orientable, or flipped triangles); not a disk";
+  if (t.pinchedVertices)
+    return std::to_string(t.pinchedVertices) +
+           " non-manifold vertex(es) (two fans of triangles meet at one vertex); not a disk";
   if (t.nonManifoldVertices)
     return std::to_string(t.nonManifoldVertices) +
            " non-manifold boundary vertex(es) (boundary loops touch); not a disk";

@@ -46,6 +46,7 @@ struct Topology {
   std::size_t components = 0, boundaryLoops = 0;
   std::size_t nonManifoldEdges = 0;     // edges with more than two triangles
   std::size_t nonManifoldVertices = 0;  // boundary vertices where two boundary loops touch
+  std::size_t pinchedVertices = 0;      // vertices whose triangles form more than one fan
   std::size_t inconsistentEdges = 0;    // interior edges used twice in the same direction
   long euler = 0;                       // V - E + F
   // The boundary loop (in the triangles' winding order) when there is exactly one.

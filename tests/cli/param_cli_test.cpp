@@ -143,11 +143,10 @@ TEST(ParamCli, LscmOnARealModel) {
   EXPECT_LT(r[0]["after"]["angle_mean"].get<double>(), 1.1);
   EXPECT_LT(r[0]["after"]["angle_mean"].get<double>(), r[0]["before"]["angle_mean"].get<double>());
   EXPECT_LT(r[0]["after"]["stretch_l2"].get<double>(), r[0]["before"]["stretch_l2"].get<double>());
-  // Mesh 0 of the same file is not a disk: boundary loops touch at 13 vertices.
+  // Mesh 0 of the same file is not a disk: two fans of triangles meet at 13 of its vertices.
   const auto body =
       moire::test::runMoire(dir, "param solve '" + model + "' --mesh 0 --method lscm -o body.gltf");
   EXPECT_EQ(body.code, 2);
-  EXPECT_NE(body.err.find("meshes[0].primitives[0]: 13 non-manifold boundary vertex"),
-            std::string::npos)
+  EXPECT_NE(body.err.find("meshes[0].primitives[0]: 13 non-manifold vertex"), std::string::npos)
       << body.err;
 }

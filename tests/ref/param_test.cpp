@@ -214,6 +214,15 @@ TEST(ParamSolve, RejectsMeshesThatAreNotDisks) {
   two.indices.insert(two.indices.end(), {4, 5, 7, 4, 7, 6});
   const std::string comp = diskProblem(topology(two));
   EXPECT_NE(comp.find("2 connected components"), std::string::npos) << comp;
+  // A disk (one triangle fan) and a closed tetrahedron sharing one vertex: one boundary loop and
+  // V - E + F = 7 - 12 + 7 = 2 overall (which would read as a negative genus); the shared vertex
+  // has two fans.
+  const IndexedMesh pinch{
+      {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, -1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}},
+      {0, 1, 2, 0, 2, 3, 0, 3, 1,             // fan around 0 on z = 0 (a disk)
+       0, 5, 4, 0, 6, 5, 0, 4, 6, 4, 5, 6}};  // tetrahedron on 0, 4, 5, 6
+  const std::string pinched = diskProblem(topology(pinch));
+  EXPECT_NE(pinched.find("1 non-manifold vertex"), std::string::npos) << pinched;
   // A single triangle is a disk.
   EXPECT_EQ(diskProblem(topology({{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {0, 1, 2}})), "");
 }
