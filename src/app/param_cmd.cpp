@@ -263,8 +263,15 @@ int runSolve() {
       }
     writeImage(tex, (out.parent_path() / image).string());
   }
-  writeGltf(g_opt.output, outPrims, "moire param solve " + std::string(param::toString(method)),
-            image);
+  try {
+    writeGltf(g_opt.output, outPrims, "moire param solve " + std::string(param::toString(method)),
+              image);
+  } catch (...) {
+    // No half-written output: the checker goes when its glTF could not be written.
+    std::error_code ec;
+    if (!image.empty()) fs::remove(fs::path(g_opt.output).parent_path() / image, ec);
+    throw;
+  }
   if (g_opt.json)
     std::cout << report.dump(1) << "\n";
   else

@@ -128,7 +128,14 @@ void writeGltf(const std::string& path, const std::vector<GltfWritePrimitive>& p
                                                 {"metallicFactor", 0.0}})}})});
   }
   writeAtomically(binPath, std::string(bin.begin(), bin.end()));
-  writeAtomically(out, doc.dump(1) + "\n");
+  try {
+    writeAtomically(out, doc.dump(1) + "\n");
+  } catch (...) {
+    // No half-written output: a .bin without its .gltf is removed again.
+    std::error_code ec;
+    fs::remove(binPath, ec);
+    throw;
+  }
 }
 
 }  // namespace moire

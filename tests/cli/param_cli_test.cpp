@@ -123,6 +123,15 @@ TEST(ParamCli, SolveRefusesMeshesThatAreNotDisks) {
     EXPECT_FALSE(fs::exists(dir / "out.gltf"));
     EXPECT_FALSE(fs::exists(dir / "out.bin"));
   }
+  // The .gltf cannot be written (a folder has its name): its .bin and checker are removed again.
+  fs::create_directories(dir / "taken.gltf");
+  const auto taken = moire::test::runMoire(
+      dir, "param solve " + mesh("hemisphere") + " --method tutte --checker 4 -o taken.gltf");
+  EXPECT_EQ(taken.code, 2);
+  EXPECT_NE(taken.err.find("taken.gltf"), std::string::npos) << taken.err;
+  EXPECT_FALSE(fs::exists(dir / "taken.bin"));
+  EXPECT_FALSE(fs::exists(dir / "taken_checker.png"));
+  EXPECT_FALSE(fs::exists(dir / "taken.gltf.tmp"));
   const auto missing = moire::test::runMoire(dir, "param stats nothere.gltf");
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.err.find("nothere.gltf"), std::string::npos) << missing.err;
