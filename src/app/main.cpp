@@ -23,6 +23,7 @@
 #include "app/aa_quality_cmd.hpp"
 #include "app/bench_cmd.hpp"
 #include "app/envmap_cmd.hpp"
+#include "app/param_cmd.hpp"
 #include "app/post_cmd.hpp"
 #include "app/reliability_cmd.hpp"
 #include "app/texture_quality_cmd.hpp"
@@ -273,6 +274,7 @@ int main(int argc, char** argv) {
   addPostCommands(app);  // moire post, moire aa-quality (issue 6)
   auto* textureQuality = addTextureQualityCommand(app);
 
+  addParamCommand(app);        // moire param stats|solve (issue 7)
   addGeometryAaCommands(app);  // aa-quality --geometry, patterns (issue 5); after the others
   addBenchCommand(app);        // moire bench (issue 9)
   addReliabilityFlags(app);    // limits, --timeout (issue 10)
@@ -320,6 +322,7 @@ int main(int argc, char** argv) {
     if (*textureQuality) return runTextureQualityCommand();
     if (const int rc = runBenchCommand(); rc >= 0) return rc;
     if (const int rc = runViewCommand(); rc >= 0) return rc;
+    if (const int rc = runParamCommand(); rc >= 0) return rc;
   } catch (const InputError& e) {
     std::cerr << "moire: error: " << e.what() << "\n";
     return kExitError;

@@ -10,3 +10,4 @@ target_sources(moire_io PRIVATE envmap_io.cpp)  # environment maps (issue 4)
 # NVIDIA FLIP through the `flip` command (issue 3); tools/dev installs it into .venv/.
 target_sources(moire_io PRIVATE flip.cpp)
 target_compile_definitions(moire_io PRIVATE MOIRE_FLIP_DEFAULT="${PROJECT_SOURCE_DIR}/.venv/bin/flip")
+target_sources(moire_io PRIVATE gltf_writer.cpp)  # moire param solve output (issue 7)

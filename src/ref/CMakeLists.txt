@@ -14,3 +14,6 @@ target_sources(moire_ref PRIVATE filters.cpp)
 target_sources(moire_ref PRIVATE envelope.cpp)
 # SMAA 1x (issue 6): edges, blending weights, neighbourhood blending.
 target_sources(moire_ref PRIVATE smaa.cpp)
+# Parameterizations (issue 7): distortion metrics and the Tutte/harmonic/LSCM solvers (Eigen).
+target_sources(moire_ref PRIVATE param_distortion.cpp param_solve.cpp)
+target_link_libraries(moire_ref PRIVATE Eigen3::Eigen)

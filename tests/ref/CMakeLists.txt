@@ -26,3 +26,7 @@ target_sources(moire_ref_tests PRIVATE envelope_test.cpp ${CMAKE_CURRENT_SOURCE_
 # SMAA tables and CPU reference, and its quality on a shipped scene (issue 6).
 moire_add_gtest(moire_smaa_tests smaa_test.cpp)
 target_link_libraries(moire_smaa_tests PRIVATE moire_ref moire_io)
+
+# Parameterizations (issue 7): distortion metrics, disk check, Tutte/harmonic/LSCM, glTF output.
+moire_add_gtest(moire_param_tests param_test.cpp)
+target_link_libraries(moire_param_tests PRIVATE moire_ref moire_io)
