@@ -231,7 +231,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // "A subcommand is required" for `moire paint x`: name the word that is not a command.
-    if (app.get_subcommands().empty()) {
+    if (app.get_subcommands().empty() && dynamic_cast<const CLI::RequiredError*>(&e)) {
       std::string names;
       for (const CLI::App* sub : app.get_subcommands({}))
         if (!sub->get_group().empty()) names += (names.empty() ? "" : ", ") + sub->get_name();

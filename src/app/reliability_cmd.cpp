@@ -78,7 +78,7 @@ void addReliabilityFlags(CLI::App& app) {
                  "(bytes, default 4 GiB)")
       ->check(CLI::Range(uint64_t{1}, UINT64_MAX).description(""));
   app.add_flag("--allow-external-uris", g_flags.allowExternalUris,
-               "Let a glTF's URIs name files outside its own folder (refused by default)");
+               "Let a glTF's relative URIs lead outside its own folder (refused by default)");
   app.add_option("--timeout", g_flags.timeout,
                  "Seconds a GPU submission may take before the command fails (default 60, "
                  "0: no limit; also MOIRE_TIMEOUT)")

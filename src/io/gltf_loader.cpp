@@ -104,11 +104,11 @@ void checkUri(const std::string& uri, const std::string& field, const Context& c
   const std::string decoded = percentDecode(uri);
   if (decoded.empty()) ctx.fail(field, "empty URI");
   const fs::path rel(decoded);
-  if (!loadLimits().allowExternalUris &&
-      (rel.is_absolute() || decoded[0] == '/' || decoded[0] == '\\'))
-    ctx.fail(field,
-             "absolute path \"" + uri +
-                 "\" refused: URIs must be relative to the glTF's folder and stay inside it");
+  // Absolute paths stay refused even with --allow-external-uris: glTF URIs are relative
+  // references (3.3 "URIs"), and tinygltf would join one to the folder anyway.
+  if (rel.is_absolute() || decoded[0] == '/' || decoded[0] == '\\')
+    ctx.fail(field, "absolute path \"" + uri +
+                        "\" refused: URIs must be relative to the glTF's folder (3.3)");
   const fs::path full = ctx.base / rel;
   if (!loadLimits().allowExternalUris && !isInside(ctx.base, full))
     ctx.fail(field, "URI \"" + uri + "\" resolves outside the glTF's folder (" + ctx.base.string() +

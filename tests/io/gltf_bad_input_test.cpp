@@ -167,8 +167,10 @@ TEST_F(IoGltfEscape, AllowExternalUrisLetsThemThrough) {
   const ScopedLoadLimits scoped(l);
   EXPECT_NO_THROW(loadGltf(writeModel(dir, test::triangleDoc("../secret.bin"))));
   EXPECT_TRUE(watch.touched());
-  EXPECT_NO_THROW(loadGltf(writeModel(dir, test::triangleDoc(dir.file("secret.bin")))));
-  // Schemes stay refused: the flag widens where files may be, not what a URI may be.
+  // Absolute paths and schemes stay refused: the flag widens where relative URIs may lead, not
+  // what a URI may be (glTF 2.0, 3.3: relative references or data: URIs).
+  EXPECT_INPUT_ERROR(loadGltf(writeModel(dir, test::triangleDoc(dir.file("secret.bin")))),
+                     "buffers[0].uri", "absolute path");
   EXPECT_INPUT_ERROR(
       loadGltf(writeModel(dir, test::triangleDoc("file://" + dir.file("secret.bin")))),
       "buffers[0].uri", "scheme");
