@@ -444,6 +444,8 @@ def build_cases():
              "a negative thread count")
     cli_case("cli_unknown_subcommand", ["paint", "m/tri.gltf"], ["paint"], "no such command")
     cli_case("cli_no_subcommand", [], ["command", "render"], "no command at all")
+    cli_case("cli_unknown_flag_before_command", ["--bogus", *render("m/tri.gltf")], ["--bogus"],
+             "an unknown flag before the command")
     cli_case("cli_input_missing_file", render("nope.gltf"), ["nope.gltf", "not found"],
              "the input does not exist")
     cli_case("cli_input_not_expanded", render("~/tri.gltf"), ["~/tri.gltf", "not found"],

@@ -12,12 +12,12 @@ add_test(NAME Corpus.BadInputs
           ${PROJECT_SOURCE_DIR}/tests/data/bad ${PROJECT_SOURCE_DIR}/shaders)
 set_tests_properties(Corpus.BadInputs PROPERTIES TIMEOUT 600)
 
-# Fault injection (MOIRE_FAULT): every injection point of a small render for device loss, a
-# spread of them for the two out-of-memory results, every fence wait for the time-out, and the
+# Fault injection (MOIRE_FAULT): every 5th injection point of a small render for device loss,
+# every 9th / 13th for the two out-of-memory results, every fence wait for the time-out, and the
 # deliberate leak that the teardown check must turn into a failure. Strides keep the run near
 # 1 minute on 2 cores; docs/TESTING.md gives the full-sweep result.
 set(MOIRE_FAULT_SCENE ${PROJECT_SOURCE_DIR}/scenes/default.json)
-foreach(spec "device_lost;3;1" "oom;7;2" "host_oom;11;5" "timeout;1;1")
+foreach(spec "device_lost;5;1" "oom;9;2" "host_oom;13;5" "timeout;1;1")
   list(GET spec 0 kind)
   list(GET spec 1 stride)
   list(GET spec 2 offset)

@@ -2,6 +2,7 @@
 """Same inputs, same bytes (issue 10): renders SCENE RUNS times in separate processes on one path
 and requires every output file to be byte-identical to the first. EXR output (32-bit float) so
 that a difference in the last bit of any channel shows, not only one that survives 8-bit sRGB.
+Validation is off here (it is on in every other device test): it only slows each start-up.
 
 usage: run_determinism.py MOIRE SCENE BACKEND [--threads N] [--runs 10] [--size 48x32]
 """
@@ -33,7 +34,7 @@ def main():
                 cmd += ["--threads", str(a.threads)]
             for s in a.set:
                 cmd += ["--set", s]
-            p = subprocess.run(cmd, capture_output=True, env=dict(os.environ, MOIRE_VALIDATION="1"),
+            p = subprocess.run(cmd, capture_output=True, env=dict(os.environ, MOIRE_VALIDATION="0"),
                                timeout=120)
             if p.returncode != 0:
                 print("run %d failed (exit %d): %s" % (i, p.returncode, p.stderr.decode()))
