@@ -2,12 +2,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <map>
+#include <sstream>
 
 namespace moire::gpu {
 
@@ -552,15 +554,26 @@ void VkContext::endOneShotAndWait(VkCommandBuffer cmd) {
   VkResult r = injectedTimeout() ? VK_TIMEOUT : injectedFault();
   if (r == VK_SUCCESS) r = vkWaitForFences(device_, 1, &rawFence, VK_TRUE, ns);
   if (r == VK_TIMEOUT) {
+    std::ostringstream what;
+    what << "the GPU did not finish within " << seconds
+         << " s (--timeout / MOIRE_TIMEOUT); nothing was written";
     // The work may still be running and using the command buffer and the caller's resources,
-    // which are destroyed while the error unwinds. Give it one more period to finish so they are
-    // not destroyed in use (VUID-vkFreeCommandBuffers-pCommandBuffers-00047); a device that is
-    // truly hung is reset by the kernel driver, which turns the wait into VK_ERROR_DEVICE_LOST.
-    const VkResult again = vkWaitForFences(device_, 1, &rawFence, VK_TRUE, ns);
-    if (again != VK_SUCCESS) freeCmd.c = VK_NULL_HANDLE;  // still in use: freed with the pool
-    throw DeviceError("the GPU did not finish within " + std::to_string(seconds) +
-                      " s (--timeout / MOIRE_TIMEOUT); nothing was written. VK_TIMEOUT from "
-                      "vkWaitForFences at " __FILE__);
+    // which the unwinding would destroy (VUID-vkDestroyBuffer-buffer-00922 and friends; lavapipe
+    // then crashes). Give it a grace period of the time-out, clamped to [0.1 s, 5 s], to finish.
+    const double grace = std::clamp(seconds, 0.1, 5.0);
+    const VkResult again =
+        vkWaitForFences(device_, 1, &rawFence, VK_TRUE, static_cast<uint64_t>(grace * 1.0e9));
+    if (again != VK_SUCCESS) {
+      // Still running: nothing can be released safely and waiting longer is the hang the
+      // time-out exists to prevent. End the process here with the one message; no output file
+      // exists yet (images are written after the render returns).
+      std::fflush(stdout);
+      std::fprintf(stderr, "moire: error: %s (still running %.1f s later; exiting)\n",
+                   what.str().c_str(), grace);
+      std::fflush(stderr);
+      std::_Exit(2);
+    }
+    throw DeviceError(what.str() + ". VK_TIMEOUT from vkWaitForFences at " __FILE__);
   }
   if (r != VK_SUCCESS) {
     // Lost or out of memory: let whatever still runs drain (a lost device answers at once) so

@@ -26,6 +26,10 @@ foreach(spec "device_lost;5;1" "oom;9;2" "host_oom;13;5" "timeout;1;1")
             ${MOIRE_FAULT_SCENE} ${kind} --stride ${stride} --offset ${offset})
   set_tests_properties(Faults.${kind} PROPERTIES TIMEOUT 600)
 endforeach()
+# A real fence time-out (--timeout 0.000001 on a 512x512 render): exit 2, no crash.
+add_test(NAME Faults.RealTimeout
+  COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_faults.py $<TARGET_FILE:moire>
+          ${MOIRE_FAULT_SCENE} real_timeout)
 add_test(NAME Faults.LeakFailsTheProcess
   COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_faults.py $<TARGET_FILE:moire>
           ${MOIRE_FAULT_SCENE} leak)

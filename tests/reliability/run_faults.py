@@ -34,10 +34,12 @@ EXPECT = {
 SYNC = {"VK_LAYER_ENABLES": "VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT"}
 
 
-def run(moire, scene, work, fault, extra_env=None):
+def run(moire, scene, work, fault, extra_env=None, extra_args=()):
     env = dict(os.environ, MOIRE_VALIDATION="1", MOIRE_FAULT=fault, **(extra_env or {}))
     out = os.path.join(work, "out.png")
-    p = subprocess.run([moire, "render", scene, "-o", out, "--size", "16x16"], cwd=work, env=env,
+    args = list(extra_args) if "--size" in extra_args else ["--size", "16x16", *extra_args]
+    p = subprocess.run([moire, "render", scene, "-o", out, *args],
+                       cwd=work, env=env,
                        stdin=subprocess.DEVNULL, capture_output=True, timeout=120)
     return p.returncode, p.stderr.decode(errors="replace"), sorted(os.listdir(work))
 
@@ -46,7 +48,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("moire")
     ap.add_argument("scene")
-    ap.add_argument("kind", choices=sorted(EXPECT) + ["leak", "sync_hazard"])
+    ap.add_argument("kind", choices=sorted(EXPECT) + ["leak", "sync_hazard", "real_timeout"])
     ap.add_argument("--stride", type=int, default=1)
     ap.add_argument("--offset", type=int, default=1)
     a = ap.parse_args()
@@ -56,6 +58,23 @@ def main():
             rc, err, files = run(a.moire, scene, work, "leak")
             ok = rc == 3 and "while destroying the device" in err and "VkBuffer" in err
             print("leak: exit %d, %s" % (rc, "reported" if ok else "NOT reported:\n" + err))
+            return 0 if ok else 1
+        if a.kind == "real_timeout":
+            # A real time-out, not an injected one: 1 microsecond for a 512x512 render. Whether
+            # the GPU finishes within the grace period (a clean throw) or not (the process ends
+            # at once), the result must be the same: exit 2, one message, nothing left.
+            ok = True
+            for i in range(3):
+                rc, err, files = run(a.moire, scene, work, "", None,
+                                     ("--size", "512x512", "--timeout", "0.000001"))
+                lines = [l for l in err.splitlines() if l.startswith("moire: error:")]
+                good = (rc == 2 and len(lines) == 1 and "did not finish within" in lines[0] and
+                        "moire: vulkan" not in err and not files)
+                print("real time-out %d: exit %d, %s" % (i, rc, "clean" if good else
+                                                         "NOT clean:\n" + err + str(files)))
+                ok = ok and good
+                for f in files:
+                    os.remove(os.path.join(work, f))
             return 0 if ok else 1
         if a.kind == "sync_hazard":
             # With synchronization validation on, the clean render has no message and the
