@@ -6,3 +6,5 @@ foreach(name scene_file gltf image)
   target_link_libraries(moire_fuzz_${name} PRIVATE moire_io)
   target_link_options(moire_fuzz_${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# The image target sets OpenImageIO's thread count.
+target_link_libraries(moire_fuzz_image PRIVATE OpenImageIO::OpenImageIO)

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <OpenImageIO/imageio.h>
+
 #include "core/error.hpp"
 #include "core/limits.hpp"
 #include "io/image_io.hpp"
@@ -14,6 +16,10 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   // 100 ms that the mutator would rather spend on new inputs.
   l.maxImageSize = 512;
   l.maxAssetMemory = 16u << 20;
+  // One thread: OpenEXR's reader otherwise starts its thread pool for every file, which made
+  // 50-byte EXR headers take seconds of wall time on a loaded machine (false time-outs).
+  OIIO::attribute("threads", 1);
+  OIIO::attribute("exr_threads", 1);
   return 0;
 }
 
