@@ -163,16 +163,33 @@ Image toImage8(const Pixels& p, const std::string& name) {
 // (libpng warnings) is passed on, on failure it is dropped because the InputError carries OIIO's
 // text of the same failure. Image decoding runs on one thread (the loader), so swapping fd 2 is
 // safe here.
+#if defined(__SANITIZE_ADDRESS__)
+#define MOIRE_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define MOIRE_SANITIZED 1
+#endif
+#endif
+
 class StderrCapture {
  public:
   StderrCapture() {
+#ifdef MOIRE_SANITIZED
+    // A sanitizer report from inside a decoder would land in the temporary file and be lost
+    // (the long fuzz run's first finding had no report for that reason): no capture there.
+    return;
+#endif
     std::fflush(stderr);
     tmp_ = std::tmpfile();
     saved_ = tmp_ ? dup(STDERR_FILENO) : -1;
     if (saved_ >= 0) dup2(fileno(tmp_), STDERR_FILENO);
   }
-  ~StderrCapture() { restore(false); }
-  void passOn() { restore(true); }
+  ~StderrCapture() {
+    restore(false);
+  }
+  void passOn() {
+    restore(true);
+  }
 
  private:
   void restore(bool forward) {
@@ -209,8 +226,36 @@ void requireFile(const std::string& path) {
 
 }  // namespace
 
-Image decodeImage8(const std::vector<uint8_t>& bytes, const std::string& name) {
-  if (bytes.empty()) throw InputError(name, "", "cannot decode image: no data");
+namespace {
+
+// A PNG without its iCCP chunks. OpenImageIO 2.4's decode_icc_profile reads past the end of a
+// malformed profile (heap-buffer-overflow found by tests/fuzz/fuzz_image.cpp, docs/TESTING.md);
+// moire never uses embedded profiles (glTF 2.0 3.9.2: base colour textures are sRGB), so the
+// chunk is dropped before OIIO sees the bytes. Anything that is not a well-formed chunk sequence
+// is passed through unchanged for libpng to reject.
+std::vector<uint8_t> withoutIccProfile(const std::vector<uint8_t>& b) {
+  static const uint8_t sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  if (b.size() < 8 || !std::equal(sig, sig + 8, b.begin())) return b;
+  std::vector<uint8_t> out(b.begin(), b.begin() + 8);
+  size_t at = 8;
+  while (at + 12 <= b.size()) {
+    const uint64_t len = uint64_t(b[at]) << 24 | uint64_t(b[at + 1]) << 16 |
+                         uint64_t(b[at + 2]) << 8 | uint64_t(b[at + 3]);
+    if (len > b.size() - at - 12) break;  // cut or lying length: leave the rest to libpng
+    const size_t end = at + 12 + static_cast<size_t>(len);
+    if (std::memcmp(&b[at + 4], "iCCP", 4) != 0)
+      out.insert(out.end(), b.begin() + at, b.begin() + end);
+    at = end;
+  }
+  out.insert(out.end(), b.begin() + at, b.end());
+  return out;
+}
+
+}  // namespace
+
+Image decodeImage8(const std::vector<uint8_t>& input, const std::string& name) {
+  if (input.empty()) throw InputError(name, "", "cannot decode image: no data");
+  const std::vector<uint8_t> bytes = withoutIccProfile(input);
   // IOMemReader reads the caller's buffer in place: no copy, no temporary file.
   // OIIO's readers find the proxy in the "oiio:ioproxy" config attribute (OIIO docs, "Custom I/O
   // proxies"); the file name only selects the reader.

@@ -23,6 +23,18 @@ std::vector<uint8_t> bytesOf(const Image& img) {
   return img.data;
 }
 
+// The fuzzer's first finding (docs/TESTING.md): a 1x1 PNG whose iCCP chunk made OpenImageIO
+// 2.4's ICC decoder read 26 bytes past its buffer. The chunk is dropped before decoding, so the
+// image decodes; under the asan preset this test fails if the over-read comes back.
+TEST(IoImage, MalformedIccProfileIsIgnored) {
+  const std::vector<uint8_t> bytes =
+      test::readBytes(std::string(MOIRE_SOURCE_DIR) + "/tests/data/fuzz/oiio_icc_overflow.png");
+  ASSERT_GT(bytes.size(), 100u);
+  const Image img = decodeImage8(bytes, "oiio_icc_overflow.png");
+  EXPECT_EQ(img.width, 1);
+  EXPECT_EQ(img.height, 1);
+}
+
 TEST(IoImage, DecodeGreyExpandsToRrr1) {
   const Image img = decodeImage8(encodePng(2, 1, 0, 8, {7, 200}), "grey.png");
   EXPECT_EQ(img.width, 2);
