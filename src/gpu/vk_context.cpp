@@ -12,8 +12,8 @@
 #include <iostream>
 #include <iterator>
 #include <map>
-#include <unordered_map>
 #include <sstream>
+#include <unordered_map>
 
 namespace moire::gpu {
 
