@@ -475,7 +475,9 @@ std::string fmtJson(const json& v) {
     for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + fmtJson(v[i]);
     return out + "]";
   }
-  return v.dump();
+  // A string from `--set` is raw bytes; invalid UTF-8 is shown as U+FFFD instead of throwing
+  // json::type_error from inside an error message (found by the scene-file fuzzer).
+  return v.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 const char* typeName(Type t) {

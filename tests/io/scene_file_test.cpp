@@ -263,3 +263,19 @@ TEST(IoSceneFile, DocsExampleParses) {
 
 }  // namespace
 }  // namespace moire
+
+namespace moire {
+namespace {
+// Found by the scene-file fuzzer (tests/fuzz): an override whose value is not valid UTF-8 made
+// the error message itself throw json::type_error (terminate). It is one InputError naming the
+// field.
+TEST(IoSceneFile, InvalidUtf8InAnOverrideIsAnInputError) {
+  try {
+    parseSceneFile(R"({"gltf": "a.gltf"})", "s.json", {"camera.far=\xff\xff\xff|"});
+    ADD_FAILURE() << "parsed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "camera.far") << e.what();
+  }
+}
+}  // namespace
+}  // namespace moire
