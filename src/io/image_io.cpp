@@ -231,8 +231,10 @@ namespace {
 // A PNG without its iCCP chunks. OpenImageIO 2.4's decode_icc_profile reads past the end of a
 // malformed profile (heap-buffer-overflow found by tests/fuzz/fuzz_image.cpp, docs/TESTING.md);
 // moire never uses embedded profiles (glTF 2.0 3.9.2: base colour textures are sRGB), so the
-// chunk is dropped before OIIO sees the bytes. Anything that is not a well-formed chunk sequence
-// is passed through unchanged for libpng to reject.
+// chunk is dropped before OIIO sees the bytes. A chunk whose length runs past the end of the data
+// (a cut file, or a lying length) ends the copy there: libpng would otherwise allocate the claimed
+// length first (1.7 GB for a 60 KB input, found by the same fuzzer as an out-of-memory) and the
+// image is unreadable either way, so libpng still reports it as truncated.
 std::vector<uint8_t> withoutIccProfile(const std::vector<uint8_t>& b) {
   static const uint8_t sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   if (b.size() < 8 || !std::equal(sig, sig + 8, b.begin())) return b;
@@ -241,7 +243,7 @@ std::vector<uint8_t> withoutIccProfile(const std::vector<uint8_t>& b) {
   while (at + 12 <= b.size()) {
     const uint64_t len = uint64_t(b[at]) << 24 | uint64_t(b[at + 1]) << 16 |
                          uint64_t(b[at + 2]) << 8 | uint64_t(b[at + 3]);
-    if (len > b.size() - at - 12) break;  // cut or lying length: leave the rest to libpng
+    if (len > b.size() - at - 12) return out;  // cut or lying length: stop before the chunk
     const size_t end = at + 12 + static_cast<size_t>(len);
     if (std::memcmp(&b[at + 4], "iCCP", 4) != 0)
       out.insert(out.end(), b.begin() + at, b.begin() + end);

@@ -35,6 +35,19 @@ TEST(IoImage, MalformedIccProfileIsIgnored) {
   EXPECT_EQ(img.height, 1);
 }
 
+// The CI fuzz run's finding: a 10 KB PNG whose chunk claims 1.7 GB; libpng allocated the claimed
+// length before reading (out of memory under the fuzzer's 2 GB limit). The copy handed to
+// OpenImageIO now stops before a chunk that runs past the data, so the decode fails as a
+// truncated file: one InputError. This test only pins the error; the allocation itself is
+// guarded by the fuzz target, whose -rss_limit_mb fails on it (tools/dev fuzz reads
+// tests/data/fuzz as seeds, so this input is replayed on every CI run).
+TEST(IoImage, LyingChunkLengthIsATruncatedPng) {
+  const std::vector<uint8_t> bytes = test::readBytes(std::string(MOIRE_SOURCE_DIR) +
+                                                     "/tests/data/fuzz/png_lying_chunk_length.png");
+  ASSERT_GT(bytes.size(), 1000u);
+  EXPECT_THROW(decodeImage8(bytes, "png_lying_chunk_length.png"), InputError);
+}
+
 TEST(IoImage, DecodeGreyExpandsToRrr1) {
   const Image img = decodeImage8(encodePng(2, 1, 0, 8, {7, 200}), "grey.png");
   EXPECT_EQ(img.width, 2);
