@@ -354,6 +354,12 @@ tg::Model parseModel(const std::vector<uint8_t>& bytes, Context& ctx) {
     if (tag != std::string::npos) msg = msg.substr(tag + 2);
     ctx.fail("", "invalid JSON at byte " + std::to_string(e.byte - 1 + (glb ? 20 : 0)) + " of " +
                      std::to_string(bytes.size()) + ": " + msg);
+  } catch (const json::exception& e) {
+    // A number out of double's range (out_of_range.406) is the parser's too, not a syntax error.
+    std::string msg = e.what();
+    const size_t tag = msg.find("] ");
+    if (tag != std::string::npos) msg = msg.substr(tag + 2);
+    ctx.fail("", "invalid JSON: " + msg);
   }
   if (!doc.is_object()) ctx.fail("", "the top level of a glTF must be a JSON object");
   precheckDocument(doc, ctx);

@@ -785,6 +785,13 @@ SceneFile parseSceneFile(const std::string& jsonText, const std::string& path,
     throw InputError(
         path, "",
         "invalid JSON at byte " + std::to_string(e.byte == 0 ? 0 : e.byte - 1) + ": " + msg);
+  } catch (const json::exception& e) {
+    // Not a syntax error but still the parser's: a number out of double's range
+    // (out_of_range.406, "number overflow parsing '1E400'"; found by the scene-file fuzzer).
+    std::string msg = e.what();
+    const size_t tag = msg.find("] ");
+    if (tag != std::string::npos) msg = msg.substr(tag + 2);
+    throw InputError(path, "", "invalid JSON: " + msg);
   }
   return parseDocument(std::move(doc), path, fs::path(path).parent_path(), overrides);
 }
@@ -834,7 +841,7 @@ TextureSettings parseTextureOverrides(const std::string& jsonText, const std::st
   json obj;
   try {
     obj = json::parse(jsonText);
-  } catch (const json::parse_error&) {
+  } catch (const json::exception&) {  // syntax, or a number out of range (out_of_range.406)
     throw InputError(file, field, "invalid JSON");
   }
   if (!obj.is_object())

@@ -277,5 +277,16 @@ TEST(IoSceneFile, InvalidUtf8InAnOverrideIsAnInputError) {
     EXPECT_EQ(e.field(), "camera.far") << e.what();
   }
 }
+// Also the scene-file fuzzer: a number beyond double's range is nlohmann's out_of_range.406,
+// not a parse_error; it is the same kind of InputError.
+TEST(IoSceneFile, NumberOutOfRangeIsAnInputError) {
+  try {
+    parseSceneFile(R"({"gltf": "a.gltf", "image": {"width": 1E400}})", "s.json", {});
+    ADD_FAILURE() << "parsed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("invalid JSON"), std::string::npos) << e.what();
+  }
+}
 }  // namespace
 }  // namespace moire
