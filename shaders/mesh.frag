@@ -14,6 +14,10 @@ layout(location = 2) in vec4 vColor;
 layout(location = 3) noperspective in vec2 vUvAffine;  // render.texture.interpolation = affine
 layout(location = 4) flat in uvec4 vTexMode;           // DrawData::texMode, via mesh.vert
 layout(location = 5) flat in vec4 vTexLod;             // DrawData::texLod, via mesh.vert
+layout(location = 6) in vec3 vWorldPos;                // world-space position
+layout(location = 7) in vec3 vObjPos;                  // object-space position
+layout(location = 8) in vec3 vObjNormal;               // object-space normal (not normalized)
+layout(location = 9) in vec2 vUv1;                     // raw TEXCOORD_1
 
 layout(location = 0) out vec4 outColor;
 
@@ -39,11 +43,17 @@ void main() {
   vec2 uvP = vUv, uvA = vUvAffine;
   vec3 normalIn = vNormal;
   vec4 colorIn = vColor;
+  vec3 worldPosIn = vWorldPos, objPosIn = vObjPos, objNormalIn = vObjNormal;
+  vec2 uv1In = vUv1;
   if (kAtCentre && frame.aaOffset.z != 0.0) {
     uvP = interpolateAtOffset(vUv, frame.aaOffset.xy);
     uvA = interpolateAtOffset(vUvAffine, frame.aaOffset.xy);
     normalIn = interpolateAtOffset(vNormal, frame.aaOffset.xy);
     colorIn = interpolateAtOffset(vColor, frame.aaOffset.xy);
+    worldPosIn = interpolateAtOffset(vWorldPos, frame.aaOffset.xy);
+    objPosIn = interpolateAtOffset(vObjPos, frame.aaOffset.xy);
+    objNormalIn = interpolateAtOffset(vObjNormal, frame.aaOffset.xy);
+    uv1In = interpolateAtOffset(vUv1, frame.aaOffset.xy);
   } else if (frame.aaOffset.w != 0.0) {
     // render.aa.centroid: the same inputs at the centroid, a point inside both the pixel and the
     // primitive (GLSL 4.50 8.13.2 interpolateAtCentroid, SPIR-V InterpolateAtCentroid, Vulkan
@@ -54,6 +64,10 @@ void main() {
     uvA = interpolateAtCentroid(vUvAffine);
     normalIn = interpolateAtCentroid(vNormal);
     colorIn = interpolateAtCentroid(vColor);
+    worldPosIn = interpolateAtCentroid(vWorldPos);
+    objPosIn = interpolateAtCentroid(vObjPos);
+    objNormalIn = interpolateAtCentroid(vObjNormal);
+    uv1In = interpolateAtCentroid(vUv1);
   }
 #ifdef MOIRE_PER_SAMPLE
   // Sample-rate shading (render.aa.sample_shading, more than one invocation per pixel): every
@@ -63,6 +77,10 @@ void main() {
   uvA = interpolateAtSample(vUvAffine, gl_SampleID);
   normalIn = interpolateAtSample(vNormal, gl_SampleID);
   colorIn = interpolateAtSample(vColor, gl_SampleID);
+  worldPosIn = interpolateAtSample(vWorldPos, gl_SampleID);
+  objPosIn = interpolateAtSample(vObjPos, gl_SampleID);
+  objNormalIn = interpolateAtSample(vObjNormal, gl_SampleID);
+  uv1In = interpolateAtSample(vUv1, gl_SampleID);
 #endif
   const vec2 uv = (mode & MOIRE_TEX_AFFINE) != 0u ? uvA : uvP;
   vec4 tex = texture(baseColorTex, uv);

@@ -29,10 +29,22 @@ layout(location = 2) out vec4 vColor;
 layout(location = 3) noperspective out vec2 vUvAffine;
 layout(location = 4) flat out uvec4 vTexMode;
 layout(location = 5) flat out vec4 vTexLod;
+// For the features that shade from positions rather than from the texture coordinate
+// (reflection, projection mappings, 3D textures, light maps): the world-space position, the
+// object-space position and normal (before DrawItem::world) and the raw TEXCOORD_1.
+layout(location = 6) out vec3 vWorldPos;
+layout(location = 7) out vec3 vObjPos;
+layout(location = 8) out vec3 vObjNormal;
+layout(location = 9) out vec2 vUv1;
 
 void main() {
   DrawData d = draws[pc.drawIndex];
-  gl_Position = frame.viewProj * (d.world * vec4(inPosition, 1.0));
+  const vec4 world = d.world * vec4(inPosition, 1.0);
+  gl_Position = frame.viewProj * world;
+  vWorldPos = world.xyz;
+  vObjPos = inPosition;
+  vObjNormal = inNormal;
+  vUv1 = inUv1;
   vNormal = normalize(mat3(d.normalMatrix) * inNormal);
   const vec2 uvN = d.texCoord == 1u ? inUv1 : inUv0;
   vUv = (mat3(d.uvTransform) * vec3(uvN, 1.0)).xy;

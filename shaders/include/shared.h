@@ -58,6 +58,13 @@ struct FrameData {
   // z is 1 when inputs are interpolated there (MSAA semantics), 0 otherwise (every other render).
   // w is 1 for render.aa.centroid: inputs are interpolated at the centroid (interpolateAtCentroid).
   vec4 aaOffset;
+  // The camera, for view-dependent shading (reflection, background): eye.xyz is the camera
+  // position in world space and eye.w 1 for a perspective camera; for an orthographic one (w 0)
+  // every view ray runs along viewForward.xyz. invViewProj maps clip space back to world space
+  // (without the emulated sample-location offset above), for per-pixel view rays.
+  vec4 eye;
+  vec4 viewForward;
+  mat4 invViewProj;
 };
 
 // One element per draw of the storage buffer (std430), indexed by PushConstants::drawIndex.

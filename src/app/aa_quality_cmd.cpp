@@ -147,7 +147,7 @@ int runQuality(const std::vector<std::string>& scenes) {
   };
   for (const std::string& path : scenes) {
     const SceneFile sf = loadSceneOrGltf(path, {});
-    const Scene scene = loadGltf(sf.gltfPath);
+    const Scene scene = loadSceneGltf(sf);
     RenderSettings base = sf.settings;
     base.post = PostSettings{};
     const ImageF truth = renderAaGroundTruth(scene, base, g_truthK);

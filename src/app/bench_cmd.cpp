@@ -834,7 +834,7 @@ int runBenchCommand() {
   for (const std::string& p : o.scenes) {
     Loaded l;
     l.file = loadSceneOrGltf(p);
-    l.scene = loadGltf(l.file.gltfPath);
+    l.scene = loadSceneGltf(l.file);
     scenes.push_back(std::move(l));
   }
 

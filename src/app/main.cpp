@@ -118,7 +118,7 @@ int cmdRender(const std::string& input, const std::string& output, const std::st
             " is over --max-image-size " + std::to_string(maxSize));
   if (std::error_code ec; !sf.path.empty() && !fs::exists(sf.gltfPath, ec))
     throw InputError(sf.path, "gltf", "\"" + sf.gltfPath + "\": file not found");
-  const Scene scene = loadGltf(sf.gltfPath);
+  const Scene scene = loadSceneGltf(sf);
   timingMark("scene_loaded");
   auto renderer = makeRenderer(backend, device, threads);
   timingMark("renderer_ready");  // device, shader modules (the SPIR-V cache)

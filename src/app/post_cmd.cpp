@@ -203,7 +203,7 @@ int runQuality(const QualityArgs& a) {
               a.runs);
   for (const std::string& path : a.scenes) {
     const SceneFile sf = loadSceneOrGltf(path, {});
-    const Scene scene = loadGltf(sf.gltfPath);
+    const Scene scene = loadSceneGltf(sf);
     size_t tris = 0;
     for (const Mesh& m : scene.meshes)
       for (const Primitive& p : m.primitives) tris += p.indices.size() / 3;

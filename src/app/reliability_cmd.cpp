@@ -136,7 +136,7 @@ int runSoakCommand() {
     throw InputError("", "--size", "'" + size + "' is not WIDTHxHEIGHT");
   const SceneFile sf = loadSceneOrGltf(
       g_soak.input, {"image.width=" + size.substr(0, x), "image.height=" + size.substr(x + 1)});
-  const Scene scene = loadGltf(sf.gltfPath);
+  const Scene scene = loadSceneGltf(sf);
   std::unique_ptr<Renderer> r;
   if (g_soak.backend == "cpu")
     r = makeCpuRenderer(CpuOptions{g_soak.threads});

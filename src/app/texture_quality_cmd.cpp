@@ -183,7 +183,7 @@ int runTextureQualityCommand() {
     throw InputError(g_opt.images, "--images", "folder does not exist");
   const std::vector<std::string> base = baseOverrides();
   const SceneFile sf = loadSceneOrGltf(g_opt.scene, base);
-  const Scene scene = loadGltf(sf.gltfPath);
+  const Scene scene = loadSceneGltf(sf);
   GpuOptions go;
   go.deviceIndex = g_opt.device;
   GpuRenderer gpu(go);

@@ -13,7 +13,9 @@ using shared::DrawData;
 using shared::FrameData;
 using shared::PushConstants;
 
-static_assert(sizeof(FrameData) == 64 + 4 * 16);
+static_assert(sizeof(FrameData) == 64 + 4 * 16 + 2 * 16 + 64);
+static_assert(offsetof(FrameData, eye) == 128);
+static_assert(offsetof(FrameData, invViewProj) == 160);
 static_assert(offsetof(FrameData, aaOffset) == 112);
 static_assert(offsetof(FrameData, lightDirection) == 64);
 static_assert(offsetof(FrameData, lightAmbient) == 96);

@@ -682,6 +682,10 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   frame.lightDirection = glm::vec4(s.light.direction, s.light.enabled ? 1.0f : 0.0f);
   frame.lightColor = glm::vec4(s.light.color, s.light.intensity);
   frame.lightAmbient = glm::vec4(s.light.ambient, 0.0f, 0.0f, 0.0f);
+  frame.eye = glm::vec4(view.eye, view.orthographic ? 0.0f : 1.0f);
+  // The camera looks down its -z (glTF 3.10.1): the third row of the world -> camera rotation.
+  frame.viewForward = glm::vec4(-glm::vec3(glm::transpose(view.view)[2]), 0.0f);
+  frame.invViewProj = glm::inverse(view.proj * view.view);
 
   // Host-visible, coherent buffers: host writes before vkQueueSubmit2 are visible to the device
   // without a barrier (spec 7.9 "Host Write Ordering Guarantees").

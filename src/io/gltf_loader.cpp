@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <set>
@@ -43,6 +44,9 @@ struct Context {
   std::vector<std::vector<uint8_t>> encoded;  // per image: bytes tinygltf handed over
   std::vector<bool> captured;
   AssetBudget* budget = nullptr;  // what this asset has allocated (LoadLimits::maxAssetMemory)
+  // The scene file's materials block (MaterialOverrides), parsed; null when there is none.
+  nlohmann::json materialOverrides;
+  std::string overridesFile;
 
   [[noreturn]] void fail(const std::string& field, const std::string& message) const {
     throw InputError(file, field, message);
@@ -767,22 +771,65 @@ nlohmann::json toJson(const tg::Value& v) {
   return nullptr;
 }
 
-// moire's material extension: "extras": {"moire": {"texture": {render.texture fields}}}
-// (docs/SCENE_FORMAT.md, "Per-material texture settings"). Other keys of extras are the
-// author's and are left alone.
-TextureSettings textureOverridesOf(const tg::Material& src, const std::string& field,
-                                   const Context& ctx) {
-  if (!src.extras.IsObject() || !src.extras.Has("moire")) return {};
-  const tg::Value& moire = src.extras.Get("moire");
-  if (!moire.IsObject()) ctx.fail(field + ".extras.moire", "expected an object");
-  if (!moire.Has("texture")) return {};
-  return parseTextureOverrides(toJson(moire.Get("texture")).dump(), ctx.file,
-                               field + ".extras.moire.texture");
+// One of a material's moire extension blocks with where it came from, for messages: the glTF's
+// extras.moire.<block>, or the scene file's materials.<name>.<block> (docs/SCENE_FORMAT.md
+// "Per-material settings").
+struct MoireBlock {
+  nlohmann::json value;  // an object
+  std::string file;      // the glTF or the scene file
+  std::string field;     // e.g. "materials[2].extras.moire.texture" or "materials.floor.texture"
+};
+using MoireBlocks = std::map<std::string, MoireBlock>;
+
+std::string knownBlocks() {
+  std::string list;
+  for (const std::string& k : materialBlockNames()) list += (list.empty() ? "" : ", ") + k;
+  return list;
 }
 
-Material convertMaterial(const tg::Model& m, const tg::Material& src, const std::string& field,
-                         const Context& ctx) {
+// moire's material extension: "extras": {"moire": {"<block>": {...}}}, then the scene file's
+// materials["*"] and materials["<name>"] (or the index as text), each block replacing the one
+// before. Other keys of extras are the author's and are left alone; unknown keys inside
+// extras.moire are errors, so a typo does not silently do nothing.
+MoireBlocks moireBlocksOf(const tg::Material& src, size_t index, const std::string& field,
+                          const Context& ctx) {
+  MoireBlocks blocks;
+  const std::vector<std::string>& known = materialBlockNames();
+  if (src.extras.IsObject() && src.extras.Has("moire")) {
+    const tg::Value& moire = src.extras.Get("moire");
+    if (!moire.IsObject()) ctx.fail(field + ".extras.moire", "expected an object");
+    for (const std::string& key : moire.Keys()) {
+      const std::string f = field + ".extras.moire." + key;
+      if (std::find(known.begin(), known.end(), key) == known.end())
+        ctx.fail(f, "unknown block; known blocks: " + knownBlocks());
+      nlohmann::json v = toJson(moire.Get(key));
+      if (!v.is_object()) ctx.fail(f, "expected an object");
+      blocks[key] = {std::move(v), ctx.file, f};
+    }
+  }
+  if (ctx.materialOverrides.is_object())
+    for (const std::string& key : {std::string("*"), src.name, std::to_string(index)}) {
+      if (key.empty() || (key == std::to_string(index) && key == src.name)) continue;
+      auto it = ctx.materialOverrides.find(key);
+      if (it == ctx.materialOverrides.end()) continue;
+      // The scene file checked the shape (checkMaterials): an object of known blocks.
+      for (const auto& [block, value] : it->items())
+        blocks[block] = {value, ctx.overridesFile, "materials." + key + "." + block};
+    }
+  return blocks;
+}
+
+TextureSettings textureOverridesOf(const MoireBlocks& blocks) {
+  auto it = blocks.find("texture");
+  if (it == blocks.end()) return {};
+  return parseTextureOverrides(it->second.value.dump(), it->second.file, it->second.field);
+}
+
+Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t index,
+                         const std::string& field, const Context& ctx) {
   Material mat;
+  // Each feature's block: parse it from blocks.at("<name>") (value, file, field for messages).
+  const MoireBlocks blocks = moireBlocksOf(src, index, field, ctx);
   mat.name = src.name;
   const std::vector<double>& f = src.pbrMetallicRoughness.baseColorFactor;
   if (f.size() != 4)
@@ -804,7 +851,7 @@ Material convertMaterial(const tg::Model& m, const tg::Material& src, const std:
   mat.alphaCutoff = static_cast<float>(src.alphaCutoff);
   mat.doubleSided = src.doubleSided;
   mat.unlit = src.extensions.count("KHR_materials_unlit") > 0;
-  mat.textureOverrides = textureOverridesOf(src, field, ctx);
+  mat.textureOverrides = textureOverridesOf(blocks);
   return mat;
 }
 
@@ -1034,7 +1081,7 @@ Scene convertModel(const tg::Model& m, const Context& ctx) {
   for (size_t i = 0; i < m.textures.size(); ++i)
     scene.textures.push_back(convertTexture(m, m.textures[i], idx("textures", i), ctx));
   for (size_t i = 0; i < m.materials.size(); ++i)
-    scene.materials.push_back(convertMaterial(m, m.materials[i], idx("materials", i), ctx));
+    scene.materials.push_back(convertMaterial(m, m.materials[i], i, idx("materials", i), ctx));
   for (size_t i = 0; i < m.meshes.size(); ++i) {
     Mesh mesh;
     mesh.name = m.meshes[i].name;
@@ -1073,13 +1120,22 @@ Scene convertModel(const tg::Model& m, const Context& ctx) {
 
 }  // namespace
 
-Scene loadGltf(const std::string& path) {
-  return parseGltf(readFile(path), path);
+Scene loadGltf(const std::string& path, const MaterialOverrides& overrides) {
+  return parseGltf(readFile(path), path, overrides);
 }
 
-Scene parseGltf(const std::vector<uint8_t>& bytes, const std::string& path) {
+Scene loadSceneGltf(const SceneFile& sf) {
+  return loadGltf(sf.gltfPath, sf.materials);
+}
+
+Scene parseGltf(const std::vector<uint8_t>& bytes, const std::string& path,
+                const MaterialOverrides& overrides) {
   Context ctx;
   ctx.file = path;
+  if (!overrides.json.empty()) {
+    ctx.materialOverrides = nlohmann::json::parse(overrides.json);
+    ctx.overridesFile = overrides.file;
+  }
   AssetBudget budget(path);
   ctx.budget = &budget;
   std::error_code ec;
@@ -1087,7 +1143,24 @@ Scene parseGltf(const std::vector<uint8_t>& bytes, const std::string& path) {
   ctx.base = fs::canonical(folder, ec);
   if (ec) throw InputError(path, "", "cannot resolve the glTF's folder: " + ec.message());
   const tg::Model model = parseModel(bytes, ctx);
-  return convertModel(model, ctx);
+  Scene scene = convertModel(model, ctx);
+  // A materials key that names no material is a typo, not a no-op.
+  if (ctx.materialOverrides.is_object())
+    for (const auto& [key, value] : ctx.materialOverrides.items()) {
+      if (key == "*") continue;
+      bool found = false;
+      std::string names;
+      for (size_t i = 0; i < model.materials.size(); ++i) {
+        found = found || model.materials[i].name == key || std::to_string(i) == key;
+        names += (names.empty() ? "" : ", ") +
+                 (model.materials[i].name.empty() ? std::to_string(i) : model.materials[i].name);
+      }
+      if (!found)
+        throw InputError(ctx.overridesFile, "materials." + key,
+                         "no material of that name or index in " + path +
+                             " (its materials: " + (names.empty() ? "none" : names) + ")");
+    }
+  return scene;
 }
 
 }  // namespace moire

@@ -694,6 +694,55 @@ void applyOverride(json& doc, const std::string& text, Context& ctx) {
   (*cur)[parts.back()] = parseOverrideValue(text.substr(eq + 1), f->type);
 }
 
+// --set materials.NAME.BLOCK.FIELD=value: the value as JSON, else plain text (the block's own
+// parser checks it when the glTF is loaded).
+void applyMaterialOverride(json& materials, const std::string& text, Context& ctx) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos)
+    throw InputError(ctx.file, text, "malformed override \"" + text + "\"; expected key=value");
+  const std::string key = trim(text.substr(0, eq));
+  const std::vector<std::string> parts = split(key, '.');
+  if (parts.size() < 4)
+    throw InputError(
+        ctx.file, key,
+        "a material override is materials.NAME.BLOCK.FIELD=value (from --set " + text + ")");
+  ctx.overrideOf[key] = text;
+  if (!materials.is_object()) ctx.fail("materials", "expected an object");
+  json* cur = &materials;
+  for (size_t i = 1; i + 1 < parts.size(); ++i) {
+    json& next = (*cur)[parts[i]];
+    if (next.is_null()) next = json::object();
+    if (!next.is_object()) ctx.fail(key, "expected an object at " + parts[i]);
+    cur = &next;
+  }
+  const std::string value = text.substr(eq + 1);
+  json v = json::parse(value, nullptr, false);
+  (*cur)[parts.back()] = v.is_discarded() ? json(value) : v;
+}
+
+// materials: {"<name>" | "*": {"<block>": {...}}}. The blocks' fields are checked by each
+// block's parser at load, against the material they apply to.
+void checkMaterials(const json& materials, const Context& ctx) {
+  if (!materials.is_object())
+    ctx.fail("materials",
+             "expected an object keyed by material name (or \"*\"), got " + fmtJson(materials));
+  for (const auto& [name, blocks] : materials.items()) {
+    const std::string path = "materials." + name;
+    if (name.empty()) ctx.fail(path, "a material name must not be empty");
+    if (!blocks.is_object()) ctx.fail(path, "expected an object of blocks, got " + fmtJson(blocks));
+    for (const auto& [block, value] : blocks.items()) {
+      const std::vector<std::string>& known = materialBlockNames();
+      if (std::find(known.begin(), known.end(), block) == known.end()) {
+        std::string list;
+        for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+        ctx.fail(path + "." + block, "unknown block; known blocks: " + list);
+      }
+      if (!value.is_object())
+        ctx.fail(path + "." + block, "expected an object, got " + fmtJson(value));
+    }
+  }
+}
+
 // `gltfBase`: the folder a relative, file-given "gltf" is relative to. Override-given paths are
 // command-line paths, relative to the working directory like every other argument.
 SceneFile parseDocument(json doc, const std::string& file, const fs::path& gltfBase,
@@ -702,11 +751,27 @@ SceneFile parseDocument(json doc, const std::string& file, const fs::path& gltfB
   if (!doc.is_object())
     throw InputError(file, "",
                      "a scene file is a JSON object, got " + std::string(doc.type_name()));
-  for (const std::string& o : overrides) applyOverride(doc, o, ctx);
+  // The materials block is keyed by material names, which only the glTF knows: it is checked
+  // for shape here and applied by the glTF loader (loadSceneGltf).
+  json materials = json::object();
+  if (auto it = doc.find("materials"); it != doc.end()) {
+    materials = std::move(*it);
+    doc.erase(it);
+  }
+  for (const std::string& o : overrides) {
+    if (o.rfind("materials.", 0) == 0) {
+      applyMaterialOverride(materials, o, ctx);
+      continue;
+    }
+    applyOverride(doc, o, ctx);
+  }
   checkStructure(doc, "", ctx);
+  checkMaterials(materials, ctx);
 
   SceneFile out;
   out.path = file;
+  out.materials.file = file;
+  if (!materials.empty()) out.materials.json = materials.dump();
   for (const Field& f : schema()) {
     const json* v = lookup(doc, f.path);
     if (!v) {
@@ -769,6 +834,14 @@ std::string lowerExtension(const std::string& path) {
 }
 
 }  // namespace
+
+const std::vector<std::string>& materialBlockNames() {
+  // One entry per feature with a material block (docs/SCENE_FORMAT.md).
+  static const std::vector<std::string> names = {
+      "texture",  // render.texture fields (parseTextureOverrides)
+  };
+  return names;
+}
 
 SceneFile parseSceneFile(const std::string& jsonText, const std::string& path,
                          const std::vector<std::string>& overrides) {

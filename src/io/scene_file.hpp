@@ -8,10 +8,24 @@
 
 namespace moire {
 
+// The scene file's `materials` block (docs/SCENE_FORMAT.md "Per-material settings"): for a
+// material name, or "*" for every material, moire extension blocks ("texture", ...) that replace
+// the glTF material's `extras.moire.<block>`. Kept as JSON here; the glTF loader applies it, since
+// only there are the material names known.
+struct MaterialOverrides {
+  std::string file;  // the scene file, for messages
+  std::string json;  // the "materials" object as JSON text; "" when the scene file has none
+};
+
+// The moire extension blocks a material may carry (glTF extras.moire.<block> or the scene file's
+// materials.<name>.<block>); any other key is an error naming it.
+const std::vector<std::string>& materialBlockNames();
+
 struct SceneFile {
   std::string path;      // the scene file ("" when rendering a glTF directly)
   std::string gltfPath;  // resolved: relative paths are relative to the scene file's folder
   RenderSettings settings;
+  MaterialOverrides materials;
 };
 
 // `overrides` are "dotted.path=value" strings; value is parsed as JSON (a number, true/false,

@@ -34,9 +34,12 @@ namespace {
 
 using namespace moire::ref;
 
-// Varying layout (ClipVertex::v): world normal, texture coordinate, vertex colour.
-constexpr int kNormal = 0, kUv = 3, kColor = 5;
-static_assert(kColor + 4 == kNumVaryings);
+// Varying layout (ClipVertex::v): world normal, texture coordinate, vertex colour, then what
+// mesh.vert passes at locations 6-9: world position, object-space position and normal, raw
+// TEXCOORD_1 (the features that shade from positions read them through inputsAt below).
+constexpr int kNormal = 0, kUv = 3, kColor = 5, kWorldPos = 9, kObjPos = 12, kObjNormal = 15,
+              kUv1 = 18;
+static_assert(kUv1 + 2 == kNumVaryings);
 
 // Tiles are multiples of 2 px wide and high, so a 2x2 quad never straddles two tiles.
 constexpr int kTileSize = 64;
@@ -89,6 +92,12 @@ struct Frame {
   glm::vec3 toLight{0.0f};  // l = -normalize(light.direction)
   glm::vec3 lightColor{1.0f};
   float ambient = 0.0f;
+  // The camera, as FrameData::eye / viewForward / invViewProj on the GPU: the eye in world space
+  // (perspective) or the direction of every view ray (orthographic), and clip -> world.
+  glm::vec3 eye{0.0f};
+  bool orthographic = false;
+  glm::vec3 viewForward{0.0f, 0.0f, -1.0f};
+  glm::mat4 invViewProj{1.0f};
   std::vector<DrawState> states;
   std::vector<SetupTri> tris;
   std::vector<std::vector<uint32_t>> bins;  // per tile: triangle indices in draw order
@@ -126,6 +135,10 @@ class Setup {
   void run() {
     view_ = resolveView(scene_, s_);
     const ViewSetup& view = view_;
+    f_.eye = view.eye;
+    f_.orthographic = view.orthographic;
+    f_.viewForward = -glm::vec3(glm::transpose(view.view)[2]);  // the camera looks down -z
+    f_.invViewProj = glm::inverse(view.proj * view.view);
     const std::vector<DrawItem> items = flatten(scene_);
     for (int idx : drawOrder(scene_, items, view.view)) {
       const DrawItem& item = items[idx];
@@ -188,7 +201,11 @@ class Setup {
       const float len = glm::length(n);
       if (len > 0.0f) n /= len;
       const glm::vec2 uv = texCoord == 1 ? in.uv1 : in.uv0;
-      o.v = {n.x, n.y, n.z, uv.x, uv.y, in.color.r, in.color.g, in.color.b, in.color.a};
+      const glm::vec3 wp = glm::vec3(item.world * glm::vec4(in.position, 1.0f));
+      o.v = {n.x,         n.y,         n.z,           uv.x,          uv.y,
+             in.color.r,  in.color.g,  in.color.b,    in.color.a,    wp.x,
+             wp.y,        wp.z,        in.position.x, in.position.y, in.position.z,
+             in.normal.x, in.normal.y, in.normal.z,   in.uv1.x,      in.uv1.y};
     }
     const size_t n = prim.indices.size() / 3 * 3;
     for (size_t i = 0; i < n; i += 3) {
@@ -589,6 +606,20 @@ class TileRenderer {
   }
   static glm::vec2 interp2(const SetupTri& t, const float w[3], int at) {
     return {interp(t, w, at), interp(t, w, at + 1)};
+  }
+  static glm::vec3 interp3(const SetupTri& t, const float w[3], int at) {
+    return {interp(t, w, at), interp(t, w, at + 1), interp(t, w, at + 2)};
+  }
+
+  // The position-like inputs at a shading point (perspective-correct weights w), as mesh.frag's
+  // worldPosIn / objPosIn / objNormalIn / uv1In: the object-space normal is not normalized.
+  struct FragInputs {
+    glm::vec3 worldPos, objPos, objNormal;
+    glm::vec2 uv1;
+  };
+  static FragInputs inputsAt(const SetupTri& t, const float w[3]) {
+    return {interp3(t, w, kWorldPos), interp3(t, w, kObjPos), interp3(t, w, kObjNormal),
+            interp2(t, w, kUv1)};
   }
 
   // The transformed texture coordinate at a point given in 1/256 px, and the perspective-correct

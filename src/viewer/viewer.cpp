@@ -185,6 +185,7 @@ class Viewer {
   SceneFile fileA_, fileB_;
   std::shared_ptr<Scene> scene_ = std::make_shared<Scene>();
   std::string loadedGltf_;
+  std::string loadedMaterials_;  // the materials block the scene was loaded with (JSON text)
   std::string sceneError_, settingsError_, renderError_;
   std::map<std::string, std::string> whyNotCache_;
   uint64_t whyNotVersion_ = 0;
@@ -434,13 +435,14 @@ void Viewer::reloadScene() {
     scene_ = std::make_shared<Scene>();
   } else {
     try {
-      scene_ = std::make_shared<Scene>(loadGltf(gltf));
+      scene_ = std::make_shared<Scene>(loadGltf(gltf, fileA_.materials));
     } catch (const std::exception& e) {
       sceneError_ = e.what();
       return;
     }
   }
   loadedGltf_ = gltf;
+  loadedMaterials_ = fileA_.materials.json;
   resetCamera();
   dirty_ = true;
 }
@@ -456,6 +458,8 @@ bool Viewer::parseDocs() {
     fileB_ = std::move(b);
     settingsError_.clear();
     dirty_ = true;
+    // The materials block is applied when the glTF loads: a change there reloads it.
+    if (!loadedGltf_.empty() && fileA_.materials.json != loadedMaterials_) reloadScene();
     return true;
   } catch (const InputError& e) {
     settingsError_ = e.what();

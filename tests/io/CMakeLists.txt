@@ -13,6 +13,7 @@ target_sources(moire_io_tests PRIVATE envmap_io_test.cpp)
 target_link_libraries(moire_io_tests PRIVATE moire_ref)
 # Texture settings and their per-material overrides (issue 3).
 target_sources(moire_io_tests PRIVATE texture_settings_test.cpp)
+target_sources(moire_io_tests PRIVATE material_block_test.cpp)
 # render.aa (issue 5).
 target_sources(moire_io_tests PRIVATE aa_settings_test.cpp)
 # NVIDIA FLIP through its command (issue 3), its own executable.

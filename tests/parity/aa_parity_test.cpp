@@ -203,7 +203,7 @@ TEST(AaEmulation, OrderedGridOneGreyLevelRgssThree) {
   for (const char* name : {"aa_near_horizontal", "aa_near_vertical"}) {
     SCOPED_TRACE(name);
     const SceneFile sf = loadSceneFile(sourceDir() + "/scenes/" + name + ".json", {});
-    const Scene scene = loadGltf(sf.gltfPath);
+    const Scene scene = loadSceneGltf(sf);
     const RenderSettings ordered = emulated(sf.settings, SamplePattern::OrderedGrid, 4);
     const RenderSettings rgss = emulated(sf.settings, SamplePattern::Rgss, 4);
     EXPECT_EQ(edgeGreyLevels(cpuRenderer().render(scene, ordered)), 1);
@@ -231,7 +231,7 @@ TEST(AaEmulation, ShippedScenesMatchTheReference) {
   for (const char* name :
        {"aa_near_horizontal", "aa_near_vertical", "aa_diagonal45", "aa_thin", "aa_wheel"}) {
     const SceneFile sf = loadSceneFile(sourceDir() + "/scenes/" + name + ".json", {});
-    const Scene scene = loadGltf(sf.gltfPath);
+    const Scene scene = loadSceneGltf(sf);
     for (const SamplePattern p :
          {SamplePattern::OrderedGrid, SamplePattern::Rgss, SamplePattern::NRooks}) {
       SCOPED_TRACE(std::string(name) + " " + samplePatternNames()[static_cast<size_t>(p)]);

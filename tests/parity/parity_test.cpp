@@ -144,7 +144,7 @@ TEST(Parity, GeometryCrossingTheNearPlane) {
 TEST(Parity, DefaultScene) {
   const SceneFile sf =
       loadSceneFile(sourceDir() + "/scenes/default.json", {"image.width=480", "image.height=270"});
-  const Scene scene = loadGltf(sf.gltfPath);
+  const Scene scene = loadSceneGltf(sf);
   // Trilinear at grazing angles and on the zone plate (measured 0.25 % beyond 4 steps, up to
   // 10): every such pixel must lie in the envelope.
   expectEnvelope(scene, sf.settings, kLinearEnvelope);

@@ -137,7 +137,7 @@ TEST(SmaaDepth, SceneRenderEdgesMatchOnBothPaths) {
 TEST(SmaaDepth, ShippedScenesEdgesMatchOnBothPaths) {
   for (const char* name : {"post_aa", "aa_foliage"}) {
     const SceneFile sf = loadSceneFile(sourceDir() + "/scenes/" + name + ".json", {});
-    const Scene scene = loadGltf(sf.gltfPath);
+    const Scene scene = loadSceneGltf(sf);
     expectSameEdges(scene, depthSmaa(sf.settings), name, 50);
     RenderSettings msaa = depthSmaa(sf.settings);
     msaa.aa.samples = 4;

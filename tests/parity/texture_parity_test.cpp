@@ -80,7 +80,7 @@ TEST(TextureParity, AffineInterpolation) {
 // filtering envelope, and the affine image visibly distorted.
 TEST(TextureParity, AffineDemoSceneBothInterpolations) {
   const SceneFile sf = loadSceneFile(sourceDir() + "/scenes/affine_quad.json");
-  const Scene scene = loadGltf(sf.gltfPath);
+  const Scene scene = loadSceneGltf(sf);
   ASSERT_EQ(sf.settings.texture.interpolation, TexInterpolation::Affine);
   const EnvelopeResult affine =
       expectEnvelope(scene, sf.settings, {5 * kStep, "trilinear, sRGB: 4 + 1 steps"});
@@ -237,7 +237,7 @@ TEST(TextureParity, HardwareAnisotropy) {
 TEST(TextureParity, HardwareAnisotropyNonPowerOfTwo) {
   SceneFile sf = loadSceneFile(sourceDir() + "/scenes/mip_filters.json",
                                {"image.width=160", "image.height=90"});
-  const Scene scene = loadGltf(sf.gltfPath);
+  const Scene scene = loadSceneGltf(sf);
   sf.settings.texture.maxAnisotropy = 16;
   const ImageF g = gpuRenderer().render(scene, sf.settings);
   for (const std::string& m : takeValidationMessages()) ADD_FAILURE() << "validation: " << m;

@@ -281,7 +281,7 @@ TEST(RefSmaa, SearchStepsLimitTheLine) {
 TEST(RefSmaa, ReducesEdgeErrorOnShippedFoliage) {
   const std::string path = std::string(MOIRE_SOURCE_DIR) + "/scenes/aa_foliage.json";
   const SceneFile sf = loadSceneOrGltf(path, {});
-  const Scene scene = loadGltf(sf.gltfPath);
+  const Scene scene = loadSceneGltf(sf);
   auto cpu = makeCpuRenderer();
   RenderSettings s = sf.settings;
   s.aa.method = AaMethod::None;
