@@ -64,13 +64,11 @@ void checkSquareFaces(const EnvMap& env, const std::string& name) {
       throw InputError(name, "", "cube faces must be square and of equal size");
 }
 
-// The OpenEXR envmap attribute as OIIO reports it ("textureformat"), empty when absent.
+// The OpenEXR envmap attribute as OIIO reports it ("textureformat"), empty when absent. Read
+// through image_io like every other image read (signature-checked, one reader, no probing).
 std::string exrEnvmapKind(const std::string& path) {
   if (lowerExt(path) != ".exr") return "";
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) return "";
-  const std::string tf = in->spec().get_string_attribute("textureformat");
-  in->close();
+  const std::string tf = readImageAttribute(path, "textureformat");
   if (tf == "CubeFace Environment") return "cube";
   if (tf == "LatLong Environment") return "latlong";
   return "";

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -26,20 +27,6 @@ std::string lowerExtension(const std::string& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
-}
-
-// OIIO picks the reader by the file name's extension first. Encoded bytes from a glTF come with a
-// URI that may have none (data URIs, buffer views), so name them by their signature instead.
-std::string nameForSignature(const std::vector<uint8_t>& b) {
-  auto starts = [&](std::initializer_list<uint8_t> sig) {
-    return b.size() >= sig.size() && std::equal(sig.begin(), sig.end(), b.begin());
-  };
-  if (starts({0x89, 'P', 'N', 'G'})) return "image.png";
-  if (starts({0xFF, 0xD8, 0xFF})) return "image.jpg";
-  if (starts({'R', 'I', 'F', 'F'})) return "image.webp";
-  if (starts({0x76, 0x2F, 0x31, 0x01})) return "image.exr";
-  if (starts({'#', '?'})) return "image.hdr";
-  return "image.png";  // unknown: let OIIO's fallback probe every reader
 }
 
 // Config shared by every reader: keep alpha unassociated. OIIO premultiplies PNG colour by alpha
@@ -211,13 +198,6 @@ class StderrCapture {
   int saved_ = -1;
 };
 
-Image decodeOpened(std::unique_ptr<OIIO::ImageInput> in, const std::string& name) {
-  if (!in) throw InputError(name, "", "cannot decode image: " + oiioError(nullptr));
-  Image img = toImage8(readPixels(in.get(), name, false), name);
-  in->close();
-  return img;
-}
-
 void requireFile(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, "", "file not found");
@@ -228,6 +208,41 @@ void requireFile(const std::string& path) {
 
 namespace {
 
+// The formats moire hands to OpenImageIO, told apart by their signature. Every other reader is
+// refused: several of OIIO 2.4's readers (PNG, JPEG, PSD, TIFF) pass an embedded ICC profile to
+// decode_icc_profile, which reads past the end of a malformed one (docs/TESTING.md), and OIIO's
+// fallback that probes every reader for a file its first choice cannot open would reach them all.
+// glTF 2.0 3.9.2 allows PNG and JPEG textures; outputs and environment maps are PNG, EXR or HDR.
+enum class Format { Png, Jpeg, Exr, Hdr, Unknown };
+
+Format formatOf(const uint8_t* b, size_t n) {
+  auto starts = [&](std::initializer_list<uint8_t> sig) {
+    return n >= sig.size() && std::equal(sig.begin(), sig.end(), b);
+  };
+  if (starts({0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'})) return Format::Png;
+  if (starts({0xFF, 0xD8, 0xFF})) return Format::Jpeg;
+  if (starts({0x76, 0x2F, 0x31, 0x01})) return Format::Exr;  // OpenEXR file layout: magic 20000630
+  if (starts({'#', '?'})) return Format::Hdr;                // Radiance: "#?RADIANCE" / "#?RGBE"
+  return Format::Unknown;
+}
+
+// The OIIO plugin of each format (ImageInput::create picks it by this "extension").
+const char* pluginOf(Format f) {
+  switch (f) {
+    case Format::Png:
+      return "png";
+    case Format::Jpeg:
+      return "jpeg";
+    case Format::Exr:
+      return "openexr";
+    case Format::Hdr:
+      return "hdr";
+    case Format::Unknown:
+      break;
+  }
+  return "";
+}
+
 // A PNG without its iCCP chunks. OpenImageIO 2.4's decode_icc_profile reads past the end of a
 // malformed profile (heap-buffer-overflow found by tests/fuzz/fuzz_image.cpp, docs/TESTING.md);
 // moire never uses embedded profiles (glTF 2.0 3.9.2: base colour textures are sRGB), so the
@@ -235,9 +250,7 @@ namespace {
 // (a cut file, or a lying length) ends the copy there: libpng would otherwise allocate the claimed
 // length first (1.7 GB for a 60 KB input, found by the same fuzzer as an out-of-memory) and the
 // image is unreadable either way, so libpng still reports it as truncated.
-std::vector<uint8_t> withoutIccProfile(const std::vector<uint8_t>& b) {
-  static const uint8_t sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-  if (b.size() < 8 || !std::equal(sig, sig + 8, b.begin())) return b;
+std::vector<uint8_t> pngWithoutIccProfile(const std::vector<uint8_t>& b) {
   std::vector<uint8_t> out(b.begin(), b.begin() + 8);
   size_t at = 8;
   while (at + 12 <= b.size()) {
@@ -253,48 +266,152 @@ std::vector<uint8_t> withoutIccProfile(const std::vector<uint8_t>& b) {
   return out;
 }
 
-}  // namespace
-
-Image decodeImage8(const std::vector<uint8_t>& input, const std::string& name) {
-  if (input.empty()) throw InputError(name, "", "cannot decode image: no data");
-  const std::vector<uint8_t> bytes = withoutIccProfile(input);
-  // IOMemReader reads the caller's buffer in place: no copy, no temporary file.
-  // OIIO's readers find the proxy in the "oiio:ioproxy" config attribute (OIIO docs, "Custom I/O
-  // proxies"); the file name only selects the reader.
-  OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
-  OIIO::Filesystem::IOProxy* proxy = &reader;
-  OIIO::ImageSpec config = readerConfig();
-  config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-  StderrCapture quiet;
-  Image img = decodeOpened(OIIO::ImageInput::open(nameForSignature(bytes), &config), name);
-  quiet.passOn();
-  return img;
+// A JPEG without its ICC profile: the APP2 segments whose data starts "ICC_PROFILE\0" (ICC.1
+// Annex B.4), which OIIO's JPEG reader joins and hands to the same decode_icc_profile. The walk
+// follows libjpeg's own marker reader (jdmarker.c, next_marker): bytes that are not 0xFF are
+// skipped (copied: libjpeg warns about them), runs of 0xFF are fill, FF 00 is not a marker; SOI,
+// TEM and RSTn have no length, every other marker a 2-byte big-endian length that counts itself
+// (ITU-T T.81, B.1.1.4). The walk ends at SOS (entropy-coded data follows; OIIO reads the profile
+// from the markers before the first scan) or EOI, and the rest is copied as it is. An APP2 whose
+// length runs past the data ends the copy before it (the header is cut: libjpeg cannot decode the
+// file either way); another segment that does so is copied as it is, for libjpeg to report.
+std::vector<uint8_t> jpegWithoutIccProfile(const std::vector<uint8_t>& b) {
+  static const char kIcc[12] = {'I', 'C', 'C', '_', 'P', 'R', 'O', 'F', 'I', 'L', 'E', '\0'};
+  std::vector<uint8_t> out(b.begin(), b.begin() + 2);  // SOI
+  size_t at = 2;
+  const size_t n = b.size();
+  while (at < n) {
+    if (b[at] != 0xFF) {
+      out.push_back(b[at++]);
+      continue;
+    }
+    size_t m = at + 1;
+    while (m < n && b[m] == 0xFF) ++m;
+    if (m >= n) break;
+    const uint8_t marker = b[m];
+    if (marker == 0x00 || marker == 0x01 || marker == 0xD8 || (marker >= 0xD0 && marker <= 0xD7)) {
+      out.insert(out.end(), b.begin() + at, b.begin() + m + 1);  // no length
+      at = m + 1;
+      continue;
+    }
+    if (marker == 0xDA || marker == 0xD9) break;  // SOS, EOI: the rest as it is
+    if (m + 3 > n) break;
+    const size_t len = size_t(b[m + 1]) << 8 | size_t(b[m + 2]);
+    const size_t end = m + 1 + len;
+    if (len < 2 || end > n) {
+      if (marker == 0xE2) return out;
+      break;
+    }
+    const bool icc =
+        marker == 0xE2 && len >= 2 + sizeof kIcc && std::memcmp(&b[m + 3], kIcc, sizeof kIcc) == 0;
+    if (!icc) out.insert(out.end(), b.begin() + at, b.begin() + end);
+    at = end;
+  }
+  out.insert(out.end(), b.begin() + at, b.end());
+  return out;
 }
 
-Image readImage8(const std::string& path) {
+// The whole file, bounded by --max-asset-memory before anything is allocated.
+std::vector<uint8_t> readFileBytes(const std::string& path) {
   requireFile(path);
-  const OIIO::ImageSpec config = readerConfig();
-  StderrCapture quiet;
-  Image img = decodeOpened(OIIO::ImageInput::open(path, &config), path);
-  quiet.passOn();
-  return img;
+  std::error_code ec;
+  const uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw InputError(path, "", "cannot read: " + ec.message());
+  if (size > loadLimits().maxAssetMemory)
+    throw InputError(path, "",
+                     "file is " + std::to_string(size) + " bytes, more than --max-asset-memory " +
+                         std::to_string(loadLimits().maxAssetMemory));
+  std::vector<uint8_t> bytes(static_cast<size_t>(size));
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError(path, "", "cannot open: " + std::string(std::strerror(errno)));
+  const size_t got = bytes.empty() ? 0 : std::fread(bytes.data(), 1, bytes.size(), f);
+  std::fclose(f);
+  if (got != bytes.size()) throw InputError(path, "", "cannot read the whole file");
+  return bytes;
 }
 
-ImageF readImageLinear(const std::string& path) {
-  requireFile(path);
-  const OIIO::ImageSpec config = readerConfig();
-  StderrCapture quiet;
-  auto in = OIIO::ImageInput::open(path, &config);
-  if (!in) throw InputError(path, "", "cannot read image: " + oiioError(nullptr));
-  // Integer files (8- and 16-bit PNG, JPEG) hold sRGB-encoded colour by convention; float files
-  // (EXR, HDR) hold linear values.
+// One image opened for reading the only way moire opens images: its format taken from its
+// signature, the bytes of a PNG or JPEG hardened as above and read from memory, OIIO's reader for
+// that format alone (no probing of others). OpenEXR and Radiance files are opened by path when
+// they come from a file (their readers decode no ICC profile and stream large files).
+class Input {
+ public:
+  // From encoded bytes held in memory (glTF textures).
+  Input(const std::vector<uint8_t>& bytes, const std::string& name) : name_(name) {
+    if (bytes.empty()) throw InputError(name, "", "cannot decode image: no data");
+    openMemory(bytes, formatOf(bytes.data(), bytes.size()));
+  }
+  // From a file (moire compare, moire post, environment maps, FLIP maps).
+  explicit Input(const std::string& path) : name_(path) {
+    requireFile(path);
+    uint8_t head[8] = {};
+    size_t n = 0;
+    if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+      n = std::fread(head, 1, sizeof head, f);
+      std::fclose(f);
+    } else {
+      throw InputError(path, "", "cannot open: " + std::string(std::strerror(errno)));
+    }
+    const Format fmt = formatOf(head, n);
+    if (fmt == Format::Png || fmt == Format::Jpeg) {
+      openMemory(readFileBytes(path), fmt);
+      return;
+    }
+    OIIO::ImageSpec config = readerConfig();
+    create(fmt);
+    OIIO::ImageSpec spec;
+    if (!in_->open(path, spec, config))
+      throw InputError(name_, "", "cannot decode image: " + oiioError(in_.get()));
+  }
+  ~Input() {
+    if (in_) in_->close();
+  }
+  Input(const Input&) = delete;
+  Input& operator=(const Input&) = delete;
+  OIIO::ImageInput* get() const { return in_.get(); }
+
+ private:
+  void create(Format fmt) {
+    if (fmt == Format::Unknown)
+      throw InputError(name_, "",
+                       "cannot decode image: not a PNG, JPEG, OpenEXR or Radiance HDR file (no "
+                       "known signature in its first bytes)");
+    in_ = OIIO::ImageInput::create(pluginOf(fmt));
+    if (!in_) throw InputError(name_, "", "cannot decode image: " + oiioError(nullptr));
+  }
+  void openMemory(const std::vector<uint8_t>& input, Format fmt) {
+    create(fmt);
+    bytes_ = fmt == Format::Png    ? pngWithoutIccProfile(input)
+             : fmt == Format::Jpeg ? jpegWithoutIccProfile(input)
+                                   : input;
+    if (!in_->supports("ioproxy"))
+      throw InputError(name_, "",
+                       "cannot decode image: OpenImageIO cannot read this format "
+                       "from memory");
+    // IOMemReader reads bytes_ in place. OIIO's readers find the proxy in the "oiio:ioproxy"
+    // config attribute (OIIO docs, "Custom I/O proxies"); the name only appears in messages.
+    reader_ = std::make_unique<OIIO::Filesystem::IOMemReader>(bytes_.data(), bytes_.size());
+    OIIO::Filesystem::IOProxy* proxy = reader_.get();
+    OIIO::ImageSpec config = readerConfig();
+    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+    OIIO::ImageSpec spec;
+    if (!in_->open(name_, spec, config))
+      throw InputError(name_, "", "cannot decode image: " + oiioError(in_.get()));
+  }
+  std::string name_;
+  std::vector<uint8_t> bytes_;
+  std::unique_ptr<OIIO::Filesystem::IOMemReader> reader_;
+  std::unique_ptr<OIIO::ImageInput> in_;  // last: closed and destroyed before reader_ and bytes_
+};
+
+// Integer files (8- and 16-bit PNG, JPEG) hold sRGB-encoded colour by convention; float files
+// (EXR, HDR) hold linear values.
+ImageF toLinear(OIIO::ImageInput* in, const std::string& name) {
   const OIIO::TypeDesc fmt = in->spec().format;
   const bool encoded = fmt.basetype != OIIO::TypeDesc::FLOAT &&
                        fmt.basetype != OIIO::TypeDesc::HALF &&
                        fmt.basetype != OIIO::TypeDesc::DOUBLE;
-  const Pixels p = readPixels(in.get(), path, true);
-  in->close();
-  quiet.passOn();
+  const Pixels p = readPixels(in, name, true);
   ImageF out;
   out.width = p.width;
   out.height = p.height;
@@ -304,6 +421,64 @@ ImageF readImageLinear(const std::string& path) {
     for (size_t i = 0; i < out.pixels.size(); ++i)
       if (i % 4 != 3) out.pixels[i] = srgbToLinear(out.pixels[i]);  // alpha is never encoded
   return out;
+}
+
+}  // namespace
+
+std::vector<uint8_t> hardenedImageBytes(const std::vector<uint8_t>& bytes) {
+  switch (formatOf(bytes.data(), bytes.size())) {
+    case Format::Png:
+      return pngWithoutIccProfile(bytes);
+    case Format::Jpeg:
+      return jpegWithoutIccProfile(bytes);
+    default:
+      return bytes;
+  }
+}
+
+Image decodeImage8(const std::vector<uint8_t>& input, const std::string& name) {
+  StderrCapture quiet;
+  Image img;
+  {
+    Input in(input, name);
+    img = toImage8(readPixels(in.get(), name, false), name);
+  }
+  quiet.passOn();
+  return img;
+}
+
+Image readImage8(const std::string& path) {
+  StderrCapture quiet;
+  Image img;
+  {
+    Input in(path);
+    img = toImage8(readPixels(in.get(), path, false), path);
+  }
+  quiet.passOn();
+  return img;
+}
+
+ImageF readImageLinear(const std::string& path) {
+  StderrCapture quiet;
+  ImageF img;
+  {
+    Input in(path);
+    img = toLinear(in.get(), path);
+  }
+  quiet.passOn();
+  return img;
+}
+
+std::string readImageAttribute(const std::string& path, const std::string& attribute) {
+  StderrCapture quiet;
+  try {
+    Input in(path);
+    std::string value = in.get()->spec().get_string_attribute(attribute);
+    quiet.passOn();
+    return value;
+  } catch (const InputError&) {
+    return "";  // the read that follows reports what is wrong with the file
+  }
 }
 
 void writeImage(const ImageF& image, const std::string& path) {

@@ -13,7 +13,8 @@ namespace moire {
 // The result's format is RGBA8_UNORM: whether texels are sRGB is the caller's decision. `name`
 // is used in messages. Throws InputError on failure.
 Image decodeImage8(const std::vector<uint8_t>& bytes, const std::string& name);
-// Decodes an image file to RGBA8 as decodeImage8 does. Throws InputError on failure.
+// Decodes an image file to RGBA8 as decodeImage8 does (a PNG or JPEG file is read into memory and
+// decoded by the same path). Throws InputError on failure.
 Image readImage8(const std::string& path);
 
 // Reads any image file into linear float RGBA: 8-bit files (PNG, JPEG) are taken as sRGB-encoded
@@ -25,6 +26,17 @@ ImageF readImageLinear(const std::string& path);
 // complete, so a failure leaves no partial file. Throws InputError for an unknown extension or a
 // folder that does not exist.
 void writeImage(const ImageF& image, const std::string& path);
+
+// The string attribute `attribute` as OpenImageIO names it (for example
+// "textureformat" of an OpenEXR environment map), read as readImageLinear reads; "" when absent or
+// when the file cannot be read.
+std::string readImageAttribute(const std::string& path, const std::string& attribute);
+
+// The bytes every decoder above hands to OpenImageIO (all of them read PNG, JPEG, OpenEXR and
+// Radiance HDR only, told by signature): a PNG without its iCCP chunks and ended before a chunk
+// whose length runs past the data, a JPEG without its APP2 ICC_PROFILE segments; other data as it
+// is. OIIO 2.4 reads past malformed ICC profiles (docs/TESTING.md). Exposed for tests.
+std::vector<uint8_t> hardenedImageBytes(const std::vector<uint8_t>& bytes);
 
 // True when the path's extension is one OpenImageIO can read (by name only; opens nothing).
 bool looksLikeImage(const std::string& path);

@@ -48,6 +48,83 @@ TEST(IoImage, LyingChunkLengthIsATruncatedPng) {
   EXPECT_THROW(decodeImage8(bytes, "png_lying_chunk_length.png"), InputError);
 }
 
+// Every by-path reader goes through the same pre-pass: the two fuzz findings read from files
+// (moire compare, moire post and environment maps read that way) behave as from memory.
+TEST(IoImage, FilesGetTheSamePrePassAsMemory) {
+  const std::string dir = std::string(MOIRE_SOURCE_DIR) + "/tests/data/fuzz/";
+  const Image png = readImage8(dir + "oiio_icc_overflow.png");
+  EXPECT_EQ(png.width, 1);
+  const ImageF linear = readImageLinear(dir + "oiio_icc_overflow.png");
+  EXPECT_EQ(linear.width, 1);
+  EXPECT_INPUT_ERROR(readImageLinear(dir + "png_lying_chunk_length.png"), "",
+                     "png_lying_chunk_length.png");
+  // The same malformed profile in a JPEG's APP2 segment (docs/TESTING.md says how the file was
+  // made): OIIO's JPEG reader hands it to the same decode_icc_profile.
+  const Image jpg = readImage8(dir + "oiio_icc_overflow.jpg");
+  EXPECT_EQ(jpg.width, 8);
+  EXPECT_EQ(jpg.height, 8);
+  EXPECT_EQ(decodeImage8(test::readBytes(dir + "oiio_icc_overflow.jpg"), "x.jpg").data, jpg.data);
+}
+
+// The pre-pass itself, on bytes built here from the PNG spec (ISO/IEC 15948 5.3: length, type,
+// data, CRC) and the JPEG marker syntax (ITU-T T.81 B.1.1): what goes in minus the profile is
+// exactly what comes out.
+TEST(IoImage, PrePassDropsExactlyTheIccProfile) {
+  const std::vector<uint8_t> plain = encodePng(1, 1, 2, 8, {1, 2, 3});
+  // iCCP right after IHDR (8-byte signature + 25-byte IHDR chunk), as encoders write it.
+  std::vector<uint8_t> icc(plain.begin(), plain.begin() + 33);
+  test::pngChunk(icc, "iCCP", {'p', 0, 0, 0x78, 0x01, 0x00});
+  icc.insert(icc.end(), plain.begin() + 33, plain.end());
+  EXPECT_EQ(hardenedImageBytes(icc), plain);
+  // A chunk claiming more bytes than follow ends the copy before its length field.
+  std::vector<uint8_t> lying(plain.begin(), plain.begin() + 33);
+  test::putBe32(lying, 0x7FFFFFF0u);
+  lying.insert(lying.end(), {'I', 'D', 'A', 'T', 1, 2, 3, 4, 5, 6, 7, 8});
+  EXPECT_EQ(hardenedImageBytes(lying), std::vector<uint8_t>(plain.begin(), plain.begin() + 33));
+
+  auto segment = [](uint8_t marker, const std::string& payload) {
+    std::vector<uint8_t> s{0xFF, marker, static_cast<uint8_t>((payload.size() + 2) >> 8),
+                           static_cast<uint8_t>(payload.size() + 2)};
+    for (char c : payload) s.push_back(static_cast<uint8_t>(c));  // (insert: a GCC 12 false
+    return s;                                                     // -Warray-bounds)
+  };
+  const std::string iccPayload = std::string("ICC_PROFILE\0\1\1", 14) + "profile bytes";
+  const std::vector<uint8_t> soi{0xFF, 0xD8},
+      app0 = segment(0xE0, std::string("JFIF\0", 5)),
+      app2Other = segment(0xE2, "MPF\0 not a profile"), app2Icc = segment(0xE2, iccPayload),
+      dqt = segment(0xDB, "q"), fill{0xFF, 0xFF}, garbage{0x12, 0x34},
+      // SOS, then bytes that are not parsed any more (an FF E2 among
+      // them stays) and EOI.
+      sosAndData{0xFF, 0xDA, 0x00, 0x02, 0xFF, 0xE2, 0x00, 0x03, 0x01, 0xFF, 0xD9};
+  auto join = [](std::initializer_list<std::vector<uint8_t>> parts) {
+    std::vector<uint8_t> out;
+    for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+    return out;
+  };
+  EXPECT_EQ(hardenedImageBytes(
+                join({soi, app0, app2Icc, fill, app2Other, garbage, app2Icc, dqt, sosAndData})),
+            join({soi, app0, fill, app2Other, garbage, dqt, sosAndData}));
+  // An APP2 whose length runs past the data ends the copy before it.
+  std::vector<uint8_t> cut = join({soi, app0, app2Icc});
+  cut.resize(cut.size() - 3);
+  EXPECT_EQ(hardenedImageBytes(cut), join({soi, app0}));
+  // Anything else passes as it is.
+  const std::vector<uint8_t> other{'#', '?', 'R', 'A', 'D', 'I', 'A', 'N', 'C', 'E'};
+  EXPECT_EQ(hardenedImageBytes(other), other);
+}
+
+// Only PNG, JPEG, OpenEXR and Radiance HDR reach OpenImageIO: OIIO's probing of every reader
+// (PSD and TIFF decode ICC profiles too) is never asked to find one for unknown bytes.
+TEST(IoImage, UnknownFormatsAreRefusedBySignature) {
+  TempDir dir;
+  // A valid 1x1 binary PPM (Netpbm: "P6 w h maxval" then RGB), which OIIO could read.
+  test::writeBytes(dir.file("a.png"),
+                   {'P', '6', ' ', '1', ' ', '1', ' ', '2', '5', '5', '\n', 1, 2, 3});
+  EXPECT_INPUT_ERROR(readImageLinear(dir.file("a.png")), "",
+                     "not a PNG, JPEG, OpenEXR or Radiance");
+  EXPECT_INPUT_ERROR(readImage8(dir.file("a.png")), "", "a.png");
+}
+
 TEST(IoImage, DecodeGreyExpandsToRrr1) {
   const Image img = decodeImage8(encodePng(2, 1, 0, 8, {7, 200}), "grey.png");
   EXPECT_EQ(img.width, 2);

@@ -11,6 +11,17 @@ add_test(NAME Corpus.BadInputs
   COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_corpus.py $<TARGET_FILE:moire>
           ${PROJECT_SOURCE_DIR}/tests/data/bad ${PROJECT_SOURCE_DIR}/shaders)
 set_tests_properties(Corpus.BadInputs PROPERTIES TIMEOUT 600)
+# The image cases again, through `moire envmap convert` (it reads files by path, like compare).
+add_test(NAME Corpus.BadImagesThroughEnvmapConvert
+  COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_corpus.py $<TARGET_FILE:moire>
+          ${PROJECT_SOURCE_DIR}/tests/data/bad ${PROJECT_SOURCE_DIR}/shaders --envmap-convert)
+set_tests_properties(Corpus.BadImagesThroughEnvmapConvert PROPERTIES TIMEOUT 300)
+# No OpenImageIO ICC over-read through the by-path readers: valgrind on compare and envmap
+# convert of the PNG and JPEG that trigger it (run_no_overread.py; 77: valgrind missing, local).
+add_test(NAME Corpus.NoIccOverReadFromFiles
+  COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_no_overread.py $<TARGET_FILE:moire>
+          ${PROJECT_SOURCE_DIR}/tests/data/fuzz)
+set_tests_properties(Corpus.NoIccOverReadFromFiles PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 
 # Fault injection (MOIRE_FAULT): every 5th injection point of a small render for device loss,
 # every 9th / 13th for the two out-of-memory results, every fence wait for the time-out, and the
@@ -68,3 +79,4 @@ add_test(NAME Soak.Cpu1000Renders
   COMMAND $<TARGET_FILE:moire> soak ${MOIRE_FAULT_SCENE} --backend cpu --threads 2 --renders 1000
           --size 16x16 --max-rss-growth-mb 5 --json)
 set_tests_properties(Soak.Cpu1000Renders PROPERTIES TIMEOUT 600)
+

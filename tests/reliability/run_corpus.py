@@ -11,7 +11,12 @@ name like "$(touch PWNED)" stays a name) and require
     apart from the shader cache folder the shader cases point XDG_CACHE_HOME at.
 Prints one line per failing case and a summary; exits 1 when any case fails.
 
+With --envmap-convert, the image cases (given to `moire compare` in the manifest) are given to
+`moire envmap convert` instead, with the same requirements: the environment-map reader opens
+files by path too, and must go through the same hardened decoder (issue 10).
+
 usage: run_corpus.py MOIRE_BINARY CORPUS_DIR SHADER_DIR [--only NAME ...] [--keep DIR]
+                     [--envmap-convert]
 """
 import argparse
 import json
@@ -108,9 +113,17 @@ def main():
     ap.add_argument("--only", nargs="*", default=None)
     ap.add_argument("--keep", help="scratch folder to keep (default: a temporary one)")
     ap.add_argument("--verbose", action="store_true", help="print every case's error line")
+    ap.add_argument("--envmap-convert", action="store_true",
+                    help="the image cases' files through `moire envmap convert` instead")
     a = ap.parse_args()
     with open(os.path.join(a.corpus, "manifest.json")) as f:
         cases = json.load(f)["cases"]
+    if a.envmap_convert:
+        # The bad file is the first argument of `compare BAD GOOD`; the output would be written
+        # only after a successful read, so "no file left behind" checks the atomic write too.
+        cases = [dict(c, args=["envmap", "convert", c["args"][1], "--to", "latlong", "--backend",
+                               "cpu", "-o", "out.exr"])
+                 for c in cases if c["category"] == "image" and c["args"][0] == "compare"]
     if a.only:
         cases = [c for c in cases if c["name"] in a.only]
     scratch = a.keep or tempfile.mkdtemp(prefix="moire-bad-")

@@ -1,0 +1,50 @@
+#!/usr/bin/env python3
+"""OpenImageIO 2.4 reads past the end of a malformed embedded ICC profile (docs/TESTING.md). moire
+drops PNG iCCP chunks and JPEG APP2 ICC segments before OIIO sees any image, from memory or from a
+file. This runs the commands that read images by path (`moire compare`, `moire envmap convert`)
+on the two inputs that trigger the over-read (tests/data/fuzz/oiio_icc_overflow.png and .jpg)
+under valgrind's memcheck, which reports the invalid read in a release build (it does for the
+moire of before the fix and for `oiiotool --info` on either file), and requires no memcheck error
+and no signal. One run each (valgrind makes a run ~10 s on 2 cores): `compare PNG JPG` reads
+both by path (and then reports their different sizes, exit 2), `envmap convert JPG` the
+environment-map reader. Valgrind missing: exit 77 (skip) locally, 1 under CI.
+
+usage: run_no_overread.py MOIRE FUZZ_DIR
+"""
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+
+def main():
+    moire, fuzz = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+    if not shutil.which("valgrind"):
+        print("valgrind is not installed (tools/dev setup installs it)")
+        return 1 if os.environ.get("CI", "") not in ("", "0", "false") else 77
+    work = tempfile.mkdtemp(prefix="moire-overread-")
+    failed = 0
+    try:
+        png = os.path.join(fuzz, "oiio_icc_overflow.png")
+        jpg = os.path.join(fuzz, "oiio_icc_overflow.jpg")
+        runs = [(["compare", png, jpg], (2,)),  # 1x1 vs 8x8: both read, then refused
+                (["envmap", "convert", jpg, "--to", "latlong", "--size", "8", "--backend", "cpu",
+                  "-o", os.path.join(work, "out.exr")], (0,))]
+        for args, codes in runs:
+            cmd = ["valgrind", "--error-exitcode=99", "-q", moire] + args
+            p = subprocess.run(cmd, cwd=work, capture_output=True, timeout=300,
+                               stdin=subprocess.DEVNULL)
+            err = p.stderr.decode(errors="replace")
+            # Any memcheck report fails (exit 99), the over-read shows as "Invalid read".
+            bad = p.returncode not in codes or "Invalid read" in err
+            print("%s moire %s: exit %d%s" % ("FAIL" if bad else "ok", " ".join(args[:2]),
+                                             p.returncode, "" if not bad else "\n" + err[-3000:]))
+            failed += bad
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
