@@ -1119,11 +1119,6 @@ void GpuRenderer::checkSupported(const RenderSettings& settings) const {
 void GpuRenderer::reloadShaders() {
   impl_->reloadShaders();
 }
-std::vector<GpuPassTime> GpuRenderer::lastPassTimes() {
-  // The passes measured since the last call (takePassTimes): for the viewer, which calls it once
-  // per rendered frame.
-  return takePassTimes();
-}
 gpu::VkContext& GpuRenderer::Internals::context(GpuRenderer& r) {
   return *r.impl_->ctx;
 }

@@ -98,11 +98,6 @@ class GpuRenderer : public Renderer {
   // and line) and leaves the current shaders and pipelines in use when a file does not compile.
   void reloadShaders();
 
-  // The GPU time of each pass since the last call (takePassTimes: GpuPassTime's passes, the
-  // post pass included); the viewer calls it once per rendered frame. Empty unless
-  // setProfiling(true) and the queue has timestamps.
-  std::vector<GpuPassTime> lastPassTimes();
-
   // Access to the device for code that shares it (the viewer presents with it):
   // gpu/gpu_renderer_internals.hpp. Declared here without naming any Vulkan type or namespace.
   struct Internals;

@@ -854,7 +854,7 @@ void Viewer::renderImages() {
       passTimes_.clear();
     } else {
       imageA_ = gpu_->render(*scene_, sa);
-      passTimes_ = gpu_->lastPassTimes();
+      passTimes_ = gpu_->takePassTimes();  // the passes of this render
     }
     renderError_.clear();
   } catch (const std::exception& e) {
