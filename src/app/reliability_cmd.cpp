@@ -39,14 +39,6 @@ struct SoakOptions {
   CLI::App* cmd = nullptr;
 } g_soak;
 
-// Resident set size in bytes (proc(5), /proc/self/statm field 2, in pages).
-uint64_t residentBytes() {
-  std::ifstream f("/proc/self/statm");
-  uint64_t size = 0, resident = 0;
-  f >> size >> resident;
-  return resident * static_cast<uint64_t>(sysconf(_SC_PAGESIZE));
-}
-
 // FNV-1a over the float bits: equal hashes for byte-identical images (and, in practice, only
 // for those).
 uint64_t imageHash(const ImageF& img) {
@@ -153,14 +145,14 @@ int runSoakCommand() {
   };
   int i = 0;
   for (; i < g_soak.warmup; ++i) once(i);
-  const uint64_t rss0 = residentBytes();
+  const uint64_t rss0 = gpu::residentBytes();
   const gpu::DeviceMemoryUse dev0 = gpu::liveDeviceMemory();
   uint64_t rssPeak = rss0;
   for (int k = 0; k < g_soak.renders; ++k, ++i) {
     once(i);
-    rssPeak = std::max(rssPeak, residentBytes());
+    rssPeak = std::max(rssPeak, gpu::residentBytes());
   }
-  const uint64_t rss1 = residentBytes();
+  const uint64_t rss1 = gpu::residentBytes();
   const gpu::DeviceMemoryUse dev1 = gpu::liveDeviceMemory();
   const double growthMb = (static_cast<double>(rss1) - static_cast<double>(rss0)) / (1 << 20);
   const bool rssOk = growthMb < g_soak.maxRssGrowthMb;

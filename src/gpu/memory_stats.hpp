@@ -19,6 +19,11 @@ struct VkCallCounts {
 };
 VkCallCounts vkCallCounts();
 
+// This process's resident set size in bytes (proc(5): /proc/self/statm, field 2, in pages); 0
+// where it cannot be read. For the soaks (`moire soak`, the viewer's status file). On lavapipe
+// device memory is host memory, so it is part of this number too.
+uint64_t residentBytes();
+
 // The fence-wait limit in seconds (`--timeout`; 0: none). See vk_check.hpp.
 void setFenceTimeoutSeconds(double seconds);
 double fenceTimeoutSeconds();

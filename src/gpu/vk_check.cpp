@@ -1,8 +1,13 @@
 #include "gpu/vk_check.hpp"
 
+#include <unistd.h>
+
 #include <atomic>
 #include <cstdlib>
+#include <fstream>
 #include <mutex>
+
+#include "gpu/memory_stats.hpp"
 
 namespace moire::gpu {
 
@@ -65,6 +70,13 @@ bool injectedTimeout() {
 
 VkCallCounts vkCallCounts() {
   return {gChecked.load(), gFenceWaits.load()};
+}
+
+uint64_t residentBytes() {
+  std::ifstream f("/proc/self/statm");
+  uint64_t size = 0, resident = 0;
+  if (!(f >> size >> resident)) return 0;
+  return resident * static_cast<uint64_t>(sysconf(_SC_PAGESIZE));
 }
 
 void setFenceTimeoutSeconds(double seconds) {

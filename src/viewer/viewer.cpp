@@ -39,6 +39,7 @@
 #include "core/error.hpp"
 #include "gpu/gpu_renderer.hpp"
 #include "gpu/gpu_renderer_internals.hpp"
+#include "gpu/memory_stats.hpp"
 #include "gpu/resources.hpp"
 #include "gpu/shader_compiler.hpp"
 #include "gpu/vk_context.hpp"
@@ -963,6 +964,7 @@ void Viewer::writeStatus() {
   glfwGetWindowSize(window_, &ww, &wh);
   json passes = json::array();
   for (const GpuPassTime& p : passTimes_) passes.push_back({{"pass", p.pass}, {"ms", p.ms}});
+  const DeviceMemoryUse dev = liveDeviceMemory();
   json s = {{"frame", frame_},
             {"shader_generation", shaderGeneration_},
             {"shader_error", shaderError_},
@@ -987,7 +989,11 @@ void Viewer::writeStatus() {
             {"cpu_reference_ready", haveB_ && bSource_ == BSource::CpuReference},
             {"validation", gpu_->validationEnabled()},
             {"validation_messages", gpu_->validationMessages().size()},
-            {"unsupported", unsupported()}};
+            {"unsupported", unsupported()},
+            // The soak (tests/reliability/run_viewer_soak.py, issue 10) reads these.
+            {"rss_bytes", residentBytes()},
+            {"device_memory_bytes", dev.bytes},
+            {"device_allocations", dev.allocations}};
   writeTextAtomically(opt_.statusFile, s.dump(1) + "\n");
 }
 

@@ -80,3 +80,10 @@ add_test(NAME Soak.Cpu1000Renders
           --size 16x16 --max-rss-growth-mb 5 --json)
 set_tests_properties(Soak.Cpu1000Renders PROPERTIES TIMEOUT 600)
 
+# 1000 frames of `moire view` under X (tools/dev test starts Xvfb) while settings that rebuild
+# pipelines, targets, the swapchain and the shaders keep changing: resident memory grows < 5 MB
+# after the warm-up cycle, device memory is the same at the end of every cycle.
+add_test(NAME Soak.Viewer1000Frames
+  COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_viewer_soak.py $<TARGET_FILE:moire>
+          ${MOIRE_FAULT_SCENE} --shaders ${PROJECT_SOURCE_DIR}/shaders --frames 1000)
+set_tests_properties(Soak.Viewer1000Frames PROPERTIES TIMEOUT 600)
