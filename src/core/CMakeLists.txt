@@ -11,3 +11,5 @@ target_sources(moire_core PRIVATE sample_patterns.cpp aa_metrics.cpp)
 target_sources(moire_core PRIVATE tessellate.cpp)
 # Load limits (issue 10).
 target_sources(moire_core PRIVATE limits.cpp)
+# render.aa.method = csaa on mixed-sample GPUs (issue 5).
+target_sources(moire_core PRIVATE mixed_samples.cpp)

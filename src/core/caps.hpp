@@ -17,7 +17,18 @@ struct DeviceCaps {
   bool sampleLocations = false;           // VK_EXT_sample_locations
   // VK_AMD_mixed_attachment_samples or VK_NV_framebuffer_mixed_samples (CSAA / EQAA hardware).
   bool mixedSamples = false;
-  bool csaa = false;  // renders render.aa.method = csaa (the CPU reference; no GPU path yet)
+  // Which one (mixedSamples is either), and VK_NV_coverage_reduction_mode with the
+  // (rasterization, colour, depth) sample counts its
+  // vkGetPhysicalDeviceSupportedFramebufferMixedSamplesCombinationsNV lists for MERGE. The GPU
+  // path renders render.aa.method = csaa through them (core/mixed_samples.hpp).
+  bool mixedSamplesAmd = false, mixedSamplesNv = false, coverageReductionNv = false;
+  struct MixedSampleCombination {
+    int rasterization = 0, color = 0, depth = 0;
+  };
+  std::vector<MixedSampleCombination> coverageMergeCombinations;
+  // Renders render.aa.method = csaa with the CPU reference's model (the CPU reference). GPU
+  // devices leave it false; there core/mixed_samples.hpp decides per setting.
+  bool csaa = false;
   // VkPhysicalDeviceSampleLocationsPropertiesEXT (meaningful when sampleLocations is true).
   struct SampleLocationLimits {
     std::vector<int> sampleCounts;                 // sampleLocationSampleCounts

@@ -5,26 +5,27 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/mixed_samples.hpp"
 #include "core/sample_patterns.hpp"
 
 namespace moire {
 
 void validateAgainstDevice(const RenderSettings& s, const DeviceCaps& caps,
                            const std::string& file) {
-  if (s.aa.method == AaMethod::Csaa && !caps.csaa)
-    // CSAA / EQAA needs colour attachments with fewer samples than the rasterizer; Vulkan has
-    // that only through the mixed-sample extensions, which the GPU path does not drive yet.
-    throw InputError(
-        file, "render.aa.method",
-        "csaa runs on the CPU reference only (--backend cpu): " +
-            (caps.mixedSamples
-                 ? "the GPU path does not use " + caps.name + "'s mixed-sample extension yet"
-                 : caps.name + " offers neither VK_AMD_mixed_attachment_samples nor "
-                               "VK_NV_framebuffer_mixed_samples"));
+  // CSAA / EQAA needs colour attachments with fewer samples than the rasterizer; Vulkan has that
+  // only through the mixed-sample extensions (core/mixed_samples.hpp checks the counts).
+  const bool gpuCsaa = s.aa.method == AaMethod::Csaa && !caps.csaa;
+  if (gpuCsaa) {
+    const MixedSamplesPlan plan = planMixedSamples(s.aa, caps);
+    if (!plan.ok())
+      throw InputError(file, "render.aa.method",
+                       "csaa runs on the CPU reference only (--backend cpu): " + plan.whyNot);
+  }
   const std::vector<int> counts = caps.supportedSampleCounts();
   // The emulation renders one single-sample pass per sample: any count works there.
   const bool emulated = locationsPath(s.aa, caps, file) == LocationsPath::Emulated;
-  if (!emulated && std::find(counts.begin(), counts.end(), s.aa.rasterSamples()) == counts.end())
+  if (!gpuCsaa && !emulated &&
+      std::find(counts.begin(), counts.end(), s.aa.rasterSamples()) == counts.end())
     throw InputError(file, "render.aa.samples",
                      std::to_string(s.aa.samples) + " samples is not supported by " + caps.name +
                          "; supported sample counts: " + joinInts(counts) +

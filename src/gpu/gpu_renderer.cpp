@@ -12,12 +12,14 @@
 
 #include "core/camera.hpp"
 #include "core/error.hpp"
+#include "core/mixed_samples.hpp"
 #include "core/post.hpp"
 #include "core/sample_patterns.hpp"
 #include "core/smaa.hpp"
 #include "gpu/gpu_layout.hpp"
 #include "gpu/gpu_renderer_internals.hpp"
 #include "gpu/mip_compute.hpp"
+#include "gpu/mixed_samples_vk.hpp"
 #include "gpu/post_pass.hpp"
 #include "gpu/resources.hpp"
 #include "gpu/shader_compiler.hpp"
@@ -47,7 +49,8 @@ struct Pipelines {
 // Render targets, kept across renders of the same size and sample count.
 struct Targets {
   uint32_t width = 0, height = 0;
-  int samples = 0;
+  int samples = 0;               // rasterization and depth
+  int colorSamples = 0;          // the colour attachment: fewer than samples only for csaa
   bool customLocations = false;  // depth made SAMPLE_LOCATIONS_COMPATIBLE
   GpuImage color;    // single-sample float image read back (the resolve target under MSAA)
   GpuImage colorMs;  // multisampled colour (samples > 1 only)
@@ -88,8 +91,9 @@ struct GpuRenderer::Impl {
   OwnedShaderModule fragPerSample;
   // By sample count, the sample-shading fraction (0: sample shading off), whether the pass is an
   // emulated pass shaded at the pixel centre (mesh.frag kAtCentre), and the custom sample
-  // locations of VK_EXT_sample_locations (x0, y0, x1, ...; empty: the standard locations).
-  using PipeKey = std::tuple<int, float, bool, std::vector<float>>;
+  // locations of VK_EXT_sample_locations (x0, y0, x1, ...; empty: the standard locations), and
+  // the colour attachment's sample count (the first count unless csaa on a mixed-sample device).
+  using PipeKey = std::tuple<int, float, bool, std::vector<float>, int>;
   std::map<PipeKey, Pipelines> pipelines;
   Targets targets;
   GpuImage white;
@@ -104,7 +108,9 @@ struct GpuRenderer::Impl {
   // customLocations: the depth target is made
   // VK_IMAGE_CREATE_SAMPLE_LOCATIONS_COMPATIBLE_DEPTH_BIT_EXT; depthOut: the depth can be read
   // back (render.post.smaa.edge_detection = depth).
-  void ensureTargets(uint32_t w, uint32_t h, int samples, bool customLocations, bool depthOut);
+  // colorSamples: the colour attachment's count (below samples only for csaa).
+  void ensureTargets(uint32_t w, uint32_t h, int samples, bool customLocations, bool depthOut,
+                     int colorSamples);
   ImageF render(const Scene& scene, const RenderSettings& s);
   // The frame before render.post; `depth` (when not null) receives the depth of sample 0 of
   // each pixel in red (docs/FEATURES.md SMAA "Depth edges in scene renders").
@@ -223,7 +229,7 @@ OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderS
 
 OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bool a2c,
                                               bool shaderPaths) {
-  const auto& [samples, minSampleShading, atCentre, locations] = key;
+  const auto& [samples, minSampleShading, atCentre, locations, colorSamples] = key;
   // Sample shading that shades more than once per pixel (ceil(N * minSampleShading) > 1, spec
   // "Sample Shading") takes the per-sample variant of mesh.frag: without the Sample decoration
   // or interpolateAtSample the spec lets inputs be interpolated anywhere in the pixel, and
@@ -356,6 +362,21 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bo
   ri.depthAttachmentFormat = kDepthFormat;
 
   VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &ri};
+  // render.aa.method = csaa on a mixed-sample device: a colour attachment with fewer samples
+  // than the rasterizer and the depth. The plan is a pure function of the counts and the device
+  // (core/mixed_samples.hpp); its structures go into the chains here (gpu/mixed_samples_vk.hpp).
+  // Written to the spec; no device this project runs on has either extension.
+  MixedSampleState mixed;
+  if (colorSamples != samples) {
+    AaSettings csaa;
+    csaa.method = AaMethod::Csaa;
+    csaa.samples = samples;
+    csaa.colorSamples = colorSamples;
+    const MixedSamplesPlan plan = planMixedSamples(csaa, ctx->caps());
+    if (!plan.ok()) throw InputError("", "render.aa.method", plan.whyNot);
+    mixed.fill(plan);
+    mixed.attach(ci, ms);
+  }
   ci.stageCount = 2;
   ci.pStages = stages;
   ci.pVertexInputState = &vi;
@@ -374,7 +395,9 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bo
             std::string(blend ? "mesh blend"
                         : a2c ? "mesh a2c"
                               : "mesh opaque") +
-                " x" + std::to_string(samples) + (shaderPaths ? " shader filters" : ""));
+                " x" + std::to_string(samples) +
+                (colorSamples != samples ? " csaa colour x" + std::to_string(colorSamples) : "") +
+                (shaderPaths ? " shader filters" : ""));
   return OwnedPipeline(ctx->device(), raw);
 }
 
@@ -386,11 +409,12 @@ Pipelines& GpuRenderer::Impl::pipelinesFor(const PipeKey& key) {
 }
 
 void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples, bool customLocations,
-                                      bool depthOut) {
+                                      bool depthOut, int colorSamples) {
   // Targets able to hand out depth serve a render that needs none too (an emulated render with
   // depth edges asks for depth in its first pass only; no rebuild per pass).
   if (targets.width == w && targets.height == h && targets.samples == samples &&
-      targets.customLocations == customLocations && (targets.depthOut || !depthOut))
+      targets.colorSamples == colorSamples && targets.customLocations == customLocations &&
+      (targets.depthOut || !depthOut))
     return;
   {
     // Move the old targets out and let them die here, each handle before its memory (a
@@ -399,34 +423,37 @@ void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples, bool 
   }
   targets = Targets{};
   const auto count = static_cast<VkSampleCountFlagBits>(samples);
+  const auto colorCount = static_cast<VkSampleCountFlagBits>(colorSamples);
   // Format support: colour attachment with blending and transfer source for the float target,
   // depth attachment for D32 (both are required formats, spec 34.3 "Required Format Support"),
   // and the sample count for these exact images (vkGetPhysicalDeviceImageFormatProperties).
-  auto checkSamples = [&](VkFormat f, VkImageUsageFlags usage, const char* what) {
+  auto checkSamples = [&](VkFormat f, VkImageUsageFlags usage, const char* what,
+                          VkSampleCountFlagBits n, int nInt) {
     VkImageFormatProperties ip{};
     const VkResult r = vkGetPhysicalDeviceImageFormatProperties(
         ctx->physicalDevice(), f, VK_IMAGE_TYPE_2D, VK_IMAGE_TILING_OPTIMAL, usage, 0, &ip);
     // Out of memory is reported as such, not as "cannot render" from the zeroed properties.
     if (r != VK_SUCCESS && r != VK_ERROR_FORMAT_NOT_SUPPORTED) MOIRE_VK_CHECK(r);
-    if (r == VK_ERROR_FORMAT_NOT_SUPPORTED || !(ip.sampleCounts & count) ||
-        ip.maxExtent.width < w || ip.maxExtent.height < h)
+    if (r == VK_ERROR_FORMAT_NOT_SUPPORTED || !(ip.sampleCounts & n) || ip.maxExtent.width < w ||
+        ip.maxExtent.height < h)
       throw DeviceError(std::string("the device cannot render ") + std::to_string(w) + "x" +
-                        std::to_string(h) + " " + what + " images with " + std::to_string(samples) +
+                        std::to_string(h) + " " + what + " images with " + std::to_string(nInt) +
                         " samples");
     MOIRE_VK_CHECK(r);
   };
   const VkImageUsageFlags colorUsage =
       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  checkSamples(kColorFormat, colorUsage, "R32G32B32A32_SFLOAT");
+  checkSamples(kColorFormat, colorUsage, "R32G32B32A32_SFLOAT", colorCount, colorSamples);
   // The depth attachment is a transfer source only when it is read back single-sample; the
   // no-depth-output path keeps its usage (and so its layout choices on real hardware) as is.
   const VkImageUsageFlags depthUsage =
       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT |
       (depthOut && samples == 1 ? VkImageUsageFlags{VK_IMAGE_USAGE_TRANSFER_SRC_BIT}
                                 : VkImageUsageFlags{0});
-  checkSamples(kDepthFormat, depthUsage, "D32_SFLOAT");
-  if (samples > 1)
-    checkSamples(kColorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, "R32G32B32A32_SFLOAT");
+  checkSamples(kDepthFormat, depthUsage, "D32_SFLOAT", count, samples);
+  if (colorSamples > 1)
+    checkSamples(kColorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, "R32G32B32A32_SFLOAT",
+                 colorCount, colorSamples);
 
   ImageDesc c;
   c.width = w;
@@ -434,9 +461,9 @@ void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples, bool 
   c.format = kColorFormat;
   c.usage = colorUsage;
   targets.color = createImage(*ctx, c, "colour target");
-  if (samples > 1) {
+  if (colorSamples > 1) {
     c.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
-    c.samples = count;
+    c.samples = colorCount;
     targets.colorMs = createImage(*ctx, c, "colour target (multisampled)");
   }
   ImageDesc d;
@@ -469,7 +496,7 @@ void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples, bool 
             "with MSAA need");
       d.samples = VK_SAMPLE_COUNT_1_BIT;
       d.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-      checkSamples(kDepthFormat, d.usage, "D32_SFLOAT (depth resolve)");
+      checkSamples(kDepthFormat, d.usage, "D32_SFLOAT (depth resolve)", VK_SAMPLE_COUNT_1_BIT, 1);
       targets.depthResolve = createImage(*ctx, d, "depth resolve target");
     }
     // The depth aspect of D32_SFLOAT copies as one 32-bit float per texel (spec "Copying Data
@@ -482,6 +509,7 @@ void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples, bool 
   targets.width = w;
   targets.height = h;
   targets.samples = samples;
+  targets.colorSamples = colorSamples;
   targets.customLocations = customLocations;
   targets.depthOut = depthOut;
 }
@@ -711,12 +739,22 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       locations.push_back(p.y);
     }
   const bool depthOut = depth != nullptr;
-  ensureTargets(W, H, samples, !locations.empty(), depthOut);
+  // render.aa.method = csaa (checkSupported let it through only on a mixed-sample device): the
+  // colour attachment has render.aa.color_samples samples, the depth render.aa.samples.
+  int colorSamples = samples;
+  if (s.aa.method == AaMethod::Csaa) {
+    const MixedSamplesPlan plan = planMixedSamples(s.aa, ctx->caps());
+    if (!plan.ok())
+      throw InputError("", "render.aa.method",
+                       "csaa runs on the CPU reference only (--backend cpu): " + plan.whyNot);
+    colorSamples = plan.colorSamples;
+  }
+  ensureTargets(W, H, samples, !locations.empty(), depthOut, colorSamples);
   // Sample shading off is 0 in the key; minSampleShading 0 with the flag on shades once per
   // pixel anyway (ceil(N * 0) <= 1), so the two are the same pipeline state in effect.
   const float pipesMinSampleShading =
       s.aa.sampleShading && samples > 1 ? std::max(s.aa.minSampleShading, 1e-6f) : 0.0f;
-  const PipeKey pipeKey{samples, pipesMinSampleShading, passAtCentre, locations};
+  const PipeKey pipeKey{samples, pipesMinSampleShading, passAtCentre, locations, colorSamples};
   Pipelines& pipes = pipelinesFor(pipeKey);
 
   // Descriptors, in a pool that lives for this render only.
@@ -790,7 +828,9 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     // 2. Attachments to their attachment layouts. The previous render's readback (COPY) and
     //    attachment use are the only earlier accesses; UNDEFINED discards the old contents,
     //    which the clear overwrites anyway.
-    const bool msaa = samples > 1;
+    // Colour and depth multisampled; they differ only for csaa (colour fewer, or single).
+    const bool msaa = colorSamples > 1;
+    const bool msaaDepth = samples > 1;
     barrier(cmd, {targets.color.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
                   VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
                   VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
@@ -824,7 +864,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     color.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
     color.clearValue.color = {{s.background.r, s.background.g, s.background.b, s.background.a}};
-    if (depthOut && msaa)
+    if (depthOut && msaaDepth)
       // Resolve writes happen in COLOR_ATTACHMENT_OUTPUT with COLOR_ATTACHMENT_WRITE access,
       // "whether the attachments are color or depth/stencil attachments" (spec "Render Pass",
       // multisample resolve operations).
@@ -840,9 +880,9 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     // Read back single-sample: STORE; under MSAA the SAMPLE_ZERO resolve writes the copy source
     // and the multisampled depth itself is still not needed after the pass.
     depth.storeOp =
-        depthOut && !msaa ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE;
+        depthOut && !msaaDepth ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE;
     depth.clearValue.depthStencil = {1.0f, 0};
-    if (depthOut && msaa) {
+    if (depthOut && msaaDepth) {
       depth.resolveMode = VK_RESOLVE_MODE_SAMPLE_ZERO_BIT;
       depth.resolveImageView = targets.depthResolve.view.get();
       depth.resolveImageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
@@ -923,11 +963,11 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     if (depthOut) {
       // Depth: the attachment (written in the fragment tests) or its resolve (written in
       // COLOR_ATTACHMENT_OUTPUT) -> buffer -> host.
-      const GpuImage& src = msaa ? targets.depthResolve : targets.depth;
+      const GpuImage& src = msaaDepth ? targets.depthResolve : targets.depth;
       barrier(cmd, {src.image.get(), VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1,
-                    msaa ? VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT : fragTests,
-                    msaa ? VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT
-                         : VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                    msaaDepth ? VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT : fragTests,
+                    msaaDepth ? VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT
+                              : VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
                     VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
                     VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
       VkBufferImageCopy dc{};

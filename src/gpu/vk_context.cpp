@@ -15,6 +15,8 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "gpu/mixed_samples_vk.hpp"
+
 namespace moire::gpu {
 
 const char* const kNoDeviceMessage =
@@ -101,7 +103,7 @@ struct PhysicalInfo {
   DeviceCaps caps;
 };
 
-PhysicalInfo describe(VkPhysicalDevice pd) {
+PhysicalInfo describe(VkInstance instance, VkPhysicalDevice pd) {
   PhysicalInfo info;
   info.handle = pd;
   // Driver name/ID are core 1.2 (VkPhysicalDeviceDriverProperties); every device the loader
@@ -129,9 +131,48 @@ PhysicalInfo describe(VkPhysicalDevice pd) {
   for (const auto& e : exts)
     if (std::strcmp(e.extensionName, VK_EXT_SAMPLE_LOCATIONS_EXTENSION_NAME) == 0)
       c.sampleLocations = true;
-    else if (std::strcmp(e.extensionName, VK_AMD_MIXED_ATTACHMENT_SAMPLES_EXTENSION_NAME) == 0 ||
-             std::strcmp(e.extensionName, VK_NV_FRAMEBUFFER_MIXED_SAMPLES_EXTENSION_NAME) == 0)
-      c.mixedSamples = true;
+    else if (std::strcmp(e.extensionName, VK_AMD_MIXED_ATTACHMENT_SAMPLES_EXTENSION_NAME) == 0)
+      c.mixedSamples = c.mixedSamplesAmd = true;
+    else if (std::strcmp(e.extensionName, VK_NV_FRAMEBUFFER_MIXED_SAMPLES_EXTENSION_NAME) == 0)
+      c.mixedSamples = c.mixedSamplesNv = true;
+    else if (std::strcmp(e.extensionName, VK_NV_COVERAGE_REDUCTION_MODE_EXTENSION_NAME) == 0)
+      c.coverageReductionNv = true;
+  // VK_NV_coverage_reduction_mode only matters with the NV mixed samples (csaa,
+  // core/mixed_samples.hpp); its feature must be there too to enable it.
+  if (c.coverageReductionNv && c.mixedSamplesNv) {
+    VkPhysicalDeviceCoverageReductionModeFeaturesNV crf{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_COVERAGE_REDUCTION_MODE_FEATURES_NV};
+    VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &crf};
+    vkGetPhysicalDeviceFeatures2(pd, &f2);
+    // An instance-level extension command: through vkGetInstanceProcAddr (the loader exports
+    // only core commands).
+    const auto combos =
+        reinterpret_cast<PFN_vkGetPhysicalDeviceSupportedFramebufferMixedSamplesCombinationsNV>(
+            vkGetInstanceProcAddr(
+                instance, "vkGetPhysicalDeviceSupportedFramebufferMixedSamplesCombinationsNV"));
+    c.coverageReductionNv = crf.coverageReductionMode == VK_TRUE && combos != nullptr;
+    if (c.coverageReductionNv) {
+      const auto list = enumerate<VkFramebufferMixedSamplesCombinationNV>(
+          [&](uint32_t* n, VkFramebufferMixedSamplesCombinationNV* p) {
+            if (p)
+              for (uint32_t i = 0; i < *n; ++i)
+                p[i] = {VK_STRUCTURE_TYPE_FRAMEBUFFER_MIXED_SAMPLES_COMBINATION_NV};
+            return combos(pd, n, p);
+          });
+      for (const auto& k : list) {
+        if (k.coverageReductionMode != VK_COVERAGE_REDUCTION_MODE_MERGE_NV) continue;
+        // depthStencilSamples and colorSamples are masks of the counts allowed with it.
+        for (int d = 1; d <= 64; d *= 2)
+          for (int col = 1; col <= 64; col *= 2)
+            if ((k.depthStencilSamples & static_cast<VkSampleCountFlags>(d)) &&
+                (k.colorSamples & static_cast<VkSampleCountFlags>(col)))
+              c.coverageMergeCombinations.push_back(
+                  {static_cast<int>(k.rasterizationSamples), col, d});
+      }
+    }
+  } else {
+    c.coverageReductionNv = false;
+  }
   if (c.sampleLocations) {
     // The limits that decide whether a pattern can go through the extension exactly
     // (core/settings extensionLimitation); chained only where the extension exists
@@ -320,7 +361,8 @@ std::vector<DeviceCaps> enumerateDeviceCaps() {
   VkInstance instance = createInstance(false, &debugUtils, nullptr);
   std::vector<DeviceCaps> out;
   try {
-    for (VkPhysicalDevice pd : physicalDevices(instance)) out.push_back(describe(pd).caps);
+    for (VkPhysicalDevice pd : physicalDevices(instance))
+      out.push_back(describe(instance, pd).caps);
   } catch (...) {
     vkDestroyInstance(instance, nullptr);
     throw;
@@ -347,7 +389,7 @@ VkContext::VkContext(const ContextOptions& options) {
     }
 
     std::vector<PhysicalInfo> infos;
-    for (VkPhysicalDevice pd : physicalDevices(instance_)) infos.push_back(describe(pd));
+    for (VkPhysicalDevice pd : physicalDevices(instance_)) infos.push_back(describe(instance_, pd));
     const PhysicalInfo& chosen = infos[static_cast<size_t>(pickDevice(options, infos))];
     physical_ = chosen.handle;
     properties_ = chosen.properties;
@@ -380,7 +422,15 @@ VkContext::VkContext(const ContextOptions& options) {
     // maintenance4 (required in 1.3): glslang's SPIR-V 1.6 compute shaders declare their local
     // size with LocalSizeId (VUID-RuntimeSpirv-LocalSizeId-06434).
     en13.maintenance4 = f13.maintenance4;
-    VkPhysicalDeviceFeatures2 en2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &en13};
+    // render.aa.method = csaa with VK_NV_coverage_reduction_mode (gpu/mixed_samples_vk.hpp):
+    // its feature is enabled with it (VUID-VkDeviceCreateInfo-ppEnabledExtensionNames: the
+    // MERGE state needs coverageReductionMode).
+    VkPhysicalDeviceCoverageReductionModeFeaturesNV enCr{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_COVERAGE_REDUCTION_MODE_FEATURES_NV, &en13};
+    enCr.coverageReductionMode = VK_TRUE;
+    VkPhysicalDeviceFeatures2 en2{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2,
+        caps_.coverageReductionNv ? static_cast<void*>(&enCr) : static_cast<void*>(&en13)};
     en2.features.samplerAnisotropy = anisotropy_ ? VK_TRUE : VK_FALSE;
     // render.aa.sample_shading (VkPipelineMultisampleStateCreateInfo::sampleShadingEnable needs
     // it, VUID-VkPipelineMultisampleStateCreateInfo-sampleShadingEnable-00784).
@@ -415,6 +465,8 @@ VkContext::VkContext(const ContextOptions& options) {
     dci.pQueueCreateInfos = &qci;
     // render.aa.sample_locations = extension (gpu_renderer.cpp): enabled wherever offered.
     if (caps_.sampleLocations) deviceExts.push_back(VK_EXT_SAMPLE_LOCATIONS_EXTENSION_NAME);
+    // render.aa.method = csaa (core/mixed_samples.hpp): the mixed-sample extension, where offered.
+    for (const char* e : mixedSampleExtensions(caps_)) deviceExts.push_back(e);
     dci.enabledExtensionCount = static_cast<uint32_t>(deviceExts.size());
     dci.ppEnabledExtensionNames = deviceExts.data();
     MOIRE_VK_CHECK(vkCreateDevice(physical_, &dci, nullptr, &device_));

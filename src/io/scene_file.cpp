@@ -244,7 +244,8 @@ const std::vector<Field>& schema() {
        "Geometry AA: none (1 sample whatever render.aa.samples says), msaa (render.aa.samples per "
        "pixel), fsaa (render at render.aa.fsaa_factor times the size, box-filter down; "
        "render.aa.samples still applies to the large image), csaa (CSAA / EQAA: render.aa.samples "
-       "coverage samples sharing render.aa.color_samples stored colours; CPU reference only).",
+       "coverage samples sharing render.aa.color_samples stored colours; the CPU reference, and "
+       "the GPU only with VK_AMD_mixed_attachment_samples or VK_NV_framebuffer_mixed_samples).",
        [](S& f, J v) { f.settings.aa.method = nameOf<AaMethod>(aaMethodCheck(), v); }},
       {"render.aa.color_samples", Type::Int, dflt(4), closed(1, 15),
        "csaa: colour/depth entries stored per pixel, fewer than render.aa.samples; a pixel with "

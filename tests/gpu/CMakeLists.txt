@@ -16,3 +16,5 @@ target_link_libraries(moire_gpu_mip_tests PRIVATE moire_gpu moire_ref moire_io)
 add_dependencies(moire_gpu_mip_tests moire_shaders)
 # moire bench support: pipeline cache, timestamps, memory accounting (issue 9).
 target_sources(moire_gpu_tests PRIVATE gpu_bench_support_test.cpp)
+# csaa's mixed-sample pipeline structures, without a device (issue 5).
+target_sources(moire_gpu_tests PRIVATE gpu_mixed_samples_test.cpp)
