@@ -17,3 +17,5 @@ target_sources(moire_ref PRIVATE smaa.cpp)
 # Parameterizations (issue 7): distortion metrics and the Tutte/harmonic/LSCM solvers (Eigen).
 target_sources(moire_ref PRIVATE param_distortion.cpp param_solve.cpp)
 target_link_libraries(moire_ref PRIVATE Eigen3::Eigen)
+# Rays on the CPU (issue 4): BVH over world-space triangles, the scene's shading at a ray hit.
+target_sources(moire_ref PRIVATE bvh.cpp ray_scene.cpp)
