@@ -14,3 +14,17 @@ mkdir -p docs/images
 "$bin" envmap convert "$src" --to sphere --size 256 -o docs/images/envmap-sphere.png
 "$bin" envmap convert "$src" --to cube --size 64 -o docs/images/envmap-cube-cross.png
 "$bin" envmap convert "$src" --to paraboloid --size 128 -o docs/images/envmap-paraboloid.png
+# Environment mapping in scene renders (docs/FEATURES.md "Environment mapping"): each shipped
+# procedural map itself (scenes/envmap/, made by tools/make_scenes.py) and the reflective sphere
+# of scenes/envmap_<type>.json using it, with the map as the background; the cube map also
+# through the manual face lookup, and the roughness row (scenes/envmap_rough.json). GPU path.
+mkdir -p docs/images/envmap
+for t in latlong sphere paraboloid; do
+  cp "scenes/envmap/env_$t.png" "docs/images/envmap/map-$t.png"
+done
+cp scenes/envmap/env_cube_cross.png docs/images/envmap/map-cube.png
+for s in latlong sphere cube cube_faces paraboloid rough; do
+  "$bin" render "scenes/envmap_$s.json" -o "docs/images/envmap/render-$s.png"
+done
+# The same scene on the CPU reference, for the eye (the parity numbers are the tests').
+"$bin" render scenes/envmap_cube.json --backend cpu -o docs/images/envmap/render-cube-cpu.png

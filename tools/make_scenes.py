@@ -526,6 +526,157 @@ def foliage_scene(out):
         f.write("\n")
 
 
+
+# --------------------------------------------------------------------------------------------
+# Environment mapping (issue 4): one analytic environment written in all four
+# parameterizations, and reflective spheres in it. The inverse maps (texel centre -> direction)
+# follow docs/FEATURES.md "Environment maps" (src/ref/envmap.cpp latlongDir, sphereDir, cubeDir,
+# paraboloidDir), so the four files show the same surroundings.
+
+
+def env_colour(d):
+    """Linear RGB of the environment in unit direction d (+y up): a sky from a warm horizon to a
+    blue zenith, a checkered ground plane at y = -1 fading into the horizon haze, and four soft
+    coloured markers on the horizon at +x (red), +z (green), -x (blue) and -z (yellow), so the
+    orientation of every map and reflection can be read off."""
+    x, y, z = d
+    horizon, zenith, haze = (0.85, 0.75, 0.6), (0.15, 0.3, 0.8), (0.6, 0.58, 0.55)
+    if y >= 0:
+        k = math.sqrt(y)
+        c = [horizon[i] + (zenith[i] - horizon[i]) * k for i in range(3)]
+    else:
+        px, pz = x / -y, z / -y
+        dark = (math.floor(px) + math.floor(pz)) % 2 == 0
+        g = (0.12, 0.1, 0.08) if dark else (0.55, 0.5, 0.42)
+        f = math.exp(4.0 * y)  # 1 at the horizon, towards 0 below
+        c = [g[i] + (haze[i] - g[i]) * f for i in range(3)]
+    for axis, col in (((1, 0, 0), (1.0, 0.1, 0.05)), ((0, 0, 1), (0.1, 0.9, 0.1)),
+                      ((-1, 0, 0), (0.1, 0.2, 1.0)), ((0, 0, -1), (1.0, 0.85, 0.05))):
+        cosang = x * axis[0] + y * axis[1] + z * axis[2]
+        w = math.exp((cosang - 1.0) / 0.01)  # about 8 degrees wide
+        c = [c[i] + (col[i] - c[i]) * w for i in range(3)]
+    return c
+
+
+def _norm(v):
+    n = math.sqrt(sum(c * c for c in v))
+    return tuple(c / n for c in v)
+
+
+def latlong_dir(u, v):
+    phi, theta = (0.5 - u) * 2 * math.pi, (0.5 - v) * math.pi
+    return (math.sin(phi) * math.cos(theta), math.sin(theta), math.cos(phi) * math.cos(theta))
+
+
+def sphere_dir(u, v):
+    """Default frame: the viewer along +z, up +y; outside the disk the rim's limit (-z)."""
+    mx, my = 2 * u - 1, 1 - 2 * v
+    r2 = mx * mx + my * my
+    mz = 0.0
+    if r2 > 1:
+        mx, my = mx / math.sqrt(r2), my / math.sqrt(r2)
+    else:
+        mz = math.sqrt(1 - r2)
+    return _norm((2 * mz * mx, 2 * mz * my, 2 * mz * mz - 1))
+
+
+def cube_dir(face, s, t):
+    sc, tc = 2 * s - 1, 2 * t - 1
+    return _norm([(1, -tc, -sc), (-1, -tc, sc), (sc, 1, tc), (sc, -1, -tc), (sc, -tc, 1),
+                  (-sc, -tc, -1)][face])
+
+
+def paraboloid_dir(side, u, v):
+    px = 1 - 2 * u if side == 0 else 2 * u - 1
+    py = 1 - 2 * v
+    r2 = px * px + py * py
+    z = (1 - r2) / (1 + r2)
+    return (2 * px / (1 + r2), 2 * py / (1 + r2), z if side == 0 else -z)
+
+
+def env_image(width, height, dir_fn):
+    """dir_fn(x, y) -> unit direction of texel (x, y)'s centre, or None (an unused cell)."""
+    def fn(x, y):
+        d = dir_fn(x, y)
+        if d is None:
+            return (0.0, 0.0, 0.0, 1.0)
+        r, g, b = env_colour(d)
+        return (r, g, b, 1.0)
+    return image(width, height, fn)
+
+
+def env_maps(n=64):
+    """The environment as lat-long (4n x 2n), sphere (4n square), cube (a 4n x 3n horizontal
+    cross of n x n faces: row 1 -X +Z +X -Z, +Y above +Z, -Y below, as src/io/envmap_io reads
+    it) and dual paraboloid (4n x 2n: front left, back right)."""
+    w, h = 4 * n, 2 * n
+    latlong = env_image(w, h, lambda x, y: latlong_dir((x + 0.5) / w, (y + 0.5) / h))
+    sphere = env_image(w, w, lambda x, y: sphere_dir((x + 0.5) / w, (y + 0.5) / w))
+    cells = {(0, 1): 1, (1, 1): 4, (2, 1): 0, (3, 1): 5, (1, 0): 2, (1, 2): 3}
+
+    def cross(x, y):
+        face = cells.get((x // n, y // n))
+        if face is None:
+            return None
+        return cube_dir(face, (x % n + 0.5) / n, (y % n + 0.5) / n)
+    cube = env_image(4 * n, 3 * n, cross)
+    half = 2 * n
+    para = env_image(w, h, lambda x, y: paraboloid_dir(
+        x // half, (x % half + 0.5) / half, (y + 0.5) / h))
+    return {"latlong": latlong, "sphere": sphere, "cube": cube, "paraboloid": para}
+
+
+ENV_FILES = {"latlong": "env_latlong.png", "sphere": "env_sphere.png",
+             "cube": "env_cube_cross.png", "paraboloid": "env_paraboloid.png"}
+
+
+def envmap_scenes(out):
+    """scenes/envmap_<type>.json: a mirror-like sphere (reflection factor 0.9 over a gold base
+    colour) in the procedural environment, the map drawn as the background, one scene per map
+    type plus the cube map through the manual face lookup; scenes/envmap_rough.json: three
+    spheres of roughness 0, 0.3 and 0.6 in the lat-long map (docs/FEATURES.md "Environment
+    mapping"). The maps are small PNGs (sRGB 8-bit) made here, so the scenes need no assets."""
+    folder = os.path.join(out, "envmap")
+    os.makedirs(folder, exist_ok=True)
+    for kind, png in env_maps().items():
+        with open(os.path.join(folder, ENV_FILES[kind]), "wb") as f:
+            f.write(png)
+
+    def reflective(g, name, factor, roughness):
+        m = g.material(name, factor=(0.9, 0.7, 0.35, 1.0))
+        g.doc["materials"][m]["extras"] = {"moire": {"reflection": {
+            "factor": factor, "roughness": roughness}}}
+        return m
+    g = Gltf()
+    g.mesh("sphere", uv_sphere(1.0, (0.0, 0.0, 0.0), 96, 48), reflective(g, "mirror", 0.9, 0.0))
+    g.write(folder, "sphere")
+    g = Gltf()
+    for i, rough in enumerate((0.0, 0.3, 0.6)):
+        g.mesh("sphere %d" % i, uv_sphere(0.8, (-1.8 + 1.8 * i, 0.0, 0.0), 96, 48),
+               reflective(g, "rough %.1f" % rough, 1.0, rough))
+    g.write(folder, "rough")
+
+    def scene(stem, gltf, kind, extra=None, camera=None, size=(320, 240)):
+        env = {"map": "envmap/" + ENV_FILES[kind], "type": kind, "background": True}
+        env.update(extra or {})
+        doc = {
+            "gltf": "envmap/" + gltf,
+            "image": {"width": size[0], "height": size[1]},
+            "camera": camera or {"position": [0.0, 0.5, 3.4], "target": [0.0, 0.0, 0.0],
+                                 "fov": 45},
+            "light": {"direction": [-0.5, -1.0, -0.6], "ambient": 0.3},
+            "render": {"environment": env},
+        }
+        with open(os.path.join(out, stem + ".json"), "w") as f:
+            json.dump(doc, f, indent=2)
+            f.write("\n")
+    for kind in ("latlong", "sphere", "cube", "paraboloid"):
+        scene("envmap_" + kind, "sphere.gltf", kind)
+    scene("envmap_cube_faces", "sphere.gltf", "cube", {"cube_lookup": "faces"})
+    scene("envmap_rough", "rough.gltf", "latlong",
+          camera={"position": [0.0, 0.4, 4.6], "target": [0.0, 0.0, 0.0], "fov": 45},
+          size=(384, 160))
+
 def generate(out):
     foliage_scene(out)
     default_scene(out)
@@ -536,6 +687,7 @@ def generate(out):
     checker_floor_scene(out)
     mip_filters_scene(out)
     affine_quad_scene(out)
+    envmap_scenes(out)
 
 
 def main():

@@ -7,6 +7,7 @@
 #include <glm/vec4.hpp>
 
 #include "core/error.hpp"
+#include "gpu/env_images.hpp"
 #include "gpu/resources.hpp"
 #include "gpu/shader_compiler.hpp"
 #include "gpu/vk_context.hpp"
@@ -27,7 +28,6 @@ struct ConvertPush {
 };
 static_assert(sizeof(ConvertPush) == 96, "ConvertPush must match its push constant block");
 
-constexpr VkFormat kEnvFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
 constexpr uint32_t kGroup = 8;  // local_size_x and _y of envmap_convert.comp
 
 // MOIRE_ENV_* in shaders/include/envmap.glsl.
@@ -47,55 +47,6 @@ int shaderType(EnvMapType t) {
 
 int faceCount(EnvMapType t) {
   return t == EnvMapType::Cube ? 6 : t == EnvMapType::Paraboloid ? 2 : 1;
-}
-
-// An image with `layers` array layers: a cube-compatible image with a CUBE view when `cube`,
-// else a 2D array view.
-GpuImage createLayered(VkContext& ctx, uint32_t w, uint32_t h, uint32_t layers, bool cube,
-                       VkImageUsageFlags usage, const std::string& name, uint32_t levels = 1) {
-  ImageDesc d;
-  d.width = w;
-  d.height = h;
-  d.levels = levels;
-  d.layers = layers;
-  d.format = kEnvFormat;
-  d.usage = usage;
-  d.flags = cube ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
-  d.viewType = cube ? VK_IMAGE_VIEW_TYPE_CUBE : VK_IMAGE_VIEW_TYPE_2D_ARRAY;
-  return createImage(ctx, d, name);
-}
-
-// One image barrier over every layer of levels [baseLevel, baseLevel + levelCount).
-void layersBarrier(VkCommandBuffer cmd, VkImage image, VkPipelineStageFlags2 srcStage,
-                   VkAccessFlags2 srcAccess, VkImageLayout oldLayout,
-                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess,
-                   VkImageLayout newLayout, uint32_t baseLevel = 0,
-                   uint32_t levelCount = VK_REMAINING_MIP_LEVELS) {
-  ImageBarrier b;
-  b.image = image;
-  b.baseLevel = baseLevel;
-  b.levelCount = levelCount;
-  b.layerCount = VK_REMAINING_ARRAY_LAYERS;
-  b.srcStage = srcStage;
-  b.srcAccess = srcAccess;
-  b.oldLayout = oldLayout;
-  b.dstStage = dstStage;
-  b.dstAccess = dstAccess;
-  b.newLayout = newLayout;
-  barrier(cmd, b);
-}
-
-void checkMap(const EnvMap& in) {
-  const int n = faceCount(in.type);
-  if (int(in.faces.size()) != n)
-    throw InputError("", "envmap",
-                     std::string(toString(in.type)) + " map needs " + std::to_string(n) +
-                         " images, got " + std::to_string(in.faces.size()));
-  for (const ImageF& f : in.faces)
-    if (f.width != in.faces[0].width || f.height != in.faces[0].height || f.empty())
-      throw InputError("", "envmap", "the images of a map must be non-empty and of one size");
-  if (in.type == EnvMapType::Cube && in.faces[0].width != in.faces[0].height)
-    throw InputError("", "envmap", "cube faces must be square");
 }
 
 }  // namespace
@@ -211,13 +162,12 @@ struct GpuEnvmapConverter::Impl {
                  bool manualCube) {
     if (size <= 0) throw InputError("", "--size", "the face size must be positive");
     if (!(lod >= 0.0f)) throw InputError("", "--lod", "the LOD must be zero or positive");
-    checkMap(in);
+    checkEnvMap(in);
     VkContext& c = *ctx;
     VkDevice dev = c.device();
     const bool srcCube = in.type == EnvMapType::Cube;
     const auto sw = static_cast<uint32_t>(in.faces[0].width);
     const auto sh = static_cast<uint32_t>(in.faces[0].height);
-    const auto sLayers = static_cast<uint32_t>(in.faces.size());
     const uint32_t dw = to == EnvMapType::LatLong ? 2u * uint32_t(size) : uint32_t(size);
     const uint32_t dh = uint32_t(size);
     const auto dLayers = static_cast<uint32_t>(faceCount(to));
@@ -227,49 +177,22 @@ struct GpuEnvmapConverter::Impl {
       throw InputError("", "--size", "the map is larger than " + c.caps().name + " allows");
 
     // A mip chain only when a LOD above 0 is asked for: LOD-0 conversions stay one level.
-    const uint32_t levels = lod > 0.0f ? mipLevelCount(sw, sh) : 1u;
-    if (levels > 1) {
-      // vkCmdBlitImage with VK_FILTER_LINEAR (VUID-vkCmdBlitImage-srcImage-01999, -02001).
-      VkFormatProperties fp{};
-      vkGetPhysicalDeviceFormatProperties(c.physicalDevice(), kEnvFormat, &fp);
-      const VkFormatFeatureFlags need = VK_FORMAT_FEATURE_BLIT_SRC_BIT |
-                                        VK_FORMAT_FEATURE_BLIT_DST_BIT |
-                                        VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
-      if ((fp.optimalTilingFeatures & need) != need)
-        throw DeviceError("envmap mip chains need R32G32B32A32_SFLOAT blits, which " +
-                          c.caps().name + " does not support");
-    }
-    GpuImage src =
-        createLayered(c, sw, sh, sLayers, srcCube,
-                      VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
-                          (levels > 1 ? VkImageUsageFlags{VK_IMAGE_USAGE_TRANSFER_SRC_BIT}
-                                      : VkImageUsageFlags{0}),
-                      "envmap source", levels);
-    // The manual cube lookup reads the same cube image as six 2D layers (a cube-compatible image
-    // may have a 2D_ARRAY view: VkImageViewCreateInfo, "image view type compatibility").
-    OwnedImageView facesView;
-    if (srcCube && manualCube) {
-      VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-      vi.image = src.image.get();
-      vi.viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
-      vi.format = kEnvFormat;
-      vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, levels, 0, 6};
-      VkImageView raw = VK_NULL_HANDLE;
-      MOIRE_VK_CHECK(vkCreateImageView(dev, &vi, nullptr, &raw));
-      facesView = OwnedImageView(dev, raw);
-      c.name(VK_OBJECT_TYPE_IMAGE_VIEW, raw, "envmap source faces view");
-    }
+    const bool chain = lod > 0.0f;
+    GpuEnvironment src;
+    std::vector<Buffer> staging;
     GpuImage dst = createLayered(c, dw, dh, dLayers, false,
                                  VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                                  "envmap destination");
-    const VkDeviceSize srcFace = VkDeviceSize{16} * sw * sh, dstFace = VkDeviceSize{16} * dw * dh;
-    Buffer upload =
-        createBuffer(c, srcFace * sLayers, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "envmap upload");
+    const VkDeviceSize dstFace = VkDeviceSize{16} * dw * dh;
     Buffer readback = createBuffer(c, dstFace * dLayers, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true,
                                    "envmap readback");
-    for (uint32_t l = 0; l < sLayers; ++l)
-      std::memcpy(static_cast<char*>(upload.mapped) + l * srcFace, in.faces[l].pixels.data(),
-                  srcFace);
+    // The source is uploaded (and its chain blitted) in its own submission first, so that its
+    // views exist when the descriptors are written below.
+    c.submitNow([&](VkCommandBuffer cmd) {
+      src = recordEnvironmentUpload(c, cmd, in, chain, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                    staging, "envmap source");
+    });
+    const VkImageView facesView = srcCube && manualCube ? src.faces.get() : VK_NULL_HANDLE;
 
     // Descriptors: the source in its own binding, the placeholder in the other.
     const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2},
@@ -291,10 +214,10 @@ struct GpuEnvmapConverter::Impl {
     VkSampler flatSampler = in.type == EnvMapType::LatLong ? repeatU.get() : clamp.get();
     const VkDescriptorImageInfo flatInfo{
         flatSampler,
-        srcCube ? (facesView ? facesView.get() : dummyFlat.view.get()) : src.view.get(),
+        srcCube ? (facesView ? facesView : dummyFlat.view.get()) : src.image.view.get(),
         VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     const VkDescriptorImageInfo cubeInfo{clamp.get(),
-                                         srcCube ? src.view.get() : dummyCube.view.get(),
+                                         srcCube ? src.image.view.get() : dummyCube.view.get(),
                                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     const VkDescriptorImageInfo dstInfo{VK_NULL_HANDLE, dst.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     const VkDescriptorImageInfo* infos[3] = {&flatInfo, &cubeInfo, &dstInfo};
@@ -316,56 +239,11 @@ struct GpuEnvmapConverter::Impl {
     push.srcUp = glm::vec4(in.sphere.up, 0.0f);
     push.dstToViewer = glm::vec4(frame.toViewer, 0.0f);
     push.dstUp = glm::vec4(frame.up, 0.0f);
-    push.lod = glm::vec4(lod, facesView ? 1.0f : 0.0f, 0.0f, 0.0f);
+    push.lod = glm::vec4(lod, facesView != VK_NULL_HANDLE ? 1.0f : 0.0f, 0.0f, 0.0f);
 
     constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
     constexpr VkPipelineStageFlags2 kCopy = VK_PIPELINE_STAGE_2_COPY_BIT;
-    constexpr VkPipelineStageFlags2 kBlit = VK_PIPELINE_STAGE_2_BLIT_BIT;
     c.submitNow([&](VkCommandBuffer cmd) {
-      // Upload every layer; UNDEFINED discards (the image is new).
-      // Every level to TRANSFER_DST: level 0 for the copy, the others for the blits.
-      layersBarrier(cmd, src.image.get(), kCopy, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
-                    kCopy | kBlit, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
-      VkBufferImageCopy up{};
-      up.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, sLayers};
-      up.imageExtent = {sw, sh, 1};
-      vkCmdCopyBufferToImage(cmd, upload.buffer.get(), src.image.get(),
-                             VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &up);
-      // Level i from level i - 1 by a LINEAR blit over all layers (each face on its own), as
-      // recordTextureUpload does for material textures; then every level to the shader.
-      for (uint32_t l = 1; l < levels; ++l) {
-        // Level l - 1's writes (the copy or the previous blit) -> this blit's reads.
-        layersBarrier(cmd, src.image.get(), kCopy | kBlit, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                      VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kBlit, VK_ACCESS_2_TRANSFER_READ_BIT,
-                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, l - 1, 1);
-        VkImageBlit2 region{VK_STRUCTURE_TYPE_IMAGE_BLIT_2};
-        region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, l - 1, 0, sLayers};
-        region.srcOffsets[1] = {int32_t(std::max(1u, sw >> (l - 1))),
-                                int32_t(std::max(1u, sh >> (l - 1))), 1};
-        region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, l, 0, sLayers};
-        region.dstOffsets[1] = {int32_t(std::max(1u, sw >> l)), int32_t(std::max(1u, sh >> l)), 1};
-        VkBlitImageInfo2 bi{VK_STRUCTURE_TYPE_BLIT_IMAGE_INFO_2};
-        bi.srcImage = src.image.get();
-        bi.srcImageLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-        bi.dstImage = src.image.get();
-        bi.dstImageLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-        bi.regionCount = 1;
-        bi.pRegions = &region;
-        bi.filter = VK_FILTER_LINEAR;
-        vkCmdBlitImage2(cmd, &bi);
-        // Level l - 1 is done: to the shader.
-        layersBarrier(cmd, src.image.get(), kBlit, VK_ACCESS_2_NONE,
-                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, kCompute,
-                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                      l - 1, 1);
-      }
-      // The last level (level 0 without a chain): the copy's or the blit's writes -> the
-      // shader's sampled reads.
-      layersBarrier(cmd, src.image.get(), kCopy | kBlit, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kCompute,
-                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                    levels - 1, 1);
       // Storage writes need GENERAL (spec 12.4 "Image Layouts").
       layersBarrier(cmd, dst.image.get(), kCompute, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
                     kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL);

@@ -13,10 +13,12 @@
 #include <optional>
 #include <sstream>
 
+#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
 #include "core/sample_patterns.hpp"
+#include "io/envmap_io.hpp"
 
 namespace moire {
 namespace {
@@ -183,6 +185,15 @@ const Check& mipGenerationCheck() {
 }
 const Check& mipFilterCheck() {
   static const Check c = oneOfNames({"box", "lanczos"});
+  return c;
+}
+// render.environment: in EnvMapType and CubeLookup order (core/envmap.hpp, core/environment.hpp).
+const Check& envTypeCheck() {
+  static const Check c = oneOfNames({"latlong", "sphere", "cube", "paraboloid"});
+  return c;
+}
+const Check& cubeLookupCheck() {
+  static const Check c = oneOfNames({"native", "faces"});
   return c;
 }
 template <class E>
@@ -409,6 +420,39 @@ const std::vector<Field>& schema() {
        "The compute chain's filter (mip_generation = compute only): box (absent; exact area "
        "average, 3 taps on odd sizes) or lanczos (Lanczos-3 windowed sinc).",
        [](S& f, J v) { f.settings.texture.mipFilter = nameOf<MipFilter>(mipFilterCheck(), v); }},
+      // render.environment (issue 4; docs/FEATURES.md "Environment mapping").
+      {"render.environment.map", Type::String, kOptional, any(),
+       "Environment map file, relative to the scene file's folder (.hdr, .exr, .png): lat-long "
+       "2:1, sphere square, paraboloid 2:1 (front left, back right), cube as six files (a path "
+       "with {face}: px nx py ny pz nz), a 4:3 horizontal cross or OpenEXR's N x 6N cube layout. "
+       "Reflective materials (materials.<name>.reflection) reflect it; absent: they reflect the "
+       "background colour.",
+       [](S& f, J v) { f.settings.environment.file = v.get<std::string>(); }},
+      {"render.environment.type", Type::String, kOptional, envTypeCheck(),
+       "The map's parameterization; absent: the OpenEXR envmap attribute, else the image's shape "
+       "(N x 6N or {face}: cube, 4:3: cross, 2:1: lat-long, square: sphere).",
+       [](S& f, J v) { f.settings.environment.type = nameOf<EnvMapType>(envTypeCheck(), v); }},
+      {"render.environment.sphere_direction", Type::Vec3, dflt({0.0, 0.0, 1.0}), nonZero(),
+       "Sphere maps: the direction from the mirror ball towards the camera that photographed it "
+       "(the map's centre), world space.",
+       [](S& f, J v) { f.settings.environment.sphere.toViewer = vec3(v); }},
+      {"render.environment.sphere_up", Type::Vec3, dflt({0.0, 1.0, 0.0}), nonZero(),
+       "Sphere maps: the image's up direction, world space (not parallel to sphere_direction).",
+       [](S& f, J v) { f.settings.environment.sphere.up = vec3(v); }},
+      {"render.environment.intensity", Type::Number, dflt(1.0), nonNegative(),
+       "Multiplies every environment lookup (reflections and background), linear.",
+       [](S& f, J v) { f.settings.environment.intensity = v.get<float>(); }},
+      {"render.environment.background", Type::Bool, dflt(false), any(),
+       "Draw the environment (LOD 0, along each pixel's view ray) instead of the clear colour; "
+       "needs render.environment.map.",
+       [](S& f, J v) { f.settings.environment.background = v.get<bool>(); }},
+      {"render.environment.cube_lookup", Type::String, dflt("native"), cubeLookupCheck(),
+       "Cube maps: native (a cube image view, seamless filtering across faces) or faces (the "
+       "spec's face selection written out in the shader, then a 2D fetch clamped at each face's "
+       "edges: shows the math, seams visible when blurred).",
+       [](S& f, J v) {
+         f.settings.environment.cubeLookup = nameOf<CubeLookup>(cubeLookupCheck(), v);
+       }},
   };
   return kFields;
 }
@@ -694,6 +738,31 @@ void applyOverride(json& doc, const std::string& text, Context& ctx) {
   (*cur)[parts.back()] = parseOverrideValue(text.substr(eq + 1), f->type);
 }
 
+// render.environment: the map, read here so that every command (render, bench, the viewer)
+// gets it and a bad file is reported under its field. Relative file-given paths are relative to
+// the scene file's folder, override-given ones to the working directory (as "gltf").
+void loadEnvironment(EnvironmentSettings& env, const fs::path& base, const Context& ctx) {
+  const SphereFrame& sf = env.sphere;
+  if (glm::length(glm::cross(glm::normalize(sf.up), glm::normalize(sf.toViewer))) < 1e-4f)
+    ctx.fail("render.environment.sphere_up", "must not be parallel to sphere_direction");
+  if (env.file.empty()) {
+    if (env.background)
+      ctx.fail("render.environment.background", "needs render.environment.map");
+    if (env.type) ctx.fail("render.environment.type", "needs render.environment.map");
+    return;
+  }
+  const fs::path p(env.file);
+  if (p.is_relative() && !base.empty() && !ctx.overrideOf.count("render.environment.map"))
+    env.file = (base / p).string();
+  try {
+    auto map = std::make_shared<EnvMap>(readEnvMap(env.file, env.type));
+    map->sphere = env.sphere;
+    env.map = std::move(map);
+  } catch (const InputError& e) {
+    ctx.fail("render.environment.map", e.what());
+  }
+}
+
 // `gltfBase`: the folder a relative, file-given "gltf" is relative to. Override-given paths are
 // command-line paths, relative to the working directory like every other argument.
 SceneFile parseDocument(json doc, const std::string& file, const fs::path& gltfBase,
@@ -753,6 +822,8 @@ SceneFile parseDocument(json doc, const std::string& file, const fs::path& gltfB
     ctx.fail(aa.pattern == SamplePattern::Custom ? "render.aa.positions" : "render.aa.pattern",
              std::string(e.what()) + " (render.aa.samples = " + std::to_string(aa.samples) + ")");
   }
+
+  loadEnvironment(out.settings.environment, gltfBase, ctx);
 
   // Not lexically normalised: "a/../b" differs from "b" when a is a symlink.
   const fs::path gltf(out.gltfPath);

@@ -17,3 +17,5 @@ target_sources(moire_ref PRIVATE smaa.cpp)
 # Parameterizations (issue 7): distortion metrics and the Tutte/harmonic/LSCM solvers (Eigen).
 target_sources(moire_ref PRIVATE param_distortion.cpp param_solve.cpp)
 target_link_libraries(moire_ref PRIVATE Eigen3::Eigen)
+# Environment mapping in scene renders (issue 4): reflective materials, the background.
+target_sources(moire_ref PRIVATE reflection.cpp)

@@ -67,3 +67,28 @@ TEST(EnvmapCli, ConvertsOnTheGpuWithCleanStderr) {
   EXPECT_EQ(back.err, "");
   EXPECT_TRUE(fs::exists(dir / "back.exr"));
 }
+
+// `moire render` of a shipped environment-mapping scene on both backends (validation on: a
+// message would reach stderr), and a scene file whose map is missing: one `moire: error:` line
+// naming the scene file and render.environment.map, exit 2, nothing written.
+TEST(EnvmapCli, RendersReflectiveScenesAndNamesABadMap) {
+  const fs::path dir = moire::test::testOutputDir(moire::test::currentTestName());
+  const std::string scene = moire::test::sourceDir() + "/scenes/envmap_cube.json";
+  for (const std::string backend : {"gpu", "cpu"}) {
+    const Result r = run(dir, "render '" + scene + "' --backend " + backend + " -o " + backend +
+                                  ".png --set image.width=48 --set image.height=32");
+    EXPECT_EQ(r.code, 0) << backend << ": " << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+    EXPECT_TRUE(fs::exists(dir / (backend + ".png")));
+  }
+  std::ofstream(dir / "bad.json") << R"({"gltf": ")" << moire::test::sourceDir()
+                                  << R"(/scenes/envmap/sphere.gltf",
+    "render": {"environment": {"map": "missing.hdr", "background": true}}})";
+  const Result bad = run(dir, "render bad.json -o bad.png");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("moire: error:"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("bad.json"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("render.environment.map"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("missing.hdr"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "bad.png"));
+}

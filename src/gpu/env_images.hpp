@@ -1,0 +1,59 @@
+#pragma once
+// Environment-map images on the GPU (issue 4), shared by the converter (gpu/envmap_gpu.cpp) and
+// the renderer's reflective materials and background (gpu/gpu_renderer.cpp): layered RGBA32F
+// images (a cube-compatible one for cube maps), barriers over all their layers, and the upload of
+// an EnvMap with its mip chain made by a vkCmdBlitImage chain (LINEAR, each level from the one
+// before, each face on its own: what ref::envMipChain builds on the CPU).
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "core/envmap.hpp"
+#include "gpu/resources.hpp"
+#include "gpu/vk_context.hpp"
+
+namespace moire::gpu {
+
+// The format of every environment image (float: lavapipe's float filtering path, no 8-bit
+// fixed-point weights; REFERENCE-NOTES "Texture filtering").
+constexpr VkFormat kEnvFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+
+// An image with `layers` array layers and `levels` mip levels: cube-compatible with a CUBE view
+// when `cube`, else with a 2D array view.
+GpuImage createLayered(VkContext& ctx, uint32_t w, uint32_t h, uint32_t layers, bool cube,
+                       VkImageUsageFlags usage, const std::string& name, uint32_t levels = 1);
+
+// One image barrier over every layer of levels [baseLevel, baseLevel + levelCount).
+void layersBarrier(VkCommandBuffer cmd, VkImage image, VkPipelineStageFlags2 srcStage,
+                   VkAccessFlags2 srcAccess, VkImageLayout oldLayout,
+                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess,
+                   VkImageLayout newLayout, uint32_t baseLevel = 0,
+                   uint32_t levelCount = VK_REMAINING_MIP_LEVELS);
+
+// Throws InputError when `in` is not a well-formed map of its type (image count, equal sizes,
+// square cube faces).
+void checkEnvMap(const EnvMap& in);
+
+// An uploaded environment map. `image.view` is the CUBE view of a cube map and the 2D-array
+// view of the others; `faces` is a 2D-array view of a cube map's six faces (the manual lookup;
+// a cube-compatible image may have a 2D_ARRAY view: VkImageViewCreateInfo, "image view type
+// compatibility"), null for the other types.
+struct GpuEnvironment {
+  GpuImage image;
+  OwnedImageView faces;
+  EnvMapType type = EnvMapType::LatLong;
+  uint32_t levels = 1;
+  VkImageView arrayView() const { return faces ? faces.get() : image.view.get(); }
+};
+
+// Records the upload of `env` (every image one layer, Vulkan's cube layer order) and, with
+// `mipChain`, the blit chain of all its levels; every level ends SHADER_READ_ONLY_OPTIMAL,
+// visible to `dstStage`. The staging buffer goes to `staging` (it must outlive the submission).
+// Throws InputError for a malformed map, DeviceError when RGBA32F lacks sampled linear
+// filtering or (with a chain) blits on this device.
+GpuEnvironment recordEnvironmentUpload(VkContext& ctx, VkCommandBuffer cmd, const EnvMap& env,
+                                       bool mipChain, VkPipelineStageFlags2 dstStage,
+                                       std::vector<Buffer>& staging, const std::string& name);
+
+}  // namespace moire::gpu

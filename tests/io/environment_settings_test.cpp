@@ -1,0 +1,88 @@
+// render.environment (issue 4): defaults, the map read relative to the scene file with the sphere
+// frame applied, and bad input reported under the field that caused it.
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/environment.hpp"
+#include "expect_input_error.hpp"
+#include "io/envmap_io.hpp"
+#include "io/scene_file.hpp"
+#include "io_test_util.hpp"
+#include "support/test_env.hpp"
+
+namespace moire {
+namespace {
+
+using test::TempDir;
+
+TEST(IoEnvironment, DefaultsAreNoEnvironment) {
+  const SceneFile f = parseSceneFile(R"({"gltf": "a.gltf"})", "s.json");
+  const EnvironmentSettings d;
+  EXPECT_FALSE(f.settings.environment.map);
+  EXPECT_TRUE(f.settings.environment.file.empty());
+  EXPECT_EQ(f.settings.environment.intensity, 1.0f);
+  EXPECT_EQ(f.settings.environment.intensity, d.intensity);
+  EXPECT_FALSE(f.settings.environment.background);
+  EXPECT_EQ(f.settings.environment.cubeLookup, CubeLookup::Native);
+  EXPECT_EQ(f.settings.environment.sphere.toViewer, glm::vec3(0, 0, 1));
+}
+
+TEST(IoEnvironment, MapIsReadRelativeToTheSceneFileWithItsFrame) {
+  TempDir dir;
+  EnvMap m;
+  m.type = EnvMapType::Sphere;
+  m.faces.emplace_back(8, 8, glm::vec4(0.25f, 0.5f, 0.75f, 1.0f));
+  writeEnvMap(m, dir.file("maps/ball.exr"));
+  test::writeText(dir.file("scene.json"), R"({"gltf": "a.gltf", "render": {"environment": {
+      "map": "maps/ball.exr", "type": "sphere", "sphere_direction": [1, 0, 0],
+      "intensity": 2, "background": true, "cube_lookup": "faces"}}})");
+  const SceneFile f = loadSceneFile(dir.file("scene.json"));
+  const EnvironmentSettings& e = f.settings.environment;
+  ASSERT_TRUE(e.map);
+  EXPECT_EQ(e.map->type, EnvMapType::Sphere);
+  EXPECT_EQ(e.map->faces[0].width, 8);
+  EXPECT_EQ(e.map->sphere.toViewer, glm::vec3(1, 0, 0));
+  EXPECT_NEAR(e.map->faces[0].at(3, 3).g, 0.5f, 1e-3f);
+  EXPECT_EQ(e.intensity, 2.0f);
+  EXPECT_TRUE(e.background);
+  EXPECT_EQ(e.cubeLookup, CubeLookup::Faces);
+}
+
+TEST(IoEnvironment, BadInputNamesTheField) {
+  TempDir dir;
+  test::writeText(dir.file("scene.json"),
+                  R"({"gltf": "a.gltf", "render": {"environment": {"map": "nope.hdr"}}})");
+  EXPECT_INPUT_ERROR(loadSceneFile(dir.file("scene.json")), "render.environment.map", "nope.hdr");
+  test::writeText(dir.file("bad.png"), "not a png");
+  test::writeText(dir.file("scene2.json"),
+                  R"({"gltf": "a.gltf", "render": {"environment": {"map": "bad.png"}}})");
+  EXPECT_INPUT_ERROR(loadSceneFile(dir.file("scene2.json")), "render.environment.map", "bad.png");
+  EXPECT_INPUT_ERROR(
+      parseSceneFile(R"({"gltf": "a", "render": {"environment": {"background": true}}})", "s.json"),
+      "render.environment.background", "needs render.environment.map");
+  EXPECT_INPUT_ERROR(
+      parseSceneFile(R"({"gltf": "a", "render": {"environment": {"type": "cubic"}}})", "s.json"),
+      "render.environment.type", "cubic");
+  EXPECT_INPUT_ERROR(parseSceneFile(R"({"gltf": "a", "render": {"environment": {
+      "sphere_direction": [0, 2, 0]}}})",
+                                    "s.json"),
+                     "render.environment.sphere_up", "parallel");
+  EXPECT_INPUT_ERROR(
+      parseSceneFile(R"({"gltf": "a", "render": {"environment": {"intensity": -1}}})", "s.json"),
+      "render.environment.intensity", "out of range");
+}
+
+// The shipped scenes (tools/make_scenes.py envmap_scenes) name maps of the type they say.
+TEST(IoEnvironment, ShippedScenesLoadTheirMaps) {
+  for (const char* t : {"latlong", "sphere", "cube", "paraboloid"}) {
+    SCOPED_TRACE(t);
+    const SceneFile f = loadSceneFile(test::sourceDir() + "/scenes/envmap_" + t + ".json");
+    ASSERT_TRUE(f.settings.environment.map);
+    EXPECT_STREQ(toString(f.settings.environment.map->type), t);
+    EXPECT_TRUE(f.settings.environment.background);
+  }
+}
+
+}  // namespace
+}  // namespace moire
