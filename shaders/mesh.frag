@@ -5,6 +5,7 @@
 
 #include "bindings.glsl"
 #include "filters.glsl"
+#include "lightmap.glsl"
 
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_BASE_COLOR) uniform sampler2D baseColorTex;
 
@@ -18,6 +19,7 @@ layout(location = 6) in vec3 vWorldPos;                // world-space position
 layout(location = 7) in vec3 vObjPos;                  // object-space position
 layout(location = 8) in vec3 vObjNormal;               // object-space normal (not normalized)
 layout(location = 9) in vec2 vUv1;                     // raw TEXCOORD_1
+layout(location = 10) in vec2 vUv0;                    // raw TEXCOORD_0 (light maps)
 
 layout(location = 0) out vec4 outColor;
 
@@ -44,7 +46,7 @@ void main() {
   vec3 normalIn = vNormal;
   vec4 colorIn = vColor;
   vec3 worldPosIn = vWorldPos, objPosIn = vObjPos, objNormalIn = vObjNormal;
-  vec2 uv1In = vUv1;
+  vec2 uv1In = vUv1, uv0In = vUv0;
   if (kAtCentre && frame.aaOffset.z != 0.0) {
     uvP = interpolateAtOffset(vUv, frame.aaOffset.xy);
     uvA = interpolateAtOffset(vUvAffine, frame.aaOffset.xy);
@@ -54,6 +56,7 @@ void main() {
     objPosIn = interpolateAtOffset(vObjPos, frame.aaOffset.xy);
     objNormalIn = interpolateAtOffset(vObjNormal, frame.aaOffset.xy);
     uv1In = interpolateAtOffset(vUv1, frame.aaOffset.xy);
+    uv0In = interpolateAtOffset(vUv0, frame.aaOffset.xy);
   } else if (frame.aaOffset.w != 0.0) {
     // render.aa.centroid: the same inputs at the centroid, a point inside both the pixel and the
     // primitive (GLSL 4.50 8.13.2 interpolateAtCentroid, SPIR-V InterpolateAtCentroid, Vulkan
@@ -68,6 +71,7 @@ void main() {
     objPosIn = interpolateAtCentroid(vObjPos);
     objNormalIn = interpolateAtCentroid(vObjNormal);
     uv1In = interpolateAtCentroid(vUv1);
+    uv0In = interpolateAtCentroid(vUv0);
   }
 #ifdef MOIRE_PER_SAMPLE
   // Sample-rate shading (render.aa.sample_shading, more than one invocation per pixel): every
@@ -81,6 +85,7 @@ void main() {
   objPosIn = interpolateAtSample(vObjPos, gl_SampleID);
   objNormalIn = interpolateAtSample(vObjNormal, gl_SampleID);
   uv1In = interpolateAtSample(vUv1, gl_SampleID);
+  uv0In = interpolateAtSample(vUv0, gl_SampleID);
 #endif
   const vec2 uv = (mode & MOIRE_TEX_AFFINE) != 0u ? uvA : uvP;
   vec4 tex = texture(baseColorTex, uv);
@@ -99,7 +104,16 @@ void main() {
   }
   vec4 base = d.baseColorFactor * tex * colorIn;
 
-  if (frame.lightDirection.w != 0.0 && (d.flags & MOIRE_FLAG_UNLIT) == 0u) {
+  const bool lit = frame.lightDirection.w != 0.0 && (d.flags & MOIRE_FLAG_UNLIT) == 0u;
+  if (kLightmap && (d.flags & MOIRE_FLAG_LIGHTMAP) != 0u) {
+    // Light maps (issue 7, lightmap.glsl): L replaces or scales the lighting of the else branch.
+    vec3 n = normalize(normalIn);
+    if ((d.flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) n = -n;
+    const vec3 lambert = frame.lightColor.a * frame.lightColor.rgb *
+                         max(dot(n, -normalize(frame.lightDirection.xyz)), 0.0);
+    const vec2 lmUv = (d.flags & MOIRE_FLAG_LIGHTMAP_UV1) != 0u ? uv1In : uv0In;
+    base.rgb = lightmapApply(base.rgb, d.flags, d.lightmap, lmUv, lit, frame.lightAmbient.x, lambert);
+  } else if (lit) {
     vec3 n = normalize(normalIn);
     if ((d.flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) n = -n;
     vec3 l = -normalize(frame.lightDirection.xyz);

@@ -36,6 +36,8 @@ layout(location = 6) out vec3 vWorldPos;
 layout(location = 7) out vec3 vObjPos;
 layout(location = 8) out vec3 vObjNormal;
 layout(location = 9) out vec2 vUv1;
+// Light maps (issue 7) on TEXCOORD_0: the raw coordinate (vUv is the base colour's, transformed).
+layout(location = 10) out vec2 vUv0;
 
 void main() {
   DrawData d = draws[pc.drawIndex];
@@ -45,6 +47,7 @@ void main() {
   vObjPos = inPosition;
   vObjNormal = inNormal;
   vUv1 = inUv1;
+  vUv0 = inUv0;
   vNormal = normalize(mat3(d.normalMatrix) * inNormal);
   const vec2 uvN = d.texCoord == 1u ? inUv1 : inUv0;
   vUv = (mat3(d.uvTransform) * vec3(uvN, 1.0)).xy;

@@ -22,6 +22,7 @@ using mat4 = glm::mat4;
 #define MOIRE_BINDING_DRAW_SSBO 1
 #define MOIRE_SET_MATERIAL 1
 #define MOIRE_BINDING_BASE_COLOR 0
+#define MOIRE_BINDING_LIGHTMAP 3  // light maps (issue 7): the material's light map
 
 // Vertex input locations (moire::Vertex, 56 bytes).
 #define MOIRE_LOC_POSITION 0
@@ -46,6 +47,14 @@ using mat4 = glm::mat4;
 #define MOIRE_FLAG_UNLIT 1u
 #define MOIRE_FLAG_DOUBLE_SIDED 2u
 #define MOIRE_FLAG_ALPHA_TO_COVERAGE 4u  // MASK drawn with alphaToCoverageEnable: no discard
+// Light maps (issue 7), bits 24-27: the draw's material has one; its mode (moire::LightmapMode)
+// in bits 25-26; texcoord 1 in bit 27 (else TEXCOORD_0).
+#define MOIRE_FLAG_LIGHTMAP (1u << 24)
+#define MOIRE_LIGHTMAP_MODE_SHIFT 25u
+#define MOIRE_LIGHTMAP_MULTIPLY 0u
+#define MOIRE_LIGHTMAP_AMBIENT 1u
+#define MOIRE_LIGHTMAP_ONLY 2u
+#define MOIRE_FLAG_LIGHTMAP_UV1 (1u << 27)
 
 // Uniform buffer (std140). Every member is a vec4 or mat4 so std140 and C++ agree without padding.
 struct FrameData {
@@ -79,6 +88,7 @@ struct DrawData {
   uint flags;
   uvec4 texMode;  // x: MOIRE_TEX_* bits; y: address modes and border colour
   vec4 texLod;    // x: mipLodBias, y: minLod, z: maxLod, w: shader-side max anisotropy
+  vec4 lightmap;  // light maps (issue 7): x intensity (yzw unused)
 };
 
 struct PushConstants {

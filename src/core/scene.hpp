@@ -13,6 +13,7 @@
 #include <glm/vec4.hpp>
 
 #include "core/image.hpp"
+#include "core/lightmap.hpp"
 #include "core/sampler.hpp"
 #include "core/texture_settings.hpp"
 
@@ -84,6 +85,8 @@ struct Material {
   bool unlit = false;  // KHR_materials_unlit: no Lambert term
   // The glTF material's "extras": {"moire": {"texture": {...}}}: wins over render.texture.
   TextureSettings textureOverrides;
+  // The `lightmap` block (issue 7): precomputed lighting over a UV set (core/lightmap.hpp).
+  LightmapSettings lightmap;
 };
 
 // An image as sampled: which image, with which sampler, decoded as sRGB or as UNORM. The same glTF

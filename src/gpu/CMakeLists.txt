@@ -11,3 +11,4 @@ target_sources(moire_gpu PRIVATE envmap_gpu.cpp)  # envmap convert --backend gpu
 target_sources(moire_gpu PRIVATE mip_compute.cpp)  # render.texture.mip_generation = compute (issue 3)
 # Environment images shared by the converter and the renderer (issue 4).
 target_sources(moire_gpu PRIVATE env_images.cpp)
+target_sources(moire_gpu PRIVATE lightmap_gpu.cpp)  # light maps (issue 7)

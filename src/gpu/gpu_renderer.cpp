@@ -17,6 +17,7 @@
 #include "core/smaa.hpp"
 #include "gpu/gpu_layout.hpp"
 #include "gpu/gpu_renderer_internals.hpp"
+#include "gpu/lightmap_gpu.hpp"
 #include "gpu/mip_compute.hpp"
 #include "gpu/post_pass.hpp"
 #include "gpu/resources.hpp"
@@ -38,10 +39,11 @@ constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 // debug views are compiled out); [1]: with them. llvmpipe runs both sides of a branch on a flat
 // input with masked lanes, so the uber-shader made every draw pay for every shader filter
 // (docs/PERFORMANCE.md: 1080p MSAA 4x geometry went from about 1.1 s to ... ms).
+// Indexed by kShaderPaths (bit 0) and kLightmap (bit 1, light maps, issue 7).
 struct Pipelines {
-  OwnedPipeline opaque[2];  // OPAQUE and MASK: no blending, depth writes
-  OwnedPipeline blend[2];   // BLEND: src*a + dst*(1-a), depth writes off
-  OwnedPipeline a2c[2];     // MASK with render.aa.alpha_to_coverage
+  OwnedPipeline opaque[4];  // OPAQUE and MASK: no blending, depth writes
+  OwnedPipeline blend[4];   // BLEND: src*a + dst*(1-a), depth writes off
+  OwnedPipeline a2c[4];     // MASK with render.aa.alpha_to_coverage
 };
 
 // Render targets, kept across renders of the same size and sample count.
@@ -94,12 +96,17 @@ struct GpuRenderer::Impl {
   Targets targets;
   GpuImage white;
   OwnedSampler whiteSampler;
+  // Light maps (issue 7): the sampler, and the 1x1 float image bound at MOIRE_BINDING_LIGHTMAP
+  // by draws without one (every binding needs a valid descriptor).
+  GpuImage lightmapDummy;
+  OwnedSampler lightmapSampler;
   std::unique_ptr<PostPass> post;  // render.post, created on first use
 
   explicit Impl(const GpuOptions& o);
   OwnedShaderModule loadShader(const std::string& file, ShaderStage stage,
                                const std::string& preamble = "");
-  OwnedPipeline makePipeline(const PipeKey& key, bool blend, bool a2c, bool shaderPaths);
+  OwnedPipeline makePipeline(const PipeKey& key, bool blend, bool a2c, bool shaderPaths,
+                             bool lightmap = false);
   Pipelines& pipelinesFor(const PipeKey& key);
   // customLocations: the depth target is made
   // VK_IMAGE_CREATE_SAMPLE_LOCATIONS_COMPATIBLE_DEPTH_BIT_EXT; depthOut: the depth can be read
@@ -162,14 +169,17 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
     ctx->name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, raw, "set 0: frame + draws");
   }
   {
-    VkDescriptorSetLayoutBinding b{};
+    VkDescriptorSetLayoutBinding bs[2]{};
+    VkDescriptorSetLayoutBinding& b = bs[0];
     b.binding = MOIRE_BINDING_BASE_COLOR;
     b.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
     b.descriptorCount = 1;
     b.stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+    bs[1] = b;
+    bs[1].binding = MOIRE_BINDING_LIGHTMAP;  // light maps (issue 7)
     VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    ci.bindingCount = 1;
-    ci.pBindings = &b;
+    ci.bindingCount = 2;
+    ci.pBindings = bs;
     VkDescriptorSetLayout raw = VK_NULL_HANDLE;
     MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(dev, &ci, nullptr, &raw));
     materialLayout = OwnedSetLayout(dev, raw);
@@ -201,8 +211,11 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
   ctx->submitNow([&](VkCommandBuffer cmd) {
     white = recordTextureUpload(*ctx, cmd, w, false, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                                 staging, "white texture");
+    lightmapDummy = recordLightmapUpload(*ctx, cmd, ImageF(1, 1, glm::vec4(1.0f)), staging,
+                                         "light map placeholder");
   });
   whiteSampler = createSampler(*ctx, SamplerDesc{}, "white sampler");
+  lightmapSampler = createLightmapSampler(*ctx, "light map sampler");
 }
 
 OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderStage stage,
@@ -222,7 +235,7 @@ OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderS
 }
 
 OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bool a2c,
-                                              bool shaderPaths) {
+                                              bool shaderPaths, bool lightmap) {
   const auto& [samples, minSampleShading, atCentre, locations] = key;
   // Sample shading that shades more than once per pixel (ceil(N * minSampleShading) > 1, spec
   // "Sample Shading") takes the per-sample variant of mesh.frag: without the Sample decoration
@@ -234,11 +247,14 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bo
     fragPerSample = loadShader("mesh.frag", ShaderStage::Fragment, "#define MOIRE_PER_SAMPLE 1\n");
   // mesh.frag constant_id 0 = kShaderPaths, 1 = kAtCentre (VkBool32 each, spec 10.9
   // "Specialization Constants").
-  const VkBool32 spec[2] = {shaderPaths ? VK_TRUE : VK_FALSE, atCentre ? VK_TRUE : VK_FALSE};
-  const VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(VkBool32)},
-                                               {1, sizeof(VkBool32), sizeof(VkBool32)}};
+  // constant_id 13 = kLightmap (shaders/include/lightmap.glsl, issue 7).
+  const VkBool32 spec[3] = {shaderPaths ? VK_TRUE : VK_FALSE, atCentre ? VK_TRUE : VK_FALSE,
+                            lightmap ? VK_TRUE : VK_FALSE};
+  const VkSpecializationMapEntry entries[3] = {{0, 0, sizeof(VkBool32)},
+                                               {1, sizeof(VkBool32), sizeof(VkBool32)},
+                                               {13, 2 * sizeof(VkBool32), sizeof(VkBool32)}};
   VkSpecializationInfo si{};
-  si.mapEntryCount = 2;
+  si.mapEntryCount = 3;
   si.pMapEntries = entries;
   si.dataSize = sizeof spec;
   si.pData = spec;
@@ -590,6 +606,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   std::vector<std::pair<int, bool>> slotImage;        // slot - 1 -> (image, srgb)
   std::vector<int> slotTexture;                       // slot - 1 -> scene texture
   std::vector<ResolvedTexture> slotResolved;          // slot - 1 -> its sampler and modes
+  std::vector<const ImageF*> slotLightmap;            // slot - 1 -> light map (issue 7) or null
   std::set<std::string> notes;
   std::vector<size_t> drawSlot;
   for (int i : order) {
@@ -598,6 +615,20 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
         scene.meshes[static_cast<size_t>(it.mesh)].primitives[static_cast<size_t>(it.primitive)];
     const Material& m = materialOf(scene, p);
     size_t slot = 0;
+    // Light maps (issue 7) are in the material set too: a material with one gets its own set
+    // even without a base colour texture (scene texture -1: the white texture).
+    const ImageF* lm = m.lightmap.enabled ? &m.lightmap.require() : nullptr;
+    if (!m.baseColorTexture.valid() && lm) {
+      auto [pos, added] =
+          textureSlot.emplace(std::make_pair(-1, p.material), slotTexture.size() + 1);
+      if (added) {
+        slotTexture.push_back(-1);
+        slotImage.emplace_back(-1, false);
+        slotResolved.emplace_back();
+        slotLightmap.push_back(lm);
+      }
+      slot = pos->second;
+    }
     if (m.baseColorTexture.valid()) {
       const int t = m.baseColorTexture.texture;
       if (t >= static_cast<int>(scene.textures.size()) ||
@@ -622,6 +653,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
               "cannot render it (use --backend cpu)");
         if (!r.note.empty()) notes.insert(r.note);
         slotResolved.push_back(std::move(r));
+        slotLightmap.push_back(lm);
       }
       slot = pos->second;
     }
@@ -630,10 +662,14 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
 
   std::vector<Buffer> staging;
   std::map<std::pair<int, bool>, GpuImage> images;
+  std::map<const ImageF*, GpuImage> lightmapImages;  // light maps (issue 7), one per image
   std::vector<OwnedSampler> samplers;
   for (size_t k = 0; k < slotTexture.size(); ++k)
-    samplers.push_back(createSampler(*ctx, slotResolved[k].sampler,
-                                     "texture " + std::to_string(slotTexture[k]) + " sampler"));
+    samplers.push_back(
+        slotTexture[k] < 0
+            ? OwnedSampler{}  // the white texture's (light maps)
+            : createSampler(*ctx, slotResolved[k].sampler,
+                            "texture " + std::to_string(slotTexture[k]) + " sampler"));
   for (const std::string& n : notes) std::cerr << "moire: note: " << n << "\n";
 
   // Per-draw and per-frame data.
@@ -655,7 +691,13 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     // Alpha to coverage needs more than one sample; with one it stays the alphaCutoff discard.
     if (m.alphaMode == AlphaMode::Mask && s.aa.alphaToCoverage && s.aa.rasterSamples() > 1)
       d.flags |= MOIRE_FLAG_ALPHA_TO_COVERAGE;
-    if (drawSlot[k] > 0) {
+    if (m.lightmap.enabled) {  // light maps (issue 7): DrawData::lightmap and flag bits 24-27
+      d.flags |= MOIRE_FLAG_LIGHTMAP |
+                 static_cast<uint32_t>(m.lightmap.mode) << MOIRE_LIGHTMAP_MODE_SHIFT |
+                 (m.lightmap.texcoord == 1 ? MOIRE_FLAG_LIGHTMAP_UV1 : 0u);
+      d.lightmap = glm::vec4(m.lightmap.intensity, 0.0f, 0.0f, 0.0f);
+    }
+    if (drawSlot[k] > 0 && slotTexture[drawSlot[k] - 1] >= 0) {
       const ResolvedTexture& r = slotResolved[drawSlot[k] - 1];
       const SamplerDesc& sd = r.sampler;
       d.texMode.x = (r.interpolation == TexInterpolation::Affine ? MOIRE_TEX_AFFINE : 0u) |
@@ -723,7 +765,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   const auto nTex = static_cast<uint32_t>(slotTexture.size() + 1);
   const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
                                          {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1},
-                                         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, nTex}};
+                                         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2 * nTex}};
   VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pci.maxSets = 1 + nTex;
   pci.poolSizeCount = 3;
@@ -746,7 +788,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   ctx->submitNow([&](VkCommandBuffer cmd) {
     // 1. Texture uploads and their mip chains, ending in SHADER_READ_ONLY_OPTIMAL.
     for (const auto& key : slotImage)
-      if (!images.count(key))
+      if (key.first >= 0 && !images.count(key))
         images.emplace(
             key, recordTextureUpload(
                      *ctx, cmd, scene.images[static_cast<size_t>(key.first)], key.second,
@@ -762,8 +804,25 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     imageInfos[0] = {whiteSampler.get(), white.view.get(),
                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     for (size_t k = 0; k < slotTexture.size(); ++k)
-      imageInfos[k + 1] = {samplers[k].get(), images.at(slotImage[k]).view.get(),
-                           VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+      imageInfos[k + 1] =
+          slotTexture[k] < 0
+              ? imageInfos[0]
+              : VkDescriptorImageInfo{samplers[k].get(), images.at(slotImage[k]).view.get(),
+                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    // Light maps (issue 7): each set's MOIRE_BINDING_LIGHTMAP, the placeholder where none.
+    std::vector<VkDescriptorImageInfo> lightmapInfos(
+        nTex, {lightmapSampler.get(), lightmapDummy.view.get(),
+               VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+    for (size_t k = 0; k < slotLightmap.size(); ++k)
+      if (const ImageF* lm = slotLightmap[k]) {
+        auto it = lightmapImages.find(lm);
+        if (it == lightmapImages.end())
+          it = lightmapImages
+                   .emplace(lm, recordLightmapUpload(*ctx, cmd, *lm, *stagingPtr,
+                                                     "light map " + std::to_string(k + 1)))
+                   .first;
+        lightmapInfos[k + 1].imageView = it->second.view.get();
+      }
     std::vector<VkWriteDescriptorSet> writes;
     VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     w.dstSet = sets[0];
@@ -783,6 +842,9 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       t.descriptorCount = 1;
       t.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
       t.pImageInfo = &imageInfos[k];
+      writes.push_back(t);
+      t.dstBinding = MOIRE_BINDING_LIGHTMAP;
+      t.pImageInfo = &lightmapInfos[k];
       writes.push_back(t);
     }
     vkUpdateDescriptorSets(dev, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
@@ -878,8 +940,11 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       const bool a2c = (draws[k].flags & MOIRE_FLAG_ALPHA_TO_COVERAGE) != 0u;
       // The shader filters and debug views live only in the kShaderPaths variant.
       const int sp = (draws[k].texMode.x & (MOIRE_TEX_SHADER | 15u << MOIRE_TEX_DEBUG_SHIFT)) != 0u;
-      OwnedPipeline& p = blend ? pipes.blend[sp] : a2c ? pipes.a2c[sp] : pipes.opaque[sp];
-      if (!p) p = makePipeline(pipeKey, blend, a2c && !blend, sp != 0);
+      // Light maps (issue 7): the kLightmap variant only for draws that have one.
+      const int lm = (draws[k].flags & MOIRE_FLAG_LIGHTMAP) != 0u;
+      const int pv = sp | lm << 1;
+      OwnedPipeline& p = blend ? pipes.blend[pv] : a2c ? pipes.a2c[pv] : pipes.opaque[pv];
+      if (!p) p = makePipeline(pipeKey, blend, a2c && !blend, sp != 0, lm != 0);
       VkPipeline want = p.get();
       if (want != bound) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, want);

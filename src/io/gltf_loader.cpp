@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <set>
@@ -825,6 +826,97 @@ TextureSettings textureOverridesOf(const MoireBlocks& blocks) {
   return parseTextureOverrides(it->second.value.dump(), it->second.file, it->second.field);
 }
 
+// The `lightmap` block (issue 7; core/lightmap.hpp, docs/SCENE_FORMAT.md "Light maps"):
+//   {"image": "floor_ao.exr", "texcoord": 0 | 1, "mode": "multiply" | "ambient" | "only",
+//    "intensity": 1, "enabled": true}
+// `image` is relative to the file the block is in: a glTF's extras resolve against the glTF's
+// folder and must stay inside it (as images[i].uri do), a scene file's against the scene file's
+// folder. `texcoord` defaults to 1 when a primitive using the material has TEXCOORD_1, else 0.
+// The image is read here (linear RGB: EXR/HDR as is, PNG sRGB-decoded); when it cannot be read
+// the error is kept and thrown by a renderer that draws the material (LightmapSettings::require),
+// so `moire bake lightmap` can write a light map that does not exist yet.
+LightmapSettings lightmapOf(const MoireBlocks& blocks, const tg::Model& m, size_t index,
+                            const Context& ctx) {
+  LightmapSettings lm;
+  auto it = blocks.find("lightmap");
+  if (it == blocks.end()) return lm;
+  const MoireBlock& b = it->second;
+  auto fail = [&](const std::string& f, const std::string& msg) {
+    throw InputError(b.file, b.field + (f.empty() ? "" : "." + f), msg);
+  };
+  for (const auto& [key, v] : b.value.items())
+    if (key != "image" && key != "texcoord" && key != "mode" && key != "intensity" &&
+        key != "enabled")
+      fail(key, "unknown field; known: image, texcoord, mode, intensity, enabled");
+  lm.enabled = true;
+  if (auto e = b.value.find("enabled"); e != b.value.end()) {
+    if (!e->is_boolean()) fail("enabled", "expected true or false, got " + e->dump());
+    lm.enabled = e->get<bool>();
+  }
+  if (!lm.enabled) return lm;
+  lm.texcoord = 0;
+  for (const tg::Mesh& mesh : m.meshes)
+    for (const tg::Primitive& p : mesh.primitives)
+      if (p.material == static_cast<int>(index) && p.attributes.count("TEXCOORD_1"))
+        lm.texcoord = 1;
+  if (auto t = b.value.find("texcoord"); t != b.value.end()) {
+    if (!t->is_number_integer() || (t->get<int64_t>() != 0 && t->get<int64_t>() != 1))
+      fail("texcoord", "expected 0 (TEXCOORD_0) or 1 (TEXCOORD_1), got " + t->dump());
+    lm.texcoord = static_cast<int>(t->get<int64_t>());
+  }
+  if (auto mo = b.value.find("mode"); mo != b.value.end()) {
+    const std::string v = mo->is_string() ? mo->get<std::string>() : "";
+    if (v == "multiply")
+      lm.mode = LightmapMode::Multiply;
+    else if (v == "ambient")
+      lm.mode = LightmapMode::Ambient;
+    else if (v == "only")
+      lm.mode = LightmapMode::Only;
+    else
+      fail("mode",
+           "value " + mo->dump() + " is not allowed; allowed: one of multiply, ambient, only");
+  }
+  if (auto in = b.value.find("intensity"); in != b.value.end()) {
+    if (!in->is_number() || !(in->get<double>() >= 0.0) || !std::isfinite(in->get<double>()))
+      fail("intensity", "expected a number >= 0, got " + in->dump());
+    lm.intensity = static_cast<float>(in->get<double>());
+  }
+  auto im = b.value.find("image");
+  if (im == b.value.end()) fail("image", "required: the light-map image (e.g. \"floor_ao.exr\")");
+  if (!im->is_string() || im->get<std::string>().empty())
+    fail("image", "expected a non-empty file name, got " + im->dump());
+  lm.image = im->get<std::string>();
+  const fs::path rel(lm.image);
+  const bool fromGltf = b.file == ctx.file;
+  fs::path full;
+  if (fromGltf) {
+    if (rel.is_absolute())
+      fail("image", "absolute path \"" + lm.image + "\" refused: relative to the glTF's folder");
+    full = ctx.base / rel;
+    if (!loadLimits().allowExternalUris && !isInside(ctx.base, full))
+      fail("image", "\"" + lm.image + "\" resolves outside the glTF's folder (" +
+                        ctx.base.string() + "); refused");
+  } else {
+    full = rel.is_absolute() ? rel : fs::path(b.file).parent_path() / rel;
+  }
+  lm.path = full.lexically_normal().string();
+  lm.errorFile = b.file;
+  lm.errorField = b.field + ".image";
+  std::error_code ec;
+  if (!fs::is_regular_file(full, ec)) {
+    lm.errorMessage = "file not found: \"" + lm.path + "\" (bake it with moire bake lightmap)";
+    return lm;
+  }
+  try {
+    auto img = std::make_shared<ImageF>(readImageLinear(lm.path));
+    if (img->empty()) throw InputError(lm.path, "", "empty image");
+    lm.texels = std::move(img);
+  } catch (const InputError& e) {
+    lm.errorMessage = e.what();
+  }
+  return lm;
+}
+
 Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t index,
                          const std::string& field, const Context& ctx) {
   Material mat;
@@ -852,6 +944,7 @@ Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t ind
   mat.doubleSided = src.doubleSided;
   mat.unlit = src.extensions.count("KHR_materials_unlit") > 0;
   mat.textureOverrides = textureOverridesOf(blocks);
+  mat.lightmap = lightmapOf(blocks, m, index, ctx);  // issue 7
   return mat;
 }
 

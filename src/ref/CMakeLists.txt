@@ -21,3 +21,5 @@ target_link_libraries(moire_ref PRIVATE Eigen3::Eigen)
 target_sources(moire_ref PRIVATE bvh.cpp ray_scene.cpp)
 # Environment mapping in scene renders (issue 4): reflective materials, the background.
 target_sources(moire_ref PRIVATE reflection.cpp)
+# Light maps (issue 7): the lookup, and the bake (with the BVH of ref/bvh).
+target_sources(moire_ref PRIVATE lightmap.cpp lightmap_bake.cpp)

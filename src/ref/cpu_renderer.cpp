@@ -22,6 +22,7 @@
 #include "core/smaa.hpp"
 #include "ref/envelope.hpp"
 #include "ref/filters.hpp"
+#include "ref/lightmap.hpp"
 #include "ref/mip.hpp"
 #include "ref/post.hpp"
 #include "ref/raster.hpp"
@@ -39,7 +40,9 @@ using namespace moire::ref;
 // TEXCOORD_1 (the features that shade from positions read them through inputsAt below).
 constexpr int kNormal = 0, kUv = 3, kColor = 5, kWorldPos = 9, kObjPos = 12, kObjNormal = 15,
               kUv1 = 18;
-static_assert(kUv1 + 2 == kNumVaryings);
+// Light maps (issue 7): the raw TEXCOORD_0 (mesh.vert location 10, vUv0), for texcoord 0.
+constexpr int kUv0 = 20;
+static_assert(kUv0 + 2 == kNumVaryings);
 
 // Tiles are multiples of 2 px wide and high, so a 2x2 quad never straddles two tiles.
 constexpr int kTileSize = 64;
@@ -56,6 +59,11 @@ struct DrawState {
   float alphaCutoff = 0.5f;
   bool doubleSided = false;
   bool lit = true;
+  // The material's light map (issue 7, core/lightmap.hpp); null: none.
+  const ImageF* lightmap = nullptr;
+  LightmapMode lightmapMode = LightmapMode::Multiply;
+  float lightmapIntensity = 1.0f;
+  int lightmapTexcoord = 1;
 };
 
 // A triangle after clipping and setup; its varyings follow the RasterTriangle's vertex order.
@@ -161,6 +169,12 @@ class Setup {
     st.alphaCutoff = m.alphaCutoff;
     st.doubleSided = m.doubleSided;
     st.lit = s_.light.enabled && !m.unlit;
+    if (m.lightmap.enabled) {
+      st.lightmap = &m.lightmap.require();  // the read error, if the image could not be read
+      st.lightmapMode = m.lightmap.mode;
+      st.lightmapIntensity = m.lightmap.intensity;
+      st.lightmapTexcoord = m.lightmap.texcoord;
+    }
     if (m.baseColorTexture.valid()) {
       const int t = m.baseColorTexture.texture;
       if (t >= static_cast<int>(scene_.textures.size()))
@@ -202,10 +216,10 @@ class Setup {
       if (len > 0.0f) n /= len;
       const glm::vec2 uv = texCoord == 1 ? in.uv1 : in.uv0;
       const glm::vec3 wp = glm::vec3(item.world * glm::vec4(in.position, 1.0f));
-      o.v = {n.x,         n.y,         n.z,           uv.x,          uv.y,
-             in.color.r,  in.color.g,  in.color.b,    in.color.a,    wp.x,
-             wp.y,        wp.z,        in.position.x, in.position.y, in.position.z,
-             in.normal.x, in.normal.y, in.normal.z,   in.uv1.x,      in.uv1.y};
+      o.v = {n.x,           n.y,           n.z,           uv.x,        uv.y,        in.color.r,
+             in.color.g,    in.color.b,    in.color.a,    wp.x,        wp.y,        wp.z,
+             in.position.x, in.position.y, in.position.z, in.normal.x, in.normal.y, in.normal.z,
+             in.uv1.x,      in.uv1.y,      in.uv0.x,      in.uv0.y};
     }
     const size_t n = prim.indices.size() / 3 * 3;
     for (size_t i = 0; i < n; i += 3) {
@@ -712,7 +726,22 @@ class TileRenderer {
                           interp(t, w, kColor + 3));
     glm::vec3 n(interp(t, w, kNormal), interp(t, w, kNormal + 1), interp(t, w, kNormal + 2));
     glm::vec4 base = st.baseColorFactor * tex * color;
-    if (st.lit) {
+    if (st.lightmap) {
+      // Light maps (issue 7, ref/lightmap.hpp): L over the material's UV set replaces or scales
+      // the lighting below.
+      const glm::vec3 L =
+          st.lightmapIntensity *
+          sampleLightmap(*st.lightmap, interp2(t, w, st.lightmapTexcoord ? kUv1 : kUv0));
+      glm::vec3 lambert(0.0f);
+      if (st.lit && st.lightmapMode == LightmapMode::Ambient) {
+        const float len = glm::length(n);
+        if (len > 0.0f) n /= len;
+        if (!t.front) n = -n;
+        lambert = f_.lightColor * std::max(glm::dot(n, f_.toLight), 0.0f);
+      }
+      const glm::vec3 k = lightmapFactor(st.lightmapMode, L, st.lit, f_.ambient, lambert);
+      base = glm::vec4(st.lightmapMode == LightmapMode::Only ? k : glm::vec3(base) * k, base.a);
+    } else if (st.lit) {
       const float len = glm::length(n);
       if (len > 0.0f) n /= len;
       if (!t.front) n = -n;  // back face of a double-sided material
