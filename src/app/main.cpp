@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/aa_quality_cmd.hpp"
+#include "app/bake_cmd.hpp"
 #include "app/bench_cmd.hpp"
 #include "app/envmap_cmd.hpp"
 #include "app/param_cmd.hpp"
@@ -275,6 +276,7 @@ int main(int argc, char** argv) {
   auto* textureQuality = addTextureQualityCommand(app);
 
   addParamCommand(app);        // moire param stats|solve (issue 7)
+  addBakeCommand(app);         // moire bake lightmap (issue 7)
   addGeometryAaCommands(app);  // aa-quality --geometry, patterns (issue 5); after the others
   addBenchCommand(app);        // moire bench (issue 9)
   addReliabilityFlags(app);    // limits, --timeout (issue 10)
@@ -323,6 +325,7 @@ int main(int argc, char** argv) {
     if (const int rc = runBenchCommand(); rc >= 0) return rc;
     if (const int rc = runViewCommand(); rc >= 0) return rc;
     if (const int rc = runParamCommand(); rc >= 0) return rc;
+    if (const int rc = runBakeCommand(); rc >= 0) return rc;
   } catch (const InputError& e) {
     std::cerr << "moire: error: " << e.what() << "\n";
     return kExitError;
