@@ -28,6 +28,9 @@ moire_add_gtest(moire_smaa_tests smaa_test.cpp)
 target_link_libraries(moire_smaa_tests PRIVATE moire_ref moire_io)
 
 # Parameterizations (issue 7): distortion metrics, disk check, Tutte/harmonic/LSCM, glTF output.
+# Light maps (issue 7): the bake (analytic AO, determinism, errors) and the lookup.
+moire_add_gtest(moire_lightmap_tests lightmap_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../parity/procedural.cpp)
+target_link_libraries(moire_lightmap_tests PRIVATE moire_ref)
 moire_add_gtest(moire_param_tests param_test.cpp)
 target_link_libraries(moire_param_tests PRIVATE moire_ref moire_io)
 # The BVH and the ray view of a scene (issue 4): analytic rays, brute-force comparison on a mesh.
