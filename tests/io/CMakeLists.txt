@@ -21,3 +21,4 @@ moire_add_gtest(moire_flip_tests flip_test.cpp)
 target_link_libraries(moire_flip_tests PRIVATE moire_io)
 # render.environment (issue 4: environment mapping in scene renders).
 target_sources(moire_io_tests PRIVATE environment_settings_test.cpp)
+target_sources(moire_io_tests PRIVATE lightmap_block_test.cpp)  # light maps (issue 7)

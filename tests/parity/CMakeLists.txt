@@ -1,4 +1,6 @@
 moire_add_gtest(moire_parity_tests parity_test.cpp parity_harness.cpp procedural.cpp)
+# Light maps (issue 7): GPU vs CPU on a generated light map, every mode and UV set.
+target_sources(moire_parity_tests PRIVATE lightmap_parity_test.cpp)
 target_link_libraries(moire_parity_tests PRIVATE moire_gpu moire_ref moire_io)
 # Texture mapping and filtering parity (issue 3), its own executable.
 moire_add_gtest(moire_texture_parity_tests texture_parity_test.cpp parity_harness.cpp

@@ -103,6 +103,38 @@ TEST(LightmapBake, CornerMatchesAnalyticOcclusion) {
   EXPECT_GT(r.image.at(kN / 2, 0).r, 0.95f);
 }
 
+TEST(LightmapBake, IrradianceFromAnEnvironmentMap) {
+  // A lat-long map (64 x 32) white above the horizon (rows 0-15: +y), black below. Lookups are
+  // bilinear, so values near the horizon blend, but symmetrically: f(v) + f(1 - v) = 1.
+  EnvMap env;
+  env.type = EnvMapType::LatLong;
+  env.faces.emplace_back(64, 32);
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 64; ++x) env.faces[0].set(x, y, glm::vec4(y < 16 ? 1.0f : 0.0f));
+  ref::BakeOptions o = options(16, 64);
+  o.mode = ref::BakeMode::Irradiance;
+  o.env = &env;
+  o.envIntensity = 2.0f;
+  auto mean = [](const ImageF& im) {
+    double m = 0.0;
+    for (int y = 0; y < im.height; ++y)
+      for (int x = 0; x < im.width; ++x) m += im.at(x, y).g;
+    return m / (im.width * im.height);
+  };
+  // Facing up: every direction of the hemisphere sees white except those within half a texel row
+  // (pi / 64) of the horizon; under the cosine density P(elevation < e) = sin^2 e < 1e-3. So
+  // E / pi = intensity 2 x (1 - <1e-3), and no ray's value can exceed 2.
+  const double up = mean(ref::bakeLightmap(floorScene(), o).image);
+  EXPECT_GT(up, 2.0 * (1.0 - 2e-3));
+  EXPECT_LE(up, 2.0);
+  // A wall facing +z: the reflection y -> -y keeps cos(theta) and swaps white and black (up to
+  // the symmetric blend), so E / pi = 2 x 1/2. 64 rays per texel, standard error <= 2 x 0.5 / 8
+  // per texel, / 16 over 256 texels: 0.008; tolerance 0.03.
+  Scene wall = floorScene();
+  wall.meshes[0].primitives[0] = quad({-0.5f, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1}, 0);
+  EXPECT_NEAR(mean(ref::bakeLightmap(wall, o).image), 1.0, 0.03);
+}
+
 TEST(LightmapBake, SameImageForAnyThreadCountAndSeedMatters) {
   const Scene s = cornerScene();
   ref::BakeOptions o = options(16, 9);
