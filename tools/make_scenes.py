@@ -676,6 +676,108 @@ def envmap_scenes(out):
     scene("envmap_rough", "rough.gltf", "latlong",
           camera={"position": [0.0, 0.4, 4.6], "target": [0.0, 0.0, 0.0], "fov": 45},
           size=(384, 160))
+# --------------------------------------------------------------------------------------------
+# Light maps (issue 7): boxes on a floor with a second, non-overlapping UV set (TEXCOORD_1) for
+# the light maps that `moire bake lightmap` computes (tools/bake_lightmaps.sh writes the .exr
+# files next to the glTF; they are committed, not generated here).
+
+LIGHTMAP_BOXES = [  # (size x, y, z), centre of the bottom face
+    ((0.8, 0.8, 0.8), (-0.55, 0.0, -0.15)),
+    ((0.5, 0.5, 0.5), (0.55, 0.0, 0.45)),
+    ((0.4, 1.2, 0.4), (0.45, 0.0, -0.7)),
+]
+
+
+def lightmap_box_faces(size, base):
+    """The five faces of a box standing on y = 0 (no bottom face: it touches the floor), as
+    (corners counter-clockwise seen from outside, normal, width, height)."""
+    sx, sy, sz = size
+    cx, cy, cz = base
+    x0, x1, y0, y1, z0, z1 = cx - sx / 2, cx + sx / 2, cy, cy + sy, cz - sz / 2, cz + sz / 2
+    return [
+        ([(x0, y1, z1), (x0, y0, z1), (x1, y0, z1), (x1, y1, z1)], (0, 0, 1), sx, sy),
+        ([(x1, y1, z0), (x1, y0, z0), (x0, y0, z0), (x0, y1, z0)], (0, 0, -1), sx, sy),
+        ([(x1, y1, z1), (x1, y0, z1), (x1, y0, z0), (x1, y1, z0)], (1, 0, 0), sz, sy),
+        ([(x0, y1, z0), (x0, y0, z0), (x0, y0, z1), (x0, y1, z1)], (-1, 0, 0), sz, sy),
+        ([(x0, y1, z0), (x0, y1, z1), (x1, y1, z1), (x1, y1, z0)], (0, 1, 0), sx, sz),
+    ]
+
+
+def lightmap_mesh(g, name, p, n, t0, t1, idx, material):
+    """A mesh with TEXCOORD_0 and TEXCOORD_1 (Gltf.mesh writes TEXCOORD_0 only)."""
+    prim = {"attributes": {"POSITION": g._accessor(p, "VEC3", 3, bounds=True),
+                           "NORMAL": g._accessor(n, "VEC3", 3),
+                           "TEXCOORD_0": g._accessor(t0, "VEC2", 2),
+                           "TEXCOORD_1": g._accessor(t1, "VEC2", 2)},
+            "indices": g._accessor(idx, "SCALAR", 1, ctype=5125, target=34963),
+            "material": material}
+    g.doc["meshes"].append({"name": name, "primitives": [prim]})
+    g.doc["nodes"].append({"name": name, "mesh": len(g.doc["meshes"]) - 1})
+    g.doc["scenes"][0]["nodes"].append(len(g.doc["nodes"]) - 1)
+
+
+def lightmap_scene(out):
+    """Three boxes on a floor, each material with its own light map over TEXCOORD_1: the floor's
+    chart fills the unit square, the boxes' 15 faces sit in the cells of a 4 x 4 atlas at one
+    common scale, 0.03 (4 texels at 128) away from the cell borders so the bake's dilation
+    never reaches a neighbour."""
+    g = Gltf()
+    floor = g.material("floor", factor=(0.8, 0.8, 0.78, 1))
+    boxes = g.material("boxes", factor=(0.85, 0.55, 0.35, 1))
+    for m, stem in ((floor, "floor"), (boxes, "boxes")):
+        g.doc["materials"][m]["extras"] = {"moire": {"lightmap": {
+            "image": stem + "_ao.exr", "texcoord": 1, "mode": "multiply"}}}
+    half, margin = 1.5, 0.03
+    p = [(-half, 0, -half), (half, 0, -half), (half, 0, half), (-half, 0, half)]
+    t0 = [(0, 0), (1, 0), (1, 1), (0, 1)]
+    t1 = [(margin + (1 - 2 * margin) * (x + half) / (2 * half),
+           margin + (1 - 2 * margin) * (z + half) / (2 * half)) for x, _, z in p]
+    lightmap_mesh(g, "floor", p, [(0, 1, 0)] * 4, t0, t1, [0, 3, 2, 0, 2, 1], floor)
+    faces = [f for size, base in LIGHTMAP_BOXES for f in lightmap_box_faces(size, base)]
+    cell = 0.25
+    scale = (cell - 2 * margin) / max(max(w, h) for _, _, w, h in faces)
+    p, n, t0, t1, idx = [], [], [], [], []
+    for k, (corners, nrm, w, h) in enumerate(faces):
+        ox, oy = (k % 4) * cell + margin, (k // 4) * cell + margin
+        b = len(p)
+        # Corners run top-left, bottom-left, bottom-right, top-right seen from outside.
+        for (cx, cy), c in zip(((0, 0), (0, 1), (1, 1), (1, 0)), corners):
+            p.append(c)
+            n.append(nrm)
+            t0.append((cx, cy))
+            t1.append((round(ox + cx * w * scale, 6), round(oy + cy * h * scale, 6)))
+        idx += [b, b + 1, b + 2, b, b + 2, b + 3]
+    lightmap_mesh(g, "boxes", p, n, t0, t1, idx, boxes)
+    g.write(os.path.join(out, "lightmap"), "lightmap")
+    base = {
+        "gltf": "lightmap/lightmap.gltf",
+        "image": {"width": 320, "height": 240},
+        "background": [0.55, 0.7, 0.9, 1.0],
+        "camera": {"position": [2.6, 2.1, 3.3], "target": [0.0, 0.35, 0.0], "fov": 40},
+        "light": {"direction": [-0.5, -1.0, -0.3], "ambient": 0.3},
+    }
+    variants = {
+        # The light maps as the glTF sets them (mode multiply: baked AO is the whole lighting).
+        "lightmap": {},
+        # The same scene lit dynamically (ambient + Lambert), the light maps switched off.
+        "lightmap_off": {"materials": {"*": {"lightmap": {"enabled": False}}}},
+        # The light maps alone on white surfaces (mode only), to look at a bake.
+        "lightmap_only": {"materials": {m: {"lightmap": {
+            "image": "lightmap/" + m + "_ao.exr", "texcoord": 1, "mode": "only"}}
+            for m in ("floor", "boxes")}},
+        # Diffuse irradiance from the environment of issue 4 (scenes/envmap/env_latlong.png: sky,
+        # checker ground, four coloured lights) baked into *_env.exr, brightened by 1.5.
+        "lightmap_env": {
+            "render": {"environment": {"map": "envmap/env_latlong.png", "type": "latlong"}},
+            "materials": {m: {"lightmap": {"image": "lightmap/" + m + "_env.exr", "texcoord": 1,
+                                           "intensity": 1.5}} for m in ("floor", "boxes")}},
+    }
+    for stem, extra in variants.items():
+        scene = dict(base, **extra)
+        with open(os.path.join(out, stem + ".json"), "w") as f:
+            json.dump(scene, f, indent=2)
+            f.write("\n")
+
 
 def generate(out):
     foliage_scene(out)
@@ -688,6 +790,7 @@ def generate(out):
     mip_filters_scene(out)
     affine_quad_scene(out)
     envmap_scenes(out)
+    lightmap_scene(out)
 
 
 def main():
