@@ -227,6 +227,11 @@ BakeResult bakeLightmap(const Scene& scene, const BakeOptions& opt) {
       }
   }
 
+  if (res.triangles == 0)
+    throw InputError(opt.file, matField + ".lightmap",
+                     "material \"" + matName + "\": no triangle has an area in TEXCOORD_" +
+                         std::to_string(opt.texcoord) + " (does the mesh have that UV set?)");
+
   // 3. Rays.
   const Bvh bvh(sceneTriangles(scene, items));
   const Aabb bounds = worldBounds(scene);

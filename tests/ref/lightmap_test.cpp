@@ -207,6 +207,12 @@ TEST(LightmapBake, OverlappingAndOutOfRangeUvsNameTheMaterial) {
   o.material = 1;
   c.meshes[1].primitives[0].material = 0;  // the wall no longer uses material 1: nothing to bake
   EXPECT_NE(bakeError(c, o).find("no triangles"), std::string::npos);
+  // TEXCOORD_1 absent (all zero): no triangle has an area in the UV set.
+  o = options(16, 1);
+  o.texcoord = 1;
+  Scene flat = floorScene();
+  for (Vertex& v : flat.meshes[0].primitives[0].vertices) v.uv1 = glm::vec2(0.0f);
+  EXPECT_NE(bakeError(flat, o).find("no triangle has an area in TEXCOORD_1"), std::string::npos);
   o = options(0, 1);
   EXPECT_NE(bakeError(floorScene(), o).find("--size"), std::string::npos);
 }
