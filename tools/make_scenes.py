@@ -526,6 +526,259 @@ def foliage_scene(out):
         f.write("\n")
 
 
+
+# --------------------------------------------------------------------------------------------
+# Environment mapping (issue 4): one analytic environment written in all four
+# parameterizations, and reflective spheres in it. The inverse maps (texel centre -> direction)
+# follow docs/FEATURES.md "Environment maps" (src/ref/envmap.cpp latlongDir, sphereDir, cubeDir,
+# paraboloidDir), so the four files show the same surroundings.
+
+
+def env_colour(d):
+    """Linear RGB of the environment in unit direction d (+y up): a sky from a warm horizon to a
+    blue zenith, a checkered ground plane at y = -1 fading into the horizon haze, and four soft
+    coloured markers on the horizon at +x (red), +z (green), -x (blue) and -z (yellow), so the
+    orientation of every map and reflection can be read off."""
+    x, y, z = d
+    horizon, zenith, haze = (0.85, 0.75, 0.6), (0.15, 0.3, 0.8), (0.6, 0.58, 0.55)
+    if y >= 0:
+        k = math.sqrt(y)
+        c = [horizon[i] + (zenith[i] - horizon[i]) * k for i in range(3)]
+    else:
+        px, pz = x / -y, z / -y
+        dark = (math.floor(px) + math.floor(pz)) % 2 == 0
+        g = (0.12, 0.1, 0.08) if dark else (0.55, 0.5, 0.42)
+        f = math.exp(4.0 * y)  # 1 at the horizon, towards 0 below
+        c = [g[i] + (haze[i] - g[i]) * f for i in range(3)]
+    for axis, col in (((1, 0, 0), (1.0, 0.1, 0.05)), ((0, 0, 1), (0.1, 0.9, 0.1)),
+                      ((-1, 0, 0), (0.1, 0.2, 1.0)), ((0, 0, -1), (1.0, 0.85, 0.05))):
+        cosang = x * axis[0] + y * axis[1] + z * axis[2]
+        w = math.exp((cosang - 1.0) / 0.01)  # about 8 degrees wide
+        c = [c[i] + (col[i] - c[i]) * w for i in range(3)]
+    return c
+
+
+def _norm(v):
+    n = math.sqrt(sum(c * c for c in v))
+    return tuple(c / n for c in v)
+
+
+def latlong_dir(u, v):
+    phi, theta = (0.5 - u) * 2 * math.pi, (0.5 - v) * math.pi
+    return (math.sin(phi) * math.cos(theta), math.sin(theta), math.cos(phi) * math.cos(theta))
+
+
+def sphere_dir(u, v):
+    """Default frame: the viewer along +z, up +y; outside the disk the rim's limit (-z)."""
+    mx, my = 2 * u - 1, 1 - 2 * v
+    r2 = mx * mx + my * my
+    mz = 0.0
+    if r2 > 1:
+        mx, my = mx / math.sqrt(r2), my / math.sqrt(r2)
+    else:
+        mz = math.sqrt(1 - r2)
+    return _norm((2 * mz * mx, 2 * mz * my, 2 * mz * mz - 1))
+
+
+def cube_dir(face, s, t):
+    sc, tc = 2 * s - 1, 2 * t - 1
+    return _norm([(1, -tc, -sc), (-1, -tc, sc), (sc, 1, tc), (sc, -1, -tc), (sc, -tc, 1),
+                  (-sc, -tc, -1)][face])
+
+
+def paraboloid_dir(side, u, v):
+    px = 1 - 2 * u if side == 0 else 2 * u - 1
+    py = 1 - 2 * v
+    r2 = px * px + py * py
+    z = (1 - r2) / (1 + r2)
+    return (2 * px / (1 + r2), 2 * py / (1 + r2), z if side == 0 else -z)
+
+
+def env_image(width, height, dir_fn):
+    """dir_fn(x, y) -> unit direction of texel (x, y)'s centre, or None (an unused cell)."""
+    def fn(x, y):
+        d = dir_fn(x, y)
+        if d is None:
+            return (0.0, 0.0, 0.0, 1.0)
+        r, g, b = env_colour(d)
+        return (r, g, b, 1.0)
+    return image(width, height, fn)
+
+
+def env_maps(n=64):
+    """The environment as lat-long (4n x 2n), sphere (4n square), cube (a 4n x 3n horizontal
+    cross of n x n faces: row 1 -X +Z +X -Z, +Y above +Z, -Y below, as src/io/envmap_io reads
+    it) and dual paraboloid (4n x 2n: front left, back right)."""
+    w, h = 4 * n, 2 * n
+    latlong = env_image(w, h, lambda x, y: latlong_dir((x + 0.5) / w, (y + 0.5) / h))
+    sphere = env_image(w, w, lambda x, y: sphere_dir((x + 0.5) / w, (y + 0.5) / w))
+    cells = {(0, 1): 1, (1, 1): 4, (2, 1): 0, (3, 1): 5, (1, 0): 2, (1, 2): 3}
+
+    def cross(x, y):
+        face = cells.get((x // n, y // n))
+        if face is None:
+            return None
+        return cube_dir(face, (x % n + 0.5) / n, (y % n + 0.5) / n)
+    cube = env_image(4 * n, 3 * n, cross)
+    half = 2 * n
+    para = env_image(w, h, lambda x, y: paraboloid_dir(
+        x // half, (x % half + 0.5) / half, (y + 0.5) / h))
+    return {"latlong": latlong, "sphere": sphere, "cube": cube, "paraboloid": para}
+
+
+ENV_FILES = {"latlong": "env_latlong.png", "sphere": "env_sphere.png",
+             "cube": "env_cube_cross.png", "paraboloid": "env_paraboloid.png"}
+
+
+def envmap_scenes(out):
+    """scenes/envmap_<type>.json: a mirror-like sphere (reflection factor 0.9 over a gold base
+    colour) in the procedural environment, the map drawn as the background, one scene per map
+    type plus the cube map through the manual face lookup; scenes/envmap_rough.json: three
+    spheres of roughness 0, 0.3 and 0.6 in the lat-long map (docs/FEATURES.md "Environment
+    mapping"). The maps are small PNGs (sRGB 8-bit) made here, so the scenes need no assets."""
+    folder = os.path.join(out, "envmap")
+    os.makedirs(folder, exist_ok=True)
+    for kind, png in env_maps().items():
+        with open(os.path.join(folder, ENV_FILES[kind]), "wb") as f:
+            f.write(png)
+
+    def reflective(g, name, factor, roughness):
+        m = g.material(name, factor=(0.9, 0.7, 0.35, 1.0))
+        g.doc["materials"][m]["extras"] = {"moire": {"reflection": {
+            "factor": factor, "roughness": roughness}}}
+        return m
+    g = Gltf()
+    g.mesh("sphere", uv_sphere(1.0, (0.0, 0.0, 0.0), 96, 48), reflective(g, "mirror", 0.9, 0.0))
+    g.write(folder, "sphere")
+    g = Gltf()
+    for i, rough in enumerate((0.0, 0.3, 0.6)):
+        g.mesh("sphere %d" % i, uv_sphere(0.8, (-1.8 + 1.8 * i, 0.0, 0.0), 96, 48),
+               reflective(g, "rough %.1f" % rough, 1.0, rough))
+    g.write(folder, "rough")
+
+    def scene(stem, gltf, kind, extra=None, camera=None, size=(320, 240)):
+        env = {"map": "envmap/" + ENV_FILES[kind], "type": kind, "background": True}
+        env.update(extra or {})
+        doc = {
+            "gltf": "envmap/" + gltf,
+            "image": {"width": size[0], "height": size[1]},
+            "camera": camera or {"position": [0.0, 0.5, 3.4], "target": [0.0, 0.0, 0.0],
+                                 "fov": 45},
+            "light": {"direction": [-0.5, -1.0, -0.6], "ambient": 0.3},
+            "render": {"environment": env},
+        }
+        with open(os.path.join(out, stem + ".json"), "w") as f:
+            json.dump(doc, f, indent=2)
+            f.write("\n")
+    for kind in ("latlong", "sphere", "cube", "paraboloid"):
+        scene("envmap_" + kind, "sphere.gltf", kind)
+    scene("envmap_cube_faces", "sphere.gltf", "cube", {"cube_lookup": "faces"})
+    scene("envmap_rough", "rough.gltf", "latlong",
+          camera={"position": [0.0, 0.4, 4.6], "target": [0.0, 0.0, 0.0], "fov": 45},
+          size=(384, 160))
+# --------------------------------------------------------------------------------------------
+# Light maps (issue 7): boxes on a floor with a second, non-overlapping UV set (TEXCOORD_1) for
+# the light maps that `moire bake lightmap` computes (tools/bake_lightmaps.sh writes the .exr
+# files next to the glTF; they are committed, not generated here).
+
+LIGHTMAP_BOXES = [  # (size x, y, z), centre of the bottom face
+    ((0.8, 0.8, 0.8), (-0.55, 0.0, -0.15)),
+    ((0.5, 0.5, 0.5), (0.55, 0.0, 0.45)),
+    ((0.4, 1.2, 0.4), (0.45, 0.0, -0.7)),
+]
+
+
+def lightmap_box_faces(size, base):
+    """The five faces of a box standing on y = 0 (no bottom face: it touches the floor), as
+    (corners counter-clockwise seen from outside, normal, width, height)."""
+    sx, sy, sz = size
+    cx, cy, cz = base
+    x0, x1, y0, y1, z0, z1 = cx - sx / 2, cx + sx / 2, cy, cy + sy, cz - sz / 2, cz + sz / 2
+    return [
+        ([(x0, y1, z1), (x0, y0, z1), (x1, y0, z1), (x1, y1, z1)], (0, 0, 1), sx, sy),
+        ([(x1, y1, z0), (x1, y0, z0), (x0, y0, z0), (x0, y1, z0)], (0, 0, -1), sx, sy),
+        ([(x1, y1, z1), (x1, y0, z1), (x1, y0, z0), (x1, y1, z0)], (1, 0, 0), sz, sy),
+        ([(x0, y1, z0), (x0, y0, z0), (x0, y0, z1), (x0, y1, z1)], (-1, 0, 0), sz, sy),
+        ([(x0, y1, z0), (x0, y1, z1), (x1, y1, z1), (x1, y1, z0)], (0, 1, 0), sx, sz),
+    ]
+
+
+def lightmap_mesh(g, name, p, n, t0, t1, idx, material):
+    """A mesh with TEXCOORD_0 and TEXCOORD_1 (Gltf.mesh writes TEXCOORD_0 only)."""
+    prim = {"attributes": {"POSITION": g._accessor(p, "VEC3", 3, bounds=True),
+                           "NORMAL": g._accessor(n, "VEC3", 3),
+                           "TEXCOORD_0": g._accessor(t0, "VEC2", 2),
+                           "TEXCOORD_1": g._accessor(t1, "VEC2", 2)},
+            "indices": g._accessor(idx, "SCALAR", 1, ctype=5125, target=34963),
+            "material": material}
+    g.doc["meshes"].append({"name": name, "primitives": [prim]})
+    g.doc["nodes"].append({"name": name, "mesh": len(g.doc["meshes"]) - 1})
+    g.doc["scenes"][0]["nodes"].append(len(g.doc["nodes"]) - 1)
+
+
+def lightmap_scene(out):
+    """Three boxes on a floor, each material with its own light map over TEXCOORD_1: the floor's
+    chart fills the unit square, the boxes' 15 faces sit in the cells of a 4 x 4 atlas at one
+    common scale, 0.03 (4 texels at 128) away from the cell borders so the bake's dilation
+    never reaches a neighbour."""
+    g = Gltf()
+    floor = g.material("floor", factor=(0.8, 0.8, 0.78, 1))
+    boxes = g.material("boxes", factor=(0.85, 0.55, 0.35, 1))
+    for m, stem in ((floor, "floor"), (boxes, "boxes")):
+        g.doc["materials"][m]["extras"] = {"moire": {"lightmap": {
+            "image": stem + "_ao.exr", "texcoord": 1, "mode": "multiply"}}}
+    half, margin = 1.5, 0.03
+    p = [(-half, 0, -half), (half, 0, -half), (half, 0, half), (-half, 0, half)]
+    t0 = [(0, 0), (1, 0), (1, 1), (0, 1)]
+    t1 = [(margin + (1 - 2 * margin) * (x + half) / (2 * half),
+           margin + (1 - 2 * margin) * (z + half) / (2 * half)) for x, _, z in p]
+    lightmap_mesh(g, "floor", p, [(0, 1, 0)] * 4, t0, t1, [0, 3, 2, 0, 2, 1], floor)
+    faces = [f for size, base in LIGHTMAP_BOXES for f in lightmap_box_faces(size, base)]
+    cell = 0.25
+    scale = (cell - 2 * margin) / max(max(w, h) for _, _, w, h in faces)
+    p, n, t0, t1, idx = [], [], [], [], []
+    for k, (corners, nrm, w, h) in enumerate(faces):
+        ox, oy = (k % 4) * cell + margin, (k // 4) * cell + margin
+        b = len(p)
+        # Corners run top-left, bottom-left, bottom-right, top-right seen from outside.
+        for (cx, cy), c in zip(((0, 0), (0, 1), (1, 1), (1, 0)), corners):
+            p.append(c)
+            n.append(nrm)
+            t0.append((cx, cy))
+            t1.append((round(ox + cx * w * scale, 6), round(oy + cy * h * scale, 6)))
+        idx += [b, b + 1, b + 2, b, b + 2, b + 3]
+    lightmap_mesh(g, "boxes", p, n, t0, t1, idx, boxes)
+    g.write(os.path.join(out, "lightmap"), "lightmap")
+    base = {
+        "gltf": "lightmap/lightmap.gltf",
+        "image": {"width": 320, "height": 240},
+        "background": [0.55, 0.7, 0.9, 1.0],
+        "camera": {"position": [2.6, 2.1, 3.3], "target": [0.0, 0.35, 0.0], "fov": 40},
+        "light": {"direction": [-0.5, -1.0, -0.3], "ambient": 0.3},
+    }
+    variants = {
+        # The light maps as the glTF sets them (mode multiply: baked AO is the whole lighting).
+        "lightmap": {},
+        # The same scene lit dynamically (ambient + Lambert), the light maps switched off.
+        "lightmap_off": {"materials": {"*": {"lightmap": {"enabled": False}}}},
+        # The light maps alone on white surfaces (mode only), to look at a bake.
+        "lightmap_only": {"materials": {m: {"lightmap": {
+            "image": "lightmap/" + m + "_ao.exr", "texcoord": 1, "mode": "only"}}
+            for m in ("floor", "boxes")}},
+        # Diffuse irradiance from the environment of issue 4 (scenes/envmap/env_latlong.png: sky,
+        # checker ground, four coloured lights) baked into *_env.exr, brightened by 1.5.
+        "lightmap_env": {
+            "render": {"environment": {"map": "envmap/env_latlong.png", "type": "latlong"}},
+            "materials": {m: {"lightmap": {"image": "lightmap/" + m + "_env.exr", "texcoord": 1,
+                                           "intensity": 1.5}} for m in ("floor", "boxes")}},
+    }
+    for stem, extra in variants.items():
+        scene = dict(base, **extra)
+        with open(os.path.join(out, stem + ".json"), "w") as f:
+            json.dump(scene, f, indent=2)
+            f.write("\n")
+
+
 def generate(out):
     foliage_scene(out)
     default_scene(out)
@@ -536,6 +789,8 @@ def generate(out):
     checker_floor_scene(out)
     mip_filters_scene(out)
     affine_quad_scene(out)
+    envmap_scenes(out)
+    lightmap_scene(out)
 
 
 def main():

@@ -10,3 +10,6 @@ target_include_directories(moire_gpu PRIVATE ${PROJECT_SOURCE_DIR}/shaders/inclu
 target_sources(moire_gpu PRIVATE envmap_gpu.cpp)  # envmap convert --backend gpu (issue 4)
 target_sources(moire_gpu PRIVATE mip_compute.cpp)  # render.texture.mip_generation = compute (issue 3)
 target_sources(moire_gpu PRIVATE mixed_samples_vk.cpp)  # render.aa.method = csaa (issue 5)
+# Environment images shared by the converter and the renderer (issue 4).
+target_sources(moire_gpu PRIVATE env_images.cpp)
+target_sources(moire_gpu PRIVATE lightmap_gpu.cpp)  # light maps (issue 7)

@@ -1,4 +1,6 @@
 moire_add_gtest(moire_parity_tests parity_test.cpp parity_harness.cpp procedural.cpp)
+# Light maps (issue 7): GPU vs CPU on a generated light map, every mode and UV set.
+target_sources(moire_parity_tests PRIVATE lightmap_parity_test.cpp)
 target_link_libraries(moire_parity_tests PRIVATE moire_gpu moire_ref moire_io)
 # Texture mapping and filtering parity (issue 3), its own executable.
 moire_add_gtest(moire_texture_parity_tests texture_parity_test.cpp parity_harness.cpp
@@ -23,3 +25,7 @@ target_link_libraries(moire_smaa_parity_tests PRIVATE moire_gpu moire_ref moire_
 # SMAA depth edges in scene renders, both paths (issue 6 follow-up), its own executable.
 moire_add_gtest(moire_smaa_depth_tests smaa_depth_test.cpp parity_harness.cpp procedural.cpp)
 target_link_libraries(moire_smaa_depth_tests PRIVATE moire_gpu moire_ref moire_io)
+# Environment mapping in scene renders (reflective materials, background), GPU vs CPU (issue 4).
+moire_add_gtest(moire_envmap_render_parity_tests envmap_render_parity_test.cpp parity_harness.cpp
+  procedural.cpp)
+target_link_libraries(moire_envmap_render_parity_tests PRIVATE moire_gpu moire_ref moire_io)
