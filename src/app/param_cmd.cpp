@@ -15,10 +15,10 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/param_distortion.hpp"
 #include "io/gltf_loader.hpp"
 #include "io/gltf_writer.hpp"
 #include "io/image_io.hpp"
-#include "ref/param_distortion.hpp"
 #include "ref/param_solve.hpp"
 
 namespace moire {

@@ -11,3 +11,8 @@ target_sources(moire_core PRIVATE sample_patterns.cpp aa_metrics.cpp)
 target_sources(moire_core PRIVATE tessellate.cpp)
 # Load limits (issue 10).
 target_sources(moire_core PRIVATE limits.cpp)
+# Parameterizations (issue 7): the distortion metrics (moved from src/ref: both renderers paint
+# them, render.debug), the projection mappings' shared proxy (resolveMapping).
+target_sources(moire_core PRIVATE param_distortion.cpp distortion_field.cpp mapping.cpp)
+set_source_files_properties(param_distortion.cpp distortion_field.cpp PROPERTIES COMPILE_OPTIONS
+                            "-ffp-contract=off")

@@ -13,6 +13,7 @@
 #include <glm/vec4.hpp>
 
 #include "core/image.hpp"
+#include "core/mapping.hpp"
 #include "core/sampler.hpp"
 #include "core/texture_settings.hpp"
 
@@ -84,6 +85,9 @@ struct Material {
   bool unlit = false;  // KHR_materials_unlit: no Lambert term
   // The glTF material's "extras": {"moire": {"texture": {...}}}: wins over render.texture.
   TextureSettings textureOverrides;
+  // The material block `mapping` (issue 7): texture coordinates from a projection instead of
+  // TEXCOORD_n.
+  MappingSettings mapping;
 };
 
 // An image as sampled: which image, with which sampler, decoded as sRGB or as UNORM. The same glTF

@@ -12,6 +12,7 @@
 #include <glm/vec4.hpp>
 
 #include "core/caps.hpp"
+#include "core/mapping.hpp"
 #include "core/texture_settings.hpp"
 
 namespace moire {
@@ -121,6 +122,8 @@ struct RenderSettings {
   AaSettings aa;            // scene file: render.aa
   TextureSettings texture;  // scene file: render.texture (absent: as the glTF says)
   PostSettings post;        // scene file: render.post
+  // scene file: render.debug (the distortion heat map, issue 7)
+  DebugView debug = DebugView::None;
 };
 
 // Which route render.aa's sample positions take on a device: hardware MSAA with the standard

@@ -15,5 +15,7 @@ target_sources(moire_ref PRIVATE envelope.cpp)
 # SMAA 1x (issue 6): edges, blending weights, neighbourhood blending.
 target_sources(moire_ref PRIVATE smaa.cpp)
 # Parameterizations (issue 7): distortion metrics and the Tutte/harmonic/LSCM solvers (Eigen).
-target_sources(moire_ref PRIVATE param_distortion.cpp param_solve.cpp)
+target_sources(moire_ref PRIVATE param_solve.cpp)
 target_link_libraries(moire_ref PRIVATE Eigen3::Eigen)
+# Projection mappings and the distortion heat map's ramp (issue 7).
+target_sources(moire_ref PRIVATE mapping.cpp)

@@ -8,9 +8,9 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
+#include "core/param_distortion.hpp"
 #include "io/gltf_loader.hpp"
 #include "io/gltf_writer.hpp"
-#include "ref/param_distortion.hpp"
 #include "ref/param_solve.hpp"
 #include "support/test_env.hpp"
 

@@ -1,4 +1,4 @@
-#include "ref/param_distortion.hpp"
+#include "core/param_distortion.hpp"
 
 #include <algorithm>
 #include <cmath>
