@@ -16,12 +16,14 @@
 #include <glm/mat3x3.hpp>
 
 #include "core/camera.hpp"
+#include "core/distortion_field.hpp"
 #include "core/error.hpp"
 #include "core/post.hpp"
 #include "core/sample_patterns.hpp"
 #include "core/smaa.hpp"
 #include "ref/envelope.hpp"
 #include "ref/filters.hpp"
+#include "ref/mapping.hpp"
 #include "ref/mip.hpp"
 #include "ref/post.hpp"
 #include "ref/raster.hpp"
@@ -56,6 +58,7 @@ struct DrawState {
   float alphaCutoff = 0.5f;
   bool doubleSided = false;
   bool lit = true;
+  ResolvedMapping mapping;  // projection mappings (issue 7): the draw item's proxy
 };
 
 // A triangle after clipping and setup; its varyings follow the RasterTriangle's vertex order.
@@ -64,6 +67,7 @@ struct SetupTri {
   std::array<std::array<float, kNumVaryings>, 3> var;
   int state = 0;
   bool front = true;
+  float heat = 0.0f;  // render.debug: the source triangle's core distortionField value
 };
 
 // judgeFilteredImage: the image being judged and each pixel's verdict, written by the fragment
@@ -92,6 +96,7 @@ struct Frame {
   glm::vec3 toLight{0.0f};  // l = -normalize(light.direction)
   glm::vec3 lightColor{1.0f};
   float ambient = 0.0f;
+  DebugView debug = DebugView::None;  // render.debug (distortion heat map, issue 7)
   // The camera, as FrameData::eye / viewForward / invViewProj on the GPU: the eye in world space
   // (perspective) or the direction of every view ray (orthographic), and clip -> world.
   glm::vec3 eye{0.0f};
@@ -145,6 +150,7 @@ class Setup {
       const Primitive& prim = scene_.meshes[item.mesh].primitives[item.primitive];
       const Material& mat = materialOf(scene_, prim);
       f_.states.push_back(makeState(mat));
+      f_.states.back().mapping = resolveMapping(mat.mapping, prim.bounds, item.world);
       addPrimitive(item, prim, mat, static_cast<int>(f_.states.size()) - 1);
     }
     bin();
@@ -208,6 +214,8 @@ class Setup {
              in.normal.x, in.normal.y, in.normal.z,   in.uv1.x,      in.uv1.y};
     }
     const size_t n = prim.indices.size() / 3 * 3;
+    // render.debug: one value per source triangle, carried by every triangle clipping makes.
+    const std::vector<float> heat = distortionField(prim, texCoord, s_.debug);
     for (size_t i = 0; i < n; i += 3) {
       uint32_t idx[3] = {prim.indices[i], prim.indices[i + 1], prim.indices[i + 2]};
       for (uint32_t k : idx)
@@ -217,12 +225,12 @@ class Setup {
                            "index " + std::to_string(k) + " is out of range (" +
                                std::to_string(prim.vertices.size()) + " vertices)");
       addTriangle(verts_[idx[0]], verts_[idx[1]], verts_[idx[2]], item.mirrored, mat.doubleSided,
-                  state);
+                  state, heat.empty() ? 0.0f : heat[i / 3]);
     }
   }
 
   void addTriangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, bool mirrored,
-                   bool doubleSided, int state) {
+                   bool doubleSided, int state, float heat) {
     const ClipPolygon poly = clipTriangle(a, b, c);
     if (poly.count < 3) return;
     std::array<ScreenVertex, kMaxClipVertices> sv;
@@ -246,6 +254,7 @@ class Setup {
       for (int j = 0; j < 3; ++j) t.var[j] = poly.verts[order[j]].v;
       t.state = state;
       t.front = front;
+      t.heat = heat;
       f_.tris.push_back(t);
     }
   }
@@ -391,10 +400,24 @@ class TileRenderer {
       const glm::i64vec2 p = shadingPoint(px, py, masks[k], sample);
       uv[k] = uvAt(t, st, p.x, p.y, w[k]);
     }
+    // Projection mappings (issue 7): the coordinate from the proxy at each of the four shading
+    // points (helpers extrapolate the same planes), as mesh.frag's mapApply.
+    bool inside[4] = {true, true, true, true};
+    const bool mapped = st.mapping.type != MappingType::Uv;
+    if (mapped)
+      for (int k = 0; k < 4; ++k) {
+        const FragInputs in = inputsAt(t, w[k]);
+        const MappedUv m =
+            mapFromProxy(st.mapping, st.mapping.toProxy * glm::vec4(in.objPos, 1.0f), in.objNormal);
+        uv[k] = m.uv;
+        inside[k] = m.inside;
+      }
     // Coarse derivatives, one pair per quad (lavapipe; spec "Derivative Operations"):
-    // ddx = TR - TL, ddy = BL - TL, used for the LOD of all four pixels.
+    // ddx = TR - TL, ddy = BL - TL, used for the LOD of all four pixels; with a cylinder or
+    // sphere mapping u taken modulo its period, so a quad across the seam keeps its footprint.
     float lambda = 0.0f;
-    const glm::vec2 ddx = uv[1] - uv[0], ddy = uv[2] - uv[0];
+    const glm::vec2 ddx = wrapDerivative(uv[1] - uv[0], mapped ? st.mapping.uPeriod : 0.0f),
+                    ddy = wrapDerivative(uv[2] - uv[0], mapped ? st.mapping.uPeriod : 0.0f);
     if (st.chain) {
       const MipLevel& base = st.chain->levels.front();
       lambda = lodFromDerivatives(st.sampler, ddx, ddy, base.width, base.height);
@@ -415,7 +438,8 @@ class TileRenderer {
           pass |= 1u << s;
       if (!pass) continue;
       glm::vec4 src;
-      if (!shade(t, st, w[k], {uv[k], ddx, ddy, lambda, px, py}, src)) continue;  // discarded
+      if (!shade(t, st, w[k], {uv[k], ddx, ddy, lambda, px, py, inside[k]}, src))
+        continue;  // discarded
       const glm::vec4 before = buf_.color[base];
       if (st.alphaMode == AlphaMode::Mask && f_.alphaToCoverage) {
         // Alpha to coverage (spec "Multisample Coverage": the mask from alpha is
@@ -658,6 +682,7 @@ class TileRenderer {
     glm::vec2 uv, ddx, ddy;
     float lambda;
     int px, py;
+    bool inside = true;  // projective mapping: the projector reaches the fragment
   };
 
   // render.texture.filter = ground_truth: the integral of the texture over the pixel's square,
@@ -695,13 +720,20 @@ class TileRenderer {
   // docs/RENDERING.md "Shading". Returns false when the fragment is discarded.
   bool shade(const SetupTri& t, const DrawState& st, const float w[3], const TexFrag& f,
              glm::vec4& out) const {
+    if (f_.debug != DebugView::None) {
+      // render.debug (issue 7): the triangle's distortion through the ramp, unlit, opaque.
+      out = glm::vec4(distortionColour(t.heat), 1.0f);
+      return true;
+    }
     if (st.chain && st.tex.debug != TextureDebug::None) {
       // render.texture.debug: the visualisation replaces the shading (opaque, unlit).
       const MipLevel& l0 = st.chain->levels.front();
       out = debugColor(st.tex.debug, st.sampler, f.ddx, f.ddy, l0.width, l0.height);
       return true;
     }
-    return finish(t, st, w, sampleTexture(t, st, f), out);
+    // Where a projector does not reach: black (docs/FEATURES.md "Projection mappings").
+    return finish(t, st, w, f.inside ? sampleTexture(t, st, f) : glm::vec4(0.0f, 0.0f, 0.0f, 1.0f),
+                  out);
   }
 
   // The shading after the texture lookup: base colour factor x texture x vertex colour, light,
@@ -864,6 +896,7 @@ class CpuRenderer final : public Renderer {
                            std::to_string(settings.aa.colorSamples) + ", " +
                            std::to_string(f.samples) + ") and no sample shading");
     f.background = settings.background;
+    f.debug = settings.debug;
     const glm::vec3 d = settings.light.direction;
     f.toLight = glm::length(d) > 0.0f ? -glm::normalize(d) : glm::vec3(0.0f);
     f.lightColor = settings.light.intensity * settings.light.color;

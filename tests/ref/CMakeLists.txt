@@ -30,3 +30,5 @@ target_link_libraries(moire_smaa_tests PRIVATE moire_ref moire_io)
 # Parameterizations (issue 7): distortion metrics, disk check, Tutte/harmonic/LSCM, glTF output.
 moire_add_gtest(moire_param_tests param_test.cpp)
 target_link_libraries(moire_param_tests PRIVATE moire_ref moire_io)
+# Projection mappings and the distortion heat map's values (issue 7).
+target_sources(moire_ref_tests PRIVATE mapping_test.cpp)
