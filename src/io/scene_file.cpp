@@ -177,6 +177,11 @@ const Check& texDebugCheck() {
   static const Check c = oneOfNames({"none", "mip_level", "anisotropy", "texel_density"});
   return c;
 }
+const Check& debugViewCheck() {  // DebugView order
+  static const Check c =
+      oneOfNames({"none", "distortion_angle", "distortion_area", "stretch_l2", "stretch_linf"});
+  return c;
+}
 const Check& mipGenerationCheck() {
   static const Check c = oneOfNames({"blit", "compute"});
   return c;
@@ -409,6 +414,12 @@ const std::vector<Field>& schema() {
        "The compute chain's filter (mip_generation = compute only): box (absent; exact area "
        "average, 3 taps on odd sizes) or lanczos (Lanczos-3 windowed sinc).",
        [](S& f, J v) { f.settings.texture.mipFilter = nameOf<MipFilter>(mipFilterCheck(), v); }},
+      // The distortion heat map (issue 7).
+      {"render.debug", Type::String, dflt("none"), debugViewCheck(),
+       "Paint every triangle by the distortion of its UV set (the base colour texture's "
+       "TEXCOORD_n) instead of shading: angle distortion, area distortion, Sander's L2 or "
+       "L-infinity stretch, through a fixed ramp (docs/FEATURES.md \"Distortion heat map\").",
+       [](S& f, J v) { f.settings.debug = nameOf<DebugView>(debugViewCheck(), v); }},
   };
   return kFields;
 }
@@ -839,6 +850,7 @@ const std::vector<std::string>& materialBlockNames() {
   // One entry per feature with a material block (docs/SCENE_FORMAT.md).
   static const std::vector<std::string> names = {
       "texture",  // render.texture fields (parseTextureOverrides)
+      "mapping",  // projection mappings, issue 7 (io/mapping_block.hpp)
   };
   return names;
 }
