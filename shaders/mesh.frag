@@ -5,6 +5,7 @@
 
 #include "bindings.glsl"
 #include "filters.glsl"
+#include "mapping.glsl"
 
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_BASE_COLOR) uniform sampler2D baseColorTex;
 
@@ -18,6 +19,8 @@ layout(location = 6) in vec3 vWorldPos;                // world-space position
 layout(location = 7) in vec3 vObjPos;                  // object-space position
 layout(location = 8) in vec3 vObjNormal;               // object-space normal (not normalized)
 layout(location = 9) in vec2 vUv1;                     // raw TEXCOORD_1
+layout(location = 14) in vec4 vMapCoord;               // projection mappings: proxy space
+layout(location = 15) flat in uvec4 vMapFlat;          // mapping type, render.debug, repeat
 
 layout(location = 0) out vec4 outColor;
 
@@ -29,6 +32,9 @@ layout(constant_id = 0) const bool kShaderPaths = true;
 // True only in the pipelines of emulated sample-location passes shaded at the pixel centre
 // (renderEmulated); elsewhere the interpolateAtOffset block below is compiled out.
 layout(constant_id = 1) const bool kAtCentre = true;
+// Projection mappings and the distortion heat map (issue 7): false in the pipelines of draws with
+// neither (mapping uv, render.debug none), where mapping.glsl is compiled out.
+layout(constant_id = 11) const bool kMapping = true;
 
 void main() {
   DrawData d = draws[pc.drawIndex];
@@ -45,6 +51,7 @@ void main() {
   vec4 colorIn = vColor;
   vec3 worldPosIn = vWorldPos, objPosIn = vObjPos, objNormalIn = vObjNormal;
   vec2 uv1In = vUv1;
+  vec4 mapCoordIn = vMapCoord;
   if (kAtCentre && frame.aaOffset.z != 0.0) {
     uvP = interpolateAtOffset(vUv, frame.aaOffset.xy);
     uvA = interpolateAtOffset(vUvAffine, frame.aaOffset.xy);
@@ -54,6 +61,7 @@ void main() {
     objPosIn = interpolateAtOffset(vObjPos, frame.aaOffset.xy);
     objNormalIn = interpolateAtOffset(vObjNormal, frame.aaOffset.xy);
     uv1In = interpolateAtOffset(vUv1, frame.aaOffset.xy);
+    mapCoordIn = interpolateAtOffset(vMapCoord, frame.aaOffset.xy);
   } else if (frame.aaOffset.w != 0.0) {
     // render.aa.centroid: the same inputs at the centroid, a point inside both the pixel and the
     // primitive (GLSL 4.50 8.13.2 interpolateAtCentroid, SPIR-V InterpolateAtCentroid, Vulkan
@@ -68,6 +76,7 @@ void main() {
     objPosIn = interpolateAtCentroid(vObjPos);
     objNormalIn = interpolateAtCentroid(vObjNormal);
     uv1In = interpolateAtCentroid(vUv1);
+    mapCoordIn = interpolateAtCentroid(vMapCoord);
   }
 #ifdef MOIRE_PER_SAMPLE
   // Sample-rate shading (render.aa.sample_shading, more than one invocation per pixel): every
@@ -81,11 +90,28 @@ void main() {
   objPosIn = interpolateAtSample(vObjPos, gl_SampleID);
   objNormalIn = interpolateAtSample(vObjNormal, gl_SampleID);
   uv1In = interpolateAtSample(vUv1, gl_SampleID);
+  mapCoordIn = interpolateAtSample(vMapCoord, gl_SampleID);
 #endif
-  const vec2 uv = (mode & MOIRE_TEX_AFFINE) != 0u ? uvA : uvP;
-  vec4 tex = texture(baseColorTex, uv);
+  // render.debug (issue 7): the triangle's distortion through the heat-map ramp, unlit, opaque.
+  if (kMapping && (vMapFlat.x >> 8) != 0u) {
+    outColor = vec4(mapDistortionColour(uintBitsToFloat(vMapFlat.w)), 1.0);
+    return;
+  }
+  vec2 uv = (mode & MOIRE_TEX_AFFINE) != 0u ? uvA : uvP;
+  vec4 tex;
   // Coarse derivatives, one pair per 2x2 quad, as the sampler takes them (docs/RENDERING.md LOD).
-  const vec2 ddx = dFdxCoarse(uv), ddy = dFdyCoarse(uv);
+  vec2 ddx, ddy;
+  // Projection mappings (issue 7): the coordinate from the proxy, the derivatives seam-free
+  // (mapping.glsl), the lookup with them explicitly; black where a projector does not reach.
+  bool mapInside = true;
+  if (kMapping && (vMapFlat.x & 255u) != MOIRE_MAP_UV) {
+    mapApply(vMapFlat, mapCoordIn, objNormalIn, uv, ddx, ddy, mapInside);
+    tex = textureGrad(baseColorTex, uv, ddx, ddy);
+  } else {
+    tex = texture(baseColorTex, uv);
+    ddx = dFdxCoarse(uv);
+    ddy = dFdyCoarse(uv);
+  }
   if (kShaderPaths) {
     const TexState ts = texState(vTexMode, vTexLod);
     const uint debugMode = (mode >> MOIRE_TEX_DEBUG_SHIFT) & 15u;
@@ -97,6 +123,7 @@ void main() {
     if ((mode & MOIRE_TEX_SHADER) != 0u)
       tex = mfFilter(baseColorTex, (mode >> MOIRE_TEX_FILTER_SHIFT) & 15u, ts, uv, ddx, ddy);
   }
+  if (!mapInside) tex = vec4(0.0, 0.0, 0.0, 1.0);
   vec4 base = d.baseColorFactor * tex * colorIn;
 
   if (frame.lightDirection.w != 0.0 && (d.flags & MOIRE_FLAG_UNLIT) == 0u) {

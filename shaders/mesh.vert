@@ -36,6 +36,21 @@ layout(location = 6) out vec3 vWorldPos;
 layout(location = 7) out vec3 vObjPos;
 layout(location = 8) out vec3 vObjNormal;
 layout(location = 9) out vec2 vUv1;
+// Projection mappings (issue 7, shaders/include/mapping.glsl): the proxy-space position
+// (mapMatrix is affine, or the projector's projection: interpolating its result equals
+// transforming the interpolated position, and the projective divide happens per fragment), and
+// as flat values the mapping type and render.debug (x: type | view << 8), the repeat (y, z as
+// float bits) and the triangle's heat-map value (w, float bits).
+layout(location = 14) out vec4 vMapCoord;
+layout(location = 15) flat out uvec4 vMapFlat;
+
+// render.debug: one value per triangle (core distortionField). The renderer draws de-indexed
+// copies of the primitives then, so the triangle is (gl_VertexIndex - first vertex) / 3 and every
+// vertex of it, the provoking one included, carries its value.
+layout(std430, set = MOIRE_SET_FRAME, binding = MOIRE_BINDING_DISTORTION_SSBO) readonly buffer
+    DistortionSsbo {
+  float distortion[];
+};
 
 void main() {
   DrawData d = draws[pc.drawIndex];
@@ -52,4 +67,10 @@ void main() {
   vUvAffine = vUv;
   vTexMode = d.texMode;
   vTexLod = d.texLod;
+  vMapCoord = d.mapMatrix * vec4(inPosition, 1.0);
+  float heat = 0.0;
+  if (d.mapMode.y != 0u)
+    heat = distortion[d.mapMode.z + uint(gl_VertexIndex - int(d.mapMode.w)) / 3u];
+  vMapFlat = uvec4(d.mapMode.x | d.mapMode.y << 8, floatBitsToUint(d.mapParams.x),
+                   floatBitsToUint(d.mapParams.y), floatBitsToUint(heat));
 }

@@ -47,6 +47,17 @@ using mat4 = glm::mat4;
 #define MOIRE_FLAG_DOUBLE_SIDED 2u
 #define MOIRE_FLAG_ALPHA_TO_COVERAGE 4u  // MASK drawn with alphaToCoverageEnable: no discard
 
+// Projection mappings (issue 7): DrawData::mapMode.x, moire::MappingType order.
+#define MOIRE_MAP_UV 0u
+#define MOIRE_MAP_PLANAR 1u
+#define MOIRE_MAP_CYLINDER 2u
+#define MOIRE_MAP_SPHERE 3u
+#define MOIRE_MAP_CUBE 4u
+#define MOIRE_MAP_PROJECTIVE 5u
+// The distortion heat map (render.debug): per-triangle values (core distortionField), one float
+// each, read by mesh.vert (set 0, vertex stage only: never in the fragment shader, see vUv).
+#define MOIRE_BINDING_DISTORTION_SSBO 2
+
 // Uniform buffer (std140). Every member is a vec4 or mat4 so std140 and C++ agree without padding.
 struct FrameData {
   mat4 viewProj;        // proj * view (resolveView)
@@ -79,6 +90,12 @@ struct DrawData {
   uint flags;
   uvec4 texMode;  // x: MOIRE_TEX_* bits; y: address modes and border colour
   vec4 texLod;    // x: mipLodBias, y: minLod, z: maxLod, w: shader-side max anisotropy
+  // Projection mappings (issue 7): object space -> proxy space (core ResolvedMapping::toProxy).
+  mat4 mapMatrix;
+  // Projection mappings / heat map: x MOIRE_MAP_*; y moire::DebugView (0: none); z the draw's
+  // first entry in the distortion buffer; w the first vertex of its de-indexed copy.
+  uvec4 mapMode;
+  vec4 mapParams;  // projection mappings: xy repeat, z the u period (0: none)
 };
 
 struct PushConstants {

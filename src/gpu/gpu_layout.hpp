@@ -19,7 +19,10 @@ static_assert(offsetof(FrameData, invViewProj) == 160);
 static_assert(offsetof(FrameData, aaOffset) == 112);
 static_assert(offsetof(FrameData, lightDirection) == 64);
 static_assert(offsetof(FrameData, lightAmbient) == 96);
-static_assert(sizeof(DrawData) == 3 * 64 + 16 + 16 + 2 * 16);
+static_assert(sizeof(DrawData) == 3 * 64 + 16 + 16 + 2 * 16 + 64 + 2 * 16);  // + mapping
+static_assert(offsetof(DrawData, mapMatrix) == 256);  // projection mappings (issue 7)
+static_assert(offsetof(DrawData, mapMode) == 320);
+static_assert(offsetof(DrawData, mapParams) == 336);
 static_assert(offsetof(DrawData, texMode) == 224);
 static_assert(offsetof(DrawData, texLod) == 240);
 static_assert(offsetof(DrawData, normalMatrix) == 64);

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "core/camera.hpp"
+#include "core/distortion_field.hpp"
 #include "core/error.hpp"
 #include "core/post.hpp"
 #include "core/sample_patterns.hpp"
@@ -38,10 +39,11 @@ constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 // debug views are compiled out); [1]: with them. llvmpipe runs both sides of a branch on a flat
 // input with masked lanes, so the uber-shader made every draw pay for every shader filter
 // (docs/PERFORMANCE.md: 1080p MSAA 4x geometry went from about 1.1 s to ... ms).
+// Index bit 1: kMapping (constant_id 11, projection mappings and the heat map, issue 7).
 struct Pipelines {
-  OwnedPipeline opaque[2];  // OPAQUE and MASK: no blending, depth writes
-  OwnedPipeline blend[2];   // BLEND: src*a + dst*(1-a), depth writes off
-  OwnedPipeline a2c[2];     // MASK with render.aa.alpha_to_coverage
+  OwnedPipeline opaque[4];  // OPAQUE and MASK: no blending, depth writes
+  OwnedPipeline blend[4];   // BLEND: src*a + dst*(1-a), depth writes off
+  OwnedPipeline a2c[4];     // MASK with render.aa.alpha_to_coverage
 };
 
 // Render targets, kept across renders of the same size and sample count.
@@ -64,6 +66,7 @@ struct Targets {
 struct Range {
   uint32_t firstIndex = 0, indexCount = 0;
   int32_t vertexOffset = 0;
+  uint32_t heatOffset = 0;  // render.debug: its first triangle's value in the distortion buffer
 };
 
 glm::mat4 mat4FromMat3(const glm::mat3& m) {
@@ -99,7 +102,8 @@ struct GpuRenderer::Impl {
   explicit Impl(const GpuOptions& o);
   OwnedShaderModule loadShader(const std::string& file, ShaderStage stage,
                                const std::string& preamble = "");
-  OwnedPipeline makePipeline(const PipeKey& key, bool blend, bool a2c, bool shaderPaths);
+  OwnedPipeline makePipeline(const PipeKey& key, bool blend, bool a2c, bool shaderPaths,
+                             bool mapping = false);
   Pipelines& pipelinesFor(const PipeKey& key);
   // customLocations: the depth target is made
   // VK_IMAGE_CREATE_SAMPLE_LOCATIONS_COMPATIBLE_DEPTH_BIT_EXT; depthOut: the depth can be read
@@ -144,7 +148,7 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
 
   // Set 0: frame UBO + per-draw SSBO (both stages); set 1: the draw's base colour texture.
   {
-    VkDescriptorSetLayoutBinding b[2]{};
+    VkDescriptorSetLayoutBinding b[3]{};
     b[0].binding = MOIRE_BINDING_FRAME_UBO;
     b[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
     b[0].descriptorCount = 1;
@@ -153,8 +157,13 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
     b[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     b[1].descriptorCount = 1;
     b[1].stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    // render.debug's per-triangle values (issue 7), read by mesh.vert only.
+    b[2].binding = MOIRE_BINDING_DISTORTION_SSBO;
+    b[2].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    b[2].descriptorCount = 1;
+    b[2].stageFlags = VK_SHADER_STAGE_VERTEX_BIT;
     VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    ci.bindingCount = 2;
+    ci.bindingCount = 3;
     ci.pBindings = b;
     VkDescriptorSetLayout raw = VK_NULL_HANDLE;
     MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(dev, &ci, nullptr, &raw));
@@ -222,7 +231,7 @@ OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderS
 }
 
 OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bool a2c,
-                                              bool shaderPaths) {
+                                              bool shaderPaths, bool mapping) {
   const auto& [samples, minSampleShading, atCentre, locations] = key;
   // Sample shading that shades more than once per pixel (ceil(N * minSampleShading) > 1, spec
   // "Sample Shading") takes the per-sample variant of mesh.frag: without the Sample decoration
@@ -234,11 +243,14 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bo
     fragPerSample = loadShader("mesh.frag", ShaderStage::Fragment, "#define MOIRE_PER_SAMPLE 1\n");
   // mesh.frag constant_id 0 = kShaderPaths, 1 = kAtCentre (VkBool32 each, spec 10.9
   // "Specialization Constants").
-  const VkBool32 spec[2] = {shaderPaths ? VK_TRUE : VK_FALSE, atCentre ? VK_TRUE : VK_FALSE};
-  const VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(VkBool32)},
-                                               {1, sizeof(VkBool32), sizeof(VkBool32)}};
+  // constant_id 11 = kMapping (projection mappings and the heat map, issue 7).
+  const VkBool32 spec[3] = {shaderPaths ? VK_TRUE : VK_FALSE, atCentre ? VK_TRUE : VK_FALSE,
+                            mapping ? VK_TRUE : VK_FALSE};
+  const VkSpecializationMapEntry entries[3] = {{0, 0, sizeof(VkBool32)},
+                                               {1, sizeof(VkBool32), sizeof(VkBool32)},
+                                               {11, 2 * sizeof(VkBool32), sizeof(VkBool32)}};
   VkSpecializationInfo si{};
-  si.mapEntryCount = 2;
+  si.mapEntryCount = 3;
   si.pMapEntries = entries;
   si.dataSize = sizeof spec;
   si.pData = spec;
@@ -374,7 +386,8 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bo
             std::string(blend ? "mesh blend"
                         : a2c ? "mesh a2c"
                               : "mesh opaque") +
-                " x" + std::to_string(samples) + (shaderPaths ? " shader filters" : ""));
+                " x" + std::to_string(samples) + (shaderPaths ? " shader filters" : "") +
+                (mapping ? " mapping" : ""));
   return OwnedPipeline(ctx->device(), raw);
 }
 
@@ -559,6 +572,11 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   std::vector<Vertex> vertices;
   std::vector<uint32_t> indices;
   std::map<std::pair<int, int>, Range> ranges;
+  // render.debug (issue 7): every primitive drawn de-indexed (3 vertices per triangle) so that
+  // mesh.vert finds the triangle from gl_VertexIndex; its values (core distortionField) in one
+  // buffer.
+  const bool heatMap = s.debug != DebugView::None;
+  std::vector<float> heat;
   for (int i : order) {
     const DrawItem& it = items[static_cast<size_t>(i)];
     const auto key = std::make_pair(it.mesh, it.primitive);
@@ -578,6 +596,18 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     r.firstIndex = static_cast<uint32_t>(indices.size());
     r.indexCount = static_cast<uint32_t>(p.indices.size() / 3 * 3);
     r.vertexOffset = static_cast<int32_t>(vertices.size());
+    if (heatMap) {
+      r.heatOffset = static_cast<uint32_t>(heat.size());
+      const Material& pm = materialOf(scene, p);
+      const std::vector<float> field = distortionField(p, pm.baseColorTexture.texCoord, s.debug);
+      heat.insert(heat.end(), field.begin(), field.end());
+      for (uint32_t k = 0; k < r.indexCount; ++k) {
+        vertices.push_back(p.vertices[p.indices[k]]);
+        indices.push_back(k);
+      }
+      ranges[key] = r;
+      continue;
+    }
     vertices.insert(vertices.end(), p.vertices.begin(), p.vertices.end());
     indices.insert(indices.end(), p.indices.begin(), p.indices.begin() + r.indexCount);
     ranges[key] = r;
@@ -667,6 +697,13 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
                     static_cast<uint32_t>(sd.borderColor) << 8;
       d.texLod = glm::vec4(sd.mipLodBias, sd.minLod, sd.maxLod, r.shaderMaxAnisotropy);
     }
+    // Projection mappings and the heat map (issue 7): the shared proxy (core resolveMapping).
+    const ResolvedMapping rm = resolveMapping(m.mapping, p.bounds, it.world);
+    d.mapMatrix = rm.toProxy;
+    const Range& range = ranges.at({it.mesh, it.primitive});
+    d.mapMode = glm::uvec4(static_cast<uint32_t>(rm.type), static_cast<uint32_t>(s.debug),
+                           range.heatOffset, static_cast<uint32_t>(range.vertexOffset));
+    d.mapParams = glm::vec4(rm.repeat, rm.uPeriod, 0.0f);
     draws.push_back(d);
   }
   FrameData frame{};
@@ -700,6 +737,11 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   if (!vertices.empty()) std::memcpy(vbo.mapped, vertices.data(), vertices.size() * sizeof(Vertex));
   if (!indices.empty()) std::memcpy(ibo.mapped, indices.data(), indices.size() * sizeof(uint32_t));
   if (!draws.empty()) std::memcpy(ssbo.mapped, draws.data(), draws.size() * sizeof(DrawData));
+  // render.debug's values; one unused float when off (a descriptor must point at a buffer).
+  if (heat.empty()) heat.push_back(0.0f);
+  Buffer heatBuf = createBuffer(*ctx, heat.size() * sizeof(float),
+                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, "distortion values");
+  std::memcpy(heatBuf.mapped, heat.data(), heat.size() * sizeof(float));
   std::memcpy(ubo.mapped, &frame, sizeof frame);
 
   const int samples = s.aa.rasterSamples();
@@ -722,7 +764,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   // Descriptors, in a pool that lives for this render only.
   const auto nTex = static_cast<uint32_t>(slotTexture.size() + 1);
   const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
-                                         {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1},
+                                         {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
                                          {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, nTex}};
   VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pci.maxSets = 1 + nTex;
@@ -758,6 +800,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     // only at submission (spec 14.2.4 "Descriptor Set Updates" allow updates until bound).
     VkDescriptorBufferInfo uboInfo{ubo.buffer.get(), 0, VK_WHOLE_SIZE};
     VkDescriptorBufferInfo ssboInfo{ssbo.buffer.get(), 0, VK_WHOLE_SIZE};
+    VkDescriptorBufferInfo heatInfo{heatBuf.buffer.get(), 0, VK_WHOLE_SIZE};
     std::vector<VkDescriptorImageInfo> imageInfos(nTex);
     imageInfos[0] = {whiteSampler.get(), white.view.get(),
                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
@@ -775,6 +818,9 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     w.dstBinding = MOIRE_BINDING_DRAW_SSBO;
     w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     w.pBufferInfo = &ssboInfo;
+    writes.push_back(w);
+    w.dstBinding = MOIRE_BINDING_DISTORTION_SSBO;
+    w.pBufferInfo = &heatInfo;
     writes.push_back(w);
     for (uint32_t k = 0; k < nTex; ++k) {
       VkWriteDescriptorSet t{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
@@ -878,8 +924,11 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       const bool a2c = (draws[k].flags & MOIRE_FLAG_ALPHA_TO_COVERAGE) != 0u;
       // The shader filters and debug views live only in the kShaderPaths variant.
       const int sp = (draws[k].texMode.x & (MOIRE_TEX_SHADER | 15u << MOIRE_TEX_DEBUG_SHIFT)) != 0u;
-      OwnedPipeline& p = blend ? pipes.blend[sp] : a2c ? pipes.a2c[sp] : pipes.opaque[sp];
-      if (!p) p = makePipeline(pipeKey, blend, a2c && !blend, sp != 0);
+      // Projection mappings and the heat map live only in the kMapping variant.
+      const int mp = draws[k].mapMode.x != MOIRE_MAP_UV || draws[k].mapMode.y != 0u;
+      const int vi = sp | mp << 1;
+      OwnedPipeline& p = blend ? pipes.blend[vi] : a2c ? pipes.a2c[vi] : pipes.opaque[vi];
+      if (!p) p = makePipeline(pipeKey, blend, a2c && !blend, sp != 0, mp != 0);
       VkPipeline want = p.get();
       if (want != bound) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, want);
