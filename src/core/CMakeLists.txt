@@ -13,3 +13,8 @@ target_sources(moire_core PRIVATE tessellate.cpp)
 target_sources(moire_core PRIVATE limits.cpp)
 # render.aa.method = csaa on mixed-sample GPUs (issue 5).
 target_sources(moire_core PRIVATE mixed_samples.cpp)
+# Parameterizations (issue 7): the distortion metrics (moved from src/ref: both renderers paint
+# them, render.debug), the projection mappings' shared proxy (resolveMapping).
+target_sources(moire_core PRIVATE param_distortion.cpp distortion_field.cpp mapping.cpp)
+set_source_files_properties(param_distortion.cpp distortion_field.cpp PROPERTIES COMPILE_OPTIONS
+                            "-ffp-contract=off")

@@ -14,6 +14,7 @@
 
 #include "core/image.hpp"
 #include "core/lightmap.hpp"
+#include "core/mapping.hpp"
 #include "core/sampler.hpp"
 #include "core/texture_settings.hpp"
 
@@ -87,6 +88,9 @@ struct Material {
   TextureSettings textureOverrides;
   // The `lightmap` block (issue 7): precomputed lighting over a UV set (core/lightmap.hpp).
   LightmapSettings lightmap;
+  // The material block `mapping` (issue 7): texture coordinates from a projection instead of
+  // TEXCOORD_n.
+  MappingSettings mapping;
 };
 
 // An image as sampled: which image, with which sampler, decoded as sRGB or as UNORM. The same glTF

@@ -13,6 +13,7 @@
 
 #include "core/caps.hpp"
 #include "core/environment.hpp"
+#include "core/mapping.hpp"
 #include "core/texture_settings.hpp"
 
 namespace moire {
@@ -123,6 +124,8 @@ struct RenderSettings {
   TextureSettings texture;  // scene file: render.texture (absent: as the glTF says)
   PostSettings post;        // scene file: render.post
   EnvironmentSettings environment;  // scene file: render.environment (issue 4)
+  // scene file: render.debug (the distortion heat map, issue 7)
+  DebugView debug = DebugView::None;
 };
 
 // Which route render.aa's sample positions take on a device: hardware MSAA with the standard

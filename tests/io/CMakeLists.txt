@@ -22,3 +22,5 @@ target_link_libraries(moire_flip_tests PRIVATE moire_io)
 # render.environment (issue 4: environment mapping in scene renders).
 target_sources(moire_io_tests PRIVATE environment_settings_test.cpp)
 target_sources(moire_io_tests PRIVATE lightmap_block_test.cpp)  # light maps (issue 7)
+# The material block `mapping` (issue 7).
+target_sources(moire_io_tests PRIVATE mapping_block_test.cpp)

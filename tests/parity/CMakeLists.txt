@@ -29,3 +29,6 @@ target_link_libraries(moire_smaa_depth_tests PRIVATE moire_gpu moire_ref moire_i
 moire_add_gtest(moire_envmap_render_parity_tests envmap_render_parity_test.cpp parity_harness.cpp
   procedural.cpp)
 target_link_libraries(moire_envmap_render_parity_tests PRIVATE moire_gpu moire_ref moire_io)
+# Projection mappings and the distortion heat map (issue 7), its own executable.
+moire_add_gtest(moire_mapping_parity_tests mapping_parity_test.cpp parity_harness.cpp procedural.cpp)
+target_link_libraries(moire_mapping_parity_tests PRIVATE moire_gpu moire_ref moire_io)
