@@ -5,9 +5,10 @@ file. This runs the commands that read images by path (`moire compare`, `moire e
 on the two inputs that trigger the over-read (tests/data/fuzz/oiio_icc_overflow.png and .jpg)
 under valgrind's memcheck, which reports the invalid read in a release build (it does for the
 moire of before the fix and for `oiiotool --info` on either file), and requires no memcheck error
-and no signal. One run each (valgrind makes a run ~10 s on 2 cores): `compare PNG JPG` reads
-both by path (and then reports their different sizes, exit 2), `envmap convert JPG` the
-environment-map reader. Valgrind missing: exit 77 (skip) locally, 1 under CI.
+and no signal. One run (valgrind makes a run ~10-15 s on 2 cores): `compare PNG JPG` reads both
+by path (and then reports their different sizes, exit 2); `moire envmap convert` and
+`moire post` read through the same function (io readImageLinear). `--envmap` adds a run of
+`envmap convert JPG`. Valgrind missing: exit 77 (skip) locally, 1 under CI.
 
 usage: run_no_overread.py MOIRE FUZZ_DIR
 """
@@ -28,9 +29,10 @@ def main():
     try:
         png = os.path.join(fuzz, "oiio_icc_overflow.png")
         jpg = os.path.join(fuzz, "oiio_icc_overflow.jpg")
-        runs = [(["compare", png, jpg], (2,)),  # 1x1 vs 8x8: both read, then refused
-                (["envmap", "convert", jpg, "--to", "latlong", "--size", "8", "--backend", "cpu",
-                  "-o", os.path.join(work, "out.exr")], (0,))]
+        runs = [(["compare", png, jpg], (2,))]  # 1x1 vs 8x8: both read, then refused
+        if "--envmap" in sys.argv[3:]:
+            runs.append((["envmap", "convert", jpg, "--to", "latlong", "--size", "8", "--backend",
+                          "cpu", "-o", os.path.join(work, "out.exr")], (0,)))
         for args, codes in runs:
             cmd = ["valgrind", "--error-exitcode=99", "-q", moire] + args
             p = subprocess.run(cmd, cwd=work, capture_output=True, timeout=300,
