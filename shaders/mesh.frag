@@ -5,6 +5,7 @@
 
 #include "bindings.glsl"
 #include "filters.glsl"
+#include "reflection.glsl"
 
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_BASE_COLOR) uniform sampler2D baseColorTex;
 
@@ -29,6 +30,9 @@ layout(constant_id = 0) const bool kShaderPaths = true;
 // True only in the pipelines of emulated sample-location passes shaded at the pixel centre
 // (renderEmulated); elsewhere the interpolateAtOffset block below is compiled out.
 layout(constant_id = 1) const bool kAtCentre = true;
+// True only in the pipelines of draws with a reflective material (environment mapping, issue 4):
+// elsewhere the reflection below is compiled out.
+layout(constant_id = 10) const bool kEnvironment = false;
 
 void main() {
   DrawData d = draws[pc.drawIndex];
@@ -105,6 +109,12 @@ void main() {
     vec3 l = -normalize(frame.lightDirection.xyz);
     float intensity = frame.lightColor.a;
     base.rgb *= frame.lightAmbient.x + intensity * frame.lightColor.rgb * max(dot(n, l), 0.0);
+  }
+  if (kEnvironment && (d.flags & MOIRE_FLAG_REFLECTIVE) != 0u) {
+    // Environment mapping (reflection.glsl): mix in the environment along r = reflect(v, n).
+    vec3 nr = normalize(normalIn);
+    if ((d.flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) nr = -nr;
+    base.rgb = envReflect(base.rgb, worldPosIn, nr, d.envReflect);
   }
 
   if (d.alphaMode == MOIRE_ALPHA_BLEND) {

@@ -22,6 +22,11 @@ using mat4 = glm::mat4;
 #define MOIRE_BINDING_DRAW_SSBO 1
 #define MOIRE_SET_MATERIAL 1
 #define MOIRE_BINDING_BASE_COLOR 0
+// Environment mapping (issue 4): the environment of the draw as a cube view (a cube map, or a
+// 1x1 placeholder) and every map as a 2D array of its images (the manual cube lookup reads a
+// cube's faces here); shaders/include/reflection.glsl.
+#define MOIRE_BINDING_ENV 4
+#define MOIRE_BINDING_ENV_FLAT 5
 
 // Vertex input locations (moire::Vertex, 56 bytes).
 #define MOIRE_LOC_POSITION 0
@@ -46,6 +51,8 @@ using mat4 = glm::mat4;
 #define MOIRE_FLAG_UNLIT 1u
 #define MOIRE_FLAG_DOUBLE_SIDED 2u
 #define MOIRE_FLAG_ALPHA_TO_COVERAGE 4u  // MASK drawn with alphaToCoverageEnable: no discard
+// Environment mapping (issue 4, bits 8..15): the material reflects render.environment.
+#define MOIRE_FLAG_REFLECTIVE (1u << 8)
 
 // Uniform buffer (std140). Every member is a vec4 or mat4 so std140 and C++ agree without padding.
 struct FrameData {
@@ -65,6 +72,12 @@ struct FrameData {
   vec4 eye;
   vec4 viewForward;
   mat4 invViewProj;
+  // Environment mapping (issue 4, reflection.glsl): x the map type (MOIRE_ENV_*), y
+  // render.environment.intensity, z 1 for the manual cube-face lookup, w the map's mip levels.
+  vec4 envParams;
+  vec4 envSphereToViewer;  // sphere maps: the frame (xyz), render.environment.sphere_direction
+  vec4 envSphereUp;        // and sphere_up
+  vec4 envViewport;        // xy: the framebuffer size in pixels (the background's view rays)
 };
 
 // One element per draw of the storage buffer (std430), indexed by PushConstants::drawIndex.
@@ -79,6 +92,8 @@ struct DrawData {
   uint flags;
   uvec4 texMode;  // x: MOIRE_TEX_* bits; y: address modes and border colour
   vec4 texLod;    // x: mipLodBias, y: minLod, z: maxLod, w: shader-side max anisotropy
+  // Environment mapping (issue 4): x the reflection factor, y its LOD (core reflectionLod).
+  vec4 envReflect;
 };
 
 struct PushConstants {

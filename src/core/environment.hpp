@@ -25,13 +25,13 @@ enum class CubeLookup { Native, Faces };
 // (src/io/scene_file.cpp) from `file`; null: no environment map. Then a reflective material
 // reflects the constant background colour (times intensity) and `background` is ignored.
 struct EnvironmentSettings {
-  std::string file;                      // as resolved (relative to the scene file's folder)
-  std::optional<EnvMapType> type;        // absent: from the file (readEnvMap's rules)
-  std::shared_ptr<const EnvMap> map;     // sphere frame already set from the fields below
-  float intensity = 1.0f;                // multiplies every environment lookup (linear)
-  bool background = false;               // draw the map instead of the clear colour
+  std::string file;                   // as resolved (relative to the scene file's folder)
+  std::optional<EnvMapType> type;     // absent: from the file (readEnvMap's rules)
+  std::shared_ptr<const EnvMap> map;  // sphere frame already set from the fields below
+  float intensity = 1.0f;             // multiplies every environment lookup (linear)
+  bool background = false;            // draw the map instead of the clear colour
   CubeLookup cubeLookup = CubeLookup::Native;
-  SphereFrame sphere;                    // render.environment.sphere_direction / sphere_up
+  SphereFrame sphere;  // render.environment.sphere_direction / sphere_up
 };
 
 // A material's mirror reflection (Blinn & Newell 1976): colour = mix(shaded base colour,

@@ -122,7 +122,8 @@ struct RenderSettings {
   AaSettings aa;            // scene file: render.aa
   TextureSettings texture;  // scene file: render.texture (absent: as the glTF says)
   PostSettings post;        // scene file: render.post
-  EnvironmentSettings environment;  // scene file: render.environment (issue 4)
+  // scene file: render.environment (issue 4)
+  EnvironmentSettings environment;
 };
 
 // Which route render.aa's sample positions take on a device: hardware MSAA with the standard

@@ -82,11 +82,11 @@ GpuEnvironment recordEnvironmentUpload(VkContext& c, VkCommandBuffer cmd, const 
   GpuEnvironment out;
   out.type = in.type;
   out.levels = levels;
-  out.image = createLayered(c, sw, sh, layers, cube,
-                            VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
-                                (levels > 1 ? VkImageUsageFlags{VK_IMAGE_USAGE_TRANSFER_SRC_BIT}
-                                            : VkImageUsageFlags{0}),
-                            name, levels);
+  out.image = createLayered(
+      c, sw, sh, layers, cube,
+      VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+          (levels > 1 ? VkImageUsageFlags{VK_IMAGE_USAGE_TRANSFER_SRC_BIT} : VkImageUsageFlags{0}),
+      name, levels);
   if (cube) {
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vi.image = out.image.image.get();
@@ -144,9 +144,8 @@ GpuEnvironment recordEnvironmentUpload(VkContext& c, VkCommandBuffer cmd, const 
   }
   // The last level (level 0 without a chain): the copy's or the blit's writes -> the shader.
   layersBarrier(cmd, im, kCopy | kBlit, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, dstStage,
-                VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                levels - 1, 1);
+                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, dstStage, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, levels - 1, 1);
   return out;
 }
 

@@ -13,13 +13,16 @@ using shared::DrawData;
 using shared::FrameData;
 using shared::PushConstants;
 
-static_assert(sizeof(FrameData) == 64 + 4 * 16 + 2 * 16 + 64);
+static_assert(sizeof(FrameData) == 64 + 4 * 16 + 2 * 16 + 64 + 4 * 16);  // + environment (issue 4)
+static_assert(offsetof(FrameData, envParams) == 224);
+static_assert(offsetof(FrameData, envViewport) == 272);
 static_assert(offsetof(FrameData, eye) == 128);
 static_assert(offsetof(FrameData, invViewProj) == 160);
 static_assert(offsetof(FrameData, aaOffset) == 112);
 static_assert(offsetof(FrameData, lightDirection) == 64);
 static_assert(offsetof(FrameData, lightAmbient) == 96);
-static_assert(sizeof(DrawData) == 3 * 64 + 16 + 16 + 2 * 16);
+static_assert(sizeof(DrawData) == 3 * 64 + 16 + 16 + 2 * 16 + 16);  // + envReflect (issue 4)
+static_assert(offsetof(DrawData, envReflect) == 256);
 static_assert(offsetof(DrawData, texMode) == 224);
 static_assert(offsetof(DrawData, texLod) == 240);
 static_assert(offsetof(DrawData, normalMatrix) == 64);

@@ -15,6 +15,7 @@
 #include "core/post.hpp"
 #include "core/sample_patterns.hpp"
 #include "core/smaa.hpp"
+#include "gpu/env_images.hpp"
 #include "gpu/gpu_layout.hpp"
 #include "gpu/gpu_renderer_internals.hpp"
 #include "gpu/mip_compute.hpp"
@@ -38,10 +39,11 @@ constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 // debug views are compiled out); [1]: with them. llvmpipe runs both sides of a branch on a flat
 // input with masked lanes, so the uber-shader made every draw pay for every shader filter
 // (docs/PERFORMANCE.md: 1080p MSAA 4x geometry went from about 1.1 s to ... ms).
+// Index bit 1: mesh.frag's kEnvironment (constant_id 10, a reflective material, issue 4).
 struct Pipelines {
-  OwnedPipeline opaque[2];  // OPAQUE and MASK: no blending, depth writes
-  OwnedPipeline blend[2];   // BLEND: src*a + dst*(1-a), depth writes off
-  OwnedPipeline a2c[2];     // MASK with render.aa.alpha_to_coverage
+  OwnedPipeline opaque[4];  // OPAQUE and MASK: no blending, depth writes
+  OwnedPipeline blend[4];   // BLEND: src*a + dst*(1-a), depth writes off
+  OwnedPipeline a2c[4];     // MASK with render.aa.alpha_to_coverage
 };
 
 // Render targets, kept across renders of the same size and sample count.
@@ -99,7 +101,19 @@ struct GpuRenderer::Impl {
   explicit Impl(const GpuOptions& o);
   OwnedShaderModule loadShader(const std::string& file, ShaderStage stage,
                                const std::string& preamble = "");
-  OwnedPipeline makePipeline(const PipeKey& key, bool blend, bool a2c, bool shaderPaths);
+  OwnedPipeline makePipeline(const PipeKey& key, bool blend, bool a2c, bool shaderPaths,
+                             bool environment = false);
+  // Environment mapping (issue 4): placeholders for the two environment bindings of the
+  // material set, the samplers (lat-long: REPEAT in u; the others CLAMP_TO_EDGE; a cube ignores
+  // them: seamless), the uploaded map of the last render (kept while the settings hold the same
+  // map), and the background pass (shaders/env_background.*, one pipeline per sample count).
+  GpuImage envDummyCube, envDummyFlat;
+  OwnedSampler envRepeatU, envClamp;
+  std::shared_ptr<const EnvMap> envSource;
+  GpuEnvironment envImage;
+  OwnedShaderModule bgVert, bgFrag;
+  std::map<int, OwnedPipeline> bgPipelines;
+  OwnedPipeline makeBackgroundPipeline(int samples);
   Pipelines& pipelinesFor(const PipeKey& key);
   // customLocations: the depth target is made
   // VK_IMAGE_CREATE_SAMPLE_LOCATIONS_COMPATIBLE_DEPTH_BIT_EXT; depthOut: the depth can be read
@@ -162,14 +176,20 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
     ctx->name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, raw, "set 0: frame + draws");
   }
   {
-    VkDescriptorSetLayoutBinding b{};
-    b.binding = MOIRE_BINDING_BASE_COLOR;
-    b.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    b.descriptorCount = 1;
-    b.stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+    // Base colour, then the environment's cube and 2D-array views (issue 4).
+    std::vector<VkDescriptorSetLayoutBinding> bs;
+    for (uint32_t binding : {uint32_t{MOIRE_BINDING_BASE_COLOR}, uint32_t{MOIRE_BINDING_ENV},
+                             uint32_t{MOIRE_BINDING_ENV_FLAT}}) {
+      VkDescriptorSetLayoutBinding b{};
+      b.binding = binding;
+      b.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+      b.descriptorCount = 1;
+      b.stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+      bs.push_back(b);
+    }
     VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    ci.bindingCount = 1;
-    ci.pBindings = &b;
+    ci.bindingCount = static_cast<uint32_t>(bs.size());
+    ci.pBindings = bs.data();
     VkDescriptorSetLayout raw = VK_NULL_HANDLE;
     MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(dev, &ci, nullptr, &raw));
     materialLayout = OwnedSetLayout(dev, raw);
@@ -203,6 +223,103 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
                                 staging, "white texture");
   });
   whiteSampler = createSampler(*ctx, SamplerDesc{}, "white sampler");
+
+  // Environment mapping: the placeholders of the unused environment bindings (1x1, cleared so
+  // that they are valid to sample; spec 14.2.4: every statically used descriptor must be valid)
+  // and the samplers: bilinear within a level, LINEAR between levels (reflection.glsl always
+  // gives an explicit LOD).
+  envDummyCube = createLayered(*ctx, 1, 1, 6, true,
+                               VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                               "environment placeholder cube");
+  envDummyFlat = createLayered(*ctx, 1, 1, 1, false,
+                               VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                               "environment placeholder 2d");
+  ctx->submitNow([&](VkCommandBuffer cmd) {
+    for (VkImage im : {envDummyCube.image.get(), envDummyFlat.image.get()}) {
+      layersBarrier(cmd, im, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_NONE,
+                    VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                    VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+      const VkClearColorValue zero{};
+      const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0,
+                                          VK_REMAINING_ARRAY_LAYERS};
+      vkCmdClearColorImage(cmd, im, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
+      layersBarrier(cmd, im, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    }
+  });
+  SamplerDesc esd;
+  esd.magFilter = esd.minFilter = Filter::Linear;
+  esd.mipmapMode = MipmapMode::Linear;
+  esd.addressModeU = AddressMode::Repeat;
+  esd.addressModeV = esd.addressModeW = AddressMode::ClampToEdge;
+  envRepeatU = createSampler(*ctx, esd, "environment repeat-u sampler");
+  esd.addressModeU = AddressMode::ClampToEdge;
+  envClamp = createSampler(*ctx, esd, "environment clamp sampler");
+}
+
+// The background pass (render.environment.background): one full-viewport triangle without
+// vertex input, no culling, depth test and writes off (it is drawn first, on the cleared
+// attachments), the draws' sample count, no sample shading (shaded at the pixel centre).
+OwnedPipeline GpuRenderer::Impl::makeBackgroundPipeline(int samples) {
+  if (!bgVert) bgVert = loadShader("env_background.vert", ShaderStage::Vertex);
+  if (!bgFrag) bgFrag = loadShader("env_background.frag", ShaderStage::Fragment);
+  VkPipelineShaderStageCreateInfo stages[2]{};
+  for (int i = 0; i < 2; ++i) {
+    stages[i].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    stages[i].stage = i == 0 ? VK_SHADER_STAGE_VERTEX_BIT : VK_SHADER_STAGE_FRAGMENT_BIT;
+    stages[i].module = i == 0 ? bgVert.get() : bgFrag.get();
+    stages[i].pName = "main";
+  }
+  VkPipelineVertexInputStateCreateInfo vi{
+      VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  VkPipelineInputAssemblyStateCreateInfo ia{
+      VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+  ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+  vp.viewportCount = 1;
+  vp.scissorCount = 1;
+  VkPipelineRasterizationStateCreateInfo rs{
+      VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+  rs.polygonMode = VK_POLYGON_MODE_FILL;
+  rs.cullMode = VK_CULL_MODE_NONE;
+  rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  rs.lineWidth = 1.0f;
+  VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+  ms.rasterizationSamples = static_cast<VkSampleCountFlagBits>(samples);
+  VkPipelineDepthStencilStateCreateInfo ds{
+      VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+  VkPipelineColorBlendAttachmentState att{};
+  att.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                       VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+  VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+  cb.attachmentCount = 1;
+  cb.pAttachments = &att;
+  const VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+  VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+  dy.dynamicStateCount = 2;
+  dy.pDynamicStates = dyn;
+  VkPipelineRenderingCreateInfo ri{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+  ri.colorAttachmentCount = 1;
+  ri.pColorAttachmentFormats = &kColorFormat;
+  ri.depthAttachmentFormat = kDepthFormat;
+  VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &ri};
+  ci.stageCount = 2;
+  ci.pStages = stages;
+  ci.pVertexInputState = &vi;
+  ci.pInputAssemblyState = &ia;
+  ci.pViewportState = &vp;
+  ci.pRasterizationState = &rs;
+  ci.pMultisampleState = &ms;
+  ci.pDepthStencilState = &ds;
+  ci.pColorBlendState = &cb;
+  ci.pDynamicState = &dy;
+  ci.layout = pipelineLayout.get();
+  VkPipeline raw = VK_NULL_HANDLE;
+  MOIRE_VK_CHECK(
+      vkCreateGraphicsPipelines(ctx->device(), ctx->pipelineCache(), 1, &ci, nullptr, &raw));
+  ctx->name(VK_OBJECT_TYPE_PIPELINE, raw, "environment background x" + std::to_string(samples));
+  return OwnedPipeline(ctx->device(), raw);
 }
 
 OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderStage stage,
@@ -222,7 +339,7 @@ OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderS
 }
 
 OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bool a2c,
-                                              bool shaderPaths) {
+                                              bool shaderPaths, bool environment) {
   const auto& [samples, minSampleShading, atCentre, locations] = key;
   // Sample shading that shades more than once per pixel (ceil(N * minSampleShading) > 1, spec
   // "Sample Shading") takes the per-sample variant of mesh.frag: without the Sample decoration
@@ -232,13 +349,15 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bo
       minSampleShading > 0.0f && std::ceil(static_cast<float>(samples) * minSampleShading) > 1.0f;
   if (perSample && !fragPerSample)
     fragPerSample = loadShader("mesh.frag", ShaderStage::Fragment, "#define MOIRE_PER_SAMPLE 1\n");
-  // mesh.frag constant_id 0 = kShaderPaths, 1 = kAtCentre (VkBool32 each, spec 10.9
-  // "Specialization Constants").
-  const VkBool32 spec[2] = {shaderPaths ? VK_TRUE : VK_FALSE, atCentre ? VK_TRUE : VK_FALSE};
-  const VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(VkBool32)},
-                                               {1, sizeof(VkBool32), sizeof(VkBool32)}};
+  // mesh.frag constant_id 0 = kShaderPaths, 1 = kAtCentre, 10 = kEnvironment (VkBool32 each,
+  // spec 10.9 "Specialization Constants").
+  const VkBool32 spec[3] = {shaderPaths ? VK_TRUE : VK_FALSE, atCentre ? VK_TRUE : VK_FALSE,
+                            environment ? VK_TRUE : VK_FALSE};
+  const VkSpecializationMapEntry entries[3] = {{0, 0, sizeof(VkBool32)},
+                                               {1, sizeof(VkBool32), sizeof(VkBool32)},
+                                               {10, 2 * sizeof(VkBool32), sizeof(VkBool32)}};
   VkSpecializationInfo si{};
-  si.mapEntryCount = 2;
+  si.mapEntryCount = 3;
   si.pMapEntries = entries;
   si.dataSize = sizeof spec;
   si.pData = spec;
@@ -374,7 +493,8 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bo
             std::string(blend ? "mesh blend"
                         : a2c ? "mesh a2c"
                               : "mesh opaque") +
-                " x" + std::to_string(samples) + (shaderPaths ? " shader filters" : ""));
+                " x" + std::to_string(samples) + (shaderPaths ? " shader filters" : "") +
+                (environment ? " environment" : ""));
   return OwnedPipeline(ctx->device(), raw);
 }
 
@@ -636,6 +756,39 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
                                      "texture " + std::to_string(slotTexture[k]) + " sampler"));
   for (const std::string& n : notes) std::cerr << "moire: note: " << n << "\n";
 
+  // Environment mapping (issue 4): the map, or the background colour as a constant 1x1 map,
+  // when a drawn material reflects it or it is the background; uploaded with its blit chain and
+  // kept for the next render while the settings hold the same map.
+  const EnvironmentSettings& es = s.environment;
+  bool anyReflective = false;
+  for (int i : order) {
+    const DrawItem& it = items[static_cast<size_t>(i)];
+    anyReflective |= materialOf(scene, scene.meshes[static_cast<size_t>(it.mesh)]
+                                           .primitives[static_cast<size_t>(it.primitive)])
+                         .reflection.reflective();
+  }
+  const bool envBackground = es.background && es.map != nullptr;
+  const bool useEnv = anyReflective || envBackground;
+  std::shared_ptr<const EnvMap> envMap = es.map;
+  if (useEnv && !envMap) {
+    auto constant = std::make_shared<EnvMap>();
+    constant->faces.emplace_back(1, 1, glm::vec4(glm::vec3(s.background), 1.0f));
+    envMap = std::move(constant);
+  }
+  if (useEnv && envMap != envSource) {
+    {
+      GpuEnvironment old = std::move(envImage);  // handles before memory (see ensureTargets)
+    }
+    envSource.reset();
+    std::vector<Buffer> envStaging;
+    ctx->submitNow([&](VkCommandBuffer cmd) {
+      envImage =
+          recordEnvironmentUpload(*ctx, cmd, *envMap, true, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                  envStaging, "environment map");
+    });
+    envSource = envMap;
+  }
+
   // Per-draw and per-frame data.
   std::vector<DrawData> draws;
   for (size_t k = 0; k < order.size(); ++k) {
@@ -667,6 +820,11 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
                     static_cast<uint32_t>(sd.borderColor) << 8;
       d.texLod = glm::vec4(sd.mipLodBias, sd.minLod, sd.maxLod, r.shaderMaxAnisotropy);
     }
+    if (m.reflection.reflective()) {
+      d.flags |= MOIRE_FLAG_REFLECTIVE;
+      d.envReflect =
+          glm::vec4(m.reflection.factor, reflectionLod(*envMap, m.reflection.roughness), 0, 0);
+    }
     draws.push_back(d);
   }
   FrameData frame{};
@@ -686,6 +844,16 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   // The camera looks down its -z (glTF 3.10.1): the third row of the world -> camera rotation.
   frame.viewForward = glm::vec4(-glm::vec3(glm::transpose(view.view)[2]), 0.0f);
   frame.invViewProj = glm::inverse(view.proj * view.view);
+  if (useEnv) {
+    // MOIRE_ENV_* (envmap.glsl) are the EnvMapType values in order.
+    frame.envParams =
+        glm::vec4(static_cast<float>(static_cast<int>(envMap->type)), es.intensity,
+                  envMap->type == EnvMapType::Cube && es.cubeLookup == CubeLookup::Faces,
+                  static_cast<float>(envImage.levels));
+    frame.envSphereToViewer = glm::vec4(envMap->sphere.toViewer, 0.0f);
+    frame.envSphereUp = glm::vec4(envMap->sphere.up, 0.0f);
+  }
+  frame.envViewport = glm::vec4(static_cast<float>(s.width), static_cast<float>(s.height), 0, 0);
 
   // Host-visible, coherent buffers: host writes before vkQueueSubmit2 are visible to the device
   // without a barrier (spec 7.9 "Host Write Ordering Guarantees").
@@ -723,7 +891,8 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   const auto nTex = static_cast<uint32_t>(slotTexture.size() + 1);
   const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
                                          {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1},
-                                         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, nTex}};
+                                         // base colour + the two environment views
+                                         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 3 * nTex}};
   VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pci.maxSets = 1 + nTex;
   pci.poolSizeCount = 3;
@@ -764,6 +933,13 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     for (size_t k = 0; k < slotTexture.size(); ++k)
       imageInfos[k + 1] = {samplers[k].get(), images.at(slotImage[k]).view.get(),
                            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    const bool envCube = useEnv && envMap->type == EnvMapType::Cube;
+    const VkDescriptorImageInfo envInfos[2] = {
+        {envClamp.get(), envCube ? envImage.image.view.get() : envDummyCube.view.get(),
+         VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+        {useEnv && envMap->type == EnvMapType::LatLong ? envRepeatU.get() : envClamp.get(),
+         useEnv ? envImage.arrayView() : envDummyFlat.view.get(),
+         VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
     std::vector<VkWriteDescriptorSet> writes;
     VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     w.dstSet = sets[0];
@@ -783,6 +959,14 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       t.descriptorCount = 1;
       t.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
       t.pImageInfo = &imageInfos[k];
+      writes.push_back(t);
+      // The environment (issue 4) in every material set: the cube view of a cube map and the
+      // 2D-array view of every map, placeholders where unused.
+      t.dstBinding = MOIRE_BINDING_ENV;
+      t.pImageInfo = &envInfos[0];
+      writes.push_back(t);
+      t.dstBinding = MOIRE_BINDING_ENV_FLAT;
+      t.pImageInfo = &envInfos[1];
       writes.push_back(t);
     }
     vkUpdateDescriptorSets(dev, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
@@ -861,6 +1045,15 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     const VkRect2D scissor{{0, 0}, {W, H}};
     vkCmdSetViewport(cmd, 0, 1, &viewport);
     vkCmdSetScissor(cmd, 0, 1, &scissor);
+    if (envBackground) {
+      // render.environment.background: drawn first, under everything (env_background.frag).
+      OwnedPipeline& bp = bgPipelines[samples];
+      if (!bp) bp = makeBackgroundPipeline(samples);
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bp.get());
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout.get(),
+                              MOIRE_SET_FRAME, 2, &sets[0], 0, nullptr);
+      vkCmdDraw(cmd, 3, 1, 0, 0);
+    }
     if (!order.empty()) {
       const VkDeviceSize zero = 0;
       VkBuffer vb = vbo.buffer.get();
@@ -878,8 +1071,10 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       const bool a2c = (draws[k].flags & MOIRE_FLAG_ALPHA_TO_COVERAGE) != 0u;
       // The shader filters and debug views live only in the kShaderPaths variant.
       const int sp = (draws[k].texMode.x & (MOIRE_TEX_SHADER | 15u << MOIRE_TEX_DEBUG_SHIFT)) != 0u;
-      OwnedPipeline& p = blend ? pipes.blend[sp] : a2c ? pipes.a2c[sp] : pipes.opaque[sp];
-      if (!p) p = makePipeline(pipeKey, blend, a2c && !blend, sp != 0);
+      const int env = (draws[k].flags & MOIRE_FLAG_REFLECTIVE) != 0u;  // mesh.frag kEnvironment
+      const int v = sp | env << 1;
+      OwnedPipeline& p = blend ? pipes.blend[v] : a2c ? pipes.a2c[v] : pipes.opaque[v];
+      if (!p) p = makePipeline(pipeKey, blend, a2c && !blend, sp != 0, env != 0);
       VkPipeline want = p.get();
       if (want != bound) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, want);
@@ -1088,6 +1283,10 @@ void GpuRenderer::releaseCachedTargets() {
   }
   impl_->targets = Targets{};
   impl_->post.reset();
+  {
+    GpuEnvironment old = std::move(impl_->envImage);  // the environment map (issue 4)
+  }
+  impl_->envSource.reset();
 }
 bool GpuRenderer::pipelineCacheLoaded() const {
   return impl_->ctx->pipelineCacheLoaded();

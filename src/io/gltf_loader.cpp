@@ -24,6 +24,7 @@
 #include "core/error.hpp"
 #include "core/limits.hpp"
 #include "io/image_io.hpp"
+#include "io/reflection_block.hpp"
 #include "io/scene_file.hpp"
 
 namespace moire {
@@ -852,6 +853,8 @@ Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t ind
   mat.doubleSided = src.doubleSided;
   mat.unlit = src.extensions.count("KHR_materials_unlit") > 0;
   mat.textureOverrides = textureOverridesOf(blocks);
+  if (auto it = blocks.find("reflection"); it != blocks.end())
+    mat.reflection = parseReflectionBlock(it->second.value, it->second.file, it->second.field);
   return mat;
 }
 

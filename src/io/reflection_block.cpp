@@ -6,11 +6,9 @@
 
 namespace moire {
 
-ReflectionMaterial parseReflectionBlock(const nlohmann::json& moire, const std::string& file,
+ReflectionMaterial parseReflectionBlock(const nlohmann::json& b, const std::string& file,
                                         const std::string& field) {
   ReflectionMaterial r;
-  if (!moire.is_object() || !moire.contains("reflection")) return r;
-  const nlohmann::json& b = moire["reflection"];
   if (!b.is_object())
     throw InputError(file, field, "expected an object with fields factor, roughness");
   r.factor = 1.0f;  // a reflection block means a reflective material

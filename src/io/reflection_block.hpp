@@ -13,11 +13,12 @@
 
 namespace moire {
 
-// `moire`: the material's merged extras.moire object (may lack "reflection": not reflective).
-// `field`: the block's name for messages (e.g. "materials[2].extras.moire.reflection" or
-// "materials.mirror.reflection"). Throws InputError(file, field + ".<key>", ...) for a block that
-// is not an object, an unknown key, or a value that is not a number in [0, 1].
-ReflectionMaterial parseReflectionBlock(const nlohmann::json& moire, const std::string& file,
+// `block`: the material's effective reflection block (the loader's merge of extras.moire and the
+// scene file). `field`: the block's name for messages (e.g.
+// "materials[2].extras.moire.reflection" or "materials.mirror.reflection"). Throws
+// InputError(file, field + ".<key>", ...) for a block that is not an object, an unknown key, or a
+// value that is not a number in [0, 1].
+ReflectionMaterial parseReflectionBlock(const nlohmann::json& block, const std::string& file,
                                         const std::string& field);
 
 }  // namespace moire

@@ -746,8 +746,7 @@ void loadEnvironment(EnvironmentSettings& env, const fs::path& base, const Conte
   if (glm::length(glm::cross(glm::normalize(sf.up), glm::normalize(sf.toViewer))) < 1e-4f)
     ctx.fail("render.environment.sphere_up", "must not be parallel to sphere_direction");
   if (env.file.empty()) {
-    if (env.background)
-      ctx.fail("render.environment.background", "needs render.environment.map");
+    if (env.background) ctx.fail("render.environment.background", "needs render.environment.map");
     if (env.type) ctx.fail("render.environment.type", "needs render.environment.map");
     return;
   }
@@ -909,7 +908,8 @@ std::string lowerExtension(const std::string& path) {
 const std::vector<std::string>& materialBlockNames() {
   // One entry per feature with a material block (docs/SCENE_FORMAT.md).
   static const std::vector<std::string> names = {
-      "texture",  // render.texture fields (parseTextureOverrides)
+      "texture",     // render.texture fields (parseTextureOverrides)
+      "reflection",  // environment mapping: factor, roughness (io/reflection_block.hpp)
   };
   return names;
 }

@@ -25,6 +25,7 @@
 #include "ref/mip.hpp"
 #include "ref/post.hpp"
 #include "ref/raster.hpp"
+#include "ref/reflection.hpp"
 #include "ref/sampler.hpp"
 #include "ref/supersample.hpp"
 
@@ -56,6 +57,10 @@ struct DrawState {
   float alphaCutoff = 0.5f;
   bool doubleSided = false;
   bool lit = true;
+  // Environment mapping (issue 4): the material's reflection and its roughness's LOD in the
+  // frame's environment (core reflectionLod).
+  ReflectionMaterial reflection;
+  float reflectionLod = 0.0f;
 };
 
 // A triangle after clipping and setup; its varyings follow the RasterTriangle's vertex order.
@@ -98,6 +103,10 @@ struct Frame {
   bool orthographic = false;
   glm::vec3 viewForward{0.0f, 0.0f, -1.0f};
   glm::mat4 invViewProj{1.0f};
+  // render.environment (issue 4): the map's lookup chain when a material reflects it or it is
+  // the background (ref/reflection.hpp), and whether it replaces the clear colour.
+  EnvironmentLookup environment;
+  bool envBackground = false;
   std::vector<DrawState> states;
   std::vector<SetupTri> tris;
   std::vector<std::vector<uint32_t>> bins;  // per tile: triangle indices in draw order
@@ -161,6 +170,9 @@ class Setup {
     st.alphaCutoff = m.alphaCutoff;
     st.doubleSided = m.doubleSided;
     st.lit = s_.light.enabled && !m.unlit;
+    st.reflection = m.reflection;
+    if (m.reflection.reflective() && f_.environment.valid())
+      st.reflectionLod = reflectionLod(f_.environment.chain.front(), m.reflection.roughness);
     if (m.baseColorTexture.valid()) {
       const int t = m.baseColorTexture.texture;
       if (t >= static_cast<int>(scene_.textures.size()))
@@ -292,6 +304,7 @@ class TileRenderer {
     const size_t n =
         static_cast<size_t>(tw_) * static_cast<size_t>(y1_ - y0_) * static_cast<size_t>(f_.samples);
     buf_.color.assign(n, f_.background);
+    if (f_.envBackground) clearToEnvironment();
     buf_.depth.assign(n, 1.0f);  // depth attachment cleared to 1
     // CSAA: every coverage sample starts on entry 0, the cleared background.
     if (f_.colorSlots > 0) buf_.slot.assign(n, 0);
@@ -300,6 +313,21 @@ class TileRenderer {
   }
 
  private:
+  // render.environment.background: every sample of a pixel starts as the environment along the
+  // view ray through the pixel centre (LOD 0), what shaders/env_background.frag draws first.
+  void clearToEnvironment() {
+    for (int y = y0_; y < y1_; ++y)
+      for (int x = x0_; x < x1_; ++x) {
+        const glm::vec3 d =
+            backgroundDir(f_.invViewProj, {float(x) + 0.5f, float(y) + 0.5f}, f_.width, f_.height);
+        const glm::vec4 c(shadeReflection(f_.environment, d, 0.0f), 1.0f);
+        const size_t base = (static_cast<size_t>(y - y0_) * static_cast<size_t>(tw_) +
+                             static_cast<size_t>(x - x0_)) *
+                            static_cast<size_t>(f_.samples);
+        for (int s = 0; s < f_.samples; ++s) buf_.color[base + static_cast<size_t>(s)] = c;
+      }
+  }
+
   void drawTriangle(const SetupTri& t) {
     const RasterTriangle& r = t.rt;
     const int cx0 = std::max(r.minX, x0_), cy0 = std::max(r.minY, y0_);
@@ -720,6 +748,18 @@ class TileRenderer {
       const glm::vec3 k = glm::vec3(f_.ambient) + f_.lightColor * ndotl;
       base = glm::vec4(glm::vec3(base) * k, base.a);
     }
+    if (st.reflection.reflective()) {
+      // Environment mapping (ref/reflection.hpp): r = reflect(v, n), world space, as mesh.frag.
+      glm::vec3 nr = interp3(t, w, kNormal);
+      const float len = glm::length(nr);
+      if (len > 0.0f) nr /= len;
+      if (!t.front) nr = -nr;
+      const glm::vec3 v = f_.orthographic ? glm::normalize(f_.viewForward)
+                                          : glm::normalize(inputsAt(t, w).worldPos - f_.eye);
+      base = glm::vec4(
+          applyReflection(glm::vec3(base), f_.environment, st.reflection, st.reflectionLod, v, nr),
+          base.a);
+    }
     switch (st.alphaMode) {
       case AlphaMode::Opaque:
         out = glm::vec4(glm::vec3(base), 1.0f);
@@ -868,6 +908,14 @@ class CpuRenderer final : public Renderer {
     f.toLight = glm::length(d) > 0.0f ? -glm::normalize(d) : glm::vec3(0.0f);
     f.lightColor = settings.light.intensity * settings.light.color;
     f.ambient = settings.light.ambient;
+    // render.environment: built only when something reads it (a reflective material or the
+    // background), once per render.
+    f.envBackground = settings.environment.background && settings.environment.map != nullptr;
+    const bool reflective =
+        std::any_of(scene.materials.begin(), scene.materials.end(),
+                    [](const Material& m) { return m.reflection.reflective(); });
+    if (reflective || f.envBackground)
+      f.environment = makeEnvironmentLookup(settings.environment, settings.background);
     Setup setup(scene, settings, f);
     setup.run();
     for (const std::string& n : setup.notes) std::cerr << "moire: note: " << n << "\n";

@@ -46,8 +46,7 @@ glm::vec4 sampleFacesLod(const std::vector<EnvMap>& chain, glm::vec3 dir, float 
 
 }  // namespace
 
-EnvironmentLookup makeEnvironmentLookup(const EnvMap& map, float intensity,
-                                        CubeLookup cubeLookup) {
+EnvironmentLookup makeEnvironmentLookup(const EnvMap& map, float intensity, CubeLookup cubeLookup) {
   EnvironmentLookup e;
   e.chain = envMipChain(map);
   e.cubeLookup = cubeLookup;
@@ -67,7 +66,8 @@ glm::vec3 shadeReflection(const EnvironmentLookup& env, glm::vec3 dir, float lod
   if (!env.valid()) return glm::vec3(0.0f);
   const bool faces =
       env.chain.front().type == EnvMapType::Cube && env.cubeLookup == CubeLookup::Faces;
-  const glm::vec4 c = faces ? sampleFacesLod(env.chain, dir, lod) : sampleEnvLod(env.chain, dir, lod);
+  const glm::vec4 c =
+      faces ? sampleFacesLod(env.chain, dir, lod) : sampleEnvLod(env.chain, dir, lod);
   return env.intensity * glm::vec3(c);
 }
 
@@ -84,8 +84,8 @@ glm::vec3 backgroundDir(const glm::mat4& invViewProj, glm::vec2 pixel, int width
   return glm::normalize(glm::vec3(p1) / p1.w - glm::vec3(p0) / p0.w);
 }
 
-glm::vec3 applyReflection(glm::vec3 rgb, const EnvironmentLookup& env,
-                          const ReflectionMaterial& m, float lod, glm::vec3 v, glm::vec3 n) {
+glm::vec3 applyReflection(glm::vec3 rgb, const EnvironmentLookup& env, const ReflectionMaterial& m,
+                          float lod, glm::vec3 v, glm::vec3 n) {
   const glm::vec3 r = reflectView(v, n);
   const glm::vec3 e = shadeReflection(env, r, lod);
   return rgb + m.factor * (e - rgb);  // GLSL mix(rgb, e, factor)

@@ -49,7 +49,7 @@ glm::vec3 backgroundDir(const glm::mat4& invViewProj, glm::vec2 pixel, int width
 
 // The material's reflection mixed into the shaded colour: mix(rgb, shadeReflection(env, r,
 // lod), factor).
-glm::vec3 applyReflection(glm::vec3 rgb, const EnvironmentLookup& env,
-                          const ReflectionMaterial& m, float lod, glm::vec3 v, glm::vec3 n);
+glm::vec3 applyReflection(glm::vec3 rgb, const EnvironmentLookup& env, const ReflectionMaterial& m,
+                          float lod, glm::vec3 v, glm::vec3 n);
 
 }  // namespace moire::ref

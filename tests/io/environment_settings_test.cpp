@@ -1,5 +1,6 @@
 // render.environment (issue 4): defaults, the map read relative to the scene file with the sphere
 // frame applied, and bad input reported under the field that caused it.
+#include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -33,6 +34,7 @@ TEST(IoEnvironment, MapIsReadRelativeToTheSceneFileWithItsFrame) {
   EnvMap m;
   m.type = EnvMapType::Sphere;
   m.faces.emplace_back(8, 8, glm::vec4(0.25f, 0.5f, 0.75f, 1.0f));
+  std::filesystem::create_directories(dir.path() / "maps");
   writeEnvMap(m, dir.file("maps/ball.exr"));
   test::writeText(dir.file("scene.json"), R"({"gltf": "a.gltf", "render": {"environment": {
       "map": "maps/ball.exr", "type": "sphere", "sphere_direction": [1, 0, 0],

@@ -157,7 +157,7 @@ struct Loaded {
 };
 Loaded loadShipped(const std::string& name, int w, int h) {
   Loaded l{loadSceneFile(sourceDir() + "/scenes/" + name + ".json", {}), {}};
-  l.scene = loadGltf(l.file.gltfPath);
+  l.scene = loadSceneGltf(l.file);
   l.file.settings.width = w;
   l.file.settings.height = h;
   return l;
@@ -196,7 +196,7 @@ void expectEnvParity(const std::string& name, int w, int h,
   EXPECT_EQ(main.over, 0) << "main region beyond " << kMainGate * 255.0f << "/255";
   EXPECT_LE(band.max, kBandGate);
   EXPECT_GT(main.count, w * h / 2) << "the band must not swallow the image";
-  if (HasFailure()) {
+  if (::testing::Test::HasFailure()) {
     writeTestImage(gpu, name + "_gpu.png");
     writeTestImage(cpu, name + "_cpu.png");
   }
@@ -228,10 +228,12 @@ TEST(EnvmapRenderParity, RoughnessMipLevels) {
 
 // What the reflection shows, checked against an independent construction: the test traces the
 // pixel's ray to the analytic sphere, reflects it itself, and looks the map up with
-// ref::sampleEnv; the CPU render must agree in the sphere's interior (the interpolated normals of
-// the 96 x 48 mesh move the direction by a fraction of a texel: 0.03 covers that on this map's
-// gradients), and the background pixels must be the map along the view ray. A reflection of the
-// wrong sign (reflect(-v, n)) or a mirrored map fails both.
+// ref::sampleEnv; the CPU render must agree in the sphere's interior and the background pixels
+// must be the map along the view ray. The mesh's interpolated normals (96 x 48 segments) tilt the
+// direction by up to about a texel, so a sphere pixel passes when each channel lies within the
+// range of the lookups in the analytic direction and four directions one level-0 texel
+// (pi / 128) around it, widened by 0.01. A reflection of the wrong sign (reflect(-v, n)) or a
+// mirrored map fails both checks.
 TEST(EnvmapRender, ReflectionAndBackgroundShowTheMapAlongTheRightDirections) {
   const Loaded l = loadShipped("envmap_latlong", 96, 72);
   RenderSettings s = l.file.settings;
@@ -241,17 +243,35 @@ TEST(EnvmapRender, ReflectionAndBackgroundShowTheMapAlongTheRightDirections) {
   const glm::mat4 inv = glm::inverse(view.proj * view.view);
   const EnvMap& map = *s.environment.map;
   const glm::vec3 base(0.9f, 0.7f, 0.35f);  // tools/make_scenes.py envmap_scenes
+  const float texel = 3.14159265f / float(map.faces[0].height);
   int checkedHit = 0, checkedBg = 0;
   for (int y = 2; y < s.height; y += 5)
     for (int x = 2; x < s.width; x += 5) {
       const Pixel p = classify(kOneBall, inv, view.eye, x, y, s.width, s.height);
       if (p.silhouette || nearSingular(map, CubeLookup::Native, p.dir)) continue;
-      const glm::vec3 env(ref::sampleEnv(map, p.dir));
-      const glm::vec3 want = p.hit ? base + 0.9f * (env - base) : env;
       const glm::vec3 got(cpu.at(x, y));
-      EXPECT_LT(glm::length(got - want), p.hit ? 0.03f : 1e-4f)
-          << "pixel " << x << "," << y << (p.hit ? " (sphere)" : " (background)");
-      (p.hit ? checkedHit : checkedBg)++;
+      if (!p.hit) {
+        EXPECT_LT(glm::length(got - glm::vec3(ref::sampleEnv(map, p.dir))), 1e-4f)
+            << "background pixel " << x << "," << y;
+        ++checkedBg;
+        continue;
+      }
+      const glm::vec3 d = glm::normalize(p.dir);
+      const glm::vec3 t1 = glm::normalize(
+          glm::cross(d, std::fabs(d.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0)));
+      const glm::vec3 t2 = glm::cross(d, t1);
+      glm::vec3 lo(1e9f), hi(-1e9f);
+      for (const glm::vec3 dd :
+           {d, d + texel * t1, d - texel * t1, d + texel * t2, d - texel * t2}) {
+        const glm::vec3 c = base + 0.9f * (glm::vec3(ref::sampleEnv(map, dd)) - base);
+        lo = glm::min(lo, c);
+        hi = glm::max(hi, c);
+      }
+      for (int c = 0; c < 3; ++c)
+        EXPECT_TRUE(got[c] >= lo[c] - 0.01f && got[c] <= hi[c] + 0.01f)
+            << "sphere pixel " << x << "," << y << " channel " << c << ": " << got[c]
+            << " outside [" << lo[c] << ", " << hi[c] << "]";
+      ++checkedHit;
     }
   EXPECT_GT(checkedHit, 20);
   EXPECT_GT(checkedBg, 50);
