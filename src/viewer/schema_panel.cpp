@@ -182,6 +182,7 @@ bool fieldWidget(json& doc, const SceneFieldInfo& f, const WhyNot& whyNot) {
         changed = true;
       }
       tooltip(f.doc);
+      reason = whyNot(f.path, v);  // e.g. render.environment.sphere_up parallel to the direction
     } else {
       // Free text and lists: edited as JSON text, applied on Enter.
       std::string text = v.is_string() ? v.get<std::string>() : v.dump();
@@ -200,6 +201,7 @@ bool fieldWidget(json& doc, const SceneFieldInfo& f, const WhyNot& whyNot) {
         }
       }
       tooltip(f.doc);
+      reason = whyNot(f.path, v);  // e.g. render.environment.map: the file does not load
     }
   }
   if (!reason.empty()) {

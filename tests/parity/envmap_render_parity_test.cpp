@@ -163,18 +163,24 @@ Loaded loadShipped(const std::string& name, int w, int h) {
   return l;
 }
 
+struct Pair {
+  ImageF gpu, cpu;
+};
+
 // Renders `name` on both paths and gates the main region and the band.
-void expectEnvParity(const std::string& name, int w, int h,
+Pair expectEnvParity(const std::string& name, int w, int h,
                      const std::vector<Ball>& balls = kOneBall) {
   SCOPED_TRACE(name);
   const Loaded l = loadShipped(name, w, h);
   const RenderSettings& s = l.file.settings;
-  ASSERT_TRUE(s.environment.map) << "the shipped scene names a map";
+  EXPECT_TRUE(s.environment.map) << "the shipped scene names a map";
+  if (!s.environment.map) return {};
   const ImageF gpu = gpuRenderer().render(l.scene, s);
   const ImageF cpu = cpuRenderer().render(l.scene, s);
   for (const std::string& m : takeValidationMessages()) ADD_FAILURE() << "validation: " << m;
-  ASSERT_EQ(gpu.width, w);
-  ASSERT_EQ(cpu.width, w);
+  EXPECT_EQ(gpu.width, w);
+  EXPECT_EQ(cpu.width, w);
+  if (gpu.width != w || cpu.width != w) return {};
   const ViewSetup view = resolveView(l.scene, s);
   const glm::mat4 inv = glm::inverse(view.proj * view.view);
   Stats main, band;
@@ -200,6 +206,14 @@ void expectEnvParity(const std::string& name, int w, int h,
     writeTestImage(gpu, name + "_gpu.png");
     writeTestImage(cpu, name + "_cpu.png");
   }
+  return {gpu, cpu};
+}
+
+float maxImageDiff(const ImageF& a, const ImageF& b) {
+  float m = 0.0f;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) m = std::max(m, maxChannelDiff(a.at(x, y), b.at(x, y)));
+  return m;
 }
 
 }  // namespace
@@ -213,8 +227,17 @@ TEST(EnvmapRenderParity, Sphere) {
 TEST(EnvmapRenderParity, CubeNative) {
   expectEnvParity("envmap_cube", 128, 96);
 }
+// The manual lookup reaches both paths: it differs from the native (seamless) one where a
+// bilinear footprint crosses a face edge (clamped at the face instead of read across), on each
+// path alike.
 TEST(EnvmapRenderParity, CubeManualFaces) {
-  expectEnvParity("envmap_cube_faces", 128, 96);
+  const Pair faces = expectEnvParity("envmap_cube_faces", 128, 96);
+  const Pair native = expectEnvParity("envmap_cube", 128, 96);
+  const float g = maxImageDiff(faces.gpu, native.gpu), c = maxImageDiff(faces.cpu, native.cpu);
+  std::printf("manual faces vs native cube lookup: GPU max %.2f/255, CPU max %.2f/255\n",
+              g * 255.0f, c * 255.0f);
+  EXPECT_GT(g, 0.0f);
+  EXPECT_GT(c, 0.0f);
 }
 TEST(EnvmapRenderParity, Paraboloid) {
   expectEnvParity("envmap_paraboloid", 128, 96);

@@ -105,4 +105,15 @@ TEST(SchemaForPanel, ListsEveryFieldWithItsChoices) {
   }
   EXPECT_TRUE(sawMethod);
   EXPECT_TRUE(sawSamples);
+  // Environment mapping (issue 4): its fields reach the panel with their choices.
+  bool sawEnvMap = false, sawCubeLookup = false;
+  for (const auto& f : schema) {
+    sawEnvMap |= f.path == "render.environment.map";
+    if (f.path == "render.environment.cube_lookup") {
+      sawCubeLookup = true;
+      EXPECT_EQ(f.names, (std::vector<std::string>{"native", "faces"}));
+    }
+  }
+  EXPECT_TRUE(sawEnvMap);
+  EXPECT_TRUE(sawCubeLookup);
 }
