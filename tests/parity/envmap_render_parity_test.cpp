@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -86,21 +87,28 @@ std::optional<std::pair<float, glm::vec3>> hitBalls(const std::vector<Ball>& bal
 }
 
 // Pixel (x, y)'s centre ray traced against the balls (the test's own construction).
-Pixel classify(const std::vector<Ball>& balls, const glm::mat4& inv, glm::vec3 eye, int x, int y,
-               int w, int h) {
-  auto rayAt = [&](float px, float py) { return ref::backgroundDir(inv, {px, py}, w, h); };
+Pixel classify(const std::vector<Ball>& balls, const glm::mat4& inv, int x, int y, int w, int h) {
+  // The ray through a framebuffer point: from its point on the near plane (clip depth 0) along
+  // backgroundDir, which covers perspective (rays from the eye) and orthographic views alike.
+  auto originAt = [&](float px, float py) {
+    const glm::vec4 q =
+        inv * glm::vec4(2.0f * px / float(w) - 1.0f, 2.0f * py / float(h) - 1.0f, 0.0f, 1.0f);
+    return glm::vec3(q) / q.w;
+  };
+  auto hitAt = [&](float px, float py) {
+    return hitBalls(balls, originAt(px, py), ref::backgroundDir(inv, {px, py}, w, h));
+  };
   Pixel p;
-  const glm::vec3 d = rayAt(float(x) + 0.5f, float(y) + 0.5f);
-  const auto hit = hitBalls(balls, eye, d);
+  const float cx = float(x) + 0.5f, cy = float(y) + 0.5f;
+  const glm::vec3 d = ref::backgroundDir(inv, {cx, cy}, w, h);
+  const auto hit = hitAt(cx, cy);
   p.hit = hit.has_value();
   p.dir = d;
   if (p.hit) p.dir = d - 2.0f * glm::dot(hit->second, d) * hit->second;
   // Silhouette: the corners of a 1.5 px square around the centre disagree about the hit.
   for (float dy : {-0.75f, 0.75f})
     for (float dx : {-0.75f, 0.75f})
-      if (hitBalls(balls, eye, rayAt(float(x) + 0.5f + dx, float(y) + 0.5f + dy)).has_value() !=
-          p.hit)
-        p.silhouette = true;
+      if (hitAt(cx + dx, cy + dy).has_value() != p.hit) p.silhouette = true;
   return p;
 }
 
@@ -168,10 +176,13 @@ struct Pair {
 };
 
 // Renders `name` on both paths and gates the main region and the band.
+// `edit` changes the loaded scene and settings first (a camera, MSAA).
 Pair expectEnvParity(const std::string& name, int w, int h,
-                     const std::vector<Ball>& balls = kOneBall) {
+                     const std::vector<Ball>& balls = kOneBall,
+                     const std::function<void(Scene&, RenderSettings&)>& edit = {}) {
   SCOPED_TRACE(name);
-  const Loaded l = loadShipped(name, w, h);
+  Loaded l = loadShipped(name, w, h);
+  if (edit) edit(l.scene, l.file.settings);
   const RenderSettings& s = l.file.settings;
   EXPECT_TRUE(s.environment.map) << "the shipped scene names a map";
   if (!s.environment.map) return {};
@@ -188,7 +199,7 @@ Pair expectEnvParity(const std::string& name, int w, int h,
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const float e = maxChannelDiff(gpu.at(x, y), cpu.at(x, y));
-      const Pixel p = classify(balls, inv, view.eye, x, y, w, h);
+      const Pixel p = classify(balls, inv, x, y, w, h);
       const bool inBand =
           p.silhouette || nearSingular(*s.environment.map, s.environment.cubeLookup, p.dir);
       silhouettes += p.silhouette;
@@ -242,6 +253,31 @@ TEST(EnvmapRenderParity, CubeManualFaces) {
 TEST(EnvmapRenderParity, Paraboloid) {
   expectEnvParity("envmap_paraboloid", 128, 96);
 }
+// An orthographic glTF camera (FrameData::eye.w = 0: every view ray along viewForward) and MSAA
+// 4x (the background is shaded once per pixel at its centre on both paths; the silhouette band
+// takes the edge pixels, whose coverage mixes sphere and background).
+TEST(EnvmapRenderParity, OrthographicCameraAndMsaa4) {
+  expectEnvParity("envmap_paraboloid", 128, 96, kOneBall, [](Scene& scene, RenderSettings& s) {
+    Camera c;
+    c.type = Camera::Type::Orthographic;
+    c.xmag = 1.6f;
+    c.ymag = 1.2f;
+    c.znear = 0.1f;
+    c.zfar = 20.0f;
+    scene.cameras.push_back(c);
+    Node n;
+    n.camera = static_cast<int>(scene.cameras.size()) - 1;
+    n.local = glm::mat4(1.0f);
+    n.local[3] = glm::vec4(0.3f, 0.2f, 5.0f, 1.0f);
+    scene.nodes.push_back(n);
+    scene.roots.push_back(static_cast<int>(scene.nodes.size()) - 1);
+    s.camera.position.reset();
+    s.camera.index = n.camera;
+  });
+  expectEnvParity("envmap_latlong", 128, 96, kOneBall,
+                  [](Scene&, RenderSettings& s) { s.aa.samples = 4; });
+}
+
 // Roughness selects blurrier levels (core reflectionLod; trilinear at that explicit LOD on both
 // paths, over the blitted chains). The band uses level-0 texels, which is narrower than the
 // blurred lookups' reach: the main gate then also covers singular pixels of the blurred spheres.
@@ -270,7 +306,7 @@ TEST(EnvmapRender, ReflectionAndBackgroundShowTheMapAlongTheRightDirections) {
   int checkedHit = 0, checkedBg = 0;
   for (int y = 2; y < s.height; y += 5)
     for (int x = 2; x < s.width; x += 5) {
-      const Pixel p = classify(kOneBall, inv, view.eye, x, y, s.width, s.height);
+      const Pixel p = classify(kOneBall, inv, x, y, s.width, s.height);
       if (p.silhouette || nearSingular(map, CubeLookup::Native, p.dir)) continue;
       const glm::vec3 got(cpu.at(x, y));
       if (!p.hit) {
