@@ -7,7 +7,9 @@
 
 #include "core/environment.hpp"
 #include "expect_input_error.hpp"
+#include "gltf_test_util.hpp"
 #include "io/envmap_io.hpp"
+#include "io/gltf_loader.hpp"
 #include "io/scene_file.hpp"
 #include "io_test_util.hpp"
 #include "support/test_env.hpp"
@@ -84,6 +86,47 @@ TEST(IoEnvironment, ShippedScenesLoadTheirMaps) {
     EXPECT_STREQ(toString(f.settings.environment.map->type), t);
     EXPECT_TRUE(f.settings.environment.background);
   }
+}
+
+// The reflection block: from the glTF's extras.moire, replaced by the scene file's materials
+// block, through --set, and its errors naming where the block came from.
+TEST(IoEnvironment, ReflectionBlockFromGltfSceneFileAndSet) {
+  TempDir dir;
+  test::json doc = test::triangleDoc(test::dataUri(test::triangleBin()));
+  doc["meshes"][0]["primitives"][0]["material"] = 0;
+  doc["materials"] = {
+      {{"name", "mirror"},
+       {"extras", {{"moire", {{"reflection", {{"factor", 0.75}, {"roughness", 0.25}}}}}}}},
+      {{"name", "plain"}}};
+  const std::string gltf = dir.file("m.gltf");
+  test::writeText(gltf, doc.dump());
+  const std::string head = R"({"gltf": ")" + gltf + R"(")";
+  const Scene a = loadSceneGltf(parseSceneFile(head + "}", "s.json"));
+  EXPECT_EQ(a.materials[0].reflection.factor, 0.75f);
+  EXPECT_EQ(a.materials[0].reflection.roughness, 0.25f);
+  EXPECT_FALSE(a.materials[1].reflection.reflective());
+  // A block given without factor is a mirror (factor 1).
+  const Scene b = loadSceneGltf(parseSceneFile(
+      head + R"(, "materials": {"plain": {"reflection": {"roughness": 0.5}}}})", "s.json"));
+  EXPECT_EQ(b.materials[1].reflection.factor, 1.0f);
+  EXPECT_EQ(b.materials[1].reflection.roughness, 0.5f);
+  const Scene c =
+      loadSceneGltf(parseSceneFile(head + "}", "s.json", {"materials.*.reflection.factor=0.5"}));
+  EXPECT_EQ(c.materials[0].reflection.factor, 0.5f);
+  EXPECT_EQ(c.materials[0].reflection.roughness, 0.0f);  // the block replaces the glTF's
+  EXPECT_EQ(c.materials[1].reflection.factor, 0.5f);
+  EXPECT_INPUT_ERROR(
+      loadSceneGltf(parseSceneFile(
+          head + R"(, "materials": {"mirror": {"reflection": {"factor": 2}}}})", "s.json")),
+      "materials.mirror.reflection.factor", "out of range");
+  EXPECT_INPUT_ERROR(
+      loadSceneGltf(parseSceneFile(
+          head + R"(, "materials": {"mirror": {"reflection": {"shine": 1}}}})", "s.json")),
+      "materials.mirror.reflection.shine", "unknown field");
+  doc["materials"][0]["extras"]["moire"]["reflection"]["roughness"] = "rough";
+  test::writeText(gltf, doc.dump());
+  EXPECT_INPUT_ERROR(loadSceneGltf(parseSceneFile(head + "}", "s.json")),
+                     "materials[0].extras.moire.reflection.roughness", "expected a number");
 }
 
 }  // namespace
