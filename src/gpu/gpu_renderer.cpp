@@ -1304,10 +1304,17 @@ void GpuRenderer::Impl::reloadShaders() {
   // Both compile before anything is replaced, so a ShaderError leaves the old state intact.
   OwnedShaderModule v = loadShader("mesh.vert", ShaderStage::Vertex);
   OwnedShaderModule f = loadShader("mesh.frag", ShaderStage::Fragment);
+  // The environment background pass too (issue 4), when it has been used.
+  OwnedShaderModule bv, bf;
+  if (bgVert) bv = loadShader("env_background.vert", ShaderStage::Vertex);
+  if (bgFrag) bf = loadShader("env_background.frag", ShaderStage::Fragment);
   MOIRE_VK_CHECK(vkDeviceWaitIdle(ctx->device()));
   vert = std::move(v);
   frag = std::move(f);
   pipelines.clear();
+  bgPipelines.clear();
+  if (bv) bgVert = std::move(bv);
+  if (bf) bgFrag = std::move(bf);
   post.reset();
   mips.reset();
 }
