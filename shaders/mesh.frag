@@ -7,6 +7,7 @@
 #include "filters.glsl"
 #include "lightmap.glsl"
 #include "mapping.glsl"
+#include "reflection.glsl"
 
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_BASE_COLOR) uniform sampler2D baseColorTex;
 
@@ -37,6 +38,9 @@ layout(constant_id = 1) const bool kAtCentre = true;
 // Projection mappings and the distortion heat map (issue 7): false in the pipelines of draws with
 // neither (mapping uv, render.debug none), where mapping.glsl is compiled out.
 layout(constant_id = 11) const bool kMapping = true;
+// True only in the pipelines of draws with a reflective material (environment mapping, issue 4):
+// elsewhere the reflection below is compiled out.
+layout(constant_id = 10) const bool kEnvironment = false;
 
 void main() {
   DrawData d = draws[pc.drawIndex];
@@ -146,6 +150,12 @@ void main() {
     vec3 l = -normalize(frame.lightDirection.xyz);
     float intensity = frame.lightColor.a;
     base.rgb *= frame.lightAmbient.x + intensity * frame.lightColor.rgb * max(dot(n, l), 0.0);
+  }
+  if (kEnvironment && (d.flags & MOIRE_FLAG_REFLECTIVE) != 0u) {
+    // Environment mapping (reflection.glsl): mix in the environment along r = reflect(v, n).
+    vec3 nr = normalize(normalIn);
+    if ((d.flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) nr = -nr;
+    base.rgb = envReflect(base.rgb, worldPosIn, nr, d.envReflect);
   }
 
   if (d.alphaMode == MOIRE_ALPHA_BLEND) {

@@ -12,6 +12,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "core/environment.hpp"
 #include "core/image.hpp"
 #include "core/lightmap.hpp"
 #include "core/mapping.hpp"
@@ -91,6 +92,9 @@ struct Material {
   // The material block `mapping` (issue 7): texture coordinates from a projection instead of
   // TEXCOORD_n.
   MappingSettings mapping;
+  // extras.moire.reflection / materials.<name>.reflection (issue 4): mirror reflection of
+  // render.environment, mixed in by factor, blurred by roughness.
+  ReflectionMaterial reflection;
 };
 
 // An image as sampled: which image, with which sampler, decoded as sRGB or as UNORM. The same glTF

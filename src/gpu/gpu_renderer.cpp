@@ -18,6 +18,7 @@
 #include "core/post.hpp"
 #include "core/sample_patterns.hpp"
 #include "core/smaa.hpp"
+#include "gpu/env_images.hpp"
 #include "gpu/gpu_layout.hpp"
 #include "gpu/gpu_renderer_internals.hpp"
 #include "gpu/lightmap_gpu.hpp"
@@ -124,6 +125,17 @@ struct GpuRenderer::Impl {
   OwnedShaderModule loadShader(const std::string& file, ShaderStage stage,
                                const std::string& preamble = "");
   OwnedPipeline makePipeline(const PipeKey& key, bool blend, bool a2c, uint32_t variant);
+  // Environment mapping (issue 4): placeholders for the two environment bindings of the
+  // material set, the samplers (lat-long: REPEAT in u; the others CLAMP_TO_EDGE; a cube ignores
+  // them: seamless), the uploaded map of the last render (kept while the settings hold the same
+  // map), and the background pass (shaders/env_background.*, one pipeline per sample count).
+  GpuImage envDummyCube, envDummyFlat;
+  OwnedSampler envRepeatU, envClamp;
+  std::shared_ptr<const EnvMap> envSource;
+  GpuEnvironment envImage;
+  OwnedShaderModule bgVert, bgFrag;
+  std::map<int, OwnedPipeline> bgPipelines;
+  OwnedPipeline makeBackgroundPipeline(int samples);
   Pipelines& pipelinesFor(const PipeKey& key);
   // customLocations: the depth target is made
   // VK_IMAGE_CREATE_SAMPLE_LOCATIONS_COMPATIBLE_DEPTH_BIT_EXT; depthOut: the depth can be read
@@ -193,17 +205,21 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
     ctx->name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, raw, "set 0: frame + draws");
   }
   {
-    VkDescriptorSetLayoutBinding bs[2]{};
-    VkDescriptorSetLayoutBinding& b = bs[0];
-    b.binding = MOIRE_BINDING_BASE_COLOR;
-    b.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    b.descriptorCount = 1;
-    b.stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
-    bs[1] = b;
-    bs[1].binding = MOIRE_BINDING_LIGHTMAP;  // light maps (issue 7)
+    // Base colour, the light map (issue 7), then the environment's cube and 2D-array views
+    // (issue 4).
+    std::vector<VkDescriptorSetLayoutBinding> bs;
+    for (uint32_t binding : {uint32_t{MOIRE_BINDING_BASE_COLOR}, uint32_t{MOIRE_BINDING_LIGHTMAP},
+                             uint32_t{MOIRE_BINDING_ENV}, uint32_t{MOIRE_BINDING_ENV_FLAT}}) {
+      VkDescriptorSetLayoutBinding b{};
+      b.binding = binding;
+      b.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+      b.descriptorCount = 1;
+      b.stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+      bs.push_back(b);
+    }
     VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    ci.bindingCount = 2;
-    ci.pBindings = bs;
+    ci.bindingCount = static_cast<uint32_t>(bs.size());
+    ci.pBindings = bs.data();
     VkDescriptorSetLayout raw = VK_NULL_HANDLE;
     MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(dev, &ci, nullptr, &raw));
     materialLayout = OwnedSetLayout(dev, raw);
@@ -240,6 +256,103 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
   });
   whiteSampler = createSampler(*ctx, SamplerDesc{}, "white sampler");
   lightmapSampler = createLightmapSampler(*ctx, "light map sampler");
+
+  // Environment mapping: the placeholders of the unused environment bindings (1x1, cleared so
+  // that they are valid to sample; spec 14.2.4: every statically used descriptor must be valid)
+  // and the samplers: bilinear within a level, LINEAR between levels (reflection.glsl always
+  // gives an explicit LOD).
+  envDummyCube = createLayered(*ctx, 1, 1, 6, true,
+                               VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                               "environment placeholder cube");
+  envDummyFlat = createLayered(*ctx, 1, 1, 1, false,
+                               VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                               "environment placeholder 2d");
+  ctx->submitNow([&](VkCommandBuffer cmd) {
+    for (VkImage im : {envDummyCube.image.get(), envDummyFlat.image.get()}) {
+      layersBarrier(cmd, im, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_NONE,
+                    VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                    VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+      const VkClearColorValue zero{};
+      const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0,
+                                          VK_REMAINING_ARRAY_LAYERS};
+      vkCmdClearColorImage(cmd, im, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
+      layersBarrier(cmd, im, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    }
+  });
+  SamplerDesc esd;
+  esd.magFilter = esd.minFilter = Filter::Linear;
+  esd.mipmapMode = MipmapMode::Linear;
+  esd.addressModeU = AddressMode::Repeat;
+  esd.addressModeV = esd.addressModeW = AddressMode::ClampToEdge;
+  envRepeatU = createSampler(*ctx, esd, "environment repeat-u sampler");
+  esd.addressModeU = AddressMode::ClampToEdge;
+  envClamp = createSampler(*ctx, esd, "environment clamp sampler");
+}
+
+// The background pass (render.environment.background): one full-viewport triangle without
+// vertex input, no culling, depth test and writes off (it is drawn first, on the cleared
+// attachments), the draws' sample count, no sample shading (shaded at the pixel centre).
+OwnedPipeline GpuRenderer::Impl::makeBackgroundPipeline(int samples) {
+  if (!bgVert) bgVert = loadShader("env_background.vert", ShaderStage::Vertex);
+  if (!bgFrag) bgFrag = loadShader("env_background.frag", ShaderStage::Fragment);
+  VkPipelineShaderStageCreateInfo stages[2]{};
+  for (int i = 0; i < 2; ++i) {
+    stages[i].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    stages[i].stage = i == 0 ? VK_SHADER_STAGE_VERTEX_BIT : VK_SHADER_STAGE_FRAGMENT_BIT;
+    stages[i].module = i == 0 ? bgVert.get() : bgFrag.get();
+    stages[i].pName = "main";
+  }
+  VkPipelineVertexInputStateCreateInfo vi{
+      VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  VkPipelineInputAssemblyStateCreateInfo ia{
+      VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+  ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+  vp.viewportCount = 1;
+  vp.scissorCount = 1;
+  VkPipelineRasterizationStateCreateInfo rs{
+      VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+  rs.polygonMode = VK_POLYGON_MODE_FILL;
+  rs.cullMode = VK_CULL_MODE_NONE;
+  rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  rs.lineWidth = 1.0f;
+  VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+  ms.rasterizationSamples = static_cast<VkSampleCountFlagBits>(samples);
+  VkPipelineDepthStencilStateCreateInfo ds{
+      VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+  VkPipelineColorBlendAttachmentState att{};
+  att.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                       VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+  VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+  cb.attachmentCount = 1;
+  cb.pAttachments = &att;
+  const VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+  VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+  dy.dynamicStateCount = 2;
+  dy.pDynamicStates = dyn;
+  VkPipelineRenderingCreateInfo ri{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+  ri.colorAttachmentCount = 1;
+  ri.pColorAttachmentFormats = &kColorFormat;
+  ri.depthAttachmentFormat = kDepthFormat;
+  VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &ri};
+  ci.stageCount = 2;
+  ci.pStages = stages;
+  ci.pVertexInputState = &vi;
+  ci.pInputAssemblyState = &ia;
+  ci.pViewportState = &vp;
+  ci.pRasterizationState = &rs;
+  ci.pMultisampleState = &ms;
+  ci.pDepthStencilState = &ds;
+  ci.pColorBlendState = &cb;
+  ci.pDynamicState = &dy;
+  ci.layout = pipelineLayout.get();
+  VkPipeline raw = VK_NULL_HANDLE;
+  MOIRE_VK_CHECK(
+      vkCreateGraphicsPipelines(ctx->device(), ctx->pipelineCache(), 1, &ci, nullptr, &raw));
+  ctx->name(VK_OBJECT_TYPE_PIPELINE, raw, "environment background x" + std::to_string(samples));
+  return OwnedPipeline(ctx->device(), raw);
 }
 
 OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderStage stage,
@@ -737,6 +850,39 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
                             "texture " + std::to_string(slotTexture[k]) + " sampler"));
   for (const std::string& n : notes) std::cerr << "moire: note: " << n << "\n";
 
+  // Environment mapping (issue 4): the map, or the background colour as a constant 1x1 map,
+  // when a drawn material reflects it or it is the background; uploaded with its blit chain and
+  // kept for the next render while the settings hold the same map.
+  const EnvironmentSettings& es = s.environment;
+  bool anyReflective = false;
+  for (int i : order) {
+    const DrawItem& it = items[static_cast<size_t>(i)];
+    anyReflective |= materialOf(scene, scene.meshes[static_cast<size_t>(it.mesh)]
+                                           .primitives[static_cast<size_t>(it.primitive)])
+                         .reflection.reflective();
+  }
+  const bool envBackground = es.background && es.map != nullptr;
+  const bool useEnv = anyReflective || envBackground;
+  std::shared_ptr<const EnvMap> envMap = es.map;
+  if (useEnv && !envMap) {
+    auto constant = std::make_shared<EnvMap>();
+    constant->faces.emplace_back(1, 1, glm::vec4(glm::vec3(s.background), 1.0f));
+    envMap = std::move(constant);
+  }
+  if (useEnv && envMap != envSource) {
+    {
+      GpuEnvironment old = std::move(envImage);  // handles before memory (see ensureTargets)
+    }
+    envSource.reset();
+    std::vector<Buffer> envStaging;
+    ctx->submitNow([&](VkCommandBuffer cmd) {
+      envImage =
+          recordEnvironmentUpload(*ctx, cmd, *envMap, true, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                  envStaging, "environment map");
+    });
+    envSource = envMap;
+  }
+
   // Per-draw and per-frame data.
   std::vector<DrawData> draws;
   for (size_t k = 0; k < order.size(); ++k) {
@@ -781,6 +927,11 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     d.mapMode = glm::uvec4(static_cast<uint32_t>(rm.type), static_cast<uint32_t>(s.debug),
                            range.heatOffset, static_cast<uint32_t>(range.vertexOffset));
     d.mapParams = glm::vec4(rm.repeat, rm.uPeriod, 0.0f);
+    if (m.reflection.reflective()) {
+      d.flags |= MOIRE_FLAG_REFLECTIVE;
+      d.envReflect =
+          glm::vec4(m.reflection.factor, reflectionLod(*envMap, m.reflection.roughness), 0, 0);
+    }
     draws.push_back(d);
   }
   FrameData frame{};
@@ -800,6 +951,16 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   // The camera looks down its -z (glTF 3.10.1): the third row of the world -> camera rotation.
   frame.viewForward = glm::vec4(-glm::vec3(glm::transpose(view.view)[2]), 0.0f);
   frame.invViewProj = glm::inverse(view.proj * view.view);
+  if (useEnv) {
+    // MOIRE_ENV_* (envmap.glsl) are the EnvMapType values in order.
+    frame.envParams =
+        glm::vec4(static_cast<float>(static_cast<int>(envMap->type)), es.intensity,
+                  envMap->type == EnvMapType::Cube && es.cubeLookup == CubeLookup::Faces,
+                  static_cast<float>(envImage.levels));
+    frame.envSphereToViewer = glm::vec4(envMap->sphere.toViewer, 0.0f);
+    frame.envSphereUp = glm::vec4(envMap->sphere.up, 0.0f);
+  }
+  frame.envViewport = glm::vec4(static_cast<float>(s.width), static_cast<float>(s.height), 0, 0);
 
   // Host-visible, coherent buffers: host writes before vkQueueSubmit2 are visible to the device
   // without a barrier (spec 7.9 "Host Write Ordering Guarantees").
@@ -852,7 +1013,8 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   const auto nTex = static_cast<uint32_t>(slotTexture.size() + 1);
   const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
                                          {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
-                                         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2 * nTex}};
+                                         // base colour, light map, the two environment views
+                                         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4 * nTex}};
   VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pci.maxSets = 1 + nTex;
   pci.poolSizeCount = 3;
@@ -911,6 +1073,13 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
                    .first;
         lightmapInfos[k + 1].imageView = it->second.view.get();
       }
+    const bool envCube = useEnv && envMap->type == EnvMapType::Cube;
+    const VkDescriptorImageInfo envInfos[2] = {
+        {envClamp.get(), envCube ? envImage.image.view.get() : envDummyCube.view.get(),
+         VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+        {useEnv && envMap->type == EnvMapType::LatLong ? envRepeatU.get() : envClamp.get(),
+         useEnv ? envImage.arrayView() : envDummyFlat.view.get(),
+         VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
     std::vector<VkWriteDescriptorSet> writes;
     VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     w.dstSet = sets[0];
@@ -936,6 +1105,14 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       writes.push_back(t);
       t.dstBinding = MOIRE_BINDING_LIGHTMAP;
       t.pImageInfo = &lightmapInfos[k];
+      writes.push_back(t);
+      // The environment (issue 4) in every material set: the cube view of a cube map and the
+      // 2D-array view of every map, placeholders where unused.
+      t.dstBinding = MOIRE_BINDING_ENV;
+      t.pImageInfo = &envInfos[0];
+      writes.push_back(t);
+      t.dstBinding = MOIRE_BINDING_ENV_FLAT;
+      t.pImageInfo = &envInfos[1];
       writes.push_back(t);
     }
     vkUpdateDescriptorSets(dev, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
@@ -1016,6 +1193,15 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     const VkRect2D scissor{{0, 0}, {W, H}};
     vkCmdSetViewport(cmd, 0, 1, &viewport);
     vkCmdSetScissor(cmd, 0, 1, &scissor);
+    if (envBackground) {
+      // render.environment.background: drawn first, under everything (env_background.frag).
+      OwnedPipeline& bp = bgPipelines[samples];
+      if (!bp) bp = makeBackgroundPipeline(samples);
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bp.get());
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout.get(),
+                              MOIRE_SET_FRAME, 2, &sets[0], 0, nullptr);
+      vkCmdDraw(cmd, 3, 1, 0, 0);
+    }
     if (!order.empty()) {
       const VkDeviceSize zero = 0;
       VkBuffer vb = vbo.buffer.get();
@@ -1040,6 +1226,8 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       if ((draws[k].flags & MOIRE_FLAG_LIGHTMAP) != 0u) variant |= kVarLightmap;
       // Projection mappings and the heat map live only in the kMapping variant.
       if (draws[k].mapMode.x != MOIRE_MAP_UV || draws[k].mapMode.y != 0u) variant |= kVarMapping;
+      // Reflective materials: the kEnvironment variant (mesh.frag constant_id 10, issue 4).
+      if ((draws[k].flags & MOIRE_FLAG_REFLECTIVE) != 0u) variant |= kVarEnv;
       OwnedPipeline& p =
           blend ? pipes.blend[variant] : a2c ? pipes.a2c[variant] : pipes.opaque[variant];
       if (!p) p = makePipeline(pipeKey, blend, a2c && !blend, variant);
@@ -1251,6 +1439,10 @@ void GpuRenderer::releaseCachedTargets() {
   }
   impl_->targets = Targets{};
   impl_->post.reset();
+  {
+    GpuEnvironment old = std::move(impl_->envImage);  // the environment map (issue 4)
+  }
+  impl_->envSource.reset();
 }
 bool GpuRenderer::pipelineCacheLoaded() const {
   return impl_->ctx->pipelineCacheLoaded();
@@ -1268,10 +1460,17 @@ void GpuRenderer::Impl::reloadShaders() {
   // Both compile before anything is replaced, so a ShaderError leaves the old state intact.
   OwnedShaderModule v = loadShader("mesh.vert", ShaderStage::Vertex);
   OwnedShaderModule f = loadShader("mesh.frag", ShaderStage::Fragment);
+  // The environment background pass too (issue 4), when it has been used.
+  OwnedShaderModule bv, bf;
+  if (bgVert) bv = loadShader("env_background.vert", ShaderStage::Vertex);
+  if (bgFrag) bf = loadShader("env_background.frag", ShaderStage::Fragment);
   MOIRE_VK_CHECK(vkDeviceWaitIdle(ctx->device()));
   vert = std::move(v);
   frag = std::move(f);
   pipelines.clear();
+  bgPipelines.clear();
+  if (bv) bgVert = std::move(bv);
+  if (bf) bgFrag = std::move(bf);
   post.reset();
   mips.reset();
 }

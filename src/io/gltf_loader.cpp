@@ -26,6 +26,7 @@
 #include "core/limits.hpp"
 #include "io/image_io.hpp"
 #include "io/mapping_block.hpp"
+#include "io/reflection_block.hpp"
 #include "io/scene_file.hpp"
 
 namespace moire {
@@ -948,6 +949,8 @@ Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t ind
   mat.lightmap = lightmapOf(blocks, m, index, ctx);  // issue 7
   if (auto it = blocks.find("mapping"); it != blocks.end())
     mat.mapping = parseMappingBlock(it->second.value, it->second.file, it->second.field);
+  if (auto it = blocks.find("reflection"); it != blocks.end())
+    mat.reflection = parseReflectionBlock(it->second.value, it->second.file, it->second.field);
   return mat;
 }
 

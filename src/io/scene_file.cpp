@@ -920,9 +920,10 @@ std::string lowerExtension(const std::string& path) {
 const std::vector<std::string>& materialBlockNames() {
   // One entry per feature with a material block (docs/SCENE_FORMAT.md).
   static const std::vector<std::string> names = {
-      "texture",   // render.texture fields (parseTextureOverrides)
-      "lightmap",  // light maps (issue 7; gltf_loader.cpp lightmapOf)
-      "mapping",   // projection mappings, issue 7 (io/mapping_block.hpp)
+      "texture",     // render.texture fields (parseTextureOverrides)
+      "lightmap",    // light maps (issue 7; gltf_loader.cpp lightmapOf)
+      "mapping",     // projection mappings, issue 7 (io/mapping_block.hpp)
+      "reflection",  // environment mapping: factor, roughness (io/reflection_block.hpp)
   };
   return names;
 }
