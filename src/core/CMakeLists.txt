@@ -11,3 +11,5 @@ target_sources(moire_core PRIVATE sample_patterns.cpp aa_metrics.cpp)
 target_sources(moire_core PRIVATE tessellate.cpp)
 # Load limits (issue 10).
 target_sources(moire_core PRIVATE limits.cpp)
+# Cube maps captured from the scene, ray-traced reflection settings (issue 4).
+target_sources(moire_core PRIVATE probe.cpp)

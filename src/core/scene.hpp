@@ -12,6 +12,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "core/environment.hpp"
 #include "core/image.hpp"
 #include "core/sampler.hpp"
 #include "core/texture_settings.hpp"
@@ -84,6 +85,8 @@ struct Material {
   bool unlit = false;  // KHR_materials_unlit: no Lambert term
   // The glTF material's "extras": {"moire": {"texture": {...}}}: wins over render.texture.
   TextureSettings textureOverrides;
+  // extras.moire.reflection / the scene file's materials.<name>.reflection (issue 4).
+  ReflectionMaterial reflection;
 };
 
 // An image as sampled: which image, with which sampler, decoded as sRGB or as UNORM. The same glTF

@@ -13,6 +13,7 @@
 
 #include "core/caps.hpp"
 #include "core/environment.hpp"
+#include "core/probe.hpp"
 #include "core/texture_settings.hpp"
 
 namespace moire {
@@ -119,10 +120,13 @@ struct RenderSettings {
   glm::vec4 background{0.05f, 0.06f, 0.08f, 1.0f};  // linear RGBA
   CameraSettings camera;
   LightSettings light;
-  AaSettings aa;            // scene file: render.aa
-  TextureSettings texture;  // scene file: render.texture (absent: as the glTF says)
-  PostSettings post;        // scene file: render.post
+  AaSettings aa;                    // scene file: render.aa
+  TextureSettings texture;          // scene file: render.texture (absent: as the glTF says)
+  PostSettings post;                // scene file: render.post
   EnvironmentSettings environment;  // scene file: render.environment (issue 4)
+  // scene file: render.environment.source / probe_point / probe_size / reflection (issue 4,
+  // core/probe.hpp): cube maps captured from the scene, the ray-traced reflection reference.
+  ProbeSettings probe;
 };
 
 // Which route render.aa's sample positions take on a device: hardware MSAA with the standard

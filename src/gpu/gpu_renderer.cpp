@@ -500,6 +500,10 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
 
 void GpuRenderer::Impl::checkSupported(const RenderSettings& s) const {
   validateAgainstDevice(s, ctx->caps(), "");
+  if (s.probe.reflection == ReflectionMethod::Raytrace)
+    throw InputError("", "render.environment.reflection",
+                     "raytrace is the CPU reference's (a BVH traced on the CPU); the GPU path "
+                     "looks the environment up: use --backend cpu or reflection lookup");
   const LocationsPath lp = locationsPath(s.aa, ctx->caps(), "");
   if (lp == LocationsPath::Emulated && s.aa.method != AaMethod::Fsaa) {
     // Each emulated pass rasterizes one sample at the pixel centre: there is no partial coverage
@@ -553,7 +557,9 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   // docs/RENDERING.md "Transform": the view, the flattened items and the contract's draw order.
   const ViewSetup view = resolveView(scene, s);
   const std::vector<DrawItem> items = flatten(scene);
-  const std::vector<int> order = drawOrder(scene, items, view.view);
+  std::vector<int> order = drawOrder(scene, items, view.view);
+  // A probe capture leaves out the object it is made for (core/probe.hpp).
+  if (!s.probe.hiddenDraws.empty()) std::erase_if(order, [&](int i) { return s.probe.hidden(i); });
 
   // Geometry: every drawn primitive once in one vertex and one index buffer.
   std::vector<Vertex> vertices;
@@ -1040,6 +1046,9 @@ const DeviceCaps& GpuRenderer::caps() const {
 }
 
 ImageF GpuRenderer::render(const Scene& scene, const RenderSettings& settings) {
+  // render.environment.source = probe: the cubes are captured with this renderer first (six
+  // renders per reflective object, core/probe.hpp), every call.
+  if (probesWanted(settings)) return impl_->render(scene, resolveProbes(*this, scene, settings));
   return impl_->render(scene, settings);
 }
 

@@ -123,6 +123,15 @@ const Check& smaaEdgeCheck() {  // SmaaEdgeMode order
   static const Check c = oneOfNames({"luma", "color", "depth"});
   return c;
 }
+// render.environment.source and .reflection, in EnvSource / ReflectionMethod order.
+const Check& envSourceCheck() {
+  static const Check c = oneOfNames({"file", "probe"});
+  return c;
+}
+const Check& reflectionMethodCheck() {
+  static const Check c = oneOfNames({"lookup", "raytrace"});
+  return c;
+}
 const Check& fxaaLumaCheck() {
   static const Check c = oneOfNames({"alpha", "green"});
   return c;
@@ -362,6 +371,29 @@ const std::vector<Field>& schema() {
       {"render.post.overlay", Type::Bool, dflt(false), any(),
        "A HUD label naming the post method, composited after the AA pass so it is not blurred.",
        [](S& f, J v) { f.settings.post.overlay = v.get<bool>(); }},
+      // Environment probes and the ray-traced reflection reference (issue 4, core/probe.hpp).
+      {"render.environment.source", Type::String, dflt("file"), envSourceCheck(),
+       "What a reflective material reflects: file (render.environment.map, or the background "
+       "colour) or probe (a cube map rendered from the scene at the object's probe point, "
+       "without the object, every render).",
+       [](S& f, J v) {
+         f.settings.probe.source = static_cast<EnvSource>(nameIndex(envSourceCheck(), v));
+       }},
+      {"render.environment.probe_point", Type::Vec3, kOptional, any(),
+       "Where the probe cube is captured, world space (absent: each reflective object's world "
+       "bounding-box centre).",
+       [](S& f, J v) { f.settings.probe.point = vec3(v); }},
+      {"render.environment.probe_size", Type::Int, dflt(128), closed(1, 4096),
+       "Face size of the probe cube in texels.",
+       [](S& f, J v) { f.settings.probe.size = v.get<int>(); }},
+      {"render.environment.reflection", Type::String, dflt("lookup"), reflectionMethodCheck(),
+       "How the reflected ray r = reflect(v, n) finds its colour: lookup (the environment map "
+       "in direction r) or raytrace (r traced into the scene through a BVH, the environment on a "
+       "miss; CPU reference only: the GPU path refuses it).",
+       [](S& f, J v) {
+         f.settings.probe.reflection =
+             static_cast<ReflectionMethod>(nameIndex(reflectionMethodCheck(), v));
+       }},
       {"render.texture.interpolation", Type::String, kOptional, texInterpolationCheck(),
        "Texture coordinate interpolation: perspective-correct (absent) or affine in screen space "
        "(GLSL noperspective).",
@@ -746,8 +778,7 @@ void loadEnvironment(EnvironmentSettings& env, const fs::path& base, const Conte
   if (glm::length(glm::cross(glm::normalize(sf.up), glm::normalize(sf.toViewer))) < 1e-4f)
     ctx.fail("render.environment.sphere_up", "must not be parallel to sphere_direction");
   if (env.file.empty()) {
-    if (env.background)
-      ctx.fail("render.environment.background", "needs render.environment.map");
+    if (env.background) ctx.fail("render.environment.background", "needs render.environment.map");
     if (env.type) ctx.fail("render.environment.type", "needs render.environment.map");
     return;
   }

@@ -18,6 +18,7 @@
 #include "core/camera.hpp"
 #include "core/error.hpp"
 #include "core/post.hpp"
+#include "core/probe.hpp"
 #include "core/sample_patterns.hpp"
 #include "core/smaa.hpp"
 #include "ref/envelope.hpp"
@@ -141,6 +142,7 @@ class Setup {
     f_.invViewProj = glm::inverse(view.proj * view.view);
     const std::vector<DrawItem> items = flatten(scene_);
     for (int idx : drawOrder(scene_, items, view.view)) {
+      if (s_.probe.hidden(idx)) continue;  // a probe capture leaves its object out (core/probe)
       const DrawItem& item = items[idx];
       const Primitive& prim = scene_.meshes[item.mesh].primitives[item.primitive];
       const Material& mat = materialOf(scene_, prim);
@@ -805,6 +807,9 @@ class CpuRenderer final : public Renderer {
   // With `env`, every written pixel is also judged against env->image (judgeFilteredImage).
   ImageF render(const Scene& scene, const RenderSettings& settings, EnvelopeJob* env) {
     validateAgainstDevice(settings, caps_, "");
+    // render.environment.source = probe: the cubes are captured with this renderer first (six
+    // renders per reflective object, core/probe.hpp), every call.
+    if (probesWanted(settings)) return render(scene, resolveProbes(*this, scene, settings), env);
     // render.post.smaa.edge_detection = depth: the frame's depth goes to the post pass, as
     // `moire post --depth` hands it in; otherwise none is kept.
     ImageF depth;

@@ -31,5 +31,5 @@ target_link_libraries(moire_smaa_tests PRIVATE moire_ref moire_io)
 moire_add_gtest(moire_param_tests param_test.cpp)
 target_link_libraries(moire_param_tests PRIVATE moire_ref moire_io)
 # The BVH and the ray view of a scene (issue 4): analytic rays, brute-force comparison on a mesh.
-moire_add_gtest(moire_ray_tests bvh_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../parity/procedural.cpp)
+moire_add_gtest(moire_ray_tests bvh_test.cpp probe_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../parity/procedural.cpp)
 target_link_libraries(moire_ray_tests PRIVATE moire_ref moire_io)
