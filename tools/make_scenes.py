@@ -676,6 +676,93 @@ def envmap_scenes(out):
     scene("envmap_rough", "rough.gltf", "latlong",
           camera={"position": [0.0, 0.4, 4.6], "target": [0.0, 0.0, 0.0], "fov": 45},
           size=(384, 160))
+# --------------------------------------------------------------------------------------------
+# Environment mapping (issue 4): the room of `moire envmap error-study`.
+
+
+def room_wall_texture(base, accent, size=64, cells=4):
+    """A two-colour checker in the wall's own colours with a white bar near the top edge, so
+    every wall (and its orientation) is recognisable in a reflection."""
+    cell = size // cells
+
+    def fn(x, y):
+        if y < size // 16:
+            return (0.9, 0.9, 0.9, 1.0)
+        c = base if ((x // cell) + (y // cell)) % 2 == 0 else accent
+        return (c[0], c[1], c[2], 1.0)
+    return image(size, size, fn)
+
+
+def room_wall(half, axis, sign, uv_repeat):
+    """The wall of the box [-half, half] at half[axis] * sign, facing into the room
+    (counter-clockwise seen from inside), the texture's v running down the wall (or towards
+    -z on the floor and ceiling)."""
+    nrm = [0.0, 0.0, 0.0]
+    nrm[axis] = -float(sign)  # inward
+    if axis == 1:
+        u, v = (1.0, 0.0, 0.0), (0.0, 0.0, float(sign))
+    else:
+        # u to the right seen from inside (looking along -nrm: right = (-nrm) x up = up x nrm),
+        # v down.
+        up = (0.0, 1.0, 0.0)
+        u = (up[1] * nrm[2] - up[2] * nrm[1], up[2] * nrm[0] - up[0] * nrm[2],
+             up[0] * nrm[1] - up[1] * nrm[0])
+        v = (0.0, -1.0, 0.0)
+    centre = [0.0, 0.0, 0.0]
+    centre[axis] = half[axis] * sign
+    p, n, t = [], [], []
+    for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+        p.append(tuple(centre[i] + su * u[i] * half[i] + sv * v[i] * half[i] for i in range(3)))
+        n.append(tuple(nrm))
+        t.append(((su + 1) / 2 * uv_repeat, (sv + 1) / 2 * uv_repeat))
+    # Pick the winding that is counter-clockwise seen from inside: (p1 - p0) x (p2 - p0) must
+    # point along the inward normal.
+    e1 = [p[1][i] - p[0][i] for i in range(3)]
+    e2 = [p[2][i] - p[0][i] for i in range(3)]
+    cr = (e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+          e1[0] * e2[1] - e1[1] * e2[0])
+    if sum(cr[i] * nrm[i] for i in range(3)) > 0:
+        idx = [0, 1, 2, 0, 2, 3]
+    else:
+        idx = [0, 2, 1, 0, 3, 2]
+    return p, n, t, idx
+
+
+def env_room_scene(out):
+    """A closed box room (6 x 4 x 6), each wall its own colours, and a mirror ball of radius 1
+    at its centre (node "mirror_ball", reflection factor 1 in extras.moire): the scene of
+    `moire envmap error-study`, which scales the ball, and of the probe / ray-traced reflection
+    pictures. Lit by the default light with some ambient so the walls keep their texture."""
+    g = Gltf()
+    trilinear = g.sampler()
+    half = (3.0, 2.0, 3.0)
+    walls = [  # name, axis, sign, base colour, accent colour (linear)
+        ("wall_px", 0, 1, (0.70, 0.12, 0.10), (0.35, 0.05, 0.04)),
+        ("wall_nx", 0, -1, (0.10, 0.45, 0.12), (0.04, 0.20, 0.05)),
+        ("ceiling", 1, 1, (0.75, 0.75, 0.70), (0.45, 0.45, 0.40)),
+        ("floor", 1, -1, (0.55, 0.35, 0.15), (0.20, 0.12, 0.05)),
+        ("wall_pz", 2, 1, (0.12, 0.20, 0.65), (0.05, 0.08, 0.30)),
+        ("wall_nz", 2, -1, (0.70, 0.60, 0.10), (0.35, 0.28, 0.04)),
+    ]
+    for name, axis, sign, base, accent in walls:
+        tex = g.texture(name + ".png", room_wall_texture(base, accent), trilinear)
+        g.mesh(name, room_wall(half, axis, sign, 2.0), g.material(name, tex))
+    ball = g.material("mirror", factor=(0.5, 0.5, 0.5, 1.0))
+    g.doc["materials"][ball]["extras"] = {"moire": {"reflection": {"factor": 1.0}}}
+    g.mesh("mirror_ball", uv_sphere(1.0, (0.0, 0.0, 0.0), 64, 32), ball)
+    g.write(os.path.join(out, "env_room"), "env_room")
+    scene = {
+        "gltf": "env_room/env_room.gltf",
+        "image": {"width": 256, "height": 192},
+        "background": [0.0, 0.0, 0.0, 1.0],
+        "camera": {"position": [0.6, 0.5, 2.8], "target": [0.0, 0.0, 0.0], "fov": 60},
+        "light": {"direction": [-0.3, -1.0, -0.4], "ambient": 0.6, "intensity": 0.6},
+        "render": {"aa": {"samples": 1}, "environment": {"source": "probe"}},
+    }
+    with open(os.path.join(out, "env_room.json"), "w") as f:
+        json.dump(scene, f, indent=2)
+        f.write("\n")
+
 
 def generate(out):
     foliage_scene(out)
@@ -688,6 +775,7 @@ def generate(out):
     mip_filters_scene(out)
     affine_quad_scene(out)
     envmap_scenes(out)
+    env_room_scene(out)
 
 
 def main():

@@ -15,3 +15,4 @@ target_sources(moire PRIVATE reliability_cmd.cpp)  # limits, --timeout, soak (is
 target_sources(moire PRIVATE view_cmd.cpp)  # moire view (issue 8)
 target_link_libraries(moire PRIVATE moire_viewer)
 target_sources(moire PRIVATE param_cmd.cpp)  # moire param stats|solve (issue 7)
+target_sources(moire PRIVATE envmap_study_cmd.cpp)  # moire envmap error-study (issue 4)

@@ -1,6 +1,7 @@
 // `moire envmap convert IN --to TYPE [--from TYPE] [--size N] [--lod L] [--backend gpu|cpu]
 //  -o OUT`.
 #include "app/envmap_cmd.hpp"
+#include "app/envmap_study_cmd.hpp"
 
 #include <iostream>
 #include <optional>
@@ -110,11 +111,13 @@ CLI::App* addEnvmapCommand(CLI::App& app) {
                 "layout, else a horizontal cross)")
       ->required();
   g_convertCmd = c;
+  addEnvmapErrorStudy(env);  // moire envmap error-study (app/envmap_study_cmd.cpp)
   return env;
 }
 
 int runEnvmapCommand() {
   if (g_convertCmd && *g_convertCmd) return runConvert(g_convert);
+  if (envmapErrorStudySelected()) return runEnvmapErrorStudy();
   throw InputError("", "envmap", "no envmap subcommand given");
 }
 

@@ -3,6 +3,7 @@
 // kept encoded by tinygltf and decoded with OpenImageIO (image_io), and accessors are read and
 // bounds-checked here before a single byte is interpreted. Section numbers cite the glTF 2.0 spec.
 #include "io/gltf_loader.hpp"
+#include "io/reflection_block.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -852,6 +853,10 @@ Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t ind
   mat.doubleSided = src.doubleSided;
   mat.unlit = src.extensions.count("KHR_materials_unlit") > 0;
   mat.textureOverrides = textureOverridesOf(blocks);
+  // The reflection block (issue 4, io/reflection_block.hpp).
+  if (const auto it = blocks.find("reflection"); it != blocks.end())
+    mat.reflection = parseReflectionBlock(nlohmann::json{{"reflection", it->second.value}},
+                                          it->second.file, it->second.field);
   return mat;
 }
 

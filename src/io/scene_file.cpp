@@ -941,6 +941,7 @@ const std::vector<std::string>& materialBlockNames() {
   // One entry per feature with a material block (docs/SCENE_FORMAT.md).
   static const std::vector<std::string> names = {
       "texture",  // render.texture fields (parseTextureOverrides)
+      "reflection",  // environment mapping: factor, roughness (io/reflection_block.hpp)
   };
   return names;
 }

@@ -18,6 +18,8 @@ target_sources(moire_ref PRIVATE smaa.cpp)
 target_sources(moire_ref PRIVATE param_distortion.cpp param_solve.cpp)
 target_link_libraries(moire_ref PRIVATE Eigen3::Eigen)
 # Rays on the CPU (issue 4): BVH over world-space triangles, the scene's shading at a ray hit.
-target_sources(moire_ref PRIVATE bvh.cpp ray_scene.cpp)
+target_sources(moire_ref PRIVATE bvh.cpp ray_scene.cpp ray_reflection.cpp)
+# moire envmap error-study: probe cube map vs ray-traced reflection (issue 4).
+target_sources(moire_ref PRIVATE reflection_study.cpp)
 # Environment mapping in scene renders (issue 4): reflective materials, the background.
 target_sources(moire_ref PRIVATE reflection.cpp)

@@ -6,6 +6,7 @@
 #include <exception>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -26,6 +27,8 @@
 #include "ref/mip.hpp"
 #include "ref/post.hpp"
 #include "ref/raster.hpp"
+#include "ref/ray_reflection.hpp"
+#include "ref/reflection.hpp"
 #include "ref/sampler.hpp"
 #include "ref/supersample.hpp"
 
@@ -57,6 +60,10 @@ struct DrawState {
   float alphaCutoff = 0.5f;
   bool doubleSided = false;
   bool lit = true;
+  // Environment mapping (issue 4): the material's reflection and the draw's index into
+  // flatten(scene) (its probe cube, core/probe.hpp).
+  ReflectionMaterial reflection;
+  int draw = -1;
 };
 
 // A triangle after clipping and setup; its varyings follow the RasterTriangle's vertex order.
@@ -93,6 +100,10 @@ struct Frame {
   glm::vec3 toLight{0.0f};  // l = -normalize(light.direction)
   glm::vec3 lightColor{1.0f};
   float ambient = 0.0f;
+  // Environment mapping (issue 4): the file environment (or the background colour) and, per
+  // draw, the probe cubes and the ray tracer of render.environment.reflection = raytrace.
+  EnvironmentLookup envLookup;
+  std::unique_ptr<ReflectionSources> reflections;
   // The camera, as FrameData::eye / viewForward / invViewProj on the GPU: the eye in world space
   // (perspective) or the direction of every view ray (orthographic), and clip -> world.
   glm::vec3 eye{0.0f};
@@ -147,6 +158,7 @@ class Setup {
       const Primitive& prim = scene_.meshes[item.mesh].primitives[item.primitive];
       const Material& mat = materialOf(scene_, prim);
       f_.states.push_back(makeState(mat));
+      f_.states.back().draw = idx;
       addPrimitive(item, prim, mat, static_cast<int>(f_.states.size()) - 1);
     }
     bin();
@@ -163,6 +175,7 @@ class Setup {
     st.alphaCutoff = m.alphaCutoff;
     st.doubleSided = m.doubleSided;
     st.lit = s_.light.enabled && !m.unlit;
+    st.reflection = m.reflection;
     if (m.baseColorTexture.valid()) {
       const int t = m.baseColorTexture.texture;
       if (t >= static_cast<int>(scene_.textures.size()))
@@ -722,6 +735,7 @@ class TileRenderer {
       const glm::vec3 k = glm::vec3(f_.ambient) + f_.lightColor * ndotl;
       base = glm::vec4(glm::vec3(base) * k, base.a);
     }
+    if (st.reflection.reflective()) base = addReflection(t, st, w, base);
     switch (st.alphaMode) {
       case AlphaMode::Opaque:
         out = glm::vec4(glm::vec3(base), 1.0f);
@@ -741,6 +755,30 @@ class TileRenderer {
         return true;
     }
     return true;
+  }
+
+  // Environment mapping (docs/FEATURES.md "Environment mapping"): mix(base, env(r), factor) with
+  // r = reflect(v, n), v from the eye to the surface point (orthographic: the view direction), n
+  // the shading normal (negated on a back face). The environment is the draw's probe cube, else
+  // the file's; with reflection = raytrace r is traced into the scene, the file environment
+  // answering a miss (ref/ray_reflection.hpp).
+  glm::vec4 addReflection(const SetupTri& t, const DrawState& st, const float w[3],
+                          glm::vec4 base) const {
+    glm::vec3 n(interp(t, w, kNormal), interp(t, w, kNormal + 1), interp(t, w, kNormal + 2));
+    const float len = glm::length(n);
+    if (len > 0.0f) n /= len;
+    if (!t.front) n = -n;
+    const glm::vec3 p = inputsAt(t, w).worldPos;
+    const glm::vec3 v = f_.orthographic ? f_.viewForward : glm::normalize(p - f_.eye);
+    const glm::vec3 r = reflectView(v, n);
+    const EnvironmentLookup* probe = f_.reflections ? f_.reflections->probeFor(st.draw) : nullptr;
+    const EnvironmentLookup& env = probe ? *probe : f_.envLookup;
+    const float lod = reflectionLod(env.chain.front(), st.reflection.roughness);
+    const glm::vec3 c = f_.reflections && f_.reflections->raytrace()
+                            ? f_.reflections->trace(p, n, r, f_.envLookup, lod)
+                            : shadeReflection(env, r, lod);
+    const float k = st.reflection.factor;
+    return glm::vec4(glm::vec3(base) * (1.0f - k) + c * k, base.a);
   }
 
   // Resolve (spec "Multisample Resolve" / lavapipe: the float average of the samples).
@@ -873,6 +911,8 @@ class CpuRenderer final : public Renderer {
     f.toLight = glm::length(d) > 0.0f ? -glm::normalize(d) : glm::vec3(0.0f);
     f.lightColor = settings.light.intensity * settings.light.color;
     f.ambient = settings.light.ambient;
+    f.envLookup = makeEnvironmentLookup(settings.environment, settings.background);
+    f.reflections = std::make_unique<ReflectionSources>(scene, settings);
     Setup setup(scene, settings, f);
     setup.run();
     for (const std::string& n : setup.notes) std::cerr << "moire: note: " << n << "\n";

@@ -8,10 +8,15 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <iostream>
+
 #include "io/gltf_loader.hpp"
+#include "io/scene_file.hpp"
 #include "parity/procedural.hpp"
 #include "ref/bvh.hpp"
+#include "ref/ray_reflection.hpp"
 #include "ref/ray_scene.hpp"
+#include "ref/reflection_study.hpp"
 #include "support/test_env.hpp"
 
 namespace moire {
@@ -283,6 +288,73 @@ TEST(RayScene, TraceCompositesBlendAndSkipsMask) {
   EXPECT_NEAR(c.b, 0.75f, 1e-6f);
   const glm::vec4 m = scene.trace({{5.5f, 0.5f, 5.0f}, {0, 0, -1}}, miss);
   EXPECT_EQ(m, glm::vec4(0, 1, 1, 1));
+}
+
+}  // namespace
+}  // namespace moire
+
+namespace moire {
+namespace {
+
+TEST(RayReflection, TracesIntoTheSceneAndFallsBackToTheEnvironment) {
+  // A mirror quad at z = 0 facing +z (reflective, part of the BVH like every draw) and an unlit
+  // red quad at z = 2 above it. From the mirror's centre straight up: red at t = 2; tilted
+  // past the red quad's edge (x = 1 at z = 2 needs slope > 0.5): the environment, here the
+  // background colour (no map), times intensity 1.
+  Scene s;
+  const int mirror = test::addMaterial(s, -1, {1, 1, 1, 1});
+  s.materials[static_cast<size_t>(mirror)].reflection.factor = 1.0f;
+  const int red = test::addMaterial(s, -1, {1, 0, 0, 1}, AlphaMode::Opaque, true);
+  s.materials[static_cast<size_t>(red)].unlit = true;
+  test::addPrimitive(s, test::quad({-1, -1, 0}, {2, 0, 0}, {0, 2, 0}, {1, 1}, mirror));
+  test::addPrimitive(s, test::quad({-1, -1, 2}, {2, 0, 0}, {0, 2, 0}, {1, 1}, red));
+  RenderSettings rs;
+  rs.background = {0.1f, 0.2f, 0.3f, 1.0f};
+  rs.probe.reflection = ReflectionMethod::Raytrace;
+  const ref::ReflectionSources src(s, rs);
+  ASSERT_TRUE(src.raytrace());
+  const ref::EnvironmentLookup env = ref::makeEnvironmentLookup(rs.environment, rs.background);
+  const glm::vec3 up = src.trace({0, 0, 0}, {0, 0, 1}, {0, 0, 1}, env, 0.0f);
+  EXPECT_NEAR(up.r, 1.0f, 1e-6f);
+  EXPECT_NEAR(up.g, 0.0f, 1e-6f);
+  const glm::vec3 out =
+      src.trace({0, 0, 0}, {0, 0, 1}, glm::normalize(glm::vec3(0.7f, 0, 1)), env, 0.0f);
+  EXPECT_NEAR(out.r, 0.1f, 1e-6f);
+  EXPECT_NEAR(out.g, 0.2f, 1e-6f);
+  EXPECT_NEAR(out.b, 0.3f, 1e-6f);
+  // Lookup mode: no ray tracer is built.
+  rs.probe.reflection = ReflectionMethod::Lookup;
+  EXPECT_FALSE(ref::ReflectionSources(s, rs).raytrace());
+}
+
+// The error study (ref/reflection_study): the probe cube map against the ray-traced reflection
+// of the shipped room's mirror ball. The probe is exact for a point-sized ball and wrong by the
+// parallax between the probe point and the reflection point otherwise, so the error over the
+// ball's pixels must grow with the radius.
+TEST(ReflectionStudy, ErrorGrowsWithTheBallRadius) {
+  const SceneFile sf =
+      loadSceneFile(test::sourceDir() + "/scenes/env_room.json",
+                    // FSAA 2: the small ball's reflection is minified; without supersampling its
+                    // aliasing, not the parallax, would dominate the smallest radius.
+                    {"image.width=64", "image.height=48", "render.environment.probe_size=32",
+                     "render.aa.method=fsaa", "render.aa.fsaa_factor=2"});
+  const Scene scene = loadGltf(sf.gltfPath);
+  const std::vector<ref::ReflectionErrorRow> rows =
+      ref::reflectionErrorStudy(scene, sf.settings, {0.25f, 0.5f, 1.0f});
+  ASSERT_EQ(rows.size(), 3u);
+  for (const ref::ReflectionErrorRow& r : rows) {
+    std::cout << "radius " << r.radius << ": " << r.pixels << " px, RMSE " << r.rmse << ", PSNR "
+              << r.psnr << " dB\n";
+    EXPECT_GT(r.pixels, 10) << "radius " << r.radius;
+  }
+  // The ball's image grows with its radius (the mask is the ray-traced primary visibility).
+  EXPECT_LT(rows[0].pixels, rows[1].pixels);
+  EXPECT_LT(rows[1].pixels, rows[2].pixels);
+  EXPECT_LT(rows[0].rmse, rows[1].rmse);
+  EXPECT_LT(rows[1].rmse, rows[2].rmse);
+  // And not by a little: the parallax error of a ball 4x larger is at least twice the small one's
+  // (measured at this size: see the log above; docs/FEATURES.md has the full table).
+  EXPECT_GT(rows[2].rmse, 2.0 * rows[0].rmse);
 }
 
 }  // namespace

@@ -1,0 +1,13 @@
+#pragma once
+// `moire envmap error-study`: probe cube-map reflection vs the ray-traced reflection (issue 4).
+#include <CLI/CLI.hpp>
+
+namespace moire {
+
+// Adds `error-study` under the `envmap` subcommand.
+void addEnvmapErrorStudy(CLI::App* envmap);
+// True when `envmap error-study` was parsed.
+bool envmapErrorStudySelected();
+int runEnvmapErrorStudy();
+
+}  // namespace moire
