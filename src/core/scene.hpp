@@ -85,7 +85,8 @@ struct Material {
   bool unlit = false;  // KHR_materials_unlit: no Lambert term
   // The glTF material's "extras": {"moire": {"texture": {...}}}: wins over render.texture.
   TextureSettings textureOverrides;
-  // extras.moire.reflection / the scene file's materials.<name>.reflection (issue 4).
+  // extras.moire.reflection / materials.<name>.reflection (issue 4): mirror reflection of
+  // render.environment, mixed in by factor, blurred by roughness.
   ReflectionMaterial reflection;
 };
 

@@ -25,6 +25,7 @@
 #include "core/error.hpp"
 #include "core/limits.hpp"
 #include "io/image_io.hpp"
+#include "io/reflection_block.hpp"
 #include "io/scene_file.hpp"
 
 namespace moire {
@@ -853,10 +854,8 @@ Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t ind
   mat.doubleSided = src.doubleSided;
   mat.unlit = src.extensions.count("KHR_materials_unlit") > 0;
   mat.textureOverrides = textureOverridesOf(blocks);
-  // The reflection block (issue 4, io/reflection_block.hpp).
-  if (const auto it = blocks.find("reflection"); it != blocks.end())
-    mat.reflection = parseReflectionBlock(nlohmann::json{{"reflection", it->second.value}},
-                                          it->second.file, it->second.field);
+  if (auto it = blocks.find("reflection"); it != blocks.end())
+    mat.reflection = parseReflectionBlock(it->second.value, it->second.file, it->second.field);
   return mat;
 }
 

@@ -60,10 +60,11 @@ struct DrawState {
   float alphaCutoff = 0.5f;
   bool doubleSided = false;
   bool lit = true;
-  // Environment mapping (issue 4): the material's reflection and the draw's index into
-  // flatten(scene) (its probe cube, core/probe.hpp).
+  // Environment mapping (issue 4): the material's reflection and its roughness's LOD in the
+  // frame's environment (core reflectionLod).
   ReflectionMaterial reflection;
-  int draw = -1;
+  float reflectionLod = 0.0f;
+  int draw = -1;  // index into flatten(scene): the draw's probe cube (core/probe.hpp)
 };
 
 // A triangle after clipping and setup; its varyings follow the RasterTriangle's vertex order.
@@ -100,9 +101,8 @@ struct Frame {
   glm::vec3 toLight{0.0f};  // l = -normalize(light.direction)
   glm::vec3 lightColor{1.0f};
   float ambient = 0.0f;
-  // Environment mapping (issue 4): the file environment (or the background colour) and, per
-  // draw, the probe cubes and the ray tracer of render.environment.reflection = raytrace.
-  EnvironmentLookup envLookup;
+  // Environment probes and the ray-traced reflection (issue 4, ref/ray_reflection.hpp): per
+  // draw, the probe cubes, and the ray tracer of render.environment.reflection = raytrace.
   std::unique_ptr<ReflectionSources> reflections;
   // The camera, as FrameData::eye / viewForward / invViewProj on the GPU: the eye in world space
   // (perspective) or the direction of every view ray (orthographic), and clip -> world.
@@ -110,6 +110,10 @@ struct Frame {
   bool orthographic = false;
   glm::vec3 viewForward{0.0f, 0.0f, -1.0f};
   glm::mat4 invViewProj{1.0f};
+  // render.environment (issue 4): the map's lookup chain when a material reflects it or it is
+  // the background (ref/reflection.hpp), and whether it replaces the clear colour.
+  EnvironmentLookup environment;
+  bool envBackground = false;
   std::vector<DrawState> states;
   std::vector<SetupTri> tris;
   std::vector<std::vector<uint32_t>> bins;  // per tile: triangle indices in draw order
@@ -176,6 +180,8 @@ class Setup {
     st.doubleSided = m.doubleSided;
     st.lit = s_.light.enabled && !m.unlit;
     st.reflection = m.reflection;
+    if (m.reflection.reflective() && f_.environment.valid())
+      st.reflectionLod = reflectionLod(f_.environment.chain.front(), m.reflection.roughness);
     if (m.baseColorTexture.valid()) {
       const int t = m.baseColorTexture.texture;
       if (t >= static_cast<int>(scene_.textures.size()))
@@ -307,6 +313,7 @@ class TileRenderer {
     const size_t n =
         static_cast<size_t>(tw_) * static_cast<size_t>(y1_ - y0_) * static_cast<size_t>(f_.samples);
     buf_.color.assign(n, f_.background);
+    if (f_.envBackground) clearToEnvironment();
     buf_.depth.assign(n, 1.0f);  // depth attachment cleared to 1
     // CSAA: every coverage sample starts on entry 0, the cleared background.
     if (f_.colorSlots > 0) buf_.slot.assign(n, 0);
@@ -315,6 +322,21 @@ class TileRenderer {
   }
 
  private:
+  // render.environment.background: every sample of a pixel starts as the environment along the
+  // view ray through the pixel centre (LOD 0), what shaders/env_background.frag draws first.
+  void clearToEnvironment() {
+    for (int y = y0_; y < y1_; ++y)
+      for (int x = x0_; x < x1_; ++x) {
+        const glm::vec3 d =
+            backgroundDir(f_.invViewProj, {float(x) + 0.5f, float(y) + 0.5f}, f_.width, f_.height);
+        const glm::vec4 c(shadeReflection(f_.environment, d, 0.0f), 1.0f);
+        const size_t base = (static_cast<size_t>(y - y0_) * static_cast<size_t>(tw_) +
+                             static_cast<size_t>(x - x0_)) *
+                            static_cast<size_t>(f_.samples);
+        for (int s = 0; s < f_.samples; ++s) buf_.color[base + static_cast<size_t>(s)] = c;
+      }
+  }
+
   void drawTriangle(const SetupTri& t) {
     const RasterTriangle& r = t.rt;
     const int cx0 = std::max(r.minX, x0_), cy0 = std::max(r.minY, y0_);
@@ -769,16 +791,21 @@ class TileRenderer {
     if (len > 0.0f) n /= len;
     if (!t.front) n = -n;
     const glm::vec3 p = inputsAt(t, w).worldPos;
-    const glm::vec3 v = f_.orthographic ? f_.viewForward : glm::normalize(p - f_.eye);
-    const glm::vec3 r = reflectView(v, n);
+    const glm::vec3 v =
+        f_.orthographic ? glm::normalize(f_.viewForward) : glm::normalize(p - f_.eye);
     const EnvironmentLookup* probe = f_.reflections ? f_.reflections->probeFor(st.draw) : nullptr;
-    const EnvironmentLookup& env = probe ? *probe : f_.envLookup;
-    const float lod = reflectionLod(env.chain.front(), st.reflection.roughness);
-    const glm::vec3 c = f_.reflections && f_.reflections->raytrace()
-                            ? f_.reflections->trace(p, n, r, f_.envLookup, lod)
-                            : shadeReflection(env, r, lod);
-    const float k = st.reflection.factor;
-    return glm::vec4(glm::vec3(base) * (1.0f - k) + c * k, base.a);
+    if (f_.reflections && f_.reflections->raytrace()) {
+      const glm::vec3 c =
+          f_.reflections->trace(p, n, reflectView(v, n), f_.environment, st.reflectionLod);
+      const glm::vec3 rgb(base);
+      return glm::vec4(rgb + st.reflection.factor * (c - rgb), base.a);  // GLSL mix
+    }
+    if (!probe)
+      return glm::vec4(
+          applyReflection(glm::vec3(base), f_.environment, st.reflection, st.reflectionLod, v, n),
+          base.a);
+    const float lod = reflectionLod(probe->chain.front(), st.reflection.roughness);
+    return glm::vec4(applyReflection(glm::vec3(base), *probe, st.reflection, lod, v, n), base.a);
   }
 
   // Resolve (spec "Multisample Resolve" / lavapipe: the float average of the samples).
@@ -911,8 +938,16 @@ class CpuRenderer final : public Renderer {
     f.toLight = glm::length(d) > 0.0f ? -glm::normalize(d) : glm::vec3(0.0f);
     f.lightColor = settings.light.intensity * settings.light.color;
     f.ambient = settings.light.ambient;
-    f.envLookup = makeEnvironmentLookup(settings.environment, settings.background);
-    f.reflections = std::make_unique<ReflectionSources>(scene, settings);
+    // render.environment: built only when something reads it (a reflective material or the
+    // background), once per render.
+    f.envBackground = settings.environment.background && settings.environment.map != nullptr;
+    const bool reflective =
+        std::any_of(scene.materials.begin(), scene.materials.end(),
+                    [](const Material& m) { return m.reflection.reflective(); });
+    if (reflective || f.envBackground)
+      f.environment = makeEnvironmentLookup(settings.environment, settings.background);
+    // Per-draw probe cubes and the ray tracer (render.environment.source / reflection).
+    if (reflective) f.reflections = std::make_unique<ReflectionSources>(scene, settings);
     Setup setup(scene, settings, f);
     setup.run();
     for (const std::string& n : setup.notes) std::cerr << "moire: note: " << n << "\n";
