@@ -1,5 +1,7 @@
 #include "gpu/gpu_renderer.hpp"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -795,6 +797,31 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     envSource = envMap;
   }
 
+  // Probe cubes (render.environment.source = probe, core/probe.hpp): each capture uploaded as a
+  // cube with its blit chain (read back from the six face renders and uploaded again: the faces
+  // come from GpuRenderer::render like any image); the draws of its object get material sets of
+  // their own that bind it instead of the file environment (DrawData::envReflect.z = 1).
+  std::vector<GpuEnvironment> probeImages;
+  std::vector<int> probeOfDraw(order.size(), -1);   // per k: index into s.probe.captures
+  std::vector<uint32_t> probeSet(order.size(), 0);  // per k: its set among the probe sets
+  uint32_t nProbeSets = 0;
+  if (!s.probe.captures.empty()) {
+    std::vector<Buffer> probeStaging;
+    ctx->submitNow([&](VkCommandBuffer cmd) {
+      for (size_t c = 0; c < s.probe.captures.size(); ++c)
+        probeImages.push_back(recordEnvironmentUpload(
+            *ctx, cmd, *s.probe.captures[c].cube, true, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+            probeStaging, "probe cube " + std::to_string(c)));
+    });
+    for (size_t k = 0; k < order.size(); ++k)
+      for (size_t c = 0; c < s.probe.captures.size(); ++c) {
+        const std::vector<int>& d = s.probe.captures[c].draws;
+        if (std::find(d.begin(), d.end(), order[k]) == d.end()) continue;
+        probeOfDraw[k] = static_cast<int>(c);
+        probeSet[k] = nProbeSets++;
+      }
+  }
+
   // Per-draw and per-frame data.
   std::vector<DrawData> draws;
   for (size_t k = 0; k < order.size(); ++k) {
@@ -830,6 +857,13 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       d.flags |= MOIRE_FLAG_REFLECTIVE;
       d.envReflect =
           glm::vec4(m.reflection.factor, reflectionLod(*envMap, m.reflection.roughness), 0, 0);
+      if (probeOfDraw[k] >= 0) {
+        // The probe cube: its own LOD rule input, intensity 1 (scene radiance already), z = 1,
+        // w = the manual face lookup of render.environment.cube_lookup = faces.
+        const EnvMap& cube = *s.probe.captures[static_cast<size_t>(probeOfDraw[k])].cube;
+        d.envReflect = glm::vec4(m.reflection.factor, reflectionLod(cube, m.reflection.roughness),
+                                 1.0f, es.cubeLookup == CubeLookup::Faces ? 1.0f : 0.0f);
+      }
     }
     draws.push_back(d);
   }
@@ -895,12 +929,13 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
 
   // Descriptors, in a pool that lives for this render only.
   const auto nTex = static_cast<uint32_t>(slotTexture.size() + 1);
-  const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
-                                         {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1},
-                                         // base colour + the two environment views
-                                         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 3 * nTex}};
+  const VkDescriptorPoolSize sizes[3] = {
+      {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
+      {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1},
+      // base colour + the two environment views
+      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 3 * (nTex + nProbeSets)}};
   VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  pci.maxSets = 1 + nTex;
+  pci.maxSets = 1 + nTex + nProbeSets;
   pci.poolSizeCount = 3;
   pci.pPoolSizes = sizes;
   VkDescriptorPool rawPool = VK_NULL_HANDLE;
@@ -908,7 +943,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   OwnedDescriptorPool pool(dev, rawPool);
   ctx->name(VK_OBJECT_TYPE_DESCRIPTOR_POOL, rawPool, "frame descriptor pool");
 
-  std::vector<VkDescriptorSetLayout> layouts(1 + nTex, materialLayout.get());
+  std::vector<VkDescriptorSetLayout> layouts(1 + nTex + nProbeSets, materialLayout.get());
   layouts[0] = frameLayout.get();
   std::vector<VkDescriptorSet> sets(layouts.size());
   VkDescriptorSetAllocateInfo dai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
@@ -973,6 +1008,33 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       writes.push_back(t);
       t.dstBinding = MOIRE_BINDING_ENV_FLAT;
       t.pImageInfo = &envInfos[1];
+      writes.push_back(t);
+    }
+    // The probe draws' sets: the draw's base colour texture and its object's probe cube (the
+    // cube view and the six faces as a 2D array).
+    std::vector<std::array<VkDescriptorImageInfo, 2>> probeInfos(nProbeSets);
+    for (size_t k = 0; k < order.size(); ++k) {
+      if (probeOfDraw[k] < 0) continue;
+      const GpuEnvironment& pe = probeImages[static_cast<size_t>(probeOfDraw[k])];
+      probeInfos[probeSet[k]] = {VkDescriptorImageInfo{envClamp.get(), pe.image.view.get(),
+                                                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+                                 VkDescriptorImageInfo{envClamp.get(), pe.arrayView(),
+                                                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
+    }
+    for (size_t k = 0; k < order.size(); ++k) {
+      if (probeOfDraw[k] < 0) continue;
+      VkWriteDescriptorSet t{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+      t.dstSet = sets[1 + nTex + probeSet[k]];
+      t.descriptorCount = 1;
+      t.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+      t.dstBinding = MOIRE_BINDING_BASE_COLOR;
+      t.pImageInfo = &imageInfos[drawSlot[k]];
+      writes.push_back(t);
+      t.dstBinding = MOIRE_BINDING_ENV;
+      t.pImageInfo = &probeInfos[probeSet[k]][0];
+      writes.push_back(t);
+      t.dstBinding = MOIRE_BINDING_ENV_FLAT;
+      t.pImageInfo = &probeInfos[probeSet[k]][1];
       writes.push_back(t);
     }
     vkUpdateDescriptorSets(dev, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
@@ -1092,8 +1154,9 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
                                                                        : VK_CULL_MODE_BACK_BIT);
       vkCmdSetFrontFace(cmd,
                         it.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
-      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout.get(),
-                              MOIRE_SET_MATERIAL, 1, &sets[1 + drawSlot[k]], 0, nullptr);
+      vkCmdBindDescriptorSets(
+          cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout.get(), MOIRE_SET_MATERIAL, 1,
+          probeOfDraw[k] >= 0 ? &sets[1 + nTex + probeSet[k]] : &sets[1 + drawSlot[k]], 0, nullptr);
       const PushConstants pc{static_cast<uint32_t>(k)};
       vkCmdPushConstants(cmd, pipelineLayout.get(),
                          VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof pc,

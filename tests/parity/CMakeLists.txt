@@ -27,3 +27,6 @@ target_link_libraries(moire_smaa_depth_tests PRIVATE moire_gpu moire_ref moire_i
 moire_add_gtest(moire_envmap_render_parity_tests envmap_render_parity_test.cpp parity_harness.cpp
   procedural.cpp)
 target_link_libraries(moire_envmap_render_parity_tests PRIVATE moire_gpu moire_ref moire_io)
+# Cube maps rendered from the scene (probe), GPU vs CPU (issue 4), its own executable.
+moire_add_gtest(moire_probe_parity_tests probe_parity_test.cpp parity_harness.cpp procedural.cpp)
+target_link_libraries(moire_probe_parity_tests PRIVATE moire_gpu moire_ref moire_io)
