@@ -1,0 +1,19 @@
+#!/bin/sh
+# Regenerates docs/images/probe/*.png (issue 4: cube maps rendered from the scene vs the
+# ray-traced reflection they approximate) from the shipped scene scenes/env_room.json, and prints
+# the error-study table docs/FEATURES.md shows ("Environment mapping: error study").
+# Usage: tools/make_probe_pictures.sh [path/to/moire]   (default build/release/moire)
+set -eu
+cd "$(dirname "$0")/.."
+BIN=${1:-build/release/moire}
+OUT=docs/images/probe
+mkdir -p "$OUT"
+scene=scenes/env_room.json
+# The ball's radius is its node's scale (the glTF ball is a unit sphere); a scene-file override
+# cannot scale a node, so error-study writes probe-<r>.png and raytraced-<r>.png of each radius.
+"$BIN" envmap error-study "$scene" --sizes 0.1,0.25,0.5,1.0,1.5 --images "$OUT"
+# The probe-mapped ball on both paths at the shipped radius (1.0), and the ray-traced reference.
+"$BIN" render "$scene" -o "$OUT/room-probe-gpu.png" --backend gpu
+"$BIN" render "$scene" -o "$OUT/room-probe-cpu.png" --backend cpu
+"$BIN" render "$scene" -o "$OUT/room-raytraced-cpu.png" --backend cpu \
+  --set render.environment.reflection=raytrace
