@@ -13,7 +13,10 @@ namespace fs = std::filesystem;
 
 TEST(EnvmapStudyCli, PrintsTheTableAndRefusesBadInput) {
   const fs::path dir = moire::test::testOutputDir(moire::test::currentTestName());
-  const std::string scene = "'" + moire::test::sourceDir() + "/scenes/env_room.json'";
+  // Built by append: GCC 12's -Wrestrict misfires on "'" + std::string (a known false positive).
+  std::string scene = "'";
+  scene += moire::test::sourceDir();
+  scene += "/scenes/env_room.json'";
   const moire::test::MoireRun r = moire::test::runMoire(
       dir, "envmap error-study " + scene +
                " --sizes 0.25,1.0 --size 48x36 --probe-size 16 --fsaa 1 --json --images .");
