@@ -14,6 +14,7 @@
 #include "io/scene_file.hpp"
 #include "parity/procedural.hpp"
 #include "ref/bvh.hpp"
+#include "ref/cpu_renderer.hpp"
 #include "ref/ray_reflection.hpp"
 #include "ref/ray_scene.hpp"
 #include "ref/reflection_study.hpp"
@@ -325,6 +326,41 @@ TEST(RayReflection, TracesIntoTheSceneAndFallsBackToTheEnvironment) {
   // Lookup mode: no ray tracer is built.
   rs.probe.reflection = ReflectionMethod::Lookup;
   EXPECT_FALSE(ref::ReflectionSources(s, rs).raytrace());
+}
+
+// The whole CPU render with reflection = raytrace: an orthographic pixel camera looks down -z at a
+// mirror turned 45 degrees about y (n = (1, 0, 1) / sqrt 2), so every view ray v = (0, 0, -1)
+// leaves the mirror along r = v - 2 (n . v) n = (1, 0, 0) and meets an unlit red wall at x = 12
+// (seen edge-on by the camera: invisible directly). Lookup instead reflects the environment, here
+// the background colour.
+TEST(RayReflection, CpuRenderTracesTheReflectedViewRay) {
+  Scene s;
+  test::addPixelCamera(s, 32, 32);
+  const int mirror = test::addMaterial(s, -1, {0.2f, 0.2f, 0.2f, 1});
+  s.materials[static_cast<size_t>(mirror)].reflection.factor = 1.0f;
+  s.materials[static_cast<size_t>(mirror)].unlit = true;
+  const int red = test::addMaterial(s, -1, {1, 0, 0, 1}, AlphaMode::Opaque, true);
+  s.materials[static_cast<size_t>(red)].unlit = true;
+  const float c = std::sqrt(0.5f) * 20.0f;
+  test::addPrimitive(
+      s, test::quad({-0.5f * c, -10, 0.5f * c}, {c, 0, -c}, {0, 20, 0}, {1, 1}, mirror));
+  test::addPrimitive(s, test::quad({12, -16, -30}, {0, 0, 60}, {0, 32, 0}, {1, 1}, red));
+  RenderSettings rs = test::settingsFor(32, 32, /*lit=*/false);
+  rs.background = {0.1f, 0.2f, 0.3f, 1.0f};
+  rs.probe.reflection = ReflectionMethod::Raytrace;
+  auto cpu = makeCpuRenderer();
+  const ImageF traced = cpu->render(s, rs);
+  const glm::vec4 t = traced.at(16, 16);
+  EXPECT_NEAR(t.r, 1.0f, 1e-6f);
+  EXPECT_NEAR(t.g, 0.0f, 1e-6f);
+  EXPECT_NEAR(t.b, 0.0f, 1e-6f);
+  rs.probe.reflection = ReflectionMethod::Lookup;
+  const glm::vec4 l = cpu->render(s, rs).at(16, 16);
+  EXPECT_NEAR(l.r, 0.1f, 1e-6f);
+  EXPECT_NEAR(l.g, 0.2f, 1e-6f);
+  EXPECT_NEAR(l.b, 0.3f, 1e-6f);
+  // Off the mirror: the background on both.
+  EXPECT_NEAR(traced.at(1, 1).b, 0.3f, 1e-6f);
 }
 
 // The error study (ref/reflection_study): the probe cube map against the ray-traced reflection
