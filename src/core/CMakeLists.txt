@@ -18,3 +18,5 @@ target_sources(moire_core PRIVATE mixed_samples.cpp)
 target_sources(moire_core PRIVATE param_distortion.cpp distortion_field.cpp mapping.cpp)
 set_source_files_properties(param_distortion.cpp distortion_field.cpp PROPERTIES COMPILE_OPTIONS
                             "-ffp-contract=off")
+# Cube maps captured from the scene, ray-traced reflection settings (issue 4).
+target_sources(moire_core PRIVATE probe.cpp)

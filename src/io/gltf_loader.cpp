@@ -3,6 +3,7 @@
 // kept encoded by tinygltf and decoded with OpenImageIO (image_io), and accessors are read and
 // bounds-checked here before a single byte is interpreted. Section numbers cite the glTF 2.0 spec.
 #include "io/gltf_loader.hpp"
+#include "io/reflection_block.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -6,6 +6,7 @@
 #include <exception>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -19,6 +20,7 @@
 #include "core/distortion_field.hpp"
 #include "core/error.hpp"
 #include "core/post.hpp"
+#include "core/probe.hpp"
 #include "core/sample_patterns.hpp"
 #include "core/smaa.hpp"
 #include "ref/envelope.hpp"
@@ -28,6 +30,7 @@
 #include "ref/mip.hpp"
 #include "ref/post.hpp"
 #include "ref/raster.hpp"
+#include "ref/ray_reflection.hpp"
 #include "ref/reflection.hpp"
 #include "ref/sampler.hpp"
 #include "ref/supersample.hpp"
@@ -72,6 +75,7 @@ struct DrawState {
   // frame's environment (core reflectionLod).
   ReflectionMaterial reflection;
   float reflectionLod = 0.0f;
+  int draw = -1;  // index into flatten(scene): the draw's probe cube (core/probe.hpp)
 };
 
 // A triangle after clipping and setup; its varyings follow the RasterTriangle's vertex order.
@@ -110,6 +114,9 @@ struct Frame {
   glm::vec3 lightColor{1.0f};
   float ambient = 0.0f;
   DebugView debug = DebugView::None;  // render.debug (distortion heat map, issue 7)
+  // Environment probes and the ray-traced reflection (issue 4, ref/ray_reflection.hpp): per
+  // draw, the probe cubes, and the ray tracer of render.environment.reflection = raytrace.
+  std::unique_ptr<ReflectionSources> reflections;
   // The camera, as FrameData::eye / viewForward / invViewProj on the GPU: the eye in world space
   // (perspective) or the direction of every view ray (orthographic), and clip -> world.
   glm::vec3 eye{0.0f};
@@ -163,11 +170,13 @@ class Setup {
     f_.invViewProj = glm::inverse(view.proj * view.view);
     const std::vector<DrawItem> items = flatten(scene_);
     for (int idx : drawOrder(scene_, items, view.view)) {
+      if (s_.probe.hidden(idx)) continue;  // a probe capture leaves its object out (core/probe)
       const DrawItem& item = items[idx];
       const Primitive& prim = scene_.meshes[item.mesh].primitives[item.primitive];
       const Material& mat = materialOf(scene_, prim);
       f_.states.push_back(makeState(mat));
       f_.states.back().mapping = resolveMapping(mat.mapping, prim.bounds, item.world);
+      f_.states.back().draw = idx;
       addPrimitive(item, prim, mat, static_cast<int>(f_.states.size()) - 1);
     }
     bin();
@@ -809,18 +818,7 @@ class TileRenderer {
       const glm::vec3 k = glm::vec3(f_.ambient) + f_.lightColor * ndotl;
       base = glm::vec4(glm::vec3(base) * k, base.a);
     }
-    if (st.reflection.reflective()) {
-      // Environment mapping (ref/reflection.hpp): r = reflect(v, n), world space, as mesh.frag.
-      glm::vec3 nr = interp3(t, w, kNormal);
-      const float len = glm::length(nr);
-      if (len > 0.0f) nr /= len;
-      if (!t.front) nr = -nr;
-      const glm::vec3 v = f_.orthographic ? glm::normalize(f_.viewForward)
-                                          : glm::normalize(inputsAt(t, w).worldPos - f_.eye);
-      base = glm::vec4(
-          applyReflection(glm::vec3(base), f_.environment, st.reflection, st.reflectionLod, v, nr),
-          base.a);
-    }
+    if (st.reflection.reflective()) base = addReflection(t, st, w, base);
     switch (st.alphaMode) {
       case AlphaMode::Opaque:
         out = glm::vec4(glm::vec3(base), 1.0f);
@@ -840,6 +838,35 @@ class TileRenderer {
         return true;
     }
     return true;
+  }
+
+  // Environment mapping (docs/FEATURES.md "Environment mapping"): mix(base, env(r), factor) with
+  // r = reflect(v, n), v from the eye to the surface point (orthographic: the view direction), n
+  // the shading normal (negated on a back face). The environment is the draw's probe cube, else
+  // the file's; with reflection = raytrace r is traced into the scene, the file environment
+  // answering a miss (ref/ray_reflection.hpp).
+  glm::vec4 addReflection(const SetupTri& t, const DrawState& st, const float w[3],
+                          glm::vec4 base) const {
+    glm::vec3 n(interp(t, w, kNormal), interp(t, w, kNormal + 1), interp(t, w, kNormal + 2));
+    const float len = glm::length(n);
+    if (len > 0.0f) n /= len;
+    if (!t.front) n = -n;
+    const glm::vec3 p = inputsAt(t, w).worldPos;
+    const glm::vec3 v =
+        f_.orthographic ? glm::normalize(f_.viewForward) : glm::normalize(p - f_.eye);
+    const EnvironmentLookup* probe = f_.reflections ? f_.reflections->probeFor(st.draw) : nullptr;
+    if (f_.reflections && f_.reflections->raytrace()) {
+      const glm::vec3 c =
+          f_.reflections->trace(p, n, reflectView(v, n), f_.environment, st.reflectionLod);
+      const glm::vec3 rgb(base);
+      return glm::vec4(rgb + st.reflection.factor * (c - rgb), base.a);  // GLSL mix
+    }
+    if (!probe)
+      return glm::vec4(
+          applyReflection(glm::vec3(base), f_.environment, st.reflection, st.reflectionLod, v, n),
+          base.a);
+    const float lod = reflectionLod(probe->chain.front(), st.reflection.roughness);
+    return glm::vec4(applyReflection(glm::vec3(base), *probe, st.reflection, lod, v, n), base.a);
   }
 
   // Resolve (spec "Multisample Resolve" / lavapipe: the float average of the samples).
@@ -906,6 +933,9 @@ class CpuRenderer final : public Renderer {
   // With `env`, every written pixel is also judged against env->image (judgeFilteredImage).
   ImageF render(const Scene& scene, const RenderSettings& settings, EnvelopeJob* env) {
     validateAgainstDevice(settings, caps_, "");
+    // render.environment.source = probe: the cubes are captured with this renderer first (six
+    // renders per reflective object, core/probe.hpp), every call.
+    if (probesWanted(settings)) return render(scene, resolveProbes(*this, scene, settings), env);
     // render.post.smaa.edge_detection = depth: the frame's depth goes to the post pass, as
     // `moire post --depth` hands it in; otherwise none is kept.
     ImageF depth;
@@ -978,6 +1008,8 @@ class CpuRenderer final : public Renderer {
                     [](const Material& m) { return m.reflection.reflective(); });
     if (reflective || f.envBackground)
       f.environment = makeEnvironmentLookup(settings.environment, settings.background);
+    // Per-draw probe cubes and the ray tracer (render.environment.source / reflection).
+    if (reflective) f.reflections = std::make_unique<ReflectionSources>(scene, settings);
     Setup setup(scene, settings, f);
     setup.run();
     for (const std::string& n : setup.notes) std::cerr << "moire: note: " << n << "\n";
