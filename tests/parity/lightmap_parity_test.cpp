@@ -64,6 +64,15 @@ Scene lightmapScene(LightmapMode mode, int texcoord, std::shared_ptr<const Image
 constexpr ParityGate kGate{1.0 / 255.0, 0.0, 1.0 / 255.0,
                            "float bilinear on both paths; only coordinate rounding differs"};
 
+// Measured on lavapipe 22.3.6, 64 x 64: MSAA 4x + centroid 28 pixels (0.68 %) over one step, at
+// most 2.7 steps; emulated RGSS 4 passes 3 pixels (0.07 %), at most 1.2 steps. The pixels that
+// differ by 2 or more sRGB codes lie on triangle edges (the quad's rim and its diagonal), where
+// the coverage-dependent shading point (the centroid; interpolateAtOffset extrapolating outside
+// the triangle) is the implementation's choice. Elsewhere, as kGate.
+constexpr ParityGate kAaGate{
+    1.0 / 255.0, 1.0, 4.0 / 255.0,
+    "as kGate inside; edge pixels shaded at other points: <= 1 %, 4 steps"};
+
 TEST(LightmapParity, EveryModeAndUvSet) {
   for (LightmapMode mode : {LightmapMode::Multiply, LightmapMode::Ambient, LightmapMode::Only})
     for (int tc : {0, 1}) {
@@ -72,6 +81,21 @@ TEST(LightmapParity, EveryModeAndUvSet) {
           expectParity(lightmapScene(mode, tc, testLightmap()), settingsFor(64, 64), kGate);
       EXPECT_TRUE(r.passed);
     }
+}
+
+TEST(LightmapParity, MsaaCentroidAndEmulatedSampleLocations) {
+  // The light-map coordinate goes through the same interpolation switches as the others
+  // (centroid, interpolateAtOffset in emulated passes); kAaGate says what the rim allows.
+  const Scene scene = lightmapScene(LightmapMode::Multiply, 1, testLightmap());
+  RenderSettings msaa = settingsFor(64, 64);
+  msaa.aa.samples = 4;
+  msaa.aa.centroid = true;
+  EXPECT_TRUE(expectParity(scene, msaa, kAaGate).passed);
+  RenderSettings emu = settingsFor(64, 64);
+  emu.aa.samples = 4;
+  emu.aa.pattern = SamplePattern::Rgss;
+  emu.aa.sampleLocations = SampleLocationsMode::Emulated;
+  EXPECT_TRUE(expectParity(scene, emu, kAaGate).passed);
 }
 
 TEST(LightmapParity, ConstantLightMapGivesBaseTimesL) {
