@@ -20,6 +20,18 @@ uint mapCubeFace(vec3 n) {
   return n.z >= 0.0 ? 4u : 5u;
 }
 
+// (sc, tc) of the cube-map face table for faces +x, -x, +y, -y, +z, -z; linear in p.
+vec2 mapFaceST(uint face, vec3 p) {
+  switch (face) {
+    case 0u: return vec2(-p.z, -p.y);
+    case 1u: return vec2(p.z, -p.y);
+    case 2u: return vec2(p.x, p.z);
+    case 3u: return vec2(p.x, -p.z);
+    case 4u: return vec2(p.x, -p.y);
+    default: return vec2(-p.x, -p.y);
+  }
+}
+
 // The texture coordinate of proxy-space point p; `inside` is false where a projector does not
 // reach (the caller paints black there).
 vec2 mapUv(uint type, vec4 p, vec3 objNormal, vec2 repeat, out bool inside) {
@@ -35,15 +47,7 @@ vec2 mapUv(uint type, vec4 p, vec3 objNormal, vec2 repeat, out bool inside) {
   if (type == MOIRE_MAP_CUBE) {
     // Vulkan spec 16.5.4 "Cube Map Face Selection" table, the position projected along the
     // face's axis (a box mapping): every face shows the whole texture.
-    vec2 st;
-    switch (mapCubeFace(objNormal)) {
-      case 0u: st = vec2(-p.z, -p.y); break;
-      case 1u: st = vec2(p.z, -p.y); break;
-      case 2u: st = vec2(p.x, p.z); break;
-      case 3u: st = vec2(p.x, -p.z); break;
-      case 4u: st = vec2(p.x, -p.y); break;
-      default: st = vec2(-p.x, -p.y); break;
-    }
+    const vec2 st = mapFaceST(mapCubeFace(objNormal), p.xyz);
     return vec2(0.5 * (st.x + 1.0), 0.5 * (st.y + 1.0)) * repeat;
   }
   // MOIRE_MAP_PROJECTIVE: the projector's clip coordinate divided per fragment (Segal et al.
@@ -75,6 +79,15 @@ void mapApply(uvec4 mode, vec4 coord, vec3 objNormal, out vec2 uv, out vec2 ddx,
   const float period = type == MOIRE_MAP_CYLINDER || type == MOIRE_MAP_SPHERE ? repeat.x : 0.0;
   ddx = mapWrapDerivative(dFdxCoarse(uv), period);
   ddy = mapWrapDerivative(dFdyCoarse(uv), period);
+  // The cube: the position's differences through this pixel's face, so a quad where the face
+  // changes keeps one face's footprint instead of the jump between two. (Taken outside the
+  // branch: derivatives need uniform control flow; the branch itself is per draw.)
+  const vec3 dpx = dFdxCoarse(coord.xyz), dpy = dFdyCoarse(coord.xyz);
+  if (type == MOIRE_MAP_CUBE) {  // the face projection
+    const uint face = mapCubeFace(objNormal);
+    ddx = 0.5 * mapFaceST(face, dpx) * repeat;
+    ddy = 0.5 * mapFaceST(face, dpy) * repeat;
+  }
 }
 
 // The heat map ramp of core/distortion_field.hpp (kDistortionRamp, range 0..2 doublings);

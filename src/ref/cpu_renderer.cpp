@@ -404,20 +404,30 @@ class TileRenderer {
     // points (helpers extrapolate the same planes), as mesh.frag's mapApply.
     bool inside[4] = {true, true, true, true};
     const bool mapped = st.mapping.type != MappingType::Uv;
+    glm::vec3 proxy[4], normal0(0.0f);
     if (mapped)
       for (int k = 0; k < 4; ++k) {
         const FragInputs in = inputsAt(t, w[k]);
-        const MappedUv m =
-            mapFromProxy(st.mapping, st.mapping.toProxy * glm::vec4(in.objPos, 1.0f), in.objNormal);
+        const glm::vec4 p = st.mapping.toProxy * glm::vec4(in.objPos, 1.0f);
+        const MappedUv m = mapFromProxy(st.mapping, p, in.objNormal);
         uv[k] = m.uv;
         inside[k] = m.inside;
+        proxy[k] = glm::vec3(p);
+        if (k == 0) normal0 = in.objNormal;
       }
     // Coarse derivatives, one pair per quad (lavapipe; spec "Derivative Operations"):
     // ddx = TR - TL, ddy = BL - TL, used for the LOD of all four pixels; with a cylinder or
     // sphere mapping u taken modulo its period, so a quad across the seam keeps its footprint.
     float lambda = 0.0f;
-    const glm::vec2 ddx = wrapDerivative(uv[1] - uv[0], mapped ? st.mapping.uPeriod : 0.0f),
-                    ddy = wrapDerivative(uv[2] - uv[0], mapped ? st.mapping.uPeriod : 0.0f);
+    glm::vec2 ddx = wrapDerivative(uv[1] - uv[0], mapped ? st.mapping.uPeriod : 0.0f),
+              ddy = wrapDerivative(uv[2] - uv[0], mapped ? st.mapping.uPeriod : 0.0f);
+    if (st.mapping.type == MappingType::Cube) {
+      // The cube mapping: the quad's position differences through the top-left pixel's face,
+      // so a quad where the face changes keeps one face's footprint.
+      const int face = cubeFace(normal0);
+      ddx = cubeDerivative(st.mapping, face, proxy[1] - proxy[0]);
+      ddy = cubeDerivative(st.mapping, face, proxy[2] - proxy[0]);
+    }
     if (st.chain) {
       const MipLevel& base = st.chain->levels.front();
       lambda = lodFromDerivatives(st.sampler, ddx, ddy, base.width, base.height);

@@ -14,6 +14,30 @@ constexpr float kInvTwoPi = 0.15915494309189535f;  // 1 / (2 pi)
 constexpr float kInvPi = 0.3183098861837907f;      // 1 / pi
 }  // namespace
 
+namespace {
+// (sc, tc) of the cube-map face table (Vulkan spec 16.5.4) for faces +x, -x, +y, -y, +z, -z.
+glm::vec2 faceST(int face, glm::vec3 p) {
+  switch (face) {
+    case 0:
+      return {-p.z, -p.y};
+    case 1:
+      return {p.z, -p.y};
+    case 2:
+      return {p.x, p.z};
+    case 3:
+      return {p.x, -p.z};
+    case 4:
+      return {p.x, -p.y};
+    default:
+      return {-p.x, -p.y};
+  }
+}
+}  // namespace
+
+glm::vec2 cubeDerivative(const ResolvedMapping& r, int face, glm::vec3 dp) {
+  return 0.5f * faceST(face, dp) * r.repeat;
+}
+
 int cubeFace(glm::vec3 n) {
   const float ax = std::abs(n.x), ay = std::abs(n.y), az = std::abs(n.z);
   if (ax >= ay && ax >= az) return n.x >= 0.0f ? 0 : 1;
@@ -45,34 +69,8 @@ MappedUv mapFromProxy(const ResolvedMapping& r, glm::vec4 p, glm::vec3 objNormal
     case MappingType::Cube: {
       // Vulkan spec 16.5.4 "Cube Map Face Selection" (table), with the position projected along
       // the face's axis instead of divided by the major coordinate: a box mapping.
-      float sc = 0.0f, tc = 0.0f;
-      switch (cubeFace(objNormal)) {
-        case 0:
-          sc = -p.z;
-          tc = -p.y;
-          break;  // +x
-        case 1:
-          sc = p.z;
-          tc = -p.y;
-          break;  // -x
-        case 2:
-          sc = p.x;
-          tc = p.z;
-          break;  // +y
-        case 3:
-          sc = p.x;
-          tc = -p.z;
-          break;  // -y
-        case 4:
-          sc = p.x;
-          tc = -p.y;
-          break;  // +z
-        default:
-          sc = -p.x;
-          tc = -p.y;
-          break;  // -z
-      }
-      m.uv = glm::vec2(0.5f * (sc + 1.0f), 0.5f * (tc + 1.0f)) * r.repeat;
+      const glm::vec2 st = faceST(cubeFace(objNormal), glm::vec3(p));
+      m.uv = glm::vec2(0.5f * (st.x + 1.0f), 0.5f * (st.y + 1.0f)) * r.repeat;
       break;
     }
     case MappingType::Projective:

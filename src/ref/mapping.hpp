@@ -25,6 +25,11 @@ MappedUv mapFromProxy(const ResolvedMapping& r, glm::vec4 proxy, glm::vec3 objNo
 // The same from the object-space position.
 MappedUv mapPoint(const ResolvedMapping& r, glm::vec3 objPos, glm::vec3 objNormal);
 
+// The cube mapping's texture-coordinate change for a proxy-space change dp on face `face`: the
+// face's (linear) projection, so a quad across a face change gets the footprint of one face
+// instead of the jump between two.
+glm::vec2 cubeDerivative(const ResolvedMapping& r, int face, glm::vec3 dp);
+
 // A coarse derivative difference with its u component taken modulo the u period (cylinder,
 // sphere): d - P floor(d / P + 1/2), so a quad that straddles the seam gets the seam-free
 // difference (period 0: unchanged).

@@ -139,7 +139,7 @@ TEST(MappingParity, Planar) {
   m.repeat = glm::vec2(2.0f);
   const MappedScene ms = mappedScene(sphere32, m, glm::mat4(1.0f), {1.2f, 1.0f, 3.0f});
   // Measured: 15 px (0.16 %) over, max 18.5 steps at the grazing rim.
-  expectParity(ms.scene, ms.settings, {kMapTol, 0.5, 1.0, "5 steps; grazing rim 0.5 %"});
+  expectParity(ms.scene, ms.settings, {kMapTol, 0.5, 40 * kStep, "5 steps; grazing rim 0.5 %, 40"});
 }
 
 TEST(MappingParity, CylinderSeamFacingTheCamera) {
@@ -157,8 +157,9 @@ TEST(MappingParity, SphereSeamAndPole) {
   m.type = MappingType::Sphere;
   m.repeat = glm::vec2(2.0f, 1.0f);
   const MappedScene ms = mappedScene(sphere32, m, seamToFront(), {0.0f, 2.0f, 2.5f});
-  // Measured: 67 px (0.73 %) over, nearly all around the pole (REFERENCE-NOTES: pole pixels).
-  expectParity(ms.scene, ms.settings, {kMapTol, 1.5, 1.0, "5 steps; pole and rim 1.5 %"});
+  // Measured: 49 px (0.53 %) over, max 54 steps, nearly all around the pole (REFERENCE-NOTES:
+  // pole pixels).
+  expectParity(ms.scene, ms.settings, {kMapTol, 1.5, 110 * kStep, "5 steps; pole 1.5 %, 110"});
 }
 
 TEST(MappingParity, CubeOnABox) {
@@ -170,13 +171,16 @@ TEST(MappingParity, CubeOnABox) {
 }
 
 TEST(MappingParity, CubeOnASphere) {
-  // Smooth normals: the face changes inside triangles, where both paths take the same coarse
-  // differences (no special seam handling for the cube; docs/FEATURES.md).
+  // Smooth normals: the face changes inside triangles; the derivatives there are the face's
+  // projection of the position differences, through each pixel's face on the GPU and the
+  // top-left pixel's on the reference (docs/FEATURES.md).
   MappingSettings m;
   m.type = MappingType::Cube;
   const MappedScene ms = mappedScene(sphere32, m, glm::mat4(1.0f), {2.0f, 1.6f, 2.4f});
-  // Measured: 42 px (0.46 %) over, on the lines where the face changes.
-  expectParity(ms.scene, ms.settings, {kMapTol, 1.0, 1.0, "5 steps; face-change pixels 1 %"});
+  // Measured: 20 px (0.22 %) over, max 22 steps, on the lines where the face changes (with the
+  // plain differences it was 42 px and 137 steps).
+  expectParity(ms.scene, ms.settings,
+               {kMapTol, 0.75, 48 * kStep, "5 steps; face-change pixels 0.75 %, 48"});
 }
 
 TEST(MappingParity, ProjectiveOntoABox) {
@@ -203,9 +207,9 @@ TEST(MappingParity, SphereSeamKeepsTheFootprint) {
   MappedScene ms = mappedScene(sphere32, m, seamToFront(), {0.0f, 0.0f, 3.0f});
   ms.settings.texture.debug = TextureDebug::TexelDensity;
   const ParityResult r = expectParity(ms.scene, ms.settings,
-                                      {8 * kStep, 3.0, 1.0,
+                                      {8 * kStep, 3.0, 120 * kStep,
                                        "log2 footprint: per-row vs top-row differences; rim "
-                                       "(measured 1.3 %) 3 %"});
+                                       "(measured 1.4 %, 57 steps) 3 %, 120"});
   // The seam projects onto the centre column (camera on +z looking at the centre).
   const int cx = r.cpu.width / 2;
   for (const ImageF* img : {&r.cpu, &r.gpu})

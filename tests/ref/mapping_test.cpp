@@ -117,6 +117,26 @@ TEST(Mapping, CubeFacesFromTheNormalsMajorAxis) {
   EXPECT_UV(at(r, {1.5f, 3, 0}, {0, 0, -1}), 0.25f, 0.25f);     // -z: sc = -x', tc = -y'
 }
 
+TEST(Mapping, CubeDerivativeIsTheFacesProjection) {
+  MappingSettings m;
+  m.type = MappingType::Cube;
+  m.repeat = glm::vec2(2.0f, 1.0f);
+  const ResolvedMapping r = resolveMapping(m, kUnitBox, glm::mat4(1.0f));
+  // +z face: (sc, tc) = (x, -y), halved, times the repeat.
+  const glm::vec2 d = ref::cubeDerivative(r, 4, {0.2f, 0.4f, 0.3f});
+  EXPECT_NEAR(d.x, 0.2f, 1e-6f);
+  EXPECT_NEAR(d.y, -0.2f, 1e-6f);
+  // Equal to the difference of two mapped points on one face (the map is linear there) ...
+  const glm::vec2 a = at(r, {0.1f, 0.1f, 1}), b = at(r, {0.3f, 0.5f, 1});
+  const glm::vec2 e = ref::cubeDerivative(r, 4, {0.2f, 0.4f, 0.0f});
+  EXPECT_NEAR(b.x - a.x, e.x, 1e-6f);
+  EXPECT_NEAR(b.y - a.y, e.y, 1e-6f);
+  // ... and small where the plain difference jumps: +z to +x across the edge x = z = 1.
+  const glm::vec2 p = at(r, {0.99f, 0, 1}, {0.4f, 0, 1}), q = at(r, {1, 0, 0.99f}, {1, 0, 0.4f});
+  EXPECT_GT(std::abs(q.x - p.x), 1.5f);  // 1.99 -> 0.01: the face change
+  EXPECT_LT(std::abs(ref::cubeDerivative(r, 4, {0.01f, 0, -0.01f}).x), 0.02f);
+}
+
 TEST(Mapping, ProjectiveLikeASlideProjector) {
   MappingSettings m;
   m.type = MappingType::Projective;
