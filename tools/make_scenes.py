@@ -526,6 +526,154 @@ def foliage_scene(out):
         f.write("\n")
 
 
+# --------------------------------------------------------------------------------------------
+# Projection mappings and the distortion heat map (issue 7, docs/FEATURES.md "Projection
+# mappings"). Each mesh's TEXCOORD_0 is the scene's mapping sampled at the vertices, so the
+# heat-map scenes (render.debug) measure the very mapping the mapping scenes compute per fragment.
+
+
+def torus(big_r=1.0, small_r=0.4, segments=48, rings=24):
+    """A torus about z (the hole faces +z); TEXCOORD_0 = the planar mapping along z over its
+    bounding box: (0.5 + x / 2.8, 0.5 - y / 2.8)."""
+    p, n, t, idx = [], [], [], []
+    size = 2 * (big_r + small_r)
+    for i in range(rings + 1):
+        a = 2 * math.pi * i / rings  # around the tube
+        for j in range(segments + 1):
+            b = 2 * math.pi * j / segments  # around z
+            nrm = (math.cos(a) * math.cos(b), math.cos(a) * math.sin(b), math.sin(a))
+            pos = ((big_r + small_r * math.cos(a)) * math.cos(b),
+                   (big_r + small_r * math.cos(a)) * math.sin(b), small_r * math.sin(a))
+            p.append(pos)
+            n.append(nrm)
+            t.append((0.5 + pos[0] / size, 0.5 - pos[1] / size))
+    for i in range(rings):
+        for j in range(segments):
+            a = i * (segments + 1) + j
+            b = a + segments + 1
+            idx += [a, a + 1, b, a + 1, b + 1, b]
+    return p, n, t, idx
+
+
+def capped_cylinder(radius=0.6, half_h=0.8, segments=48):
+    """A cylinder about y with flat caps; TEXCOORD_0 = the cylinder mapping (u from the angle,
+    v from the height, the seam at -x): on the caps every ring of the texture collapses."""
+    p, n, t, idx = [], [], [], []
+
+    def cyl_uv(x, y, z):
+        return (math.atan2(-z, x) / (2 * math.pi) + 0.5, 0.5 - y / (2 * half_h))
+    for k, y in enumerate((half_h, -half_h)):
+        for j in range(segments + 1):
+            b = 2 * math.pi * j / segments - math.pi  # start at the seam
+            x, z = radius * math.cos(b), -radius * math.sin(b)
+            p.append((x, y, z))
+            n.append((math.cos(b), 0.0, -math.sin(b)))
+            t.append((j / segments, float(k)))
+    for j in range(segments):
+        a, b = j, j + segments + 1
+        idx += [a, b, a + 1, a + 1, b, b + 1]
+    for y, ny in ((half_h, 1.0), (-half_h, -1.0)):
+        centre = len(p)
+        p.append((0.0, y, 0.0))
+        n.append((0.0, ny, 0.0))
+        t.append((0.5, 0.5 - y / (2 * half_h)))
+        for j in range(segments + 1):
+            b = 2 * math.pi * j / segments - math.pi
+            x, z = radius * math.cos(b), -radius * math.sin(b)
+            p.append((x, y, z))
+            n.append((0.0, ny, 0.0))
+            t.append(cyl_uv(x, y, z) if j < segments else (1.0, t[-1][1]))
+        for j in range(segments):
+            a = centre + 1 + j
+            idx += [centre, a, a + 1] if ny > 0 else [centre, a + 1, a]
+    return p, n, t, idx
+
+
+def mapping_scene(out, stem, meshes, camera, materials, image=(256, 256)):
+    """scenes/<stem>.json: textured meshes whose materials get a `mapping` block from the scene
+    file's `materials` (meshes: (name, geometry, "checker" | "grid"); the material is the mesh's
+    name)."""
+    g = Gltf()
+    trilinear = g.sampler()
+    texs = {"checker": g.texture("checker.png", checker_texture(), trilinear),
+            "grid": g.texture("uv_grid.png", uv_grid_texture(), trilinear)}
+    for name, geom, tex in meshes:
+        g.mesh(name, geom, g.material(name, texs[tex]))
+    g.write(os.path.join(out, stem), stem)
+    scene = {
+        "gltf": stem + "/" + stem + ".gltf",
+        "image": {"width": image[0], "height": image[1]},
+        "background": [0.30, 0.45, 0.70, 1.0],
+        "camera": camera,
+        "light": {"direction": [-0.4, -1.0, -0.6], "ambient": 0.35},
+        "materials": materials,
+    }
+    with open(os.path.join(out, stem + ".json"), "w") as f:
+        json.dump(scene, f, indent=2)
+        f.write("\n")
+
+
+def heat_scene(out, stem, gltf, metric, camera):
+    """render.debug on an existing model (the param meshes or a mapping scene's)."""
+    scene = {
+        "gltf": gltf,
+        "image": {"width": 256, "height": 256},
+        "background": [0.0, 0.0, 0.0, 1.0],
+        "camera": camera,
+        "render": {"debug": metric},
+    }
+    with open(os.path.join(out, stem + ".json"), "w") as f:
+        json.dump(scene, f, indent=2)
+        f.write("\n")
+
+
+def mapping_scenes(out):
+    # Planar along z onto a torus: exact on the faces towards +z, stretched on the walls.
+    mapping_scene(out, "mapping_planar",
+                  [("torus", torus(), "grid")],
+                  {"position": [2.2, 1.6, 3.0], "target": [0.0, 0.0, 0.0], "fov": 40},
+                  {"torus": {"mapping": {"type": "planar"}}})
+    # Cylinder about y, the seam (-x) towards the camera; the caps show the rings collapse.
+    mapping_scene(out, "mapping_cylinder",
+                  [("cylinder", capped_cylinder(), "checker")],
+                  {"position": [-2.4, 1.5, 1.2], "target": [0.0, 0.0, 0.0], "fov": 40},
+                  {"cylinder": {"mapping": {"type": "cylinder", "repeat": [3, 1]}}})
+    # Sphere (latitude-longitude), the seam and the north pole in view.
+    mapping_scene(out, "mapping_sphere",
+                  [("sphere", uv_sphere(1.0, (0.0, 0.0, 0.0), 48, 24), "grid")],
+                  {"position": [-2.7, 1.6, 0.5], "target": [0.0, 0.0, 0.0], "fov": 40},
+                  {"sphere": {"mapping": {"type": "sphere", "repeat": [2, 1]}}})
+    # Box mapping on a cube (each face the whole texture) and on a sphere (the faces meet on
+    # the lines where the normal's major axis changes).
+    mapping_scene(out, "mapping_cube",
+                  [("cube", cube(1.2, (-0.8, 0.0, 0.0)), "grid"),
+                   ("ball", uv_sphere(0.6, (0.8, 0.0, 0.0), 48, 24), "grid")],
+                  {"position": [0.8, 1.8, 3.4], "target": [0.0, 0.0, 0.0], "fov": 40},
+                  {"*": {"mapping": {"type": "cube"}}}, image=(384, 256))
+    # A slide projector from the upper left over a floor, a box and a ball.
+    mapping_scene(out, "mapping_projective",
+                  [("floor", plane(2.0, 1.0), "grid"), ("box", cube(0.8, (-0.5, 0.4, 0.0)), "grid"),
+                   ("ball", uv_sphere(0.4, (0.6, 0.4, 0.4), 48, 24), "grid")],
+                  {"position": [0.0, 2.2, 3.6], "target": [0.0, 0.3, 0.0], "fov": 45},
+                  {"*": {"mapping": {"type": "projective", "projector": {
+                      "position": [-1.5, 3.0, 1.5], "target": [0.0, 0.0, 0.0], "fov": 35,
+                      "aspect": 1.0}}}}, image=(320, 256))
+    # The heat maps: the lat-long sphere and the planar bump of tools/make_param_meshes.py (whose
+    # numbers `moire param stats` prints). (A planar projection of a closed surface such as the
+    # torus folds: half its triangles are flipped, magenta, so the bump shows the stretch.)
+    # Poles on z (tools/make_param_meshes.py): the north pole's fan near the top, the equator
+    # across the middle.
+    side = {"position": [2.4, -1.8, 1.5], "target": [0.0, 0.0, 0.0], "up": [0, 0, 1], "fov": 40}
+    heat_scene(out, "distortion_sphere_angle", "param/sphere.gltf", "distortion_angle", side)
+    heat_scene(out, "distortion_sphere_area", "param/sphere.gltf", "distortion_area", side)
+    heat_scene(out, "distortion_bump_angle", "param/bumpy_patch.gltf", "distortion_angle",
+               {"position": [0.0, -2.2, 1.8], "target": [0.0, 0.0, 0.2], "up": [0, 0, 1],
+                "fov": 40})
+    heat_scene(out, "distortion_bump_stretch", "param/bumpy_patch.gltf", "stretch_linf",
+               {"position": [0.0, -2.2, 1.8], "target": [0.0, 0.0, 0.2], "up": [0, 0, 1],
+                "fov": 40})
+
+
 def generate(out):
     foliage_scene(out)
     default_scene(out)
@@ -536,6 +684,7 @@ def generate(out):
     checker_floor_scene(out)
     mip_filters_scene(out)
     affine_quad_scene(out)
+    mapping_scenes(out)
 
 
 def main():
