@@ -36,3 +36,4 @@ set_tests_properties(Param.GltfValidatorCatchesErrors PROPERTIES SKIP_RETURN_COD
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Param.MeshesMatchTheirGenerator
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/make_param_meshes.py --check)
+target_sources(moire_cli_tests PRIVATE mapping_cli_test.cpp)  # projection mappings, heat map (issue 7)

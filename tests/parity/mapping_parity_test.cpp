@@ -162,6 +162,18 @@ TEST(MappingParity, SphereSeamAndPole) {
   expectParity(ms.scene, ms.settings, {kMapTol, 1.5, 110 * kStep, "5 steps; pole 1.5 %, 110"});
 }
 
+// 4x MSAA: the mapping's input is interpolated at the pixel centre like every other (GLSL
+// interpolation, no centroid), the coverage per sample; only edge pixels may differ more.
+TEST(MappingParity, SphereWithMsaa4) {
+  MappingSettings m;
+  m.type = MappingType::Sphere;
+  m.repeat = glm::vec2(2.0f, 1.0f);
+  MappedScene ms = mappedScene(sphere32, m, seamToFront(), {0.0f, 2.0f, 2.5f});
+  ms.settings.aa.samples = 4;
+  // Measured: 49 px (0.53 %) over, max 55 steps: the same pixels as without MSAA.
+  expectParity(ms.scene, ms.settings, {kMapTol, 1.5, 110 * kStep, "5 steps; pole 1.5 %, 110"});
+}
+
 TEST(MappingParity, CubeOnABox) {
   MappingSettings m;
   m.type = MappingType::Cube;
