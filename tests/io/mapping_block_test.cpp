@@ -3,8 +3,13 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "core/scene.hpp"
 #include "io/expect_input_error.hpp"
+#include "io/gltf_loader.hpp"
+#include "io/gltf_test_util.hpp"
+#include "io/io_test_util.hpp"
 #include "io/mapping_block.hpp"
+#include "io/scene_file.hpp"
 
 namespace moire {
 namespace {
@@ -54,6 +59,26 @@ TEST(MappingBlock, BadValuesNameTheField) {
   EXPECT_INPUT_ERROR(parse(R"({"projector": {"lens": 1}})"),
                      "materials.ball.mapping.projector.lens", "unknown field");
   EXPECT_INPUT_ERROR(parse(R"("planar")"), "materials.ball.mapping", "expected an object");
+}
+
+// Through the loader: the glTF's extras.moire.mapping, replaced by the scene file's block, and
+// an error in the glTF's block names the glTF and the material.
+TEST(MappingBlock, FromTheGltfAndTheSceneFile) {
+  test::TempDir dir;
+  test::json doc = test::triangleDoc(test::dataUri(test::triangleBin()));
+  doc["meshes"][0]["primitives"][0]["material"] = 0;
+  doc["materials"] = {
+      {{"name", "ball"}, {"extras", {{"moire", {{"mapping", {{"type", "sphere"}}}}}}}}};
+  const std::string gltf = dir.file("m.gltf");
+  test::writeText(gltf, doc.dump());
+  EXPECT_EQ(loadGltf(gltf).materials[0].mapping.type, MappingType::Sphere);
+  const SceneFile sf = parseSceneFile(
+      R"({"gltf": ")" + gltf + R"(", "materials": {"ball": {"mapping": {"type": "cube"}}}})",
+      "s.json");
+  EXPECT_EQ(loadSceneGltf(sf).materials[0].mapping.type, MappingType::Cube);
+  doc["materials"][0]["extras"]["moire"]["mapping"]["repeat"] = {1, -1};
+  test::writeText(gltf, doc.dump());
+  EXPECT_INPUT_ERROR(loadGltf(gltf), "materials[0].extras.moire.mapping.repeat", "each > 0");
 }
 
 }  // namespace
