@@ -38,3 +38,4 @@ add_test(NAME Param.MeshesMatchTheirGenerator
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/make_param_meshes.py --check)
 target_sources(moire_cli_tests PRIVATE lightmap_cli_test.cpp)  # moire bake lightmap (issue 7)
 target_sources(moire_cli_tests PRIVATE envmap_study_cli_test.cpp)  # envmap error-study (issue 4)
+target_sources(moire_cli_tests PRIVATE mapping_cli_test.cpp)  # projection mappings, heat map (issue 7)
