@@ -5,6 +5,7 @@
 
 #include "bindings.glsl"
 #include "filters.glsl"
+#include "special_maps.glsl"
 
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_BASE_COLOR) uniform sampler2D baseColorTex;
 
@@ -18,6 +19,10 @@ layout(location = 6) in vec3 vWorldPos;                // world-space position
 layout(location = 7) in vec3 vObjPos;                  // object-space position
 layout(location = 8) in vec3 vObjNormal;               // object-space normal (not normalized)
 layout(location = 9) in vec2 vUv1;                     // raw TEXCOORD_1
+layout(location = 10) in vec4 vSpecial;                // special maps: 1D / 3D coordinates
+layout(location = 11) flat in uvec4 vSpecialMode;      // special maps: mode, double-sided
+layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_TEX1D) uniform sampler1D specialTex1D;
+layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_TEX3D) uniform sampler3D specialTex3D;
 
 layout(location = 0) out vec4 outColor;
 
@@ -29,6 +34,9 @@ layout(constant_id = 0) const bool kShaderPaths = true;
 // True only in the pipelines of emulated sample-location passes shaded at the pixel centre
 // (renderEmulated); elsewhere the interpolateAtOffset block below is compiled out.
 layout(constant_id = 1) const bool kAtCentre = true;
+// True only in the pipelines of draws with a `special` block (issue 7): elsewhere the special
+// maps below are compiled out (MOIRE_FLAG_SPECIAL).
+layout(constant_id = 12) const bool kSpecial = false;
 
 void main() {
   DrawData d = draws[pc.drawIndex];
@@ -45,6 +53,7 @@ void main() {
   vec4 colorIn = vColor;
   vec3 worldPosIn = vWorldPos, objPosIn = vObjPos, objNormalIn = vObjNormal;
   vec2 uv1In = vUv1;
+  vec4 specialIn = vSpecial;
   if (kAtCentre && frame.aaOffset.z != 0.0) {
     uvP = interpolateAtOffset(vUv, frame.aaOffset.xy);
     uvA = interpolateAtOffset(vUvAffine, frame.aaOffset.xy);
@@ -54,6 +63,7 @@ void main() {
     objPosIn = interpolateAtOffset(vObjPos, frame.aaOffset.xy);
     objNormalIn = interpolateAtOffset(vObjNormal, frame.aaOffset.xy);
     uv1In = interpolateAtOffset(vUv1, frame.aaOffset.xy);
+    specialIn = interpolateAtOffset(vSpecial, frame.aaOffset.xy);
   } else if (frame.aaOffset.w != 0.0) {
     // render.aa.centroid: the same inputs at the centroid, a point inside both the pixel and the
     // primitive (GLSL 4.50 8.13.2 interpolateAtCentroid, SPIR-V InterpolateAtCentroid, Vulkan
@@ -68,6 +78,7 @@ void main() {
     objPosIn = interpolateAtCentroid(vObjPos);
     objNormalIn = interpolateAtCentroid(vObjNormal);
     uv1In = interpolateAtCentroid(vUv1);
+    specialIn = interpolateAtCentroid(vSpecial);
   }
 #ifdef MOIRE_PER_SAMPLE
   // Sample-rate shading (render.aa.sample_shading, more than one invocation per pixel): every
@@ -81,6 +92,7 @@ void main() {
   objPosIn = interpolateAtSample(vObjPos, gl_SampleID);
   objNormalIn = interpolateAtSample(vObjNormal, gl_SampleID);
   uv1In = interpolateAtSample(vUv1, gl_SampleID);
+  specialIn = interpolateAtSample(vSpecial, gl_SampleID);
 #endif
   const vec2 uv = (mode & MOIRE_TEX_AFFINE) != 0u ? uvA : uvP;
   vec4 tex = texture(baseColorTex, uv);
@@ -98,13 +110,22 @@ void main() {
       tex = mfFilter(baseColorTex, (mode >> MOIRE_TEX_FILTER_SHIFT) & 15u, ts, uv, ddx, ddy);
   }
   vec4 base = d.baseColorFactor * tex * colorIn;
+  // Special texture maps (special_maps.glsl), before any discard: the 1D lookups take quad
+  // derivatives.
+  SpecialResult special = SpecialResult(vec3(1.0), false, vec3(0.0), false);
+  if (kSpecial) {
+    special = smShade(specialTex1D, specialTex3D, vSpecialMode, specialIn, normalIn,
+                      gl_FrontFacing, -normalize(frame.lightDirection.xyz));
+    base.rgb *= special.factor;
+  }
 
-  if (frame.lightDirection.w != 0.0 && (d.flags & MOIRE_FLAG_UNLIT) == 0u) {
+  if (frame.lightDirection.w != 0.0 && (d.flags & MOIRE_FLAG_UNLIT) == 0u && !special.unlit) {
     vec3 n = normalize(normalIn);
     if ((d.flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) n = -n;
     vec3 l = -normalize(frame.lightDirection.xyz);
     float intensity = frame.lightColor.a;
-    base.rgb *= frame.lightAmbient.x + intensity * frame.lightColor.rgb * max(dot(n, l), 0.0);
+    const vec3 lambert = special.replaceLambert ? special.lambert : vec3(max(dot(n, l), 0.0));
+    base.rgb *= frame.lightAmbient.x + intensity * frame.lightColor.rgb * lambert;
   }
 
   if (d.alphaMode == MOIRE_ALPHA_BLEND) {

@@ -5,6 +5,8 @@
 #extension GL_GOOGLE_include_directive : require
 
 #include "bindings.glsl"
+#define MOIRE_SPECIAL_VERTEX_ONLY 1
+#include "special_maps.glsl"
 
 layout(location = MOIRE_LOC_POSITION) in vec3 inPosition;
 layout(location = MOIRE_LOC_NORMAL) in vec3 inNormal;
@@ -36,6 +38,13 @@ layout(location = 6) out vec3 vWorldPos;
 layout(location = 7) out vec3 vObjPos;
 layout(location = 8) out vec3 vObjNormal;
 layout(location = 9) out vec2 vUv1;
+// Special texture maps (issue 7, special_maps.glsl): x the per-vertex 1D coordinate (contour
+// lines, post-classification's scalar), yzw the wood volume's coordinate; the mode (and whether
+// the material is double-sided) as a flat input, which helper invocations receive too.
+layout(location = 10) out vec4 vSpecial;
+layout(location = 11) flat out uvec4 vSpecialMode;
+// Pre-classification looks the transfer function up per vertex.
+layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_TEX1D) uniform sampler1D specialTex1D;
 
 void main() {
   DrawData d = draws[pc.drawIndex];
@@ -52,4 +61,16 @@ void main() {
   vUvAffine = vUv;
   vTexMode = d.texMode;
   vTexLod = d.texLod;
+  vSpecial = vec4(0.0);
+  vSpecialMode = uvec4(d.special.x, (d.flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u ? 1u : 0u, 0u, 0u);
+  if (d.special.x != MOIRE_SPECIAL_NONE) {
+    const uint m = d.special.x;
+    const float t = smVertexCoord(d, inPosition, world.xyz, inUv1);
+    if (m == MOIRE_SPECIAL_CONTOUR || m == MOIRE_SPECIAL_POST_CLASS) vSpecial.x = t;
+    // Pre-classification: the colour per vertex (level 0: a vertex has no derivatives), then
+    // interpolated like any vertex colour.
+    if (m == MOIRE_SPECIAL_PRE_CLASS) vColor *= textureLod(specialTex1D, t, 0.0);
+    if (m == MOIRE_SPECIAL_WOOD)
+      vSpecial.yzw = (inPosition - d.specialBoxMin.xyz) / (d.specialBoxMax.xyz - d.specialBoxMin.xyz);
+  }
 }

@@ -22,6 +22,10 @@ using mat4 = glm::mat4;
 #define MOIRE_BINDING_DRAW_SSBO 1
 #define MOIRE_SET_MATERIAL 1
 #define MOIRE_BINDING_BASE_COLOR 0
+// Special texture maps (issue 7): the 1D texture (sampler1D) and the 3D volume (sampler3D) of the
+// material block `special`; one-texel dummies for draws without.
+#define MOIRE_BINDING_TEX1D 1
+#define MOIRE_BINDING_TEX3D 2
 
 // Vertex input locations (moire::Vertex, 56 bytes).
 #define MOIRE_LOC_POSITION 0
@@ -46,6 +50,18 @@ using mat4 = glm::mat4;
 #define MOIRE_FLAG_UNLIT 1u
 #define MOIRE_FLAG_DOUBLE_SIDED 2u
 #define MOIRE_FLAG_ALPHA_TO_COVERAGE 4u  // MASK drawn with alphaToCoverageEnable: no discard
+// Special texture maps (issue 7), bits 20..23: the draw has a `special` block (its pipeline has
+// mesh.frag's constant_id 12 on).
+#define MOIRE_FLAG_SPECIAL (1u << 20)
+
+// DrawData::special.x: moire::SpecialMode (core/special_maps.hpp), in its order.
+#define MOIRE_SPECIAL_NONE 0u
+#define MOIRE_SPECIAL_ISOPHOTE 1u
+#define MOIRE_SPECIAL_TOON 2u
+#define MOIRE_SPECIAL_CONTOUR 3u
+#define MOIRE_SPECIAL_WOOD 4u
+#define MOIRE_SPECIAL_PRE_CLASS 5u
+#define MOIRE_SPECIAL_POST_CLASS 6u
 
 // Uniform buffer (std140). Every member is a vec4 or mat4 so std140 and C++ agree without padding.
 struct FrameData {
@@ -79,6 +95,15 @@ struct DrawData {
   uint flags;
   uvec4 texMode;  // x: MOIRE_TEX_* bits; y: address modes and border colour
   vec4 texLod;    // x: mipLodBias, y: minLod, z: maxLod, w: shader-side max anisotropy
+  // Special texture maps (issue 7). special: x mode (MOIRE_SPECIAL_*), y height space (0 object,
+  // 1 world), z scalar source (0 height, 1 radius, 2 TEXCOORD_1.x). specialAxis: xyz the
+  // normalised axis, w contour spacing. specialRange: x contour offset, yz the scalar range.
+  // specialBoxMin / specialBoxMax: xyz the object-space box the wood volume covers.
+  uvec4 special;
+  vec4 specialAxis;
+  vec4 specialRange;
+  vec4 specialBoxMin;
+  vec4 specialBoxMax;
 };
 
 struct PushConstants {

@@ -11,3 +11,5 @@ target_sources(moire_core PRIVATE sample_patterns.cpp aa_metrics.cpp)
 target_sources(moire_core PRIVATE tessellate.cpp)
 # Load limits (issue 10).
 target_sources(moire_core PRIVATE limits.cpp)
+# Special texture maps (issue 7): the block's parameters and the baked 1D / 3D texels.
+target_sources(moire_core PRIVATE special_maps.cpp)

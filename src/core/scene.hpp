@@ -14,6 +14,7 @@
 
 #include "core/image.hpp"
 #include "core/sampler.hpp"
+#include "core/special_maps.hpp"
 #include "core/texture_settings.hpp"
 
 namespace moire {
@@ -84,6 +85,8 @@ struct Material {
   bool unlit = false;  // KHR_materials_unlit: no Lambert term
   // The glTF material's "extras": {"moire": {"texture": {...}}}: wins over render.texture.
   TextureSettings textureOverrides;
+  // extras.moire.special: 1D / 3D special texture maps and classification (issue 7).
+  SpecialMaps special;
 };
 
 // An image as sampled: which image, with which sampler, decoded as sRGB or as UNORM. The same glTF

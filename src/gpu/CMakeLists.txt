@@ -9,3 +9,5 @@ target_sources(moire_gpu PRIVATE vk_check.cpp vk_context.cpp shader_compiler.cpp
 target_include_directories(moire_gpu PRIVATE ${PROJECT_SOURCE_DIR}/shaders/include)
 target_sources(moire_gpu PRIVATE envmap_gpu.cpp)  # envmap convert --backend gpu (issue 4)
 target_sources(moire_gpu PRIVATE mip_compute.cpp)  # render.texture.mip_generation = compute (issue 3)
+# Special texture maps (issue 7): the 1D and 3D images of the material block `special`.
+target_sources(moire_gpu PRIVATE special_maps_gpu.cpp)

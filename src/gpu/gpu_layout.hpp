@@ -19,7 +19,9 @@ static_assert(offsetof(FrameData, invViewProj) == 160);
 static_assert(offsetof(FrameData, aaOffset) == 112);
 static_assert(offsetof(FrameData, lightDirection) == 64);
 static_assert(offsetof(FrameData, lightAmbient) == 96);
-static_assert(sizeof(DrawData) == 3 * 64 + 16 + 16 + 2 * 16);
+static_assert(sizeof(DrawData) == 3 * 64 + 16 + 16 + 2 * 16 + 5 * 16);  // + special maps (issue 7)
+static_assert(offsetof(DrawData, special) == 256);
+static_assert(offsetof(DrawData, specialBoxMax) == 320);
 static_assert(offsetof(DrawData, texMode) == 224);
 static_assert(offsetof(DrawData, texLod) == 240);
 static_assert(offsetof(DrawData, normalMatrix) == 64);

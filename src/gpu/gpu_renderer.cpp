@@ -21,6 +21,7 @@
 #include "gpu/post_pass.hpp"
 #include "gpu/resources.hpp"
 #include "gpu/shader_compiler.hpp"
+#include "gpu/special_maps_gpu.hpp"
 #include "gpu/vk_context.hpp"
 
 namespace fs = std::filesystem;
@@ -38,10 +39,11 @@ constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 // debug views are compiled out); [1]: with them. llvmpipe runs both sides of a branch on a flat
 // input with masked lanes, so the uber-shader made every draw pay for every shader filter
 // (docs/PERFORMANCE.md: 1080p MSAA 4x geometry went from about 1.1 s to ... ms).
+// Indices [2], [3]: the same with mesh.frag's kSpecial (constant_id 12, special texture maps).
 struct Pipelines {
-  OwnedPipeline opaque[2];  // OPAQUE and MASK: no blending, depth writes
-  OwnedPipeline blend[2];   // BLEND: src*a + dst*(1-a), depth writes off
-  OwnedPipeline a2c[2];     // MASK with render.aa.alpha_to_coverage
+  OwnedPipeline opaque[4];  // OPAQUE and MASK: no blending, depth writes
+  OwnedPipeline blend[4];   // BLEND: src*a + dst*(1-a), depth writes off
+  OwnedPipeline a2c[4];     // MASK with render.aa.alpha_to_coverage
 };
 
 // Render targets, kept across renders of the same size and sample count.
@@ -94,12 +96,14 @@ struct GpuRenderer::Impl {
   Targets targets;
   GpuImage white;
   OwnedSampler whiteSampler;
+  SpecialTextures specialDummies;  // one-texel 1D and 3D images for draws without special maps
   std::unique_ptr<PostPass> post;  // render.post, created on first use
 
   explicit Impl(const GpuOptions& o);
   OwnedShaderModule loadShader(const std::string& file, ShaderStage stage,
                                const std::string& preamble = "");
-  OwnedPipeline makePipeline(const PipeKey& key, bool blend, bool a2c, bool shaderPaths);
+  OwnedPipeline makePipeline(const PipeKey& key, bool blend, bool a2c, bool shaderPaths,
+                             bool special);
   Pipelines& pipelinesFor(const PipeKey& key);
   // customLocations: the depth target is made
   // VK_IMAGE_CREATE_SAMPLE_LOCATIONS_COMPATIBLE_DEPTH_BIT_EXT; depthOut: the depth can be read
@@ -162,14 +166,21 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
     ctx->name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, raw, "set 0: frame + draws");
   }
   {
-    VkDescriptorSetLayoutBinding b{};
-    b.binding = MOIRE_BINDING_BASE_COLOR;
-    b.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    b.descriptorCount = 1;
-    b.stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+    // Binding 0: the base colour texture. Special texture maps (issue 7): 1 the 1D texture (also
+    // read by mesh.vert for pre-classification), 2 the 3D volume.
+    VkDescriptorSetLayoutBinding b[3]{};
+    b[0].binding = MOIRE_BINDING_BASE_COLOR;
+    b[0].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    b[0].descriptorCount = 1;
+    b[0].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+    b[1] = b[0];
+    b[1].binding = MOIRE_BINDING_TEX1D;
+    b[1].stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    b[2] = b[0];
+    b[2].binding = MOIRE_BINDING_TEX3D;
     VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    ci.bindingCount = 1;
-    ci.pBindings = &b;
+    ci.bindingCount = 3;
+    ci.pBindings = b;
     VkDescriptorSetLayout raw = VK_NULL_HANDLE;
     MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(dev, &ci, nullptr, &raw));
     materialLayout = OwnedSetLayout(dev, raw);
@@ -201,6 +212,7 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
   ctx->submitNow([&](VkCommandBuffer cmd) {
     white = recordTextureUpload(*ctx, cmd, w, false, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                                 staging, "white texture");
+    specialDummies = recordSpecialUpload(*ctx, cmd, SpecialMaps{}, staging, "no special maps");
   });
   whiteSampler = createSampler(*ctx, SamplerDesc{}, "white sampler");
 }
@@ -222,7 +234,7 @@ OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderS
 }
 
 OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bool a2c,
-                                              bool shaderPaths) {
+                                              bool shaderPaths, bool special) {
   const auto& [samples, minSampleShading, atCentre, locations] = key;
   // Sample shading that shades more than once per pixel (ceil(N * minSampleShading) > 1, spec
   // "Sample Shading") takes the per-sample variant of mesh.frag: without the Sample decoration
@@ -232,13 +244,15 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bo
       minSampleShading > 0.0f && std::ceil(static_cast<float>(samples) * minSampleShading) > 1.0f;
   if (perSample && !fragPerSample)
     fragPerSample = loadShader("mesh.frag", ShaderStage::Fragment, "#define MOIRE_PER_SAMPLE 1\n");
-  // mesh.frag constant_id 0 = kShaderPaths, 1 = kAtCentre (VkBool32 each, spec 10.9
-  // "Specialization Constants").
-  const VkBool32 spec[2] = {shaderPaths ? VK_TRUE : VK_FALSE, atCentre ? VK_TRUE : VK_FALSE};
-  const VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(VkBool32)},
-                                               {1, sizeof(VkBool32), sizeof(VkBool32)}};
+  // mesh.frag constant_id 0 = kShaderPaths, 1 = kAtCentre, 12 = kSpecial (special texture maps,
+  // issue 7) (VkBool32 each, spec 10.9 "Specialization Constants").
+  const VkBool32 spec[3] = {shaderPaths ? VK_TRUE : VK_FALSE, atCentre ? VK_TRUE : VK_FALSE,
+                            special ? VK_TRUE : VK_FALSE};
+  const VkSpecializationMapEntry entries[3] = {{0, 0, sizeof(VkBool32)},
+                                               {1, sizeof(VkBool32), sizeof(VkBool32)},
+                                               {12, 2 * sizeof(VkBool32), sizeof(VkBool32)}};
   VkSpecializationInfo si{};
-  si.mapEntryCount = 2;
+  si.mapEntryCount = 3;
   si.pMapEntries = entries;
   si.dataSize = sizeof spec;
   si.pData = spec;
@@ -627,6 +641,24 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     }
     drawSlot.push_back(slot);
   }
+  // Material descriptor sets: one per (texture slot, material with a special block or -1), since
+  // the special maps' 1D / 3D images are per material (issue 7).
+  std::map<std::pair<size_t, int>, uint32_t> setOf;
+  std::vector<std::pair<size_t, int>> setKeys;
+  std::vector<uint32_t> drawSet;
+  std::map<int, const SpecialMaps*> specialOf;  // material index -> its block
+  for (size_t k = 0; k < order.size(); ++k) {
+    const DrawItem& it = items[static_cast<size_t>(order[k])];
+    const Primitive& p =
+        scene.meshes[static_cast<size_t>(it.mesh)].primitives[static_cast<size_t>(it.primitive)];
+    const Material& m = materialOf(scene, p);
+    const int sm = m.special.mode != SpecialMode::None ? p.material : -1;
+    if (sm >= 0) specialOf[sm] = &m.special;
+    auto [pos, added] =
+        setOf.emplace(std::make_pair(drawSlot[k], sm), static_cast<uint32_t>(setKeys.size()));
+    if (added) setKeys.emplace_back(drawSlot[k], sm);
+    drawSet.push_back(pos->second);
+  }
 
   std::vector<Buffer> staging;
   std::map<std::pair<int, bool>, GpuImage> images;
@@ -666,6 +698,20 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
                     static_cast<uint32_t>(sd.addressModeV) << 4 |
                     static_cast<uint32_t>(sd.borderColor) << 8;
       d.texLod = glm::vec4(sd.mipLodBias, sd.minLod, sd.maxLod, r.shaderMaxAnisotropy);
+    }
+    if (m.special.mode != SpecialMode::None) {
+      // Special texture maps (issue 7): the parameters the shaders read (shared.h DrawData).
+      const SpecialMaps& sm = m.special;
+      d.flags |= MOIRE_FLAG_SPECIAL;
+      d.special =
+          glm::uvec4(static_cast<uint32_t>(sm.mode), sm.space == HeightSpace::World ? 1u : 0u,
+                     static_cast<uint32_t>(sm.scalar), 0u);
+      // Normalised here, as ref::makeSpecialState does it (axis / |axis|), so both paths use the
+      // same float axis.
+      d.specialAxis = glm::vec4(sm.axis / glm::length(sm.axis), sm.spacing);
+      d.specialRange = glm::vec4(sm.offset, sm.range.x, sm.range.y, 0.0f);
+      d.specialBoxMin = glm::vec4(sm.boxMin, 0.0f);
+      d.specialBoxMax = glm::vec4(sm.boxMax, 0.0f);
     }
     draws.push_back(d);
   }
@@ -721,11 +767,12 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
 
   // Descriptors, in a pool that lives for this render only.
   const auto nTex = static_cast<uint32_t>(slotTexture.size() + 1);
+  const auto nSets = static_cast<uint32_t>(std::max<size_t>(setKeys.size(), 1));
   const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
                                          {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1},
-                                         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, nTex}};
+                                         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 3 * nSets}};
   VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  pci.maxSets = 1 + nTex;
+  pci.maxSets = 1 + nSets;
   pci.poolSizeCount = 3;
   pci.pPoolSizes = sizes;
   VkDescriptorPool rawPool = VK_NULL_HANDLE;
@@ -733,7 +780,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   OwnedDescriptorPool pool(dev, rawPool);
   ctx->name(VK_OBJECT_TYPE_DESCRIPTOR_POOL, rawPool, "frame descriptor pool");
 
-  std::vector<VkDescriptorSetLayout> layouts(1 + nTex, materialLayout.get());
+  std::vector<VkDescriptorSetLayout> layouts(1 + nSets, materialLayout.get());
   layouts[0] = frameLayout.get();
   std::vector<VkDescriptorSet> sets(layouts.size());
   VkDescriptorSetAllocateInfo dai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
@@ -743,6 +790,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   MOIRE_VK_CHECK(vkAllocateDescriptorSets(dev, &dai, sets.data()));
 
   std::vector<Buffer>* stagingPtr = &staging;
+  std::map<int, SpecialTextures> specials;  // by material; live until the submission is done
   ctx->submitNow([&](VkCommandBuffer cmd) {
     // 1. Texture uploads and their mip chains, ending in SHADER_READ_ONLY_OPTIMAL.
     for (const auto& key : slotImage)
@@ -753,6 +801,10 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, *stagingPtr,
                      "image " + std::to_string(key.first) + (key.second ? " (srgb)" : " (unorm)"),
                      mipCompute(mipSpec(s.texture)), mipSpec(s.texture).filter));
+    // Special texture maps (issue 7): each block's 1D texture and 3D volume, baked on the CPU.
+    for (const auto& [mi, sm] : specialOf)
+      specials.emplace(mi, recordSpecialUpload(*ctx, cmd, *sm, *stagingPtr,
+                                               "materials[" + std::to_string(mi) + "] special"));
 
     // Descriptor writes may happen while recording: the sets are not bound yet and are consumed
     // only at submission (spec 14.2.4 "Descriptor Set Updates" allow updates until bound).
@@ -776,13 +828,27 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     w.pBufferInfo = &ssboInfo;
     writes.push_back(w);
-    for (uint32_t k = 0; k < nTex; ++k) {
+    // Bindings 1 and 2 (special maps) of every set: the material's images or the dummies.
+    std::vector<VkDescriptorImageInfo> specialInfos(2 * setKeys.size());
+    for (size_t j = 0; j < setKeys.size(); ++j) {
+      const auto [slot, sm] = setKeys[j];
+      const SpecialTextures& st = sm >= 0 ? specials.at(sm) : specialDummies;
+      specialInfos[2 * j] = {st.sampler1d.get(), st.tex1d.view.get(),
+                             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+      specialInfos[2 * j + 1] = {st.sampler3d.get(), st.tex3d.view.get(),
+                                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
       VkWriteDescriptorSet t{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-      t.dstSet = sets[1 + k];
+      t.dstSet = sets[1 + j];
       t.dstBinding = MOIRE_BINDING_BASE_COLOR;
       t.descriptorCount = 1;
       t.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-      t.pImageInfo = &imageInfos[k];
+      t.pImageInfo = &imageInfos[slot];
+      writes.push_back(t);
+      t.dstBinding = MOIRE_BINDING_TEX1D;
+      t.pImageInfo = &specialInfos[2 * j];
+      writes.push_back(t);
+      t.dstBinding = MOIRE_BINDING_TEX3D;
+      t.pImageInfo = &specialInfos[2 * j + 1];
       writes.push_back(t);
     }
     vkUpdateDescriptorSets(dev, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
@@ -878,8 +944,11 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       const bool a2c = (draws[k].flags & MOIRE_FLAG_ALPHA_TO_COVERAGE) != 0u;
       // The shader filters and debug views live only in the kShaderPaths variant.
       const int sp = (draws[k].texMode.x & (MOIRE_TEX_SHADER | 15u << MOIRE_TEX_DEBUG_SHIFT)) != 0u;
-      OwnedPipeline& p = blend ? pipes.blend[sp] : a2c ? pipes.a2c[sp] : pipes.opaque[sp];
-      if (!p) p = makePipeline(pipeKey, blend, a2c && !blend, sp != 0);
+      // Special texture maps live only in the kSpecial variants (indices 2 and 3).
+      const bool special = (draws[k].flags & MOIRE_FLAG_SPECIAL) != 0u;
+      const int v = sp + (special ? 2 : 0);
+      OwnedPipeline& p = blend ? pipes.blend[v] : a2c ? pipes.a2c[v] : pipes.opaque[v];
+      if (!p) p = makePipeline(pipeKey, blend, a2c && !blend, sp != 0, special);
       VkPipeline want = p.get();
       if (want != bound) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, want);
@@ -892,7 +961,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       vkCmdSetFrontFace(cmd,
                         it.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
       vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout.get(),
-                              MOIRE_SET_MATERIAL, 1, &sets[1 + drawSlot[k]], 0, nullptr);
+                              MOIRE_SET_MATERIAL, 1, &sets[1 + drawSet[k]], 0, nullptr);
       const PushConstants pc{static_cast<uint32_t>(k)};
       vkCmdPushConstants(cmd, pipelineLayout.get(),
                          VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof pc,

@@ -25,6 +25,7 @@
 #include "core/limits.hpp"
 #include "io/image_io.hpp"
 #include "io/scene_file.hpp"
+#include "io/special_block.hpp"
 
 namespace moire {
 namespace {
@@ -852,6 +853,8 @@ Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t ind
   mat.doubleSided = src.doubleSided;
   mat.unlit = src.extensions.count("KHR_materials_unlit") > 0;
   mat.textureOverrides = textureOverridesOf(blocks);
+  if (auto it = blocks.find("special"); it != blocks.end())
+    mat.special = parseSpecialBlock(it->second.value, it->second.file, it->second.field);
   return mat;
 }
 

@@ -839,6 +839,7 @@ const std::vector<std::string>& materialBlockNames() {
   // One entry per feature with a material block (docs/SCENE_FORMAT.md).
   static const std::vector<std::string> names = {
       "texture",  // render.texture fields (parseTextureOverrides)
+      "special",  // special texture maps, issue 7 (io/special_block parseSpecialBlock)
   };
   return names;
 }

@@ -17,3 +17,5 @@ target_sources(moire_ref PRIVATE smaa.cpp)
 # Parameterizations (issue 7): distortion metrics and the Tutte/harmonic/LSCM solvers (Eigen).
 target_sources(moire_ref PRIVATE param_distortion.cpp param_solve.cpp)
 target_link_libraries(moire_ref PRIVATE Eigen3::Eigen)
+# Special texture maps (issue 7): 1D coordinates and lookups, the 3D wood volume, classification.
+target_sources(moire_ref PRIVATE special_maps.cpp)

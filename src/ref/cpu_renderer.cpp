@@ -26,6 +26,7 @@
 #include "ref/post.hpp"
 #include "ref/raster.hpp"
 #include "ref/sampler.hpp"
+#include "ref/special_maps.hpp"
 #include "ref/supersample.hpp"
 
 namespace moire {
@@ -39,7 +40,10 @@ using namespace moire::ref;
 // TEXCOORD_1 (the features that shade from positions read them through inputsAt below).
 constexpr int kNormal = 0, kUv = 3, kColor = 5, kWorldPos = 9, kObjPos = 12, kObjNormal = 15,
               kUv1 = 18;
-static_assert(kUv1 + 2 == kNumVaryings);
+// Special texture maps (issue 7), mesh.vert's vSpecial: x the per-vertex 1D coordinate, yzw the
+// wood volume's coordinate.
+constexpr int kSpecial = 20;
+static_assert(kSpecial + 4 == kNumVaryings);
 
 // Tiles are multiples of 2 px wide and high, so a 2x2 quad never straddles two tiles.
 constexpr int kTileSize = 64;
@@ -56,6 +60,7 @@ struct DrawState {
   float alphaCutoff = 0.5f;
   bool doubleSided = false;
   bool lit = true;
+  const SpecialState* special = nullptr;  // the material's `special` block (issue 7), or none
 };
 
 // A triangle after clipping and setup; its varyings follow the RasterTriangle's vertex order.
@@ -150,8 +155,9 @@ class Setup {
     bin();
   }
 
-  std::map<std::pair<int, bool>, MipChain> chains;  // per (image, srgb), per render
-  std::set<std::string> notes;                      // resolveTexture's notes, once each
+  std::map<std::pair<int, bool>, MipChain> chains;   // per (image, srgb), per render
+  std::set<std::string> notes;                       // resolveTexture's notes, once each
+  std::map<const Material*, SpecialState> specials;  // per material with a special block
 
  private:
   DrawState makeState(const Material& m) {
@@ -161,6 +167,11 @@ class Setup {
     st.alphaCutoff = m.alphaCutoff;
     st.doubleSided = m.doubleSided;
     st.lit = s_.light.enabled && !m.unlit;
+    if (m.special.mode != SpecialMode::None) {
+      auto it = specials.find(&m);
+      if (it == specials.end()) it = specials.emplace(&m, makeSpecialState(m.special)).first;
+      st.special = &it->second;  // std::map nodes are stable
+    }
     if (m.baseColorTexture.valid()) {
       const int t = m.baseColorTexture.texture;
       if (t >= static_cast<int>(scene_.textures.size()))
@@ -190,6 +201,7 @@ class Setup {
     // docs/RENDERING.md "Transform": clip = proj * view * world * vec4(position, 1).
     const glm::mat4 mvp = view_.proj * view_.view * item.world;
     const int texCoord = mat.baseColorTexture.texCoord;
+    const SpecialState* special = f_.states[static_cast<size_t>(state)].special;
     verts_.resize(prim.vertices.size());
     for (size_t i = 0; i < prim.vertices.size(); ++i) {
       const Vertex& in = prim.vertices[i];
@@ -202,10 +214,11 @@ class Setup {
       if (len > 0.0f) n /= len;
       const glm::vec2 uv = texCoord == 1 ? in.uv1 : in.uv0;
       const glm::vec3 wp = glm::vec3(item.world * glm::vec4(in.position, 1.0f));
-      o.v = {n.x,         n.y,         n.z,           uv.x,          uv.y,
-             in.color.r,  in.color.g,  in.color.b,    in.color.a,    wp.x,
-             wp.y,        wp.z,        in.position.x, in.position.y, in.position.z,
-             in.normal.x, in.normal.y, in.normal.z,   in.uv1.x,      in.uv1.y};
+      o.v = {n.x,           n.y,           n.z,           uv.x,        uv.y,        in.color.r,
+             in.color.g,    in.color.b,    in.color.a,    wp.x,        wp.y,        wp.z,
+             in.position.x, in.position.y, in.position.z, in.normal.x, in.normal.y, in.normal.z,
+             in.uv1.x,      in.uv1.y,      0.0f,          0.0f,        0.0f,        0.0f};
+      if (special) specialVertex(*special, in, wp, o);
     }
     const size_t n = prim.indices.size() / 3 * 3;
     for (size_t i = 0; i < n; i += 3) {
@@ -218,6 +231,25 @@ class Setup {
                                std::to_string(prim.vertices.size()) + " vertices)");
       addTriangle(verts_[idx[0]], verts_[idx[1]], verts_[idx[2]], item.mirrored, mat.doubleSided,
                   state);
+    }
+  }
+
+  // mesh.vert's special-map outputs (issue 7): the per-vertex 1D coordinate (contour lines,
+  // post-classification), the wood coordinate, and pre-classification's transfer function
+  // applied to the vertex colour (level 0: a vertex has no derivatives).
+  static void specialVertex(const SpecialState& s, const Vertex& in, glm::vec3 worldPos,
+                            ClipVertex& o) {
+    const SpecialMode m = s.p.mode;
+    if (m == SpecialMode::None) return;
+    const float t = vertexCoord(s, in.position, worldPos, in.uv1);
+    if (m == SpecialMode::Contour || m == SpecialMode::PostClassification) o.v[kSpecial] = t;
+    if (m == SpecialMode::PreClassification) {
+      const glm::vec4 c = sample1DLevel0(s, t);
+      for (int i = 0; i < 4; ++i) o.v[kColor + i] *= c[i];
+    }
+    if (m == SpecialMode::Wood) {
+      const glm::vec3 uvw = woodCoord(s, in.position);
+      for (int i = 0; i < 3; ++i) o.v[kSpecial + 1 + i] = uvw[i];
     }
   }
 
@@ -399,6 +431,12 @@ class TileRenderer {
       const MipLevel& base = st.chain->levels.front();
       lambda = lodFromDerivatives(st.sampler, ddx, ddy, base.width, base.height);
     }
+    // Special texture maps (issue 7): the 1D coordinate at the four shading points, for its fine
+    // derivatives: along the pixel's own row and column of the quad (special_maps.glsl
+    // smSample1D takes dFdxFine / dFdyFine).
+    float sc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    if (st.special)
+      for (int k = 0; k < 4; ++k) sc[k] = specialCoord(t, *st.special, w[k]);
     const bool depthWrite = st.alphaMode != AlphaMode::Blend;
     for (int k = 0; k < 4; ++k) {
       if (!masks[k]) continue;
@@ -415,7 +453,11 @@ class TileRenderer {
           pass |= 1u << s;
       if (!pass) continue;
       glm::vec4 src;
-      if (!shade(t, st, w[k], {uv[k], ddx, ddy, lambda, px, py}, src)) continue;  // discarded
+      SpecialShade sp;
+      if (st.special)
+        sp = specialShade(*st.special, sc[k], sc[(k & 2) + 1] - sc[k & 2],
+                          sc[2 + (k & 1)] - sc[k & 1], interp3(t, w[k], kSpecial + 1));
+      if (!shade(t, st, w[k], {uv[k], ddx, ddy, lambda, px, py}, src, sp)) continue;  // discarded
       const glm::vec4 before = buf_.color[base];
       if (st.alphaMode == AlphaMode::Mask && f_.alphaToCoverage) {
         // Alpha to coverage (spec "Multisample Coverage": the mask from alpha is
@@ -693,31 +735,46 @@ class TileRenderer {
   }
 
   // docs/RENDERING.md "Shading". Returns false when the fragment is discarded.
+  // The 1D coordinate of a special map at weights w: from the facing-corrected normal for
+  // isophotes and toon, else mesh.vert's per-vertex coordinate, interpolated.
+  float specialCoord(const SetupTri& t, const SpecialState& s, const float w[3]) const {
+    if (s.p.mode != SpecialMode::Isophote && s.p.mode != SpecialMode::Toon)
+      return interp(t, w, kSpecial);
+    glm::vec3 n = interp3(t, w, kNormal);
+    const float len = glm::length(n);
+    if (len > 0.0f) n /= len;
+    if (!t.front) n = -n;  // back face of a double-sided material
+    return fragmentCoord(s, n, f_.toLight);
+  }
+
   bool shade(const SetupTri& t, const DrawState& st, const float w[3], const TexFrag& f,
-             glm::vec4& out) const {
+             glm::vec4& out, const SpecialShade& sp = {}) const {
     if (st.chain && st.tex.debug != TextureDebug::None) {
       // render.texture.debug: the visualisation replaces the shading (opaque, unlit).
       const MipLevel& l0 = st.chain->levels.front();
       out = debugColor(st.tex.debug, st.sampler, f.ddx, f.ddy, l0.width, l0.height);
       return true;
     }
-    return finish(t, st, w, sampleTexture(t, st, f), out);
+    return finish(t, st, w, sampleTexture(t, st, f), out, sp);
   }
 
   // The shading after the texture lookup: base colour factor x texture x vertex colour, light,
   // alpha mode. Returns false when the fragment is discarded.
   bool finish(const SetupTri& t, const DrawState& st, const float w[3], const glm::vec4& tex,
-              glm::vec4& out) const {
+              glm::vec4& out, const SpecialShade& sp = {}) const {
     const glm::vec4 color(interp(t, w, kColor), interp(t, w, kColor + 1), interp(t, w, kColor + 2),
                           interp(t, w, kColor + 3));
     glm::vec3 n(interp(t, w, kNormal), interp(t, w, kNormal + 1), interp(t, w, kNormal + 2));
     glm::vec4 base = st.baseColorFactor * tex * color;
-    if (st.lit) {
+    base = glm::vec4(glm::vec3(base) * sp.factor, base.a);  // special maps (issue 7)
+    if (st.lit && !sp.unlit) {
       const float len = glm::length(n);
       if (len > 0.0f) n /= len;
       if (!t.front) n = -n;  // back face of a double-sided material
       const float ndotl = std::max(glm::dot(n, f_.toLight), 0.0f);
-      const glm::vec3 k = glm::vec3(f_.ambient) + f_.lightColor * ndotl;
+      // Toon shading replaces the Lambert term by its ramp (issue 7).
+      const glm::vec3 lambert = sp.replaceLambert ? sp.lambert : glm::vec3(ndotl);
+      const glm::vec3 k = glm::vec3(f_.ambient) + f_.lightColor * lambert;
       base = glm::vec4(glm::vec3(base) * k, base.a);
     }
     switch (st.alphaMode) {

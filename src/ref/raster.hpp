@@ -28,8 +28,9 @@ const std::vector<glm::ivec2>& standardSampleLocationsFixed(int samples);
 
 // Per-vertex data carried through clipping: the clip-space position and the attributes that the
 // fragment stage interpolates (world normal xyz, uv xy, colour rgba, world position xyz,
-// object-space position xyz and normal xyz, raw TEXCOORD_1 xy; layout in cpu_renderer.cpp).
-inline constexpr int kNumVaryings = 20;
+// object-space position xyz and normal xyz, raw TEXCOORD_1 xy, special maps' coordinates xyzw;
+// layout in cpu_renderer.cpp).
+inline constexpr int kNumVaryings = 24;
 struct ClipVertex {
   glm::vec4 clip{0.0f};
   std::array<float, kNumVaryings> v{};

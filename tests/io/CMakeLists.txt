@@ -19,3 +19,5 @@ target_sources(moire_io_tests PRIVATE aa_settings_test.cpp)
 # NVIDIA FLIP through its command (issue 3), its own executable.
 moire_add_gtest(moire_flip_tests flip_test.cpp)
 target_link_libraries(moire_flip_tests PRIVATE moire_io)
+# The material block `special` (issue 7).
+target_sources(moire_io_tests PRIVATE special_block_test.cpp)

@@ -23,3 +23,6 @@ target_link_libraries(moire_smaa_parity_tests PRIVATE moire_gpu moire_ref moire_
 # SMAA depth edges in scene renders, both paths (issue 6 follow-up), its own executable.
 moire_add_gtest(moire_smaa_depth_tests smaa_depth_test.cpp parity_harness.cpp procedural.cpp)
 target_link_libraries(moire_smaa_depth_tests PRIVATE moire_gpu moire_ref moire_io)
+# Special texture maps, GPU vs CPU (issue 7), its own executable.
+moire_add_gtest(moire_special_parity_tests special_maps_test.cpp parity_harness.cpp procedural.cpp)
+target_link_libraries(moire_special_parity_tests PRIVATE moire_gpu moire_ref moire_io)

@@ -30,3 +30,6 @@ target_link_libraries(moire_smaa_tests PRIVATE moire_ref moire_io)
 # Parameterizations (issue 7): distortion metrics, disk check, Tutte/harmonic/LSCM, glTF output.
 moire_add_gtest(moire_param_tests param_test.cpp)
 target_link_libraries(moire_param_tests PRIVATE moire_ref moire_io)
+
+# Special texture maps (issue 7): baked 1D textures and wood volume, the reference's lookups.
+target_sources(moire_ref_tests PRIVATE special_maps_test.cpp)
