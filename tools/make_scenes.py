@@ -526,6 +526,117 @@ def foliage_scene(out):
         f.write("\n")
 
 
+# --------------------------------------------------------------------------------------------
+# Special texture maps (issue 7, docs/FEATURES.md "Special texture maps"): every material carries
+# its `special` block in extras.moire (the scene file can replace it with materials.<name>.special).
+
+
+def height_field(half, n, fn, grad):
+    """An n x n grid over x, z in [-half, half], y = fn(x, z), normals from the gradient grad(x, z)
+    = (dy/dx, dy/dz); counter-clockwise seen from above."""
+    p, nr, t, idx = [], [], [], []
+    for j in range(n + 1):
+        for i in range(n + 1):
+            x = -half + 2 * half * i / n
+            z = -half + 2 * half * j / n
+            gx, gz = grad(x, z)
+            ln = math.sqrt(gx * gx + 1 + gz * gz)
+            p.append((x, fn(x, z), z))
+            nr.append((-gx / ln, 1 / ln, -gz / ln))
+            t.append((i / n, j / n))
+    for j in range(n):
+        for i in range(n):
+            a = j * (n + 1) + i
+            b = a + n + 1
+            idx += [a, b, b + 1, a, b + 1, a + 1]
+    return p, nr, t, idx
+
+
+def hills(x, z):
+    return 0.35 * math.exp(-((x - 0.3) ** 2 + (z + 0.2) ** 2) / 0.35) + \
+        0.2 * math.exp(-((x + 0.5) ** 2 + (z - 0.4) ** 2) / 0.2)
+
+
+def hills_grad(x, z):
+    e1 = 0.35 * math.exp(-((x - 0.3) ** 2 + (z + 0.2) ** 2) / 0.35)
+    e2 = 0.2 * math.exp(-((x + 0.5) ** 2 + (z - 0.4) ** 2) / 0.2)
+    return (e1 * -2 * (x - 0.3) / 0.35 + e2 * -2 * (x + 0.5) / 0.2,
+            e1 * -2 * (z + 0.2) / 0.35 + e2 * -2 * (z - 0.4) / 0.2)
+
+
+def special_material(g, name, special, factor=(1, 1, 1, 1)):
+    m = g.material(name, factor=factor)
+    g.doc["materials"][m]["extras"] = {"moire": {"special": special}}
+    return m
+
+
+def write_scene(out, stem, scene):
+    with open(os.path.join(out, stem + ".json"), "w") as f:
+        json.dump(scene, f, indent=2)
+        f.write("\n")
+
+
+def special_scenes(out):
+    """scenes/special_1d.json: isophotes, toon shading and contour lines (1D textures) on three
+    spheres and a hill; scenes/special_wood.json: a cube and a sphere cut from the 3D wood volume;
+    scenes/special_classification.json: the same coarse hill coloured by pre-classification (left)
+    and post-classification (right) of its height."""
+    g = Gltf()
+    g.mesh("isophote sphere", uv_sphere(0.5, (-1.15, 0.5, 0.0)), special_material(
+        g, "isophotes", {"mode": "isophote", "stripes": 12, "line_width": 0.3,
+                         "color_b": [0.9, 0.9, 0.85]}))
+    g.mesh("toon sphere", uv_sphere(0.5, (0.0, 0.5, 0.0)), special_material(
+        g, "toon", {"mode": "toon", "steps": 3, "color_a": [0.08, 0.05, 0.1],
+                    "color_b": [1.0, 1.0, 1.0]}, factor=(0.9, 0.35, 0.2, 1)))
+    g.mesh("contour sphere", uv_sphere(0.5, (1.15, 0.5, 0.0)), special_material(
+        g, "contour", {"mode": "contour", "spacing": 0.1, "line_width": 0.2,
+                       "axis": [0.3, 1.0, 0.2], "color_b": [0.55, 0.8, 0.5]}))
+    g.write(os.path.join(out, "special_1d"), "special_1d")
+    write_scene(out, "special_1d", {
+        "gltf": "special_1d/special_1d.gltf",
+        "image": {"width": 480, "height": 200},
+        "background": [0.30, 0.45, 0.70, 1.0],
+        "camera": {"position": [0.0, 0.9, 2.7], "target": [0.0, 0.5, 0.0], "fov": 40},
+        "light": {"direction": [-0.5, -0.7, -0.6], "ambient": 0.25},
+    })
+
+    g = Gltf()
+    wood = {"mode": "wood", "size": 64, "rings": 7, "noise": 0.4, "noise_scale": 3,
+            "color_a": [0.32, 0.16, 0.06], "color_b": [0.85, 0.62, 0.36],
+            "box_min": [-0.5, -0.5, -0.5], "box_max": [0.5, 0.5, 0.5]}
+    g.mesh("wood cube", cube(1.0, (0.0, 0.0, 0.0)), special_material(g, "wood cube", wood),
+           rotation_y_deg=30.0)
+    ball = dict(wood, box_min=[-0.6, -0.6, -0.6], box_max=[0.6, 0.6, 0.6], wood_axis="z")
+    g.mesh("wood sphere", uv_sphere(0.6, (0.0, 0.0, 0.0)), special_material(g, "wood sphere", ball))
+    g.doc["nodes"][0]["translation"] = [-0.8, 0.5, 0.0]
+    g.doc["nodes"][1]["translation"] = [0.85, 0.6, 0.0]
+    g.write(os.path.join(out, "special_wood"), "special_wood")
+    write_scene(out, "special_wood", {
+        "gltf": "special_wood/special_wood.gltf",
+        "image": {"width": 400, "height": 240},
+        "background": [0.30, 0.45, 0.70, 1.0],
+        "camera": {"position": [0.0, 1.6, 3.4], "target": [0.0, 0.5, 0.0], "fov": 40},
+        "light": {"direction": [-0.5, -1.0, -0.6], "ambient": 0.3},
+    })
+
+    g = Gltf()
+    tf = {"scalar": "height", "range": [0.0, 0.4], "stripes": 8, "line_width": 0.2,
+          "color_a": [0.1, 0.2, 0.8], "color_b": [0.95, 0.85, 0.2], "line_color": [0.0, 0.0, 0.0]}
+    coarse = height_field(1.0, 12, hills, hills_grad)
+    g.mesh("pre", coarse, special_material(g, "pre", dict(tf, mode="pre_classification")))
+    g.mesh("post", coarse, special_material(g, "post", dict(tf, mode="post_classification")))
+    g.doc["nodes"][0]["translation"] = [-1.1, 0.0, 0.0]
+    g.doc["nodes"][1]["translation"] = [1.1, 0.0, 0.0]
+    g.write(os.path.join(out, "special_classification"), "special_classification")
+    write_scene(out, "special_classification", {
+        "gltf": "special_classification/special_classification.gltf",
+        "image": {"width": 480, "height": 220},
+        "background": [0.30, 0.45, 0.70, 1.0],
+        "camera": {"position": [0.0, 2.4, 2.6], "target": [0.0, 0.0, 0.1], "fov": 45},
+        "light": {"direction": [-0.3, -1.0, -0.4], "ambient": 0.35},
+    })
+
+
 def generate(out):
     foliage_scene(out)
     default_scene(out)
@@ -536,6 +647,7 @@ def generate(out):
     checker_floor_scene(out)
     mip_filters_scene(out)
     affine_quad_scene(out)
+    special_scenes(out)
 
 
 def main():

@@ -173,9 +173,12 @@ std::vector<uint8_t> bakeWoodVolume(const SpecialMaps& s) {
         const float nz = valueNoise3(np, s.seed) + 0.5f * valueNoise3(np * 2.0f, s.seed + 1u);
         const float ring = r * s.rings + s.noise * (nz / 1.5f * 2.0f - 1.0f);
         const float phase = ring - std::floor(ring);
-        // Early wood (light) grows over most of the year, late wood (dark) at its end: a profile
-        // rising steeply towards the end of each ring.
-        const float late = phase * phase * phase;
+        // Late wood (dark) is a thin band at each ring boundary, early wood (light) the rest: a
+        // raised cosine to the 6th power, continuous across the boundary, so the volume has no
+        // step for the trilinear lookup to stair-case.
+        const float c = 0.5f + 0.5f * std::cos(6.28318531f * phase);
+        const float c2 = c * c;
+        const float late = c2 * c2 * c2;
         put(out, mix(s.colorB, s.colorA, late));
       }
   return out;

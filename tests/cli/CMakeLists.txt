@@ -36,3 +36,5 @@ set_tests_properties(Param.GltfValidatorCatchesErrors PROPERTIES SKIP_RETURN_COD
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Param.MeshesMatchTheirGenerator
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/make_param_meshes.py --check)
+# The special-texture-map scenes through moire render (issue 7).
+target_sources(moire_cli_tests PRIVATE special_cli_test.cpp)

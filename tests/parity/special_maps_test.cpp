@@ -3,6 +3,7 @@
 // thin isoline where the analytic contour lies while pre-classification loses it.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -248,20 +249,31 @@ TEST(SpecialParity, PostClassificationKeepsSharpContours) {
     Renderer& r = gpu ? gpuRenderer() : cpuRenderer();
     const ImageF pre = r.render(classificationScene(SpecialMode::PreClassification), s);
     const ImageF post = r.render(classificationScene(SpecialMode::PostClassification), s);
+    // The measured extremes over the 16 profiles, printed for docs/FEATURES.md.
+    float preMin = 1e9f, postMax = 0.0f, preStep = 0.0f, postStep = 1e9f, offBy = 0.0f;
     for (const float xIso : {-24.0f, -8.0f, 8.0f, 24.0f})
       for (const int y : {5, 20, 40, 60}) {
         const ContourProfile a = profile(pre, y, xIso), b = profile(post, y, xIso);
+        preMin = std::min(preMin, a.minValue);
+        postMax = std::max(postMax, b.minValue);
+        preStep = std::max(preStep, a.maxStep);
+        postStep = std::min(postStep, b.maxStep);
+        offBy = std::max(offBy, std::fabs(b.minAt - xIso));
         // The ramp between its ends has a value of at least 0.43 ((0.2+0.3+0.9)/3 .. (0.9+0.8+
         // 0.2)/3, mixed); the 2.4 px line covers at least one pixel centre completely.
         EXPECT_LT(b.minValue, 0.05f) << "x_iso " << xIso << " row " << y;
         EXPECT_LE(std::fabs(b.minAt - xIso), 1.0f) << "x_iso " << xIso << " row " << y;
         EXPECT_GT(a.minValue, 0.4f) << "pre-classification kept a line at " << xIso;
         // Gradient across the contour: the post band's edges step by the ramp's value (> 0.3);
-        // the pre ramp changes by (|colorB - colorA| summed / 3) / 64 px = 0.0073 per px.
+        // the pre ramp (the mean of its channels goes from 0.467 to 0.633 over 64 px) by 0.0026
+        // per px.
         EXPECT_GT(b.maxStep, 0.3f);
         EXPECT_LT(a.maxStep, 0.02f);
         EXPECT_GT(b.maxStep, 10.0f * a.maxStep);
       }
+    std::printf("[contours] %s: darkest at an isoline: post <= %.4f (at most %.2f px from the "
+                "analytic x), pre >= %.4f; largest neighbour step: post >= %.4f, pre <= %.4f\n",
+                gpu ? "gpu" : "cpu", postMax, offBy, preMin, postStep, preStep);
   }
 }
 

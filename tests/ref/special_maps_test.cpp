@@ -117,11 +117,11 @@ TEST(SpecialMaps, WoodVolumeRingsAroundTheAxis) {
   auto at = [&](int i, int j, int k) { return v[((k * 16 + j) * 16 + i) * 4]; };
   // Along the y axis (woodAxis y) nothing changes.
   for (int j = 0; j < 16; ++j) EXPECT_EQ(at(3, j, 9), at(3, 0, 9));
-  // Voxel (12, *, 8): q = (0.5625, ., 0.0625), r = 0.566, ring 1.132, phase 0.132, late wood
-  // 0.132^3 = 0.0023 -> 255 * (1 - 0.0023) = 254.4 -> 254.
-  EXPECT_EQ(at(12, 5, 8), 254);
-  // Voxel (15, *, 8): q.x = 0.9375, r = 0.9396, phase 0.879, late 0.679 -> 81.8 -> 82.
-  EXPECT_EQ(at(15, 5, 8), 82);
+  // Voxel (12, *, 8): q = (0.5625, ., 0.0625), r = 0.56596, ring 1.13192, phase 0.13192, late
+  // wood ((1 + cos(2 pi 0.13192)) / 2)^6 = 0.34592 -> 255 * (1 - 0.34592) = 166.79 -> 167.
+  EXPECT_EQ(at(12, 5, 8), 167);
+  // Voxel (15, *, 8): q.x = 0.9375, r = 0.93958, phase 0.87916, late 0.41218 -> 149.89 -> 150.
+  EXPECT_EQ(at(15, 5, 8), 150);
   EXPECT_EQ(bakeWoodVolume(s), v);  // deterministic
 }
 
