@@ -58,9 +58,10 @@ float smVertexCoord(DrawData d, vec3 objPos, vec3 worldPos, vec2 uv1) {
 // The 1D lookup. The LOD is the spec's ("LOD Operation": rho = max(|dt/dx|, |dt/dy|) * width,
 // lambda = log2(rho)) from the *fine* derivatives (dFdxFine: the difference along the pixel's own
 // row of its 2x2 quad, dFdyFine along its own column), passed to textureLod. Fine, not coarse:
-// measured on lavapipe 22.3.6, dFdxCoarse does not give TR - TL for the whole quad (the LOD it
-// gave differed per quad row, by up to 1.7 levels from the TR - TL model near the isophotes'
-// highlight), while fine derivatives match the reference's row / column model. The implicit LOD of
+// measured on lavapipe 22.3.6, dFdxCoarse / dFdyCoarse did not match the "TR - TL / BL - TL for
+// the whole quad" model (lambda up to 1.7 levels above it near the isophotes' highlight, with the
+// coordinate itself agreeing to 1e-5), while fine derivatives match the reference's row / column
+// model (docs/FEATURES.md "Special texture maps"). The implicit LOD of
 // texture() on lavapipe uses an approximate log2 reading up to 0.043 levels low
 // (REFERENCE-NOTES), which between a stripe level and its blurred neighbour is more than the
 // parity gate; with an explicit, exactly computed lambda both paths blend the same two levels

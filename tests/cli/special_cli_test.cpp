@@ -3,6 +3,7 @@
 // scene file's field and nothing written.
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -11,18 +12,22 @@
 
 namespace fs = std::filesystem;
 
-TEST(SpecialCli, ShippedScenesRenderOnBothBackends) {
+// Each scene once (a process start with the validation layer costs about 1.4 s): the two GPU
+// renders are checked by validation, the parity tests cover the CPU's pixels.
+TEST(SpecialCli, ShippedScenesRender) {
   const fs::path dir = moire::test::testOutputDir(moire::test::currentTestName());
-  for (const char* scene : {"special_1d", "special_wood", "special_classification"})
-    for (const char* backend : {"gpu", "cpu"}) {
-      const std::string out = std::string(scene) + "-" + backend + ".png";
-      fs::remove(dir / out);
-      const moire::test::MoireRun r = moire::test::runMoire(
-          dir, "render '" + moire::test::sourceDir() + "/scenes/" + scene + ".json' -o " + out +
-                   " --backend " + backend + " --size 96x48");
-      EXPECT_EQ(r.code, 0) << scene << " " << backend << ": " << r.err;
-      EXPECT_TRUE(fs::exists(dir / out)) << out;
-    }
+  const std::pair<const char*, const char*> runs[] = {
+      {"special_1d", "gpu"}, {"special_wood", "gpu"}, {"special_classification", "cpu"}};
+  for (const auto& [scene, backend] : runs) {
+    const std::string out = std::string(scene) + "-" + backend + ".png";
+    fs::remove(dir / out);
+    const moire::test::MoireRun r = moire::test::runMoire(
+        dir, "render '" + moire::test::sourceDir() + "/scenes/" + scene + ".json' -o " + out +
+                 " --backend " + backend + " --size 96x48");
+    EXPECT_EQ(r.code, 0) << scene << " " << backend << ": " << r.err;
+    EXPECT_EQ(r.err, "") << scene;
+    EXPECT_TRUE(fs::exists(dir / out)) << out;
+  }
 }
 
 TEST(SpecialCli, SceneFileBlockErrorsNameTheField) {

@@ -271,9 +271,10 @@ TEST(SpecialParity, PostClassificationKeepsSharpContours) {
         EXPECT_LT(a.maxStep, 0.02f);
         EXPECT_GT(b.maxStep, 10.0f * a.maxStep);
       }
-    std::printf("[contours] %s: darkest at an isoline: post <= %.4f (at most %.2f px from the "
-                "analytic x), pre >= %.4f; largest neighbour step: post >= %.4f, pre <= %.4f\n",
-                gpu ? "gpu" : "cpu", postMax, offBy, preMin, postStep, preStep);
+    std::printf(
+        "[contours] %s: darkest at an isoline: post <= %.4f (at most %.2f px from the "
+        "analytic x), pre >= %.4f; largest neighbour step: post >= %.4f, pre <= %.4f\n",
+        gpu ? "gpu" : "cpu", postMax, offBy, preMin, postStep, preStep);
   }
 }
 
