@@ -94,15 +94,15 @@ RenderSettings sphereSettings(bool lit = true) {
 // from the background (its 3 x 3 neighbourhood covered in the reference) within `maxAbs`, and at
 // most `rimPercent` % of all pixels beyond it, which the harness reports.
 void expectSpecialParity(const Scene& scene, const RenderSettings& s, double maxAbs,
-                         double rimPercent, const char* reason) {
+                         double rimPercent, const char* reason, int rimWidth = 1) {
   const ParityResult r = expectParity(scene, s, ParityGate{maxAbs, rimPercent, 1.0, reason});
   int bad = 0, firstX = -1, firstY = -1;
   double worst = 0.0;
   for (int y = 0; y < r.cpu.height; ++y)
     for (int x = 0; x < r.cpu.width; ++x) {
       bool rim = false;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -rimWidth; dy <= rimWidth; ++dy)
+        for (int dx = -rimWidth; dx <= rimWidth; ++dx) {
           const int u = x + dx, v = y + dy;
           rim = rim || u < 0 || v < 0 || u >= r.cpu.width || v >= r.cpu.height ||
                 r.cpu.at(u, v) == s.background;
@@ -160,6 +160,18 @@ TEST(SpecialParity, ContourLinesObjectAndWorld) {
     sp.space = space;
     expectSpecialParity(sphereScene(sp), sphereSettings(), 4 * kStep, kRimPercent, k1DRimReason);
   }
+}
+
+// 4x MSAA (coverage per sample, shading once per pixel at the centre): the special varyings and
+// derivatives as without MSAA. Centroid and emulated sample locations are not at parity yet
+// (docs/FEATURES.md "Special texture maps", limits).
+TEST(SpecialParity, ContourLinesUnderMsaa) {
+  SpecialMaps sp;
+  sp.mode = SpecialMode::Contour;
+  sp.spacing = 0.2f;
+  RenderSettings s = sphereSettings();
+  s.aa.samples = 4;
+  expectSpecialParity(sphereScene(sp), s, 4 * kStep, kRimPercent, k1DRimReason);
 }
 
 // 3D: one level, LINEAR in three dimensions; lavapipe's 8-bit weights on three axes (4 steps as
