@@ -8,6 +8,7 @@
 #include "lightmap.glsl"
 #include "mapping.glsl"
 #include "reflection.glsl"
+#include "special_maps.glsl"
 
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_BASE_COLOR) uniform sampler2D baseColorTex;
 
@@ -24,6 +25,10 @@ layout(location = 9) in vec2 vUv1;                     // raw TEXCOORD_1
 layout(location = 10) in vec2 vUv0;                    // raw TEXCOORD_0 (light maps)
 layout(location = 14) in vec4 vMapCoord;               // projection mappings: proxy space
 layout(location = 15) flat in uvec4 vMapFlat;          // mapping type, render.debug, repeat
+layout(location = 11) in vec4 vSpecial;                // special maps: 1D / 3D coordinates
+layout(location = 12) flat in uvec4 vSpecialMode;      // special maps: mode, double-sided
+layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_TEX1D) uniform sampler1D specialTex1D;
+layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_TEX3D) uniform sampler3D specialTex3D;
 
 layout(location = 0) out vec4 outColor;
 
@@ -41,6 +46,9 @@ layout(constant_id = 11) const bool kMapping = true;
 // True only in the pipelines of draws with a reflective material (environment mapping, issue 4):
 // elsewhere the reflection below is compiled out.
 layout(constant_id = 10) const bool kEnvironment = false;
+// True only in the pipelines of draws with a `special` block (issue 7): elsewhere the special
+// maps below are compiled out (MOIRE_FLAG_SPECIAL).
+layout(constant_id = 12) const bool kSpecial = false;
 
 void main() {
   DrawData d = draws[pc.drawIndex];
@@ -58,6 +66,7 @@ void main() {
   vec3 worldPosIn = vWorldPos, objPosIn = vObjPos, objNormalIn = vObjNormal;
   vec2 uv1In = vUv1, uv0In = vUv0;
   vec4 mapCoordIn = vMapCoord;
+  vec4 specialIn = vSpecial;
   if (kAtCentre && frame.aaOffset.z != 0.0) {
     uvP = interpolateAtOffset(vUv, frame.aaOffset.xy);
     uvA = interpolateAtOffset(vUvAffine, frame.aaOffset.xy);
@@ -69,6 +78,7 @@ void main() {
     uv1In = interpolateAtOffset(vUv1, frame.aaOffset.xy);
     uv0In = interpolateAtOffset(vUv0, frame.aaOffset.xy);
     mapCoordIn = interpolateAtOffset(vMapCoord, frame.aaOffset.xy);
+    specialIn = interpolateAtOffset(vSpecial, frame.aaOffset.xy);
   } else if (frame.aaOffset.w != 0.0) {
     // render.aa.centroid: the same inputs at the centroid, a point inside both the pixel and the
     // primitive (GLSL 4.50 8.13.2 interpolateAtCentroid, SPIR-V InterpolateAtCentroid, Vulkan
@@ -85,6 +95,7 @@ void main() {
     uv1In = interpolateAtCentroid(vUv1);
     uv0In = interpolateAtCentroid(vUv0);
     mapCoordIn = interpolateAtCentroid(vMapCoord);
+    specialIn = interpolateAtCentroid(vSpecial);
   }
 #ifdef MOIRE_PER_SAMPLE
   // Sample-rate shading (render.aa.sample_shading, more than one invocation per pixel): every
@@ -100,6 +111,7 @@ void main() {
   uv1In = interpolateAtSample(vUv1, gl_SampleID);
   uv0In = interpolateAtSample(vUv0, gl_SampleID);
   mapCoordIn = interpolateAtSample(vMapCoord, gl_SampleID);
+  specialIn = interpolateAtSample(vSpecial, gl_SampleID);
 #endif
   // render.debug (issue 7): the triangle's distortion through the heat-map ramp, unlit, opaque.
   if (kMapping && (vMapFlat.x >> 8) != 0u) {
@@ -134,8 +146,17 @@ void main() {
   }
   if (!mapInside) tex = vec4(0.0, 0.0, 0.0, 1.0);
   vec4 base = d.baseColorFactor * tex * colorIn;
+  // Special texture maps (special_maps.glsl), before any discard: the 1D lookups take quad
+  // derivatives.
+  SpecialResult special = SpecialResult(vec3(1.0), false, vec3(0.0), false);
+  if (kSpecial) {
+    special = smShade(specialTex1D, specialTex3D, vSpecialMode, specialIn, normalIn,
+                      gl_FrontFacing, -normalize(frame.lightDirection.xyz));
+    base.rgb *= special.factor;
+  }
 
-  const bool lit = frame.lightDirection.w != 0.0 && (d.flags & MOIRE_FLAG_UNLIT) == 0u;
+  const bool lit =
+      frame.lightDirection.w != 0.0 && (d.flags & MOIRE_FLAG_UNLIT) == 0u && !special.unlit;
   if (kLightmap && (d.flags & MOIRE_FLAG_LIGHTMAP) != 0u) {
     // Light maps (issue 7, lightmap.glsl): L replaces or scales the lighting of the else branch.
     vec3 n = normalize(normalIn);
@@ -149,7 +170,8 @@ void main() {
     if ((d.flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) n = -n;
     vec3 l = -normalize(frame.lightDirection.xyz);
     float intensity = frame.lightColor.a;
-    base.rgb *= frame.lightAmbient.x + intensity * frame.lightColor.rgb * max(dot(n, l), 0.0);
+    const vec3 lambert = special.replaceLambert ? special.lambert : vec3(max(dot(n, l), 0.0));
+    base.rgb *= frame.lightAmbient.x + intensity * frame.lightColor.rgb * lambert;
   }
   if (kEnvironment && (d.flags & MOIRE_FLAG_REFLECTIVE) != 0u) {
     // Environment mapping (reflection.glsl): mix in the environment along r = reflect(v, n).

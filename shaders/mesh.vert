@@ -5,6 +5,8 @@
 #extension GL_GOOGLE_include_directive : require
 
 #include "bindings.glsl"
+#define MOIRE_SPECIAL_VERTEX_ONLY 1
+#include "special_maps.glsl"
 
 layout(location = MOIRE_LOC_POSITION) in vec3 inPosition;
 layout(location = MOIRE_LOC_NORMAL) in vec3 inNormal;
@@ -53,6 +55,13 @@ layout(std430, set = MOIRE_SET_FRAME, binding = MOIRE_BINDING_DISTORTION_SSBO) r
     DistortionSsbo {
   float distortion[];
 };
+// Special texture maps (issue 7, special_maps.glsl): x the per-vertex 1D coordinate (contour
+// lines, post-classification's scalar), yzw the wood volume's coordinate; the mode (and whether
+// the material is double-sided) as a flat input, which helper invocations receive too.
+layout(location = 11) out vec4 vSpecial;
+layout(location = 12) flat out uvec4 vSpecialMode;
+// Pre-classification looks the transfer function up per vertex.
+layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_TEX1D) uniform sampler1D specialTex1D;
 
 void main() {
   DrawData d = draws[pc.drawIndex];
@@ -76,4 +85,16 @@ void main() {
     heat = distortion[d.mapMode.z + uint(gl_VertexIndex - int(d.mapMode.w)) / 3u];
   vMapFlat = uvec4(d.mapMode.x | d.mapMode.y << 8, floatBitsToUint(d.mapParams.x),
                    floatBitsToUint(d.mapParams.y), floatBitsToUint(heat));
+  vSpecial = vec4(0.0);
+  vSpecialMode = uvec4(d.special.x, (d.flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u ? 1u : 0u, 0u, 0u);
+  if (d.special.x != MOIRE_SPECIAL_NONE) {
+    const uint m = d.special.x;
+    const float t = smVertexCoord(d, inPosition, world.xyz, inUv1);
+    if (m == MOIRE_SPECIAL_CONTOUR || m == MOIRE_SPECIAL_POST_CLASS) vSpecial.x = t;
+    // Pre-classification: the colour per vertex (level 0: a vertex has no derivatives), then
+    // interpolated like any vertex colour.
+    if (m == MOIRE_SPECIAL_PRE_CLASS) vColor *= textureLod(specialTex1D, t, 0.0);
+    if (m == MOIRE_SPECIAL_WOOD)
+      vSpecial.yzw = (inPosition - d.specialBoxMin.xyz) / (d.specialBoxMax.xyz - d.specialBoxMin.xyz);
+  }
 }

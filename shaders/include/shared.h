@@ -28,6 +28,10 @@ using mat4 = glm::mat4;
 // cube's faces here); shaders/include/reflection.glsl.
 #define MOIRE_BINDING_ENV 4
 #define MOIRE_BINDING_ENV_FLAT 5
+// Special texture maps (issue 7): the 1D texture (sampler1D) and the 3D volume (sampler3D) of the
+// material block `special`; one-texel dummies for draws without.
+#define MOIRE_BINDING_TEX1D 1
+#define MOIRE_BINDING_TEX3D 2
 
 // Vertex input locations (moire::Vertex, 56 bytes).
 #define MOIRE_LOC_POSITION 0
@@ -73,6 +77,18 @@ using mat4 = glm::mat4;
 #define MOIRE_BINDING_DISTORTION_SSBO 2
 // Environment mapping (issue 4, bits 8..15): the material reflects render.environment.
 #define MOIRE_FLAG_REFLECTIVE (1u << 8)
+// Special texture maps (issue 7), bits 20..23: the draw has a `special` block (its pipeline has
+// mesh.frag's constant_id 12 on).
+#define MOIRE_FLAG_SPECIAL (1u << 20)
+
+// DrawData::special.x: moire::SpecialMode (core/special_maps.hpp), in its order.
+#define MOIRE_SPECIAL_NONE 0u
+#define MOIRE_SPECIAL_ISOPHOTE 1u
+#define MOIRE_SPECIAL_TOON 2u
+#define MOIRE_SPECIAL_CONTOUR 3u
+#define MOIRE_SPECIAL_WOOD 4u
+#define MOIRE_SPECIAL_PRE_CLASS 5u
+#define MOIRE_SPECIAL_POST_CLASS 6u
 
 // Uniform buffer (std140). Every member is a vec4 or mat4 so std140 and C++ agree without padding.
 struct FrameData {
@@ -121,6 +137,15 @@ struct DrawData {
   vec4 mapParams;  // projection mappings: xy repeat, z the u period (0: none)
   // Environment mapping (issue 4): x the reflection factor, y its LOD (core reflectionLod).
   vec4 envReflect;
+  // Special texture maps (issue 7). special: x mode (MOIRE_SPECIAL_*), y height space (0 object,
+  // 1 world), z scalar source (0 height, 1 radius, 2 TEXCOORD_1.x). specialAxis: xyz the
+  // normalised axis, w contour spacing. specialRange: x contour offset, yz the scalar range.
+  // specialBoxMin / specialBoxMax: xyz the object-space box the wood volume covers.
+  uvec4 special;
+  vec4 specialAxis;
+  vec4 specialRange;
+  vec4 specialBoxMin;
+  vec4 specialBoxMax;
 };
 
 struct PushConstants {

@@ -20,3 +20,5 @@ set_source_files_properties(param_distortion.cpp distortion_field.cpp PROPERTIES
                             "-ffp-contract=off")
 # Cube maps captured from the scene, ray-traced reflection settings (issue 4).
 target_sources(moire_core PRIVATE probe.cpp)
+# Special texture maps (issue 7): the block's parameters and the baked 1D / 3D texels.
+target_sources(moire_core PRIVATE special_maps.cpp)

@@ -17,6 +17,7 @@
 #include "core/lightmap.hpp"
 #include "core/mapping.hpp"
 #include "core/sampler.hpp"
+#include "core/special_maps.hpp"
 #include "core/texture_settings.hpp"
 
 namespace moire {
@@ -95,6 +96,8 @@ struct Material {
   // extras.moire.reflection / materials.<name>.reflection (issue 4): mirror reflection of
   // render.environment, mixed in by factor, blurred by roughness.
   ReflectionMaterial reflection;
+  // extras.moire.special: 1D / 3D special texture maps and classification (issue 7).
+  SpecialMaps special;
 };
 
 // An image as sampled: which image, with which sampler, decoded as sRGB or as UNORM. The same glTF

@@ -13,3 +13,5 @@ target_sources(moire_gpu PRIVATE mixed_samples_vk.cpp)  # render.aa.method = csa
 # Environment images shared by the converter and the renderer (issue 4).
 target_sources(moire_gpu PRIVATE env_images.cpp)
 target_sources(moire_gpu PRIVATE lightmap_gpu.cpp)  # light maps (issue 7)
+# Special texture maps (issue 7): the 1D and 3D images of the material block `special`.
+target_sources(moire_gpu PRIVATE special_maps_gpu.cpp)

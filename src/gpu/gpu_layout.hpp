@@ -21,12 +21,14 @@ static_assert(offsetof(FrameData, invViewProj) == 160);
 static_assert(offsetof(FrameData, aaOffset) == 112);
 static_assert(offsetof(FrameData, lightDirection) == 64);
 static_assert(offsetof(FrameData, lightAmbient) == 96);
-static_assert(sizeof(DrawData) == 3 * 64 + 16 + 16 + 2 * 16 + 16 + 64 + 2 * 16 + 16);
+static_assert(sizeof(DrawData) == 3 * 64 + 16 + 16 + 2 * 16 + 16 + 64 + 2 * 16 + 16 + 5 * 16);
 static_assert(offsetof(DrawData, lightmap) == 256);   // light maps (issue 7)
 static_assert(offsetof(DrawData, mapMatrix) == 272);  // projection mappings (issue 7)
 static_assert(offsetof(DrawData, mapMode) == 336);
 static_assert(offsetof(DrawData, mapParams) == 352);
 static_assert(offsetof(DrawData, envReflect) == 368);  // environment mapping (issue 4)
+static_assert(offsetof(DrawData, special) == 384);     // special texture maps (issue 7)
+static_assert(offsetof(DrawData, specialBoxMax) == 448);
 static_assert(offsetof(DrawData, texMode) == 224);
 static_assert(offsetof(DrawData, texLod) == 240);
 static_assert(offsetof(DrawData, normalMatrix) == 64);

@@ -28,6 +28,7 @@
 #include "gpu/post_pass.hpp"
 #include "gpu/resources.hpp"
 #include "gpu/shader_compiler.hpp"
+#include "gpu/special_maps_gpu.hpp"
 #include "gpu/vk_context.hpp"
 
 namespace fs = std::filesystem;
@@ -120,6 +121,7 @@ struct GpuRenderer::Impl {
   // by draws without one (every binding needs a valid descriptor).
   GpuImage lightmapDummy;
   OwnedSampler lightmapSampler;
+  SpecialTextures specialDummies;  // one-texel 1D and 3D images for draws without special maps
   std::unique_ptr<PostPass> post;  // render.post, created on first use
 
   explicit Impl(const GpuOptions& o);
@@ -206,16 +208,21 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
     ctx->name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, raw, "set 0: frame + draws");
   }
   {
-    // Base colour, the light map (issue 7), then the environment's cube and 2D-array views
-    // (issue 4).
+    // Base colour; special texture maps (issue 7): the 1D texture (also read by mesh.vert for
+    // pre-classification) and the 3D volume; the light map (issue 7); the environment's cube and
+    // 2D-array views (issue 4).
     std::vector<VkDescriptorSetLayoutBinding> bs;
-    for (uint32_t binding : {uint32_t{MOIRE_BINDING_BASE_COLOR}, uint32_t{MOIRE_BINDING_LIGHTMAP},
-                             uint32_t{MOIRE_BINDING_ENV}, uint32_t{MOIRE_BINDING_ENV_FLAT}}) {
+    for (uint32_t binding :
+         {uint32_t{MOIRE_BINDING_BASE_COLOR}, uint32_t{MOIRE_BINDING_TEX1D},
+          uint32_t{MOIRE_BINDING_TEX3D}, uint32_t{MOIRE_BINDING_LIGHTMAP},
+          uint32_t{MOIRE_BINDING_ENV}, uint32_t{MOIRE_BINDING_ENV_FLAT}}) {
       VkDescriptorSetLayoutBinding b{};
       b.binding = binding;
       b.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
       b.descriptorCount = 1;
-      b.stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+      b.stageFlags = binding == MOIRE_BINDING_TEX1D
+                         ? VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT
+                         : VK_SHADER_STAGE_FRAGMENT_BIT;
       bs.push_back(b);
     }
     VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
@@ -254,6 +261,7 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
                                 staging, "white texture");
     lightmapDummy = recordLightmapUpload(*ctx, cmd, ImageF(1, 1, glm::vec4(1.0f)), staging,
                                          "light map placeholder");
+    specialDummies = recordSpecialUpload(*ctx, cmd, SpecialMaps{}, staging, "no special maps");
   });
   whiteSampler = createSampler(*ctx, SamplerDesc{}, "white sampler");
   lightmapSampler = createLightmapSampler(*ctx, "light map sampler");
@@ -844,6 +852,24 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     }
     drawSlot.push_back(slot);
   }
+  // Material descriptor sets: one per (texture slot, material with a special block or -1), since
+  // the special maps' 1D / 3D images are per material (issue 7).
+  std::map<std::pair<size_t, int>, uint32_t> setOf;
+  std::vector<std::pair<size_t, int>> setKeys;
+  std::vector<uint32_t> drawSet;
+  std::map<int, const SpecialMaps*> specialOf;  // material index -> its block
+  for (size_t k = 0; k < order.size(); ++k) {
+    const DrawItem& it = items[static_cast<size_t>(order[k])];
+    const Primitive& p =
+        scene.meshes[static_cast<size_t>(it.mesh)].primitives[static_cast<size_t>(it.primitive)];
+    const Material& m = materialOf(scene, p);
+    const int sm = m.special.mode != SpecialMode::None ? p.material : -1;
+    if (sm >= 0) specialOf[sm] = &m.special;
+    auto [pos, added] =
+        setOf.emplace(std::make_pair(drawSlot[k], sm), static_cast<uint32_t>(setKeys.size()));
+    if (added) setKeys.emplace_back(drawSlot[k], sm);
+    drawSet.push_back(pos->second);
+  }
 
   std::vector<Buffer> staging;
   std::map<std::pair<int, bool>, GpuImage> images;
@@ -970,6 +996,19 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
         d.envReflect = glm::vec4(m.reflection.factor, reflectionLod(cube, m.reflection.roughness),
                                  1.0f, es.cubeLookup == CubeLookup::Faces ? 1.0f : 0.0f);
       }
+    if (m.special.mode != SpecialMode::None) {
+      // Special texture maps (issue 7): the parameters the shaders read (shared.h DrawData).
+      const SpecialMaps& sm = m.special;
+      d.flags |= MOIRE_FLAG_SPECIAL;
+      d.special =
+          glm::uvec4(static_cast<uint32_t>(sm.mode), sm.space == HeightSpace::World ? 1u : 0u,
+                     static_cast<uint32_t>(sm.scalar), 0u);
+      // Normalised here, as ref::makeSpecialState does it (axis / |axis|), so both paths use the
+      // same float axis.
+      d.specialAxis = glm::vec4(sm.axis / glm::length(sm.axis), sm.spacing);
+      d.specialRange = glm::vec4(sm.offset, sm.range.x, sm.range.y, 0.0f);
+      d.specialBoxMin = glm::vec4(sm.boxMin, 0.0f);
+      d.specialBoxMax = glm::vec4(sm.boxMax, 0.0f);
     }
     draws.push_back(d);
   }
@@ -1050,13 +1089,14 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
 
   // Descriptors, in a pool that lives for this render only.
   const auto nTex = static_cast<uint32_t>(slotTexture.size() + 1);
+  const auto nSets = static_cast<uint32_t>(std::max<size_t>(setKeys.size(), 1));
   const VkDescriptorPoolSize sizes[3] = {
       {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
       {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
-      // base colour, light map, the two environment views
-      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4 * (nTex + nProbeSets)}};
+      // base colour, 1D, 3D, light map, the two environment views
+      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 6 * (nSets + nProbeSets)}};
   VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  pci.maxSets = 1 + nTex + nProbeSets;
+  pci.maxSets = 1 + nSets + nProbeSets;
   pci.poolSizeCount = 3;
   pci.pPoolSizes = sizes;
   VkDescriptorPool rawPool = VK_NULL_HANDLE;
@@ -1064,7 +1104,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   OwnedDescriptorPool pool(dev, rawPool);
   ctx->name(VK_OBJECT_TYPE_DESCRIPTOR_POOL, rawPool, "frame descriptor pool");
 
-  std::vector<VkDescriptorSetLayout> layouts(1 + nTex + nProbeSets, materialLayout.get());
+  std::vector<VkDescriptorSetLayout> layouts(1 + nSets + nProbeSets, materialLayout.get());
   layouts[0] = frameLayout.get();
   std::vector<VkDescriptorSet> sets(layouts.size());
   VkDescriptorSetAllocateInfo dai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
@@ -1074,6 +1114,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   MOIRE_VK_CHECK(vkAllocateDescriptorSets(dev, &dai, sets.data()));
 
   std::vector<Buffer>* stagingPtr = &staging;
+  std::map<int, SpecialTextures> specials;  // by material; live until the submission is done
   ctx->submitNow([&](VkCommandBuffer cmd) {
     // 1. Texture uploads and their mip chains, ending in SHADER_READ_ONLY_OPTIMAL.
     for (const auto& key : slotImage)
@@ -1084,6 +1125,10 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, *stagingPtr,
                      "image " + std::to_string(key.first) + (key.second ? " (srgb)" : " (unorm)"),
                      mipCompute(mipSpec(s.texture)), mipSpec(s.texture).filter));
+    // Special texture maps (issue 7): each block's 1D texture and 3D volume, baked on the CPU.
+    for (const auto& [mi, sm] : specialOf)
+      specials.emplace(mi, recordSpecialUpload(*ctx, cmd, *sm, *stagingPtr,
+                                               "materials[" + std::to_string(mi) + "] special"));
 
     // Descriptor writes may happen while recording: the sets are not bound yet and are consumed
     // only at submission (spec 14.2.4 "Descriptor Set Updates" allow updates until bound).
@@ -1135,16 +1180,30 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     w.dstBinding = MOIRE_BINDING_DISTORTION_SSBO;
     w.pBufferInfo = &heatInfo;
     writes.push_back(w);
-    for (uint32_t k = 0; k < nTex; ++k) {
+    // Bindings 1 and 2 (special maps) of every set: the material's images or the dummies.
+    std::vector<VkDescriptorImageInfo> specialInfos(2 * setKeys.size());
+    for (size_t j = 0; j < setKeys.size(); ++j) {
+      const auto [slot, sm] = setKeys[j];
+      const SpecialTextures& st = sm >= 0 ? specials.at(sm) : specialDummies;
+      specialInfos[2 * j] = {st.sampler1d.get(), st.tex1d.view.get(),
+                             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+      specialInfos[2 * j + 1] = {st.sampler3d.get(), st.tex3d.view.get(),
+                                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
       VkWriteDescriptorSet t{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-      t.dstSet = sets[1 + k];
+      t.dstSet = sets[1 + j];
       t.dstBinding = MOIRE_BINDING_BASE_COLOR;
       t.descriptorCount = 1;
       t.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-      t.pImageInfo = &imageInfos[k];
+      t.pImageInfo = &imageInfos[slot];
+      writes.push_back(t);
+      t.dstBinding = MOIRE_BINDING_TEX1D;
+      t.pImageInfo = &specialInfos[2 * j];
+      writes.push_back(t);
+      t.dstBinding = MOIRE_BINDING_TEX3D;
+      t.pImageInfo = &specialInfos[2 * j + 1];
       writes.push_back(t);
       t.dstBinding = MOIRE_BINDING_LIGHTMAP;
-      t.pImageInfo = &lightmapInfos[k];
+      t.pImageInfo = &lightmapInfos[slot];
       writes.push_back(t);
       // The environment (issue 4) in every material set: the cube view of a cube map and the
       // 2D-array view of every map, placeholders where unused.
@@ -1169,7 +1228,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     for (size_t k = 0; k < order.size(); ++k) {
       if (probeOfDraw[k] < 0) continue;
       VkWriteDescriptorSet t{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-      t.dstSet = sets[1 + nTex + probeSet[k]];
+      t.dstSet = sets[1 + nSets + probeSet[k]];
       t.descriptorCount = 1;
       t.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
       t.dstBinding = MOIRE_BINDING_BASE_COLOR;
@@ -1177,6 +1236,12 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       writes.push_back(t);
       t.dstBinding = MOIRE_BINDING_LIGHTMAP;  // the draw's light map or the placeholder
       t.pImageInfo = &lightmapInfos[drawSlot[k]];
+      writes.push_back(t);
+      t.dstBinding = MOIRE_BINDING_TEX1D;  // the draw's special maps or the dummies
+      t.pImageInfo = &specialInfos[2 * drawSet[k]];
+      writes.push_back(t);
+      t.dstBinding = MOIRE_BINDING_TEX3D;
+      t.pImageInfo = &specialInfos[2 * drawSet[k] + 1];
       writes.push_back(t);
       t.dstBinding = MOIRE_BINDING_ENV;
       t.pImageInfo = &probeInfos[probeSet[k]][0];
@@ -1296,6 +1361,8 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       if ((draws[k].flags & MOIRE_FLAG_LIGHTMAP) != 0u) variant |= kVarLightmap;
       // Projection mappings and the heat map live only in the kMapping variant.
       if (draws[k].mapMode.x != MOIRE_MAP_UV || draws[k].mapMode.y != 0u) variant |= kVarMapping;
+      // Special texture maps live only in the kSpecial variant (constant_id 12).
+      if ((draws[k].flags & MOIRE_FLAG_SPECIAL) != 0u) variant |= kVarSpecial;
       // Reflective materials: the kEnvironment variant (mesh.frag constant_id 10, issue 4).
       if ((draws[k].flags & MOIRE_FLAG_REFLECTIVE) != 0u) variant |= kVarEnv;
       OwnedPipeline& p =
@@ -1314,7 +1381,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
                         it.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
       vkCmdBindDescriptorSets(
           cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout.get(), MOIRE_SET_MATERIAL, 1,
-          probeOfDraw[k] >= 0 ? &sets[1 + nTex + probeSet[k]] : &sets[1 + drawSlot[k]], 0, nullptr);
+          probeOfDraw[k] >= 0 ? &sets[1 + nSets + probeSet[k]] : &sets[1 + drawSet[k]], 0, nullptr);
       const PushConstants pc{static_cast<uint32_t>(k)};
       vkCmdPushConstants(cmd, pipelineLayout.get(),
                          VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof pc,

@@ -13,3 +13,4 @@ target_compile_definitions(moire_io PRIVATE MOIRE_FLIP_DEFAULT="${PROJECT_SOURCE
 target_sources(moire_io PRIVATE gltf_writer.cpp)  # moire param solve output (issue 7)
 target_sources(moire_io PRIVATE reflection_block.cpp)  # materials: the reflection block (issue 4)
 target_sources(moire_io PRIVATE mapping_block.cpp)  # material block `mapping` (issue 7)
+target_sources(moire_io PRIVATE special_block.cpp)  # the material block `special` (issue 7)

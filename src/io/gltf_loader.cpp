@@ -29,6 +29,7 @@
 #include "io/mapping_block.hpp"
 #include "io/reflection_block.hpp"
 #include "io/scene_file.hpp"
+#include "io/special_block.hpp"
 
 namespace moire {
 namespace {
@@ -952,6 +953,8 @@ Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t ind
     mat.mapping = parseMappingBlock(it->second.value, it->second.file, it->second.field);
   if (auto it = blocks.find("reflection"); it != blocks.end())
     mat.reflection = parseReflectionBlock(it->second.value, it->second.file, it->second.field);
+  if (auto it = blocks.find("special"); it != blocks.end())
+    mat.special = parseSpecialBlock(it->second.value, it->second.file, it->second.field);
   return mat;
 }
 

@@ -956,6 +956,7 @@ const std::vector<std::string>& materialBlockNames() {
       "lightmap",    // light maps (issue 7; gltf_loader.cpp lightmapOf)
       "mapping",     // projection mappings, issue 7 (io/mapping_block.hpp)
       "reflection",  // environment mapping: factor, roughness (io/reflection_block.hpp)
+      "special",     // special texture maps, issue 7 (io/special_block parseSpecialBlock)
   };
   return names;
 }

@@ -27,3 +27,5 @@ target_sources(moire_ref PRIVATE reflection.cpp)
 target_sources(moire_ref PRIVATE lightmap.cpp lightmap_bake.cpp)
 # Projection mappings and the distortion heat map's ramp (issue 7).
 target_sources(moire_ref PRIVATE mapping.cpp)
+# Special texture maps (issue 7): 1D coordinates and lookups, the 3D wood volume, classification.
+target_sources(moire_ref PRIVATE special_maps.cpp)

@@ -39,3 +39,5 @@ add_test(NAME Param.MeshesMatchTheirGenerator
 target_sources(moire_cli_tests PRIVATE lightmap_cli_test.cpp)  # moire bake lightmap (issue 7)
 target_sources(moire_cli_tests PRIVATE envmap_study_cli_test.cpp)  # envmap error-study (issue 4)
 target_sources(moire_cli_tests PRIVATE mapping_cli_test.cpp)  # projection mappings, heat map (issue 7)
+# The special-texture-map scenes through moire render (issue 7).
+target_sources(moire_cli_tests PRIVATE special_cli_test.cpp)

@@ -24,3 +24,5 @@ target_sources(moire_io_tests PRIVATE environment_settings_test.cpp)
 target_sources(moire_io_tests PRIVATE lightmap_block_test.cpp)  # light maps (issue 7)
 # The material block `mapping` (issue 7).
 target_sources(moire_io_tests PRIVATE mapping_block_test.cpp)
+# The material block `special` (issue 7).
+target_sources(moire_io_tests PRIVATE special_block_test.cpp)

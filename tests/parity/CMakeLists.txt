@@ -35,3 +35,6 @@ target_link_libraries(moire_mapping_parity_tests PRIVATE moire_gpu moire_ref moi
 # Cube maps rendered from the scene (probe), GPU vs CPU (issue 4), its own executable.
 moire_add_gtest(moire_probe_parity_tests probe_parity_test.cpp parity_harness.cpp procedural.cpp)
 target_link_libraries(moire_probe_parity_tests PRIVATE moire_gpu moire_ref moire_io)
+# Special texture maps, GPU vs CPU (issue 7), its own executable.
+moire_add_gtest(moire_special_parity_tests special_maps_test.cpp parity_harness.cpp procedural.cpp)
+target_link_libraries(moire_special_parity_tests PRIVATE moire_gpu moire_ref moire_io)

@@ -38,3 +38,6 @@ moire_add_gtest(moire_ray_tests bvh_test.cpp probe_test.cpp ${CMAKE_CURRENT_SOUR
 target_link_libraries(moire_ray_tests PRIVATE moire_ref moire_io)
 # Projection mappings and the distortion heat map's values (issue 7).
 target_sources(moire_ref_tests PRIVATE mapping_test.cpp)
+
+# Special texture maps (issue 7): baked 1D textures and wood volume, the reference's lookups.
+target_sources(moire_ref_tests PRIVATE special_maps_test.cpp)
