@@ -150,8 +150,8 @@ void main() {
   // derivatives.
   SpecialResult special = SpecialResult(vec3(1.0), false, vec3(0.0), false);
   if (kSpecial) {
-    special = smShade(specialTex1D, specialTex3D, vSpecialMode, specialIn, normalIn,
-                      gl_FrontFacing, -normalize(frame.lightDirection.xyz));
+    special = smShade(specialTex1D, specialTex3D, vSpecialMode, specialIn, normalIn, gl_FrontFacing,
+                      -normalize(frame.lightDirection.xyz));
     base.rgb *= special.factor;
   }
 
@@ -164,7 +164,8 @@ void main() {
     const vec3 lambert = frame.lightColor.a * frame.lightColor.rgb *
                          max(dot(n, -normalize(frame.lightDirection.xyz)), 0.0);
     const vec2 lmUv = (d.flags & MOIRE_FLAG_LIGHTMAP_UV1) != 0u ? uv1In : uv0In;
-    base.rgb = lightmapApply(base.rgb, d.flags, d.lightmap, lmUv, lit, frame.lightAmbient.x, lambert);
+    base.rgb =
+        lightmapApply(base.rgb, d.flags, d.lightmap, lmUv, lit, frame.lightAmbient.x, lambert);
   } else if (lit) {
     vec3 n = normalize(normalIn);
     if ((d.flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) n = -n;

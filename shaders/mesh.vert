@@ -51,8 +51,8 @@ layout(location = 15) flat out uvec4 vMapFlat;
 // render.debug: one value per triangle (core distortionField). The renderer draws de-indexed
 // copies of the primitives then, so the triangle is (gl_VertexIndex - first vertex) / 3 and every
 // vertex of it, the provoking one included, carries its value.
-layout(std430, set = MOIRE_SET_FRAME, binding = MOIRE_BINDING_DISTORTION_SSBO) readonly buffer
-    DistortionSsbo {
+layout(std430, set = MOIRE_SET_FRAME,
+       binding = MOIRE_BINDING_DISTORTION_SSBO) readonly buffer DistortionSsbo {
   float distortion[];
 };
 // Special texture maps (issue 7, special_maps.glsl): x the per-vertex 1D coordinate (contour
@@ -95,6 +95,7 @@ void main() {
     // interpolated like any vertex colour.
     if (m == MOIRE_SPECIAL_PRE_CLASS) vColor *= textureLod(specialTex1D, t, 0.0);
     if (m == MOIRE_SPECIAL_WOOD)
-      vSpecial.yzw = (inPosition - d.specialBoxMin.xyz) / (d.specialBoxMax.xyz - d.specialBoxMin.xyz);
+      vSpecial.yzw =
+          (inPosition - d.specialBoxMin.xyz) / (d.specialBoxMax.xyz - d.specialBoxMin.xyz);
   }
 }

@@ -212,10 +212,9 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
     // pre-classification) and the 3D volume; the light map (issue 7); the environment's cube and
     // 2D-array views (issue 4).
     std::vector<VkDescriptorSetLayoutBinding> bs;
-    for (uint32_t binding :
-         {uint32_t{MOIRE_BINDING_BASE_COLOR}, uint32_t{MOIRE_BINDING_TEX1D},
-          uint32_t{MOIRE_BINDING_TEX3D}, uint32_t{MOIRE_BINDING_LIGHTMAP},
-          uint32_t{MOIRE_BINDING_ENV}, uint32_t{MOIRE_BINDING_ENV_FLAT}}) {
+    for (uint32_t binding : {uint32_t{MOIRE_BINDING_BASE_COLOR}, uint32_t{MOIRE_BINDING_TEX1D},
+                             uint32_t{MOIRE_BINDING_TEX3D}, uint32_t{MOIRE_BINDING_LIGHTMAP},
+                             uint32_t{MOIRE_BINDING_ENV}, uint32_t{MOIRE_BINDING_ENV_FLAT}}) {
       VkDescriptorSetLayoutBinding b{};
       b.binding = binding;
       b.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
@@ -396,11 +395,16 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bo
   // "Specialization Constants").
   // The feature constants of Variant: 13 kLightmap, 11 kMapping, 10 kEnv, 12 kSpecial.
   const auto on = [&](uint32_t bit) { return (variant & bit) != 0u ? VK_TRUE : VK_FALSE; };
-  const VkBool32 spec[6] = {shaderPaths ? VK_TRUE : VK_FALSE, atCentre ? VK_TRUE : VK_FALSE,
-                            on(kVarLightmap), on(kVarMapping), on(kVarEnv), on(kVarSpecial)};
+  const VkBool32 spec[6] = {shaderPaths ? VK_TRUE : VK_FALSE,
+                            atCentre ? VK_TRUE : VK_FALSE,
+                            on(kVarLightmap),
+                            on(kVarMapping),
+                            on(kVarEnv),
+                            on(kVarSpecial)};
   constexpr uint32_t kB = sizeof(VkBool32);
-  const VkSpecializationMapEntry entries[6] = {{0, 0, kB},       {1, kB, kB},      {13, 2 * kB, kB},
-                                               {11, 3 * kB, kB}, {10, 4 * kB, kB}, {12, 5 * kB, kB}};
+  const VkSpecializationMapEntry entries[6] = {{0, 0, kB},       {1, kB, kB},
+                                               {13, 2 * kB, kB}, {11, 3 * kB, kB},
+                                               {10, 4 * kB, kB}, {12, 5 * kB, kB}};
   VkSpecializationInfo si{};
   si.mapEntryCount = 6;
   si.pMapEntries = entries;
@@ -996,6 +1000,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
         d.envReflect = glm::vec4(m.reflection.factor, reflectionLod(cube, m.reflection.roughness),
                                  1.0f, es.cubeLookup == CubeLookup::Faces ? 1.0f : 0.0f);
       }
+    }
     if (m.special.mode != SpecialMode::None) {
       // Special texture maps (issue 7): the parameters the shaders read (shared.h DrawData).
       const SpecialMaps& sm = m.special;
@@ -1365,8 +1370,9 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       if ((draws[k].flags & MOIRE_FLAG_SPECIAL) != 0u) variant |= kVarSpecial;
       // Reflective materials: the kEnvironment variant (mesh.frag constant_id 10, issue 4).
       if ((draws[k].flags & MOIRE_FLAG_REFLECTIVE) != 0u) variant |= kVarEnv;
-      OwnedPipeline& p =
-          blend ? pipes.blend[variant] : a2c ? pipes.a2c[variant] : pipes.opaque[variant];
+      OwnedPipeline& p = blend ? pipes.blend[variant]
+                         : a2c ? pipes.a2c[variant]
+                               : pipes.opaque[variant];
       if (!p) p = makePipeline(pipeKey, blend, a2c && !blend, variant);
       VkPipeline want = p.get();
       if (want != bound) {

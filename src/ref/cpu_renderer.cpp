@@ -258,8 +258,8 @@ class Setup {
       o.v = {n.x,           n.y,           n.z,           uv.x,        uv.y,        in.color.r,
              in.color.g,    in.color.b,    in.color.a,    wp.x,        wp.y,        wp.z,
              in.position.x, in.position.y, in.position.z, in.normal.x, in.normal.y, in.normal.z,
-             in.uv1.x,      in.uv1.y,      in.uv0.x,      in.uv0.y,    0.0f,
-             0.0f,          0.0f,          0.0f};
+             in.uv1.x,      in.uv1.y,      in.uv0.x,      in.uv0.y,    0.0f,        0.0f,
+             0.0f,          0.0f};
       if (special) specialVertex(*special, in, wp, o);
     }
     const size_t n = prim.indices.size() / 3 * 3;
@@ -542,7 +542,8 @@ class TileRenderer {
       if (st.special)
         sp = specialShade(*st.special, sc[k], sc[(k & 2) + 1] - sc[k & 2],
                           sc[2 + (k & 1)] - sc[k & 1], interp3(t, w[k], kSpecial + 1));
-      if (!shade(t, st, w[k], {uv[k], ddx, ddy, lambda, px, py, inside[k]}, src, sp)) continue;  // discarded
+      if (!shade(t, st, w[k], {uv[k], ddx, ddy, lambda, px, py, inside[k]}, src, sp))
+        continue;  // discarded
       const glm::vec4 before = buf_.color[base];
       if (st.alphaMode == AlphaMode::Mask && f_.alphaToCoverage) {
         // Alpha to coverage (spec "Multisample Coverage": the mask from alpha is
@@ -860,7 +861,7 @@ class TileRenderer {
     glm::vec3 n(interp(t, w, kNormal), interp(t, w, kNormal + 1), interp(t, w, kNormal + 2));
     glm::vec4 base = st.baseColorFactor * tex * color;
     base = glm::vec4(glm::vec3(base) * sp.factor, base.a);  // special maps (issue 7)
-    const bool lit = st.lit && !sp.unlit;                    // as mesh.frag's `lit`
+    const bool lit = st.lit && !sp.unlit;                   // as mesh.frag's `lit`
     if (st.lightmap) {
       // Light maps (issue 7, ref/lightmap.hpp): L over the material's UV set replaces or scales
       // the lighting below.
