@@ -58,6 +58,8 @@ TEST_F(HeadlessImgui, EveryRenderFieldHasAWidget) {
       json v = f.names.empty() ? json(f.hasLo ? f.lo : 1.0) : json(f.names.front());
       if (f.type == moire::SceneFieldInfo::Type::Int) v = static_cast<int>(f.hasLo ? f.lo : 1.0);
       if (f.type == moire::SceneFieldInfo::Type::Vec2List) continue;
+      // An optional vector (render.environment.probe_point) needs a vector value.
+      if (f.type == moire::SceneFieldInfo::Type::Vec3) v = json::array({1.0, 1.0, 1.0});
       moire::viewer::jsonSet(doc, f.path, v);
     }
   const std::set<std::string> asked = drawOnce(doc, "render.");
