@@ -46,5 +46,22 @@ TEST(ProbeParity, MirrorBallManualFaces) {
   EXPECT_TRUE(test::takeValidationMessages().empty());
 }
 
+// Three reflective balls of roughness 0, 0.5 and 1 under a lat-long sky drawn as the background
+// (scenes/envmap_rough.json): three captures, each ball seeing the other two in its probe, and
+// the roughness LOD taken from the probe cube. Measured on lavapipe 22.3.6 at 96 x 64: max 3.8
+// steps (a sky texel at a blurred level), mean 2e-5.
+TEST(ProbeParity, ThreeRoughBallsEachWithItsOwnProbe) {
+  const SceneFile sf =
+      loadSceneFile(test::sourceDir() + "/scenes/envmap_rough.json",
+                    {"image.width=96", "image.height=64", "render.environment.source=probe",
+                     "render.environment.probe_size=32"});
+  const Scene scene = loadGltf(sf.gltfPath);
+  const test::ParityGate gate{5 * kStep, 0.1, 10 * kStep,
+                              "as MirrorBallInTheRoom: each path's own captures, trilinear from "
+                              "the float cube at the roughness LOD"};
+  test::expectParity(scene, sf.settings, gate);
+  EXPECT_TRUE(test::takeValidationMessages().empty());
+}
+
 }  // namespace
 }  // namespace moire
