@@ -128,9 +128,10 @@ Primitive cylinder32(int mat) {
 // Bilinear/trilinear on sRGB texels: 4 + 1 steps (REFERENCE-NOTES), plus shader math (atan,
 // acos on llvmpipe vs libm). Pixels beyond it: where the mapping is strongly non-linear within a
 // quad (silhouettes at grazing angles, the sphere's pole, the cube's face changes) the LOD
-// depends on which pixels the derivative is taken between: lavapipe's dFdxCoarse is per row of
-// the quad (TR - TL on top, BR - BL below; measured, docs/FEATURES.md), the reference's the top
-// row's for both. The allowed counts are about 3 times the measured ones ([parity] lines).
+// depends on which pixels the derivative is taken between: lavapipe's dFdxCoarse / dFdyCoarse
+// are fine ones (ddx per row of the quad, ddy per column; measured, docs/FEATURES.md), the
+// reference's TR - TL and BL - TL for all four pixels. The allowed counts are about 3 times the
+// measured ones ([parity] lines).
 constexpr double kMapTol = 5 * kStep;
 
 TEST(MappingParity, Planar) {
