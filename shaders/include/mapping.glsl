@@ -68,8 +68,10 @@ vec2 mapWrapDerivative(vec2 d, float period) {
   return d;
 }
 
-// mesh.frag's hook: the mapped coordinate of this fragment and its coarse derivatives (one pair
-// per 2x2 quad, as the sampler takes them), u wrapped across the cylinder's or sphere's seam.
+// mesh.frag's hook: the mapped coordinate of this fragment and its derivatives, u wrapped across
+// the cylinder's or sphere's seam. Coarse derivatives are asked for; lavapipe executes them as
+// fine ones (ddx per row of the quad, ddy per column; docs/FEATURES.md), which the reference
+// models for this path.
 // `mode` is mesh.vert's vMapFlat. Call in uniform control flow (the derivatives).
 void mapApply(uvec4 mode, vec4 coord, vec3 objNormal, out vec2 uv, out vec2 ddx, out vec2 ddy,
               out bool inside) {

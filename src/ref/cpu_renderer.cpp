@@ -404,7 +404,7 @@ class TileRenderer {
     // points (helpers extrapolate the same planes), as mesh.frag's mapApply.
     bool inside[4] = {true, true, true, true};
     const bool mapped = st.mapping.type != MappingType::Uv;
-    glm::vec3 proxy[4], normal0(0.0f);
+    glm::vec3 proxy[4], normal[4];
     if (mapped)
       for (int k = 0; k < 4; ++k) {
         const FragInputs in = inputsAt(t, w[k]);
@@ -413,21 +413,13 @@ class TileRenderer {
         uv[k] = m.uv;
         inside[k] = m.inside;
         proxy[k] = glm::vec3(p);
-        if (k == 0) normal0 = in.objNormal;
+        normal[k] = in.objNormal;
       }
     // Coarse derivatives, one pair per quad (lavapipe; spec "Derivative Operations"):
-    // ddx = TR - TL, ddy = BL - TL, used for the LOD of all four pixels; with a cylinder or
-    // sphere mapping u taken modulo its period, so a quad across the seam keeps its footprint.
+    // ddx = TR - TL, ddy = BL - TL, used for the LOD of all four pixels (projection mappings
+    // replace them per pixel below).
     float lambda = 0.0f;
-    glm::vec2 ddx = wrapDerivative(uv[1] - uv[0], mapped ? st.mapping.uPeriod : 0.0f),
-              ddy = wrapDerivative(uv[2] - uv[0], mapped ? st.mapping.uPeriod : 0.0f);
-    if (st.mapping.type == MappingType::Cube) {
-      // The cube mapping: the quad's position differences through the top-left pixel's face,
-      // so a quad where the face changes keeps one face's footprint.
-      const int face = cubeFace(normal0);
-      ddx = cubeDerivative(st.mapping, face, proxy[1] - proxy[0]);
-      ddy = cubeDerivative(st.mapping, face, proxy[2] - proxy[0]);
-    }
+    const glm::vec2 ddx = uv[1] - uv[0], ddy = uv[2] - uv[0];
     if (st.chain) {
       const MipLevel& base = st.chain->levels.front();
       lambda = lodFromDerivatives(st.sampler, ddx, ddy, base.width, base.height);
@@ -448,8 +440,27 @@ class TileRenderer {
           pass |= 1u << s;
       if (!pass) continue;
       glm::vec4 src;
-      if (!shade(t, st, w[k], {uv[k], ddx, ddy, lambda, px, py, inside[k]}, src))
-        continue;  // discarded
+      TexFrag tf{uv[k], ddx, ddy, lambda, px, py, inside[k]};
+      if (mapped) {
+        // Projection mappings sample with explicit derivatives (mesh.frag mapApply +
+        // textureGrad), and lavapipe executes dFdxCoarse / dFdyCoarse as fine derivatives -- ddx
+        // per row of the quad, ddy per column (measured, docs/FEATURES.md) -- and takes the LOD
+        // of explicit derivatives per pixel: modelled so. u is wrapped across the cylinder's or
+        // sphere's seam; the cube takes the position differences through this pixel's face.
+        const int r = k >> 1, c = k & 1;
+        tf.ddx = wrapDerivative(uv[2 * r + 1] - uv[2 * r], st.mapping.uPeriod);
+        tf.ddy = wrapDerivative(uv[2 + c] - uv[c], st.mapping.uPeriod);
+        if (st.mapping.type == MappingType::Cube) {
+          const int face = cubeFace(normal[k]);
+          tf.ddx = cubeDerivative(st.mapping, face, proxy[2 * r + 1] - proxy[2 * r]);
+          tf.ddy = cubeDerivative(st.mapping, face, proxy[2 + c] - proxy[c]);
+        }
+        if (st.chain) {
+          const MipLevel& l0 = st.chain->levels.front();
+          tf.lambda = lodFromDerivatives(st.sampler, tf.ddx, tf.ddy, l0.width, l0.height);
+        }
+      }
+      if (!shade(t, st, w[k], tf, src)) continue;  // discarded
       const glm::vec4 before = buf_.color[base];
       if (st.alphaMode == AlphaMode::Mask && f_.alphaToCoverage) {
         // Alpha to coverage (spec "Multisample Coverage": the mask from alpha is

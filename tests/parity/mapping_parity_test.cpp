@@ -126,12 +126,10 @@ Primitive cylinder32(int mat) {
 }
 
 // Bilinear/trilinear on sRGB texels: 4 + 1 steps (REFERENCE-NOTES), plus shader math (atan,
-// acos on llvmpipe vs libm). Pixels beyond it: where the mapping is strongly non-linear within a
-// quad (silhouettes at grazing angles, the sphere's pole, the cube's face changes) the LOD
-// depends on which pixels the derivative is taken between: lavapipe's dFdxCoarse / dFdyCoarse
-// are fine ones (ddx per row of the quad, ddy per column; measured, docs/FEATURES.md), the
-// reference's TR - TL and BL - TL for all four pixels. The allowed counts are about 3 times the
-// measured ones ([parity] lines).
+// acos on llvmpipe vs libm). The reference models lavapipe's derivatives for this path (fine, LOD
+// per pixel: docs/FEATURES.md); the few pixels beyond are texel edges where the two paths'
+// rounding of the coordinate differs. Allowed counts about 3 times the measured ones ([parity]
+// lines), the hard maximum about twice.
 constexpr double kMapTol = 5 * kStep;
 
 TEST(MappingParity, Planar) {
@@ -139,8 +137,8 @@ TEST(MappingParity, Planar) {
   m.type = MappingType::Planar;
   m.repeat = glm::vec2(2.0f);
   const MappedScene ms = mappedScene(sphere32, m, glm::mat4(1.0f), {1.2f, 1.0f, 3.0f});
-  // Measured: 15 px (0.16 %) over, max 18.5 steps at the grazing rim.
-  expectParity(ms.scene, ms.settings, {kMapTol, 0.5, 40 * kStep, "5 steps; grazing rim 0.5 %, 40"});
+  // Measured: 4 px (0.04 %) over, max 6.6 steps.
+  expectParity(ms.scene, ms.settings, {kMapTol, 0.15, 14 * kStep, "5 steps; 0.15 %, 14"});
 }
 
 TEST(MappingParity, CylinderSeamFacingTheCamera) {
@@ -149,8 +147,8 @@ TEST(MappingParity, CylinderSeamFacingTheCamera) {
   m.repeat = glm::vec2(3.0f, 1.0f);
   // The seam (-x) turned towards the camera at +z, so quads straddle it.
   const MappedScene ms = mappedScene(cylinder32, m, seamToFront(), {0.0f, 1.5f, 3.5f});
-  // Measured: 2 px over, max 6 steps.
-  expectParity(ms.scene, ms.settings, {kMapTol, 0.25, 12 * kStep, "5 steps; rim 0.25 %, 12"});
+  // Measured: 4 px (0.04 %) over, max 5.6 steps.
+  expectParity(ms.scene, ms.settings, {kMapTol, 0.15, 12 * kStep, "5 steps; 0.15 %, 12"});
 }
 
 TEST(MappingParity, SphereSeamAndPole) {
@@ -158,9 +156,9 @@ TEST(MappingParity, SphereSeamAndPole) {
   m.type = MappingType::Sphere;
   m.repeat = glm::vec2(2.0f, 1.0f);
   const MappedScene ms = mappedScene(sphere32, m, seamToFront(), {0.0f, 2.0f, 2.5f});
-  // Measured: 49 px (0.53 %) over, max 54 steps, nearly all around the pole (REFERENCE-NOTES:
-  // pole pixels).
-  expectParity(ms.scene, ms.settings, {kMapTol, 1.5, 110 * kStep, "5 steps; pole 1.5 %, 110"});
+  // Measured: 1 px over, max 5.4 steps (with the quad-uniform derivatives of the plain path it
+  // was 49 px at the pole, max 54).
+  expectParity(ms.scene, ms.settings, {kMapTol, 0.1, 12 * kStep, "5 steps; 0.1 %, 12"});
 }
 
 // 4x MSAA: the mapping's input is interpolated at the pixel centre like every other (GLSL
@@ -171,29 +169,26 @@ TEST(MappingParity, SphereWithMsaa4) {
   m.repeat = glm::vec2(2.0f, 1.0f);
   MappedScene ms = mappedScene(sphere32, m, seamToFront(), {0.0f, 2.0f, 2.5f});
   ms.settings.aa.samples = 4;
-  // Measured: 49 px (0.53 %) over, max 55 steps: the same pixels as without MSAA.
-  expectParity(ms.scene, ms.settings, {kMapTol, 1.5, 110 * kStep, "5 steps; pole 1.5 %, 110"});
+  // Measured: 1 px over, max 7.2 steps.
+  expectParity(ms.scene, ms.settings, {kMapTol, 0.1, 14 * kStep, "5 steps; 0.1 %, 14"});
 }
 
 TEST(MappingParity, CubeOnABox) {
   MappingSettings m;
   m.type = MappingType::Cube;
   const MappedScene ms = mappedScene(boxMesh, m, glm::mat4(1.0f), {3.5f, 3.0f, 4.5f});
-  // Flat faces: the mapping is affine per triangle. Measured: 0 px over, max 4.2 steps.
-  expectParity(ms.scene, ms.settings, {kMapTol, 0.0, kMapTol, "5 steps everywhere"});
+  // Flat faces: the mapping is affine per triangle. Measured: 1 px over, max 5.2 steps.
+  expectParity(ms.scene, ms.settings, {kMapTol, 0.1, 10 * kStep, "5 steps; 0.1 %, 10"});
 }
 
 TEST(MappingParity, CubeOnASphere) {
   // Smooth normals: the face changes inside triangles; the derivatives there are the face's
-  // projection of the position differences, through each pixel's face on the GPU and the
-  // top-left pixel's on the reference (docs/FEATURES.md).
+  // projection of the position differences, through each pixel's own face on both paths.
   MappingSettings m;
   m.type = MappingType::Cube;
   const MappedScene ms = mappedScene(sphere32, m, glm::mat4(1.0f), {2.0f, 1.6f, 2.4f});
-  // Measured: 20 px (0.22 %) over, max 22 steps, on the lines where the face changes (with the
-  // plain differences it was 42 px and 137 steps).
-  expectParity(ms.scene, ms.settings,
-               {kMapTol, 0.75, 48 * kStep, "5 steps; face-change pixels 0.75 %, 48"});
+  // Measured: 4 px (0.04 %) over, max 5.7 steps.
+  expectParity(ms.scene, ms.settings, {kMapTol, 0.15, 12 * kStep, "5 steps; 0.15 %, 12"});
 }
 
 TEST(MappingParity, ProjectiveOntoABox) {
@@ -204,8 +199,8 @@ TEST(MappingParity, ProjectiveOntoABox) {
   m.projector.fovDegrees = 35.0f;
   const MappedScene ms = mappedScene(boxMesh, m, glm::mat4(1.0f), {3.5f, 3.0f, 4.5f});
   // The frustum's rim: black outside, texture inside, decided per pixel by a comparison.
-  // Measured: 5 px (0.05 %) over, max 5.7 steps.
-  expectParity(ms.scene, ms.settings, {kMapTol, 0.25, 12 * kStep, "5 steps; rim 0.25 %, 12"});
+  // Measured: 1 px over, max 5.4 steps.
+  expectParity(ms.scene, ms.settings, {kMapTol, 0.1, 12 * kStep, "5 steps; 0.1 %, 12"});
 }
 
 // The seam handled as docs/FEATURES.md says: with the wrapped u difference the quads across the
@@ -219,10 +214,9 @@ TEST(MappingParity, SphereSeamKeepsTheFootprint) {
   m.repeat = glm::vec2(2.0f, 1.0f);
   MappedScene ms = mappedScene(sphere32, m, seamToFront(), {0.0f, 0.0f, 3.0f});
   ms.settings.texture.debug = TextureDebug::TexelDensity;
-  const ParityResult r = expectParity(ms.scene, ms.settings,
-                                      {8 * kStep, 3.0, 120 * kStep,
-                                       "log2 footprint: per-row vs top-row differences; rim "
-                                       "(measured 1.4 %, 57 steps) 3 %, 120"});
+  // Measured: max 2.0 steps, 0 px over 4 (the footprint through the same derivatives).
+  const ParityResult r =
+      expectParity(ms.scene, ms.settings, {4 * kStep, 0.0, 4 * kStep, "debug colour: 4 steps"});
   // The seam projects onto the centre column (camera on +z looking at the centre).
   const int cx = r.cpu.width / 2;
   for (const ImageF* img : {&r.cpu, &r.gpu})
