@@ -3,6 +3,7 @@
 // kept encoded by tinygltf and decoded with OpenImageIO (image_io), and accessors are read and
 // bounds-checked here before a single byte is interpreted. Section numbers cite the glTF 2.0 spec.
 #include "io/gltf_loader.hpp"
+#include "io/reflection_block.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,6 +26,7 @@
 #include "core/error.hpp"
 #include "core/limits.hpp"
 #include "io/image_io.hpp"
+#include "io/reflection_block.hpp"
 #include "io/scene_file.hpp"
 
 namespace moire {
@@ -944,6 +946,8 @@ Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t ind
   mat.doubleSided = src.doubleSided;
   mat.unlit = src.extensions.count("KHR_materials_unlit") > 0;
   mat.textureOverrides = textureOverridesOf(blocks);
+  if (auto it = blocks.find("reflection"); it != blocks.end())
+    mat.reflection = parseReflectionBlock(it->second.value, it->second.file, it->second.field);
   mat.lightmap = lightmapOf(blocks, m, index, ctx);  // issue 7
   return mat;
 }

@@ -6,6 +6,7 @@
 #include <exception>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -18,6 +19,7 @@
 #include "core/camera.hpp"
 #include "core/error.hpp"
 #include "core/post.hpp"
+#include "core/probe.hpp"
 #include "core/sample_patterns.hpp"
 #include "core/smaa.hpp"
 #include "ref/envelope.hpp"
@@ -26,6 +28,8 @@
 #include "ref/mip.hpp"
 #include "ref/post.hpp"
 #include "ref/raster.hpp"
+#include "ref/ray_reflection.hpp"
+#include "ref/reflection.hpp"
 #include "ref/sampler.hpp"
 #include "ref/supersample.hpp"
 
@@ -59,6 +63,11 @@ struct DrawState {
   float alphaCutoff = 0.5f;
   bool doubleSided = false;
   bool lit = true;
+  // Environment mapping (issue 4): the material's reflection and its roughness's LOD in the
+  // frame's environment (core reflectionLod).
+  ReflectionMaterial reflection;
+  float reflectionLod = 0.0f;
+  int draw = -1;  // index into flatten(scene): the draw's probe cube (core/probe.hpp)
   // The material's light map (issue 7, core/lightmap.hpp); null: none.
   const ImageF* lightmap = nullptr;
   LightmapMode lightmapMode = LightmapMode::Multiply;
@@ -100,12 +109,19 @@ struct Frame {
   glm::vec3 toLight{0.0f};  // l = -normalize(light.direction)
   glm::vec3 lightColor{1.0f};
   float ambient = 0.0f;
+  // Environment probes and the ray-traced reflection (issue 4, ref/ray_reflection.hpp): per
+  // draw, the probe cubes, and the ray tracer of render.environment.reflection = raytrace.
+  std::unique_ptr<ReflectionSources> reflections;
   // The camera, as FrameData::eye / viewForward / invViewProj on the GPU: the eye in world space
   // (perspective) or the direction of every view ray (orthographic), and clip -> world.
   glm::vec3 eye{0.0f};
   bool orthographic = false;
   glm::vec3 viewForward{0.0f, 0.0f, -1.0f};
   glm::mat4 invViewProj{1.0f};
+  // render.environment (issue 4): the map's lookup chain when a material reflects it or it is
+  // the background (ref/reflection.hpp), and whether it replaces the clear colour.
+  EnvironmentLookup environment;
+  bool envBackground = false;
   std::vector<DrawState> states;
   std::vector<SetupTri> tris;
   std::vector<std::vector<uint32_t>> bins;  // per tile: triangle indices in draw order
@@ -149,10 +165,12 @@ class Setup {
     f_.invViewProj = glm::inverse(view.proj * view.view);
     const std::vector<DrawItem> items = flatten(scene_);
     for (int idx : drawOrder(scene_, items, view.view)) {
+      if (s_.probe.hidden(idx)) continue;  // a probe capture leaves its object out (core/probe)
       const DrawItem& item = items[idx];
       const Primitive& prim = scene_.meshes[item.mesh].primitives[item.primitive];
       const Material& mat = materialOf(scene_, prim);
       f_.states.push_back(makeState(mat));
+      f_.states.back().draw = idx;
       addPrimitive(item, prim, mat, static_cast<int>(f_.states.size()) - 1);
     }
     bin();
@@ -169,6 +187,9 @@ class Setup {
     st.alphaCutoff = m.alphaCutoff;
     st.doubleSided = m.doubleSided;
     st.lit = s_.light.enabled && !m.unlit;
+    st.reflection = m.reflection;
+    if (m.reflection.reflective() && f_.environment.valid())
+      st.reflectionLod = reflectionLod(f_.environment.chain.front(), m.reflection.roughness);
     if (m.lightmap.enabled) {
       st.lightmap = &m.lightmap.require();  // the read error, if the image could not be read
       st.lightmapMode = m.lightmap.mode;
@@ -306,6 +327,7 @@ class TileRenderer {
     const size_t n =
         static_cast<size_t>(tw_) * static_cast<size_t>(y1_ - y0_) * static_cast<size_t>(f_.samples);
     buf_.color.assign(n, f_.background);
+    if (f_.envBackground) clearToEnvironment();
     buf_.depth.assign(n, 1.0f);  // depth attachment cleared to 1
     // CSAA: every coverage sample starts on entry 0, the cleared background.
     if (f_.colorSlots > 0) buf_.slot.assign(n, 0);
@@ -314,6 +336,21 @@ class TileRenderer {
   }
 
  private:
+  // render.environment.background: every sample of a pixel starts as the environment along the
+  // view ray through the pixel centre (LOD 0), what shaders/env_background.frag draws first.
+  void clearToEnvironment() {
+    for (int y = y0_; y < y1_; ++y)
+      for (int x = x0_; x < x1_; ++x) {
+        const glm::vec3 d =
+            backgroundDir(f_.invViewProj, {float(x) + 0.5f, float(y) + 0.5f}, f_.width, f_.height);
+        const glm::vec4 c(shadeReflection(f_.environment, d, 0.0f), 1.0f);
+        const size_t base = (static_cast<size_t>(y - y0_) * static_cast<size_t>(tw_) +
+                             static_cast<size_t>(x - x0_)) *
+                            static_cast<size_t>(f_.samples);
+        for (int s = 0; s < f_.samples; ++s) buf_.color[base + static_cast<size_t>(s)] = c;
+      }
+  }
+
   void drawTriangle(const SetupTri& t) {
     const RasterTriangle& r = t.rt;
     const int cx0 = std::max(r.minX, x0_), cy0 = std::max(r.minY, y0_);
@@ -749,6 +786,7 @@ class TileRenderer {
       const glm::vec3 k = glm::vec3(f_.ambient) + f_.lightColor * ndotl;
       base = glm::vec4(glm::vec3(base) * k, base.a);
     }
+    if (st.reflection.reflective()) base = addReflection(t, st, w, base);
     switch (st.alphaMode) {
       case AlphaMode::Opaque:
         out = glm::vec4(glm::vec3(base), 1.0f);
@@ -768,6 +806,35 @@ class TileRenderer {
         return true;
     }
     return true;
+  }
+
+  // Environment mapping (docs/FEATURES.md "Environment mapping"): mix(base, env(r), factor) with
+  // r = reflect(v, n), v from the eye to the surface point (orthographic: the view direction), n
+  // the shading normal (negated on a back face). The environment is the draw's probe cube, else
+  // the file's; with reflection = raytrace r is traced into the scene, the file environment
+  // answering a miss (ref/ray_reflection.hpp).
+  glm::vec4 addReflection(const SetupTri& t, const DrawState& st, const float w[3],
+                          glm::vec4 base) const {
+    glm::vec3 n(interp(t, w, kNormal), interp(t, w, kNormal + 1), interp(t, w, kNormal + 2));
+    const float len = glm::length(n);
+    if (len > 0.0f) n /= len;
+    if (!t.front) n = -n;
+    const glm::vec3 p = inputsAt(t, w).worldPos;
+    const glm::vec3 v =
+        f_.orthographic ? glm::normalize(f_.viewForward) : glm::normalize(p - f_.eye);
+    const EnvironmentLookup* probe = f_.reflections ? f_.reflections->probeFor(st.draw) : nullptr;
+    if (f_.reflections && f_.reflections->raytrace()) {
+      const glm::vec3 c =
+          f_.reflections->trace(p, n, reflectView(v, n), f_.environment, st.reflectionLod);
+      const glm::vec3 rgb(base);
+      return glm::vec4(rgb + st.reflection.factor * (c - rgb), base.a);  // GLSL mix
+    }
+    if (!probe)
+      return glm::vec4(
+          applyReflection(glm::vec3(base), f_.environment, st.reflection, st.reflectionLod, v, n),
+          base.a);
+    const float lod = reflectionLod(probe->chain.front(), st.reflection.roughness);
+    return glm::vec4(applyReflection(glm::vec3(base), *probe, st.reflection, lod, v, n), base.a);
   }
 
   // Resolve (spec "Multisample Resolve" / lavapipe: the float average of the samples).
@@ -834,6 +901,9 @@ class CpuRenderer final : public Renderer {
   // With `env`, every written pixel is also judged against env->image (judgeFilteredImage).
   ImageF render(const Scene& scene, const RenderSettings& settings, EnvelopeJob* env) {
     validateAgainstDevice(settings, caps_, "");
+    // render.environment.source = probe: the cubes are captured with this renderer first (six
+    // renders per reflective object, core/probe.hpp), every call.
+    if (probesWanted(settings)) return render(scene, resolveProbes(*this, scene, settings), env);
     // render.post.smaa.edge_detection = depth: the frame's depth goes to the post pass, as
     // `moire post --depth` hands it in; otherwise none is kept.
     ImageF depth;
@@ -897,6 +967,16 @@ class CpuRenderer final : public Renderer {
     f.toLight = glm::length(d) > 0.0f ? -glm::normalize(d) : glm::vec3(0.0f);
     f.lightColor = settings.light.intensity * settings.light.color;
     f.ambient = settings.light.ambient;
+    // render.environment: built only when something reads it (a reflective material or the
+    // background), once per render.
+    f.envBackground = settings.environment.background && settings.environment.map != nullptr;
+    const bool reflective =
+        std::any_of(scene.materials.begin(), scene.materials.end(),
+                    [](const Material& m) { return m.reflection.reflective(); });
+    if (reflective || f.envBackground)
+      f.environment = makeEnvironmentLookup(settings.environment, settings.background);
+    // Per-draw probe cubes and the ray tracer (render.environment.source / reflection).
+    if (reflective) f.reflections = std::make_unique<ReflectionSources>(scene, settings);
     Setup setup(scene, settings, f);
     setup.run();
     for (const std::string& n : setup.notes) std::cerr << "moire: note: " << n << "\n";
