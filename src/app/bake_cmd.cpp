@@ -138,13 +138,14 @@ void addBakeCommand(CLI::App& app) {
       ->check(CLI::IsMember({0, 1}));
   l->add_option("--seed", g_opt.seed, "Seed of the random ray directions (default 1)");
   l->add_option("--distance", g_opt.distance,
-                "ao: occluders farther than this do not count (default: a quarter of the scene's "
-                "bounding-box diagonal)")
+                "ao: occluders farther than this do not count (default or 0: a quarter of the "
+                "scene's bounding-box diagonal)")
       ->check(CLI::NonNegativeNumber);
   l->add_option("--dilate", g_opt.dilate, "Texels of dilation around each triangle (default 2)")
       ->check(CLI::Range(0, 64));
   l->add_option("--env", g_opt.env,
-                "irradiance: environment map seen by rays that miss (default: --sky)");
+                "irradiance: environment map seen by rays that miss (default: the scene file's "
+                "render.environment.map, else --sky)");
   l->add_option("--sky", g_opt.sky, "irradiance without --env: constant sky radiance r,g,b")
       ->delimiter(',')
       ->expected(3);
