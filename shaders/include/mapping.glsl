@@ -23,12 +23,18 @@ uint mapCubeFace(vec3 n) {
 // (sc, tc) of the cube-map face table for faces +x, -x, +y, -y, +z, -z; linear in p.
 vec2 mapFaceST(uint face, vec3 p) {
   switch (face) {
-    case 0u: return vec2(-p.z, -p.y);
-    case 1u: return vec2(p.z, -p.y);
-    case 2u: return vec2(p.x, p.z);
-    case 3u: return vec2(p.x, -p.z);
-    case 4u: return vec2(p.x, -p.y);
-    default: return vec2(-p.x, -p.y);
+    case 0u:
+      return vec2(-p.z, -p.y);
+    case 1u:
+      return vec2(p.z, -p.y);
+    case 2u:
+      return vec2(p.x, p.z);
+    case 3u:
+      return vec2(p.x, -p.z);
+    case 4u:
+      return vec2(p.x, -p.y);
+    default:
+      return vec2(-p.x, -p.y);
   }
 }
 

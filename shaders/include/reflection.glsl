@@ -46,15 +46,16 @@ vec3 envLookup(vec3 d, float lod) {
 // forward axis (orthographic), n the unit shading normal, world space. reflect.x: factor,
 // reflect.y: the LOD (core reflectionLod of the material's roughness).
 vec3 envReflect(vec3 rgb, vec3 worldPos, vec3 n, vec4 reflectParams) {
-  const vec3 v = frame.eye.w != 0.0 ? normalize(worldPos - frame.eye.xyz)
-                                    : normalize(frame.viewForward.xyz);
+  const vec3 v =
+      frame.eye.w != 0.0 ? normalize(worldPos - frame.eye.xyz) : normalize(frame.viewForward.xyz);
   const vec3 r = reflect(v, n);
   // reflect.z != 0: the draw's environment is a probe cube captured from the scene (issue 4,
   // core/probe.hpp) in this draw's set, whatever the file map's type; intensity 1 (it is scene
   // radiance), reflect.w != 0: the manual face lookup.
   if (reflectParams.z != 0.0) {
-    const vec3 e = reflectParams.w != 0.0 ? textureLod(envFlat, envCubeCoord(r), reflectParams.y).rgb
-                                          : textureLod(envCube, r, reflectParams.y).rgb;
+    const vec3 e = reflectParams.w != 0.0
+                       ? textureLod(envFlat, envCubeCoord(r), reflectParams.y).rgb
+                       : textureLod(envCube, r, reflectParams.y).rgb;
     return mix(rgb, e, reflectParams.x);
   }
   return mix(rgb, envLookup(r, reflectParams.y), reflectParams.x);
