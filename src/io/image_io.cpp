@@ -311,6 +311,85 @@ std::vector<uint8_t> jpegWithoutIccProfile(const std::vector<uint8_t>& b) {
   return out;
 }
 
+// The OpenEXR header walked before OpenEXR reads it: every attribute is its name and type name
+// (null-terminated), a 4-byte little-endian size and that many bytes of value; a header ends with
+// an empty name, and a multi-part file has one header per part and an empty header last
+// (openexr.com "OpenEXR File Layout", "Header"). OpenEXR allocates an attribute's value at its
+// claimed size before reading it (a 2 GB std::string for an 1.7 KB input, found by the CI fuzz run
+// of tests/fuzz/fuzz_image.cpp as an out-of-memory), so a size beyond the end of the file is
+// refused here with the attribute's name. `at(pos, n, dst)` reads n bytes at pos, false past the
+// end of the `size` bytes.
+template <class ReadAt>
+void checkExrHeader(const ReadAt& at, uint64_t size, const std::string& name) {
+  uint8_t version[4];
+  if (!at(4, 4, version)) return;                   // OpenEXR reports a file this short itself
+  const bool multiPart = (version[1] & 0x10) != 0;  // version flags bit 12 (0x1000)
+  uint64_t pos = 8;
+  auto readString = [&](std::string& out) {
+    out.clear();
+    for (int i = 0; i < 256; ++i) {  // names are at most 255 bytes (long-names flag)
+      uint8_t c;
+      if (!at(pos, 1, &c)) return false;
+      ++pos;
+      if (c == 0) return true;
+      out.push_back(static_cast<char>(c));
+    }
+    return false;  // too long: OpenEXR refuses it
+  };
+  for (int part = 0; part < 1 << 16; ++part) {
+    std::string attr, type;
+    bool any = false;
+    for (;;) {
+      if (!readString(attr)) return;  // cut or malformed: OpenEXR says so
+      if (attr.empty()) break;        // end of this header
+      any = true;
+      if (!readString(type)) return;
+      uint8_t sz[4];
+      if (!at(pos, 4, sz)) return;
+      pos += 4;
+      const int32_t n = static_cast<int32_t>(uint32_t(sz[0]) | uint32_t(sz[1]) << 8 |
+                                             uint32_t(sz[2]) << 16 | uint32_t(sz[3]) << 24);
+      if (n < 0 || static_cast<uint64_t>(n) > size - std::min(size, pos))
+        throw InputError(name, "",
+                         "cannot decode image: OpenEXR header attribute \"" + attr + "\" (" + type +
+                             ") claims " + std::to_string(n) + " bytes; the file has " +
+                             std::to_string(size - std::min(size, pos)) + " left");
+      pos += static_cast<uint64_t>(n);
+    }
+    if (!multiPart || !any) return;  // single part: one header; multi-part: an empty one ends
+  }
+}
+
+void checkExrBytes(const std::vector<uint8_t>& b, const std::string& name) {
+  checkExrHeader(
+      [&](uint64_t pos, size_t n, uint8_t* dst) {
+        if (pos > b.size() || n > b.size() - pos) return false;
+        std::memcpy(dst, b.data() + pos, n);
+        return true;
+      },
+      b.size(), name);
+}
+
+void checkExrFile(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return;  // the reader reports it
+  std::error_code ec;
+  const uintmax_t size = fs::file_size(path, ec);
+  try {
+    checkExrHeader(
+        [&](uint64_t pos, size_t n, uint8_t* dst) {
+          if (ec || pos > size || n > size - pos) return false;
+          return std::fseek(f, static_cast<long>(pos), SEEK_SET) == 0 &&
+                 std::fread(dst, 1, n, f) == n;
+        },
+        ec ? 0 : size, path);
+  } catch (...) {
+    std::fclose(f);
+    throw;
+  }
+  std::fclose(f);
+}
+
 // The whole file, bounded by --max-asset-memory before anything is allocated.
 std::vector<uint8_t> readFileBytes(const std::string& path) {
   requireFile(path);
@@ -357,6 +436,7 @@ class Input {
       openMemory(readFileBytes(path), fmt);
       return;
     }
+    if (fmt == Format::Exr) checkExrFile(path);
     OIIO::ImageSpec config = readerConfig();
     create(fmt);
     OIIO::ImageSpec spec;
@@ -380,6 +460,7 @@ class Input {
     if (!in_) throw InputError(name_, "", "cannot decode image: " + oiioError(nullptr));
   }
   void openMemory(const std::vector<uint8_t>& input, Format fmt) {
+    if (fmt == Format::Exr) checkExrBytes(input, name_);
     create(fmt);
     bytes_ = fmt == Format::Png    ? pngWithoutIccProfile(input)
              : fmt == Format::Jpeg ? jpegWithoutIccProfile(input)

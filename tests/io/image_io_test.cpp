@@ -48,6 +48,20 @@ TEST(IoImage, LyingChunkLengthIsATruncatedPng) {
   EXPECT_THROW(decodeImage8(bytes, "png_lying_chunk_length.png"), InputError);
 }
 
+// The next CI fuzz run's finding: a 1.7 KB OpenEXR header whose "capDate" string attribute
+// claims 0x7b000000 bytes; OpenEXR allocated a 2 GB std::string before reading it. The header
+// walk (checkExrHeader) refuses an attribute larger than the rest of the file, naming it, before
+// OpenEXR sees the bytes, from memory and from a file alike. tools/dev fuzz replays the input.
+TEST(IoImage, LyingExrAttributeSizeIsRefusedBeforeOpenExrAllocates) {
+  const std::string path =
+      std::string(MOIRE_SOURCE_DIR) + "/tests/data/fuzz/exr_lying_attribute_size.exr";
+  const std::vector<uint8_t> bytes = test::readBytes(path);
+  ASSERT_GT(bytes.size(), 1000u);
+  EXPECT_INPUT_ERROR(decodeImage8(bytes, "lying.exr"), "",
+                     "OpenEXR header attribute \"capDate\" (string) claims 2063597568 bytes");
+  EXPECT_INPUT_ERROR(readImageLinear(path), "", "attribute \"capDate\"");
+}
+
 // Every by-path reader goes through the same pre-pass: the two fuzz findings read from files
 // (moire compare, moire post and environment maps read that way) behave as from memory.
 TEST(IoImage, FilesGetTheSamePrePassAsMemory) {
