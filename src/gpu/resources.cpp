@@ -49,9 +49,9 @@ GpuImage createImage(VkContext& ctx, const ImageDesc& d, const std::string& name
   img.samples = d.samples;
   VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
   ci.flags = d.flags;
-  ci.imageType = VK_IMAGE_TYPE_2D;
+  ci.imageType = d.imageType;
   ci.format = d.format;
-  ci.extent = {d.width, d.height, 1};
+  ci.extent = {d.width, d.height, d.depth};
   ci.mipLevels = d.levels;
   ci.arrayLayers = d.layers;
   ci.samples = d.samples;

@@ -49,9 +49,11 @@ struct ImageDesc {
   VkImageCreateFlags flags =
       0;  // CUBE_COMPATIBLE for a cube view (VUID-VkImageViewCreateInfo-image-01003)
   VkImageViewType viewType = VK_IMAGE_VIEW_TYPE_2D;
+  VkImageType imageType = VK_IMAGE_TYPE_2D;  // 1D and 3D: the special texture maps (issue 7)
+  uint32_t depth = 1;                        // 3D only
 };
 
-// A 2D optimal-tiling image in device-local memory with a view of all its levels and layers.
+// An optimal-tiling image in device-local memory with a view of all its levels and layers.
 GpuImage createImage(VkContext& ctx, const ImageDesc& desc, const std::string& name);
 
 // One vkCmdPipelineBarrier2 with one image memory barrier (synchronization2, spec 7.6.2).

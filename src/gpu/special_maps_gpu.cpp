@@ -11,46 +11,16 @@ namespace {
 // level) with a view of all its levels. UNORM, not sRGB: the baked values are linear.
 GpuImage createTypedImage(VkContext& ctx, VkImageType type, uint32_t w, uint32_t h, uint32_t d,
                           uint32_t levels, const std::string& name) {
-  GpuImage img;
-  img.format = VK_FORMAT_R8G8B8A8_UNORM;
-  img.width = w;
-  img.height = h;
-  img.levels = levels;
-  VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
-  ci.imageType = type;
-  ci.format = img.format;
-  ci.extent = {w, h, d};
-  ci.mipLevels = levels;
-  ci.arrayLayers = 1;
-  ci.samples = VK_SAMPLE_COUNT_1_BIT;
-  ci.tiling = VK_IMAGE_TILING_OPTIMAL;
-  ci.usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-  ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-  ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  VkImage raw = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(vkCreateImage(ctx.device(), &ci, nullptr, &raw));
-  img.image = OwnedImage(ctx.device(), raw);
-  ctx.name(VK_OBJECT_TYPE_IMAGE, raw, name);
-  VkMemoryRequirements req{};
-  vkGetImageMemoryRequirements(ctx.device(), raw, &req);
-  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  ai.allocationSize = req.size;
-  ai.memoryTypeIndex = ctx.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  VkDeviceMemory mem = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(allocateTracked(ctx.device(), ai, &mem));
-  img.memory = OwnedMemory(ctx.device(), mem);
-  ctx.name(VK_OBJECT_TYPE_DEVICE_MEMORY, mem, name + " memory");
-  MOIRE_VK_CHECK(vkBindImageMemory(ctx.device(), raw, mem, 0));
-  VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-  vi.image = raw;
-  vi.viewType = type == VK_IMAGE_TYPE_1D ? VK_IMAGE_VIEW_TYPE_1D : VK_IMAGE_VIEW_TYPE_3D;
-  vi.format = img.format;
-  vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, levels, 0, 1};
-  VkImageView view = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(vkCreateImageView(ctx.device(), &vi, nullptr, &view));
-  img.view = OwnedImageView(ctx.device(), view);
-  ctx.name(VK_OBJECT_TYPE_IMAGE_VIEW, view, name + " view");
-  return img;
+  ImageDesc desc;
+  desc.width = w;
+  desc.height = h;
+  desc.depth = d;
+  desc.levels = levels;
+  desc.format = VK_FORMAT_R8G8B8A8_UNORM;
+  desc.usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+  desc.imageType = type;
+  desc.viewType = type == VK_IMAGE_TYPE_1D ? VK_IMAGE_VIEW_TYPE_1D : VK_IMAGE_VIEW_TYPE_3D;
+  return createImage(ctx, desc, name);
 }
 
 // Copies `levels` (each level's bytes, tightly packed) into `img` and moves every level to
