@@ -51,22 +51,11 @@ GpuImage recordLightmapUpload(VkContext& ctx, VkCommandBuffer cmd, const ImageF&
 }
 
 OwnedSampler createLightmapSampler(VkContext& ctx, const std::string& name) {
-  VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-  ci.magFilter = VK_FILTER_LINEAR;
-  ci.minFilter = VK_FILTER_LINEAR;
-  ci.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-  ci.addressModeU = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  ci.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  ci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  ci.maxAnisotropy = 1.0f;
-  ci.compareOp = VK_COMPARE_OP_ALWAYS;
-  ci.minLod = 0.0f;
-  ci.maxLod = 0.0f;
-  ci.borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
-  VkSampler raw = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(vkCreateSampler(ctx.device(), &ci, nullptr, &raw));
-  ctx.name(VK_OBJECT_TYPE_SAMPLER, raw, name);
-  return OwnedSampler(ctx.device(), raw);
+  SamplerDesc d;  // bilinear at level 0, CLAMP_TO_EDGE (docs/FEATURES.md "Light maps")
+  d.mipmapMode = MipmapMode::Nearest;
+  d.addressModeU = d.addressModeV = d.addressModeW = AddressMode::ClampToEdge;
+  d.maxLod = 0.0f;
+  return createSampler(ctx, d, name);
 }
 
 }  // namespace moire::gpu
