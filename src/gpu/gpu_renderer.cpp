@@ -138,7 +138,13 @@ struct GpuRenderer::Impl {
   GpuEnvironment envImage;
   OwnedShaderModule bgVert, bgFrag;
   std::map<int, OwnedPipeline> bgPipelines;
-  OwnedPipeline makeBackgroundPipeline(int samples);
+  // colorSamples: the colour attachment's count (below samples only for csaa, as makePipeline).
+  OwnedPipeline makeBackgroundPipeline(int samples, int colorSamples);
+  // csaa on a mixed-sample device (colorSamples < samples): the plan's structures chained into
+  // the pipeline (gpu/mixed_samples_vk.hpp); nothing otherwise. `mixed` must outlive creation.
+  void attachMixedSamples(int samples, int colorSamples, MixedSampleState& mixed,
+                          VkGraphicsPipelineCreateInfo& ci,
+                          VkPipelineMultisampleStateCreateInfo& ms) const;
   Pipelines& pipelinesFor(const PipeKey& key);
   // customLocations: the depth target is made
   // VK_IMAGE_CREATE_SAMPLE_LOCATIONS_COMPATIBLE_DEPTH_BIT_EXT; depthOut: the depth can be read
@@ -302,7 +308,21 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
 // The background pass (render.environment.background): one full-viewport triangle without
 // vertex input, no culling, depth test and writes off (it is drawn first, on the cleared
 // attachments), the draws' sample count, no sample shading (shaded at the pixel centre).
-OwnedPipeline GpuRenderer::Impl::makeBackgroundPipeline(int samples) {
+void GpuRenderer::Impl::attachMixedSamples(int samples, int colorSamples, MixedSampleState& mixed,
+                                           VkGraphicsPipelineCreateInfo& ci,
+                                           VkPipelineMultisampleStateCreateInfo& ms) const {
+  if (colorSamples == samples) return;
+  AaSettings csaa;
+  csaa.method = AaMethod::Csaa;
+  csaa.samples = samples;
+  csaa.colorSamples = colorSamples;
+  const MixedSamplesPlan plan = planMixedSamples(csaa, ctx->caps());
+  if (!plan.ok()) throw InputError("", "render.aa.method", plan.whyNot);
+  mixed.fill(plan);
+  mixed.attach(ci, ms);
+}
+
+OwnedPipeline GpuRenderer::Impl::makeBackgroundPipeline(int samples, int colorSamples) {
   if (!bgVert) bgVert = loadShader("env_background.vert", ShaderStage::Vertex);
   if (!bgFrag) bgFrag = loadShader("env_background.frag", ShaderStage::Fragment);
   VkPipelineShaderStageCreateInfo stages[2]{};
@@ -345,6 +365,9 @@ OwnedPipeline GpuRenderer::Impl::makeBackgroundPipeline(int samples) {
   ri.pColorAttachmentFormats = &kColorFormat;
   ri.depthAttachmentFormat = kDepthFormat;
   VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &ri};
+  // csaa on a mixed-sample device: the same attachment sample counts as the mesh pipelines.
+  MixedSampleState mixed;
+  attachMixedSamples(samples, colorSamples, mixed, ci, ms);
   ci.stageCount = 2;
   ci.pStages = stages;
   ci.pVertexInputState = &vi;
@@ -529,16 +552,7 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bo
   // (core/mixed_samples.hpp); its structures go into the chains here (gpu/mixed_samples_vk.hpp).
   // Written to the spec; no device this project runs on has either extension.
   MixedSampleState mixed;
-  if (colorSamples != samples) {
-    AaSettings csaa;
-    csaa.method = AaMethod::Csaa;
-    csaa.samples = samples;
-    csaa.colorSamples = colorSamples;
-    const MixedSamplesPlan plan = planMixedSamples(csaa, ctx->caps());
-    if (!plan.ok()) throw InputError("", "render.aa.method", plan.whyNot);
-    mixed.fill(plan);
-    mixed.attach(ci, ms);
-  }
+  attachMixedSamples(samples, colorSamples, mixed, ci, ms);
   ci.stageCount = 2;
   ci.pStages = stages;
   ci.pVertexInputState = &vi;
@@ -1335,8 +1349,8 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     vkCmdSetScissor(cmd, 0, 1, &scissor);
     if (envBackground) {
       // render.environment.background: drawn first, under everything (env_background.frag).
-      OwnedPipeline& bp = bgPipelines[samples];
-      if (!bp) bp = makeBackgroundPipeline(samples);
+      OwnedPipeline& bp = bgPipelines[samples * 256 + colorSamples];
+      if (!bp) bp = makeBackgroundPipeline(samples, colorSamples);
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bp.get());
       vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout.get(),
                               MOIRE_SET_FRAME, 2, &sets[0], 0, nullptr);
