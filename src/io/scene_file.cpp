@@ -883,7 +883,16 @@ SceneFile parseDocument(json doc, const std::string& file, const fs::path& gltfB
   SceneFile out;
   out.path = file;
   out.materials.file = file;
-  if (!materials.empty()) out.materials.json = materials.dump();
+  // dump() throws type_error 316 on a string that is not UTF-8: a --set key or value can be any
+  // bytes (found by the CI fuzz run of the scene-file target). glTF names are UTF-8 (glTF 2.0
+  // 3.1: the JSON is UTF-8), so such a name could match no material anyway.
+  if (!materials.empty()) {
+    try {
+      out.materials.json = materials.dump();
+    } catch (const json::type_error&) {
+      ctx.fail("materials", "a material name, block or value is not valid UTF-8");
+    }
+  }
   for (const Field& f : schema()) {
     const json* v = lookup(doc, f.path);
     if (!v) {

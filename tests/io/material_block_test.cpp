@@ -91,6 +91,17 @@ TEST(IoMaterialBlock, ErrorsNameTheSceneFileAndField) {
                      "materials.celing", "its materials: floor, wall");
 }
 
+// Found by the CI fuzz run of the scene-file target: a --set key with bytes that are not UTF-8
+// made the block's JSON dump throw nlohmann's type_error instead of an InputError.
+TEST(IoMaterialBlock, InvalidUtf8InAnOverrideIsAnInputError) {
+  test::TempDir dir;
+  const std::string gltf = writeModel(dir);
+  EXPECT_INPUT_ERROR(sceneWith(gltf, "{}", {"materials.\x89\x89.texture.wrap_u=repeat"}),
+                     "materials", "not valid UTF-8");
+  EXPECT_INPUT_ERROR(sceneWith(gltf, "{}", {"materials.wall.texture.wrap_u=\x89"}), "materials",
+                     "not valid UTF-8");
+}
+
 TEST(IoMaterialBlock, UnknownBlockInGltfExtrasIsAnError) {
   test::TempDir dir;
   json doc = test::triangleDoc(test::dataUri(test::triangleBin()));
