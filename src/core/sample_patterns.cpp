@@ -7,22 +7,13 @@
 
 #include <glm/common.hpp>
 
+#include "core/splitmix.hpp"
+
 namespace moire {
 
 namespace {
 
-// SplitMix64 (Steele, Lea, Flood 2014): a fixed, portable generator, so a seed gives the same
-// pattern everywhere (std:: distributions are implementation-defined).
-struct Rng {
-  uint64_t s;
-  uint64_t next() {
-    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  float uniform() { return static_cast<float>(next() >> 40) / 16777216.0f; }  // [0, 1)
-};
+using Rng = SplitMix64;  // core/splitmix.hpp
 
 float snap(float v) {
   constexpr float kOne = 1 << kSamplePositionBits;

@@ -13,6 +13,7 @@
 #include <glm/vec2.hpp>
 
 #include "core/error.hpp"
+#include "core/splitmix.hpp"
 #include "ref/bvh.hpp"
 #include "ref/envmap.hpp"
 
@@ -22,19 +23,8 @@ namespace {
 
 constexpr float kPi = 3.14159265358979323846f;
 
-// SplitMix64 (Steele, Lea & Flood 2014, "Fast splittable pseudorandom number generators"): one
-// stream per texel, seeded from (seed, texel), so no texel's numbers depend on another's.
-struct SplitMix64 {
-  uint64_t s;
-  uint64_t next() {
-    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  // Uniform in [0, 1): the top 24 bits, exactly representable as a float.
-  float uniform() { return static_cast<float>(next() >> 40) * (1.0f / 16777216.0f); }
-};
+// One SplitMix64 stream (core/splitmix.hpp) per texel, seeded from (seed, texel), so no texel's
+// numbers depend on another's.
 
 // One triangle of the baked material, in world space, with its UVs in texel units.
 struct BakeTri {
