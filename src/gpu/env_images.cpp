@@ -40,6 +40,19 @@ void layersBarrier(VkCommandBuffer cmd, VkImage image, VkPipelineStageFlags2 src
   barrier(cmd, b);
 }
 
+void recordPlaceholderClear(VkCommandBuffer cmd, VkImage image, VkPipelineStageFlags2 dstStage) {
+  layersBarrier(cmd, image, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_NONE,
+                VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+  const VkClearColorValue zero{};
+  const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0,
+                                      VK_REMAINING_ARRAY_LAYERS};
+  vkCmdClearColorImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
+  layersBarrier(cmd, image, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, dstStage, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+}
+
 void checkEnvMap(const EnvMap& in) {
   const int n = in.type == EnvMapType::Cube ? 6 : in.type == EnvMapType::Paraboloid ? 2 : 1;
   if (int(in.faces.size()) != n)

@@ -31,6 +31,11 @@ void layersBarrier(VkCommandBuffer cmd, VkImage image, VkPipelineStageFlags2 src
                    VkImageLayout newLayout, uint32_t baseLevel = 0,
                    uint32_t levelCount = VK_REMAINING_MIP_LEVELS);
 
+// Records the clear of a one-level placeholder (every layer to zero) and its move to
+// SHADER_READ_ONLY_OPTIMAL for `dstStage`: a descriptor that is never read on the taken branch
+// must still be valid (spec 14.2.4), so unused environment bindings get one.
+void recordPlaceholderClear(VkCommandBuffer cmd, VkImage image, VkPipelineStageFlags2 dstStage);
+
 // Throws InputError when `in` is not a well-formed map of its type (image count, equal sizes,
 // square cube faces).
 void checkEnvMap(const EnvMap& in);

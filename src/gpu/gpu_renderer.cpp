@@ -283,16 +283,7 @@ GpuRenderer::Impl::Impl(const GpuOptions& o) {
                                "environment placeholder 2d");
   ctx->submitNow([&](VkCommandBuffer cmd) {
     for (VkImage im : {envDummyCube.image.get(), envDummyFlat.image.get()}) {
-      layersBarrier(cmd, im, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_NONE,
-                    VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                    VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
-      const VkClearColorValue zero{};
-      const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0,
-                                          VK_REMAINING_ARRAY_LAYERS};
-      vkCmdClearColorImage(cmd, im, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
-      layersBarrier(cmd, im, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+      recordPlaceholderClear(cmd, im, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT);
     }
   });
   SamplerDesc esd;
