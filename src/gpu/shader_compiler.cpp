@@ -264,6 +264,68 @@ void setupShader(glslang::TShader& sh, EShLanguage lang, const char* const* text
   sh.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_6);
 }
 
+// The manifest (ccache's "direct mode"): glslang builds its built-in symbol tables even to
+// preprocess, which costs ~80 ms a stage on this machine class, so a warm start that preprocesses
+// only to compute the key saves little (docs/PERFORMANCE.md, start-up). The manifest is keyed by
+// the main file's path and text and the options; it names the preprocessed key's cache file and
+// every file the preprocessor read, with a hash of its text. When every listed file still hashes
+// the same, the preprocessed text is the same, so the SPIR-V is found without glslang. Any change
+// (or a listed file gone) is a manifest miss and the key is computed as before. Not covered: a
+// new file that would shadow an included one earlier in the include folders (ccache has the same
+// limit); deleting the cache folder recovers.
+struct Manifest {
+  std::string spvFile;  // the preprocessed key's cache file name (no folder)
+  uint64_t lo = 0, hi = 0;
+  std::vector<std::pair<std::string, uint64_t>> files;  // read by the preprocessor, text hash
+};
+
+std::string manifestText(const Manifest& m) {
+  std::ostringstream o;
+  o << "moire-spirv-manifest 1\n" << m.spvFile << ' ' << m.lo << ' ' << m.hi << '\n';
+  for (const auto& [f, h] : m.files) o << h << ' ' << f << '\n';
+  return o.str();
+}
+
+bool parseManifest(const std::string& text, Manifest* m) {
+  std::istringstream in(text);
+  std::string magic, version;
+  if (!std::getline(in, magic) || magic != "moire-spirv-manifest 1") return false;
+  if (!(in >> m->spvFile >> m->lo >> m->hi)) return false;
+  in.ignore(1);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto sp = line.find(' ');
+    if (sp == std::string::npos || sp == 0) return false;
+    try {
+      m->files.emplace_back(line.substr(sp + 1), std::stoull(line.substr(0, sp)));
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  return !m->spvFile.empty() && m->spvFile.find('/') == std::string::npos;
+}
+
+// Temp file + rename, as writeCache.
+void writeTextAtomic(const fs::path& p, const std::string& text) {
+  static std::atomic<unsigned> counter{0};
+  std::error_code ec;
+  fs::create_directories(p.parent_path(), ec);
+  const fs::path tmp = p.string() + ".tmp." + std::to_string(::getpid()) + "." +
+                       std::to_string(counter.fetch_add(1));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return;
+    out << text;
+    if (!out) {
+      out.close();
+      fs::remove(tmp, ec);
+      return;
+    }
+  }
+  fs::rename(tmp, p, ec);
+  if (ec) fs::remove(tmp, ec);
+}
+
 }  // namespace
 
 const char* toString(ShaderStage s) {
@@ -280,7 +342,6 @@ const char* toString(ShaderStage s) {
 
 CompiledShader compileShaderFile(const std::string& path, ShaderStage stage,
                                  const ShaderCompileOptions& options) {
-  initGlslang();
   CompiledShader result;
   const std::string mainName = fs::path(path).lexically_normal().string();
   std::map<std::string, std::string> sources;
@@ -288,6 +349,63 @@ CompiledShader compileShaderFile(const std::string& path, ShaderStage stage,
   sources[mainName] = readText(path, &ok);
   if (!ok) throw DeviceError(path + ": cannot read shader source");
   const std::string& source = sources[mainName];
+  // What, besides the files' texts, decides the output: also part of the preprocessed key.
+  const std::string optionsKey =
+      std::string(toString(stage)) + '\0' + std::to_string(GLSLANG_VERSION_MAJOR) + "." +
+      std::to_string(GLSLANG_VERSION_MINOR) + "." + std::to_string(GLSLANG_VERSION_PATCH) +
+      GLSLANG_VERSION_FLAVOR + '\0' + options.entryPoint + '\0' + "vulkan1.3/spv1.6" + '\0' +
+      options.preamble;
+
+  // 0. The manifest: the SPIR-V without glslang when no file the preprocessor read has changed.
+  fs::path manifestFile;
+  if (!options.cacheDir.empty()) {
+    std::string dirs;
+    for (const std::string& d : options.includeDirs) dirs += d + '\0';
+    const std::string mkey = mainName + '\0' + source + '\0' + dirs + '\0' + optionsKey;
+    char hex[40];
+    std::snprintf(
+        hex, sizeof hex, "%016llx%016llx",
+        static_cast<unsigned long long>(fnv1a(mkey.data(), mkey.size(), 0x84222325cbf29ce4ull)),
+        static_cast<unsigned long long>(fnv1a(mkey.data(), mkey.size(), 0xcbf29ce484222325ull)));
+    manifestFile =
+        fs::path(options.cacheDir) / (std::string(hex) + "." + toString(stage) + ".manifest");
+    bool have = false;
+    Manifest m;
+    if (const std::string text = readText(manifestFile, &have); have && parseManifest(text, &m)) {
+      bool same = true;
+      for (const auto& [f, h] : m.files) {
+        bool fileOk = false;
+        const std::string t = readText(f, &fileOk);
+        if (!fileOk || fnv1a(t.data(), t.size(), 0xcbf29ce484222325ull) != h) {
+          same = false;
+          break;
+        }
+      }
+      bool exists = false;
+      const fs::path spv = fs::path(options.cacheDir) / m.spvFile;
+      if (same && readCache(spv, m.lo, m.hi, &result.spirv, &exists)) {
+        result.cacheHit = true;
+        result.manifestHit = true;
+        result.cacheFile = spv.string();
+        ++gHits;
+        return result;
+      }
+      result.spirv.clear();
+    }
+  }
+  // The manifest of this compile: every file the preprocessor read, once it has read them.
+  const auto writeManifest = [&](const fs::path& spvFile, uint64_t klo, uint64_t khi) {
+    if (manifestFile.empty()) return;
+    Manifest m;
+    m.spvFile = spvFile.filename().string();
+    m.lo = klo;
+    m.hi = khi;
+    for (const auto& [f, t] : sources)
+      if (f != mainName) m.files.emplace_back(f, fnv1a(t.data(), t.size(), 0xcbf29ce484222325ull));
+    writeTextAtomic(manifestFile, manifestText(m));
+  };
+
+  initGlslang();
 
   const EShLanguage lang = toGlslang(stage);
   const char* text = source.c_str();
@@ -308,11 +426,7 @@ CompiledShader compileShaderFile(const std::string& path, ShaderStage stage,
   fs::path cacheFile;
   uint64_t lo = 0, hi = 0;
   if (!options.cacheDir.empty()) {
-    const std::string key =
-        preprocessed + '\0' + toString(stage) + '\0' + std::to_string(GLSLANG_VERSION_MAJOR) + "." +
-        std::to_string(GLSLANG_VERSION_MINOR) + "." + std::to_string(GLSLANG_VERSION_PATCH) +
-        GLSLANG_VERSION_FLAVOR + '\0' + options.entryPoint + '\0' + "vulkan1.3/spv1.6" + '\0' +
-        options.preamble;
+    const std::string key = preprocessed + '\0' + optionsKey;
     lo = fnv1a(key.data(), key.size(), 0xcbf29ce484222325ull);
     hi = fnv1a(key.data(), key.size(), 0x84222325cbf29ce4ull);
     char hex[40];
@@ -324,6 +438,7 @@ CompiledShader compileShaderFile(const std::string& path, ShaderStage stage,
     if (readCache(cacheFile, lo, hi, &result.spirv, &exists)) {
       result.cacheHit = true;
       ++gHits;
+      writeManifest(cacheFile, lo, hi);
       return result;
     }
     if (exists) {
@@ -350,7 +465,10 @@ CompiledShader compileShaderFile(const std::string& path, ShaderStage stage,
     throw ShaderError(mainName + ": error: SPIR-V generation failed: " + logger.getAllMessages(),
                       mainName, 0);
 
-  if (!cacheFile.empty() && writeCache(cacheFile, lo, hi, result.spirv)) ++gWrites;
+  if (!cacheFile.empty() && writeCache(cacheFile, lo, hi, result.spirv)) {
+    ++gWrites;
+    writeManifest(cacheFile, lo, hi);
+  }
   return result;
 }
 

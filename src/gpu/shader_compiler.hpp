@@ -41,6 +41,7 @@ struct ShaderCompileOptions {
 struct CompiledShader {
   std::vector<uint32_t> spirv;
   bool cacheHit = false;       // loaded from the cache without compiling
+  bool manifestHit = false;    // ... found through the manifest, without preprocessing
   bool cacheRejected = false;  // a cache file existed but was corrupt (then rewritten)
   std::string cacheFile;       // the cache file used or written ("" without a cache)
 };

@@ -172,6 +172,58 @@ TEST(GpuShader, CacheHitsCorruptionAndIncludeEdits) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
 }
 
+// The manifest (shader_compiler.cpp): a warm compile finds the SPIR-V without glslang while
+// no file the preprocessor read has changed, and falls back to the preprocessed key otherwise.
+TEST(GpuShader, ManifestSkipsPreprocessingOnlyWhileTheIncludesAreUnchanged) {
+  const fs::path d = freshDir();
+  const std::string inc = "vec4 colour() { return vec4(0.25); }\n";
+  write(d / "inc" / "colour.glsl", inc);
+  write(d / "main.frag", kGoodFrag);
+  ShaderCompileOptions o;
+  o.includeDirs = {(d / "inc").string()};
+  o.cacheDir = (d / "cache").string();
+  const std::string path = (d / "main.frag").string();
+  const auto first = compileShaderFile(path, ShaderStage::Fragment, o);
+  EXPECT_FALSE(first.cacheHit);
+  std::vector<fs::path> manifests;
+  for (const auto& e : fs::directory_iterator(o.cacheDir))
+    if (e.path().extension() == ".manifest") manifests.push_back(e.path());
+  ASSERT_EQ(manifests.size(), 1u);
+
+  const auto warm = compileShaderFile(path, ShaderStage::Fragment, o);
+  EXPECT_TRUE(warm.cacheHit && warm.manifestHit);
+  EXPECT_EQ(warm.spirv, first.spirv);
+
+  // An edited include: the manifest no longer holds, a real miss with new SPIR-V.
+  write(d / "inc" / "colour.glsl", "vec4 colour() { return vec4(0.5); }\n");
+  const auto edited = compileShaderFile(path, ShaderStage::Fragment, o);
+  EXPECT_FALSE(edited.cacheHit || edited.manifestHit);
+  EXPECT_NE(edited.spirv, first.spirv);
+  EXPECT_TRUE(compileShaderFile(path, ShaderStage::Fragment, o).manifestHit);
+
+  // Back to the original text: the preprocessed key finds the first entry, the manifest is
+  // rewritten to it, and the next compile skips preprocessing again.
+  write(d / "inc" / "colour.glsl", inc);
+  const auto back = compileShaderFile(path, ShaderStage::Fragment, o);
+  EXPECT_TRUE(back.cacheHit);
+  EXPECT_FALSE(back.manifestHit);
+  EXPECT_EQ(back.spirv, first.spirv);
+  const auto again = compileShaderFile(path, ShaderStage::Fragment, o);
+  EXPECT_TRUE(again.manifestHit);
+  EXPECT_EQ(again.spirv, first.spirv);
+
+  // A corrupt manifest, or one naming a missing entry, is ignored and rewritten.
+  for (const std::string& bad :
+       {std::string("garbage"), std::string("moire-spirv-manifest 1\nnone.frag.spv 1 2\n")}) {
+    write(manifests[0], bad);
+    const auto c = compileShaderFile(path, ShaderStage::Fragment, o);
+    EXPECT_TRUE(c.cacheHit);
+    EXPECT_FALSE(c.manifestHit);
+    EXPECT_EQ(c.spirv, first.spirv);
+    EXPECT_TRUE(compileShaderFile(path, ShaderStage::Fragment, o).manifestHit);
+  }
+}
+
 TEST(GpuShader, RendererUsesTheCacheDirectory) {
   const fs::path d = freshDir();
   GpuOptions o;
