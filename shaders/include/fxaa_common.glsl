@@ -1,33 +1,25 @@
-// FXAA's bindings, its luma fetches and its early-exit test, shared by fxaa_detect.comp and
-// fxaa.comp so that both decide "edge pixel or not" with the same expressions.
+// FXAA's bindings (the encoded image and its luma), its luma fetches and its early-exit test,
+// shared by fxaa_detect.frag and fxaa.frag so that both decide "edge pixel or not" with the same
+// expressions.
 #ifndef MOIRE_FXAA_COMMON_GLSL
 #define MOIRE_FXAA_COMMON_GLSL
 
+#define MOIRE_POST_FRAGMENT 1
 #include "post_common.glsl"
 
-layout(set = 0, binding = MOIRE_POST_BINDING_SRC, rgba32f) uniform readonly image2D srcImg;
-layout(set = 0, binding = MOIRE_POST_BINDING_ENC_TEX) uniform sampler2D encTex;
-layout(set = 0, binding = MOIRE_POST_BINDING_DST, rgba32f) uniform writeonly image2D dstImg;
-// The pixels past the early exit, listed by fxaa_detect.comp: the first three words are the
-// VkDispatchIndirectCommand of fxaa.comp (one workgroup per MOIRE_POST_GROUP^2 pixels).
-layout(set = 0, binding = MOIRE_POST_BINDING_EDGES, std430) buffer Edges {
-  uint edgeGroupsX;
-  uint edgeGroupsY;
-  uint edgeGroupsZ;
-  uint edgeCount;
-  uint edgePixels[];  // x | y << 16
-};
+// post_prepare.frag's outputs: sRGB-encoded rgb, and FXAA's luma.
+layout(set = 0, binding = MOIRE_FXAA_BINDING_TEX) uniform sampler2D encTex;
+layout(set = 0, binding = MOIRE_FXAA_BINDING_LUMA) uniform sampler2D lumaTex;
 
-bool lumaGreen() {
-  return (pc.size.z & MOIRE_POST_FLAG_LUMA_GREEN) != 0;
-}
-float lumaOf(vec4 c) {
-  return lumaGreen() ? c.g : c.a;
-}
 // A neighbour at a pixel centre: the same value a bilinear fetch at that centre returns, with
 // CLAMP_TO_EDGE (FxaaTexOff in FXAA 3.11).
 float lumaAt(ivec2 p) {
-  return lumaOf(texelFetch(encTex, clamp(p, ivec2(0), pc.size.xy - 1), 0));
+  return texelFetch(lumaTex, clamp(p, ivec2(0), pc.size.xy - 1), 0).r;
+}
+// Bilinear luma at normalised coordinates (FxaaTexTop): filtering is per channel, so this is the
+// luma channel of the same fetch on the encoded colour.
+float lumaLinear(vec2 pos) {
+  return textureLod(lumaTex, pos, 0.0).r;
 }
 
 // FXAA 3.11's early exit: the contrast of the cross (M and its four neighbours) is below

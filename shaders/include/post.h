@@ -1,4 +1,4 @@
-// Layout of the post-processing pass (src/gpu/post_pass.cpp, shaders/post_*.comp, fxaa.comp),
+// Layout of the post-processing pass (src/gpu/post_pass.cpp, shaders/post_*, fxaa*.frag, smaa_*),
 // shared by C++ and GLSL like shared.h. Every member is a vec4 / ivec4 so std430 push constants
 // and C++ agree without padding (static_asserts in post_pass.cpp).
 #ifndef MOIRE_POST_H
@@ -11,12 +11,10 @@ using vec4 = glm::vec4;
 using ivec4 = glm::ivec4;
 #endif
 
-// One descriptor set for all three dispatches.
-#define MOIRE_POST_BINDING_SRC 0      // rgba32f storage image: the renderer's linear output
-#define MOIRE_POST_BINDING_ENC 1      // rgba32f storage image: sRGB-encoded rgb + luma
-#define MOIRE_POST_BINDING_ENC_TEX 2  // the same image, sampled (linear, clamp to edge)
-#define MOIRE_POST_BINDING_DST 3      // rgba32f storage image: the pass output
-#define MOIRE_POST_BINDING_GLYPHS 4   // storage buffer: 7 row masks per HUD character
+// The compute dispatches (SMAA, the HUD): one descriptor set.
+#define MOIRE_POST_BINDING_SRC 0     // rgba32f storage image: the renderer's linear output
+#define MOIRE_POST_BINDING_DST 3     // rgba32f storage image: the pass output
+#define MOIRE_POST_BINDING_GLYPHS 4  // storage buffer: 7 row masks per HUD character
 // SMAA 1x (shaders/smaa_*.comp): rgba32f storage images.
 #define MOIRE_POST_BINDING_SMAA_EDGES 5    // r: left edge, g: top edge
 #define MOIRE_POST_BINDING_SMAA_WEIGHTS 6  // r, g: top line near / far; b, a: left line
@@ -26,7 +24,12 @@ using ivec4 = glm::ivec4;
 #define MOIRE_POST_BINDING_SMAA_LEVELS 10  // core/smaa.hpp smaaLevelThresholds, 255 x 1
 #define MOIRE_SMAA_AREA_SIDE 67            // core/smaa.hpp kSmaaAreaSide (static_assert)
 #define MOIRE_SMAA_DIAG_SIDE 17            // core/smaa.hpp kSmaaDiagSide (static_assert)
-#define MOIRE_POST_BINDING_EDGES 11        // storage + indirect buffer: FXAA's edge-pixel list
+
+// FXAA's fragment passes (post_prepare.frag, fxaa_detect.frag, fxaa.frag): their own set layout,
+// fragment stage, sampled images (linear filtering, clamp to edge). Two sets: prepare's holds
+// the renderer's linear output; detect's and FXAA's the sRGB-encoded image and its luma.
+#define MOIRE_FXAA_BINDING_TEX 0   // prepare: the input; detect, FXAA: the encoded rgb
+#define MOIRE_FXAA_BINDING_LUMA 1  // detect, FXAA: FXAA's luma (R32_SFLOAT)
 
 #define MOIRE_POST_FLAG_LUMA_GREEN 1
 #define MOIRE_POST_FLAG_DEBUG_EDGES 2

@@ -1,10 +1,13 @@
-// Declarations shared by the post-processing compute shaders.
+// Declarations shared by the post-processing shaders: the compute passes (SMAA, the HUD) and
+// FXAA's fragment passes, which define MOIRE_POST_FRAGMENT first (no local size there).
 #ifndef MOIRE_POST_COMMON_GLSL
 #define MOIRE_POST_COMMON_GLSL
 
 #include "post.h"
 
+#ifndef MOIRE_POST_FRAGMENT
 layout(local_size_x = MOIRE_POST_GROUP, local_size_y = MOIRE_POST_GROUP) in;
+#endif
 
 layout(push_constant) uniform Push {
   PostPush pc;

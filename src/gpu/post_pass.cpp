@@ -26,14 +26,20 @@ static_assert(kSmaaMinDiagCells == 4, "shaders/smaa_weights.comp hard-codes it")
 
 // Float storage + linear filtering keeps the encoded values unquantised between the passes.
 constexpr VkFormat kPostFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+// FXAA's edge marks (fxaa_detect.frag): 0 at edge pixels, the clear value 1 elsewhere. Both are
+// exact in D16_UNORM, which every implementation supports as a depth attachment (spec 34.3.7).
+constexpr VkFormat kMarkFormat = VK_FORMAT_D16_UNORM;
+// FXAA's luma (post_prepare.frag's second output), apart from the encoded colour: the luma
+// fetches of detect and FXAA read one channel instead of four.
+constexpr VkFormat kLumaFormat = VK_FORMAT_R32_SFLOAT;
 
 // Images and host buffers, kept across runs of the same size.
 struct PostTargets {
   uint32_t width = 0, height = 0;
   GpuImage src, enc, dst;
+  GpuImage luma, marks;            // FXAA: luma (kLumaFormat), the edge pixels (kMarkFormat)
   GpuImage edges, weights, depth;  // SMAA
   Buffer upload, readback, depthUpload, edgesReadback, weightsReadback;
-  Buffer fxaaEdges;  // FXAA's edge-pixel list: 4 words (indirect dispatch, count) + 1 per pixel
 };
 
 }  // namespace
@@ -43,9 +49,14 @@ struct PostPass::Impl {
   std::string shaderDir, cacheDir;
   OwnedSetLayout setLayout;
   OwnedPipelineLayout layout;
-  OwnedShaderModule prepareModule, detectModule, fxaaModule, overlayModule;
+  OwnedShaderModule overlayModule;
   OwnedShaderModule smaaEdgesModule, smaaWeightsModule, smaaBlendModule;
-  OwnedPipeline prepare, detect, fxaa, overlay, smaaEdges, smaaWeights, smaaBlend;
+  OwnedPipeline overlay, smaaEdges, smaaWeights, smaaBlend;
+  // FXAA's fragment passes: their own set layout (fragment stage, two sampled images).
+  OwnedSetLayout fxaaSetLayout;
+  OwnedPipelineLayout fxaaLayout;
+  OwnedShaderModule fullscreenModule, prepareModule, detectModule, fxaaModule;
+  OwnedPipeline prepare, detect, fxaa, fxaaAll;  // fxaaAll: no depth test (the debug view)
   OwnedSampler sampler;
   GpuImage areaTex, searchTex, levelsTex;  // core/smaa.hpp tables, uploaded once, GENERAL
   PostTargets t;
@@ -53,12 +64,11 @@ struct PostPass::Impl {
   Impl(VkContext& c, std::string sd, std::string cd)
       : ctx(c), shaderDir(std::move(sd)), cacheDir(std::move(cd)) {}
 
-  OwnedShaderModule load(const std::string& file) {
+  OwnedShaderModule load(const std::string& file, ShaderStage stage = ShaderStage::Compute) {
     ShaderCompileOptions o;
     o.includeDirs = {(fs::path(shaderDir) / "include").string()};
     o.cacheDir = cacheDir;
-    const CompiledShader c =
-        compileShaderFile((fs::path(shaderDir) / file).string(), ShaderStage::Compute, o);
+    const CompiledShader c = compileShaderFile((fs::path(shaderDir) / file).string(), stage, o);
     VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     ci.codeSize = c.spirv.size() * sizeof(uint32_t);
     ci.pCode = c.spirv.data();
@@ -82,44 +92,167 @@ struct PostPass::Impl {
     return OwnedPipeline(ctx.device(), raw);
   }
 
+  // The depth attachment (the edge marks) in one FXAA pipeline: absent, present but unused,
+  // written (ALWAYS, the triangle's depth 0) or tested (EQUAL 0, no writes).
+  enum class Marks { Absent, Unused, Write, Test };
+
+  // A full-screen fragment pass of FXAA (post_fullscreen.vert + `fs`) with dynamic rendering:
+  // the colour attachment(s) written with `colorMask` (prepare: the encoded image and the luma;
+  // detect and FXAA: the input image), and the marks.
+  OwnedPipeline makeFullscreen(VkShaderModule fs, VkColorComponentFlags colorMask, Marks marks,
+                               const char* name, bool debugView = false) {
+    // fxaa.frag constant_id 0: the debug view (VkBool32).
+    const VkBool32 spec = debugView ? VK_TRUE : VK_FALSE;
+    const VkSpecializationMapEntry entry{0, 0, sizeof spec};
+    const VkSpecializationInfo si{1, &entry, sizeof spec, &spec};
+    VkPipelineShaderStageCreateInfo st[2]{};
+    for (int i = 0; i < 2; ++i) {
+      st[i].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+      st[i].pName = "main";
+    }
+    st[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+    st[0].module = fullscreenModule.get();
+    st[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+    st[1].module = fs;
+    st[1].pSpecializationInfo = &si;
+    VkPipelineVertexInputStateCreateInfo vi{
+        VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    VkPipelineInputAssemblyStateCreateInfo ia{
+        VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    vp.viewportCount = 1;
+    vp.scissorCount = 1;
+    VkPipelineRasterizationStateCreateInfo rs{
+        VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    rs.polygonMode = VK_POLYGON_MODE_FILL;
+    rs.cullMode = VK_CULL_MODE_NONE;
+    rs.lineWidth = 1.0f;
+    VkPipelineMultisampleStateCreateInfo ms{
+        VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+    VkPipelineDepthStencilStateCreateInfo ds{
+        VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    ds.depthTestEnable = marks == Marks::Write || marks == Marks::Test ? VK_TRUE : VK_FALSE;
+    ds.depthWriteEnable = marks == Marks::Write ? VK_TRUE : VK_FALSE;
+    ds.depthCompareOp = marks == Marks::Test ? VK_COMPARE_OP_EQUAL : VK_COMPARE_OP_ALWAYS;
+    // prepare writes the encoded colour and the luma; detect and FXAA draw on the input.
+    const bool prepareTargets = marks == Marks::Absent;
+    // Identical states for both (no independentBlend, VUID-...-pAttachments-00605); the luma
+    // image has only R.
+    VkPipelineColorBlendAttachmentState att[2]{};
+    att[0].colorWriteMask = att[1].colorWriteMask = colorMask;
+    VkPipelineColorBlendStateCreateInfo cb{
+        VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    cb.attachmentCount = prepareTargets ? 2 : 1;
+    cb.pAttachments = att;
+    const VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+    dy.dynamicStateCount = 2;
+    dy.pDynamicStates = dyn;
+    // Dynamic rendering (spec 8.10): the attachment formats replace a render pass. detect and
+    // FXAA share one rendering instance (colour + marks); prepare has the colour only.
+    VkPipelineRenderingCreateInfo ri{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+    const VkFormat formats[2] = {kPostFormat, kLumaFormat};
+    ri.colorAttachmentCount = prepareTargets ? 2 : 1;
+    ri.pColorAttachmentFormats = formats;
+    ri.depthAttachmentFormat = marks == Marks::Absent ? VK_FORMAT_UNDEFINED : kMarkFormat;
+    VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &ri};
+    ci.stageCount = 2;
+    ci.pStages = st;
+    ci.pVertexInputState = &vi;
+    ci.pInputAssemblyState = &ia;
+    ci.pViewportState = &vp;
+    ci.pRasterizationState = &rs;
+    ci.pMultisampleState = &ms;
+    ci.pDepthStencilState = &ds;
+    ci.pColorBlendState = &cb;
+    ci.pDynamicState = &dy;
+    ci.layout = fxaaLayout.get();
+    VkPipeline raw = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(
+        vkCreateGraphicsPipelines(ctx.device(), ctx.pipelineCache(), 1, &ci, nullptr, &raw));
+    ctx.name(VK_OBJECT_TYPE_PIPELINE, raw, name);
+    return OwnedPipeline(ctx.device(), raw);
+  }
+
+  void initFxaa() {
+    VkDescriptorSetLayoutBinding b[2]{};
+    for (uint32_t i = 0; i < 2; ++i) {
+      b[i].binding = i == 0 ? MOIRE_FXAA_BINDING_TEX : MOIRE_FXAA_BINDING_LUMA;
+      b[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+      b[i].descriptorCount = 1;
+      b[i].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+    }
+    VkDescriptorSetLayoutCreateInfo sci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    sci.bindingCount = 2;
+    sci.pBindings = b;
+    VkDescriptorSetLayout rawSet = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(ctx.device(), &sci, nullptr, &rawSet));
+    fxaaSetLayout = OwnedSetLayout(ctx.device(), rawSet);
+    ctx.name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, rawSet, "fxaa set");
+    const VkPushConstantRange pcr{VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(PostPush)};
+    VkPipelineLayoutCreateInfo lci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    lci.setLayoutCount = 1;
+    lci.pSetLayouts = &rawSet;
+    lci.pushConstantRangeCount = 1;
+    lci.pPushConstantRanges = &pcr;
+    VkPipelineLayout rawLayout = VK_NULL_HANDLE;
+    MOIRE_VK_CHECK(vkCreatePipelineLayout(ctx.device(), &lci, nullptr, &rawLayout));
+    fxaaLayout = OwnedPipelineLayout(ctx.device(), rawLayout);
+    ctx.name(VK_OBJECT_TYPE_PIPELINE_LAYOUT, rawLayout, "fxaa layout");
+
+    fullscreenModule = load("post_fullscreen.vert", ShaderStage::Vertex);
+    prepareModule = load("post_prepare.frag", ShaderStage::Fragment);
+    detectModule = load("fxaa_detect.frag", ShaderStage::Fragment);
+    fxaaModule = load("fxaa.frag", ShaderStage::Fragment);
+    constexpr VkColorComponentFlags kRgb =
+        VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT;
+    prepare = makeFullscreen(prepareModule.get(), 0xF, Marks::Absent, "post prepare");
+    detect = makeFullscreen(detectModule.get(), 0, Marks::Write, "fxaa detect");
+    fxaa = makeFullscreen(fxaaModule.get(), kRgb, Marks::Test, "fxaa");
+    fxaaAll = makeFullscreen(fxaaModule.get(), kRgb, Marks::Unused, "fxaa (debug view)", true);
+  }
+
   void init() {
     // The float format must be a storage image and linearly filterable here (neither is a
     // required feature for R32G32B32A32_SFLOAT filtering, spec 34.3): say so instead of failing
     // validation.
     VkFormatProperties fp{};
     vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice(), kPostFormat, &fp);
+    // COLOR_ATTACHMENT is required for it (spec 34.3.7, "Mandatory format support"); checked
+    // anyway, with the rest.
     const VkFormatFeatureFlags need =
         VK_FORMAT_FEATURE_STORAGE_IMAGE_BIT | VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT |
-        VK_FORMAT_FEATURE_TRANSFER_SRC_BIT | VK_FORMAT_FEATURE_TRANSFER_DST_BIT;
-    if ((fp.optimalTilingFeatures & need) != need)
+        VK_FORMAT_FEATURE_TRANSFER_SRC_BIT | VK_FORMAT_FEATURE_TRANSFER_DST_BIT |
+        VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BIT;
+    VkFormatProperties lp{};
+    vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice(), kLumaFormat, &lp);
+    const VkFormatFeatureFlags needLuma =
+        VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT | VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BIT;
+    if ((fp.optimalTilingFeatures & need) != need ||
+        (lp.optimalTilingFeatures & needLuma) != needLuma)
       throw DeviceError(
-          "render.post needs R32G32B32A32_SFLOAT storage images with linear filtering, which " +
+          "render.post needs R32G32B32A32_SFLOAT storage images and colour attachments and "
+          "R32_SFLOAT colour attachments, both with linear filtering, which " +
           ctx.caps().name + " does not support");
-    ComputeLayout cl = createComputeLayout(
-        ctx,
-        {{MOIRE_POST_BINDING_SRC, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-         {MOIRE_POST_BINDING_ENC, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-         {MOIRE_POST_BINDING_ENC_TEX, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
-         {MOIRE_POST_BINDING_DST, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-         {MOIRE_POST_BINDING_GLYPHS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-         {MOIRE_POST_BINDING_SMAA_EDGES, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-         {MOIRE_POST_BINDING_SMAA_WEIGHTS, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-         {MOIRE_POST_BINDING_SMAA_AREA, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-         {MOIRE_POST_BINDING_SMAA_SEARCH, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-         {MOIRE_POST_BINDING_DEPTH, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-         {MOIRE_POST_BINDING_SMAA_LEVELS, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-         {MOIRE_POST_BINDING_EDGES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}},
-        sizeof(PostPush), "post");
+    ComputeLayout cl =
+        createComputeLayout(ctx,
+                            {{MOIRE_POST_BINDING_SRC, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                             {MOIRE_POST_BINDING_DST, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                             {MOIRE_POST_BINDING_GLYPHS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                             {MOIRE_POST_BINDING_SMAA_EDGES, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                             {MOIRE_POST_BINDING_SMAA_WEIGHTS, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                             {MOIRE_POST_BINDING_SMAA_AREA, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                             {MOIRE_POST_BINDING_SMAA_SEARCH, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                             {MOIRE_POST_BINDING_DEPTH, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                             {MOIRE_POST_BINDING_SMAA_LEVELS, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE}},
+                            sizeof(PostPush), "post");
     setLayout = std::move(cl.set);
     layout = std::move(cl.layout);
 
-    prepareModule = load("post_prepare.comp");
-    detectModule = load("fxaa_detect.comp");
-    fxaaModule = load("fxaa.comp");
+    initFxaa();
     overlayModule = load("post_overlay.comp");
-    prepare = makePipeline(prepareModule.get(), "post prepare");
-    detect = makePipeline(detectModule.get(), "fxaa detect");
-    fxaa = makePipeline(fxaaModule.get(), "fxaa");
     overlay = makePipeline(overlayModule.get(), "post overlay");
     smaaEdgesModule = load("smaa_edges.comp");
     smaaWeightsModule = load("smaa_weights.comp");
@@ -200,12 +333,23 @@ struct PostPass::Impl {
     d.width = w;
     d.height = h;
     d.format = kPostFormat;
+    // The input is also FXAA's output: prepare samples it, FXAA draws into it (in place).
     d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
-              VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+              VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
+              VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
     t.src = createImage(ctx, d, "post input");
-    t.dst = createImage(ctx, d, "post output");
-    d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+    d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    t.dst = createImage(ctx, d, "post output");  // SMAA's
+    d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
     t.enc = createImage(ctx, d, "post encoded");
+    ImageDesc md = d;
+    ImageDesc ld = d;
+    ld.format = kLumaFormat;
+    t.luma = createImage(ctx, ld, "fxaa luma");
+    md.format = kMarkFormat;
+    md.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+    md.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
+    t.marks = createImage(ctx, md, "fxaa edge marks");
     d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     t.edges = createImage(ctx, d, "smaa edges");
     t.weights = createImage(ctx, d, "smaa weights");
@@ -220,11 +364,6 @@ struct PostPass::Impl {
         createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "smaa edges readback");
     t.weightsReadback =
         createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "smaa weights readback");
-    t.fxaaEdges =
-        createBuffer(ctx, VkDeviceSize{4} * (4 + VkDeviceSize{w} * h),
-                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
-                         VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                     false, "fxaa edge pixels");
   }
 
   ImageF run(const ImageF& in, const PostSettings& s, const ImageF* depth, SmaaPassImages* passes) {
@@ -272,50 +411,51 @@ struct PostPass::Impl {
                                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, "post glyphs");
     if (!rows.empty()) std::memcpy(glyphs.mapped, rows.data(), rows.size() * 4);
 
-    // Descriptors: one set; without FXAA the overlay draws on the input image itself.
+    // Descriptors: the compute set (SMAA, overlay) and FXAA's two sets (prepare samples the
+    // input; detect and FXAA the encoded image and the luma).
     VkDevice dev = ctx.device();
-    const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 9},
-                                           {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1},
-                                           {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2}};
+    const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 8},
+                                           {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4},
+                                           {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}};
     VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pci.maxSets = 1;
+    pci.maxSets = 3;
     pci.poolSizeCount = 3;
     pci.pPoolSizes = sizes;
     VkDescriptorPool rawPool = VK_NULL_HANDLE;
     MOIRE_VK_CHECK(vkCreateDescriptorPool(dev, &pci, nullptr, &rawPool));
     OwnedDescriptorPool pool(dev, rawPool);
-    VkDescriptorSet set = VK_NULL_HANDLE;
-    VkDescriptorSetLayout sl = setLayout.get();
+    VkDescriptorSet sets[3] = {};
+    const VkDescriptorSetLayout sl[3] = {setLayout.get(), fxaaSetLayout.get(), fxaaSetLayout.get()};
     VkDescriptorSetAllocateInfo dai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
     dai.descriptorPool = rawPool;
-    dai.descriptorSetCount = 1;
-    dai.pSetLayouts = &sl;
-    MOIRE_VK_CHECK(vkAllocateDescriptorSets(dev, &dai, &set));
-    GpuImage& out = doFxaa || doSmaa ? t.dst : t.src;
-    // Storage and sampled accesses all use GENERAL (spec 12.4 "Image Layouts": valid for both).
+    dai.descriptorSetCount = 3;
+    dai.pSetLayouts = sl;
+    MOIRE_VK_CHECK(vkAllocateDescriptorSets(dev, &dai, sets));
+    const VkDescriptorSet set = sets[0], prepareSet = sets[1], fxaaSet = sets[2];
+    // FXAA and the overlay alone draw on the input image itself; SMAA writes dst.
+    GpuImage& out = doSmaa ? t.dst : t.src;
+    // Storage accesses use GENERAL (spec 12.4 "Image Layouts").
     const VkDescriptorImageInfo srcInfo{VK_NULL_HANDLE, t.src.view.get(), VK_IMAGE_LAYOUT_GENERAL};
-    const VkDescriptorImageInfo encInfo{VK_NULL_HANDLE, t.enc.view.get(), VK_IMAGE_LAYOUT_GENERAL};
-    const VkDescriptorImageInfo texInfo{sampler.get(), t.enc.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     const VkDescriptorImageInfo dstInfo{VK_NULL_HANDLE, out.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     const VkDescriptorBufferInfo glyphInfo{glyphs.buffer.get(), 0, VK_WHOLE_SIZE};
     const auto general = [](const GpuImage& i) {
       return VkDescriptorImageInfo{VK_NULL_HANDLE, i.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     };
-    const VkDescriptorBufferInfo fxaaEdgesInfo{t.fxaaEdges.buffer.get(), 0, VK_WHOLE_SIZE};
     const VkDescriptorImageInfo edgesInfo = general(t.edges), weightsInfo = general(t.weights);
     const VkDescriptorImageInfo areaInfo = general(areaTex), searchInfo = general(searchTex);
     const VkDescriptorImageInfo depthInfo = general(t.depth), levelsInfo = general(levelsTex);
-    constexpr int kImages = 10;
-    VkWriteDescriptorSet w[kImages + 2]{};
-    const VkDescriptorImageInfo* infos[kImages] = {&srcInfo,   &encInfo,     &texInfo,  &dstInfo,
-                                                   &edgesInfo, &weightsInfo, &areaInfo, &searchInfo,
-                                                   &depthInfo, &levelsInfo};
-    VkDescriptorType types[kImages];
-    std::fill(types, types + kImages, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE);
-    types[2] = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    const VkDescriptorImageInfo srcTexInfo{sampler.get(), t.src.view.get(),
+                                           VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    const VkDescriptorImageInfo encTexInfo{sampler.get(), t.enc.view.get(),
+                                           VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    const VkDescriptorImageInfo lumaTexInfo{sampler.get(), t.luma.view.get(),
+                                            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    constexpr int kImages = 8;
+    VkWriteDescriptorSet w[kImages + 5]{};
+    const VkDescriptorImageInfo* infos[kImages] = {&srcInfo,  &dstInfo,    &edgesInfo, &weightsInfo,
+                                                   &areaInfo, &searchInfo, &depthInfo, &levelsInfo};
     const uint32_t bindings[kImages] = {
-        MOIRE_POST_BINDING_SRC,        MOIRE_POST_BINDING_ENC,
-        MOIRE_POST_BINDING_ENC_TEX,    MOIRE_POST_BINDING_DST,
+        MOIRE_POST_BINDING_SRC,        MOIRE_POST_BINDING_DST,
         MOIRE_POST_BINDING_SMAA_EDGES, MOIRE_POST_BINDING_SMAA_WEIGHTS,
         MOIRE_POST_BINDING_SMAA_AREA,  MOIRE_POST_BINDING_SMAA_SEARCH,
         MOIRE_POST_BINDING_DEPTH,      MOIRE_POST_BINDING_SMAA_LEVELS};
@@ -324,7 +464,7 @@ struct PostPass::Impl {
       w[i].dstSet = set;
       w[i].dstBinding = bindings[i];
       w[i].descriptorCount = 1;
-      w[i].descriptorType = types[i];
+      w[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
       w[i].pImageInfo = infos[i];
     }
     w[kImages].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
@@ -333,13 +473,27 @@ struct PostPass::Impl {
     w[kImages].descriptorCount = 1;
     w[kImages].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     w[kImages].pBufferInfo = &glyphInfo;
-    w[kImages + 1] = w[kImages];
-    w[kImages + 1].dstBinding = MOIRE_POST_BINDING_EDGES;
-    w[kImages + 1].pBufferInfo = &fxaaEdgesInfo;
-    vkUpdateDescriptorSets(dev, kImages + 2, w, 0, nullptr);
+    // prepare's set: the input; its luma binding, unused by prepare, names the input too (a
+    // bound set with a never-written descriptor crashed lavapipe 22.3 in the draw, although
+    // the spec only asks statically used descriptors to be valid). detect's and FXAA's set: the
+    // encoded image and the luma.
+    const VkDescriptorImageInfo* fxaaInfos[4] = {&srcTexInfo, &srcTexInfo, &encTexInfo,
+                                                 &lumaTexInfo};
+    for (int i = 0; i < 4; ++i) {
+      VkWriteDescriptorSet& f = w[kImages + 1 + i];
+      f.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+      f.dstSet = i < 2 ? prepareSet : fxaaSet;
+      f.dstBinding = i % 2 == 0 ? MOIRE_FXAA_BINDING_TEX : MOIRE_FXAA_BINDING_LUMA;
+      f.descriptorCount = 1;
+      f.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+      f.pImageInfo = fxaaInfos[i];
+    }
+    vkUpdateDescriptorSets(dev, kImages + 5, w, 0, nullptr);
 
     const auto groups = [](uint32_t n) { return (n + MOIRE_POST_GROUP - 1) / MOIRE_POST_GROUP; };
     constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    constexpr VkPipelineStageFlags2 kFragment = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+    constexpr VkPipelineStageFlags2 kColorOut = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
     ctx.submitNow([&](VkCommandBuffer cmd) {
       // Upload: the previous run's accesses finished before its fence; UNDEFINED discards.
       ctx.passBegin(cmd, "post upload");
@@ -352,51 +506,35 @@ struct PostPass::Impl {
       copy.imageExtent = {W, H, 1};
       vkCmdCopyBufferToImage(cmd, t.upload.buffer.get(), t.src.image.get(),
                              VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
-      // The copy's writes -> compute reads (and the overlay's writes when it draws on src).
-      barrier(cmd,
-              {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, VK_PIPELINE_STAGE_2_COPY_BIT,
-               VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kCompute,
-               VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-               VK_IMAGE_LAYOUT_GENERAL});
+      // The copy's writes -> prepare's sampled reads (FXAA), or compute reads (and the
+      // overlay's writes when it draws on src).
+      if (doFxaa)
+        barrier(cmd,
+                {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, VK_PIPELINE_STAGE_2_COPY_BIT,
+                 VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kFragment,
+                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+      else
+        barrier(cmd,
+                {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, VK_PIPELINE_STAGE_2_COPY_BIT,
+                 VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kCompute,
+                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                 VK_IMAGE_LAYOUT_GENERAL});
       ctx.passEnd(cmd, "post upload");
+      // The last access to `out` before the overlay and the readback.
+      VkPipelineStageFlags2 outStage = kCompute;
+      VkAccessFlags2 outAccess = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+      VkImageLayout outLayout = VK_IMAGE_LAYOUT_GENERAL;
+      if (doFxaa) {
+        ctx.passBegin(cmd, "fxaa");  // prepare (encode + luma), detect and FXAA
+        recordFxaa(cmd, W, H, push, prepareSet, fxaaSet, s.fxaa.debugEdges);
+        ctx.passEnd(cmd, "fxaa");
+        outStage = kColorOut;
+        outAccess = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
+        outLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+      }
       vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout.get(), 0, 1, &set, 0,
                               nullptr);
       vkCmdPushConstants(cmd, layout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-      if (doFxaa) {
-        ctx.passBegin(cmd, "fxaa");  // prepare (encode + luma), detect and FXAA
-        barrier(cmd, {t.enc.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
-                      VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, kCompute,
-                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
-        barrier(cmd, {t.dst.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
-                      VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, kCompute,
-                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, prepare.get());
-        vkCmdDispatch(cmd, groups(W), groups(H), 1);
-        // prepare's storage writes -> fxaa's sampled reads and texel fetches.
-        barrier(cmd, {t.enc.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
-                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL, kCompute,
-                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_GENERAL});
-        // The edge list starts empty: {groupsX 0, groupsY 1, groupsZ 1, count 0}.
-        const uint32_t header[4] = {0, 1, 1, 0};
-        vkCmdUpdateBuffer(cmd, t.fxaaEdges.buffer.get(), 0, sizeof header, header);
-        bufferBarrier(cmd, t.fxaaEdges.buffer.get(), VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
-                      VK_ACCESS_2_TRANSFER_WRITE_BIT, kCompute,
-                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-        // Every pixel's early exit; the edge pixels are listed (fxaa_detect.comp says why).
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, detect.get());
-        vkCmdDispatch(cmd, groups(W), groups(H), 1);
-        // The list -> the indirect dispatch's parameters and fxaa's reads; detect's output
-        // writes -> fxaa's writes of the other pixels (no overlap, ordered anyway).
-        bufferBarrier(cmd, t.fxaaEdges.buffer.get(), kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | kCompute,
-                      VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
-        barrier(cmd, {t.dst.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
-                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL, kCompute,
-                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fxaa.get());
-        vkCmdDispatchIndirect(cmd, t.fxaaEdges.buffer.get(), 0);
-        ctx.passEnd(cmd, "fxaa");
-      }
       if (doSmaa) {
         ctx.passBegin(cmd, "smaa");  // edges, blending weights, neighbourhood blending
         recordSmaa(cmd, W, H, depthEdges, passes != nullptr, copy);
@@ -404,9 +542,12 @@ struct PostPass::Impl {
       }
       if (s.overlay) {
         // The AA result is complete before the HUD overwrites part of it (write-after-write).
-        barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
-                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL, kCompute,
-                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
+        barrier(cmd,
+                {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, outStage, outAccess, outLayout,
+                 kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
+        outStage = kCompute;
+        outAccess = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+        outLayout = VK_IMAGE_LAYOUT_GENERAL;
         ctx.passBegin(cmd, "overlay");
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, overlay.get());
         vkCmdDispatch(cmd, groups(static_cast<uint32_t>(hud.w)),
@@ -414,9 +555,8 @@ struct PostPass::Impl {
         ctx.passEnd(cmd, "overlay");
       }
       ctx.passBegin(cmd, "post readback");
-      barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kCompute,
-                    VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL,
-                    VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+      barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, outStage, outAccess,
+                    outLayout, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
                     VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
       vkCmdCopyImageToBuffer(cmd, out.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                              t.readback.buffer.get(), 1, &copy);
@@ -434,6 +574,88 @@ struct PostPass::Impl {
                   result.pixels.size() * sizeof(float));
     }
     return result;
+  }
+
+  // FXAA's fragment passes (the input already in SHADER_READ_ONLY_OPTIMAL for prepare):
+  //  1. prepare: the input -> the encoded image (its own rendering instance: detect and FXAA
+  //     read neighbours that prepare writes in other tiles);
+  //  2. detect and 3. FXAA: one rendering instance on the input image (colour, LOAD) and the edge
+  //     marks (depth, cleared to 1). Depth writes and tests of draws in one instance are in
+  //     primitive order (spec 28.1 "Primitive Order"), so FXAA's early test sees detect's marks
+  //     without a barrier. The input ends in COLOR_ATTACHMENT_OPTIMAL after colour writes.
+  void recordFxaa(VkCommandBuffer cmd, uint32_t W, uint32_t H, const PostPush& push,
+                  VkDescriptorSet prepareSet, VkDescriptorSet fxaaSet, bool debugView) {
+    constexpr VkPipelineStageFlags2 kFragment = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+    constexpr VkPipelineStageFlags2 kColorOut = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+    constexpr VkPipelineStageFlags2 kTests =
+        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+    const VkViewport viewport{0.0f, 0.0f, static_cast<float>(W), static_cast<float>(H), 0.0f, 1.0f};
+    const VkRect2D area{{0, 0}, {W, H}};
+    const auto begin = [&](VkImageView color, VkAttachmentLoadOp load, VkImageView luma,
+                           VkImageView marks) {
+      VkRenderingAttachmentInfo c[2]{};
+      for (int i = 0; i < 2; ++i) {
+        c[i].sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
+        c[i].imageView = i == 0 ? color : luma;
+        c[i].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        c[i].loadOp = load;
+        c[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+      }
+      VkRenderingAttachmentInfo d{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+      d.imageView = marks;
+      d.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+      d.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+      d.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+      d.clearValue.depthStencil = {1.0f, 0};
+      VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+      ri.renderArea = area;
+      ri.layerCount = 1;
+      ri.colorAttachmentCount = luma ? 2 : 1;
+      ri.pColorAttachments = c;
+      ri.pDepthAttachment = marks ? &d : nullptr;
+      vkCmdBeginRendering(cmd, &ri);
+      vkCmdSetViewport(cmd, 0, 1, &viewport);
+      vkCmdSetScissor(cmd, 0, 1, &area);
+    };
+    const auto draw = [&](VkPipeline p, VkDescriptorSet set) {
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, fxaaLayout.get(), 0, 1, &set, 0,
+                              nullptr);
+      vkCmdPushConstants(cmd, fxaaLayout.get(), VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push,
+                         &push);
+      vkCmdDraw(cmd, 3, 1, 0, 0);
+    };
+    // 1. prepare. The encoded image is rewritten in full: UNDEFINED discards the last run's.
+    for (GpuImage* i : {&t.enc, &t.luma})
+      barrier(cmd, {i->image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kFragment, VK_ACCESS_2_NONE,
+                    VK_IMAGE_LAYOUT_UNDEFINED, kColorOut, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL});
+    begin(t.enc.view.get(), VK_ATTACHMENT_LOAD_OP_DONT_CARE, t.luma.view.get(), VK_NULL_HANDLE);
+    draw(prepare.get(), prepareSet);
+    vkCmdEndRendering(cmd);
+    // prepare's colour writes -> the sampled reads of detect and FXAA; prepare's reads of the
+    // input -> FXAA's colour reads (LOAD) and writes of it (write-after-read); the marks start
+    // undefined (cleared by the load op, a depth write).
+    for (GpuImage* i : {&t.enc, &t.luma})
+      barrier(cmd, {i->image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kColorOut,
+                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, kFragment,
+                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+    barrier(cmd, {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, kFragment,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                  kColorOut,
+                  VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                  VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL});
+    barrier(cmd, {t.marks.image.get(), VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, kTests, VK_ACCESS_2_NONE,
+                  VK_IMAGE_LAYOUT_UNDEFINED, kTests,
+                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                  VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL});
+    // 2. + 3. The debug view skips the marks: its FXAA draw covers every pixel.
+    begin(t.src.view.get(), VK_ATTACHMENT_LOAD_OP_LOAD, VK_NULL_HANDLE, t.marks.view.get());
+    if (!debugView) draw(detect.get(), fxaaSet);
+    draw(debugView ? fxaaAll.get() : fxaa.get(), fxaaSet);
+    vkCmdEndRendering(cmd);
   }
 
   // SMAA's three dispatches (descriptors and push constants already bound). The edge and weight

@@ -1,8 +1,10 @@
 #pragma once
-// The GPU post-processing pass (render.post): compute dispatches in one submission —
-// shaders/post_prepare.comp (linear -> sRGB-encoded + luma), shaders/fxaa.comp (FXAA 3.11
-// quality), or shaders/smaa_edges / smaa_weights / smaa_blend.comp (SMAA 1x, with the tables of
-// core/smaa.hpp uploaded once as images), then shaders/post_overlay.comp (the HUD, after the AA).
+// The GPU post-processing pass (render.post), in one submission: FXAA 3.11 quality as three
+// full-screen fragment passes (shaders/post_prepare.frag: linear -> sRGB-encoded + luma;
+// fxaa_detect.frag: the early exit, marking edge pixels in a depth attachment; fxaa.frag: the
+// edge search on the marked pixels only, drawn into the input image), or the compute
+// dispatches shaders/smaa_edges / smaa_weights / smaa_blend.comp (SMAA 1x, with the tables of
+// core/smaa.hpp uploaded once as images); then shaders/post_overlay.comp (the HUD, after the AA).
 // Input and output are the renderers' linear float RGBA, so the pass can run on any image
 // (GpuRenderer::postProcess).
 #include <memory>

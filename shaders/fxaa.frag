@@ -1,19 +1,27 @@
 #version 460
-// Post pass 2: FXAA 3.11, quality algorithm (T. Lottes, "FXAA 3.11", NVIDIA 2011), on the
-// sRGB-encoded image post_prepare.comp wrote, sampling at pixel centres. One invocation per pixel
-// that fxaa_detect.comp listed (an indirect dispatch); the others were written there.
+// FXAA pass 3: FXAA 3.11, quality algorithm (T. Lottes, "FXAA 3.11", NVIDIA 2011), on the
+// sRGB-encoded image post_prepare.frag wrote, sampling at pixel centres. Drawn into the input
+// image itself with the colour write mask RGB: a pixel FXAA leaves unchanged is discarded, and
+// the alpha of every pixel stays the input's. With the early EQUAL depth test against
+// fxaa_detect.frag's marks it runs on the edge pixels only; the debug view draws it without the
+// test, so its early exit writes the grey of the pixels below the threshold.
 // The CPU reference (src/ref/post.cpp) is an independent implementation of the same description.
 #extension GL_GOOGLE_include_directive : require
 
 #include "fxaa_common.glsl"
 
+layout(early_fragment_tests) in;
+// The debug view, as a specialization constant (spec 10.9): lavapipe executes both sides of
+// every branch, so a run-time flag would make every FXAA pixel pay the debug colours' decodes.
+layout(constant_id = 0) const bool kDebugView = false;
+layout(location = 0) out vec4 outColor;  // rgb written; alpha masked off
+
 float stepLength(int k) {
   return pc.steps[k / 4][k % 4];
 }
 
-void fxaaPixel(ivec2 p) {
-  const vec4 src = imageLoad(srcImg, p);
-  const bool debug = (pc.size.z & MOIRE_POST_FLAG_DEBUG_EDGES) != 0;
+void main() {
+  const ivec2 p = ivec2(gl_FragCoord.xy);
   const vec2 rcpFrame = 1.0 / vec2(pc.size.xy);
   vec2 posM = (vec2(p) + 0.5) * rcpFrame;  // the pixel centre
 
@@ -23,10 +31,11 @@ void fxaaPixel(ivec2 p) {
   float lumaN = lumaAt(p + ivec2(0, -1));
   const float lumaW = lumaAt(p + ivec2(-1, 0));
 
-  // Early exit (fxaa_detect.comp did not list such pixels; kept so the pass stands alone).
+  // Early exit: the depth test already removed such pixels, except in the debug view.
   float range;
   if (fxaaEarlyExit(lumaM, lumaN, lumaW, lumaE, lumaS, range)) {
-    imageStore(dstImg, p, debug ? vec4(srgbDecode(vec3(0.5 * lumaM)), src.a) : src);
+    if (!kDebugView) discard;
+    outColor = vec4(srgbDecode(vec3(0.5 * lumaM)), 1.0);
     return;
   }
 
@@ -60,12 +69,12 @@ void fxaaPixel(ivec2 p) {
   const float gradient = max(abs(gradientN), abs(gradientS));
   if (pairN) lengthSign = -lengthSign;
 
-  if (debug) {
+  if (kDebugView) {
     // Horizontal edges gold (steeper neighbour north) / orange (south); vertical edges blue
     // (west) / cyan (east). The colours are sRGB-encoded.
     const vec3 c = horzSpan ? (pairN ? vec3(1.0, 0.75, 0.0) : vec3(1.0, 0.4, 0.0))
                             : (pairN ? vec3(0.0, 0.5, 1.0) : vec3(0.0, 1.0, 1.0));
-    imageStore(dstImg, p, vec4(srgbDecode(c), src.a));
+    outColor = vec4(srgbDecode(c), 1.0);
     return;
   }
 
@@ -83,8 +92,8 @@ void fxaaPixel(ivec2 p) {
 
   vec2 posN = posB - offNP * stepLength(0);
   vec2 posP = posB + offNP * stepLength(0);
-  float lumaEndN = lumaOf(textureLod(encTex, posN, 0.0)) - 0.5 * lumaNN;
-  float lumaEndP = lumaOf(textureLod(encTex, posP, 0.0)) - 0.5 * lumaNN;
+  float lumaEndN = lumaLinear(posN) - 0.5 * lumaNN;
+  float lumaEndP = lumaLinear(posP) - 0.5 * lumaNN;
   bool doneN = abs(lumaEndN) >= gradientScaled;
   bool doneP = abs(lumaEndP) >= gradientScaled;
   const int count = pc.size.w;
@@ -94,11 +103,11 @@ void fxaaPixel(ivec2 p) {
     if (!doneP) posP += offNP * stepLength(k);
     if (k + 1 == count) break;
     if (!doneN) {
-      lumaEndN = lumaOf(textureLod(encTex, posN, 0.0)) - 0.5 * lumaNN;
+      lumaEndN = lumaLinear(posN) - 0.5 * lumaNN;
       doneN = abs(lumaEndN) >= gradientScaled;
     }
     if (!doneP) {
-      lumaEndP = lumaOf(textureLod(encTex, posP, 0.0)) - 0.5 * lumaNN;
+      lumaEndP = lumaLinear(posP) - 0.5 * lumaNN;
       doneP = abs(lumaEndP) >= gradientScaled;
     }
   }
@@ -115,22 +124,11 @@ void fxaaPixel(ivec2 p) {
   const float subpixF = (3.0 - 2.0 * subpixC) * subpixC * subpixC;
   const float subpixH = subpixF * subpixF * pc.params.z;
   const float offset = max(goodSpan ? pixelOffset : 0.0, subpixH);
-  if (!(offset > 0.0)) {
-    imageStore(dstImg, p, src);  // a fetch at the centre: the input pixel itself
-    return;
-  }
+  if (!(offset > 0.0)) discard;  // a fetch at the centre: the input pixel itself, left as it is
   if (horzSpan)
     posM.y += offset * lengthSign;
   else
     posM.x += offset * lengthSign;
   const vec4 c = textureLod(encTex, posM, 0.0);  // the one bilinear fetch
-  imageStore(dstImg, p, vec4(srgbDecode(c.rgb), src.a));
-}
-
-void main() {
-  const uint i =
-      gl_WorkGroupID.x * uint(MOIRE_POST_GROUP * MOIRE_POST_GROUP) + gl_LocalInvocationIndex;
-  if (i >= edgeCount) return;
-  const uint packed = edgePixels[i];
-  fxaaPixel(ivec2(packed & 0xFFFFu, packed >> 16));
+  outColor = vec4(srgbDecode(c.rgb), 1.0);
 }
