@@ -212,12 +212,15 @@ json measureBandwidth() {
 }
 
 // Bytes a full-screen pass reads and writes (its images, once each), for the bandwidth bound.
-// fxaa: prepare reads the RGBA32F input and writes the RGBA32F encoded image, FXAA reads it and
-// writes the RGBA32F output (src/gpu/post_pass.cpp). resolve: N RGBA32F samples read, one
-// RGBA32F pixel written.
+// fxaa (src/gpu/post_pass.cpp): prepare reads the RGBA32F input (16 bytes a pixel) and writes
+// the RGBA32F encoded image and the R32F luma (16 + 4); detect reads the luma (4) and clears the
+// D16 edge marks (2); FXAA's depth test reads the marks (2): 44 bytes a pixel. The marks
+// written and FXAA's own reads and writes happen at edge pixels only (FXAA draws in place on the
+// input), a share that depends on the image and is left out: the bound is a lower bound.
+// resolve: N RGBA32F samples read, one RGBA32F pixel written.
 std::optional<double> passBytes(const std::string& pass, int w, int h, int samples) {
   const double px = static_cast<double>(w) * h;
-  if (pass == "fxaa") return px * 16.0 * 4.0;
+  if (pass == "fxaa") return px * (16.0 + 16.0 + 4.0 + 4.0 + 2.0 + 2.0);
   if (pass == "resolve") return px * 16.0 * (samples + 1);
   // smaa: edges (read the input, write the edge image), weights (read edges, write weights),
   // blending (read the input and the weights, write the output), every image RGBA32F; the small
