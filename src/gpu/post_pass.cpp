@@ -33,9 +33,11 @@ constexpr VkFormat kMarkFormat = VK_FORMAT_D16_UNORM;
 // fetches of detect and FXAA read one channel instead of four.
 constexpr VkFormat kLumaFormat = VK_FORMAT_R32_SFLOAT;
 
-// Images and host buffers, kept across runs of the same size.
+// Images and host buffers, kept across runs of the same size; FXAA's and SMAA's own are made on
+// the first run that needs them (an FXAA run holds no SMAA images, and the other way round).
 struct PostTargets {
   uint32_t width = 0, height = 0;
+  bool fxaaReady = false, smaaReady = false;
   GpuImage src, enc, dst;
   GpuImage luma, marks;            // FXAA: luma (kLumaFormat), the edge pixels (kMarkFormat)
   GpuImage edges, weights, depth;  // SMAA
@@ -321,49 +323,58 @@ struct PostPass::Impl {
     });
   }
 
-  void ensureTargets(uint32_t w, uint32_t h) {
-    if (t.width == w && t.height == h) return;
-    {
-      PostTargets old = std::move(t);  // handles before memory, as in GpuRenderer
+  void ensureTargets(uint32_t w, uint32_t h, bool fxaa, bool smaa) {
+    if (t.width != w || t.height != h) {
+      {
+        PostTargets old = std::move(t);  // handles before memory, as in GpuRenderer
+      }
+      t = PostTargets{};
+      t.width = w;
+      t.height = h;
     }
-    t = PostTargets{};
-    t.width = w;
-    t.height = h;
     ImageDesc d;
     d.width = w;
     d.height = h;
     d.format = kPostFormat;
-    // The input is also FXAA's output: prepare samples it, FXAA draws into it (in place).
-    d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
-              VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
-              VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
-    t.src = createImage(ctx, d, "post input");
-    d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-    t.dst = createImage(ctx, d, "post output");  // SMAA's
-    d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-    t.enc = createImage(ctx, d, "post encoded");
-    ImageDesc md = d;
-    ImageDesc ld = d;
-    ld.format = kLumaFormat;
-    t.luma = createImage(ctx, ld, "fxaa luma");
-    md.format = kMarkFormat;
-    md.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
-    md.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
-    t.marks = createImage(ctx, md, "fxaa edge marks");
-    d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-    t.edges = createImage(ctx, d, "smaa edges");
-    t.weights = createImage(ctx, d, "smaa weights");
-    d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-    t.depth = createImage(ctx, d, "post depth");
     const VkDeviceSize bytes = VkDeviceSize{16} * w * h;
-    t.upload = createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "post upload");
-    t.depthUpload =
-        createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "post depth upload");
-    t.readback = createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "post readback");
-    t.edgesReadback =
-        createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "smaa edges readback");
-    t.weightsReadback =
-        createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "smaa weights readback");
+    if (!t.src.image) {
+      // The input is also FXAA's output: prepare samples it, FXAA draws into it (in place).
+      d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+                VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
+                VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+      t.src = createImage(ctx, d, "post input");
+      t.upload = createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "post upload");
+      t.readback =
+          createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "post readback");
+    }
+    if (fxaa && !t.fxaaReady) {
+      d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+      t.enc = createImage(ctx, d, "post encoded");
+      ImageDesc ld = d;
+      ld.format = kLumaFormat;
+      t.luma = createImage(ctx, ld, "fxaa luma");
+      ImageDesc md = d;
+      md.format = kMarkFormat;
+      md.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+      md.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
+      t.marks = createImage(ctx, md, "fxaa edge marks");
+      t.fxaaReady = true;
+    }
+    if (smaa && !t.smaaReady) {
+      d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+      t.dst = createImage(ctx, d, "post output");
+      t.edges = createImage(ctx, d, "smaa edges");
+      t.weights = createImage(ctx, d, "smaa weights");
+      d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+      t.depth = createImage(ctx, d, "post depth");
+      t.depthUpload =
+          createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "post depth upload");
+      t.edgesReadback =
+          createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "smaa edges readback");
+      t.weightsReadback =
+          createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "smaa weights readback");
+      t.smaaReady = true;
+    }
   }
 
   ImageF run(const ImageF& in, const PostSettings& s, const ImageF* depth, SmaaPassImages* passes) {
@@ -374,12 +385,12 @@ struct PostPass::Impl {
       throw std::invalid_argument("SMAA depth edge detection needs a depth image of the same size");
     if (!layout) init();
     const auto W = static_cast<uint32_t>(in.width), H = static_cast<uint32_t>(in.height);
-    ensureTargets(W, H);
+    const bool doFxaa = s.method == PostMethod::Fxaa;
+    ensureTargets(W, H, doFxaa, doSmaa);
     std::memcpy(t.upload.mapped, in.pixels.data(), in.pixels.size() * sizeof(float));
     if (depthEdges)
       std::memcpy(t.depthUpload.mapped, depth->pixels.data(), depth->pixels.size() * sizeof(float));
 
-    const bool doFxaa = s.method == PostMethod::Fxaa;
     PostPush push{};
     push.size = glm::ivec4(in.width, in.height, 0, 0);
     if (doFxaa) {
@@ -435,12 +446,14 @@ struct PostPass::Impl {
     // FXAA and the overlay alone draw on the input image itself; SMAA writes dst.
     GpuImage& out = doSmaa ? t.dst : t.src;
     // Storage accesses use GENERAL (spec 12.4 "Image Layouts").
-    const VkDescriptorImageInfo srcInfo{VK_NULL_HANDLE, t.src.view.get(), VK_IMAGE_LAYOUT_GENERAL};
-    const VkDescriptorImageInfo dstInfo{VK_NULL_HANDLE, out.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     const VkDescriptorBufferInfo glyphInfo{glyphs.buffer.get(), 0, VK_WHOLE_SIZE};
-    const auto general = [](const GpuImage& i) {
-      return VkDescriptorImageInfo{VK_NULL_HANDLE, i.view.get(), VK_IMAGE_LAYOUT_GENERAL};
+    // Without SMAA its images do not exist: its bindings (not used by the overlay) name the
+    // input instead, so that every descriptor of the bound set is valid.
+    const auto general = [&](const GpuImage& i) {
+      return VkDescriptorImageInfo{VK_NULL_HANDLE, i.view ? i.view.get() : t.src.view.get(),
+                                   VK_IMAGE_LAYOUT_GENERAL};
     };
+    const VkDescriptorImageInfo srcInfo = general(t.src), dstInfo = general(out);
     const VkDescriptorImageInfo edgesInfo = general(t.edges), weightsInfo = general(t.weights);
     const VkDescriptorImageInfo areaInfo = general(areaTex), searchInfo = general(searchTex);
     const VkDescriptorImageInfo depthInfo = general(t.depth), levelsInfo = general(levelsTex);
@@ -476,7 +489,7 @@ struct PostPass::Impl {
     // prepare's set: the input; its luma binding, unused by prepare, names the input too (a
     // bound set with a never-written descriptor crashed lavapipe 22.3 in the draw, although
     // the spec only asks statically used descriptors to be valid). detect's and FXAA's set: the
-    // encoded image and the luma.
+    // encoded image and the luma. Written only for FXAA (its images exist then).
     const VkDescriptorImageInfo* fxaaInfos[4] = {&srcTexInfo, &srcTexInfo, &encTexInfo,
                                                  &lumaTexInfo};
     for (int i = 0; i < 4; ++i) {
@@ -488,7 +501,7 @@ struct PostPass::Impl {
       f.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
       f.pImageInfo = fxaaInfos[i];
     }
-    vkUpdateDescriptorSets(dev, kImages + 5, w, 0, nullptr);
+    vkUpdateDescriptorSets(dev, kImages + (doFxaa ? 5 : 1), w, 0, nullptr);
 
     const auto groups = [](uint32_t n) { return (n + MOIRE_POST_GROUP - 1) / MOIRE_POST_GROUP; };
     constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
