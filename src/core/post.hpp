@@ -1,7 +1,7 @@
 #pragma once
 // Contracts of the post-processing pass shared by both paths (data, not algorithms): the FXAA
 // quality presets' search step lengths, the HUD overlay's layout and its bitmap font. The FXAA
-// and overlay algorithms themselves are written twice: shaders/fxaa.comp and src/ref/post.cpp.
+// and overlay algorithms themselves are written twice: shaders/fxaa.frag and src/ref/post.cpp.
 #include <array>
 #include <cstdint>
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
 // The CPU reference of the post-processing pass (docs/FEATURES.md "Post-processing AA"): FXAA
 // 3.11's quality algorithm and the HUD overlay, written from the published description (Lottes,
-// "FXAA 3.11", 2011) independently of shaders/fxaa.comp. Input and output are the renderers'
+// "FXAA 3.11", 2011) independently of shaders/fxaa.frag. Input and output are the renderers'
 // linear float RGBA; the FXAA itself works on the sRGB-encoded image.
 #include "core/image.hpp"
 #include "core/settings.hpp"
