@@ -147,6 +147,32 @@ TEST(PostGpu, FlatImageIsUnchanged) {
   expectNoValidationMessages();
 }
 
+// The GPU FXAA draws into the input image with the colour write mask RGB and leaves the pixels
+// it does not change alone (src/gpu/post_pass.cpp): alpha must stay the input's at every pixel,
+// blended or not, in the debug view too, and at an odd size (last row and column without a 2x2
+// partner; the full-screen triangle must cover them).
+TEST(PostGpu, AlphaPassesThroughAtOddSizes) {
+  ImageF in = randomShapesImage(67, 33, 7);
+  for (int y = 0; y < in.height; ++y)
+    for (int x = 0; x < in.width; ++x) {
+      glm::vec4 c = in.at(x, y);
+      c.a = static_cast<float>((x * 7 + y * 13) % 256) / 255.0f;
+      in.set(x, y, c);
+    }
+  for (bool debug : {false, true}) {
+    PostSettings s = fxaaSettings();
+    s.fxaa.debugEdges = debug;
+    const ImageF out = gpu().postProcess(in, s);
+    int wrongAlpha = 0;
+    for (int y = 0; y < in.height; ++y)
+      for (int x = 0; x < in.width; ++x) wrongAlpha += out.at(x, y).a == in.at(x, y).a ? 0 : 1;
+    EXPECT_EQ(wrongAlpha, 0) << (debug ? "debug view" : "fxaa");
+    EXPECT_GT(changedPixels(out, in), 0) << "no pixel changed: the test would see no edge";
+  }
+  expectNoValidationMessages();
+  expectPostParity(in, fxaaSettings(), "67x33, varying alpha");
+}
+
 TEST(PostGpu, ContrastBelowThresholdIsUnchanged) {
   // Encoded luma 0.50 vs 0.57: range 0.07 < max(0.0833, 0.166 * 0.57).
   const ImageF low = checkerImage(16, 16, 0.50f, 0.57f);
