@@ -1,7 +1,8 @@
-// The post-processing pass on the GPU path (shaders/fxaa.comp, post_overlay.comp) against the
-// CPU reference (src/ref/post.cpp), both fed the SAME input image, plus the FXAA invariants on
-// the GPU path itself. Gate from ../shared/REFERENCE-NOTES.md: 2 steps for >= 99.5 % of pixels,
-// the rest within the 3x3 input min/max.
+// The post-processing pass on the GPU path (shaders/post_prepare.frag, fxaa_detect.frag,
+// fxaa.frag, post_overlay.comp) against the CPU reference (src/ref/post.cpp), both fed the SAME
+// input image, plus the FXAA invariants on the GPU path itself. Gate from
+// ../shared/REFERENCE-NOTES.md: 2 steps for >= 99.5 % of pixels, the rest within the 3x3 input
+// min/max.
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -145,6 +146,32 @@ TEST(PostGpu, FlatImageIsUnchanged) {
   for (int preset : {10, 39})
     EXPECT_EQ(changedPixels(gpu().postProcess(in, fxaaSettings(preset)), in), 0);
   expectNoValidationMessages();
+}
+
+// The GPU FXAA draws into the input image with the colour write mask RGB and leaves the pixels
+// it does not change alone (src/gpu/post_pass.cpp): alpha must stay the input's at every pixel,
+// blended or not, in the debug view too, and at an odd size (last row and column without a 2x2
+// partner; the full-screen triangle must cover them).
+TEST(PostGpu, AlphaPassesThroughAtOddSizes) {
+  ImageF in = randomShapesImage(67, 33, 7);
+  for (int y = 0; y < in.height; ++y)
+    for (int x = 0; x < in.width; ++x) {
+      glm::vec4 c = in.at(x, y);
+      c.a = static_cast<float>((x * 7 + y * 13) % 256) / 255.0f;
+      in.set(x, y, c);
+    }
+  for (bool debug : {false, true}) {
+    PostSettings s = fxaaSettings();
+    s.fxaa.debugEdges = debug;
+    const ImageF out = gpu().postProcess(in, s);
+    int wrongAlpha = 0;
+    for (int y = 0; y < in.height; ++y)
+      for (int x = 0; x < in.width; ++x) wrongAlpha += out.at(x, y).a == in.at(x, y).a ? 0 : 1;
+    EXPECT_EQ(wrongAlpha, 0) << (debug ? "debug view" : "fxaa");
+    EXPECT_GT(changedPixels(out, in), 0) << "no pixel changed: the test would see no edge";
+  }
+  expectNoValidationMessages();
+  expectPostParity(in, fxaaSettings(), "67x33, varying alpha");
 }
 
 TEST(PostGpu, ContrastBelowThresholdIsUnchanged) {
