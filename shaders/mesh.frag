@@ -49,6 +49,9 @@ layout(constant_id = 10) const bool kEnvironment = false;
 // True only in the pipelines of draws with a `special` block (issue 7): elsewhere the special
 // maps below are compiled out (MOIRE_FLAG_SPECIAL).
 layout(constant_id = 12) const bool kSpecial = false;
+// The shader filter (MOIRE_FILTER_*) of every draw of this pipeline, so that mfFilter keeps only
+// that one (gpu_renderer.cpp kVarFilterShift); 15: the draw's vTexMode chooses at run time.
+layout(constant_id = 14) const uint kShaderFilter = 15u;
 
 void main() {
   DrawData d = draws[pc.drawIndex];
@@ -119,7 +122,12 @@ void main() {
     return;
   }
   vec2 uv = (mode & MOIRE_TEX_AFFINE) != 0u ? uvA : uvP;
-  vec4 tex;
+  // The kShaderPaths variant draws only shader-filtered textures and debug views
+  // (gpu_renderer.cpp picks it from MOIRE_TEX_SHADER | the debug bits), so there the hardware
+  // lookup below would be overwritten or unused; it is compiled out rather than branched around
+  // because llvmpipe executes masked-off branches too (and with max_anisotropy it is the
+  // sampler's whole anisotropic filter: docs/PERFORMANCE.md).
+  vec4 tex = vec4(1.0);
   // Coarse derivatives, one pair per 2x2 quad, as the sampler takes them (docs/RENDERING.md LOD).
   vec2 ddx, ddy;
   // Projection mappings (issue 7): the coordinate from the proxy, the derivatives seam-free
@@ -127,22 +135,27 @@ void main() {
   bool mapInside = true;
   if (kMapping && (vMapFlat.x & 255u) != MOIRE_MAP_UV) {
     mapApply(vMapFlat, mapCoordIn, objNormalIn, uv, ddx, ddy, mapInside);
-    tex = textureGrad(baseColorTex, uv, ddx, ddy);
+    if (!kShaderPaths) tex = textureGrad(baseColorTex, uv, ddx, ddy);
   } else {
-    tex = texture(baseColorTex, uv);
+    if (!kShaderPaths) tex = texture(baseColorTex, uv);
     ddx = dFdxCoarse(uv);
     ddy = dFdyCoarse(uv);
   }
   if (kShaderPaths) {
     const TexState ts = texState(vTexMode, vTexLod);
-    const uint debugMode = (mode >> MOIRE_TEX_DEBUG_SHIFT) & 15u;
+    // A pipeline specialized to one shader filter never draws a debug view (gpu_renderer.cpp),
+    // so there the debug views are compiled out too (masked, they cost as much as a probe).
+    const uint debugMode = kShaderFilter != 15u ? MOIRE_DEBUG_NONE
+                                                : (mode >> MOIRE_TEX_DEBUG_SHIFT) & 15u;
     if (debugMode != MOIRE_DEBUG_NONE) {
       // render.texture.debug: the visualisation replaces the shading (opaque, unlit).
       outColor = mfDebug(baseColorTex, debugMode, ts, ddx, ddy);
       return;
     }
     if ((mode & MOIRE_TEX_SHADER) != 0u)
-      tex = mfFilter(baseColorTex, (mode >> MOIRE_TEX_FILTER_SHIFT) & 15u, ts, uv, ddx, ddy);
+      tex = mfFilter(baseColorTex,
+                     kShaderFilter != 15u ? kShaderFilter : (mode >> MOIRE_TEX_FILTER_SHIFT) & 15u,
+                     ts, uv, ddx, ddy);
   }
   if (!mapInside) tex = vec4(0.0, 0.0, 0.0, 1.0);
   vec4 base = d.baseColorFactor * tex * colorIn;

@@ -18,6 +18,7 @@
 #define MOIRE_FILTER_TRILINEAR 2u
 #define MOIRE_FILTER_ANISOTROPIC 3u
 #define MOIRE_FILTER_EWA 4u
+#define MOIRE_FILTER_ANISOTROPIC_LOD 6u  // 5 is ground_truth (CPU only)
 #define MOIRE_DEBUG_NONE 0u
 #define MOIRE_DEBUG_MIP_LEVEL 1u
 #define MOIRE_DEBUG_ANISOTROPY 2u
@@ -139,6 +140,28 @@ vec4 mfAnisotropic(sampler2D t, TexState s, vec2 uv, vec2 ddx, vec2 ddy) {
   return sum / float(n);
 }
 
+// filter = anisotropic_lod: the same scheme (N = ceil(eta) probes along the major axis) with
+// each probe one textureLod through the material's sampler (trilinear for a LINEAR / LINEAR /
+// LINEAR one; resolveTexture turns its anisotropy off) at lambda_base = log2(rho_max / eta): the
+// explicit Lod operand is lambda_base, the sampler adds its bias and clamps (spec
+// "Level-of-Detail Operation"), as mfBiasClamp does for mfAnisotropic. One sampler call per
+// probe instead of 8 texelFetch with wrap arithmetic; wrap, border and sRGB decode are the
+// sampler's. llvmpipe runs the loop until the last lane of a SIMD group is done, so a group
+// pays for its largest N (its pixels are neighbours: similar N).
+vec4 mfAnisotropicLod(sampler2D t, TexState s, vec2 uv, vec2 ddx, vec2 ddy) {
+  vec2 rho = mfRho(t, ddx, ddy);
+  float eta = mfEta(rho, s.maxAniso);
+  int n = max(1, int(ceil(eta)));
+  float lodBase = log2(max(rho.x, rho.y) / eta);
+  vec2 major = rho.x >= rho.y ? ddx : ddy;
+  vec4 sum = vec4(0.0);
+  for (int i = 0; i < n; ++i) {
+    float k = (float(i) + 0.5) / float(n) - 0.5;
+    sum += textureLod(t, uv + k * major, lodBase);
+  }
+  return sum / float(n);
+}
+
 // Heckbert's EWA (1989, 3.5.8) with a Gaussian, on the level nearest to the minor axis' LOD.
 vec4 mfEwa(sampler2D t, TexState s, vec2 uv, vec2 ddx, vec2 ddy) {
   vec2 rho = mfRho(t, ddx, ddy);
@@ -183,6 +206,7 @@ vec4 mfEwa(sampler2D t, TexState s, vec2 uv, vec2 ddx, vec2 ddy) {
 }
 
 vec4 mfFilter(sampler2D t, uint which, TexState s, vec2 uv, vec2 ddx, vec2 ddy) {
+  if (which == MOIRE_FILTER_ANISOTROPIC_LOD) return mfAnisotropicLod(t, s, uv, ddx, ddy);
   if (which == MOIRE_FILTER_NEAREST) return mfNearest(t, s, uv);
   if (which == MOIRE_FILTER_BILINEAR) return mfBilinear(t, s, 0, uv);
   if (which == MOIRE_FILTER_ANISOTROPIC) return mfAnisotropic(t, s, uv, ddx, ddy);

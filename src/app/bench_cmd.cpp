@@ -62,6 +62,7 @@ const std::vector<BenchConfig>& benchConfigs() {
       {"none_trilinear", "no AA, trilinear", {"render.aa.method=none", MOIRE_TRILINEAR}, true},
       {"aniso16_hw", "no AA, trilinear + hardware anisotropic 16", {"render.aa.method=none", MOIRE_TRILINEAR, "render.texture.max_anisotropy=16"}, true},
       {"aniso16_shader", "no AA, shader N-probe anisotropic 16", {"render.aa.method=none", "render.texture.filter_impl=shader", "render.texture.filter=anisotropic", "render.texture.max_anisotropy=16"}, true},
+      {"aniso16_shader_lod", "no AA, shader N-probe anisotropic 16, probes by textureLod", {"render.aa.method=none", MOIRE_TRILINEAR, "render.texture.filter_impl=shader", "render.texture.filter=anisotropic_lod", "render.texture.max_anisotropy=16"}, true},
       {"msaa2", "MSAA 2x, trilinear", {"render.aa.samples=2", MOIRE_TRILINEAR}, false},
       {"msaa4", "MSAA 4x, trilinear", {"render.aa.samples=4", MOIRE_TRILINEAR}, true},
       {"msaa8", "MSAA 8x, trilinear", {"render.aa.samples=8", MOIRE_TRILINEAR}, false},

@@ -87,6 +87,13 @@ ResolvedTexture resolveTexture(const Texture* tex, const Material& material,
   if (r.groundTruth) r.impl = FilterImpl::Shader;
   r.debug = t.debug.value_or(TextureDebug::None);
   r.shaderMaxAnisotropy = static_cast<float>(t.maxAnisotropy.value_or(16));
+  if (r.impl == FilterImpl::Shader && r.filter == TextureFilter::AnisotropicLod) {
+    // The probes are the sampler's isotropic lookups at an explicit LOD; the shader does the
+    // anisotropy itself (not limited by the device), so the sampler's own is off.
+    d.anisotropyEnable = false;
+    d.maxAnisotropy = 1.0f;
+    r.note.clear();
+  }
   return r;
 }
 
@@ -132,6 +139,8 @@ const char* toString(TextureFilter v) {
       return "ewa";
     case TextureFilter::GroundTruth:
       return "ground_truth";
+    case TextureFilter::AnisotropicLod:
+      return "anisotropic_lod";
   }
   return "?";
 }

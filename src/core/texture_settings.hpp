@@ -31,7 +31,18 @@ enum class MinFilterMode {
 // with texelFetch and explicit footprint math (GPU: shaders/include/filters.glsl, CPU:
 // src/ref/filters.cpp).
 enum class FilterImpl { Hardware, Shader };
-enum class TextureFilter { Nearest, Bilinear, Trilinear, Anisotropic, Ewa, GroundTruth };
+// AnisotropicLod (filter_impl = shader): the spec's N-probe scheme of Anisotropic with each probe
+// one textureLod through the material's VkSampler (its anisotropy turned off) instead of
+// texelFetch arithmetic (docs/FEATURES.md "The N-probe filter through the sampler").
+enum class TextureFilter {
+  Nearest,
+  Bilinear,
+  Trilinear,
+  Anisotropic,
+  Ewa,
+  GroundTruth,
+  AnisotropicLod
+};
 enum class TextureDebug { None, MipLevel, Anisotropy, TexelDensity };
 // How a texture's mip chain is generated on the GPU (docs/FEATURES.md "Mip generation"): blit is
 // the vkCmdBlitImage chain (the default), compute the shaders/mip_downsample.comp chain with the

@@ -57,7 +57,11 @@ enum Variant : uint32_t {
   kVarEnv = 8u,          // constant_id 10: reflection and environment background (issue 4)
   kVarSpecial = 16u,     // constant_id 12: 1D/3D textures, classification (issue 7)
 };
-constexpr size_t kVariantCount = 32;
+// Bits 5-7: the shader filter (moire::TextureFilter + 1) that mesh.frag's kShaderFilter
+// (constant_id 14) compiles in alone; 0: chosen per draw at run time (issue 9: the others'
+// masked-off code cost the anisotropic filters most of their time on llvmpipe).
+constexpr uint32_t kVarFilterShift = 5u;
+constexpr size_t kVariantCount = 256;
 struct Pipelines {
   std::array<OwnedPipeline, kVariantCount> opaque;  // OPAQUE and MASK: no blending, depth writes
   std::array<OwnedPipeline, kVariantCount> blend;   // BLEND: src*a + dst*(1-a), depth writes off
@@ -409,18 +413,22 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bo
   // "Specialization Constants").
   // The feature constants of Variant: 13 kLightmap, 11 kMapping, 10 kEnv, 12 kSpecial.
   const auto on = [&](uint32_t bit) { return (variant & bit) != 0u ? VK_TRUE : VK_FALSE; };
-  const VkBool32 spec[6] = {shaderPaths ? VK_TRUE : VK_FALSE,
+  // 14 kShaderFilter (uint32; 15: run-time dispatch).
+  const uint32_t filterBits = variant >> kVarFilterShift;
+  const uint32_t spec[7] = {shaderPaths ? VK_TRUE : VK_FALSE,
                             atCentre ? VK_TRUE : VK_FALSE,
                             on(kVarLightmap),
                             on(kVarMapping),
                             on(kVarEnv),
-                            on(kVarSpecial)};
+                            on(kVarSpecial),
+                            filterBits == 0u ? 15u : filterBits - 1u};
   constexpr uint32_t kB = sizeof(VkBool32);
-  const VkSpecializationMapEntry entries[6] = {{0, 0, kB},       {1, kB, kB},
-                                               {13, 2 * kB, kB}, {11, 3 * kB, kB},
-                                               {10, 4 * kB, kB}, {12, 5 * kB, kB}};
+  static_assert(sizeof(VkBool32) == sizeof(uint32_t));
+  const VkSpecializationMapEntry entries[7] = {{0, 0, kB},       {1, kB, kB},      {13, 2 * kB, kB},
+                                               {11, 3 * kB, kB}, {10, 4 * kB, kB}, {12, 5 * kB, kB},
+                                               {14, 6 * kB, kB}};
   VkSpecializationInfo si{};
-  si.mapEntryCount = 6;
+  si.mapEntryCount = 7;
   si.pMapEntries = entries;
   si.dataSize = sizeof spec;
   si.pData = spec;
@@ -1367,6 +1375,10 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
           (draws[k].texMode.x & (MOIRE_TEX_SHADER | 15u << MOIRE_TEX_DEBUG_SHIFT)) != 0u
               ? kVarShaderPaths
               : 0u;
+      // The shader filter compiled in alone (kShaderFilter), when there is no debug view.
+      if ((draws[k].texMode.x & (MOIRE_TEX_SHADER | 15u << MOIRE_TEX_DEBUG_SHIFT)) ==
+          MOIRE_TEX_SHADER)
+        variant |= (((draws[k].texMode.x >> MOIRE_TEX_FILTER_SHIFT) & 15u) + 1u) << kVarFilterShift;
       // Light maps (issue 7): the kLightmap variant only for draws that have one.
       if ((draws[k].flags & MOIRE_FLAG_LIGHTMAP) != 0u) variant |= kVarLightmap;
       // Projection mappings and the heat map live only in the kMapping variant.

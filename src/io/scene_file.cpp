@@ -180,8 +180,8 @@ const Check& texImplCheck() {
   return c;
 }
 const Check& texFilterCheck() {
-  static const Check c =
-      oneOfNames({"nearest", "bilinear", "trilinear", "anisotropic", "ewa", "ground_truth"});
+  static const Check c = oneOfNames({"nearest", "bilinear", "trilinear", "anisotropic", "ewa",
+                                     "ground_truth", "anisotropic_lod"});
   return c;
 }
 const Check& texDebugCheck() {
@@ -443,7 +443,10 @@ const std::vector<Field>& schema() {
        [](S& f, J v) { f.settings.texture.filterImpl = nameOf<FilterImpl>(texImplCheck(), v); }},
       {"render.texture.filter", Type::String, kOptional, texFilterCheck(),
        "The shader-side filter (filter_impl = shader; absent: trilinear). ground_truth: 16x16 "
-       "supersampled magnification lookups per pixel, CPU backend only, whatever filter_impl.",
+       "supersampled magnification lookups per pixel, CPU backend only, whatever filter_impl. "
+       "anisotropic_lod: anisotropic's N = ceil(eta) probes at lambda = log2(rho_max / eta), "
+       "each one textureLod through the material's sampler (its anisotropy off; bias and "
+       "clamp from it), faster than anisotropic's texelFetch probes on lavapipe.",
        [](S& f, J v) { f.settings.texture.filter = nameOf<TextureFilter>(texFilterCheck(), v); }},
       {"render.texture.debug", Type::String, kOptional, texDebugCheck(),
        "Visualise instead of shading: the mip level, the anisotropy ratio or texels per pixel.",

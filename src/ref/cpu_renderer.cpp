@@ -683,10 +683,13 @@ class TileRenderer {
         (st.tex.filter == TextureFilter::Nearest || st.tex.filter == TextureFilter::Bilinear);
     // The shader's anisotropic and EWA filters: the same float formulas on both paths, but
     // discrete decisions (major axis, probe count, EWA level) that the GPU's rounding may take
-    // the other way when their quantity is within 2^-10 (relative) of its boundary.
+    // the other way when their quantity is within 2^-10 (relative) of its boundary. The same
+    // decisions for anisotropic_lod, whose probes are sampler lookups (the threshold covers
+    // their rounding, as for hardware trilinear).
     const bool shaderChoice =
         plain && st.tex.impl == FilterImpl::Shader &&
-        (st.tex.filter == TextureFilter::Anisotropic || st.tex.filter == TextureFilter::Ewa);
+        (st.tex.filter == TextureFilter::Anisotropic || st.tex.filter == TextureFilter::Ewa ||
+         st.tex.filter == TextureFilter::AnisotropicLod);
     if (!hardware && !shaderPoint && !shaderChoice) {
       v = kInvalidNoEnvelope;
       return;

@@ -113,6 +113,27 @@ glm::vec4 anisotropicWith(const MipChain& chain, const SamplerDesc& s, glm::vec2
   return sum / static_cast<float>(n);
 }
 
+// The same probes through the reference sampler (ref/sampler, the hardware path's spec-accurate
+// model): each is sampleExplicitLod at lambda_base = log2(rho_max / eta), so the sampler's bias,
+// clamp, filters and mipmap mode apply as they do to the GPU's textureLod (spec "Level-of-Detail
+// Operation": an explicit Lod operand is lambda_base).
+glm::vec4 anisotropicLodWith(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv,
+                             glm::vec2 ddx, glm::vec2 ddy, float maxAniso, const FilterChoice& c) {
+  const MipLevel& l0 = chain.levels.front();
+  const Footprint f = footprint(ddx, ddy, l0.width, l0.height);
+  const float eta = anisotropyRatio(f, maxAniso);
+  const int n = c.probes > 0 ? c.probes : std::max(1, static_cast<int>(std::ceil(eta)));
+  const float lodBase = std::log2(std::max(f.rhoX, f.rhoY) / eta);
+  const bool xMajor = c.major >= 0 ? c.major == 0 : f.rhoX >= f.rhoY;
+  const glm::vec2 major = xMajor ? ddx : ddy;
+  glm::vec4 sum(0.0f);
+  for (int i = 0; i < n; ++i) {
+    const float t = (static_cast<float>(i) + 0.5f) / static_cast<float>(n) - 0.5f;
+    sum += sampleExplicitLod(chain, s, uv + t * major, lodBase);
+  }
+  return sum / static_cast<float>(n);
+}
+
 glm::vec4 ewaWith(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv, glm::vec2 ddx,
                   glm::vec2 ddy, float maxAniso, const FilterChoice& c) {
   const MipLevel& l0 = chain.levels.front();
@@ -169,6 +190,11 @@ glm::vec4 filterAnisotropic(const MipChain& chain, const SamplerDesc& s, glm::ve
   return anisotropicWith(chain, s, uv, ddx, ddy, maxAniso, FilterChoice{});
 }
 
+glm::vec4 filterAnisotropicLod(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv,
+                               glm::vec2 ddx, glm::vec2 ddy, float maxAniso) {
+  return anisotropicLodWith(chain, s, uv, ddx, ddy, maxAniso, FilterChoice{});
+}
+
 glm::vec4 filterEwa(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv, glm::vec2 ddx,
                     glm::vec2 ddy, float maxAniso) {
   return ewaWith(chain, s, uv, ddx, ddy, maxAniso, FilterChoice{});
@@ -188,6 +214,8 @@ glm::vec4 shaderFilter(const MipChain& chain, const SamplerDesc& s, TextureFilte
       return filterAnisotropic(chain, s, uv, ddx, ddy, maxAniso);
     case TextureFilter::Ewa:
       return filterEwa(chain, s, uv, ddx, ddy, maxAniso);
+    case TextureFilter::AnisotropicLod:
+      return filterAnisotropicLod(chain, s, uv, ddx, ddy, maxAniso);
   }
   return glm::vec4(0.0f);
 }
@@ -197,6 +225,8 @@ glm::vec4 shaderFilter(const MipChain& chain, const SamplerDesc& s, TextureFilte
   if (f == TextureFilter::Anisotropic)
     return anisotropicWith(chain, s, uv, ddx, ddy, maxAniso, choice);
   if (f == TextureFilter::Ewa) return ewaWith(chain, s, uv, ddx, ddy, maxAniso, choice);
+  if (f == TextureFilter::AnisotropicLod)
+    return anisotropicLodWith(chain, s, uv, ddx, ddy, maxAniso, choice);
   return shaderFilter(chain, s, f, uv, ddx, ddy, maxAniso);
 }
 
@@ -204,14 +234,15 @@ std::vector<FilterChoice> nearbyChoices(const MipChain& chain, const SamplerDesc
                                         TextureFilter f, glm::vec2 ddx, glm::vec2 ddy,
                                         float maxAniso, float tolerance) {
   std::vector<FilterChoice> out{FilterChoice{}};
-  if (f != TextureFilter::Anisotropic && f != TextureFilter::Ewa) return out;
+  const bool nProbe = f == TextureFilter::Anisotropic || f == TextureFilter::AnisotropicLod;
+  if (!nProbe && f != TextureFilter::Ewa) return out;
   const MipLevel& l0 = chain.levels.front();
   const Footprint fp = footprint(ddx, ddy, l0.width, l0.height);
   const float eta = anisotropyRatio(fp, maxAniso);
   std::vector<int> majors{-1}, probes{0}, levels{-1};
   // rho_x >= rho_y decides the major axis.
   if (std::abs(fp.rhoX - fp.rhoY) <= tolerance * std::max(fp.rhoX, fp.rhoY)) majors = {0, 1};
-  if (f == TextureFilter::Anisotropic) {
+  if (nProbe) {
     // ceil(eta): near an integer k, k or k + 1 probes.
     const float k = std::round(eta);
     if (k >= 1.0f && std::abs(eta - k) <= tolerance * eta)

@@ -42,6 +42,12 @@ glm::vec4 filterTrilinear(const MipChain& chain, const SamplerDesc& s, glm::vec2
 // footprint: uv + d_major * ((i + 1/2) / N - 1/2), averaged.
 glm::vec4 filterAnisotropic(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv,
                             glm::vec2 ddx, glm::vec2 ddy, float maxAniso);
+// The same scheme with each probe a lookup of the sampler `s` itself (ref/sampler
+// sampleExplicitLod, what textureLod does on the GPU: filter_impl = shader, filter =
+// anisotropic_lod) at lambda_base = log2(rho_max / eta); the sampler's bias, clamp, filters and
+// mipmap mode apply (trilinear probes for a LINEAR / LINEAR / LINEAR sampler).
+glm::vec4 filterAnisotropicLod(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv,
+                               glm::vec2 ddx, glm::vec2 ddy, float maxAniso);
 // Heckbert's elliptical weighted average (P. Heckbert, "Fundamentals of Texture Mapping and Image
 // Warping", 1989, 3.5.8): the ellipse of the footprint's Jacobian, widened by a unit circle (the
 // reconstruction filter), Q(du, dv) = A du^2 + B du dv + C dv^2 with A = vx^2 + vy^2 + 1,

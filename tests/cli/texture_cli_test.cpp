@@ -52,9 +52,10 @@ TEST(TextureCli, TextureQualityJson) {
       run(dir, "texture-quality '" + scene + "' --json --size 96x54 --mip-picture mips.png");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j["filters"].size(), 12u);
+  ASSERT_EQ(j["filters"].size(), 13u);
   double point = 0, trilinear = 0, aniso = 0;
   double flipPoint = 0, flipTrilinear = 0, flipAniso = 0;
+  double hwAnisoGpu = 0, lodAnisoGpu = -1;
   for (const auto& f : j["filters"]) {
     EXPECT_GT(f["time_gpu_s"].get<double>(), 0.0);
     // NVIDIA FLIP (tools/dev installs it): a number for every filter on both paths.
@@ -72,7 +73,12 @@ TEST(TextureCli, TextureQualityJson) {
       aniso = f["psnr_cpu"].get<double>();
       flipAniso = f["flip_mean_cpu"].get<double>();
     }
+    if (f["filter"] == "aniso16") hwAnisoGpu = f["psnr_gpu"].get<double>();
+    if (f["filter"] == "shader-aniso16-lod") lodAnisoGpu = f["psnr_gpu"].get<double>();
   }
+  // The N-probe filter through the sampler (filter = anisotropic_lod) at least as close to the
+  // ground truth as the hardware's anisotropic filter on the same device (docs/FEATURES.md).
+  EXPECT_GE(lodAnisoGpu, hwAnisoGpu);
   // The course's ordering on the grazing floor: point < trilinear < anisotropic, in PSNR and
   // (lower is better) in FLIP.
   EXPECT_LT(point, trilinear);

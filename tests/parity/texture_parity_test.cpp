@@ -290,6 +290,74 @@ TEST(TextureParity, ShaderAnisotropicInEnvelope) {
                   "2^-10 of their boundaries"});
 }
 
+// filter = anisotropic_lod: the N-probe scheme with each probe one textureLod through the
+// (trilinear) sampler; the CPU sums the same probes through ref/sampler's sampleExplicitLod. On
+// the sRGB floor lavapipe samples on its float path (unquantized weights, polynomial sRGB decode:
+// REFERENCE-NOTES), on the UNORM floor on its 8-bit fixed-point path (bilinear weights rounded to
+// 1/256, rounded lerps, mip blend weight trunc(frac * 256)), which the reference does not model:
+// a probe may then differ by the weight rounding plus the blend truncation (up to 1/256 of the
+// two levels' difference, under 1 step here). The average of N probes differs by no more than
+// its worst probe, so the linear filters' 4 steps hold, +1 for sRGB decode on the float path
+// and +1 for the unmodelled rounding on the fixed-point one. Where the probe count or the major
+// axis flip between the paths (ceil(eta) or rho_x >= rho_y within a rounding of the boundary,
+// ShaderAnisotropicInEnvelope's decisions) a pixel may differ more: the envelope explains those.
+Scene unormFloorScene() {
+  Scene s;
+  s.sourcePath = "procedural:checker-plane-unorm";
+  SamplerDesc smp;
+  smp.magFilter = Filter::Linear;
+  smp.minFilter = Filter::Linear;
+  smp.mipmapMode = MipmapMode::Linear;
+  const int tex =
+      addTexture(s, checkerImage(64, 8, {230, 230, 230, 255}, {20, 20, 20, 255}), smp, false);
+  const int mat = addMaterial(s, tex);
+  addPrimitive(s, quad({-200, 0, 200}, {400, 0, 0}, {0, 0, -400}, {50, 50}, mat));
+  return s;
+}
+
+TEST(TextureParity, ShaderAnisotropicLod) {
+  for (const bool srgb : {true, false}) {
+    SCOPED_TRACE(srgb ? "sRGB" : "UNORM");
+    const Scene scene = srgb ? floorScene() : unormFloorScene();
+    RenderSettings s = floorSettings();
+    s.texture.filterImpl = FilterImpl::Shader;
+    s.texture.filter = TextureFilter::AnisotropicLod;
+    s.texture.maxAnisotropy = 16;
+    // Measured: sRGB max 4.24 steps, 0 px beyond 5; UNORM max 4.29, 2 px (0.007 %) beyond 4
+    // (at (99, 78-79): not a decision, the fixed-point rounding, so the UNORM gate is 4 + 1).
+    const ParityResult r = expectParity(
+        scene, s,
+        {5 * kStep, 0.05, 8 * kStep,
+         srgb ? "anisotropic_lod, sRGB (float path): 4 + 1 (sRGB decode) steps; 0.05 % up to "
+                "8 where a decision flips"
+              : "anisotropic_lod, UNORM (8-bit fixed point): 4 + 1 (unmodelled weight and "
+                "blend rounding) steps; 0.05 % up to 8 where a decision flips"});
+    // The same scheme as filter = anisotropic (texelFetch probes): on the float path the two GPU
+    // images agree to float rounding (measured p99.9 1.5e-5 steps), on the fixed-point path to
+    // the sampler's weight rounding (0.51 steps): 2 steps at the 99.9th percentile (the 0.1 %
+    // left are where the two shaders' decisions may flip). And anisotropy must have done
+    // something: the trilinear image differs (measured max 91-95 steps).
+    RenderSettings fetch = s;
+    fetch.texture.filter = TextureFilter::Anisotropic;
+    RenderSettings tri = s;
+    tri.texture.filter = TextureFilter::Trilinear;
+    const ImageF gFetch = gpuRenderer().render(scene, fetch);
+    const ImageF gTri = gpuRenderer().render(scene, tri);
+    for (const std::string& m : takeValidationMessages()) ADD_FAILURE() << "validation: " << m;
+    const double vsFetch = percentileDiff(r.gpu, gFetch, 0.999);
+    const double vsTri = percentileDiff(r.gpu, gTri, 1.0);
+    std::cout << "[aniso-lod] " << (srgb ? "sRGB" : "UNORM") << ": gpu lod vs gpu texelFetch p99.9 "
+              << vsFetch / kStep << " steps; vs trilinear max " << vsTri / kStep << " steps\n";
+    EXPECT_LE(vsFetch, 2 * kStep);
+    // Then as ShaderAnisotropicInEnvelope: every pixel beyond the threshold explained by a
+    // decision (probe count, major axis) taken the other way near its boundary.
+    expectEnvelope(scene, s,
+                   {5 * kStep, srgb ? "anisotropic_lod, sRGB: 4 + 1 steps, then the decisions"
+                                    : "anisotropic_lod, UNORM: 4 + 1 steps, then the decisions"});
+    EXPECT_GT(vsTri, 16 * kStep) << "anisotropic_lod changed nothing against trilinear";
+  }
+}
+
 TEST(TextureParity, ShaderNearestAndBilinearInEnvelope) {
   for (const TextureFilter f : {TextureFilter::Nearest, TextureFilter::Bilinear}) {
     SCOPED_TRACE(toString(f));

@@ -72,6 +72,41 @@ TEST(RefFilters, AnisotropicProbesTheMajorAxis) {
               1e-5f);
 }
 
+// filter = anisotropic_lod: the same probes, each a lookup of the sampler itself at
+// lambda_base = log2(rho_max / eta), so the sampler's filters and bias apply.
+TEST(RefFilters, AnisotropicLodProbesThroughTheSampler) {
+  const MipChain c = rampChain(64, 64);
+  SamplerDesc s;  // LINEAR / LINEAR / mip LINEAR: trilinear probes
+  // As above: 8 probes on level 0 average to the footprint's centre, (31.5, 31.5).
+  const glm::vec4 v = filterAnisotropicLod(c, s, {0.5f, 0.5f}, {8.0f / 64, 0}, {0, 1.0f / 64}, 16);
+  EXPECT_NEAR(v.x, 31.5f, 1e-3f);
+  EXPECT_NEAR(v.y, 31.5f, 1e-3f);
+  EXPECT_NEAR(filterAnisotropicLod(c, s, {0.5f, 0.5f}, {8.0f / 64, 0}, {0, 1.0f / 64}, 2).x, 2.0f,
+              1e-5f);
+  // The sampler's bias is added to lambda_base (spec "Level-of-Detail Operation"): 2 - 1 = 1.
+  s.mipLodBias = -1.0f;
+  EXPECT_NEAR(filterAnisotropicLod(c, s, {0.5f, 0.5f}, {8.0f / 64, 0}, {0, 1.0f / 64}, 2).x, 1.0f,
+              1e-5f);
+  // The sampler's own filter: lambda 0 magnifies, NEAREST reads texel floor(0.5 * 64) = 32 in y
+  // (LINEAR: 31.5) and texels 28..35 in x (their mean 31.5).
+  s.mipLodBias = 0.0f;
+  s.magFilter = Filter::Nearest;
+  const glm::vec4 n = filterAnisotropicLod(c, s, {0.5f, 0.5f}, {8.0f / 64, 0}, {0, 1.0f / 64}, 16);
+  EXPECT_NEAR(n.x, 31.5f, 1e-4f);
+  EXPECT_NEAR(n.y, 32.0f, 1e-4f);
+  // Through shaderFilter by name, and with a FilterChoice (ref/envelope): 2 probes forced, at
+  // t = -+1/4 of the 8-texel footprint, texel coordinates 32 -+ 2, NEAREST texels 30 and 34.
+  EXPECT_EQ(shaderFilter(c, s, TextureFilter::AnisotropicLod, {0.5f, 0.5f}, {8.0f / 64, 0},
+                         {0, 1.0f / 64}, 16),
+            n);
+  FilterChoice two;
+  two.probes = 2;
+  EXPECT_NEAR(shaderFilter(c, s, TextureFilter::AnisotropicLod, {0.5f, 0.5f}, {8.0f / 64, 0},
+                           {0, 1.0f / 64}, 16, two)
+                  .x,
+              32.0f, 1e-4f);
+}
+
 TEST(RefFilters, EwaIsANormalisedWeightedAverage) {
   MipChain c;
   c.encoding = TexelEncoding::Float32;
