@@ -144,7 +144,7 @@ void main() {
   if (kShaderPaths) {
     const TexState ts = texState(vTexMode, vTexLod);
     // A pipeline specialized to one shader filter never draws a debug view (gpu_renderer.cpp),
-    // so there the debug views are compiled out too (masked, they cost as much as a probe).
+    // so there the debug views are compiled out too (masked, they cost more than a probe).
     const uint debugMode = kShaderFilter != 15u ? MOIRE_DEBUG_NONE
                                                 : (mode >> MOIRE_TEX_DEBUG_SHIFT) & 15u;
     if (debugMode != MOIRE_DEBUG_NONE) {
