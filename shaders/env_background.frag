@@ -9,6 +9,8 @@
 layout(location = 0) out vec4 outColor;
 
 void main() {
-  const vec3 d = envBackgroundDir(gl_FragCoord.xy, frame.envViewport.xy);
+  // envViewport.zw: the band's offset in the frame (gpu_renderer.cpp renders large frames in
+  // bands with the viewport moved by it); whole pixels, so the sum is exact.
+  const vec3 d = envBackgroundDir(gl_FragCoord.xy + frame.envViewport.zw, frame.envViewport.xy);
   outColor = vec4(envLookup(d, 0.0), 1.0);
 }

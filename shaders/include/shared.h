@@ -113,7 +113,8 @@ struct FrameData {
   vec4 envParams;
   vec4 envSphereToViewer;  // sphere maps: the frame (xyz), render.environment.sphere_direction
   vec4 envSphereUp;        // and sphere_up
-  vec4 envViewport;        // xy: the framebuffer size in pixels (the background's view rays)
+  vec4 envViewport;        // xy: the framebuffer size in pixels (the background's view rays),
+                           // zw: the band's first pixel in the frame (gpu_renderer.cpp bands)
 };
 
 // One element per draw of the storage buffer (std430), indexed by PushConstants::drawIndex.

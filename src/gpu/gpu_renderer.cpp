@@ -88,6 +88,40 @@ struct Range {
   uint32_t heatOffset = 0;  // render.debug: its first triangle's value in the distortion buffer
 };
 
+// A texture's identity in the texture cache: its texels (a hash of the bytes), size and format,
+// and what its mip chain was made with (the filter matters only to the compute path; the blit
+// chain is always a 2x2 box).
+struct TextureKey {
+  uint64_t hash = 0;
+  size_t bytes = 0;
+  int width = 0, height = 0;
+  bool srgb = false;
+  MipGeneration generation = MipGeneration::Blit;
+  MipFilter filter = MipFilter::Box;
+  auto operator<=>(const TextureKey&) const = default;
+};
+
+// 64-bit hash of a texture's bytes: four independent multiply-xor lanes over 8-byte words (about
+// 8 GB/s, against ~1 GB/s for a byte-at-a-time hash: a 2048^2 RGBA8 texture in ~2 ms) folded
+// with the tail and the length. Not cryptographic; a changed texel changes its lane's value.
+uint64_t hashBytes(const std::vector<uint8_t>& data) {
+  constexpr uint64_t kMul = 0x9E3779B97F4A7C15ull;  // 2^64 / golden ratio
+  uint64_t lane[4] = {1, 2, 3, 4};
+  const size_t words = data.size() / 8;
+  size_t i = 0;
+  for (; i + 4 <= words; i += 4)
+    for (size_t l = 0; l < 4; ++l) {
+      uint64_t w = 0;
+      std::memcpy(&w, data.data() + 8 * (i + l), 8);
+      lane[l] = (lane[l] ^ w) * kMul;
+      lane[l] ^= lane[l] >> 29;
+    }
+  uint64_t h = data.size();
+  for (size_t b = 8 * i; b < data.size(); ++b) h = (h ^ data[b]) * kMul;
+  for (uint64_t l : lane) h = ((h ^ l) * kMul) ^ (h >> 31);
+  return h;
+}
+
 glm::mat4 mat4FromMat3(const glm::mat3& m) {
   glm::mat4 out(0.0f);
   for (int c = 0; c < 3; ++c) out[c] = glm::vec4(m[c], 0.0f);
@@ -115,6 +149,15 @@ struct GpuRenderer::Impl {
   using PipeKey = std::tuple<int, float, bool, std::vector<float>, int>;
   std::map<PipeKey, Pipelines> pipelines;
   Targets targets;
+  // Uploaded base colour textures with their mip chains, kept across renders (the upload and the
+  // chain were redone every frame before, docs/PERFORMANCE.md): keyed by content, so a changed
+  // image or mip setting makes a new entry; entries the last two renders did not use are dropped.
+  struct CachedTexture {
+    GpuImage image;
+    uint64_t lastUse = 0;
+  };
+  std::map<TextureKey, CachedTexture> textureCache;
+  uint64_t frameSerial = 0;  // renderFrame calls, for CachedTexture::lastUse
   GpuImage white;
   OwnedSampler whiteSampler;
   // Light maps (issue 7): the sampler, and the 1x1 float image bound at MOIRE_BINDING_LIGHTMAP
@@ -152,6 +195,13 @@ struct GpuRenderer::Impl {
   // colorSamples: the colour attachment's count (below samples only for csaa).
   void ensureTargets(uint32_t w, uint32_t h, int samples, bool customLocations, bool depthOut,
                      int colorSamples);
+  // The most bytes the render targets of one band may take (setFrameBandBudget; 0: the
+  // default). 96 MiB: a 1080p MSAA 4x frame in three bands (77 MB of targets instead of 232 MB,
+  // docs/PERFORMANCE.md), a 1080p frame without AA or a 720p MSAA 4x one in one band.
+  static constexpr uint64_t kDefaultBandBudget = uint64_t{96} << 20;
+  uint64_t bandBudget = kDefaultBandBudget;
+  // Rows of a band: the most that fit bandBudget (at least 1), evened out over the bands.
+  uint32_t bandRowsFor(uint32_t w, uint32_t h, int samples, int colorSamples, bool depthOut) const;
   ImageF render(const Scene& scene, const RenderSettings& s);
   // The frame before render.post; `depth` (when not null) receives the depth of sample 0 of
   // each pixel in red (docs/FEATURES.md SMAA "Depth edges in scene renders").
@@ -681,6 +731,19 @@ void GpuRenderer::Impl::ensureTargets(uint32_t w, uint32_t h, int samples, bool 
   targets.depthOut = depthOut;
 }
 
+uint32_t GpuRenderer::Impl::bandRowsFor(uint32_t w, uint32_t h, int samples, int colorSamples,
+                                        bool depthOut) const {
+  // Bytes per row of the targets ensureTargets makes: the single-sample colour and its readback
+  // (16 bytes a texel each), the multisampled colour, the depth (4 bytes a sample), and for
+  // SMAA depth edges the depth resolve and its readback.
+  uint64_t perRow = uint64_t{w} * (16 + 16 + 4 * static_cast<uint64_t>(samples));
+  if (colorSamples > 1) perRow += uint64_t{w} * 16 * static_cast<uint64_t>(colorSamples);
+  if (depthOut) perRow += uint64_t{w} * (samples > 1 ? 8 : 4);
+  const uint64_t fit = std::clamp<uint64_t>(bandBudget / perRow, 1, h);
+  const uint64_t bands = (h + fit - 1) / fit;
+  return static_cast<uint32_t>((h + bands - 1) / bands);
+}
+
 ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   // render.post.smaa.edge_detection = depth: the frame's depth goes with it; otherwise none is
   // read back (no extra work on the ordinary path).
@@ -881,7 +944,32 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   }
 
   std::vector<Buffer> staging;
-  std::map<std::pair<int, bool>, GpuImage> images;
+  // The frame's textures by (image, srgb): from the cache, or uploaded in the first band's
+  // command buffer into `uploaded` and entered in the cache once that has completed (a failed
+  // submission leaves no half-made entry).
+  ++frameSerial;
+  const MipSpec mip = mipSpec(s.texture);
+  std::map<std::pair<int, bool>, const GpuImage*> images;
+  std::map<TextureKey, GpuImage> uploaded;
+  std::vector<std::pair<std::pair<int, bool>, TextureKey>> toUpload;
+  for (const auto& key : slotImage) {
+    if (key.first < 0 || images.count(key)) continue;
+    const Image& img = scene.images[static_cast<size_t>(key.first)];
+    const TextureKey tk{hashBytes(img.data),
+                        img.data.size(),
+                        img.width,
+                        img.height,
+                        key.second,
+                        mip.generation,
+                        mip.generation == MipGeneration::Compute ? mip.filter : MipFilter::Box};
+    if (auto it = textureCache.find(tk); it != textureCache.end()) {
+      it->second.lastUse = frameSerial;
+      images[key] = &it->second.image;
+    } else {
+      images[key] = nullptr;  // set when recorded
+      toUpload.emplace_back(key, tk);
+    }
+  }
   std::map<const ImageF*, GpuImage> lightmapImages;  // light maps (issue 7), one per image
   std::vector<OwnedSampler> samplers;
   for (size_t k = 0; k < slotTexture.size(); ++k)
@@ -1089,7 +1177,11 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
                        "csaa runs on the CPU reference only (--backend cpu): " + plan.whyNot);
     colorSamples = plan.colorSamples;
   }
-  ensureTargets(W, H, samples, !locations.empty(), depthOut, colorSamples);
+  // The frame is rendered in horizontal bands when its render targets would exceed
+  // bandBudget (bandRows): on lavapipe device memory is host memory, and the 4-sample RGBA32F
+  // colour of a 1080p frame alone is 133 MB of RSS (docs/PERFORMANCE.md, peak RSS).
+  const uint32_t bandRows = bandRowsFor(W, H, samples, colorSamples, depthOut);
+  ensureTargets(W, bandRows, samples, !locations.empty(), depthOut, colorSamples);
   // Sample shading off is 0 in the key; minSampleShading 0 with the flag on shades once per
   // pixel anyway (ceil(N * 0) <= 1), so the two are the same pipeline state in effect.
   const float pipesMinSampleShading =
@@ -1125,16 +1217,23 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
 
   std::vector<Buffer>* stagingPtr = &staging;
   std::map<int, SpecialTextures> specials;  // by material; live until the submission is done
-  ctx->submitNow([&](VkCommandBuffer cmd) {
+  // Recorded into the first band's command buffer: the uploads and the descriptor writes.
+  auto recordSetup = [&](VkCommandBuffer cmd) {
     // 1. Texture uploads and their mip chains, ending in SHADER_READ_ONLY_OPTIMAL.
-    for (const auto& key : slotImage)
-      if (key.first >= 0 && !images.count(key))
-        images.emplace(
-            key, recordTextureUpload(
-                     *ctx, cmd, scene.images[static_cast<size_t>(key.first)], key.second,
-                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, *stagingPtr,
-                     "image " + std::to_string(key.first) + (key.second ? " (srgb)" : " (unorm)"),
-                     mipCompute(mipSpec(s.texture)), mipSpec(s.texture).filter));
+    //    Only those not in the texture cache (two scene images with the same texels share one).
+    for (const auto& [key, tk] : toUpload) {
+      auto it = uploaded.find(tk);
+      if (it == uploaded.end())
+        it = uploaded
+                 .emplace(tk, recordTextureUpload(
+                                  *ctx, cmd, scene.images[static_cast<size_t>(key.first)],
+                                  key.second, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, *stagingPtr,
+                                  "image " + std::to_string(key.first) +
+                                      (key.second ? " (srgb)" : " (unorm)"),
+                                  mipCompute(mip), mip.filter))
+                 .first;
+      images[key] = &it->second;
+    }
     // Special texture maps (issue 7): each block's 1D texture and 3D volume, baked on the CPU.
     for (const auto& [mi, sm] : specialOf)
       specials.emplace(mi, recordSpecialUpload(*ctx, cmd, *sm, *stagingPtr,
@@ -1152,7 +1251,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       imageInfos[k + 1] =
           slotTexture[k] < 0
               ? imageInfos[0]
-              : VkDescriptorImageInfo{samplers[k].get(), images.at(slotImage[k]).view.get(),
+              : VkDescriptorImageInfo{samplers[k].get(), images.at(slotImage[k])->view.get(),
                                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     // Light maps (issue 7): each set's MOIRE_BINDING_LIGHTMAP, the placeholder where none.
     std::vector<VkDescriptorImageInfo> lightmapInfos(
@@ -1261,194 +1360,226 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       writes.push_back(t);
     }
     vkUpdateDescriptorSets(dev, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
+  };
 
-    // 2. Attachments to their attachment layouts. The previous render's readback (COPY) and
-    //    attachment use are the only earlier accesses; UNDEFINED discards the old contents,
-    //    which the clear overwrites anyway.
-    // Colour and depth multisampled; they differ only for csaa (colour fewer, or single).
-    const bool msaa = colorSamples > 1;
-    const bool msaaDepth = samples > 1;
-    barrier(cmd, {targets.color.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
-                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
-                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                  VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                  VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL});
-    if (msaa)
-      barrier(cmd, {targets.colorMs.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
-                    VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
-                    VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+  // Band by band (one band unless the targets would exceed bandBudget): each band is rendered
+  // into targets `bandRows` high with the full frame's viewport moved up by the band's first row
+  // y0 (viewport y = -y0, spec "Controlling the Viewport": x_f = o_x + p_x/2 x_d, so every
+  // framebuffer position is the full frame's minus y0), clipped by the scissor and the render
+  // area to the band, and read back into its rows of `out`. The background shader adds y0 back
+  // (envViewport.w) to find the full frame's pixel. The previous band's submission has completed
+  // (submitNow waits) before the next reuses the targets and rewrites the frame UBO.
+  ImageF out(s.width, s.height);
+  if (depth) *depth = ImageF(s.width, s.height, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  for (uint32_t y0 = 0; y0 < H; y0 += bandRows) {
+    const uint32_t rows = std::min(bandRows, H - y0);
+    frame.envViewport.w = static_cast<float>(y0);
+    std::memcpy(ubo.mapped, &frame, sizeof frame);
+    ctx->submitNow([&](VkCommandBuffer cmd) {
+      if (y0 == 0) recordSetup(cmd);
+
+      // 2. Attachments to their attachment layouts. The previous render's readback (COPY) and
+      //    attachment use are the only earlier accesses; UNDEFINED discards the old contents,
+      //    which the clear overwrites anyway.
+      // Colour and depth multisampled; they differ only for csaa (colour fewer, or single).
+      const bool msaa = colorSamples > 1;
+      const bool msaaDepth = samples > 1;
+      barrier(cmd, {targets.color.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                    VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+                    VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                     VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
                     VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL});
-    const VkPipelineStageFlags2 fragTests =
-        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
-    barrier(cmd, {targets.depth.image.get(), VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, fragTests,
-                  VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, fragTests,
-                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
-                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                  VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL});
+      if (msaa)
+        barrier(cmd,
+                {targets.colorMs.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                 VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
+                 VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                 VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                 VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL});
+      const VkPipelineStageFlags2 fragTests = VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                                              VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+      barrier(cmd, {targets.depth.image.get(), VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, fragTests,
+                    VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, fragTests,
+                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                        VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL});
 
-    // 3. Dynamic rendering (spec 8.10 "Render Pass... vkCmdBeginRendering"). Under MSAA the
-    //    multisampled colour is resolved with AVERAGE into the float image at the end of
-    //    rendering (VkRenderingAttachmentInfo::resolveMode).
-    VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    color.imageView = msaa ? targets.colorMs.view.get() : targets.color.view.get();
-    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    if (msaa) {
-      color.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
-      color.resolveImageView = targets.color.view.get();
-      color.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    }
-    color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    color.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
-    color.clearValue.color = {{s.background.r, s.background.g, s.background.b, s.background.a}};
-    if (depthOut && msaaDepth)
-      // Resolve writes happen in COLOR_ATTACHMENT_OUTPUT with COLOR_ATTACHMENT_WRITE access,
-      // "whether the attachments are color or depth/stencil attachments" (spec "Render Pass",
-      // multisample resolve operations).
-      barrier(cmd,
-              {targets.depthResolve.image.get(), VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1,
-               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
-               VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL});
-    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    depth.imageView = targets.depth.view.get();
-    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    // Read back single-sample: STORE; under MSAA the SAMPLE_ZERO resolve writes the copy source
-    // and the multisampled depth itself is still not needed after the pass.
-    depth.storeOp =
-        depthOut && !msaaDepth ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE;
-    depth.clearValue.depthStencil = {1.0f, 0};
-    if (depthOut && msaaDepth) {
-      depth.resolveMode = VK_RESOLVE_MODE_SAMPLE_ZERO_BIT;
-      depth.resolveImageView = targets.depthResolve.view.get();
-      depth.resolveImageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-    }
-    ctx->passBegin(cmd, "geometry");
-    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    ri.renderArea = {{0, 0}, {W, H}};
-    ri.layerCount = 1;
-    ri.colorAttachmentCount = 1;
-    ri.pColorAttachments = &color;
-    ri.pDepthAttachment = &depth;
-    vkCmdBeginRendering(cmd, &ri);
-
-    // Plain viewport (0, 0, w, h, 0, 1): the projection already flips y (docs "Transform").
-    const VkViewport viewport{0.0f, 0.0f, static_cast<float>(W), static_cast<float>(H), 0.0f, 1.0f};
-    const VkRect2D scissor{{0, 0}, {W, H}};
-    vkCmdSetViewport(cmd, 0, 1, &viewport);
-    vkCmdSetScissor(cmd, 0, 1, &scissor);
-    if (envBackground) {
-      // render.environment.background: drawn first, under everything (env_background.frag).
-      OwnedPipeline& bp = bgPipelines[samples * 256 + colorSamples];
-      if (!bp) bp = makeBackgroundPipeline(samples, colorSamples);
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bp.get());
-      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout.get(),
-                              MOIRE_SET_FRAME, 2, &sets[0], 0, nullptr);
-      vkCmdDraw(cmd, 3, 1, 0, 0);
-    }
-    if (!order.empty()) {
-      const VkDeviceSize zero = 0;
-      VkBuffer vb = vbo.buffer.get();
-      vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
-      vkCmdBindIndexBuffer(cmd, ibo.buffer.get(), 0, VK_INDEX_TYPE_UINT32);
-      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout.get(),
-                              MOIRE_SET_FRAME, 1, &sets[0], 0, nullptr);
-    }
-    VkPipeline bound = VK_NULL_HANDLE;
-    for (size_t k = 0; k < order.size(); ++k) {
-      const DrawItem& it = items[static_cast<size_t>(order[k])];
-      const Range& r = ranges.at({it.mesh, it.primitive});
-      if (r.indexCount == 0) continue;
-      const bool blend = draws[k].alphaMode == MOIRE_ALPHA_BLEND;
-      const bool a2c = (draws[k].flags & MOIRE_FLAG_ALPHA_TO_COVERAGE) != 0u;
-      // The shader filters and debug views live only in the kShaderPaths variant.
-      uint32_t variant =
-          (draws[k].texMode.x & (MOIRE_TEX_SHADER | 15u << MOIRE_TEX_DEBUG_SHIFT)) != 0u
-              ? kVarShaderPaths
-              : 0u;
-      // Light maps (issue 7): the kLightmap variant only for draws that have one.
-      if ((draws[k].flags & MOIRE_FLAG_LIGHTMAP) != 0u) variant |= kVarLightmap;
-      // Projection mappings and the heat map live only in the kMapping variant.
-      if (draws[k].mapMode.x != MOIRE_MAP_UV || draws[k].mapMode.y != 0u) variant |= kVarMapping;
-      // Special texture maps live only in the kSpecial variant (constant_id 12).
-      if ((draws[k].flags & MOIRE_FLAG_SPECIAL) != 0u) variant |= kVarSpecial;
-      // Reflective materials: the kEnvironment variant (mesh.frag constant_id 10, issue 4).
-      if ((draws[k].flags & MOIRE_FLAG_REFLECTIVE) != 0u) variant |= kVarEnv;
-      OwnedPipeline& p = blend ? pipes.blend[variant]
-                         : a2c ? pipes.a2c[variant]
-                               : pipes.opaque[variant];
-      if (!p) p = makePipeline(pipeKey, blend, a2c && !blend, variant);
-      VkPipeline want = p.get();
-      if (want != bound) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, want);
-        bound = want;
+      // 3. Dynamic rendering (spec 8.10 "Render Pass... vkCmdBeginRendering"). Under MSAA the
+      //    multisampled colour is resolved with AVERAGE into the float image at the end of
+      //    rendering (VkRenderingAttachmentInfo::resolveMode).
+      VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+      color.imageView = msaa ? targets.colorMs.view.get() : targets.color.view.get();
+      color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+      if (msaa) {
+        color.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+        color.resolveImageView = targets.color.view.get();
+        color.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
       }
-      // glTF front faces are counter-clockwise; a mirrored world matrix flips the winding
-      // (glTF 2.0 3.7.4), and the y-flipped projection keeps Vulkan's sign (spec 28.7.1).
-      vkCmdSetCullMode(cmd, (draws[k].flags & MOIRE_FLAG_DOUBLE_SIDED) ? VK_CULL_MODE_NONE
-                                                                       : VK_CULL_MODE_BACK_BIT);
-      vkCmdSetFrontFace(cmd,
-                        it.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
-      vkCmdBindDescriptorSets(
-          cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout.get(), MOIRE_SET_MATERIAL, 1,
-          probeOfDraw[k] >= 0 ? &sets[1 + nSets + probeSet[k]] : &sets[1 + drawSet[k]], 0, nullptr);
-      const PushConstants pc{static_cast<uint32_t>(k)};
-      vkCmdPushConstants(cmd, pipelineLayout.get(),
-                         VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof pc,
-                         &pc);
-      vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
-    }
-    // The resolve happens at the end of the render pass instance: timestamps around
-    // vkCmdEndRendering measure it (on a tiler such as llvmpipe the rasterization of the last
-    // bins may land there too; docs/PERFORMANCE.md says what lavapipe shows).
-    ctx->passEnd(cmd, "geometry");
-    if (msaa) ctx->passBegin(cmd, "resolve");
-    vkCmdEndRendering(cmd);
-    if (msaa) ctx->passEnd(cmd, "resolve");
-    ctx->passBegin(cmd, "readback");
+      color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+      color.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+      color.clearValue.color = {{s.background.r, s.background.g, s.background.b, s.background.a}};
+      if (depthOut && msaaDepth)
+        // Resolve writes happen in COLOR_ATTACHMENT_OUTPUT with COLOR_ATTACHMENT_WRITE access,
+        // "whether the attachments are color or depth/stencil attachments" (spec "Render Pass",
+        // multisample resolve operations).
+        barrier(cmd,
+                {targets.depthResolve.image.get(), VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1,
+                 VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
+                 VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL});
+      VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+      depth.imageView = targets.depth.view.get();
+      depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+      depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+      // Read back single-sample: STORE; under MSAA the SAMPLE_ZERO resolve writes the copy source
+      // and the multisampled depth itself is still not needed after the pass.
+      depth.storeOp =
+          depthOut && !msaaDepth ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE;
+      depth.clearValue.depthStencil = {1.0f, 0};
+      if (depthOut && msaaDepth) {
+        depth.resolveMode = VK_RESOLVE_MODE_SAMPLE_ZERO_BIT;
+        depth.resolveImageView = targets.depthResolve.view.get();
+        depth.resolveImageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+      }
+      ctx->passBegin(cmd, "geometry");
+      VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+      ri.renderArea = {{0, 0}, {W, rows}};
+      ri.layerCount = 1;
+      ri.colorAttachmentCount = 1;
+      ri.pColorAttachments = &color;
+      ri.pDepthAttachment = &depth;
+      vkCmdBeginRendering(cmd, &ri);
 
-    // 4. Readback: colour (or the resolve, written in COLOR_ATTACHMENT_OUTPUT) -> buffer -> host.
-    barrier(cmd, {targets.color.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
-                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
-    VkBufferImageCopy copy{};
-    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    copy.imageExtent = {W, H, 1};
-    vkCmdCopyImageToBuffer(cmd, targets.color.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                           targets.readback.buffer.get(), 1, &copy);
-    transferToHostBarrier(cmd, targets.readback.buffer.get());
-    if (depthOut) {
-      // Depth: the attachment (written in the fragment tests) or its resolve (written in
-      // COLOR_ATTACHMENT_OUTPUT) -> buffer -> host.
-      const GpuImage& src = msaaDepth ? targets.depthResolve : targets.depth;
-      barrier(cmd, {src.image.get(), VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1,
-                    msaaDepth ? VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT : fragTests,
-                    msaaDepth ? VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT
-                              : VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                    VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+      // Plain viewport (0, 0, w, h, 0, 1): the projection already flips y (docs "Transform").
+      const VkViewport viewport{
+          0.0f, -static_cast<float>(y0), static_cast<float>(W), static_cast<float>(H), 0.0f, 1.0f};
+      const VkRect2D scissor{{0, 0}, {W, rows}};
+      vkCmdSetViewport(cmd, 0, 1, &viewport);
+      vkCmdSetScissor(cmd, 0, 1, &scissor);
+      if (envBackground) {
+        // render.environment.background: drawn first, under everything (env_background.frag).
+        OwnedPipeline& bp = bgPipelines[samples * 256 + colorSamples];
+        if (!bp) bp = makeBackgroundPipeline(samples, colorSamples);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bp.get());
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout.get(),
+                                MOIRE_SET_FRAME, 2, &sets[0], 0, nullptr);
+        vkCmdDraw(cmd, 3, 1, 0, 0);
+      }
+      if (!order.empty()) {
+        const VkDeviceSize zero = 0;
+        VkBuffer vb = vbo.buffer.get();
+        vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
+        vkCmdBindIndexBuffer(cmd, ibo.buffer.get(), 0, VK_INDEX_TYPE_UINT32);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout.get(),
+                                MOIRE_SET_FRAME, 1, &sets[0], 0, nullptr);
+      }
+      VkPipeline bound = VK_NULL_HANDLE;
+      for (size_t k = 0; k < order.size(); ++k) {
+        const DrawItem& it = items[static_cast<size_t>(order[k])];
+        const Range& r = ranges.at({it.mesh, it.primitive});
+        if (r.indexCount == 0) continue;
+        const bool blend = draws[k].alphaMode == MOIRE_ALPHA_BLEND;
+        const bool a2c = (draws[k].flags & MOIRE_FLAG_ALPHA_TO_COVERAGE) != 0u;
+        // The shader filters and debug views live only in the kShaderPaths variant.
+        uint32_t variant =
+            (draws[k].texMode.x & (MOIRE_TEX_SHADER | 15u << MOIRE_TEX_DEBUG_SHIFT)) != 0u
+                ? kVarShaderPaths
+                : 0u;
+        // Light maps (issue 7): the kLightmap variant only for draws that have one.
+        if ((draws[k].flags & MOIRE_FLAG_LIGHTMAP) != 0u) variant |= kVarLightmap;
+        // Projection mappings and the heat map live only in the kMapping variant.
+        if (draws[k].mapMode.x != MOIRE_MAP_UV || draws[k].mapMode.y != 0u) variant |= kVarMapping;
+        // Special texture maps live only in the kSpecial variant (constant_id 12).
+        if ((draws[k].flags & MOIRE_FLAG_SPECIAL) != 0u) variant |= kVarSpecial;
+        // Reflective materials: the kEnvironment variant (mesh.frag constant_id 10, issue 4).
+        if ((draws[k].flags & MOIRE_FLAG_REFLECTIVE) != 0u) variant |= kVarEnv;
+        OwnedPipeline& p = blend ? pipes.blend[variant]
+                           : a2c ? pipes.a2c[variant]
+                                 : pipes.opaque[variant];
+        if (!p) p = makePipeline(pipeKey, blend, a2c && !blend, variant);
+        VkPipeline want = p.get();
+        if (want != bound) {
+          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, want);
+          bound = want;
+        }
+        // glTF front faces are counter-clockwise; a mirrored world matrix flips the winding
+        // (glTF 2.0 3.7.4), and the y-flipped projection keeps Vulkan's sign (spec 28.7.1).
+        vkCmdSetCullMode(cmd, (draws[k].flags & MOIRE_FLAG_DOUBLE_SIDED) ? VK_CULL_MODE_NONE
+                                                                         : VK_CULL_MODE_BACK_BIT);
+        vkCmdSetFrontFace(cmd,
+                          it.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+        vkCmdBindDescriptorSets(
+            cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout.get(), MOIRE_SET_MATERIAL, 1,
+            probeOfDraw[k] >= 0 ? &sets[1 + nSets + probeSet[k]] : &sets[1 + drawSet[k]], 0,
+            nullptr);
+        const PushConstants pc{static_cast<uint32_t>(k)};
+        vkCmdPushConstants(cmd, pipelineLayout.get(),
+                           VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof pc,
+                           &pc);
+        vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
+      }
+      // The resolve happens at the end of the render pass instance: timestamps around
+      // vkCmdEndRendering measure it (on a tiler such as llvmpipe the rasterization of the last
+      // bins may land there too; docs/PERFORMANCE.md says what lavapipe shows).
+      ctx->passEnd(cmd, "geometry");
+      if (msaa) ctx->passBegin(cmd, "resolve");
+      vkCmdEndRendering(cmd);
+      if (msaa) ctx->passEnd(cmd, "resolve");
+      ctx->passBegin(cmd, "readback");
+
+      // 4. Readback: colour (or the resolve, written in COLOR_ATTACHMENT_OUTPUT) -> buffer -> host.
+      barrier(cmd, {targets.color.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                    VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
                     VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
-      VkBufferImageCopy dc{};
-      dc.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
-      dc.imageExtent = {W, H, 1};
-      vkCmdCopyImageToBuffer(cmd, src.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                             targets.depthReadback.buffer.get(), 1, &dc);
-      transferToHostBarrier(cmd, targets.depthReadback.buffer.get());
+      VkBufferImageCopy copy{};
+      copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      copy.imageExtent = {W, rows, 1};
+      vkCmdCopyImageToBuffer(cmd, targets.color.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                             targets.readback.buffer.get(), 1, &copy);
+      transferToHostBarrier(cmd, targets.readback.buffer.get());
+      if (depthOut) {
+        // Depth: the attachment (written in the fragment tests) or its resolve (written in
+        // COLOR_ATTACHMENT_OUTPUT) -> buffer -> host.
+        const GpuImage& src = msaaDepth ? targets.depthResolve : targets.depth;
+        barrier(cmd, {src.image.get(), VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1,
+                      msaaDepth ? VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT : fragTests,
+                      msaaDepth ? VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT
+                                : VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                      VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                      VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
+        VkBufferImageCopy dc{};
+        dc.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+        dc.imageExtent = {W, rows, 1};
+        vkCmdCopyImageToBuffer(cmd, src.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                               targets.depthReadback.buffer.get(), 1, &dc);
+        transferToHostBarrier(cmd, targets.depthReadback.buffer.get());
+      }
+      ctx->passEnd(cmd, "readback");
+    });
+    if (y0 == 0) {
+      if (mips) mips->releaseRecorded();  // the submission has completed
+      // The uploads are done: into the cache, which keeps only what this frame uses.
+      for (auto& [tk, img] : uploaded)
+        textureCache[tk] = CachedTexture{std::move(img), frameSerial};
+      uploaded.clear();
+      // Kept: what this frame or the one before used (the viewer's A/B comparison renders two
+      // settings in turn; a mip setting that differs between them would otherwise evict on every
+      // frame). At most two frames' textures stay on the device.
+      std::erase_if(textureCache,
+                    [&](const auto& e) { return e.second.lastUse + 1 < frameSerial; });
+      staging.clear();
     }
-    ctx->passEnd(cmd, "readback");
-  });
-  if (mips) mips->releaseRecorded();  // the submission has completed
 
-  // Vulkan's image row 0 is framebuffer y = 0, the top row: the copy is already in ImageF order.
-  ImageF out(s.width, s.height);
-  std::memcpy(out.pixels.data(), targets.readback.mapped, out.pixels.size() * sizeof(float));
-  if (depth) {
-    *depth = ImageF(s.width, s.height, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
-    const auto* z = static_cast<const float*>(targets.depthReadback.mapped);
-    for (size_t i = 0; i < static_cast<size_t>(s.width) * static_cast<size_t>(s.height); ++i)
-      depth->pixels[4 * i] = z[i];
+    // Vulkan's image row 0 is framebuffer y = 0, the top row: the copy is already in ImageF order,
+    // band row r is frame row y0 + r.
+    const size_t first = size_t{y0} * W, n = size_t{rows} * W;
+    std::memcpy(out.pixels.data() + 4 * first, targets.readback.mapped, 4 * n * sizeof(float));
+    if (depth) {
+      const auto* z = static_cast<const float*>(targets.depthReadback.mapped);
+      for (size_t i = 0; i < n; ++i) depth->pixels[4 * (first + i)] = z[i];
+    }
   }
   return out;
 }
@@ -1591,10 +1722,14 @@ void GpuRenderer::releaseCachedTargets() {
   }
   impl_->targets = Targets{};
   impl_->post.reset();
+  impl_->textureCache.clear();  // each configuration's first frame uploads its textures again
   {
     GpuEnvironment old = std::move(impl_->envImage);  // the environment map (issue 4)
   }
   impl_->envSource.reset();
+}
+void GpuRenderer::setFrameBandBudget(uint64_t bytes) {
+  impl_->bandBudget = bytes == 0 ? Impl::kDefaultBandBudget : bytes;
 }
 bool GpuRenderer::pipelineCacheLoaded() const {
   return impl_->ctx->pipelineCacheLoaded();
@@ -1625,6 +1760,7 @@ void GpuRenderer::Impl::reloadShaders() {
   if (bf) bgFrag = std::move(bf);
   post.reset();
   mips.reset();
+  textureCache.clear();  // chains made by the old mip compute shader
 }
 
 void GpuRenderer::checkSupported(const RenderSettings& settings) const {

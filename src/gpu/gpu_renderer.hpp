@@ -68,6 +68,11 @@ class GpuRenderer : public Renderer {
   // size (moire bench: each configuration's device memory is then its own). The next render
   // re-creates them.
   void releaseCachedTargets();
+  // The most bytes of render targets (colour, multisampled colour, depth, their readback) one
+  // band of a frame may take; a frame whose targets exceed it is rendered in horizontal bands
+  // (on lavapipe device memory is host memory: this bounds the peak RSS of a large frame).
+  // 0: the default (96 MiB). Tests set a small budget to render small frames in bands.
+  void setFrameBandBudget(uint64_t bytes);
   // Whether the VkPipelineCache was loaded from a valid file at start-up.
   bool pipelineCacheLoaded() const;
   // Whether VK_LAYER_KHRONOS_validation is enabled (GpuOptions::validation or MOIRE_VALIDATION=1).

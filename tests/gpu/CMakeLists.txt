@@ -18,3 +18,5 @@ add_dependencies(moire_gpu_mip_tests moire_shaders)
 target_sources(moire_gpu_tests PRIVATE gpu_bench_support_test.cpp)
 # csaa's mixed-sample pipeline structures, without a device (issue 5).
 target_sources(moire_gpu_tests PRIVATE gpu_mixed_samples_test.cpp)
+# The texture cache across renders and frames rendered in bands (issue 9).
+target_sources(moire_gpu_tests PRIVATE gpu_frame_cache_test.cpp)
