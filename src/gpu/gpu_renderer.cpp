@@ -5,8 +5,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <deque>
 #include <filesystem>
 #include <iostream>
+#include <list>
 #include <map>
 #include <set>
 #include <tuple>
@@ -92,6 +94,7 @@ struct Range {
 // and what its mip chain was made with (the filter matters only to the compute path; the blit
 // chain is always a 2x2 box).
 struct TextureKey {
+  bool lightmap = false;  // a light map (RGBA32F, one level) rather than a base colour texture
   uint64_t hash = 0;
   size_t bytes = 0;
   int width = 0, height = 0;
@@ -104,20 +107,21 @@ struct TextureKey {
 // 64-bit hash of a texture's bytes: four independent multiply-xor lanes over 8-byte words (about
 // 8 GB/s, against ~1 GB/s for a byte-at-a-time hash: a 2048^2 RGBA8 texture in ~2 ms) folded
 // with the tail and the length. Not cryptographic; a changed texel changes its lane's value.
-uint64_t hashBytes(const std::vector<uint8_t>& data) {
+uint64_t hashBytes(const void* bytes, size_t size) {
+  const auto* data = static_cast<const uint8_t*>(bytes);
   constexpr uint64_t kMul = 0x9E3779B97F4A7C15ull;  // 2^64 / golden ratio
   uint64_t lane[4] = {1, 2, 3, 4};
-  const size_t words = data.size() / 8;
+  const size_t words = size / 8;
   size_t i = 0;
   for (; i + 4 <= words; i += 4)
     for (size_t l = 0; l < 4; ++l) {
       uint64_t w = 0;
-      std::memcpy(&w, data.data() + 8 * (i + l), 8);
+      std::memcpy(&w, data + 8 * (i + l), 8);
       lane[l] = (lane[l] ^ w) * kMul;
       lane[l] ^= lane[l] >> 29;
     }
-  uint64_t h = data.size();
-  for (size_t b = 8 * i; b < data.size(); ++b) h = (h ^ data[b]) * kMul;
+  uint64_t h = size;
+  for (size_t b = 8 * i; b < size; ++b) h = (h ^ data[b]) * kMul;
   for (uint64_t l : lane) h = ((h ^ l) * kMul) ^ (h >> 31);
   return h;
 }
@@ -156,7 +160,17 @@ struct GpuRenderer::Impl {
     GpuImage image;
     uint64_t lastUse = 0;
   };
-  std::map<TextureKey, CachedTexture> textureCache;
+  std::map<TextureKey, CachedTexture> textureCache;  // base colour textures and light maps
+  // Special texture maps (issue 7): baked on the CPU from the block's parameters alone, kept
+  // like the textures (the wood volume is 64 MB baked at size 256), found by the parameters.
+  struct CachedSpecial {
+    SpecialMaps params;
+    SpecialTextures textures;
+    uint64_t lastUse = 0;
+  };
+  // A list: erasing destroys an entry (view, image, then memory) instead of move-assigning the
+  // next one onto it (which would free the memory before the image, see ensureTargets).
+  std::list<CachedSpecial> specialCache;
   uint64_t frameSerial = 0;  // renderFrame calls, for CachedTexture::lastUse
   GpuImage white;
   OwnedSampler whiteSampler;
@@ -955,13 +969,11 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   for (const auto& key : slotImage) {
     if (key.first < 0 || images.count(key)) continue;
     const Image& img = scene.images[static_cast<size_t>(key.first)];
-    const TextureKey tk{hashBytes(img.data),
-                        img.data.size(),
-                        img.width,
-                        img.height,
-                        key.second,
-                        mip.generation,
-                        mip.generation == MipGeneration::Compute ? mip.filter : MipFilter::Box};
+    const TextureKey tk{
+        false,           hashBytes(img.data.data(), img.data.size()),
+        img.data.size(), img.width,
+        img.height,      key.second,
+        mip.generation,  mip.generation == MipGeneration::Compute ? mip.filter : MipFilter::Box};
     if (auto it = textureCache.find(tk); it != textureCache.end()) {
       it->second.lastUse = frameSerial;
       images[key] = &it->second.image;
@@ -970,7 +982,6 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       toUpload.emplace_back(key, tk);
     }
   }
-  std::map<const ImageF*, GpuImage> lightmapImages;  // light maps (issue 7), one per image
   std::vector<OwnedSampler> samplers;
   for (size_t k = 0; k < slotTexture.size(); ++k)
     samplers.push_back(
@@ -1216,7 +1227,10 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   MOIRE_VK_CHECK(vkAllocateDescriptorSets(dev, &dai, sets.data()));
 
   std::vector<Buffer>* stagingPtr = &staging;
-  std::map<int, SpecialTextures> specials;  // by material; live until the submission is done
+  // By material: from specialCache, or baked into freshSpecials (a deque: the pointers stay
+  // valid) and entered in the cache after the first band's submission, like the textures.
+  std::map<int, const SpecialTextures*> specials;
+  std::deque<CachedSpecial> freshSpecials;
   // Recorded into the first band's command buffer: the uploads and the descriptor writes.
   auto recordSetup = [&](VkCommandBuffer cmd) {
     // 1. Texture uploads and their mip chains, ending in SHADER_READ_ONLY_OPTIMAL.
@@ -1235,9 +1249,25 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       images[key] = &it->second;
     }
     // Special texture maps (issue 7): each block's 1D texture and 3D volume, baked on the CPU.
-    for (const auto& [mi, sm] : specialOf)
-      specials.emplace(mi, recordSpecialUpload(*ctx, cmd, *sm, *stagingPtr,
-                                               "materials[" + std::to_string(mi) + "] special"));
+    for (const auto& [mi, sm] : specialOf) {
+      const auto same = [&](const CachedSpecial& c) { return c.params == *sm; };
+      if (auto it = std::find_if(specialCache.begin(), specialCache.end(), same);
+          it != specialCache.end()) {
+        it->lastUse = frameSerial;
+        specials[mi] = &it->textures;
+        continue;
+      }
+      if (auto it = std::find_if(freshSpecials.begin(), freshSpecials.end(), same);
+          it != freshSpecials.end()) {
+        specials[mi] = &it->textures;
+        continue;
+      }
+      freshSpecials.push_back({*sm,
+                               recordSpecialUpload(*ctx, cmd, *sm, *stagingPtr,
+                                                   "materials[" + std::to_string(mi) + "] special"),
+                               frameSerial});
+      specials[mi] = &freshSpecials.back().textures;
+    }
 
     // Descriptor writes may happen while recording: the sets are not bound yet and are consumed
     // only at submission (spec 14.2.4 "Descriptor Set Updates" allow updates until bound).
@@ -1259,10 +1289,22 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
     for (size_t k = 0; k < slotLightmap.size(); ++k)
       if (const ImageF* lm = slotLightmap[k]) {
-        auto it = lightmapImages.find(lm);
-        if (it == lightmapImages.end())
-          it = lightmapImages
-                   .emplace(lm, recordLightmapUpload(*ctx, cmd, *lm, *stagingPtr,
+        // From the cache (by content, as the textures), else uploaded once per frame.
+        TextureKey lk;
+        lk.lightmap = true;
+        lk.bytes = lm->pixels.size() * sizeof(float);
+        lk.hash = hashBytes(lm->pixels.data(), lk.bytes);
+        lk.width = lm->width;
+        lk.height = lm->height;
+        if (auto c = textureCache.find(lk); c != textureCache.end()) {
+          c->second.lastUse = frameSerial;
+          lightmapInfos[k + 1].imageView = c->second.image.view.get();
+          continue;
+        }
+        auto it = uploaded.find(lk);
+        if (it == uploaded.end())
+          it = uploaded
+                   .emplace(lk, recordLightmapUpload(*ctx, cmd, *lm, *stagingPtr,
                                                      "light map " + std::to_string(k + 1)))
                    .first;
         lightmapInfos[k + 1].imageView = it->second.view.get();
@@ -1293,7 +1335,7 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     std::vector<VkDescriptorImageInfo> specialInfos(2 * setKeys.size());
     for (size_t j = 0; j < setKeys.size(); ++j) {
       const auto [slot, sm] = setKeys[j];
-      const SpecialTextures& st = sm >= 0 ? specials.at(sm) : specialDummies;
+      const SpecialTextures& st = sm >= 0 ? *specials.at(sm) : specialDummies;
       specialInfos[2 * j] = {st.sampler1d.get(), st.tex1d.view.get(),
                              VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
       specialInfos[2 * j + 1] = {st.sampler3d.get(), st.tex3d.view.get(),
@@ -1569,6 +1611,10 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
       // frame). At most two frames' textures stay on the device.
       std::erase_if(textureCache,
                     [&](const auto& e) { return e.second.lastUse + 1 < frameSerial; });
+      for (CachedSpecial& c : freshSpecials) specialCache.push_back(std::move(c));
+      freshSpecials.clear();
+      std::erase_if(specialCache,
+                    [&](const CachedSpecial& c) { return c.lastUse + 1 < frameSerial; });
       staging.clear();
     }
 
@@ -1723,6 +1769,7 @@ void GpuRenderer::releaseCachedTargets() {
   impl_->targets = Targets{};
   impl_->post.reset();
   impl_->textureCache.clear();  // each configuration's first frame uploads its textures again
+  impl_->specialCache.clear();
   {
     GpuEnvironment old = std::move(impl_->envImage);  // the environment map (issue 4)
   }

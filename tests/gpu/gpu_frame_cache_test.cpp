@@ -7,7 +7,9 @@
 
 #include "core/envmap.hpp"
 #include "core/image.hpp"
+#include "core/lightmap.hpp"
 #include "core/smaa.hpp"
+#include "core/special_maps.hpp"
 #include "gpu_test_util.hpp"
 
 namespace moire::gputest {
@@ -116,6 +118,39 @@ TEST_F(GpuFrameCache, SrgbAndUnormOfOneImageAreTwoTextures) {
   const ImageF unorm = render(s, r);
   EXPECT_GT(maxAbsDiff(srgb, unorm), 0.05f);
   EXPECT_EQ(maxAbsDiff(unorm, freshRender(s, r)), 0.0f);
+}
+
+TEST_F(GpuFrameCache, ChangedLightMapAndSpecialBlockAreUsed) {
+  Scene s = texturedScene(rings(0));
+  // The flat quad (material 1) with a light map; the textured ones (material 0) with contour
+  // lines along y every 4 pixels (the orthographic camera: one world unit a pixel).
+  LightmapSettings& lm = s.materials[1].lightmap;
+  lm.enabled = true;
+  lm.texcoord = 0;
+  lm.mode = LightmapMode::Multiply;
+  auto lightmap = [](float v) {
+    auto img = std::make_shared<ImageF>(8, 8);
+    for (int y = 0; y < 8; ++y)
+      for (int x = 0; x < 8; ++x) img->set(x, y, glm::vec4(v * (x + 1) / 8.0f, v, 0.5f, 1.0f));
+    return img;
+  };
+  lm.texels = lightmap(1.0f);
+  SpecialMaps& sp = s.materials[0].special;
+  sp.mode = SpecialMode::Contour;
+  sp.spacing = 4.0f;
+  sp.lineWidth = 0.3f;
+  const RenderSettings r = settings(1);
+  const ImageF before = render(s, r);
+  EXPECT_EQ(maxAbsDiff(render(s, r), before), 0.0f);
+  lm.texels = lightmap(0.5f);
+  const ImageF newLightmap = render(s, r);
+  EXPECT_GT(maxAbsDiff(newLightmap, before), 0.1f);
+  EXPECT_EQ(maxAbsDiff(newLightmap, freshRender(s, r)), 0.0f);
+  // The line colour is baked into the 1D texture (the spacing would only reach the shader).
+  sp.lineColor = glm::vec3(1.0f, 0.0f, 0.0f);
+  const ImageF newLines = render(s, r);
+  EXPECT_GT(maxAbsDiff(newLines, newLightmap), 0.1f);
+  EXPECT_EQ(maxAbsDiff(newLines, freshRender(s, r)), 0.0f);
 }
 
 // Bands: the viewport moved up by the band's first row y0 gives every vertex the full frame's
