@@ -308,6 +308,11 @@ json benchOne(GpuRenderer& gpu, Renderer* cpu, const Loaded& l, const std::strin
     frame.push_back(total);
     progress.step(label);
   }
+  // GpuRenderer keeps uploaded textures and their mip chains across renders, so the measured
+  // frames build none (the warm-up frame did): their mip generation is 0, reported as such so
+  // every row has the pass. `--mips` measures the generation itself.
+  if (!passes.empty() && !passes.count("mip generation"))
+    passes["mip generation"] = std::vector<double>(frame.size(), 0.0);
   json g;
   g["frames"] = g_opt.frames;
   g["frame_ms"] = stats(frame);  // GPU time: the timestamp span of every submission of a frame
