@@ -120,6 +120,22 @@ TEST_F(GpuFrameCache, SrgbAndUnormOfOneImageAreTwoTextures) {
   EXPECT_EQ(maxAbsDiff(unorm, freshRender(s, r)), 0.0f);
 }
 
+// The cache keeps what the last two renders used, no more: rendering a new texture every frame
+// does not grow device memory (a 64x64 chain is ~22 KB; a leak of one per frame shows).
+TEST_F(GpuFrameCache, CacheIsBoundedByTheLastTwoRenders) {
+  const RenderSettings r = settings(1);
+  Scene s = texturedScene(rings(0));
+  render(s, r);
+  s.images[0] = rings(1);
+  render(s, r);
+  const uint64_t steady = gpuMemoryStats().currentBytes;
+  for (uint8_t phase = 2; phase < 8; ++phase) {
+    s.images[0] = rings(phase);
+    render(s, r);
+    EXPECT_EQ(gpuMemoryStats().currentBytes, steady) << "after phase " << int{phase};
+  }
+}
+
 TEST_F(GpuFrameCache, ChangedLightMapAndSpecialBlockAreUsed) {
   Scene s = texturedScene(rings(0));
   // The flat quad (material 1) with a light map; the textured ones (material 0) with contour
