@@ -69,11 +69,16 @@ float maxAbsDiff(const ImageF& a, const ImageF& b) {
   return m;
 }
 
-// A second renderer with nothing cached: the reference for what a render of `s` must give.
+// A second renderer with nothing cached (releaseCachedTargets empties its texture caches,
+// targets and environment; made once, a device costs ~0.3 s): the reference for what a render of
+// `s` must give.
 ImageF freshRender(const Scene& s, const RenderSettings& r) {
-  GpuOptions o;
-  o.validation = true;
-  GpuRenderer fresh(o);
+  static GpuRenderer& fresh = *[] {
+    GpuOptions o;
+    o.validation = true;
+    return new GpuRenderer(o);  // lives until the process ends, like the fixture's device
+  }();
+  fresh.releaseCachedTargets();
   ImageF img = fresh.render(s, r);
   EXPECT_TRUE(fresh.validationMessages().empty());
   return img;
