@@ -228,6 +228,9 @@ struct GpuRenderer::Impl {
   // pixel centre (MSAA semantics). Zero / false for every other render.
   glm::vec2 passOffset{0.0f};
   bool passAtCentre = false;
+  // FSAA: renderFrame of the k-times frame returns it box-filtered down by this factor (and its
+  // depth as smaaFsaaDepth takes it), band by band. 1 for every other render.
+  int fsaaDown = 1;
   std::vector<Image> mipChain(const Image& image, bool srgb, const MipSpec& mip);
   std::unique_ptr<MipCompute> mips;  // render.texture.mip_generation = compute, on first use
   MipCompute* mipCompute(const MipSpec& m) {
@@ -806,6 +809,20 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
     big.height *= k;
     big.aa.method = AaMethod::Msaa;
     big.post = PostSettings{};
+    if (locationsPath(big.aa, ctx->caps(), "") != LocationsPath::Emulated) {
+      // The k x k box filter band by band as each band is read back (fsaaDown): the k-times
+      // frame never exists whole on the host (133 MB at 1080p FSAA 2x). Same sums in the same
+      // order as below.
+      fsaaDown = k;
+      try {
+        ImageF out = renderFrame(scene, big, depth);
+        fsaaDown = 1;
+        return out;
+      } catch (...) {
+        fsaaDown = 1;
+        throw;
+      }
+    }
     ImageF hiDepth;
     const ImageF hi = renderFrame(scene, big, depth ? &hiDepth : nullptr);
     if (depth) *depth = smaaFsaaDepth(hiDepth, k);
@@ -1191,7 +1208,10 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   // The frame is rendered in horizontal bands when its render targets would exceed
   // bandBudget (bandRows): on lavapipe device memory is host memory, and the 4-sample RGBA32F
   // colour of a 1080p frame alone is 133 MB of RSS (docs/PERFORMANCE.md, peak RSS).
-  const uint32_t bandRows = bandRowsFor(W, H, samples, colorSamples, depthOut);
+  // FSAA's box filter needs whole k x k blocks in a band: rows a multiple of fsaaDown.
+  const auto down = static_cast<uint32_t>(fsaaDown);
+  const uint32_t bandRows =
+      std::max(down, bandRowsFor(W, H, samples, colorSamples, depthOut) / down * down);
   ensureTargets(W, bandRows, samples, !locations.empty(), depthOut, colorSamples);
   // Sample shading off is 0 in the key; minSampleShading 0 with the flag on shades once per
   // pixel anyway (ceil(N * 0) <= 1), so the two are the same pipeline state in effect.
@@ -1411,8 +1431,9 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   // area to the band, and read back into its rows of `out`. The background shader adds y0 back
   // (envViewport.w) to find the full frame's pixel. The previous band's submission has completed
   // (submitNow waits) before the next reuses the targets and rewrites the frame UBO.
-  ImageF out(s.width, s.height);
-  if (depth) *depth = ImageF(s.width, s.height, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  const int outW = s.width / fsaaDown, outH = s.height / fsaaDown;
+  ImageF out(outW, outH);
+  if (depth) *depth = ImageF(outW, outH, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
   for (uint32_t y0 = 0; y0 < H; y0 += bandRows) {
     const uint32_t rows = std::min(bandRows, H - y0);
     frame.envViewport.w = static_cast<float>(y0);
@@ -1620,11 +1641,28 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
 
     // Vulkan's image row 0 is framebuffer y = 0, the top row: the copy is already in ImageF order,
     // band row r is frame row y0 + r.
-    const size_t first = size_t{y0} * W, n = size_t{rows} * W;
-    std::memcpy(out.pixels.data() + 4 * first, targets.readback.mapped, 4 * n * sizeof(float));
-    if (depth) {
-      const auto* z = static_cast<const float*>(targets.depthReadback.mapped);
-      for (size_t i = 0; i < n; ++i) depth->pixels[4 * (first + i)] = z[i];
+    const auto* z = depth ? static_cast<const float*>(targets.depthReadback.mapped) : nullptr;
+    if (fsaaDown == 1) {
+      const size_t first = size_t{y0} * W, n = size_t{rows} * W;
+      std::memcpy(out.pixels.data() + 4 * first, targets.readback.mapped, 4 * n * sizeof(float));
+      if (z)
+        for (size_t i = 0; i < n; ++i) depth->pixels[4 * (first + i)] = z[i];
+      continue;
+    }
+    // FSAA: each output pixel the mean of its k x k block (rows j, then columns i, as the
+    // whole-frame filter in the FSAA branch sums them); its depth the block's top-left texel's.
+    const int k = fsaaDown;
+    const float inv = 1.0f / static_cast<float>(k * k);
+    const auto* c = static_cast<const glm::vec4*>(targets.readback.mapped);
+    for (int oy = static_cast<int>(y0) / k; oy < static_cast<int>(y0 + rows) / k; ++oy) {
+      const size_t by = static_cast<size_t>(oy * k) - y0;  // the block's first row in the band
+      for (int x = 0; x < outW; ++x) {
+        glm::vec4 sum(0.0f);
+        for (int j = 0; j < k; ++j)
+          for (int i = 0; i < k; ++i) sum += c[(by + static_cast<size_t>(j)) * W + x * k + i];
+        out.set(x, oy, sum * inv);
+        if (z) depth->pixels[4 * (static_cast<size_t>(oy) * outW + x)] = z[by * W + x * k];
+      }
     }
   }
   return out;

@@ -230,5 +230,27 @@ TEST_F(GpuFrameCache, DepthForSmaaInBands) {
   EXPECT_LE(maxAbsDiff(banded, whole), kBandTolerance);
 }
 
+// FSAA box-filters each band as it is read back: a band must hold whole k x k blocks. Factor 3
+// with a budget of 7 rows of the 192x144 frame: bands of 6 rows (7 would split blocks).
+TEST_F(GpuFrameCache, FsaaInBands) {
+  const Scene s = texturedScene(rings(0));
+  RenderSettings r = settings(1);
+  r.aa.method = AaMethod::Fsaa;
+  r.aa.fsaaFactor = 3;
+  for (bool depthEdges : {false, true}) {
+    SCOPED_TRACE(depthEdges ? "SMAA depth edges" : "no post");
+    if (depthEdges) {
+      r.post.method = PostMethod::Smaa;
+      r.post.smaa.edgeMode = SmaaEdgeMode::Depth;
+    }
+    const ImageF whole = freshRender(s, r);
+    const uint64_t perRow = 192u * (32u + 4u + (depthEdges ? 4u : 0u));
+    renderer_->setFrameBandBudget(7 * perRow);
+    const ImageF banded = render(s, r);
+    renderer_->setFrameBandBudget(0);
+    EXPECT_LE(maxAbsDiff(banded, whole), kBandTolerance);
+  }
+}
+
 }  // namespace
 }  // namespace moire::gputest
