@@ -10,6 +10,7 @@
 #include <iostream>
 #include <list>
 #include <map>
+#include <numeric>
 #include <set>
 #include <tuple>
 #include <utility>
@@ -1216,10 +1217,13 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   // The frame is rendered in horizontal bands when its render targets would exceed
   // bandBudget (bandRows): on lavapipe device memory is host memory, and the 4-sample RGBA32F
   // colour of a 1080p frame alone is 133 MB of RSS (docs/PERFORMANCE.md, peak RSS).
-  // FSAA's box filter needs whole k x k blocks in a band: rows a multiple of fsaaDown.
+  // FSAA's box filter needs whole k x k blocks in a band: rows a multiple of fsaaDown. Every
+  // band also starts on an even row, so that the 2x2 quads of the derivatives (spec "Derivative
+  // Operations": quads are aligned to even framebuffer coordinates) are the full frame's quads.
   const auto down = static_cast<uint32_t>(fsaaDown);
+  const uint32_t align = std::lcm(2u, down);
   const uint32_t bandRows =
-      std::max(down, bandRowsFor(W, H, samples, colorSamples, depthOut) / down * down);
+      std::max(align, bandRowsFor(W, H, samples, colorSamples, depthOut) / align * align);
   ensureTargets(W, bandRows, samples, !locations.empty(), depthOut, colorSamples);
   // Sample shading off is 0 in the key; minSampleShading 0 with the flag on shades once per
   // pixel anyway (ceil(N * 0) <= 1), so the two are the same pipeline state in effect.
