@@ -40,6 +40,10 @@ layout(constant_id = 0) const bool kShaderPaths = true;
 // True only in the pipelines of emulated sample-location passes shaded at the pixel centre
 // (renderEmulated); elsewhere the interpolateAtOffset block below is compiled out.
 layout(constant_id = 1) const bool kAtCentre = true;
+// True only in the pipelines of frames with render.aa.centroid under MSAA: elsewhere the
+// interpolateAtCentroid block below is compiled out (llvmpipe ran it for every fragment although
+// its condition is a uniform, ~5% of a 1080p frame; docs/PERFORMANCE.md).
+layout(constant_id = 2) const bool kCentroid = true;
 // Projection mappings and the distortion heat map (issue 7): false in the pipelines of draws with
 // neither (mapping uv, render.debug none), where mapping.glsl is compiled out.
 layout(constant_id = 11) const bool kMapping = true;
@@ -82,7 +86,7 @@ void main() {
     uv0In = interpolateAtOffset(vUv0, frame.aaOffset.xy);
     mapCoordIn = interpolateAtOffset(vMapCoord, frame.aaOffset.xy);
     specialIn = interpolateAtOffset(vSpecial, frame.aaOffset.xy);
-  } else if (frame.aaOffset.w != 0.0) {
+  } else if (kCentroid && frame.aaOffset.w != 0.0) {
     // render.aa.centroid: the same inputs at the centroid, a point inside both the pixel and the
     // primitive (GLSL 4.50 8.13.2 interpolateAtCentroid, SPIR-V InterpolateAtCentroid, Vulkan
     // "Interpolation Decorations"). A uniform switch instead of `centroid` qualifiers keeps one

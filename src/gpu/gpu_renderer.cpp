@@ -154,8 +154,9 @@ struct GpuRenderer::Impl {
   // By sample count, the sample-shading fraction (0: sample shading off), whether the pass is an
   // emulated pass shaded at the pixel centre (mesh.frag kAtCentre), and the custom sample
   // locations of VK_EXT_sample_locations (x0, y0, x1, ...; empty: the standard locations), and
-  // the colour attachment's sample count (the first count unless csaa on a mixed-sample device).
-  using PipeKey = std::tuple<int, float, bool, std::vector<float>, int>;
+  // the colour attachment's sample count (the first count unless csaa on a mixed-sample device),
+  // and render.aa.centroid under MSAA (mesh.frag kCentroid).
+  using PipeKey = std::tuple<int, float, bool, std::vector<float>, int, bool>;
   std::map<PipeKey, Pipelines> pipelines;
   Targets targets;
   // Uploaded base colour textures with their mip chains, kept across renders (the upload and the
@@ -467,7 +468,7 @@ OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderS
 
 OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bool a2c,
                                               uint32_t variant) {
-  const auto& [samples, minSampleShading, atCentre, locations, colorSamples] = key;
+  const auto& [samples, minSampleShading, atCentre, locations, colorSamples, centroid] = key;
   const bool shaderPaths = (variant & kVarShaderPaths) != 0u;
   // Sample shading that shades more than once per pixel (ceil(N * minSampleShading) > 1, spec
   // "Sample Shading") takes the per-sample variant of mesh.frag: without the Sample decoration
@@ -481,22 +482,23 @@ OwnedPipeline GpuRenderer::Impl::makePipeline(const PipeKey& key, bool blend, bo
   // "Specialization Constants").
   // The feature constants of Variant: 13 kLightmap, 11 kMapping, 10 kEnv, 12 kSpecial.
   const auto on = [&](uint32_t bit) { return (variant & bit) != 0u ? VK_TRUE : VK_FALSE; };
-  // 14 kShaderFilter (uint32; 15: run-time dispatch).
+  // 14 kShaderFilter (uint32; 15: run-time dispatch); 2 kCentroid.
   const uint32_t filterBits = variant >> kVarFilterShift;
-  const uint32_t spec[7] = {shaderPaths ? VK_TRUE : VK_FALSE,
+  const uint32_t spec[8] = {shaderPaths ? VK_TRUE : VK_FALSE,
                             atCentre ? VK_TRUE : VK_FALSE,
                             on(kVarLightmap),
                             on(kVarMapping),
                             on(kVarEnv),
                             on(kVarSpecial),
-                            filterBits == 0u ? 15u : filterBits - 1u};
+                            filterBits == 0u ? 15u : filterBits - 1u,
+                            centroid ? VK_TRUE : VK_FALSE};
   constexpr uint32_t kB = sizeof(VkBool32);
   static_assert(sizeof(VkBool32) == sizeof(uint32_t));
-  const VkSpecializationMapEntry entries[7] = {{0, 0, kB},       {1, kB, kB},      {13, 2 * kB, kB},
+  const VkSpecializationMapEntry entries[8] = {{0, 0, kB},       {1, kB, kB},      {13, 2 * kB, kB},
                                                {11, 3 * kB, kB}, {10, 4 * kB, kB}, {12, 5 * kB, kB},
-                                               {14, 6 * kB, kB}};
+                                               {14, 6 * kB, kB}, {2, 7 * kB, kB}};
   VkSpecializationInfo si{};
-  si.mapEntryCount = 7;
+  si.mapEntryCount = 8;
   si.pMapEntries = entries;
   si.dataSize = sizeof spec;
   si.pData = spec;
@@ -1229,7 +1231,9 @@ ImageF GpuRenderer::Impl::renderFrame(const Scene& scene, const RenderSettings& 
   // pixel anyway (ceil(N * 0) <= 1), so the two are the same pipeline state in effect.
   const float pipesMinSampleShading =
       s.aa.sampleShading && samples > 1 ? std::max(s.aa.minSampleShading, 1e-6f) : 0.0f;
-  const PipeKey pipeKey{samples, pipesMinSampleShading, passAtCentre, locations, colorSamples};
+  const PipeKey pipeKey{samples,      pipesMinSampleShading,
+                        passAtCentre, locations,
+                        colorSamples, s.aa.centroid && s.aa.rasterSamples() > 1};
   Pipelines& pipes = pipelinesFor(pipeKey);
 
   // Descriptors, in a pool that lives for this render only.
