@@ -91,6 +91,8 @@ struct Options {
   int frames = 5;
   int cpuFrames = 1;
   int threads = 0;
+  // GpuRenderer::setFrameBandBudget in MiB (0: the renderer's default, 96).
+  uint64_t bandBudgetMb = 0;
   bool noCpu = false;
   bool json = false;
   bool scaling = false, startup = false, rss = false, mips = false, envmap = false, all = false;
@@ -791,6 +793,11 @@ CLI::App* addBenchCommand(CLI::App& app) {
   g_cmd->add_option("--threads", g_opt.threads, "CPU reference threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
   g_cmd->add_flag("--no-cpu", g_opt.noCpu, "Skip the CPU reference");
+  g_cmd
+      ->add_option("--band-budget", g_opt.bandBudgetMb,
+                   "GPU render targets per band in MiB (0: the default, 96); a large value "
+                   "renders every frame whole, to measure each method's own memory")
+      ->check(CLI::Range(uint64_t{0}, uint64_t{1} << 20));
   g_cmd->add_flag("--json", g_opt.json, "Print JSON instead of a table");
   g_cmd->add_flag("--scaling", g_opt.scaling,
                   "CPU reference: 1 vs 2 threads, cost vs pixels x samples at four sizes");
@@ -860,6 +867,7 @@ int runBenchCommand() {
   go.deviceIndex = o.device;
   GpuRenderer gpu(go);
   gpu.setProfiling(true);
+  gpu.setFrameBandBudget(o.bandBudgetMb << 20);
   const DeviceCaps& caps = gpu.caps();
   j["device"] = {{"name", caps.name},
                  {"driver", caps.driver},
@@ -880,6 +888,7 @@ int runBenchCommand() {
   Progress progress(steps, true);  // shown on a terminal only (stderr), after 1 s
 
   j["frames"] = o.frames;
+  j["band_budget_mib"] = o.bandBudgetMb == 0 ? 96 : o.bandBudgetMb;
   j["warmup_frames"] = 1;
   j["results"] = json::array();
   for (size_t si = 0; si < scenes.size(); ++si)
