@@ -4,7 +4,7 @@ moire_target_defaults(moire_gpu)
 target_link_libraries(moire_gpu PUBLIC moire_core PRIVATE Vulkan::Vulkan glslang::glslang
   glslang::SPIRV glslang::glslang-default-resource-limits)
 target_sources(moire_gpu PRIVATE vk_check.cpp vk_context.cpp shader_compiler.cpp resources.cpp
-  post_pass.cpp)
+  post_pass.cpp fullscreen_pipeline.cpp)
 # shared.h (bindings and push constants) is included by both the C++ side and the shaders.
 target_include_directories(moire_gpu PRIVATE ${PROJECT_SOURCE_DIR}/shaders/include)
 target_sources(moire_gpu PRIVATE envmap_gpu.cpp)  # envmap convert --backend gpu (issue 4)

@@ -23,6 +23,7 @@
 #include "core/sample_patterns.hpp"
 #include "core/smaa.hpp"
 #include "gpu/env_images.hpp"
+#include "gpu/fullscreen_pipeline.hpp"
 #include "gpu/gpu_layout.hpp"
 #include "gpu/gpu_renderer_internals.hpp"
 #include "gpu/lightmap_gpu.hpp"
@@ -389,65 +390,22 @@ void GpuRenderer::Impl::attachMixedSamples(int samples, int colorSamples, MixedS
 OwnedPipeline GpuRenderer::Impl::makeBackgroundPipeline(int samples, int colorSamples) {
   if (!bgVert) bgVert = loadShader("env_background.vert", ShaderStage::Vertex);
   if (!bgFrag) bgFrag = loadShader("env_background.frag", ShaderStage::Fragment);
-  VkPipelineShaderStageCreateInfo stages[2]{};
-  for (int i = 0; i < 2; ++i) {
-    stages[i].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-    stages[i].stage = i == 0 ? VK_SHADER_STAGE_VERTEX_BIT : VK_SHADER_STAGE_FRAGMENT_BIT;
-    stages[i].module = i == 0 ? bgVert.get() : bgFrag.get();
-    stages[i].pName = "main";
-  }
-  VkPipelineVertexInputStateCreateInfo vi{
-      VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-  VkPipelineInputAssemblyStateCreateInfo ia{
-      VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-  ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-  VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-  vp.viewportCount = 1;
-  vp.scissorCount = 1;
-  VkPipelineRasterizationStateCreateInfo rs{
-      VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-  rs.polygonMode = VK_POLYGON_MODE_FILL;
-  rs.cullMode = VK_CULL_MODE_NONE;
-  rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
-  rs.lineWidth = 1.0f;
-  VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-  ms.rasterizationSamples = static_cast<VkSampleCountFlagBits>(samples);
-  VkPipelineDepthStencilStateCreateInfo ds{
-      VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-  VkPipelineColorBlendAttachmentState att{};
-  att.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
-                       VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
-  VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-  cb.attachmentCount = 1;
-  cb.pAttachments = &att;
-  const VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-  VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-  dy.dynamicStateCount = 2;
-  dy.pDynamicStates = dyn;
-  VkPipelineRenderingCreateInfo ri{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
-  ri.colorAttachmentCount = 1;
-  ri.pColorAttachmentFormats = &kColorFormat;
-  ri.depthAttachmentFormat = kDepthFormat;
-  VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &ri};
+  FullscreenPipelineDesc d;
+  d.vert = bgVert.get();
+  d.frag = bgFrag.get();
+  d.layout = pipelineLayout.get();
+  d.samples = static_cast<VkSampleCountFlagBits>(samples);
+  // The mesh pass's attachments; no depth test or writes: drawn first, under everything.
+  d.colorFormats = &kColorFormat;
+  d.depthFormat = kDepthFormat;
+  d.cache = ctx->pipelineCache();
   // csaa on a mixed-sample device: the same attachment sample counts as the mesh pipelines.
   MixedSampleState mixed;
-  attachMixedSamples(samples, colorSamples, mixed, ci, ms);
-  ci.stageCount = 2;
-  ci.pStages = stages;
-  ci.pVertexInputState = &vi;
-  ci.pInputAssemblyState = &ia;
-  ci.pViewportState = &vp;
-  ci.pRasterizationState = &rs;
-  ci.pMultisampleState = &ms;
-  ci.pDepthStencilState = &ds;
-  ci.pColorBlendState = &cb;
-  ci.pDynamicState = &dy;
-  ci.layout = pipelineLayout.get();
-  VkPipeline raw = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(
-      vkCreateGraphicsPipelines(ctx->device(), ctx->pipelineCache(), 1, &ci, nullptr, &raw));
-  ctx->name(VK_OBJECT_TYPE_PIPELINE, raw, "environment background x" + std::to_string(samples));
-  return OwnedPipeline(ctx->device(), raw);
+  d.adjust = [&](VkGraphicsPipelineCreateInfo& ci, VkPipelineMultisampleStateCreateInfo& ms) {
+    attachMixedSamples(samples, colorSamples, mixed, ci, ms);
+  };
+  d.name = "environment background x" + std::to_string(samples);
+  return createFullscreenPipeline(*ctx, d);
 }
 
 OwnedShaderModule GpuRenderer::Impl::loadShader(const std::string& file, ShaderStage stage,

@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "core/post.hpp"
 #include "core/smaa.hpp"
+#include "gpu/fullscreen_pipeline.hpp"
 #include "gpu/shader_compiler.hpp"
 #include "post.h"
 
@@ -107,75 +108,25 @@ struct PostPass::Impl {
     const VkBool32 spec = debugView ? VK_TRUE : VK_FALSE;
     const VkSpecializationMapEntry entry{0, 0, sizeof spec};
     const VkSpecializationInfo si{1, &entry, sizeof spec, &spec};
-    VkPipelineShaderStageCreateInfo st[2]{};
-    for (int i = 0; i < 2; ++i) {
-      st[i].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-      st[i].pName = "main";
-    }
-    st[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-    st[0].module = fullscreenModule.get();
-    st[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-    st[1].module = fs;
-    st[1].pSpecializationInfo = &si;
-    VkPipelineVertexInputStateCreateInfo vi{
-        VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-    VkPipelineInputAssemblyStateCreateInfo ia{
-        VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-    ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-    VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-    vp.viewportCount = 1;
-    vp.scissorCount = 1;
-    VkPipelineRasterizationStateCreateInfo rs{
-        VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-    rs.polygonMode = VK_POLYGON_MODE_FILL;
-    rs.cullMode = VK_CULL_MODE_NONE;
-    rs.lineWidth = 1.0f;
-    VkPipelineMultisampleStateCreateInfo ms{
-        VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-    ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-    VkPipelineDepthStencilStateCreateInfo ds{
-        VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-    ds.depthTestEnable = marks == Marks::Write || marks == Marks::Test ? VK_TRUE : VK_FALSE;
-    ds.depthWriteEnable = marks == Marks::Write ? VK_TRUE : VK_FALSE;
-    ds.depthCompareOp = marks == Marks::Test ? VK_COMPARE_OP_EQUAL : VK_COMPARE_OP_ALWAYS;
     // prepare writes the encoded colour and the luma; detect and FXAA draw on the input.
     const bool prepareTargets = marks == Marks::Absent;
-    // Identical states for both (no independentBlend, VUID-...-pAttachments-00605); the luma
-    // image has only R.
-    VkPipelineColorBlendAttachmentState att[2]{};
-    att[0].colorWriteMask = att[1].colorWriteMask = colorMask;
-    VkPipelineColorBlendStateCreateInfo cb{
-        VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-    cb.attachmentCount = prepareTargets ? 2 : 1;
-    cb.pAttachments = att;
-    const VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-    VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-    dy.dynamicStateCount = 2;
-    dy.pDynamicStates = dyn;
-    // Dynamic rendering (spec 8.10): the attachment formats replace a render pass. detect and
-    // FXAA share one rendering instance (colour + marks); prepare has the colour only.
-    VkPipelineRenderingCreateInfo ri{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
     const VkFormat formats[2] = {kPostFormat, kLumaFormat};
-    ri.colorAttachmentCount = prepareTargets ? 2 : 1;
-    ri.pColorAttachmentFormats = formats;
-    ri.depthAttachmentFormat = marks == Marks::Absent ? VK_FORMAT_UNDEFINED : kMarkFormat;
-    VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &ri};
-    ci.stageCount = 2;
-    ci.pStages = st;
-    ci.pVertexInputState = &vi;
-    ci.pInputAssemblyState = &ia;
-    ci.pViewportState = &vp;
-    ci.pRasterizationState = &rs;
-    ci.pMultisampleState = &ms;
-    ci.pDepthStencilState = &ds;
-    ci.pColorBlendState = &cb;
-    ci.pDynamicState = &dy;
-    ci.layout = fxaaLayout.get();
-    VkPipeline raw = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(
-        vkCreateGraphicsPipelines(ctx.device(), ctx.pipelineCache(), 1, &ci, nullptr, &raw));
-    ctx.name(VK_OBJECT_TYPE_PIPELINE, raw, name);
-    return OwnedPipeline(ctx.device(), raw);
+    FullscreenPipelineDesc d;
+    d.vert = fullscreenModule.get();
+    d.frag = fs;
+    d.fragSpecialization = &si;
+    d.layout = fxaaLayout.get();
+    d.colorCount = prepareTargets ? 2 : 1;  // the luma image has only R
+    d.colorWriteMask = colorMask;
+    d.depthTest = marks == Marks::Write || marks == Marks::Test;
+    d.depthWrite = marks == Marks::Write;
+    d.depthCompare = marks == Marks::Test ? VK_COMPARE_OP_EQUAL : VK_COMPARE_OP_ALWAYS;
+    // detect and FXAA share one rendering instance (colour + marks); prepare has the colour only.
+    d.colorFormats = formats;
+    d.depthFormat = marks == Marks::Absent ? VK_FORMAT_UNDEFINED : kMarkFormat;
+    d.cache = ctx.pipelineCache();
+    d.name = name;
+    return createFullscreenPipeline(ctx, d);
   }
 
   void initFxaa() {

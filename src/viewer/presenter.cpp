@@ -12,6 +12,7 @@
 #include <imgui_impl_vulkan.h>
 
 #include "core/error.hpp"
+#include "gpu/fullscreen_pipeline.hpp"
 #include "gpu/shader_compiler.hpp"
 
 namespace moire::viewer {
@@ -229,62 +230,15 @@ void Presenter::buildComposite(const std::string& shaderDir, const std::string& 
   };
   OwnedShaderModule vs = module("viewer_composite.vert", ShaderStage::Vertex);
   OwnedShaderModule fs = module("viewer_composite.frag", ShaderStage::Fragment);
-  VkPipelineShaderStageCreateInfo st[2]{};
-  st[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
-           nullptr,
-           0,
-           VK_SHADER_STAGE_VERTEX_BIT,
-           vs.get(),
-           "main",
-           nullptr};
-  st[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
-           nullptr,
-           0,
-           VK_SHADER_STAGE_FRAGMENT_BIT,
-           fs.get(),
-           "main",
-           nullptr};
-  VkPipelineVertexInputStateCreateInfo vi{
-      VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-  VkPipelineInputAssemblyStateCreateInfo ia{
-      VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-  ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-  VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-  vp.viewportCount = 1;
-  vp.scissorCount = 1;
-  VkPipelineRasterizationStateCreateInfo rs{
-      VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-  rs.polygonMode = VK_POLYGON_MODE_FILL;
-  rs.cullMode = VK_CULL_MODE_NONE;
-  rs.lineWidth = 1.0f;
-  VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-  ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-  VkPipelineColorBlendAttachmentState att{};
-  att.colorWriteMask = 0xF;
-  VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-  cb.attachmentCount = 1;
-  cb.pAttachments = &att;
-  const VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-  VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-  dy.dynamicStateCount = 2;
-  dy.pDynamicStates = dyn;
-  VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-  ci.stageCount = 2;
-  ci.pStages = st;
-  ci.pVertexInputState = &vi;
-  ci.pInputAssemblyState = &ia;
-  ci.pViewportState = &vp;
-  ci.pRasterizationState = &rs;
-  ci.pMultisampleState = &ms;
-  ci.pColorBlendState = &cb;
-  ci.pDynamicState = &dy;
-  ci.layout = compositeLayout_.get();
-  ci.renderPass = renderPass_;
-  VkPipeline raw = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(vkCreateGraphicsPipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &raw));
-  ctx_->name(VK_OBJECT_TYPE_PIPELINE, raw, "viewer: composite");
+  FullscreenPipelineDesc d;
+  d.vert = vs.get();
+  d.frag = fs.get();
+  d.layout = compositeLayout_.get();
+  d.renderPass = renderPass_;  // the swapchain's render pass, shared with ImGui
+  d.name = "viewer: composite";
+  OwnedPipeline pipeline = createFullscreenPipeline(*ctx_, d);
   MOIRE_VK_CHECK(vkDeviceWaitIdle(dev));
-  compositePipeline_ = OwnedPipeline(dev, raw);
+  compositePipeline_ = std::move(pipeline);
 }
 
 bool Presenter::createSwapchain() {
