@@ -95,30 +95,11 @@ glm::vec4 filterTrilinear(const MipChain& chain, const SamplerDesc& s, glm::vec2
 
 namespace {
 
-glm::vec4 anisotropicWith(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv, glm::vec2 ddx,
-                          glm::vec2 ddy, float maxAniso, const FilterChoice& c) {
-  const MipLevel& l0 = chain.levels.front();
-  const Footprint f = footprint(ddx, ddy, l0.width, l0.height);
-  const float eta = anisotropyRatio(f, maxAniso);
-  const int n = c.probes > 0 ? c.probes : std::max(1, static_cast<int>(std::ceil(eta)));
-  const float rhoMax = std::max(f.rhoX, f.rhoY);
-  const float lambda = biasAndClamp(s, std::log2(rhoMax / eta));
-  const bool xMajor = c.major >= 0 ? c.major == 0 : f.rhoX >= f.rhoY;
-  const glm::vec2 major = xMajor ? ddx : ddy;
-  glm::vec4 sum(0.0f);
-  for (int i = 0; i < n; ++i) {
-    const float t = (static_cast<float>(i) + 0.5f) / static_cast<float>(n) - 0.5f;
-    sum += filterTrilinearAt(chain, s, uv + t * major, lambda);
-  }
-  return sum / static_cast<float>(n);
-}
-
-// The same probes through the reference sampler (ref/sampler, the hardware path's spec-accurate
-// model): each is sampleExplicitLod at lambda_base = log2(rho_max / eta), so the sampler's bias,
-// clamp, filters and mipmap mode apply as they do to the GPU's textureLod (spec "Level-of-Detail
-// Operation": an explicit Lod operand is lambda_base).
-glm::vec4 anisotropicLodWith(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv,
-                             glm::vec2 ddx, glm::vec2 ddy, float maxAniso, const FilterChoice& c) {
+// The spec's example scheme ("Texel Anisotropic Filtering"): N = ceil(eta) probes along the major
+// axis at lambda_base = log2(rho_max / eta), averaged; `probe(uv, lambdaBase)` is one lookup.
+template <class Probe>
+glm::vec4 probesAlongMajor(const MipChain& chain, glm::vec2 uv, glm::vec2 ddx, glm::vec2 ddy,
+                           float maxAniso, const FilterChoice& c, Probe probe) {
   const MipLevel& l0 = chain.levels.front();
   const Footprint f = footprint(ddx, ddy, l0.width, l0.height);
   const float eta = anisotropyRatio(f, maxAniso);
@@ -129,9 +110,28 @@ glm::vec4 anisotropicLodWith(const MipChain& chain, const SamplerDesc& s, glm::v
   glm::vec4 sum(0.0f);
   for (int i = 0; i < n; ++i) {
     const float t = (static_cast<float>(i) + 0.5f) / static_cast<float>(n) - 0.5f;
-    sum += sampleExplicitLod(chain, s, uv + t * major, lodBase);
+    sum += probe(uv + t * major, lodBase);
   }
   return sum / static_cast<float>(n);
+}
+
+// Each probe the shader's trilinear (filterTrilinearAt) at the biased, clamped lambda.
+glm::vec4 anisotropicWith(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv, glm::vec2 ddx,
+                          glm::vec2 ddy, float maxAniso, const FilterChoice& c) {
+  return probesAlongMajor(chain, uv, ddx, ddy, maxAniso, c, [&](glm::vec2 p, float lodBase) {
+    return filterTrilinearAt(chain, s, p, biasAndClamp(s, lodBase));
+  });
+}
+
+// The same probes through the reference sampler (ref/sampler, the hardware path's spec-accurate
+// model): each is sampleExplicitLod at lambda_base = log2(rho_max / eta), so the sampler's bias,
+// clamp, filters and mipmap mode apply as they do to the GPU's textureLod (spec "Level-of-Detail
+// Operation": an explicit Lod operand is lambda_base).
+glm::vec4 anisotropicLodWith(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv,
+                             glm::vec2 ddx, glm::vec2 ddy, float maxAniso, const FilterChoice& c) {
+  return probesAlongMajor(chain, uv, ddx, ddy, maxAniso, c, [&](glm::vec2 p, float lodBase) {
+    return sampleExplicitLod(chain, s, p, lodBase);
+  });
 }
 
 glm::vec4 ewaWith(const MipChain& chain, const SamplerDesc& s, glm::vec2 uv, glm::vec2 ddx,
