@@ -58,7 +58,16 @@ class Cli : public ::testing::Test {
   void expectError(const ProcResult& r, std::initializer_list<std::string> mentions) {
     EXPECT_FALSE(r.signalled) << "crashed";
     EXPECT_EQ(r.code, 2) << r.err;
-    EXPECT_EQ(r.err.rfind("moire: error: ", 0), 0u) << r.err;
+    std::string err = r.err;
+#if defined(__SANITIZE_ADDRESS__)
+    // Only under the ASan preset: with the sanitizer runtime loaded, libpng's default handler
+    // prints its own "libpng error: ..." line before OpenImageIO's PNG reader reports the error
+    // (seen for a truncated PNG; the same libraries print no such line in the release build,
+    // where this test holds as written). That line is third-party output, not moire's message.
+    if (err.rfind("libpng error: ", 0) == 0 && err.find('\n') != std::string::npos)
+      err = err.substr(err.find('\n') + 1);
+#endif
+    EXPECT_EQ(err.rfind("moire: error: ", 0), 0u) << r.err;
     for (const std::string& m : mentions)
       EXPECT_NE(r.err.find(m), std::string::npos) << "message lacks '" << m << "': " << r.err;
   }

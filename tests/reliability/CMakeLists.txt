@@ -20,7 +20,7 @@ set_tests_properties(Corpus.BadImagesThroughEnvmapConvert PROPERTIES TIMEOUT 300
 # convert of the PNG and JPEG that trigger it (run_no_overread.py; 77: valgrind missing, local).
 add_test(NAME Corpus.NoIccOverReadFromFiles
   COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_no_overread.py $<TARGET_FILE:moire>
-          ${PROJECT_SOURCE_DIR}/tests/data/fuzz)
+          ${PROJECT_SOURCE_DIR}/tests/data/fuzz $<$<BOOL:${MOIRE_SANITIZE}>:--asan>)
 set_tests_properties(Corpus.NoIccOverReadFromFiles PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 
 # Fault injection (MOIRE_FAULT): every 5th injection point of a small render for device loss,
@@ -71,13 +71,23 @@ endforeach()
 
 # 1000 renders in one process: resident memory grows < 5 MB, device memory constant, every
 # output identical to the first (moire soak exits 1 otherwise).
+# Under the ASan preset resident memory also holds ASan's quarantine of freed blocks (256 MB by
+# default, ASAN_OPTIONS quarantine_size_mb), which fills during the run: the growth measured
+# there is the quarantine, not a leak (measured 207 MB for the GPU soak, 60 MB for the viewer's
+# 1000 frames), so the limit is the quarantine plus the 5 MB. Leaks are LeakSanitizer's job and
+# the release build's, where the 5 MB bound holds.
+if(MOIRE_SANITIZE)
+  set(MOIRE_SOAK_RSS_MB 261)
+else()
+  set(MOIRE_SOAK_RSS_MB 5)
+endif()
 add_test(NAME Soak.Gpu1000Renders
   COMMAND $<TARGET_FILE:moire> soak ${MOIRE_FAULT_SCENE} --renders 1000 --size 16x16
-          --max-rss-growth-mb 5 --json)
+          --max-rss-growth-mb ${MOIRE_SOAK_RSS_MB} --json)
 set_tests_properties(Soak.Gpu1000Renders PROPERTIES TIMEOUT 600 ENVIRONMENT "MOIRE_VALIDATION=0")
 add_test(NAME Soak.Cpu1000Renders
   COMMAND $<TARGET_FILE:moire> soak ${MOIRE_FAULT_SCENE} --backend cpu --threads 2 --renders 1000
-          --size 16x16 --max-rss-growth-mb 5 --json)
+          --size 16x16 --max-rss-growth-mb ${MOIRE_SOAK_RSS_MB} --json)
 set_tests_properties(Soak.Cpu1000Renders PROPERTIES TIMEOUT 600)
 
 # 1000 frames of `moire view` under X (tools/dev test starts Xvfb) while settings that rebuild
@@ -85,5 +95,6 @@ set_tests_properties(Soak.Cpu1000Renders PROPERTIES TIMEOUT 600)
 # after the warm-up cycle, device memory is the same at the end of every cycle.
 add_test(NAME Soak.Viewer1000Frames
   COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_viewer_soak.py $<TARGET_FILE:moire>
-          ${MOIRE_FAULT_SCENE} --shaders ${PROJECT_SOURCE_DIR}/shaders --frames 1000)
+          ${MOIRE_FAULT_SCENE} --shaders ${PROJECT_SOURCE_DIR}/shaders --frames 1000
+          --max-rss-growth-mb ${MOIRE_SOAK_RSS_MB})
 set_tests_properties(Soak.Viewer1000Frames PROPERTIES TIMEOUT 600)

@@ -8,7 +8,10 @@ moire of before the fix and for `oiiotool --info` on either file), and requires 
 and no signal. One run (valgrind makes a run ~10-15 s on 2 cores): `compare PNG JPG` reads both
 by path (and then reports their different sizes, exit 2); `moire envmap convert` and
 `moire post` read through the same function (io readImageLinear). `--envmap` adds a run of
-`envmap convert JPG`. Valgrind missing: exit 77 (skip) locally, 1 under CI.
+`envmap convert JPG`. Valgrind missing: exit 77 (skip) locally, 1 under CI. `--asan`: the binary
+is built with AddressSanitizer, which cannot run under valgrind and reports an over-read itself
+(a heap-buffer-overflow report and an abort: ASAN_OPTIONS abort_on_error=1), so the commands run
+directly and any signal or ASan report fails.
 
 usage: run_no_overread.py MOIRE FUZZ_DIR
 """
@@ -21,7 +24,8 @@ import tempfile
 
 def main():
     moire, fuzz = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
-    if not shutil.which("valgrind"):
+    asan = "--asan" in sys.argv[3:]
+    if not asan and not shutil.which("valgrind"):
         print("valgrind is not installed (tools/dev setup installs it)")
         return 1 if os.environ.get("CI", "") not in ("", "0", "false") else 77
     work = tempfile.mkdtemp(prefix="moire-overread-")
@@ -34,12 +38,12 @@ def main():
             runs.append((["envmap", "convert", jpg, "--to", "latlong", "--size", "8", "--backend",
                           "cpu", "-o", os.path.join(work, "out.exr")], (0,)))
         for args, codes in runs:
-            cmd = ["valgrind", "--error-exitcode=99", "-q", moire] + args
+            cmd = ([moire] if asan else ["valgrind", "--error-exitcode=99", "-q", moire]) + args
             p = subprocess.run(cmd, cwd=work, capture_output=True, timeout=300,
                                stdin=subprocess.DEVNULL)
             err = p.stderr.decode(errors="replace")
             # Any memcheck report fails (exit 99), the over-read shows as "Invalid read".
-            bad = p.returncode not in codes or "Invalid read" in err
+            bad = p.returncode not in codes or "Invalid read" in err or "AddressSanitizer" in err
             print("%s moire %s: exit %d%s" % ("FAIL" if bad else "ok", " ".join(args[:2]),
                                              p.returncode, "" if not bad else "\n" + err[-3000:]))
             failed += bad
