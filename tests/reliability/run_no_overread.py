@@ -9,9 +9,10 @@ and no signal. One run (valgrind makes a run ~10-15 s on 2 cores): `compare PNG 
 by path (and then reports their different sizes, exit 2); `moire envmap convert` and
 `moire post` read through the same function (io readImageLinear). `--envmap` adds a run of
 `envmap convert JPG`. Valgrind missing: exit 77 (skip) locally, 1 under CI. `--asan`: the binary
-is built with AddressSanitizer, which cannot run under valgrind and reports an over-read itself
-(a heap-buffer-overflow report and an abort: ASAN_OPTIONS abort_on_error=1), so the commands run
-directly and any signal or ASan report fails.
+is built with AddressSanitizer, which cannot run under valgrind, so the commands run directly and
+any signal or ASan report fails. That is the weaker check: the system's OpenImageIO is not
+instrumented, so ASan does not see its reads; the valgrind run of the release build (the CI
+preset) is the one that catches the over-read.
 
 usage: run_no_overread.py MOIRE FUZZ_DIR
 """
