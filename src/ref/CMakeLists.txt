@@ -2,7 +2,7 @@
 # check that fails on a forbidden include). Strict IEEE arithmetic: no fast-math, no FMA
 # contraction, so results do not depend on the optimiser.
 add_library(moire_ref STATIC cpu_renderer.cpp mip.cpp post.cpp raster.cpp sampler.cpp
-                      supersample.cpp)
+                      supersample.cpp parallel.cpp)
 moire_target_defaults(moire_ref)
 # Environment maps (issue 4): parameterizations, lookups and conversions.
 target_sources(moire_ref PRIVATE envmap.cpp)

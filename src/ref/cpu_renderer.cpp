@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <exception>
 #include <iostream>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <set>
 #include <thread>
 #include <utility>
@@ -28,6 +26,7 @@
 #include "ref/lightmap.hpp"
 #include "ref/mapping.hpp"
 #include "ref/mip.hpp"
+#include "ref/parallel.hpp"
 #include "ref/post.hpp"
 #include "ref/raster.hpp"
 #include "ref/ray_reflection.hpp"
@@ -1104,27 +1103,11 @@ class CpuRenderer final : public Renderer {
                                        : static_cast<int>(std::thread::hardware_concurrency());
     threads = std::clamp(threads, 1, std::max(1, tiles));
     std::atomic<int> next{0};
-    std::exception_ptr error;
-    std::mutex errorMutex;
-    auto worker = [&] {
-      try {
-        TileBuffers buf;
-        TileRenderer tr(f, buf, depth);
-        for (int t = next.fetch_add(1); t < tiles; t = next.fetch_add(1)) tr.render(t, out);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(errorMutex);
-        if (!error) error = std::current_exception();
-      }
-    };
-    if (threads == 1) {
-      worker();
-    } else {
-      std::vector<std::thread> pool;
-      pool.reserve(static_cast<size_t>(threads));
-      for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
-      for (std::thread& th : pool) th.join();
-    }
-    if (error) std::rethrow_exception(error);
+    runOnThreads(threads, [&] {
+      TileBuffers buf;
+      TileRenderer tr(f, buf, depth);
+      for (int t = next.fetch_add(1); t < tiles; t = next.fetch_add(1)) tr.render(t, out);
+    });
     return out;
   }
 

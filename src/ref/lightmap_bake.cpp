@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <exception>
 #include <limits>
-#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -16,6 +14,7 @@
 #include "core/splitmix.hpp"
 #include "ref/bvh.hpp"
 #include "ref/envmap.hpp"
+#include "ref/parallel.hpp"
 
 namespace moire::ref {
 
@@ -285,25 +284,10 @@ BakeResult bakeLightmap(const Scene& scene, const BakeOptions& opt) {
       opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, N);
   std::atomic<int> nextRow{0};
-  std::exception_ptr error;
-  std::mutex errorMutex;
-  auto worker = [&] {
-    try {
-      for (int y = nextRow.fetch_add(1); y < N; y = nextRow.fetch_add(1))
-        for (int x = 0; x < N; ++x) shadeTexel(x, y);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(errorMutex);
-      if (!error) error = std::current_exception();
-    }
-  };
-  if (threads == 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
-    for (std::thread& th : pool) th.join();
-  }
-  if (error) std::rethrow_exception(error);
+  runOnThreads(threads, [&] {
+    for (int y = nextRow.fetch_add(1); y < N; y = nextRow.fetch_add(1))
+      for (int x = 0; x < N; ++x) shadeTexel(x, y);
+  });
   return res;
 }
 
