@@ -60,10 +60,10 @@ class Cli : public ::testing::Test {
     EXPECT_EQ(r.code, 2) << r.err;
     std::string err = r.err;
 #if defined(__SANITIZE_ADDRESS__)
-    // Only under the ASan preset: with the sanitizer runtime loaded, libpng's default handler
-    // prints its own "libpng error: ..." line before OpenImageIO's PNG reader reports the error
-    // (seen for a truncated PNG; the same libraries print no such line in the release build,
-    // where this test holds as written). That line is third-party output, not moire's message.
+    // Only under the ASan preset: moire's decoders drop libpng's own "libpng error: ..." line
+    // (src/io/image_io.cpp StderrCapture), except in sanitized builds, where the capture is off
+    // so that a sanitizer report from inside a decoder is not lost. That line is libpng's, not
+    // moire's message; the release build, where the capture is on, checks the message as written.
     if (err.rfind("libpng error: ", 0) == 0 && err.find('\n') != std::string::npos)
       err = err.substr(err.find('\n') + 1);
 #endif
