@@ -311,6 +311,136 @@ std::vector<uint8_t> jpegWithoutIccProfile(const std::vector<uint8_t>& b) {
   return out;
 }
 
+// A little-endian 32-bit integer (OpenEXR stores every number little-endian).
+int32_t exrI32(const uint8_t* b) {
+  return static_cast<int32_t>(uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 |
+                              uint32_t(b[3]) << 24);
+}
+
+// What checkExrHeader keeps of one part's header (openexr.com "OpenEXR File Layout", predefined
+// attribute types box2i, tiledesc, chlist, compression).
+struct ExrPart {
+  bool hasWindow = false;
+  int64_t width = 0, height = 0;  // dataWindow: max - min + 1
+  bool tiled = false;
+  uint32_t tileX = 0, tileY = 0;
+  uint64_t channels = 0, bytesPerPixel = 0;  // chlist: HALF 2 bytes, UINT and FLOAT 4
+  int compression = -1;
+};
+
+// Scan lines in one chunk for each compression (OpenEXR "Compression methods": NONE, RLE, ZIPS
+// 1; ZIP, PXR24 16; PIZ, B44, B44A, DWAA 32; DWAB 256). An unknown value is counted at the most;
+// OpenEXR refuses it itself.
+uint64_t exrLinesPerChunk(int compression) {
+  switch (compression) {
+    case 0:
+    case 1:
+    case 2:
+      return 1;
+    case 3:
+    case 5:
+      return 16;
+    case 4:
+    case 6:
+    case 7:
+    case 8:
+      return 32;
+    default:
+      return 256;
+  }
+}
+
+// Reads the fields ExrPart keeps from one attribute value of n bytes at pos; false where the value
+// is cut short (OpenEXR reports that itself).
+template <class ReadAt>
+bool readExrField(const ReadAt& at, uint64_t pos, uint32_t n, const std::string& attr,
+                  const std::string& type, ExrPart& p, const std::string& name) {
+  if (attr == "dataWindow" && type == "box2i" && n == 16) {
+    uint8_t b[16];
+    if (!at(pos, 16, b)) return false;
+    // xMin, yMin, xMax, yMax
+    p.hasWindow = true;
+    p.width = int64_t{exrI32(b + 8)} - exrI32(b) + 1;
+    p.height = int64_t{exrI32(b + 12)} - exrI32(b + 4) + 1;
+  } else if (attr == "tiles" && type == "tiledesc" && n == 9) {
+    uint8_t b[9];
+    if (!at(pos, 9, b)) return false;
+    p.tiled = true;
+    p.tileX = static_cast<uint32_t>(exrI32(b));
+    p.tileY = static_cast<uint32_t>(exrI32(b + 4));
+  } else if (attr == "compression" && type == "compression" && n == 1) {
+    uint8_t c;
+    if (!at(pos, 1, &c)) return false;
+    p.compression = c;
+  } else if (attr == "channels" && type == "chlist") {
+    // A list of 18 bytes or more per channel; 1 MiB is some 58000 channels, and a longer list is
+    // refused rather than read (an EXR file opened by path may be larger than the asset limit).
+    if (n > (1u << 20))
+      throw InputError(name, "",
+                       "cannot decode image: OpenEXR header attribute \"channels\" (chlist) is " +
+                           std::to_string(n) +
+                           " bytes; moire reads channel lists of 1 MiB at most");
+    std::vector<uint8_t> b(n);
+    if (n > 0 && !at(pos, n, b.data())) return false;
+    // Each channel: name (null-terminated), int pixel type (0 UINT, 1 HALF, 2 FLOAT), uchar
+    // pLinear, 3 reserved, int xSampling, int ySampling; an empty name ends the list.
+    size_t q = 0;
+    while (q < b.size() && b[q] != 0) {
+      while (q < b.size() && b[q] != 0) ++q;
+      ++q;  // the name's null
+      if (q + 16 > b.size()) return false;
+      p.channels += 1;
+      p.bytesPerPixel += exrI32(&b[q]) == 1 ? 2 : 4;
+      q += 16;
+    }
+  }
+  return true;
+}
+
+// The part's header against the load limits, before OpenEXR allocates from it.
+void checkExrPart(const ExrPart& p, uint64_t fileSize, const std::string& name) {
+  if (!p.hasWindow || p.width <= 0 || p.height <= 0) return;  // OpenEXR refuses it itself
+  const LoadLimits& lim = loadLimits();
+  const std::string head = "cannot decode image: OpenEXR header attribute ";
+  if (p.width > lim.maxImageSize || p.height > lim.maxImageSize)
+    throw InputError(name, "",
+                     head + "\"dataWindow\" is " + std::to_string(p.width) + " x " +
+                         std::to_string(p.height) + ", larger than --max-image-size " +
+                         std::to_string(lim.maxImageSize));
+  if (p.tiled && (p.tileX == 0 || p.tileY == 0)) return;  // OpenEXR refuses it itself
+  if (p.tiled && (p.tileX > lim.maxImageSize || p.tileY > lim.maxImageSize))
+    throw InputError(name, "",
+                     head + "\"tiles\" is " + std::to_string(p.tileX) + " x " +
+                         std::to_string(p.tileY) + " pixels a tile, larger than --max-image-size " +
+                         std::to_string(lim.maxImageSize));
+  // One chunk's pixels, and the offset table below, in long double: with a raised
+  // --max-image-size the products may not fit 64 bits.
+  auto count = [](long double v) {
+    return std::to_string(static_cast<unsigned long long>(std::min(v, 1.8e19L)));
+  };
+  const uint64_t rows = p.tiled ? p.tileY : exrLinesPerChunk(p.compression);
+  const uint64_t cols = p.tiled ? p.tileX : static_cast<uint64_t>(p.width);
+  const long double chunkBytes = static_cast<long double>(cols) * rows * p.bytesPerPixel;
+  if (chunkBytes > static_cast<long double>(lim.maxAssetMemory))
+    throw InputError(name, "",
+                     head + "\"channels\": " + std::to_string(p.channels) + " channels of " +
+                         std::to_string(cols) + " x " + std::to_string(rows) +
+                         " pixels (one chunk) are " + count(chunkBytes) +
+                         " bytes, more than --max-asset-memory " +
+                         std::to_string(lim.maxAssetMemory));
+  // The offset table: 8 bytes per chunk of the first level, which a complete file holds.
+  const long double chunks =
+      p.tiled ? std::ceil(static_cast<long double>(p.width) / p.tileX) *
+                    std::ceil(static_cast<long double>(p.height) / p.tileY)
+              : std::ceil(static_cast<long double>(p.height) / static_cast<long double>(rows));
+  if (chunks * 8 > static_cast<long double>(fileSize))
+    throw InputError(name, "",
+                     head + "\"" + std::string(p.tiled ? "tiles" : "dataWindow") + "\" makes " +
+                         count(chunks) + " chunks, whose offset table alone (" + count(chunks * 8) +
+                         " bytes) is larger than the file (" + std::to_string(fileSize) +
+                         " bytes)");
+}
+
 // The OpenEXR header walked before OpenEXR reads it: every attribute is its name and type name
 // (null-terminated), a 4-byte little-endian size and that many bytes of value; a header ends with
 // an empty name, and a multi-part file has one header per part and an empty header last
@@ -319,6 +449,14 @@ std::vector<uint8_t> jpegWithoutIccProfile(const std::vector<uint8_t>& b) {
 // of tests/fuzz/fuzz_image.cpp as an out-of-memory), so a size beyond the end of the file is
 // refused here with the attribute's name. `at(pos, n, dst)` reads n bytes at pos, false past the
 // end of the `size` bytes.
+//
+// The same CI fuzz run later found OpenEXR allocating more than 2 GB for a small file with a
+// legal attribute layout: a scan-line reader allocates, before a pixel is read, one buffer of
+// (dataWindow width x the bytes of all channels) x the lines one chunk holds, and so does each
+// compressor it makes (Imf ScanLineInputFile / newCompressor). So each part's header is also
+// checked against the limits readPixels applies after opening (--max-image-size,
+// --max-asset-memory), with the attribute named: the data window's size, the tile size, one
+// chunk's buffer, and the chunk offset table, which a complete file holds in full.
 template <class ReadAt>
 void checkExrHeader(const ReadAt& at, uint64_t size, const std::string& name) {
   uint8_t version[4];
@@ -339,6 +477,7 @@ void checkExrHeader(const ReadAt& at, uint64_t size, const std::string& name) {
   for (int part = 0; part < 1 << 16; ++part) {
     std::string attr, type;
     bool any = false;
+    ExrPart p;
     for (;;) {
       if (!readString(attr)) return;  // cut or malformed: OpenEXR says so
       if (attr.empty()) break;        // end of this header
@@ -347,15 +486,16 @@ void checkExrHeader(const ReadAt& at, uint64_t size, const std::string& name) {
       uint8_t sz[4];
       if (!at(pos, 4, sz)) return;
       pos += 4;
-      const int32_t n = static_cast<int32_t>(uint32_t(sz[0]) | uint32_t(sz[1]) << 8 |
-                                             uint32_t(sz[2]) << 16 | uint32_t(sz[3]) << 24);
+      const int32_t n = exrI32(sz);
       if (n < 0 || static_cast<uint64_t>(n) > size - std::min(size, pos))
         throw InputError(name, "",
                          "cannot decode image: OpenEXR header attribute \"" + attr + "\" (" + type +
                              ") claims " + std::to_string(n) + " bytes; the file has " +
                              std::to_string(size - std::min(size, pos)) + " left");
+      if (!readExrField(at, pos, static_cast<uint32_t>(n), attr, type, p, name)) return;
       pos += static_cast<uint64_t>(n);
     }
+    checkExrPart(p, size, name);
     if (!multiPart || !any) return;  // single part: one header; multi-part: an empty one ends
   }
 }

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <stb_image.h>
 
+#include "core/limits.hpp"
 #include "expect_input_error.hpp"
 #include "io_test_util.hpp"
 #include "tiny_png.hpp"
@@ -60,6 +61,179 @@ TEST(IoImage, LyingExrAttributeSizeIsRefusedBeforeOpenExrAllocates) {
   EXPECT_INPUT_ERROR(decodeImage8(bytes, "lying.exr"), "",
                      "OpenEXR header attribute \"capDate\" (string) claims 2063597568 bytes");
   EXPECT_INPUT_ERROR(readImageLinear(path), "", "attribute \"capDate\"");
+}
+
+// OpenEXR bytes built here from the file layout (openexr.com "OpenEXR File Layout": magic
+// 76 2f 31 01, version 2 with flags, attributes of name, type, size, value, an empty name, the
+// chunk offset table, then chunks of int y, int size and the lines' channels in name order).
+namespace exr {
+void put32(std::vector<uint8_t>& b, uint32_t v) {
+  for (int i = 0; i < 4; ++i) b.push_back(static_cast<uint8_t>(v >> (8 * i)));
+}
+void attr(std::vector<uint8_t>& b, const std::string& name, const std::string& type,
+          const std::vector<uint8_t>& value) {
+  b.insert(b.end(), name.begin(), name.end());
+  b.push_back(0);
+  b.insert(b.end(), type.begin(), type.end());
+  b.push_back(0);
+  put32(b, static_cast<uint32_t>(value.size()));
+  b.insert(b.end(), value.begin(), value.end());
+}
+std::vector<uint8_t> ints(std::initializer_list<int32_t> v) {
+  std::vector<uint8_t> b;
+  for (int32_t x : v) put32(b, static_cast<uint32_t>(x));
+  return b;
+}
+struct Header {
+  int32_t width = 1, height = 1;
+  std::vector<std::string> channels{"B", "G", "R"};
+  int32_t pixelType = 2;          // FLOAT
+  uint8_t compression = 0;        // NONE
+  uint32_t tileX = 0, tileY = 0;  // 0: scan lines
+};
+// The header and its empty-name end; `body` appends the offset table and one uncompressed chunk
+// per line of FLOAT values v(x, y, channel index).
+std::vector<uint8_t> file(const Header& h, bool body) {
+  std::vector<uint8_t> b{0x76, 0x2f, 0x31, 0x01};
+  put32(b, 2u | (h.tileX ? 0x200u : 0u));
+  std::vector<uint8_t> ch;
+  for (const std::string& c : h.channels) {
+    ch.insert(ch.end(), c.begin(), c.end());
+    ch.push_back(0);
+    put32(ch, static_cast<uint32_t>(h.pixelType));
+    ch.insert(ch.end(), {0, 0, 0, 0});  // pLinear, reserved
+    put32(ch, 1);
+    put32(ch, 1);
+  }
+  ch.push_back(0);
+  attr(b, "channels", "chlist", ch);
+  attr(b, "compression", "compression", {h.compression});
+  attr(b, "dataWindow", "box2i", ints({0, 0, h.width - 1, h.height - 1}));
+  attr(b, "displayWindow", "box2i", ints({0, 0, h.width - 1, h.height - 1}));
+  attr(b, "lineOrder", "lineOrder", {0});
+  attr(b, "pixelAspectRatio", "float", ints({0x3f800000}));
+  attr(b, "screenWindowCenter", "v2f", ints({0, 0}));
+  attr(b, "screenWindowWidth", "float", ints({0x3f800000}));
+  if (h.tileX) {
+    std::vector<uint8_t> t = ints({static_cast<int32_t>(h.tileX), static_cast<int32_t>(h.tileY)});
+    t.push_back(0);  // ONE_LEVEL, round down
+    attr(b, "tiles", "tiledesc", t);
+  }
+  b.push_back(0);
+  if (!body) return b;
+  const size_t lineBytes = 4 * h.channels.size() * static_cast<size_t>(h.width);
+  for (int32_t y = 0; y < h.height; ++y) {
+    const uint64_t offset =
+        b.size() + 8 * static_cast<size_t>(h.height - y) + static_cast<size_t>(y) * (8 + lineBytes);
+    put32(b, static_cast<uint32_t>(offset));
+    put32(b, static_cast<uint32_t>(offset >> 32));
+  }
+  for (int32_t y = 0; y < h.height; ++y) {
+    put32(b, static_cast<uint32_t>(y));
+    put32(b, static_cast<uint32_t>(lineBytes));
+    for (size_t c = 0; c < h.channels.size(); ++c)
+      for (int32_t x = 0; x < h.width; ++x) {
+        const float v = 0.25f * static_cast<float>(x + 1) + static_cast<float>(y * 10 + c);
+        uint32_t u;
+        std::memcpy(&u, &v, 4);
+        put32(b, u);
+      }
+  }
+  return b;
+}
+}  // namespace exr
+
+// The builder is right and the header checks pass a well-formed file: a 3 x 2 FLOAT BGR file
+// decodes to the values written (channels are stored in name order B, G, R).
+TEST(IoImage, HandBuiltExrDecodes) {
+  TempDir dir;
+  exr::Header h;
+  h.width = 3;
+  h.height = 2;
+  test::writeBytes(dir.file("ok.exr"), exr::file(h, true));
+  const ImageF img = readImageLinear(dir.file("ok.exr"));
+  ASSERT_EQ(img.width, 3);
+  ASSERT_EQ(img.height, 2);
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 3; ++x) {
+      const float* px = &img.pixels[4 * static_cast<size_t>(y * 3 + x)];
+      const float base = 0.25f * static_cast<float>(x + 1) + static_cast<float>(y * 10);
+      EXPECT_FLOAT_EQ(px[0], base + 2) << x << "," << y;  // R: channel index 2
+      EXPECT_FLOAT_EQ(px[1], base + 1);
+      EXPECT_FLOAT_EQ(px[2], base + 0);
+      EXPECT_FLOAT_EQ(px[3], 1.0f);
+    }
+}
+
+// The CI fuzz run's third finding: OpenEXR's scan-line reader allocated over 2 GB in
+// newCompressor for a small file, one buffer of (dataWindow width x all channels' bytes) x the
+// lines of a chunk (32 for PIZ), made before any pixel is read. A 4194304 x 1 RGBA HALF PIZ
+// header (1 GiB of buffers before this check, tests/data/fuzz/exr_wide_data_window.exr, replayed
+// by tools/dev fuzz) is refused by its dataWindow, from memory and from a file.
+TEST(IoImage, ExrDataWindowOverTheImageLimitIsRefusedBeforeOpenExrAllocates) {
+  exr::Header h;
+  h.width = 1 << 22;
+  h.channels = {"A", "B", "G", "R"};
+  h.pixelType = 1;    // HALF
+  h.compression = 4;  // PIZ
+  const std::vector<uint8_t> bytes = exr::file(h, false);
+  EXPECT_INPUT_ERROR(decodeImage8(bytes, "wide.exr"), "",
+                     "OpenEXR header attribute \"dataWindow\" is 4194304 x 1, larger than "
+                     "--max-image-size 16384");
+  const std::string seed =
+      std::string(MOIRE_SOURCE_DIR) + "/tests/data/fuzz/exr_wide_data_window.exr";
+  EXPECT_EQ(test::readBytes(seed), bytes);
+  EXPECT_INPUT_ERROR(readImageLinear(seed), "", "\"dataWindow\" is 4194304 x 1");
+  h.width = 1;
+  h.height = 1 << 22;
+  EXPECT_INPUT_ERROR(decodeImage8(exr::file(h, false), "tall.exr"), "",
+                     "\"dataWindow\" is 1 x 4194304");
+}
+
+// Within the image limit, many channels make the chunk buffer large: 512 wide x 40 FLOAT channels
+// x 256 lines (DWAB) is 20 MiB. Over a 16 MiB --max-asset-memory (the fuzz target's) that is
+// refused naming "channels"; the same header with one-line ZIPS chunks (80 KiB) passes the check
+// and fails later only for its missing pixels.
+TEST(IoImage, ExrChunkBufferOverTheAssetLimitIsRefused) {
+  LoadLimits l;
+  l.maxAssetMemory = 16u << 20;
+  const ScopedLoadLimits scoped(l);
+  exr::Header h;
+  h.width = 512;
+  h.channels.clear();
+  for (int i = 10; i < 50; ++i) {  // c10 .. c49, in name order as the file needs them
+    const char name[4] = {'c', static_cast<char>('0' + i / 10), static_cast<char>('0' + i % 10), 0};
+    h.channels.emplace_back(name);
+  }
+  h.compression = 9;  // DWAB
+  EXPECT_INPUT_ERROR(decodeImage8(exr::file(h, false), "dwab.exr"), "",
+                     "OpenEXR header attribute \"channels\": 40 channels of 512 x 256 pixels (one "
+                     "chunk) are 20971520 bytes, more than --max-asset-memory 16777216");
+  h.compression = 2;  // ZIPS
+  try {
+    (void)decodeImage8(exr::file(h, false), "zips.exr");
+    ADD_FAILURE() << "a header without pixels decoded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).find("\"channels\""), std::string::npos) << e.what();
+  }
+}
+
+// Tiled parts: a tile larger than the image limit, and 1 x 1 tiles over 16384 x 16384, whose
+// offset table alone (2 GiB, allocated by OpenEXR before reading it) cannot be in a 400-byte file.
+TEST(IoImage, ExrTilesAndOffsetTableAreChecked) {
+  exr::Header h;
+  h.tileX = h.tileY = 1u << 20;
+  EXPECT_INPUT_ERROR(decodeImage8(exr::file(h, false), "tile.exr"), "",
+                     "\"tiles\" is 1048576 x 1048576 pixels a tile, larger than --max-image-size");
+  h.width = h.height = 16384;
+  h.tileX = h.tileY = 1;
+  EXPECT_INPUT_ERROR(decodeImage8(exr::file(h, false), "tiny_tiles.exr"), "",
+                     "\"tiles\" makes 268435456 chunks, whose offset table alone (2147483648 "
+                     "bytes) is larger than the file");
+  // Scan lines: 16384 one-line chunks need a 128 KiB table.
+  h.tileX = h.tileY = 0;
+  EXPECT_INPUT_ERROR(decodeImage8(exr::file(h, false), "lines.exr"), "",
+                     "\"dataWindow\" makes 16384 chunks");
 }
 
 // Every by-path reader goes through the same pre-pass: the two fuzz findings read from files
