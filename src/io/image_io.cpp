@@ -271,8 +271,13 @@ std::vector<uint8_t> pngWithoutIccProfile(const std::vector<uint8_t>& b) {
 // follows libjpeg's own marker reader (jdmarker.c, next_marker): bytes that are not 0xFF are
 // skipped (copied: libjpeg warns about them), runs of 0xFF are fill, FF 00 is not a marker; SOI,
 // TEM and RSTn have no length, every other marker a 2-byte big-endian length that counts itself
-// (ITU-T T.81, B.1.1.4). The walk ends at SOS (entropy-coded data follows; OIIO reads the profile
-// from the markers before the first scan) or EOI, and the rest is copied as it is. An APP2 whose
+// (ITU-T T.81, B.1.1.4). The walk goes on past SOS: the entropy-coded data after it holds no
+// 0xFF but as FF 00 or RSTn (T.81 B.1.1.5, F.1.2.3), which the walk copies as bytes, so the next
+// marker found is the one libjpeg finds. A progressive or multi-scan JPEG has markers between its
+// scans, and jpeg_start_decompress reads the whole file for it, saving an APP2 found there too:
+// the fuzzer's next finding was such a profile after the first SOS, the same over-read (OIIO
+// reads the profile in open, after jpeg_start_decompress). The walk ends at EOI, and the rest is
+// copied as it is. An APP2 whose
 // length runs past the data ends the copy before it (the header is cut: libjpeg cannot decode the
 // file either way); another segment that does so is copied as it is, for libjpeg to report.
 std::vector<uint8_t> jpegWithoutIccProfile(const std::vector<uint8_t>& b) {
@@ -294,7 +299,7 @@ std::vector<uint8_t> jpegWithoutIccProfile(const std::vector<uint8_t>& b) {
       at = m + 1;
       continue;
     }
-    if (marker == 0xDA || marker == 0xD9) break;  // SOS, EOI: the rest as it is
+    if (marker == 0xD9) break;  // EOI: the rest as it is
     if (m + 3 > n) break;
     const size_t len = size_t(b[m + 1]) << 8 | size_t(b[m + 2]);
     const size_t end = m + 1 + len;

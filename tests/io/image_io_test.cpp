@@ -254,6 +254,19 @@ TEST(IoImage, FilesGetTheSamePrePassAsMemory) {
   EXPECT_EQ(decodeImage8(test::readBytes(dir + "oiio_icc_overflow.jpg"), "x.jpg").data, jpg.data);
 }
 
+// The fuzzer's finding of a profile after the first SOS: a 130 x 130 progressive JPEG (GIMP)
+// whose APP2 ICC segment sits between two scans. OIIO's JPEG reader segfaulted in
+// decode_icc_profile on it (release build, and ASan in the fuzz target); it now decodes, from
+// memory and by path, to the same pixels. Under valgrind: Corpus.NoIccOverReadFromFiles.
+TEST(IoImage, IccProfileBetweenScansIsDropped) {
+  const std::string path =
+      std::string(MOIRE_SOURCE_DIR) + "/tests/data/fuzz/oiio_icc_after_sos.jpg";
+  const Image fromMemory = decodeImage8(test::readBytes(path), "after_sos.jpg");
+  EXPECT_EQ(fromMemory.width, 130);
+  EXPECT_EQ(fromMemory.height, 130);
+  EXPECT_EQ(readImage8(path).data, fromMemory.data);
+}
+
 // The pre-pass itself, on bytes built here from the PNG spec (ISO/IEC 15948 5.3: length, type,
 // data, CRC) and the JPEG marker syntax (ITU-T T.81 B.1.1): what goes in minus the profile is
 // exactly what comes out.
@@ -281,9 +294,10 @@ TEST(IoImage, PrePassDropsExactlyTheIccProfile) {
       app0 = segment(0xE0, std::string("JFIF\0", 5)),
       app2Other = segment(0xE2, "MPF\0 not a profile"), app2Icc = segment(0xE2, iccPayload),
       dqt = segment(0xDB, "q"), fill{0xFF, 0xFF}, garbage{0x12, 0x34},
-      // SOS, then bytes that are not parsed any more (an FF E2 among
-      // them stays) and EOI.
-      sosAndData{0xFF, 0xDA, 0x00, 0x02, 0xFF, 0xE2, 0x00, 0x03, 0x01, 0xFF, 0xD9};
+      // SOS, entropy-coded bytes with a stuffed FF 00 and an RST0 (both kept), an APP2 that is
+      // no profile (kept) and EOI.
+      sosAndData{0xFF, 0xDA, 0x00, 0x02, 0x12, 0xFF, 0x00, 0x34, 0xFF,
+                 0xD0, 0x56, 0xFF, 0xE2, 0x00, 0x03, 0x01, 0xFF, 0xD9};
   auto join = [](std::initializer_list<std::vector<uint8_t>> parts) {
     std::vector<uint8_t> out;
     for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
@@ -292,6 +306,13 @@ TEST(IoImage, PrePassDropsExactlyTheIccProfile) {
   EXPECT_EQ(hardenedImageBytes(
                 join({soi, app0, app2Icc, fill, app2Other, garbage, app2Icc, dqt, sosAndData})),
             join({soi, app0, fill, app2Other, garbage, dqt, sosAndData}));
+  // A profile between the scans of a progressive JPEG (libjpeg saves it while
+  // jpeg_start_decompress reads the whole file; the fuzzer's finding
+  // tests/data/fuzz/oiio_icc_after_sos.jpg) is dropped; what follows EOI is not walked.
+  const std::vector<uint8_t> sos2{0xFF, 0xDA, 0x00, 0x02, 0x77, 0xFF, 0x00},
+      eoiAndAfter{0xFF, 0xD9, 0xFF, 0xE2, 0x00, 0x03, 0x01};
+  EXPECT_EQ(hardenedImageBytes(join({soi, dqt, sos2, app2Icc, sos2, app2Icc, eoiAndAfter})),
+            join({soi, dqt, sos2, sos2, eoiAndAfter}));
   // An APP2 whose length runs past the data ends the copy before it.
   std::vector<uint8_t> cut = join({soi, app0, app2Icc});
   cut.resize(cut.size() - 3);

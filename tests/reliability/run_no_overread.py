@@ -2,11 +2,12 @@
 """OpenImageIO 2.4 reads past the end of a malformed embedded ICC profile (docs/TESTING.md). moire
 drops PNG iCCP chunks and JPEG APP2 ICC segments before OIIO sees any image, from memory or from a
 file. This runs the commands that read images by path (`moire compare`, `moire envmap convert`)
-on the two inputs that trigger the over-read (tests/data/fuzz/oiio_icc_overflow.png and .jpg)
-under valgrind's memcheck, which reports the invalid read in a release build (it does for the
+on the inputs that trigger the over-read (tests/data/fuzz/oiio_icc_overflow.png and .jpg, and
+oiio_icc_after_sos.jpg, a profile between a progressive JPEG's scans) under valgrind's memcheck, which reports the invalid read in a release build (it does for the
 moire of before the fix and for `oiiotool --info` on either file), and requires no memcheck error
-and no signal. One run (valgrind makes a run ~10-15 s on 2 cores): `compare PNG JPG` reads both
-by path (and then reports their different sizes, exit 2); `moire envmap convert` and
+and no signal. Two runs (valgrind makes a run ~10-15 s on 2 cores): `compare PNG JPG` reads both
+by path (and then reports their different sizes, exit 2), and `compare` of the progressive JPEG
+with itself (exit 0); `moire envmap convert` and
 `moire post` read through the same function (io readImageLinear). `--envmap` adds a run of
 `envmap convert JPG`. Valgrind missing: exit 77 (skip) locally, 1 under CI. `--asan`: the binary
 is built with AddressSanitizer, which cannot run under valgrind, so the commands run directly and
@@ -35,6 +36,10 @@ def main():
         png = os.path.join(fuzz, "oiio_icc_overflow.png")
         jpg = os.path.join(fuzz, "oiio_icc_overflow.jpg")
         runs = [(["compare", png, jpg], (2,))]  # 1x1 vs 8x8: both read, then refused
+        # A progressive JPEG with the profile between its scans (the fuzzer's later finding); it
+        # decodes, so comparing it with itself passes. Before the fix: a segfault in release.
+        sos = os.path.join(fuzz, "oiio_icc_after_sos.jpg")
+        runs.append((["compare", sos, sos], (0,)))
         if "--envmap" in sys.argv[3:]:
             runs.append((["envmap", "convert", jpg, "--to", "latlong", "--size", "8", "--backend",
                           "cpu", "-o", os.path.join(work, "out.exr")], (0,)))
