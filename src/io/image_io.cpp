@@ -325,11 +325,12 @@ int32_t exrI32(const uint8_t* b) {
 // What checkExrHeader keeps of one part's header (openexr.com "OpenEXR File Layout", predefined
 // attribute types box2i, tiledesc, chlist, compression).
 struct ExrPart {
-  bool hasWindow = false;
-  int64_t width = 0, height = 0;  // dataWindow: max - min + 1
+  // dataWindow: max - min + 1. A header without one keeps OpenEXR's default, 64 x 64 (the Imf
+  // Header constructor; a later fuzz finding had its name mutated and 3145792-pixel tiles).
+  int64_t width = 64, height = 64;
   bool tiled = false;
   uint32_t tileX = 0, tileY = 0;
-  uint64_t channels = 0, bytesPerPixel = 0;  // chlist: HALF 2 bytes, UINT and FLOAT 4
+  uint64_t channels = 0;  // chlist entries
   int compression = -1;
 };
 
@@ -355,16 +356,106 @@ uint64_t exrLinesPerChunk(int compression) {
   }
 }
 
+// OpenEXR reads an attribute of a predefined type by its type, not by its size field: a box2i is
+// 16 bytes whatever the size says, a channel list runs to its empty name, a preview to its
+// width x height pixels (Imf Header::readFrom, TypedAttribute<T>::readValueFrom). An attribute
+// whose size disagrees with its type puts OpenEXR's reading somewhere else than this walk's: a
+// fuzz finding was a 73-byte chlist without its end, after which OpenEXR read attributes this
+// walk never saw and allocated a 1.7 GB string. So each such value must be exactly as long as
+// its type reads it, and the lengths inside a stringvector must fit it; the file is refused
+// otherwise, naming the attribute. Types OpenEXR reads by the size field (string, unknown
+// types) are walked by it.
+template <class ReadAt>
+void checkExrValueLength(const ReadAt& at, uint64_t pos, uint32_t n, const std::string& attr,
+                         const std::string& type, const std::string& name) {
+  static const std::pair<const char*, uint32_t> kFixed[] = {{"box2i", 16},
+                                                            {"box2f", 16},
+                                                            {"chromaticities", 32},
+                                                            {"compression", 1},
+                                                            {"deepImageState", 1},
+                                                            {"double", 8},
+                                                            {"envmap", 1},
+                                                            {"float", 4},
+                                                            {"int", 4},
+                                                            {"keycode", 28},
+                                                            {"lineOrder", 1},
+                                                            {"m33f", 36},
+                                                            {"m33d", 72},
+                                                            {"m44f", 64},
+                                                            {"m44d", 128},
+                                                            {"rational", 8},
+                                                            {"tiledesc", 9},
+                                                            {"timecode", 8},
+                                                            {"v2i", 8},
+                                                            {"v2f", 8},
+                                                            {"v2d", 16},
+                                                            {"v3i", 12},
+                                                            {"v3f", 12},
+                                                            {"v3d", 24}};
+  auto refuse = [&](const std::string& why) {
+    throw InputError(name, "",
+                     "cannot decode image: OpenEXR header attribute \"" + attr + "\" (" + type +
+                         ") is " + std::to_string(n) + " bytes; " + why);
+  };
+  for (const auto& [t, size] : kFixed)
+    if (type == t) {
+      if (n != size) refuse("a " + type + " is " + std::to_string(size));
+      return;
+    }
+  if (type == "chlist") {
+    // A list of 18 bytes or more per channel; 1 MiB is some 58000 channels, and a longer list is
+    // refused rather than read (an EXR file opened by path may be larger than the asset limit).
+    if (n > (1u << 20)) refuse("moire reads channel lists of 1 MiB at most");
+    std::vector<uint8_t> b(n);
+    if (n > 0 && !at(pos, n, b.data())) return;  // cut: OpenEXR reports it
+    // Each channel: name (null-terminated), int pixel type, uchar pLinear, 3 reserved, int
+    // xSampling, int ySampling; an empty name ends the list.
+    size_t q = 0;
+    while (q < b.size() && b[q] != 0) {
+      while (q < b.size() && b[q] != 0) ++q;
+      q += 1 + 16;  // the name's null, the rest of the entry
+    }
+    if (q + 1 != b.size()) refuse("its list of channels does not end on its last byte");
+  } else if (type == "preview") {
+    uint8_t b[8];
+    if (n < 8) refuse("a preview is 8 bytes and its pixels");
+    if (!at(pos, 8, b)) return;
+    const uint64_t pixels =
+        uint64_t(static_cast<uint32_t>(exrI32(b))) * uint64_t(static_cast<uint32_t>(exrI32(b + 4)));
+    if (8 + 4 * pixels != n)
+      refuse("a preview of " + std::to_string(static_cast<uint32_t>(exrI32(b))) + " x " +
+             std::to_string(static_cast<uint32_t>(exrI32(b + 4))) + " is " +
+             std::to_string(8 + 4 * pixels));
+  } else if (type == "floatvector") {
+    if (n % 4 != 0) refuse("a floatvector is a whole number of 4-byte floats");
+  } else if (type == "stringvector") {
+    // Each string: a 4-byte length and that many bytes (OpenEXR resizes a std::string to the
+    // length before reading it).
+    uint64_t q = 0;
+    while (q < n) {
+      uint8_t b[4];
+      if (n - q < 4) refuse("a string's length is cut at byte " + std::to_string(q));
+      if (!at(pos + q, 4, b)) return;
+      const int32_t len = exrI32(b);
+      if (len < 0 || static_cast<uint64_t>(len) > n - q - 4)
+        refuse("a string at byte " + std::to_string(q) + " claims " + std::to_string(len) +
+               " bytes");
+      q += 4 + static_cast<uint64_t>(len);
+    }
+  } else if (type == "idmanifest") {
+    if (n < 4) refuse("an idmanifest starts with a 4-byte size");
+  }
+}
+
 // Reads the fields ExrPart keeps from one attribute value of n bytes at pos; false where the value
 // is cut short (OpenEXR reports that itself).
 template <class ReadAt>
 bool readExrField(const ReadAt& at, uint64_t pos, uint32_t n, const std::string& attr,
-                  const std::string& type, ExrPart& p, const std::string& name) {
+                  const std::string& type, ExrPart& p) {
   if (attr == "dataWindow" && type == "box2i" && n == 16) {
     uint8_t b[16];
     if (!at(pos, 16, b)) return false;
     // xMin, yMin, xMax, yMax
-    p.hasWindow = true;
     p.width = int64_t{exrI32(b + 8)} - exrI32(b) + 1;
     p.height = int64_t{exrI32(b + 12)} - exrI32(b + 4) + 1;
   } else if (attr == "tiles" && type == "tiledesc" && n == 9) {
@@ -378,25 +469,11 @@ bool readExrField(const ReadAt& at, uint64_t pos, uint32_t n, const std::string&
     if (!at(pos, 1, &c)) return false;
     p.compression = c;
   } else if (attr == "channels" && type == "chlist") {
-    // A list of 18 bytes or more per channel; 1 MiB is some 58000 channels, and a longer list is
-    // refused rather than read (an EXR file opened by path may be larger than the asset limit).
-    if (n > (1u << 20))
-      throw InputError(name, "",
-                       "cannot decode image: OpenEXR header attribute \"channels\" (chlist) is " +
-                           std::to_string(n) +
-                           " bytes; moire reads channel lists of 1 MiB at most");
-    std::vector<uint8_t> b(n);
+    std::vector<uint8_t> b(n);  // at most 1 MiB, and a whole list (checkExrValueLength)
     if (n > 0 && !at(pos, n, b.data())) return false;
-    // Each channel: name (null-terminated), int pixel type (0 UINT, 1 HALF, 2 FLOAT), uchar
-    // pLinear, 3 reserved, int xSampling, int ySampling; an empty name ends the list.
-    size_t q = 0;
-    while (q < b.size() && b[q] != 0) {
-      while (q < b.size() && b[q] != 0) ++q;
-      ++q;  // the name's null
-      if (q + 16 > b.size()) return false;
+    for (size_t q = 0; q < b.size() && b[q] != 0; q += 1 + 16) {
+      while (b[q] != 0) ++q;  // the name
       p.channels += 1;
-      p.bytesPerPixel += exrI32(&b[q]) == 1 ? 2 : 4;
-      q += 16;
     }
   }
   return true;
@@ -404,7 +481,7 @@ bool readExrField(const ReadAt& at, uint64_t pos, uint32_t n, const std::string&
 
 // The part's header against the load limits, before OpenEXR allocates from it.
 void checkExrPart(const ExrPart& p, uint64_t fileSize, const std::string& name) {
-  if (!p.hasWindow || p.width <= 0 || p.height <= 0) return;  // OpenEXR refuses it itself
+  if (p.width <= 0 || p.height <= 0) return;  // OpenEXR refuses it itself
   const LoadLimits& lim = loadLimits();
   const std::string head = "cannot decode image: OpenEXR header attribute ";
   if (p.width > lim.maxImageSize || p.height > lim.maxImageSize)
@@ -423,15 +500,21 @@ void checkExrPart(const ExrPart& p, uint64_t fileSize, const std::string& name) 
   auto count = [](long double v) {
     return std::to_string(static_cast<unsigned long long>(std::min(v, 1.8e19L)));
   };
+  // What is allocated at once: OpenEXR's buffer of one chunk (2 or 4 bytes a channel), and for a
+  // tiled file OpenImageIO's read_image reads a whole row of tiles into one buffer of floats
+  // (a 3 GB allocation in read_tiles for a 497-byte file was a fuzz finding). So 4 bytes a
+  // channel, over one chunk of scan lines or one row of tiles.
   const uint64_t rows = p.tiled ? p.tileY : exrLinesPerChunk(p.compression);
-  const uint64_t cols = p.tiled ? p.tileX : static_cast<uint64_t>(p.width);
-  const long double chunkBytes = static_cast<long double>(cols) * rows * p.bytesPerPixel;
+  const long double cols = p.tiled
+                               ? std::ceil(static_cast<long double>(p.width) / p.tileX) * p.tileX
+                               : static_cast<long double>(p.width);
+  const long double chunkBytes = cols * rows * 4.0L * static_cast<long double>(p.channels);
   if (chunkBytes > static_cast<long double>(lim.maxAssetMemory))
     throw InputError(name, "",
                      head + "\"channels\": " + std::to_string(p.channels) + " channels of " +
-                         std::to_string(cols) + " x " + std::to_string(rows) +
-                         " pixels (one chunk) are " + count(chunkBytes) +
-                         " bytes, more than --max-asset-memory " +
+                         count(cols) + " x " + std::to_string(rows) + " pixels (one " +
+                         (p.tiled ? "row of tiles" : "chunk") + ") are " + count(chunkBytes) +
+                         " bytes as floats, more than --max-asset-memory " +
                          std::to_string(lim.maxAssetMemory));
   // The offset table: 8 bytes per chunk of the first level, which a complete file holds.
   const long double chunks =
@@ -497,11 +580,12 @@ void checkExrHeader(const ReadAt& at, uint64_t size, const std::string& name) {
                          "cannot decode image: OpenEXR header attribute \"" + attr + "\" (" + type +
                              ") claims " + std::to_string(n) + " bytes; the file has " +
                              std::to_string(size - std::min(size, pos)) + " left");
-      if (!readExrField(at, pos, static_cast<uint32_t>(n), attr, type, p, name)) return;
+      checkExrValueLength(at, pos, static_cast<uint32_t>(n), attr, type, name);
+      if (!readExrField(at, pos, static_cast<uint32_t>(n), attr, type, p)) return;
       pos += static_cast<uint64_t>(n);
     }
-    checkExrPart(p, size, name);
-    if (!multiPart || !any) return;  // single part: one header; multi-part: an empty one ends
+    if (any) checkExrPart(p, size, name);  // not the empty header that ends a multi-part file
+    if (!multiPart || !any) return;        // single part: one header; multi-part: an empty one ends
   }
 }
 

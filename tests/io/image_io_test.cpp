@@ -90,6 +90,9 @@ struct Header {
   int32_t pixelType = 2;          // FLOAT
   uint8_t compression = 0;        // NONE
   uint32_t tileX = 0, tileY = 0;  // 0: scan lines
+  bool dataWindow = true;         // false: the attribute is left out
+  bool channelListEnd = true;     // false: the list's empty name is left out
+  std::vector<uint8_t> extra;     // more attributes, as bytes (exr::attr), before the end
 };
 // The header and its empty-name end; `body` appends the offset table and one uncompressed chunk
 // per line of FLOAT values v(x, y, channel index).
@@ -105,10 +108,10 @@ std::vector<uint8_t> file(const Header& h, bool body) {
     put32(ch, 1);
     put32(ch, 1);
   }
-  ch.push_back(0);
+  if (h.channelListEnd) ch.push_back(0);
   attr(b, "channels", "chlist", ch);
   attr(b, "compression", "compression", {h.compression});
-  attr(b, "dataWindow", "box2i", ints({0, 0, h.width - 1, h.height - 1}));
+  if (h.dataWindow) attr(b, "dataWindow", "box2i", ints({0, 0, h.width - 1, h.height - 1}));
   attr(b, "displayWindow", "box2i", ints({0, 0, h.width - 1, h.height - 1}));
   attr(b, "lineOrder", "lineOrder", {0});
   attr(b, "pixelAspectRatio", "float", ints({0x3f800000}));
@@ -119,6 +122,7 @@ std::vector<uint8_t> file(const Header& h, bool body) {
     t.push_back(0);  // ONE_LEVEL, round down
     attr(b, "tiles", "tiledesc", t);
   }
+  b.insert(b.end(), h.extra.begin(), h.extra.end());
   b.push_back(0);
   if (!body) return b;
   const size_t lineBytes = 4 * h.channels.size() * static_cast<size_t>(h.width);
@@ -150,6 +154,15 @@ TEST(IoImage, HandBuiltExrDecodes) {
   exr::Header h;
   h.width = 3;
   h.height = 2;
+  // Attributes of the types whose lengths are checked, well formed: two strings, a 1 x 1
+  // preview, two floats.
+  std::vector<uint8_t> names = exr::ints({2});
+  names.insert(names.end(), {'h', 'i', 3, 0, 0, 0, 'a', 'b', 'c'});
+  exr::attr(h.extra, "names", "stringvector", names);
+  std::vector<uint8_t> preview = exr::ints({1, 1});
+  preview.insert(preview.end(), {1, 2, 3, 4});
+  exr::attr(h.extra, "preview", "preview", preview);
+  exr::attr(h.extra, "weights", "floatvector", exr::ints({0x3f800000, 0x40000000}));
   test::writeBytes(dir.file("ok.exr"), exr::file(h, true));
   const ImageF img = readImageLinear(dir.file("ok.exr"));
   ASSERT_EQ(img.width, 3);
@@ -208,7 +221,7 @@ TEST(IoImage, ExrChunkBufferOverTheAssetLimitIsRefused) {
   h.compression = 9;  // DWAB
   EXPECT_INPUT_ERROR(decodeImage8(exr::file(h, false), "dwab.exr"), "",
                      "OpenEXR header attribute \"channels\": 40 channels of 512 x 256 pixels (one "
-                     "chunk) are 20971520 bytes, more than --max-asset-memory 16777216");
+                     "chunk) are 20971520 bytes as floats, more than --max-asset-memory 16777216");
   h.compression = 2;  // ZIPS
   try {
     (void)decodeImage8(exr::file(h, false), "zips.exr");
@@ -234,6 +247,81 @@ TEST(IoImage, ExrTilesAndOffsetTableAreChecked) {
   h.tileX = h.tileY = 0;
   EXPECT_INPUT_ERROR(decodeImage8(exr::file(h, false), "lines.exr"), "",
                      "\"dataWindow\" makes 16384 chunks");
+  // The fuzzer's later finding: no dataWindow (its name mutated; OpenEXR keeps its 64 x 64
+  // default) and 3145792 x 64 tiles, for which OpenImageIO allocated 3 GB in read_tiles. The
+  // tile size is checked without the data window.
+  h.dataWindow = false;
+  h.tileX = 3145792;
+  h.tileY = 64;
+  EXPECT_INPUT_ERROR(decodeImage8(exr::file(h, false), "no_window.exr"), "",
+                     "\"tiles\" is 3145792 x 64 pixels a tile, larger than --max-image-size");
+  const std::string seed =
+      std::string(MOIRE_SOURCE_DIR) + "/tests/data/fuzz/exr_tiles_without_data_window.exr";
+  EXPECT_INPUT_ERROR(decodeImage8(test::readBytes(seed), "finding.exr"), "",
+                     "\"tiles\" is 3145792 x 64 pixels a tile");
+}
+
+// OpenEXR reads a predefined type by its type, not by the size field (a fuzz finding: a chlist
+// without its end, after which OpenEXR read attributes the header walk never saw and allocated a
+// 1.7 GB string, tests/data/fuzz/exr_chlist_without_end.exr). A value whose size disagrees with
+// its type, or a stringvector whose strings do not fit it, is refused, naming the attribute.
+TEST(IoImage, ExrAttributeOfTheWrongLengthForItsTypeIsRefused) {
+  const std::string seed =
+      std::string(MOIRE_SOURCE_DIR) + "/tests/data/fuzz/exr_chlist_without_end.exr";
+  EXPECT_INPUT_ERROR(decodeImage8(test::readBytes(seed), "finding.exr"), "",
+                     "OpenEXR header attribute \"channels\" (chlist) is 73 bytes; its list of "
+                     "channels does not end on its last byte");
+  exr::Header h;
+  h.channelListEnd = false;
+  EXPECT_INPUT_ERROR(decodeImage8(exr::file(h, true), "no_end.exr"), "",
+                     "\"channels\" (chlist) is 54 bytes; its list of channels does not end");
+  h.channelListEnd = true;
+  std::vector<uint8_t> box = exr::ints({0, 0, 0, 0, 0});
+  exr::attr(h.extra, "oddWindow", "box2i", box);
+  EXPECT_INPUT_ERROR(decodeImage8(exr::file(h, true), "box.exr"), "",
+                     "\"oddWindow\" (box2i) is 20 bytes; a box2i is 16");
+  h.extra.clear();
+  std::vector<uint8_t> names = exr::ints({2});
+  names.insert(names.end(), {'h', 'i'});
+  names.insert(names.end(), {0x00, 0x00, 0x00, 0x70, 'x'});  // claims 0x70000000 bytes
+  exr::attr(h.extra, "names", "stringvector", names);
+  EXPECT_INPUT_ERROR(decodeImage8(exr::file(h, true), "strings.exr"), "",
+                     "\"names\" (stringvector) is 11 bytes; a string at byte 6 claims "
+                     "1879048192 bytes");
+  h.extra.clear();
+  std::vector<uint8_t> preview = exr::ints({2, 2});
+  preview.insert(preview.end(), {1, 2, 3, 4});
+  exr::attr(h.extra, "preview", "preview", preview);
+  EXPECT_INPUT_ERROR(decodeImage8(exr::file(h, true), "preview.exr"), "",
+                     "\"preview\" (preview) is 12 bytes; a preview of 2 x 2 is 24");
+}
+
+// OpenImageIO reads a tiled file a row of tiles at a time, as floats: a 100 x 100 image in
+// 512 x 512 tiles of 20 channels is one 512 x 512 x 20 x 4 = 20 MiB buffer, refused over a
+// 16 MiB --max-asset-memory; 512 x 64 tiles (2.5 MiB) pass the check.
+TEST(IoImage, ExrRowOfTilesOverTheAssetLimitIsRefused) {
+  LoadLimits l;
+  l.maxAssetMemory = 16u << 20;
+  const ScopedLoadLimits scoped(l);
+  exr::Header h;
+  h.width = h.height = 100;
+  h.channels.clear();
+  for (int i = 10; i < 30; ++i) {
+    const char name[4] = {'c', static_cast<char>('0' + i / 10), static_cast<char>('0' + i % 10), 0};
+    h.channels.emplace_back(name);
+  }
+  h.pixelType = 1;  // HALF: counted as floats all the same
+  h.tileX = h.tileY = 512;
+  EXPECT_INPUT_ERROR(decodeImage8(exr::file(h, false), "big_tiles.exr"), "",
+                     "\"channels\": 20 channels of 512 x 512 pixels (one row of tiles) are "
+                     "20971520 bytes as floats, more than --max-asset-memory 16777216");
+  h.tileY = 64;
+  try {
+    (void)decodeImage8(exr::file(h, false), "tiles.exr");
+    ADD_FAILURE() << "a header without pixels decoded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).find("\"channels\""), std::string::npos) << e.what();
+  }
 }
 
 // Every by-path reader goes through the same pre-pass: the two fuzz findings read from files
