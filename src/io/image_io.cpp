@@ -638,6 +638,28 @@ std::vector<uint8_t> readFileBytes(const std::string& path) {
   return bytes;
 }
 
+// OIIO 2.4's IOMemReader::pread checks `size + offset > buffer size` in size_t, so a negative
+// offset wraps and passes, and it copies from before the buffer (a heap-buffer-overflow read
+// found by tests/fuzz/fuzz_image.cpp: an EXR whose chunk offset table says -1, which OpenEXR
+// seeks to). This reader clamps the range in signed terms and returns a short count, which the
+// format readers report as a cut file.
+class BoundedMemReader final : public OIIO::Filesystem::IOMemReader {
+ public:
+  BoundedMemReader(const void* buf, size_t size) : IOMemReader(buf, size) {}
+  size_t pread(void* buf, size_t size, int64_t offset) override {
+    const size_t n = m_buf.size();
+    if (offset < 0 || static_cast<uint64_t>(offset) >= n || size == 0) return 0;
+    const size_t count = std::min(size, n - static_cast<size_t>(offset));
+    std::memcpy(buf, m_buf.data() + offset, count);
+    return count;
+  }
+  size_t read(void* buf, size_t size) override {
+    const size_t got = pread(buf, size, m_pos);
+    m_pos += static_cast<int64_t>(got);
+    return got;
+  }
+};
+
 // One image opened for reading the only way moire opens images: its format taken from its
 // signature, the bytes of a PNG or JPEG hardened as above and read from memory, OIIO's reader for
 // that format alone (no probing of others). OpenEXR and Radiance files are opened by path when
@@ -698,9 +720,9 @@ class Input {
       throw InputError(name_, "",
                        "cannot decode image: OpenImageIO cannot read this format "
                        "from memory");
-    // IOMemReader reads bytes_ in place. OIIO's readers find the proxy in the "oiio:ioproxy"
+    // The reader reads bytes_ in place. OIIO's readers find the proxy in the "oiio:ioproxy"
     // config attribute (OIIO docs, "Custom I/O proxies"); the name only appears in messages.
-    reader_ = std::make_unique<OIIO::Filesystem::IOMemReader>(bytes_.data(), bytes_.size());
+    reader_ = std::make_unique<BoundedMemReader>(bytes_.data(), bytes_.size());
     OIIO::Filesystem::IOProxy* proxy = reader_.get();
     OIIO::ImageSpec config = readerConfig();
     config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
@@ -710,7 +732,7 @@ class Input {
   }
   std::string name_;
   std::vector<uint8_t> bytes_;
-  std::unique_ptr<OIIO::Filesystem::IOMemReader> reader_;
+  std::unique_ptr<BoundedMemReader> reader_;
   std::unique_ptr<OIIO::ImageInput> in_;  // last: closed and destroyed before reader_ and bytes_
 };
 

@@ -296,6 +296,19 @@ TEST(IoImage, ExrAttributeOfTheWrongLengthForItsTypeIsRefused) {
                      "\"preview\" (preview) is 12 bytes; a preview of 2 x 2 is 24");
 }
 
+// A fuzz finding: an EXR decoded from memory whose chunk offset table says -1. OIIO 2.4's
+// IOMemReader::pread checks the range in size_t, so the offset wraps and it copied from before the
+// buffer (heap-buffer-overflow read). moire's reader clamps in signed terms: the read comes back
+// short and the file is reported as unreadable. The over-read itself is caught by ASan (the asan
+// preset) and by valgrind (Corpus.NoOverReadFromMemory runs these tests under memcheck).
+TEST(IoImage, FuzzFindingsFromMemoryReadNoByteOutsideTheInput) {
+  const std::string seed =
+      std::string(MOIRE_SOURCE_DIR) + "/tests/data/fuzz/exr_negative_chunk_offset.exr";
+  const std::vector<uint8_t> bytes = test::readBytes(seed);
+  ASSERT_EQ(bytes.size(), 195u);
+  EXPECT_INPUT_ERROR(decodeImage8(bytes, "offset.exr"), "", "cannot decode image");
+}
+
 // OpenImageIO reads a tiled file a row of tiles at a time, as floats: a 100 x 100 image in
 // 512 x 512 tiles of 20 channels is one 512 x 512 x 20 x 4 = 20 MiB buffer, refused over a
 // 16 MiB --max-asset-memory; 512 x 64 tiles (2.5 MiB) pass the check.

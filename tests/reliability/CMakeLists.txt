@@ -22,6 +22,14 @@ add_test(NAME Corpus.NoIccOverReadFromFiles
   COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_no_overread.py $<TARGET_FILE:moire>
           ${PROJECT_SOURCE_DIR}/tests/data/fuzz $<$<BOOL:${MOIRE_SANITIZE}>:--asan>)
 set_tests_properties(Corpus.NoIccOverReadFromFiles PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+# The same from memory (glTF textures): the unit tests of the fuzz findings under memcheck
+# (run_memcheck_gtest.py; about 6 s).
+add_test(NAME Corpus.NoOverReadFromMemory
+  COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_memcheck_gtest.py
+          $<TARGET_FILE:moire_io_tests>
+          "IoImage.FuzzFindings*:IoImage.IccProfileBetweenScansIsDropped:IoImage.MalformedIccProfileIsIgnored:IoImage.Lying*:IoImage.Exr*:IoImage.HandBuiltExrDecodes:IoImage.FilesGetTheSamePrePassAsMemory"
+          $<$<BOOL:${MOIRE_SANITIZE}>:--asan>)
+set_tests_properties(Corpus.NoOverReadFromMemory PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 
 # Fault injection (MOIRE_FAULT): every 5th injection point of a small render for device loss,
 # every 9th / 13th for the two out-of-memory results, every fence wait for the time-out, and the
