@@ -145,6 +145,16 @@ std::vector<uint8_t> file(const Header& h, bool body) {
   }
   return b;
 }
+// A header without pixels passes the channel-buffer check: its decode fails later, on anything
+// but "channels".
+void expectFailsButNotOnChannels(const std::vector<uint8_t>& bytes) {
+  try {
+    (void)decodeImage8(bytes, "no_pixels.exr");
+    ADD_FAILURE() << "a header without pixels decoded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).find("\"channels\""), std::string::npos) << e.what();
+  }
+}
 }  // namespace exr
 
 // The builder is right and the header checks pass a well-formed file: a 3 x 2 FLOAT BGR file
@@ -223,12 +233,7 @@ TEST(IoImage, ExrChunkBufferOverTheAssetLimitIsRefused) {
                      "OpenEXR header attribute \"channels\": 40 channels of 512 x 256 pixels (one "
                      "chunk) are 20971520 bytes as floats, more than --max-asset-memory 16777216");
   h.compression = 2;  // ZIPS
-  try {
-    (void)decodeImage8(exr::file(h, false), "zips.exr");
-    ADD_FAILURE() << "a header without pixels decoded";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()).find("\"channels\""), std::string::npos) << e.what();
-  }
+  exr::expectFailsButNotOnChannels(exr::file(h, false));
 }
 
 // Tiled parts: a tile larger than the image limit, and 1 x 1 tiles over 16384 x 16384, whose
@@ -329,12 +334,7 @@ TEST(IoImage, ExrRowOfTilesOverTheAssetLimitIsRefused) {
                      "\"channels\": 20 channels of 512 x 512 pixels (one row of tiles) are "
                      "20971520 bytes as floats, more than --max-asset-memory 16777216");
   h.tileY = 64;
-  try {
-    (void)decodeImage8(exr::file(h, false), "tiles.exr");
-    ADD_FAILURE() << "a header without pixels decoded";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()).find("\"channels\""), std::string::npos) << e.what();
-  }
+  exr::expectFailsButNotOnChannels(exr::file(h, false));
 }
 
 // Every by-path reader goes through the same pre-pass: the two fuzz findings read from files
