@@ -277,9 +277,9 @@ std::vector<uint8_t> pngWithoutIccProfile(const std::vector<uint8_t>& b) {
 // scans, and jpeg_start_decompress reads the whole file for it, saving an APP2 found there too:
 // the fuzzer's next finding was such a profile after the first SOS, the same over-read (OIIO
 // reads the profile in open, after jpeg_start_decompress). The walk ends at EOI, and the rest is
-// copied as it is. An APP2 whose
-// length runs past the data ends the copy before it (the header is cut: libjpeg cannot decode the
-// file either way); another segment that does so is copied as it is, for libjpeg to report.
+// copied as it is. An APP2 whose length runs past the data ends the copy before it (the header is
+// cut: libjpeg cannot decode the file either way); another segment that does so is copied as it
+// is, for libjpeg to report.
 std::vector<uint8_t> jpegWithoutIccProfile(const std::vector<uint8_t>& b) {
   static const char kIcc[12] = {'I', 'C', 'C', '_', 'P', 'R', 'O', 'F', 'I', 'L', 'E', '\0'};
   std::vector<uint8_t> out(b.begin(), b.begin() + 2);  // SOI
