@@ -538,7 +538,7 @@ void checkExrPart(const ExrPart& p, uint64_t fileSize, const std::string& name) 
 // refused here with the attribute's name. `at(pos, n, dst)` reads n bytes at pos, false past the
 // end of the `size` bytes.
 //
-// The same CI fuzz run later found OpenEXR allocating more than 2 GB for a small file with a
+// A later CI fuzz run found OpenEXR allocating more than 2 GB for a small file with a
 // legal attribute layout: a scan-line reader allocates, before a pixel is read, one buffer of
 // (dataWindow width x the bytes of all channels) x the lines one chunk holds, and so does each
 // compressor it makes (Imf ScanLineInputFile / newCompressor). So each part's header is also
