@@ -92,11 +92,11 @@ struct GpuEnvmapConverter::Impl {
     VkDevice dev = c.device();
     // Bindings 0, 1: the source as a 2D array and as a cube (the unused one a 1x1 placeholder);
     // binding 2: the destination storage image.
-    ComputeLayout cl = createComputeLayout(c,
-                                           {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
-                                            {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
-                                            {2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE}},
-                                           sizeof(ConvertPush), "envmap convert");
+    PassLayout cl = createPassLayout(c,
+                                     {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+                                      {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+                                      {2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE}},
+                                     sizeof(ConvertPush), "envmap convert");
     setLayout = std::move(cl.set);
     layout = std::move(cl.layout);
 

@@ -16,9 +16,9 @@ static_assert(sizeof(MipPush) == 32, "MipPush must match its std430 push constan
 
 MipCompute::MipCompute(VkContext& ctx, const std::string& shaderDir, const std::string& cacheDir)
     : ctx_(ctx) {
-  ComputeLayout cl =
-      createComputeLayout(ctx, {{MOIRE_MIP_BINDING_TEXELS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}},
-                          sizeof(MipPush), "mip compute");
+  PassLayout cl =
+      createPassLayout(ctx, {{MOIRE_MIP_BINDING_TEXELS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}},
+                       sizeof(MipPush), "mip compute");
   setLayout_ = std::move(cl.set);
   layout_ = std::move(cl.layout);
 

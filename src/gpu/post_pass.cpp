@@ -130,30 +130,13 @@ struct PostPass::Impl {
   }
 
   void initFxaa() {
-    VkDescriptorSetLayoutBinding b[2]{};
-    for (uint32_t i = 0; i < 2; ++i) {
-      b[i].binding = i == 0 ? MOIRE_FXAA_BINDING_TEX : MOIRE_FXAA_BINDING_LUMA;
-      b[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-      b[i].descriptorCount = 1;
-      b[i].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
-    }
-    VkDescriptorSetLayoutCreateInfo sci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    sci.bindingCount = 2;
-    sci.pBindings = b;
-    VkDescriptorSetLayout rawSet = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(ctx.device(), &sci, nullptr, &rawSet));
-    fxaaSetLayout = OwnedSetLayout(ctx.device(), rawSet);
-    ctx.name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, rawSet, "fxaa set");
-    const VkPushConstantRange pcr{VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(PostPush)};
-    VkPipelineLayoutCreateInfo lci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    lci.setLayoutCount = 1;
-    lci.pSetLayouts = &rawSet;
-    lci.pushConstantRangeCount = 1;
-    lci.pPushConstantRanges = &pcr;
-    VkPipelineLayout rawLayout = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreatePipelineLayout(ctx.device(), &lci, nullptr, &rawLayout));
-    fxaaLayout = OwnedPipelineLayout(ctx.device(), rawLayout);
-    ctx.name(VK_OBJECT_TYPE_PIPELINE_LAYOUT, rawLayout, "fxaa layout");
+    PassLayout fl =
+        createPassLayout(ctx,
+                         {{MOIRE_FXAA_BINDING_TEX, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+                          {MOIRE_FXAA_BINDING_LUMA, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}},
+                         sizeof(PostPush), "fxaa", VK_SHADER_STAGE_FRAGMENT_BIT);
+    fxaaSetLayout = std::move(fl.set);
+    fxaaLayout = std::move(fl.layout);
 
     fullscreenModule = load("post_fullscreen.vert", ShaderStage::Vertex);
     prepareModule = load("post_prepare.frag", ShaderStage::Fragment);
@@ -189,18 +172,18 @@ struct PostPass::Impl {
           "render.post needs R32G32B32A32_SFLOAT storage images and colour attachments and "
           "R32_SFLOAT colour attachments, both with linear filtering, which " +
           ctx.caps().name + " does not support");
-    ComputeLayout cl =
-        createComputeLayout(ctx,
-                            {{MOIRE_POST_BINDING_SRC, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-                             {MOIRE_POST_BINDING_DST, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-                             {MOIRE_POST_BINDING_GLYPHS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                             {MOIRE_POST_BINDING_SMAA_EDGES, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-                             {MOIRE_POST_BINDING_SMAA_WEIGHTS, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-                             {MOIRE_POST_BINDING_SMAA_AREA, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-                             {MOIRE_POST_BINDING_SMAA_SEARCH, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-                             {MOIRE_POST_BINDING_DEPTH, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-                             {MOIRE_POST_BINDING_SMAA_LEVELS, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE}},
-                            sizeof(PostPush), "post");
+    PassLayout cl =
+        createPassLayout(ctx,
+                         {{MOIRE_POST_BINDING_SRC, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                          {MOIRE_POST_BINDING_DST, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                          {MOIRE_POST_BINDING_GLYPHS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                          {MOIRE_POST_BINDING_SMAA_EDGES, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                          {MOIRE_POST_BINDING_SMAA_WEIGHTS, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                          {MOIRE_POST_BINDING_SMAA_AREA, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                          {MOIRE_POST_BINDING_SMAA_SEARCH, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                          {MOIRE_POST_BINDING_DEPTH, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                          {MOIRE_POST_BINDING_SMAA_LEVELS, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE}},
+                         sizeof(PostPush), "post");
     setLayout = std::move(cl.set);
     layout = std::move(cl.layout);
 

@@ -87,26 +87,26 @@ GpuImage createImage(VkContext& ctx, const ImageDesc& d, const std::string& name
   return img;
 }
 
-ComputeLayout createComputeLayout(
-    VkContext& ctx, const std::vector<std::pair<uint32_t, VkDescriptorType>>& bindings,
-    uint32_t pushSize, const std::string& name) {
+PassLayout createPassLayout(VkContext& ctx,
+                            const std::vector<std::pair<uint32_t, VkDescriptorType>>& bindings,
+                            uint32_t pushSize, const std::string& name, VkShaderStageFlags stages) {
   std::vector<VkDescriptorSetLayoutBinding> b(bindings.size());
   for (size_t i = 0; i < bindings.size(); ++i) {
     b[i].binding = bindings[i].first;
     b[i].descriptorType = bindings[i].second;
     b[i].descriptorCount = 1;
-    b[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
+    b[i].stageFlags = stages;
   }
   VkDescriptorSetLayoutCreateInfo sci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   sci.bindingCount = static_cast<uint32_t>(b.size());
   sci.pBindings = b.data();
   VkDescriptorSetLayout rawSet = VK_NULL_HANDLE;
   MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(ctx.device(), &sci, nullptr, &rawSet));
-  ComputeLayout out;
+  PassLayout out;
   out.set = OwnedSetLayout(ctx.device(), rawSet);
   ctx.name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, rawSet, name + " set");
 
-  const VkPushConstantRange pcr{VK_SHADER_STAGE_COMPUTE_BIT, 0, pushSize};
+  const VkPushConstantRange pcr{stages, 0, pushSize};
   VkPipelineLayoutCreateInfo lci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
   lci.setLayoutCount = 1;
   lci.pSetLayouts = &rawSet;

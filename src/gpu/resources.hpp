@@ -95,15 +95,17 @@ GpuImage recordTextureUpload(VkContext& ctx, VkCommandBuffer cmd, const Image& i
                              const std::string& name, MipCompute* compute = nullptr,
                              MipFilter filter = MipFilter::Box);
 
-// A compute pass's layouts: one descriptor set with `bindings` (binding number, type; each one
-// descriptor visible to compute) and `pushSize` bytes of compute push constants.
-struct ComputeLayout {
+// A pass's layouts: one descriptor set with `bindings` (binding number, type; each one
+// descriptor visible to `stages`) and `pushSize` bytes of push constants for `stages`: the
+// compute passes, and the full-screen fragment passes (FXAA, the viewer's composite).
+struct PassLayout {
   OwnedSetLayout set;
   OwnedPipelineLayout layout;
 };
-ComputeLayout createComputeLayout(
-    VkContext& ctx, const std::vector<std::pair<uint32_t, VkDescriptorType>>& bindings,
-    uint32_t pushSize, const std::string& name);
+PassLayout createPassLayout(VkContext& ctx,
+                            const std::vector<std::pair<uint32_t, VkDescriptorType>>& bindings,
+                            uint32_t pushSize, const std::string& name,
+                            VkShaderStageFlags stages = VK_SHADER_STAGE_COMPUTE_BIT);
 
 // SamplerDesc -> VkSamplerCreateInfo field for field; anisotropy only when the device feature is
 // enabled, maxAnisotropy clamped to the device limit.

@@ -127,28 +127,15 @@ Presenter::Presenter(VkContext& ctx, GLFWwindow* window, const std::string& pres
   nearest_ = createSampler(*ctx_, sd, "viewer: nearest");
 
   {
-    VkDescriptorSetLayoutBinding b[2]{};
-    for (uint32_t i = 0; i < 2; ++i) {
-      b[i].binding = i;
-      b[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-      b[i].descriptorCount = 1;
-      b[i].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
-    }
-    VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    ci.bindingCount = 2;
-    ci.pBindings = b;
-    VkDescriptorSetLayout raw = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateDescriptorSetLayout(dev, &ci, nullptr, &raw));
-    compositeSetLayout_ = OwnedSetLayout(dev, raw);
-    VkPushConstantRange pcr{VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(CompositePush)};
-    VkPipelineLayoutCreateInfo li{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    li.setLayoutCount = 1;
-    li.pSetLayouts = &raw;
-    li.pushConstantRangeCount = 1;
-    li.pPushConstantRanges = &pcr;
-    VkPipelineLayout pl = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreatePipelineLayout(dev, &li, nullptr, &pl));
-    compositeLayout_ = OwnedPipelineLayout(dev, pl);
+    // Bindings 0, 1: images A and B.
+    gpu::PassLayout pl = gpu::createPassLayout(*ctx_,
+                                               {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+                                                {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}},
+                                               sizeof(CompositePush), "viewer: composite",
+                                               VK_SHADER_STAGE_FRAGMENT_BIT);
+    compositeSetLayout_ = std::move(pl.set);
+    compositeLayout_ = std::move(pl.layout);
+    const VkDescriptorSetLayout raw = compositeSetLayout_.get();
 
     VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2};
     VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
