@@ -41,17 +41,10 @@ Image rings(uint8_t phase) {
 // with trilinear filtering, so the render samples levels 1 to 3 of the chain; plus a flat quad
 // with a slanted edge (MSAA coverage).
 Scene texturedScene(const Image& img) {
-  Scene s = orthoScene();
-  s.images.push_back(img);
-  Texture t;
-  t.image = 0;
-  t.sampler.magFilter = t.sampler.minFilter = Filter::Linear;
-  t.sampler.mipmapMode = MipmapMode::Linear;
-  t.srgb = true;
-  s.textures.push_back(t);
-  Material m = flat({1, 1, 1, 1});
-  m.baseColorTexture.texture = 0;
-  s.materials.push_back(m);
+  SamplerDesc trilinear;
+  trilinear.magFilter = trilinear.minFilter = Filter::Linear;
+  trilinear.mipmapMode = MipmapMode::Linear;
+  Scene s = texturedOrthoScene(img, trilinear);
   s.materials.push_back(flat({0.9f, 0.3f, 0.1f, 1}));
   addPrimitive(s, quad(4, 4, 24, 24, 0.0f, 0));
   addPrimitive(s, quad(22, 28, 62, 42, 0.5f, 0, false, {0, 0, 1}, {3, 1}));

@@ -151,17 +151,10 @@ TEST_F(GpuMipCompute, LanczosAttenuatesTheLevelOneNyquistCheckerMoreThanBox) {
 // A 64x64 noise texture on a 16x16-pixel quad, sampled NEAREST_MIPMAP_NEAREST at LOD 2: the
 // render shows level 2 of whichever chain render.texture.mip_generation selects.
 Scene minifiedNoise() {
-  Scene s = orthoScene();
-  s.images.push_back(noiseImage(64, 64));
-  Texture t;
-  t.image = 0;
-  t.sampler.magFilter = t.sampler.minFilter = Filter::Nearest;
-  t.sampler.mipmapMode = MipmapMode::Nearest;
-  t.srgb = true;
-  s.textures.push_back(t);
-  Material m = flat({1, 1, 1, 1});
-  m.baseColorTexture.texture = 0;
-  s.materials.push_back(m);
+  SamplerDesc nearest;
+  nearest.magFilter = nearest.minFilter = Filter::Nearest;
+  nearest.mipmapMode = MipmapMode::Nearest;
+  Scene s = texturedOrthoScene(noiseImage(64, 64), nearest);
   addPrimitive(s, quad(16, 8, 32, 24, 0.0f, 0, false, {0, 0, 1}, {1, 1}));
   return s;
 }

@@ -5,6 +5,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -70,6 +71,24 @@ inline Scene orthoScene() {
   n.local[3] = glm::vec4(0, 0, 10, 1);
   s.nodes.push_back(n);
   s.roots.push_back(0);
+  return s;
+}
+
+// orthoScene() with `img` as image 0 and texture 0 (`sampler`, `srgb`), and material 0 white
+// with that texture as its base colour, read from TEXCOORD_<texCoord>.
+inline Scene texturedOrthoScene(Image img, const SamplerDesc& sampler, bool srgb = true,
+                                int texCoord = 0) {
+  Scene s = orthoScene();
+  s.images.push_back(std::move(img));
+  Texture t;
+  t.image = 0;
+  t.sampler = sampler;
+  t.srgb = srgb;
+  s.textures.push_back(t);
+  Material m = flat({1, 1, 1, 1});
+  m.baseColorTexture.texture = 0;
+  m.baseColorTexture.texCoord = texCoord;
+  s.materials.push_back(m);
   return s;
 }
 

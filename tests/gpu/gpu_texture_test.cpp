@@ -31,17 +31,7 @@ SamplerDesc nearestLevel0() {
 // A 16x16-pixel quad at pixels [16, 32) x [8, 24) whose uv runs 0..8: one texel per pixel, every
 // pixel centre on a texel centre, the 2x2 texture repeated 4 times each way.
 Scene checkerScene(const Image& img, bool srgb, int texCoord = 0) {
-  Scene s = orthoScene();
-  s.images.push_back(img);
-  Texture t;
-  t.image = 0;
-  t.sampler = nearestLevel0();
-  t.srgb = srgb;
-  s.textures.push_back(t);
-  Material m = flat({1, 1, 1, 1});
-  m.baseColorTexture.texture = 0;
-  m.baseColorTexture.texCoord = texCoord;
-  s.materials.push_back(m);
+  Scene s = texturedOrthoScene(img, nearestLevel0(), srgb, texCoord);
   Primitive p = quad(16, 8, 32, 24, 0.0f, 0, false, {0, 0, 1}, {8, 8});
   if (texCoord == 1)
     for (Vertex& v : p.vertices) {
