@@ -3,6 +3,8 @@ find_package(Threads REQUIRED)
 find_package(glm REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenImageIO REQUIRED)
+# libjpeg (the one OpenImageIO uses) reads a JPEG's frame header before OIIO opens it.
+find_package(JPEG REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(Vulkan REQUIRED)
 find_package(glslang REQUIRED)

@@ -4,7 +4,7 @@ add_library(moire_io STATIC gltf_loader.cpp image_io.cpp scene_file.cpp)
 moire_target_defaults(moire_io)
 target_include_directories(moire_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(moire_io PUBLIC moire_core PRIVATE TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO
-  nlohmann_json::nlohmann_json ${STB_LIBRARY})
+  nlohmann_json::nlohmann_json ${STB_LIBRARY} JPEG::JPEG)
 target_sources(moire_io PRIVATE compare.cpp)
 target_sources(moire_io PRIVATE envmap_io.cpp)  # environment maps (issue 4)
 # NVIDIA FLIP through the `flip` command (issue 3); tools/dev installs it into .venv/.

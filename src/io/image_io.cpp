@@ -7,12 +7,16 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <csetjmp>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <iterator>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+// After <cstdio>: jpeglib.h uses FILE and size_t without including their headers.
+#include <jpeglib.h>
 
 #include "core/error.hpp"
 #include "core/limits.hpp"
@@ -266,54 +270,86 @@ std::vector<uint8_t> pngWithoutIccProfile(const std::vector<uint8_t>& b) {
   return out;
 }
 
-// A JPEG without its ICC profile: the APP2 segments whose data starts "ICC_PROFILE\0" (ICC.1
-// Annex B.4), which OIIO's JPEG reader joins and hands to the same decode_icc_profile. The walk
-// follows libjpeg's own marker reader (jdmarker.c, next_marker): bytes that are not 0xFF are
-// skipped (copied: libjpeg warns about them), runs of 0xFF are fill, FF 00 is not a marker; SOI,
-// TEM and RSTn have no length, every other marker a 2-byte big-endian length that counts itself
-// (ITU-T T.81, B.1.1.4). The walk goes on past SOS: the entropy-coded data after it holds no
-// 0xFF but as FF 00 or RSTn (T.81 B.1.1.5, F.1.2.3), which the walk copies as bytes, so the next
-// marker found is the one libjpeg finds. A progressive or multi-scan JPEG has markers between its
-// scans, and jpeg_start_decompress reads the whole file for it, saving an APP2 found there too:
-// the fuzzer's next finding was such a profile after the first SOS, the same over-read (OIIO
-// reads the profile in open, after jpeg_start_decompress). The walk ends at EOI, and the rest is
-// copied as it is. An APP2 whose length runs past the data ends the copy before it (the header is
-// cut: libjpeg cannot decode the file either way); another segment that does so is copied as it
-// is, for libjpeg to report.
+// A JPEG whose ICC profile OIIO does not see. OIIO's JPEG reader takes the profile from the
+// APP2 markers libjpeg saved whose data starts "ICC_PROFILE\0" (ICC.1 Annex B.4) and hands it to
+// the same decode_icc_profile. Every occurrence of that 12-byte signature in the file is renamed
+// "ICC_DROPPED\0", same length: whatever libjpeg takes for a marker, a saved marker's data is
+// bytes of the file, so none can start with the signature, and nothing else moves. Walking the
+// markers to drop the segments instead failed twice under the fuzzer: it stopped at the first SOS
+// while libjpeg reads the markers between a progressive JPEG's scans, and it stopped at a
+// segment length below 2 while libjpeg takes that as an empty segment and reads on (a COM of
+// length 0 before the profile). Outside a marker the signature is a coincidence of 12 bytes
+// (entropy-coded data would change a few pixels, a comment its text).
 std::vector<uint8_t> jpegWithoutIccProfile(const std::vector<uint8_t>& b) {
   static const char kIcc[12] = {'I', 'C', 'C', '_', 'P', 'R', 'O', 'F', 'I', 'L', 'E', '\0'};
-  std::vector<uint8_t> out(b.begin(), b.begin() + 2);  // SOI
-  size_t at = 2;
-  const size_t n = b.size();
-  while (at < n) {
-    if (b[at] != 0xFF) {
-      out.push_back(b[at++]);
-      continue;
-    }
-    size_t m = at + 1;
-    while (m < n && b[m] == 0xFF) ++m;
-    if (m >= n) break;
-    const uint8_t marker = b[m];
-    if (marker == 0x00 || marker == 0x01 || marker == 0xD8 || (marker >= 0xD0 && marker <= 0xD7)) {
-      out.insert(out.end(), b.begin() + at, b.begin() + m + 1);  // no length
-      at = m + 1;
-      continue;
-    }
-    if (marker == 0xD9) break;  // EOI: the rest as it is
-    if (m + 3 > n) break;
-    const size_t len = size_t(b[m + 1]) << 8 | size_t(b[m + 2]);
-    const size_t end = m + 1 + len;
-    if (len < 2 || end > n) {
-      if (marker == 0xE2) return out;
-      break;
-    }
-    const bool icc =
-        marker == 0xE2 && len >= 2 + sizeof kIcc && std::memcmp(&b[m + 3], kIcc, sizeof kIcc) == 0;
-    if (!icc) out.insert(out.end(), b.begin() + at, b.begin() + end);
-    at = end;
-  }
-  out.insert(out.end(), b.begin() + at, b.end());
+  static const char kDropped[12] = {'I', 'C', 'C', '_', 'D', 'R', 'O', 'P', 'P', 'E', 'D', '\0'};
+  std::vector<uint8_t> out = b;
+  for (auto it = std::search(out.begin(), out.end(), std::begin(kIcc), std::end(kIcc));
+       it != out.end(); it = std::search(it, out.end(), std::begin(kIcc), std::end(kIcc)))
+    it = std::copy(std::begin(kDropped), std::end(kDropped), it);
   return out;
+}
+
+// The frame size libjpeg will use, from its own jpeg_read_header (the parser OIIO's reader runs),
+// checked against the load limits before OIIO opens the file: OIIO's open calls
+// jpeg_start_decompress, which for a progressive or multi-scan JPEG allocates the whole image's
+// DCT coefficients (2 bytes a sample) before a pixel is read. A 525-byte progressive JPEG whose
+// SOF2 claims 65535 x 65535 made libjpeg allocate 25 GB (an image fuzz finding). Bytes libjpeg
+// cannot parse are left for OIIO's reader to report.
+struct JpegFrame {
+  bool ok = false;
+  JDIMENSION width = 0, height = 0;
+  int components = 0;
+};
+
+struct JpegErrors {
+  jpeg_error_mgr mgr;
+  std::jmp_buf jump;
+};
+
+// No C++ object lives between setjmp and the longjmp of error_exit (libjpeg's documented way to
+// recover, example.txt "error handling").
+void readJpegFrame(const std::vector<uint8_t>& b, JpegFrame* out) {
+  jpeg_decompress_struct cinfo;
+  JpegErrors err;
+  cinfo.err = jpeg_std_error(&err.mgr);
+  err.mgr.error_exit = [](j_common_ptr c) {
+    std::longjmp(reinterpret_cast<JpegErrors*>(c->err)->jump, 1);
+  };
+  err.mgr.output_message = [](j_common_ptr) {};  // warnings: OIIO's reader reports its own
+  jpeg_create_decompress(&cinfo);
+  if (setjmp(err.jump) == 0) {
+    jpeg_mem_src(&cinfo, b.data(), static_cast<unsigned long>(b.size()));
+    if (jpeg_read_header(&cinfo, TRUE) == JPEG_HEADER_OK) {
+      out->ok = true;
+      out->width = cinfo.image_width;
+      out->height = cinfo.image_height;
+      out->components = cinfo.num_components;
+    }
+  }
+  jpeg_destroy_decompress(&cinfo);
+}
+
+// The same limits readPixels applies after opening: each side within --max-image-size, and
+// width x height x channels floats within --max-asset-memory (more than libjpeg's 2 bytes a
+// sample of coefficients).
+void checkJpegFrame(const std::vector<uint8_t>& b, const std::string& name) {
+  JpegFrame f;
+  readJpegFrame(b, &f);
+  if (!f.ok) return;
+  const LoadLimits& lim = loadLimits();
+  if (f.width > lim.maxImageSize || f.height > lim.maxImageSize)
+    throw InputError(name, "",
+                     "cannot decode image: the JPEG frame header (SOF) is " +
+                         std::to_string(f.width) + " x " + std::to_string(f.height) +
+                         ", larger than --max-image-size " + std::to_string(lim.maxImageSize));
+  const uint64_t floats = uint64_t{f.width} * f.height * static_cast<uint64_t>(f.components);
+  if (floats > lim.maxAssetMemory / sizeof(float))
+    throw InputError(name, "",
+                     "cannot decode image: the JPEG frame header (SOF) is " +
+                         std::to_string(f.width) + " x " + std::to_string(f.height) + " x " +
+                         std::to_string(f.components) + " components, over --max-asset-memory " +
+                         std::to_string(lim.maxAssetMemory) + " bytes");
 }
 
 // A little-endian 32-bit integer (OpenEXR stores every number little-endian).
@@ -712,6 +748,7 @@ class Input {
   }
   void openMemory(const std::vector<uint8_t>& input, Format fmt) {
     if (fmt == Format::Exr) checkExrBytes(input, name_);
+    if (fmt == Format::Jpeg) checkJpegFrame(input, name_);
     create(fmt);
     bytes_ = fmt == Format::Png    ? pngWithoutIccProfile(input)
              : fmt == Format::Jpeg ? jpegWithoutIccProfile(input)

@@ -368,9 +368,50 @@ TEST(IoImage, IccProfileBetweenScansIsDropped) {
   EXPECT_EQ(readImage8(path).data, fromMemory.data);
 }
 
+// The fuzzer's next JPEG finding (a fresh-clone CI run): the same image with a COM segment of
+// length 0 before the profile. The marker walk of the time stopped there and copied the rest,
+// profile included, while libjpeg reads a length below 2 as an empty segment and goes on: the
+// same segfault. The signature is now renamed wherever it stands (jpegWithoutIccProfile).
+TEST(IoImage, IccProfileAfterABadSegmentLengthIsDropped) {
+  const std::string path =
+      std::string(MOIRE_SOURCE_DIR) + "/tests/data/fuzz/oiio_icc_after_bad_length.jpg";
+  const std::vector<uint8_t> bytes = test::readBytes(path);
+  ASSERT_EQ(bytes.size(), 6567u);
+  const Image fromMemory = decodeImage8(bytes, "after_bad_length.jpg");
+  EXPECT_EQ(fromMemory.width, 130);
+  EXPECT_EQ(readImage8(path).data, fromMemory.data);
+}
+
+// An image fuzz finding: a 525-byte progressive JPEG whose SOF2 claims 65405 x 64893. OIIO's open
+// runs jpeg_start_decompress, which for a progressive JPEG allocates every DCT coefficient of the
+// image first (25 GB). libjpeg's own jpeg_read_header gives the frame size before OIIO opens the
+// file, and the load limits refuse it, from memory and by path; within the limits the 8 x 8 JPEG
+// decodes, and one byte less of --max-asset-memory than its 8 x 8 x 3 floats refuses it.
+TEST(IoImage, JpegFrameOverTheLimitsIsRefusedBeforeLibjpegAllocates) {
+  const std::string dir = std::string(MOIRE_SOURCE_DIR) + "/tests/data/fuzz/";
+  const std::vector<uint8_t> huge = test::readBytes(dir + "jpeg_progressive_huge_frame.jpg");
+  ASSERT_EQ(huge.size(), 525u);
+  EXPECT_INPUT_ERROR(decodeImage8(huge, "huge.jpg"), "",
+                     "the JPEG frame header (SOF) is 65405 x 64893, larger than --max-image-size "
+                     "16384");
+  EXPECT_INPUT_ERROR(readImage8(dir + "jpeg_progressive_huge_frame.jpg"), "", "65405 x 64893");
+  const std::vector<uint8_t> small = test::readBytes(dir + "oiio_icc_overflow.jpg");
+  LoadLimits l;
+  l.maxAssetMemory = 8 * 8 * 3 * sizeof(float);
+  {
+    const ScopedLoadLimits scoped(l);
+    EXPECT_EQ(decodeImage8(small, "small.jpg").width, 8);
+  }
+  l.maxAssetMemory -= 1;
+  const ScopedLoadLimits scoped(l);
+  EXPECT_INPUT_ERROR(decodeImage8(small, "small.jpg"), "",
+                     "the JPEG frame header (SOF) is 8 x 8 x 3 components, over --max-asset-memory "
+                     "767 bytes");
+}
+
 // The pre-pass itself, on bytes built here from the PNG spec (ISO/IEC 15948 5.3: length, type,
-// data, CRC) and the JPEG marker syntax (ITU-T T.81 B.1.1): what goes in minus the profile is
-// exactly what comes out.
+// data, CRC) and the JPEG marker syntax (ITU-T T.81 B.1.1): what comes out is what goes in minus
+// the PNG's profile chunk, or with the JPEG's profile signature renamed.
 TEST(IoImage, PrePassDropsExactlyTheIccProfile) {
   const std::vector<uint8_t> plain = encodePng(1, 1, 2, 8, {1, 2, 3});
   // iCCP right after IHDR (8-byte signature + 25-byte IHDR chunk), as encoders write it.
@@ -390,15 +431,17 @@ TEST(IoImage, PrePassDropsExactlyTheIccProfile) {
     for (char c : payload) s.push_back(static_cast<uint8_t>(c));  // (insert: a GCC 12 false
     return s;                                                     // -Warray-bounds)
   };
-  const std::string iccPayload = std::string("ICC_PROFILE\0\1\1", 14) + "profile bytes";
+  // JPEG: every "ICC_PROFILE\0" becomes "ICC_DROPPED\0" (same length), wherever it stands, and
+  // no other byte changes.
+  const std::string iccPayload = std::string("ICC_PROFILE\0\1\1", 14) + "profile bytes",
+                    droppedPayload = std::string("ICC_DROPPED\0\1\1", 14) + "profile bytes";
   const std::vector<uint8_t> soi{0xFF, 0xD8},
       app0 = segment(0xE0, std::string("JFIF\0", 5)),
       app2Other = segment(0xE2, "MPF\0 not a profile"), app2Icc = segment(0xE2, iccPayload),
-      dqt = segment(0xDB, "q"), fill{0xFF, 0xFF}, garbage{0x12, 0x34},
-      // SOS, entropy-coded bytes with a stuffed FF 00 and an RST0 (both kept), an APP2 that is
-      // no profile (kept) and EOI.
-      sosAndData{0xFF, 0xDA, 0x00, 0x02, 0x12, 0xFF, 0x00, 0x34, 0xFF,
-                 0xD0, 0x56, 0xFF, 0xE2, 0x00, 0x03, 0x01, 0xFF, 0xD9};
+      app2Dropped = segment(0xE2, droppedPayload), dqt = segment(0xDB, "q"), fill{0xFF, 0xFF},
+      garbage{0x12, 0x34},
+      // SOS, entropy-coded bytes with a stuffed FF 00 and an RST0, EOI.
+      sosAndData{0xFF, 0xDA, 0x00, 0x02, 0x12, 0xFF, 0x00, 0x34, 0xFF, 0xD0, 0x56, 0xFF, 0xD9};
   auto join = [](std::initializer_list<std::vector<uint8_t>> parts) {
     std::vector<uint8_t> out;
     for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
@@ -406,18 +449,21 @@ TEST(IoImage, PrePassDropsExactlyTheIccProfile) {
   };
   EXPECT_EQ(hardenedImageBytes(
                 join({soi, app0, app2Icc, fill, app2Other, garbage, app2Icc, dqt, sosAndData})),
-            join({soi, app0, fill, app2Other, garbage, dqt, sosAndData}));
-  // A profile between the scans of a progressive JPEG (libjpeg saves it while
-  // jpeg_start_decompress reads the whole file; the fuzzer's finding
-  // tests/data/fuzz/oiio_icc_after_sos.jpg) is dropped; what follows EOI is not walked.
+            join({soi, app0, app2Dropped, fill, app2Other, garbage, app2Dropped, dqt, sosAndData}));
+  // The two fuzz findings the earlier marker walk missed: a profile between the scans of a
+  // progressive JPEG (tests/data/fuzz/oiio_icc_after_sos.jpg), and one after a COM whose length
+  // is 0, which libjpeg reads as an empty segment (oiio_icc_after_bad_length.jpg); and a profile
+  // after EOI, and an APP2 cut short.
   const std::vector<uint8_t> sos2{0xFF, 0xDA, 0x00, 0x02, 0x77, 0xFF, 0x00},
-      eoiAndAfter{0xFF, 0xD9, 0xFF, 0xE2, 0x00, 0x03, 0x01};
-  EXPECT_EQ(hardenedImageBytes(join({soi, dqt, sos2, app2Icc, sos2, app2Icc, eoiAndAfter})),
-            join({soi, dqt, sos2, sos2, eoiAndAfter}));
-  // An APP2 whose length runs past the data ends the copy before it.
-  std::vector<uint8_t> cut = join({soi, app0, app2Icc});
+      badCom{0xFF, 0xFE, 0x00, 0x00}, eoi{0xFF, 0xD9};
+  EXPECT_EQ(
+      hardenedImageBytes(join({soi, dqt, sos2, app2Icc, sos2, badCom, app2Icc, eoi, app2Icc})),
+      join({soi, dqt, sos2, app2Dropped, sos2, badCom, app2Dropped, eoi, app2Dropped}));
+  std::vector<uint8_t> cut = join({soi, app0, app2Icc}),
+                       cutDropped = join({soi, app0, app2Dropped});
   cut.resize(cut.size() - 3);
-  EXPECT_EQ(hardenedImageBytes(cut), join({soi, app0}));
+  cutDropped.resize(cutDropped.size() - 3);
+  EXPECT_EQ(hardenedImageBytes(cut), cutDropped);
   // Anything else passes as it is.
   const std::vector<uint8_t> other{'#', '?', 'R', 'A', 'D', 'I', 'A', 'N', 'C', 'E'};
   EXPECT_EQ(hardenedImageBytes(other), other);

@@ -27,7 +27,7 @@ set_tests_properties(Corpus.NoIccOverReadFromFiles PROPERTIES TIMEOUT 600 SKIP_R
 add_test(NAME Corpus.NoOverReadFromMemory
   COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_memcheck_gtest.py
           $<TARGET_FILE:moire_io_tests>
-          "IoImage.FuzzFindings*:IoImage.IccProfileBetweenScansIsDropped:IoImage.MalformedIccProfileIsIgnored:IoImage.Lying*:IoImage.Exr*:IoImage.HandBuiltExrDecodes:IoImage.FilesGetTheSamePrePassAsMemory"
+          "IoImage.FuzzFindings*:IoImage.IccProfile*:IoImage.MalformedIccProfileIsIgnored:IoImage.Lying*:IoImage.Exr*:IoImage.HandBuiltExrDecodes:IoImage.FilesGetTheSamePrePassAsMemory"
           $<$<BOOL:${MOIRE_SANITIZE}>:--asan>)
 set_tests_properties(Corpus.NoOverReadFromMemory PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 
