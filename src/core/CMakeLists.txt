@@ -22,3 +22,5 @@ set_source_files_properties(param_distortion.cpp distortion_field.cpp PROPERTIES
 target_sources(moire_core PRIVATE probe.cpp)
 # Special texture maps (issue 7): the block's parameters and the baked 1D / 3D texels.
 target_sources(moire_core PRIVATE special_maps.cpp)
+# What both renderers plan before a frame: FSAA's k-times frame, the bands of a large frame.
+target_sources(moire_core PRIVATE frame_plan.cpp)

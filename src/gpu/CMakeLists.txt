@@ -15,3 +15,8 @@ target_sources(moire_gpu PRIVATE env_images.cpp)
 target_sources(moire_gpu PRIVATE lightmap_gpu.cpp)  # light maps (issue 7)
 # Special texture maps (issue 7): the 1D and 3D images of the material block `special`.
 target_sources(moire_gpu PRIVATE special_maps_gpu.cpp)
+# The geometry pass in stages (docs/ARCHITECTURE.md "How a frame is made"): the shader loader,
+# the pipeline cache, the targets and their readback, the frame's geometry, material sets, shader
+# data, texture cache and the band's command recording.
+target_sources(moire_gpu PRIVATE shader_module.cpp mesh_pipelines.cpp frame_targets.cpp
+  frame_geometry.cpp material_sets.cpp draw_data.cpp texture_cache.cpp geometry_pass.cpp)

@@ -1,4 +1,5 @@
 #include "gpu/envmap_gpu.hpp"
+#include "gpu/shader_module.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -100,23 +101,12 @@ struct GpuEnvmapConverter::Impl {
     setLayout = std::move(cl.set);
     layout = std::move(cl.layout);
 
-    ShaderCompileOptions so;
-    so.includeDirs = {(fs::path(shaderDir) / "include").string()};
-    so.cacheDir = cacheDir;
-    const CompiledShader cs = compileShaderFile(
-        (fs::path(shaderDir) / "envmap_convert.comp").string(), ShaderStage::Compute, so);
-    VkShaderModuleCreateInfo mci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    mci.codeSize = cs.spirv.size() * sizeof(uint32_t);
-    mci.pCode = cs.spirv.data();
-    VkShaderModule rawModule = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateShaderModule(dev, &mci, nullptr, &rawModule));
-    module = OwnedShaderModule(dev, rawModule);
-    c.name(VK_OBJECT_TYPE_SHADER_MODULE, rawModule, "envmap_convert.comp");
+    module = loadShaderModule(c, shaderDir, cacheDir, "envmap_convert.comp", ShaderStage::Compute);
 
     VkComputePipelineCreateInfo pci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     pci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
     pci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    pci.stage.module = rawModule;
+    pci.stage.module = module.get();
     pci.stage.pName = "main";
     pci.layout = layout.get();
     VkPipeline rawPipe = VK_NULL_HANDLE;

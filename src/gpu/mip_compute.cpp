@@ -1,4 +1,5 @@
 #include "gpu/mip_compute.hpp"
+#include "gpu/shader_module.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -22,23 +23,12 @@ MipCompute::MipCompute(VkContext& ctx, const std::string& shaderDir, const std::
   setLayout_ = std::move(cl.set);
   layout_ = std::move(cl.layout);
 
-  ShaderCompileOptions o;
-  o.includeDirs = {(fs::path(shaderDir) / "include").string()};
-  o.cacheDir = cacheDir;
-  const CompiledShader c = compileShaderFile((fs::path(shaderDir) / "mip_downsample.comp").string(),
-                                             ShaderStage::Compute, o);
-  VkShaderModuleCreateInfo mci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-  mci.codeSize = c.spirv.size() * sizeof(uint32_t);
-  mci.pCode = c.spirv.data();
-  VkShaderModule rawModule = VK_NULL_HANDLE;
-  MOIRE_VK_CHECK(vkCreateShaderModule(ctx.device(), &mci, nullptr, &rawModule));
-  ctx.name(VK_OBJECT_TYPE_SHADER_MODULE, rawModule, "mip_downsample.comp");
-  module_ = OwnedShaderModule(ctx.device(), rawModule);
+  module_ = loadShaderModule(ctx, shaderDir, cacheDir, "mip_downsample.comp", ShaderStage::Compute);
 
   VkComputePipelineCreateInfo pci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
   pci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   pci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  pci.stage.module = rawModule;
+  pci.stage.module = module_.get();
   pci.stage.pName = "main";
   pci.layout = layout_.get();
   VkPipeline rawPipeline = VK_NULL_HANDLE;

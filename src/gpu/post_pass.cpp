@@ -1,4 +1,5 @@
 #include "gpu/post_pass.hpp"
+#include "gpu/shader_module.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -68,17 +69,7 @@ struct PostPass::Impl {
       : ctx(c), shaderDir(std::move(sd)), cacheDir(std::move(cd)) {}
 
   OwnedShaderModule load(const std::string& file, ShaderStage stage = ShaderStage::Compute) {
-    ShaderCompileOptions o;
-    o.includeDirs = {(fs::path(shaderDir) / "include").string()};
-    o.cacheDir = cacheDir;
-    const CompiledShader c = compileShaderFile((fs::path(shaderDir) / file).string(), stage, o);
-    VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    ci.codeSize = c.spirv.size() * sizeof(uint32_t);
-    ci.pCode = c.spirv.data();
-    VkShaderModule raw = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateShaderModule(ctx.device(), &ci, nullptr, &raw));
-    ctx.name(VK_OBJECT_TYPE_SHADER_MODULE, raw, file);
-    return OwnedShaderModule(ctx.device(), raw);
+    return loadShaderModule(ctx, shaderDir, cacheDir, file, stage);
   }
 
   OwnedPipeline makePipeline(VkShaderModule module, const char* name) {

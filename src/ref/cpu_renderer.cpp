@@ -17,6 +17,7 @@
 #include "core/camera.hpp"
 #include "core/distortion_field.hpp"
 #include "core/error.hpp"
+#include "core/frame_plan.hpp"
 #include "core/post.hpp"
 #include "core/probe.hpp"
 #include "core/sample_patterns.hpp"
@@ -1031,21 +1032,14 @@ class CpuRenderer final : public Renderer {
  private:
   ImageF renderFrame(const Scene& scene, const RenderSettings& settings, ImageF* depth,
                      EnvelopeJob* env) {
-    if (settings.aa.method == AaMethod::Fsaa) {
-      // FSAA the trivial way: the same render at k times the size (same camera, so the same
-      // view), then each k x k block averaged (a box filter over the output pixel).
-      RenderSettings big = settings;
-      const int k = settings.aa.fsaaFactor;
-      big.width *= k;
-      big.height *= k;
-      big.aa.method = AaMethod::Msaa;
-      big.post = PostSettings{};
-      // render.aa.method = fsaa: the mean of each k x k block, a box filter over the output pixel;
-      // the depth: the block's top-left large pixel (core smaaFsaaDepth, the GPU path's rule).
+    if (const FsaaPlan fsaa = planFsaa(settings); fsaa.active()) {
+      // FSAA (core/frame_plan): the k-times frame, then the mean of each k x k block, a box
+      // filter over the output pixel; the depth: the block's top-left large pixel (core
+      // smaaFsaaDepth, the GPU path's rule).
       ImageF bigDepth;
-      const ImageF hi = renderFrame(scene, big, depth ? &bigDepth : nullptr, nullptr);
-      if (depth) *depth = smaaFsaaDepth(bigDepth, k);
-      return ref::boxDownsample(hi, k);
+      const ImageF hi = renderFrame(scene, fsaa.raster, depth ? &bigDepth : nullptr, nullptr);
+      if (depth) *depth = smaaFsaaDepth(bigDepth, fsaa.factor);
+      return ref::boxDownsample(hi, fsaa.factor);
     }
     if (settings.width <= 0 || settings.height <= 0)
       throw InputError("", "image",

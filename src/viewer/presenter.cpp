@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "gpu/fullscreen_pipeline.hpp"
 #include "gpu/shader_compiler.hpp"
+#include "gpu/shader_module.hpp"
 
 namespace moire::viewer {
 
@@ -203,17 +204,8 @@ void Presenter::createRenderPass() {
 // ShaderError without touching the running pipeline when a file does not compile.
 void Presenter::buildComposite(const std::string& shaderDir, const std::string& cacheDir) {
   VkDevice dev = ctx_->device();
-  ShaderCompileOptions o;
-  o.includeDirs = {(fs::path(shaderDir) / "include").string()};
-  o.cacheDir = cacheDir;
   auto module = [&](const char* file, ShaderStage stage) {
-    const CompiledShader c = compileShaderFile((fs::path(shaderDir) / file).string(), stage, o);
-    VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    ci.codeSize = c.spirv.size() * sizeof(uint32_t);
-    ci.pCode = c.spirv.data();
-    VkShaderModule raw = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateShaderModule(dev, &ci, nullptr, &raw));
-    return OwnedShaderModule(dev, raw);
+    return loadShaderModule(*ctx_, shaderDir, cacheDir, file, stage);
   };
   OwnedShaderModule vs = module("viewer_composite.vert", ShaderStage::Vertex);
   OwnedShaderModule fs = module("viewer_composite.frag", ShaderStage::Fragment);

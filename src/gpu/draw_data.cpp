@@ -1,0 +1,137 @@
+#include "gpu/draw_data.hpp"
+
+#include "core/environment.hpp"
+#include "core/mapping.hpp"
+
+namespace moire::gpu {
+
+namespace {
+
+glm::mat4 mat4FromMat3(const glm::mat3& m) {
+  glm::mat4 out(0.0f);
+  for (int c = 0; c < 3; ++c) out[c] = glm::vec4(m[c], 0.0f);
+  out[3][3] = 1.0f;
+  return out;
+}
+
+// The texture modes of a draw with a base colour texture (shared.h texMode, texLod).
+void fillTexture(DrawData& d, const ResolvedTexture& r) {
+  const SamplerDesc& sd = r.sampler;
+  d.texMode.x = (r.interpolation == TexInterpolation::Affine ? MOIRE_TEX_AFFINE : 0u) |
+                (r.impl == FilterImpl::Shader ? MOIRE_TEX_SHADER : 0u) |
+                static_cast<uint32_t>(r.filter) << MOIRE_TEX_FILTER_SHIFT |
+                static_cast<uint32_t>(r.debug) << MOIRE_TEX_DEBUG_SHIFT;
+  d.texMode.y = static_cast<uint32_t>(sd.addressModeU) |
+                static_cast<uint32_t>(sd.addressModeV) << 4 |
+                static_cast<uint32_t>(sd.borderColor) << 8;
+  d.texLod = glm::vec4(sd.mipLodBias, sd.minLod, sd.maxLod, r.shaderMaxAnisotropy);
+}
+
+// Special texture maps: the parameters the shaders read (shared.h DrawData).
+void fillSpecial(DrawData& d, const SpecialMaps& sm) {
+  d.flags |= MOIRE_FLAG_SPECIAL;
+  d.special = glm::uvec4(static_cast<uint32_t>(sm.mode), sm.space == HeightSpace::World ? 1u : 0u,
+                         static_cast<uint32_t>(sm.scalar), 0u);
+  // Normalised here, as ref::makeSpecialState does it (axis / |axis|), so both paths use the
+  // same float axis.
+  d.specialAxis = glm::vec4(sm.axis / glm::length(sm.axis), sm.spacing);
+  d.specialRange = glm::vec4(sm.offset, sm.range.x, sm.range.y, 0.0f);
+  d.specialBoxMin = glm::vec4(sm.boxMin, 0.0f);
+  d.specialBoxMax = glm::vec4(sm.boxMax, 0.0f);
+}
+
+// The reflection of a reflective material: the file environment's LOD rule, or the probe cube
+// (its own LOD rule input, intensity 1 since it holds scene radiance already, z = 1, w = the
+// manual face lookup of render.environment.cube_lookup = faces).
+void fillReflection(DrawData& d, const Material& m, const EnvMap& envMap, const RenderSettings& s,
+                    int probe) {
+  d.flags |= MOIRE_FLAG_REFLECTIVE;
+  d.envReflect =
+      glm::vec4(m.reflection.factor, reflectionLod(envMap, m.reflection.roughness), 0, 0);
+  if (probe < 0) return;
+  const EnvMap& cube = *s.probe.captures[static_cast<size_t>(probe)].cube;
+  d.envReflect = glm::vec4(m.reflection.factor, reflectionLod(cube, m.reflection.roughness), 1.0f,
+                           s.environment.cubeLookup == CubeLookup::Faces ? 1.0f : 0.0f);
+}
+
+}  // namespace
+
+std::vector<DrawData> buildDrawData(const Scene& scene, const std::vector<DrawItem>& items,
+                                    const std::vector<int>& order, const MaterialPlan& plan,
+                                    const FrameGeometry& geometry, const RenderSettings& s,
+                                    const EnvMap* envMap, const std::vector<int>& probeOfDraw) {
+  std::vector<DrawData> draws;
+  draws.reserve(order.size());
+  for (size_t k = 0; k < order.size(); ++k) {
+    const DrawItem& it = items[static_cast<size_t>(order[k])];
+    const Primitive& p =
+        scene.meshes[static_cast<size_t>(it.mesh)].primitives[static_cast<size_t>(it.primitive)];
+    const Material& m = materialOf(scene, p);
+    DrawData d{};
+    d.world = it.world;
+    d.normalMatrix = mat4FromMat3(it.normalMatrix);
+    d.uvTransform = mat4FromMat3(m.baseColorTexture.transform.matrix());
+    d.baseColorFactor = m.baseColorFactor;
+    d.texCoord = m.baseColorTexture.texCoord == 1 ? 1u : 0u;
+    d.alphaMode = static_cast<uint32_t>(m.alphaMode);
+    d.alphaCutoff = m.alphaCutoff;
+    d.flags = (m.unlit ? MOIRE_FLAG_UNLIT : 0u) | (m.doubleSided ? MOIRE_FLAG_DOUBLE_SIDED : 0u);
+    // Alpha to coverage needs more than one sample; with one it stays the alphaCutoff discard.
+    if (m.alphaMode == AlphaMode::Mask && s.aa.alphaToCoverage && s.aa.rasterSamples() > 1)
+      d.flags |= MOIRE_FLAG_ALPHA_TO_COVERAGE;
+    if (m.lightmap.enabled) {  // DrawData::lightmap and flag bits 24-27
+      d.flags |= MOIRE_FLAG_LIGHTMAP |
+                 static_cast<uint32_t>(m.lightmap.mode) << MOIRE_LIGHTMAP_MODE_SHIFT |
+                 (m.lightmap.texcoord == 1 ? MOIRE_FLAG_LIGHTMAP_UV1 : 0u);
+      d.lightmap = glm::vec4(m.lightmap.intensity, 0.0f, 0.0f, 0.0f);
+    }
+    const size_t slot = plan.drawSlot[k];
+    if (slot > 0 && plan.slotTexture[slot - 1] >= 0) fillTexture(d, plan.slotResolved[slot - 1]);
+    // Projection mappings and the heat map: the shared proxy (core resolveMapping).
+    const ResolvedMapping rm = resolveMapping(m.mapping, p.bounds, it.world);
+    d.mapMatrix = rm.toProxy;
+    const Range& range = geometry.range(it);
+    d.mapMode = glm::uvec4(static_cast<uint32_t>(rm.type), static_cast<uint32_t>(s.debug),
+                           range.heatOffset, static_cast<uint32_t>(range.vertexOffset));
+    d.mapParams = glm::vec4(rm.repeat, rm.uPeriod, 0.0f);
+    if (m.reflection.reflective()) fillReflection(d, m, *envMap, s, probeOfDraw[k]);
+    if (m.special.mode != SpecialMode::None) fillSpecial(d, m.special);
+    draws.push_back(d);
+  }
+  return draws;
+}
+
+FrameData buildFrameData(const ViewSetup& view, const RenderSettings& s, PassShift pass,
+                         const EnvMap* envMap, uint32_t envLevels) {
+  FrameData frame{};
+  // Emulated sample locations (docs/RENDERING.md): x_fb = (x_clip / w + 1) * W / 2, so adding
+  // -2 dx / W times w_clip to x_clip moves the scene by -dx px and the pixel centre samples the
+  // scene at centre + dx; likewise y (the projection already points y down). Identity otherwise.
+  glm::mat4 offset(1.0f);
+  offset[3][0] = -2.0f * pass.offset.x / static_cast<float>(s.width);
+  offset[3][1] = -2.0f * pass.offset.y / static_cast<float>(s.height);
+  frame.viewProj = offset * view.proj * view.view;
+  frame.aaOffset = glm::vec4(-pass.offset, pass.atCentre ? 1.0f : 0.0f,
+                             s.aa.centroid && s.aa.rasterSamples() > 1 ? 1.0f : 0.0f);
+  frame.lightDirection = glm::vec4(s.light.direction, s.light.enabled ? 1.0f : 0.0f);
+  frame.lightColor = glm::vec4(s.light.color, s.light.intensity);
+  frame.lightAmbient = glm::vec4(s.light.ambient, 0.0f, 0.0f, 0.0f);
+  frame.eye = glm::vec4(view.eye, view.orthographic ? 0.0f : 1.0f);
+  // The camera looks down its -z (glTF 3.10.1): the third row of the world -> camera rotation.
+  frame.viewForward = glm::vec4(-glm::vec3(glm::transpose(view.view)[2]), 0.0f);
+  frame.invViewProj = glm::inverse(view.proj * view.view);
+  if (envMap) {
+    const EnvironmentSettings& es = s.environment;
+    // MOIRE_ENV_* (envmap.glsl) are the EnvMapType values in order.
+    frame.envParams =
+        glm::vec4(static_cast<float>(static_cast<int>(envMap->type)), es.intensity,
+                  envMap->type == EnvMapType::Cube && es.cubeLookup == CubeLookup::Faces,
+                  static_cast<float>(envLevels));
+    frame.envSphereToViewer = glm::vec4(envMap->sphere.toViewer, 0.0f);
+    frame.envSphereUp = glm::vec4(envMap->sphere.up, 0.0f);
+  }
+  frame.envViewport = glm::vec4(static_cast<float>(s.width), static_cast<float>(s.height), 0, 0);
+  return frame;
+}
+
+}  // namespace moire::gpu
