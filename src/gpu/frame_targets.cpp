@@ -153,7 +153,7 @@ void recordTargetsToAttachments(VkCommandBuffer cmd, const Targets& t) {
              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL});
 }
 
-void recordTargetsReadback(VkCommandBuffer cmd, const Targets& t, uint32_t rows) {
+void recordTargetsReadback(VkCommandBuffer cmd, const Targets& t, uint32_t rows, bool readColor) {
   const uint32_t w = t.spec.width;
   // Colour (or the resolve, written in COLOR_ATTACHMENT_OUTPUT) -> buffer -> host.
   barrier(cmd,
@@ -161,12 +161,14 @@ void recordTargetsReadback(VkCommandBuffer cmd, const Targets& t, uint32_t rows)
            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
            VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
            VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
-  VkBufferImageCopy copy{};
-  copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-  copy.imageExtent = {w, rows, 1};
-  vkCmdCopyImageToBuffer(cmd, t.color.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                         t.readback.buffer.get(), 1, &copy);
-  transferToHostBarrier(cmd, t.readback.buffer.get());
+  if (readColor) {
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.imageExtent = {w, rows, 1};
+    vkCmdCopyImageToBuffer(cmd, t.color.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                           t.readback.buffer.get(), 1, &copy);
+    transferToHostBarrier(cmd, t.readback.buffer.get());
+  }
   if (!t.spec.depthOut) return;
   // Depth: the attachment (written in the fragment tests) or its resolve (written in
   // COLOR_ATTACHMENT_OUTPUT) -> buffer -> host.

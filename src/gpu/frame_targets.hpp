@@ -44,8 +44,11 @@ uint64_t targetBytesPerRow(const TargetSpec& spec);
 // the clear overwrites them).
 void recordTargetsToAttachments(VkCommandBuffer cmd, const Targets& t);
 // After it: the colour (or its resolve) and, with depthOut, the depth of sample 0 copied to the
-// readback buffers and made visible to the host. `rows` of the band were rendered.
-void recordTargetsReadback(VkCommandBuffer cmd, const Targets& t, uint32_t rows);
+// readback buffers and made visible to the host. `rows` of the band were rendered. Without
+// `readColor` the colour stays on the device, in TRANSFER_SRC_OPTIMAL with its writes available
+// to COPY (the post pass copies it from there).
+void recordTargetsReadback(VkCommandBuffer cmd, const Targets& t, uint32_t rows,
+                           bool readColor = true);
 // The band's rows (frame rows y0 .. y0 + rows - 1 at the targets' width) from the readback
 // buffers into `out` (and the depth's red channel), box-filtered down by `down` (FSAA; 1: a
 // copy). Each output pixel of FSAA is the mean of its k x k block, rows j then columns i; its

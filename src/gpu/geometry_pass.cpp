@@ -131,6 +131,10 @@ void recordGeometryBand(VkContext& ctx, VkCommandBuffer cmd, const GeometryPass&
   if (msaa) ctx.passBegin(cmd, "resolve");
   vkCmdEndRendering(cmd);
   if (msaa) ctx.passEnd(cmd, "resolve");
+  if (!p.readColor) {
+    recordTargetsReadback(cmd, t, rows, false);
+    return;
+  }
   ctx.passBegin(cmd, "readback");
   recordTargetsReadback(cmd, t, rows);
   ctx.passEnd(cmd, "readback");

@@ -31,6 +31,8 @@ struct GeometryPass {
   VkBuffer vertices = VK_NULL_HANDLE, indices = VK_NULL_HANDLE;
   const std::vector<DrawData>* draws = nullptr;
   const std::vector<DrawCall>* calls = nullptr;
+  // false: the colour stays on the device for the post pass (recordTargetsReadback).
+  bool readColor = true;
 };
 
 // Rows y0 .. y0 + rows - 1 of the frame into the targets (rows high), then read back.

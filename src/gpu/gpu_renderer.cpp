@@ -181,6 +181,11 @@ struct GpuRenderer::Impl {
   // FSAA: the k-times frame is box-filtered down by this factor band by band as it is read
   // back. 1 for every other render.
   int fsaaDown = 1;
+  // render.post on the device (set by render for the frame it renders): a frame of one band
+  // runs the post pass in its own command buffer on the colour target, without a host copy,
+  // and sets postDone. Null, or a frame of several bands: the host path (PostPass::run).
+  const PostSettings* devicePost = nullptr;
+  bool postDone = false;
 
   explicit Impl(const GpuOptions& o);
   void createPlaceholders();
@@ -274,10 +279,24 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   // read back (no extra work on the ordinary path).
   ImageF depth;
   ImageF* const want = smaaNeedsDepth(s.post) ? &depth : nullptr;
-  ImageF frame = renderFrame(scene, s, want);
+  // The post pass on the device image unless SMAA's depth edges need the depth on the host, or
+  // the frame is made on the host from several renders (FSAA's filter is applied per band as
+  // it is read back; emulated locations average their passes there).
+  const bool onDevice = postActive(s.post) && !want && s.aa.method != AaMethod::Fsaa &&
+                        locationsPath(s.aa, ctx->caps(), "") != LocationsPath::Emulated;
+  devicePost = onDevice ? &s.post : nullptr;
+  postDone = false;
+  ImageF frame;
+  try {
+    frame = renderFrame(scene, s, want);
+  } catch (...) {
+    devicePost = nullptr;
+    throw;
+  }
+  devicePost = nullptr;
   // Without render.post `frame` is returned as is: moved, not copied (PostPass::run's copy of a
   // 1080p float image was 33 MB of peak RSS).
-  if (!postActive(s.post)) return frame;
+  if (!postActive(s.post) || postDone) return frame;
   return postPass().run(frame, s.post, want);  // render.post (post_pass.cpp)
 }
 
@@ -601,8 +620,12 @@ ImageF GpuRenderer::Impl::renderDirect(const Scene& scene, const RenderSettings&
   gp.draws = &f.draws;
   gp.calls = &f.calls;
   const MipSpec mip = mipSpec(s.texture);
+  // render.post on the device: one band only (the post pass needs the whole frame).
+  const bool post = devicePost && bands.count == 1 && fsaaDown == 1;
+  gp.readColor = !post;
+  if (post) postPass().plan(W, H, *devicePost);
   const int outW = s.width / fsaaDown, outH = s.height / fsaaDown;
-  ImageF out(outW, outH);
+  ImageF out(post ? 0 : outW, post ? 0 : outH);
   if (depth) *depth = ImageF(outW, outH, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
   // Band by band: the previous band's submission has completed (submitNow waits) before the
   // next reuses the targets and rewrites the frame UBO. The background shader adds the band's
@@ -619,10 +642,15 @@ ImageF GpuRenderer::Impl::renderDirect(const Scene& scene, const RenderSettings&
         gp.firstMaterialSet = f.sets[1];
       }
       recordGeometryBand(*ctx, cmd, gp, y0, rows);
+      if (post) postPass().recordFromImage(cmd, targets.color.image.get());
     });
     if (y0 == 0) {
       if (mips) mips->releaseRecorded();  // the submission has completed
       textures.commit(f.uploads);
+    }
+    if (post) {
+      postDone = true;
+      return postPass().result();
     }
     copyBandToHost(targets, y0, rows, fsaaDown, out, depth);
   }
@@ -789,7 +817,7 @@ bool GpuRenderer::pipelineCacheLoaded() const {
 
 GpuMemoryStats gpuMemoryStats() {
   const DeviceMemoryStats m = deviceMemoryStats();
-  return {m.currentBytes, m.peakBytes, m.allocations};
+  return {m.currentBytes, m.peakBytes, m.allocations, m.allocationsMade};
 }
 void resetGpuMemoryPeak() {
   resetDeviceMemoryPeak();

@@ -42,6 +42,9 @@ struct GpuMemoryStats {
   uint64_t currentBytes = 0;
   uint64_t peakBytes = 0;  // since the last resetGpuMemoryPeak
   uint64_t allocations = 0;
+  // Every allocation so far, freed or not: a frame that keeps its resources on the device
+  // (the same scene and settings as the frame before) adds none.
+  uint64_t allocationsMade = 0;
 };
 GpuMemoryStats gpuMemoryStats();
 void resetGpuMemoryPeak();

@@ -44,6 +44,7 @@ struct PostTargets {
   GpuImage luma, marks;            // FXAA: luma (kLumaFormat), the edge pixels (kMarkFormat)
   GpuImage edges, weights, depth;  // SMAA
   Buffer upload, readback, depthUpload, edgesReadback, weightsReadback;
+  Buffer glyphs;  // the HUD's glyph rows
 };
 
 }  // namespace
@@ -302,23 +303,38 @@ struct PostPass::Impl {
     }
   }
 
+  // One run's state between plan() and result(): the settings as push constants, the HUD's
+  // glyphs and the descriptor sets.
+  struct Run {
+    uint32_t width = 0, height = 0;
+    PostSettings settings;
+    bool fxaa = false, smaa = false, depthEdges = false, readPasses = false;
+    PostPush push{};
+    HudLayout hud;
+    OwnedDescriptorPool pool;
+    VkDescriptorSet set = VK_NULL_HANDLE, prepareSet = VK_NULL_HANDLE, fxaaSet = VK_NULL_HANDLE;
+  };
+  Run r;
+
   ImageF run(const ImageF& in, const PostSettings& s, const ImageF* depth, SmaaPassImages* passes) {
     if (!postActive(s) || in.empty()) return in;
-    const bool doSmaa = s.method == PostMethod::Smaa;
-    const bool depthEdges = doSmaa && s.smaa.edgeMode == SmaaEdgeMode::Depth;
+    const bool depthEdges = s.method == PostMethod::Smaa && s.smaa.edgeMode == SmaaEdgeMode::Depth;
     if (depthEdges && (!depth || depth->width != in.width || depth->height != in.height))
       throw std::invalid_argument("SMAA depth edge detection needs a depth image of the same size");
-    if (!layout) init();
-    const auto W = static_cast<uint32_t>(in.width), H = static_cast<uint32_t>(in.height);
-    const bool doFxaa = s.method == PostMethod::Fxaa;
-    ensureTargets(W, H, doFxaa, doSmaa);
+    plan(static_cast<uint32_t>(in.width), static_cast<uint32_t>(in.height), s, passes != nullptr);
     std::memcpy(t.upload.mapped, in.pixels.data(), in.pixels.size() * sizeof(float));
     if (depthEdges)
       std::memcpy(t.depthUpload.mapped, depth->pixels.data(), depth->pixels.size() * sizeof(float));
+    ctx.submitNow([&](VkCommandBuffer cmd) {
+      recordUpload(cmd);
+      recordPasses(cmd);
+    });
+    return result(passes);
+  }
 
+  PostPush pushFor(const PostSettings& s, bool depthEdges) const {
     PostPush push{};
-    push.size = glm::ivec4(in.width, in.height, 0, 0);
-    if (doFxaa) {
+    if (s.method == PostMethod::Fxaa) {
       const std::vector<float>& steps = fxaaPresetSteps(s.fxaa.preset);
       push.size.z = (s.fxaa.luma == FxaaLuma::Green ? MOIRE_POST_FLAG_LUMA_GREEN : 0) |
                     (s.fxaa.debugEdges ? MOIRE_POST_FLAG_DEBUG_EDGES : 0);
@@ -327,7 +343,7 @@ struct PostPass::Impl {
       for (size_t k = 0; k < steps.size(); ++k)
         push.steps[k / 4][static_cast<int>(k % 4)] = steps[k];
     }
-    if (doSmaa) {
+    if (s.method == PostMethod::Smaa) {
       const SmaaPresetValues v = smaaEffective(s.smaa);
       push.size.z = (s.smaa.edgeMode == SmaaEdgeMode::Color ? MOIRE_POST_FLAG_SMAA_COLOR : 0) |
                     (depthEdges ? MOIRE_POST_FLAG_SMAA_DEPTH : 0) |
@@ -337,18 +353,46 @@ struct PostPass::Impl {
           glm::vec4(static_cast<float>(smaaThresholdUnits(v.threshold)),
                     smaaDepthThreshold(v.threshold), static_cast<float>(v.diagSteps), 0.0f);
     }
-    const HudLayout hud = hudLayout(postLabel(s));
-    push.hud = glm::ivec4(hud.x, hud.y, hud.w, hud.h);
-    push.hudText = glm::ivec4(hud.textX, hud.textY, hud.scale, static_cast<int>(hud.text.size()));
-    std::vector<uint32_t> rows;
-    for (char c : hud.text)
-      for (uint8_t r : glyphRows(c)) rows.push_back(r);
-    Buffer glyphs = createBuffer(ctx, std::max<size_t>(4, rows.size() * 4),
-                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, "post glyphs");
-    if (!rows.empty()) std::memcpy(glyphs.mapped, rows.data(), rows.size() * 4);
+    return push;
+  }
 
-    // Descriptors: the compute set (SMAA, overlay) and FXAA's two sets (prepare samples the
-    // input; detect and FXAA the encoded image and the luma).
+  // Host-side set-up of a run of size w x h: the targets, push constants, glyphs and sets.
+  void plan(uint32_t w, uint32_t h, const PostSettings& s, bool readPasses) {
+    if (!layout) init();
+    { Run old = std::move(r); }  // handles before memory (see ensureTargets)
+    r = Run{};
+    r.width = w;
+    r.height = h;
+    r.settings = s;
+    r.fxaa = s.method == PostMethod::Fxaa;
+    r.smaa = s.method == PostMethod::Smaa;
+    r.depthEdges = r.smaa && s.smaa.edgeMode == SmaaEdgeMode::Depth;
+    r.readPasses = r.smaa && readPasses;
+    ensureTargets(w, h, r.fxaa, r.smaa);
+    r.push = pushFor(s, r.depthEdges);
+    r.push.size.x = static_cast<int>(w);
+    r.push.size.y = static_cast<int>(h);
+    r.hud = hudLayout(postLabel(s));
+    r.push.hud = glm::ivec4(r.hud.x, r.hud.y, r.hud.w, r.hud.h);
+    r.push.hudText =
+        glm::ivec4(r.hud.textX, r.hud.textY, r.hud.scale, static_cast<int>(r.hud.text.size()));
+    std::vector<uint32_t> rows;
+    for (char c : r.hud.text)
+      for (uint8_t g : glyphRows(c)) rows.push_back(g);
+    // Kept while large enough: every earlier run has completed (its fence) when this one writes.
+    const size_t glyphBytes = std::max<size_t>(4, rows.size() * 4);
+    if (!t.glyphs.buffer || t.glyphs.size < glyphBytes) {
+      { Buffer old = std::move(t.glyphs); }
+      t.glyphs = createBuffer(ctx, std::max<size_t>(glyphBytes, 256),
+                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, "post glyphs");
+    }
+    if (!rows.empty()) std::memcpy(t.glyphs.mapped, rows.data(), rows.size() * 4);
+    writeSets();
+  }
+
+  // Descriptors: the compute set (SMAA, overlay) and FXAA's two sets (prepare samples the
+  // input; detect and FXAA the encoded image and the luma).
+  void writeSets() {
     VkDevice dev = ctx.device();
     const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 8},
                                            {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4},
@@ -359,7 +403,7 @@ struct PostPass::Impl {
     pci.pPoolSizes = sizes;
     VkDescriptorPool rawPool = VK_NULL_HANDLE;
     MOIRE_VK_CHECK(vkCreateDescriptorPool(dev, &pci, nullptr, &rawPool));
-    OwnedDescriptorPool pool(dev, rawPool);
+    r.pool = OwnedDescriptorPool(dev, rawPool);
     VkDescriptorSet sets[3] = {};
     const VkDescriptorSetLayout sl[3] = {setLayout.get(), fxaaSetLayout.get(), fxaaSetLayout.get()};
     VkDescriptorSetAllocateInfo dai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
@@ -367,11 +411,13 @@ struct PostPass::Impl {
     dai.descriptorSetCount = 3;
     dai.pSetLayouts = sl;
     MOIRE_VK_CHECK(vkAllocateDescriptorSets(dev, &dai, sets));
-    const VkDescriptorSet set = sets[0], prepareSet = sets[1], fxaaSet = sets[2];
+    r.set = sets[0];
+    r.prepareSet = sets[1];
+    r.fxaaSet = sets[2];
     // FXAA and the overlay alone draw on the input image itself; SMAA writes dst.
-    GpuImage& out = doSmaa ? t.dst : t.src;
-    // Storage accesses use GENERAL (spec 12.4 "Image Layouts").
-    const VkDescriptorBufferInfo glyphInfo{glyphs.buffer.get(), 0, VK_WHOLE_SIZE};
+    GpuImage& out = r.smaa ? t.dst : t.src;
+    // Storage accesses use GENERAL (spec "Image Layouts").
+    const VkDescriptorBufferInfo glyphInfo{t.glyphs.buffer.get(), 0, VK_WHOLE_SIZE};
     // Without SMAA its images do not exist: its bindings (not used by the overlay) name the
     // input instead, so that every descriptor of the bound set is valid.
     const auto general = [&](const GpuImage& i) {
@@ -399,14 +445,14 @@ struct PostPass::Impl {
         MOIRE_POST_BINDING_DEPTH,      MOIRE_POST_BINDING_SMAA_LEVELS};
     for (int i = 0; i < kImages; ++i) {
       w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-      w[i].dstSet = set;
+      w[i].dstSet = r.set;
       w[i].dstBinding = bindings[i];
       w[i].descriptorCount = 1;
       w[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
       w[i].pImageInfo = infos[i];
     }
     w[kImages].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    w[kImages].dstSet = set;
+    w[kImages].dstSet = r.set;
     w[kImages].dstBinding = MOIRE_POST_BINDING_GLYPHS;
     w[kImages].descriptorCount = 1;
     w[kImages].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
@@ -420,98 +466,134 @@ struct PostPass::Impl {
     for (int i = 0; i < 4; ++i) {
       VkWriteDescriptorSet& f = w[kImages + 1 + i];
       f.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-      f.dstSet = i < 2 ? prepareSet : fxaaSet;
+      f.dstSet = i < 2 ? r.prepareSet : r.fxaaSet;
       f.dstBinding = i % 2 == 0 ? MOIRE_FXAA_BINDING_TEX : MOIRE_FXAA_BINDING_LUMA;
       f.descriptorCount = 1;
       f.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
       f.pImageInfo = fxaaInfos[i];
     }
-    vkUpdateDescriptorSets(dev, kImages + (doFxaa ? 5 : 1), w, 0, nullptr);
+    vkUpdateDescriptorSets(dev, kImages + (r.fxaa ? 5 : 1), w, 0, nullptr);
+  }
 
+  // The input's last writer was the copy into t.src: on to prepare's sampled reads (FXAA), or
+  // compute reads (and the overlay's writes when it draws on src).
+  void inputToPasses(VkCommandBuffer cmd) {
+    if (r.fxaa)
+      barrier(cmd, {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                    VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+    else
+      barrier(cmd, {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                    VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                    VK_IMAGE_LAYOUT_GENERAL});
+  }
+
+  // The previous run's accesses finished before its fence; UNDEFINED discards.
+  void srcToTransferDst(VkCommandBuffer cmd) {
+    barrier(cmd, {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL});
+  }
+
+  // The input from the host (run): the upload buffer into t.src.
+  void recordUpload(VkCommandBuffer cmd) {
+    ctx.passBegin(cmd, "post upload");
+    srcToTransferDst(cmd);
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.imageExtent = {r.width, r.height, 1};
+    vkCmdCopyBufferToImage(cmd, t.upload.buffer.get(), t.src.image.get(),
+                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+    inputToPasses(cmd);
+    ctx.passEnd(cmd, "post upload");
+  }
+
+  // The input from the device (the renderer's frame, no host copy): `image` (RGBA32F, the run's
+  // size, in TRANSFER_SRC_OPTIMAL with its writes made available to COPY) copied into t.src.
+  void recordCopyIn(VkCommandBuffer cmd, VkImage image) {
+    ctx.passBegin(cmd, "post input");
+    srcToTransferDst(cmd);
+    VkImageCopy c{};
+    c.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    c.dstSubresource = c.srcSubresource;
+    c.extent = {r.width, r.height, 1};
+    vkCmdCopyImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.src.image.get(),
+                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &c);
+    inputToPasses(cmd);
+    ctx.passEnd(cmd, "post input");
+  }
+
+  // FXAA or SMAA, the overlay, and the readback of the result.
+  void recordPasses(VkCommandBuffer cmd) {
     const auto groups = [](uint32_t n) { return (n + MOIRE_POST_GROUP - 1) / MOIRE_POST_GROUP; };
     constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-    constexpr VkPipelineStageFlags2 kFragment = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
-    constexpr VkPipelineStageFlags2 kColorOut = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
-    ctx.submitNow([&](VkCommandBuffer cmd) {
-      // Upload: the previous run's accesses finished before its fence; UNDEFINED discards.
-      ctx.passBegin(cmd, "post upload");
-      barrier(cmd,
-              {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, VK_PIPELINE_STAGE_2_COPY_BIT,
-               VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
-               VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL});
-      VkBufferImageCopy copy{};
-      copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-      copy.imageExtent = {W, H, 1};
-      vkCmdCopyBufferToImage(cmd, t.upload.buffer.get(), t.src.image.get(),
-                             VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
-      // The copy's writes -> prepare's sampled reads (FXAA), or compute reads (and the
-      // overlay's writes when it draws on src).
-      if (doFxaa)
-        barrier(cmd,
-                {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, VK_PIPELINE_STAGE_2_COPY_BIT,
-                 VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kFragment,
-                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
-      else
-        barrier(cmd,
-                {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, VK_PIPELINE_STAGE_2_COPY_BIT,
-                 VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kCompute,
-                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                 VK_IMAGE_LAYOUT_GENERAL});
-      ctx.passEnd(cmd, "post upload");
-      // The last access to `out` before the overlay and the readback.
-      VkPipelineStageFlags2 outStage = kCompute;
-      VkAccessFlags2 outAccess = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-      VkImageLayout outLayout = VK_IMAGE_LAYOUT_GENERAL;
-      if (doFxaa) {
-        ctx.passBegin(cmd, "fxaa");  // prepare (encode + luma), detect and FXAA
-        recordFxaa(cmd, W, H, push, prepareSet, fxaaSet, s.fxaa.debugEdges);
-        ctx.passEnd(cmd, "fxaa");
-        outStage = kColorOut;
-        outAccess = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
-        outLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-      }
-      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout.get(), 0, 1, &set, 0,
-                              nullptr);
-      vkCmdPushConstants(cmd, layout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-      if (doSmaa) {
-        ctx.passBegin(cmd, "smaa");  // edges, blending weights, neighbourhood blending
-        recordSmaa(cmd, W, H, depthEdges, passes != nullptr, copy);
-        ctx.passEnd(cmd, "smaa");
-      }
-      if (s.overlay) {
-        // The AA result is complete before the HUD overwrites part of it (write-after-write).
-        barrier(cmd,
-                {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, outStage, outAccess, outLayout,
-                 kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
-        outStage = kCompute;
-        outAccess = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-        outLayout = VK_IMAGE_LAYOUT_GENERAL;
-        ctx.passBegin(cmd, "overlay");
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, overlay.get());
-        vkCmdDispatch(cmd, groups(static_cast<uint32_t>(hud.w)),
-                      groups(static_cast<uint32_t>(hud.h)), 1);
-        ctx.passEnd(cmd, "overlay");
-      }
-      ctx.passBegin(cmd, "post readback");
-      barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, outStage, outAccess,
-                    outLayout, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-                    VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
-      vkCmdCopyImageToBuffer(cmd, out.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                             t.readback.buffer.get(), 1, &copy);
-      transferToHostBarrier(cmd, t.readback.buffer.get());
-      ctx.passEnd(cmd, "post readback");
-    });
-    ImageF result(in.width, in.height);
-    std::memcpy(result.pixels.data(), t.readback.mapped, result.pixels.size() * sizeof(float));
-    if (doSmaa && passes) {
-      passes->edges = ImageF(in.width, in.height);
-      passes->weights = ImageF(in.width, in.height);
-      std::memcpy(passes->edges.pixels.data(), t.edgesReadback.mapped,
-                  result.pixels.size() * sizeof(float));
-      std::memcpy(passes->weights.pixels.data(), t.weightsReadback.mapped,
-                  result.pixels.size() * sizeof(float));
+    const uint32_t W = r.width, H = r.height;
+    GpuImage& out = r.smaa ? t.dst : t.src;
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.imageExtent = {W, H, 1};
+    // The last access to `out` before the overlay and the readback.
+    VkPipelineStageFlags2 outStage = kCompute;
+    VkAccessFlags2 outAccess = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+    VkImageLayout outLayout = VK_IMAGE_LAYOUT_GENERAL;
+    if (r.fxaa) {
+      ctx.passBegin(cmd, "fxaa");  // prepare (encode + luma), detect and FXAA
+      recordFxaa(cmd, W, H, r.push, r.prepareSet, r.fxaaSet, r.settings.fxaa.debugEdges);
+      ctx.passEnd(cmd, "fxaa");
+      outStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+      outAccess = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
+      outLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     }
-    return result;
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout.get(), 0, 1, &r.set, 0,
+                            nullptr);
+    vkCmdPushConstants(cmd, layout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof r.push, &r.push);
+    if (r.smaa) {
+      ctx.passBegin(cmd, "smaa");  // edges, blending weights, neighbourhood blending
+      recordSmaa(cmd, W, H, r.depthEdges, r.readPasses, copy);
+      ctx.passEnd(cmd, "smaa");
+    }
+    if (r.settings.overlay) {
+      // The AA result is complete before the HUD overwrites part of it (write-after-write).
+      barrier(cmd,
+              {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, outStage, outAccess, outLayout,
+               kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL});
+      outStage = kCompute;
+      outAccess = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+      outLayout = VK_IMAGE_LAYOUT_GENERAL;
+      ctx.passBegin(cmd, "overlay");
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, overlay.get());
+      vkCmdDispatch(cmd, groups(static_cast<uint32_t>(r.hud.w)),
+                    groups(static_cast<uint32_t>(r.hud.h)), 1);
+      ctx.passEnd(cmd, "overlay");
+    }
+    ctx.passBegin(cmd, "post readback");
+    barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, outStage, outAccess, outLayout,
+                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
+    vkCmdCopyImageToBuffer(cmd, out.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                           t.readback.buffer.get(), 1, &copy);
+    transferToHostBarrier(cmd, t.readback.buffer.get());
+    ctx.passEnd(cmd, "post readback");
+  }
+
+  // After the submission that recorded the passes has completed.
+  ImageF result(SmaaPassImages* passes) {
+    const int w = static_cast<int>(r.width), h = static_cast<int>(r.height);
+    ImageF out(w, h);
+    const size_t bytes = out.pixels.size() * sizeof(float);
+    std::memcpy(out.pixels.data(), t.readback.mapped, bytes);
+    if (r.readPasses && passes) {
+      passes->edges = ImageF(w, h);
+      passes->weights = ImageF(w, h);
+      std::memcpy(passes->edges.pixels.data(), t.edgesReadback.mapped, bytes);
+      std::memcpy(passes->weights.pixels.data(), t.weightsReadback.mapped, bytes);
+    }
+    { Run old = std::move(r); }  // the glyphs and the sets are this run's only
+    r = Run{};
+    return out;
   }
 
   // FXAA's fragment passes (the input already in SHADER_READ_ONLY_OPTIMAL for prepare):
@@ -665,6 +747,21 @@ PostPass::~PostPass() = default;
 ImageF PostPass::run(const ImageF& linear, const PostSettings& s, const ImageF* depth,
                      SmaaPassImages* passes) {
   return impl_->run(linear, s, depth, passes);
+}
+
+void PostPass::plan(uint32_t width, uint32_t height, const PostSettings& s) {
+  if (s.method == PostMethod::Smaa && s.smaa.edgeMode == SmaaEdgeMode::Depth)
+    throw std::invalid_argument("SMAA depth edges take the host path (PostPass::run)");
+  impl_->plan(width, height, s, false);
+}
+
+void PostPass::recordFromImage(VkCommandBuffer cmd, VkImage image) {
+  impl_->recordCopyIn(cmd, image);
+  impl_->recordPasses(cmd);
+}
+
+ImageF PostPass::result() {
+  return impl_->result(nullptr);
 }
 
 }  // namespace moire::gpu

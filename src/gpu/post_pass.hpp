@@ -28,6 +28,16 @@ class PostPass {
   ImageF run(const ImageF& linear, const PostSettings& s, const ImageF* depth = nullptr,
              SmaaPassImages* passes = nullptr);
 
+  // The same pass on the device, in the caller's command buffer (GpuRenderer: the frame goes
+  // from the geometry pass to the post pass without a host copy). plan() sets up a run of
+  // width x height with `s` (postActive(s); not SMAA depth edges, whose depth comes from the
+  // host); recordFromImage() copies `image` (RGBA32F, that size, TRANSFER_SRC_OPTIMAL, its
+  // writes available to COPY) into the pass's input and records the passes and the readback;
+  // result() returns the image once that command buffer has completed.
+  void plan(uint32_t width, uint32_t height, const PostSettings& s);
+  void recordFromImage(VkCommandBuffer cmd, VkImage image);
+  ImageF result();
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -814,6 +814,7 @@ VkResult allocateTracked(VkDevice device, const VkMemoryAllocateInfo& info, VkDe
   gMemory.currentBytes += info.allocationSize;
   gMemory.peakBytes = std::max(gMemory.peakBytes, gMemory.currentBytes);
   ++gMemory.allocations;
+  ++gMemory.allocationsMade;
   return r;
 }
 

@@ -86,8 +86,9 @@ VkResult allocateTracked(VkDevice device, const VkMemoryAllocateInfo& info, VkDe
 // Device memory allocated through allocateTracked and not yet freed, process-wide.
 struct DeviceMemoryStats {
   uint64_t currentBytes = 0;
-  uint64_t peakBytes = 0;    // since the last resetDeviceMemoryPeak
-  uint64_t allocations = 0;  // live allocations
+  uint64_t peakBytes = 0;        // since the last resetDeviceMemoryPeak
+  uint64_t allocations = 0;      // live allocations
+  uint64_t allocationsMade = 0;  // every vkAllocateMemory so far (a steady frame makes none)
 };
 DeviceMemoryStats deviceMemoryStats();
 void resetDeviceMemoryPeak();  // peak := current

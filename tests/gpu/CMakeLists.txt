@@ -20,3 +20,5 @@ target_sources(moire_gpu_tests PRIVATE gpu_bench_support_test.cpp)
 target_sources(moire_gpu_tests PRIVATE gpu_mixed_samples_test.cpp)
 # The texture cache across renders and frames rendered in bands (issue 9).
 target_sources(moire_gpu_tests PRIVATE gpu_frame_cache_test.cpp)
+# The device-resident frame: the post pass on the device image, steady frames (issue 16).
+target_sources(moire_gpu_tests PRIVATE gpu_frame_flow_test.cpp)
