@@ -30,8 +30,9 @@ struct GpuOptions {
 
 // GPU time of one pass from timestamp queries, summed over the submissions since the last
 // takePassTimes. Passes: "submission" (whole command buffers), "texture upload",
-// "mip generation", "geometry", "resolve", "readback", "post upload", "fxaa", "smaa", "overlay",
-// "post readback", "envmap conversion".
+// "mip generation", "geometry", "resolve", "readback" (absent when render.post runs on the
+// device image), "post input" (the frame copied into the post pass on the device) or "post
+// upload" (from the host), "fxaa", "smaa", "overlay", "post readback", "envmap conversion".
 struct GpuPassTime {
   std::string pass;
   double ms = 0.0;
