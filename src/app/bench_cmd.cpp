@@ -67,6 +67,9 @@ const std::vector<BenchConfig>& benchConfigs() {
       {"msaa4", "MSAA 4x, trilinear", {"render.aa.samples=4", MOIRE_TRILINEAR}, true},
       {"msaa8", "MSAA 8x, trilinear", {"render.aa.samples=8", MOIRE_TRILINEAR}, false},
       {"msaa4_fxaa", "MSAA 4x + FXAA, trilinear", {"render.aa.samples=4", MOIRE_TRILINEAR, "render.post.method=fxaa"}, true},
+      // render.target_format = rgba16f: half the bytes of every target, resolve and readback.
+      {"none_trilinear_16f", "no AA, trilinear, rgba16f target", {"render.aa.method=none", MOIRE_TRILINEAR, "render.target_format=rgba16f"}, false},
+      {"msaa4_16f", "MSAA 4x, trilinear, rgba16f target", {"render.aa.samples=4", MOIRE_TRILINEAR, "render.target_format=rgba16f"}, false},
       {"fxaa", "no AA + FXAA, trilinear", {"render.aa.method=none", MOIRE_TRILINEAR, "render.post.method=fxaa"}, false},
       {"fsaa2", "FSAA 2x2 (4 samples/pixel), trilinear", {"render.aa.method=fsaa", "render.aa.fsaa_factor=2", MOIRE_TRILINEAR}, true},
       {"fsaa3", "FSAA 3x3 (9 samples/pixel), trilinear", {"render.aa.method=fsaa", "render.aa.fsaa_factor=3", MOIRE_TRILINEAR}, false},

@@ -115,6 +115,12 @@ struct PostSettings {
   bool overlay = false;  // a HUD label composited after the AA pass (never blurred by it)
 };
 
+// The GPU path's colour target (render.target_format). 32-bit float is where parity is judged;
+// 16-bit float halves the bytes every pass moves (targets, MSAA resolve, readback, post input)
+// for display and speed, at half precision (11 significant bits, about 3.3 decimal digits). The
+// CPU reference always computes and stores 32-bit floats.
+enum class TargetFormat { Rgba32f, Rgba16f };
+
 struct RenderSettings {
   int width = 800;
   int height = 600;
@@ -130,6 +136,7 @@ struct RenderSettings {
   ProbeSettings probe;
   // scene file: render.debug (the distortion heat map, issue 7)
   DebugView debug = DebugView::None;
+  TargetFormat targetFormat = TargetFormat::Rgba32f;  // scene file: render.target_format
 };
 
 // Which route render.aa's sample positions take on a device: hardware MSAA with the standard

@@ -1,6 +1,8 @@
 #include "gpu/frame_targets.hpp"
 
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 
 #include "core/error.hpp"
@@ -10,6 +12,25 @@
 namespace moire::gpu {
 
 namespace {
+
+// IEEE 754 binary16 -> binary32, exact (every half is a float): sign, 5-bit exponent (bias 15),
+// 10-bit fraction; subnormals, infinities and NaNs included.
+float halfToFloat(uint16_t v) {
+  const uint32_t sign = uint32_t{v & 0x8000u} << 16;
+  const uint32_t exp = (v >> 10) & 0x1Fu, frac = v & 0x3FFu;
+  float mag;
+  if (exp == 0)
+    mag = std::ldexp(static_cast<float>(frac), -24);  // subnormal (or zero)
+  else if (exp == 31)
+    mag = frac ? std::numeric_limits<float>::quiet_NaN() : std::numeric_limits<float>::infinity();
+  else
+    mag = std::ldexp(static_cast<float>(frac | 0x400u), static_cast<int>(exp) - 25);
+  uint32_t bits = 0;
+  std::memcpy(&bits, &mag, 4);
+  bits |= sign;
+  std::memcpy(&mag, &bits, 4);
+  return mag;
+}
 
 // Format support for these exact images (vkGetPhysicalDeviceImageFormatProperties): colour
 // attachment with blending and transfer source for the float target, depth attachment for D32
@@ -53,8 +74,10 @@ void makeDepthResolve(VkContext& ctx, Targets& t, ImageDesc d) {
 uint64_t targetBytesPerRow(const TargetSpec& s) {
   // The single-sample colour and its readback (16 bytes a texel each), the multisampled colour,
   // the depth (4 bytes a sample), and for SMAA depth edges the depth resolve and its readback.
-  uint64_t perRow = uint64_t{s.width} * (16 + 16 + 4 * static_cast<uint64_t>(s.samples));
-  if (s.colorSamples > 1) perRow += uint64_t{s.width} * 16 * static_cast<uint64_t>(s.colorSamples);
+  const uint64_t texel = s.texelBytes();
+  uint64_t perRow = uint64_t{s.width} * (2 * texel + 4 * static_cast<uint64_t>(s.samples));
+  if (s.colorSamples > 1)
+    perRow += uint64_t{s.width} * texel * static_cast<uint64_t>(s.colorSamples);
   if (s.depthOut) perRow += uint64_t{s.width} * (s.samples > 1 ? 8 : 4);
   return perRow;
 }
@@ -70,12 +93,14 @@ void ensureTargets(VkContext& ctx, Targets& t, const TargetSpec& s) {
   const TargetSpec& have = t.spec;
   if (have.width == s.width && have.height == s.height && have.samples == s.samples &&
       have.colorSamples == s.colorSamples && have.customLocations == s.customLocations &&
-      (have.depthOut || !s.depthOut))
+      have.colorFormat == s.colorFormat && (have.depthOut || !s.depthOut))
     return;
   releaseTargets(t);
   const VkImageUsageFlags colorUsage =
       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  checkSamples(ctx, s, kColorFormat, colorUsage, "R32G32B32A32_SFLOAT", s.colorSamples);
+  const char* colorName =
+      s.colorFormat == kColorFormat16 ? "R16G16B16A16_SFLOAT" : "R32G32B32A32_SFLOAT";
+  checkSamples(ctx, s, s.colorFormat, colorUsage, colorName, s.colorSamples);
   // The depth attachment is a transfer source only when it is read back single-sample; the
   // no-depth-output path keeps its usage (and so its layout choices on real hardware) as is.
   const VkImageUsageFlags depthUsage =
@@ -84,12 +109,12 @@ void ensureTargets(VkContext& ctx, Targets& t, const TargetSpec& s) {
                                     : VkImageUsageFlags{0});
   checkSamples(ctx, s, kDepthFormat, depthUsage, "D32_SFLOAT", s.samples);
   if (s.colorSamples > 1)
-    checkSamples(ctx, s, kColorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, "R32G32B32A32_SFLOAT",
+    checkSamples(ctx, s, s.colorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, colorName,
                  s.colorSamples);
   ImageDesc c;
   c.width = s.width;
   c.height = s.height;
-  c.format = kColorFormat;
+  c.format = s.colorFormat;
   c.usage = colorUsage;
   t.color = createImage(ctx, c, "colour target");
   if (s.colorSamples > 1) {
@@ -116,7 +141,7 @@ void ensureTargets(VkContext& ctx, Targets& t, const TargetSpec& s) {
     t.depthReadback = createBuffer(ctx, VkDeviceSize{s.width} * s.height * 4,
                                    VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "depth readback");
   }
-  t.readback = createBuffer(ctx, VkDeviceSize{s.width} * s.height * 16,
+  t.readback = createBuffer(ctx, VkDeviceSize{s.width} * s.height * s.texelBytes(),
                             VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "readback");
   t.spec = s;
 }
@@ -196,9 +221,14 @@ void copyBandToHost(const Targets& t, uint32_t y0, uint32_t rows, int down, Imag
   // band row r is frame row y0 + r.
   const uint32_t w = t.spec.width;
   const auto* z = depth ? static_cast<const float*>(t.depthReadback.mapped) : nullptr;
+  const bool half = t.spec.colorFormat == kColorFormat16;
+  const auto* h = static_cast<const uint16_t*>(t.readback.mapped);
   if (down == 1) {
     const size_t first = size_t{y0} * w, n = size_t{rows} * w;
-    std::memcpy(out.pixels.data() + 4 * first, t.readback.mapped, 4 * n * sizeof(float));
+    if (half)
+      for (size_t i = 0; i < 4 * n; ++i) out.pixels[4 * first + i] = halfToFloat(h[i]);
+    else
+      std::memcpy(out.pixels.data() + 4 * first, t.readback.mapped, 4 * n * sizeof(float));
     if (z)
       for (size_t i = 0; i < n; ++i) depth->pixels[4 * (first + i)] = z[i];
     return;
@@ -206,12 +236,18 @@ void copyBandToHost(const Targets& t, uint32_t y0, uint32_t rows, int down, Imag
   const int k = down;
   const float inv = 1.0f / static_cast<float>(k * k);
   const auto* c = static_cast<const glm::vec4*>(t.readback.mapped);
+  const auto texel = [&](size_t i) {
+    if (!half) return c[i];
+    return glm::vec4(halfToFloat(h[4 * i]), halfToFloat(h[4 * i + 1]), halfToFloat(h[4 * i + 2]),
+                     halfToFloat(h[4 * i + 3]));
+  };
   for (int oy = static_cast<int>(y0) / k; oy < static_cast<int>(y0 + rows) / k; ++oy) {
     const size_t by = static_cast<size_t>(oy * k) - y0;  // the block's first row in the band
     for (int x = 0; x < out.width; ++x) {
       glm::vec4 sum(0.0f);
       for (int j = 0; j < k; ++j)
-        for (int i = 0; i < k; ++i) sum += c[(by + static_cast<size_t>(j)) * w + x * k + i];
+        for (int i = 0; i < k; ++i)
+          sum += texel((by + static_cast<size_t>(j)) * w + static_cast<size_t>(x * k + i));
       out.set(x, oy, sum * inv);
       if (z) depth->pixels[4 * (static_cast<size_t>(oy) * out.width + x)] = z[by * w + x * k];
     }

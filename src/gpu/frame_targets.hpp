@@ -17,6 +17,8 @@ struct TargetSpec {
   int colorSamples = 1;            // the colour attachment: fewer than samples only for csaa
   bool customLocations = false;    // depth made SAMPLE_LOCATIONS_COMPATIBLE
   bool depthOut = false;           // the depth of sample 0 is read back (SMAA depth edges)
+  VkFormat colorFormat = VK_FORMAT_R32G32B32A32_SFLOAT;  // or R16G16B16A16_SFLOAT
+  uint32_t texelBytes() const { return colorFormat == VK_FORMAT_R16G16B16A16_SFLOAT ? 8 : 16; }
 };
 
 struct Targets {

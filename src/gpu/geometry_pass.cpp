@@ -115,8 +115,7 @@ void recordGeometryBand(VkContext& ctx, VkCommandBuffer cmd, const GeometryPass&
   vkCmdSetScissor(cmd, 0, 1, &scissor);
   if (p.background) {
     // render.environment.background: drawn first, under everything (env_background.frag).
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
-                      p.pipelines->background(p.key->samples, p.key->colorSamples));
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.pipelines->background(*p.key));
     const VkDescriptorSet sets[2] = {p.frameSet, p.firstMaterialSet};
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout, MOIRE_SET_FRAME, 2,
                             sets, 0, nullptr);

@@ -556,6 +556,7 @@ MeshPipeKey GpuRenderer::Impl::meshKey(const RenderSettings& s) const {
       s.aa.sampleShading && samples > 1 ? std::max(s.aa.minSampleShading, 1e-6f) : 0.0f;
   key.atCentre = pass.atCentre;
   key.centroid = s.aa.centroid && samples > 1;
+  key.colorFormat = s.targetFormat == TargetFormat::Rgba16f ? kColorFormat16 : kColorFormat;
   return key;
 }
 
@@ -597,7 +598,8 @@ ImageF GpuRenderer::Impl::renderDirect(const Scene& scene, const RenderSettings&
   // 4. The multisample state, the targets and the bands.
   const MeshPipeKey key = meshKey(s);
   const int samples = key.samples;
-  TargetSpec ts{W, 0, samples, key.colorSamples, !key.locations.empty(), depth != nullptr};
+  TargetSpec ts{
+      W, 0, samples, key.colorSamples, !key.locations.empty(), depth != nullptr, key.colorFormat};
   // Bands (core planBands) when the targets would exceed bandBudget: on lavapipe device memory
   // is host memory, and the 4-sample RGBA32F colour of a 1080p frame alone is 133 MB of RSS
   // (docs/PERFORMANCE.md, peak RSS). Rows a multiple of FSAA's factor and even.
@@ -642,7 +644,7 @@ ImageF GpuRenderer::Impl::renderDirect(const Scene& scene, const RenderSettings&
         gp.firstMaterialSet = f.sets[1];
       }
       recordGeometryBand(*ctx, cmd, gp, y0, rows);
-      if (post) postPass().recordFromImage(cmd, targets.color.image.get());
+      if (post) postPass().recordFromImage(cmd, targets.color.image.get(), key.colorFormat);
     });
     if (y0 == 0) {
       if (mips) mips->releaseRecorded();  // the submission has completed

@@ -62,9 +62,9 @@ VkPipeline MeshPipelines::mesh(const MeshPipeKey& key, BlendKind kind, uint32_t 
   return p.get();
 }
 
-VkPipeline MeshPipelines::background(int samples, int colorSamples) {
-  OwnedPipeline& p = background_[samples * 256 + colorSamples];
-  if (!p) p = makeBackground(samples, colorSamples);
+VkPipeline MeshPipelines::background(const MeshPipeKey& key) {
+  OwnedPipeline& p = background_[{key.samples, key.colorSamples, key.colorFormat}];
+  if (!p) p = makeBackground(key.samples, key.colorSamples, key.colorFormat);
   return p.get();
 }
 
@@ -87,7 +87,7 @@ void MeshPipelines::reload() {
 // The background pass (render.environment.background): one full-viewport triangle without
 // vertex input, no culling, depth test and writes off (it is drawn first, on the cleared
 // attachments), the draws' sample count, no sample shading (shaded at the pixel centre).
-OwnedPipeline MeshPipelines::makeBackground(int samples, int colorSamples) {
+OwnedPipeline MeshPipelines::makeBackground(int samples, int colorSamples, VkFormat colorFormat) {
   if (!bgVert_) bgVert_ = load("env_background.vert", ShaderStage::Vertex);
   if (!bgFrag_) bgFrag_ = load("env_background.frag", ShaderStage::Fragment);
   FullscreenPipelineDesc d;
@@ -96,7 +96,7 @@ OwnedPipeline MeshPipelines::makeBackground(int samples, int colorSamples) {
   d.layout = layout_;
   d.samples = static_cast<VkSampleCountFlagBits>(samples);
   // The mesh pass's attachments; no depth test or writes: drawn first, under everything.
-  d.colorFormats = &kColorFormat;
+  d.colorFormats = &colorFormat;
   d.depthFormat = kDepthFormat;
   d.cache = ctx_.pipelineCache();
   // csaa on a mixed-sample device: the same attachment sample counts as the mesh pipelines.
@@ -193,7 +193,8 @@ std::string pipelineName(const MeshPipeKey& key, BlendKind kind, uint32_t varian
   return std::string(what) + " x" + std::to_string(key.samples) +
          (key.colorSamples != key.samples ? " csaa colour x" + std::to_string(key.colorSamples)
                                           : "") +
-         " variant " + std::to_string(variant);
+         (key.colorFormat == kColorFormat16 ? " rgba16f" : "") + " variant " +
+         std::to_string(variant);
 }
 
 }  // namespace
@@ -278,7 +279,7 @@ OwnedPipeline MeshPipelines::make(const MeshPipeKey& key, BlendKind kind, uint32
   // (VkPipelineRenderingCreateInfo).
   VkPipelineRenderingCreateInfo ri{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
   ri.colorAttachmentCount = 1;
-  ri.pColorAttachmentFormats = &kColorFormat;
+  ri.pColorAttachmentFormats = &key.colorFormat;
   ri.depthAttachmentFormat = kDepthFormat;
 
   VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &ri};

@@ -6,6 +6,7 @@
 #include <compare>
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "gpu/gpu_layout.hpp"
@@ -15,9 +16,11 @@
 
 namespace moire::gpu {
 
-// The geometry pass's attachments: linear float colour (the parity contract's precision) and a
-// 32-bit float depth (both required formats, spec "Required Format Support").
+// The geometry pass's attachments: linear float colour (32-bit, the parity contract's precision,
+// or 16-bit, render.target_format) and a 32-bit float depth (all required formats, spec
+// "Required Format Support").
 constexpr VkFormat kColorFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+constexpr VkFormat kColorFormat16 = VK_FORMAT_R16G16B16A16_SFLOAT;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
 // mesh.frag's optional features, each behind a specialization constant (spec "Specialization
@@ -48,6 +51,7 @@ struct MeshPipeKey {
   std::vector<float> locations;
   int colorSamples = 1;   // the colour attachment's count: below samples only for csaa
   bool centroid = false;  // render.aa.centroid under MSAA (kCentroid)
+  VkFormat colorFormat = kColorFormat;  // render.target_format
   auto operator<=>(const MeshPipeKey&) const = default;
 };
 
@@ -61,7 +65,7 @@ class MeshPipelines {
   // src*a + dst*(1-a) and no depth writes, MASK with render.aa.alpha_to_coverage.
   VkPipeline mesh(const MeshPipeKey& key, BlendKind kind, uint32_t variant);
   // render.environment.background: one full-viewport triangle drawn first.
-  VkPipeline background(int samples, int colorSamples);
+  VkPipeline background(const MeshPipeKey& key);
   // Compiles mesh.vert / mesh.frag (and the background shaders once used) from the files again
   // and drops every pipeline. Throws ShaderError and changes nothing when a file does not
   // compile. The caller makes sure the device no longer uses the old pipelines.
@@ -72,7 +76,7 @@ class MeshPipelines {
     std::array<OwnedPipeline, kVariantCount> opaque, blend, a2c;
   };
   OwnedPipeline make(const MeshPipeKey& key, BlendKind kind, uint32_t variant);
-  OwnedPipeline makeBackground(int samples, int colorSamples);
+  OwnedPipeline makeBackground(int samples, int colorSamples, VkFormat colorFormat);
   OwnedShaderModule load(const std::string& file, ShaderStage stage,
                          const std::string& preamble = "");
 
@@ -86,7 +90,7 @@ class MeshPipelines {
   OwnedShaderModule fragPerSample_;
   OwnedShaderModule bgVert_, bgFrag_;
   std::map<MeshPipeKey, Set> pipelines_;
-  std::map<int, OwnedPipeline> background_;
+  std::map<std::tuple<int, int, VkFormat>, OwnedPipeline> background_;
 };
 
 // csaa on a mixed-sample device (colorSamples < samples): the plan's structures chained into

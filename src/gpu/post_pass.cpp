@@ -513,15 +513,28 @@ struct PostPass::Impl {
 
   // The input from the device (the renderer's frame, no host copy): `image` (RGBA32F, the run's
   // size, in TRANSFER_SRC_OPTIMAL with its writes made available to COPY) copied into t.src.
-  void recordCopyIn(VkCommandBuffer cmd, VkImage image) {
+  void recordCopyIn(VkCommandBuffer cmd, VkImage image, VkFormat format) {
     ctx.passBegin(cmd, "post input");
     srcToTransferDst(cmd);
-    VkImageCopy c{};
-    c.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    c.dstSubresource = c.srcSubresource;
-    c.extent = {r.width, r.height, 1};
-    vkCmdCopyImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.src.image.get(),
-                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &c);
+    if (format == kPostFormat) {
+      VkImageCopy c{};
+      c.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      c.dstSubresource = c.srcSubresource;
+      c.extent = {r.width, r.height, 1};
+      vkCmdCopyImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.src.image.get(),
+                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &c);
+    } else {
+      // Another float format (render.target_format = rgba16f): a blit of the same size converts
+      // each texel exactly (every half is a float; spec "Image Copies with Scaling": NEAREST at
+      // scale 1 reads the texel itself), and BLIT_SRC / BLIT_DST are required for both formats.
+      VkImageBlit b{};
+      b.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      b.dstSubresource = b.srcSubresource;
+      b.srcOffsets[1] = {static_cast<int32_t>(r.width), static_cast<int32_t>(r.height), 1};
+      b.dstOffsets[1] = b.srcOffsets[1];
+      vkCmdBlitImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.src.image.get(),
+                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &b, VK_FILTER_NEAREST);
+    }
     inputToPasses(cmd);
     ctx.passEnd(cmd, "post input");
   }
@@ -755,8 +768,8 @@ void PostPass::plan(uint32_t width, uint32_t height, const PostSettings& s) {
   impl_->plan(width, height, s, false);
 }
 
-void PostPass::recordFromImage(VkCommandBuffer cmd, VkImage image) {
-  impl_->recordCopyIn(cmd, image);
+void PostPass::recordFromImage(VkCommandBuffer cmd, VkImage image, VkFormat format) {
+  impl_->recordCopyIn(cmd, image, format);
   impl_->recordPasses(cmd);
 }
 

@@ -31,11 +31,12 @@ class PostPass {
   // The same pass on the device, in the caller's command buffer (GpuRenderer: the frame goes
   // from the geometry pass to the post pass without a host copy). plan() sets up a run of
   // width x height with `s` (postActive(s); not SMAA depth edges, whose depth comes from the
-  // host); recordFromImage() copies `image` (RGBA32F, that size, TRANSFER_SRC_OPTIMAL, its
-  // writes available to COPY) into the pass's input and records the passes and the readback;
+  // host); recordFromImage() copies `image` (RGBA32F or RGBA16F, that size, TRANSFER_SRC_OPTIMAL,
+  // its writes available to COPY) into the pass's input and records the passes and the readback;
   // result() returns the image once that command buffer has completed.
   void plan(uint32_t width, uint32_t height, const PostSettings& s);
-  void recordFromImage(VkCommandBuffer cmd, VkImage image);
+  void recordFromImage(VkCommandBuffer cmd, VkImage image,
+                       VkFormat format = VK_FORMAT_R32G32B32A32_SFLOAT);
   ImageF result();
 
  private:

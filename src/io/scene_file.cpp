@@ -193,6 +193,10 @@ const Check& debugViewCheck() {  // DebugView order
       oneOfNames({"none", "distortion_angle", "distortion_area", "stretch_l2", "stretch_linf"});
   return c;
 }
+const Check& targetFormatCheck() {  // TargetFormat order
+  static const Check c = oneOfNames({"rgba32f", "rgba16f"});
+  return c;
+}
 const Check& mipGenerationCheck() {
   static const Check c = oneOfNames({"blit", "compute"});
   return c;
@@ -500,6 +504,11 @@ const std::vector<Field>& schema() {
        "TEXCOORD_n) instead of shading: angle distortion, area distortion, Sander's L2 or "
        "L-infinity stretch, through a fixed ramp (docs/FEATURES.md \"Distortion heat map\").",
        [](S& f, J v) { f.settings.debug = nameOf<DebugView>(debugViewCheck(), v); }},
+      {"render.target_format", Type::String, dflt("rgba32f"), targetFormatCheck(),
+       "The GPU path's colour target: rgba32f (where parity is judged) or rgba16f (half the "
+       "bytes per pass for display and speed; values rounded to half precision, "
+       "docs/FEATURES.md \"Colour target format\"). The CPU reference always uses 32-bit floats.",
+       [](S& f, J v) { f.settings.targetFormat = nameOf<TargetFormat>(targetFormatCheck(), v); }},
   };
   return kFields;
 }

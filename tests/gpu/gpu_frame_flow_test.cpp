@@ -64,16 +64,22 @@ TEST_F(GpuFrameFlow, PostOnTheDeviceIsThePostOnTheFrameReadBack) {
     SmaaEdgeMode edges;
     bool overlay;
     int samples;
+    TargetFormat format = TargetFormat::Rgba32f;
   };
-  const Case cases[] = {{"fxaa", PostMethod::Fxaa, SmaaEdgeMode::Luma, false, 1},
-                        {"fxaa + hud, msaa 4", PostMethod::Fxaa, SmaaEdgeMode::Luma, true, 4},
-                        {"smaa luma", PostMethod::Smaa, SmaaEdgeMode::Luma, false, 1},
-                        {"smaa colour, msaa 4", PostMethod::Smaa, SmaaEdgeMode::Color, false, 4},
-                        {"hud alone", PostMethod::None, SmaaEdgeMode::Luma, true, 1}};
+  const Case cases[] = {
+      {"fxaa", PostMethod::Fxaa, SmaaEdgeMode::Luma, false, 1},
+      {"fxaa + hud, msaa 4", PostMethod::Fxaa, SmaaEdgeMode::Luma, true, 4},
+      {"smaa luma", PostMethod::Smaa, SmaaEdgeMode::Luma, false, 1},
+      {"smaa colour, msaa 4", PostMethod::Smaa, SmaaEdgeMode::Color, false, 4},
+      {"hud alone", PostMethod::None, SmaaEdgeMode::Luma, true, 1},
+      // The 16-bit target reaches the post pass by a converting blit (exact: halves are floats).
+      {"fxaa, msaa 4, rgba16f", PostMethod::Fxaa, SmaaEdgeMode::Luma, false, 4,
+       TargetFormat::Rgba16f}};
   renderer_->setProfiling(true);
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     RenderSettings s = settings(c.samples);
+    s.targetFormat = c.format;
     s.post.method = c.method;
     s.post.smaa.edgeMode = c.edges;
     s.post.overlay = c.overlay;
@@ -140,6 +146,39 @@ TEST_F(GpuFrameFlow, ASteadyFrameAllocatesNoDeviceMemory) {
   EXPECT_GE(geometryUploads, 1u);
   EXPECT_LE(geometryUploads, 3u);         // vertices, indices, distortion values
   EXPECT_GT(maxAbsDiff(a, moved), 0.1f);  // the moved vertex is seen, not a stale buffer
+}
+
+// One unit in the last place of binary16 at |v| (10 fraction bits; 2^-24 below the normal range).
+float halfUlp(float v) {
+  const float a = std::abs(v);
+  if (a < std::ldexp(1.0f, -14)) return std::ldexp(1.0f, -24);
+  return std::ldexp(1.0f, static_cast<int>(std::floor(std::log2(a))) - 10);
+}
+
+TEST_F(GpuFrameFlow, HalfFloatTargetIsTheFloatTargetAtHalfPrecision) {
+  // render.target_format = rgba16f stores each fragment's output rounded to binary16 (spec
+  // "Fixed-Point Data Conversions" / 16-bit floats: round to nearest or toward zero, so up to one
+  // ulp), and the MSAA resolve averages rounded samples and rounds once more (two ulps). The
+  // values come from the 32-bit render of the same frame, not from the code under test.
+  const Scene scene = edgeScene();
+  for (int samples : {1, 4}) {
+    SCOPED_TRACE(samples);
+    RenderSettings s = settings(samples);
+    const ImageF full = render(scene, s);
+    s.targetFormat = TargetFormat::Rgba16f;
+    const ImageF half = render(scene, s);
+    ASSERT_EQ(full.pixels.size(), half.pixels.size());
+    const float ulps = samples == 1 ? 1.0f : 2.0f;
+    int over = 0, rounded = 0;
+    for (size_t i = 0; i < full.pixels.size(); ++i) {
+      const float d = std::abs(full.pixels[i] - half.pixels[i]);
+      if (d > ulps * halfUlp(full.pixels[i])) ++over;
+      if (d > 0.0f) ++rounded;
+    }
+    EXPECT_EQ(over, 0);
+    // It is the 16-bit target: the texture's and the shading's values are not all halves.
+    EXPECT_GT(rounded, 0);
+  }
 }
 
 }  // namespace
