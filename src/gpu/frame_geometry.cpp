@@ -77,13 +77,16 @@ FrameGeometry buildFrameGeometry(const Scene& scene, const std::vector<DrawItem>
   return g;
 }
 
-void GeometryBuffers::upload(VkContext& ctx, const FrameGeometry& g) {
+uint64_t GeometryBuffers::hashOf(const FrameGeometry& g) {
+  uint64_t h = hashBytes(g.vertices.data(), g.vertices.size() * sizeof(Vertex));
+  h = hashBytes(g.indices.data(), g.indices.size() * sizeof(uint32_t), h);
+  return hashBytes(g.heat.data(), g.heat.size() * sizeof(float), h);
+}
+
+void GeometryBuffers::upload(VkContext& ctx, const FrameGeometry& g, uint64_t h) {
   const size_t vb = g.vertices.size() * sizeof(Vertex), ib = g.indices.size() * sizeof(uint32_t),
                hb = g.heat.size() * sizeof(float);
-  uint64_t h = hashBytes(g.vertices.data(), vb);
-  h = hashBytes(g.indices.data(), ib, h);
-  h = hashBytes(g.heat.data(), hb, h);
-  if (valid_ && h == hash_) return;
+  if (holds(h)) return;
   release();
   // Host-visible, coherent buffers: host writes before vkQueueSubmit2 are visible to the device
   // without a barrier (spec "Host Write Ordering Guarantees").

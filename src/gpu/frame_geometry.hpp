@@ -41,7 +41,10 @@ FrameGeometry buildFrameGeometry(const Scene& scene, const std::vector<DrawItem>
 // freed once no frame in flight reads them (the caller waits before calling upload).
 class GeometryBuffers {
  public:
-  void upload(VkContext& ctx, const FrameGeometry& g);
+  static uint64_t hashOf(const FrameGeometry& g);
+  bool holds(uint64_t hash) const { return valid_ && hash == hash_; }
+  // Uploads `g` (whose hashOf is `hash`) into fresh buffers unless they hold it already.
+  void upload(VkContext& ctx, const FrameGeometry& g, uint64_t hash);
   VkBuffer vertices() const { return vbo_.buffer.get(); }
   VkBuffer indices() const { return ibo_.buffer.get(); }
   VkBuffer heat() const { return heat_.buffer.get(); }

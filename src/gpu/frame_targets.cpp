@@ -147,12 +147,13 @@ void ensureTargets(VkContext& ctx, Targets& t, const TargetSpec& s) {
 }
 
 void recordTargetsToAttachments(VkCommandBuffer cmd, const Targets& t) {
-  // The previous frame's readback (COPY) and attachment use are the only earlier accesses;
-  // UNDEFINED discards the old contents, which the clear overwrites anyway.
+  // The previous frame's readback or post input (a copy or, from a 16-bit target, a blit: any
+  // transfer) and attachment use are the only earlier accesses; UNDEFINED discards the old
+  // contents, which the clear overwrites anyway.
   const VkAccessFlags2 colorRw =
       VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
-  barrier(cmd, {t.color.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, VK_PIPELINE_STAGE_2_COPY_BIT,
-                VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+  barrier(cmd, {t.color.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
                 VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, colorRw,
                 VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL});
   if (t.spec.colorSamples > 1)
@@ -180,12 +181,13 @@ void recordTargetsToAttachments(VkCommandBuffer cmd, const Targets& t) {
 
 void recordTargetsReadback(VkCommandBuffer cmd, const Targets& t, uint32_t rows, bool readColor) {
   const uint32_t w = t.spec.width;
-  // Colour (or the resolve, written in COLOR_ATTACHMENT_OUTPUT) -> buffer -> host.
-  barrier(cmd,
-          {t.color.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
-           VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-           VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-           VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
+  // Colour (or the resolve, written in COLOR_ATTACHMENT_OUTPUT) -> buffer -> host, or to the
+  // post pass's copy or blit (any transfer stage).
+  barrier(cmd, {t.color.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                readColor ? VK_PIPELINE_STAGE_2_COPY_BIT : VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
   if (readColor) {
     VkBufferImageCopy copy{};
     copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};

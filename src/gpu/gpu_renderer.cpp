@@ -139,6 +139,29 @@ struct FrameWork {
   std::vector<VkDescriptorSet> sets;
 };
 
+// What one frame in flight owns: its targets, shader data, descriptor sets and post pass, the
+// work it was recorded from (samplers, uploads, probe cubes: alive until it completes), its
+// submission and, once it has completed, its pixels. render() uses slot 0 and waits;
+// submitFrame() alternates between the two slots, so the host records one frame while the
+// device runs the other.
+struct FrameSlot {
+  Targets targets;
+  // The frame UBO and the draw SSBO, and the descriptor pool (reset every frame; made again
+  // when a frame needs more sets than it holds).
+  Buffer frameUbo, drawSsbo;
+  OwnedDescriptorPool pool;
+  uint32_t poolMaterialSets = 0, poolProbeSets = 0;
+  std::unique_ptr<PostPass> post;  // render.post, created on first use
+  std::unique_ptr<FrameWork> work;
+  VkContext::InFlight inFlight;
+  uint64_t id = 0;            // submitFrame's number of the frame in this slot (0: none)
+  bool readback = false;      // its pixels go to the host when it completes
+  uint32_t height = 0;        // the frame's rows
+  bool postOnDevice = false;  // they are the post pass's result
+  bool hasResult = false;
+  ImageF result;
+};
+
 struct GpuRenderer::Impl {
   // Declared first so that it is destroyed last: every other member holds objects of its device.
   std::unique_ptr<VkContext> ctx;
@@ -146,14 +169,13 @@ struct GpuRenderer::Impl {
   OwnedSetLayout frameLayout, materialLayout;
   OwnedPipelineLayout pipelineLayout;
   std::unique_ptr<MeshPipelines> pipes;
-  Targets targets;
   TextureCache textures;
   GeometryBuffers geometry;
-  // The frame UBO and the draw SSBO, and the descriptor pool (reset every frame; made again
-  // when a frame needs more sets than it holds).
-  Buffer frameUbo, drawSsbo;
-  OwnedDescriptorPool pool;
-  uint32_t poolMaterialSets = 0, poolProbeSets = 0;
+  std::array<FrameSlot, 2> slots;
+  FrameSlot* cur = &slots[0];  // the slot renderDirect records into
+  size_t nextSlot = 0;         // submitFrame's next slot
+  uint64_t nextId = 1;
+  bool async = false;  // renderDirect submits without waiting (submitFrame)
   GpuImage white;
   OwnedSampler whiteSampler;
   // Light maps: the sampler, and the 1x1 float image bound at MOIRE_BINDING_LIGHTMAP by draws
@@ -168,7 +190,6 @@ struct GpuRenderer::Impl {
   OwnedSampler envRepeatU, envClamp;
   std::shared_ptr<const EnvMap> envSource;
   GpuEnvironment envImage;
-  std::unique_ptr<PostPass> post;    // render.post, created on first use
   std::unique_ptr<MipCompute> mips;  // render.texture.mip_generation = compute, on first use
   // The most bytes the render targets of one band may take (setFrameBandBudget; 0: the
   // default). 96 MiB: a 1080p MSAA 4x frame in three bands (77 MB of targets instead of 232 MB,
@@ -214,9 +235,29 @@ struct GpuRenderer::Impl {
     if (!mips) mips = std::make_unique<MipCompute>(*ctx, shaderDir, cacheDir);
     return mips.get();
   }
-  PostPass& postPass() {
-    if (!post) post = std::make_unique<PostPass>(*ctx, shaderDir, cacheDir);
-    return *post;
+  PostPass& postPass(FrameSlot& slot) {
+    if (!slot.post) slot.post = std::make_unique<PostPass>(*ctx, shaderDir, cacheDir);
+    return *slot.post;
+  }
+  PostPass& postPass() { return postPass(slots[0]); }
+  // Frames in flight: submitFrame / waitFrame, and what waits for them.
+  uint64_t submitFrame(const Scene& scene, const RenderSettings& s, bool readback);
+  ImageF waitFrame(uint64_t id);
+  bool asyncEligible(const RenderSettings& s) const;
+  // Waits for the slot's frame (if any), commits its uploads, and takes its pixels.
+  void finishSlot(FrameSlot& slot);
+  void finishAll();
+  void recordBands(FrameWork& f, const Scene& scene, const RenderSettings& s, GeometryPass& gp,
+                   const BandPlan& bands, ImageF* depth, ImageF& out, bool post);
+  void prepareFrame(FrameWork& f, const Scene& scene, const RenderSettings& s);
+  bool anyInFlight() const;
+  ~Impl() {
+    // Nothing may be destroyed while the device uses it.
+    try {
+      finishAll();
+    } catch (...) {
+      vkDeviceWaitIdle(ctx->device());
+    }
   }
 };
 
@@ -275,6 +316,8 @@ void GpuRenderer::Impl::createPlaceholders() {
 }
 
 ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
+  // The synchronous path records into slot 0: whatever is in flight completes first.
+  finishAll();
   // render.post.smaa.edge_detection = depth: the frame's depth goes with it; otherwise none is
   // read back (no extra work on the ordinary path).
   ImageF depth;
@@ -402,6 +445,7 @@ void GpuRenderer::Impl::prepareEnvironment(FrameWork& f, const Scene& scene,
     f.envMap = std::move(constant);
   }
   if (!f.useEnv || f.envMap == envSource) return;
+  finishAll();  // a frame in flight may still read the old map
   // Uploaded with its blit chain and kept for the next render while the settings hold the map.
   { GpuEnvironment old = std::move(envImage); }  // handles before memory
   envSource.reset();
@@ -459,8 +503,8 @@ SetBindings GpuRenderer::Impl::bindings(FrameWork& f, VkCommandBuffer cmd) {
   const MaterialPlan& plan = f.plan;
   const size_t nTex = plan.slotTexture.size() + 1;
   SetBindings b;
-  b.frameUbo = frameUbo.buffer.get();
-  b.drawSsbo = drawSsbo.buffer.get();
+  b.frameUbo = cur->frameUbo.buffer.get();
+  b.drawSsbo = cur->drawSsbo.buffer.get();
   b.heatSsbo = geometry.heat();
   const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
   b.baseColor.assign(nTex, {whiteSampler.get(), white.view.get(), ro});
@@ -513,16 +557,17 @@ void GpuRenderer::Impl::allocateSets(FrameWork& f, VkCommandBuffer cmd) {
   const SetBindings b = bindings(f, cmd);
   const auto nSets = static_cast<uint32_t>(f.plan.setKeys.size());
   const auto nProbes = static_cast<uint32_t>(b.probes.size());
-  if (!pool || nSets > poolMaterialSets || nProbes > poolProbeSets) {
-    poolMaterialSets = std::max(nSets, poolMaterialSets);
-    poolProbeSets = std::max(nProbes, poolProbeSets);
-    pool = createFramePool(*ctx, poolMaterialSets, poolProbeSets);
+  FrameSlot& slot = *cur;
+  if (!slot.pool || nSets > slot.poolMaterialSets || nProbes > slot.poolProbeSets) {
+    slot.poolMaterialSets = std::max(nSets, slot.poolMaterialSets);
+    slot.poolProbeSets = std::max(nProbes, slot.poolProbeSets);
+    slot.pool = createFramePool(*ctx, slot.poolMaterialSets, slot.poolProbeSets);
   } else {
     // The previous frame's sets are no longer in use: its submissions have completed.
-    MOIRE_VK_CHECK(vkResetDescriptorPool(ctx->device(), pool.get(), 0));
+    MOIRE_VK_CHECK(vkResetDescriptorPool(ctx->device(), slot.pool.get(), 0));
   }
-  f.sets =
-      writeFrameSets(ctx->device(), pool.get(), frameLayout.get(), materialLayout.get(), f.plan, b);
+  f.sets = writeFrameSets(ctx->device(), slot.pool.get(), frameLayout.get(), materialLayout.get(),
+                          f.plan, b);
   // Each draw's material set: its probe set, else its material's.
   size_t probe = 0;
   for (size_t k = 0; k < f.calls.size(); ++k)
@@ -560,15 +605,10 @@ MeshPipeKey GpuRenderer::Impl::meshKey(const RenderSettings& s) const {
   return key;
 }
 
-ImageF GpuRenderer::Impl::renderDirect(const Scene& scene, const RenderSettings& s, ImageF* depth) {
-  if (s.width <= 0 || s.height <= 0)
-    throw InputError("", "image",
-                     std::to_string(s.width) + "x" + std::to_string(s.height) + " is not a size");
-  const auto W = static_cast<uint32_t>(s.width), H = static_cast<uint32_t>(s.height);
+void GpuRenderer::Impl::prepareFrame(FrameWork& f, const Scene& scene, const RenderSettings& s) {
   // 1. The scene on the host (docs/RENDERING.md "Transform"): the view, the flattened items in
   //    the contract's draw order (a probe capture leaves out its own object, core/probe.hpp),
   //    the geometry and the material plan.
-  FrameWork f;
   f.view = resolveView(scene, s);
   f.items = flatten(scene);
   f.order = drawOrder(scene, f.items, f.view.view);
@@ -580,36 +620,58 @@ ImageF GpuRenderer::Impl::renderDirect(const Scene& scene, const RenderSettings&
   prepareTextures(f, scene, s);
   prepareEnvironment(f, scene, s);
   prepareProbes(f, s);
-  // 3. The shader data, the geometry buffers (kept while unchanged), the draw calls.
+  // 3. The shader data, the geometry buffers (kept while unchanged; a frame in flight may read
+  //    the old ones, so it completes first), the draw calls.
   f.draws = buildDrawData(scene, f.items, f.order, f.plan, f.geometry, s,
                           f.useEnv ? f.envMap.get() : nullptr, f.probeOfDraw);
   f.frame = buildFrameData(f.view, s, pass, f.useEnv ? f.envMap.get() : nullptr, envImage.levels);
-  geometry.upload(*ctx, f.geometry);
-  ensureBuffer(*ctx, frameUbo, sizeof(FrameData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, "frame data");
-  ensureBuffer(*ctx, drawSsbo, std::max<size_t>(f.draws.size(), 1) * sizeof(DrawData),
+  const uint64_t geometryHash = GeometryBuffers::hashOf(f.geometry);
+  if (!geometry.holds(geometryHash)) {
+    finishAll();
+    geometry.upload(*ctx, f.geometry, geometryHash);
+  }
+  FrameSlot& slot = *cur;
+  ensureBuffer(*ctx, slot.frameUbo, sizeof(FrameData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+               "frame data");
+  ensureBuffer(*ctx, slot.drawSsbo, std::max<size_t>(f.draws.size(), 1) * sizeof(DrawData),
                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "draw data");
   if (!f.draws.empty())
-    std::memcpy(drawSsbo.mapped, f.draws.data(), f.draws.size() * sizeof(DrawData));
+    std::memcpy(slot.drawSsbo.mapped, f.draws.data(), f.draws.size() * sizeof(DrawData));
   for (int i : f.order) {
     const DrawItem& it = f.items[static_cast<size_t>(i)];
     const Range& r = f.geometry.range(it);
     f.calls.push_back({r.firstIndex, r.indexCount, r.vertexOffset, it.mirrored, VK_NULL_HANDLE});
   }
+}
+
+ImageF GpuRenderer::Impl::renderDirect(const Scene& scene, const RenderSettings& s, ImageF* depth) {
+  if (s.width <= 0 || s.height <= 0)
+    throw InputError("", "image",
+                     std::to_string(s.width) + "x" + std::to_string(s.height) + " is not a size");
+  const auto W = static_cast<uint32_t>(s.width), H = static_cast<uint32_t>(s.height);
+  auto work = std::make_unique<FrameWork>();
+  FrameWork& f = *work;
+  prepareFrame(f, scene, s);
+  FrameSlot& slot = *cur;
   // 4. The multisample state, the targets and the bands.
   const MeshPipeKey key = meshKey(s);
-  const int samples = key.samples;
-  TargetSpec ts{
-      W, 0, samples, key.colorSamples, !key.locations.empty(), depth != nullptr, key.colorFormat};
+  TargetSpec ts{W,
+                0,
+                key.samples,
+                key.colorSamples,
+                !key.locations.empty(),
+                depth != nullptr,
+                key.colorFormat};
   // Bands (core planBands) when the targets would exceed bandBudget: on lavapipe device memory
   // is host memory, and the 4-sample RGBA32F colour of a 1080p frame alone is 133 MB of RSS
   // (docs/PERFORMANCE.md, peak RSS). Rows a multiple of FSAA's factor and even.
   const auto down = static_cast<uint32_t>(fsaaDown);
   const BandPlan bands = planBands(H, targetBytesPerRow(ts), bandBudget, std::lcm(2u, down));
   ts.height = bands.rows;
-  ensureTargets(*ctx, targets, ts);
+  ensureTargets(*ctx, slot.targets, ts);
 
   GeometryPass gp;
-  gp.targets = &targets;
+  gp.targets = &slot.targets;
   gp.width = W;
   gp.height = H;
   gp.clear = s.background;
@@ -621,13 +683,43 @@ ImageF GpuRenderer::Impl::renderDirect(const Scene& scene, const RenderSettings&
   gp.indices = geometry.indices();
   gp.draws = &f.draws;
   gp.calls = &f.calls;
-  const MipSpec mip = mipSpec(s.texture);
   // render.post on the device: one band only (the post pass needs the whole frame).
   const bool post = devicePost && bands.count == 1 && fsaaDown == 1;
-  gp.readColor = !post;
-  if (post) postPass().plan(W, H, *devicePost);
+  gp.readColor = !post && (!async || slot.readback);
+  if (post) postPass(slot).plan(W, H, *devicePost);
+  if (async && bands.count == 1) {
+    // A frame in flight (submitFrame): recorded and submitted, not waited for; finishSlot takes
+    // its pixels when it has completed. Its work stays with the slot until then.
+    std::memcpy(slot.frameUbo.mapped, &f.frame, sizeof f.frame);
+    const MipSpec mip = mipSpec(s.texture);
+    slot.inFlight = ctx->submitAsync([&](VkCommandBuffer cmd) {
+      recordUploads(f, scene, mip, cmd);
+      allocateSets(f, cmd);
+      gp.frameSet = f.sets[0];
+      gp.firstMaterialSet = f.sets[1];
+      recordGeometryBand(*ctx, cmd, gp, 0, H);
+      if (post)
+        postPass(slot).recordFromImage(cmd, slot.targets.color.image.get(), key.colorFormat);
+    });
+    slot.work = std::move(work);
+    slot.postOnDevice = post;
+    slot.height = H;
+    postDone = post;
+    return ImageF{};
+  }
+  ImageF out;
+  recordBands(f, scene, s, gp, bands, depth, out, post);
+  return out;
+}
+
+void GpuRenderer::Impl::recordBands(FrameWork& f, const Scene& scene, const RenderSettings& s,
+                                    GeometryPass& gp, const BandPlan& bands, ImageF* depth,
+                                    ImageF& out, bool post) {
+  FrameSlot& slot = *cur;
+  const uint32_t H = gp.height;
+  const MipSpec mip = mipSpec(s.texture);
   const int outW = s.width / fsaaDown, outH = s.height / fsaaDown;
-  ImageF out(post ? 0 : outW, post ? 0 : outH);
+  if (!post) out = ImageF(outW, outH);
   if (depth) *depth = ImageF(outW, outH, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
   // Band by band: the previous band's submission has completed (submitNow waits) before the
   // next reuses the targets and rewrites the frame UBO. The background shader adds the band's
@@ -635,7 +727,7 @@ ImageF GpuRenderer::Impl::renderDirect(const Scene& scene, const RenderSettings&
   for (uint32_t y0 = 0; y0 < H; y0 += bands.rows) {
     const uint32_t rows = std::min(bands.rows, H - y0);
     f.frame.envViewport.w = static_cast<float>(y0);
-    std::memcpy(frameUbo.mapped, &f.frame, sizeof f.frame);
+    std::memcpy(slot.frameUbo.mapped, &f.frame, sizeof f.frame);
     ctx->submitNow([&](VkCommandBuffer cmd) {
       if (y0 == 0) {
         recordUploads(f, scene, mip, cmd);
@@ -644,19 +736,109 @@ ImageF GpuRenderer::Impl::renderDirect(const Scene& scene, const RenderSettings&
         gp.firstMaterialSet = f.sets[1];
       }
       recordGeometryBand(*ctx, cmd, gp, y0, rows);
-      if (post) postPass().recordFromImage(cmd, targets.color.image.get(), key.colorFormat);
+      if (post)
+        postPass(slot).recordFromImage(cmd, slot.targets.color.image.get(), gp.key->colorFormat);
     });
     if (y0 == 0) {
-      if (mips) mips->releaseRecorded();  // the submission has completed
+      if (mips && !anyInFlight()) mips->releaseRecorded();  // the submission has completed
       textures.commit(f.uploads);
     }
     if (post) {
       postDone = true;
-      return postPass().result();
+      out = postPass(slot).result();
+      return;
     }
-    copyBandToHost(targets, y0, rows, fsaaDown, out, depth);
+    copyBandToHost(slot.targets, y0, rows, fsaaDown, out, depth);
   }
-  return out;
+}
+
+bool GpuRenderer::Impl::anyInFlight() const {
+  return std::any_of(slots.begin(), slots.end(),
+                     [](const FrameSlot& s) { return s.inFlight.pending(); });
+}
+
+void GpuRenderer::Impl::finishSlot(FrameSlot& slot) {
+  if (!slot.inFlight.pending()) return;
+  ctx->wait(slot.inFlight);
+  if (mips && !anyInFlight()) mips->releaseRecorded();
+  if (slot.work) textures.commit(slot.work->uploads);
+  slot.work.reset();  // its samplers, staging and probe cubes
+  if (slot.postOnDevice) {
+    ImageF img = postPass(slot).result();
+    if (slot.readback) slot.result = std::move(img);
+  } else if (slot.readback) {
+    slot.result = ImageF(static_cast<int>(slot.targets.spec.width), static_cast<int>(slot.height));
+    copyBandToHost(slot.targets, 0, slot.height, 1, slot.result, nullptr);
+  }
+  slot.hasResult = slot.readback;
+}
+
+void GpuRenderer::Impl::finishAll() {
+  for (FrameSlot& s : slots) finishSlot(s);
+}
+
+bool GpuRenderer::Impl::asyncEligible(const RenderSettings& s) const {
+  // Frames made of several renders on the host (FSAA's filter, emulated locations' passes,
+  // probe captures) or needing the depth on the host (SMAA depth edges) are rendered whole.
+  return s.aa.method != AaMethod::Fsaa &&
+         locationsPath(s.aa, ctx->caps(), "") != LocationsPath::Emulated && !probesWanted(s) &&
+         !smaaNeedsDepth(s.post);
+}
+
+uint64_t GpuRenderer::Impl::submitFrame(const Scene& scene, const RenderSettings& s,
+                                        bool readback) {
+  FrameSlot& slot = slots[nextSlot];
+  nextSlot = (nextSlot + 1) % slots.size();
+  finishSlot(slot);  // its previous frame: the host waits here, one frame behind the device
+  slot.result = ImageF{};
+  slot.hasResult = false;
+  slot.postOnDevice = false;
+  slot.id = nextId++;
+  slot.readback = readback;
+  if (!asyncEligible(s)) {
+    finishAll();
+    slot.result = render(scene, s);
+    slot.hasResult = true;
+    return slot.id;
+  }
+  cur = &slot;
+  async = true;
+  devicePost = postActive(s.post) ? &s.post : nullptr;
+  postDone = false;
+  const auto restore = [&] {
+    cur = &slots[0];
+    async = false;
+    devicePost = nullptr;
+  };
+  ImageF img;
+  try {
+    checkSupported(s);
+    img = renderDirect(scene, s, nullptr);
+  } catch (...) {
+    restore();
+    slot.id = 0;
+    throw;
+  }
+  restore();
+  if (!slot.inFlight.pending()) {
+    // Rendered in bands, waited for band by band: the pixels are here already.
+    slot.result =
+        postActive(s.post) && !postDone ? postPass(slot).run(img, s.post) : std::move(img);
+    slot.hasResult = true;
+  }
+  return slot.id;
+}
+
+ImageF GpuRenderer::Impl::waitFrame(uint64_t id) {
+  for (FrameSlot& slot : slots) {
+    if (slot.id != id || id == 0) continue;
+    finishSlot(slot);
+    slot.id = 0;
+    return slot.hasResult ? std::move(slot.result) : ImageF{};
+  }
+  throw std::invalid_argument("GpuRenderer::waitFrame: frame " + std::to_string(id) +
+                              " is not in flight (already waited for, or overwritten: at most "
+                              "two frames are kept)");
 }
 
 // render.aa.sample_locations = emulated: one single-sample pass per sample of the pattern, each
@@ -736,8 +918,13 @@ std::vector<Image> GpuRenderer::Impl::mipChain(const Image& image, bool srgb, co
 }
 
 void GpuRenderer::Impl::releaseCaches() {
-  releaseTargets(targets);
-  post.reset();
+  finishAll();
+  for (FrameSlot& slot : slots) {
+    releaseTargets(slot.targets);
+    slot.post.reset();
+    slot.id = 0;
+    slot.result = ImageF{};
+  }
   textures.clear();  // each configuration's first frame uploads its textures again
   geometry.release();
   { GpuEnvironment old = std::move(envImage); }  // handles before memory
@@ -747,9 +934,10 @@ void GpuRenderer::Impl::releaseCaches() {
 void GpuRenderer::Impl::reloadShaders() {
   // MeshPipelines::reload compiles everything before it replaces anything, so a ShaderError
   // leaves the old state intact; the device must be idle before the old pipelines go.
+  finishAll();
   MOIRE_VK_CHECK(vkDeviceWaitIdle(ctx->device()));
   pipes->reload();
-  post.reset();
+  for (FrameSlot& slot : slots) slot.post.reset();
   mips.reset();
   textures.clear();  // chains made by the old mip compute shader
 }
@@ -766,6 +954,19 @@ ImageF GpuRenderer::render(const Scene& scene, const RenderSettings& settings) {
   // renders per reflective object, core/probe.hpp), every call.
   if (probesWanted(settings)) return impl_->render(scene, resolveProbes(*this, scene, settings));
   return impl_->render(scene, settings);
+}
+
+uint64_t GpuRenderer::submitFrame(const Scene& scene, const RenderSettings& settings,
+                                  bool readback) {
+  if (probesWanted(settings)) {
+    // The probe cubes are captured by renders of their own first (core/probe.hpp).
+    return impl_->submitFrame(scene, resolveProbes(*this, scene, settings), readback);
+  }
+  return impl_->submitFrame(scene, settings, readback);
+}
+
+ImageF GpuRenderer::waitFrame(uint64_t frame) {
+  return impl_->waitFrame(frame);
 }
 
 std::vector<std::string> GpuRenderer::validationMessages() const {

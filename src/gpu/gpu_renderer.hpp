@@ -58,6 +58,19 @@ class GpuRenderer : public Renderer {
   const DeviceCaps& caps() const override;
   ImageF render(const Scene& scene, const RenderSettings& settings) override;
 
+  // Frames in flight. submitFrame records the frame and submits it without waiting for the
+  // device, so the host prepares the next frame while the device runs this one; it waits only
+  // for the frame two submissions back, whose slot it reuses (two frames in flight). With
+  // `readback`, waitFrame returns the frame's pixels (render()'s image, post pass included);
+  // without, the frame stays on the device (waitFrame returns an empty image). Frames made on
+  // the host from several renders (FSAA, emulated sample locations, probe captures, SMAA depth
+  // edges) or rendered in bands are rendered before submitFrame returns. waitFrame throws
+  // std::invalid_argument for a frame that is no longer kept (only the last two are).
+  // render() waits for every frame in flight first. Frames in flight are not timed
+  // (takePassTimes covers synchronous renders).
+  uint64_t submitFrame(const Scene& scene, const RenderSettings& settings, bool readback = true);
+  ImageF waitFrame(uint64_t frame);
+
   // Validation-layer errors and warnings seen so far (empty when validation is off).
   std::vector<std::string> validationMessages() const;
 

@@ -475,17 +475,18 @@ struct PostPass::Impl {
     vkUpdateDescriptorSets(dev, kImages + (r.fxaa ? 5 : 1), w, 0, nullptr);
   }
 
-  // The input's last writer was the copy into t.src: on to prepare's sampled reads (FXAA), or
-  // compute reads (and the overlay's writes when it draws on src).
+  // The input's last writer was the copy or blit into t.src (any transfer stage): on to
+  // prepare's sampled reads (FXAA), or compute reads (and the overlay's writes when it draws on
+  // src).
   void inputToPasses(VkCommandBuffer cmd) {
     if (r.fxaa)
       barrier(cmd, {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
-                    VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                     VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
     else
       barrier(cmd, {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
-                    VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                     VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                     VK_IMAGE_LAYOUT_GENERAL});
@@ -493,9 +494,10 @@ struct PostPass::Impl {
 
   // The previous run's accesses finished before its fence; UNDEFINED discards.
   void srcToTransferDst(VkCommandBuffer cmd) {
-    barrier(cmd, {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, VK_PIPELINE_STAGE_2_COPY_BIT,
-                  VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
-                  VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL});
+    barrier(cmd, {t.src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                  VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL});
   }
 
   // The input from the host (run): the upload buffer into t.src.

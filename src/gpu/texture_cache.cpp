@@ -50,7 +50,10 @@ const SpecialTextures& TextureCache::special(VkContext& ctx, VkCommandBuffer cmd
 }
 
 void TextureCache::commit(FrameUploads& up) {
-  for (auto& [key, image] : up.textures) textures_[key] = Entry{std::move(image), serial_};
+  // A texture another frame in flight uploaded too: the entry already made stays (a frame in
+  // flight may be reading it); this frame's copy goes with `up`.
+  for (auto& [key, image] : up.textures)
+    textures_.try_emplace(key, Entry{std::move(image), serial_});
   up.textures.clear();
   for (FrameUploads::Special& s : up.specials)
     specials_.push_back({s.params, std::move(s.textures), serial_});

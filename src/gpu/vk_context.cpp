@@ -638,17 +638,7 @@ std::vector<PassTime> VkContext::takePassTimes() {
   return std::exchange(passTimes_, {});
 }
 
-void VkContext::endOneShotAndWait(VkCommandBuffer cmd) {
-  struct FreeCmd {
-    VkDevice d;
-    VkCommandPool p;
-    VkCommandBuffer c;
-    ~FreeCmd() {
-      if (c) vkFreeCommandBuffers(d, p, 1, &c);
-    }
-  } freeCmd{device_, commandPool_, cmd};
-  const bool timed = profiling_ && queryPool_ && !recorded_.empty();
-  if (timed) recorded_[0].end = writeTimestamp(cmd);
+OwnedFence VkContext::submitWithFence(VkCommandBuffer cmd) {
   MOIRE_VK_CHECK(vkEndCommandBuffer(cmd));
   VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
   VkFence rawFence = VK_NULL_HANDLE;
@@ -661,6 +651,10 @@ void VkContext::endOneShotAndWait(VkCommandBuffer cmd) {
   si.commandBufferInfoCount = 1;
   si.pCommandBufferInfos = &cbi;
   MOIRE_VK_CHECK(vkQueueSubmit2(queue_, 1, &si, fence.get()));
+  return fence;
+}
+
+void VkContext::waitFence(VkFence fence) {
   // The fence wait also makes device writes to host-coherent memory available and visible to
   // the host once paired with the HOST-stage barrier recorded by the caller (spec 7.9 "Host
   // Write Ordering Guarantees" / 7.3 "Fences").
@@ -671,7 +665,7 @@ void VkContext::endOneShotAndWait(VkCommandBuffer cmd) {
   const uint64_t ns =
       seconds <= 0.0 || seconds > 1.0e9 ? UINT64_MAX : static_cast<uint64_t>(seconds * 1.0e9);
   VkResult r = injectedTimeout() ? VK_TIMEOUT : injectedFault();
-  if (r == VK_SUCCESS) r = vkWaitForFences(device_, 1, &rawFence, VK_TRUE, ns);
+  if (r == VK_SUCCESS) r = vkWaitForFences(device_, 1, &fence, VK_TRUE, ns);
   if (r == VK_TIMEOUT) {
     std::ostringstream what;
     what << "the GPU did not finish within " << seconds
@@ -681,7 +675,7 @@ void VkContext::endOneShotAndWait(VkCommandBuffer cmd) {
     // then crashes). Give it a grace period of the time-out, clamped to [0.1 s, 5 s], to finish.
     const double grace = std::clamp(seconds, 0.1, 5.0);
     const VkResult again =
-        vkWaitForFences(device_, 1, &rawFence, VK_TRUE, static_cast<uint64_t>(grace * 1.0e9));
+        vkWaitForFences(device_, 1, &fence, VK_TRUE, static_cast<uint64_t>(grace * 1.0e9));
     if (again != VK_SUCCESS) {
       // Still running: nothing can be released safely and waiting longer is the hang the
       // time-out exists to prevent. End the process here with the one message; no output file
@@ -700,7 +694,10 @@ void VkContext::endOneShotAndWait(VkCommandBuffer cmd) {
     vkDeviceWaitIdle(device_);
     throwVkError(r, "vkWaitForFences", __FILE__, __LINE__);
   }
-  if (!timed || queriesUsed_ == 0) return;
+}
+
+void VkContext::readPassTimes() {
+  if (queriesUsed_ == 0) return;
   std::vector<uint64_t> ticks(queriesUsed_);
   MOIRE_VK_CHECK(vkGetQueryPoolResults(
       device_, queryPool_, 0, queriesUsed_, ticks.size() * sizeof(uint64_t), ticks.data(),
@@ -722,6 +719,48 @@ void VkContext::endOneShotAndWait(VkCommandBuffer cmd) {
       it->ms += ms;
   }
   recorded_.clear();
+}
+
+void VkContext::endOneShotAndWait(VkCommandBuffer cmd) {
+  struct FreeCmd {
+    VkDevice d;
+    VkCommandPool p;
+    VkCommandBuffer c;
+    ~FreeCmd() {
+      if (c) vkFreeCommandBuffers(d, p, 1, &c);
+    }
+  } freeCmd{device_, commandPool_, cmd};
+  const bool timed = profiling_ && queryPool_ && !recorded_.empty();
+  if (timed) recorded_[0].end = writeTimestamp(cmd);
+  OwnedFence fence = submitWithFence(cmd);
+  waitFence(fence.get());
+  if (timed) readPassTimes();
+}
+
+VkContext::InFlight VkContext::endOneShot(VkCommandBuffer cmd) {
+  InFlight f;
+  f.cmd = cmd;
+  try {
+    f.fence = submitWithFence(cmd);
+  } catch (...) {
+    vkFreeCommandBuffers(device_, commandPool_, 1, &cmd);
+    throw;
+  }
+  return f;
+}
+
+void VkContext::wait(InFlight& f) {
+  if (!f.cmd) return;
+  struct Release {
+    VkContext& c;
+    InFlight& f;
+    ~Release() {
+      vkFreeCommandBuffers(c.device_, c.commandPool_, 1, &f.cmd);
+      f.cmd = VK_NULL_HANDLE;
+      f.fence = OwnedFence{};
+    }
+  } release{*this, f};
+  waitFence(f.fence.get());
 }
 
 bool validPipelineCacheHeader(const std::vector<uint8_t>& data,

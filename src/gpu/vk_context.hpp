@@ -175,10 +175,43 @@ class VkContext {
     endOneShotAndWait(cmd);
   }
 
+  // A submission that is not waited for (frames in flight): its command buffer and fence.
+  struct InFlight {
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    OwnedFence fence;
+    bool pending() const { return cmd != VK_NULL_HANDLE; }
+  };
+  // Records with `record` into a fresh command buffer and submits it without waiting. Not timed:
+  // the one query pool holds the timestamps of one submission at a time (profiling is off while
+  // it records). Every other submission on the queue still runs in submission order.
+  template <class F>
+  InFlight submitAsync(F&& record) {
+    const bool wasProfiling = profiling_;
+    profiling_ = false;
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    try {
+      cmd = beginOneShot();
+      record(cmd);
+    } catch (...) {
+      if (cmd) vkFreeCommandBuffers(device_, commandPool_, 1, &cmd);
+      profiling_ = wasProfiling;
+      throw;
+    }
+    profiling_ = wasProfiling;
+    return endOneShot(cmd);
+  }
+  // Waits for it (bounded by --timeout, as submitNow) and frees its command buffer; nothing for
+  // one that is not pending.
+  void wait(InFlight& f);
+
  private:
   void destroy();
   VkCommandBuffer beginOneShot();
   void endOneShotAndWait(VkCommandBuffer cmd);
+  InFlight endOneShot(VkCommandBuffer cmd);
+  OwnedFence submitWithFence(VkCommandBuffer cmd);
+  void waitFence(VkFence fence);
+  void readPassTimes();
   uint32_t writeTimestamp(VkCommandBuffer cmd);
   void createPipelineCache(const std::string& file);
 

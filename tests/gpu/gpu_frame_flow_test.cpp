@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/image.hpp"
 #include "gpu_test_util.hpp"
@@ -146,6 +148,61 @@ TEST_F(GpuFrameFlow, ASteadyFrameAllocatesNoDeviceMemory) {
   EXPECT_GE(geometryUploads, 1u);
   EXPECT_LE(geometryUploads, 3u);         // vertices, indices, distortion values
   EXPECT_GT(maxAbsDiff(a, moved), 0.1f);  // the moved vertex is seen, not a stale buffer
+}
+
+TEST_F(GpuFrameFlow, FramesInFlightAreTheFramesRenderedOneByOne) {
+  // Two frames in flight: frame i+1 is recorded and submitted before frame i is waited for, each
+  // in its own slot (targets, shader data, sets, post pass). Each must be exactly render()'s
+  // image of its own settings: a slot that read the other's buffers, or a frame waited for too
+  // early, would show the other frame's background, camera or post pass.
+  const Scene scene = edgeScene();
+  std::vector<RenderSettings> frames;
+  for (int i = 0; i < 6; ++i) {
+    RenderSettings s = settings(i % 3 == 2 ? 1 : 4);
+    s.background = glm::vec4(0.1f * static_cast<float>(i), 0.2f, 0.5f - 0.05f * i, 1.0f);
+    s.camera.position = glm::vec3(0.5f * static_cast<float>(i), 0.0f, 10.0f);
+    if (i % 2 == 1) s.post.method = PostMethod::Fxaa;
+    if (i == 4) s.targetFormat = TargetFormat::Rgba16f;
+    frames.push_back(s);
+  }
+  std::vector<ImageF> expected;
+  for (const RenderSettings& s : frames) expected.push_back(render(scene, s));
+  std::vector<uint64_t> ids;
+  std::vector<ImageF> got(frames.size());
+  for (size_t i = 0; i < frames.size(); ++i) {
+    ids.push_back(renderer_->submitFrame(scene, frames[i]));
+    if (i >= 1) got[i - 1] = renderer_->waitFrame(ids[i - 1]);  // one frame behind
+  }
+  got.back() = renderer_->waitFrame(ids.back());
+  for (size_t i = 0; i < frames.size(); ++i) {
+    SCOPED_TRACE(i);
+    ASSERT_EQ(got[i].width, kW);
+    EXPECT_EQ(maxAbsDiff(got[i], expected[i]), 0.0f);
+  }
+  // Waited-for frames are gone; without readback a frame stays on the device.
+  EXPECT_THROW(renderer_->waitFrame(ids.front()), std::invalid_argument);
+  const uint64_t dark = renderer_->submitFrame(scene, frames[0], false);
+  EXPECT_TRUE(renderer_->waitFrame(dark).empty());
+  EXPECT_TRUE(renderer_->validationMessages().empty());
+}
+
+TEST_F(GpuFrameFlow, SteadyFramesInFlightAllocateNothing) {
+  // Once both slots have made their targets and post images, a stream of frames of one scene
+  // (the camera moving) allocates no device memory: everything is reused in place.
+  const Scene scene = edgeScene();
+  RenderSettings s = settings(4);
+  s.post.method = PostMethod::Fxaa;
+  const auto frameAt = [&](int i) {
+    RenderSettings f = s;
+    f.camera.position = glm::vec3(0.1f * static_cast<float>(i), 0.0f, 10.0f);
+    return f;
+  };
+  for (int i = 0; i < 3; ++i) renderer_->submitFrame(scene, frameAt(i), false);
+  const uint64_t before = gpuMemoryStats().allocationsMade;
+  uint64_t last = 0;
+  for (int i = 3; i < 12; ++i) last = renderer_->submitFrame(scene, frameAt(i), false);
+  renderer_->waitFrame(last);
+  EXPECT_EQ(gpuMemoryStats().allocationsMade, before);
 }
 
 // One unit in the last place of binary16 at |v| (10 fraction bits; 2^-24 below the normal range).
