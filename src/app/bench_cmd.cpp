@@ -92,6 +92,9 @@ struct Options {
   std::vector<std::string> sizes;
   std::vector<int> triangles;
   int frames = 5;
+  // Frames submitted back to back with two in flight (GpuRenderer::submitFrame), no readback:
+  // the throughput a viewer or a frame sequence sees. 0: not measured.
+  int throughputFrames = 100;
   int cpuFrames = 1;
   int threads = 0;
   // GpuRenderer::setFrameBandBudget in MiB (0: the renderer's default, 96).
@@ -265,6 +268,22 @@ int spp(const RenderSettings& s) {
   return s.aa.rasterSamples() * k * k;
 }
 
+// Frames in flight: throughputFrames frames of the configuration submitted back to back (two in
+// flight, the host recording one while the device runs the other), none read back, after two
+// warm-up frames (one per slot). frames / s over the whole run, wall clock.
+json throughput(GpuRenderer& gpu, const Scene& scene, const RenderSettings& s) {
+  for (int i = 0; i < 2; ++i) gpu.waitFrame(gpu.submitFrame(scene, s, false));
+  const auto t0 = Clock::now();
+  uint64_t last = 0;
+  for (int i = 0; i < g_opt.throughputFrames; ++i) last = gpu.submitFrame(scene, s, false);
+  gpu.waitFrame(last);
+  const double ms = msSince(t0);
+  return {{"frames", g_opt.throughputFrames},
+          {"in_flight", gpu.keepsInFlight(s) ? 2 : 1},
+          {"ms", ms},
+          {"frames_per_s", 1000.0 * g_opt.throughputFrames / std::max(ms, 1e-9)}};
+}
+
 // One scene x size x triangle factor x configuration.
 json benchOne(GpuRenderer& gpu, Renderer* cpu, const Loaded& l, const std::string& sceneName,
               const BenchConfig& c, int w, int h, int factor, double bandwidth,
@@ -341,6 +360,8 @@ json benchOne(GpuRenderer& gpu, Renderer* cpu, const Loaded& l, const std::strin
   }
   g["passes"] = pj;
   g["bandwidth_bound"] = bound;
+  g["latency_ms"] = g["wall_ms"];  // one frame with readback: what `moire render` waits for
+  if (g_opt.throughputFrames > 0) g["throughput"] = throughput(gpu, l.scene, s);
   const GpuMemoryStats mem = gpuMemoryStats();
   g["device_memory_peak_bytes"] = mem.peakBytes;
   g["device_memory_current_bytes"] = mem.currentBytes;
@@ -688,12 +709,15 @@ void printTable(const json& j) {
             << fmt(j["bandwidth"]["gb_per_s_all_threads"]) << ")\n"
             << "GPU: median (min) of " << j["frames"]
             << " frames after 1 warm-up; frame = GPU timestamps of the frame's submissions, wall "
-               "= render() incl. submit + wait + readback; CPU: reference, same frame\n\n";
+               "= latency of render() incl. submit + wait + readback; fps = throughput of "
+            << g_opt.throughputFrames
+            << " frames, 2 in flight, no readback; CPU: reference, same frame\n\n";
   std::cout << std::left << std::setw(14) << "scene" << std::setw(17) << "config" << std::setw(11)
             << "size" << std::right << std::setw(8) << "tris" << std::setw(16) << "GPU frame ms"
-            << std::setw(9) << "wall" << std::setw(9) << "geom" << std::setw(9) << "resolve"
-            << std::setw(9) << "fxaa" << std::setw(9) << "mips" << std::setw(10) << "CPU ms"
-            << std::setw(8) << "CPU/GPU" << std::setw(9) << "devMB" << std::setw(8) << "rssMB"
+            << std::setw(9) << "wall" << std::setw(8) << "fps" << std::setw(9) << "geom"
+            << std::setw(9) << "resolve" << std::setw(9) << "fxaa" << std::setw(9) << "mips"
+            << std::setw(10) << "CPU ms" << std::setw(8) << "CPU/GPU" << std::setw(9) << "devMB"
+            << std::setw(8) << "rssMB"
             << "\n";
   for (const json& r : j["results"]) {
     std::cout << std::left << std::setw(14) << r["scene"].get<std::string>().substr(0, 13)
@@ -712,9 +736,11 @@ void printTable(const json& j) {
     };
     std::cout << std::setw(16)
               << (fmt(g["frame_ms"]["median"]) + " (" + fmt(g["frame_ms"]["min"]) + ")")
-              << std::setw(9) << fmt(g["wall_ms"]["median"]) << std::setw(9) << pass("geometry")
-              << std::setw(9) << pass("resolve") << std::setw(9) << pass("fxaa") << std::setw(9)
-              << pass("mip generation");
+              << std::setw(9) << fmt(g["wall_ms"]["median"]) << std::setw(8)
+              << (g.contains("throughput") ? fmt(g["throughput"]["frames_per_s"], 2)
+                                           : std::string("-"))
+              << std::setw(9) << pass("geometry") << std::setw(9) << pass("resolve") << std::setw(9)
+              << pass("fxaa") << std::setw(9) << pass("mip generation");
     if (r["cpu"].is_object() && r["cpu"].contains("ms"))
       std::cout << std::setw(10) << fmt(r["cpu"]["ms"]["median"]) << std::setw(8)
                 << fmt(r["cpu_over_gpu_wall"], 2);
@@ -785,6 +811,10 @@ CLI::App* addBenchCommand(CLI::App& app) {
       "Configuration (repeatable; 'all' for every one; default: the issue's list): " + names);
   g_cmd->add_option("--frames", g_opt.frames, "Measured GPU frames after one warm-up")
       ->check(CLI::Range(1, 10000));
+  g_cmd
+      ->add_option("--throughput-frames", g_opt.throughputFrames,
+                   "Frames submitted back to back, 2 in flight, no readback (0: skip)")
+      ->check(CLI::Range(0, 100000));
   g_cmd->add_option("--cpu-frames", g_opt.cpuFrames, "Measured CPU reference frames")
       ->check(CLI::Range(1, 1000));
   g_cmd->add_option("--size", g_opt.sizes,

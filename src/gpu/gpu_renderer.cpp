@@ -969,6 +969,10 @@ ImageF GpuRenderer::waitFrame(uint64_t frame) {
   return impl_->waitFrame(frame);
 }
 
+bool GpuRenderer::keepsInFlight(const RenderSettings& settings) const {
+  return impl_->asyncEligible(settings);
+}
+
 std::vector<std::string> GpuRenderer::validationMessages() const {
   return impl_->ctx->messages();
 }

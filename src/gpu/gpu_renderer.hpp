@@ -70,6 +70,9 @@ class GpuRenderer : public Renderer {
   // (takePassTimes covers synchronous renders).
   uint64_t submitFrame(const Scene& scene, const RenderSettings& settings, bool readback = true);
   ImageF waitFrame(uint64_t frame);
+  // Whether submitFrame keeps frames of these settings in flight (false: it renders them whole,
+  // see above; a frame in bands is known only once its size is).
+  bool keepsInFlight(const RenderSettings& settings) const;
 
   // Validation-layer errors and warnings seen so far (empty when validation is off).
   std::vector<std::string> validationMessages() const;

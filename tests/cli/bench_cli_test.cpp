@@ -29,13 +29,14 @@ void expectStats(const json& s, const std::string& what) {
 TEST(BenchCli, TinyJsonHasTheDocumentedStructure) {
   const fs::path dir = moire::test::testOutputDir(moire::test::currentTestName());
   const std::string scene = moire::test::sourceDir() + "/scenes/default.json";
-  const auto r = moire::test::runMoire(
-      dir,
-      "bench '" + scene +
-          "' --json --size 48x32 --frames 2 --config none_bilinear --config msaa4_fxaa "
-          "--config msaa8 --triangles 1 --triangles 2 --all --startup-runs 1 "
-          "--rss-size 48x32 --mip-size 64 --envmap-size 16",
-      "XDG_CACHE_HOME=" + (dir / "cache").string());
+  const auto r =
+      moire::test::runMoire(dir,
+                            "bench '" + scene +
+                                "' --json --size 48x32 --frames 2 --throughput-frames 3 --config "
+                                "none_bilinear --config msaa4_fxaa "
+                                "--config msaa8 --triangles 1 --triangles 2 --all --startup-runs 1 "
+                                "--rss-size 48x32 --mip-size 64 --envmap-size 16",
+                            "XDG_CACHE_HOME=" + (dir / "cache").string());
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
 
@@ -68,6 +69,11 @@ TEST(BenchCli, TinyJsonHasTheDocumentedStructure) {
     EXPECT_EQ(g["frames"], 2) << what;
     expectStats(g["frame_ms"], what + " frame_ms");
     expectStats(g["wall_ms"], what + " wall_ms");
+    expectStats(g["latency_ms"], what + " latency_ms");
+    // Frames in flight: the count asked for, two in flight, a rate.
+    EXPECT_EQ(g["throughput"]["frames"], 3) << what;
+    EXPECT_EQ(g["throughput"]["in_flight"], 2) << what;
+    EXPECT_GT(g["throughput"]["frames_per_s"].get<double>(), 0.0) << what;
     EXPECT_GT(g["device_memory_peak_bytes"].get<double>(), 0.0) << what;
     EXPECT_GT(g["peak_rss_bytes"].get<double>(), 0.0) << what;
     if (j["device"]["timestamps"].get<bool>()) {
