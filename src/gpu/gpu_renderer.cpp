@@ -18,6 +18,7 @@
 #include "core/post.hpp"
 #include "core/sample_patterns.hpp"
 #include "core/smaa.hpp"
+#include "gpu/display_image.hpp"
 #include "gpu/draw_data.hpp"
 #include "gpu/env_images.hpp"
 #include "gpu/frame_geometry.hpp"
@@ -160,6 +161,9 @@ struct FrameSlot {
   bool postOnDevice = false;  // they are the post pass's result
   bool hasResult = false;
   ImageF result;
+  // Frames without readback (submitFrame(..., false)) leave their image here for a presenter.
+  GpuImage display;
+  bool displayed = false;  // `display` holds this slot's last frame
 };
 
 struct GpuRenderer::Impl {
@@ -175,7 +179,8 @@ struct GpuRenderer::Impl {
   FrameSlot* cur = &slots[0];  // the slot renderDirect records into
   size_t nextSlot = 0;         // submitFrame's next slot
   uint64_t nextId = 1;
-  bool async = false;  // renderDirect submits without waiting (submitFrame)
+  bool async = false;                // renderDirect submits without waiting (submitFrame)
+  FrameSlot* lastDisplay = nullptr;  // the slot of the last completed frame left for display
   GpuImage white;
   OwnedSampler whiteSampler;
   // Light maps: the sampler, and the 1x1 float image bound at MOIRE_BINDING_LIGHTMAP by draws
@@ -250,6 +255,8 @@ struct GpuRenderer::Impl {
   void recordBands(FrameWork& f, const Scene& scene, const RenderSettings& s, GeometryPass& gp,
                    const BandPlan& bands, ImageF* depth, ImageF& out, bool post);
   void prepareFrame(FrameWork& f, const Scene& scene, const RenderSettings& s);
+  void submitInFlight(std::unique_ptr<FrameWork> work, const Scene& scene, const RenderSettings& s,
+                      GeometryPass& gp, bool post);
   bool anyInFlight() const;
   ~Impl() {
     // Nothing may be destroyed while the device uses it.
@@ -688,28 +695,44 @@ ImageF GpuRenderer::Impl::renderDirect(const Scene& scene, const RenderSettings&
   gp.readColor = !post && (!async || slot.readback);
   if (post) postPass(slot).plan(W, H, *devicePost);
   if (async && bands.count == 1) {
-    // A frame in flight (submitFrame): recorded and submitted, not waited for; finishSlot takes
-    // its pixels when it has completed. Its work stays with the slot until then.
-    std::memcpy(slot.frameUbo.mapped, &f.frame, sizeof f.frame);
-    const MipSpec mip = mipSpec(s.texture);
-    slot.inFlight = ctx->submitAsync([&](VkCommandBuffer cmd) {
-      recordUploads(f, scene, mip, cmd);
-      allocateSets(f, cmd);
-      gp.frameSet = f.sets[0];
-      gp.firstMaterialSet = f.sets[1];
-      recordGeometryBand(*ctx, cmd, gp, 0, H);
-      if (post)
-        postPass(slot).recordFromImage(cmd, slot.targets.color.image.get(), key.colorFormat);
-    });
-    slot.work = std::move(work);
-    slot.postOnDevice = post;
-    slot.height = H;
-    postDone = post;
+    submitInFlight(std::move(work), scene, s, gp, post);
     return ImageF{};
   }
   ImageF out;
   recordBands(f, scene, s, gp, bands, depth, out, post);
   return out;
+}
+
+// A frame in flight (submitFrame): recorded and submitted, not waited for; finishSlot takes its
+// pixels when it has completed. Its work stays with the slot until then.
+void GpuRenderer::Impl::submitInFlight(std::unique_ptr<FrameWork> work, const Scene& scene,
+                                       const RenderSettings& s, GeometryPass& gp, bool post) {
+  FrameSlot& slot = *cur;
+  FrameWork& f = *work;
+  std::memcpy(slot.frameUbo.mapped, &f.frame, sizeof f.frame);
+  const MipSpec mip = mipSpec(s.texture);
+  const VkFormat format = gp.key->colorFormat;
+  const auto record = [&](VkCommandBuffer cmd) {
+    recordUploads(f, scene, mip, cmd);
+    allocateSets(f, cmd);
+    gp.frameSet = f.sets[0];
+    gp.firstMaterialSet = f.sets[1];
+    recordGeometryBand(*ctx, cmd, gp, 0, gp.height);
+    if (post) postPass(slot).recordFromImage(cmd, slot.targets.color.image.get(), format);
+    if (slot.readback) return;
+    // For a presenter: the final image, copied on the device.
+    ctx->passBegin(cmd, "display");
+    recordToDisplay(*ctx, cmd, post ? postPass(slot).outputImage() : slot.targets.color.image.get(),
+                    post ? VK_FORMAT_R32G32B32A32_SFLOAT : format, gp.width, gp.height,
+                    slot.display);
+    ctx->passEnd(cmd, "display");
+  };
+  slot.inFlight = ctx->submitAsync(static_cast<int>(&slot - slots.data()), record);
+  slot.displayed = !slot.readback;
+  slot.work = std::move(work);
+  slot.postOnDevice = post;
+  slot.height = gp.height;
+  postDone = post;
 }
 
 void GpuRenderer::Impl::recordBands(FrameWork& f, const Scene& scene, const RenderSettings& s,
@@ -771,6 +794,7 @@ void GpuRenderer::Impl::finishSlot(FrameSlot& slot) {
     copyBandToHost(slot.targets, 0, slot.height, 1, slot.result, nullptr);
   }
   slot.hasResult = slot.readback;
+  if (slot.displayed) lastDisplay = &slot;
 }
 
 void GpuRenderer::Impl::finishAll() {
@@ -919,8 +943,11 @@ std::vector<Image> GpuRenderer::Impl::mipChain(const Image& image, bool srgb, co
 
 void GpuRenderer::Impl::releaseCaches() {
   finishAll();
+  lastDisplay = nullptr;
   for (FrameSlot& slot : slots) {
     releaseTargets(slot.targets);
+    { GpuImage old = std::move(slot.display); }
+    slot.displayed = false;
     slot.post.reset();
     slot.id = 0;
     slot.result = ImageF{};
@@ -987,11 +1014,13 @@ const std::string& GpuRenderer::cacheDir() const {
 }
 
 std::vector<Image> GpuRenderer::textureMipChain(const Image& image, bool srgb, const MipSpec& mip) {
+  impl_->finishAll();  // a synchronous submission: nothing in flight (the query pool, the queue)
   return impl_->mipChain(image, srgb, mip);
 }
 
 ImageF GpuRenderer::postProcess(const ImageF& linear, const PostSettings& s, const ImageF* depth,
                                 SmaaPassImages* passes) {
+  impl_->finishAll();  // slot 0's post pass and the query pool: nothing in flight
   return impl_->postPass().run(linear, s, depth, passes);
 }
 
@@ -1038,6 +1067,12 @@ void GpuRenderer::reloadShaders() {
 }
 gpu::VkContext& GpuRenderer::Internals::context(GpuRenderer& r) {
   return *r.impl_->ctx;
+}
+
+GpuRenderer::Internals::Display GpuRenderer::Internals::display(GpuRenderer& r) {
+  const FrameSlot* s = r.impl_->lastDisplay;
+  if (!s || !s->display.image) return {};
+  return {s->display.image.get(), s->display.view.get(), s->display.width, s->display.height};
 }
 
 std::vector<DeviceCaps> enumerateDevices() {

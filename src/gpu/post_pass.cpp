@@ -775,6 +775,10 @@ void PostPass::recordFromImage(VkCommandBuffer cmd, VkImage image, VkFormat form
   impl_->recordPasses(cmd);
 }
 
+VkImage PostPass::outputImage() const {
+  return impl_->r.smaa ? impl_->t.dst.image.get() : impl_->t.src.image.get();
+}
+
 ImageF PostPass::result() {
   return impl_->result(nullptr);
 }

@@ -38,6 +38,9 @@ class PostPass {
   void recordFromImage(VkCommandBuffer cmd, VkImage image,
                        VkFormat format = VK_FORMAT_R32G32B32A32_SFLOAT);
   ImageF result();
+  // After recordFromImage: the pass's output image (RGBA32F, TRANSFER_SRC_OPTIMAL, its writes
+  // available to transfers).
+  VkImage outputImage() const;
 
  private:
   struct Impl;

@@ -576,7 +576,7 @@ void VkContext::setName(VkObjectType type, uint64_t handle, const std::string& n
   (void)r;
 }
 
-VkCommandBuffer VkContext::beginOneShot() {
+VkCommandBuffer VkContext::beginOneShot(int lane) {
   VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
   ai.commandPool = commandPool_;
   ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
@@ -591,18 +591,23 @@ VkCommandBuffer VkContext::beginOneShot() {
     throwVkError(r, "vkBeginCommandBuffer", __FILE__, __LINE__);
   }
   recorded_.clear();
-  queriesUsed_ = 0;
+  // Three ranges of the pool: synchronous submissions (which may run while frames are in flight:
+  // a pass's one-time set-up) and the two lanes of frames in flight, so that no reset or write
+  // of one touches a query another submission still has to be read.
+  queryBase_ = lane < 0 ? 0 : kSyncQueries + static_cast<uint32_t>(lane) * kLaneQueries;
+  queryEnd_ = queryBase_ + (lane < 0 ? kSyncQueries : kLaneQueries);
+  queriesUsed_ = queryBase_;
   if (profiling_ && queryPool_) {
     // Queries must be reset before they are written (VUID-vkCmdWriteTimestamp2-None-03864);
     // outside any render pass instance, first in the command buffer.
-    vkCmdResetQueryPool(cmd, queryPool_, 0, kMaxQueries);
+    vkCmdResetQueryPool(cmd, queryPool_, queryBase_, queryEnd_ - queryBase_);
     recorded_.push_back({"submission", writeTimestamp(cmd)});
   }
   return cmd;
 }
 
 uint32_t VkContext::writeTimestamp(VkCommandBuffer cmd) {
-  if (queriesUsed_ >= kMaxQueries) return UINT32_MAX;  // out of queries: that pass goes unmeasured
+  if (queriesUsed_ >= queryEnd_) return UINT32_MAX;  // out of queries: that pass goes unmeasured
   const uint32_t q = queriesUsed_++;
   // ALL_COMMANDS: the timestamp is taken once every earlier command has finished (spec 18.5).
   vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, queryPool_, q);
@@ -614,7 +619,7 @@ void VkContext::setProfiling(bool on) {
   if (on && !queryPool_ && timestampValidBits_ > 0) {
     VkQueryPoolCreateInfo ci{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     ci.queryType = VK_QUERY_TYPE_TIMESTAMP;
-    ci.queryCount = kMaxQueries;
+    ci.queryCount = kSyncQueries + 2 * kLaneQueries;
     MOIRE_VK_CHECK(vkCreateQueryPool(device_, &ci, nullptr, &queryPool_));
     name(VK_OBJECT_TYPE_QUERY_POOL, queryPool_, "pass timestamps");
   }
@@ -696,11 +701,11 @@ void VkContext::waitFence(VkFence fence) {
   }
 }
 
-void VkContext::readPassTimes() {
-  if (queriesUsed_ == 0) return;
-  std::vector<uint64_t> ticks(queriesUsed_);
+void VkContext::readPassTimes(std::vector<OpenPass>& passes, uint32_t base, uint32_t end) {
+  if (end <= base) return;
+  std::vector<uint64_t> ticks(end - base);
   MOIRE_VK_CHECK(vkGetQueryPoolResults(
-      device_, queryPool_, 0, queriesUsed_, ticks.size() * sizeof(uint64_t), ticks.data(),
+      device_, queryPool_, base, end - base, ticks.size() * sizeof(uint64_t), ticks.data(),
       sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
   // Only the low timestampValidBits bits count (spec 18.5); the difference is taken modulo
   // 2^bits so a wrap between the two stamps still gives the right span. timestampPeriod is
@@ -708,9 +713,10 @@ void VkContext::readPassTimes() {
   const uint64_t mask =
       timestampValidBits_ >= 64 ? ~uint64_t{0} : (uint64_t{1} << timestampValidBits_) - 1;
   const double period = properties_.limits.timestampPeriod;
-  for (const OpenPass& p : recorded_) {
-    if (p.begin >= queriesUsed_ || p.end >= queriesUsed_) continue;
-    const double ms = static_cast<double>((ticks[p.end] - ticks[p.begin]) & mask) * period * 1e-6;
+  for (const OpenPass& p : passes) {
+    if (p.begin < base || p.end < base || p.begin >= end || p.end >= end) continue;
+    const double ms =
+        static_cast<double>((ticks[p.end - base] - ticks[p.begin - base]) & mask) * period * 1e-6;
     auto it = std::find_if(passTimes_.begin(), passTimes_.end(),
                            [&](const PassTime& t) { return t.pass == p.pass; });
     if (it == passTimes_.end())
@@ -718,7 +724,7 @@ void VkContext::readPassTimes() {
     else
       it->ms += ms;
   }
-  recorded_.clear();
+  passes.clear();
 }
 
 void VkContext::endOneShotAndWait(VkCommandBuffer cmd) {
@@ -734,12 +740,19 @@ void VkContext::endOneShotAndWait(VkCommandBuffer cmd) {
   if (timed) recorded_[0].end = writeTimestamp(cmd);
   OwnedFence fence = submitWithFence(cmd);
   waitFence(fence.get());
-  if (timed) readPassTimes();
+  if (timed) readPassTimes(recorded_, queryBase_, queriesUsed_);
 }
 
 VkContext::InFlight VkContext::endOneShot(VkCommandBuffer cmd) {
   InFlight f;
   f.cmd = cmd;
+  if (profiling_ && queryPool_ && !recorded_.empty()) {
+    recorded_[0].end = writeTimestamp(cmd);
+    f.passes = std::move(recorded_);
+    f.queryBase = queryBase_;
+    f.queryEnd = queriesUsed_;
+  }
+  recorded_.clear();
   try {
     f.fence = submitWithFence(cmd);
   } catch (...) {
@@ -761,6 +774,7 @@ void VkContext::wait(InFlight& f) {
     }
   } release{*this, f};
   waitFence(f.fence.get());
+  readPassTimes(f.passes, f.queryBase, f.queryEnd);
 }
 
 bool validPipelineCacheHeader(const std::vector<uint8_t>& data,

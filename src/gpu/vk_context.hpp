@@ -175,57 +175,58 @@ class VkContext {
     endOneShotAndWait(cmd);
   }
 
-  // A submission that is not waited for (frames in flight): its command buffer and fence.
+  struct OpenPass {
+    std::string pass;
+    uint32_t begin = 0, end = UINT32_MAX;  // query indices
+  };
+  // A submission that is not waited for (frames in flight): its command buffer and fence, and
+  // the passes it timed with their queries.
   struct InFlight {
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     OwnedFence fence;
+    std::vector<OpenPass> passes;
+    uint32_t queryBase = 0, queryEnd = 0;
     bool pending() const { return cmd != VK_NULL_HANDLE; }
   };
-  // Records with `record` into a fresh command buffer and submits it without waiting. Not timed:
-  // the one query pool holds the timestamps of one submission at a time (profiling is off while
-  // it records). Every other submission on the queue still runs in submission order.
+  // Records with `record` into a fresh command buffer and submits it without waiting. `lane`
+  // (0 or 1) gives it its own range of the query pool, so that two in flight and the
+  // synchronous submissions between them are timed apart. Submissions on the queue run in
+  // submission order.
   template <class F>
-  InFlight submitAsync(F&& record) {
-    const bool wasProfiling = profiling_;
-    profiling_ = false;
+  InFlight submitAsync(int lane, F&& record) {
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     try {
-      cmd = beginOneShot();
+      cmd = beginOneShot(lane);
       record(cmd);
     } catch (...) {
       if (cmd) vkFreeCommandBuffers(device_, commandPool_, 1, &cmd);
-      profiling_ = wasProfiling;
       throw;
     }
-    profiling_ = wasProfiling;
     return endOneShot(cmd);
   }
-  // Waits for it (bounded by --timeout, as submitNow) and frees its command buffer; nothing for
-  // one that is not pending.
+  // Waits for it (bounded by --timeout, as submitNow), adds its pass times (takePassTimes) and
+  // frees its command buffer; nothing for one that is not pending.
   void wait(InFlight& f);
 
  private:
   void destroy();
-  VkCommandBuffer beginOneShot();
+  VkCommandBuffer beginOneShot(int lane = -1);
   void endOneShotAndWait(VkCommandBuffer cmd);
   InFlight endOneShot(VkCommandBuffer cmd);
   OwnedFence submitWithFence(VkCommandBuffer cmd);
   void waitFence(VkFence fence);
-  void readPassTimes();
+  void readPassTimes(std::vector<OpenPass>& passes, uint32_t base, uint32_t end);
   uint32_t writeTimestamp(VkCommandBuffer cmd);
   void createPipelineCache(const std::string& file);
 
   // Profiling: one pool reset at the start of each one-shot command buffer.
-  static constexpr uint32_t kMaxQueries = 128;
+  static constexpr uint32_t kSyncQueries = 128, kLaneQueries = 64;
   bool profiling_ = false;
   uint32_t timestampValidBits_ = 0;
   VkQueryPool queryPool_ = VK_NULL_HANDLE;
-  uint32_t queriesUsed_ = 0;
-  struct OpenPass {
-    std::string pass;
-    uint32_t begin = 0, end = UINT32_MAX;
-  };
-  std::vector<OpenPass> recorded_;  // passes of the command buffer being recorded
+  uint32_t queriesUsed_ = 0;                          // the next query index
+  uint32_t queryBase_ = 0, queryEnd_ = kSyncQueries;  // the recording's range
+  std::vector<OpenPass> recorded_;                    // passes of the command buffer being recorded
   std::vector<PassTime> passTimes_;
 
   VkPipelineCache pipelineCache_ = VK_NULL_HANDLE;

@@ -339,9 +339,10 @@ void Presenter::ensureTexture(Texture& t, uint32_t w, uint32_t h, const char* na
 }
 
 void Presenter::writeDescriptors() {
+  const auto view = [](const Texture& t) { return t.external ? t.external : t.image.view.get(); };
   VkDescriptorImageInfo info[2] = {
-      {nearest_.get(), tex_[0].image.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-      {nearest_.get(), tex_[1].image.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
+      {nearest_.get(), view(tex_[0]), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+      {nearest_.get(), view(tex_[1]), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
   VkWriteDescriptorSet w[2]{};
   for (uint32_t i = 0; i < 2; ++i) {
     w[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
@@ -515,8 +516,28 @@ Presenter::~Presenter() {
   if (surface_) vkDestroySurfaceKHR(ctx_->instance(), surface_, nullptr);
 }
 
+void Presenter::showDevice(int slot, VkImageView view, uint32_t w, uint32_t h) {
+  Texture& t = tex_[slot];
+  if (t.external == view && t.externalWidth == w && t.externalHeight == h) return;
+  // The descriptor set is rewritten: the previous draw, which may read it, completes first.
+  VkFence fence = frameFence_.get();
+  MOIRE_VK_CHECK(vkWaitForFences(ctx_->device(), 1, &fence, VK_TRUE, UINT64_MAX));
+  t.external = view;
+  t.externalWidth = w;
+  t.externalHeight = h;
+  t.pending = false;
+  t.valid = true;
+  writeDescriptors();
+}
+
 void Presenter::upload(int slot, const ImageF& image) {
   Texture& t = tex_[slot];
+  if (t.external) {
+    VkFence fence = frameFence_.get();
+    MOIRE_VK_CHECK(vkWaitForFences(ctx_->device(), 1, &fence, VK_TRUE, UINT64_MAX));
+    t.external = VK_NULL_HANDLE;
+    writeDescriptors();
+  }
   ensureTexture(t, static_cast<uint32_t>(image.width), static_cast<uint32_t>(image.height),
                 slot == 0 ? "viewer: image A" : "viewer: image B");
   std::memcpy(t.staging.mapped, image.pixels.data(), image.pixels.size() * sizeof(float));
@@ -530,10 +551,10 @@ bool Presenter::holds(int slot) const {
   return tex_[slot].valid;
 }
 uint32_t Presenter::imageWidth(int slot) const {
-  return tex_[slot].image.width;
+  return tex_[slot].external ? tex_[slot].externalWidth : tex_[slot].image.width;
 }
 uint32_t Presenter::imageHeight(int slot) const {
-  return tex_[slot].image.height;
+  return tex_[slot].external ? tex_[slot].externalHeight : tex_[slot].image.height;
 }
 
 std::string Presenter::noVsyncMode() const {

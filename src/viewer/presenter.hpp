@@ -45,6 +45,11 @@ class Presenter {
   void buildComposite(const std::string& shaderDir, const std::string& cacheDir);
   // Copies `image` into the staging buffer of slot 0 (A) or 1 (B); drawn from the next draw().
   void upload(int slot, const ImageF& image);
+  // Samples `view` (w x h, RGBA32F, SHADER_READ_ONLY_OPTIMAL once the submissions before the
+  // next draw() have run: the renderer's display image, GpuRenderer::Internals::display) as
+  // slot 0 (A) or 1 (B) from the next draw() on, instead of an uploaded image: no host copy.
+  // The view must stay valid until another showDevice or upload of the slot.
+  void showDevice(int slot, VkImageView view, uint32_t w, uint32_t h);
   bool pending() const;        // an upload waits for the next draw()
   bool holds(int slot) const;  // the slot has been uploaded to at least once
   uint32_t imageWidth(int slot) const;
@@ -78,6 +83,9 @@ class Presenter {
     gpu::Buffer staging;
     bool pending = false;  // staging holds new texels to copy
     bool valid = false;    // uploaded at least once (then SHADER_READ_ONLY_OPTIMAL)
+    // showDevice: another owner's image sampled instead (null: `image`).
+    VkImageView external = VK_NULL_HANDLE;
+    uint32_t externalWidth = 0, externalHeight = 0;
   };
   void createRenderPass();
   bool createSwapchain();  // false while the window has no area (minimised)

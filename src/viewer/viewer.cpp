@@ -156,6 +156,8 @@ class Viewer {
   void handleInput();
   void buildPanel();
   void renderImages();
+  void renderA(const RenderSettings& sa);
+  void showA(ImageF host);
   bool drawFrame(bool captureWindow);
   void writeStatus();
   double frameAverage() const {
@@ -205,6 +207,12 @@ class Viewer {
   bool dirty_ = true;
   bool continuous_ = false;
   ImageF imageA_, imageB_;
+  // A is presented from the renderer's device image (no host copy) unless the frame had to be
+  // made on the host (FSAA, emulated locations, bands): then imageA_ holds it. settingsA_ is
+  // what A was rendered with (a screenshot renders it again with readback).
+  bool aOnDevice_ = false;
+  RenderSettings settingsA_;
+  uint64_t inFlightA_ = 0;  // "render every frame": the frame rendering while the last is shown
   bool haveB_ = false;
   ViewMode view_ = ViewMode::A;
   BSource bSource_ = BSource::SettingsB;
@@ -842,6 +850,36 @@ void Viewer::buildPanel() {
   ImGui::End();
 }
 
+// A frame of A, rendered on the device and presented from there. With "render every frame" two
+// frames are in flight: this frame renders while the one before it is shown (one frame of
+// latency, the device never idle while the host records); otherwise the frame is shown at once.
+void Viewer::renderA(const RenderSettings& sa) {
+  settingsA_ = sa;
+  if (!continuous_ && inFlightA_ != 0) gpu_->waitFrame(std::exchange(inFlightA_, 0));
+  const uint64_t id = gpu_->submitFrame(*scene_, sa, false);
+  if (!continuous_) {
+    showA(gpu_->waitFrame(id));
+    return;
+  }
+  const uint64_t previous = std::exchange(inFlightA_, id);
+  if (previous != 0) showA(gpu_->waitFrame(previous));
+}
+
+// A completed frame: its pixels when it was made on the host, else the renderer's display image.
+void Viewer::showA(ImageF host) {
+  if (!host.empty()) {
+    imageA_ = std::move(host);
+    aOnDevice_ = false;
+    presenter_->upload(0, imageA_);
+    return;
+  }
+  const GpuRenderer::Internals::Display d = GpuRenderer::Internals::display(*gpu_);
+  if (!d.view) return;
+  aOnDevice_ = true;
+  imageA_ = ImageF{};
+  presenter_->showDevice(0, d.view, d.width, d.height);
+}
+
 void Viewer::renderImages() {
   const bool parsed = parseDocs();
   if (!dirty_ && !continuous_) return;
@@ -851,20 +889,23 @@ void Viewer::renderImages() {
   const auto t0 = std::chrono::steady_clock::now();
   try {
     if (showEnv_ && env_) {
+      if (inFlightA_ != 0) gpu_->waitFrame(std::exchange(inFlightA_, 0));
       imageA_ = envImage_;
+      aOnDevice_ = false;
       passTimes_.clear();
+      presenter_->upload(0, imageA_);
     } else {
-      imageA_ = gpu_->render(*scene_, sa);
-      passTimes_ = gpu_->takePassTimes();  // the passes of this render
+      renderA(sa);
+      passTimes_ = gpu_->takePassTimes();  // the passes of the frames completed here
     }
     renderError_.clear();
   } catch (const std::exception& e) {
     renderError_ = e.what();
+    inFlightA_ = 0;
     return;
   }
   renderMs_ =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  presenter_->upload(0, imageA_);
 
   const bool wantB = view_ != ViewMode::A;
   if (!wantB) return;
@@ -943,12 +984,15 @@ bool Viewer::drawFrame(bool captureWindow) {
 }
 
 void Viewer::writeRenderScreenshot(const std::string& path) {
-  if (imageA_.width == 0) {
+  if (imageA_.width == 0 && !aOnDevice_) {
     std::cerr << "moire: no frame rendered yet; screenshot " << path << " not written" << std::endl;
     return;
   }
   try {
-    writeImage(imageA_, path);  // linear float: EXR exact, PNG the same encode as `moire render`
+    // A presented from the device has no host copy: the same frame rendered again, read back
+    // (the renderer is deterministic: the same settings give the same pixels).
+    const ImageF shot = aOnDevice_ ? gpu_->render(*scene_, settingsA_) : imageA_;
+    writeImage(shot, path);  // linear float: EXR exact, PNG the same encode as `moire render`
     lastMessage_ = "wrote " + path;
     std::cout << "moire: wrote " << path << std::endl;
   } catch (const std::exception& e) {
@@ -980,7 +1024,8 @@ void Viewer::writeStatus() {
             {"render_ms", renderMs_},
             {"composite_ms", presenter_->compositeMs()},
             {"passes", passes},
-            {"image", {imageA_.width, imageA_.height}},
+            {"image", {presenter_->imageWidth(0), presenter_->imageHeight(0)}},
+            {"presented_from_device", aOnDevice_},
             {"scene", scenePath_},
             {"scene_reloads", sceneReloads_},
             {"gltf", loadedGltf_},

@@ -181,8 +181,27 @@ TEST_F(GpuFrameFlow, FramesInFlightAreTheFramesRenderedOneByOne) {
   }
   // Waited-for frames are gone; without readback a frame stays on the device.
   EXPECT_THROW(renderer_->waitFrame(ids.front()), std::invalid_argument);
-  const uint64_t dark = renderer_->submitFrame(scene, frames[0], false);
-  EXPECT_TRUE(renderer_->waitFrame(dark).empty());
+  // Frames in flight are timed each in its half of the query pool: both frames' passes.
+  renderer_->setProfiling(true);
+  renderer_->takePassTimes();
+  const uint64_t a = renderer_->submitFrame(scene, frames[1], false);
+  const uint64_t b = renderer_->submitFrame(scene, frames[2], false);
+  EXPECT_TRUE(renderer_->waitFrame(a).empty());  // no readback: the frame stays on the device
+  renderer_->waitFrame(b);
+  if (renderer_->timestampsSupported()) {
+    double submissions = 0.0, geometry = 0.0;
+    int geometryPasses = 0;
+    for (const GpuPassTime& t : renderer_->takePassTimes()) {
+      if (t.pass == "submission") submissions += t.ms;
+      if (t.pass == "geometry") {
+        geometry += t.ms;
+        ++geometryPasses;
+      }
+    }
+    EXPECT_EQ(geometryPasses, 1);  // summed over the two frames under one name
+    EXPECT_GT(geometry, 0.0);
+    EXPECT_LE(geometry, submissions * 1.0001 + 1e-6);
+  }
   EXPECT_TRUE(renderer_->validationMessages().empty());
 }
 

@@ -10,12 +10,14 @@ warm-up, run with one frame per step: the shader reload at the end of each cycle
 pipeline, and lavapipe's LLVM compiles of the ~10 pipelines the next cycle rebuilds leave the
 heap growing for about 8 cycles before it stays at its working size (docs/TESTING.md has the
 curve; without the reload step it is flat after one cycle). The baseline is the status at the end
-of the warm-up; then cycles run with --step-frames frames per step until --frames frames have
+of the first cycle after the warm-up (run as the measured ones are: two frames are in flight, and
+each frame slot keeps the targets of what it last rendered); then cycles run with --step-frames frames per step until --frames frames have
 been drawn after the baseline. Every measured cycle must end with exactly the baseline's device
 memory (bytes and number of allocations), and resident memory at the last frame may exceed the
 baseline by less than --max-rss-growth-mb (5 MB: the issue's bound). Exit 0 when both hold, 1
 otherwise; the result is printed as JSON. A frame takes the viewer's full path every time:
-`continuous on` renders the scene each frame, uploads it and composites it with the panel.
+`continuous on` renders the scene each frame, uploads it and composites it with the panel (presented from the renderer's
+device image).
 
 usage: run_viewer_soak.py MOIRE SCENE [--frames N] [--size WxH] [--window WxH]
 """
@@ -182,7 +184,11 @@ def main():
                  "device_memory_bytes": s["device_memory_bytes"],
                  "device_allocations": s["device_allocations"], "warmup": warm}
         samples.append(point)
-        if cycles == max(a.warmup_cycles, 1):
+        # The baseline is the end of the first cycle run as the measured ones are (step_frames
+        # frames a step): the renderer keeps two frames in flight, each slot holding the targets
+        # of the settings it last rendered, so after one-frame warm-up steps the two slots hold
+        # two different steps' targets, and after longer steps both hold the last step's.
+        if cycles == a.warmup_cycles + 1:
             baseline = point
             warmup_wall = time.monotonic() - start
         if baseline is not None and s["frame"] >= baseline["frame"] + a.frames:

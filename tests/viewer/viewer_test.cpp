@@ -362,7 +362,11 @@ TEST_F(Viewer, PanelGreysOutWhatLavapipeCannotDo) {
     names.insert(p["pass"].get<std::string>());
   }
   EXPECT_TRUE(names.count("geometry")) << s["passes"].dump();
-  EXPECT_TRUE(names.count("readback")) << s["passes"].dump();
+  // Presented from the device: the frame is copied into the display image on the device and
+  // never read back to the host.
+  EXPECT_TRUE(names.count("display")) << s["passes"].dump();
+  EXPECT_FALSE(names.count("readback")) << s["passes"].dump();
+  EXPECT_TRUE(s["presented_from_device"].get<bool>());
 }
 
 TEST_F(Viewer, BadInputIsOneErrorLine) {

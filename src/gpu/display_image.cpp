@@ -1,0 +1,53 @@
+#include "gpu/display_image.hpp"
+
+#include <utility>
+
+#include "gpu/vk_check.hpp"
+
+namespace moire::gpu {
+
+void recordToDisplay(VkContext& ctx, VkCommandBuffer cmd, VkImage src, VkFormat srcFormat,
+                     uint32_t w, uint32_t h, GpuImage& display) {
+  if (!display.image || display.width != w || display.height != h) {
+    // A presenter may still be sampling the old image in a submission that has not completed:
+    // a size change (rare) waits for the device before it goes.
+    if (display.image) MOIRE_VK_CHECK(vkDeviceWaitIdle(ctx.device()));
+    { GpuImage old = std::move(display); }
+    ImageDesc d;
+    d.width = w;
+    d.height = h;
+    d.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+    d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    display = createImage(ctx, d, "display image");
+  }
+  // Earlier: a presenter sampled it (FRAGMENT_SHADER reads: WAR) or a frame copied into it
+  // (transfer writes: WAW). UNDEFINED: its old contents are not needed.
+  barrier(cmd, {display.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL});
+  if (srcFormat == VK_FORMAT_R32G32B32A32_SFLOAT) {
+    VkImageCopy c{};
+    c.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    c.dstSubresource = c.srcSubresource;
+    c.extent = {w, h, 1};
+    vkCmdCopyImage(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, display.image.get(),
+                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &c);
+  } else {
+    // A 16-bit float target: a 1:1 NEAREST blit widens each texel exactly.
+    VkImageBlit b{};
+    b.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    b.dstSubresource = b.srcSubresource;
+    b.srcOffsets[1] = {static_cast<int32_t>(w), static_cast<int32_t>(h), 1};
+    b.dstOffsets[1] = b.srcOffsets[1];
+    vkCmdBlitImage(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, display.image.get(),
+                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &b, VK_FILTER_NEAREST);
+  }
+  barrier(cmd, {display.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+}
+
+}  // namespace moire::gpu
