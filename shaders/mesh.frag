@@ -16,7 +16,7 @@ layout(location = 0) in vec3 vNormal;
 layout(location = 1) in vec2 vUv;  // selected and transformed in mesh.vert (see there why)
 layout(location = 2) in vec4 vColor;
 layout(location = 3) noperspective in vec2 vUvAffine;  // render.texture.interpolation = affine
-layout(location = 4) flat in uvec4 vTexMode;           // DrawData::texMode, via mesh.vert
+layout(location = 4) flat in uvec4 vTexMode;           // texMode.xy, flags, alphaMode (mesh.vert)
 layout(location = 5) flat in vec4 vTexLod;             // DrawData::texLod, via mesh.vert
 layout(location = 6) in vec3 vWorldPos;                // world-space position
 layout(location = 7) in vec3 vObjPos;                  // object-space position
@@ -26,7 +26,8 @@ layout(location = 10) in vec2 vUv0;                    // raw TEXCOORD_0 (light 
 layout(location = 14) in vec4 vMapCoord;               // projection mappings: proxy space
 layout(location = 15) flat in uvec4 vMapFlat;          // mapping type, render.debug, repeat
 layout(location = 11) in vec4 vSpecial;                // special maps: 1D / 3D coordinates
-layout(location = 12) flat in uvec4 vSpecialMode;      // special maps: mode, double-sided
+layout(location = 12) flat in uvec4 vSpecialMode;  // special maps: mode, double-sided; alphaCutoff
+layout(location = 13) flat in vec4 vBaseColorFactor;   // DrawData::baseColorFactor
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_TEX1D) uniform sampler1D specialTex1D;
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_TEX3D) uniform sampler3D specialTex3D;
 
@@ -58,7 +59,10 @@ layout(constant_id = 12) const bool kSpecial = false;
 layout(constant_id = 14) const uint kShaderFilter = 15u;
 
 void main() {
-  DrawData d = draws[pc.drawIndex];
+  // The draw's constants from flat inputs (mesh.vert); the storage buffer only in the variants
+  // that need more of DrawData (light maps, reflection).
+  const uint flags = vTexMode.z, alphaMode = vTexMode.w;
+  const float alphaCutoff = uintBitsToFloat(vSpecialMode.z);
 
   // Sampled before any discard so that implicit derivatives stay defined for the whole quad.
   // Every input of the derivatives is an interpolated or flat input (never a storage-buffer
@@ -162,7 +166,7 @@ void main() {
                      ts, uv, ddx, ddy);
   }
   if (!mapInside) tex = vec4(0.0, 0.0, 0.0, 1.0);
-  vec4 base = d.baseColorFactor * tex * colorIn;
+  vec4 base = vBaseColorFactor * tex * colorIn;
   // Special texture maps (special_maps.glsl), before any discard: the 1D lookups take quad
   // derivatives.
   SpecialResult special = SpecialResult(vec3(1.0), false, vec3(0.0), false);
@@ -173,41 +177,41 @@ void main() {
   }
 
   const bool lit =
-      frame.lightDirection.w != 0.0 && (d.flags & MOIRE_FLAG_UNLIT) == 0u && !special.unlit;
-  if (kLightmap && (d.flags & MOIRE_FLAG_LIGHTMAP) != 0u) {
+      frame.lightDirection.w != 0.0 && (flags & MOIRE_FLAG_UNLIT) == 0u && !special.unlit;
+  if (kLightmap && (flags & MOIRE_FLAG_LIGHTMAP) != 0u) {
     // Light maps (issue 7, lightmap.glsl): L replaces or scales the lighting of the else branch.
     vec3 n = normalize(normalIn);
-    if ((d.flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) n = -n;
+    if ((flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) n = -n;
     const vec3 lambert = frame.lightColor.a * frame.lightColor.rgb *
                          max(dot(n, -normalize(frame.lightDirection.xyz)), 0.0);
-    const vec2 lmUv = (d.flags & MOIRE_FLAG_LIGHTMAP_UV1) != 0u ? uv1In : uv0In;
+    const vec2 lmUv = (flags & MOIRE_FLAG_LIGHTMAP_UV1) != 0u ? uv1In : uv0In;
     base.rgb =
-        lightmapApply(base.rgb, d.flags, d.lightmap, lmUv, lit, frame.lightAmbient.x, lambert);
+        lightmapApply(base.rgb, flags, draws[pc.drawIndex].lightmap, lmUv, lit, frame.lightAmbient.x, lambert);
   } else if (lit) {
     vec3 n = normalize(normalIn);
-    if ((d.flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) n = -n;
+    if ((flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) n = -n;
     vec3 l = -normalize(frame.lightDirection.xyz);
     float intensity = frame.lightColor.a;
     const vec3 lambert = special.replaceLambert ? special.lambert : vec3(max(dot(n, l), 0.0));
     base.rgb *= frame.lightAmbient.x + intensity * frame.lightColor.rgb * lambert;
   }
-  if (kEnvironment && (d.flags & MOIRE_FLAG_REFLECTIVE) != 0u) {
+  if (kEnvironment && (flags & MOIRE_FLAG_REFLECTIVE) != 0u) {
     // Environment mapping (reflection.glsl): mix in the environment along r = reflect(v, n).
     vec3 nr = normalize(normalIn);
-    if ((d.flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) nr = -nr;
-    base.rgb = envReflect(base.rgb, worldPosIn, nr, d.envReflect);
+    if ((flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) nr = -nr;
+    base.rgb = envReflect(base.rgb, worldPosIn, nr, draws[pc.drawIndex].envReflect);
   }
 
-  if (d.alphaMode == MOIRE_ALPHA_BLEND) {
+  if (alphaMode == MOIRE_ALPHA_BLEND) {
     outColor = base;
   } else {
     // MASK with render.aa.alpha_to_coverage: no discard; the alpha written here becomes the
     // coverage (spec "Multisample Coverage") and is stored as written (no alphaToOne).
-    if ((d.flags & MOIRE_FLAG_ALPHA_TO_COVERAGE) != 0u) {
+    if ((flags & MOIRE_FLAG_ALPHA_TO_COVERAGE) != 0u) {
       outColor = base;
       return;
     }
-    if (d.alphaMode == MOIRE_ALPHA_MASK && base.a < d.alphaCutoff) discard;
+    if (alphaMode == MOIRE_ALPHA_MASK && base.a < alphaCutoff) discard;
     outColor = vec4(base.rgb, 1.0);
   }
 }

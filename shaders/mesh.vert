@@ -29,8 +29,12 @@ layout(location = 2) out vec4 vColor;
 // the per-draw texture state as flat inputs, which helper invocations receive like every lane
 // (a storage-buffer load in the fragment shader would read 0 there on lavapipe, see vUv).
 layout(location = 3) noperspective out vec2 vUvAffine;
-layout(location = 4) flat out uvec4 vTexMode;
+layout(location = 4) flat out uvec4 vTexMode;  // x, y: DrawData::texMode; z: flags; w: alphaMode
 layout(location = 5) flat out vec4 vTexLod;
+// The draw's material constants for every fragment: flat inputs, set up once per triangle, where
+// a storage-buffer load of DrawData in the fragment shader cost every fragment (a 464-byte
+// struct: 15 ms of a 1080p frame of the default scene on lavapipe, docs/PERFORMANCE.md).
+layout(location = 13) flat out vec4 vBaseColorFactor;
 // For the features that shade from positions rather than from the texture coordinate
 // (reflection, projection mappings, 3D textures, light maps): the world-space position, the
 // object-space position and normal (before DrawItem::world) and the raw TEXCOORD_1.
@@ -77,7 +81,8 @@ void main() {
   vUv = (mat3(d.uvTransform) * vec3(uvN, 1.0)).xy;
   vColor = inColor;
   vUvAffine = vUv;
-  vTexMode = d.texMode;
+  vTexMode = uvec4(d.texMode.xy, d.flags, d.alphaMode);
+  vBaseColorFactor = d.baseColorFactor;
   vTexLod = d.texLod;
   vMapCoord = d.mapMatrix * vec4(inPosition, 1.0);
   float heat = 0.0;
@@ -86,7 +91,9 @@ void main() {
   vMapFlat = uvec4(d.mapMode.x | d.mapMode.y << 8, floatBitsToUint(d.mapParams.x),
                    floatBitsToUint(d.mapParams.y), floatBitsToUint(heat));
   vSpecial = vec4(0.0);
-  vSpecialMode = uvec4(d.special.x, (d.flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u ? 1u : 0u, 0u, 0u);
+  // z: the material's alphaCutoff (MASK), as bits, beside the special-map mode.
+  vSpecialMode = uvec4(d.special.x, (d.flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u ? 1u : 0u,
+                       floatBitsToUint(d.alphaCutoff), 0u);
   if (d.special.x != MOIRE_SPECIAL_NONE) {
     const uint m = d.special.x;
     const float t = smVertexCoord(d, inPosition, world.xyz, inUv1);
