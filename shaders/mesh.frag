@@ -57,6 +57,11 @@ layout(constant_id = 12) const bool kSpecial = false;
 // The shader filter (MOIRE_FILTER_*) of every draw of this pipeline, so that mfFilter keeps only
 // that one (gpu_renderer.cpp kVarFilterShift); 15: the draw's vTexMode chooses at run time.
 layout(constant_id = 14) const uint kShaderFilter = 15u;
+// alphaMode MASK's discard, and render.texture.interpolation = affine: only in the pipelines of
+// draws that use them (a shader with a discard loses llvmpipe's early depth test for every
+// fragment; the affine coordinate is one more interpolant), docs/PERFORMANCE.md.
+layout(constant_id = 15) const bool kAlphaMask = true;
+layout(constant_id = 16) const bool kAffine = true;
 
 void main() {
   // The draw's constants from flat inputs (mesh.vert); the storage buffer only in the variants
@@ -129,7 +134,7 @@ void main() {
     outColor = vec4(mapDistortionColour(uintBitsToFloat(vMapFlat.w)), 1.0);
     return;
   }
-  vec2 uv = (mode & MOIRE_TEX_AFFINE) != 0u ? uvA : uvP;
+  vec2 uv = kAffine && (mode & MOIRE_TEX_AFFINE) != 0u ? uvA : uvP;
   // The kShaderPaths variant draws only shader-filtered textures and debug views
   // (gpu_renderer.cpp picks it from MOIRE_TEX_SHADER | the debug bits), so there the hardware
   // lookup below would be overwritten or unused; it is compiled out rather than branched around
@@ -211,7 +216,7 @@ void main() {
       outColor = base;
       return;
     }
-    if (alphaMode == MOIRE_ALPHA_MASK && base.a < alphaCutoff) discard;
+    if (kAlphaMask && alphaMode == MOIRE_ALPHA_MASK && base.a < alphaCutoff) discard;
     outColor = vec4(base.rgb, 1.0);
   }
 }

@@ -24,6 +24,9 @@ uint32_t drawVariant(const DrawData& d) {
   if ((d.flags & MOIRE_FLAG_SPECIAL) != 0u) variant |= kVarSpecial;
   // Reflective materials: mesh.frag constant_id 10.
   if ((d.flags & MOIRE_FLAG_REFLECTIVE) != 0u) variant |= kVarEnv;
+  if (d.alphaMode == MOIRE_ALPHA_MASK && (d.flags & MOIRE_FLAG_ALPHA_TO_COVERAGE) == 0u)
+    variant |= kVarMask;
+  if ((d.texMode.x & MOIRE_TEX_AFFINE) != 0u) variant |= kVarAffine;
   return variant;
 }
 
@@ -112,29 +115,32 @@ namespace {
 
 // mesh.frag's specialization constants (spec "Specialization Constants"): constant_id 0
 // kShaderPaths, 1 kAtCentre, 13 kLightmap, 11 kMapping, 10 kEnv, 12 kSpecial (VkBool32 each),
-// 14 kShaderFilter (uint32; 15: run-time dispatch), 2 kCentroid.
+// 14 kShaderFilter (uint32; 15: run-time dispatch), 2 kCentroid, 15 kAlphaMask, 16 kAffine.
 struct FragSpecialization {
-  uint32_t values[8];
-  VkSpecializationMapEntry entries[8];
+  static constexpr uint32_t kCount = 10;
+  uint32_t values[kCount];
+  VkSpecializationMapEntry entries[kCount];
   VkSpecializationInfo info{};
   FragSpecialization(const MeshPipeKey& key, uint32_t variant) {
     const auto on = [&](uint32_t bit) { return (variant & bit) != 0u ? VK_TRUE : VK_FALSE; };
-    const uint32_t filterBits = variant >> kVarFilterShift;
-    const uint32_t v[8] = {on(kVarShaderPaths),
-                           key.atCentre ? VK_TRUE : VK_FALSE,
-                           on(kVarLightmap),
-                           on(kVarMapping),
-                           on(kVarEnv),
-                           on(kVarSpecial),
-                           filterBits == 0u ? 15u : filterBits - 1u,
-                           key.centroid ? VK_TRUE : VK_FALSE};
+    const uint32_t filterBits = (variant >> kVarFilterShift) & 7u;  // bits 5-7
+    const uint32_t v[kCount] = {on(kVarShaderPaths),
+                                key.atCentre ? VK_TRUE : VK_FALSE,
+                                on(kVarLightmap),
+                                on(kVarMapping),
+                                on(kVarEnv),
+                                on(kVarSpecial),
+                                filterBits == 0u ? 15u : filterBits - 1u,
+                                key.centroid ? VK_TRUE : VK_FALSE,
+                                on(kVarMask),
+                                on(kVarAffine)};
     static_assert(sizeof(VkBool32) == sizeof(uint32_t));
-    constexpr uint32_t ids[8] = {0, 1, 13, 11, 10, 12, 14, 2};
-    for (uint32_t i = 0; i < 8; ++i) {
+    constexpr uint32_t ids[kCount] = {0, 1, 13, 11, 10, 12, 14, 2, 15, 16};
+    for (uint32_t i = 0; i < kCount; ++i) {
       values[i] = v[i];
       entries[i] = {ids[i], i * 4u, 4u};
     }
-    info.mapEntryCount = 8;
+    info.mapEntryCount = kCount;
     info.pMapEntries = entries;
     info.dataSize = sizeof values;
     info.pData = values;

@@ -33,12 +33,13 @@ enum Variant : uint32_t {
   kVarMapping = 4u,      // constant_id 11: projection mappings and the heat map
   kVarEnv = 8u,          // constant_id 10: reflection and environment background
   kVarSpecial = 16u,     // constant_id 12: 1D/3D textures, classification
+  kVarMask = 256u,       // constant_id 15: alphaMode MASK's discard (without alpha to coverage)
+  kVarAffine = 512u,     // constant_id 16: render.texture.interpolation = affine
 };
 // Bits 5-7: the shader filter (moire::TextureFilter + 1) that mesh.frag's kShaderFilter
 // (constant_id 14) compiles in alone; 0: chosen per draw at run time (the other filters'
 // masked-off code cost the anisotropic filters most of their time on llvmpipe).
 constexpr uint32_t kVarFilterShift = 5u;
-constexpr size_t kVariantCount = 256;
 // The variant a draw needs, from what its DrawData asks of mesh.frag.
 uint32_t drawVariant(const DrawData& d);
 
@@ -73,7 +74,7 @@ class MeshPipelines {
 
  private:
   struct Set {
-    std::array<OwnedPipeline, kVariantCount> opaque, blend, a2c;
+    std::map<uint32_t, OwnedPipeline> opaque, blend, a2c;  // by variant
   };
   OwnedPipeline make(const MeshPipeKey& key, BlendKind kind, uint32_t variant);
   OwnedPipeline makeBackground(int samples, int colorSamples, VkFormat colorFormat);
