@@ -109,24 +109,20 @@ namespace {
 // Collects writes whose infos live in the SetBindings / the caller's arrays until the update.
 struct Writes {
   std::vector<VkWriteDescriptorSet> list;
-  void image(VkDescriptorSet set, uint32_t binding, const VkDescriptorImageInfo* info) {
-    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    w.dstSet = set;
-    w.dstBinding = binding;
-    w.descriptorCount = 1;
-    w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    w.pImageInfo = info;
-    list.push_back(w);
-  }
-  void buffer(VkDescriptorSet set, uint32_t binding, VkDescriptorType type,
-              const VkDescriptorBufferInfo* info) {
+  VkWriteDescriptorSet& add(VkDescriptorSet set, uint32_t binding, VkDescriptorType type) {
     VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     w.dstSet = set;
     w.dstBinding = binding;
     w.descriptorCount = 1;
     w.descriptorType = type;
-    w.pBufferInfo = info;
-    list.push_back(w);
+    return list.emplace_back(w);
+  }
+  void image(VkDescriptorSet set, uint32_t binding, const VkDescriptorImageInfo* info) {
+    add(set, binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER).pImageInfo = info;
+  }
+  void buffer(VkDescriptorSet set, uint32_t binding, VkDescriptorType type,
+              const VkDescriptorBufferInfo* info) {
+    add(set, binding, type).pBufferInfo = info;
   }
 };
 

@@ -54,14 +54,6 @@ Scene texturedScene(const Image& img) {
   return s;
 }
 
-float maxAbsDiff(const ImageF& a, const ImageF& b) {
-  EXPECT_EQ(a.pixels.size(), b.pixels.size());
-  float m = 0.0f;
-  for (size_t i = 0; i < std::min(a.pixels.size(), b.pixels.size()); ++i)
-    m = std::max(m, std::abs(a.pixels[i] - b.pixels[i]));
-  return m;
-}
-
 // A second renderer with nothing cached (releaseCachedTargets empties its texture caches,
 // targets and environment; made once, a device costs ~0.3 s): the reference for what a render of
 // `s` must give.

@@ -50,14 +50,6 @@ std::set<std::string> passNames(GpuRenderer& r) {
   return out;
 }
 
-float maxAbsDiff(const ImageF& a, const ImageF& b) {
-  EXPECT_EQ(a.pixels.size(), b.pixels.size());
-  float m = 0.0f;
-  for (size_t i = 0; i < std::min(a.pixels.size(), b.pixels.size()); ++i)
-    m = std::max(m, std::abs(a.pixels[i] - b.pixels[i]));
-  return m;
-}
-
 TEST_F(GpuFrameFlow, PostOnTheDeviceIsThePostOnTheFrameReadBack) {
   const Scene scene = edgeScene();
   struct Case {

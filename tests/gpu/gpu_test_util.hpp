@@ -2,6 +2,8 @@
 // Hand-built scenes for the GPU tests: an orthographic glTF camera that maps one world unit to one
 // pixel, so pixel (x, y) has its centre at world (x + 0.5 - W/2, H/2 - y - 0.5); quads in the
 // z = const planes. Expected values in the tests come from this geometry, never from the renderer.
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -127,6 +129,15 @@ inline ::testing::AssertionResult near(glm::vec4 actual, glm::vec4 expected, flo
       return ::testing::AssertionFailure()
              << "actual " << str(actual) << " expected " << str(expected) << " tol " << tol;
   return ::testing::AssertionSuccess();
+}
+
+// The largest difference of any channel of any pixel (the sizes must match).
+inline float maxAbsDiff(const ImageF& a, const ImageF& b) {
+  EXPECT_EQ(a.pixels.size(), b.pixels.size());
+  float m = 0.0f;
+  for (size_t i = 0; i < std::min(a.pixels.size(), b.pixels.size()); ++i)
+    m = std::max(m, std::abs(a.pixels[i] - b.pixels[i]));
+  return m;
 }
 
 #define EXPECT_PIXEL(img, x, y, expected, tol)                           \
