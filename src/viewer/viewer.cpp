@@ -315,6 +315,10 @@ void Viewer::initVulkan() {
   for (uint32_t i = 0; i < n; ++i) go.instanceExtensions.emplace_back(exts[i]);
   go.deviceExtensions = {VK_KHR_SWAPCHAIN_EXTENSION_NAME};
   gpu_ = std::make_unique<GpuRenderer>(go);
+  // Whole frames up to 512 MiB of targets (1080p MSAA 8x): a frame in bands is made on the host
+  // and could not be presented from the device; the band budget exists to bound moire render's
+  // peak RSS on lavapipe, where an interactive viewer holds the frame anyway.
+  gpu_->setFrameBandBudget(uint64_t{512} << 20);
   gpu_->setProfiling(true);  // the panel shows the time of each pass (timestamp queries)
   ctx_ = &GpuRenderer::Internals::context(*gpu_);
 
