@@ -2,15 +2,17 @@
 // lens, screenshots, status and command files. The swapchain and the composite pass are
 // viewer/presenter.cpp.
 //
-// Frame structure (one frame in flight: the renderer itself submits and waits, so overlapping
-// frames would gain nothing on one queue):
+// Frame structure:
 //   1. events, file watches (shaders, scene), command file
 //   2. ImGui panel -> edits of the scene document (JSON) -> re-parse by io/scene_file
-//   3. when something changed: GpuRenderer::render (A, and B for an A/B compare); the CPU
-//      reference is asked for a render on its own thread and shown when it arrives
-//   4. Presenter::draw, one command buffer: upload A/B into sampled float images, composite (wipe /
-//   heat map /
-//      lens) + ImGui into the swapchain image, optional copy of it for --screenshot-window
+//   3. when something changed (or every frame with "render every frame"): A by
+//      GpuRenderer::submitFrame without readback, presented from the renderer's display image (two
+//      frames in flight when rendering every frame: frame N renders while N-1 is shown); B for an
+//      A/B compare by GpuRenderer::render; the CPU reference on its own thread, shown when it
+//      arrives
+//   4. Presenter::draw, one command buffer: uploads of host images (B, frames made on the host)
+//      into sampled float images, composite (wipe / heat map / lens) + ImGui into the swapchain
+//      image, optional copy of it for --screenshot-window
 //   5. submit, present; OUT_OF_DATE / SUBOPTIMAL / a new framebuffer size recreate the swapchain
 #include "viewer/viewer.hpp"
 
