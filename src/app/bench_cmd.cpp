@@ -361,11 +361,13 @@ json benchOne(GpuRenderer& gpu, Renderer* cpu, const Loaded& l, const std::strin
   g["passes"] = pj;
   g["bandwidth_bound"] = bound;
   g["latency_ms"] = g["wall_ms"];  // one frame with readback: what `moire render` waits for
-  if (g_opt.throughputFrames > 0) g["throughput"] = throughput(gpu, l.scene, s);
   const GpuMemoryStats mem = gpuMemoryStats();
   g["device_memory_peak_bytes"] = mem.peakBytes;
   g["device_memory_current_bytes"] = mem.currentBytes;
   g["peak_rss_bytes"] = peakRssBytes();
+  // After the memory figures: frames in flight hold a second frame slot (targets, post images),
+  // which is not what one frame of the configuration needs.
+  if (g_opt.throughputFrames > 0) g["throughput"] = throughput(gpu, l.scene, s);
   r["gpu"] = g;
 
   // CPU reference: the same frame.
