@@ -40,7 +40,10 @@ using json = nlohmann::json;
 
 // Extensions whose absence of support would change the rendering; anything else listed in
 // extensionsRequired is refused (3.12: a client MUST NOT load an asset it cannot support).
-const std::set<std::string> kSupportedRequired = {"KHR_texture_transform", "KHR_materials_unlit"};
+// KHR_mesh_quantization only widens the accessor types allowed (the node transform dequantizes)
+// and EXT_texture_webp only adds an image format OpenImageIO reads, so both are implemented.
+const std::set<std::string> kSupportedExtensions = {"KHR_texture_transform", "KHR_materials_unlit",
+                                                    "KHR_mesh_quantization", "EXT_texture_webp"};
 
 struct Context {
   std::string file;     // the glTF as given, for messages
@@ -52,12 +55,52 @@ struct Context {
   // The scene file's materials block (MaterialOverrides), parsed; null when there is none.
   nlohmann::json materialOverrides;
   std::string overridesFile;
+  // Buffers tinygltf gets a 3-byte placeholder for: without a uri and without GLB data (glTF 2.0
+  // §5.10 buffer.uri: only a GLB's first buffer may omit it; read as zeros, with a warning), or
+  // with a URI moire never fetches (`refusal` set: reading one is that error).
+  struct NoData {
+    std::string refusal;
+    uint64_t byteLength = 0;
+  };
+  std::map<size_t, NoData> noData;
+  std::map<size_t, std::string> imageRefusal;  // images whose URI is refused only when sampled
+  // Primitives whose indices accessor has no bufferView: tinygltf refuses those, so the
+  // document it parses lacks them; (mesh, primitive) -> accessor, put back after parsing.
+  std::map<std::pair<size_t, size_t>, int> indicesWithoutView;
 
   [[noreturn]] void fail(const std::string& field, const std::string& message) const {
-    throw InputError(file, field, message);
+    throw InputError(file, field, oneLine(message));
   }
   void warn(const std::string& field, const std::string& message) const {
-    std::cerr << "moire: warning: " << file << ": " << field << ": " << message << "\n";
+    say("warning", field, message);
+  }
+  void note(const std::string& field, const std::string& message) const {
+    say("note", field, message);
+  }
+  // One line per message (moire's contract: each diagnostic is one line on stderr), kept until
+  // the asset has loaded: a refused asset prints its error line and nothing else.
+  void say(const char* kind, const std::string& field, const std::string& message) const {
+    const std::string line = std::string("moire: ") + kind + ": " + file + ": " +
+                             (field.empty() ? "" : field + ": ") + oneLine(message);
+    if (std::find(pending.begin(), pending.end(), line) == pending.end()) pending.push_back(line);
+  }
+  void flush() const {
+    for (const std::string& line : pending) std::cerr << line << "\n";
+    pending.clear();
+  }
+  mutable std::vector<std::string> pending;
+  static std::string oneLine(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+      if (c == '\n' || c == '\r') {
+        while (!out.empty() && out.back() == ' ') out.pop_back();
+        if (!out.empty() && out.back() != ';') out += "; ";
+        continue;
+      }
+      out += c;
+    }
+    while (!out.empty() && (out.back() == ' ' || out.back() == ';')) out.pop_back();
+    return out;
   }
 };
 
@@ -102,14 +145,15 @@ bool isDataUri(const std::string& uri) {
 
 // Checks one external URI before tinygltf sees the document, so the error can name its field.
 // `maxBytes`: the largest file the URI may name (tinygltf reads a referenced file whole).
-void checkUri(const std::string& uri, const std::string& field, const Context& ctx,
-              uint64_t maxBytes, const char* limitFlag) {
-  if (isDataUri(uri)) return;
+// Returns the refusal of a URI with a scheme (http:, file:), which is never fetched: the caller
+// reports it when the data is needed (an unused buffer or image with one is valid glTF).
+std::optional<std::string> checkUri(const std::string& uri, const std::string& field,
+                                    const Context& ctx, uint64_t maxBytes, const char* limitFlag) {
+  if (isDataUri(uri)) return std::nullopt;
   const size_t colon = uri.find(':');
   const size_t slash = uri.find('/');
   if (colon != std::string::npos && (slash == std::string::npos || colon < slash))
-    ctx.fail(field,
-             "URI \"" + uri + "\" has a scheme; only relative paths and data: URIs are allowed");
+    return "URI \"" + uri + "\" has a scheme; only relative paths and data: URIs are allowed";
   const std::string decoded = percentDecode(uri);
   if (decoded.empty()) ctx.fail(field, "empty URI");
   const fs::path rel(decoded);
@@ -127,6 +171,7 @@ void checkUri(const std::string& uri, const std::string& field, const Context& c
   if (const uintmax_t size = fs::file_size(full, ec); !ec && size > maxBytes)
     ctx.fail(field, "\"" + uri + "\" is " + std::to_string(size) + " bytes, over " + limitFlag +
                         " " + std::to_string(maxBytes));
+  return std::nullopt;
 }
 
 // The file-system guard: tinygltf reaches the disk only through these. Everything outside the
@@ -199,14 +244,30 @@ uint32_t le32(const uint8_t* p) {
 // The JSON chunk of a GLB, after checking the container byte by byte (glTF 2.0 spec 4.4: a 12-byte
 // header magic/version/length, then chunks of length, type and data, lengths multiples of 4,
 // chunk 0 JSON, an optional chunk 1 BIN). Messages give the byte offset of the field at fault.
-std::string glbJson(const std::vector<uint8_t>& b, const Context& ctx) {
-  const auto size = static_cast<uint64_t>(b.size());
+// `bin`: set to the BIN chunk's data (offset, length) when there is one.
+std::string glbJson(const std::vector<uint8_t>& b, const Context& ctx,
+                    std::optional<std::pair<size_t, size_t>>& bin) {
+  auto size = static_cast<uint64_t>(b.size());
   if (size < 12) ctx.fail("", "GLB header needs 12 bytes, the file has " + std::to_string(size));
   if (const uint32_t version = le32(&b[4]); version != 2)
     ctx.fail("", "GLB version " + std::to_string(version) + " at byte 4; moire reads version 2");
-  if (const uint32_t length = le32(&b[8]); length != size)
+  // 4.4.2: length is the GLB's total length. Bytes after it are not part of the GLB (the
+  // validator warns, GLB_EXTRA_DATA): ignored, with a warning; a length past the end is an error.
+  if (const uint32_t length = le32(&b[8]); length > size || length < 12) {
     ctx.fail("", "GLB header length " + std::to_string(length) +
                      " at byte 8 differs from the file size " + std::to_string(size));
+  } else if (length < size) {
+    // Only when the chunks end exactly at `length`: else the length itself is what is wrong.
+    uint64_t end = 12;
+    while (end + 8 <= length && le32(&b[end]) <= length - end - 8)
+      end += 8 + uint64_t{le32(&b[end])};
+    if (end != length || length < 20)
+      ctx.fail("", "GLB header length " + std::to_string(length) +
+                       " at byte 8 differs from the file size " + std::to_string(size));
+    ctx.warn("", std::to_string(size - length) + " bytes after the GLB header's length " +
+                     std::to_string(length) + " (byte 8) are ignored");
+    size = length;
+  }
   uint64_t at = 12;
   std::string json;
   for (int chunk = 0; at < size; ++chunk) {
@@ -224,8 +285,11 @@ std::string glbJson(const std::vector<uint8_t>& b, const Context& ctx) {
       if (type != 0x4E4F534Au) ctx.fail("", where + ": the first chunk must be JSON");
       if (len == 0) ctx.fail("", where + ": JSON chunk length 0");
       json.assign(reinterpret_cast<const char*>(&b[at + 8]), len);
-    } else if (chunk == 1 && type != 0x004E4942u) {
-      ctx.fail("", where + ": the second chunk must be BIN");
+    } else if (type == 0x004E4942u) {
+      // 4.4.3.1: the BIN chunk, when present, is the second one; chunks of other types are
+      // ignored wherever they are.
+      if (chunk != 1) ctx.fail("", where + ": a BIN chunk must be the second chunk (4.4.3.1)");
+      bin = std::make_pair(static_cast<size_t>(at + 8), static_cast<size_t>(len));
     }
     at += 8 + uint64_t{len};
   }
@@ -243,13 +307,19 @@ std::optional<uint64_t> unsignedField(const json& obj, const char* key, uint64_t
   return std::nullopt;
 }
 
-// The decoded size of a base64 data URI (RFC 2397 with RFC 4648 base64), or nullopt when it is
-// not valid base64. tinygltf decodes it later; this check lets the error name the field.
-std::optional<uint64_t> base64Size(const std::string& uri) {
+bool isBase64DataUri(const std::string& uri) {
   const size_t comma = uri.find(',');
-  if (comma == std::string::npos ||
-      uri.compare(comma - std::min<size_t>(comma, 7), std::min<size_t>(comma, 7), ";base64") != 0)
-    return std::nullopt;
+  return comma != std::string::npos && uri.compare(comma - std::min<size_t>(comma, 7),
+                                                   std::min<size_t>(comma, 7), ";base64") == 0;
+}
+
+// The decoded size of a data URI (RFC 2397; base64 per RFC 4648, or percent-encoded text
+// without ";base64"), or nullopt when it is not valid. tinygltf decodes it later; this check
+// lets the error name the field.
+std::optional<uint64_t> dataUriSize(const std::string& uri) {
+  const size_t comma = uri.find(',');
+  if (comma == std::string::npos) return std::nullopt;
+  if (!isBase64DataUri(uri)) return percentDecode(uri.substr(comma + 1)).size();
   const size_t n = uri.size() - comma - 1;
   size_t pad = 0;
   for (size_t i = comma + 1; i < uri.size(); ++i) {
@@ -268,7 +338,7 @@ std::optional<uint64_t> base64Size(const std::string& uri) {
 
 // Checks every external URI and every bufferView range in the raw JSON, before tinygltf reads a
 // file or copies an image out of a buffer.
-void precheckDocument(const json& doc, const Context& ctx) {
+void precheckDocument(const json& doc, Context& ctx) {
   auto arr = [&](const char* key) -> const json* {
     auto it = doc.find(key);
     return it != doc.end() && it->is_array() ? &*it : nullptr;
@@ -291,20 +361,24 @@ void precheckDocument(const json& doc, const Context& ctx) {
                                               std::to_string(loadLimits().maxBufferBytes));
         ctx.budget->charge(*byteLength, field + ".byteLength", "buffer");
       }
+      if (isBuffer && ctx.noData.count(i)) ctx.noData[i].byteLength = *byteLength;
       if (!e.is_object() || !e.contains("uri") || !e["uri"].is_string()) continue;
       const std::string uri = e["uri"].get<std::string>();
       if (isDataUri(uri)) {
-        const std::optional<uint64_t> n = base64Size(uri);
+        const std::optional<uint64_t> n = dataUriSize(uri);
         if (!n) ctx.fail(field + ".uri", "data URI is not valid base64 (RFC 4648)");
         if (byteLength && *n < *byteLength)
           ctx.fail(field + ".uri", "data URI holds " + std::to_string(*n) +
                                        " bytes, fewer than byteLength " +
                                        std::to_string(*byteLength));
       }
-      if (isBuffer)
-        checkUri(uri, field + ".uri", ctx, loadLimits().maxBufferBytes, "--max-buffer-bytes");
-      else
-        checkUri(uri, field + ".uri", ctx, loadLimits().maxAssetMemory, "--max-asset-memory");
+      const std::optional<std::string> refusal =
+          isBuffer ? checkUri(uri, field + ".uri", ctx, loadLimits().maxBufferBytes,
+                              "--max-buffer-bytes")
+                   : checkUri(uri, field + ".uri", ctx, loadLimits().maxAssetMemory,
+                              "--max-asset-memory");
+      if (refusal && isBuffer) ctx.noData[i] = {*refusal, *byteLength};
+      if (refusal && !isBuffer) ctx.imageRefusal[i] = *refusal;
     }
   }
   // tinygltf hands image bytes straight out of a bufferView without checking its range.
@@ -330,6 +404,20 @@ void precheckDocument(const json& doc, const Context& ctx) {
                           ") exceeds buffers[" + std::to_string(b) + "].byteLength " +
                           std::to_string(*blen));
   }
+  // tinygltf copies an image's bytes out of its bufferView while parsing: one in a buffer
+  // without data must be refused before that (markUrilessBuffers).
+  const json* images = arr("images");
+  for (size_t i = 0; images && i < images->size(); ++i) {
+    const auto v = unsignedField((*images)[i], "bufferView", views->size());
+    if (!v || *v >= views->size()) continue;  // absent, or tinygltf reports it
+    const auto b = unsignedField((*views)[*v], "buffer", 0);
+    if (b && ctx.noData.count(*b))
+      ctx.fail("images[" + std::to_string(i) + "].bufferView",
+               "bufferViews[" + std::to_string(*v) + "] lies in buffers[" + std::to_string(*b) +
+                   "], which has no data: " +
+                   (ctx.noData[*b].refusal.empty() ? "no uri (glTF 2.0 §5.10 buffer.uri)"
+                                                   : ctx.noData[*b].refusal));
+  }
 }
 
 std::string trimmed(std::string s) {
@@ -344,17 +432,142 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
-// Parses the container with tinygltf, every file access guarded.
-tg::Model parseModel(const std::vector<uint8_t>& bytes, Context& ctx) {
-  const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
-  if (lowerExtension(ctx.file) == ".glb" && !glb)
-    ctx.fail("", "not a GLB file: the header does not start with \"glTF\"");
-  if (bytes.size() > 0xFFFFFFFFu) ctx.fail("", "file too large");
+// glTF 2.0 §5 gives integer properties the JSON Schema type "integer", and JSON Schema counts
+// 1.0 as an integer (the validator accepts it); tinygltf reads integers only from JSON integers.
+// Every integral number becomes an integer (unsigned when >= 0, as nlohmann parses "1") before
+// tinygltf sees the document. Iterative with a depth limit: the serializer that hands the
+// document on recurses, and a file of 500000 "[" must not overflow the stack there.
+void normalizeIntegers(json& doc, const Context& ctx) {
+  constexpr size_t kMaxDepth = 512;
+  std::vector<std::pair<json*, size_t>> stack{{&doc, 0}};
+  while (!stack.empty()) {
+    auto [v, depth] = stack.back();
+    stack.pop_back();
+    if (depth > kMaxDepth) ctx.fail("", "JSON nested deeper than 512 levels");
+    if (v->is_number_float()) {
+      const double d = v->get<double>();
+      if (std::floor(d) == d && std::abs(d) <= 9007199254740992.0)  // 2^53: exact in a double
+        *v = d >= 0.0 ? json(static_cast<uint64_t>(d)) : json(static_cast<int64_t>(d));
+    } else if (v->is_structured()) {
+      for (json& c : *v) stack.emplace_back(&c, depth + 1);
+    }
+  }
+}
 
-  const std::string text = glb ? glbJson(bytes, ctx) : std::string(bytes.begin(), bytes.end());
-  json doc;
+// glTF 2.0 §5.10 buffer.uri: undefined only for a GLB's first buffer, which is the BIN chunk.
+// Any other buffer without a uri holds no data: valid as long as nothing reads it (the validator
+// accepts an asset whose accessors read one: its data may come from elsewhere), read as zeros
+// with a warning. tinygltf would try to open the folder itself ("./") for it.
+void markUrilessBuffers(const json& doc, bool glbBin, Context& ctx) {
+  auto it = doc.find("buffers");
+  if (it == doc.end() || !it->is_array()) return;
+  for (size_t i = 0; i < it->size(); ++i) {
+    const json& b = (*it)[i];
+    if (b.is_object() && !b.contains("uri") && !(glbBin && i == 0)) ctx.noData[i] = {};
+  }
+}
+
+std::string base64Encode(const std::string& in) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (size_t i = 0; i < in.size(); i += 3) {
+    auto at = [&](size_t j) { return j < in.size() ? uint32_t(static_cast<uint8_t>(in[j])) : 0u; };
+    const uint32_t n = at(i) << 16 | at(i + 1) << 8 | at(i + 2);
+    out += k[n >> 18 & 63];
+    out += k[n >> 12 & 63];
+    out += i + 1 < in.size() ? k[n >> 6 & 63] : '=';
+    out += i + 2 < in.size() ? k[n & 63] : '=';
+  }
+  return out;
+}
+
+// The document tinygltf parses, after the prechecks: a 3-byte placeholder for each buffer
+// without data and each image whose URI is refused; data URIs as base64 with a media type
+// tinygltf knows (it reads "data:image/webp;base64," or an RFC 2397 URI without ";base64" as a
+// file name); no indices accessor without a bufferView (tinygltf refuses those, 5.1 allows them).
+void rewriteForTinygltf(json& doc, Context& ctx) {
+  const std::string placeholder = "data:application/octet-stream;base64,AAAA";
+  for (const auto& [i, nd] : ctx.noData) {
+    json& b = doc["buffers"][i];
+    b["uri"] = placeholder;
+    b["byteLength"] = 3;
+  }
+  for (const auto& [i, why] : ctx.imageRefusal) doc["images"][i]["uri"] = placeholder;
+  for (const char* key : {"buffers", "images"}) {
+    auto a = doc.find(key);
+    if (a == doc.end() || !a->is_array()) continue;
+    for (json& e : *a) {
+      if (!e.is_object() || !e.contains("uri") || !e["uri"].is_string()) continue;
+      const std::string uri = e["uri"].get<std::string>();
+      if (!isDataUri(uri)) continue;
+      const size_t comma = uri.find(',');
+      e["uri"] = "data:application/octet-stream;base64," +
+                 (isBase64DataUri(uri) ? uri.substr(comma + 1)
+                                       : base64Encode(percentDecode(uri.substr(comma + 1))));
+    }
+  }
+  auto meshes = doc.find("meshes");
+  auto accessors = doc.find("accessors");
+  if (meshes == doc.end() || !meshes->is_array() || accessors == doc.end() ||
+      !accessors->is_array())
+    return;
+  for (size_t mi = 0; mi < meshes->size(); ++mi) {
+    json& mesh = (*meshes)[mi];
+    if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array())
+      continue;
+    for (size_t pi = 0; pi < mesh["primitives"].size(); ++pi) {
+      json& prim = mesh["primitives"][pi];
+      const auto a = unsignedField(prim, "indices", accessors->size());
+      if (!a || *a >= accessors->size() || !(*accessors)[*a].is_object() ||
+          (*accessors)[*a].contains("bufferView"))
+        continue;
+      ctx.indicesWithoutView[{mi, pi}] = static_cast<int>(*a);
+      prim.erase("indices");
+    }
+  }
+}
+
+// After tinygltf: buffers without a uri as zeros, the indices taken out put back.
+void restoreAfterTinygltf(tg::Model& model, const Context& ctx) {
+  for (const auto& [i, nd] : ctx.noData)
+    if (nd.refusal.empty() && i < model.buffers.size())
+      model.buffers[i].data.assign(static_cast<size_t>(nd.byteLength), 0);
+  for (const auto& [mp, a] : ctx.indicesWithoutView)
+    if (mp.first < model.meshes.size() && mp.second < model.meshes[mp.first].primitives.size())
+      model.meshes[mp.first].primitives[mp.second].indices = a;
+}
+
+// A GLB of the rewritten JSON and the original BIN chunk (4.4: header, JSON chunk padded with
+// spaces to 4 bytes, BIN chunk); chunks of unknown types are dropped (4.4.3.1: ignored).
+std::vector<uint8_t> rebuildGlb(const std::string& text, const std::vector<uint8_t>& original,
+                                const std::optional<std::pair<size_t, size_t>>& bin) {
+  std::string j = text;
+  while (j.size() % 4) j += ' ';
+  const size_t binLen = bin ? bin->second : 0;
+  const size_t total = 12 + 8 + j.size() + (bin ? 8 + binLen : 0);
+  std::vector<uint8_t> out;
+  out.reserve(total);
+  auto put32 = [&](uint64_t v) {
+    for (int k = 0; k < 4; ++k) out.push_back(static_cast<uint8_t>(v >> (8 * k)));
+  };
+  out.insert(out.end(), {'g', 'l', 'T', 'F'});
+  put32(2);
+  put32(total);
+  put32(j.size());
+  put32(0x4E4F534Au);
+  out.insert(out.end(), j.begin(), j.end());
+  if (bin) {
+    put32(binLen);
+    put32(0x004E4942u);
+    out.insert(out.end(), original.begin() + static_cast<long>(bin->first),
+               original.begin() + static_cast<long>(bin->first + binLen));
+  }
+  return out;
+}
+
+json parseJson(const std::string& text, bool glb, size_t fileSize, const Context& ctx) {
   try {
-    doc = json::parse(text);
+    return json::parse(text);
   } catch (const json::parse_error& e) {
     // e.byte is 1-based in nlohmann; report the offset in the file (the GLB JSON chunk starts at
     // byte 20).
@@ -362,7 +575,7 @@ tg::Model parseModel(const std::vector<uint8_t>& bytes, Context& ctx) {
     const size_t tag = msg.find("] ");
     if (tag != std::string::npos) msg = msg.substr(tag + 2);
     ctx.fail("", "invalid JSON at byte " + std::to_string(e.byte - 1 + (glb ? 20 : 0)) + " of " +
-                     std::to_string(bytes.size()) + ": " + msg);
+                     std::to_string(fileSize) + ": " + msg);
   } catch (const json::exception& e) {
     // A number out of double's range (out_of_range.406) is the parser's too, not a syntax error.
     std::string msg = e.what();
@@ -370,8 +583,68 @@ tg::Model parseModel(const std::vector<uint8_t>& bytes, Context& ctx) {
     if (tag != std::string::npos) msg = msg.substr(tag + 2);
     ctx.fail("", "invalid JSON: " + msg);
   }
+}
+
+// Accessors that no primitive reads (animation and skin data, unused ones) cannot change the
+// image, but tinygltf refuses a whole document for one with an unknown type or componentType
+// (3.6.2.2): for those the error is a warning, and tinygltf gets a valid stand-in.
+void ignoreBrokenUnusedAccessors(json& doc, const Context& ctx) {
+  auto accessors = doc.find("accessors");
+  if (accessors == doc.end() || !accessors->is_array()) return;
+  std::set<uint64_t> read;
+  if (auto meshes = doc.find("meshes"); meshes != doc.end() && meshes->is_array())
+    for (const json& mesh : *meshes) {
+      if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array())
+        continue;
+      for (const json& prim : mesh["primitives"]) {
+        if (!prim.is_object()) continue;
+        if (auto i = unsignedField(prim, "indices", UINT64_MAX)) read.insert(*i);
+        if (prim.contains("attributes") && prim["attributes"].is_object())
+          for (const json& a : prim["attributes"])
+            if (a.is_number_unsigned()) read.insert(a.get<uint64_t>());
+      }
+    }
+  static const std::set<std::string> types = {"SCALAR", "VEC2", "VEC3", "VEC4",
+                                              "MAT2",   "MAT3", "MAT4"};
+  static const std::set<uint64_t> componentTypes = {5120, 5121, 5122, 5123, 5125, 5126};
+  for (size_t i = 0; i < accessors->size(); ++i) {
+    json& a = (*accessors)[i];
+    if (read.count(i) || !a.is_object()) continue;
+    const std::string f = "accessors[" + std::to_string(i) + "]";
+    const std::string why = "; no primitive reads this accessor: ignored";
+    if (!a.contains("type") || !a["type"].is_string() ||
+        !types.count(a["type"].get<std::string>())) {
+      ctx.warn(f + ".type", "not an accessor type (3.6.2.2)" + why);
+      a["type"] = "SCALAR";
+    }
+    const auto ct = unsignedField(a, "componentType", 0);
+    if (!ct || !componentTypes.count(*ct)) {
+      ctx.warn(f + ".componentType", "not a component type (3.6.2.2)" + why);
+      a["componentType"] = 5126;
+    }
+  }
+}
+
+// Parses the container with tinygltf, every file access guarded.
+tg::Model parseModel(const std::vector<uint8_t>& bytes, Context& ctx) {
+  const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  if (lowerExtension(ctx.file) == ".glb" && !glb)
+    ctx.fail("", "not a GLB file: the header does not start with \"glTF\"");
+  if (bytes.size() > 0xFFFFFFFFu) ctx.fail("", "file too large");
+
+  std::optional<std::pair<size_t, size_t>> bin;
+  const std::string text = glb ? glbJson(bytes, ctx, bin) : std::string(bytes.begin(), bytes.end());
+  json doc = parseJson(text, glb, bytes.size(), ctx);
   if (!doc.is_object()) ctx.fail("", "the top level of a glTF must be a JSON object");
+  normalizeIntegers(doc, ctx);
+  ignoreBrokenUnusedAccessors(doc, ctx);
+  markUrilessBuffers(doc, glb && bin, ctx);
   precheckDocument(doc, ctx);
+  rewriteForTinygltf(doc, ctx);
+  // What tinygltf parses: the document as checked and normalized here.
+  const std::string checked = doc.dump(-1, ' ', false, json::error_handler_t::replace);
+  const std::vector<uint8_t> container =
+      glb ? rebuildGlb(checked, bytes, bin) : std::vector<uint8_t>(checked.begin(), checked.end());
 
   tg::TinyGLTF loader;
   loader.SetImageLoader(keepEncodedImage, &ctx);
@@ -380,15 +653,18 @@ tg::Model parseModel(const std::vector<uint8_t>& bytes, Context& ctx) {
   tg::Model model;
   std::string err, warn;
   const std::string baseDir = fs::path(ctx.file).parent_path().string();
-  const auto size = static_cast<unsigned int>(bytes.size());
+  if (container.size() > 0xFFFFFFFFu) ctx.fail("", "file too large");
+  const auto size = static_cast<unsigned int>(container.size());
   const bool ok =
-      glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), size, baseDir)
+      glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, container.data(), size, baseDir)
           : loader.LoadASCIIFromString(&model, &err, &warn,
-                                       reinterpret_cast<const char*>(bytes.data()), size, baseDir);
+                                       reinterpret_cast<const char*>(container.data()), size,
+                                       baseDir);
   if (!ctx.refused.empty())
     ctx.fail("", "refused to read \"" + ctx.refused + "\": outside the glTF's folder");
   if (!ok) ctx.fail("", std::string(glb ? "invalid GLB: " : "invalid glTF: ") + trimmed(err));
   if (!warn.empty()) ctx.warn("", trimmed(warn));
+  restoreAfterTinygltf(model, ctx);
   return model;
 }
 
@@ -457,6 +733,12 @@ const uint8_t* viewRange(const tg::Model& m, int viewIndex, size_t offset, size_
   const std::string vname = "bufferViews[" + std::to_string(viewIndex) + "]";
   if (v.buffer < 0 || static_cast<size_t>(v.buffer) >= m.buffers.size())
     ctx.fail(field, vname + ": buffer " + std::to_string(v.buffer) + " does not exist");
+  if (auto nd = ctx.noData.find(static_cast<size_t>(v.buffer)); nd != ctx.noData.end()) {
+    const std::string bname = "buffers[" + std::to_string(v.buffer) + "]";
+    if (!nd->second.refusal.empty()) ctx.fail(bname + ".uri", nd->second.refusal);
+    ctx.warn(bname, "no uri and no GLB BIN chunk (glTF 2.0 §5.10 buffer.uri): its " +
+                        std::to_string(nd->second.byteLength) + " bytes are read as zeros");
+  }
   const std::vector<unsigned char>& data = m.buffers[static_cast<size_t>(v.buffer)].data;
   if (v.byteOffset > data.size() || v.byteLength > data.size() - v.byteOffset)
     ctx.fail(field, vname + " exceeds buffers[" + std::to_string(v.buffer) + "] (" +
@@ -506,16 +788,16 @@ AccessorData readAccessor(const tg::Model& m, int index, const std::string& fiel
       ctx.fail(field, name + ": byteStride " + std::to_string(stride) +
                           " is smaller than an element (" + std::to_string(elem) + " bytes)");
     src = viewRange(m, a.bufferView, a.byteOffset, out.count, elem, stride, field, name, ctx);
-  } else if (!a.sparse.isSparse) {
-    ctx.fail(field, name + " has neither a bufferView nor sparse values");
   }
+  // Without a bufferView the accessor is all zeros (glTF 2.0 §5.1 accessor.bufferView: "When
+  // undefined, the accessor MUST be initialized with zeros"), then sparse values apply.
   // Decoded as doubles: count * comps * 8 bytes, against the asset's memory limit.
   if (out.count > loadLimits().maxAssetMemory / (comps * sizeof(double)))
     ctx.fail(field, name + ": count " + std::to_string(out.count) + " x " + std::to_string(comps) +
                         " components is over --max-asset-memory " +
                         std::to_string(loadLimits().maxAssetMemory) + " bytes");
   ctx.budget->charge(out.count * comps * sizeof(double), field, name);
-  // No bufferView: zeros, to be filled by the sparse substitution (3.6.2.3).
+  // No bufferView: zeros, sparse substitution (3.6.2.3 Sparse Accessors) may replace some.
   out.v.assign(out.count * comps, 0.0);
   auto decode = [&](const uint8_t* p, size_t i) {
     for (size_t c = 0; c < comps; ++c)
@@ -583,6 +865,63 @@ const char* modeName(int mode) {
   }
 }
 
+// The component types each attribute may have: glTF 2.0 §3.7.2.1's attribute table (POSITION,
+// NORMAL float; TEXCOORD_n, COLOR_n float or normalized unsigned byte / short), widened by
+// KHR_mesh_quantization when the asset uses it (POSITION and TEXCOORD_n: byte, unsigned byte,
+// short, unsigned short, normalized or not; NORMAL: normalized byte or short). Integer values
+// that are not normalized are read as they are: the node transform dequantizes them.
+void checkAttributeComponents(const tg::Model& m, const tg::Primitive& src, const std::string& af,
+                              const Context& ctx) {
+  const bool quantized = std::find(m.extensionsUsed.begin(), m.extensionsUsed.end(),
+                                   "KHR_mesh_quantization") != m.extensionsUsed.end();
+  enum Allowed { FloatOnly, FloatOrNormUnsigned, AnyInt, NormSigned };
+  auto ok = [](const tg::Accessor& a, Allowed allowed) {
+    const int t = a.componentType;
+    const bool small =
+        t == TINYGLTF_COMPONENT_TYPE_BYTE || t == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+        t == TINYGLTF_COMPONENT_TYPE_SHORT || t == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+    const bool unsignedSmall =
+        t == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE || t == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+    const bool signedSmall =
+        t == TINYGLTF_COMPONENT_TYPE_BYTE || t == TINYGLTF_COMPONENT_TYPE_SHORT;
+    if (t == TINYGLTF_COMPONENT_TYPE_FLOAT) return true;
+    switch (allowed) {
+      case FloatOnly:
+        return false;
+      case FloatOrNormUnsigned:
+        return a.normalized && unsignedSmall;
+      case AnyInt:
+        return small;
+      case NormSigned:
+        return a.normalized && signedSmall;
+    }
+    return false;
+  };
+  auto require = [&](const std::string& name, Allowed base, Allowed withQuantization,
+                     const char* what) {
+    auto it = src.attributes.find(name);
+    if (it == src.attributes.end() || it->second < 0 ||
+        static_cast<size_t>(it->second) >= m.accessors.size())
+      return;
+    const tg::Accessor& a = m.accessors[static_cast<size_t>(it->second)];
+    if (ok(a, base) || (quantized && ok(a, withQuantization))) return;
+    ctx.fail(af + name, accName(it->second) + ": componentType " + std::to_string(a.componentType) +
+                            (a.normalized ? " (normalized)" : "") + " is not allowed for " + name +
+                            " (3.7.2.1: " + what +
+                            (quantized ? "" : "; more with KHR_mesh_quantization") + ")");
+  };
+  require("POSITION", FloatOnly, AnyInt,
+          quantized ? "float, or byte/short signed or not" : "float");
+  require("NORMAL", FloatOnly, NormSigned,
+          quantized ? "float or normalized signed byte/short" : "float");
+  for (const char* uv : {"TEXCOORD_0", "TEXCOORD_1"})
+    require(uv, FloatOrNormUnsigned, AnyInt,
+            quantized ? "float, or byte/short signed or not"
+                      : "float or normalized unsigned byte/short");
+  require("COLOR_0", FloatOrNormUnsigned, FloatOrNormUnsigned,
+          "float or normalized unsigned byte/short");
+}
+
 // Converts one primitive; false when it is skipped (not triangles, or no positions).
 bool convertPrimitive(const tg::Model& m, const tg::Primitive& src, const std::string& field,
                       const Context& ctx, Primitive& dst) {
@@ -608,28 +947,7 @@ bool convertPrimitive(const tg::Model& m, const tg::Primitive& src, const std::s
   dst.material = src.material;
 
   const std::string af = field + ".attributes.";
-  // 3.7.2.1's attribute table: POSITION and NORMAL are float; TEXCOORD_n and COLOR_n are float
-  // or normalized unsigned byte / short (other types need KHR_mesh_quantization, unsupported).
-  auto requireComponents = [&](const char* name, bool normalizedIntsToo) {
-    const int idx = attr(name);
-    if (idx < 0 || static_cast<size_t>(idx) >= m.accessors.size()) return;
-    const tg::Accessor& a = m.accessors[static_cast<size_t>(idx)];
-    const bool isFloat = a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
-    const bool normInt =
-        a.normalized && (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
-                         a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
-    if (!isFloat && !(normalizedIntsToo && normInt))
-      ctx.fail(af + name,
-               accName(idx) + ": componentType " + std::to_string(a.componentType) +
-                   (a.normalized ? " (normalized)" : "") + " is not allowed for " + name +
-                   " (3.7.2.1: " +
-                   (normalizedIntsToo ? "float or normalized unsigned byte/short" : "float") + ")");
-  };
-  requireComponents("POSITION", false);
-  requireComponents("NORMAL", false);
-  requireComponents("TEXCOORD_0", true);
-  requireComponents("TEXCOORD_1", true);
-  requireComponents("COLOR_0", true);
+  checkAttributeComponents(m, src, af, ctx);
   const AccessorData pos = readAccessor(m, posIndex, af + "POSITION", {TINYGLTF_TYPE_VEC3}, ctx);
   const size_t n = pos.count;
   for (size_t i = 0; i < pos.v.size(); ++i)
@@ -1024,11 +1342,23 @@ SamplerDesc convertSampler(const tg::Sampler& s, const std::string& field, const
 Texture convertTexture(const tg::Model& m, const tg::Texture& t, const std::string& field,
                        const Context& ctx) {
   Texture tex;
-  if (t.source < 0)
-    ctx.fail(field + ".source", "texture has no image (image format extensions are unsupported)");
-  if (static_cast<size_t>(t.source) >= m.images.size())
-    ctx.fail(field + ".source", "image " + std::to_string(t.source) + " does not exist");
-  tex.image = t.source;
+  // EXT_texture_webp: the extension's source is a WebP image, texture.source (if any) its
+  // fallback; OpenImageIO reads WebP, so the extension's image is the one used.
+  int source = t.source;
+  std::string sourceField = field + ".source";
+  if (auto ext = t.extensions.find("EXT_texture_webp");
+      ext != t.extensions.end() && ext->second.IsObject() && ext->second.Has("source")) {
+    const tg::Value& v = ext->second.Get("source");
+    sourceField = field + ".extensions.EXT_texture_webp.source";
+    if (!v.IsInt() || v.Get<int>() < 0) ctx.fail(sourceField, "expected an integer >= 0");
+    source = v.Get<int>();
+  }
+  // glTF 2.0 §5.29 texture.source is optional ("an extension or other mechanism SHOULD supply
+  // an alternate texture source"): without one, image stays -1 and the materials that use the
+  // texture render without it (convertModel).
+  if (source >= 0 && static_cast<size_t>(source) >= m.images.size())
+    ctx.fail(sourceField, "image " + std::to_string(source) + " does not exist");
+  tex.image = source;
   if (t.sampler >= 0) {
     if (static_cast<size_t>(t.sampler) >= m.samplers.size())
       ctx.fail(field + ".sampler", "sampler " + std::to_string(t.sampler) + " does not exist");
@@ -1043,43 +1373,71 @@ Texture convertTexture(const tg::Model& m, const tg::Texture& t, const std::stri
   return tex;
 }
 
-Image decodeGltfImage(const tg::Image& img, size_t i, const Context& ctx) {
+// `sampled`: a material samples the image. One that is not cannot change the rendering, so
+// when it cannot be read or decoded the asset still renders, with a warning (an empty Image).
+Image decodeGltfImage(const tg::Image& img, size_t i, bool sampled, const Context& ctx) {
   const std::string field = "images[" + std::to_string(i) + "]";
   const bool external = !img.uri.empty() && !isDataUri(img.uri);
   const std::string label = external              ? "\"" + img.uri + "\""
                             : img.bufferView >= 0 ? "bufferView " + std::to_string(img.bufferView)
                                                   : "data URI";
-  if (i >= ctx.captured.size() || !ctx.captured[i])
-    ctx.fail(external ? field + ".uri" : field, "image data (" + label + ") could not be read");
+  if (auto r = ctx.imageRefusal.find(i); r != ctx.imageRefusal.end()) {
+    if (sampled) ctx.fail(field + ".uri", r->second);
+    ctx.warn(field + ".uri", r->second + "; no material samples it: ignored");
+    return {};
+  }
+  if (i >= ctx.captured.size() || !ctx.captured[i]) {
+    const std::string message = "image data (" + label + ") could not be read";
+    if (sampled) ctx.fail(external ? field + ".uri" : field, message);
+    ctx.warn(external ? field + ".uri" : field, message + "; no material samples it: ignored");
+    return {};
+  }
   const std::string name = external ? img.uri : !img.name.empty() ? img.name : field;
   try {
-    Image out = decodeImage8(ctx.encoded[i], name);
+    std::string decoderSaid;
+    Image out = decodeImage8(ctx.encoded[i], name, &decoderSaid);
+    if (!decoderSaid.empty()) ctx.warn(field, "the image decoder said: " + decoderSaid);
     out.name = name;
     ctx.budget->charge(out.data.size(), field, "decoded image " + std::to_string(i));
     return out;
   } catch (const InputError& e) {
     if (e.field() == field) throw;  // the asset budget's own error
-    ctx.fail(field, "cannot decode image " + std::to_string(i) + " (" + label + "): " + e.what());
+    const std::string message =
+        "cannot decode image " + std::to_string(i) + " (" + label + "): " + e.what();
+    if (sampled) ctx.fail(field, message);
+    ctx.warn(field, message + "; no material samples it: ignored");
+    return {};
   }
 }
 
 // ---------------------------------------------------------------------------------------------
 // Cameras (3.10) and nodes (3.5)
 
-Camera convertCamera(const tg::Camera& c, const std::string& field, const Context& ctx) {
+Camera convertCameraChecked(const tg::Camera& c, const std::string& field, bool used,
+                            const Context& ctx) {
   Camera cam;
   cam.name = c.name;
   if (c.type == "perspective") {
     const tg::PerspectiveCamera& p = c.perspective;
     cam.type = Camera::Type::Perspective;
     // 3.10.2 / schema: yfov > 0, znear > 0, zfar > znear, aspectRatio > 0 when given.
-    if (!(p.yfov > 0.0 && p.yfov < std::numbers::pi))
-      ctx.fail(field + ".perspective.yfov", "must be in (0, pi)");
+    if (!(p.yfov > 0.0) || !std::isfinite(p.yfov))
+      ctx.fail(field + ".perspective.yfov", "must be > 0");
+    // §5.13.1 perspective.yfov: the field of view "SHOULD be less than π"; a valid asset may
+    // have more, which no projection can show: clamped, and said.
+    constexpr double kMaxYfov = 170.0 * std::numbers::pi / 180.0;
+    double yfov = p.yfov;
+    if (yfov > kMaxYfov) {
+      if (used)
+        ctx.warn(field + ".perspective.yfov",
+                 std::to_string(p.yfov) + " rad is not below pi; rendered with 170 degrees");
+      yfov = kMaxYfov;
+    }
     if (!(p.znear > 0.0)) ctx.fail(field + ".perspective.znear", "must be > 0");
     if (p.zfar != 0.0 && !(p.zfar > p.znear))
       ctx.fail(field + ".perspective.zfar", "must be greater than znear");
     if (p.aspectRatio < 0.0) ctx.fail(field + ".perspective.aspectRatio", "must be > 0");
-    cam.yfov = static_cast<float>(p.yfov);
+    cam.yfov = static_cast<float>(yfov);
     cam.znear = static_cast<float>(p.znear);
     if (p.aspectRatio > 0.0) cam.aspectRatio = static_cast<float>(p.aspectRatio);
     if (p.zfar > 0.0) cam.zfar = static_cast<float>(p.zfar);
@@ -1098,6 +1456,25 @@ Camera convertCamera(const tg::Camera& c, const std::string& field, const Contex
     ctx.fail(field + ".type", "unknown camera type \"" + c.type + "\"");
   }
   return cam;
+}
+
+// The message of an InputError without its "file: field: " prefix.
+std::string bareMessage(const InputError& e) {
+  std::string w = e.what();
+  const std::string prefix =
+      (e.file().empty() ? "" : e.file() + ": ") + (e.field().empty() ? "" : e.field() + ": ");
+  return w.rfind(prefix, 0) == 0 ? w.substr(prefix.size()) : w;
+}
+
+// A camera no node uses cannot change the rendering: its errors become warnings.
+Camera convertCamera(const tg::Camera& c, const std::string& field, bool used, const Context& ctx) {
+  try {
+    return convertCameraChecked(c, field, used, ctx);
+  } catch (const InputError& e) {
+    if (used) throw;
+    ctx.warn(e.field(), bareMessage(e) + "; no node uses this camera: ignored");
+    return Camera{};
+  }
 }
 
 Node convertNode(const tg::Model& m, const tg::Node& src, const std::string& field,
@@ -1170,21 +1547,41 @@ std::string idx(const char* array, size_t i) {
 }
 
 Scene convertModel(const tg::Model& m, const Context& ctx) {
+  std::string supported, ignored;
+  for (const std::string& e : kSupportedExtensions)
+    supported += (supported.empty() ? "" : ", ") + e;
   for (size_t i = 0; i < m.extensionsRequired.size(); ++i)
-    if (!kSupportedRequired.count(m.extensionsRequired[i]))
-      ctx.fail(idx("extensionsRequired", i),
-               "required extension " + m.extensionsRequired[i] +
-                   " is not supported (supported: KHR_texture_transform, KHR_materials_unlit)");
+    if (!kSupportedExtensions.count(m.extensionsRequired[i]))
+      ctx.fail(idx("extensionsRequired", i), "required extension " + m.extensionsRequired[i] +
+                                                 " is not supported (supported: " + supported +
+                                                 ")");
+  // 3.12: an extension that is used but not required may be ignored; say so, once.
+  for (const std::string& e : m.extensionsUsed)
+    if (!kSupportedExtensions.count(e)) ignored += (ignored.empty() ? "" : ", ") + e;
+  if (!ignored.empty()) ctx.note("extensionsUsed", "not implemented, ignored: " + ignored);
   Scene scene;
   scene.sourcePath = ctx.file;
-  for (size_t i = 0; i < m.images.size(); ++i)
-    scene.images.push_back(decodeGltfImage(m.images[i], i, ctx));
   for (size_t i = 0; i < m.samplers.size(); ++i)
     convertSampler(m.samplers[i], idx("samplers", i), ctx);  // validate even unused samplers
   for (size_t i = 0; i < m.textures.size(); ++i)
     scene.textures.push_back(convertTexture(m, m.textures[i], idx("textures", i), ctx));
-  for (size_t i = 0; i < m.materials.size(); ++i)
+  // moire samples base colour textures only (3.9.2); other images are decoded for their
+  // errors, which then cannot change the rendering.
+  std::vector<bool> sampled(m.images.size(), false);
+  for (const tg::Material& mat : m.materials) {
+    const int t = mat.pbrMetallicRoughness.baseColorTexture.index;
+    if (t >= 0 && static_cast<size_t>(t) < scene.textures.size() &&
+        scene.textures[static_cast<size_t>(t)].image >= 0)
+      sampled[static_cast<size_t>(scene.textures[static_cast<size_t>(t)].image)] = true;
+  }
+  for (size_t i = 0; i < m.images.size(); ++i)
+    scene.images.push_back(decodeGltfImage(m.images[i], i, sampled[i], ctx));
+  for (size_t i = 0; i < m.materials.size(); ++i) {
     scene.materials.push_back(convertMaterial(m, m.materials[i], i, idx("materials", i), ctx));
+    // A texture without an image (glTF 2.0 §5.29 texture.source) is left out of the material.
+    TextureRef& ref = scene.materials.back().baseColorTexture;
+    if (ref.valid() && scene.textures[static_cast<size_t>(ref.texture)].image < 0) ref = {};
+  }
   for (size_t i = 0; i < m.meshes.size(); ++i) {
     Mesh mesh;
     mesh.name = m.meshes[i].name;
@@ -1196,8 +1593,12 @@ Scene convertModel(const tg::Model& m, const Context& ctx) {
     }
     scene.meshes.push_back(std::move(mesh));
   }
+  std::vector<bool> cameraUsed(m.cameras.size(), false);
+  for (const tg::Node& n : m.nodes)
+    if (n.camera >= 0 && static_cast<size_t>(n.camera) < m.cameras.size())
+      cameraUsed[static_cast<size_t>(n.camera)] = true;
   for (size_t i = 0; i < m.cameras.size(); ++i)
-    scene.cameras.push_back(convertCamera(m.cameras[i], idx("cameras", i), ctx));
+    scene.cameras.push_back(convertCamera(m.cameras[i], idx("cameras", i), cameraUsed[i], ctx));
   for (size_t i = 0; i < m.nodes.size(); ++i)
     scene.nodes.push_back(convertNode(m, m.nodes[i], idx("nodes", i), ctx));
   const std::vector<int> parent = checkForest(scene.nodes, ctx);
@@ -1263,6 +1664,7 @@ Scene parseGltf(const std::vector<uint8_t>& bytes, const std::string& path,
                          "no material of that name or index in " + path +
                              " (its materials: " + (names.empty() ? "none" : names) + ")");
     }
+  ctx.flush();
   return scene;
 }
 

@@ -178,8 +178,23 @@ class StderrCapture {
   ~StderrCapture() {
     restore(false);
   }
-  void passOn() {
+  // After a successful decode: what the decoder printed (libpng's and libjpeg's warnings) goes
+  // on as one moire warning line naming the image, or into `*into` for the caller to report.
+  void passOn(const std::string& name, std::string* into = nullptr) {
     restore(true);
+    std::string text;
+    for (char c : captured_) {
+      if (c == '\n' || c == '\r') {
+        if (!text.empty() && text.back() != ' ') text += "; ";
+      } else {
+        text += c;
+      }
+    }
+    while (!text.empty() && (text.back() == ' ' || text.back() == ';')) text.pop_back();
+    if (into)
+      *into = text;
+    else if (!text.empty())
+      std::fprintf(stderr, "moire: warning: %s: decoder: %s\n", name.c_str(), text.c_str());
   }
 
  private:
@@ -193,13 +208,16 @@ class StderrCapture {
       std::rewind(tmp_);
       char buf[4096];
       size_t n;
-      while ((n = std::fread(buf, 1, sizeof buf, tmp_)) > 0) std::fwrite(buf, 1, n, stderr);
+      // At most 4 KiB of it: a corrupt file can make a decoder warn once per row.
+      while ((n = std::fread(buf, 1, sizeof buf, tmp_)) > 0 && captured_.size() < 4096)
+        captured_.append(buf, n);
     }
     std::fclose(tmp_);
     tmp_ = nullptr;
   }
   std::FILE* tmp_ = nullptr;
   int saved_ = -1;
+  std::string captured_;
 };
 
 void requireFile(const std::string& path) {
@@ -217,7 +235,9 @@ namespace {
 // decode_icc_profile, which reads past the end of a malformed one (docs/TESTING.md), and OIIO's
 // fallback that probes every reader for a file its first choice cannot open would reach them all.
 // glTF 2.0 3.9.2 allows PNG and JPEG textures; outputs and environment maps are PNG, EXR or HDR.
-enum class Format { Png, Jpeg, Exr, Hdr, Unknown };
+// WebP (EXT_texture_webp) too: OIIO 2.4's WebP reader keeps an ICC profile as an attribute
+// without decoding it, and its size is checked before it opens (checkWebpSize).
+enum class Format { Png, Jpeg, Exr, Hdr, Webp, Unknown };
 
 Format formatOf(const uint8_t* b, size_t n) {
   auto starts = [&](std::initializer_list<uint8_t> sig) {
@@ -227,6 +247,9 @@ Format formatOf(const uint8_t* b, size_t n) {
   if (starts({0xFF, 0xD8, 0xFF})) return Format::Jpeg;
   if (starts({0x76, 0x2F, 0x31, 0x01})) return Format::Exr;  // OpenEXR file layout: magic 20000630
   if (starts({'#', '?'})) return Format::Hdr;                // Radiance: "#?RADIANCE" / "#?RGBE"
+  // RIFF container: "RIFF", 4-byte size, "WEBP" (Google's WebP Container Specification).
+  if (starts({'R', 'I', 'F', 'F'}) && n >= 12 && std::equal(b + 8, b + 12, "WEBP"))
+    return Format::Webp;
   return Format::Unknown;
 }
 
@@ -241,6 +264,8 @@ const char* pluginOf(Format f) {
       return "openexr";
     case Format::Hdr:
       return "hdr";
+    case Format::Webp:
+      return "webp";
     case Format::Unknown:
       break;
   }
@@ -350,6 +375,38 @@ void checkJpegFrame(const std::vector<uint8_t>& b, const std::string& name) {
                          std::to_string(f.width) + " x " + std::to_string(f.height) + " x " +
                          std::to_string(f.components) + " components, over --max-asset-memory " +
                          std::to_string(lim.maxAssetMemory) + " bytes");
+}
+
+// libwebp decodes the whole picture when OIIO opens the file, before readPixels sees its size:
+// the first chunk's size fields are checked against --max-image-size first (WebP Container
+// Specification: VP8X canvas width-1 / height-1 as 24-bit fields at byte 24 / 27; VP8L 14-bit
+// width-1 / height-1 after the 0x2F signature at byte 20; VP8 14-bit width / height at byte 26
+// after the key frame's start code). Anything unreadable is left to libwebp to refuse.
+void checkWebpSize(const std::vector<uint8_t>& b, const std::string& name) {
+  if (b.size() < 30) return;
+  auto le = [&](size_t at, int bytes) {
+    uint32_t v = 0;
+    for (int k = bytes - 1; k >= 0; --k) v = v << 8 | b[at + static_cast<size_t>(k)];
+    return v;
+  };
+  uint32_t w = 0, h = 0;
+  if (std::equal(b.begin() + 12, b.begin() + 16, "VP8X")) {
+    w = le(24, 3) + 1;
+    h = le(27, 3) + 1;
+  } else if (std::equal(b.begin() + 12, b.begin() + 16, "VP8L") && b[20] == 0x2F) {
+    const uint32_t bits = le(21, 4);
+    w = (bits & 0x3FFF) + 1;
+    h = ((bits >> 14) & 0x3FFF) + 1;
+  } else if (std::equal(b.begin() + 12, b.begin() + 16, "VP8 ")) {
+    w = le(26, 2) & 0x3FFF;
+    h = le(28, 2) & 0x3FFF;
+  }
+  const uint32_t lim = loadLimits().maxImageSize;
+  if (w > lim || h > lim)
+    throw InputError(name, "",
+                     "cannot decode image: the WebP header says " + std::to_string(w) + " x " +
+                         std::to_string(h) + ", larger than --max-image-size " +
+                         std::to_string(lim));
 }
 
 // A little-endian 32-bit integer (OpenEXR stores every number little-endian).
@@ -719,7 +776,7 @@ class Input {
       throw InputError(path, "", "cannot open: " + std::string(std::strerror(errno)));
     }
     const Format fmt = formatOf(head, n);
-    if (fmt == Format::Png || fmt == Format::Jpeg) {
+    if (fmt == Format::Png || fmt == Format::Jpeg || fmt == Format::Webp) {
       openMemory(readFileBytes(path), fmt);
       return;
     }
@@ -741,14 +798,15 @@ class Input {
   void create(Format fmt) {
     if (fmt == Format::Unknown)
       throw InputError(name_, "",
-                       "cannot decode image: not a PNG, JPEG, OpenEXR or Radiance HDR file (no "
-                       "known signature in its first bytes)");
+                       "cannot decode image: not a PNG, JPEG, WebP, OpenEXR or Radiance HDR "
+                       "file (no known signature in its first bytes)");
     in_ = OIIO::ImageInput::create(pluginOf(fmt));
     if (!in_) throw InputError(name_, "", "cannot decode image: " + oiioError(nullptr));
   }
   void openMemory(const std::vector<uint8_t>& input, Format fmt) {
     if (fmt == Format::Exr) checkExrBytes(input, name_);
     if (fmt == Format::Jpeg) checkJpegFrame(input, name_);
+    if (fmt == Format::Webp) checkWebpSize(input, name_);
     create(fmt);
     bytes_ = fmt == Format::Png    ? pngWithoutIccProfile(input)
              : fmt == Format::Jpeg ? jpegWithoutIccProfile(input)
@@ -805,14 +863,15 @@ std::vector<uint8_t> hardenedImageBytes(const std::vector<uint8_t>& bytes) {
   }
 }
 
-Image decodeImage8(const std::vector<uint8_t>& input, const std::string& name) {
+Image decodeImage8(const std::vector<uint8_t>& input, const std::string& name,
+                   std::string* decoderMessages) {
   StderrCapture quiet;
   Image img;
   {
     Input in(input, name);
     img = toImage8(readPixels(in.get(), name, false), name);
   }
-  quiet.passOn();
+  quiet.passOn(name, decoderMessages);
   return img;
 }
 
@@ -823,7 +882,7 @@ Image readImage8(const std::string& path) {
     Input in(path);
     img = toImage8(readPixels(in.get(), path, false), path);
   }
-  quiet.passOn();
+  quiet.passOn(path);
   return img;
 }
 
@@ -834,7 +893,7 @@ ImageF readImageLinear(const std::string& path) {
     Input in(path);
     img = toLinear(in.get(), path);
   }
-  quiet.passOn();
+  quiet.passOn(path);
   return img;
 }
 
@@ -843,7 +902,7 @@ std::string readImageAttribute(const std::string& path, const std::string& attri
   try {
     Input in(path);
     std::string value = in.get()->spec().get_string_attribute(attribute);
-    quiet.passOn();
+    quiet.passOn(path);
     return value;
   } catch (const InputError&) {
     return "";  // the read that follows reports what is wrong with the file

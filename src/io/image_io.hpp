@@ -12,7 +12,10 @@ namespace moire {
 // RRRA, RGB -> alpha 255; 16-bit and float sources rounded to 8 bits; alpha kept unassociated).
 // The result's format is RGBA8_UNORM: whether texels are sRGB is the caller's decision. `name`
 // is used in messages. Throws InputError on failure.
-Image decodeImage8(const std::vector<uint8_t>& bytes, const std::string& name);
+// `decoderMessages`: when given, what the decoder printed on stderr (warnings of an image that
+// still decoded, joined into one line) is stored there instead of printed as a warning.
+Image decodeImage8(const std::vector<uint8_t>& bytes, const std::string& name,
+                   std::string* decoderMessages = nullptr);
 // Decodes an image file to RGBA8 as decodeImage8 does (a PNG or JPEG file is read into memory and
 // decoded by the same path). Throws InputError on failure.
 Image readImage8(const std::string& path);

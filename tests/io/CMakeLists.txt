@@ -1,7 +1,7 @@
 # moire_io tests: the scene file, image files and the glTF loader. Inputs are built in temporary
 # folders by the tests; the shipped glTF sample models come from ../shared/assets.
 moire_add_gtest(moire_io_tests scene_file_test.cpp image_io_test.cpp gltf_loader_test.cpp
-  gltf_bad_input_test.cpp gltf_synthetic_test.cpp)
+  gltf_bad_input_test.cpp gltf_synthetic_test.cpp gltf_spec_test.cpp)
 target_link_libraries(moire_io_tests PRIVATE moire_io)
 # stb_image decodes written PNGs independently of OpenImageIO.
 target_include_directories(moire_io_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})

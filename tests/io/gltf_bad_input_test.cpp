@@ -309,6 +309,8 @@ TEST(IoGltfBad, BadCamera) {
   json doc = test::triangleDoc("tri.bin");
   doc["cameras"] = {
       {{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"znear", 2.0}, {"zfar", 1.0}}}}};
+  // Used by a node (an unused camera's errors are warnings: tests/io/gltf_spec_test.cpp).
+  doc["nodes"][0]["camera"] = 0;
   EXPECT_INPUT_ERROR(loadGltf(writeModel(dir, doc)), "cameras[0].perspective.zfar",
                      "greater than znear");
 }

@@ -469,7 +469,7 @@ TEST(IoImage, PrePassDropsExactlyTheIccProfile) {
   EXPECT_EQ(hardenedImageBytes(other), other);
 }
 
-// Only PNG, JPEG, OpenEXR and Radiance HDR reach OpenImageIO: OIIO's probing of every reader
+// Only PNG, JPEG, WebP, OpenEXR and Radiance HDR reach OpenImageIO: OIIO's probing of every reader
 // (PSD and TIFF decode ICC profiles too) is never asked to find one for unknown bytes.
 TEST(IoImage, UnknownFormatsAreRefusedBySignature) {
   TempDir dir;
@@ -477,7 +477,7 @@ TEST(IoImage, UnknownFormatsAreRefusedBySignature) {
   test::writeBytes(dir.file("a.png"),
                    {'P', '6', ' ', '1', ' ', '1', ' ', '2', '5', '5', '\n', 1, 2, 3});
   EXPECT_INPUT_ERROR(readImageLinear(dir.file("a.png")), "",
-                     "not a PNG, JPEG, OpenEXR or Radiance");
+                     "not a PNG, JPEG, WebP, OpenEXR or Radiance");
   EXPECT_INPUT_ERROR(readImage8(dir.file("a.png")), "", "a.png");
 }
 
