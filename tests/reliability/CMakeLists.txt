@@ -106,3 +106,13 @@ add_test(NAME Soak.Viewer1000Frames
           ${MOIRE_FAULT_SCENE} --shaders ${PROJECT_SOURCE_DIR}/shaders --frames 1000
           --max-rss-growth-mb ${MOIRE_SOAK_RSS_MB})
 set_tests_properties(Soak.Viewer1000Frames PROPERTIES TIMEOUT 600)
+
+# The Khronos glTF-Validator's test corpus (../shared/assets/gltf-validator, 372 assets with the
+# validator's reports): every asset the validator accepts renders, every other one renders or is
+# refused with one error line, nothing crashes or hangs (run_gltf_validator.py; exit 77 = corpus
+# missing, a failure under CI). The CPU backend at 32x32, two assets at a time.
+# $MOIRE_ASSETS, when set at test time, wins over ../shared/assets (as in tests/support).
+add_test(NAME Corpus.GltfValidator
+  COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_gltf_validator.py $<TARGET_FILE:moire>
+          ${PROJECT_SOURCE_DIR}/../shared/assets/gltf-validator --jobs 2)
+set_tests_properties(Corpus.GltfValidator PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
