@@ -114,5 +114,6 @@ set_tests_properties(Soak.Viewer1000Frames PROPERTIES TIMEOUT 600)
 # $MOIRE_ASSETS, when set at test time, wins over ../shared/assets (as in tests/support).
 add_test(NAME Corpus.GltfValidator
   COMMAND ${Python3_EXECUTABLE} ${MOIRE_RELIABILITY}/run_gltf_validator.py $<TARGET_FILE:moire>
-          ${PROJECT_SOURCE_DIR}/../shared/assets/gltf-validator --jobs 2)
+          ${PROJECT_SOURCE_DIR}/../shared/assets/gltf-validator --jobs 2
+          $<$<BOOL:${MOIRE_SANITIZE}>:--asan>)
 set_tests_properties(Corpus.GltfValidator PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -25,7 +25,7 @@ Without the corpus the test exits 77 (skip), or 1 when CI is set (tests/support/
 rule for assets). `--json FILE` writes each asset's outcome for tools/gltf_validator_table.py.
 
 usage: run_gltf_validator.py MOIRE_BINARY CORPUS_DIR (or $MOIRE_ASSETS/gltf-validator) [--jobs N] [--timeout S] [--only SUBSTR]
-                             [--json FILE]
+                             [--json FILE] [--asan]
 """
 import argparse
 import concurrent.futures
@@ -65,7 +65,7 @@ def error_codes(report):
     return sorted({m["code"] for m in report["issues"]["messages"] if m["severity"] == 0})
 
 
-def run_asset(moire, asset, report, corpus, timeout):
+def run_asset(moire, asset, report, corpus, timeout, asan=False):
     """Returns a dict: rel, outcome (rendered / warning / refused / failed), problems, stderr."""
     rel = os.path.relpath(asset, corpus)
     valid = report["issues"]["numErrors"] == 0
@@ -84,6 +84,10 @@ def run_asset(moire, asset, report, corpus, timeout):
             res["problems"].append("no result within %d s (a hang?)" % timeout)
             return res
         lines = [l for l in p.stderr.splitlines() if l.strip()]
+        if asan:
+            # StderrCapture (src/io/image_io.cpp) is off in sanitized builds so that a report
+            # from inside a decoder is not lost: libpng's own lines then reach stderr.
+            lines = [l for l in lines if l.startswith("moire: ")]
         res["stderr"] = lines
         left = sorted(os.listdir(work))
         if p.returncode < 0:
@@ -119,10 +123,10 @@ def run_asset(moire, asset, report, corpus, timeout):
     return res
 
 
-def run_all(moire, corpus, jobs, timeout, only=None):
+def run_all(moire, corpus, jobs, timeout, only=None, asan=False):
     todo = [(a, r) for a, r in assets(corpus) if not only or only in a]
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
-        futs = [pool.submit(run_asset, moire, a, r, corpus, timeout) for a, r in todo]
+        futs = [pool.submit(run_asset, moire, a, r, corpus, timeout, asan) for a, r in todo]
         return [f.result() for f in futs]
 
 
@@ -134,6 +138,8 @@ def main():
     ap.add_argument("--timeout", type=int, default=120)
     ap.add_argument("--only")
     ap.add_argument("--json")
+    ap.add_argument("--asan", action="store_true",
+                    help="the binary is sanitized: decoders' own stderr lines are not counted")
     args = ap.parse_args()
     env_assets = os.environ.get("MOIRE_ASSETS", "")
     if env_assets and os.path.isdir(env_assets):
@@ -143,7 +149,7 @@ def main():
               % args.corpus)
         return 1 if in_ci() else 77
     results = run_all(os.path.abspath(args.moire), os.path.abspath(args.corpus), args.jobs,
-                      args.timeout, args.only)
+                      args.timeout, args.only, args.asan)
     if not results:
         print("no assets with reports under %s" % args.corpus)
         return 1
