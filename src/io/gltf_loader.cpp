@@ -82,13 +82,21 @@ struct Context {
   void say(const char* kind, const std::string& field, const std::string& message) const {
     const std::string line = std::string("moire: ") + kind + ": " + file + ": " +
                              (field.empty() ? "" : field + ": ") + oneLine(message);
-    if (std::find(pending.begin(), pending.end(), line) == pending.end()) pending.push_back(line);
+    if (!seen.insert(line).second) return;
+    if (pending.size() < kMaxLines) pending.push_back(line);
   }
   void flush() const {
     for (const std::string& line : pending) std::cerr << line << "\n";
+    // A fuzzed file may have 100000 skipped primitives: the rest are counted, not listed.
+    if (seen.size() > pending.size())
+      std::cerr << "moire: warning: " << file << ": " << seen.size() - pending.size()
+                << " more warnings not shown\n";
     pending.clear();
+    seen.clear();
   }
+  static constexpr size_t kMaxLines = 20;
   mutable std::vector<std::string> pending;
+  mutable std::set<std::string> seen;
   static std::string oneLine(const std::string& s) {
     std::string out;
     for (char c : s) {

@@ -3,6 +3,8 @@
 // textures without a source, buffers without a uri, integers written as 1.0, KHR_mesh_quantization,
 // GLB chunks of unknown types, optional and required extensions, unused cameras. Expected values
 // are the spec's, written out by hand.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "expect_input_error.hpp"
@@ -250,6 +252,20 @@ TEST(IoGltfSpec, CameraErrorsAndEdges) {
   Scene s;
   EXPECT_NE(loadQuietly(dir, doc, &s).find("cameras[0].perspective.yfov"), std::string::npos);
   EXPECT_NEAR(s.cameras.at(0).yfov, 170.0 * 3.14159265358979 / 180.0, 1e-5);
+}
+
+// Warnings are one line each, at most 20, then one line counting the rest.
+TEST(IoGltfSpec, ManyWarningsAreCounted) {
+  TempDir dir;
+  json doc = test::triangleDoc(test::dataUri(test::triangleBin()));
+  json prims = json::array();
+  for (int i = 0; i < 30; ++i) prims.push_back({{"attributes", {{"POSITION", 0}}}, {"mode", 0}});
+  doc["meshes"][0]["primitives"] = prims;
+  const std::string err = loadQuietly(dir, doc);
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 21);
+  EXPECT_NE(err.find("meshes[0].primitives[19]: mode 0 (POINTS)"), std::string::npos);
+  EXPECT_EQ(err.find("meshes[0].primitives[20]"), std::string::npos);
+  EXPECT_NE(err.find(": 10 more warnings not shown\n"), std::string::npos);
 }
 
 }  // namespace
