@@ -626,3 +626,36 @@ TEST(IoImage, LooksLikeImage) {
 
 }  // namespace
 }  // namespace moire
+
+namespace moire {
+namespace {
+
+// A 2x1 WebP (VP8L), pure red, written once with `oiiotool --pattern constant:color=1,0,0 2x1 3
+// -d uint8 --compression lossless -o t.webp` (EXT_texture_webp textures, glTF-Validator corpus).
+// OIIO's writer goes through its own colour conversion: the pixels come back within 1 step of
+// pure red, not exactly.
+const std::vector<uint8_t> kWebp2x1 = {0x52, 0x49, 0x46, 0x46, 0x16, 0x00, 0x00, 0x00, 0x57, 0x45,
+                                       0x42, 0x50, 0x56, 0x50, 0x38, 0x4c, 0x0a, 0x00, 0x00, 0x00,
+                                       0x2f, 0x01, 0x00, 0x00, 0x00, 0xc8, 0xfe, 0x47, 0xff, 0x03};
+
+TEST(IoImage, WebpDecodes) {
+  const Image img = decodeImage8(kWebp2x1, "t.webp");
+  ASSERT_EQ(img.width, 2);
+  ASSERT_EQ(img.height, 1);
+  ASSERT_EQ(img.data.size(), 8u);
+  const uint8_t red[4] = {255, 0, 0, 255};
+  for (size_t i = 0; i < 8; ++i) EXPECT_NEAR(img.data[i], red[i % 4], 1) << "byte " << i;
+}
+
+// The VP8L header's size (14-bit width-1 = 1, height-1 = 0 after the 0x2F at byte 20) is
+// checked against --max-image-size before libwebp decodes anything.
+TEST(IoImage, WebpHeaderSizeIsCheckedFirst) {
+  LoadLimits l;
+  l.maxImageSize = 1;
+  const ScopedLoadLimits scoped(l);
+  EXPECT_INPUT_ERROR(decodeImage8(kWebp2x1, "t.webp"), "",
+                     "the WebP header says 2 x 1, larger than --max-image-size 1");
+}
+
+}  // namespace
+}  // namespace moire
