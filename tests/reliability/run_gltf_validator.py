@@ -140,7 +140,8 @@ def main():
     ap.add_argument("--json")
     ap.add_argument("--asan", action="store_true",
                     help="the binary is sanitized: decoders' own stderr lines are not counted")
-    args = ap.parse_args()
+    # CMake passes the release build's empty $<$<BOOL:${MOIRE_SANITIZE}>:--asan> as "".
+    args = ap.parse_args([a for a in sys.argv[1:] if a])
     env_assets = os.environ.get("MOIRE_ASSETS", "")
     if env_assets and os.path.isdir(env_assets):
         args.corpus = os.path.join(env_assets, "gltf-validator")
