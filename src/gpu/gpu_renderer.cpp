@@ -692,9 +692,12 @@ ImageF GpuRenderer::Impl::renderDirect(const Scene& scene, const RenderSettings&
   gp.calls = &f.calls;
   // render.post on the device: one band only (the post pass needs the whole frame).
   const bool post = devicePost && bands.count == 1 && fsaaDown == 1;
-  gp.readColor = !post && (!async || slot.readback);
+  // In flight (submitFrame, one band): read back only when asked; a frame in bands is made on
+  // the host from its bands' readbacks.
+  const bool inFlight = async && bands.count == 1;
+  gp.readColor = !post && (!inFlight || slot.readback);
   if (post) postPass(slot).plan(W, H, *devicePost);
-  if (async && bands.count == 1) {
+  if (inFlight) {
     submitInFlight(std::move(work), scene, s, gp, post);
     return ImageF{};
   }

@@ -197,6 +197,19 @@ TEST_F(GpuFrameFlow, FramesInFlightAreTheFramesRenderedOneByOne) {
   EXPECT_TRUE(renderer_->validationMessages().empty());
 }
 
+TEST_F(GpuFrameFlow, AFrameInBandsIsRenderedWholeBySubmitFrame) {
+  // A frame over the band budget cannot stay on the device: submitFrame renders it band by band
+  // and hands its pixels to waitFrame even without readback (the viewer then uploads them).
+  const Scene scene = edgeScene();
+  RenderSettings s = settings(4);
+  s.post.method = PostMethod::Fxaa;
+  renderer_->setFrameBandBudget(uint64_t{kW} * 8 * (16 + 16 + 16 + 64));
+  const ImageF expected = render(scene, s);
+  const ImageF got = renderer_->waitFrame(renderer_->submitFrame(scene, s, false));
+  ASSERT_EQ(got.width, kW);
+  EXPECT_EQ(maxAbsDiff(got, expected), 0.0f);
+}
+
 TEST_F(GpuFrameFlow, SteadyFramesInFlightAllocateNothing) {
   // Once both slots have made their targets and post images, a stream of frames of one scene
   // (the camera moving) allocates no device memory: everything is reused in place.
