@@ -32,7 +32,8 @@ struct GpuOptions {
 // takePassTimes. Passes: "submission" (whole command buffers), "texture upload",
 // "mip generation", "geometry", "resolve", "readback" (absent when render.post runs on the
 // device image), "post input" (the frame copied into the post pass on the device) or "post
-// upload" (from the host), "fxaa", "smaa", "overlay", "post readback", "envmap conversion".
+// upload" (from the host), "fxaa", "smaa", "overlay", "post readback", "display" (a frame in
+// flight without readback copied into the presenter's image), "envmap conversion".
 struct GpuPassTime {
   std::string pass;
   double ms = 0.0;
@@ -66,8 +67,8 @@ class GpuRenderer : public Renderer {
   // the host from several renders (FSAA, emulated sample locations, probe captures, SMAA depth
   // edges) or rendered in bands are rendered before submitFrame returns. waitFrame throws
   // std::invalid_argument for a frame that is no longer kept (only the last two are).
-  // render() waits for every frame in flight first. Frames in flight are not timed
-  // (takePassTimes covers synchronous renders).
+  // render() waits for every frame in flight first. Frames in flight are timed like renders:
+  // waitFrame (or the wait for a slot) adds their passes to takePassTimes.
   uint64_t submitFrame(const Scene& scene, const RenderSettings& settings, bool readback = true);
   ImageF waitFrame(uint64_t frame);
   // Whether submitFrame keeps frames of these settings in flight (false: it renders them whole,
