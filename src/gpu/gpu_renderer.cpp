@@ -820,6 +820,7 @@ uint64_t GpuRenderer::Impl::submitFrame(const Scene& scene, const RenderSettings
   slot.result = ImageF{};
   slot.hasResult = false;
   slot.postOnDevice = false;
+  slot.displayed = false;  // its display image is the frame before's until this one is in flight
   slot.id = nextId++;
   slot.readback = readback;
   if (!asyncEligible(s)) {
