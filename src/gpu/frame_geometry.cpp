@@ -98,7 +98,6 @@ void GeometryBuffers::upload(VkContext& ctx, const FrameGeometry& g, uint64_t h)
   std::memcpy(heat_.mapped, g.heat.data(), hb);
   hash_ = h;
   valid_ = true;
-  ++uploads_;
 }
 
 void GeometryBuffers::release() {

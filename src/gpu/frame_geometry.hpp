@@ -49,13 +49,11 @@ class GeometryBuffers {
   VkBuffer indices() const { return ibo_.buffer.get(); }
   VkBuffer heat() const { return heat_.buffer.get(); }
   void release();
-  uint64_t uploads() const { return uploads_; }  // how many frames uploaded (tests)
 
  private:
   uint64_t hash_ = 0;
   bool valid_ = false;
   Buffer vbo_, ibo_, heat_;
-  uint64_t uploads_ = 0;
 };
 
 // 64-bit hash of bytes for the content caches (textures, geometry): four independent

@@ -2,7 +2,6 @@
 // The pipeline cache of the geometry pass: mesh.vert / mesh.frag pipelines by the frame's
 // multisample state (MeshPipeKey) and the draw's shader variant, and the environment
 // background's full-screen pipelines; each made on first use and kept until the shaders change.
-#include <array>
 #include <compare>
 #include <map>
 #include <string>
