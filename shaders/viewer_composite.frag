@@ -18,6 +18,12 @@ pc;
 
 layout(location = 0) out vec4 outColor;
 
+// False in the pipeline of the common case, image A alone with the lens off (the presenter picks
+// it per frame): the lens, the second image's fetch and the other modes are then compiled out.
+// llvmpipe executes both sides of a branch with the lanes masked off, so a uniform mode test
+// still made every pixel pay the lens, both fetches and the heat ramp (docs/PERFORMANCE.md).
+layout(constant_id = 0) const bool kGeneral = true;
+
 float encodeSrgb(float l) {
   // An _SRGB swapchain (only when the surface offers no UNORM format) encodes on store.
   if (pc.mode.y == 1) return clamp(l, 0.0, 1.0);
@@ -36,7 +42,7 @@ vec3 heat(float t) {
 void main() {
   vec2 p = gl_FragCoord.xy;  // pixel centres at +0.5 (spec "Built-In Variables", FragCoord)
   bool lensRing = false;
-  if (pc.lens.w > 0.0) {
+  if (kGeneral && pc.lens.w > 0.0) {
     const float d = distance(p, pc.lens.xy);
     if (d < pc.lens.z) {
       // Nearest magnification: the window pixel at cursor + k shows the pixel at cursor + k/zoom.
@@ -57,6 +63,10 @@ void main() {
   const ivec2 sizeA = textureSize(imageA, 0);
   const ivec2 t = ivec2(floor(rel * vec2(sizeA)));
   const vec4 a = texelFetch(imageA, t, 0);
+  if (!kGeneral) {
+    outColor = vec4(encodeSrgb(a.r), encodeSrgb(a.g), encodeSrgb(a.b), 1.0);
+    return;
+  }
   const vec4 b = texelFetch(imageB, min(t, textureSize(imageB, 0) - 1), 0);
   vec3 c = a.rgb;
   if (pc.mode.x == 1) {

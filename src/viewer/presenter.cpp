@@ -209,15 +209,25 @@ void Presenter::buildComposite(const std::string& shaderDir, const std::string& 
   };
   OwnedShaderModule vs = module("viewer_composite.vert", ShaderStage::Vertex);
   OwnedShaderModule fs = module("viewer_composite.frag", ShaderStage::Fragment);
-  FullscreenPipelineDesc d;
-  d.vert = vs.get();
-  d.frag = fs.get();
-  d.layout = compositeLayout_.get();
-  d.renderPass = renderPass_;  // the swapchain's render pass, shared with ImGui
-  d.name = "viewer: composite";
-  OwnedPipeline pipeline = createFullscreenPipeline(*ctx_, d);
+  // Two variants of one shader (specialization constant 0, kGeneral): every view, and image A
+  // alone without the lens, the common case, with the rest compiled out.
+  const VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
+  auto make = [&](VkBool32 general, const char* name) {
+    const VkSpecializationInfo si{1, &entry, sizeof general, &general};
+    FullscreenPipelineDesc d;
+    d.vert = vs.get();
+    d.frag = fs.get();
+    d.fragSpecialization = &si;
+    d.layout = compositeLayout_.get();
+    d.renderPass = renderPass_;  // the swapchain's render pass, shared with ImGui
+    d.name = name;
+    return createFullscreenPipeline(*ctx_, d);
+  };
+  OwnedPipeline general = make(VK_TRUE, "viewer: composite");
+  OwnedPipeline plain = make(VK_FALSE, "viewer: composite, image A alone");
   MOIRE_VK_CHECK(vkDeviceWaitIdle(dev));
-  compositePipeline_ = std::move(pipeline);
+  compositePipeline_ = std::move(general);
+  compositePlain_ = std::move(plain);
 }
 
 bool Presenter::createSwapchain() {
@@ -418,7 +428,9 @@ bool Presenter::draw(const CompositePush& push, ImDrawData* ui, bool captureWind
   VkRect2D sc{{0, 0}, extent_};
   vkCmdSetViewport(cmd_, 0, 1, &vp);
   vkCmdSetScissor(cmd_, 0, 1, &sc);
-  vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, compositePipeline_.get());
+  const bool plain = pc.mode[0] == 0 && !(pc.lens[3] > 0.0f);
+  vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS,
+                    plain ? compositePlain_.get() : compositePipeline_.get());
   vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, compositeLayout_.get(), 0, 1,
                           &compositeSet_, 0, nullptr);
   vkCmdPushConstants(cmd_, compositeLayout_.get(), VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof pc, &pc);
@@ -510,6 +522,7 @@ Presenter::~Presenter() {
   if (renderPass_) vkDestroyRenderPass(dev, renderPass_, nullptr);
   if (acquired_) vkDestroySemaphore(dev, acquired_, nullptr);
   compositePipeline_.reset();
+  compositePlain_.reset();
   tex_[0] = Texture{};
   tex_[1] = Texture{};
   windowReadback_ = Buffer{};

@@ -115,7 +115,8 @@ class Presenter {
   VkRenderPass renderPass_ = VK_NULL_HANDLE;
   gpu::OwnedSetLayout compositeSetLayout_;
   gpu::OwnedPipelineLayout compositeLayout_;
-  gpu::OwnedPipeline compositePipeline_;
+  gpu::OwnedPipeline compositePipeline_;     // every view
+  gpu::OwnedPipeline compositePlain_;        // image A alone, lens off
   gpu::OwnedDescriptorPool descriptorPool_;  // the composite set
   VkDescriptorSet compositeSet_ = VK_NULL_HANDLE;
   gpu::OwnedSampler nearest_;
