@@ -1,6 +1,6 @@
 # moire_io: file formats (glTF via tinygltf, images via OpenImageIO, the JSON scene file).
 # Pure CPU: no Vulkan, no GLFW.
-add_library(moire_io STATIC gltf_loader.cpp image_io.cpp scene_file.cpp)
+add_library(moire_io STATIC gltf_loader.cpp image_io.cpp scene_file.cpp base64.cpp atomic_file.cpp)
 moire_target_defaults(moire_io)
 target_include_directories(moire_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(moire_io PUBLIC moire_core PRIVATE TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "io/atomic_file.hpp"
 
 namespace moire {
 
@@ -23,26 +24,6 @@ void append(std::vector<unsigned char>& bin, const std::vector<T>& data) {
   const std::size_t at = bin.size();
   bin.resize(at + data.size() * sizeof(T));
   if (!data.empty()) std::memcpy(bin.data() + at, data.data(), data.size() * sizeof(T));
-}
-
-void writeAtomically(const fs::path& path, const std::string& bytes) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw InputError(path.string(), "", "cannot open for writing");
-    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!f) {
-      f.close();
-      fs::remove(tmp);
-      throw InputError(path.string(), "", "write failed");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp);
-    throw InputError(path.string(), "", "cannot rename the temporary file: " + ec.message());
-  }
 }
 
 }  // namespace
@@ -127,9 +108,9 @@ void writeGltf(const std::string& path, const std::vector<GltfWritePrimitive>& p
          {"pbrMetallicRoughness", json::object({{"baseColorTexture", json::object({{"index", 0}})},
                                                 {"metallicFactor", 0.0}})}})});
   }
-  writeAtomically(binPath, std::string(bin.begin(), bin.end()));
+  writeFileAtomically(binPath, std::string(bin.begin(), bin.end()));
   try {
-    writeAtomically(out, doc.dump(1) + "\n");
+    writeFileAtomically(out, doc.dump(1) + "\n");
   } catch (...) {
     // No half-written output: a .bin without its .gltf is removed again.
     std::error_code ec;
