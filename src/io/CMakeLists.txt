@@ -14,3 +14,5 @@ target_sources(moire_io PRIVATE gltf_writer.cpp)  # moire param solve output (is
 target_sources(moire_io PRIVATE reflection_block.cpp)  # materials: the reflection block (issue 4)
 target_sources(moire_io PRIVATE mapping_block.cpp)  # material block `mapping` (issue 7)
 target_sources(moire_io PRIVATE special_block.cpp)  # the material block `special` (issue 7)
+# moire check: the manifest, tolerances, the JUnit and HTML reports.
+target_sources(moire_io PRIVATE check_manifest.cpp tolerance.cpp junit_report.cpp html_report.cpp)
