@@ -17,3 +17,4 @@ target_link_libraries(moire PRIVATE moire_viewer)
 target_sources(moire PRIVATE param_cmd.cpp)  # moire param stats|solve (issue 7)
 target_sources(moire PRIVATE bake_cmd.cpp)  # moire bake lightmap (issue 7)
 target_sources(moire PRIVATE envmap_study_cmd.cpp)  # moire envmap error-study (issue 4)
+target_sources(moire PRIVATE render_scene.cpp batch_render.cpp check_cmd.cpp)  # batches, moire check

@@ -22,11 +22,14 @@
 
 #include "app/aa_quality_cmd.hpp"
 #include "app/bake_cmd.hpp"
+#include "app/batch_render.hpp"
 #include "app/bench_cmd.hpp"
+#include "app/check_cmd.hpp"
 #include "app/envmap_cmd.hpp"
 #include "app/param_cmd.hpp"
 #include "app/post_cmd.hpp"
 #include "app/reliability_cmd.hpp"
+#include "app/render_scene.hpp"
 #include "app/texture_quality_cmd.hpp"
 #include "app/view_cmd.hpp"
 #include "core/error.hpp"
@@ -57,15 +60,6 @@ void checkOutputPath(const std::string& out, const std::string& flag) {
     throw InputError(out, flag, "output folder '" + dir.string() + "' does not exist");
 }
 
-// "1920x1080" -> overrides image.width / image.height (validated like the scene file).
-std::vector<std::string> sizeOverrides(const std::string& size) {
-  const auto x = size.find('x');
-  if (x == std::string::npos || x == 0 || x + 1 >= size.size() ||
-      size.find_first_not_of("0123456789x") != std::string::npos)
-    throw InputError("", "--size", "'" + size + "' is not WIDTHxHEIGHT (for example 1280x720)");
-  return {"image.width=" + size.substr(0, x), "image.height=" + size.substr(x + 1)};
-}
-
 // MOIRE_TIMING=1 (used by `moire bench --startup`): milliseconds since the process started
 // (/proc/self/stat starttime, clock ticks since boot, against CLOCK_BOOTTIME), printed to stderr
 // at each phase of `moire render` as "moire: timing: PHASE MS".
@@ -90,14 +84,6 @@ void timingMark(const char* phase) {
   std::cerr << "moire: timing: " << phase << " " << (nowMs - startMs) << "\n";
 }
 
-std::unique_ptr<Renderer> makeRenderer(const std::string& backend, std::optional<int> device,
-                                       int threads) {
-  if (backend == "cpu") return makeCpuRenderer(CpuOptions{threads});
-  GpuOptions o;
-  o.deviceIndex = device;
-  return std::make_unique<GpuRenderer>(o);
-}
-
 int cmdRender(const std::string& input, const std::string& output, const std::string& backend,
               const std::string& size, std::optional<int> device,
               std::vector<std::string> overrides, int threads) {
@@ -107,36 +93,33 @@ int cmdRender(const std::string& input, const std::string& output, const std::st
     overrides.insert(overrides.end(), s.begin(), s.end());
   }
   timingMark("main");
-  const SceneFile sf = loadSceneOrGltf(input, overrides);
-  // Issue 10: errors about what the scene file names are reported against the scene file.
-  const std::string from = sf.path.empty() ? sf.gltfPath : sf.path;
-  const uint32_t maxSize = loadLimits().maxImageSize;
-  if (static_cast<uint32_t>(sf.settings.width) > maxSize ||
-      static_cast<uint32_t>(sf.settings.height) > maxSize)
-    throw InputError(
-        from, static_cast<uint32_t>(sf.settings.width) > maxSize ? "image.width" : "image.height",
-        std::to_string(sf.settings.width) + "x" + std::to_string(sf.settings.height) +
-            " is over --max-image-size " + std::to_string(maxSize));
-  if (std::error_code ec; !sf.path.empty() && !fs::exists(sf.gltfPath, ec))
-    throw InputError(sf.path, "gltf", "\"" + sf.gltfPath + "\": file not found");
-  const Scene scene = loadSceneGltf(sf);
+  const LoadedScene loaded = loadSceneForRender(input, overrides);
   timingMark("scene_loaded");
   auto renderer = makeRenderer(backend, device, threads);
   timingMark("renderer_ready");  // device, shader modules (the SPIR-V cache)
-  ImageF image;
-  try {
-    image = renderer->render(scene, sf.settings);  // pipelines (VkPipelineCache), the frame
-    timingMark("image_rendered");
-  } catch (const InputError& e) {
-    // Settings the device cannot do are reported against the scene file (or the glTF given).
-    if (e.file().empty())
-      throw InputError(sf.path.empty() ? sf.gltfPath : sf.path, e.field(),
-                       std::string(e.what()).substr(e.field().empty() ? 0 : e.field().size() + 2));
-    throw;
-  }
+  const ImageF image = renderLoadedScene(*renderer, loaded);  // pipelines, the frame
+  timingMark("image_rendered");
   writeImage(image, output);
   std::cout << output << "\n";
   return 0;
+}
+
+// One scene to one file, as always; several scenes (or -o FOLDER/) as a batch on one renderer.
+int cmdRenderAny(const std::vector<std::string>& inputs, const std::string& output,
+                 const std::string& format, const std::string& backend, const std::string& size,
+                 std::optional<int> device, std::vector<std::string> overrides, int threads) {
+  if (!isBatchRender(inputs.size(), output)) {
+    if (!format.empty())
+      throw InputError(output, "--format",
+                       "only for a batch (-o FOLDER/); here the extension decides");
+    return cmdRender(inputs.front(), output, backend, size, device, overrides, threads);
+  }
+  if (!size.empty()) {
+    const auto s = sizeOverrides(size);
+    overrides.insert(overrides.end(), s.begin(), s.end());
+  }
+  return runBatchRender(
+      {inputs, output, format.empty() ? "png" : format, backend, overrides, device, threads});
 }
 
 int cmdCompare(const std::string& a, const std::string& b, const std::string& heatmap,
@@ -231,14 +214,23 @@ int main(int argc, char** argv) {
   CLI::App app{"moire: a Vulkan reference renderer for texture mapping and anti-aliasing"};
   app.require_subcommand(1);
 
-  std::string input, output, backend = "gpu", size;
+  std::vector<std::string> inputs;
+  std::string output, backend = "gpu", size, format;
   std::vector<std::string> overrides;
   std::optional<int> device;
   int threads = 0;
   auto* render = app.add_subcommand("render", "Render a scene file or a glTF to PNG or EXR");
-  render->add_option("input", input, "Scene file (.json) or glTF (.gltf, .glb)")->required();
-  render->add_option("-o,--output", output, "Output image (.png: 8-bit sRGB, .exr: linear float)")
+  render
+      ->add_option("input", inputs,
+                   "Scene files (.json) or glTFs (.gltf, .glb); several: a batch on one device")
       ->required();
+  render
+      ->add_option("-o,--output", output,
+                   "Output image (.png: 8-bit sRGB, .exr: linear float), or a folder (ending in "
+                   "/) for a batch: FOLDER/<scene name>.png")
+      ->required();
+  render->add_option("--format", format, "A batch's output format (default png)")
+      ->check(CLI::IsMember({"png", "exr"}));
   render->add_option("--backend", backend, "gpu (Vulkan) or cpu (the reference)")
       ->check(CLI::IsMember({"gpu", "cpu"}));
   render->add_option("--size", size, "Image size WIDTHxHEIGHT (overrides image.width/height)");
@@ -282,6 +274,7 @@ int main(int argc, char** argv) {
   addReliabilityFlags(app);    // limits, --timeout (issue 10)
   addSoakCommand(app);         // hidden `moire soak` (issue 10)
   addViewCommand(app);         // moire view (issue 8)
+  addCheckCommand(app);        // moire check MANIFEST
 
   try {
     app.parse(argc, argv);
@@ -315,7 +308,9 @@ int main(int argc, char** argv) {
   try {
     applyReliabilityFlags();
     if (const int rc = runSoakCommand(); rc >= 0) return rc;
-    if (*render) return cmdRender(input, output, backend, size, device, overrides, threads);
+    if (*render)
+      return cmdRenderAny(inputs, output, format, backend, size, device, overrides, threads);
+    if (const int rc = runCheckCommand(); rc >= 0) return rc;
     if (*compare) return cmdCompare(a, b, heatmap, heatmapScale, json, maxAbs, maxFailPercent);
     if (*info) return cmdInfo(infoJson);
     if (*envmap) return runEnvmapCommand();

@@ -41,3 +41,5 @@ target_sources(moire_cli_tests PRIVATE envmap_study_cli_test.cpp)  # envmap erro
 target_sources(moire_cli_tests PRIVATE mapping_cli_test.cpp)  # projection mappings, heat map (issue 7)
 # The special-texture-map scenes through moire render (issue 7).
 target_sources(moire_cli_tests PRIVATE special_cli_test.cpp)
+# Batch rendering and moire check (the HTML report in a headless browser: check_browser_test).
+target_sources(moire_cli_tests PRIVATE batch_cli_test.cpp check_cli_test.cpp check_browser_test.cpp)
