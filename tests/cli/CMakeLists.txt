@@ -43,3 +43,10 @@ target_sources(moire_cli_tests PRIVATE mapping_cli_test.cpp)  # projection mappi
 target_sources(moire_cli_tests PRIVATE special_cli_test.cpp)
 # Batch rendering and moire check (the HTML report in a headless browser: check_browser_test).
 target_sources(moire_cli_tests PRIVATE batch_cli_test.cpp check_cli_test.cpp check_browser_test.cpp)
+# The project's golden images: tests/golden/manifest.json (goldens by the CPU reference; each scene
+# checked on the CPU exactly and on the GPU at its parity tolerance). Its report lands in
+# build/<preset>/test-output/golden/ (report.html, junit.xml).
+add_test(NAME Golden.ProjectManifest
+  COMMAND moire check ${PROJECT_SOURCE_DIR}/tests/golden/manifest.json
+          -o ${PROJECT_BINARY_DIR}/test-output/golden)
+set_tests_properties(Golden.ProjectManifest PROPERTIES ENVIRONMENT "MOIRE_VALIDATION=1")
