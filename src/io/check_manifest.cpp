@@ -19,6 +19,8 @@ namespace moire {
 
 namespace {
 
+constexpr double kBig = 1e300;  // "no upper bound"
+
 // One JSON object of the manifest: its file and dotted field name, for messages.
 struct Node {
   const json& j;
@@ -48,7 +50,10 @@ struct Node {
     const json* v = find(key);
     if (!v->is_number()) fail(key, "must be a number");
     const double d = v->get<double>();
-    if (d < lo || d > hi) fail(key, "must be in [" + fmt(lo) + ", " + fmt(hi) + "], not " + fmt(d));
+    if (d < lo || d > hi)
+      fail(key, (hi >= kBig ? "must be at least " + fmt(lo)
+                            : "must be in [" + fmt(lo) + ", " + fmt(hi) + "]") +
+                    ", not " + fmt(d));
     return d;
   }
   std::vector<std::string> texts(const char* key) const {
@@ -68,8 +73,6 @@ struct Node {
     return s.str();
   }
 };
-
-constexpr double kBig = 1e300;
 
 Tolerance parseTolerance(const Node& n) {
   n.onlyKeys({"max_abs", "max_fail_percent", "hard_max_abs", "min_psnr", "max_flip", "reason"});

@@ -48,16 +48,22 @@ std::string caseDetails(const CheckCase& c) {
   return s.str();
 }
 
+// The message attribute is one line (attribute values' line breaks become spaces when read).
+std::string oneLine(std::string s) {
+  for (size_t at; (at = s.find('\n')) != std::string::npos;) s.replace(at, 1, "; ");
+  return s;
+}
+
 void writeCase(std::ostringstream& x, const CheckCase& c, const std::string& classname) {
   x << "    <testcase classname=\"" << xmlEscape(classname) << "\" name=\"" << xmlEscape(c.title())
     << "\" file=\"" << xmlEscape(c.scene) << "\" time=\"" << c.seconds << "\">\n";
   const std::string details = xmlEscape(caseDetails(c));
   if (c.status == CheckCase::Status::Fail) {
-    x << "      <failure type=\"tolerance\" message=\"" << xmlEscape(c.message) << "\">"
+    x << "      <failure type=\"tolerance\" message=\"" << xmlEscape(oneLine(c.message)) << "\">"
       << xmlEscape(c.message) << "\n"
       << details << "</failure>\n";
   } else if (c.status == CheckCase::Status::Error) {
-    x << "      <error type=\"error\" message=\"" << xmlEscape(c.message) << "\">"
+    x << "      <error type=\"error\" message=\"" << xmlEscape(oneLine(c.message)) << "\">"
       << xmlEscape(c.message) << "</error>\n";
   }
   x << "      <system-out>" << details << "</system-out>\n    </testcase>\n";

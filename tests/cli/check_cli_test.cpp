@@ -137,7 +137,7 @@ TEST_F(Check, BadManifestsAreOneLineNamingTheField) {
       {R"({"moire_check": 2, "entries": []})", "m.json: moire_check: must be 1"},
       {R"({"moire_check": 1, "entries": []})", "m.json: entries: required"},
       {entry + R"(, "tolerance": {"max_abs": -1}}]})",
-       "m.json: entries[0].tolerance.max_abs: must be in"},
+       "m.json: entries[0].tolerance.max_abs: must be at least 0, not -1"},
       {entry + R"(, "tolerance": {"max_abs": 0.1}}]})",
        "m.json: entries[0].tolerance.reason: required"},
       {entry + R"(, "backends": ["gpu", "vulkan"]}]})", "m.json: entries[0].backends[1]: must be"},
