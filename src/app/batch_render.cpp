@@ -44,8 +44,15 @@ bool isBatchRender(size_t inputCount, const std::string& output) {
 }
 
 int runBatchRender(const BatchRenderArgs& args) {
-  if (std::error_code ec; fs::exists(args.outDir, ec) && !fs::is_directory(args.outDir, ec))
+  // A folder is named as one: `-o out.png` with two scenes is a mistake, not a folder to make.
+  std::error_code ec;
+  const bool folder = fs::is_directory(args.outDir, ec);
+  if (fs::exists(args.outDir, ec) && !folder)
     throw InputError(args.outDir, "-o", "is a file; with several scenes -o names a folder");
+  if (!folder && (args.outDir.empty() || args.outDir.back() != '/'))
+    throw InputError(args.outDir, "-o",
+                     "with several scenes -o names a folder: end it with '/' (" + args.outDir +
+                         "/) or make it first");
   RendererPool pool(args.device, args.threads);
   std::map<fs::path, std::string> taken;  // output -> the scene that writes it
   size_t failed = 0;

@@ -180,6 +180,12 @@ int runCheckCommand() {
   const fs::path out(gArgs.outDir), images = out / "images";
   if (std::error_code ec; fs::exists(out, ec) && !fs::is_directory(out, ec))
     throw InputError(gArgs.outDir, "-o", "is a file, not a folder");
+  // The reports are written last: a folder that is not there fails now, before any render.
+  for (const auto& [path, flag] : {std::pair{gArgs.junit, "--junit"}, {gArgs.html, "--html"}}) {
+    const fs::path dir = fs::path(path).parent_path();
+    if (std::error_code ec; !path.empty() && !dir.empty() && !fs::is_directory(dir, ec))
+      throw InputError(path, flag, "folder '" + dir.string() + "' does not exist");
+  }
   fs::create_directories(images);
   RendererPool pool(gArgs.device, gArgs.threads);
   std::vector<CheckCase> cases;

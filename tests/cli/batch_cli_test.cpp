@@ -20,11 +20,7 @@ namespace {
 
 class Batch : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(moire::test::testOutputDir(moire::test::currentTestName())) / "work";
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = moire::test::freshWorkDir(); }
   moire::test::MoireRun moire(const std::string& args) { return moire::test::runMoire(dir_, args); }
   // A shipped scene, quoted for the shell (appended in steps: GCC 12's -Wrestrict misreads
   // "'" + std::string at -O3).
@@ -59,14 +55,15 @@ TEST_F(Batch, EachImageIsTheSingleRendersOnBothBackends) {
     SCOPED_TRACE(backend);
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    const std::string common = std::string(" --size 48x24 --backend ") + backend;
-    auto r = moire("render " + scene("aa_wheel") + " " + scene("checker_floor") + " " +
-                   scene("special_wood") + " -o out/" + common);
+    const std::string common = std::string(" --size 32x16 --backend ") + backend;
+    // Two textured scenes in turn: the second finds the first's textures in the cache.
+    auto r = moire("render " + scene("checker_floor") + " " + scene("special_wood") + " -o out/" +
+                   common);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(r.err, "") << "validation is on: a clean batch prints nothing on stderr";
-    EXPECT_EQ(lines(r.out), (std::vector<std::string>{"out/aa_wheel.png", "out/checker_floor.png",
-                                                      "out/special_wood.png"}));
-    for (const char* name : {"aa_wheel", "checker_floor", "special_wood"}) {
+    EXPECT_EQ(lines(r.out),
+              (std::vector<std::string>{"out/checker_floor.png", "out/special_wood.png"}));
+    for (const char* name : {"checker_floor", "special_wood"}) {
       ASSERT_EQ(moire("render " + scene(name) + " -o single.png" + common).code, 0);
       // Bit for bit: the renderer kept across scenes carries nothing of one into the next.
       EXPECT_EQ(maxAbs((dir_ / "single.png").string(),
@@ -104,7 +101,7 @@ TEST_F(Batch, SameNamesFormatAndFolderErrors) {
     std::ofstream(dir_ / sub / "wheel.json") << wheel;
   }
   // Two scenes with one output name: the second is an error, the first is written.
-  auto r = moire("render a/wheel.json b/wheel.json -o out --size 16x8 --format exr");
+  auto r = moire("render a/wheel.json b/wheel.json -o out/ --size 16x8 --format exr");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "out/wheel.exr\n");
   EXPECT_EQ(lines(r.err).size(), 2u) << r.err;
@@ -121,6 +118,11 @@ TEST_F(Batch, SameNamesFormatAndFolderErrors) {
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err,
             "moire: error: taken.png: -o: is a file; with several scenes -o names a folder\n");
+  // Several scenes and -o naming neither a folder nor one to make (no trailing '/').
+  r = moire("render a/wheel.json b/wheel.json -o out.png");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err.rfind("moire: error: out.png: -o: with several scenes -o names a folder", 0), 0u)
+      << r.err;
   // --format belongs to batches; one scene to one file keeps its extension's format.
   r = moire("render a/wheel.json -o one.png --format exr");
   EXPECT_EQ(r.code, 2);

@@ -90,10 +90,7 @@ TEST(CheckBrowser, TheReportShowsTheFailingCaseFirstWithItsImages) {
     if (moire::test::inCi()) FAIL() << "chromium is not installed (tools/dev setup installs it)";
     GTEST_SKIP() << "chromium is not installed (apt-get install chromium)";
   }
-  const fs::path dir =
-      fs::path(moire::test::testOutputDir(moire::test::currentTestName())) / "work";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = moire::test::freshWorkDir();
   const std::string scenes = moire::test::sourceDir() + "/scenes/";
   ASSERT_EQ(
       moire::test::runMoire(dir, "render '" + scenes + "aa_wheel.json' --size 32x16 -o wheel.png")

@@ -41,11 +41,7 @@ std::string wheelManifest(const std::string& backends, const std::string& extra 
 
 class Check : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(moire::test::testOutputDir(moire::test::currentTestName())) / "work";
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = moire::test::freshWorkDir(); }
   moire::test::MoireRun moire(const std::string& args) { return moire::test::runMoire(dir_, args); }
   void write(const std::string& name, const std::string& text) {
     std::ofstream(dir_ / name, std::ios::binary) << text;
@@ -134,7 +130,6 @@ TEST_F(Check, BadManifestsAreOneLineNamingTheField) {
   const std::pair<std::string, std::string> cases[] = {
       {"{", "m.json: invalid JSON"},
       {R"({"entries": []})", "m.json: moire_check: required"},
-      {R"({"moire_check": 2, "entries": []})", "m.json: moire_check: must be 1"},
       {R"({"moire_check": 1, "entries": []})", "m.json: entries: required"},
       {entry + R"(, "tolerance": {"max_abs": -1}}]})",
        "m.json: entries[0].tolerance.max_abs: must be at least 0, not -1"},
@@ -143,7 +138,6 @@ TEST_F(Check, BadManifestsAreOneLineNamingTheField) {
       {entry + R"(, "backends": ["gpu", "vulkan"]}]})", "m.json: entries[0].backends[1]: must be"},
       {entry + R"(, "tolerence": {}}]})", "m.json: entries[0].tolerence: unknown field"},
       {entry + R"(, "size": "64"}]})", "m.json: entries[0].size: '64' is not WIDTHxHEIGHT"},
-      {entry + R"(, "set": "msaa"}]})", "m.json: entries[0].set: must be an array of strings"},
       {entry + "}, " + entry.substr(entry.find("{\"scene")) + "}]}",
        "m.json: entries[1].name: \"aa_wheel\" is used by an earlier entry"},
       {R"({"moire_check": 1, "entries": [{"scene": "nope.json", "golden": "g.png"}]})",

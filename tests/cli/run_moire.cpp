@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/test_env.hpp"
+
 namespace moire::test {
 
 namespace {
@@ -32,6 +34,14 @@ MoireRun runMoire(const std::filesystem::path& dir, const std::string& args,
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;
+}
+
+std::filesystem::path freshWorkDir() {
+  const std::filesystem::path dir =
+      std::filesystem::path(testOutputDir(currentTestName())) / "work";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 }  // namespace moire::test

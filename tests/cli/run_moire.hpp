@@ -18,4 +18,7 @@ struct MoireRun {
 MoireRun runMoire(const std::filesystem::path& dir, const std::string& args,
                   const std::string& env = "");
 
+// build/test-output/<current test>/work, emptied and created: where a test runs moire.
+std::filesystem::path freshWorkDir();
+
 }  // namespace moire::test
