@@ -123,6 +123,26 @@ TEST_F(Check, AChangedRenderFailsAndASceneErrorStopsNothing) {
   EXPECT_EQ(moire("check m.json -o out").code, 1);
 }
 
+TEST_F(Check, ExrGoldensAreComparedInFloat) {
+  std::string m = wheelManifest(R"(["cpu"])");
+  m.replace(m.find("goldens/wheel.png"), 17, "goldens/wheel.exr");
+  write("m.json", m);
+  const auto r = moire("check m.json -o out --update");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("PASS wheel [cpu]: max abs 0, 0 % over"), std::string::npos) << r.out;
+  // The float render is the golden; PNGs of both are made for the report.
+  for (const char* f : {"out/images/wheel.cpu.exr", "out/images/wheel.cpu.png",
+                        "out/images/wheel.cpu.golden.png", "out/images/wheel.cpu.heat.png"})
+    EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+  ASSERT_EQ(
+      moire("render '" + scenePath("aa_wheel") + "' --backend cpu --size 32x16 -o ref.exr").code,
+      0);
+  EXPECT_EQ(moire::compareImages(moire::readImageLinear((dir_ / "goldens/wheel.exr").string()),
+                                 moire::readImageLinear((dir_ / "ref.exr").string()), 0.0)
+                .maxAbs,
+            0.0);
+}
+
 TEST_F(Check, BadManifestsAreOneLineNamingTheField) {
   const std::string scene = scenePath("aa_wheel");
   const std::string entry =
