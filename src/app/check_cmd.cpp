@@ -148,7 +148,11 @@ void printCase(const CheckCase& c) {
               << c.tolerance.maxAbs << ", PSNR " << c.metrics->psnr << " dB";
   if (c.flip) std::cout << ", FLIP " << c.flip->mean;
   std::cout << "\n";
-  if (c.status == CheckCase::Status::Fail) std::cout << "  " << c.message << "\n";
+  if (c.status != CheckCase::Status::Fail) return;
+  std::string why = "  " + c.message;  // one broken limit per line, indented under the case
+  for (size_t at = 0; (at = why.find('\n', at)) != std::string::npos; at += 3)
+    why.insert(at + 1, "  ");
+  std::cout << why << "\n";
 }
 
 }  // namespace
