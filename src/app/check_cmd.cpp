@@ -140,6 +140,17 @@ std::vector<CheckCase> runEntry(RendererPool& pool, const CheckEntry& e, const f
   return cases;
 }
 
+// -o is a folder or not there yet; the reports, written last, fail now if their folder is missing.
+void checkOutputPaths() {
+  if (std::error_code ec; fs::exists(gArgs.outDir, ec) && !fs::is_directory(gArgs.outDir, ec))
+    throw InputError(gArgs.outDir, "-o", "is a file, not a folder");
+  for (const auto& [path, flag] : {std::pair{gArgs.junit, "--junit"}, {gArgs.html, "--html"}}) {
+    const fs::path dir = fs::path(path).parent_path();
+    if (std::error_code ec; !path.empty() && !dir.empty() && !fs::is_directory(dir, ec))
+      throw InputError(path, flag, "folder '" + dir.string() + "' does not exist");
+  }
+}
+
 void printCase(const CheckCase& c) {
   if (c.status == CheckCase::Status::Error) return;  // already on stderr
   std::cout << (c.status == CheckCase::Status::Pass ? "PASS " : "FAIL ") << c.title();
@@ -181,15 +192,8 @@ int runCheckCommand() {
   const auto t0 = Clock::now();
   const CheckManifest m = loadCheckManifest(gArgs.manifest);
   checkManifestAgainstTools(m);
+  checkOutputPaths();
   const fs::path out(gArgs.outDir), images = out / "images";
-  if (std::error_code ec; fs::exists(out, ec) && !fs::is_directory(out, ec))
-    throw InputError(gArgs.outDir, "-o", "is a file, not a folder");
-  // The reports are written last: a folder that is not there fails now, before any render.
-  for (const auto& [path, flag] : {std::pair{gArgs.junit, "--junit"}, {gArgs.html, "--html"}}) {
-    const fs::path dir = fs::path(path).parent_path();
-    if (std::error_code ec; !path.empty() && !dir.empty() && !fs::is_directory(dir, ec))
-      throw InputError(path, flag, "folder '" + dir.string() + "' does not exist");
-  }
   fs::create_directories(images);
   RendererPool pool(gArgs.device, gArgs.threads);
   std::vector<CheckCase> cases;
