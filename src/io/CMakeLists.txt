@@ -1,6 +1,6 @@
 # moire_io: file formats (glTF via tinygltf, images via OpenImageIO, the JSON scene file).
 # Pure CPU: no Vulkan, no GLFW.
-add_library(moire_io STATIC gltf_loader.cpp image_io.cpp scene_file.cpp)
+add_library(moire_io STATIC gltf_loader.cpp image_io.cpp scene_file.cpp base64.cpp atomic_file.cpp)
 moire_target_defaults(moire_io)
 target_include_directories(moire_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(moire_io PUBLIC moire_core PRIVATE TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO
@@ -14,3 +14,5 @@ target_sources(moire_io PRIVATE gltf_writer.cpp)  # moire param solve output (is
 target_sources(moire_io PRIVATE reflection_block.cpp)  # materials: the reflection block (issue 4)
 target_sources(moire_io PRIVATE mapping_block.cpp)  # material block `mapping` (issue 7)
 target_sources(moire_io PRIVATE special_block.cpp)  # the material block `special` (issue 7)
+# moire check: the manifest, tolerances, the JUnit and HTML reports.
+target_sources(moire_io PRIVATE check_manifest.cpp tolerance.cpp junit_report.cpp html_report.cpp)
