@@ -56,6 +56,7 @@ add_custom_target(moire_shaders ALL
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/shaders ${PROJECT_BINARY_DIR}/shaders
   COMMENT "Copying shaders beside the build")
 install(TARGETS moire RUNTIME DESTINATION bin)
+install(TARGETS moire_oiio LIBRARY DESTINATION lib/moire)  # found as ../lib/moire beside bin
 install(DIRECTORY shaders/ DESTINATION share/moire/shaders)
 
 if(MOIRE_FUZZ)

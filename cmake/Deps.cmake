@@ -3,8 +3,9 @@ find_package(Threads REQUIRED)
 find_package(glm REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenImageIO REQUIRED)
-# libjpeg (the one OpenImageIO uses) reads a JPEG's frame header before OIIO opens it.
+# libjpeg(-turbo) and libpng decode JPEG and PNG, and libpng writes PNG, without OpenImageIO.
 find_package(JPEG REQUIRED)
+find_package(PNG REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(Vulkan REQUIRED)
 find_package(glslang REQUIRED)

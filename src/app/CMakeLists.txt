@@ -2,7 +2,7 @@
 add_executable(moire main.cpp)
 moire_target_defaults(moire)
 target_link_libraries(moire PRIVATE moire_core moire_io moire_ref moire_gpu CLI11::CLI11
-  OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json)
 add_dependencies(moire moire_shaders)
 # build/<preset>/moire, beside build/<preset>/shaders, as the README shows it.
 set_target_properties(moire PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,10 +1,25 @@
-# moire_io: file formats (glTF via tinygltf, images via OpenImageIO, the JSON scene file).
-# Pure CPU: no Vulkan, no GLFW.
+# moire_io: file formats (glTF via tinygltf, PNG via libpng, JPEG via libjpeg, the JSON scene
+# file). Pure CPU: no Vulkan, no GLFW.
 add_library(moire_io STATIC gltf_loader.cpp image_io.cpp scene_file.cpp)
 moire_target_defaults(moire_io)
 target_include_directories(moire_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})
-target_link_libraries(moire_io PUBLIC moire_core PRIVATE TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO
-  nlohmann_json::nlohmann_json ${STB_LIBRARY} JPEG::JPEG)
+target_link_libraries(moire_io PUBLIC moire_core PRIVATE TinyGLTF::TinyGLTF
+  nlohmann_json::nlohmann_json ${STB_LIBRARY} JPEG::JPEG PNG::PNG ${CMAKE_DL_LIBS})
+target_sources(moire_io PRIVATE decoded_pixels.cpp png_codec.cpp jpeg_codec.cpp oiio_loader.cpp)
+
+# OpenImageIO (OpenEXR, Radiance HDR, WebP, image comparison) lives in a module that moire_io
+# opens with dlopen on first use: linking it into `moire` cost ~260 shared libraries loaded and
+# relocated before main() (docs/PERFORMANCE.md, "Start-up"). It sits beside the binaries of the
+# build (build/<preset>/libmoire_oiio.so), and its build-tree path is compiled in so test
+# executables in other folders find it too.
+add_library(moire_oiio MODULE oiio_module.cpp)
+moire_target_defaults(moire_oiio)
+target_link_libraries(moire_oiio PRIVATE OpenImageIO::OpenImageIO)
+set_target_properties(moire_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+  CXX_VISIBILITY_PRESET hidden)
+target_compile_definitions(moire_io PRIVATE
+  MOIRE_OIIO_MODULE_DEFAULT="$<TARGET_FILE:moire_oiio>")
+add_dependencies(moire_io moire_oiio)
 target_sources(moire_io PRIVATE compare.cpp)
 target_sources(moire_io PRIVATE envmap_io.cpp)  # environment maps (issue 4)
 # NVIDIA FLIP through the `flip` command (issue 3); tools/dev installs it into .venv/.

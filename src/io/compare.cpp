@@ -5,21 +5,14 @@
 #include <cstdio>
 #include <limits>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 #include <glm/vec3.hpp>
 
 #include "core/error.hpp"
+#include "io/oiio_loader.hpp"
 
 namespace moire {
 
 namespace {
-
-OIIO::ImageBuf wrap(const ImageF& img) {
-  OIIO::ImageSpec spec(img.width, img.height, 4, OIIO::TypeDesc::FLOAT);
-  // ImageBuf wrapping caller memory: no copy, read-only use.
-  return OIIO::ImageBuf(spec, const_cast<float*>(img.pixels.data()));
-}
 
 std::string fmt(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
@@ -40,23 +33,23 @@ CompareMetrics compareImages(const ImageF& a, const ImageF& b, double threshold,
   m.width = a.width;
   m.height = a.height;
   m.threshold = threshold;
-  const OIIO::ImageBuf A = wrap(a), B = wrap(b);
-  const auto r = OIIO::ImageBufAlgo::compare(A, B, static_cast<float>(threshold),
-                                             static_cast<float>(threshold));
-  // OIIO 2.4 sets CompareResults::error whenever a pixel fails the threshold, not only when the
-  // comparison itself failed, so only the buffers' own errors count as errors here.
-  if (A.has_error() || B.has_error())
-    throw InputError(nameA, "", "OpenImageIO compare failed: " + A.geterror() + B.geterror());
-  m.maxAbs = r.maxerror;
-  m.meanAbs = r.meanerror;
-  m.rms = r.rms_error;
-  m.psnr = r.rms_error > 0 ? r.PSNR : std::numeric_limits<double>::infinity();
-  m.failCount = static_cast<long long>(r.nfail);
+  // ImageBufAlgo::compare, in the OpenImageIO module.
+  oiio::CompareResult r;
+  std::string error;
+  if (!oiioModule(nameA, "comparing images")
+           .compare(a.pixels.data(), b.pixels.data(), a.width, a.height,
+                    static_cast<float>(threshold), &r, &error))
+    throw InputError(nameA, "", "OpenImageIO compare failed: " + error);
+  m.maxAbs = r.maxError;
+  m.meanAbs = r.meanError;
+  m.rms = r.rmsError;
+  m.psnr = r.rmsError > 0 ? r.psnr : std::numeric_limits<double>::infinity();
+  m.failCount = r.failCount;
   const double n = static_cast<double>(a.width) * a.height;
   m.failPercent = n > 0 ? 100.0 * static_cast<double>(m.failCount) / n : 0.0;
-  m.worstX = r.maxx;
-  m.worstY = r.maxy;
-  m.worstChannel = r.maxc;
+  m.worstX = r.maxX;
+  m.worstY = r.maxY;
+  m.worstChannel = r.maxC;
   return m;
 }
 

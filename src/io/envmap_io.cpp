@@ -8,10 +8,9 @@
 #include <filesystem>
 #include <vector>
 
-#include <OpenImageIO/imageio.h>
-
 #include "core/error.hpp"
 #include "io/image_io.hpp"
+#include "io/oiio_loader.hpp"
 
 namespace fs = std::filesystem;
 
@@ -98,20 +97,16 @@ void writeOne(const ImageF& image, const std::string& path, const std::string& t
   std::vector<float> data(size_t(image.width) * size_t(image.height) * size_t(channels));
   for (size_t i = 0, n = size_t(image.width) * size_t(image.height); i < n; ++i)
     for (int c = 0; c < channels; ++c) data[i * channels + c] = image.pixels[i * 4 + c];
-  OIIO::ImageSpec spec(image.width, image.height, channels, OIIO::TypeDesc::FLOAT);
-  spec.attribute("oiio:ColorSpace", "Linear");
-  if (!textureformat.empty()) spec.attribute("textureformat", textureformat);
-  {
-    auto out = OIIO::ImageOutput::create(tmp.string());
-    if (!out) fail(OIIO::geterror());
-    if (!out->open(tmp.string(), spec)) fail(out->geterror());
-    if (!out->write_image(OIIO::TypeDesc::FLOAT, data.data())) {
-      const std::string e = out->geterror();
-      out->close();
-      fail(e);
-    }
-    if (!out->close()) fail(out->geterror());
-  }
+  oiio::WriteSpec spec;
+  spec.width = image.width;
+  spec.height = image.height;
+  spec.channels = channels;
+  spec.stringAttributes = {{"oiio:ColorSpace", "Linear"}};
+  if (!textureformat.empty()) spec.stringAttributes.push_back({"textureformat", textureformat});
+  std::string error;
+  if (!oiioModule(path, "writing " + ext.substr(1))
+           .writeFloat(tmp.string(), spec, data.data(), &error))
+    fail(error);
   fs::rename(tmp, target, ec);
   if (ec) fail("cannot rename " + tmp.string() + ": " + ec.message());
 }

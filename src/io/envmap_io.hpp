@@ -1,6 +1,6 @@
 #pragma once
-// Environment-map files through OpenImageIO: HDR (.hdr), OpenEXR (.exr) and PNG (.png, sRGB 8-bit).
-// Layouts:
+// Environment-map files (HDR and OpenEXR through the OpenImageIO module, oiio_module.hpp): HDR
+// (.hdr), OpenEXR (.exr) and PNG (.png, sRGB 8-bit). Layouts:
 //   lat-long    one 2:1 image (OpenEXR: `envmap = latlong`, which OIIO calls textureformat
 //               "LatLong Environment");
 //   sphere      one square image;

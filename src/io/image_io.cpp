@@ -1,5 +1,7 @@
-// Image files through OpenImageIO. Textures are decoded from memory (the glTF loader hands over
-// the encoded bytes), render output is written atomically (temporary name, then rename).
+// Image files: PNG and JPEG through libpng and libjpeg (png_codec, jpeg_codec), OpenEXR, Radiance
+// HDR and WebP through OpenImageIO in moire's OpenImageIO module, opened on first use
+// (oiio_loader). Textures are decoded from memory (the glTF loader hands over the encoded bytes),
+// render output is written atomically (temporary name, then rename).
 #include "io/image_io.hpp"
 
 #include <unistd.h>
@@ -12,14 +14,15 @@
 #include <cstring>
 #include <filesystem>
 #include <iterator>
-
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 // After <cstdio>: jpeglib.h uses FILE and size_t without including their headers.
 #include <jpeglib.h>
 
 #include "core/error.hpp"
 #include "core/limits.hpp"
+#include "io/decoded_pixels.hpp"
+#include "io/jpeg_codec.hpp"
+#include "io/oiio_loader.hpp"
+#include "io/png_codec.hpp"
 
 namespace moire {
 namespace {
@@ -33,72 +36,34 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
-// Config shared by every reader: keep alpha unassociated. OIIO premultiplies PNG colour by alpha
-// on read unless told otherwise, but glTF textures are straight alpha (glTF 2.0 spec, 3.9.2: the
-// alpha channel is coverage, colour is not premultiplied).
-OIIO::ImageSpec readerConfig() {
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  return config;
-}
-
-std::string oiioError(const OIIO::ImageInput* in) {
-  std::string e = in ? in->geterror() : std::string();
-  if (e.empty()) e = OIIO::geterror();
-  return e.empty() ? "unknown error" : e;
-}
-
-// Reads the whole first subimage as `count` floats or 16/8-bit ints per pixel, in RGBA order.
-struct Pixels {
-  int width = 0, height = 0, channels = 0;
-  OIIO::TypeDesc::BASETYPE base = OIIO::TypeDesc::UINT8;
-  std::vector<uint8_t> u8;
-  std::vector<uint16_t> u16;
-  std::vector<float> f32;
-};
-
-Pixels readPixels(OIIO::ImageInput* in, const std::string& name, bool wantFloat) {
-  const OIIO::ImageSpec& spec = in->spec();
-  Pixels p;
-  p.width = spec.width;
-  p.height = spec.height;
-  p.channels = spec.nchannels;
-  if (p.width <= 0 || p.height <= 0 || p.channels <= 0)
-    throw InputError(name, "",
-                     "image has no pixels (" + std::to_string(p.width) + " x " +
-                         std::to_string(p.height) + ", " + std::to_string(p.channels) +
-                         " channels)");
-  // The header's size is checked before a byte is allocated: a 40-byte PNG may claim
-  // 65536 x 65536 (16 GiB as RGBA8).
-  const uint32_t maxSize = loadLimits().maxImageSize;
-  if (static_cast<uint32_t>(p.width) > maxSize || static_cast<uint32_t>(p.height) > maxSize)
-    throw InputError(name, "",
-                     "image is " + std::to_string(p.width) + " x " + std::to_string(p.height) +
-                         ", larger than --max-image-size " + std::to_string(maxSize));
+// Reads an image opened by the OpenImageIO module: 8- and 16-bit sources as such, everything else
+// (and everything when `wantFloat`) as float, after the size check.
+DecodedPixels readWithModule(oiio::Reader& in, const std::string& name, bool wantFloat) {
+  const oiio::Header h = in.header();
+  checkDecodeSize(h.width, h.height, h.channels, name);
+  DecodedPixels p;
+  p.width = h.width;
+  p.height = h.height;
+  p.channels = h.channels;
+  p.encoded = h.source != oiio::Source::Float;
   const size_t n = static_cast<size_t>(p.width) * static_cast<size_t>(p.height) *
                    static_cast<size_t>(p.channels);
-  if (n > loadLimits().maxAssetMemory / sizeof(float))
-    throw InputError(name, "",
-                     std::to_string(p.width) + " x " + std::to_string(p.height) + " x " +
-                         std::to_string(p.channels) + " channels is over --max-asset-memory " +
-                         std::to_string(loadLimits().maxAssetMemory) + " bytes");
-  const auto src = static_cast<OIIO::TypeDesc::BASETYPE>(spec.format.basetype);
   bool ok = false;
-  if (!wantFloat && (src == OIIO::TypeDesc::UINT8 || src == OIIO::TypeDesc::INT8)) {
-    p.base = OIIO::TypeDesc::UINT8;
+  if (!wantFloat && h.source == oiio::Source::Int8) {
+    p.base = DecodedPixels::Base::U8;
     p.u8.resize(n);
-    ok = in->read_image(0, 0, 0, p.channels, OIIO::TypeDesc::UINT8, p.u8.data());
-  } else if (!wantFloat && (src == OIIO::TypeDesc::UINT16 || src == OIIO::TypeDesc::INT16)) {
+    ok = in.read(oiio::Base::U8, p.u8.data());
+  } else if (!wantFloat && h.source == oiio::Source::Int16) {
     // Read 16 bits and round to 8 ourselves, so the conversion is known exactly.
-    p.base = OIIO::TypeDesc::UINT16;
+    p.base = DecodedPixels::Base::U16;
     p.u16.resize(n);
-    ok = in->read_image(0, 0, 0, p.channels, OIIO::TypeDesc::UINT16, p.u16.data());
+    ok = in.read(oiio::Base::U16, p.u16.data());
   } else {
-    p.base = OIIO::TypeDesc::FLOAT;
+    p.base = DecodedPixels::Base::F32;
     p.f32.resize(n);
-    ok = in->read_image(0, 0, 0, p.channels, OIIO::TypeDesc::FLOAT, p.f32.data());
+    ok = in.read(oiio::Base::F32, p.f32.data());
   }
-  if (!ok) throw InputError(name, "", "cannot decode image: " + oiioError(in));
+  if (!ok) throw InputError(name, "", "cannot decode image: " + in.error());
   return p;
 }
 
@@ -130,16 +95,16 @@ void expandRgba(const std::vector<T>& in, int channels, size_t pixels, Out one,
   }
 }
 
-Image toImage8(const Pixels& p, const std::string& name) {
+Image toImage8(const DecodedPixels& p, const std::string& name) {
   Image img;
   img.name = name;
   img.width = p.width;
   img.height = p.height;
   img.format = PixelFormat::RGBA8_UNORM;  // the loader decides sRGB vs UNORM per texture
   const size_t count = static_cast<size_t>(p.width) * static_cast<size_t>(p.height);
-  if (p.base == OIIO::TypeDesc::UINT8)
+  if (p.base == DecodedPixels::Base::U8)
     expandRgba(p.u8, p.channels, count, uint8_t{255}, img.data, [](uint8_t v) { return v; });
-  else if (p.base == OIIO::TypeDesc::UINT16)
+  else if (p.base == DecodedPixels::Base::U16)
     expandRgba(p.u16, p.channels, count, uint8_t{255}, img.data, [](uint16_t v) {
       return static_cast<uint8_t>((static_cast<uint32_t>(v) * 255u + 32767u) / 65535u);
     });
@@ -148,12 +113,12 @@ Image toImage8(const Pixels& p, const std::string& name) {
   return img;
 }
 
-// libpng (inside OIIO's PNG reader) prints "libpng error: ..." straight to stderr before OIIO
-// turns the failure into an error string, which would give the user two messages for one bad
-// image. While a decoder runs, stderr goes to a temporary file; on success anything it printed
-// (libpng warnings) is passed on, on failure it is dropped because the InputError carries OIIO's
-// text of the same failure. Image decoding runs on one thread (the loader), so swapping fd 2 is
-// safe here.
+// The libraries under OpenImageIO's readers (OpenEXR, libwebp) may print to stderr before OIIO
+// turns a failure into an error string, which would give the user two messages for one bad
+// image. While the module decodes, stderr goes to a temporary file; on success anything printed
+// is passed on, on failure it is dropped because the InputError carries OIIO's text of the same
+// failure. (libpng and libjpeg, called directly, report through their own handlers.) Image
+// decoding runs on one thread (the loader), so swapping fd 2 is safe here.
 #if defined(__SANITIZE_ADDRESS__)
 #define MOIRE_SANITIZED 1
 #elif defined(__has_feature)
@@ -355,7 +320,7 @@ void readJpegFrame(const std::vector<uint8_t>& b, JpegFrame* out) {
   jpeg_destroy_decompress(&cinfo);
 }
 
-// The same limits readPixels applies after opening: each side within --max-image-size, and
+// The same limits checkDecodeSize applies after opening: each side within --max-image-size, and
 // width x height x channels floats within --max-asset-memory (more than libjpeg's 2 bytes a
 // sample of coefficients).
 void checkJpegFrame(const std::vector<uint8_t>& b, const std::string& name) {
@@ -377,7 +342,7 @@ void checkJpegFrame(const std::vector<uint8_t>& b, const std::string& name) {
                          std::to_string(lim.maxAssetMemory) + " bytes");
 }
 
-// libwebp decodes the whole picture when OIIO opens the file, before readPixels sees its size:
+// libwebp decodes the whole picture when OIIO opens the file, before checkDecodeSize sees its size:
 // the first chunk's size fields are checked against --max-image-size first (WebP Container
 // Specification: VP8X canvas width-1 / height-1 as 24-bit fields at byte 24 / 27; VP8L 14-bit
 // width-1 / height-1 after the 0x2F signature at byte 20; VP8 14-bit width / height at byte 26
@@ -635,7 +600,7 @@ void checkExrPart(const ExrPart& p, uint64_t fileSize, const std::string& name) 
 // legal attribute layout: a scan-line reader allocates, before a pixel is read, one buffer of
 // (dataWindow width x the bytes of all channels) x the lines one chunk holds, and so does each
 // compressor it makes (Imf ScanLineInputFile / newCompressor). So each part's header is also
-// checked against the limits readPixels applies after opening (--max-image-size,
+// checked against the limits checkDecodeSize applies after opening (--max-image-size,
 // --max-asset-memory), with the attribute named: the data window's size, the tile size, one
 // chunk's buffer, and the chunk offset table, which a complete file holds in full.
 template <class ReadAt>
@@ -731,123 +696,153 @@ std::vector<uint8_t> readFileBytes(const std::string& path) {
   return bytes;
 }
 
-// OIIO 2.4's IOMemReader::pread checks `size + offset > buffer size` in size_t, so a negative
-// offset wraps and passes, and it copies from before the buffer (a heap-buffer-overflow read
-// found by tests/fuzz/fuzz_image.cpp: an EXR whose chunk offset table says -1, which OpenEXR
-// seeks to). This reader clamps the range in signed terms and returns a short count, which the
-// format readers report as a cut file.
-class BoundedMemReader final : public OIIO::Filesystem::IOMemReader {
- public:
-  BoundedMemReader(const void* buf, size_t size) : IOMemReader(buf, size) {}
-  size_t pread(void* buf, size_t size, int64_t offset) override {
-    const size_t n = m_buf.size();
-    if (offset < 0 || static_cast<uint64_t>(offset) >= n || size == 0) return 0;
-    const size_t count = std::min(size, n - static_cast<size_t>(offset));
-    std::memcpy(buf, m_buf.data() + offset, count);
-    return count;
+const char* formatName(Format f) {
+  switch (f) {
+    case Format::Exr:
+      return "OpenEXR";
+    case Format::Hdr:
+      return "Radiance HDR";
+    case Format::Webp:
+      return "WebP";
+    default:
+      return "this image";
   }
-  size_t read(void* buf, size_t size) override {
-    const size_t got = pread(buf, size, m_pos);
-    m_pos += static_cast<int64_t>(got);
-    return got;
-  }
-};
+}
 
-// One image opened for reading the only way moire opens images: its format taken from its
-// signature, the bytes of a PNG or JPEG hardened as above and read from memory, OIIO's reader for
-// that format alone (no probing of others). OpenEXR and Radiance files are opened by path when
-// they come from a file (their readers decode no ICC profile and stream large files).
-class Input {
+InputError unknownFormat(const std::string& name) {
+  return InputError(name, "",
+                    "cannot decode image: not a PNG, JPEG, WebP, OpenEXR or Radiance HDR file (no "
+                    "known signature in its first bytes)");
+}
+
+// The format of a file from its first bytes.
+Format formatOfFile(const std::string& path) {
+  requireFile(path);
+  uint8_t head[12] = {};
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError(path, "", "cannot open: " + std::string(std::strerror(errno)));
+  const size_t n = std::fread(head, 1, sizeof head, f);
+  std::fclose(f);
+  // formatOf needs 12 bytes for WebP's RIFF header; shorter files are told by their first 8.
+  return formatOf(head, n);
+}
+
+// A decoder's messages of an image that decoded: into `*into` for the caller, or on as one moire
+// warning line naming the image.
+void passOnWarnings(const std::string& name, const std::string& text, std::string* into) {
+  if (into)
+    *into = text;
+  else if (!text.empty())
+    std::fprintf(stderr, "moire: warning: %s: decoder: %s\n", name.c_str(), text.c_str());
+}
+
+// One image opened by the OpenImageIO module the only way moire opens images: its format taken
+// from its signature, OIIO's reader for that format alone (no probing of others), the bytes of a
+// PNG or JPEG hardened as above and read from memory. OpenEXR and Radiance files given by path
+// are opened by path (their readers decode no ICC profile and stream large files).
+class ModuleInput {
  public:
-  // From encoded bytes held in memory (glTF textures).
-  Input(const std::vector<uint8_t>& bytes, const std::string& name) : name_(name) {
-    if (bytes.empty()) throw InputError(name, "", "cannot decode image: no data");
-    openMemory(bytes, formatOf(bytes.data(), bytes.size()));
+  ModuleInput(const std::vector<uint8_t>& bytes, Format fmt, const std::string& name) {
+    if (fmt == Format::Unknown) throw unknownFormat(name);
+    if (fmt == Format::Exr) checkExrBytes(bytes, name);
+    if (fmt == Format::Jpeg) checkJpegFrame(bytes, name);
+    if (fmt == Format::Webp) checkWebpSize(bytes, name);
+    const oiio::Api& api = oiioModule(name, std::string("reading ") + formatName(fmt));
+    bytes_ = hardenedImageBytes(bytes);
+    std::string error;
+    in_ = api.openMemory(bytes_.data(), bytes_.size(), pluginOf(fmt), name, &error);
+    if (!in_) throw InputError(name, "", "cannot decode image: " + error);
   }
-  // From a file (moire compare, moire post, environment maps, FLIP maps).
-  explicit Input(const std::string& path) : name_(path) {
-    requireFile(path);
-    uint8_t head[8] = {};
-    size_t n = 0;
-    if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
-      n = std::fread(head, 1, sizeof head, f);
-      std::fclose(f);
-    } else {
-      throw InputError(path, "", "cannot open: " + std::string(std::strerror(errno)));
-    }
-    const Format fmt = formatOf(head, n);
-    if (fmt == Format::Png || fmt == Format::Jpeg || fmt == Format::Webp) {
-      openMemory(readFileBytes(path), fmt);
-      return;
-    }
+  ModuleInput(const std::string& path, Format fmt) {
+    if (fmt == Format::Unknown) throw unknownFormat(path);
     if (fmt == Format::Exr) checkExrFile(path);
-    OIIO::ImageSpec config = readerConfig();
-    create(fmt);
-    OIIO::ImageSpec spec;
-    if (!in_->open(path, spec, config))
-      throw InputError(name_, "", "cannot decode image: " + oiioError(in_.get()));
+    const oiio::Api& api = oiioModule(path, std::string("reading ") + formatName(fmt));
+    std::string error;
+    in_ = api.openFile(path, pluginOf(fmt), &error);
+    if (!in_) throw InputError(path, "", "cannot decode image: " + error);
   }
-  ~Input() {
-    if (in_) in_->close();
-  }
-  Input(const Input&) = delete;
-  Input& operator=(const Input&) = delete;
-  OIIO::ImageInput* get() const { return in_.get(); }
+  oiio::Reader& get() { return *in_; }
 
  private:
-  void create(Format fmt) {
-    if (fmt == Format::Unknown)
-      throw InputError(name_, "",
-                       "cannot decode image: not a PNG, JPEG, WebP, OpenEXR or Radiance HDR "
-                       "file (no known signature in its first bytes)");
-    in_ = OIIO::ImageInput::create(pluginOf(fmt));
-    if (!in_) throw InputError(name_, "", "cannot decode image: " + oiioError(nullptr));
-  }
-  void openMemory(const std::vector<uint8_t>& input, Format fmt) {
-    if (fmt == Format::Exr) checkExrBytes(input, name_);
-    if (fmt == Format::Jpeg) checkJpegFrame(input, name_);
-    if (fmt == Format::Webp) checkWebpSize(input, name_);
-    create(fmt);
-    bytes_ = fmt == Format::Png    ? pngWithoutIccProfile(input)
-             : fmt == Format::Jpeg ? jpegWithoutIccProfile(input)
-                                   : input;
-    if (!in_->supports("ioproxy"))
-      throw InputError(name_, "",
-                       "cannot decode image: OpenImageIO cannot read this format "
-                       "from memory");
-    // The reader reads bytes_ in place. OIIO's readers find the proxy in the "oiio:ioproxy"
-    // config attribute (OIIO docs, "Custom I/O proxies"); the name only appears in messages.
-    reader_ = std::make_unique<BoundedMemReader>(bytes_.data(), bytes_.size());
-    OIIO::Filesystem::IOProxy* proxy = reader_.get();
-    OIIO::ImageSpec config = readerConfig();
-    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-    OIIO::ImageSpec spec;
-    if (!in_->open(name_, spec, config))
-      throw InputError(name_, "", "cannot decode image: " + oiioError(in_.get()));
-  }
-  std::string name_;
   std::vector<uint8_t> bytes_;
-  std::unique_ptr<BoundedMemReader> reader_;
-  std::unique_ptr<OIIO::ImageInput> in_;  // last: closed and destroyed before reader_ and bytes_
+  std::unique_ptr<oiio::Reader> in_;  // last: closed before bytes_ goes
 };
 
-// Integer files (8- and 16-bit PNG, JPEG) hold sRGB-encoded colour by convention; float files
-// (EXR, HDR) hold linear values.
-ImageF toLinear(OIIO::ImageInput* in, const std::string& name) {
-  const OIIO::TypeDesc fmt = in->spec().format;
-  const bool encoded = fmt.basetype != OIIO::TypeDesc::FLOAT &&
-                       fmt.basetype != OIIO::TypeDesc::HALF &&
-                       fmt.basetype != OIIO::TypeDesc::DOUBLE;
-  const Pixels p = readPixels(in, name, true);
+// OpenImageIO's decode of bytes in memory, through the module; its stderr (OpenEXR's messages)
+// is captured as StderrCapture says.
+DecodedPixels moduleDecode(const std::vector<uint8_t>& bytes, Format fmt, const std::string& name,
+                           bool wantFloat, std::string* warnings) {
+  StderrCapture quiet;
+  DecodedPixels p;
+  {
+    ModuleInput in(bytes, fmt, name);
+    p = readWithModule(in.get(), name, wantFloat);
+  }
+  quiet.passOn(name, warnings);
+  return p;
+}
+
+// Encoded bytes by their signature: PNG and JPEG here (libpng, libjpeg), OpenEXR, Radiance HDR
+// and WebP through the module. PNG and JPEG come back in their own 8 or 16 bits either way.
+DecodedPixels decodeBytes(const std::vector<uint8_t>& input, const std::string& name,
+                          bool wantFloat, std::string* warnings) {
+  if (input.empty()) throw InputError(name, "", "cannot decode image: no data");
+  const Format fmt = formatOf(input.data(), input.size());
+  if (fmt == Format::Png) {
+    std::string said;
+    DecodedPixels p = decodePng(pngWithoutIccProfile(input), name, &said);
+    passOnWarnings(name, said, warnings);
+    return p;
+  }
+  if (fmt == Format::Jpeg) {
+    checkJpegFrame(input, name);
+    return decodeJpeg(input, name);
+  }
+  return moduleDecode(input, fmt, name, wantFloat, warnings);
+}
+
+DecodedPixels decodeFile(const std::string& path, bool wantFloat) {
+  const Format fmt = formatOfFile(path);
+  if (fmt == Format::Png || fmt == Format::Jpeg || fmt == Format::Webp)
+    return decodeBytes(readFileBytes(path), path, wantFloat, nullptr);
+  StderrCapture quiet;
+  DecodedPixels p;
+  {
+    ModuleInput in(path, fmt);
+    p = readWithModule(in.get(), path, wantFloat);
+  }
+  quiet.passOn(path);
+  return p;
+}
+
+// Integer samples (8- and 16-bit PNG, JPEG) hold sRGB-encoded colour by convention; float files
+// (EXR, HDR) hold linear values. Integers become floats as OpenImageIO converts them
+// (v x (1 / max), fmath.h convert_type), so either decoder gives the same floats.
+ImageF toLinear(const DecodedPixels& p) {
   ImageF out;
   out.width = p.width;
   out.height = p.height;
   const size_t count = static_cast<size_t>(p.width) * static_cast<size_t>(p.height);
-  expandRgba(p.f32, p.channels, count, 1.0f, out.pixels, [](float v) { return v; });
-  if (encoded)
+  if (p.base == DecodedPixels::Base::U8)
+    expandRgba(p.u8, p.channels, count, 1.0f, out.pixels,
+               [](uint8_t v) { return static_cast<float>(v) * (1.0f / 255.0f); });
+  else if (p.base == DecodedPixels::Base::U16)
+    expandRgba(p.u16, p.channels, count, 1.0f, out.pixels,
+               [](uint16_t v) { return static_cast<float>(v) * (1.0f / 65535.0f); });
+  else
+    expandRgba(p.f32, p.channels, count, 1.0f, out.pixels, [](float v) { return v; });
+  if (p.encoded)
     for (size_t i = 0; i < out.pixels.size(); ++i)
       if (i % 4 != 3) out.pixels[i] = srgbToLinear(out.pixels[i]);  // alpha is never encoded
   return out;
+}
+
+// `bytes` into a new file at `tmp`; false when any write fails.
+bool writeBytes(const fs::path& tmp, const std::vector<uint8_t>& bytes) {
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) return false;
+  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  return std::fclose(f) == 0 && ok;
 }
 
 }  // namespace
@@ -865,43 +860,38 @@ std::vector<uint8_t> hardenedImageBytes(const std::vector<uint8_t>& bytes) {
 
 Image decodeImage8(const std::vector<uint8_t>& input, const std::string& name,
                    std::string* decoderMessages) {
-  StderrCapture quiet;
-  Image img;
-  {
-    Input in(input, name);
-    img = toImage8(readPixels(in.get(), name, false), name);
-  }
-  quiet.passOn(name, decoderMessages);
-  return img;
+  return toImage8(decodeBytes(input, name, false, decoderMessages), name);
 }
 
 Image readImage8(const std::string& path) {
-  StderrCapture quiet;
-  Image img;
-  {
-    Input in(path);
-    img = toImage8(readPixels(in.get(), path, false), path);
-  }
-  quiet.passOn(path);
-  return img;
+  return toImage8(decodeFile(path, false), path);
 }
 
 ImageF readImageLinear(const std::string& path) {
-  StderrCapture quiet;
-  ImageF img;
-  {
-    Input in(path);
-    img = toLinear(in.get(), path);
-  }
-  quiet.passOn(path);
-  return img;
+  return toLinear(decodeFile(path, true));
+}
+
+Image decodeImage8WithOpenImageIO(const std::vector<uint8_t>& bytes, const std::string& name) {
+  if (bytes.empty()) throw InputError(name, "", "cannot decode image: no data");
+  return toImage8(moduleDecode(bytes, formatOf(bytes.data(), bytes.size()), name, false, nullptr),
+                  name);
+}
+
+ImageF readImageLinearWithOpenImageIO(const std::string& path) {
+  const std::vector<uint8_t> bytes = readFileBytes(path);
+  if (bytes.empty()) throw InputError(path, "", "cannot decode image: no data");
+  return toLinear(moduleDecode(bytes, formatOf(bytes.data(), bytes.size()), path, true, nullptr));
 }
 
 std::string readImageAttribute(const std::string& path, const std::string& attribute) {
   StderrCapture quiet;
   try {
-    Input in(path);
-    std::string value = in.get()->spec().get_string_attribute(attribute);
+    const Format fmt = formatOfFile(path);
+    const bool byPath = fmt == Format::Exr || fmt == Format::Hdr;
+    const std::unique_ptr<ModuleInput> in =
+        byPath ? std::make_unique<ModuleInput>(path, fmt)
+               : std::make_unique<ModuleInput>(readFileBytes(path), fmt, path);
+    std::string value = in->get().attribute(attribute);
     quiet.passOn(path);
     return value;
   } catch (const InputError&) {
@@ -925,43 +915,32 @@ void writeImage(const ImageF& image, const std::string& path) {
   // The temporary keeps the extension so OIIO picks the same writer.
   const fs::path tmp =
       folder / (target.stem().string() + ".tmp-" + std::to_string(::getpid()) + ext);
-  const bool png = ext == ".png";
-  OIIO::ImageSpec spec(image.width, image.height, 4,
-                       png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
-  // Our alpha is straight (not premultiplied); without this OIIO's PNG writer would divide colour
-  // by alpha before writing.
-  spec.attribute("oiio:UnassociatedAlpha", 1);
-  spec.attribute("oiio:ColorSpace", png ? "sRGB" : "Linear");
-  // OIIO's EXR writer stamps the current time into capDate unless DateTime is given; an empty
-  // one keeps the same image the same file (issue 10: byte-identical output across runs).
-  if (!png) spec.attribute("DateTime", "");
-
-  std::vector<uint8_t> bytes;
-  if (png) {
-    bytes.resize(image.pixels.size());
-    for (size_t i = 0; i < bytes.size(); ++i) {
-      const float v = image.pixels[i];
-      bytes[i] = toByte(i % 4 == 3 ? v : linearToSrgb(v));  // linearToSrgb clamps to [0, 1]
-    }
-  }
-  const void* data =
-      png ? static_cast<const void*>(bytes.data()) : static_cast<const void*>(image.pixels.data());
-
   auto fail = [&](const std::string& why) {
     std::error_code rmErr;
     fs::remove(tmp, rmErr);  // never leave a partial file behind
     throw InputError(path, "", "cannot write image: " + why);
   };
-  {
-    auto out = OIIO::ImageOutput::create(tmp.string());
-    if (!out) fail(OIIO::geterror());
-    if (!out->open(tmp.string(), spec)) fail(out->geterror());
-    if (!out->write_image(spec.format, data)) {
-      const std::string e = out->geterror();
-      out->close();
-      fail(e);
+  if (ext == ".png") {
+    std::vector<uint8_t> bytes(image.pixels.size());
+    for (size_t i = 0; i < bytes.size(); ++i) {
+      const float v = image.pixels[i];
+      bytes[i] = toByte(i % 4 == 3 ? v : linearToSrgb(v));  // linearToSrgb clamps to [0, 1]
     }
-    if (!out->close()) fail(out->geterror());
+    if (!writeBytes(tmp, encodePng8(bytes, image.width, image.height, path)))
+      fail(tmp.string() + ": " + std::strerror(errno));
+  } else {
+    oiio::WriteSpec spec;
+    spec.width = image.width;
+    spec.height = image.height;
+    spec.channels = 4;
+    // Our alpha is straight (not premultiplied).
+    spec.intAttributes = {{"oiio:UnassociatedAlpha", 1}};
+    // OIIO's EXR writer stamps the current time into capDate unless DateTime is given; an empty
+    // one keeps the same image the same file (byte-identical output across runs).
+    spec.stringAttributes = {{"oiio:ColorSpace", "Linear"}, {"DateTime", ""}};
+    const oiio::Api& api = oiioModule(path, "writing OpenEXR");
+    std::string error;
+    if (!api.writeFloat(tmp.string(), spec, image.pixels.data(), &error)) fail(error);
   }
   fs::rename(tmp, target, ec);
   if (ec) fail("cannot rename " + tmp.string() + ": " + ec.message());
@@ -970,10 +949,7 @@ void writeImage(const ImageF& image, const std::string& path) {
 bool looksLikeImage(const std::string& path) {
   std::string ext = lowerExtension(path);
   if (ext.empty()) return false;
-  ext = ext.substr(1);
-  for (const auto& [format, exts] : OIIO::get_extension_map())
-    if (std::find(exts.begin(), exts.end(), ext) != exts.end()) return true;
-  return false;
+  return oiioModule(path, "telling image extensions").knowsExtension(ext.substr(1));
 }
 
 }  // namespace moire

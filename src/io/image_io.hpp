@@ -1,5 +1,7 @@
 #pragma once
-// Image files through OpenImageIO: texture decoding, render output, images for `moire compare`.
+// Image files: texture decoding, render output, images for `moire compare`. PNG and JPEG through
+// libpng and libjpeg; OpenEXR, Radiance HDR and WebP through OpenImageIO, in moire's OpenImageIO
+// module (oiio_module.hpp), which is loaded the first time one of them is read or written.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -30,18 +32,26 @@ ImageF readImageLinear(const std::string& path);
 // folder that does not exist.
 void writeImage(const ImageF& image, const std::string& path);
 
+// The same decodes through OpenImageIO's readers (the module), whatever the format: the decoder
+// moire used for PNG and JPEG before libpng and libjpeg, kept as the reference the tests compare
+// them with. Same pre-pass, same limits, same expansion to RGBA8 / linear float.
+Image decodeImage8WithOpenImageIO(const std::vector<uint8_t>& bytes, const std::string& name);
+ImageF readImageLinearWithOpenImageIO(const std::string& path);
+
 // The string attribute `attribute` as OpenImageIO names it (for example
 // "textureformat" of an OpenEXR environment map), read as readImageLinear reads; "" when absent or
 // when the file cannot be read.
 std::string readImageAttribute(const std::string& path, const std::string& attribute);
 
-// The bytes every decoder above hands to OpenImageIO (all of them read PNG, JPEG, OpenEXR and
+// The bytes handed to OpenImageIO's readers (every decoder reads PNG, JPEG, WebP, OpenEXR and
 // Radiance HDR only, told by signature): a PNG without its iCCP chunks and ended before a chunk
-// whose length runs past the data, a JPEG without its APP2 ICC_PROFILE segments; other data as it
-// is. OIIO 2.4 reads past malformed ICC profiles (docs/TESTING.md). Exposed for tests.
+// whose length runs past the data (libpng gets the same PNG), a JPEG without its APP2
+// ICC_PROFILE segments; other data as it is. OIIO 2.4 reads past malformed ICC profiles
+// (docs/TESTING.md). Exposed for tests.
 std::vector<uint8_t> hardenedImageBytes(const std::vector<uint8_t>& bytes);
 
-// True when the path's extension is one OpenImageIO can read (by name only; opens nothing).
+// True when the path's extension is one OpenImageIO can read (by name only; opens no file, but
+// loads the OpenImageIO module).
 bool looksLikeImage(const std::string& path);
 
 }  // namespace moire

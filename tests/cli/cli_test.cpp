@@ -266,3 +266,25 @@ TEST_F(Cli, BadOutputPathsAndFlags) {
 }
 
 }  // namespace
+
+namespace {
+
+// A render whose only images are PNG never loads the OpenImageIO module (docs/ARCHITECTURE.md,
+// "The OpenImageIO module"): with $MOIRE_OIIO_MODULE naming nothing it still renders and writes
+// its PNG, while what does need the module (an OpenEXR output, `moire compare`) stops with one
+// clear message naming the module, the file and dlopen's reason, and leaves no file.
+TEST_F(Cli, PngRenderNeedsNoOpenImageIOAndTheModuleErrorIsClear) {
+  const std::string scene = moire::test::sourceDir() + "/scenes/checker_floor.json";
+  const std::string noModule = "MOIRE_OIIO_MODULE=/nonexistent/libmoire_oiio.so";
+  ProcResult r = moire("render '" + scene + "' -o a.png --size 16x16 --backend cpu", noModule);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_TRUE(fs::exists(dir_ / "a.png"));
+  r = moire("render '" + scene + "' -o a.exr --size 16x16 --backend cpu", noModule);
+  expectError(r, {"a.exr", "libmoire_oiio.so", "/nonexistent/libmoire_oiio.so"});
+  EXPECT_FALSE(fs::exists(dir_ / "a.exr"));
+  r = moire("compare a.png a.png", noModule);
+  expectError(r, {"a.png", "comparing images needs moire's OpenImageIO module"});
+}
+
+}  // namespace

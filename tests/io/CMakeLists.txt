@@ -26,3 +26,7 @@ target_sources(moire_io_tests PRIVATE lightmap_block_test.cpp)  # light maps (is
 target_sources(moire_io_tests PRIVATE mapping_block_test.cpp)
 # The material block `special` (issue 7).
 target_sources(moire_io_tests PRIVATE special_block_test.cpp)
+# libpng / libjpeg decoding against OpenImageIO's readers (the module), and the module's loader.
+target_sources(moire_io_tests PRIVATE image_codec_test.cpp)
+target_link_libraries(moire_io_tests PRIVATE PNG::PNG JPEG::JPEG)
+target_compile_definitions(moire_io_tests PRIVATE MOIRE_OIIO_MODULE_PATH="$<TARGET_FILE:moire_oiio>")
