@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <utility>
 
@@ -30,6 +31,7 @@
 #include "gpu/material_sets.hpp"
 #include "gpu/mesh_pipelines.hpp"
 #include "gpu/mip_compute.hpp"
+#include "gpu/mip_disk_cache.hpp"
 #include "gpu/post_pass.hpp"
 #include "gpu/resources.hpp"
 #include "gpu/shader_compiler.hpp"
@@ -227,6 +229,10 @@ struct GpuRenderer::Impl {
   void prepareEnvironment(FrameWork& f, const Scene& scene, const RenderSettings& s);
   void prepareProbes(FrameWork& f, const RenderSettings& s);
   void recordUploads(FrameWork& f, const Scene& scene, const MipSpec& mip, VkCommandBuffer cmd);
+  // One texture and its mip chain (the blit chain through the disk cache, mip_disk_cache.hpp).
+  GpuImage uploadTexture(FrameWork& f, const Image& image, bool srgb, uint64_t hash,
+                         const MipSpec& mip, VkCommandBuffer cmd, const std::string& name);
+  std::optional<MipCacheDevice> mipDevice;
   SetBindings bindings(FrameWork& f, VkCommandBuffer cmd);
   void allocateSets(FrameWork& f, VkCommandBuffer cmd);
   // The frame's multisample state: every draw's pipeline shares it.
@@ -495,15 +501,33 @@ void GpuRenderer::Impl::recordUploads(FrameWork& f, const Scene& scene, const Mi
     auto it = f.uploads.textures.find(tk);
     if (it == f.uploads.textures.end())
       it = f.uploads.textures
-               .emplace(tk, recordTextureUpload(
-                                *ctx, cmd, scene.images[static_cast<size_t>(key.first)], key.second,
-                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, f.uploads.staging,
-                                "image " + std::to_string(key.first) +
-                                    (key.second ? " (srgb)" : " (unorm)"),
-                                mipCompute(mip), mip.filter))
+               .emplace(tk, uploadTexture(f, scene.images[static_cast<size_t>(key.first)],
+                                          key.second, tk.hash, mip, cmd,
+                                          "image " + std::to_string(key.first) +
+                                              (key.second ? " (srgb)" : " (unorm)")))
                .first;
     f.images[key] = &it->second;
   }
+}
+
+GpuImage GpuRenderer::Impl::uploadTexture(FrameWork& f, const Image& image, bool srgb,
+                                          uint64_t hash, const MipSpec& mip, VkCommandBuffer cmd,
+                                          const std::string& name) {
+  const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  // The compute chain costs no JIT of its own (moire's shader, in Mesa's cache): made each time.
+  if (mipCompute(mip) || cacheDir.empty())
+    return recordTextureUpload(*ctx, cmd, image, srgb, ro, f.uploads.staging, name, mipCompute(mip),
+                               mip.filter);
+  // The blit chain: from the disk cache when this device stored it, else blitted and stored.
+  if (!mipDevice) mipDevice = mipCacheDevice(ctx->physicalDevice());
+  const std::string file = mipChainFile(cacheDir, hash, image, srgb);
+  std::vector<uint8_t> chain;
+  if (readMipChainFile(file, *mipDevice, image, srgb, &chain))
+    return recordChainUpload(*ctx, cmd, chain, image, srgb, f.uploads.staging, name);
+  PendingMipChain& p = f.uploads.mipChains.emplace_back();
+  p.file = file;
+  p.device = *mipDevice;
+  return recordUploadKeepingChain(*ctx, cmd, image, srgb, f.uploads.staging, name, p);
 }
 
 SetBindings GpuRenderer::Impl::bindings(FrameWork& f, VkCommandBuffer cmd) {

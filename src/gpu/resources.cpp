@@ -261,6 +261,7 @@ GpuImage recordTextureUpload(VkContext& ctx, VkCommandBuffer cmd, const Image& i
   ctx.passEnd(cmd, "texture upload");
   ctx.passBegin(cmd, "mip generation");
 
+  // gpu/mip_disk_cache stores this chain's output: bump its kVersion when the chain changes.
   // Level sizes max(1, floor(n / 2^i)) (spec 12.3.3). The blit filters the source at the
   // destination texel centres scaled to the source (spec 20.5 "Image Copies with Scaling"):
   // exact 2:1 is a 2x2 box; sRGB images are filtered in linear and re-encoded.

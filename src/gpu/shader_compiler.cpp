@@ -485,6 +485,8 @@ void resetShaderCacheStats() {
 
 std::string resolveCacheDir(const std::string& option) {
   if (!option.empty()) return option;
+  // MOIRE_CACHE=0: no disk cache at all (SPIR-V, pipeline cache, mip chains).
+  if (const char* c = std::getenv("MOIRE_CACHE"); c && std::string(c) == "0") return {};
   if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x)
     return (fs::path(x) / "moire" / "spirv").string();
   if (const char* h = std::getenv("HOME"); h && *h)

@@ -61,7 +61,8 @@ struct ShaderCacheStats {
 ShaderCacheStats shaderCacheStats();
 void resetShaderCacheStats();
 
-// The SPIR-V cache folder: `option`, else $XDG_CACHE_HOME/moire/spirv, else
+// The SPIR-V cache folder (the pipeline cache and the mip chains live there too): `option`, else
+// "" when $MOIRE_CACHE is 0 (no disk cache), else $XDG_CACHE_HOME/moire/spirv, else
 // $HOME/.cache/moire/spirv; "" when none of them can be formed.
 std::string resolveCacheDir(const std::string& option);
 

@@ -59,6 +59,10 @@ void TextureCache::commit(FrameUploads& up) {
     specials_.push_back({s.params, std::move(s.textures), serial_});
   up.specials.clear();
   up.staging.clear();
+  for (const PendingMipChain& m : up.mipChains)
+    writeMipChainFile(m.file, m.device, m.width, m.height, m.srgb,
+                      static_cast<const uint8_t*>(m.readback.mapped));
+  up.mipChains.clear();
   std::erase_if(textures_, [&](const auto& e) { return e.second.lastUse + 1 < serial_; });
   std::erase_if(specials_, [&](const SpecialEntry& c) { return c.lastUse + 1 < serial_; });
 }

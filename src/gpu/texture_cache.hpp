@@ -16,6 +16,7 @@
 #include "core/image.hpp"
 #include "core/special_maps.hpp"
 #include "core/texture_settings.hpp"
+#include "gpu/mip_disk_cache.hpp"
 #include "gpu/resources.hpp"
 #include "gpu/special_maps_gpu.hpp"
 
@@ -47,6 +48,7 @@ struct FrameUploads {
   };
   std::deque<Special> specials;  // a deque: pointers to its elements stay valid
   std::vector<Buffer> staging;
+  std::vector<PendingMipChain> mipChains;  // blit chains to store on disk (mip_disk_cache.hpp)
 };
 
 class TextureCache {
@@ -59,8 +61,9 @@ class TextureCache {
   // `cmd` (baked on the CPU from the block's parameters alone).
   const SpecialTextures& special(VkContext& ctx, VkCommandBuffer cmd, const SpecialMaps& params,
                                  FrameUploads& up, const std::string& name);
-  // After the frame's first submission has completed: its uploads into the cache, then the
-  // entries neither this frame nor the one before used are dropped.
+  // After the frame's first submission has completed: its uploads into the cache (and its new
+  // blit chains onto disk), then the entries neither this frame nor the one before used are
+  // dropped.
   void commit(FrameUploads& up);
   void clear();
 
