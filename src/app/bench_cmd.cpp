@@ -103,6 +103,8 @@ struct Options {
   bool json = false;
   bool scaling = false, startup = false, rss = false, mips = false, envmap = false, all = false;
   int startupRuns = 3;
+  int startupWarmRuns = 5;
+  bool sectionsOnly = false;
   int mipSize = 2048;
   int envSize = 512;
   std::string rssSize = "1920x1080";
@@ -495,11 +497,17 @@ ChildRun runChild(const std::vector<std::string>& args, const std::vector<std::s
   std::vector<char*> argv{const_cast<char*>(exe.c_str())};
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  // The child times its phases from this instant (MOIRE_TIMING_T0, CLOCK_MONOTONIC ns, which is
+  // steady_clock's clock on Linux), so its marks and the wall time share one origin: the fork.
+  const auto t0 = Clock::now();
+  envs.push_back(
+      "MOIRE_TIMING_T0=" +
+      std::to_string(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(t0.time_since_epoch()).count()));
   std::vector<char*> envp;
   for (std::string& e : envs) envp.push_back(e.data());
   envp.push_back(nullptr);
 
-  const auto t0 = Clock::now();
   const pid_t pid = fork();
   if (pid < 0) throw DeviceError("moire bench: fork failed");
   if (pid == 0) {
@@ -542,14 +550,19 @@ fs::path makeTempDir() {
   return tmpl;
 }
 
-// Start-up: the same tiny `moire render` with empty caches, then again (SPIR-V cache and
-// VkPipelineCache warm), then with only the SPIR-V cache (pipeline cache deleted). At 64x64 the
-// drawing itself is a few milliseconds, so the wall time is the start-up.
-// XDG_CACHE_HOME also holds Mesa's own shader cache (mesa_shader_cache: llvmpipe's compiled
-// shaders), so "cold" is the first run on a machine and "warm" the second, as a user sees them.
-// Each run reports its phases since process start (MOIRE_TIMING=1): main (the dynamic loader and
-// the static initialisers of the linked libraries), renderer_ready (instance, device, shader
-// modules: the SPIR-V cache), image_rendered (pipelines: the pipeline caches; and the frame).
+// Start-up: the same tiny `moire render` (64x64: the drawing itself is a few milliseconds, so the
+// wall time is the start-up) as whole child processes. Each repetition runs once with empty
+// caches (cold), then --startup-warm-runs times with the caches that run left (warm: what a user
+// or a CI job sees from the second render on), then once with only the SPIR-V cache (pipeline
+// cache deleted). XDG_CACHE_HOME also holds Mesa's own shader cache (mesa_shader_cache).
+// Each run reports its phases (MOIRE_TIMING=1, ms since the fork): main (the dynamic loader and
+// the static initialisers of the linked libraries), scene_loaded (scene file, glTF, textures
+// decoded), renderer_ready (instance, device, shader modules: the SPIR-V cache), image_rendered
+// (pipelines: the pipeline caches; the frame), image_written (the PNG); the rest of the wall
+// time is the exit (device and instance destroyed). The target: warm median <= 250 ms
+// (docs/PERFORMANCE.md, "Start-up").
+constexpr double kStartupTargetMs = 250.0;
+
 json startupBench(const std::string& scenePath, Progress& progress) {
   const fs::path tmp = makeTempDir();
   struct Series {
@@ -560,6 +573,8 @@ json startupBench(const std::string& scenePath, Progress& progress) {
       for (const auto& [k, v] : c.phases) phases[k].push_back(v);
       if (c.phases.count("main") && c.phases.count("image_rendered"))
         phases["main_to_image"].push_back(c.phases.at("image_rendered") - c.phases.at("main"));
+      if (c.phases.count("image_written"))
+        phases["exit"].push_back(c.wallMs - c.phases.at("image_written"));
     }
     json toJson() const {
       json p = json::object();
@@ -570,13 +585,16 @@ json startupBench(const std::string& scenePath, Progress& progress) {
   bool pipelineFile = false;
   for (int rep = 0; rep < g_opt.startupRuns; ++rep) {
     const fs::path cache = tmp / ("cache" + std::to_string(rep));
-    const std::vector<std::string> env{"XDG_CACHE_HOME=" + cache.string(), "MOIRE_TIMING=1"};
+    const std::vector<std::string> env{"XDG_CACHE_HOME=" + cache.string(), "MOIRE_TIMING=1",
+                                       "MOIRE_VALIDATION=0"};
     const std::vector<std::string> args{"render", scenePath, "--size",
                                         "64x64",  "-o",      (tmp / "startup.png").string()};
     cold.add(runChild(args, env, tmp / "child.log"));
     progress.step("start-up");
-    warm.add(runChild(args, env, tmp / "child.log"));
-    progress.step("start-up");
+    for (int w = 0; w < g_opt.startupWarmRuns; ++w) {
+      warm.add(runChild(args, env, tmp / "child.log"));
+      progress.step("start-up");
+    }
     std::error_code ec;
     const fs::path pc = cache / "moire" / "spirv" / "pipeline_cache.bin";
     pipelineFile = pipelineFile || fs::exists(pc, ec);
@@ -594,12 +612,15 @@ json startupBench(const std::string& scenePath, Progress& progress) {
   return {{"scene", scenePath},
           {"size", "64x64"},
           {"runs", g_opt.startupRuns},
+          {"warm_runs", g_opt.startupRuns * g_opt.startupWarmRuns},
           {"cold", cold.toJson()},
           {"warm", warm.toJson()},
           {"spirv_cache_only", spirvOnly.toJson()},
           {"cold_ms", stats(cold.wall)},
           {"warm_ms", stats(warm.wall)},
           {"spirv_cache_only_ms", stats(spirvOnly.wall)},
+          {"target_warm_ms", kStartupTargetMs},
+          {"warm_meets_target", median(warm.wall) <= kStartupTargetMs},
           {"pipeline_cache_written", pipelineFile},
           {"cold_over_warm", median(cold.wall) / std::max(1e-9, median(warm.wall))},
           {"cold_over_warm_main_to_image", ratio("main_to_image")}};
@@ -700,6 +721,33 @@ std::string mb(uint64_t bytes) {
   return fmt(static_cast<double>(bytes) / (1024.0 * 1024.0), 0);
 }
 
+// The start-up section: medians, and the warm runs' time split into phases.
+void printStartup(const json& s) {
+  std::cout << "\nstart-up (moire render " << s["scene"].get<std::string>() << " at 64x64; "
+            << s["runs"] << " cold, " << s["warm_runs"] << " warm runs; medians): cold caches "
+            << fmt(s["cold_ms"]["median"]) << " ms, warm " << fmt(s["warm_ms"]["median"])
+            << " ms (min " << fmt(s["warm_ms"]["min"]) << "; target " << fmt(s["target_warm_ms"])
+            << " ms: " << (s["warm_meets_target"].get<bool>() ? "met" : "not met")
+            << "), SPIR-V cache only " << fmt(s["spirv_cache_only_ms"]["median"]) << " ms\n";
+  const json& p = s["warm"]["phases_ms"];
+  const auto at = [&](const char* k) { return p.contains(k) ? p[k]["median"].get<double>() : 0.0; };
+  if (p.contains("image_written"))
+    std::cout << "  warm, by phase: before main() " << fmt(at("main")) << " ms, scene + textures "
+              << fmt(at("scene_loaded") - at("main")) << ", instance + device + shader modules "
+              << fmt(at("renderer_ready") - at("scene_loaded")) << ", pipelines + frame "
+              << fmt(at("image_rendered") - at("renderer_ready")) << ", PNG written "
+              << fmt(at("image_written") - at("image_rendered")) << ", exit " << fmt(at("exit"))
+              << " (medians of each phase)\n";
+  for (const char* k : {"cold", "warm", "spirv_cache_only"}) {
+    std::cout << "  " << k << ":";
+    for (const auto& [phase, v] : s[k]["phases_ms"].items())
+      std::cout << " " << phase << " " << fmt(v["median"]);
+    std::cout << "\n";
+  }
+  std::cout << "  main -> image, cold / warm: " << fmt(s["cold_over_warm_main_to_image"], 2)
+            << "x\n";
+}
+
 void printTable(const json& j) {
   std::cout << "moire bench: " << j["device"]["name"].get<std::string>() << " ("
             << j["device"]["driver"].get<std::string>() << "), "
@@ -766,21 +814,7 @@ void printTable(const json& j) {
       std::cout << "    " << p["width"] << "x" << p["height"] << ": " << fmt(p["ms"]) << " ms (fit "
                 << fmt(p["fit_ms"]) << ")\n";
   }
-  if (j.contains("startup")) {
-    const json& s = j["startup"];
-    std::cout << "\nstart-up (moire render at 64x64, median of " << s["runs"] << "): cold caches "
-              << fmt(s["cold_ms"]["median"]) << " ms, warm " << fmt(s["warm_ms"]["median"])
-              << " ms (" << fmt(s["cold_over_warm"], 2) << "x), SPIR-V cache only "
-              << fmt(s["spirv_cache_only_ms"]["median"]) << " ms\n";
-    for (const char* k : {"cold", "warm", "spirv_cache_only"}) {
-      std::cout << "  " << k << ":";
-      for (const auto& [phase, v] : s[k]["phases_ms"].items())
-        std::cout << " " << phase << " " << fmt(v["median"]);
-      std::cout << "\n";
-    }
-    std::cout << "  main -> image, cold / warm: " << fmt(s["cold_over_warm_main_to_image"], 2)
-              << "x\n";
-  }
+  if (j.contains("startup")) printStartup(j["startup"]);
   if (j.contains("render_rss")) {
     const json& s = j["render_rss"];
     std::cout << "\npeak RSS of moire render " << s["size"].get<std::string>() << " MSAA 4x: gpu "
@@ -839,6 +873,12 @@ CLI::App* addBenchCommand(CLI::App& app) {
   g_cmd->add_flag("--startup", g_opt.startup, "Start-up of moire render, cold vs warm caches");
   g_cmd->add_option("--startup-runs", g_opt.startupRuns, "Repetitions of the start-up runs")
       ->check(CLI::Range(1, 100));
+  g_cmd
+      ->add_option("--startup-warm-runs", g_opt.startupWarmRuns,
+                   "Warm runs after each cold start-up run (default 5)")
+      ->check(CLI::Range(1, 100));
+  g_cmd->add_flag("--sections-only", g_opt.sectionsOnly,
+                  "Only the sections asked for (--startup, --rss, ...): no frame configurations");
   g_cmd->add_flag("--rss", g_opt.rss, "Peak RSS of moire render with MSAA 4x (--rss-size)");
   g_cmd->add_option("--rss-size", g_opt.rssSize, "Size for --rss (default 1920x1080)");
   g_cmd->add_flag("--mips", g_opt.mips, "Mip generation of an NxN RGBA8 texture (--mip-size)");
@@ -915,18 +955,19 @@ int runBenchCommand() {
   if (!o.noCpu) cpu = makeCpuRenderer(CpuOptions{o.threads});
 
   const int perRun = o.frames + (cpu ? o.cpuFrames : 0);
-  const int steps =
-      static_cast<int>(scenes.size() * sizes.size() * o.triangles.size() * configs.size()) *
-          perRun +
-      (o.scaling ? 6 : 0) + (o.startup ? 3 * o.startupRuns : 0) + (o.rss ? 2 : 0) +
-      (o.mips ? 2 : 0) + (o.envmap ? 1 : 0);
+  const int steps = static_cast<int>((o.sectionsOnly ? 0 : scenes.size()) * sizes.size() *
+                                     o.triangles.size() * configs.size()) *
+                        perRun +
+                    (o.scaling ? 6 : 0) +
+                    (o.startup ? (2 + o.startupWarmRuns) * o.startupRuns : 0) + (o.rss ? 2 : 0) +
+                    (o.mips ? 2 : 0) + (o.envmap ? 1 : 0);
   Progress progress(steps, true);  // shown on a terminal only (stderr), after 1 s
 
   j["frames"] = o.frames;
   j["band_budget_mib"] = o.bandBudgetMb == 0 ? 96 : o.bandBudgetMb;
   j["warmup_frames"] = 1;
   j["results"] = json::array();
-  for (size_t si = 0; si < scenes.size(); ++si)
+  for (size_t si = 0; si < (o.sectionsOnly ? 0 : scenes.size()); ++si)
     for (int factor : o.triangles) {
       Loaded l;
       l.file = scenes[si].file;

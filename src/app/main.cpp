@@ -66,15 +66,18 @@ std::vector<std::string> sizeOverrides(const std::string& size) {
   return {"image.width=" + size.substr(0, x), "image.height=" + size.substr(x + 1)};
 }
 
-// MOIRE_TIMING=1 (used by `moire bench --startup`): milliseconds since the process started
-// (/proc/self/stat starttime, clock ticks since boot, against CLOCK_BOOTTIME), printed to stderr
-// at each phase of `moire render` as "moire: timing: PHASE MS".
-void timingMark(const char* phase) {
-  static const bool on = [] {
-    const char* v = std::getenv("MOIRE_TIMING");
-    return v && std::string(v) == "1";
-  }();
-  if (!on) return;
+// MOIRE_TIMING=1 (used by `moire bench --startup`): milliseconds since the process started,
+// printed to stderr at each phase of `moire render` as "moire: timing: PHASE MS". The start is
+// MOIRE_TIMING_T0 (CLOCK_MONOTONIC nanoseconds, set by the bench just before its fork) when
+// given, else /proc/self/stat's starttime (clock ticks since boot, 10 ms steps on Linux) against
+// CLOCK_BOOTTIME.
+double msSinceStart() {
+  if (const char* t0 = std::getenv("MOIRE_TIMING_T0"); t0 && *t0) {
+    timespec now{};
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    const double nowNs = static_cast<double>(now.tv_sec) * 1e9 + static_cast<double>(now.tv_nsec);
+    return (nowNs - std::stod(t0)) / 1e6;
+  }
   std::ifstream in("/proc/self/stat");
   std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   // Field 22 (starttime) counts from the field after the command name's closing parenthesis.
@@ -85,9 +88,15 @@ void timingMark(const char* phase) {
   timespec now{};
   clock_gettime(CLOCK_BOOTTIME, &now);
   const double startMs = std::stod(f) * 1000.0 / static_cast<double>(sysconf(_SC_CLK_TCK));
-  const double nowMs =
-      static_cast<double>(now.tv_sec) * 1e3 + static_cast<double>(now.tv_nsec) / 1e6;
-  std::cerr << "moire: timing: " << phase << " " << (nowMs - startMs) << "\n";
+  return static_cast<double>(now.tv_sec) * 1e3 + static_cast<double>(now.tv_nsec) / 1e6 - startMs;
+}
+
+void timingMark(const char* phase) {
+  static const bool on = [] {
+    const char* v = std::getenv("MOIRE_TIMING");
+    return v && std::string(v) == "1";
+  }();
+  if (on) std::cerr << "moire: timing: " << phase << " " << msSinceStart() << "\n";
 }
 
 std::unique_ptr<Renderer> makeRenderer(const std::string& backend, std::optional<int> device,
@@ -135,6 +144,7 @@ int cmdRender(const std::string& input, const std::string& output, const std::st
     throw;
   }
   writeImage(image, output);
+  timingMark("image_written");
   std::cout << output << "\n";
   return 0;
 }
