@@ -60,6 +60,19 @@ VkExtent3D levelExtent(uint32_t w, uint32_t h, uint32_t i) {
   return {std::max(1u, w >> i), std::max(1u, h >> i), 1};
 }
 
+// One buffer <-> image copy region per level, the levels packed in order (mipChainBytes).
+std::vector<VkBufferImageCopy> levelCopies(uint32_t w, uint32_t h, uint32_t levels) {
+  std::vector<VkBufferImageCopy> copies(levels);
+  VkDeviceSize offset = 0;
+  for (uint32_t i = 0; i < levels; ++i) {
+    copies[i].bufferOffset = offset;
+    copies[i].imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, i, 0, 1};
+    copies[i].imageExtent = levelExtent(w, h, i);
+    offset += VkDeviceSize{4} * copies[i].imageExtent.width * copies[i].imageExtent.height;
+  }
+  return copies;
+}
+
 }  // namespace
 
 MipCacheStats mipCacheStats() {
@@ -69,10 +82,7 @@ MipCacheStats mipCacheStats() {
 MipCacheDevice mipCacheDevice(VkPhysicalDevice physical) {
   VkPhysicalDeviceProperties p{};
   vkGetPhysicalDeviceProperties(physical, &p);
-  MipCacheDevice d;
-  d.vendorId = p.vendorID;
-  d.deviceId = p.deviceID;
-  d.driverVersion = p.driverVersion;
+  MipCacheDevice d{p.vendorID, p.deviceID, p.driverVersion, {}};
   std::memcpy(d.uuid, p.pipelineCacheUUID, VK_UUID_SIZE);
   return d;
 }
@@ -83,10 +93,7 @@ std::optional<MipCacheDevice> mipChainFileDevice(const std::string& file) {
   if (!in.read(reinterpret_cast<char*>(&h), sizeof h) ||
       std::memcmp(h.magic, kMagic, sizeof kMagic) != 0)
     return std::nullopt;
-  MipCacheDevice d;
-  d.vendorId = h.vendorId;
-  d.deviceId = h.deviceId;
-  d.driverVersion = h.driverVersion;
+  MipCacheDevice d{h.vendorId, h.deviceId, h.driverVersion, {}};
   std::memcpy(d.uuid, h.uuid, VK_UUID_SIZE);
   return d;
 }
@@ -192,14 +199,7 @@ GpuImage recordChainUpload(VkContext& ctx, VkCommandBuffer cmd, const std::vecto
   Buffer& stage = staging.emplace_back(
       createBuffer(ctx, chain.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, name + " staging"));
   std::memcpy(stage.mapped, chain.data(), chain.size());
-  std::vector<VkBufferImageCopy> copies(d.levels);
-  VkDeviceSize offset = 0;
-  for (uint32_t i = 0; i < d.levels; ++i) {
-    copies[i].bufferOffset = offset;
-    copies[i].imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, i, 0, 1};
-    copies[i].imageExtent = levelExtent(w, h, i);
-    offset += VkDeviceSize{4} * copies[i].imageExtent.width * copies[i].imageExtent.height;
-  }
+  const std::vector<VkBufferImageCopy> copies = levelCopies(w, h, d.levels);
   barrier(cmd, {out.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, d.levels, VK_PIPELINE_STAGE_2_NONE,
                 VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
                 VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL});
@@ -223,16 +223,9 @@ GpuImage recordUploadKeepingChain(VkContext& ctx, VkCommandBuffer cmd, const Ima
   out.width = tex.width;
   out.height = tex.height;
   out.srgb = srgb;
-  std::vector<VkBufferImageCopy> copies(tex.levels);
-  VkDeviceSize offset = 0;
-  for (uint32_t i = 0; i < tex.levels; ++i) {
-    copies[i].bufferOffset = offset;
-    copies[i].imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, i, 0, 1};
-    copies[i].imageExtent = levelExtent(tex.width, tex.height, i);
-    offset += VkDeviceSize{4} * copies[i].imageExtent.width * copies[i].imageExtent.height;
-  }
-  out.readback = createBuffer(ctx, offset, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true,
-                              name + " mip chain readback");
+  const std::vector<VkBufferImageCopy> copies = levelCopies(tex.width, tex.height, tex.levels);
+  out.readback = createBuffer(ctx, mipChainBytes(tex.width, tex.height),
+                              VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, name + " mip chain readback");
   vkCmdCopyImageToBuffer(cmd, tex.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                          out.readback.buffer.get(), tex.levels, copies.data());
   transferToHostBarrier(cmd, out.readback.buffer.get());

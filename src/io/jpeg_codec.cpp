@@ -25,10 +25,9 @@ void onError(j_common_ptr c) {
   std::longjmp(e->jump, 1);
 }
 
-// emit_message: a warning (level -1) stops the decode like an error; trace messages are ignored.
-void onMessage(j_common_ptr c, int level) {
-  if (level < 0) onError(c);
-}
+// emit_message: warnings (level -1: corrupt data libjpeg recovers from, a cut file filled with
+// grey) and trace messages are not reported, as OIIO 2.4's reader did not report them.
+void onMessage(j_common_ptr, int) {}
 
 class JpegReader {
  public:

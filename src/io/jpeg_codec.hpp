@@ -11,9 +11,10 @@ namespace moire {
 
 // Decodes a JPEG held in memory as OpenImageIO 2.4's JPEG reader did: grey as one channel,
 // YCbCr as RGB (libjpeg's own conversion and upsampling), CMYK / YCCK converted to RGB as
-// R = C x K (Adobe's inverted CMYK, as OIIO's cmyk_to_rgb), and a libjpeg warning (corrupt or
-// cut data) taken as an error, as OIIO's reader took it. The size is checked against the load
-// limits (checkDecodeSize) before the pixels are allocated. Throws InputError naming `name`.
+// R = C x K (Adobe's inverted CMYK, as OIIO's cmyk_to_rgb); libjpeg's warnings (corrupt data it
+// recovers from, a cut file's missing rows filled with grey) are not reported, as OIIO's reader
+// did not report them. The size is checked against the load limits (checkDecodeSize) before the
+// pixels are allocated. Throws InputError naming `name` when libjpeg gives up.
 DecodedPixels decodeJpeg(const std::vector<uint8_t>& bytes, const std::string& name);
 
 }  // namespace moire

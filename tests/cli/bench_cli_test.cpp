@@ -35,6 +35,7 @@ TEST(BenchCli, TinyJsonHasTheDocumentedStructure) {
                                 "' --json --size 48x32 --frames 2 --throughput-frames 3 --config "
                                 "none_bilinear --config msaa4_fxaa "
                                 "--config msaa8 --triangles 1 --triangles 2 --all --startup-runs 1 "
+                                "--startup-warm-runs 2 "
                                 "--rss-size 48x32 --mip-size 64 --envmap-size 16",
                             "XDG_CACHE_HOME=" + (dir / "cache").string());
   ASSERT_EQ(r.code, 0) << r.err;
@@ -110,9 +111,18 @@ TEST(BenchCli, TinyJsonHasTheDocumentedStructure) {
   expectStats(j["startup"]["spirv_cache_only_ms"], "startup spirv only");
   EXPECT_TRUE(j["startup"]["pipeline_cache_written"].get<bool>());
   for (const char* k : {"cold", "warm", "spirv_cache_only"})
-    for (const char* phase : {"main", "scene_loaded", "renderer_ready", "image_rendered"})
+    for (const char* phase :
+         {"main", "scene_loaded", "renderer_ready", "image_rendered", "image_written", "exit"})
       expectStats(j["startup"][k]["phases_ms"][phase], std::string(k) + " " + phase);
   EXPECT_TRUE(j["startup"]["cold_over_warm_main_to_image"].is_number());
+  EXPECT_EQ(j["startup"]["warm_runs"], 2);
+  EXPECT_EQ(j["startup"]["target_warm_ms"], 250.0);
+  EXPECT_TRUE(j["startup"]["warm_meets_target"].is_boolean());
+  // Phases are timed from the fork: each one after the one before, all within the wall time.
+  const json& wp = j["startup"]["warm"]["phases_ms"];
+  EXPECT_LT(wp["main"]["median"].get<double>(), wp["image_written"]["median"].get<double>());
+  EXPECT_LT(wp["image_written"]["median"].get<double>(),
+            j["startup"]["warm_ms"]["median"].get<double>());
 
   EXPECT_GT(j["render_rss"]["gpu"]["peak_rss_bytes"].get<double>(), 0.0);
   EXPECT_GT(j["render_rss"]["cpu"]["peak_rss_bytes"].get<double>(), 0.0);

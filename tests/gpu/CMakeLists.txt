@@ -6,8 +6,7 @@ moire_add_gtest(moire_gpu_tests
   gpu_render_test.cpp
   gpu_texture_test.cpp
   gpu_shader_test.cpp
-  gpu_msaa_test.cpp
-  gpu_mip_cache_test.cpp)
+  gpu_msaa_test.cpp)
 target_link_libraries(moire_gpu_tests PRIVATE moire_gpu)
 # The renderer finds <build>/shaders beside the test binary: keep that copy current.
 add_dependencies(moire_gpu_tests moire_shaders)

@@ -97,8 +97,16 @@ TEST(ImageCodec, ShippedImagesDecodeAsOpenImageIODecodedThem) {
     files.insert(files.end(), more.begin(), more.end());
   }
   for (const std::string& f : files) {
-    expectSameAsOiio(test::readBytes(f), f);
-    expectSameLinear(f);
+    const std::vector<uint8_t> bytes = test::readBytes(f);
+    expectSameAsOiio(bytes, f);
+    // The linear floats come from the same conversion for every image after the decode: the
+    // images up to 512 x 512 check it (the 2048 x 2048 textures would double the test's time).
+    try {
+      const Image img = decodeImage8(bytes, f);
+      if (img.width * img.height <= 512 * 512) expectSameLinear(f);
+    } catch (const InputError&) {
+      expectSameLinear(f);  // both must refuse it by path too
+    }
   }
 }
 
