@@ -762,13 +762,14 @@ void printTable(const json& j) {
                "= latency of render() incl. submit + wait + readback; fps = throughput of "
             << g_opt.throughputFrames
             << " frames, 2 in flight, no readback; CPU: reference, same frame\n\n";
-  std::cout << std::left << std::setw(14) << "scene" << std::setw(17) << "config" << std::setw(11)
-            << "size" << std::right << std::setw(8) << "tris" << std::setw(16) << "GPU frame ms"
-            << std::setw(9) << "wall" << std::setw(8) << "fps" << std::setw(9) << "geom"
-            << std::setw(9) << "resolve" << std::setw(9) << "fxaa" << std::setw(9) << "mips"
-            << std::setw(10) << "CPU ms" << std::setw(8) << "CPU/GPU" << std::setw(9) << "devMB"
-            << std::setw(8) << "rssMB"
-            << "\n";
+  if (!j["results"].empty())  // --sections-only: no frame table
+    std::cout << std::left << std::setw(14) << "scene" << std::setw(17) << "config" << std::setw(11)
+              << "size" << std::right << std::setw(8) << "tris" << std::setw(16) << "GPU frame ms"
+              << std::setw(9) << "wall" << std::setw(8) << "fps" << std::setw(9) << "geom"
+              << std::setw(9) << "resolve" << std::setw(9) << "fxaa" << std::setw(9) << "mips"
+              << std::setw(10) << "CPU ms" << std::setw(8) << "CPU/GPU" << std::setw(9) << "devMB"
+              << std::setw(8) << "rssMB"
+              << "\n";
   for (const json& r : j["results"]) {
     std::cout << std::left << std::setw(14) << r["scene"].get<std::string>().substr(0, 13)
               << std::setw(17) << r["config"].get<std::string>() << std::setw(11)

@@ -19,5 +19,5 @@ target_sources(moire_gpu PRIVATE special_maps_gpu.cpp)
 # the pipeline cache, the targets and their readback, the frame's geometry, material sets, shader
 # data, texture cache and the band's command recording.
 target_sources(moire_gpu PRIVATE shader_module.cpp mesh_pipelines.cpp frame_targets.cpp
-  frame_geometry.cpp material_sets.cpp draw_data.cpp texture_cache.cpp mip_disk_cache.cpp geometry_pass.cpp
+  frame_geometry.cpp material_sets.cpp draw_data.cpp texture_cache.cpp mip_disk_cache.cpp spec_freeze.cpp geometry_pass.cpp
   display_image.cpp)

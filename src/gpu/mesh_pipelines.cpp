@@ -1,12 +1,15 @@
 #include "gpu/mesh_pipelines.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <string>
 #include <utility>
 
 #include "core/error.hpp"
 #include "core/mixed_samples.hpp"
 #include "gpu/fullscreen_pipeline.hpp"
 #include "gpu/shader_module.hpp"
+#include "gpu/spec_freeze.hpp"
 #include "gpu/vk_check.hpp"
 
 namespace moire::gpu {
@@ -85,6 +88,21 @@ void MeshPipelines::reload() {
   if (bf) bgFrag_ = std::move(bf);
   pipelines_.clear();
   background_.clear();
+  frozen_.clear();
+}
+
+VkShaderModule MeshPipelines::frozenFrag(bool perSample,
+                                         const std::vector<std::pair<uint32_t, uint32_t>>& v) {
+  std::vector<uint32_t> key{perSample ? 1u : 0u};
+  for (const auto& [id, value] : v) key.insert(key.end(), {id, value});
+  OwnedShaderModule& m = frozen_[key];
+  if (!m) {
+    const std::vector<uint32_t> spirv =
+        loadShaderSpirv(shaderDir_, cacheDir_, "mesh.frag", ShaderStage::Fragment,
+                        perSample ? "#define MOIRE_PER_SAMPLE 1\n" : "");
+    m = createShaderModule(ctx_, freezeSpecialization(spirv, v, cacheDir_), "mesh.frag (frozen)");
+  }
+  return m.get();
 }
 
 // The background pass (render.environment.background): one full-viewport triangle without
@@ -225,6 +243,17 @@ OwnedPipeline MeshPipelines::make(const MeshPipeKey& key, BlendKind kind, uint32
   stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
   stages[1].module = perSample ? fragPerSample_.get() : frag_.get();
   stages[1].pSpecializationInfo = &spec.info;
+  static const bool freeze = [] {
+    const char* e = std::getenv("MOIRE_SPEC_FREEZE");
+    return !(e && std::string(e) == "0");
+  }();
+  if (freeze) {
+    std::vector<std::pair<uint32_t, uint32_t>> values;
+    for (uint32_t i = 0; i < FragSpecialization::kCount; ++i)
+      values.emplace_back(spec.entries[i].constantID, spec.values[i]);
+    stages[1].module = frozenFrag(perSample, values);
+    stages[1].pSpecializationInfo = nullptr;
+  }
 
   const VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
   const VkVertexInputAttributeDescription attrs[5] = {

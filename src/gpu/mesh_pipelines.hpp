@@ -6,6 +6,7 @@
 #include <map>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "gpu/gpu_layout.hpp"
@@ -89,6 +90,11 @@ class MeshPipelines {
   // spec "Sample Shading").
   OwnedShaderModule fragPerSample_;
   OwnedShaderModule bgVert_, bgFrag_;
+  // mesh.frag with a pipeline's specialization constants frozen into it (gpu/spec_freeze.hpp),
+  // by [per-sample, the constants' values]; $MOIRE_SPEC_FREEZE=0 passes them as a
+  // VkSpecializationInfo instead.
+  VkShaderModule frozenFrag(bool perSample, const std::vector<std::pair<uint32_t, uint32_t>>& v);
+  std::map<std::vector<uint32_t>, OwnedShaderModule> frozen_;
   std::map<MeshPipeKey, Set> pipelines_;
   std::map<std::tuple<int, int, VkFormat>, OwnedPipeline> background_;
 };

@@ -287,4 +287,22 @@ TEST_F(Cli, PngRenderNeedsNoOpenImageIOAndTheModuleErrorIsClear) {
   expectError(r, {"a.png", "comparing images needs moire's OpenImageIO module"});
 }
 
+// The mesh pipelines get mesh.frag with their specialization constants frozen into the SPIR-V
+// (gpu/spec_freeze); $MOIRE_SPEC_FREEZE=0 passes them as a VkSpecializationInfo as before. Both
+// must draw the same pixels, for the hardware-sampler variant, MSAA, and a shader filter.
+TEST_F(Cli, FrozenSpecializationDrawsTheSameImages) {
+  const std::string scene = moire::test::sourceDir() + "/scenes/default.json";
+  int k = 0;
+  for (const std::string& set : {std::string(), std::string("--set render.aa.samples=4"),
+                                 std::string("--set render.texture.filter_impl=shader")}) {
+    const std::string a = "frozen" + std::to_string(k) + ".png";
+    const std::string b = "spec" + std::to_string(k++) + ".png";
+    ProcResult r = moire("render '" + scene + "' -o " + a + " --size 64x36 " + set);
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = moire("render '" + scene + "' -o " + b + " --size 64x36 " + set, "MOIRE_SPEC_FREEZE=0");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(slurp(dir_ / a), slurp(dir_ / b)) << set;
+  }
+}
+
 }  // namespace

@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "gpu/shader_compiler.hpp"
+#include "gpu/shader_module.hpp"
+#include "gpu/spec_freeze.hpp"
 #include "gpu_test_util.hpp"
 #include "support/test_env.hpp"
 
@@ -110,6 +112,45 @@ TEST(GpuShader, TheShippedShadersCompile) {
     ASSERT_FALSE(c.spirv.empty()) << file;
     EXPECT_EQ(c.spirv[0], 0x07230203u) << file;  // SPIR-V magic number
   }
+}
+
+// mesh.frag with one pipeline's specialization constants frozen (gpu/spec_freeze): no SpecId
+// is left, most of the module goes (the other variants' code), the result is kept in the cache
+// folder, and a corrupt cache file is replaced by the same result. That the frozen modules draw
+// what the VkSpecializationInfo pipelines drew is Cli.FrozenSpecializationDrawsTheSameImages.
+TEST(GpuShader, FrozenSpecializationKeepsOneVariant) {
+  const fs::path d = freshDir();
+  const std::vector<uint32_t> spirv = gpu::loadShaderSpirv(
+      test::sourceDir() + "/shaders", (d / "spirv").string(), "mesh.frag", ShaderStage::Fragment);
+  // The hardware-sampler variant of an opaque draw (mesh_pipelines.cpp FragSpecialization).
+  const std::vector<std::pair<uint32_t, uint32_t>> values = {
+      {0, 0}, {1, 1}, {13, 0}, {11, 0}, {10, 0}, {12, 0}, {14, 15}, {2, 1}, {15, 0}, {16, 0}};
+  const fs::path cache = d / "frozen";
+  const std::vector<uint32_t> frozen = gpu::freezeSpecialization(spirv, values, cache.string());
+  ASSERT_GT(frozen.size(), 5u);
+  EXPECT_EQ(frozen[0], 0x07230203u);
+  EXPECT_LT(frozen.size() * 2, spirv.size()) << "the other variants' code is gone";
+  // SPIR-V 2.3: each instruction's first word is (word count << 16) | opcode; OpDecorate (71)
+  // with Decoration SpecId (1) marks a specialization constant.
+  const auto specIds = [](const std::vector<uint32_t>& w) {
+    int n = 0;
+    for (size_t i = 5; i < w.size() && (w[i] >> 16) > 0; i += w[i] >> 16)
+      if ((w[i] & 0xFFFFu) == 71u && i + 2 < w.size() && w[i + 2] == 1u) ++n;
+    return n;
+  };
+  EXPECT_GE(specIds(spirv), 10);
+  EXPECT_EQ(specIds(frozen), 0);
+  std::string file;
+  for (const auto& e : fs::directory_iterator(cache)) file = e.path().string();
+  ASSERT_FALSE(file.empty());
+  EXPECT_EQ(gpu::freezeSpecialization(spirv, values, cache.string()), frozen);
+  {
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(100);
+    f.put('\x5a');
+  }
+  EXPECT_EQ(gpu::freezeSpecialization(spirv, values, cache.string()), frozen);
+  EXPECT_EQ(gpu::freezeSpecialization(spirv, values, ""), frozen);  // no cache folder
 }
 
 TEST(GpuShader, CacheHitsCorruptionAndIncludeEdits) {
