@@ -1,5 +1,6 @@
-// libFuzzer target: image decoding (OpenImageIO from memory: PNG, JPEG, EXR, HDR, ... chosen by
-// signature), as glTF textures are decoded. Any input must decode or throw InputError.
+// libFuzzer target: image decoding (libpng / libjpeg for PNG and JPEG, OpenImageIO in moire's
+// module for EXR, HDR and WebP; chosen by signature), as glTF textures are decoded. Any input
+// must decode or throw InputError.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
