@@ -51,7 +51,8 @@ MeshPipelines::MeshPipelines(VkContext& ctx, std::string shaderDir, std::string 
                              VkPipelineLayout layout)
     : ctx_(ctx), shaderDir_(std::move(shaderDir)), cacheDir_(std::move(cacheDir)), layout_(layout) {
   vert_ = load("mesh.vert", ShaderStage::Vertex);
-  frag_ = load("mesh.frag", ShaderStage::Fragment);
+  fragSpirv_ = loadShaderSpirv(shaderDir_, cacheDir_, "mesh.frag", ShaderStage::Fragment);
+  frag_ = createShaderModule(ctx_, fragSpirv_, "mesh.frag");
 }
 
 OwnedShaderModule MeshPipelines::load(const std::string& file, ShaderStage stage,
@@ -77,13 +78,17 @@ VkPipeline MeshPipelines::background(const MeshPipeKey& key) {
 void MeshPipelines::reload() {
   // Everything compiles before anything is replaced, so a ShaderError leaves the old state.
   OwnedShaderModule v = load("mesh.vert", ShaderStage::Vertex);
-  OwnedShaderModule f = load("mesh.frag", ShaderStage::Fragment);
+  std::vector<uint32_t> fs =
+      loadShaderSpirv(shaderDir_, cacheDir_, "mesh.frag", ShaderStage::Fragment);
+  OwnedShaderModule f = createShaderModule(ctx_, fs, "mesh.frag");
   OwnedShaderModule bv, bf;
   if (bgVert_) bv = load("env_background.vert", ShaderStage::Vertex);
   if (bgFrag_) bf = load("env_background.frag", ShaderStage::Fragment);
   vert_ = std::move(v);
   frag_ = std::move(f);
+  fragSpirv_ = std::move(fs);
   fragPerSample_ = OwnedShaderModule{};
+  fragPerSampleSpirv_.clear();
   if (bv) bgVert_ = std::move(bv);
   if (bf) bgFrag_ = std::move(bf);
   pipelines_.clear();
@@ -96,12 +101,11 @@ VkShaderModule MeshPipelines::frozenFrag(bool perSample,
   std::vector<uint32_t> key{perSample ? 1u : 0u};
   for (const auto& [id, value] : v) key.insert(key.end(), {id, value});
   OwnedShaderModule& m = frozen_[key];
-  if (!m) {
-    const std::vector<uint32_t> spirv =
-        loadShaderSpirv(shaderDir_, cacheDir_, "mesh.frag", ShaderStage::Fragment,
-                        perSample ? "#define MOIRE_PER_SAMPLE 1\n" : "");
-    m = createShaderModule(ctx_, freezeSpecialization(spirv, v, cacheDir_), "mesh.frag (frozen)");
-  }
+  // From the SPIR-V of the modules in use: a shader file edited since is not read here.
+  if (!m)
+    m = createShaderModule(
+        ctx_, freezeSpecialization(perSample ? fragPerSampleSpirv_ : fragSpirv_, v, cacheDir_),
+        "mesh.frag (frozen)");
   return m.get();
 }
 
@@ -231,8 +235,11 @@ OwnedPipeline MeshPipelines::make(const MeshPipeKey& key, BlendKind kind, uint32
   // lavapipe takes the centre for every sample, which makes the N shadings identical.
   const bool perSample = key.minSampleShading > 0.0f &&
                          std::ceil(static_cast<float>(key.samples) * key.minSampleShading) > 1.0f;
-  if (perSample && !fragPerSample_)
-    fragPerSample_ = load("mesh.frag", ShaderStage::Fragment, "#define MOIRE_PER_SAMPLE 1\n");
+  if (perSample && !fragPerSample_) {
+    fragPerSampleSpirv_ = loadShaderSpirv(shaderDir_, cacheDir_, "mesh.frag", ShaderStage::Fragment,
+                                          "#define MOIRE_PER_SAMPLE 1\n");
+    fragPerSample_ = createShaderModule(ctx_, fragPerSampleSpirv_, "mesh.frag (per sample)");
+  }
   const FragSpecialization spec(key, variant);
   VkPipelineShaderStageCreateInfo stages[2]{};
   stages[0].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;

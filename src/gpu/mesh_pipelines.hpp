@@ -95,6 +95,7 @@ class MeshPipelines {
   // VkSpecializationInfo instead.
   VkShaderModule frozenFrag(bool perSample, const std::vector<std::pair<uint32_t, uint32_t>>& v);
   std::map<std::vector<uint32_t>, OwnedShaderModule> frozen_;
+  std::vector<uint32_t> fragSpirv_, fragPerSampleSpirv_;  // the SPIR-V of frag_, fragPerSample_
   std::map<MeshPipeKey, Set> pipelines_;
   std::map<std::tuple<int, int, VkFormat>, OwnedPipeline> background_;
 };
