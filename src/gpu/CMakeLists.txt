@@ -19,5 +19,8 @@ target_sources(moire_gpu PRIVATE special_maps_gpu.cpp)
 # the pipeline cache, the targets and their readback, the frame's geometry, material sets, shader
 # data, texture cache and the band's command recording.
 target_sources(moire_gpu PRIVATE shader_module.cpp mesh_pipelines.cpp frame_targets.cpp
-  frame_geometry.cpp material_sets.cpp draw_data.cpp texture_cache.cpp mip_disk_cache.cpp spec_freeze.cpp geometry_pass.cpp
+  frame_geometry.cpp material_sets.cpp draw_data.cpp texture_cache.cpp geometry_pass.cpp
   display_image.cpp)
+# Start-up (docs/PERFORMANCE.md): blit mip chains kept on disk, mesh.frag's specialization
+# constants frozen into its SPIR-V, and the cache-file helpers both use.
+target_sources(moire_gpu PRIVATE mip_disk_cache.cpp spec_freeze.cpp cache_file.cpp)

@@ -1,7 +1,5 @@
 #include "gpu/mip_disk_cache.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -9,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+
+#include "gpu/cache_file.hpp"
 
 namespace moire::gpu {
 namespace {
@@ -31,13 +31,6 @@ struct Header {
   uint64_t bytes;     // of the levels that follow
   uint64_t checksum;  // FNV-1a 64 of those bytes
 };
-
-// FNV-1a, 64-bit (Fowler, Noll, Vo; offset basis 14695981039346656037, prime 1099511628211).
-uint64_t fnv1a(const uint8_t* p, size_t n) {
-  uint64_t h = 14695981039346656037ull;
-  for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
-  return h;
-}
 
 Header headerFor(const MipCacheDevice& d, uint32_t w, uint32_t h, bool srgb) {
   Header hd{};
@@ -156,32 +149,9 @@ bool readMipChainFile(const std::string& file, const MipCacheDevice& device, con
 void writeMipChainFile(const std::string& file, const MipCacheDevice& device, uint32_t width,
                        uint32_t height, bool srgb, const uint8_t* chain) {
   if (file.empty()) return;
-  try {
-    Header hd = headerFor(device, width, height, srgb);
-    hd.checksum = fnv1a(chain, static_cast<size_t>(hd.bytes));
-    const fs::path path(file);
-    std::error_code ec;
-    fs::create_directories(path.parent_path(), ec);
-    // Temporary file + rename: a concurrent reader sees the old file or the new one, never half.
-    const fs::path tmp = file + ".tmp." + std::to_string(::getpid());
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      out.write(reinterpret_cast<const char*>(&hd), sizeof hd);
-      out.write(reinterpret_cast<const char*>(chain), static_cast<std::streamsize>(hd.bytes));
-      if (!out) {
-        out.close();
-        fs::remove(tmp, ec);
-        return;
-      }
-    }
-    fs::rename(tmp, path, ec);
-    if (ec)
-      fs::remove(tmp, ec);
-    else
-      ++gWrites;
-  } catch (...) {
-    // A chain that cannot be stored is made again next time.
-  }
+  Header hd = headerFor(device, width, height, srgb);
+  hd.checksum = fnv1a(chain, static_cast<size_t>(hd.bytes));
+  if (writeCacheFile(file, &hd, sizeof hd, chain, static_cast<size_t>(hd.bytes))) ++gWrites;
 }
 
 GpuImage recordChainUpload(VkContext& ctx, VkCommandBuffer cmd, const std::vector<uint8_t>& chain,

@@ -1,7 +1,5 @@
 #include "gpu/spec_freeze.hpp"
 
-#include <unistd.h>
-
 #include <spirv-tools/libspirv.h>
 #include <spirv-tools/optimizer.hpp>
 
@@ -12,18 +10,12 @@
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "gpu/cache_file.hpp"
 
 namespace moire::gpu {
 namespace {
 
 namespace fs = std::filesystem;
-
-// FNV-1a, 64-bit (Fowler, Noll, Vo), over bytes.
-uint64_t fnv1a(const void* data, size_t n, uint64_t h = 14695981039346656037ull) {
-  const auto* p = static_cast<const uint8_t*>(data);
-  for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
-  return h;
-}
 
 // The cache file: "MOIRESPZ", the key, the word count, an FNV-1a of the words, the words.
 constexpr char kMagic[8] = {'M', 'O', 'I', 'R', 'E', 'S', 'P', 'Z'};
@@ -50,27 +42,12 @@ bool readCached(const std::string& file, uint64_t key, std::vector<uint32_t>* ou
 }
 
 void writeCached(const std::string& file, uint64_t key, const std::vector<uint32_t>& w) {
-  std::error_code ec;
-  fs::create_directories(fs::path(file).parent_path(), ec);
   FileHeader h{};
   std::memcpy(h.magic, kMagic, sizeof kMagic);
   h.key = key;
   h.words = w.size();
   h.checksum = fnv1a(w.data(), w.size() * 4);
-  // Temporary file + rename: a concurrent reader sees the old file or the new one, never half.
-  const std::string tmp = file + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    o.write(reinterpret_cast<const char*>(&h), sizeof h);
-    o.write(reinterpret_cast<const char*>(w.data()), static_cast<std::streamsize>(w.size() * 4));
-    if (!o) {
-      o.close();
-      fs::remove(tmp, ec);
-      return;
-    }
-  }
-  fs::rename(tmp, file, ec);
-  if (ec) fs::remove(tmp, ec);
+  writeCacheFile(file, &h, sizeof h, w.data(), w.size() * 4);
 }
 
 std::vector<uint32_t> freeze(const std::vector<uint32_t>& spirv,
@@ -114,11 +91,7 @@ std::vector<uint32_t> freezeSpecialization(const std::vector<uint32_t>& spirv,
   std::vector<uint32_t> out;
   if (readCached(file, key, &out)) return out;
   out = freeze(spirv, values);
-  try {
-    writeCached(file, key, out);
-  } catch (...) {
-    // A result that cannot be stored is made again next time.
-  }
+  writeCached(file, key, out);  // one that cannot be stored is made again next time
   return out;
 }
 

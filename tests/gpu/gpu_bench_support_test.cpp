@@ -156,6 +156,7 @@ TEST_F(GpuBenchSupport, DeviceMemoryIsCountedAndFreed) {
 // render and uploaded from the file by the next renderer; the stored levels are what is sampled
 // (a doctored level shows in the picture); a corrupt, cut, foreign or other image's file is
 // refused, the chain blitted again and the file rewritten; $MOIRE_CACHE=0 turns it off.
+
 // 16 x 16, a different grey in each 4 x 4 block: level 2 (4 x 4) is the blocks' greys.
 Image blocks() {
   Image img;
