@@ -22,5 +22,6 @@ target_sources(moire_gpu PRIVATE shader_module.cpp mesh_pipelines.cpp frame_targ
   frame_geometry.cpp material_sets.cpp draw_data.cpp texture_cache.cpp geometry_pass.cpp
   display_image.cpp)
 # Start-up (docs/PERFORMANCE.md): blit mip chains kept on disk, mesh.frag's specialization
-# constants frozen into its SPIR-V, and the cache-file helpers both use.
+# constants frozen into its SPIR-V (SPIRV-Tools' optimizer, which glslang::SPIRV links), and the
+# cache-file helpers both use.
 target_sources(moire_gpu PRIVATE mip_disk_cache.cpp spec_freeze.cpp cache_file.cpp)
