@@ -1,12 +1,15 @@
 #include "gpu/mesh_pipelines.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <string>
 #include <utility>
 
 #include "core/error.hpp"
 #include "core/mixed_samples.hpp"
 #include "gpu/fullscreen_pipeline.hpp"
 #include "gpu/shader_module.hpp"
+#include "gpu/spec_freeze.hpp"
 #include "gpu/vk_check.hpp"
 
 namespace moire::gpu {
@@ -48,7 +51,8 @@ MeshPipelines::MeshPipelines(VkContext& ctx, std::string shaderDir, std::string 
                              VkPipelineLayout layout)
     : ctx_(ctx), shaderDir_(std::move(shaderDir)), cacheDir_(std::move(cacheDir)), layout_(layout) {
   vert_ = load("mesh.vert", ShaderStage::Vertex);
-  frag_ = load("mesh.frag", ShaderStage::Fragment);
+  fragSpirv_ = loadShaderSpirv(shaderDir_, cacheDir_, "mesh.frag", ShaderStage::Fragment);
+  frag_ = createShaderModule(ctx_, fragSpirv_, "mesh.frag");
 }
 
 OwnedShaderModule MeshPipelines::load(const std::string& file, ShaderStage stage,
@@ -74,17 +78,35 @@ VkPipeline MeshPipelines::background(const MeshPipeKey& key) {
 void MeshPipelines::reload() {
   // Everything compiles before anything is replaced, so a ShaderError leaves the old state.
   OwnedShaderModule v = load("mesh.vert", ShaderStage::Vertex);
-  OwnedShaderModule f = load("mesh.frag", ShaderStage::Fragment);
+  std::vector<uint32_t> fs =
+      loadShaderSpirv(shaderDir_, cacheDir_, "mesh.frag", ShaderStage::Fragment);
+  OwnedShaderModule f = createShaderModule(ctx_, fs, "mesh.frag");
   OwnedShaderModule bv, bf;
   if (bgVert_) bv = load("env_background.vert", ShaderStage::Vertex);
   if (bgFrag_) bf = load("env_background.frag", ShaderStage::Fragment);
   vert_ = std::move(v);
   frag_ = std::move(f);
+  fragSpirv_ = std::move(fs);
   fragPerSample_ = OwnedShaderModule{};
+  fragPerSampleSpirv_.clear();
   if (bv) bgVert_ = std::move(bv);
   if (bf) bgFrag_ = std::move(bf);
   pipelines_.clear();
   background_.clear();
+  frozen_.clear();
+}
+
+VkShaderModule MeshPipelines::frozenFrag(bool perSample,
+                                         const std::vector<std::pair<uint32_t, uint32_t>>& v) {
+  std::vector<uint32_t> key{perSample ? 1u : 0u};
+  for (const auto& [id, value] : v) key.insert(key.end(), {id, value});
+  OwnedShaderModule& m = frozen_[key];
+  // From the SPIR-V of the modules in use: a shader file edited since is not read here.
+  if (!m)
+    m = createShaderModule(
+        ctx_, freezeSpecialization(perSample ? fragPerSampleSpirv_ : fragSpirv_, v, cacheDir_),
+        "mesh.frag (frozen)");
+  return m.get();
 }
 
 // The background pass (render.environment.background): one full-viewport triangle without
@@ -213,8 +235,11 @@ OwnedPipeline MeshPipelines::make(const MeshPipeKey& key, BlendKind kind, uint32
   // lavapipe takes the centre for every sample, which makes the N shadings identical.
   const bool perSample = key.minSampleShading > 0.0f &&
                          std::ceil(static_cast<float>(key.samples) * key.minSampleShading) > 1.0f;
-  if (perSample && !fragPerSample_)
-    fragPerSample_ = load("mesh.frag", ShaderStage::Fragment, "#define MOIRE_PER_SAMPLE 1\n");
+  if (perSample && !fragPerSample_) {
+    fragPerSampleSpirv_ = loadShaderSpirv(shaderDir_, cacheDir_, "mesh.frag", ShaderStage::Fragment,
+                                          "#define MOIRE_PER_SAMPLE 1\n");
+    fragPerSample_ = createShaderModule(ctx_, fragPerSampleSpirv_, "mesh.frag (per sample)");
+  }
   const FragSpecialization spec(key, variant);
   VkPipelineShaderStageCreateInfo stages[2]{};
   stages[0].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
@@ -225,6 +250,17 @@ OwnedPipeline MeshPipelines::make(const MeshPipeKey& key, BlendKind kind, uint32
   stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
   stages[1].module = perSample ? fragPerSample_.get() : frag_.get();
   stages[1].pSpecializationInfo = &spec.info;
+  static const bool freeze = [] {
+    const char* e = std::getenv("MOIRE_SPEC_FREEZE");
+    return !(e && std::string(e) == "0");
+  }();
+  if (freeze) {
+    std::vector<std::pair<uint32_t, uint32_t>> values;
+    for (uint32_t i = 0; i < FragSpecialization::kCount; ++i)
+      values.emplace_back(spec.entries[i].constantID, spec.values[i]);
+    stages[1].module = frozenFrag(perSample, values);
+    stages[1].pSpecializationInfo = nullptr;
+  }
 
   const VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
   const VkVertexInputAttributeDescription attrs[5] = {
