@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Re-bakes the light maps committed beside scenes/lightmap/lightmap.gltf (docs/FEATURES.md,
-# "Light maps"): ambient occlusion (*_ao.exr) and diffuse irradiance from the environment of
-# scenes/lightmap_env.json (*_env.exr) of the floor and of the boxes over TEXCOORD_1, 128 x 128,
+# Re-bakes the light maps committed beside scenes/lightmap/lightmap.gltf
+# (docs/techniques/light-maps.md): ambient occlusion (*_ao.exr) and diffuse irradiance from the
+# environment of scenes/lightmap_env.json (*_env.exr) of the floor and of the boxes over TEXCOORD_1, 128 x 128,
 # 256 rays per texel, seed 1. Deterministic: the same build writes the same files for any
 # thread count.
 # Usage: tools/bake_lightmaps.sh [build dir, default build/release]

@@ -1,7 +1,8 @@
 #!/bin/sh
-# Regenerates docs/images/aa/*.png (geometry AA, issue 5: every shipped aa_* scene without AA,
+# Regenerates docs/images/aa/*.png (geometry AA: every shipped aa_* scene without AA,
 # with hardware MSAA 4x, the emulated ordered 2x2 grid and RGSS, FSAA 4, and the CPU ground
-# truth; the sample patterns) and prints the quality table docs/FEATURES.md shows.
+# truth; the sample patterns) and prints the quality tables
+# docs/techniques/msaa-and-sample-patterns.md and docs/techniques/alpha-to-coverage.md show.
 # Usage: tools/make_aa_pictures.sh [path/to/moire]   (default build/release/moire)
 set -eu
 cd "$(dirname "$0")/.."

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the environment-map pictures in docs/images/ (docs/FEATURES.md, "Environment maps"):
+# Regenerates the environment-map pictures in docs/images/ (docs/techniques/environment-maps.md):
 # one Poly Haven lat-long HDR (from ../shared/assets) converted by `moire envmap convert` to every
 # map type, written as PNG (sRGB 8-bit, values above 1 clipped).
 # Usage: tools/make_envmap_pictures.sh [build dir, default build/release]
@@ -14,8 +14,8 @@ mkdir -p docs/images
 "$bin" envmap convert "$src" --to sphere --size 256 -o docs/images/envmap-sphere.png
 "$bin" envmap convert "$src" --to cube --size 64 -o docs/images/envmap-cube-cross.png
 "$bin" envmap convert "$src" --to paraboloid --size 128 -o docs/images/envmap-paraboloid.png
-# Environment mapping in scene renders (docs/FEATURES.md "Environment mapping"): each shipped
-# procedural map itself (scenes/envmap/, made by tools/make_scenes.py) and the reflective sphere
+# Environment mapping in scene renders (docs/techniques/environment-maps.md, "Pictures"): each
+# shipped procedural map itself (scenes/envmap/, made by tools/make_scenes.py) and the reflective sphere
 # of scenes/envmap_<type>.json using it, with the map as the background; the cube map also
 # through the manual face lookup, and the roughness row (scenes/envmap_rough.json). GPU path.
 mkdir -p docs/images/envmap

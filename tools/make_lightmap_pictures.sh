@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the light-map pictures in docs/images/ (docs/FEATURES.md, "Light maps"): the
+# Regenerates the light-map pictures in docs/images/ (docs/techniques/light-maps.md): the
 # shipped scene lit dynamically (light maps off), with its baked ambient-occlusion light maps
 # (mode multiply) on both paths, the light maps alone on the surfaces (mode only), the irradiance
 # light maps in their environment, and the light-map images themselves (oiiotool, from OpenImageIO's tools, linear -> sRGB).

@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
-# Regenerates docs/images/mapping/*.png (issue 7, docs/FEATURES.md "Projection mappings and the
-# distortion heat map"): every scenes/mapping_*.json and scenes/distortion_*.json on the GPU path
-# and the CPU reference, a CPU-vs-GPU difference line per picture, and the `moire param stats`
+# Regenerates docs/images/mapping/*.png (docs/techniques/projection-mappings.md): every
+# scenes/mapping_*.json and scenes/distortion_*.json on the GPU path and the CPU reference, a CPU-vs-GPU difference line per picture, and the `moire param stats`
 # numbers the section quotes.
 # Usage: tools/make_mapping_pictures.sh [path/to/moire]   (default build/release/moire)
 set -euo pipefail

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates docs/images/param/*.png (issue 7, docs/FEATURES.md "Parameterizations"): distortion
+# Regenerates docs/images/param/*.png (docs/techniques/parameterizations.md): distortion
 # heat maps in texture space (`moire param stats --heatmap`) of the procedural meshes of
 # tools/make_param_meshes.py and of ToyCar's "Fabric" primitive (../shared/assets), before and
 # after `moire param solve`, the solved meshes rendered with a checker (`--checker`), and prints

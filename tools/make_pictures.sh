@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the pictures in docs/images/ from the shipped scenes (docs/FEATURES.md shows them).
+# Regenerates the pictures in docs/images/ from the shipped scenes (docs/techniques/*.md show them).
 # Usage: tools/make_pictures.sh [build dir, default build/release]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."

@@ -1,7 +1,7 @@
 #!/bin/sh
-# Regenerates docs/images/probe/*.png (issue 4: cube maps rendered from the scene vs the
+# Regenerates docs/images/probe/*.png (cube maps rendered from the scene vs the
 # ray-traced reflection they approximate) from the shipped scene scenes/env_room.json, and prints
-# the error-study table docs/FEATURES.md shows ("Environment mapping: error study").
+# the error-study table docs/techniques/reflection-probes.md shows.
 # Usage: tools/make_probe_pictures.sh [path/to/moire]   (default build/release/moire)
 set -eu
 cd "$(dirname "$0")/.."

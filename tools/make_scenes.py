@@ -377,8 +377,8 @@ def post_aa_scene(out, stem, sphere_segments, sphere_rings):
         f.write("\n")
 
 
-# Geometry-AA scenes (issue 5, docs/FEATURES.md "Geometry AA"): white unlit shapes on black under
-# an orthographic camera with one world unit per pixel (world (x, y) = framebuffer
+# Geometry-AA scenes (docs/techniques/msaa-and-sample-patterns.md): white unlit shapes on black
+# under an orthographic camera with one world unit per pixel (world (x, y) = framebuffer
 # (x - W/2, H/2 - y)), so every edge sits at an exact, chosen sub-pixel position. Every vertex lies
 # inside the image or on its border: a device may clip primitives that reach outside the viewport
 # in float, which moves an edge by up to half a snapping step (measured on lavapipe: a sample
@@ -505,7 +505,7 @@ def foliage_scene(out):
     """scenes/aa_foliage.json: one MASK quad with the cut-out tree, seen head-on by an
     orthographic camera; the texture is minified about 2x, so the thin branches and the canopy's
     holes are sub-pixel alpha-test edges: alpha test vs alpha to coverage vs sample shading vs
-    FSAA (docs/FEATURES.md, Geometry AA)."""
+    FSAA (docs/techniques/alpha-to-coverage.md)."""
     stem = "aa_foliage"
     g = Gltf()
     tex = g.texture(stem + "_tree.png", tree_texture(), g.sampler())
@@ -530,7 +530,7 @@ def foliage_scene(out):
 # --------------------------------------------------------------------------------------------
 # Environment mapping (issue 4): one analytic environment written in all four
 # parameterizations, and reflective spheres in it. The inverse maps (texel centre -> direction)
-# follow docs/FEATURES.md "Environment maps" (src/ref/envmap.cpp latlongDir, sphereDir, cubeDir,
+# follow docs/techniques/environment-maps.md (src/ref/envmap.cpp latlongDir, sphereDir, cubeDir,
 # paraboloidDir), so the four files show the same surroundings.
 
 
@@ -634,8 +634,8 @@ def envmap_scenes(out):
     """scenes/envmap_<type>.json: a mirror-like sphere (reflection factor 0.9 over a gold base
     colour) in the procedural environment, the map drawn as the background, one scene per map
     type plus the cube map through the manual face lookup; scenes/envmap_rough.json: three
-    spheres of roughness 0, 0.3 and 0.6 in the lat-long map (docs/FEATURES.md "Environment
-    mapping"). The maps are small PNGs (sRGB 8-bit) made here, so the scenes need no assets."""
+    spheres of roughness 0, 0.3 and 0.6 in the lat-long map (docs/techniques/environment-maps.md).
+    The maps are small PNGs (sRGB 8-bit) made here, so the scenes need no assets."""
     folder = os.path.join(out, "envmap")
     os.makedirs(folder, exist_ok=True)
     for kind, png in env_maps().items():
@@ -865,7 +865,7 @@ def env_room_scene(out):
 
 
 # --------------------------------------------------------------------------------------------
-# Special texture maps (issue 7, docs/FEATURES.md "Special texture maps"): every material carries
+# Special texture maps (docs/techniques/special-maps.md): every material carries
 # its `special` block in extras.moire (the scene file can replace it with materials.<name>.special).
 
 
@@ -915,9 +915,8 @@ def write_scene(out, stem, scene):
 
 
 # --------------------------------------------------------------------------------------------
-# Projection mappings and the distortion heat map (issue 7, docs/FEATURES.md "Projection
-# mappings"). Each mesh's TEXCOORD_0 is the scene's mapping sampled at the vertices, so the
-# heat-map scenes (render.debug) measure the very mapping the mapping scenes compute per fragment.
+# Projection mappings and the distortion heat map (docs/techniques/projection-mappings.md).
+# Each mesh's TEXCOORD_0 is the scene's mapping sampled at the vertices, so the heat-map scenes (render.debug) measure the very mapping the mapping scenes compute per fragment.
 
 
 def torus(big_r=1.0, small_r=0.4, segments=48, rings=24):

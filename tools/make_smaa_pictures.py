@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Regenerates docs/images/smaa-*.png (issue 6, docs/FEATURES.md "SMAA"): the post_aa and
+"""Regenerates docs/images/smaa-*.png (docs/techniques/smaa.md, "Pictures"): the post_aa and
 aa_foliage scenes without AA, with FXAA 12, SMAA high, MSAA 4x and the CPU ground truth, each
 cropped to the same region and magnified side by side, plus SMAA's edge view.
 

@@ -1,7 +1,6 @@
 #!/bin/sh
-# Regenerates the special-texture-map pictures of docs/FEATURES.md ("Special texture maps",
-# issue 7) from the shipped scenes (tools/make_scenes.py special_scenes): 1D textures (isophotes,
-# toon ramp, contour lines), the 3D wood volume, pre- vs post-classification; GPU path and CPU
+# Regenerates the special-texture-map pictures of docs/techniques/special-maps.md from
+# the shipped scenes (tools/make_scenes.py special_scenes): 1D textures (isophotes, toon ramp, contour lines), the 3D wood volume, pre- vs post-classification; GPU path and CPU
 # reference side by side for each.
 # Usage: tools/make_special_pictures.sh [path/to/moire]   (default build/release/moire)
 set -eu

@@ -1,5 +1,6 @@
 #!/bin/sh
-# Regenerates docs/images/texture/*.png and prints the quality tables docs/FEATURES.md shows:
+# Regenerates docs/images/texture/*.png and prints the quality tables
+# docs/techniques/texture-filtering.md and docs/techniques/mip-generation.md show:
 # every texture filter on both paths and the CPU ground truth on scenes/checker_floor.json, and
 # on scenes/mip_filters.json (a 250x250 zone plate: odd mip levels) the mip filters, with the
 # picture of the GPU's chains (mip-filters.png: rows blit, compute box, compute Lanczos-3;

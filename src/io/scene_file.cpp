@@ -293,7 +293,7 @@ const std::vector<Field>& schema() {
        [](S& f, J v) { f.settings.aa.minSampleShading = v.get<float>(); }},
       {"render.aa.centroid", Type::Bool, dflt(false), any(),
        "Centroid interpolation of every varying: a pixel whose centre is not covered is shaded "
-       "at a covered sample (docs/FEATURES.md says which).",
+       "at a covered sample (docs/techniques/msaa-and-sample-patterns.md says which).",
        [](S& f, J v) { f.settings.aa.centroid = v.get<bool>(); }},
       {"render.aa.alpha_to_coverage", Type::Bool, dflt(false), any(),
        "Alpha to coverage for MASK materials when more than 1 sample is taken: the alpha covers "
@@ -502,12 +502,13 @@ const std::vector<Field>& schema() {
       {"render.debug", Type::String, dflt("none"), debugViewCheck(),
        "Paint every triangle by the distortion of its UV set (the base colour texture's "
        "TEXCOORD_n) instead of shading: angle distortion, area distortion, Sander's L2 or "
-       "L-infinity stretch, through a fixed ramp (docs/FEATURES.md \"Distortion heat map\").",
+       "L-infinity stretch, through a fixed ramp (docs/techniques/projection-mappings.md, "
+       "\"Distortion heat map\").",
        [](S& f, J v) { f.settings.debug = nameOf<DebugView>(debugViewCheck(), v); }},
       {"render.target_format", Type::String, dflt("rgba32f"), targetFormatCheck(),
        "The GPU path's colour target: rgba32f (where parity is judged) or rgba16f (half the "
        "bytes per pass for display and speed; values rounded to half precision, "
-       "docs/FEATURES.md \"Colour target format\"). The CPU reference always uses 32-bit floats.",
+       "docs/techniques/gpu-frame.md). The CPU reference always uses 32-bit floats.",
        [](S& f, J v) { f.settings.targetFormat = nameOf<TargetFormat>(targetFormatCheck(), v); }},
   };
   return kFields;

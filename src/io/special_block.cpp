@@ -76,7 +76,7 @@ const std::vector<Field>& fields() {
       {"mode", Kind::String, "",
        "one of none, isophote, toon, contour, wood, "
        "pre_classification, post_classification",
-       "", "Which special map (required): see docs/FEATURES.md \"Special texture maps\".",
+       "", "Which special map (required): see docs/techniques/special-maps.md.",
        [](SpecialMaps& s, const json& v) { return choice(s.mode, v, kModes); }},
       {"size", Kind::Int, "", "1D: one of 16, 32, ..., 4096; wood: [4, 128]", "",
        "1D texels (absent: 256), or the wood volume's edge in voxels (absent: 64).",
