@@ -29,6 +29,15 @@ add_test(NAME Scenes.MatchTheirGenerator
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/make_scenes.py --check
           --out ${PROJECT_SOURCE_DIR}/scenes)
 
+# The technique index (docs/techniques/README.md) names only files that exist and every shader,
+# parity test and technique page; every relative link in the docs resolves. The self-test shows the
+# checks catch stale input.
+add_test(NAME Docs.TechniqueIndexMatchesTheTree
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_docs.py --root ${PROJECT_SOURCE_DIR})
+add_test(NAME Docs.TechniqueIndexCatchesStaleRows
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_docs.py --self-test
+          --root ${PROJECT_SOURCE_DIR})
+
 # Formatting blocks like a failing test: every C++ file of the project matches .clang-format.
 find_program(CLANG_FORMAT clang-format REQUIRED)
 add_test(NAME Format.ClangFormat
