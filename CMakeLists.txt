@@ -27,7 +27,7 @@ if(MOIRE_SANITIZE)
   add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
-# libFuzzer targets (issue 10, docs/TESTING.md): clang only; every library is instrumented for
+# libFuzzer targets (docs/TESTING.md): clang only; every library is instrumented for
 # coverage, ASan and UBSan, the fuzzers link libFuzzer's main. Preset "fuzz".
 option(MOIRE_FUZZ "Build the libFuzzer targets (clang)" OFF)
 if(MOIRE_FUZZ)
@@ -48,7 +48,7 @@ add_subdirectory(src/core)
 add_subdirectory(src/io)
 add_subdirectory(src/ref)
 add_subdirectory(src/gpu)
-add_subdirectory(src/viewer)  # moire view (issue 8): the only GLFW / ImGui user
+add_subdirectory(src/viewer)  # moire view (docs/techniques/viewer.md): the only GLFW / ImGui user
 add_subdirectory(src/app)
 
 # Shaders travel beside the binary so it finds them from any working directory.

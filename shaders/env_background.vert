@@ -1,5 +1,5 @@
 #version 460
-// The environment drawn as the background (render.environment.background, issue 4): one
+// The environment drawn as the background (render.environment.background): one
 // triangle covering the viewport (vertices (-1,-1), (3,-1), (-1,3) in clip space), drawn first in
 // the geometry pass with depth test and writes off, so every later draw lands on top of it.
 void main() {

@@ -45,13 +45,13 @@ layout(constant_id = 1) const bool kAtCentre = true;
 // interpolateAtCentroid block below is compiled out (llvmpipe ran it for every fragment although
 // its condition is a uniform, ~5% of a 1080p frame; docs/PERFORMANCE.md).
 layout(constant_id = 2) const bool kCentroid = true;
-// Projection mappings and the distortion heat map (issue 7): false in the pipelines of draws with
+// Projection mappings and the distortion heat map: false in the pipelines of draws with
 // neither (mapping uv, render.debug none), where mapping.glsl is compiled out.
 layout(constant_id = 11) const bool kMapping = true;
-// True only in the pipelines of draws with a reflective material (environment mapping, issue 4):
+// True only in the pipelines of draws with a reflective material (environment mapping):
 // elsewhere the reflection below is compiled out.
 layout(constant_id = 10) const bool kEnvironment = false;
-// True only in the pipelines of draws with a `special` block (issue 7): elsewhere the special
+// True only in the pipelines of draws with a `special` block: elsewhere the special
 // maps below are compiled out (MOIRE_FLAG_SPECIAL).
 layout(constant_id = 12) const bool kSpecial = false;
 // The shader filter (MOIRE_FILTER_*) of every draw of this pipeline, so that mfFilter keeps only
@@ -129,7 +129,7 @@ void main() {
   mapCoordIn = interpolateAtSample(vMapCoord, gl_SampleID);
   specialIn = interpolateAtSample(vSpecial, gl_SampleID);
 #endif
-  // render.debug (issue 7): the triangle's distortion through the heat-map ramp, unlit, opaque.
+  // render.debug: the triangle's distortion through the heat-map ramp, unlit, opaque.
   if (kMapping && (vMapFlat.x >> 8) != 0u) {
     outColor = vec4(mapDistortionColour(uintBitsToFloat(vMapFlat.w)), 1.0);
     return;
@@ -143,7 +143,7 @@ void main() {
   vec4 tex = vec4(1.0);
   // Coarse derivatives, one pair per 2x2 quad, as the sampler takes them (docs/RENDERING.md LOD).
   vec2 ddx, ddy;
-  // Projection mappings (issue 7): the coordinate from the proxy, the derivatives seam-free
+  // Projection mappings: the coordinate from the proxy, the derivatives seam-free
   // (mapping.glsl), the lookup with them explicitly; black where a projector does not reach.
   bool mapInside = true;
   if (kMapping && (vMapFlat.x & 255u) != MOIRE_MAP_UV) {
@@ -184,7 +184,7 @@ void main() {
   const bool lit =
       frame.lightDirection.w != 0.0 && (flags & MOIRE_FLAG_UNLIT) == 0u && !special.unlit;
   if (kLightmap && (flags & MOIRE_FLAG_LIGHTMAP) != 0u) {
-    // Light maps (issue 7, lightmap.glsl): L replaces or scales the lighting of the else branch.
+    // Light maps (lightmap.glsl): L replaces or scales the lighting of the else branch.
     vec3 n = normalize(normalIn);
     if ((flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) n = -n;
     const vec3 lambert = frame.lightColor.a * frame.lightColor.rgb *

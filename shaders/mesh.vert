@@ -42,9 +42,9 @@ layout(location = 6) out vec3 vWorldPos;
 layout(location = 7) out vec3 vObjPos;
 layout(location = 8) out vec3 vObjNormal;
 layout(location = 9) out vec2 vUv1;
-// Light maps (issue 7) on TEXCOORD_0: the raw coordinate (vUv is the base colour's, transformed).
+// Light maps on TEXCOORD_0: the raw coordinate (vUv is the base colour's, transformed).
 layout(location = 10) out vec2 vUv0;
-// Projection mappings (issue 7, shaders/include/mapping.glsl): the proxy-space position
+// Projection mappings (shaders/include/mapping.glsl): the proxy-space position
 // (mapMatrix is affine, or the projector's projection: interpolating its result equals
 // transforming the interpolated position, and the projective divide happens per fragment), and
 // as flat values the mapping type and render.debug (x: type | view << 8), the repeat (y, z as
@@ -59,7 +59,7 @@ layout(std430, set = MOIRE_SET_FRAME,
        binding = MOIRE_BINDING_DISTORTION_SSBO) readonly buffer DistortionSsbo {
   float distortion[];
 };
-// Special texture maps (issue 7, special_maps.glsl): x the per-vertex 1D coordinate (contour
+// Special texture maps (special_maps.glsl): x the per-vertex 1D coordinate (contour
 // lines, post-classification's scalar), yzw the wood volume's coordinate; the mode (and whether
 // the material is double-sided) as a flat input, which helper invocations receive too.
 layout(location = 11) out vec4 vSpecial;

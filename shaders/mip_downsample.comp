@@ -1,5 +1,5 @@
 #version 450
-// One mip level from the previous one (docs/FEATURES.md "Mip generation"; CPU reference:
+// One mip level from the previous one (docs/techniques/mip-generation.md; CPU reference:
 // src/ref/mip.cpp downsampleBox / downsampleLanczos). Texels are RGBA8 in one storage buffer, one
 // uint per texel (R in the low byte, the VkFormat's memory order); sRGB levels are decoded to
 // linear before filtering and re-encoded after (spec "Texel Input Operations" > "sRGB to Linear

@@ -44,5 +44,5 @@ add_test(NAME Format.ClangFormat
   COMMAND sh -c "git ls-files -z 'src/*.cpp' 'src/*.hpp' 'tests/*.cpp' 'tests/*.hpp' 'shaders/include/*.h' | xargs -0 '${CLANG_FORMAT}' --dry-run --Werror"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
-# Reliability (issue 10): bad-input corpus, fault injection, determinism, soak.
+# Reliability (docs/TESTING.md): bad-input corpus, fault injection, determinism, soak.
 add_subdirectory(reliability)

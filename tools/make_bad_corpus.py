@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Generates tests/data/bad/: the malformed-input corpus (issue 10) and its manifest.
+"""Generates tests/data/bad/: the malformed-input corpus (docs/TESTING.md) and its manifest.
 
 Every input is made here, byte by byte, so the corpus carries no third-party data and each case
 says exactly what is wrong with it. For each case the manifest gives the command to run (`moire`

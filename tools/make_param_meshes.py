@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Procedural meshes for `moire param` (issue 7), written to scenes/param/ as single-file glTFs
-(buffers as data: URIs). Standard library only; output is deterministic, and
-`tools/make_param_meshes.py --check` regenerates into a temporary folder and compares.
+"""Procedural meshes for `moire param` (docs/techniques/parameterizations.md), written to
+scenes/param/ as single-file glTFs (buffers as data: URIs). Standard library only; output is
+deterministic, and `tools/make_param_meshes.py --check` regenerates into a temporary folder and compares.
 
   bumpy_patch.gltf  a Gaussian bump on a 24x24 grid over [-1,1]^2, planar UVs (x, y): a disk
                     whose planar mapping stretches on the bump's flanks

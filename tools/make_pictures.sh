@@ -11,7 +11,7 @@ mkdir -p docs/images
 # The difference is small; scale the heat map so that 8 steps of 255 show as white.
 "$bin" compare docs/images/default-gpu.png docs/images/default-cpu.png \
   --heatmap docs/images/default-diff.png --heatmap-scale 0.0314 --max-abs 0.0314 --max-fail-percent 100 || true
-# Post-processing AA (issue 6): the post_aa scene without and with FXAA (HUD after the AA), and
+# Post-processing AA: the post_aa scene without and with FXAA (HUD after the AA), and
 # FXAA's edge view.
 "$bin" render scenes/post_aa.json -o docs/images/post-none.png --set render.post.method=none \
   --set render.post.overlay=true

@@ -279,7 +279,7 @@ def default_scene(out):
 
 
 def checker_floor_scene(out):
-    """The grazing checkerboard of `moire texture-quality` (issue 3): a floor of 8x8-check tiles
+    """The grazing checkerboard of `moire texture-quality`: a floor of 8x8-check tiles
     seen from 0.3 units above it, so one image holds magnification at the bottom, minification
     towards the horizon and anisotropy ratios up to 16 and beyond; unlit, so the pixels are the
     filtered texture."""
@@ -301,7 +301,7 @@ def checker_floor_scene(out):
 
 
 def mip_filters_scene(out):
-    """The mip filters' scene (issue 3, render.texture.mip_generation / mip_filter): the checker
+    """The mip filters' scene (render.texture.mip_generation / mip_filter): the checker
     floor's view of a 250x250 zone plate, a non-power-of-two size whose chain has odd levels
     (125 -> 62, 31 -> 15, ...) where the blit chain resamples bilinearly and the compute box
     takes 3 taps, and whose rings reach the Nyquist frequency at the edge, where the box filter
@@ -324,7 +324,7 @@ def mip_filters_scene(out):
 
 
 def affine_quad_scene(out):
-    """The affine-interpolation demo (issue 3, render.texture.interpolation): one large
+    """The affine-interpolation demo (render.texture.interpolation): one large
     checkerboard quad (two triangles) seen at a steep angle, wholly in front of the near plane.
     The scene file sets `affine`, where the texture bends along the diagonal shared by the two
     triangles; `--set render.texture.interpolation=perspective` shows the correct image."""
@@ -467,7 +467,7 @@ def aa_edge_scene(out, case):
 
 
 def tree_texture(size=256):
-    """A cut-out tree (issue 5, alpha-tested geometry): trunk, branches 2 .. 6 texels wide and a
+    """A cut-out tree (alpha-tested geometry): trunk, branches 2 .. 6 texels wide and a
     canopy of discs, alpha 1 inside and 0 outside, so every silhouette edge is an alpha-test
     edge. Made here, no third-party content."""
     def seg_dist(px, py, ax, ay, bx, by):
@@ -528,7 +528,7 @@ def foliage_scene(out):
 
 
 # --------------------------------------------------------------------------------------------
-# Environment mapping (issue 4): one analytic environment written in all four
+# Environment mapping: one analytic environment written in all four
 # parameterizations, and reflective spheres in it. The inverse maps (texel centre -> direction)
 # follow docs/techniques/environment-maps.md (src/ref/envmap.cpp latlongDir, sphereDir, cubeDir,
 # paraboloidDir), so the four files show the same surroundings.
@@ -677,7 +677,7 @@ def envmap_scenes(out):
           camera={"position": [0.0, 0.4, 4.6], "target": [0.0, 0.0, 0.0], "fov": 45},
           size=(384, 160))
 # --------------------------------------------------------------------------------------------
-# Light maps (issue 7): boxes on a floor with a second, non-overlapping UV set (TEXCOORD_1) for
+# Light maps: boxes on a floor with a second, non-overlapping UV set (TEXCOORD_1) for
 # the light maps that `moire bake lightmap` computes (tools/bake_lightmaps.sh writes the .exr
 # files next to the glTF; they are committed, not generated here).
 
@@ -765,8 +765,9 @@ def lightmap_scene(out):
         "lightmap_only": {"materials": {m: {"lightmap": {
             "image": "lightmap/" + m + "_ao.exr", "texcoord": 1, "mode": "only"}}
             for m in ("floor", "boxes")}},
-        # Diffuse irradiance from the environment of issue 4 (scenes/envmap/env_latlong.png: sky,
-        # checker ground, four coloured lights) baked into *_env.exr, brightened by 1.5.
+        # Diffuse irradiance from the procedural environment of the envmap scenes
+        # (scenes/envmap/env_latlong.png: sky, checker ground, four coloured lights) baked into
+        # *_env.exr, brightened by 1.5.
         "lightmap_env": {
             "render": {"environment": {"map": "envmap/env_latlong.png", "type": "latlong"}},
             "materials": {m: {"lightmap": {"image": "lightmap/" + m + "_env.exr", "texcoord": 1,
@@ -777,7 +778,7 @@ def lightmap_scene(out):
         with open(os.path.join(out, stem + ".json"), "w") as f:
             json.dump(scene, f, indent=2)
             f.write("\n")
-# Environment mapping (issue 4): the room of `moire envmap error-study`.
+# Environment mapping: the room of `moire envmap error-study`.
 
 
 def room_wall_texture(base, accent, size=64, cells=4):
@@ -916,7 +917,8 @@ def write_scene(out, stem, scene):
 
 # --------------------------------------------------------------------------------------------
 # Projection mappings and the distortion heat map (docs/techniques/projection-mappings.md).
-# Each mesh's TEXCOORD_0 is the scene's mapping sampled at the vertices, so the heat-map scenes (render.debug) measure the very mapping the mapping scenes compute per fragment.
+# Each mesh's TEXCOORD_0 is the scene's mapping sampled at the vertices, so the heat-map scenes
+# (render.debug) measure the very mapping the mapping scenes compute per fragment.
 
 
 def torus(big_r=1.0, small_r=0.4, segments=48, rings=24):

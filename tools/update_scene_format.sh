@@ -8,6 +8,6 @@ build="${1:-$here/build/release}"
 cmake --build "$build" --target moire_io_tests >/dev/null
 MOIRE_UPDATE_DOCS=1 "$build/tests/io/moire_io_tests" --gtest_filter=IoSceneFile.DocsContainGeneratedTable >/dev/null
 "$build/tests/io/moire_io_tests" --gtest_filter=IoSceneFile.DocsContainGeneratedTable | tail -1
-# The material block `special` (issue 7) has its own generated table.
+# The material block `special` has its own generated table.
 MOIRE_UPDATE_DOCS=1 "$build/tests/io/moire_io_tests" --gtest_filter=IoSpecialBlock.DocsContainGeneratedTable >/dev/null
 "$build/tests/io/moire_io_tests" --gtest_filter=IoSpecialBlock.DocsContainGeneratedTable | tail -1

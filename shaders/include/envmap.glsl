@@ -1,6 +1,6 @@
 // Environment-map parameterizations on the GPU: direction <-> texture coordinate for lat-long,
 // sphere, cube and dual-paraboloid maps. Written from the papers and the Vulkan spec independently
-// of the C++ in src/ref/envmap.cpp; the conventions (docs/FEATURES.md, "Environment maps") are the
+// of the C++ in src/ref/envmap.cpp; the conventions (docs/techniques/environment-maps.md) are the
 // contract both follow. World directions, +y up, right-handed; texture coordinates Vulkan's (0,0
 // the top-left corner of texel 0,0).
 #ifndef MOIRE_ENVMAP_GLSL

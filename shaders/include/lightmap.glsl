@@ -1,4 +1,4 @@
-// Light maps (issue 7; docs/FEATURES.md "Light maps", src/core/lightmap.hpp): precomputed
+// Light maps (docs/techniques/light-maps.md, src/core/lightmap.hpp): precomputed
 // lighting L in a linear float texture over TEXCOORD_0 or TEXCOORD_1, combined with the shading
 // of docs/RENDERING.md "Shading". The CPU reference has its own version in src/ref/lightmap.cpp.
 #ifndef MOIRE_LIGHTMAP_GLSL

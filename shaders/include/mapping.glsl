@@ -1,5 +1,5 @@
-// Projection mappings (issue 7, docs/FEATURES.md "Projection mappings"), written from that text
-// independently of src/ref/mapping.cpp. mesh.vert hands over the proxy-space position
+// Projection mappings (docs/techniques/projection-mappings.md "Projection mappings"), written from
+// that text independently of src/ref/mapping.cpp. mesh.vert hands over the proxy-space position
 // (DrawData::mapMatrix times the object-space position: the proxy frame is affine, so
 // interpolating it equals transforming the interpolated position, as with vUv's transform);
 // everything non-linear -- atan, acos, the face choice, the projective divide -- is here, per
@@ -76,8 +76,8 @@ vec2 mapWrapDerivative(vec2 d, float period) {
 
 // mesh.frag's hook: the mapped coordinate of this fragment and its derivatives, u wrapped across
 // the cylinder's or sphere's seam. Coarse derivatives are asked for; lavapipe executes them as
-// fine ones (ddx per row of the quad, ddy per column; docs/FEATURES.md), which the reference
-// models for this path.
+// fine ones (ddx per row of the quad, ddy per column; docs/techniques/projection-mappings.md),
+// which the reference models for this path.
 // `mode` is mesh.vert's vMapFlat. Call in uniform control flow (the derivatives).
 void mapApply(uvec4 mode, vec4 coord, vec3 objNormal, out vec2 uv, out vec2 ddx, out vec2 ddy,
               out bool inside) {

@@ -1,7 +1,7 @@
-// Environment mapping in scene renders (issue 4): the environment lookup of a reflective
-// material (mirror reflection along r = reflect(v, n), blurrier mip levels for rough ones) and
-// of the background pass (shaders/env_background.frag). Written independently of
-// src/ref/reflection.cpp; src/core/environment.hpp is the contract (settings, the roughness ->
+// Environment mapping in scene renders (docs/techniques/environment-maps.md): the environment
+// lookup of a reflective material (mirror reflection along r = reflect(v, n), blurrier mip levels
+// for rough ones) and of the background pass (shaders/env_background.frag). Written independently
+// of src/ref/reflection.cpp; src/core/environment.hpp is the contract (settings, the roughness ->
 // LOD rule, which the C++ side evaluates into DrawData::envReflect.y). The parameterizations are
 // envmap.glsl's. Every fetch has an explicit LOD: no derivatives are involved, so the helper
 // lanes and the quad's derivative rules (docs/RENDERING.md) do not matter here.
@@ -49,8 +49,8 @@ vec3 envReflect(vec3 rgb, vec3 worldPos, vec3 n, vec4 reflectParams) {
   const vec3 v =
       frame.eye.w != 0.0 ? normalize(worldPos - frame.eye.xyz) : normalize(frame.viewForward.xyz);
   const vec3 r = reflect(v, n);
-  // reflect.z != 0: the draw's environment is a probe cube captured from the scene (issue 4,
-  // core/probe.hpp) in this draw's set, whatever the file map's type; intensity 1 (it is scene
+  // reflect.z != 0: the draw's environment is a probe cube captured from the scene
+  // (core/probe.hpp) in this draw's set, whatever the file map's type; intensity 1 (it is scene
   // radiance), reflect.w != 0: the manual face lookup.
   if (reflectParams.z != 0.0) {
     const vec3 e = reflectParams.w != 0.0

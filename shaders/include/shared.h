@@ -22,13 +22,13 @@ using mat4 = glm::mat4;
 #define MOIRE_BINDING_DRAW_SSBO 1
 #define MOIRE_SET_MATERIAL 1
 #define MOIRE_BINDING_BASE_COLOR 0
-#define MOIRE_BINDING_LIGHTMAP 3  // light maps (issue 7): the material's light map
-// Environment mapping (issue 4): the environment of the draw as a cube view (a cube map, or a
+#define MOIRE_BINDING_LIGHTMAP 3  // light maps: the material's light map
+// Environment mapping: the environment of the draw as a cube view (a cube map, or a
 // 1x1 placeholder) and every map as a 2D array of its images (the manual cube lookup reads a
 // cube's faces here); shaders/include/reflection.glsl.
 #define MOIRE_BINDING_ENV 4
 #define MOIRE_BINDING_ENV_FLAT 5
-// Special texture maps (issue 7): the 1D texture (sampler1D) and the 3D volume (sampler3D) of the
+// Special texture maps: the 1D texture (sampler1D) and the 3D volume (sampler3D) of the
 // material block `special`; one-texel dummies for draws without.
 #define MOIRE_BINDING_TEX1D 1
 #define MOIRE_BINDING_TEX3D 2
@@ -56,7 +56,7 @@ using mat4 = glm::mat4;
 #define MOIRE_FLAG_UNLIT 1u
 #define MOIRE_FLAG_DOUBLE_SIDED 2u
 #define MOIRE_FLAG_ALPHA_TO_COVERAGE 4u  // MASK drawn with alphaToCoverageEnable: no discard
-// Light maps (issue 7), bits 24-27: the draw's material has one; its mode (moire::LightmapMode)
+// Light maps, bits 24-27: the draw's material has one; its mode (moire::LightmapMode)
 // in bits 25-26; texcoord 1 in bit 27 (else TEXCOORD_0).
 #define MOIRE_FLAG_LIGHTMAP (1u << 24)
 #define MOIRE_LIGHTMAP_MODE_SHIFT 25u
@@ -65,7 +65,7 @@ using mat4 = glm::mat4;
 #define MOIRE_LIGHTMAP_ONLY 2u
 #define MOIRE_FLAG_LIGHTMAP_UV1 (1u << 27)
 
-// Projection mappings (issue 7): DrawData::mapMode.x, moire::MappingType order.
+// Projection mappings: DrawData::mapMode.x, moire::MappingType order.
 #define MOIRE_MAP_UV 0u
 #define MOIRE_MAP_PLANAR 1u
 #define MOIRE_MAP_CYLINDER 2u
@@ -75,9 +75,9 @@ using mat4 = glm::mat4;
 // The distortion heat map (render.debug): per-triangle values (core distortionField), one float
 // each, read by mesh.vert (set 0, vertex stage only: never in the fragment shader, see vUv).
 #define MOIRE_BINDING_DISTORTION_SSBO 2
-// Environment mapping (issue 4, bits 8..15): the material reflects render.environment.
+// Environment mapping (bits 8..15): the material reflects render.environment.
 #define MOIRE_FLAG_REFLECTIVE (1u << 8)
-// Special texture maps (issue 7), bits 20..23: the draw has a `special` block (its pipeline has
+// Special texture maps, bits 20..23: the draw has a `special` block (its pipeline has
 // mesh.frag's constant_id 12 on).
 #define MOIRE_FLAG_SPECIAL (1u << 20)
 
@@ -108,7 +108,7 @@ struct FrameData {
   vec4 eye;
   vec4 viewForward;
   mat4 invViewProj;
-  // Environment mapping (issue 4, reflection.glsl): x the map type (MOIRE_ENV_*), y
+  // Environment mapping (reflection.glsl): x the map type (MOIRE_ENV_*), y
   // render.environment.intensity, z 1 for the manual cube-face lookup, w the map's mip levels.
   vec4 envParams;
   vec4 envSphereToViewer;  // sphere maps: the frame (xyz), render.environment.sphere_direction
@@ -129,16 +129,16 @@ struct DrawData {
   uint flags;
   uvec4 texMode;  // x: MOIRE_TEX_* bits; y: address modes and border colour
   vec4 texLod;    // x: mipLodBias, y: minLod, z: maxLod, w: shader-side max anisotropy
-  vec4 lightmap;  // light maps (issue 7): x intensity (yzw unused)
-  // Projection mappings (issue 7): object space -> proxy space (core ResolvedMapping::toProxy).
+  vec4 lightmap;  // light maps: x intensity (yzw unused)
+  // Projection mappings: object space -> proxy space (core ResolvedMapping::toProxy).
   mat4 mapMatrix;
   // Projection mappings / heat map: x MOIRE_MAP_*; y moire::DebugView (0: none); z the draw's
   // first entry in the distortion buffer; w the first vertex of its de-indexed copy.
   uvec4 mapMode;
   vec4 mapParams;  // projection mappings: xy repeat, z the u period (0: none)
-  // Environment mapping (issue 4): x the reflection factor, y its LOD (core reflectionLod).
+  // Environment mapping: x the reflection factor, y its LOD (core reflectionLod).
   vec4 envReflect;
-  // Special texture maps (issue 7). special: x mode (MOIRE_SPECIAL_*), y height space (0 object,
+  // Special texture maps. special: x mode (MOIRE_SPECIAL_*), y height space (0 object,
   // 1 world), z scalar source (0 height, 1 radius, 2 TEXCOORD_1.x). specialAxis: xyz the
   // normalised axis, w contour spacing. specialRange: x contour offset, yz the scalar range.
   // specialBoxMin / specialBoxMax: xyz the object-space box the wood volume covers.

@@ -1,4 +1,4 @@
-// Special texture maps (docs/FEATURES.md "Special texture maps"; issue 7): the 1D coordinates,
+// Special texture maps (docs/techniques/special-maps.md): the 1D coordinates,
 // the 1D lookup with its LOD, the 3D wood lookup. The CPU reference writes the same rules on its
 // own in src/ref/special_maps.cpp; the texels both sample are baked once on the CPU
 // (src/core/special_maps.cpp) and uploaded as they are.
@@ -61,7 +61,7 @@ float smVertexCoord(DrawData d, vec3 objPos, vec3 worldPos, vec2 uv1) {
 // measured on lavapipe 22.3.6, dFdxCoarse / dFdyCoarse did not match the "TR - TL / BL - TL for
 // the whole quad" model (lambda up to 1.7 levels above it near the isophotes' highlight, with the
 // coordinate itself agreeing to 1e-5), while fine derivatives match the reference's row / column
-// model (docs/FEATURES.md "Special texture maps"). The implicit LOD of
+// model (docs/techniques/special-maps.md). The implicit LOD of
 // texture() on lavapipe uses an approximate log2 reading up to 0.043 levels low
 // (REFERENCE-NOTES), which between a stripe level and its blurred neighbour is more than the
 // parity gate; with an explicit, exactly computed lambda both paths blend the same two levels

@@ -6,14 +6,14 @@ target_link_libraries(moire PRIVATE moire_core moire_io moire_ref moire_gpu CLI1
 add_dependencies(moire moire_shaders)
 # build/<preset>/moire, beside build/<preset>/shaders, as the README shows it.
 set_target_properties(moire PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_sources(moire PRIVATE envmap_cmd.cpp)  # moire envmap ... (issue 4)
-target_sources(moire PRIVATE aa_quality_cmd.cpp)  # aa-quality --geometry, patterns (issue 5)
-target_sources(moire PRIVATE post_cmd.cpp)  # moire post, moire aa-quality (issue 6)
-target_sources(moire PRIVATE texture_quality_cmd.cpp)  # moire texture-quality (issue 3)
-target_sources(moire PRIVATE bench_cmd.cpp)  # moire bench (issue 9)
-target_sources(moire PRIVATE reliability_cmd.cpp)  # limits, --timeout, soak (issue 10)
-target_sources(moire PRIVATE view_cmd.cpp)  # moire view (issue 8)
+target_sources(moire PRIVATE envmap_cmd.cpp)  # moire envmap ...
+target_sources(moire PRIVATE aa_quality_cmd.cpp)  # aa-quality --geometry, patterns
+target_sources(moire PRIVATE post_cmd.cpp)  # moire post, moire aa-quality (docs/techniques/fxaa.md)
+target_sources(moire PRIVATE texture_quality_cmd.cpp)  # moire texture-quality
+target_sources(moire PRIVATE bench_cmd.cpp)  # moire bench (docs/PERFORMANCE.md)
+target_sources(moire PRIVATE reliability_cmd.cpp)  # limits, --timeout, soak (docs/TESTING.md)
+target_sources(moire PRIVATE view_cmd.cpp)  # moire view (docs/techniques/viewer.md)
 target_link_libraries(moire PRIVATE moire_viewer)
-target_sources(moire PRIVATE param_cmd.cpp)  # moire param stats|solve (issue 7)
-target_sources(moire PRIVATE bake_cmd.cpp)  # moire bake lightmap (issue 7)
-target_sources(moire PRIVATE envmap_study_cmd.cpp)  # moire envmap error-study (issue 4)
+target_sources(moire PRIVATE param_cmd.cpp)  # moire param stats|solve
+target_sources(moire PRIVATE bake_cmd.cpp)  # moire bake lightmap (docs/techniques/light-maps.md)
+target_sources(moire PRIVATE envmap_study_cmd.cpp)  # moire envmap error-study

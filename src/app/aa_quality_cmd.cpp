@@ -231,7 +231,7 @@ int runQuality(const std::vector<std::string>& scenes) {
 }
 
 // Each pattern's positions inside one pixel, drawn as a 128 x 128 cell with a 1/8 px grid and a
-// disc per sample, left to right in the order of docs/FEATURES.md.
+// disc per sample, left to right in the order of docs/techniques/msaa-and-sample-patterns.md.
 int runPatterns(const std::string& output) {
   struct P {
     SamplePattern p;

@@ -1,7 +1,8 @@
 #pragma once
-// Geometry AA measurements (issue 5): `moire aa-quality --geometry SCENE... [--json]` (extends
-// the post-processing AA command of src/app/post_cmd.cpp with the geometry table when it is
-// there) and `moire patterns -o patterns.png`. Kept out of main.cpp.
+// Geometry AA measurements (docs/techniques/msaa-and-sample-patterns.md): `moire aa-quality
+// --geometry SCENE... [--json]` (extends the post-processing AA command of src/app/post_cmd.cpp
+// with the geometry table when it is there) and `moire patterns -o patterns.png`. Kept out of
+// main.cpp.
 #include <CLI/CLI.hpp>
 
 namespace moire {

@@ -1,6 +1,6 @@
 #pragma once
-// `moire bake lightmap SCENE -o OUT.exr` (issue 7): precomputed lighting into a light map with
-// the CPU ray caster (src/ref/lightmap_bake). Kept out of main.cpp.
+// `moire bake lightmap SCENE -o OUT.exr` (docs/techniques/light-maps.md): precomputed lighting into
+// a light map with the CPU ray caster (src/ref/lightmap_bake). Kept out of main.cpp.
 #include <CLI/CLI.hpp>
 
 namespace moire {

@@ -76,7 +76,7 @@ const std::vector<BenchConfig>& benchConfigs() {
       {"sample_shading4", "MSAA 4x with sample-rate shading, trilinear", {"render.aa.samples=4", "render.aa.sample_shading=true", MOIRE_TRILINEAR}, false},
       {"emulated_rgss4", "emulated custom sample locations (RGSS 4x), trilinear", {"render.aa.samples=4", "render.aa.sample_locations=emulated", "render.aa.pattern=rgss", MOIRE_TRILINEAR}, true},
       {"smaa", "no AA + SMAA", {"render.aa.method=none", MOIRE_TRILINEAR, "render.post.method=smaa"}, true},
-      // Environment mapping (issue 4): every material reflective (factor 0.8, roughness 0.3: the
+      // Environment mapping: every material reflective (factor 0.8, roughness 0.3: the
       // trilinear blurred lookup) in the shipped lat-long map, drawn as the background. The map
       // is an override, so its path is relative to the working directory: run from the checkout.
       {"envmap_reflective", "reflective materials (lat-long, roughness 0.3) + environment background, trilinear", {MOIRE_TRILINEAR, "render.environment.map=scenes/envmap/env_latlong.png", "render.environment.background=true", "materials.*.reflection.factor=0.8", "materials.*.reflection.roughness=0.3"}, true},

@@ -1,5 +1,6 @@
 #pragma once
-// `moire envmap ...`: environment-map tools (issue 4). Kept out of main.cpp.
+// `moire envmap ...`: environment-map tools (docs/techniques/environment-maps.md). Kept out of
+// main.cpp.
 #include <CLI/CLI.hpp>
 
 namespace moire {

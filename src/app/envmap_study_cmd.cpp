@@ -1,7 +1,6 @@
 // `moire envmap error-study [SCENE] [--sizes R,R,...] [--size WxH] [--probe-size N] [--json]
 //  [--images DIR]`: the error of the probe cube-map reflection against the ray-traced one for a
-// mirror ball of growing radius (ref/reflection_study.hpp; docs/FEATURES.md "Environment mapping:
-// error study").
+// mirror ball of growing radius (ref/reflection_study.hpp; docs/techniques/reflection-probes.md).
 #include "app/envmap_study_cmd.hpp"
 
 #include <cmath>

@@ -1,5 +1,6 @@
 #pragma once
-// `moire envmap error-study`: probe cube-map reflection vs the ray-traced reflection (issue 4).
+// `moire envmap error-study`: probe cube-map reflection vs the ray-traced reflection
+// (docs/techniques/reflection-probes.md).
 #include <CLI/CLI.hpp>
 
 namespace moire {

@@ -272,16 +272,16 @@ int main(int argc, char** argv) {
   info->add_flag("--json", infoJson, "Print as JSON");
 
   auto* envmap = addEnvmapCommand(app);
-  addPostCommands(app);  // moire post, moire aa-quality (issue 6)
+  addPostCommands(app);  // moire post, moire aa-quality
   auto* textureQuality = addTextureQualityCommand(app);
 
-  addParamCommand(app);        // moire param stats|solve (issue 7)
-  addBakeCommand(app);         // moire bake lightmap (issue 7)
-  addGeometryAaCommands(app);  // aa-quality --geometry, patterns (issue 5); after the others
-  addBenchCommand(app);        // moire bench (issue 9)
-  addReliabilityFlags(app);    // limits, --timeout (issue 10)
-  addSoakCommand(app);         // hidden `moire soak` (issue 10)
-  addViewCommand(app);         // moire view (issue 8)
+  addParamCommand(app);        // moire param stats|solve
+  addBakeCommand(app);         // moire bake lightmap
+  addGeometryAaCommands(app);  // aa-quality --geometry, patterns; after the others
+  addBenchCommand(app);        // moire bench
+  addReliabilityFlags(app);    // limits, --timeout
+  addSoakCommand(app);         // hidden `moire soak`
+  addViewCommand(app);         // moire view
 
   try {
     app.parse(argc, argv);

@@ -1,6 +1,6 @@
 #pragma once
-// `moire param stats` and `moire param solve` (issue 7): distortion of a UV set and new
-// low-distortion texture coordinates for a disk-like mesh. Kept out of main.cpp.
+// `moire param stats` and `moire param solve` (docs/techniques/parameterizations.md): distortion of
+// a UV set and new low-distortion texture coordinates for a disk-like mesh. Kept out of main.cpp.
 #include <CLI/CLI.hpp>
 
 namespace moire {

@@ -1,6 +1,6 @@
 #pragma once
 // `moire post` (the post-processing pass alone on an image) and `moire aa-quality` (the
-// post-processing AA measurements of docs/FEATURES.md). Kept out of main.cpp.
+// post-processing AA measurements of docs/techniques/fxaa.md and smaa.md). Kept out of main.cpp.
 #include <CLI/CLI.hpp>
 
 namespace moire {

@@ -100,7 +100,7 @@ void applyReliabilityFlags() {
 }
 
 CLI::App* addSoakCommand(CLI::App& app) {
-  auto* s = app.add_subcommand("soak", "Render one scene many times in one process (issue 10)");
+  auto* s = app.add_subcommand("soak", "Render one scene many times in one process");
   s->group("");  // hidden: a test tool, not a user command
   s->add_option("input", g_soak.input, "Scene file or glTF")->required();
   s->add_option("--renders", g_soak.renders, "Renders after the warm-up (default 1000)")

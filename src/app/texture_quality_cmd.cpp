@@ -34,7 +34,7 @@ struct Options {
   bool json = false;
   std::string size;
   std::string images;     // folder for <filter>-gpu.png / -cpu.png / ground_truth.png
-  std::string mipImages;  // file for the mip-filter picture (mip_filters in FEATURES.md)
+  std::string mipImages;  // file for the mip-filter picture (docs/techniques/mip-generation.md)
   std::optional<int> device;
 };
 Options g_opt;

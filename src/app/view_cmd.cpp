@@ -41,7 +41,7 @@ CLI::App* addViewCommand(CLI::App& app) {
                 "At exit, write the last presented window image, panel included (.png)");
   v->add_option("--status", o.statusFile, "Write a JSON status file after every frame");
   v->add_option("--commands", o.commandFile,
-                "Poll this file every frame for commands (docs/FEATURES.md)");
+                "Poll this file every frame for commands (docs/techniques/viewer.md)");
   v->add_flag("--resize-test", o.resizeTest,
               "Resize, hide and show the window in a script, check the swapchain, exit");
   v->add_option("--threads", o.cpuThreads, "CPU reference threads (0: all cores)")

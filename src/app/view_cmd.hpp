@@ -1,5 +1,6 @@
 #pragma once
-// `moire view` (issue 8): the interactive viewer, src/viewer. Kept out of main.cpp.
+// `moire view` (docs/techniques/viewer.md): the interactive viewer, src/viewer. Kept out of
+// main.cpp.
 #include <CLI/CLI.hpp>
 
 namespace moire {

@@ -1,6 +1,6 @@
 #pragma once
-// Measurements of geometry anti-aliasing (issue 5, docs/FEATURES.md "Geometry AA"), shared by the
-// tests and `moire aa-quality`. Pure CPU.
+// Measurements of geometry anti-aliasing (docs/techniques/msaa-and-sample-patterns.md), shared by
+// the tests and `moire aa-quality`. Pure CPU.
 #include "core/image.hpp"
 
 namespace moire {

@@ -1,5 +1,5 @@
 #pragma once
-// The distortion heat map (render.debug, issue 7): the per-triangle value both renderers paint,
+// The distortion heat map (render.debug): the per-triangle value both renderers paint,
 // computed once on the CPU from param::measure (Sander et al. 2001, core/param_distortion.hpp)
 // over a primitive's UV set, and the fixed colour ramp it is painted with (the ramp is written
 // twice, shaders/include/mapping.glsl and src/ref/mapping.cpp; its stops are here).

@@ -1,6 +1,6 @@
 #pragma once
-// An error metric restricted to geometric edges (docs/FEATURES.md "SMAA", the measurements of
-// issue 6): which pixels of an image lie on or next to a silhouette or a boundary between two
+// An error metric restricted to geometric edges (docs/techniques/smaa.md, "Measured quality and
+// cost"): which pixels of an image lie on or next to a silhouette or a boundary between two
 // primitives — alpha-tested cut-outs included — found from an ID render, not from the colours,
 // so texture detail inside a surface does not count as an edge. Pure CPU.
 #include <cstdint>

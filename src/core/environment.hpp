@@ -1,8 +1,9 @@
 #pragma once
-// Environment mapping in scene renders (issue 4): the scene file's render.environment block, a
-// material's reflection block (extras.moire.reflection / the scene file's materials block), and
-// the roughness -> mip LOD rule. Shared contract of both paths (shaders/include/reflection.glsl,
-// src/ref/reflection.cpp); the lookups themselves are written twice.
+// Environment mapping in scene renders (docs/techniques/environment-maps.md): the scene file's
+// render.environment block, a material's reflection block (extras.moire.reflection / the scene
+// file's materials block), and the roughness -> mip LOD rule. Shared contract of both paths
+// (shaders/include/reflection.glsl, src/ref/reflection.cpp); the lookups themselves are written
+// twice.
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -73,12 +74,12 @@ inline int envLevelCount(const EnvMap& m) {
   return l;
 }
 
-// The roughness -> LOD rule (docs/FEATURES.md "Environment mapping"): roughness r blurs the
-// reflection over a cone of half-angle r * pi / 2 (r = 1: the hemisphere, the average of the map),
-// and the mip level whose texels span that angle is chosen: lod = log2(r * (pi / 2) /
-// envTexelAngle), clamped to [0, levels - 1]; r = 0 is the mirror (lod 0). A box-filtered mip
-// level is a crude stand-in for a lobe (no cosine weighting, no cross-face filtering), which is
-// why it is a stated rule rather than a BRDF.
+// The roughness -> LOD rule (docs/techniques/environment-maps.md "Reflective materials and the
+// background"): roughness r blurs the reflection over a cone of half-angle r * pi / 2 (r = 1: the
+// hemisphere, the average of the map), and the mip level whose texels span that angle is chosen:
+// lod = log2(r * (pi / 2) / envTexelAngle), clamped to [0, levels - 1]; r = 0 is the mirror (lod
+// 0). A box-filtered mip level is a crude stand-in for a lobe (no cosine weighting, no cross-face
+// filtering), which is why it is a stated rule rather than a BRDF.
 inline float reflectionLod(const EnvMap& m, float roughness) {
   if (!(roughness > 0.0f)) return 0.0f;
   constexpr float kHalfPi = 1.57079632679489661923f;

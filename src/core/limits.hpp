@@ -1,5 +1,5 @@
 #pragma once
-// Limits on what moire loads (issue 10, "Confined file access"): a hostile or broken asset must
+// Limits on what moire loads ("Confined file access"): a hostile or broken asset must
 // not make moire allocate without bound. One process-wide set, fixed by the CLI before any work
 // (`--max-image-size`, `--max-buffer-bytes`, `--max-asset-memory`, `--allow-external-uris`) and
 // read by the loaders; tests change it through ScopedLoadLimits.

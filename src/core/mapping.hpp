@@ -1,5 +1,5 @@
 #pragma once
-// Projection mappings (issue 7, "Global parameterizations"): a material's `mapping` block (glTF
+// Projection mappings ("Global parameterizations"): a material's `mapping` block (glTF
 // material extras `"moire": {"mapping": {...}}`, or a scene file's `materials.<name>.mapping`)
 // and the ONE place that turns it and the primitive's bounding box into the proxy both renderers
 // map with (resolveMapping). The per-fragment math -- atan2, acos, face selection, the projective
@@ -66,7 +66,8 @@ struct ResolvedMapping {
   glm::mat4 toProxy{1.0f};
   glm::vec2 repeat{1.0f};
   // The texture period of u across the seam (cylinder, sphere: repeat.x), 0 for the others:
-  // the LOD's u derivative is taken modulo this so the seam does not blur (docs/FEATURES.md).
+  // the LOD's u derivative is taken modulo this so the seam does not blur
+  // (docs/techniques/projection-mappings.md).
   float uPeriod = 0.0f;
 };
 

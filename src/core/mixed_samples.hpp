@@ -1,5 +1,5 @@
 #pragma once
-// CSAA / EQAA on the GPU (render.aa.method = csaa, issue 5): whether a device renders it through
+// CSAA / EQAA on the GPU (render.aa.method = csaa): whether a device renders it through
 // a mixed-sample extension, and the pipeline and attachment configuration it takes. Pure CPU (no
 // Vulkan types), so the decision is unit-tested for devices this machine does not have; the GPU
 // path (gpu/mixed_samples_vk.hpp) turns the plan into Vulkan structures.

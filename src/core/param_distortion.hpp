@@ -1,7 +1,8 @@
 #pragma once
-// Distortion of a texture parameterization (issue 7): how far the map from a triangle in texture
-// space to the same triangle on the surface is from an isometry. Pure CPU, double precision; in
-// core because both renderers paint it (render.debug, core/distortion_field.hpp).
+// Distortion of a texture parameterization (docs/techniques/parameterizations.md): how far the map
+// from a triangle in texture space to the same triangle on the surface is from an isometry. Pure
+// CPU, double precision; in core because both renderers paint it (render.debug,
+// core/distortion_field.hpp).
 //
 // Per triangle the map is affine, so its Jacobian J (3x2, surface per texture unit) has two
 // singular values Gamma >= gamma (Sander, Snyder, Gortler, Hoppe, "Texture Mapping Progressive

@@ -1,8 +1,8 @@
 #pragma once
 // Cube maps rendered from the scene ("reflection mapping": the environment seen from within the
-// reflective object) and the ray-traced reflection reference (issue 4; docs/FEATURES.md
-// "Environment probes and ray-traced reflection"). Scene file: render.environment.source,
-// .probe_point, .probe_size, .reflection.
+// reflective object) and the ray-traced reflection reference
+// (docs/techniques/reflection-probes.md). Scene file: render.environment.source, .probe_point,
+// .probe_size, .reflection.
 //
 // A probe capture renders the scene six times with the same Renderer (GPU or CPU): a 90 degree,
 // square view from the probe point along each cube face's major axis, without the reflective

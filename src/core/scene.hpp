@@ -88,15 +88,15 @@ struct Material {
   bool unlit = false;  // KHR_materials_unlit: no Lambert term
   // The glTF material's "extras": {"moire": {"texture": {...}}}: wins over render.texture.
   TextureSettings textureOverrides;
-  // The `lightmap` block (issue 7): precomputed lighting over a UV set (core/lightmap.hpp).
+  // The `lightmap` block: precomputed lighting over a UV set (core/lightmap.hpp).
   LightmapSettings lightmap;
-  // The material block `mapping` (issue 7): texture coordinates from a projection instead of
+  // The material block `mapping`: texture coordinates from a projection instead of
   // TEXCOORD_n.
   MappingSettings mapping;
-  // extras.moire.reflection / materials.<name>.reflection (issue 4): mirror reflection of
+  // extras.moire.reflection / materials.<name>.reflection: mirror reflection of
   // render.environment, mixed in by factor, blurred by roughness.
   ReflectionMaterial reflection;
-  // extras.moire.special: 1D / 3D special texture maps and classification (issue 7).
+  // extras.moire.special: 1D / 3D special texture maps and classification.
   SpecialMaps special;
 };
 

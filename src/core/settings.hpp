@@ -40,9 +40,9 @@ struct LightSettings {
   float ambient = 0.25f;  // constant term so unlit sides are not black
 };
 
-// Geometry anti-aliasing (scene file: render.aa; docs/FEATURES.md "Geometry AA"). The defaults
-// are plain hardware MSAA with the spec's standard sample locations, shaded once per pixel.
-// csaa: CSAA / EQAA, `samples` coverage samples sharing `colorSamples` stored colour/depth
+// Geometry anti-aliasing (scene file: render.aa; docs/techniques/msaa-and-sample-patterns.md). The
+// defaults are plain hardware MSAA with the spec's standard sample locations, shaded once per
+// pixel. csaa: CSAA / EQAA, `samples` coverage samples sharing `colorSamples` stored colour/depth
 // entries per pixel (CPU reference; docs/RENDERING.md "CSAA / EQAA").
 enum class AaMethod { None, Msaa, Fsaa, Csaa };
 // Where the sample positions come from: the standard table (pattern standard on hardware MSAA),
@@ -81,7 +81,7 @@ struct AaSettings {
 };
 
 // Post-processing anti-aliasing (scene file: render.post). Runs on the renderer's output after
-// rasterization (and MSAA resolve); docs/FEATURES.md "Post-processing AA" says where the colour
+// rasterization (and MSAA resolve); docs/techniques/fxaa.md "What it is" says where the colour
 // space changes. method None leaves the image exactly as rendered.
 enum class PostMethod { None, Fxaa, Smaa };
 enum class FxaaLuma { Alpha, Green };  // FXAA 3.11: luma in alpha (computed first) or green
@@ -130,11 +130,11 @@ struct RenderSettings {
   AaSettings aa;                    // scene file: render.aa
   TextureSettings texture;          // scene file: render.texture (absent: as the glTF says)
   PostSettings post;                // scene file: render.post
-  EnvironmentSettings environment;  // scene file: render.environment (issue 4)
-  // scene file: render.environment.source / probe_point / probe_size / reflection (issue 4,
-  // core/probe.hpp): cube maps captured from the scene, the ray-traced reflection reference.
+  EnvironmentSettings environment;  // scene file: render.environment
+  // scene file: render.environment.source / probe_point / probe_size / reflection
+  // (core/probe.hpp): cube maps captured from the scene, the ray-traced reflection reference.
   ProbeSettings probe;
-  // scene file: render.debug (the distortion heat map, issue 7)
+  // scene file: render.debug (the distortion heat map)
   DebugView debug = DebugView::None;
   TargetFormat targetFormat = TargetFormat::Rgba32f;  // scene file: render.target_format
 };

@@ -135,7 +135,7 @@ struct SmaaPassImages {
   ImageF edges, weights;
 };
 
-// Depth edges in scene renders (docs/FEATURES.md SMAA): whether render.post asks for the
+// Depth edges in scene renders (docs/techniques/smaa.md): whether render.post asks for the
 // frame's depth, and what FSAA hands on — both paths use these.
 inline bool smaaNeedsDepth(const PostSettings& p) {
   return p.method == PostMethod::Smaa && p.smaa.edgeMode == SmaaEdgeMode::Depth;

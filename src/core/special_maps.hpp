@@ -1,5 +1,5 @@
 #pragma once
-// Special texture maps (issue 7, "Special texture maps"): 1D textures (isophotes, toon shading,
+// Special texture maps ("Special texture maps"): 1D textures (isophotes, toon shading,
 // contour lines of height), a 3D wood volume and the colour mapping of a per-vertex scalar by
 // pre- or post-classification. A material's `special` block (glTF extras.moire.special, or the
 // scene file's materials.<name>.special) fills this struct.
@@ -9,7 +9,7 @@
 // CPU; the GPU path uploads exactly these bytes, the CPU reference samples exactly these bytes.
 // Everything that turns them into pixels (the 1D coordinate, the LOD, filtering, the 3D lookup,
 // the classification) is written twice: shaders/include/special_maps.glsl and
-// src/ref/special_maps.cpp (docs/FEATURES.md, "Special texture maps").
+// src/ref/special_maps.cpp (docs/techniques/special-maps.md).
 #include <cstdint>
 #include <vector>
 

@@ -1,6 +1,6 @@
 #pragma once
 // More triangles, the same picture: for `moire bench`'s "ten times the triangles" rows
-// (issue 9), so the cost of geometry can be told apart from the cost per pixel.
+// (docs/PERFORMANCE.md), so the cost of geometry can be told apart from the cost per pixel.
 #include "core/scene.hpp"
 
 namespace moire {

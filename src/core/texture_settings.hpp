@@ -33,7 +33,7 @@ enum class MinFilterMode {
 enum class FilterImpl { Hardware, Shader };
 // AnisotropicLod (filter_impl = shader): the spec's N-probe scheme of Anisotropic with each probe
 // one textureLod through the material's VkSampler (its anisotropy turned off) instead of
-// texelFetch arithmetic (docs/FEATURES.md "The N-probe filter through the sampler").
+// texelFetch arithmetic (docs/techniques/anisotropic-filtering.md).
 enum class TextureFilter {
   Nearest,
   Bilinear,
@@ -44,7 +44,7 @@ enum class TextureFilter {
   AnisotropicLod
 };
 enum class TextureDebug { None, MipLevel, Anisotropy, TexelDensity };
-// How a texture's mip chain is generated on the GPU (docs/FEATURES.md "Mip generation"): blit is
+// How a texture's mip chain is generated on the GPU (docs/techniques/mip-generation.md): blit is
 // the vkCmdBlitImage chain (the default), compute the shaders/mip_downsample.comp chain with the
 // filter `MipFilter` (the CPU reference builds the same chains, src/ref/mip.cpp).
 enum class MipGeneration { Blit, Compute };

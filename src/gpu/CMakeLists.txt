@@ -7,13 +7,14 @@ target_sources(moire_gpu PRIVATE vk_check.cpp vk_context.cpp shader_compiler.cpp
   post_pass.cpp fullscreen_pipeline.cpp)
 # shared.h (bindings and push constants) is included by both the C++ side and the shaders.
 target_include_directories(moire_gpu PRIVATE ${PROJECT_SOURCE_DIR}/shaders/include)
-target_sources(moire_gpu PRIVATE envmap_gpu.cpp)  # envmap convert --backend gpu (issue 4)
-target_sources(moire_gpu PRIVATE mip_compute.cpp)  # render.texture.mip_generation = compute (issue 3)
-target_sources(moire_gpu PRIVATE mixed_samples_vk.cpp)  # render.aa.method = csaa (issue 5)
-# Environment images shared by the converter and the renderer (issue 4).
+target_sources(moire_gpu PRIVATE envmap_gpu.cpp)  # envmap convert --backend gpu
+target_sources(moire_gpu PRIVATE mip_compute.cpp)  # render.texture.mip_generation = compute
+target_sources(moire_gpu PRIVATE mixed_samples_vk.cpp)  # render.aa.method = csaa
+# Environment images shared by the converter and the renderer (docs/techniques/environment-maps.md).
 target_sources(moire_gpu PRIVATE env_images.cpp)
-target_sources(moire_gpu PRIVATE lightmap_gpu.cpp)  # light maps (issue 7)
-# Special texture maps (issue 7): the 1D and 3D images of the material block `special`.
+target_sources(moire_gpu PRIVATE lightmap_gpu.cpp)  # light maps (docs/techniques/light-maps.md)
+# Special texture maps (docs/techniques/special-maps.md): the 1D and 3D images of the material block
+# `special`.
 target_sources(moire_gpu PRIVATE special_maps_gpu.cpp)
 # The geometry pass in stages (docs/ARCHITECTURE.md "How a frame is made"): the shader loader,
 # the pipeline cache, the targets and their readback, the frame's geometry, material sets, shader

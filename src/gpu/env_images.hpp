@@ -1,9 +1,10 @@
 #pragma once
-// Environment-map images on the GPU (issue 4), shared by the converter (gpu/envmap_gpu.cpp) and
-// the renderer's reflective materials and background (gpu/gpu_renderer.cpp): layered RGBA32F
-// images (a cube-compatible one for cube maps), barriers over all their layers, and the upload of
-// an EnvMap with its mip chain made by a vkCmdBlitImage chain (LINEAR, each level from the one
-// before, each face on its own: what ref::envMipChain builds on the CPU).
+// Environment-map images on the GPU (docs/techniques/environment-maps.md), shared by the converter
+// (gpu/envmap_gpu.cpp) and the renderer's reflective materials and background
+// (gpu/gpu_renderer.cpp): layered RGBA32F images (a cube-compatible one for cube maps), barriers
+// over all their layers, and the upload of an EnvMap with its mip chain made by a vkCmdBlitImage
+// chain (LINEAR, each level from the one before, each face on its own: what ref::envMipChain builds
+// on the CPU).
 #include <string>
 #include <vector>
 

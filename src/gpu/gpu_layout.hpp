@@ -13,7 +13,7 @@ using shared::DrawData;
 using shared::FrameData;
 using shared::PushConstants;
 
-static_assert(sizeof(FrameData) == 64 + 4 * 16 + 2 * 16 + 64 + 4 * 16);  // + environment (issue 4)
+static_assert(sizeof(FrameData) == 64 + 4 * 16 + 2 * 16 + 64 + 4 * 16);  // + environment
 static_assert(offsetof(FrameData, envParams) == 224);
 static_assert(offsetof(FrameData, envViewport) == 272);
 static_assert(offsetof(FrameData, eye) == 128);
@@ -22,12 +22,12 @@ static_assert(offsetof(FrameData, aaOffset) == 112);
 static_assert(offsetof(FrameData, lightDirection) == 64);
 static_assert(offsetof(FrameData, lightAmbient) == 96);
 static_assert(sizeof(DrawData) == 3 * 64 + 16 + 16 + 2 * 16 + 16 + 64 + 2 * 16 + 16 + 5 * 16);
-static_assert(offsetof(DrawData, lightmap) == 256);   // light maps (issue 7)
-static_assert(offsetof(DrawData, mapMatrix) == 272);  // projection mappings (issue 7)
+static_assert(offsetof(DrawData, lightmap) == 256);   // light maps
+static_assert(offsetof(DrawData, mapMatrix) == 272);  // projection mappings
 static_assert(offsetof(DrawData, mapMode) == 336);
 static_assert(offsetof(DrawData, mapParams) == 352);
-static_assert(offsetof(DrawData, envReflect) == 368);  // environment mapping (issue 4)
-static_assert(offsetof(DrawData, special) == 384);     // special texture maps (issue 7)
+static_assert(offsetof(DrawData, envReflect) == 368);  // environment mapping
+static_assert(offsetof(DrawData, special) == 384);     // special texture maps
 static_assert(offsetof(DrawData, specialBoxMax) == 448);
 static_assert(offsetof(DrawData, texMode) == 224);
 static_assert(offsetof(DrawData, texLod) == 240);

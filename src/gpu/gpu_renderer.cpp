@@ -217,7 +217,7 @@ struct GpuRenderer::Impl {
   void createPlaceholders();
   ImageF render(const Scene& scene, const RenderSettings& s);
   // The frame before render.post; `depth` (when not null) receives the depth of sample 0 of
-  // each pixel in red (docs/FEATURES.md SMAA "Depth edges in scene renders").
+  // each pixel in red (docs/techniques/smaa.md "Depth edges").
   ImageF renderFrame(const Scene& scene, const RenderSettings& s, ImageF* depth);
   ImageF renderFsaa(const Scene& scene, const RenderSettings& s, ImageF* depth);
   ImageF renderEmulated(const Scene& scene, const RenderSettings& s, ImageF* depth);

@@ -51,7 +51,7 @@ GpuImage recordLightmapUpload(VkContext& ctx, VkCommandBuffer cmd, const ImageF&
 }
 
 OwnedSampler createLightmapSampler(VkContext& ctx, const std::string& name) {
-  SamplerDesc d;  // bilinear at level 0, CLAMP_TO_EDGE (docs/FEATURES.md "Light maps")
+  SamplerDesc d;  // bilinear at level 0, CLAMP_TO_EDGE (docs/techniques/light-maps.md)
   d.mipmapMode = MipmapMode::Nearest;
   d.addressModeU = d.addressModeV = d.addressModeW = AddressMode::ClampToEdge;
   d.maxLod = 0.0f;

@@ -1,6 +1,6 @@
 #pragma once
-// Light maps on the GPU path (issue 7): the float texture and its sampler, bound at
-// MOIRE_BINDING_LIGHTMAP of the material set; shaders/include/lightmap.glsl samples it.
+// Light maps on the GPU path (docs/techniques/light-maps.md): the float texture and its sampler,
+// bound at MOIRE_BINDING_LIGHTMAP of the material set; shaders/include/lightmap.glsl samples it.
 #include <string>
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Live device memory, without Vulkan types, for `moire soak` and tests (issue 10).
+// Live device memory, without Vulkan types, for `moire soak` and tests (docs/TESTING.md).
 #include <cstdint>
 
 namespace moire::gpu {

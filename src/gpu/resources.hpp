@@ -49,7 +49,7 @@ struct ImageDesc {
   VkImageCreateFlags flags =
       0;  // CUBE_COMPATIBLE for a cube view (VUID-VkImageViewCreateInfo-image-01003)
   VkImageViewType viewType = VK_IMAGE_VIEW_TYPE_2D;
-  VkImageType imageType = VK_IMAGE_TYPE_2D;  // 1D and 3D: the special texture maps (issue 7)
+  VkImageType imageType = VK_IMAGE_TYPE_2D;  // 1D and 3D: the special texture maps
   uint32_t depth = 1;                        // 3D only
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// The GPU side of the special texture maps (docs/FEATURES.md "Special texture maps"): a real
+// The GPU side of the special texture maps (docs/techniques/special-maps.md): a real
 // VK_IMAGE_TYPE_1D image for the 1D modes (all mip levels uploaded from core bakeTexture1D) and
 // a VK_IMAGE_TYPE_3D image for the wood volume (core bakeWoodVolume), both R8G8B8A8_UNORM, at
 // MOIRE_BINDING_TEX1D / MOIRE_BINDING_TEX3D of the material set.

@@ -17,7 +17,7 @@ const char* vkResultName(VkResult r);
 
 [[noreturn]] void throwVkError(VkResult r, const char* call, const char* file, int line);
 
-// Fault injection (issue 10, docs/TESTING.md): MOIRE_FAULT=<kind>@<N> makes the N-th call that
+// Fault injection (docs/TESTING.md): MOIRE_FAULT=<kind>@<N> makes the N-th call that
 // goes through MOIRE_VK_CHECK (1-based, counted per process) return the fault's VkResult without
 // calling Vulkan, so no object is half-created; kind is device_lost, oom (device memory),
 // host_oom, or timeout (then N counts fence waits, and the N-th wait reports VK_TIMEOUT).

@@ -27,7 +27,7 @@ namespace {
 // Validation messages that arrived while a context was destroyed: the object-lifetime checks
 // report every object still alive at vkDestroyDevice (VUID-vkDestroyDevice-device-05137) only
 // then, after any test could look at messages(). With validation on, the process fails at exit
-// when there were any, so a leak fails the test that leaked (issue 10).
+// when there were any, so a leak fails the test that leaked.
 std::atomic<int> gTeardownMessages{0};
 
 void failOnTeardownMessages() {

@@ -1,5 +1,5 @@
 #pragma once
-// A minimal glTF 2.0 writer (issue 7, `moire param solve`): one mesh of triangle-list primitives
+// A minimal glTF 2.0 writer (`moire param solve`): one mesh of triangle-list primitives
 // with POSITION, NORMAL, TEXCOORD_0 and uint32 indices, in one node of one scene, the binary data
 // in NAME.bin beside NAME.gltf. Both files are written to temporary names and renamed, so a failed
 // write leaves no half-written output.

@@ -933,7 +933,7 @@ void writeImage(const ImageF& image, const std::string& path) {
   spec.attribute("oiio:UnassociatedAlpha", 1);
   spec.attribute("oiio:ColorSpace", png ? "sRGB" : "Linear");
   // OIIO's EXR writer stamps the current time into capDate unless DateTime is given; an empty
-  // one keeps the same image the same file (issue 10: byte-identical output across runs).
+  // one keeps the same image the same file (byte-identical output across runs).
   if (!png) spec.attribute("DateTime", "");
 
   std::vector<uint8_t> bytes;

@@ -1,5 +1,5 @@
 #pragma once
-// The material block `mapping` (issue 7, docs/SCENE_FORMAT.md "Material blocks: mapping"): read
+// The material block `mapping` (docs/SCENE_FORMAT.md "Material blocks: mapping"): read
 // from a material's merged moire extras (glTF `extras.moire.mapping`, or a scene file's
 // `materials.<name>.mapping`, which replaces it).
 #include <string>

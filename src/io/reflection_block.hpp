@@ -1,7 +1,7 @@
 #pragma once
-// A material's `reflection` block (issue 4): glTF material extras.moire.reflection, or the scene
-// file's materials.<name>.reflection, which replaces it (the loader merges the two and hands the
-// result to convertMaterial).
+// A material's `reflection` block (docs/techniques/environment-maps.md): glTF material
+// extras.moire.reflection, or the scene file's materials.<name>.reflection, which replaces it (the
+// loader merges the two and hands the result to convertMaterial).
 //   {"factor": 0..1 (default 1), "roughness": 0..1 (default 0)}
 // factor mixes the shaded base colour with the mirror reflection of render.environment;
 // roughness selects a blurrier mip level (core/environment.hpp reflectionLod).

@@ -4,28 +4,36 @@
 add_library(moire_ref STATIC cpu_renderer.cpp mip.cpp post.cpp raster.cpp sampler.cpp
                       supersample.cpp parallel.cpp)
 moire_target_defaults(moire_ref)
-# Environment maps (issue 4): parameterizations, lookups and conversions.
+# Environment maps (docs/techniques/environment-maps.md): parameterizations, lookups and
+# conversions.
 target_sources(moire_ref PRIVATE envmap.cpp)
 target_compile_options(moire_ref PRIVATE -ffp-contract=off -fno-fast-math)
 target_link_libraries(moire_ref PUBLIC moire_core Threads::Threads)
-# Texture filters written by hand (issue 3): filter_impl = shader, EWA, debug colours.
+# Texture filters written by hand (docs/techniques/texture-filtering.md): filter_impl = shader, EWA,
+# debug colours.
 target_sources(moire_ref PRIVATE filters.cpp)
-# The conformance tests' filtering envelope (issue 3): what a parity test may accept per pixel.
+# The conformance tests' filtering envelope (docs/techniques/texture-filtering.md): what a parity
+# test may accept per pixel.
 target_sources(moire_ref PRIVATE envelope.cpp)
-# SMAA 1x (issue 6): edges, blending weights, neighbourhood blending.
+# SMAA 1x (docs/techniques/smaa.md): edges, blending weights, neighbourhood blending.
 target_sources(moire_ref PRIVATE smaa.cpp)
-# Parameterizations (issue 7): distortion metrics and the Tutte/harmonic/LSCM solvers (Eigen).
+# Parameterizations (docs/techniques/parameterizations.md): distortion metrics and the
+# Tutte/harmonic/LSCM solvers (Eigen).
 target_sources(moire_ref PRIVATE param_solve.cpp)
 target_link_libraries(moire_ref PRIVATE Eigen3::Eigen)
-# Rays on the CPU (issue 4): BVH over world-space triangles, the scene's shading at a ray hit.
+# Rays on the CPU (docs/techniques/reflection-probes.md): BVH over world-space triangles, the
+# scene's shading at a ray hit.
 target_sources(moire_ref PRIVATE bvh.cpp ray_scene.cpp ray_reflection.cpp)
-# moire envmap error-study: probe cube map vs ray-traced reflection (issue 4).
+# moire envmap error-study: probe cube map vs ray-traced reflection
+# (docs/techniques/reflection-probes.md).
 target_sources(moire_ref PRIVATE reflection_study.cpp)
-# Environment mapping in scene renders (issue 4): reflective materials, the background.
+# Environment mapping in scene renders (docs/techniques/environment-maps.md): reflective materials,
+# the background.
 target_sources(moire_ref PRIVATE reflection.cpp)
-# Light maps (issue 7): the lookup, and the bake (with the BVH of ref/bvh).
+# Light maps (docs/techniques/light-maps.md): the lookup, and the bake (with the BVH of ref/bvh).
 target_sources(moire_ref PRIVATE lightmap.cpp lightmap_bake.cpp)
-# Projection mappings and the distortion heat map's ramp (issue 7).
+# Projection mappings and the distortion heat map's ramp (docs/techniques/projection-mappings.md).
 target_sources(moire_ref PRIVATE mapping.cpp)
-# Special texture maps (issue 7): 1D coordinates and lookups, the 3D wood volume, classification.
+# Special texture maps (docs/techniques/special-maps.md): 1D coordinates and lookups, the 3D wood
+# volume, classification.
 target_sources(moire_ref PRIVATE special_maps.cpp)

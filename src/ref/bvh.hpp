@@ -1,6 +1,6 @@
 #pragma once
 // A bounding-volume hierarchy over world-space triangles, for rays on the CPU: the ray-traced
-// reflection reference (issue 4, docs/FEATURES.md "Ray-traced reflection") and occlusion rays.
+// reflection reference (docs/techniques/reflection-probes.md) and occlusion rays.
 // Plain C++ (no Vulkan). Build: binned surface-area heuristic (Wald 2007, "On fast Construction of
 // SAH-based Bounding Volume Hierarchies"; cost C_trav + sum_i A_i/A * N_i * C_isect), 16 bins on
 // the widest centroid axis, leaves of at most 4 triangles (median split when every bin is empty but

@@ -47,9 +47,9 @@ using namespace moire::ref;
 // TEXCOORD_1 (the features that shade from positions read them through inputsAt below).
 constexpr int kNormal = 0, kUv = 3, kColor = 5, kWorldPos = 9, kObjPos = 12, kObjNormal = 15,
               kUv1 = 18;
-// Light maps (issue 7): the raw TEXCOORD_0 (mesh.vert location 10, vUv0), for texcoord 0.
+// Light maps: the raw TEXCOORD_0 (mesh.vert location 10, vUv0), for texcoord 0.
 constexpr int kUv0 = 20;
-// Special texture maps (issue 7), mesh.vert's vSpecial: x the per-vertex 1D coordinate, yzw the
+// Special texture maps, mesh.vert's vSpecial: x the per-vertex 1D coordinate, yzw the
 // wood volume's coordinate.
 constexpr int kSpecial = 22;
 static_assert(kSpecial + 4 == kNumVaryings);
@@ -69,18 +69,18 @@ struct DrawState {
   float alphaCutoff = 0.5f;
   bool doubleSided = false;
   bool lit = true;
-  // The material's light map (issue 7, core/lightmap.hpp); null: none.
+  // The material's light map (core/lightmap.hpp); null: none.
   const ImageF* lightmap = nullptr;
   LightmapMode lightmapMode = LightmapMode::Multiply;
   float lightmapIntensity = 1.0f;
   int lightmapTexcoord = 1;
-  ResolvedMapping mapping;  // projection mappings (issue 7): the draw item's proxy
-  // Environment mapping (issue 4): the material's reflection and its roughness's LOD in the
+  ResolvedMapping mapping;  // projection mappings: the draw item's proxy
+  // Environment mapping: the material's reflection and its roughness's LOD in the
   // frame's environment (core reflectionLod).
   ReflectionMaterial reflection;
   float reflectionLod = 0.0f;
   int draw = -1;  // index into flatten(scene): the draw's probe cube (core/probe.hpp)
-  const SpecialState* special = nullptr;  // the material's `special` block (issue 7), or none
+  const SpecialState* special = nullptr;  // the material's `special` block, or none
 };
 
 // A triangle after clipping and setup; its varyings follow the RasterTriangle's vertex order.
@@ -118,8 +118,8 @@ struct Frame {
   glm::vec3 toLight{0.0f};  // l = -normalize(light.direction)
   glm::vec3 lightColor{1.0f};
   float ambient = 0.0f;
-  DebugView debug = DebugView::None;  // render.debug (distortion heat map, issue 7)
-  // Environment probes and the ray-traced reflection (issue 4, ref/ray_reflection.hpp): per
+  DebugView debug = DebugView::None;  // render.debug (distortion heat map)
+  // Environment probes and the ray-traced reflection (ref/ray_reflection.hpp): per
   // draw, the probe cubes, and the ray tracer of render.environment.reflection = raytrace.
   std::unique_ptr<ReflectionSources> reflections;
   // The camera, as FrameData::eye / viewForward / invViewProj on the GPU: the eye in world space
@@ -128,7 +128,7 @@ struct Frame {
   bool orthographic = false;
   glm::vec3 viewForward{0.0f, 0.0f, -1.0f};
   glm::mat4 invViewProj{1.0f};
-  // render.environment (issue 4): the map's lookup chain when a material reflects it or it is
+  // render.environment: the map's lookup chain when a material reflects it or it is
   // the background (ref/reflection.hpp), and whether it replaces the clear colour.
   EnvironmentLookup environment;
   bool envBackground = false;
@@ -278,7 +278,7 @@ class Setup {
     }
   }
 
-  // mesh.vert's special-map outputs (issue 7): the per-vertex 1D coordinate (contour lines,
+  // mesh.vert's special-map outputs: the per-vertex 1D coordinate (contour lines,
   // post-classification), the wood coordinate, and pre-classification's transfer function
   // applied to the vertex colour (level 0: a vertex has no derivatives).
   static void specialVertex(const SpecialState& s, const Vertex& in, glm::vec3 worldPos,
@@ -484,7 +484,7 @@ class TileRenderer {
       const glm::i64vec2 p = shadingPoint(px, py, masks[k], sample);
       uv[k] = uvAt(t, st, p.x, p.y, w[k]);
     }
-    // Projection mappings (issue 7): the coordinate from the proxy at each of the four shading
+    // Projection mappings: the coordinate from the proxy at each of the four shading
     // points (helpers extrapolate the same planes), as mesh.frag's mapApply.
     bool inside[4] = {true, true, true, true};
     const bool mapped = st.mapping.type != MappingType::Uv;
@@ -508,7 +508,7 @@ class TileRenderer {
       const MipLevel& base = st.chain->levels.front();
       lambda = lodFromDerivatives(st.sampler, ddx, ddy, base.width, base.height);
     }
-    // Special texture maps (issue 7): the 1D coordinate at the four shading points, for its fine
+    // Special texture maps: the 1D coordinate at the four shading points, for its fine
     // derivatives: along the pixel's own row and column of the quad (special_maps.glsl
     // smSample1D takes dFdxFine / dFdyFine).
     float sc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
@@ -538,9 +538,10 @@ class TileRenderer {
       if (mapped) {
         // Projection mappings sample with explicit derivatives (mesh.frag mapApply +
         // textureGrad), and lavapipe executes dFdxCoarse / dFdyCoarse as fine derivatives -- ddx
-        // per row of the quad, ddy per column (measured, docs/FEATURES.md) -- and takes the LOD
-        // of explicit derivatives per pixel: modelled so. u is wrapped across the cylinder's or
-        // sphere's seam; the cube takes the position differences through this pixel's face.
+        // per row of the quad, ddy per column (measured, docs/techniques/projection-mappings.md) --
+        // and takes the LOD of explicit derivatives per pixel: modelled so. u is wrapped across the
+        // cylinder's or sphere's seam; the cube takes the position differences through this pixel's
+        // face.
         const int r = k >> 1, c = k & 1;
         tf.ddx = wrapDerivative(uv[2 * r + 1] - uv[2 * r], st.mapping.uPeriod);
         tf.ddy = wrapDerivative(uv[2 + c] - uv[c], st.mapping.uPeriod);
@@ -851,7 +852,7 @@ class TileRenderer {
   bool shade(const SetupTri& t, const DrawState& st, const float w[3], const TexFrag& f,
              glm::vec4& out, const SpecialShade& sp = {}) const {
     if (f_.debug != DebugView::None) {
-      // render.debug (issue 7): the triangle's distortion through the ramp, unlit, opaque.
+      // render.debug: the triangle's distortion through the ramp, unlit, opaque.
       out = glm::vec4(distortionColour(t.heat), 1.0f);
       return true;
     }
@@ -861,7 +862,8 @@ class TileRenderer {
       out = debugColor(st.tex.debug, st.sampler, f.ddx, f.ddy, l0.width, l0.height);
       return true;
     }
-    // Where a projector does not reach: black (docs/FEATURES.md "Projection mappings").
+    // Where a projector does not reach: black (docs/techniques/projection-mappings.md "Projection
+    // mappings").
     return finish(t, st, w, f.inside ? sampleTexture(t, st, f) : glm::vec4(0.0f, 0.0f, 0.0f, 1.0f),
                   out, sp);
   }
@@ -874,10 +876,10 @@ class TileRenderer {
                           interp(t, w, kColor + 3));
     glm::vec3 n(interp(t, w, kNormal), interp(t, w, kNormal + 1), interp(t, w, kNormal + 2));
     glm::vec4 base = st.baseColorFactor * tex * color;
-    base = glm::vec4(glm::vec3(base) * sp.factor, base.a);  // special maps (issue 7)
+    base = glm::vec4(glm::vec3(base) * sp.factor, base.a);  // special maps
     const bool lit = st.lit && !sp.unlit;                   // as mesh.frag's `lit`
     if (st.lightmap) {
-      // Light maps (issue 7, ref/lightmap.hpp): L over the material's UV set replaces or scales
+      // Light maps (ref/lightmap.hpp): L over the material's UV set replaces or scales
       // the lighting below.
       const glm::vec3 L =
           st.lightmapIntensity *
@@ -896,7 +898,7 @@ class TileRenderer {
       if (len > 0.0f) n /= len;
       if (!t.front) n = -n;  // back face of a double-sided material
       const float ndotl = std::max(glm::dot(n, f_.toLight), 0.0f);
-      // Toon shading replaces the Lambert term by its ramp (issue 7).
+      // Toon shading replaces the Lambert term by its ramp.
       const glm::vec3 lambert = sp.replaceLambert ? sp.lambert : glm::vec3(ndotl);
       const glm::vec3 k = glm::vec3(f_.ambient) + f_.lightColor * lambert;
       base = glm::vec4(glm::vec3(base) * k, base.a);
@@ -923,11 +925,11 @@ class TileRenderer {
     return true;
   }
 
-  // Environment mapping (docs/FEATURES.md "Environment mapping"): mix(base, env(r), factor) with
-  // r = reflect(v, n), v from the eye to the surface point (orthographic: the view direction), n
-  // the shading normal (negated on a back face). The environment is the draw's probe cube, else
-  // the file's; with reflection = raytrace r is traced into the scene, the file environment
-  // answering a miss (ref/ray_reflection.hpp).
+  // Environment mapping (docs/techniques/projection-mappings.md "Environment mapping"): mix(base,
+  // env(r), factor) with r = reflect(v, n), v from the eye to the surface point (orthographic: the
+  // view direction), n the shading normal (negated on a back face). The environment is the draw's
+  // probe cube, else the file's; with reflection = raytrace r is traced into the scene, the file
+  // environment answering a miss (ref/ray_reflection.hpp).
   glm::vec4 addReflection(const SetupTri& t, const DrawState& st, const float w[3],
                           glm::vec4 base) const {
     glm::vec3 n(interp(t, w, kNormal), interp(t, w, kNormal + 1), interp(t, w, kNormal + 2));

@@ -15,7 +15,7 @@ struct CpuOptions {
 
 std::unique_ptr<Renderer> makeCpuRenderer(const CpuOptions& options = {});
 
-// The geometry-AA ground truth (issue 5, DEVELOPERS.md): this reference with k x k stratified
+// The geometry-AA ground truth (DEVELOPERS.md): this reference with k x k stratified
 // samples per pixel (one at the centre of each cell of a k x k grid: FSAA by k at one sample) and
 // a box filter over the pixel; render.aa and render.post are ignored. k = 32 gives 1024 samples.
 ImageF renderAaGroundTruth(const Scene& scene, RenderSettings settings, int k = 32);

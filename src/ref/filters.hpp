@@ -79,7 +79,7 @@ std::vector<FilterChoice> nearbyChoices(const MipChain& chain, const SamplerDesc
                                         TextureFilter f, glm::vec2 ddx, glm::vec2 ddy,
                                         float maxAniso, float tolerance);
 
-// render.texture.debug colours (docs/FEATURES.md "Visualisation"), from the same footprint:
+// render.texture.debug colours (docs/techniques/texture-filtering.md), from the same footprint:
 // mip_level: lambda (isotropic, with bias and clamp) rounded to a level, a distinct colour per
 // level (debugPalette); anisotropy: heat(log2(rho_max / rho_min) / 4); texel_density: texels per
 // pixel rho = max(rho_x, rho_y), heat((log2(rho) + 4) / 8): blue = 1/16 texel per pixel

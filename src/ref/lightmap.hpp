@@ -1,6 +1,6 @@
 #pragma once
-// Light maps on the CPU reference (issue 7): the lookup and how it combines with the shading
-// (core/lightmap.hpp). Written independently of shaders/include/lightmap.glsl.
+// Light maps on the CPU reference (docs/techniques/light-maps.md): the lookup and how it combines
+// with the shading (core/lightmap.hpp). Written independently of shaders/include/lightmap.glsl.
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 

@@ -1,6 +1,6 @@
 #pragma once
-// `moire bake lightmap` (issue 7): precomputed lighting over a material's UV set, with the CPU
-// ray caster (ref/bvh). Pure CPU.
+// `moire bake lightmap` (docs/techniques/light-maps.md): precomputed lighting over a material's UV
+// set, with the CPU ray caster (ref/bvh). Pure CPU.
 //
 // 1. Every triangle of the chosen material (every draw item that uses it, in world space) is
 //    rasterized in UV space at size x size texels: texel (x, y) has its centre at

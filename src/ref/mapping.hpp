@@ -1,7 +1,7 @@
 #pragma once
-// Projection mappings on the CPU reference (issue 7): the texture coordinate of a fragment from
-// its proxy-space position (core ResolvedMapping::toProxy times the object-space position) and
-// its object-space normal, written from docs/FEATURES.md "Projection mappings" independently of
+// Projection mappings on the CPU reference (docs/techniques/projection-mappings.md): the texture
+// coordinate of a fragment from its proxy-space position (core ResolvedMapping::toProxy times the
+// object-space position) and its object-space normal, written from that page independently of
 // shaders/include/mapping.glsl. Also the distortion heat map's colour ramp.
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>

@@ -60,7 +60,7 @@ MipLevel makeLevelLinear(int width, int height, const std::vector<glm::vec4>& li
 // encoded back to the format (sRGB filtered in linear, then re-encoded).
 MipLevel blitLinear(const MipLevel& src, int dstW, int dstH, TexelEncoding enc);
 
-// The compute chain's filters (docs/FEATURES.md "Mip generation"; GPU:
+// The compute chain's filters (docs/techniques/mip-generation.md; GPU:
 // shaders/mip_downsample.comp). Both are separable, work on linear values (sRGB decoded first,
 // re-encoded after) and map the destination texel x of a dstW-wide level onto the source interval
 // [x*s, (x+1)*s], s = srcW/dstW (s is 1, 2 or 2 + 1/dstW under the spec's max(1, floor(n/2))

@@ -1,6 +1,6 @@
 #pragma once
-// Low-distortion parameterization of a disk-like triangle mesh (issue 7), with Eigen's sparse
-// solvers. Pure CPU.
+// Low-distortion parameterization of a disk-like triangle mesh
+// (docs/techniques/parameterizations.md), with Eigen's sparse solvers. Pure CPU.
 //   tutte     Tutte 1963 / Floater 1997 spring model with uniform weights, boundary fixed on a
 //             circle by arc length: bijective for any disk (convex boundary, positive weights).
 //   harmonic  the same with cotangent weights (Pinkall & Polthier 1993, Eck et al. 1995): discrete

@@ -1,5 +1,5 @@
 #pragma once
-// The CPU reference of the post-processing pass (docs/FEATURES.md "Post-processing AA"): FXAA
+// The CPU reference of the post-processing pass (docs/techniques/fxaa.md "What it is"): FXAA
 // 3.11's quality algorithm and the HUD overlay, written from the published description (Lottes,
 // "FXAA 3.11", 2011) independently of shaders/fxaa.frag. Input and output are the renderers'
 // linear float RGBA; the FXAA itself works on the sRGB-encoded image.

@@ -1,5 +1,6 @@
 #pragma once
-// Where a reflective material's reflection comes from on the CPU path, per render (issue 4):
+// Where a reflective material's reflection comes from on the CPU path, per render
+// (docs/techniques/reflection-probes.md):
 //   - render.environment.source = probe: the cube captured for the draw's object (core/probe.hpp)
 //     instead of the file environment;
 //   - render.environment.reflection = raytrace: r = reflect(v, n) traced into the scene (the

@@ -1,8 +1,9 @@
 #pragma once
-// Environment mapping in the CPU reference's fragment shading (issue 4): mirror and
-// roughness-blurred reflections of an environment map, and the environment drawn as the
-// background. Written independently of shaders/include/reflection.glsl; core/environment.hpp is
-// the contract both follow (the settings, the roughness -> LOD rule).
+// Environment mapping in the CPU reference's fragment shading
+// (docs/techniques/environment-maps.md): mirror and roughness-blurred reflections of an environment
+// map, and the environment drawn as the background. Written independently of
+// shaders/include/reflection.glsl; core/environment.hpp is the contract both follow (the settings,
+// the roughness -> LOD rule).
 #include <vector>
 
 #include <glm/mat4x4.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// `moire envmap error-study` (issue 4; docs/FEATURES.md "Environment mapping: error study"): how
+// `moire envmap error-study` (docs/techniques/reflection-probes.md): how
 // far the cube-map approximation of a reflection (a probe captured at the object's centre, looked
 // up along r = reflect(v, n)) is from the correct reflection (r traced into the scene) as the
 // reflective object grows against the scene around it. The environment map assumes everything

@@ -1,5 +1,5 @@
 #pragma once
-// The CPU reference of SMAA 1x (docs/FEATURES.md "SMAA"), written from the paper (Jimenez et
+// The CPU reference of SMAA 1x (docs/techniques/smaa.md), written from the paper (Jimenez et
 // al., "SMAA: Enhanced Subpixel Morphological Antialiasing", 2012) and the reference
 // implementation's documented behaviour, independently of shaders/smaa_*.comp. Both paths read
 // the tables of core/smaa.hpp. Input and output are the renderers' linear float RGBA.

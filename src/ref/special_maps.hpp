@@ -1,5 +1,5 @@
 #pragma once
-// The CPU reference's special texture maps (docs/FEATURES.md "Special texture maps"): the 1D
+// The CPU reference's special texture maps (docs/techniques/special-maps.md): the 1D
 // coordinates, the 1D lookups with their LOD, the 3D wood lookup and the classification, written
 // on their own from the same rules as shaders/include/special_maps.glsl. The texels both read
 // come from core/special_maps (bakeTexture1D, bakeWoodVolume).

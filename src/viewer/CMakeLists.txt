@@ -1,4 +1,5 @@
-# moire_viewer: `moire view` (issue 8). The only library that links GLFW and Dear ImGui; it renders
+# moire_viewer: `moire view` (docs/techniques/viewer.md). The only library that links GLFW and Dear
+# ImGui; it renders
 # through moire_gpu's GpuRenderer and presents with the same device.
 find_package(glfw3 REQUIRED)
 find_package(PkgConfig REQUIRED)

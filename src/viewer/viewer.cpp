@@ -1041,7 +1041,7 @@ void Viewer::writeStatus() {
             {"validation", gpu_->validationEnabled()},
             {"validation_messages", gpu_->validationMessages().size()},
             {"unsupported", unsupported()},
-            // The soak (tests/reliability/run_viewer_soak.py, issue 10) reads these.
+            // The soak (tests/reliability/run_viewer_soak.py) reads these.
             {"rss_bytes", residentBytes()},
             {"device_memory_bytes", dev.bytes},
             {"device_allocations", dev.allocations}};

@@ -1,7 +1,7 @@
 #pragma once
 // `moire view`: the interactive viewer (GLFW window, Vulkan swapchain, Dear ImGui panel). It
 // renders with the same headless GpuRenderer as `moire render` (sharing its device) and shows the
-// result through a composite pass; see docs/FEATURES.md "Interactive viewer". This header names
+// result through a composite pass; see docs/techniques/viewer.md. This header names
 // no GLFW or Vulkan type, so the CLI can call it without seeing either.
 #include <optional>
 #include <string>
@@ -23,9 +23,10 @@ struct ViewerOptions {
   std::string screenshot;       // at exit: the last rendered frame, exactly (PNG or EXR)
   std::string screenshotWindow;  // at exit: the last swapchain image, panel included (PNG)
   std::string statusFile;        // JSON status written after every frame (temp + rename)
-  std::string commandFile;       // polled every frame: commands, one per line (FEATURES.md)
-  bool resizeTest = false;       // resize / hide / show the window in a script, then exit
-  int cpuThreads = 0;            // CPU reference threads (0: all)
+  std::string
+      commandFile;  // polled every frame: commands, one per line (docs/techniques/viewer.md)
+  bool resizeTest = false;  // resize / hide / show the window in a script, then exit
+  int cpuThreads = 0;       // CPU reference threads (0: all)
 };
 
 // Runs the viewer; returns the exit code. Throws InputError / DeviceError like the other commands.

@@ -2,15 +2,15 @@ moire_add_gtest(moire_cli_tests cli_test.cpp)
 target_link_libraries(moire_cli_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(moire_cli_tests PRIVATE MOIRE_BIN="$<TARGET_FILE:moire>")
 add_dependencies(moire_cli_tests moire)
-target_sources(moire_cli_tests PRIVATE envmap_cli_test.cpp)  # moire envmap (issue 4)
-target_sources(moire_cli_tests PRIVATE texture_cli_test.cpp)  # render.texture (issue 3)
-target_sources(moire_cli_tests PRIVATE aa_cli_test.cpp)  # aa-quality --geometry, patterns (issue 5)
+target_sources(moire_cli_tests PRIVATE envmap_cli_test.cpp)  # moire envmap
+target_sources(moire_cli_tests PRIVATE texture_cli_test.cpp)  # render.texture
+target_sources(moire_cli_tests PRIVATE aa_cli_test.cpp)  # aa-quality --geometry, patterns
 target_sources(moire_cli_tests PRIVATE run_moire.cpp)  # the one way tests start moire
 target_link_libraries(moire_cli_tests PRIVATE moire_io)  # readImageLinear (texture-quality --mip-picture)
-target_sources(moire_cli_tests PRIVATE smaa_cli_test.cpp)  # render.post.method = smaa (issue 6)
-target_sources(moire_cli_tests PRIVATE bench_cli_test.cpp)  # moire bench (issue 9)
+target_sources(moire_cli_tests PRIVATE smaa_cli_test.cpp)  # render.post.method = smaa
+target_sources(moire_cli_tests PRIVATE bench_cli_test.cpp)  # moire bench (docs/PERFORMANCE.md)
 
-# moire param stats|solve (issue 7).
+# moire param stats|solve (docs/techniques/parameterizations.md).
 target_sources(moire_cli_tests PRIVATE param_cli_test.cpp)
 # The solver's output and the procedural inputs pass the Khronos glTF validator (npm, installed by
 # tools/dev into tools/node/node_modules). Missing node or validator: skip locally, fail under CI.
@@ -36,8 +36,8 @@ set_tests_properties(Param.GltfValidatorCatchesErrors PROPERTIES SKIP_RETURN_COD
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Param.MeshesMatchTheirGenerator
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/make_param_meshes.py --check)
-target_sources(moire_cli_tests PRIVATE lightmap_cli_test.cpp)  # moire bake lightmap (issue 7)
-target_sources(moire_cli_tests PRIVATE envmap_study_cli_test.cpp)  # envmap error-study (issue 4)
-target_sources(moire_cli_tests PRIVATE mapping_cli_test.cpp)  # projection mappings, heat map (issue 7)
-# The special-texture-map scenes through moire render (issue 7).
+target_sources(moire_cli_tests PRIVATE lightmap_cli_test.cpp)  # moire bake lightmap
+target_sources(moire_cli_tests PRIVATE envmap_study_cli_test.cpp)  # envmap error-study
+target_sources(moire_cli_tests PRIVATE mapping_cli_test.cpp)  # projection mappings, heat map
+# The special-texture-map scenes through moire render (docs/techniques/special-maps.md).
 target_sources(moire_cli_tests PRIVATE special_cli_test.cpp)

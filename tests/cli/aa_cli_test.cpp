@@ -1,5 +1,6 @@
-// Geometry AA from the command line (issue 5): `moire aa-quality --geometry --json` end to end on
-// a shipped scene, `moire patterns`, and custom sample locations through --set.
+// Geometry AA from the command line (docs/techniques/msaa-and-sample-patterns.md): `moire
+// aa-quality --geometry --json` end to end on a shipped scene, `moire patterns`, and custom sample
+// locations through --set.
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>

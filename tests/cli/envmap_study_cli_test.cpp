@@ -1,5 +1,6 @@
-// `moire envmap error-study` end to end (issue 4): the JSON table, and bad input (a scene without
-// the node, the GPU asked for the ray-traced reflection) gets one clear message and exit code 2.
+// `moire envmap error-study` end to end (docs/techniques/reflection-probes.md): the JSON table, and
+// bad input (a scene without the node, the GPU asked for the ray-traced reflection) gets one clear
+// message and exit code 2.
 #include <filesystem>
 #include <string>
 

@@ -1,5 +1,5 @@
-// `moire bake lightmap` and light-mapped renders end to end (issue 7), on the shipped scene
-// (scenes/lightmap*.json, tools/make_scenes.py) and copies of it with broken blocks.
+// `moire bake lightmap` and light-mapped renders end to end (docs/techniques/light-maps.md), on the
+// shipped scene (scenes/lightmap*.json, tools/make_scenes.py) and copies of it with broken blocks.
 #include <algorithm>
 #include <filesystem>
 #include <string>

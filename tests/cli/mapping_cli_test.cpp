@@ -1,6 +1,7 @@
-// The shipped projection-mapping and heat-map scenes through the CLI (issue 7): they render on
-// the CPU reference at a small size, and a bad mapping block or render.debug value is one
-// "moire: error:" line naming the scene file and the field, exit 2, nothing written.
+// The shipped projection-mapping and heat-map scenes through the CLI
+// (docs/techniques/projection-mappings.md): they render on the CPU reference at a small size, and a
+// bad mapping block or render.debug value is one "moire: error:" line naming the scene file and the
+// field, exit 2, nothing written.
 #include <filesystem>
 #include <string>
 

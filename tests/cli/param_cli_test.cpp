@@ -1,5 +1,6 @@
-// `moire param stats` and `moire param solve` end to end (issue 7) on the procedural meshes of
-// tools/make_param_meshes.py (scenes/param/). Expected values are derived by hand in comments.
+// `moire param stats` and `moire param solve` end to end (docs/techniques/parameterizations.md) on
+// the procedural meshes of tools/make_param_meshes.py (scenes/param/). Expected values are derived
+// by hand in comments.
 #include <filesystem>
 #include <string>
 

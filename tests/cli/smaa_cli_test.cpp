@@ -1,6 +1,6 @@
-// SMAA from the command line (issue 6): render.post.method = smaa through --set on a shipped
-// scene (also with depth edges), `moire post` on both backends with colour and depth edges, and
-// bad input.
+// SMAA from the command line (docs/techniques/smaa.md): render.post.method = smaa through --set on
+// a shipped scene (also with depth edges), `moire post` on both backends with colour and depth
+// edges, and bad input.
 #include <filesystem>
 #include <string>
 

@@ -1,6 +1,6 @@
-// The shipped special-texture-map scenes (issue 7) render through `moire render` on both backends,
-// and a scene file's materials.<name>.special replaces the glTF's block, with errors naming the
-// scene file's field and nothing written.
+// The shipped special-texture-map scenes (docs/techniques/special-maps.md) render through `moire
+// render` on both backends, and a scene file's materials.<name>.special replaces the glTF's block,
+// with errors naming the scene file's field and nothing written.
 #include <filesystem>
 #include <string>
 #include <utility>

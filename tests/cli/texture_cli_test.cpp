@@ -77,7 +77,8 @@ TEST(TextureCli, TextureQualityJson) {
     if (f["filter"] == "shader-aniso16-lod") lodAnisoGpu = f["psnr_gpu"].get<double>();
   }
   // The N-probe filter through the sampler (filter = anisotropic_lod) at least as close to the
-  // ground truth as the hardware's anisotropic filter on the same device (docs/FEATURES.md).
+  // ground truth as the hardware's anisotropic filter on the same device
+  // (docs/techniques/anisotropic-filtering.md).
   EXPECT_GE(lodAnisoGpu, hwAnisoGpu);
   // The course's ordering on the grazing floor: point < trilinear < anisotropic, in PSNR and
   // (lower is better) in FLIP.

@@ -1,6 +1,7 @@
-// render.aa.method = csaa on the GPU (issue 5): the choice of mixed-sample extension and the
-// configuration it takes, for devices described by hand (lavapipe has neither extension). The
-// expected values come from the extensions' rules as core/mixed_samples.hpp cites them.
+// render.aa.method = csaa on the GPU (docs/techniques/msaa-and-sample-patterns.md): the choice of
+// mixed-sample extension and the configuration it takes, for devices described by hand (lavapipe
+// has neither extension). The expected values come from the extensions' rules as
+// core/mixed_samples.hpp cites them.
 #include "core/mixed_samples.hpp"
 
 #include <gtest/gtest.h>

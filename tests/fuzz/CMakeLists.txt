@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 10): configure with `cmake --preset fuzz` (clang), run through
+# libFuzzer targets (docs/TESTING.md): configure with `cmake --preset fuzz` (clang), run through
 # `tools/dev fuzz [seconds]`, which seeds them from ../shared/assets and tests/data/bad.
 foreach(name scene_file gltf image)
   add_executable(moire_fuzz_${name} fuzz_${name}.cpp)

@@ -1,4 +1,4 @@
-// libFuzzer target: the scene-file parser (issue 10). Any input must either parse or throw
+// libFuzzer target: the scene-file parser (docs/TESTING.md). Any input must either parse or throw
 // InputError; anything else (a crash, a sanitizer report, another exception) is a bug.
 #include <cstddef>
 #include <cstdint>

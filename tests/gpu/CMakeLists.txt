@@ -10,15 +10,18 @@ moire_add_gtest(moire_gpu_tests
 target_link_libraries(moire_gpu_tests PRIVATE moire_gpu)
 # The renderer finds <build>/shaders beside the test binary: keep that copy current.
 add_dependencies(moire_gpu_tests moire_shaders)
-# Mip generation by the compute shader vs the CPU reference's chains (issue 3).
+# Mip generation by the compute shader vs the CPU reference's chains
+# (docs/techniques/mip-generation.md).
 moire_add_gtest(moire_gpu_mip_tests gpu_mip_compute_test.cpp)
 target_link_libraries(moire_gpu_mip_tests PRIVATE moire_gpu moire_ref moire_io)
 add_dependencies(moire_gpu_mip_tests moire_shaders)
-# moire bench support: pipeline cache, timestamps, memory accounting (issue 9).
+# moire bench support: pipeline cache, timestamps, memory accounting (docs/PERFORMANCE.md).
 target_sources(moire_gpu_tests PRIVATE gpu_bench_support_test.cpp)
-# csaa's mixed-sample pipeline structures, without a device (issue 5).
+# csaa's mixed-sample pipeline structures, without a device
+# (docs/techniques/msaa-and-sample-patterns.md).
 target_sources(moire_gpu_tests PRIVATE gpu_mixed_samples_test.cpp)
-# The texture cache across renders and frames rendered in bands (issue 9).
+# The texture cache across renders and frames rendered in bands (docs/PERFORMANCE.md).
 target_sources(moire_gpu_tests PRIVATE gpu_frame_cache_test.cpp)
-# The device-resident frame: the post pass on the device image, steady frames (issue 16).
+# The device-resident frame: the post pass on the device image, steady frames
+# (docs/techniques/gpu-frame.md).
 target_sources(moire_gpu_tests PRIVATE gpu_frame_flow_test.cpp)

@@ -1,5 +1,5 @@
-// What `moire bench` relies on in src/gpu (issue 9): the persisted VkPipelineCache (its header
-// checked against VkPipelineCacheHeaderVersionOne, corrupt or foreign files ignored and
+// What `moire bench` relies on in src/gpu (docs/PERFORMANCE.md): the persisted VkPipelineCache (its
+// header checked against VkPipelineCacheHeaderVersionOne, corrupt or foreign files ignored and
 // replaced), pass timestamps, and the device-memory accounting of the resources layer.
 #include <cstring>
 #include <filesystem>

@@ -1,6 +1,6 @@
-// What GpuRenderer keeps between renders and how it splits a frame (issue 9): the texture cache
-// must never hand out a stale texture (changed texels, changed mip settings), and a frame
-// rendered in bands (setFrameBandBudget) must be the frame rendered whole.
+// What GpuRenderer keeps between renders and how it splits a frame (docs/PERFORMANCE.md): the
+// texture cache must never hand out a stale texture (changed texels, changed mip settings), and a
+// frame rendered in bands (setFrameBandBudget) must be the frame rendered whole.
 #include <algorithm>
 #include <cmath>
 #include <memory>

@@ -1,4 +1,4 @@
-// The device-resident frame (docs/FEATURES.md "How a frame is made"): what a steady frame keeps
+// The device-resident frame (docs/techniques/gpu-frame.md): what a steady frame keeps
 // on the device, and the post pass run on the device image must be exactly the post pass run on
 // the frame read back (the same shaders on the same values; only the route differs).
 #include <algorithm>

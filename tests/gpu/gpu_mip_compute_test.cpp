@@ -1,4 +1,4 @@
-// Mip generation by the compute shader (render.texture.mip_generation = compute, issue 3): per
+// Mip generation by the compute shader (render.texture.mip_generation = compute): per
 // level parity against a CPU downsample of the PREVIOUS GPU level (the conformance tests' rule,
 // ../shared/REFERENCE-NOTES.md: 2 steps of 255 for 8-bit), odd sizes, constant images, and the
 // Lanczos filter's stronger attenuation above the destination's Nyquist frequency.

@@ -1,6 +1,7 @@
-// The Vulkan structures of a csaa pipeline on a mixed-sample device (issue 5), for plans made
-// from hand-written device capabilities: no device is created (lavapipe has neither extension,
-// so this configuration never runs here; docs/FEATURES.md says so).
+// The Vulkan structures of a csaa pipeline on a mixed-sample device
+// (docs/techniques/msaa-and-sample-patterns.md), for plans made from hand-written device
+// capabilities: no device is created (lavapipe has neither extension, so this configuration never
+// runs here; docs/techniques/msaa-and-sample-patterns.md says so).
 #include "gpu/mixed_samples_vk.hpp"
 
 #include <gtest/gtest.h>

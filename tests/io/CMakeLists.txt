@@ -8,21 +8,21 @@ target_include_directories(moire_io_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(moire_io_tests PRIVATE ${STB_LIBRARY})
 # nlohmann::json builds the hand-made glTF documents.
 target_link_libraries(moire_io_tests PRIVATE nlohmann_json::nlohmann_json)
-# Environment-map files and CPU conversions (issue 4).
+# Environment-map files and CPU conversions (docs/techniques/environment-maps.md).
 target_sources(moire_io_tests PRIVATE envmap_io_test.cpp)
 target_link_libraries(moire_io_tests PRIVATE moire_ref)
-# Texture settings and their per-material overrides (issue 3).
+# Texture settings and their per-material overrides (docs/techniques/texture-filtering.md).
 target_sources(moire_io_tests PRIVATE texture_settings_test.cpp)
 target_sources(moire_io_tests PRIVATE material_block_test.cpp)
-# render.aa (issue 5).
+# render.aa (docs/techniques/msaa-and-sample-patterns.md).
 target_sources(moire_io_tests PRIVATE aa_settings_test.cpp)
-# NVIDIA FLIP through its command (issue 3), its own executable.
+# NVIDIA FLIP through its command (docs/techniques/quality-metrics.md), its own executable.
 moire_add_gtest(moire_flip_tests flip_test.cpp)
 target_link_libraries(moire_flip_tests PRIVATE moire_io)
-# render.environment (issue 4: environment mapping in scene renders).
+# render.environment (environment mapping in scene renders).
 target_sources(moire_io_tests PRIVATE environment_settings_test.cpp)
-target_sources(moire_io_tests PRIVATE lightmap_block_test.cpp)  # light maps (issue 7)
-# The material block `mapping` (issue 7).
+target_sources(moire_io_tests PRIVATE lightmap_block_test.cpp)  # light maps
+# The material block `mapping` (docs/techniques/projection-mappings.md).
 target_sources(moire_io_tests PRIVATE mapping_block_test.cpp)
-# The material block `special` (issue 7).
+# The material block `special` (docs/techniques/special-maps.md).
 target_sources(moire_io_tests PRIVATE special_block_test.cpp)

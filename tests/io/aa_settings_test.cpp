@@ -1,5 +1,5 @@
-// render.aa in the scene file (issue 5): defaults keep plain MSAA, each field parses, bad values
-// name their field.
+// render.aa in the scene file (docs/techniques/msaa-and-sample-patterns.md): defaults keep plain
+// MSAA, each field parses, bad values name their field.
 #include <gtest/gtest.h>
 
 #include "core/caps.hpp"

@@ -1,5 +1,5 @@
-// The material block `mapping` (issue 7): values land in MappingSettings, and every bad value
-// is an InputError naming the file and the field.
+// The material block `mapping` (docs/techniques/projection-mappings.md): values land in
+// MappingSettings, and every bad value is an InputError naming the file and the field.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 

@@ -1,5 +1,5 @@
-// The material block `special` (issue 7): parsing, defaults by mode, and the errors that name the
-// field; the docs table is the generated one.
+// The material block `special` (docs/techniques/special-maps.md): parsing, defaults by mode, and
+// the errors that name the field; the docs table is the generated one.
 #include <fstream>
 #include <sstream>
 

@@ -1,8 +1,9 @@
-// Geometry AA parity (issue 5): FSAA and sample-rate shading on lavapipe against the CPU
-// reference, in linear float. Gates from ../shared/REFERENCE-NOTES.md ("MSAA 4x, standard
-// positions: interior 1 step; edge pixels within one sample's worth of contrast + 1"); both paths
-// snap to 1/256 px with the same fill rule and the same sample positions, so coverage agrees and
-// the texture filtering tolerance (4 steps, lavapipe's 8-bit bilinear weights) dominates.
+// Geometry AA parity (docs/techniques/fsaa-and-sample-shading.md): FSAA and sample-rate shading on
+// lavapipe against the CPU reference, in linear float. Gates from ../shared/REFERENCE-NOTES.md
+// ("MSAA 4x, standard positions: interior 1 step; edge pixels within one sample's worth of contrast
+// + 1"); both paths snap to 1/256 px with the same fill rule and the same sample positions, so
+// coverage agrees and the texture filtering tolerance (4 steps, lavapipe's 8-bit bilinear weights)
+// dominates.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -84,10 +85,10 @@ TEST(AaParity, FsaaOnTheFanEdges) {
 }
 
 // Sample-rate shading. Measured on lavapipe 22.3.6: with sampleShadingEnable and
-// minSampleShading 1 the image equals once-per-pixel shading bit for bit, because inputs without
-// the `sample` qualifier stay interpolated at the pixel centre there; the CPU reference shades at
-// each sample's position (spec 28.5), so only the once-per-pixel cases are compared across paths
-// until mesh.frag interpolates at gl_SampleID (issue 5, left).
+// minSampleShading 1, inputs without the `sample` qualifier stay interpolated at the pixel centre,
+// so the image equalled once-per-pixel shading bit for bit; the CPU reference shades at each
+// sample's position (spec 28.5). Pipelines that shade per sample therefore use mesh.frag's
+// per-sample variant (interpolateAtSample at gl_SampleID), and every case is compared below.
 TEST(AaParity, SampleRateShadingMsaa4) {
   const Scene scene = texturedQuadScene();
   RenderSettings s = settingsFor(96, 72);
@@ -249,7 +250,7 @@ constexpr glm::vec3 kCentroidOrigin(-21.3f, -18.7f, 0.0f);
 constexpr glm::vec3 kCentroidU(41.0f, 7.0f, 0.0f);
 constexpr glm::vec3 kCentroidV(-6.0f, 37.0f, 0.0f);
 
-// render.aa.centroid (issue 5, "the texture-at-the-edge effect"): a quad with a NEAREST, REPEAT
+// render.aa.centroid ("the texture-at-the-edge effect"): a quad with a NEAREST, REPEAT
 // texture whose first column is red and last column blue, at 4x MSAA. A pixel on the quad's
 // u = 0 edge whose centre lies outside the quad is still shaded at the centre, where u < 0 wraps
 // to the blue column: blue bleeds onto the red edge. With centroid interpolation the pixel is

@@ -1,5 +1,5 @@
-// Alpha to coverage (render.aa.alpha_to_coverage, issue 5 "Alpha-tested geometry"): the GPU path
-// (alphaToCoverageEnable) against the CPU reference's model of lavapipe's rule, and the
+// Alpha to coverage (render.aa.alpha_to_coverage, docs/techniques/alpha-to-coverage.md): the GPU
+// path (alphaToCoverageEnable) against the CPU reference's model of lavapipe's rule, and the
 // implementation-independent bounds the conformance tests check.
 #include <cmath>
 #include <string>

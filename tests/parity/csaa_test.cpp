@@ -1,4 +1,4 @@
-// CSAA / EQAA in the CPU reference (issue 5, render.aa.method = csaa): N coverage samples sharing
+// CSAA / EQAA in the CPU reference (render.aa.method = csaa): N coverage samples sharing
 // M < N stored colour/depth entries per pixel. Expected values come from the plain N-sample MSAA
 // reference (the model must reduce to it wherever a pixel has at most M distinct surfaces) and
 // from the dense ground truth, never from the CSAA code itself.

@@ -1,9 +1,10 @@
-// Environment mapping in scene renders (issue 4), GPU (shaders/include/reflection.glsl,
-// env_background.frag) vs the CPU reference (src/ref/reflection.cpp), on the shipped scenes
-// scenes/envmap_<type>.json: a reflective unit sphere at the origin (reflection factor 0.9) with
-// the environment drawn as the background, one scene per map type and the cube map through the
-// manual face lookup, plus scenes/envmap_rough.json (roughness 0, 0.3, 0.6: trilinear at the rule's
-// LOD). Rendered small (128 x 96 / 192 x 80) in linear float.
+// Environment mapping in scene renders (docs/techniques/environment-maps.md), GPU
+// (shaders/include/reflection.glsl, env_background.frag) vs the CPU reference
+// (src/ref/reflection.cpp), on the shipped scenes scenes/envmap_<type>.json: a reflective unit
+// sphere at the origin (reflection factor 0.9) with the environment drawn as the background, one
+// scene per map type and the cube map through the manual face lookup, plus scenes/envmap_rough.json
+// (roughness 0, 0.3, 0.6: trilinear at the rule's LOD). Rendered small (128 x 96 / 192 x 80) in
+// linear float.
 //
 // Gates (../shared/REFERENCE-NOTES.md): 4 steps of 255 for the shader math of lat-long, sphere
 // and paraboloid lookups and for the cube paths (float RGBA32F images: lavapipe's float filtering

@@ -1,6 +1,6 @@
-// Light maps (issue 7), GPU path vs CPU reference on a small generated light map, every mode and
-// both UV sets; plus analytic checks both paths must meet (a constant light map gives exactly
-// base x L) and the error for a light map that could not be read.
+// Light maps (docs/techniques/light-maps.md), GPU path vs CPU reference on a small generated light
+// map, every mode and both UV sets; plus analytic checks both paths must meet (a constant light map
+// gives exactly base x L) and the error for a light map that could not be read.
 #include <memory>
 #include <string>
 

@@ -1,8 +1,8 @@
-// Parity of the projection mappings and the distortion heat map (issue 7): each mapping type
-// and each render.debug metric on the GPU path and the CPU reference, on small procedural
-// meshes. Gates: REFERENCE-NOTES ("lat-long / sphere / paraboloid (shader math)": 4 steps, seam,
-// pole and rim pixels apart), each calibrated on lavapipe 22.3.6 (measured values in the
-// [parity] lines of build/test-output/parity-summary.tsv).
+// Parity of the projection mappings and the distortion heat map
+// (docs/techniques/projection-mappings.md): each mapping type and each render.debug metric on the
+// GPU path and the CPU reference, on small procedural meshes. Gates: REFERENCE-NOTES ("lat-long /
+// sphere / paraboloid (shader math)": 4 steps, seam, pole and rim pixels apart), each calibrated on
+// lavapipe 22.3.6 (measured values in the [parity] lines of build/test-output/parity-summary.tsv).
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -127,9 +127,9 @@ Primitive cylinder32(int mat) {
 
 // Bilinear/trilinear on sRGB texels: 4 + 1 steps (REFERENCE-NOTES), plus shader math (atan,
 // acos on llvmpipe vs libm). The reference models lavapipe's derivatives for this path (fine, LOD
-// per pixel: docs/FEATURES.md); the few pixels beyond are texel edges where the two paths'
-// rounding of the coordinate differs. Allowed counts about 3 times the measured ones ([parity]
-// lines), the hard maximum about twice.
+// per pixel: docs/techniques/projection-mappings.md); the few pixels beyond are texel edges where
+// the two paths' rounding of the coordinate differs. Allowed counts about 3 times the measured ones
+// ([parity] lines), the hard maximum about twice.
 constexpr double kMapTol = 5 * kStep;
 
 TEST(MappingParity, Planar) {
@@ -203,11 +203,11 @@ TEST(MappingParity, ProjectiveOntoABox) {
   expectParity(ms.scene, ms.settings, {kMapTol, 0.1, 12 * kStep, "5 steps; 0.1 %, 12"});
 }
 
-// The seam handled as docs/FEATURES.md says: with the wrapped u difference the quads across the
-// sphere's seam get the footprint of their neighbours. render.texture.debug = texel_density
-// paints log2 of the footprint (the heat ramp of filters.glsl / ref filters); an unwrapped
-// difference of about one period (2 x 64 texels per pixel) would paint the seam column red
-// among green-blue neighbours (a difference near 1 in some channel).
+// The seam handled as docs/techniques/projection-mappings.md says: with the wrapped u difference
+// the quads across the sphere's seam get the footprint of their neighbours. render.texture.debug =
+// texel_density paints log2 of the footprint (the heat ramp of filters.glsl / ref filters); an
+// unwrapped difference of about one period (2 x 64 texels per pixel) would paint the seam column
+// red among green-blue neighbours (a difference near 1 in some channel).
 TEST(MappingParity, SphereSeamKeepsTheFootprint) {
   MappingSettings m;
   m.type = MappingType::Sphere;

@@ -1,4 +1,4 @@
-// Cube maps rendered from the scene (issue 4, core/probe.hpp), GPU vs CPU: the shipped room's
+// Cube maps rendered from the scene (core/probe.hpp), GPU vs CPU: the shipped room's
 // mirror ball with render.environment.source = probe. Each path captures its own six faces with
 // its own rasterizer, then reflects them; the gate allows for both steps (below).
 #include <gtest/gtest.h>

@@ -1,6 +1,7 @@
-// Special texture maps (issue 7): the GPU path on lavapipe against the CPU reference for every
-// mode of the material block `special`, and the measurement that post-classification draws a
-// thin isoline where the analytic contour lies while pre-classification loses it.
+// Special texture maps (docs/techniques/special-maps.md): the GPU path on lavapipe against the CPU
+// reference for every mode of the material block `special`, and the measurement that
+// post-classification draws a thin isoline where the analytic contour lies while pre-classification
+// loses it.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -164,7 +165,7 @@ TEST(SpecialParity, ContourLinesObjectAndWorld) {
 
 // 4x MSAA (coverage per sample, shading once per pixel at the centre): the special varyings and
 // derivatives as without MSAA. Centroid and emulated sample locations are not at parity yet
-// (docs/FEATURES.md "Special texture maps", limits).
+// (docs/techniques/special-maps.md, "Limits").
 TEST(SpecialParity, ContourLinesUnderMsaa) {
   SpecialMaps sp;
   sp.mode = SpecialMode::Contour;
@@ -261,7 +262,7 @@ TEST(SpecialParity, PostClassificationKeepsSharpContours) {
     Renderer& r = gpu ? gpuRenderer() : cpuRenderer();
     const ImageF pre = r.render(classificationScene(SpecialMode::PreClassification), s);
     const ImageF post = r.render(classificationScene(SpecialMode::PostClassification), s);
-    // The measured extremes over the 16 profiles, printed for docs/FEATURES.md.
+    // The measured extremes over the 16 profiles, printed for docs/techniques/special-maps.md.
     float preMin = 1e9f, postMax = 0.0f, preStep = 0.0f, postStep = 1e9f, offBy = 0.0f;
     for (const float xIso : {-24.0f, -8.0f, 8.0f, 24.0f})
       for (const int y : {5, 20, 40, 60}) {

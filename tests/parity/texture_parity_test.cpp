@@ -1,8 +1,9 @@
-// Parity for render.texture (issue 3): affine interpolation, wrap modes with border colours and
-// mirror-clamp-to-edge, LOD bias and clamp, hardware anisotropy (judged as the conformance tests
-// do, and perceptually against the reference's EWA), the filters written in the shader against
-// the CPU reference's own versions, and the debug visualisations. Gates: REFERENCE-NOTES, each
-// calibrated on lavapipe 22.3.6 (measured values in the [parity] lines).
+// Parity for render.texture (docs/techniques/texture-filtering.md): affine interpolation, wrap
+// modes with border colours and mirror-clamp-to-edge, LOD bias and clamp, hardware anisotropy
+// (judged as the conformance tests do, and perceptually against the reference's EWA), the filters
+// written in the shader against the CPU reference's own versions, and the debug visualisations.
+// Gates: REFERENCE-NOTES, each calibrated on lavapipe 22.3.6 (measured values in the [parity]
+// lines).
 #include <algorithm>
 #include <cmath>
 
@@ -230,10 +231,10 @@ TEST(TextureParity, HardwareAnisotropy) {
 }
 
 // Non-power-of-two textures (scenes/mip_filters.json, a 250x250 zone plate): the same perceptual
-// gate. lavapipe 22.3.6 fails it (docs/FEATURES.md, "lavapipe's hardware anisotropy on
-// non-power-of-two textures": measured at 160x90 FLIP mean 0.092, p95 0.35 against the EWA;
-// at 320x180, 21.5 dB against the ground truth), so on that driver the test pins the deviation
-// instead; when a driver update fixes it, this test fails and should become the plain gate.
+// gate. lavapipe 22.3.6 fails it (docs/techniques/anisotropic-filtering.md: measured at 160x90 FLIP
+// mean 0.092, p95 0.35 against the EWA; at 320x180, 21.5 dB against the ground truth), so on that
+// driver the test pins the deviation instead; when a driver update fixes it, this test fails and
+// should become the plain gate.
 TEST(TextureParity, HardwareAnisotropyNonPowerOfTwo) {
   SceneFile sf = loadSceneFile(sourceDir() + "/scenes/mip_filters.json",
                                {"image.width=160", "image.height=90"});
@@ -430,7 +431,7 @@ TEST(TextureParity, ShaderFiltersMagnified) {
   }
 }
 
-// Odd texture sizes on both paths (issue 3: 1xN, Nx1, non-power-of-two, non-square): four
+// Odd texture sizes on both paths (1xN, Nx1, non-power-of-two, non-square): four
 // tilted quads, each with its own texture, minified and magnified, trilinear over the blit
 // chain and over the compute chain (box and Lanczos), judged by the envelope.
 Scene oddSizeScene() {

@@ -8,7 +8,7 @@ moire_add_gtest(moire_ref_tests
   fxaa_test.cpp)
 target_link_libraries(moire_ref_tests PRIVATE moire_ref)
 target_sources(moire_ref_tests PRIVATE envmap_test.cpp)
-target_sources(moire_ref_tests PRIVATE filters_test.cpp)  # texture filters (issue 3)
+target_sources(moire_ref_tests PRIVATE filters_test.cpp)  # texture filters
 
 # Layering check: core, io and ref are pure CPU libraries and must not include Vulkan, GLFW or volk.
 add_test(NAME RefIncludeCheck
@@ -21,23 +21,28 @@ add_test(NAME RefIncludeCheckCatchesVulkan
   COMMAND ${CMAKE_COMMAND} -DROOT=${_fixture} -DDIRS=src/bad
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
 set_tests_properties(RefIncludeCheckCatchesVulkan PROPERTIES WILL_FAIL TRUE)
-# The filtering envelope (issue 3); procedural scenes from the parity suite (pure CPU).
+# The filtering envelope (docs/techniques/texture-filtering.md); procedural scenes from the parity
+# suite (pure CPU).
 target_sources(moire_ref_tests PRIVATE envelope_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../parity/procedural.cpp)
-# SMAA tables and CPU reference, and its quality on a shipped scene (issue 6).
+# SMAA tables and CPU reference, and its quality on a shipped scene (docs/techniques/smaa.md).
 moire_add_gtest(moire_smaa_tests smaa_test.cpp)
 target_link_libraries(moire_smaa_tests PRIVATE moire_ref moire_io)
 
-# Parameterizations (issue 7): distortion metrics, disk check, Tutte/harmonic/LSCM, glTF output.
-# Light maps (issue 7): the bake (analytic AO, determinism, errors) and the lookup.
+# Parameterizations (docs/techniques/parameterizations.md): distortion metrics, disk check,
+# Tutte/harmonic/LSCM, glTF output.
+# Light maps (docs/techniques/light-maps.md): the bake (analytic AO, determinism, errors) and the
+# lookup.
 moire_add_gtest(moire_lightmap_tests lightmap_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../parity/procedural.cpp)
 target_link_libraries(moire_lightmap_tests PRIVATE moire_ref)
 moire_add_gtest(moire_param_tests param_test.cpp)
 target_link_libraries(moire_param_tests PRIVATE moire_ref moire_io)
-# The BVH and the ray view of a scene (issue 4): analytic rays, brute-force comparison on a mesh.
+# The BVH and the ray view of a scene (docs/techniques/reflection-probes.md): analytic rays,
+# brute-force comparison on a mesh.
 moire_add_gtest(moire_ray_tests bvh_test.cpp probe_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../parity/procedural.cpp)
 target_link_libraries(moire_ray_tests PRIVATE moire_ref moire_io)
-# Projection mappings and the distortion heat map's values (issue 7).
+# Projection mappings and the distortion heat map's values (docs/techniques/projection-mappings.md).
 target_sources(moire_ref_tests PRIVATE mapping_test.cpp)
 
-# Special texture maps (issue 7): baked 1D textures and wood volume, the reference's lookups.
+# Special texture maps (docs/techniques/special-maps.md): baked 1D textures and wood volume, the
+# reference's lookups.
 target_sources(moire_ref_tests PRIVATE special_maps_test.cpp)

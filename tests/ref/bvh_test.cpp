@@ -389,7 +389,8 @@ TEST(ReflectionStudy, ErrorGrowsWithTheBallRadius) {
   EXPECT_LT(rows[0].rmse, rows[1].rmse);
   EXPECT_LT(rows[1].rmse, rows[2].rmse);
   // And not by a little: the parallax error of a ball 4x larger is at least twice the small one's
-  // (measured at this size: see the log above; docs/FEATURES.md has the full table).
+  // (measured at this size: see the log above; docs/techniques/reflection-probes.md has the full
+  // table).
   EXPECT_GT(rows[2].rmse, 2.0 * rows[0].rmse);
 }
 

@@ -1,5 +1,6 @@
-// Light maps on the CPU (issue 7): the bake against analytic answers, its determinism and its
-// errors, and the reference's light-map lookup. Expected values are derived in the comments.
+// Light maps on the CPU (docs/techniques/light-maps.md): the bake against analytic answers, its
+// determinism and its errors, and the reference's light-map lookup. Expected values are derived in
+// the comments.
 #include <cmath>
 #include <cstring>
 #include <string>

@@ -1,7 +1,7 @@
-// Projection mappings (issue 7): each mapping function of src/ref/mapping.cpp and the shared proxy
-// of core resolveMapping against points whose texture coordinate follows from the definitions in
-// docs/FEATURES.md by hand; the seam-wrapped derivative; the heat map's ramp and per-triangle
-// values (hand-computed Jacobians).
+// Projection mappings (docs/techniques/projection-mappings.md): each mapping function of
+// src/ref/mapping.cpp and the shared proxy of core resolveMapping against points whose texture
+// coordinate follows from the definitions in docs/techniques/projection-mappings.md by hand; the
+// seam-wrapped derivative; the heat map's ramp and per-triangle values (hand-computed Jacobians).
 #include <cmath>
 
 #include <gtest/gtest.h>

@@ -1,5 +1,6 @@
-// Parameterization distortion metrics and solvers (issue 7). Expected values are computed by
-// hand in the comments (singular values of small affine maps), never by the code under test.
+// Parameterization distortion metrics and solvers (docs/techniques/parameterizations.md). Expected
+// values are computed by hand in the comments (singular values of small affine maps), never by the
+// code under test.
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>

@@ -1,6 +1,6 @@
-// Special texture maps (issue 7), pure CPU: the baked 1D textures and wood volume (core) and the
-// reference's coordinates and lookups (ref). Expected values are computed by hand from the rules
-// in docs/FEATURES.md "Special texture maps".
+// Special texture maps (docs/techniques/special-maps.md), pure CPU: the baked 1D textures and wood
+// volume (core) and the reference's coordinates and lookups (ref). Expected values are computed by
+// hand from the rules in docs/techniques/special-maps.md.
 #include <cmath>
 
 #include <gtest/gtest.h>

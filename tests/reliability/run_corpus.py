@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Runs every case of tests/data/bad/manifest.json through the `moire` binary (issue 10).
+"""Runs every case of tests/data/bad/manifest.json through the `moire` binary (docs/TESTING.md).
 
 For each case: copy its folder into a scratch folder, make the symbolic links and the shader copy
 the manifest asks for, run `moire ARGS` there (no shell: arguments are passed as they are, so a
@@ -13,7 +13,7 @@ Prints one line per failing case and a summary; exits 1 when any case fails.
 
 With --envmap-convert, the image cases (given to `moire compare` in the manifest) are given to
 `moire envmap convert` instead, with the same requirements: the environment-map reader opens
-files by path too, and must go through the same hardened decoder (issue 10).
+files by path too, and must go through the same hardened decoder.
 
 usage: run_corpus.py MOIRE_BINARY CORPUS_DIR SHADER_DIR [--only NAME ...] [--keep DIR]
                      [--envmap-convert]

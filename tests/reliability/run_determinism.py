@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Same inputs, same bytes (issue 10): renders SCENE RUNS times in separate processes on one path
-and requires every output file to be byte-identical to the first. EXR output (32-bit float) so
+"""Same inputs, same bytes (docs/TESTING.md): renders SCENE RUNS times in separate processes on one
+path and requires every output file to be byte-identical to the first. EXR output (32-bit float) so
 that a difference in the last bit of any channel shows, not only one that survives 8-bit sRGB.
 Validation is off here (it is on in every other device test): it only slows each start-up.
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Vulkan fault injection through the `moire` binary (issue 10, docs/TESTING.md).
+"""Vulkan fault injection through the `moire` binary (docs/TESTING.md).
 
 MOIRE_FAULT=<kind>@<N> makes the N-th checked Vulkan call (or, for `timeout`, the N-th fence wait)
 fail with that result without calling Vulkan. This script first runs the render once with

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Viewer soak (issue 10): `moire view` for N frames under X while a script keeps changing
+"""Viewer soak (docs/TESTING.md): `moire view` for N frames under X while a script keeps changing
 settings that rebuild pipelines, render targets, post-pass images, the swapchain and the shaders.
 
 The viewer writes a status file after every frame (frame number, resident memory from

@@ -1,4 +1,5 @@
-# moire view (issue 8): the viewer's pure parts (orbit camera, file watch, schema) and end-to-end
+# moire view (docs/techniques/viewer.md): the viewer's pure parts (orbit camera, file watch, schema)
+# and end-to-end
 # runs of `moire view` under X (tools/dev test starts Xvfb when there is no DISPLAY).
 moire_add_gtest(moire_viewer_tests orbit_camera_test.cpp viewer_test.cpp schema_panel_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/cli/run_moire.cpp)

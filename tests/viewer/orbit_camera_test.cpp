@@ -105,7 +105,7 @@ TEST(SchemaForPanel, ListsEveryFieldWithItsChoices) {
   }
   EXPECT_TRUE(sawMethod);
   EXPECT_TRUE(sawSamples);
-  // Environment mapping (issue 4): its fields reach the panel with their choices.
+  // Environment mapping: its fields reach the panel with their choices.
   bool sawEnvMap = false, sawCubeLookup = false;
   for (const auto& f : schema) {
     sawEnvMap |= f.path == "render.environment.map";
