@@ -63,7 +63,7 @@ float smVertexCoord(DrawData d, vec3 objPos, vec3 worldPos, vec2 uv1) {
 // coordinate itself agreeing to 1e-5), while fine derivatives match the reference's row / column
 // model (docs/techniques/special-maps.md). The implicit LOD of
 // texture() on lavapipe uses an approximate log2 reading up to 0.043 levels low
-// (REFERENCE-NOTES), which between a stripe level and its blurred neighbour is more than the
+// (docs/CONVENTIONS.md), which between a stripe level and its blurred neighbour is more than the
 // parity gate; with an explicit, exactly computed lambda both paths blend the same two levels
 // with the same weight (up to lavapipe's 8-bit mip weight). Call in uniform control flow.
 // The reference: src/ref/cpu_renderer.cpp shadeQuadAt (sc[]), ref::sample1D.

@@ -15,7 +15,7 @@
 
 namespace moire {
 
-// The SMAA presets (SMAA.hlsl "SMAA_PRESET_*", ../shared/REFERENCE-NOTES.md): threshold, max
+// The SMAA presets (SMAA.hlsl "SMAA_PRESET_*", docs/CONVENTIONS.md): threshold, max
 // orthogonal search steps (each step covers two pixels) and max diagonal search steps.
 struct SmaaPresetValues {
   float threshold;

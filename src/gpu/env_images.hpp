@@ -17,7 +17,7 @@
 namespace moire::gpu {
 
 // The format of every environment image (float: lavapipe's float filtering path, no 8-bit
-// fixed-point weights; REFERENCE-NOTES "Texture filtering").
+// fixed-point weights; docs/CONVENTIONS.md "Texture filtering").
 constexpr VkFormat kEnvFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
 
 // An image with `layers` array layers and `levels` mip levels: cube-compatible with a CUBE view

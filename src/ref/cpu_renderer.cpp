@@ -830,7 +830,7 @@ class TileRenderer {
       return shaderFilter(c, st.sampler, st.tex.filter, f.uv, f.ddx, f.ddy,
                           st.tex.shaderMaxAnisotropy);
     // Hardware anisotropic filtering is implementation-defined (spec "Texel Anisotropic
-    // Filtering"); lavapipe's is an EWA on one level (REFERENCE-NOTES), modelled by filterEwa.
+    // Filtering"); lavapipe's is an EWA on one level (docs/CONVENTIONS.md), modelled by filterEwa.
     if (st.sampler.anisotropyEnable && f.lambda > 0.0f)
       return filterEwa(c, st.sampler, f.uv, f.ddx, f.ddy, st.sampler.maxAnisotropy);
     return sampleAtLod(c, st.sampler, f.uv, f.lambda);
@@ -1060,7 +1060,7 @@ class CpuRenderer final : public Renderer {
       f.loc.emplace_back(static_cast<int>(p.x * kSubPixelOne),
                          static_cast<int>(p.y * kSubPixelOne));
     // Sample-rate shading: at least ceil(N * minSampleShading) invocations per pixel (spec 28.5);
-    // like lavapipe (REFERENCE-NOTES), every sample when that exceeds 1, else once per pixel.
+    // like lavapipe (docs/CONVENTIONS.md), every sample when that exceeds 1, else once per pixel.
     f.perSample = settings.aa.sampleShading && f.samples > 1 &&
                   std::ceil(static_cast<float>(f.samples) * settings.aa.minSampleShading) > 1.0f;
     f.centroid = settings.aa.centroid;

@@ -15,9 +15,10 @@ struct CpuOptions {
 
 std::unique_ptr<Renderer> makeCpuRenderer(const CpuOptions& options = {});
 
-// The geometry-AA ground truth (DEVELOPERS.md): this reference with k x k stratified
-// samples per pixel (one at the centre of each cell of a k x k grid: FSAA by k at one sample) and
-// a box filter over the pixel; render.aa and render.post are ignored. k = 32 gives 1024 samples.
+// The geometry-AA ground truth (docs/techniques/msaa-and-sample-patterns.md, "Measured quality and
+// cost"): this reference with k x k stratified samples per pixel (one at the centre of each cell of
+// a k x k grid: FSAA by k at one sample) and a box filter over the pixel; render.aa and render.post
+// are ignored. k = 32 gives 1024 samples.
 ImageF renderAaGroundTruth(const Scene& scene, RenderSettings settings, int k = 32);
 
 }  // namespace moire

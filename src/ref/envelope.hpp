@@ -1,6 +1,6 @@
 #pragma once
 // The conformance tests' judgement of a filtered image (VK-GL-CTS, tcuTexLookupVerifier; see
-// ../shared/REFERENCE-NOTES.md "How the conformance tests judge filtering"): a pixel is valid
+// docs/CONVENTIONS.md "How the conformance tests judge filtering"): a pixel is valid
 // when it is within the colour threshold of the ideal value, or else of any value the spec
 // allows a conforming sampler to return for it:
 // - texel coordinates carry an error of 2^-subTexelPrecisionBits texel (spec "Texel Filtering":

@@ -1,7 +1,8 @@
 #pragma once
-// The ground truth the AA features are measured against (DEVELOPERS.md): the CPU reference at k
-// times the image size, box-filtered down. With MSAA 4x on top that is 4 k^2 samples per pixel,
-// each on a regular sub-grid. Post-processing is off in the ground truth.
+// The ground truth the AA features are measured against (docs/techniques/fxaa.md, "Measured quality
+// and cost"): the CPU reference at k times the image size, box-filtered down. With MSAA 4x on top
+// that is 4 k^2 samples per pixel, each on a regular sub-grid. Post-processing is off in the ground
+// truth.
 #include "core/renderer.hpp"
 
 namespace moire::ref {

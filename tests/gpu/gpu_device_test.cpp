@@ -1,4 +1,4 @@
-// Device creation and capabilities on lavapipe (values from /work/shared/REFERENCE-NOTES.md and
+// Device creation and capabilities on lavapipe (values from docs/CONVENTIONS.md and
 // vulkaninfo on Mesa 22.3.6), device selection errors, and the no-device message.
 #include <cstdlib>
 

@@ -1,6 +1,6 @@
 // Mip generation by the compute shader (render.texture.mip_generation = compute): per
 // level parity against a CPU downsample of the PREVIOUS GPU level (the conformance tests' rule,
-// ../shared/REFERENCE-NOTES.md: 2 steps of 255 for 8-bit), odd sizes, constant images, and the
+// docs/CONVENTIONS.md: 2 steps of 255 for 8-bit), odd sizes, constant images, and the
 // Lanczos filter's stronger attenuation above the destination's Nyquist frequency.
 #include <cmath>
 #include <cstdio>
@@ -90,7 +90,7 @@ TEST_F(GpuMipCompute, EveryLevelMatchesTheCpuDownsampleOfThePreviousGpuLevel) {
           EXPECT_EQ(gpu[i].width, s.x);
           EXPECT_EQ(gpu[i].height, s.y);
         }
-        // Gate: 2 steps of 255 (REFERENCE-NOTES, 8-bit mip levels): float rounding of the
+        // Gate: 2 steps of 255 (docs/CONVENTIONS.md, 8-bit mip levels): float rounding of the
         // weights and of pow() in the sRGB transfer functions can move a value across one
         // rounding boundary; measured: 1 step at most.
         const int step = maxLevelStep(gpu, srgb, spec);

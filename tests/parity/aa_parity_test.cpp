@@ -1,5 +1,5 @@
 // Geometry AA parity (docs/techniques/fsaa-and-sample-shading.md): FSAA and sample-rate shading on
-// lavapipe against the CPU reference, in linear float. Gates from ../shared/REFERENCE-NOTES.md
+// lavapipe against the CPU reference, in linear float. Gates from docs/CONVENTIONS.md
 // ("MSAA 4x, standard positions: interior 1 step; edge pixels within one sample's worth of contrast
 // + 1"); both paths snap to 1/256 px with the same fill rule and the same sample positions, so
 // coverage agrees and the texture filtering tolerance (4 steps, lavapipe's 8-bit bilinear weights)
@@ -284,7 +284,7 @@ TEST(AaParity, CentroidRemovesWrapBleedAtEdges) {
   // Gate: both paths snap and cover alike and interpolate at the same point (the centre, or the
   // covered sample of lowest index, docs/RENDERING.md "Centroid"); NEAREST picks one of the
   // three colours, so a pixel is exact unless its coordinate lies within lavapipe's 8-bit
-  // sub-texel precision of a texel edge, where either texel is allowed (REFERENCE-NOTES
+  // sub-texel precision of a texel edge, where either texel is allowed (docs/CONVENTIONS.md
   // "nearest"): one sample's worth (1/4) of a full colour change, on at most 2 % of the pixels.
   const ParityGate gate{1e-5, 2.0, 0.26,
                         "nearest 4x: exact but where a shading point lies within 2^-8 texel of a "

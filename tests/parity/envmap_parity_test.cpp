@@ -1,6 +1,6 @@
 // Environment-map conversion, GPU (shaders/envmap_convert.comp through GpuEnvmapConverter) vs the
 // CPU reference (ref::convertEnv), for every (from, to) pair of map types, texel by texel in linear
-// float. Gates from ../shared/REFERENCE-NOTES.md: 4 steps of 255 where the source is sampled
+// float. Gates from docs/CONVENTIONS.md: 4 steps of 255 where the source is sampled
 // through the lat-long / sphere / paraboloid shader math, 1 step where it is a seamless cube map
 // (bilinear). Seams, poles and rims are handled explicitly: each destination texel whose direction
 // lies within one texel of a singular line of the source or destination parameterization (the

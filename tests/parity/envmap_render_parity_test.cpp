@@ -6,7 +6,7 @@
 // (roughness 0, 0.3, 0.6: trilinear at the rule's LOD). Rendered small (128 x 96 / 192 x 80) in
 // linear float.
 //
-// Gates (../shared/REFERENCE-NOTES.md): 4 steps of 255 for the shader math of lat-long, sphere
+// Gates (docs/CONVENTIONS.md): 4 steps of 255 for the shader math of lat-long, sphere
 // and paraboloid lookups and for the cube paths (float RGBA32F images: lavapipe's float filtering
 // path; the cube note's 1 step is for the filtering alone, here the reflected direction comes from
 // interpolated normals and a different reflect/normalize on each side). Every fetch has an explicit
@@ -51,7 +51,7 @@ namespace {
 // the mesh's interpolated normal differ by well under a texel at these sizes (96 x 48 segments),
 // and bilinear filtering reaches one texel, so two texels hold everything that can straddle.
 constexpr float kBandTexels = 2.0f;
-// Main region: 4 steps of 255 (REFERENCE-NOTES: shader math of the map lookups; explicit LOD).
+// Main region: 4 steps of 255 (docs/CONVENTIONS.md: shader math of the map lookups; explicit LOD).
 constexpr float kMainGate = 4.0f / 255.0f;
 // The band: the two paths may fall on different sides of a singular line (seam, pole, rim, face
 // tie) or a pixel may be covered on one side only. Still a bound: a quarter of full scale, and

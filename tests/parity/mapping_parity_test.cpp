@@ -1,8 +1,9 @@
 // Parity of the projection mappings and the distortion heat map
 // (docs/techniques/projection-mappings.md): each mapping type and each render.debug metric on the
-// GPU path and the CPU reference, on small procedural meshes. Gates: REFERENCE-NOTES ("lat-long /
-// sphere / paraboloid (shader math)": 4 steps, seam, pole and rim pixels apart), each calibrated on
-// lavapipe 22.3.6 (measured values in the [parity] lines of build/test-output/parity-summary.tsv).
+// GPU path and the CPU reference, on small procedural meshes. Gates: docs/CONVENTIONS.md ("lat-long
+// / sphere / paraboloid (shader math)": 4 steps, seam, pole and rim pixels apart), each calibrated
+// on lavapipe 22.3.6 (measured values in the [parity] lines of
+// build/test-output/parity-summary.tsv).
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -125,7 +126,7 @@ Primitive cylinder32(int mat) {
   return cylinderMesh(32, mat);
 }
 
-// Bilinear/trilinear on sRGB texels: 4 + 1 steps (REFERENCE-NOTES), plus shader math (atan,
+// Bilinear/trilinear on sRGB texels: 4 + 1 steps (docs/CONVENTIONS.md), plus shader math (atan,
 // acos on llvmpipe vs libm). The reference models lavapipe's derivatives for this path (fine, LOD
 // per pixel: docs/techniques/projection-mappings.md); the few pixels beyond are texel edges where
 // the two paths' rounding of the coordinate differs. Allowed counts about 3 times the measured ones

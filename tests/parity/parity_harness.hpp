@@ -39,7 +39,7 @@ std::vector<std::string> takeValidationMessages();
 ParityResult expectParity(const Scene& scene, const RenderSettings& settings,
                           const ParityGate& gate);
 
-// The conformance tests' rule (REFERENCE-NOTES "How the conformance tests judge filtering"):
+// The conformance tests' rule (docs/CONVENTIONS.md "How the conformance tests judge filtering"):
 // zero pixels outside the envelope the reference computes from the GPU's
 // subTexelPrecisionBits and mipmapPrecisionBits, the quad's derivatives and both nearest-mip
 // roundings (ref/envelope.hpp). `threshold` is the colour threshold in linear units on the shaded

@@ -1,6 +1,6 @@
 // Parity tests: the GPU path on lavapipe against the CPU reference, compared in linear float.
 // Each gate states why its numbers are what they are (starting values from
-// ../shared/REFERENCE-NOTES.md, calibrated on lavapipe 22.3.6; the measured values are in each
+// docs/CONVENTIONS.md, calibrated on lavapipe 22.3.6; the measured values are in each
 // test's output line and in build/test-output/parity-summary.tsv).
 #include <cmath>
 #include <set>
@@ -18,7 +18,7 @@ namespace {
 
 constexpr double kStep = 1.0 / 255.0;  // one 8-bit step, in linear units
 
-// The filtering envelope's colour thresholds (REFERENCE-NOTES, "How the conformance tests judge
+// The filtering envelope's colour thresholds (docs/CONVENTIONS.md, "How the conformance tests judge
 // filtering": about 2 steps of 255 for nearest-only, about 4 for linear), +1 for sRGB textures
 // (lavapipe's polynomial decode, +-0.35 step). Beyond the threshold a pixel must be explained by
 // an allowed coordinate error, LOD or quad derivative (ref/envelope.hpp): zero pixels may not be.
@@ -29,7 +29,7 @@ constexpr EnvelopeGate kLinearEnvelope{5 * kStep,
 
 // Untextured and magnified-texture scenes: both paths snap to 1/256 px with the same fill rule, so
 // coverage is identical; colours differ by float rounding and by lavapipe's approximate sRGB decode
-// (about +-0.35 of a step) and 8-bit bilinear weights (REFERENCE-NOTES: 4 steps for linear).
+// (about +-0.35 of a step) and 8-bit bilinear weights (docs/CONVENTIONS.md: 4 steps for linear).
 constexpr ParityGate kLinearGate{4 * kStep, 0.0, 4 * kStep,
                                  "bilinear/trilinear: 4 steps (lavapipe 8-bit weights, sRGB "
                                  "approximation), no pixel beyond"};

@@ -1,7 +1,7 @@
 // The post-processing pass on the GPU path (shaders/post_prepare.frag, fxaa_detect.frag,
 // fxaa.frag, post_overlay.comp) against the CPU reference (src/ref/post.cpp), both fed the SAME
 // input image, plus the FXAA invariants on the GPU path itself. Gate from
-// ../shared/REFERENCE-NOTES.md: 2 steps for >= 99.5 % of pixels, the rest within the 3x3 input
+// docs/CONVENTIONS.md: 2 steps for >= 99.5 % of pixels, the rest within the 3x3 input
 // min/max.
 #include <algorithm>
 #include <cmath>

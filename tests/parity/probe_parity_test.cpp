@@ -20,7 +20,7 @@ SceneFile roomFile(const std::vector<std::string>& extra) {
   return loadSceneFile(test::sourceDir() + "/scenes/env_room.json", o);
 }
 
-// The walls are trilinear-filtered RGBA8 sRGB textures (4 steps + 1 for sRGB, REFERENCE-NOTES),
+// The walls are trilinear-filtered RGBA8 sRGB textures (4 steps + 1 for sRGB, docs/CONVENTIONS.md),
 // and the ball shows them twice filtered: once into the probe face (32 px, minified, so the LOD
 // envelope's freedom shows), then bilinearly from the float cube. Measured on lavapipe 22.3.6:
 // max 6.2 steps, 1 pixel of 6912 beyond 5 steps, mean 0.00056; the gate leaves room for one

@@ -84,8 +84,8 @@ void expectSameEdges(const Scene& scene, const RenderSettings& r, const std::str
   for (size_t i = 0; i < gm.size(); ++i) differ += gm[i] != cm[i] ? 1 : 0;
   // Pixels whose rendered colour differs between the paths by more than any shading rounding
   // (0.1: a different surface, e.g. an alpha-tested leaf texel on one path only, which the
-  // texture gates of REFERENCE-NOTES allow near the alpha cutoff) have a different depth too; the
-  // edges of such a pixel and of its right and lower neighbours (which compare against it) are
+  // texture gates of docs/CONVENTIONS.md allow near the alpha cutoff) have a different depth too;
+  // the edges of such a pixel and of its right and lower neighbours (which compare against it) are
   // excused, and counted. Every other edge must match.
   RenderSettings plain = r;
   plain.post = PostSettings{};

@@ -10,8 +10,8 @@
 //   table) and the weight is an area-table texel read by index on both paths.
 // - Final image: 1e-5 absolute in linear float. The blend is three lerps and a normalisation in
 //   float; the GPU may contract a multiply-add (FMA) where the reference (-ffp-contract=off) does
-//   not, a few ulps of values <= 1. That is far inside the FXAA gate of REFERENCE-NOTES (2 steps
-//   for 99.5 %), which this test therefore also meets.
+//   not, a few ulps of values <= 1. That is far inside the FXAA gate of docs/CONVENTIONS.md (2
+//   steps for 99.5 %), which this test therefore also meets.
 #include <algorithm>
 #include <cmath>
 #include <iostream>

@@ -122,7 +122,7 @@ void expectSpecialParity(const Scene& scene, const RenderSettings& s, double max
 
 // 1D modes: R8G8B8A8_UNORM texels, LINEAR in the texture and between levels, with the LOD the
 // shader computes exactly (special_maps.glsl): lavapipe's fixed-point path quantizes the linear
-// weights and the mip weight to 8 bits (REFERENCE-NOTES "bilinear, REPEAT / CLAMP_TO_EDGE": 4
+// weights and the mip weight to 8 bits (docs/CONVENTIONS.md "bilinear, REPEAT / CLAMP_TO_EDGE": 4
 // steps). The 1D coordinate is float math on interpolated normals on both paths (rounding ~1e-7,
 // i.e. 2.6e-5 texel at 256 texels): no visible difference.
 constexpr ParityGate k1DGate{4 * kStep, 0.0, 4 * kStep,

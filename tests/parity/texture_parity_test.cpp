@@ -2,7 +2,7 @@
 // modes with border colours and mirror-clamp-to-edge, LOD bias and clamp, hardware anisotropy
 // (judged as the conformance tests do, and perceptually against the reference's EWA), the filters
 // written in the shader against the CPU reference's own versions, and the debug visualisations.
-// Gates: REFERENCE-NOTES, each calibrated on lavapipe 22.3.6 (measured values in the [parity]
+// Gates: docs/CONVENTIONS.md, each calibrated on lavapipe 22.3.6 (measured values in the [parity]
 // lines).
 #include <algorithm>
 #include <cmath>
@@ -213,7 +213,7 @@ TEST(TextureParity, HardwareAnisotropy) {
             << "; FLIP mean " << flip.mean << ", p95 " << flip.p95 << ", max " << flip.max
             << " (gpu iso vs cpu EWA: FLIP mean " << flipIso.mean << ", p95 " << flipIso.p95
             << ")\n";
-  // Perceptual gate, REFERENCE-NOTES: FLIP mean <= 0.05, p95 <= 0.15 against the reference's
+  // Perceptual gate, docs/CONVENTIONS.md: FLIP mean <= 0.05, p95 <= 0.15 against the reference's
   // scheme. Kept at those values, not tightened to lavapipe's numbers (measured FLIP mean 0.010,
   // p95 0.063, max 0.28: lavapipe runs the same EWA with its own approximate exp and level
   // choice), because the scheme is implementation-defined and another conforming driver must
@@ -294,8 +294,8 @@ TEST(TextureParity, ShaderAnisotropicInEnvelope) {
 // filter = anisotropic_lod: the N-probe scheme with each probe one textureLod through the
 // (trilinear) sampler; the CPU sums the same probes through ref/sampler's sampleExplicitLod. On
 // the sRGB floor lavapipe samples on its float path (unquantized weights, polynomial sRGB decode:
-// REFERENCE-NOTES), on the UNORM floor on its 8-bit fixed-point path (bilinear weights rounded to
-// 1/256, rounded lerps, mip blend weight trunc(frac * 256)), which the reference does not model:
+// docs/CONVENTIONS.md), on the UNORM floor on its 8-bit fixed-point path (bilinear weights rounded
+// to 1/256, rounded lerps, mip blend weight trunc(frac * 256)), which the reference does not model:
 // a probe may then differ by the weight rounding plus the blend truncation (up to 1/256 of the
 // two levels' difference, under 1 step here). The average of N probes differs by no more than
 // its worst probe, so the linear filters' 4 steps hold, +1 for sRGB decode on the float path
@@ -514,7 +514,7 @@ TEST_P(TextureModel, ShaderTrilinearAndHardwareAnisotropy) {
   s.texture.filterImpl = FilterImpl::Shader;
   s.texture.filter = TextureFilter::Trilinear;
   // Silhouette and alpha-cutoff pixels follow the foundation's model gates; inside, the shader
-  // trilinear of both paths agrees to 2 steps (+1 for sRGB, REFERENCE-NOTES).
+  // trilinear of both paths agrees to 2 steps (+1 for sRGB, docs/CONVENTIONS.md).
   expectParity(scene, s,
                {3 * kStep, 0.5, 1.0,
                 "shader trilinear on models: 3 steps; 0.5 % at silhouettes and alpha cutoffs "
@@ -529,7 +529,7 @@ TEST_P(TextureModel, ShaderTrilinearAndHardwareAnisotropy) {
   std::cout << "[aniso] " << name << " gpu aniso vs cpu EWA: mean abs " << mean << ", p95 abs "
             << p95 << "; FLIP mean " << flip.mean << ", p95 " << flip.p95 << ", max " << flip.max
             << "\n";
-  // REFERENCE-NOTES' perceptual gate for anisotropic filtering.
+  // docs/CONVENTIONS.md's perceptual gate for anisotropic filtering.
   EXPECT_LE(flip.mean, 0.05);
   EXPECT_LE(flip.p95, 0.15);
   // The models' own glTF samplers on the hardware path, judged by the filtering envelope.

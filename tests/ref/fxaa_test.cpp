@@ -36,7 +36,7 @@ int changedPixels(const ImageF& a, const ImageF& b) {
 }
 
 TEST(RefFxaa, PresetStepsMatchFxaa311) {
-  // FXAA 3.11 "QUALITY - PRESETS" (REFERENCE-NOTES: preset 12 is 1, 1.5, 2, 4, 12; 39 has 12).
+  // FXAA 3.11 "QUALITY - PRESETS" (docs/CONVENTIONS.md: preset 12 is 1, 1.5, 2, 4, 12; 39 has 12).
   EXPECT_EQ(fxaaPresetSteps(12), (std::vector<float>{1.0f, 1.5f, 2.0f, 4.0f, 12.0f}));
   EXPECT_EQ(fxaaPresetSteps(10), (std::vector<float>{1.5f, 3.0f, 12.0f}));
   EXPECT_EQ(fxaaPresetSteps(39).size(), 12u);
