@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "core/enum_names.hpp"
 #include "core/error.hpp"
 #include "gpu/envmap_gpu.hpp"
 #include "io/envmap_io.hpp"
@@ -93,10 +94,10 @@ CLI::App* addEnvmapCommand(CLI::App& app) {
       ->required();
   c->add_option("--to", g_convert.to, "latlong, sphere, cube or paraboloid")
       ->required()
-      ->check(CLI::IsMember({"latlong", "sphere", "cube", "paraboloid"}));
+      ->check(CLI::IsMember(enumNames(EnvMapType{})));
   c->add_option("--from", g_convert.from,
                 "Input map type (default: from the OpenEXR envmap attribute, else the shape)")
-      ->check(CLI::IsMember({"latlong", "sphere", "cube", "paraboloid"}));
+      ->check(CLI::IsMember(enumNames(EnvMapType{})));
   c->add_option("--size", g_convert.size,
                 "Face size in texels (lat-long: height; default: the input's resolution)")
       ->check(CLI::PositiveNumber);

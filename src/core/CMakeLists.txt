@@ -3,24 +3,29 @@
 add_library(moire_core STATIC camera.cpp caps.cpp image.cpp sampler.cpp scene.cpp settings.cpp
             texture_settings.cpp
             post.cpp smaa.cpp edge_mask.cpp)
+# The one name list of every settings enum (scene file, toString, the viewer's panel).
+target_sources(moire_core PRIVATE enum_names.cpp)
 moire_target_defaults(moire_core)
 target_link_libraries(moire_core PUBLIC glm::glm)
-# render.aa.pattern positions (issue 5).
+# render.aa.pattern positions (docs/techniques/msaa-and-sample-patterns.md).
 target_sources(moire_core PRIVATE sample_patterns.cpp aa_metrics.cpp)
-# multiplyTriangles for moire bench's ten-times-the-triangles rows (issue 9).
+# multiplyTriangles for moire bench's ten-times-the-triangles rows (docs/PERFORMANCE.md).
 target_sources(moire_core PRIVATE tessellate.cpp)
-# Load limits (issue 10).
+# Load limits (docs/TESTING.md).
 target_sources(moire_core PRIVATE limits.cpp)
-# render.aa.method = csaa on mixed-sample GPUs (issue 5).
+# render.aa.method = csaa on mixed-sample GPUs (docs/techniques/msaa-and-sample-patterns.md).
 target_sources(moire_core PRIVATE mixed_samples.cpp)
-# Parameterizations (issue 7): the distortion metrics (moved from src/ref: both renderers paint
+# Parameterizations (docs/techniques/parameterizations.md): the distortion metrics (moved from
+# src/ref: both renderers paint
 # them, render.debug), the projection mappings' shared proxy (resolveMapping).
 target_sources(moire_core PRIVATE param_distortion.cpp distortion_field.cpp mapping.cpp)
 set_source_files_properties(param_distortion.cpp distortion_field.cpp PROPERTIES COMPILE_OPTIONS
                             "-ffp-contract=off")
-# Cube maps captured from the scene, ray-traced reflection settings (issue 4).
+# Cube maps captured from the scene, ray-traced reflection settings
+# (docs/techniques/reflection-probes.md).
 target_sources(moire_core PRIVATE probe.cpp)
-# Special texture maps (issue 7): the block's parameters and the baked 1D / 3D texels.
+# Special texture maps (docs/techniques/special-maps.md): the block's parameters and the baked 1D /
+# 3D texels.
 target_sources(moire_core PRIVATE special_maps.cpp)
 # What both renderers plan before a frame: FSAA's k-times frame, the bands of a large frame.
 target_sources(moire_core PRIVATE frame_plan.cpp)

@@ -16,19 +16,8 @@ namespace moire {
 // lat-long OpenEXR file needs no remapping). Cube faces follow the Vulkan spec exactly.
 enum class EnvMapType { LatLong, Sphere, Cube, Paraboloid };
 
-inline const char* toString(EnvMapType t) {
-  switch (t) {
-    case EnvMapType::LatLong:
-      return "latlong";
-    case EnvMapType::Sphere:
-      return "sphere";
-    case EnvMapType::Cube:
-      return "cube";
-    case EnvMapType::Paraboloid:
-      return "paraboloid";
-  }
-  return "?";
-}
+// The map type's name (core/enum_names.hpp holds the list).
+const char* toString(EnvMapType t);
 
 // Parses "latlong", "sphere", "cube" or "paraboloid"; false when `s` is none of them.
 inline bool parseEnvMapType(const std::string& s, EnvMapType& out) {

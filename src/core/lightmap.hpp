@@ -1,8 +1,9 @@
 #pragma once
-// Light maps (issue 7): a material's precomputed lighting, a linear RGB texture over one of its
-// UV sets, baked by `moire bake lightmap` (src/ref/lightmap_bake) and applied by both renderers
-// (shaders/include/lightmap.glsl, src/ref/lightmap.cpp). The scene file or the glTF material sets
-// it as the `lightmap` block of the material's moire extras (docs/SCENE_FORMAT.md).
+// Light maps (docs/techniques/light-maps.md): a material's precomputed lighting, a linear RGB
+// texture over one of its UV sets, baked by `moire bake lightmap` (src/ref/lightmap_bake) and
+// applied by both renderers (shaders/include/lightmap.glsl, src/ref/lightmap.cpp). The scene file
+// or the glTF material sets it as the `lightmap` block of the material's moire extras
+// (docs/SCENE_FORMAT.md).
 #include <memory>
 #include <optional>
 #include <string>
@@ -22,17 +23,8 @@ namespace moire {
 //   only:     base.rgb = L: the light map alone on a white surface (for looking at a bake).
 enum class LightmapMode { Multiply = 0, Ambient = 1, Only = 2 };
 
-inline const char* toString(LightmapMode m) {
-  switch (m) {
-    case LightmapMode::Multiply:
-      return "multiply";
-    case LightmapMode::Ambient:
-      return "ambient";
-    case LightmapMode::Only:
-      return "only";
-  }
-  return "?";
-}
+// The mode's name (core/enum_names.hpp holds the list).
+const char* toString(LightmapMode m);
 
 struct LightmapSettings {
   bool enabled = false;  // the material has a lightmap block

@@ -105,38 +105,4 @@ ResolvedMapping resolveMapping(const MappingSettings& m, const Aabb& bounds,
   return r;
 }
 
-const char* toString(MappingType t) {
-  switch (t) {
-    case MappingType::Uv:
-      return "uv";
-    case MappingType::Planar:
-      return "planar";
-    case MappingType::Cylinder:
-      return "cylinder";
-    case MappingType::Sphere:
-      return "sphere";
-    case MappingType::Cube:
-      return "cube";
-    case MappingType::Projective:
-      return "projective";
-  }
-  return "?";
-}
-
-const char* toString(DebugView v) {
-  switch (v) {
-    case DebugView::None:
-      return "none";
-    case DebugView::DistortionAngle:
-      return "distortion_angle";
-    case DebugView::DistortionArea:
-      return "distortion_area";
-    case DebugView::StretchL2:
-      return "stretch_l2";
-    case DebugView::StretchLinf:
-      return "stretch_linf";
-  }
-  return "?";
-}
-
 }  // namespace moire

@@ -9,13 +9,6 @@
 
 namespace moire {
 
-const char* toString(EnvSource s) {
-  return s == EnvSource::Probe ? "probe" : "file";
-}
-const char* toString(ReflectionMethod m) {
-  return m == ReflectionMethod::Raytrace ? "raytrace" : "lookup";
-}
-
 bool ProbeSettings::hidden(int draw) const {
   return std::binary_search(hiddenDraws.begin(), hiddenDraws.end(), draw);
 }

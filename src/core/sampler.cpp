@@ -4,39 +4,6 @@
 
 namespace moire {
 
-const char* toString(Filter f) {
-  return f == Filter::Nearest ? "nearest" : "linear";
-}
-const char* toString(MipmapMode m) {
-  return m == MipmapMode::Nearest ? "nearest" : "linear";
-}
-const char* toString(AddressMode a) {
-  switch (a) {
-    case AddressMode::Repeat:
-      return "repeat";
-    case AddressMode::MirroredRepeat:
-      return "mirrored_repeat";
-    case AddressMode::ClampToEdge:
-      return "clamp_to_edge";
-    case AddressMode::ClampToBorder:
-      return "clamp_to_border";
-    case AddressMode::MirrorClampToEdge:
-      return "mirror_clamp_to_edge";
-  }
-  return "?";
-}
-const char* toString(BorderColor b) {
-  switch (b) {
-    case BorderColor::TransparentBlack:
-      return "transparent_black";
-    case BorderColor::OpaqueBlack:
-      return "opaque_black";
-    case BorderColor::OpaqueWhite:
-      return "opaque_white";
-  }
-  return "?";
-}
-
 std::string SamplerDesc::to_string() const {
   std::ostringstream s;
   s << "SamplerDesc{mag=" << toString(magFilter) << " min=" << toString(minFilter)

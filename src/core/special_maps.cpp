@@ -14,26 +14,6 @@ bool usesTexture3D(SpecialMode m) {
   return m == SpecialMode::Wood;
 }
 
-const char* toString(SpecialMode m) {
-  switch (m) {
-    case SpecialMode::None:
-      return "none";
-    case SpecialMode::Isophote:
-      return "isophote";
-    case SpecialMode::Toon:
-      return "toon";
-    case SpecialMode::Contour:
-      return "contour";
-    case SpecialMode::Wood:
-      return "wood";
-    case SpecialMode::PreClassification:
-      return "pre_classification";
-    case SpecialMode::PostClassification:
-      return "post_classification";
-  }
-  return "?";
-}
-
 namespace {
 
 uint8_t unorm8(float v) {
