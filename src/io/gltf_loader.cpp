@@ -3,7 +3,6 @@
 // kept encoded by tinygltf and decoded with OpenImageIO (image_io), and accessors are read and
 // bounds-checked here before a single byte is interpreted. Section numbers cite the glTF 2.0 spec.
 #include "io/gltf_loader.hpp"
-#include "io/reflection_block.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,7 +24,9 @@
 
 #include "core/error.hpp"
 #include "core/limits.hpp"
+#include "io/field_schema.hpp"
 #include "io/image_io.hpp"
+#include "io/lightmap_block.hpp"
 #include "io/mapping_block.hpp"
 #include "io/reflection_block.hpp"
 #include "io/scene_file.hpp"
@@ -1112,12 +1113,6 @@ struct MoireBlock {
 };
 using MoireBlocks = std::map<std::string, MoireBlock>;
 
-std::string knownBlocks() {
-  std::string list;
-  for (const std::string& k : materialBlockNames()) list += (list.empty() ? "" : ", ") + k;
-  return list;
-}
-
 // moire's material extension: "extras": {"moire": {"<block>": {...}}}, then the scene file's
 // materials["*"] and materials["<name>"] (or the index as text), each block replacing the one
 // before. Other keys of extras are the author's and are left alone; unknown keys inside
@@ -1132,7 +1127,7 @@ MoireBlocks moireBlocksOf(const tg::Material& src, size_t index, const std::stri
     for (const std::string& key : moire.Keys()) {
       const std::string f = field + ".extras.moire." + key;
       if (std::find(known.begin(), known.end(), key) == known.end())
-        ctx.fail(f, "unknown block; known blocks: " + knownBlocks());
+        ctx.fail(f, schema::unknownBlockMessage(known));
       nlohmann::json v = toJson(moire.Get(key));
       if (!v.is_object()) ctx.fail(f, "expected an object");
       blocks[key] = {std::move(v), ctx.file, f};
@@ -1156,15 +1151,14 @@ TextureSettings textureOverridesOf(const MoireBlocks& blocks) {
   return parseTextureOverrides(it->second.value.dump(), it->second.file, it->second.field);
 }
 
-// The `lightmap` block (issue 7; core/lightmap.hpp, docs/SCENE_FORMAT.md "Light maps"):
-//   {"image": "floor_ao.exr", "texcoord": 0 | 1, "mode": "multiply" | "ambient" | "only",
-//    "intensity": 1, "enabled": true}
-// `image` is relative to the file the block is in: a glTF's extras resolve against the glTF's
-// folder and must stay inside it (as images[i].uri do), a scene file's against the scene file's
-// folder. `texcoord` defaults to 1 when a primitive using the material has TEXCOORD_1, else 0.
-// The image is read here (linear RGB: EXR/HDR as is, PNG sRGB-decoded); when it cannot be read
-// the error is kept and thrown by a renderer that draws the material (LightmapSettings::require),
-// so `moire bake lightmap` can write a light map that does not exist yet.
+// The `lightmap` block (fields read by io/lightmap_block.hpp; core/lightmap.hpp,
+// docs/SCENE_FORMAT.md "Light maps"). `image` is relative to the file the block is in: a glTF's
+// extras resolve against the glTF's folder and must stay inside it (as images[i].uri do), a scene
+// file's against the scene file's folder. `texcoord` defaults to 1 when a primitive using the
+// material has TEXCOORD_1, else 0. The image is read here (linear RGB: EXR/HDR as is, PNG
+// sRGB-decoded); when it cannot be read the error is kept and thrown by a renderer that draws the
+// material (LightmapSettings::require), so `moire bake lightmap` can write a light map that does
+// not exist yet.
 LightmapSettings lightmapOf(const MoireBlocks& blocks, const tg::Model& m, size_t index,
                             const Context& ctx) {
   LightmapSettings lm;
@@ -1174,48 +1168,18 @@ LightmapSettings lightmapOf(const MoireBlocks& blocks, const tg::Model& m, size_
   auto fail = [&](const std::string& f, const std::string& msg) {
     throw InputError(b.file, b.field + (f.empty() ? "" : "." + f), msg);
   };
-  for (const auto& [key, v] : b.value.items())
-    if (key != "image" && key != "texcoord" && key != "mode" && key != "intensity" &&
-        key != "enabled")
-      fail(key, "unknown field; known: image, texcoord, mode, intensity, enabled");
-  lm.enabled = true;
-  if (auto e = b.value.find("enabled"); e != b.value.end()) {
-    if (!e->is_boolean()) fail("enabled", "expected true or false, got " + e->dump());
-    lm.enabled = e->get<bool>();
-  }
+  const LightmapBlock block = parseLightmapBlock(b.value, b.file, b.field);
+  lm.enabled = block.enabled;
   if (!lm.enabled) return lm;
   lm.texcoord = 0;
   for (const tg::Mesh& mesh : m.meshes)
     for (const tg::Primitive& p : mesh.primitives)
       if (p.material == static_cast<int>(index) && p.attributes.count("TEXCOORD_1"))
         lm.texcoord = 1;
-  if (auto t = b.value.find("texcoord"); t != b.value.end()) {
-    if (!t->is_number_integer() || (t->get<int64_t>() != 0 && t->get<int64_t>() != 1))
-      fail("texcoord", "expected 0 (TEXCOORD_0) or 1 (TEXCOORD_1), got " + t->dump());
-    lm.texcoord = static_cast<int>(t->get<int64_t>());
-  }
-  if (auto mo = b.value.find("mode"); mo != b.value.end()) {
-    const std::string v = mo->is_string() ? mo->get<std::string>() : "";
-    if (v == "multiply")
-      lm.mode = LightmapMode::Multiply;
-    else if (v == "ambient")
-      lm.mode = LightmapMode::Ambient;
-    else if (v == "only")
-      lm.mode = LightmapMode::Only;
-    else
-      fail("mode",
-           "value " + mo->dump() + " is not allowed; allowed: one of multiply, ambient, only");
-  }
-  if (auto in = b.value.find("intensity"); in != b.value.end()) {
-    if (!in->is_number() || !(in->get<double>() >= 0.0) || !std::isfinite(in->get<double>()))
-      fail("intensity", "expected a number >= 0, got " + in->dump());
-    lm.intensity = static_cast<float>(in->get<double>());
-  }
-  auto im = b.value.find("image");
-  if (im == b.value.end()) fail("image", "required: the light-map image (e.g. \"floor_ao.exr\")");
-  if (!im->is_string() || im->get<std::string>().empty())
-    fail("image", "expected a non-empty file name, got " + im->dump());
-  lm.image = im->get<std::string>();
+  lm.texcoord = block.texcoord.value_or(lm.texcoord);
+  lm.mode = block.mode;
+  lm.intensity = block.intensity;
+  lm.image = block.image;
   const fs::path rel(lm.image);
   const bool fromGltf = b.file == ctx.file;
   fs::path full;
@@ -1274,7 +1238,7 @@ Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t ind
   mat.doubleSided = src.doubleSided;
   mat.unlit = src.extensions.count("KHR_materials_unlit") > 0;
   mat.textureOverrides = textureOverridesOf(blocks);
-  mat.lightmap = lightmapOf(blocks, m, index, ctx);  // issue 7
+  mat.lightmap = lightmapOf(blocks, m, index, ctx);
   if (auto it = blocks.find("mapping"); it != blocks.end())
     mat.mapping = parseMappingBlock(it->second.value, it->second.file, it->second.field);
   if (auto it = blocks.find("reflection"); it != blocks.end())

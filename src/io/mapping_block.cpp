@@ -1,119 +1,74 @@
 #include "io/mapping_block.hpp"
 
-#include <algorithm>
-#include <cmath>
 #include <vector>
 
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
-#include "core/error.hpp"
+#include "io/field_schema.hpp"
 
 namespace moire {
 namespace {
 
 using json = nlohmann::json;
+using namespace schema;
+using Entry = schema::Field<MappingSettings>;
 
-const std::vector<std::string>& typeNames() {  // MappingType order
-  static const std::vector<std::string> n = {"uv",     "planar", "cylinder",
-                                             "sphere", "cube",   "projective"};
-  return n;
+glm::vec3 vec3Of(const json& v) {
+  return {v[0].get<float>(), v[1].get<float>(), v[2].get<float>()};
 }
 
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
+// The block's table (the scene file's mechanism, io/field_schema.hpp); docs/SCENE_FORMAT.md
+// "Material block `mapping`" describes each field. Every field is optional: MappingSettings'
+// defaults, or the primitive's bounds where the doc says "absent".
+const std::vector<Entry>& fields() {
+  static const std::vector<Entry> f = {
+      {"type", Type::String, kOptional, names<MappingType>(), "The proxy shape.",
+       [](MappingSettings& m, const json& v) { m.type = enumOf<MappingType>(v); }},
+      {"axis", Type::Vec3, kOptional, nonZero(), "The proxy's axis.",
+       [](MappingSettings& m, const json& v) { m.axis = vec3Of(v); }},
+      {"origin", Type::Vec3, kOptional, any(), "The proxy's centre, object space.",
+       [](MappingSettings& m, const json& v) { m.origin = vec3Of(v); }},
+      {"size", Type::Vec3, kOptional, above(0), "The proxy's extents.",
+       [](MappingSettings& m, const json& v) { m.size = vec3Of(v); }},
+      {"repeat", Type::Vec2, kOptional, above(0), "Texture repeats across the proxy.",
+       [](MappingSettings& m, const json& v) {
+         m.repeat = {v[0].get<float>(), v[1].get<float>()};
+       }},
+      {"projector.position", Type::Vec3, kOptional, any(), "The projector's eye, world space.",
+       [](MappingSettings& m, const json& v) { m.projector.position = vec3Of(v); }},
+      {"projector.target", Type::Vec3, kOptional, any(), "The point it looks at.",
+       [](MappingSettings& m, const json& v) { m.projector.target = vec3Of(v); }},
+      {"projector.up", Type::Vec3, kOptional, nonZero(), "Its up direction.",
+       [](MappingSettings& m, const json& v) { m.projector.up = vec3Of(v); }},
+      {"projector.fov", Type::Number, kOptional, open(0, 180), "Vertical field of view, degrees.",
+       [](MappingSettings& m, const json& v) { m.projector.fovDegrees = v.get<float>(); }},
+      {"projector.aspect", Type::Number, kOptional, open(0, 1e6), "Width / height.",
+       [](MappingSettings& m, const json& v) { m.projector.aspect = v.get<float>(); }},
+  };
+  return f;
 }
-
-struct Reader {
-  const std::string& file;
-  std::string field;
-
-  [[noreturn]] void fail(const std::string& key, const std::string& msg) const {
-    throw InputError(file, field + "." + key, msg);
-  }
-  void onlyKeys(const json& obj, const std::vector<std::string>& keys) const {
-    for (auto it = obj.begin(); it != obj.end(); ++it)
-      if (std::find(keys.begin(), keys.end(), it.key()) == keys.end())
-        fail(it.key(), "unknown field; known fields here: " + join(keys));
-  }
-  template <int N>
-  glm::vec<N, float> vec(const json& obj, const std::string& key, bool positive,
-                         bool nonZero) const {
-    const json& v = obj.at(key);
-    if (!v.is_array() || v.size() != N)
-      fail(key, "expected an array of " + std::to_string(N) + " numbers, got " + v.dump());
-    glm::vec<N, float> out;
-    bool any = false;
-    for (int i = 0; i < N; ++i) {
-      if (!v[i].is_number()) fail(key, "expected numbers, got " + v.dump());
-      const double d = v[i].get<double>();
-      if (!std::isfinite(d) || std::abs(d) > 3.0e38 || (positive && !(d > 0.0)))
-        fail(key, "value " + v.dump() +
-                      " is not allowed; allowed: " + (positive ? "each > 0" : "finite numbers"));
-      out[i] = static_cast<float>(d);
-      any = any || out[i] != 0.0f;
-    }
-    if (nonZero && !any) fail(key, "value " + v.dump() + " is not allowed; allowed: non-zero");
-    return out;
-  }
-  // A number in the open interval (lo, hi).
-  float number(const json& obj, const std::string& key, double lo, double hi,
-               const char* allowed) const {
-    const json& v = obj.at(key);
-    if (!v.is_number()) fail(key, "expected a number, got " + v.dump());
-    const double d = v.get<double>();
-    if (!std::isfinite(d) || !(d > lo) || !(d < hi))
-      fail(key, "value " + v.dump() + " is not allowed; allowed: " + allowed);
-    return static_cast<float>(d);
-  }
-};
 
 }  // namespace
 
 MappingSettings parseMappingBlock(const json& block, const std::string& file,
                                   const std::string& field) {
-  const Reader r{file, field};
-  if (!block.is_object())
-    throw InputError(file, field,
-                     "expected an object with fields type, axis, origin, size, repeat, projector");
-  r.onlyKeys(block, {"type", "axis", "origin", "size", "repeat", "projector"});
+  const Fail fail = blockFail(file, field);
   MappingSettings m;
-  if (block.contains("type")) {
-    const json& t = block.at("type");
-    const auto& names = typeNames();
-    const auto it =
-        t.is_string() ? std::find(names.begin(), names.end(), t.get<std::string>()) : names.end();
-    if (it == names.end())
-      r.fail("type", "value " + t.dump() + " is not allowed; allowed: one of " + join(names));
-    m.type = static_cast<MappingType>(it - names.begin());
+  read(fields(), block, m, fail);
+  if (!block.contains("projector")) {
+    if (m.type == MappingType::Projective)
+      raise(fail, "projector", "required for type projective (at least its position)");
+    return m;
   }
-  if (block.contains("axis")) m.axis = r.vec<3>(block, "axis", false, true);
-  if (block.contains("origin")) m.origin = r.vec<3>(block, "origin", false, false);
-  if (block.contains("size")) m.size = r.vec<3>(block, "size", true, false);
-  if (block.contains("repeat")) m.repeat = r.vec<2>(block, "repeat", true, false);
-  if (block.contains("projector")) {
-    const json& p = block.at("projector");
-    const Reader pr{file, field + ".projector"};
-    if (!p.is_object())
-      r.fail("projector", "expected an object with fields position, target, up, fov, aspect");
-    pr.onlyKeys(p, {"position", "target", "up", "fov", "aspect"});
-    ProjectorSettings& ps = m.projector;
-    if (p.contains("position")) ps.position = pr.vec<3>(p, "position", false, false);
-    if (p.contains("target")) ps.target = pr.vec<3>(p, "target", false, false);
-    if (p.contains("up")) ps.up = pr.vec<3>(p, "up", false, true);
-    if (p.contains("fov")) ps.fovDegrees = pr.number(p, "fov", 0.0, 180.0, "(0, 180)");
-    if (p.contains("aspect")) ps.aspect = pr.number(p, "aspect", 0.0, 1e6, "(0, 1e6)");
-    // glm::lookAt needs a view direction and an up that is not parallel to it.
-    const glm::vec3 dir = ps.target - ps.position;
-    if (glm::length(dir) == 0.0f)
-      pr.fail("target", "must differ from projector.position (the projector looks along it)");
-    if (glm::length(glm::cross(glm::normalize(dir), glm::normalize(ps.up))) < 1e-4f)
-      pr.fail("up", "must not be parallel to the direction from position to target");
-  } else if (m.type == MappingType::Projective) {
-    r.fail("projector", "required for type projective (at least its position)");
-  }
+  // glm::lookAt needs a view direction and an up that is not parallel to it.
+  const ProjectorSettings& ps = m.projector;
+  const glm::vec3 dir = ps.target - ps.position;
+  if (glm::length(dir) == 0.0f)
+    raise(fail, "projector.target",
+          "must differ from projector.position (the projector looks along it)");
+  if (glm::length(glm::cross(glm::normalize(dir), glm::normalize(ps.up))) < 1e-4f)
+    raise(fail, "projector.up", "must not be parallel to the direction from position to target");
   return m;
 }
 

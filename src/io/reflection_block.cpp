@@ -1,29 +1,26 @@
 #include "io/reflection_block.hpp"
 
-#include <cmath>
+#include <vector>
 
-#include "core/error.hpp"
+#include "io/field_schema.hpp"
 
 namespace moire {
 
 ReflectionMaterial parseReflectionBlock(const nlohmann::json& b, const std::string& file,
                                         const std::string& field) {
+  using schema::Type;
+  // The block's table (the scene file's mechanism, io/field_schema.hpp). A block means a
+  // reflective material, so factor defaults to 1 here (ReflectionMaterial's own 0 is "no block").
+  static const std::vector<schema::Field<ReflectionMaterial>> kFields = {
+      {"factor", Type::Number, schema::dflt(1.0), schema::closed(0, 1),
+       "Mix of the mirror reflection.",
+       [](ReflectionMaterial& r, const schema::json& v) { r.factor = v.get<float>(); }},
+      {"roughness", Type::Number, schema::dflt(0.0), schema::closed(0, 1),
+       "Blur (core/environment.hpp reflectionLod).",
+       [](ReflectionMaterial& r, const schema::json& v) { r.roughness = v.get<float>(); }},
+  };
   ReflectionMaterial r;
-  if (!b.is_object())
-    throw InputError(file, field, "expected an object with fields factor, roughness");
-  r.factor = 1.0f;  // a reflection block means a reflective material
-  for (const auto& [key, value] : b.items()) {
-    float* dst = key == "factor" ? &r.factor : key == "roughness" ? &r.roughness : nullptr;
-    if (!dst)
-      throw InputError(file, field + "." + key, "unknown field; known fields: factor, roughness");
-    if (!value.is_number() || !std::isfinite(value.get<double>()))
-      throw InputError(file, field + "." + key, "expected a number in [0, 1], got " + value.dump());
-    const double v = value.get<double>();
-    if (v < 0.0 || v > 1.0)
-      throw InputError(file, field + "." + key,
-                       "value " + value.dump() + " is out of range; allowed: [0, 1]");
-    *dst = static_cast<float>(v);
-  }
+  schema::read(kFields, b, r, schema::blockFail(file, field));
   return r;
 }
 

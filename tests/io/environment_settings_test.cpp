@@ -1,5 +1,5 @@
-// render.environment (issue 4): defaults, the map read relative to the scene file with the sphere
-// frame applied, and bad input reported under the field that caused it.
+// render.environment (docs/techniques/environment-maps.md): defaults, the map read relative to the
+// scene file with the sphere frame applied, and bad input reported under the field that caused it.
 #include <filesystem>
 #include <string>
 
@@ -126,7 +126,7 @@ TEST(IoEnvironment, ReflectionBlockFromGltfSceneFileAndSet) {
   doc["materials"][0]["extras"]["moire"]["reflection"]["roughness"] = "rough";
   test::writeText(gltf, doc.dump());
   EXPECT_INPUT_ERROR(loadSceneGltf(parseSceneFile(head + "}", "s.json")),
-                     "materials[0].extras.moire.reflection.roughness", "expected a number");
+                     "materials[0].extras.moire.reflection.roughness", "expected a finite number");
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// The `lightmap` material block (issue 7, docs/SCENE_FORMAT.md "Light maps"): fields, defaults,
+// The `lightmap` material block (docs/SCENE_FORMAT.md "Light maps"): fields, defaults,
 // where the image is found, and errors that name the field where the block was written.
 #include <gtest/gtest.h>
 
@@ -68,7 +68,7 @@ TEST(IoLightmapBlock, ErrorsNameTheField) {
   EXPECT_INPUT_ERROR(load(R"({"image": "a.exr", "mode": "add"})"), "materials.floor.lightmap.mode",
                      "one of multiply, ambient, only");
   EXPECT_INPUT_ERROR(load(R"({"image": "a.exr", "texcoord": 2})"),
-                     "materials.floor.lightmap.texcoord", "expected 0");
+                     "materials.floor.lightmap.texcoord", "allowed: one of 0, 1");
   EXPECT_INPUT_ERROR(load(R"({"image": "a.exr", "intensity": -1})"),
                      "materials.floor.lightmap.intensity", ">= 0");
   EXPECT_INPUT_ERROR(load(R"({"image": "a.exr", "colour": 1})"), "materials.floor.lightmap.colour",
