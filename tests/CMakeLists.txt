@@ -29,11 +29,20 @@ add_test(NAME Scenes.MatchTheirGenerator
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/make_scenes.py --check
           --out ${PROJECT_SOURCE_DIR}/scenes)
 
+# The technique index (docs/techniques/README.md) names only files that exist and every shader,
+# parity test and technique page; every relative link in the docs resolves. The self-test shows the
+# checks catch stale input.
+add_test(NAME Docs.TechniqueIndexMatchesTheTree
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_docs.py --root ${PROJECT_SOURCE_DIR})
+add_test(NAME Docs.TechniqueIndexCatchesStaleRows
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_docs.py --self-test
+          --root ${PROJECT_SOURCE_DIR})
+
 # Formatting blocks like a failing test: every C++ file of the project matches .clang-format.
 find_program(CLANG_FORMAT clang-format REQUIRED)
 add_test(NAME Format.ClangFormat
   COMMAND sh -c "git ls-files -z 'src/*.cpp' 'src/*.hpp' 'tests/*.cpp' 'tests/*.hpp' 'shaders/include/*.h' | xargs -0 '${CLANG_FORMAT}' --dry-run --Werror"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
-# Reliability (issue 10): bad-input corpus, fault injection, determinism, soak.
+# Reliability (docs/TESTING.md): bad-input corpus, fault injection, determinism, soak.
 add_subdirectory(reliability)

@@ -279,7 +279,7 @@ def default_scene(out):
 
 
 def checker_floor_scene(out):
-    """The grazing checkerboard of `moire texture-quality` (issue 3): a floor of 8x8-check tiles
+    """The grazing checkerboard of `moire texture-quality`: a floor of 8x8-check tiles
     seen from 0.3 units above it, so one image holds magnification at the bottom, minification
     towards the horizon and anisotropy ratios up to 16 and beyond; unlit, so the pixels are the
     filtered texture."""
@@ -301,7 +301,7 @@ def checker_floor_scene(out):
 
 
 def mip_filters_scene(out):
-    """The mip filters' scene (issue 3, render.texture.mip_generation / mip_filter): the checker
+    """The mip filters' scene (render.texture.mip_generation / mip_filter): the checker
     floor's view of a 250x250 zone plate, a non-power-of-two size whose chain has odd levels
     (125 -> 62, 31 -> 15, ...) where the blit chain resamples bilinearly and the compute box
     takes 3 taps, and whose rings reach the Nyquist frequency at the edge, where the box filter
@@ -324,7 +324,7 @@ def mip_filters_scene(out):
 
 
 def affine_quad_scene(out):
-    """The affine-interpolation demo (issue 3, render.texture.interpolation): one large
+    """The affine-interpolation demo (render.texture.interpolation): one large
     checkerboard quad (two triangles) seen at a steep angle, wholly in front of the near plane.
     The scene file sets `affine`, where the texture bends along the diagonal shared by the two
     triangles; `--set render.texture.interpolation=perspective` shows the correct image."""
@@ -377,8 +377,8 @@ def post_aa_scene(out, stem, sphere_segments, sphere_rings):
         f.write("\n")
 
 
-# Geometry-AA scenes (issue 5, docs/FEATURES.md "Geometry AA"): white unlit shapes on black under
-# an orthographic camera with one world unit per pixel (world (x, y) = framebuffer
+# Geometry-AA scenes (docs/techniques/msaa-and-sample-patterns.md): white unlit shapes on black
+# under an orthographic camera with one world unit per pixel (world (x, y) = framebuffer
 # (x - W/2, H/2 - y)), so every edge sits at an exact, chosen sub-pixel position. Every vertex lies
 # inside the image or on its border: a device may clip primitives that reach outside the viewport
 # in float, which moves an edge by up to half a snapping step (measured on lavapipe: a sample
@@ -467,7 +467,7 @@ def aa_edge_scene(out, case):
 
 
 def tree_texture(size=256):
-    """A cut-out tree (issue 5, alpha-tested geometry): trunk, branches 2 .. 6 texels wide and a
+    """A cut-out tree (alpha-tested geometry): trunk, branches 2 .. 6 texels wide and a
     canopy of discs, alpha 1 inside and 0 outside, so every silhouette edge is an alpha-test
     edge. Made here, no third-party content."""
     def seg_dist(px, py, ax, ay, bx, by):
@@ -505,7 +505,7 @@ def foliage_scene(out):
     """scenes/aa_foliage.json: one MASK quad with the cut-out tree, seen head-on by an
     orthographic camera; the texture is minified about 2x, so the thin branches and the canopy's
     holes are sub-pixel alpha-test edges: alpha test vs alpha to coverage vs sample shading vs
-    FSAA (docs/FEATURES.md, Geometry AA)."""
+    FSAA (docs/techniques/alpha-to-coverage.md)."""
     stem = "aa_foliage"
     g = Gltf()
     tex = g.texture(stem + "_tree.png", tree_texture(), g.sampler())
@@ -528,9 +528,9 @@ def foliage_scene(out):
 
 
 # --------------------------------------------------------------------------------------------
-# Environment mapping (issue 4): one analytic environment written in all four
+# Environment mapping: one analytic environment written in all four
 # parameterizations, and reflective spheres in it. The inverse maps (texel centre -> direction)
-# follow docs/FEATURES.md "Environment maps" (src/ref/envmap.cpp latlongDir, sphereDir, cubeDir,
+# follow docs/techniques/environment-maps.md (src/ref/envmap.cpp latlongDir, sphereDir, cubeDir,
 # paraboloidDir), so the four files show the same surroundings.
 
 
@@ -634,8 +634,8 @@ def envmap_scenes(out):
     """scenes/envmap_<type>.json: a mirror-like sphere (reflection factor 0.9 over a gold base
     colour) in the procedural environment, the map drawn as the background, one scene per map
     type plus the cube map through the manual face lookup; scenes/envmap_rough.json: three
-    spheres of roughness 0, 0.3 and 0.6 in the lat-long map (docs/FEATURES.md "Environment
-    mapping"). The maps are small PNGs (sRGB 8-bit) made here, so the scenes need no assets."""
+    spheres of roughness 0, 0.3 and 0.6 in the lat-long map (docs/techniques/environment-maps.md).
+    The maps are small PNGs (sRGB 8-bit) made here, so the scenes need no assets."""
     folder = os.path.join(out, "envmap")
     os.makedirs(folder, exist_ok=True)
     for kind, png in env_maps().items():
@@ -677,7 +677,7 @@ def envmap_scenes(out):
           camera={"position": [0.0, 0.4, 4.6], "target": [0.0, 0.0, 0.0], "fov": 45},
           size=(384, 160))
 # --------------------------------------------------------------------------------------------
-# Light maps (issue 7): boxes on a floor with a second, non-overlapping UV set (TEXCOORD_1) for
+# Light maps: boxes on a floor with a second, non-overlapping UV set (TEXCOORD_1) for
 # the light maps that `moire bake lightmap` computes (tools/bake_lightmaps.sh writes the .exr
 # files next to the glTF; they are committed, not generated here).
 
@@ -765,8 +765,9 @@ def lightmap_scene(out):
         "lightmap_only": {"materials": {m: {"lightmap": {
             "image": "lightmap/" + m + "_ao.exr", "texcoord": 1, "mode": "only"}}
             for m in ("floor", "boxes")}},
-        # Diffuse irradiance from the environment of issue 4 (scenes/envmap/env_latlong.png: sky,
-        # checker ground, four coloured lights) baked into *_env.exr, brightened by 1.5.
+        # Diffuse irradiance from the procedural environment of the envmap scenes
+        # (scenes/envmap/env_latlong.png: sky, checker ground, four coloured lights) baked into
+        # *_env.exr, brightened by 1.5.
         "lightmap_env": {
             "render": {"environment": {"map": "envmap/env_latlong.png", "type": "latlong"}},
             "materials": {m: {"lightmap": {"image": "lightmap/" + m + "_env.exr", "texcoord": 1,
@@ -777,7 +778,7 @@ def lightmap_scene(out):
         with open(os.path.join(out, stem + ".json"), "w") as f:
             json.dump(scene, f, indent=2)
             f.write("\n")
-# Environment mapping (issue 4): the room of `moire envmap error-study`.
+# Environment mapping: the room of `moire envmap error-study`.
 
 
 def room_wall_texture(base, accent, size=64, cells=4):
@@ -865,7 +866,7 @@ def env_room_scene(out):
 
 
 # --------------------------------------------------------------------------------------------
-# Special texture maps (issue 7, docs/FEATURES.md "Special texture maps"): every material carries
+# Special texture maps (docs/techniques/special-maps.md): every material carries
 # its `special` block in extras.moire (the scene file can replace it with materials.<name>.special).
 
 
@@ -915,9 +916,9 @@ def write_scene(out, stem, scene):
 
 
 # --------------------------------------------------------------------------------------------
-# Projection mappings and the distortion heat map (issue 7, docs/FEATURES.md "Projection
-# mappings"). Each mesh's TEXCOORD_0 is the scene's mapping sampled at the vertices, so the
-# heat-map scenes (render.debug) measure the very mapping the mapping scenes compute per fragment.
+# Projection mappings and the distortion heat map (docs/techniques/projection-mappings.md).
+# Each mesh's TEXCOORD_0 is the scene's mapping sampled at the vertices, so the heat-map scenes
+# (render.debug) measure the very mapping the mapping scenes compute per fragment.
 
 
 def torus(big_r=1.0, small_r=0.4, segments=48, rings=24):

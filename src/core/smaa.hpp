@@ -15,7 +15,7 @@
 
 namespace moire {
 
-// The SMAA presets (SMAA.hlsl "SMAA_PRESET_*", ../shared/REFERENCE-NOTES.md): threshold, max
+// The SMAA presets (SMAA.hlsl "SMAA_PRESET_*", docs/CONVENTIONS.md): threshold, max
 // orthogonal search steps (each step covers two pixels) and max diagonal search steps.
 struct SmaaPresetValues {
   float threshold;
@@ -135,7 +135,7 @@ struct SmaaPassImages {
   ImageF edges, weights;
 };
 
-// Depth edges in scene renders (docs/FEATURES.md SMAA): whether render.post asks for the
+// Depth edges in scene renders (docs/techniques/smaa.md): whether render.post asks for the
 // frame's depth, and what FSAA hands on — both paths use these.
 inline bool smaaNeedsDepth(const PostSettings& p) {
   return p.method == PostMethod::Smaa && p.smaa.edgeMode == SmaaEdgeMode::Depth;

@@ -1,6 +1,7 @@
-// Special texture maps (issue 7): the GPU path on lavapipe against the CPU reference for every
-// mode of the material block `special`, and the measurement that post-classification draws a
-// thin isoline where the analytic contour lies while pre-classification loses it.
+// Special texture maps (docs/techniques/special-maps.md): the GPU path on lavapipe against the CPU
+// reference for every mode of the material block `special`, and the measurement that
+// post-classification draws a thin isoline where the analytic contour lies while pre-classification
+// loses it.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -121,7 +122,7 @@ void expectSpecialParity(const Scene& scene, const RenderSettings& s, double max
 
 // 1D modes: R8G8B8A8_UNORM texels, LINEAR in the texture and between levels, with the LOD the
 // shader computes exactly (special_maps.glsl): lavapipe's fixed-point path quantizes the linear
-// weights and the mip weight to 8 bits (REFERENCE-NOTES "bilinear, REPEAT / CLAMP_TO_EDGE": 4
+// weights and the mip weight to 8 bits (docs/CONVENTIONS.md "bilinear, REPEAT / CLAMP_TO_EDGE": 4
 // steps). The 1D coordinate is float math on interpolated normals on both paths (rounding ~1e-7,
 // i.e. 2.6e-5 texel at 256 texels): no visible difference.
 constexpr ParityGate k1DGate{4 * kStep, 0.0, 4 * kStep,
@@ -164,7 +165,7 @@ TEST(SpecialParity, ContourLinesObjectAndWorld) {
 
 // 4x MSAA (coverage per sample, shading once per pixel at the centre): the special varyings and
 // derivatives as without MSAA. Centroid and emulated sample locations are not at parity yet
-// (docs/FEATURES.md "Special texture maps", limits).
+// (docs/techniques/special-maps.md, "Limits").
 TEST(SpecialParity, ContourLinesUnderMsaa) {
   SpecialMaps sp;
   sp.mode = SpecialMode::Contour;
@@ -261,7 +262,7 @@ TEST(SpecialParity, PostClassificationKeepsSharpContours) {
     Renderer& r = gpu ? gpuRenderer() : cpuRenderer();
     const ImageF pre = r.render(classificationScene(SpecialMode::PreClassification), s);
     const ImageF post = r.render(classificationScene(SpecialMode::PostClassification), s);
-    // The measured extremes over the 16 profiles, printed for docs/FEATURES.md.
+    // The measured extremes over the 16 profiles, printed for docs/techniques/special-maps.md.
     float preMin = 1e9f, postMax = 0.0f, preStep = 0.0f, postStep = 1e9f, offBy = 0.0f;
     for (const float xIso : {-24.0f, -8.0f, 8.0f, 24.0f})
       for (const int y : {5, 20, 40, 60}) {
