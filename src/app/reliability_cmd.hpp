@@ -1,5 +1,5 @@
 #pragma once
-// Issue 10 (reliability): the load-limit and time-out flags every command takes, and the hidden
+// Reliability (docs/TESTING.md): the load-limit and time-out flags every command takes, and the hidden
 // `moire soak` command that renders one scene many times in one process and reports resident and
 // device memory growth and whether every output was byte-identical (docs/TESTING.md).
 #include <CLI/CLI.hpp>
