@@ -1,7 +1,7 @@
 # moire_ref: the CPU reference renderer. Pure CPU: no Vulkan, no GLFW (tests/CMakeLists.txt has a
 # check that fails on a forbidden include). Strict IEEE arithmetic: no fast-math, no FMA
 # contraction, so results do not depend on the optimiser.
-add_library(moire_ref STATIC cpu_renderer.cpp mip.cpp post.cpp raster.cpp sampler.cpp
+add_library(moire_ref STATIC cpu_renderer.cpp ground_truth.cpp mip.cpp post.cpp raster.cpp sampler.cpp
                       supersample.cpp parallel.cpp)
 moire_target_defaults(moire_ref)
 # Environment maps (issue 4): parameterizations, lookups and conversions.

@@ -24,6 +24,7 @@
 #include "core/smaa.hpp"
 #include "ref/envelope.hpp"
 #include "ref/filters.hpp"
+#include "ref/ground_truth.hpp"
 #include "ref/lightmap.hpp"
 #include "ref/mapping.hpp"
 #include "ref/mip.hpp"
@@ -101,9 +102,18 @@ struct EnvelopeJob {
   std::vector<uint8_t> verdict;  // per pixel
 };
 
+// filter = ground_truth: per pixel, the standard error of the colour written last and the
+// lookups its estimate took (-1 / 0 where no ground-truth fragment wrote); tiles own disjoint
+// pixels, so no locking.
+struct TruthJob {
+  std::vector<float> stdError;
+  std::vector<int> samples;
+};
+
 struct Frame {
   int width = 0, height = 0, samples = 1;
   EnvelopeJob* env = nullptr;
+  TruthJob* truth = nullptr;
   // render.aa: the sample positions in 1/256 px (core samplePattern, the shared contract), and
   // how often the fragment stage runs.
   std::vector<glm::ivec2> loc;
@@ -554,7 +564,9 @@ class TileRenderer {
           tf.lambda = lodFromDerivatives(st.sampler, tf.ddx, tf.ddy, l0.width, l0.height);
         }
       }
+      truthSet_ = false;
       if (!shade(t, st, w[k], tf, src, sp)) continue;  // discarded
+      if (truthSet_ && f_.truth) recordTruth(t, st, w[k], src, sp, px, py);
       const glm::vec4 before = buf_.color[base];
       if (st.alphaMode == AlphaMode::Mask && f_.alphaToCoverage) {
         // Alpha to coverage (spec "Multisample Coverage": the mask from alpha is
@@ -587,6 +599,28 @@ class TileRenderer {
       }
       if (f_.env) judge(t, st, w[k], uv, k, px, py, before, buf_.color[base]);
     }
+  }
+
+  // filter = ground_truth: the texture estimate's standard error carried through the rest of the
+  // shading (finish is affine per channel in the texture value with a factor >= 0, so shading
+  // value + error gives the colour's error), the worst RGB channel; a blended fragment adds its
+  // share to what was below in quadrature (independent estimates).
+  void recordTruth(const SetupTri& t, const DrawState& st, const float w[3], const glm::vec4& src,
+                   const SpecialShade& sp, int px, int py) const {
+    glm::vec4 hi;
+    if (!finish(t, st, w, truth_.value + glm::vec4(static_cast<float>(truth_.stdError)), hi, sp))
+      return;
+    float se = 0.0f;
+    for (int c = 0; c < 3; ++c) se = std::max(se, std::abs(hi[c] - src[c]));
+    const size_t i =
+        static_cast<size_t>(py) * static_cast<size_t>(f_.width) + static_cast<size_t>(px);
+    float& out = f_.truth->stdError[i];
+    if (st.alphaMode == AlphaMode::Blend) {
+      const float below = std::max(out, 0.0f) * (1.0f - src.a);
+      se = std::sqrt(se * se * src.a * src.a + below * below);
+    }
+    out = se;
+    f_.truth->samples[i] = truth_.samples;
   }
 
   static glm::vec4 blendOver(const glm::vec4& src, const glm::vec4& dst) {
@@ -803,28 +837,68 @@ class TileRenderer {
     bool inside = true;  // projective mapping: the projector reaches the fragment
   };
 
-  // render.texture.filter = ground_truth: the integral of the texture over the pixel's square,
-  // estimated with 16x16 stratified samples (the centres of a 16x16 grid: 1/16 px apart, which
-  // the 1/256 px fixed point holds exactly), each a magnification lookup (bilinear, level 0) at
-  // the sample's own interpolated coordinate, averaged.
-  static glm::vec4 groundTruth(const SetupTri& t, const DrawState& st, int px, int py) {
-    constexpr int kGrid = 16;
-    constexpr int64_t kStepFx = kSubPixelOne / kGrid;
-    glm::vec4 sum(0.0f);
-    float w[3];
-    for (int j = 0; j < kGrid; ++j)
-      for (int i = 0; i < kGrid; ++i) {
-        const glm::vec2 uv = uvAt(t, st, int64_t{px} * kSubPixelOne + i * kStepFx + kStepFx / 2,
-                                  int64_t{py} * kSubPixelOne + j * kStepFx + kStepFx / 2, w);
-        sum += filterBilinear(st.chain->levels.front(), st.sampler, uv);
-      }
-    return sum / static_cast<float>(kGrid * kGrid);
+  // render.texture.filter = ground_truth (ref/ground_truth.hpp): the texture coordinate at a
+  // point of the framebuffer given in pixels, in double and unsnapped (uvAt's formulas: the
+  // sub-pixel grid of the vertices stays, the samples do not move to it). False where the
+  // perspective denominator sum(l_i / w_i) is not positive (beyond the horizon of the plane).
+  static bool uvAtPoint(const SetupTri& t, const DrawState& st, double x, double y,
+                        glm::dvec2& uv) {
+    const RasterTriangle& r = t.rt;
+    const double fx = x * kSubPixelOne, fy = y * kSubPixelOne;
+    double l[3], p[3], sum = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      l[i] = (static_cast<double>(r.a[i]) * fx + static_cast<double>(r.b[i]) * fy +
+              static_cast<double>(r.c[i])) /
+             static_cast<double>(r.area2);
+      p[i] = l[i] * static_cast<double>(r.v[i].invW);
+      sum += p[i];
+    }
+    if (!(sum > 0.0)) return false;
+    const bool affine = st.tex.interpolation == TexInterpolation::Affine;
+    double w[3];
+    for (int i = 0; i < 3; ++i) w[i] = affine ? l[i] : p[i] / sum;
+    glm::dvec2 a[3];
+    for (int i = 0; i < 3; ++i) a[i] = {t.var[i][kUv], t.var[i][kUv + 1]};
+    const glm::dvec2 uvN = a[0] + w[1] * (a[1] - a[0]) + w[2] * (a[2] - a[0]);
+    uv = glm::dvec2(glm::dmat3(st.uvMatrix) * glm::dvec3(uvN, 1.0));
+    return true;
   }
 
-  static glm::vec4 sampleTexture(const SetupTri& t, const DrawState& st, const TexFrag& f) {
+  // The integral of the texture over the pixel's square: magnification lookups (bilinear, level
+  // 0) at stratified jittered points, each at its own interpolated coordinate; the strata follow
+  // the texels the pixel spans (measured between its corners). Seeded by the pixel and the draw.
+  TruthEstimate groundTruth(const SetupTri& t, const DrawState& st, int px, int py) const {
+    const MipLevel& l0 = st.chain->levels.front();
+    const glm::dvec2 size(l0.width, l0.height);
+    glm::dvec2 c00, c10, c01, c11;
+    glm::vec2 footprint(1e6f);  // a corner beyond the horizon: as many strata as allowed
+    if (uvAtPoint(t, st, px, py, c00) && uvAtPoint(t, st, px + 1.0, py, c10) &&
+        uvAtPoint(t, st, px, py + 1.0, c01) && uvAtPoint(t, st, px + 1.0, py + 1.0, c11)) {
+      auto texels = [&](glm::dvec2 d0, glm::dvec2 d1) {
+        return static_cast<float>(std::max(glm::length(d0 * size), glm::length(d1 * size)));
+      };
+      footprint = {texels(c10 - c00, c11 - c01), texels(c01 - c00, c11 - c10)};
+    }
+    const PixelIntegrand f = [&](double fx, double fy, glm::vec4& v) {
+      glm::dvec2 uv;
+      if (!uvAtPoint(t, st, px + fx, py + fy, uv)) return false;
+      v = filterBilinear(l0, st.sampler, glm::vec2(uv));
+      return true;
+    };
+    const uint64_t seed =
+        (static_cast<uint64_t>(static_cast<uint32_t>(py)) << 32 | static_cast<uint32_t>(px)) ^
+        (static_cast<uint64_t>(t.state) * 0x9E3779B97F4A7C15ull);
+    return integratePixel(f, footprint, seed);
+  }
+
+  glm::vec4 sampleTexture(const SetupTri& t, const DrawState& st, const TexFrag& f) const {
     if (!st.chain) return glm::vec4(1.0f);
     const MipChain& c = *st.chain;
-    if (st.tex.groundTruth) return groundTruth(t, st, f.px, f.py);
+    if (st.tex.groundTruth) {
+      truth_ = groundTruth(t, st, f.px, f.py);
+      truthSet_ = true;
+      return truth_.value;
+    }
     if (st.tex.impl == FilterImpl::Shader)
       return shaderFilter(c, st.sampler, st.tex.filter, f.uv, f.ddx, f.ddy,
                           st.tex.shaderMaxAnisotropy);
@@ -985,6 +1059,9 @@ class TileRenderer {
   ImageF* depthOut_ = nullptr;
   const glm::ivec2* loc_ = nullptr;
   int x0_ = 0, y0_ = 0, x1_ = 0, y1_ = 0, tw_ = 0;
+  // The ground-truth estimate of the fragment being shaded (set by sampleTexture).
+  mutable TruthEstimate truth_;
+  mutable bool truthSet_ = false;
 };
 
 class CpuRenderer final : public Renderer {
@@ -1015,6 +1092,7 @@ class CpuRenderer final : public Renderer {
 
   // With `env`, every written pixel is also judged against env->image (judgeFilteredImage).
   ImageF render(const Scene& scene, const RenderSettings& settings, EnvelopeJob* env) {
+    truth_.reset();
     validateAgainstDevice(settings, caps_, "");
     // render.environment.source = probe: the cubes are captured with this renderer first (six
     // renders per reflective object, core/probe.hpp), every call.
@@ -1050,6 +1128,9 @@ class CpuRenderer final : public Renderer {
     f.height = settings.height;
     f.samples = settings.aa.rasterSamples();
     f.env = env;
+    const size_t pixels = static_cast<size_t>(f.width) * static_cast<size_t>(f.height);
+    TruthJob truth{std::vector<float>(pixels, -1.0f), std::vector<int>(pixels, 0)};
+    f.truth = &truth;
     if (f.samples > kMaxSamples)
       throw InputError("", "render.aa.samples",
                        std::to_string(f.samples) + " samples: the CPU reference stores at most " +
@@ -1102,17 +1183,47 @@ class CpuRenderer final : public Renderer {
       TileRenderer tr(f, buf, depth);
       for (int t = next.fetch_add(1); t < tiles; t = next.fetch_add(1)) tr.render(t, out);
     });
+    summarize(truth, f.width, f.height);
     return out;
   }
 
+  // The frame's ground-truth error, kept when any pixel has one (FSAA: the large frame's).
+  void summarize(TruthJob& job, int width, int height) {
+    TruthErrorReport r;
+    double sum = 0.0;
+    for (size_t i = 0; i < job.stdError.size(); ++i) {
+      if (job.stdError[i] < 0.0f) continue;
+      ++r.pixels;
+      sum += job.stdError[i];
+      r.worst = std::max(r.worst, static_cast<double>(job.stdError[i]));
+      r.samples += job.samples[i];
+    }
+    if (r.pixels == 0) return;
+    r.mean = sum / r.pixels;
+    r.width = width;
+    r.height = height;
+    r.perPixel = std::move(job.stdError);
+    truth_ = std::move(r);
+  }
+
+ public:
+  const std::optional<TruthErrorReport>& truthReport() const { return truth_; }
+
+ private:
   CpuOptions options_;
   DeviceCaps caps_;
+  std::optional<TruthErrorReport> truth_;
 };
 
 }  // namespace
 
 std::unique_ptr<Renderer> makeCpuRenderer(const CpuOptions& options) {
   return std::make_unique<CpuRenderer>(options);
+}
+
+std::optional<TruthErrorReport> groundTruthError(const Renderer& renderer) {
+  const auto* cpu = dynamic_cast<const CpuRenderer*>(&renderer);
+  return cpu ? cpu->truthReport() : std::nullopt;
 }
 
 namespace ref {
