@@ -98,10 +98,40 @@ std::unique_ptr<Renderer> makeRenderer(const std::string& backend, std::optional
   return std::make_unique<GpuRenderer>(o);
 }
 
+// render --truth-error: where the per-pixel standard error of a ground-truth render goes.
+std::string g_truthError;
+
+// filter = ground_truth on the CPU: the estimate's error on stderr, and with --truth-error per
+// pixel as an EXR (grey; -1 where no ground-truth fragment wrote).
+void reportTruthError(const Renderer& renderer) {
+  const auto t = groundTruthError(renderer);
+  if (!t) {
+    if (!g_truthError.empty())
+      throw InputError("", "--truth-error",
+                       "the render has no ground-truth pixels (render.texture.filter = "
+                       "ground_truth, --backend cpu)");
+    return;
+  }
+  std::cerr << "moire: ground truth: standard error worst " << t->worst << ", mean " << t->mean
+            << " (linear) over " << t->pixels << " pixels, "
+            << static_cast<double>(t->samples) / t->pixels << " lookups per pixel\n";
+  if (g_truthError.empty()) return;
+  ImageF se(t->width, t->height);
+  for (size_t i = 0; i < t->perPixel.size(); ++i)
+    for (int c = 0; c < 3; ++c) se.pixels[i * 4 + static_cast<size_t>(c)] = t->perPixel[i];
+  for (size_t i = 0; i < t->perPixel.size(); ++i) se.pixels[i * 4 + 3] = 1.0f;
+  writeImage(se, g_truthError);
+}
+
 int cmdRender(const std::string& input, const std::string& output, const std::string& backend,
               const std::string& size, std::optional<int> device,
               std::vector<std::string> overrides, int threads) {
   checkOutputPath(output, "-o");
+  if (!g_truthError.empty()) {
+    checkOutputPath(g_truthError, "--truth-error");
+    if (!g_truthError.ends_with(".exr"))
+      throw InputError("", "--truth-error", "'" + g_truthError + "' is not an .exr path");
+  }
   if (!size.empty()) {
     const auto s = sizeOverrides(size);
     overrides.insert(overrides.end(), s.begin(), s.end());
@@ -134,8 +164,11 @@ int cmdRender(const std::string& input, const std::string& output, const std::st
                        std::string(e.what()).substr(e.field().empty() ? 0 : e.field().size() + 2));
     throw;
   }
+  if (!g_truthError.empty() && !groundTruthError(*renderer))
+    reportTruthError(*renderer);  // throws before any output is written
   writeImage(image, output);
   std::cout << output << "\n";
+  reportTruthError(*renderer);  // docs/techniques/ground-truth.md
   return 0;
 }
 
@@ -246,6 +279,9 @@ int main(int argc, char** argv) {
   render->add_option("--set", overrides, "Override a scene-file field: key=value (repeatable)");
   render->add_option("--threads", threads, "CPU reference threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
+  render->add_option("--truth-error", g_truthError,
+                     "With filter = ground_truth on the CPU: write each pixel's standard error "
+                     "(linear, grey; -1: not a ground-truth pixel) to this .exr");
 
   std::string a, b, heatmap;
   bool json = false;

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -207,6 +208,8 @@ int runTextureQualityCommand() {
     if (!g_opt.images.empty()) writeImage(img, (fs::path(g_opt.images) / (name + ".png")).string());
   };
   save(truth, "ground_truth");
+  const std::optional<TruthErrorReport> truthErr = groundTruthError(*cpu);
+  if (!truthErr) throw std::logic_error("texture-quality: the ground truth reported no error");
   // NVIDIA FLIP (io/flip): optional, the columns stay empty without it.
   const bool haveFlip = findFlip().has_value();
   if (!haveFlip)
@@ -217,7 +220,11 @@ int runTextureQualityCommand() {
   if (!g_opt.json) {
     std::cout << "scene " << g_opt.scene << " (" << sf.settings.width << "x" << sf.settings.height
               << "), GPU " << gpu.caps().name << " (" << gpu.caps().driver
-              << "), ground truth: CPU 16x16 supersampled bilinear, " << fmt(tTruth, 2) << " s\n";
+              << "), ground truth: CPU stratified bilinear, " << fmt(tTruth, 2)
+              << " s, standard error worst " << fmt(truthErr->worst, 5) << ", mean "
+              << fmt(truthErr->mean, 6) << ", "
+              << fmt(static_cast<double>(truthErr->samples) / truthErr->pixels, 0)
+              << " lookups per pixel\n";
     std::printf("%-25s %8s %8s %8s %8s %8s %8s %10s %11s %7s %7s\n", "filter", "PSNR gpu",
                 "FLIP gpu", "mean gpu", "PSNR cpu", "FLIP cpu", "mean cpu", "parity max",
                 "parity mean", "t gpu s", "t cpu s");
@@ -271,6 +278,10 @@ int runTextureQualityCommand() {
                           {"device", gpu.caps().name},
                           {"driver", gpu.caps().driver},
                           {"ground_truth_time_cpu_s", tTruth},
+                          {"ground_truth_std_error_worst", truthErr->worst},
+                          {"ground_truth_std_error_mean", truthErr->mean},
+                          {"ground_truth_lookups_per_pixel",
+                           static_cast<double>(truthErr->samples) / truthErr->pixels},
                           {"filters", rows}};
     std::cout << out.dump(2) << "\n";
   }
