@@ -41,3 +41,5 @@ target_sources(moire_ref_tests PRIVATE mapping_test.cpp)
 
 # Special texture maps (issue 7): baked 1D textures and wood volume, the reference's lookups.
 target_sources(moire_ref_tests PRIVATE special_maps_test.cpp)
+# filter = ground_truth against the closed-form box integral of a bilinear checker.
+target_sources(moire_ref_tests PRIVATE ground_truth_test.cpp)
