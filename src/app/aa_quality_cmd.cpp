@@ -156,6 +156,13 @@ int runQuality(const std::vector<std::string>& scenes) {
     js["width"] = base.width;
     js["height"] = base.height;
     js["truth_edge_grey_levels"] = edgeGreyLevels(truth, 1);  // every level: a dense ramp
+    // The truth's own error (docs/techniques/ground-truth.md): a regular k x k grid's coverage
+    // error at an edge falls as 1/k, err(k) ~ err(k/2) / 2, so |T_k - T_k/2| >= err(k/2) -
+    // err(k) ~ err(k): the k/2 truth's distance to the k truth estimates the latter's error.
+    const ImageF half = renderAaGroundTruth(scene, base, std::max(1, g_truthK / 2));
+    const double halfDb = psnrRgb(half, truth);
+    js["truth_error_psnr_db"] = std::isinf(halfDb) ? 999.0 : halfDb;
+    js["truth_error_max_steps"] = maxSteps(half, truth);
     std::vector<Method> list = methods();
     if (hasMask(scene))
       for (Method& m : maskMethods()) list.push_back(std::move(m));
@@ -195,13 +202,15 @@ int runQuality(const std::vector<std::string>& scenes) {
               out["ground_truth"].get<std::string>().c_str(), g_runs);
   for (const auto& js : out["scenes"]) {
     std::printf(
-        "\n## %s (%dx%d; ground truth: %d edge grey levels)\n\n"
+        "\n## %s (%dx%d; ground truth: %d edge grey levels; its error, from the k/2 truth: "
+        "PSNR %.1f dB, max %.1f steps)\n\n"
         "| method | samples/px | PSNR GPU (dB) | PSNR CPU (dB) | FLIP GPU | FLIP CPU | edge greys "
         "GPU "
         "| edge greys CPU | GPU vs CPU max (steps) | GPU ms | CPU ms |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|\n",
         js["scene"].get<std::string>().c_str(), js["width"].get<int>(), js["height"].get<int>(),
-        js["truth_edge_grey_levels"].get<int>());
+        js["truth_edge_grey_levels"].get<int>(), js["truth_error_psnr_db"].get<double>(),
+        js["truth_error_max_steps"].get<double>());
     for (const auto& r : js["methods"]) {
       auto db = [](const nlohmann::json& v) {
         return v.is_number() ? v.get<double>() : std::numeric_limits<double>::infinity();

@@ -117,8 +117,8 @@ int runEnvmapErrorStudy() {
                  "or set MOIRE_FLIP): the FLIP column is left empty\n";
   nlohmann::json out = nlohmann::json::array();
   if (!g_args.json)
-    std::printf("%8s %8s %10s %9s %11s %10s\n", "radius", "pixels", "RMSE", "PSNR dB", "mean 8-bit",
-                "FLIP mean");
+    std::printf("%8s %8s %10s %9s %11s %10s %11s\n", "radius", "pixels", "RMSE", "PSNR dB",
+                "mean 8-bit", "FLIP mean", "truth RMSE");
   for (const ref::ReflectionErrorRow& r : rows) {
     std::optional<double> flip;
     if (haveFlip && r.pixels > 0) {
@@ -137,11 +137,14 @@ int runEnvmapErrorStudy() {
                      {"rmse", r.rmse},
                      {"psnr_db", std::isinf(r.psnr) ? 999.0 : r.psnr},
                      {"mean_abs_8bit", r.meanAbs8},
-                     {"flip_mean", flip ? nlohmann::json(*flip) : nlohmann::json()}});
+                     {"flip_mean", flip ? nlohmann::json(*flip) : nlohmann::json()},
+                     // The ray-traced truth's own error (FSAA k vs k/2), -1 without FSAA.
+                     {"truth_rmse", r.truthRmse}});
     } else {
-      std::printf("%8s %8lld %10s %9s %11s %10s\n", fmt(r.radius, 2).c_str(), r.pixels,
+      std::printf("%8s %8lld %10s %9s %11s %10s %11s\n", fmt(r.radius, 2).c_str(), r.pixels,
                   fmt(r.rmse, 5).c_str(), fmt(r.psnr, 2).c_str(), fmt(r.meanAbs8, 2).c_str(),
-                  flip ? fmt(*flip, 4).c_str() : "-");
+                  flip ? fmt(*flip, 4).c_str() : "-",
+                  r.truthRmse < 0.0 ? "-" : fmt(r.truthRmse, 5).c_str());
     }
   }
   if (g_args.json) {

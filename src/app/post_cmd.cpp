@@ -217,6 +217,10 @@ int runQuality(const QualityArgs& a) {
         path.c_str(), tris, base.width, base.height, a.supersample,
         4 * a.supersample * a.supersample);
     const ImageF truth = ref::renderSupersampled(*cpu, scene, base, a.supersample, 4);
+    // The truth's own error (docs/techniques/ground-truth.md): its distance to the truth at half
+    // the factor, which estimates it from above (a regular grid's edge error falls as 1/k).
+    const ImageF half =
+        ref::renderSupersampled(*cpu, scene, base, std::max(1, a.supersample / 2), 4);
     // Geometric edges (core/edge_mask.hpp): pixels whose supersampled ID render holds more than
     // one primitive (alpha-tested cut-outs included), dilated by one pixel.
     RenderSettings idSettings = base;
@@ -230,6 +234,12 @@ int runQuality(const QualityArgs& a) {
     size_t edgeCount = 0;
     for (uint8_t e : edges) edgeCount += e;
     std::printf("geometric-edge pixels: %zu of %d\n", edgeCount, base.width * base.height);
+    std::printf(
+        "ground truth's own error (its distance to the %dx-size truth): whole image %.3f, "
+        "geometric edges %.3f steps\n",
+        std::max(1, a.supersample / 2),
+        meanErrorSteps(half, truth, 0, 0, truth.width, truth.height),
+        maskedErrorSteps(half, truth, edges));
     // Regions of the post_aa scenes (core of the measurement; harmless elsewhere): the alpha-
     // tested fence quad and the inside of the cube's front face (magnified texture detail).
     const Rect fence = project(

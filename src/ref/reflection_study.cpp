@@ -43,6 +43,34 @@ std::vector<uint8_t> objectMask(const Scene& scene, const RenderSettings& s, int
   return mask;
 }
 
+struct ErrorSums {
+  long long pixels = 0;
+  double rmse = 0.0, meanAbs8 = 0.0;
+};
+
+// RMSE and mean |difference| of a and b over the mask's pixels, on sRGB-encoded RGB.
+ErrorSums errorOver(const ImageF& a, const ImageF& b, const std::vector<uint8_t>& mask) {
+  ErrorSums e;
+  double sum2 = 0.0, sumAbs = 0.0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      if (!mask[static_cast<size_t>(y) * static_cast<size_t>(a.width) + static_cast<size_t>(x)])
+        continue;
+      ++e.pixels;
+      const glm::vec4 p = a.at(x, y), q = b.at(x, y);
+      for (int c = 0; c < 3; ++c) {
+        const double d = static_cast<double>(encode(p[c])) - static_cast<double>(encode(q[c]));
+        sum2 += d * d;
+        sumAbs += std::abs(d);
+      }
+    }
+  if (e.pixels == 0) return e;
+  const double n3 = 3.0 * static_cast<double>(e.pixels);
+  e.rmse = std::sqrt(sum2 / n3);
+  e.meanAbs8 = 255.0 * sumAbs / n3;
+  return e;
+}
+
 }  // namespace
 
 std::vector<ReflectionErrorRow> reflectionErrorStudy(const Scene& scene,
@@ -73,26 +101,21 @@ std::vector<ReflectionErrorRow> reflectionErrorStudy(const Scene& scene,
     row.probe = cpu->render(sc, probe);
     row.raytraced = cpu->render(sc, traced);
     row.mask = objectMask(sc, settings, mesh);
-    double sum2 = 0.0, sumAbs = 0.0;
-    for (int y = 0; y < settings.height; ++y)
-      for (int x = 0; x < settings.width; ++x) {
-        if (!row.mask[static_cast<size_t>(y) * static_cast<size_t>(settings.width) +
-                      static_cast<size_t>(x)])
-          continue;
-        ++row.pixels;
-        const glm::vec4 a = row.probe.at(x, y), b = row.raytraced.at(x, y);
-        for (int c = 0; c < 3; ++c) {
-          const double d = static_cast<double>(encode(a[c])) - static_cast<double>(encode(b[c]));
-          sum2 += d * d;
-          sumAbs += std::abs(d);
-        }
-      }
+    const ErrorSums e = errorOver(row.probe, row.raytraced, row.mask);
+    row.pixels = e.pixels;
     if (row.pixels > 0) {
-      const double n3 = 3.0 * static_cast<double>(row.pixels);
-      row.rmse = std::sqrt(sum2 / n3);
-      row.meanAbs8 = 255.0 * sumAbs / n3;
+      row.rmse = e.rmse;
+      row.meanAbs8 = e.meanAbs8;
       row.psnr = row.rmse > 0.0 ? 20.0 * std::log10(1.0 / row.rmse)
                                 : std::numeric_limits<double>::infinity();
+    }
+    // A regular k x k supersampling's error falls at least as 1/k, so the k/2 render's distance
+    // to the k render estimates the latter's error from above (as for the AA ground truth).
+    if (traced.aa.method == AaMethod::Fsaa && traced.aa.fsaaFactor >= 2) {
+      RenderSettings half = traced;
+      half.aa.fsaaFactor = traced.aa.fsaaFactor / 2;
+      if (half.aa.fsaaFactor < 2) half.aa.method = AaMethod::None;
+      row.truthRmse = errorOver(cpu->render(sc, half), row.raytraced, row.mask).rmse;
     }
     rows.push_back(std::move(row));
   }

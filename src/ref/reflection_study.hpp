@@ -16,11 +16,14 @@
 namespace moire::ref {
 
 struct ReflectionErrorRow {
-  float radius = 0.0f;        // the object's scale (the ball's radius: the shipped ball is unit)
-  long long pixels = 0;       // pixels of the object in the image
-  double rmse = 0.0;          // over those pixels, sRGB-encoded values in [0, 1], RGB
-  double psnr = 0.0;          // 20 log10(1 / rmse) dB (infinite for identical images)
-  double meanAbs8 = 0.0;      // mean |difference| in 8-bit steps (sRGB)
+  float radius = 0.0f;    // the object's scale (the ball's radius: the shipped ball is unit)
+  long long pixels = 0;   // pixels of the object in the image
+  double rmse = 0.0;      // over those pixels, sRGB-encoded values in [0, 1], RGB
+  double psnr = 0.0;      // 20 log10(1 / rmse) dB (infinite for identical images)
+  double meanAbs8 = 0.0;  // mean |difference| in 8-bit steps (sRGB)
+  // The ray-traced truth's own error (docs/techniques/ground-truth.md): RMSE, same pixels and
+  // metric, between it and the ray-traced render at half the FSAA factor; -1 without FSAA >= 2.
+  double truthRmse = -1.0;
   ImageF probe, raytraced;    // the two renders
   std::vector<uint8_t> mask;  // 1 where the object is (primary ray hits one of its draws)
 };
