@@ -446,8 +446,9 @@ const std::vector<Field>& schema() {
        "texelFetch in the shader.",
        [](S& f, J v) { f.settings.texture.filterImpl = nameOf<FilterImpl>(texImplCheck(), v); }},
       {"render.texture.filter", Type::String, kOptional, texFilterCheck(),
-       "The shader-side filter (filter_impl = shader; absent: trilinear). ground_truth: 16x16 "
-       "supersampled magnification lookups per pixel, CPU backend only, whatever filter_impl. "
+       "The shader-side filter (filter_impl = shader; absent: trilinear). ground_truth: the box "
+       "integral over the pixel by stratified jittered magnification lookups (256 to 65536, "
+       "standard error target 5e-4, reported), CPU backend only, whatever filter_impl. "
        "anisotropic_lod: anisotropic's N = ceil(eta) probes at lambda = log2(rho_max / eta), "
        "each one textureLod through the material's sampler (its anisotropy off; bias and "
        "clamp from it), faster than anisotropic's texelFetch probes on lavapipe.",
