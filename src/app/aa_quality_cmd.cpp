@@ -126,6 +126,17 @@ double maxSteps(const ImageF& a, const ImageF& b) {
   return m * 255.0;
 }
 
+// The truth's own error (docs/techniques/ground-truth.md): a regular k x k grid's coverage error
+// at an edge falls as 1/k, err(k) ~ err(k/2) / 2, so |T_k - T_k/2| >= err(k/2) - err(k) ~ err(k):
+// the k/2 truth's distance to the k truth estimates the latter's error.
+void addTruthError(const Scene& scene, const RenderSettings& base, const ImageF& truth,
+                   nlohmann::json& js) {
+  const ImageF half = renderAaGroundTruth(scene, base, std::max(1, g_truthK / 2));
+  const double halfDb = psnrRgb(half, truth);
+  js["truth_error_psnr_db"] = std::isinf(halfDb) ? 999.0 : halfDb;
+  js["truth_error_max_steps"] = maxSteps(half, truth);
+}
+
 int runQuality(const std::vector<std::string>& scenes) {
   if (scenes.empty()) throw InputError("", "scenes", "give at least one scene file");
   GpuRenderer gpu;
@@ -156,13 +167,7 @@ int runQuality(const std::vector<std::string>& scenes) {
     js["width"] = base.width;
     js["height"] = base.height;
     js["truth_edge_grey_levels"] = edgeGreyLevels(truth, 1);  // every level: a dense ramp
-    // The truth's own error (docs/techniques/ground-truth.md): a regular k x k grid's coverage
-    // error at an edge falls as 1/k, err(k) ~ err(k/2) / 2, so |T_k - T_k/2| >= err(k/2) -
-    // err(k) ~ err(k): the k/2 truth's distance to the k truth estimates the latter's error.
-    const ImageF half = renderAaGroundTruth(scene, base, std::max(1, g_truthK / 2));
-    const double halfDb = psnrRgb(half, truth);
-    js["truth_error_psnr_db"] = std::isinf(halfDb) ? 999.0 : halfDb;
-    js["truth_error_max_steps"] = maxSteps(half, truth);
+    addTruthError(scene, base, truth, js);
     std::vector<Method> list = methods();
     if (hasMask(scene))
       for (Method& m : maskMethods()) list.push_back(std::move(m));

@@ -101,6 +101,13 @@ std::unique_ptr<Renderer> makeRenderer(const std::string& backend, std::optional
 // render --truth-error: where the per-pixel standard error of a ground-truth render goes.
 std::string g_truthError;
 
+void checkTruthErrorPath() {
+  if (g_truthError.empty()) return;
+  checkOutputPath(g_truthError, "--truth-error");
+  if (!g_truthError.ends_with(".exr"))
+    throw InputError("", "--truth-error", "'" + g_truthError + "' is not an .exr path");
+}
+
 // filter = ground_truth on the CPU: the estimate's error on stderr, and with --truth-error per
 // pixel as an EXR (grey; -1 where no ground-truth fragment wrote).
 void reportTruthError(const Renderer& renderer) {
@@ -127,11 +134,7 @@ int cmdRender(const std::string& input, const std::string& output, const std::st
               const std::string& size, std::optional<int> device,
               std::vector<std::string> overrides, int threads) {
   checkOutputPath(output, "-o");
-  if (!g_truthError.empty()) {
-    checkOutputPath(g_truthError, "--truth-error");
-    if (!g_truthError.ends_with(".exr"))
-      throw InputError("", "--truth-error", "'" + g_truthError + "' is not an .exr path");
-  }
+  checkTruthErrorPath();
   if (!size.empty()) {
     const auto s = sizeOverrides(size);
     overrides.insert(overrides.end(), s.begin(), s.end());

@@ -33,7 +33,7 @@ Strata strataFor(glm::vec2 footprint) {
   return st;
 }
 
-// One stratified jittered pass. Returns the estimate; `se` receives its standard error.
+// One stratified jittered pass: the estimate and its standard error.
 TruthEstimate pass(const PixelIntegrand& f, Strata st, uint64_t seed) {
   SplitMix64 rng{seed};
   double sum[4] = {0, 0, 0, 0}, var[4] = {0, 0, 0, 0};

@@ -5,7 +5,7 @@
 // jittered sample in each (per-pixel seed), as many strata along an axis as twice the texels the
 // pixel spans along it (at least 16, at most kTruthMaxSamples in all), refined 4x while the
 // standard error is over kTruthTargetError. The error comes from the collapsed-strata variance
-// estimator (Cochran, "Sampling Techniques", 3rd ed., 5A.12; pbrt-v4 2.2.3 for stratification):
+// estimator (Cochran, "Sampling Techniques", 3rd ed., 5A.12; stratification as pbrt-v4 8.5):
 // neighbouring strata are paired and V = sum over pairs (f_a - f_b)^2 / N^2, which is >= the
 // estimator's variance in expectation (it adds the squared difference of the strata's means).
 #include <cstdint>

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "parity/procedural.hpp"
@@ -94,6 +95,10 @@ TEST(GroundTruth, ConvergesToTheClosedFormOnAGrazingMap) {
       // pixels; the float image and the texel rounding add 1e-6.
       if (d > 3.0 * se + 1e-6) ++beyond3;
     }
+  std::printf(
+      "closed form: worst error %.2e, reported standard error worst %.2e mean %.2e, %.0f "
+      "lookups per pixel, %g pixels beyond 3 SE\n",
+      worst, err->worst, err->mean, static_cast<double>(err->samples) / err->pixels, beyond3);
   // 2e-3 linear is half a step of 255: far below the filters' errors it judges (>= 0.01 RMS).
   EXPECT_LT(worst, 2e-3) << "ground truth off the closed form";
   EXPECT_LE(beyond3, 0.01 * kW * kH) << "pixels beyond 3 reported standard errors";
@@ -123,6 +128,7 @@ TEST(GroundTruth, TheSceneDefeatsARegularGrid) {
       const Rect r = pixelRect(x, y);
       worst = std::max(worst, std::abs(sum / 256.0 - exactMean(r.s0, r.s1, r.t0, r.t1)));
     }
+  std::printf("regular 16 x 16 grid: worst error %.3f\n", worst);
   EXPECT_GT(worst, 0.05);
 }
 
