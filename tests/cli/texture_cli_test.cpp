@@ -1,5 +1,6 @@
 // render.texture from the command line: ground truth on the CPU backend, refused on the GPU with
 // the field named and nothing written, and `moire texture-quality --json` end to end.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -34,7 +35,9 @@ TEST(TextureCli, GroundTruthOnCpuOnly) {
                                   "' -o gt.png --backend cpu --size 64x36 "
                                   "--set render.texture.filter=ground_truth");
   EXPECT_EQ(cpu.code, 0) << cpu.err;
-  EXPECT_EQ(cpu.err, "");
+  // The estimate's error is reported (docs/techniques/ground-truth.md), nothing else.
+  EXPECT_EQ(cpu.err.rfind("moire: ground truth: standard error worst ", 0), 0u) << cpu.err;
+  EXPECT_EQ(std::count(cpu.err.begin(), cpu.err.end(), '\n'), 1) << cpu.err;
   EXPECT_TRUE(fs::exists(dir / "gt.png"));
   const Result gpu =
       run(dir, "render '" + scene +
@@ -42,6 +45,36 @@ TEST(TextureCli, GroundTruthOnCpuOnly) {
   EXPECT_EQ(gpu.code, 2);
   EXPECT_NE(gpu.err.find("render.texture.filter: ground_truth"), std::string::npos) << gpu.err;
   EXPECT_FALSE(fs::exists(dir / "gpu.png"));
+}
+
+// render --truth-error: the per-pixel standard error as an EXR, -1 where the sky is; refused,
+// with nothing written, when the render has no ground-truth pixels.
+TEST(TextureCli, TruthErrorImage) {
+  const fs::path dir = moire::test::testOutputDir(moire::test::currentTestName());
+  const std::string scene = moire::test::sourceDir() + "/scenes/checker_floor.json";
+  for (const char* f : {"gt.exr", "se.exr", "tri.png", "se2.exr"}) fs::remove(dir / f);
+  const Result r = run(dir, "render '" + scene +
+                                "' -o gt.exr --backend cpu --size 64x36 --truth-error se.exr "
+                                "--set render.texture.filter=ground_truth");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const moire::ImageF se = moire::readImageLinear((dir / "se.exr").string());
+  ASSERT_EQ(se.width, 64);
+  ASSERT_EQ(se.height, 36);
+  EXPECT_EQ(se.at(32, 0).r, -1.0f);  // sky: no ground-truth fragment
+  float worst = -1.0f;               // over the floor's rows (the bottom half of the image)
+  for (int y = 18; y < 36; ++y)
+    for (int x = 0; x < 64; ++x) {
+      EXPECT_GE(se.at(x, y).r, 0.0f) << x << "," << y;
+      worst = std::max(worst, se.at(x, y).r);
+    }
+  EXPECT_GT(worst, 0.0f);  // pixels a check edge crosses are not constant
+  EXPECT_LT(worst, 1e-3f);
+  const Result bad = run(
+      dir, "render '" + scene + "' -o tri.png --backend cpu --size 64x36 --truth-error se2.exr");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--truth-error"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "tri.png"));
+  EXPECT_FALSE(fs::exists(dir / "se2.exr"));
 }
 
 TEST(TextureCli, TextureQualityJson) {
@@ -53,6 +86,9 @@ TEST(TextureCli, TextureQualityJson) {
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["filters"].size(), 13u);
+  EXPECT_GT(j["ground_truth_std_error_worst"].get<double>(), 0.0);
+  EXPECT_LT(j["ground_truth_std_error_worst"].get<double>(), 2e-3);
+  EXPECT_GE(j["ground_truth_lookups_per_pixel"].get<double>(), 256.0);
   double point = 0, trilinear = 0, aniso = 0;
   double flipPoint = 0, flipTrilinear = 0, flipAniso = 0;
   double hwAnisoGpu = 0, lodAnisoGpu = -1;

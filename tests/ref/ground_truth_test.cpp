@@ -3,7 +3,7 @@
 // space, and the box integral of a bilinear texture over a rectangle is separable (the bilinear
 // interpolant is sum T_ij hat(s - i - 1/2) hat(t - j - 1/2), Vulkan spec "Texel Filtering", and a
 // hat function's integral over an interval is piecewise quadratic). The map is a stand-in for a
-// grazing floor: 0.4 texel per pixel across, 320.5 texels per pixel along (800:1).
+// grazing floor: 0.4 texel per pixel across, up to 320.5 texels per pixel along (800:1).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -57,11 +57,11 @@ double exactMean(double s0, double s1, double t0, double t1) {
 struct Rect {
   double s0, s1, t0, t1;
 };
-Rect pixelRect(int x, int y) {
-  return {x * kAcross, (x + 1) * kAcross, (kH - y - 1) * kAlong, (kH - y) * kAlong};
+Rect pixelRect(int x, int y, double along) {
+  return {x * kAcross, (x + 1) * kAcross, (kH - y - 1) * along, (kH - y) * along};
 }
 
-Scene floorStandIn() {
+Scene floorStandIn(double along) {
   Scene s;
   s.sourcePath = "procedural:ground-truth-closed-form";
   SamplerDesc smp;  // linear, repeat
@@ -69,45 +69,59 @@ Scene floorStandIn() {
       addTexture(s, checkerImage(kTex, kTex, {20, 20, 20, 255}, {230, 230, 230, 255}), smp, false);
   const int mat = addMaterial(s, tex);
   const glm::vec2 uvScale(static_cast<float>(kAcross * kW / kTex),
-                          static_cast<float>(kAlong * kH / kTex));
+                          static_cast<float>(along * kH / kTex));
   addPrimitive(s, quad({-kW / 2.0f, -kH / 2.0f, 0}, {kW, 0, 0}, {0, kH, 0}, uvScale, mat));
   addPixelCamera(s, kW, kH);
   return s;
 }
 
-TEST(GroundTruth, ConvergesToTheClosedFormOnAGrazingMap) {
+// Along y: 320.5 texels per pixel (the far floor), 7.7 and 2.3 (the middle rows).
+class GroundTruthClosedForm : public ::testing::TestWithParam<double> {};
+
+TEST_P(GroundTruthClosedForm, ConvergesOnAGrazingMap) {
+  const double along = GetParam();
   RenderSettings st = settingsFor(kW, kH, false);
   st.texture.filter = TextureFilter::GroundTruth;
   auto cpu = makeCpuRenderer();
-  const ImageF img = cpu->render(floorStandIn(), st);
+  const ImageF img = cpu->render(floorStandIn(along), st);
   const auto err = groundTruthError(*cpu);
   ASSERT_TRUE(err.has_value());
   EXPECT_EQ(err->pixels, kW * kH);
-  double worst = 0.0, beyond3 = 0;
+  double worst = 0.0, beyond3 = 0, sumD2 = 0.0, sumSe2 = 0.0;
   for (int y = 0; y < kH; ++y)
     for (int x = 0; x < kW; ++x) {
-      const Rect r = pixelRect(x, y);
+      const Rect r = pixelRect(x, y, along);
       const double exact = exactMean(r.s0, r.s1, r.t0, r.t1);
       const double d = std::abs(img.at(x, y).r - exact);
       const double se = err->perPixel[static_cast<size_t>(y * kW + x)];
       worst = std::max(worst, d);
+      sumD2 += d * d;
+      sumSe2 += se * se;
       // The reported standard error is honest: a Gaussian error is beyond 3 SE in 0.3 % of
       // pixels; the float image and the texel rounding add 1e-6.
       if (d > 3.0 * se + 1e-6) ++beyond3;
     }
+  const double calibration = std::sqrt(sumD2 / sumSe2);  // RMS error / RMS reported error
   std::printf(
-      "closed form: worst error %.2e, reported standard error worst %.2e mean %.2e, %.0f "
-      "lookups per pixel, %g pixels beyond 3 SE\n",
-      worst, err->worst, err->mean, static_cast<double>(err->samples) / err->pixels, beyond3);
+      "closed form, %g texels/px along y: worst error %.2e, reported standard error worst %.2e "
+      "mean %.2e, %.0f lookups per pixel, %g pixels beyond 3 SE, RMS error / RMS SE %.2f\n",
+      along, worst, err->worst, err->mean, static_cast<double>(err->samples) / err->pixels, beyond3,
+      calibration);
+  // The collapsed-strata estimate errs on the large side, but the refinement's stopping rule
+  // keeps pixels whose estimate came out low: not more than 1.5x too small over the image.
+  EXPECT_LT(calibration, 1.5);
   // 2e-3 linear is half a step of 255: far below the filters' errors it judges (>= 0.01 RMS).
   EXPECT_LT(worst, 2e-3) << "ground truth off the closed form";
   EXPECT_LE(beyond3, 0.01 * kW * kH) << "pixels beyond 3 reported standard errors";
   EXPECT_LE(err->worst, 2.0 * ref::kTruthTargetError);
 }
 
-// The scene is one a regular 16 x 16 grid at 1/256 px positions (the former ground truth) gets
-// wrong: the grid's step along y is 20.03 texels, 10 checker periods and a bit, so its 16 rows
-// see nearly one phase of the checker. Evaluated here on the closed form's own bilinear texture.
+INSTANTIATE_TEST_SUITE_P(GroundTruth, GroundTruthClosedForm, ::testing::Values(320.5, 7.7, 2.3));
+
+// The far-floor scene (320.5 texels per pixel along y) is one a regular 16 x 16 grid at 1/256 px
+// positions (the former ground truth) gets wrong: the grid's step along y is 20.03 texels, 10
+// checker periods and a bit, so its 16 rows see nearly one phase of the checker. Evaluated here on
+// the closed form's own bilinear texture.
 TEST(GroundTruth, TheSceneDefeatsARegularGrid) {
   auto bilinear = [](double s, double t) {
     const double a = s - 0.5, b = t - 0.5;
@@ -123,9 +137,9 @@ TEST(GroundTruth, TheSceneDefeatsARegularGrid) {
       for (int j = 0; j < 16; ++j)
         for (int i = 0; i < 16; ++i) {
           const double fx = x + (i * 16 + 8) / 256.0, fy = y + (j * 16 + 8) / 256.0;
-          sum += bilinear(fx * kAcross, (kH - fy) * kAlong);
+          sum += bilinear(fx * kAcross, (kH - fy) * 320.5);
         }
-      const Rect r = pixelRect(x, y);
+      const Rect r = pixelRect(x, y, 320.5);
       worst = std::max(worst, std::abs(sum / 256.0 - exactMean(r.s0, r.s1, r.t0, r.t1)));
     }
   std::printf("regular 16 x 16 grid: worst error %.3f\n", worst);
