@@ -121,6 +121,7 @@ def main():
     ap.add_argument("--size", default="480x270")
     ap.add_argument("--spp", type=int, default=1024, help="Mitsuba samples per pixel (a square)")
     ap.add_argument("--bands", type=int, default=8)
+    ap.add_argument("--save", help="Write the images (moire, its SE, both Mitsuba seeds) to this .npz")
     a = ap.parse_args()
     width, height = (int(v) for v in a.size.split("x"))
     scene_json = json.loads(Path(a.scene).read_text())
@@ -150,6 +151,8 @@ def main():
     t0 = time.time()
     m = [render_mitsuba(mi, scene_json, obj, texture, width, height, a.spp, s) for s in (1, 2)]
     t_mi = (time.time() - t0) / 2
+    if a.save:
+        np.savez_compressed(a.save, moire=gt, se=se, mitsuba1=m[0], mitsuba2=m[1])
     ref = 0.5 * (m[0][:, :, :3] + m[1][:, :, :3])
     coverage = np.minimum(m[0][:, :, 3], m[1][:, :, 3])
     # The Mitsuba mean's noise per pixel: each seed's error has variance d^2 / 2 in expectation,
@@ -162,9 +165,9 @@ def main():
     print(f"moire ground truth {t_gt:.1f} s; Mitsuba 3.9.1 scalar_rgb {a.spp} spp stratified, "
           f"{t_mi:.1f} s a seed; {width}x{height}; floor pixels {int(full.sum())} "
           f"(rows {rows[0]}-{rows[-1]}), partly covered {int(partial.sum())} (left out)\n")
-    print("| rows | pixels | RMS diff moire - Mitsuba | Mitsuba noise (RMS) | moire SE (RMS) "
-          "| expected RMS | diff / expected | worst diff |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| rows | pixels | RMS diff moire - Mitsuba | mean diff (signed) | Mitsuba noise (RMS) "
+          "| moire SE (RMS) | expected RMS | diff / expected | worst diff |")
+    print("|---|---|---|---|---|---|---|---|---|")
     edges = np.linspace(rows[0], rows[-1] + 1, a.bands + 1).round().astype(int)
     for b in range(a.bands):
         sel = full.copy()
@@ -175,8 +178,9 @@ def main():
         s2 = (se[sel] ** 2).mean()  # the worst channel's SE: an upper bound per channel
         exp = np.sqrt(n2 + s2)
         worst = np.abs(gt - ref)[sel].max()
+        bias = (gt - ref)[sel].mean()
         print(f"| {edges[b]}-{edges[b + 1] - 1} | {int(sel.sum())} | {np.sqrt(d2):.2e} | "
-              f"{np.sqrt(n2):.2e} | {np.sqrt(s2):.2e} | {exp:.2e} | {np.sqrt(d2) / exp:.2f} | "
+              f"{bias:+.1e} | {np.sqrt(n2):.2e} | {np.sqrt(s2):.2e} | {exp:.2e} | {np.sqrt(d2) / exp:.2f} | "
               f"{worst:.2e} |")
 
     def psnr(img):
