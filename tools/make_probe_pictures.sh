@@ -11,7 +11,9 @@ mkdir -p "$OUT"
 scene=scenes/env_room.json
 # The ball's radius is its node's scale (the glTF ball is a unit sphere); a scene-file override
 # cannot scale a node, so error-study writes probe-<r>.png and raytraced-<r>.png of each radius.
-"$BIN" envmap error-study "$scene" --sizes 0.1,0.25,0.5,1.0,1.5 --images "$OUT"
+# FSAA 16: the ray-traced truth's own error (its distance at FSAA 8, the table's last column)
+# stays below the error it judges down to r = 0.25 (at FSAA 4 it did not for r <= 0.25).
+"$BIN" envmap error-study "$scene" --sizes 0.1,0.25,0.5,1.0,1.5 --fsaa 16 --images "$OUT"
 # The probe-mapped ball on both paths at the shipped radius (1.0), and the ray-traced reference.
 "$BIN" render "$scene" -o "$OUT/room-probe-gpu.png" --backend gpu
 "$BIN" render "$scene" -o "$OUT/room-probe-cpu.png" --backend cpu
