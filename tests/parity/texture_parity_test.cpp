@@ -484,7 +484,10 @@ TEST(TextureParity, GroundTruthIsCpuOnly) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "render.texture.filter");
   }
-  // The CPU's ground truth is close to the best filter and far from point sampling.
+  // The CPU's ground truth is close to the best filter and far from point sampling; at half the
+  // size (the converged ground truth takes up to 65536 lookups a pixel towards the horizon).
+  s.width /= 2;
+  s.height /= 2;
   const ImageF gt = cpuRenderer().render(floorScene(), s);
   s.texture.filter = TextureFilter::Ewa;
   s.texture.filterImpl = FilterImpl::Shader;
