@@ -160,14 +160,25 @@ def main():
     noise2 = (0.5 * (m[0][:, :, :3] - m[1][:, :, :3])) ** 2
     full = (coverage > 0.999) & (se >= 0)
     rows = np.where(full.any(axis=1))[0]
+    # One sub-pixel offset between the two images (a geometric difference, e.g. where the edges
+    # fall: float32 transforms, the 1/256 px vertex grid), fitted by least squares below the far
+    # band: diff ~ dx * dI/dx + dy * dI/dy. Two parameters over ~60000 pixels; noise does not
+    # correlate with the gradient, so the fit takes out only a shift.
+    gy, gx = np.gradient(ref, axis=(0, 1))
+    fit = full.copy()
+    fit[:rows[0] + (rows[-1] - rows[0]) // 8] = False
+    shift = np.linalg.lstsq(np.stack([gx[fit].ravel(), gy[fit].ravel()], 1),
+                            (gt - ref)[fit].ravel(), rcond=None)[0]
+    shifted = gt - shift[0] * gx - shift[1] * gy
     partial = (coverage > 0.001) & ~full
     print(f"moire: {gt_note}")
     print(f"moire ground truth {t_gt:.1f} s; Mitsuba 3.9.1 scalar_rgb {a.spp} spp stratified, "
           f"{t_mi:.1f} s a seed; {width}x{height}; floor pixels {int(full.sum())} "
           f"(rows {rows[0]}-{rows[-1]}), partly covered {int(partial.sum())} (left out)\n")
     print("| rows | pixels | RMS diff moire - Mitsuba | mean diff (signed) | Mitsuba noise (RMS) "
-          "| moire SE (RMS) | expected RMS | diff / expected | worst diff |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "| moire SE (RMS) | expected RMS | diff / expected | the same, one shift removed "
+          "| worst diff |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     edges = np.linspace(rows[0], rows[-1] + 1, a.bands + 1).round().astype(int)
     for b in range(a.bands):
         sel = full.copy()
@@ -179,9 +190,12 @@ def main():
         exp = np.sqrt(n2 + s2)
         worst = np.abs(gt - ref)[sel].max()
         bias = (gt - ref)[sel].mean()
+        d2s = ((shifted - ref) ** 2)[sel].mean()
         print(f"| {edges[b]}-{edges[b + 1] - 1} | {int(sel.sum())} | {np.sqrt(d2):.2e} | "
-              f"{bias:+.1e} | {np.sqrt(n2):.2e} | {np.sqrt(s2):.2e} | {exp:.2e} | {np.sqrt(d2) / exp:.2f} | "
-              f"{worst:.2e} |")
+              f"{bias:+.1e} | {np.sqrt(n2):.2e} | {np.sqrt(s2):.2e} | {exp:.2e} | "
+              f"{np.sqrt(d2) / exp:.2f} | {np.sqrt(d2s) / exp:.2f} | {worst:.2e} |")
+    print(f"\nThe shift removed: ({shift[0]:+.1e}, {shift[1]:+.1e}) px (x right, y down), "
+          "moire's image against Mitsuba's.")
 
     def psnr(img):
         mse = ((img - ref) ** 2)[full].mean()
