@@ -2,7 +2,7 @@
 add_executable(moire main.cpp)
 moire_target_defaults(moire)
 target_link_libraries(moire PRIVATE moire_core moire_io moire_ref moire_gpu CLI11::CLI11
-  OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json)
 add_dependencies(moire moire_shaders)
 # build/<preset>/moire, beside build/<preset>/shaders, as the README shows it.
 set_target_properties(moire PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -17,3 +17,4 @@ target_link_libraries(moire PRIVATE moire_viewer)
 target_sources(moire PRIVATE param_cmd.cpp)  # moire param stats|solve (issue 7)
 target_sources(moire PRIVATE bake_cmd.cpp)  # moire bake lightmap (issue 7)
 target_sources(moire PRIVATE envmap_study_cmd.cpp)  # moire envmap error-study (issue 4)
+target_sources(moire PRIVATE render_scene.cpp batch_render.cpp check_cmd.cpp)  # batches, moire check
