@@ -93,10 +93,43 @@ void timingMark(const char* phase) {
   if (on) std::cerr << "moire: timing: " << phase << " " << msSinceStart() << "\n";
 }
 
+// render --truth-error: where the per-pixel standard error of a ground-truth render goes.
+std::string g_truthError;
+
+void checkTruthErrorPath() {
+  if (g_truthError.empty()) return;
+  checkOutputPath(g_truthError, "--truth-error");
+  if (!g_truthError.ends_with(".exr"))
+    throw InputError("", "--truth-error", "'" + g_truthError + "' is not an .exr path");
+}
+
+// filter = ground_truth on the CPU: the estimate's error on stderr, and with --truth-error per
+// pixel as an EXR (grey; -1 where no ground-truth fragment wrote).
+void reportTruthError(const Renderer& renderer) {
+  const auto t = groundTruthError(renderer);
+  if (!t) {
+    if (!g_truthError.empty())
+      throw InputError("", "--truth-error",
+                       "the render has no ground-truth pixels (render.texture.filter = "
+                       "ground_truth, --backend cpu)");
+    return;
+  }
+  std::cerr << "moire: ground truth: standard error worst " << t->worst << ", mean " << t->mean
+            << " (linear) over " << t->pixels << " pixels, "
+            << static_cast<double>(t->samples) / t->pixels << " lookups per pixel\n";
+  if (g_truthError.empty()) return;
+  ImageF se(t->width, t->height);
+  for (size_t i = 0; i < t->perPixel.size(); ++i)
+    for (int c = 0; c < 3; ++c) se.pixels[i * 4 + static_cast<size_t>(c)] = t->perPixel[i];
+  for (size_t i = 0; i < t->perPixel.size(); ++i) se.pixels[i * 4 + 3] = 1.0f;
+  writeImage(se, g_truthError);
+}
+
 int cmdRender(const std::string& input, const std::string& output, const std::string& backend,
               const std::string& size, std::optional<int> device,
               std::vector<std::string> overrides, int threads) {
   checkOutputPath(output, "-o");
+  checkTruthErrorPath();
   if (!size.empty()) {
     const auto s = sizeOverrides(size);
     overrides.insert(overrides.end(), s.begin(), s.end());
@@ -108,9 +141,12 @@ int cmdRender(const std::string& input, const std::string& output, const std::st
   timingMark("renderer_ready");  // device, shader modules (the SPIR-V cache)
   const ImageF image = renderLoadedScene(*renderer, loaded);  // pipelines, the frame
   timingMark("image_rendered");
+  if (!g_truthError.empty() && !groundTruthError(*renderer))
+    reportTruthError(*renderer);  // throws before any output is written
   writeImage(image, output);
   timingMark("image_written");
   std::cout << output << "\n";
+  reportTruthError(*renderer);  // docs/techniques/ground-truth.md
   return 0;
 }
 
@@ -124,6 +160,8 @@ int cmdRenderAny(const std::vector<std::string>& inputs, const std::string& outp
                        "only for a batch (-o FOLDER/); here the extension decides");
     return cmdRender(inputs.front(), output, backend, size, device, overrides, threads);
   }
+  if (!g_truthError.empty())
+    throw InputError(output, "--truth-error", "only for one scene to one file, not a batch");
   if (!size.empty()) {
     const auto s = sizeOverrides(size);
     overrides.insert(overrides.end(), s.begin(), s.end());
@@ -248,6 +286,9 @@ int main(int argc, char** argv) {
   render->add_option("--set", overrides, "Override a scene-file field: key=value (repeatable)");
   render->add_option("--threads", threads, "CPU reference threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
+  render->add_option("--truth-error", g_truthError,
+                     "With filter = ground_truth on the CPU: write each pixel's standard error "
+                     "(linear, grey; -1: not a ground-truth pixel) to this .exr");
 
   std::string a, b, heatmap;
   bool json = false;
