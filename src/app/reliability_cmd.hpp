@@ -1,7 +1,7 @@
 #pragma once
-// Reliability (docs/TESTING.md): the load-limit and time-out flags every command takes, and the hidden
-// `moire soak` command that renders one scene many times in one process and reports resident and
-// device memory growth and whether every output was byte-identical (docs/TESTING.md).
+// Reliability (docs/TESTING.md): the load-limit and time-out flags every command takes, and the
+// hidden `moire soak` command that renders one scene many times in one process and reports resident
+// and device memory growth and whether every output was byte-identical (docs/TESTING.md).
 #include <CLI/CLI.hpp>
 
 namespace moire {

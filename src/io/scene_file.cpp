@@ -44,10 +44,9 @@ glm::vec4 vec4(const json& v) {
 using S = SceneFile;
 using J = const json&;
 
-// THE table of the scene file's fields. One entry per field; the order is the order of
-// docs/SCENE_FORMAT.md's table.
-const std::vector<Entry>& fieldTable() {
-  static const std::vector<Entry> kFields = {
+// The scene file's fields, in docs/SCENE_FORMAT.md's order: the image, the camera and the light.
+std::vector<Entry> imageCameraLightFields() {
+  return {
       {"gltf", Type::String, kRequired, any(),
        "The glTF 2.0 model (.gltf or .glb), relative to the scene file's folder.",
        [](S& f, J v) { f.gltfPath = v.get<std::string>(); }},
@@ -92,6 +91,12 @@ const std::vector<Entry>& fieldTable() {
       {"light.ambient", Type::Number, dflt(0.25), closed(0, 1),
        "Constant term added to the Lambert term so unlit sides are not black.",
        [](S& f, J v) { f.settings.light.ambient = v.get<float>(); }},
+  };
+}
+
+// The scene file's fields, in docs/SCENE_FORMAT.md's order: render.aa: geometry anti-aliasing.
+std::vector<Entry> aaFields() {
+  return {
       {"render.aa.samples", Type::Int, dflt(1), oneOf({1, 2, 4, 8, 16, 32, 64}),
        "MSAA samples per pixel (1: no MSAA). The renderer checks that the device supports it.",
        [](S& f, J v) { f.settings.aa.samples = v.get<int>(); }},
@@ -146,6 +151,13 @@ const std::vector<Entry>& fieldTable() {
       {"render.aa.seed", Type::Int, dflt(1), atLeast(0),
        "Seed of the random patterns (n_rooks, jittered, poisson).",
        [](S& f, J v) { f.settings.aa.seed = static_cast<uint32_t>(v.get<int>()); }},
+  };
+}
+
+// The scene file's fields, in docs/SCENE_FORMAT.md's order: render.post, and the environment's
+// capture and reflection.
+std::vector<Entry> postFields() {
+  return {
       {"render.post.method", Type::String, dflt("none"), names<PostMethod>(),
        "Post-processing AA after rasterization: none, FXAA 3.11 (quality) on the sRGB-encoded "
        "image, or SMAA 1x (render.post.smaa.*).",
@@ -215,6 +227,12 @@ const std::vector<Entry>& fieldTable() {
        "in direction r) or raytrace (r traced into the scene through a BVH, the environment on a "
        "miss; CPU reference only: the GPU path refuses it).",
        [](S& f, J v) { f.settings.probe.reflection = enumOf<ReflectionMethod>(v); }},
+  };
+}
+
+// The scene file's fields, in docs/SCENE_FORMAT.md's order: render.texture.
+std::vector<Entry> textureFields() {
+  return {
       {"render.texture.interpolation", Type::String, kOptional, names<TexInterpolation>(),
        "Texture coordinate interpolation: perspective-correct (absent) or affine in screen space "
        "(GLSL noperspective).",
@@ -274,6 +292,13 @@ const std::vector<Entry>& fieldTable() {
        [](S& f, J v) { f.settings.texture.mipFilter = enumOf<MipFilter>(v); }},
       // render.environment (docs/techniques/environment-maps.md "Reflective materials and the
       // background").
+  };
+}
+
+// The scene file's fields, in docs/SCENE_FORMAT.md's order: render.environment's map, render.debug,
+// render.target_format.
+std::vector<Entry> environmentFields() {
+  return {
       {"render.environment.map", Type::String, kOptional, any(),
        "Environment map file, relative to the scene file's folder (.hdr, .exr, .png): lat-long "
        "2:1, sphere square, paraboloid 2:1 (front left, back right), cube as six files (a path "
@@ -317,6 +342,20 @@ const std::vector<Entry>& fieldTable() {
        "docs/techniques/gpu-frame.md). The CPU reference always uses 32-bit floats.",
        [](S& f, J v) { f.settings.targetFormat = enumOf<TargetFormat>(v); }},
   };
+}
+
+// THE table of the scene file's fields. One entry per field; the order is the order of
+// docs/SCENE_FORMAT.md's table.
+const std::vector<Entry>& fieldTable() {
+  static const std::vector<Entry> kFields = [] {
+    std::vector<Entry> all;
+    for (auto part :
+         {imageCameraLightFields, aaFields, postFields, textureFields, environmentFields}) {
+      std::vector<Entry> p = part();
+      all.insert(all.end(), std::make_move_iterator(p.begin()), std::make_move_iterator(p.end()));
+    }
+    return all;
+  }();
   return kFields;
 }
 

@@ -1,5 +1,6 @@
-# Reliability (docs/TESTING.md): malformed inputs, Vulkan faults, soak and determinism, all through the `moire`
-# binary (so they run unchanged under the asan preset). That page says what each checks.
+# Reliability (docs/TESTING.md): malformed inputs, Vulkan faults, soak and determinism, all
+# through the `moire` binary (so they run unchanged under the asan preset). That page says what
+# each checks.
 set(MOIRE_RELIABILITY ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The corpus is generated: the committed files must be what tools/make_bad_corpus.py writes.
