@@ -33,9 +33,13 @@ struct Node {
   std::string sub(const std::string& key) const { return field.empty() ? key : field + "." + key; }
   void onlyKeys(std::initializer_list<const char*> keys) const {
     if (!j.is_object()) fail("", "must be an object");
-    for (const auto& [k, v] : j.items())
+    // A named key, not a structured binding: clang 14 (the fuzz build's compiler) cannot
+    // capture a structured binding in a lambda (P1091, C++20, clang 16).
+    for (const auto& item : j.items()) {
+      const std::string& k = item.key();
       if (std::none_of(keys.begin(), keys.end(), [&](const char* a) { return k == a; }))
         fail(k, "unknown field");
+    }
   }
   const json* find(const char* key) const {
     const auto it = j.find(key);
