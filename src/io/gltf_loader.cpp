@@ -7,11 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <new>
 #include <numbers>
 #include <optional>
 #include <set>
@@ -370,6 +372,13 @@ void precheckDocument(const json& doc, Context& ctx) {
                                               " bytes is over --max-buffer-bytes " +
                                               std::to_string(loadLimits().maxBufferBytes));
         ctx.budget->charge(*byteLength, field + ".byteLength", "buffer");
+        // 5.10: byteLength >= 1. An empty buffer is read as empty, whatever its uri or the GLB
+        // BIN chunk hold (tinygltf indexes the first byte of a zero-length GLB buffer).
+        if (*byteLength == 0 && e.is_object() && e.contains("byteLength")) {
+          ctx.warn(field + ".byteLength", "0 is below the minimum 1 (5.10); read as empty");
+          ctx.noData[i] = {};
+          continue;
+        }
       }
       if (isBuffer && ctx.noData.count(i)) ctx.noData[i].byteLength = *byteLength;
       if (!e.is_object() || !e.contains("uri") || !e["uri"].is_string()) continue;
@@ -651,11 +660,19 @@ tg::Model parseModel(const std::vector<uint8_t>& bytes, Context& ctx) {
   const std::string baseDir = fs::path(ctx.file).parent_path().string();
   if (container.size() > 0xFFFFFFFFu) ctx.fail("", "file too large");
   const auto size = static_cast<unsigned int>(container.size());
-  const bool ok =
-      glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, container.data(), size, baseDir)
-          : loader.LoadASCIIFromString(&model, &err, &warn,
-                                       reinterpret_cast<const char*>(container.data()), size,
-                                       baseDir);
+  bool ok = false;
+  try {
+    ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, container.data(), size, baseDir)
+             : loader.LoadASCIIFromString(&model, &err, &warn,
+                                          reinterpret_cast<const char*>(container.data()), size,
+                                          baseDir);
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    // The prechecks above are meant to leave tinygltf nothing to throw on; should one slip
+    // through, it is still this file's fault, not an internal error.
+    ctx.fail("", std::string(glb ? "invalid GLB: " : "invalid glTF: ") + e.what());
+  }
   if (!ctx.refused.empty())
     ctx.fail("", "refused to read \"" + ctx.refused + "\": outside the glTF's folder");
   if (!ok) ctx.fail("", std::string(glb ? "invalid GLB: " : "invalid glTF: ") + trimmed(err));

@@ -233,6 +233,28 @@ TEST(IoGltfSpec, GlbChunkOfUnknownTypeIsIgnored) {
   EXPECT_EQ(loadGltf(path).meshes.at(0).primitives.at(0).vertices.size(), 3u);
 }
 
+// 5.10 asks byteLength >= 1; a buffer of 0 is read as empty, with one warning, whatever the GLB's
+// BIN chunk holds (a fuzz finding: tinygltf indexed the first byte of the empty buffer and threw
+// std::out_of_range). A view into it then fails on its range.
+TEST(IoGltfSpec, ZeroLengthGlbBufferIsReadAsEmpty) {
+  TempDir dir;
+  const json doc = {{"asset", {{"version", "2.0"}}}, {"buffers", {{{"byteLength", 0}}}}};
+  const std::string path = dir.file("m.glb");
+  test::writeBytes(path, test::makeGlb(doc, {0xff, 0xff, 0xff, 0xff}));
+  testing::internal::CaptureStderr();
+  const Scene s = loadGltf(path);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(),
+            "moire: warning: " + path +
+                ": buffers[0].byteLength: 0 is below the minimum 1 (5.10); read as empty\n");
+  EXPECT_TRUE(s.meshes.empty());
+  json withView = test::triangleDoc("");
+  withView["buffers"][0]["byteLength"] = 0;
+  test::writeBytes(path, test::makeGlb(withView, test::triangleBin()));
+  testing::internal::CaptureStderr();
+  EXPECT_INPUT_ERROR(loadGltf(path), "bufferViews[0]", "exceeds buffers[0].byteLength 0");
+  testing::internal::GetCapturedStderr();
+}
+
 // A camera no node uses cannot change the image: its error is a warning. One a node uses with
 // yfov >= pi (a SHOULD of §5.13.1, so valid) is clamped to 170 degrees, with a warning.
 TEST(IoGltfSpec, CameraErrorsAndEdges) {
