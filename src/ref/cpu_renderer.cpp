@@ -91,6 +91,10 @@ struct SetupTri {
   int state = 0;
   bool front = true;
   float heat = 0.0f;  // render.debug: the source triangle's core distortionField value
+  // filter = ground_truth: the vertices before the 1/256 px snap, in pixels (x, y) and 1 / w,
+  // in double: the integral is of the scene, not of the rasterizer's grid (the snap moves a
+  // far floor's plane by up to 1/512 px, which biased the truth by ~1e-3 px against Mitsuba).
+  std::array<glm::dvec3, 3> exact{};
 };
 
 // judgeFilteredImage: the image being judged and each pixel's verdict, written by the fragment
@@ -307,6 +311,12 @@ class Setup {
     }
   }
 
+  // toScreen's viewport transform in double, without the snap.
+  glm::dvec3 unsnapped(const glm::vec4& clip) const {
+    const double w = clip.w, hw = 0.5 * f_.width, hh = 0.5 * f_.height;
+    return {hw * (clip.x / w) + hw, hh * (clip.y / w) + hh, 1.0 / w};
+  }
+
   void addTriangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, bool mirrored,
                    bool doubleSided, int state, float heat) {
     const ClipPolygon poly = clipTriangle(a, b, c);
@@ -329,7 +339,10 @@ class Setup {
       SetupTri t;
       if (!setupTriangle(sv[0], sv[i], sv[i + 1], f_.width, f_.height, t.rt)) continue;
       const int order[3] = {k[0], t.rt.swapped ? k[2] : k[1], t.rt.swapped ? k[1] : k[2]};
-      for (int j = 0; j < 3; ++j) t.var[j] = poly.verts[order[j]].v;
+      for (int j = 0; j < 3; ++j) {
+        t.var[j] = poly.verts[order[j]].v;
+        t.exact[j] = unsnapped(poly.verts[order[j]].clip);
+      }
       t.state = state;
       t.front = front;
       t.heat = heat;
@@ -839,19 +852,23 @@ class TileRenderer {
   };
 
   // render.texture.filter = ground_truth (ref/ground_truth.hpp): the texture coordinate at a
-  // point of the framebuffer given in pixels, in double and unsnapped (uvAt's formulas: the
-  // sub-pixel grid of the vertices stays, the samples do not move to it). False where the
-  // perspective denominator sum(l_i / w_i) is not positive (beyond the horizon of the plane).
+  // point of the framebuffer given in pixels, all in double and unsnapped: the barycentrics of
+  // the point in the triangle's unsnapped vertices (SetupTri::exact), then uvAt's formulas. False
+  // where the perspective denominator sum(l_i / w_i) is not positive (beyond the plane's horizon).
   static bool uvAtPoint(const SetupTri& t, const DrawState& st, double x, double y,
                         glm::dvec2& uv) {
-    const RasterTriangle& r = t.rt;
-    const double fx = x * kSubPixelOne, fy = y * kSubPixelOne;
-    double l[3], p[3], sum = 0.0;
+    const std::array<glm::dvec3, 3>& e = t.exact;
+    // Spec 28.7.1: l_i = a_i / a, the signed areas of the sub-triangles opposite vertex i.
+    auto cross = [&](int i, int j) {
+      return (e[i].x - x) * (e[j].y - y) - (e[j].x - x) * (e[i].y - y);
+    };
+    const double area =
+        (e[1].x - e[0].x) * (e[2].y - e[0].y) - (e[2].x - e[0].x) * (e[1].y - e[0].y);
+    if (area == 0.0) return false;
+    double l[3] = {cross(1, 2) / area, cross(2, 0) / area, cross(0, 1) / area};
+    double p[3], sum = 0.0;
     for (int i = 0; i < 3; ++i) {
-      l[i] = (static_cast<double>(r.a[i]) * fx + static_cast<double>(r.b[i]) * fy +
-              static_cast<double>(r.c[i])) /
-             static_cast<double>(r.area2);
-      p[i] = l[i] * static_cast<double>(r.v[i].invW);
+      p[i] = l[i] * e[i].z;
       sum += p[i];
     }
     if (!(sum > 0.0)) return false;

@@ -57,20 +57,25 @@ double exactMean(double s0, double s1, double t0, double t1) {
 struct Rect {
   double s0, s1, t0, t1;
 };
-Rect pixelRect(int x, int y, double along) {
-  return {x * kAcross, (x + 1) * kAcross, (kH - y - 1) * along, (kH - y) * along};
+// `below`: how far the quad reaches below the image, in pixels (its texture coordinates start
+// there).
+Rect pixelRect(int x, int y, double along, double below = 0.0) {
+  return {x * kAcross, (x + 1) * kAcross, (kH - y - 1 + below) * along, (kH - y + below) * along};
 }
 
-Scene floorStandIn(double along) {
+// The quad reaches `below` px under the image and `above` px over it (0: it fills the image).
+Scene floorStandIn(double along, double below = 0.0, double above = 0.0) {
   Scene s;
   s.sourcePath = "procedural:ground-truth-closed-form";
   SamplerDesc smp;  // linear, repeat
   const int tex =
       addTexture(s, checkerImage(kTex, kTex, {20, 20, 20, 255}, {230, 230, 230, 255}), smp, false);
   const int mat = addMaterial(s, tex);
+  const double height = kH + below + above;
   const glm::vec2 uvScale(static_cast<float>(kAcross * kW / kTex),
-                          static_cast<float>(along * kH / kTex));
-  addPrimitive(s, quad({-kW / 2.0f, -kH / 2.0f, 0}, {kW, 0, 0}, {0, kH, 0}, uvScale, mat));
+                          static_cast<float>(along * height / kTex));
+  addPrimitive(s, quad({-kW / 2.0f, static_cast<float>(-kH / 2.0 - below), 0}, {kW, 0, 0},
+                       {0, static_cast<float>(height), 0}, uvScale, mat));
   addPixelCamera(s, kW, kH);
   return s;
 }
@@ -117,6 +122,36 @@ TEST_P(GroundTruthClosedForm, ConvergesOnAGrazingMap) {
 }
 
 INSTANTIATE_TEST_SUITE_P(GroundTruth, GroundTruthClosedForm, ::testing::Values(320.5, 7.7, 2.3));
+
+// The integral is of the scene's plane, not of the rasterizer's: the quad's bottom and top
+// vertices sit 0.49/256 px below a point of the 1/256 px grid (y grows down), so the snap moves
+// both up by 1.9e-3 px, and at one texel per pixel with the rows' edges on texel centres (the
+// texture's steepest place) that would move every pixel's mean by ~1.6e-3: a bias 4-5x the
+// reported standard error (measured with the snapped vertices, as the first converged version
+// had them: worst 1.66e-3, RMS error / RMS SE 4.4). Integrated over the unsnapped plane the
+// error is noise (measured: worst 5.0e-4, 0.72).
+TEST(GroundTruth, IntegratesTheUnsnappedPlane) {
+  const double below = 0.5 + 0.49 / 256.0, above = 0.5 - 0.49 / 256.0;
+  RenderSettings st = settingsFor(kW, kH, false);
+  st.texture.filter = TextureFilter::GroundTruth;
+  auto cpu = makeCpuRenderer();
+  const ImageF img = cpu->render(floorStandIn(1.0, below, above), st);
+  const auto err = groundTruthError(*cpu);
+  ASSERT_TRUE(err.has_value());
+  double sumD2 = 0.0, sumSe2 = 0.0, worst = 0.0;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const Rect r = pixelRect(x, y, 1.0, below);
+      const double d = img.at(x, y).r - exactMean(r.s0, r.s1, r.t0, r.t1);
+      const double se = err->perPixel[static_cast<size_t>(y * kW + x)];
+      sumD2 += d * d;
+      sumSe2 += se * se;
+      worst = std::max(worst, std::abs(d));
+    }
+  const double calibration = std::sqrt(sumD2 / sumSe2);
+  std::printf("unsnapped plane: worst error %.2e, RMS error / RMS SE %.2f\n", worst, calibration);
+  EXPECT_LT(calibration, 1.5) << "the estimate is biased against the exact integral";
+}
 
 // The far-floor scene (320.5 texels per pixel along y) is one a regular 16 x 16 grid at 1/256 px
 // positions (the former ground truth) gets wrong: the grid's step along y is 20.03 texels, 10
