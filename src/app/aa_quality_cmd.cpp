@@ -8,6 +8,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@ CLI::App* g_patterns = nullptr;
 bool g_geometry = false;
 bool g_json = false;
 int g_truthK = 32;
+double g_truthMargin = 10.0;
 int g_runs = 3;
 std::vector<std::string> g_ownScenes;  // only when aa-quality is created here
 std::string g_patternsOut;
@@ -118,6 +120,22 @@ double medianMs(int runs, const std::function<void()>& f) {
   return t[t.size() / 2];
 }
 
+// "PSNR 72.0 dB, max 0.6 steps, 11.5 dB below the best method", or the two truths' identity.
+std::string truthErrorText(const nlohmann::json& js) {
+  const double own = js["truth_error_psnr_db"].get<double>();
+  if (own >= 999.0) return "none, the two are identical";
+  char b[160];
+  std::snprintf(b, sizeof b, "PSNR %.1f dB, max %.1f steps, %.1f dB below the best method", own,
+                js["truth_error_max_steps"].get<double>(), js["truth_margin_db"].get<double>());
+  return b;
+}
+
+std::string fmtDb(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
 double maxSteps(const ImageF& a, const ImageF& b) {
   double m = 0.0;
   for (size_t i = 0; i < a.pixels.size(); i += 4)
@@ -126,15 +144,94 @@ double maxSteps(const ImageF& a, const ImageF& b) {
   return m * 255.0;
 }
 
+// One method's renders of one scene, kept so the truth can be raised after they are made.
+struct Cell {
+  ImageF cpu;
+  std::optional<ImageF> gpu;
+  nlohmann::json row;
+};
+
+// The PSNR and FLIP columns of every cell against `truth`.
+void score(std::vector<Cell>& cells, const ImageF& truth, bool haveFlip) {
+  for (Cell& c : cells) {
+    c.row["psnr_cpu_db"] = psnrRgb(c.cpu, truth);
+    c.row["flip_cpu"] = haveFlip ? nlohmann::json(flipCompare(truth, c.cpu).mean) : nullptr;
+    if (!c.gpu) continue;
+    c.row["psnr_gpu_db"] = psnrRgb(*c.gpu, truth);
+    c.row["flip_gpu"] = haveFlip ? nlohmann::json(flipCompare(truth, *c.gpu).mean) : nullptr;
+  }
+}
+
+double bestPsnr(const std::vector<Cell>& cells) {
+  double best = -std::numeric_limits<double>::infinity();
+  for (const Cell& c : cells)
+    for (const char* k : {"psnr_cpu_db", "psnr_gpu_db"})
+      if (c.row[k].is_number()) best = std::max(best, c.row[k].get<double>());
+  return best;
+}
+
+std::vector<Cell> renderCells(const Scene& scene, const RenderSettings& base, GpuRenderer& gpu,
+                              Renderer& cpu) {
+  std::vector<Method> list = methods();
+  if (hasMask(scene))
+    for (Method& m : maskMethods()) list.push_back(std::move(m));
+  std::vector<Cell> cells;
+  for (const Method& m : list) {
+    RenderSettings s = base;
+    s.aa = m.aa;
+    Cell c;
+    c.cpu = cpu.render(scene, s);  // also the warm-up of the timing
+    nlohmann::json& r = c.row;
+    r["method"] = m.name;
+    r["samples_per_pixel"] = samplesPerPixel(m.aa);
+    r["edge_grey_levels_cpu"] = edgeGreyLevels(c.cpu);
+    r["cpu_ms"] = medianMs(g_runs, [&] { cpu.render(scene, s); });
+    r["psnr_gpu_db"] = r["flip_gpu"] = r["edge_grey_levels_gpu"] = r["parity_max_steps"] =
+        r["gpu_ms"] = nullptr;
+    if (!m.cpuOnly) {  // csaa: the GPU path refuses it, its GPU columns stay empty
+      c.gpu = gpu.render(scene, s);
+      r["edge_grey_levels_gpu"] = edgeGreyLevels(*c.gpu);
+      r["parity_max_steps"] = maxSteps(*c.gpu, c.cpu);
+      r["gpu_ms"] = medianMs(g_runs, [&] { gpu.render(scene, s); });
+    }
+    cells.push_back(std::move(c));
+  }
+  return cells;
+}
+
 // The truth's own error (docs/techniques/ground-truth.md): a regular k x k grid's coverage error
 // at an edge falls as 1/k, err(k) ~ err(k/2) / 2, so |T_k - T_k/2| >= err(k/2) - err(k) ~ err(k):
-// the k/2 truth's distance to the k truth estimates the latter's error.
-void addTruthError(const Scene& scene, const RenderSettings& base, const ImageF& truth,
-                   nlohmann::json& js) {
-  const ImageF half = renderAaGroundTruth(scene, base, std::max(1, g_truthK / 2));
-  const double halfDb = psnrRgb(half, truth);
-  js["truth_error_psnr_db"] = std::isinf(halfDb) ? 999.0 : halfDb;
-  js["truth_error_max_steps"] = maxSteps(half, truth);
+// the k/2 truth's distance to the k truth estimates the latter's error. While that error is
+// within g_truthMargin dB of the best method's, the methods cannot be ranked against it: k
+// doubles, up to 128 and kMaxTruthPixels supersampled pixels (2.1 GB of RGBA32F).
+constexpr double kMaxTruthPixels = 134217728.0;
+
+void scoreWithConvergedTruth(const Scene& scene, const RenderSettings& base,
+                             std::vector<Cell>& cells, bool haveFlip, nlohmann::json& js) {
+  int k = g_truthK;
+  ImageF truth = renderAaGroundTruth(scene, base, k);
+  ImageF half = renderAaGroundTruth(scene, base, std::max(1, k / 2));
+  const double pixels = static_cast<double>(base.width) * base.height;
+  for (;;) {
+    score(cells, truth, haveFlip);
+    const double own = psnrRgb(half, truth);
+    js["truth_samples"] = k;
+    js["truth_error_psnr_db"] = std::isinf(own) ? 999.0 : own;
+    js["truth_error_max_steps"] = maxSteps(half, truth);
+    js["truth_edge_grey_levels"] = edgeGreyLevels(truth, 1);  // every level: a dense ramp
+    js["truth_margin_db"] = std::isinf(own) ? 999.0 : own - bestPsnr(cells);
+    if (js["truth_margin_db"].get<double>() >= g_truthMargin || k >= 128) break;
+    if (pixels * 4.0 * k * k > kMaxTruthPixels) {
+      std::cerr << "moire: note: " << js["scene"].get<std::string>() << ": the " << k << "x" << k
+                << " ground truth's own error is within " << g_truthMargin
+                << " dB of the best method's; " << 2 * k << "x" << 2 * k
+                << " would be over 2 GB: the best methods are not ranked\n";
+      break;
+    }
+    k *= 2;
+    half = std::move(truth);
+    truth = renderAaGroundTruth(scene, base, k);
+  }
 }
 
 int runQuality(const std::vector<std::string>& scenes) {
@@ -143,8 +240,10 @@ int runQuality(const std::vector<std::string>& scenes) {
   auto cpu = makeCpuRenderer();
   nlohmann::json out;
   out["device"] = gpu.caps().name;
-  out["ground_truth"] = "CPU reference, " + std::to_string(g_truthK) + "x" +
-                        std::to_string(g_truthK) + " stratified samples per pixel, box filter";
+  out["ground_truth"] = "CPU reference, regular k x k supersampling from " +
+                        std::to_string(g_truthK) + "x" + std::to_string(g_truthK) +
+                        ", raised until its own error is " + fmtDb(g_truthMargin) +
+                        " dB below the best method's, box filter";
   out["runs"] = g_runs;
   // NVIDIA FLIP (io/flip, LDR on the sRGB-encoded images): tools/dev installs it; without it the
   // FLIP columns are empty and say so.
@@ -152,50 +251,18 @@ int runQuality(const std::vector<std::string>& scenes) {
   if (!haveFlip)
     std::cerr << "moire: note: NVIDIA FLIP not found (tools/dev setup installs it into .venv/, "
                  "or set MOIRE_FLIP): FLIP columns left empty\n";
-  auto flipMean = [&](const ImageF& truth, const ImageF& img) -> nlohmann::json {
-    if (!haveFlip) return nullptr;
-    return flipCompare(truth, img).mean;
-  };
   for (const std::string& path : scenes) {
     const SceneFile sf = loadSceneOrGltf(path, {});
     const Scene scene = loadSceneGltf(sf);
     RenderSettings base = sf.settings;
     base.post = PostSettings{};
-    const ImageF truth = renderAaGroundTruth(scene, base, g_truthK);
     nlohmann::json js;
     js["scene"] = path;
     js["width"] = base.width;
     js["height"] = base.height;
-    js["truth_edge_grey_levels"] = edgeGreyLevels(truth, 1);  // every level: a dense ramp
-    addTruthError(scene, base, truth, js);
-    std::vector<Method> list = methods();
-    if (hasMask(scene))
-      for (Method& m : maskMethods()) list.push_back(std::move(m));
-    for (const Method& m : list) {
-      RenderSettings s = base;
-      s.aa = m.aa;
-      const ImageF c = cpu->render(scene, s);  // also the warm-up of the timing
-      nlohmann::json r;
-      r["method"] = m.name;
-      r["samples_per_pixel"] = samplesPerPixel(m.aa);
-      r["psnr_cpu_db"] = psnrRgb(c, truth);
-      r["flip_cpu"] = flipMean(truth, c);
-      r["edge_grey_levels_cpu"] = edgeGreyLevels(c);
-      r["cpu_ms"] = medianMs(g_runs, [&] { cpu->render(scene, s); });
-      if (m.cpuOnly) {
-        r["psnr_gpu_db"] = r["flip_gpu"] = r["edge_grey_levels_gpu"] = r["parity_max_steps"] =
-            r["gpu_ms"] = nullptr;
-        js["methods"].push_back(r);
-        continue;
-      }
-      const ImageF g = gpu.render(scene, s);
-      r["psnr_gpu_db"] = psnrRgb(g, truth);
-      r["flip_gpu"] = flipMean(truth, g);
-      r["edge_grey_levels_gpu"] = edgeGreyLevels(g);
-      r["parity_max_steps"] = maxSteps(g, c);
-      r["gpu_ms"] = medianMs(g_runs, [&] { gpu.render(scene, s); });
-      js["methods"].push_back(r);
-    }
+    std::vector<Cell> cells = renderCells(scene, base, gpu, *cpu);
+    scoreWithConvergedTruth(scene, base, cells, haveFlip, js);
+    for (Cell& c : cells) js["methods"].push_back(std::move(c.row));
     out["scenes"].push_back(js);
   }
   if (g_json) {
@@ -207,15 +274,15 @@ int runQuality(const std::vector<std::string>& scenes) {
               out["ground_truth"].get<std::string>().c_str(), g_runs);
   for (const auto& js : out["scenes"]) {
     std::printf(
-        "\n## %s (%dx%d; ground truth: %d edge grey levels; its error, from the k/2 truth: "
-        "PSNR %.1f dB, max %.1f steps)\n\n"
+        "\n## %s (%dx%d; ground truth %dx%d: %d edge grey levels; its error, from the k/2 "
+        "truth: %s)\n\n"
         "| method | samples/px | PSNR GPU (dB) | PSNR CPU (dB) | FLIP GPU | FLIP CPU | edge greys "
         "GPU "
         "| edge greys CPU | GPU vs CPU max (steps) | GPU ms | CPU ms |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|\n",
         js["scene"].get<std::string>().c_str(), js["width"].get<int>(), js["height"].get<int>(),
-        js["truth_edge_grey_levels"].get<int>(), js["truth_error_psnr_db"].get<double>(),
-        js["truth_error_max_steps"].get<double>());
+        js["truth_samples"].get<int>(), js["truth_samples"].get<int>(),
+        js["truth_edge_grey_levels"].get<int>(), truthErrorText(js).c_str());
     for (const auto& r : js["methods"]) {
       auto db = [](const nlohmann::json& v) {
         return v.is_number() ? v.get<double>() : std::numeric_limits<double>::infinity();
@@ -304,8 +371,14 @@ void addGeometryAaCommands(CLI::App& app) {
   g_quality->add_flag("--json", g_json, "With --geometry: print JSON instead of the table");
   g_quality
       ->add_option("--truth-samples", g_truthK,
-                   "With --geometry: ground truth k x k samples per pixel (default 32)")
-      ->check(CLI::Range(4, 64));
+                   "With --geometry: the ground truth's first k x k samples per pixel (default "
+                   "32; doubled while --truth-margin is not met, up to 128)")
+      ->check(CLI::Range(4, 128));
+  g_quality
+      ->add_option("--truth-margin", g_truthMargin,
+                   "With --geometry: how far (dB) the truth's own error must be below the best "
+                   "method's error (default 10; 0: keep the first k)")
+      ->check(CLI::Range(0.0, 60.0));
   g_quality->add_option("--geometry-runs", g_runs, "With --geometry: timed runs per cell")
       ->check(CLI::Range(1, 100));
   g_patterns = app.add_subcommand("patterns", "Draw each render.aa.pattern's sample positions");

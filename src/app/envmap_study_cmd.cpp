@@ -32,6 +32,7 @@ struct StudyArgs {
   std::string size;  // WxH
   int probeSize = 0;
   int fsaa = 4;
+  int supersample = 1;
   bool json = false;
   std::string images;
   std::string node = "mirror_ball";
@@ -77,6 +78,10 @@ void addEnvmapErrorStudy(CLI::App* envmap) {
                 "Supersampling factor of both renders (render.aa.method = fsaa; 1: off), so the "
                 "error measured is parallax rather than aliasing of the minified reflection")
       ->check(CLI::Range(1, 16));
+  c->add_option("--supersample", g_args.supersample,
+                "Both renders at M times the size, box-filtered down: (M K)^2 samples a pixel "
+                "with --fsaa K; the truth's own error is then against M / 2 (default 1)")
+      ->check(CLI::Range(1, 8));
   c->add_option("--node", g_args.node, "The reflective node to scale (default mirror_ball)");
   c->add_flag("--json", g_args.json, "Print the table as JSON");
   c->add_option("--images", g_args.images,
@@ -109,7 +114,7 @@ int runEnvmapErrorStudy() {
   const SceneFile sf = loadSceneOrGltf(g_args.scene, overrides);
   const Scene scene = loadGltf(sf.gltfPath);
   const std::vector<ref::ReflectionErrorRow> rows =
-      ref::reflectionErrorStudy(scene, sf.settings, g_args.sizes, g_args.node);
+      ref::reflectionErrorStudy(scene, sf.settings, g_args.sizes, g_args.node, g_args.supersample);
   const bool haveFlip = findFlip().has_value();
   if (!haveFlip)
     std::cerr << "moire: note: NVIDIA FLIP not found (tools/dev setup installs it into .venv/, "

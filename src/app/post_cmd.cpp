@@ -35,7 +35,9 @@ struct PostArgs {
 struct QualityArgs {
   std::vector<std::string> scenes;
   std::vector<std::string> sizes{"480x270", "960x540", "1920x1080"};
-  int supersample = 4;
+  // 8: 256 samples a pixel. At 4 (64) the truth's own error, its distance to the 2x-size
+  // truth, was 0.63 steps against FSAA 2x's 0.66: it could not rank FSAA 2x (ground-truth.md).
+  int supersample = 8;
   int runs = 3;
 } g_quality;
 
@@ -337,7 +339,8 @@ void addPostCommands(CLI::App& app) {
                                "truth, GPU/CPU parity, and time at several sizes");
   q->add_option("scenes", g_quality.scenes, "Scene files (e.g. scenes/post_aa.json)")->required();
   q->add_option("--sizes", g_quality.sizes, "Image sizes for the timing table (WxH ...)");
-  q->add_option("--supersample", g_quality.supersample, "Ground truth: k times the size")
+  q->add_option("--supersample", g_quality.supersample,
+                "Ground truth: k times the size, with MSAA 4x (default 8: 256 samples a pixel)")
       ->check(CLI::Range(1, 8));
   q->add_option("--runs", g_quality.runs, "Timed runs per cell (the median is printed)")
       ->check(CLI::Range(1, 100));

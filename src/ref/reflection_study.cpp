@@ -1,5 +1,6 @@
 #include "ref/reflection_study.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -11,6 +12,7 @@
 #include "core/probe.hpp"
 #include "ref/cpu_renderer.hpp"
 #include "ref/ray_scene.hpp"
+#include "ref/supersample.hpp"
 
 namespace moire::ref {
 
@@ -76,7 +78,7 @@ ErrorSums errorOver(const ImageF& a, const ImageF& b, const std::vector<uint8_t>
 std::vector<ReflectionErrorRow> reflectionErrorStudy(const Scene& scene,
                                                      const RenderSettings& settings,
                                                      const std::vector<float>& radii,
-                                                     const std::string& node) {
+                                                     const std::string& node, int supersample) {
   int nodeIndex = -1;
   for (size_t i = 0; i < scene.nodes.size(); ++i)
     if (scene.nodes[i].name == node) nodeIndex = static_cast<int>(i);
@@ -86,6 +88,15 @@ std::vector<ReflectionErrorRow> reflectionErrorStudy(const Scene& scene,
   const int mesh = scene.nodes[static_cast<size_t>(nodeIndex)].mesh;
   std::vector<ReflectionErrorRow> rows;
   auto cpu = makeCpuRenderer();
+  // At m times the size, box-filtered down: (m k)^2 samples a pixel under FSAA k, past the
+  // scene file's FSAA limit, for the small balls whose reflection is minified the most.
+  auto render = [&](const Scene& sc, RenderSettings s, int m) {
+    if (m <= 1) return cpu->render(sc, s);
+    s.width *= m;
+    s.height *= m;
+    return boxDownsample(cpu->render(sc, s), m);
+  };
+  const int m = std::max(1, supersample);
   for (float radius : radii) {
     Scene sc = scene;
     Node& n = sc.nodes[static_cast<size_t>(nodeIndex)];
@@ -98,8 +109,8 @@ std::vector<ReflectionErrorRow> reflectionErrorStudy(const Scene& scene,
     probe.probe.resolved = false;
     RenderSettings traced = probe;
     traced.probe.reflection = ReflectionMethod::Raytrace;
-    row.probe = cpu->render(sc, probe);
-    row.raytraced = cpu->render(sc, traced);
+    row.probe = render(sc, probe, m);
+    row.raytraced = render(sc, traced, m);
     row.mask = objectMask(sc, settings, mesh);
     const ErrorSums e = errorOver(row.probe, row.raytraced, row.mask);
     row.pixels = e.pixels;
@@ -111,7 +122,10 @@ std::vector<ReflectionErrorRow> reflectionErrorStudy(const Scene& scene,
     }
     // A regular k x k supersampling's error falls at least as 1/k, so the k/2 render's distance
     // to the k render estimates the latter's error from above (as for the AA ground truth).
-    if (traced.aa.method == AaMethod::Fsaa && traced.aa.fsaaFactor >= 2) {
+    // With m >= 2 the half render is the same FSAA at m / 2 times the size.
+    if (m >= 2) {
+      row.truthRmse = errorOver(render(sc, traced, m / 2), row.raytraced, row.mask).rmse;
+    } else if (traced.aa.method == AaMethod::Fsaa && traced.aa.fsaaFactor >= 2) {
       RenderSettings half = traced;
       half.aa.fsaaFactor = traced.aa.fsaaFactor / 2;
       if (half.aa.fsaaFactor < 2) half.aa.method = AaMethod::None;

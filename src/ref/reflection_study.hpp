@@ -31,10 +31,13 @@ struct ReflectionErrorRow {
 // For each radius: the node named `node` of `scene` is scaled by the radius about its own origin,
 // then rendered twice with the CPU reference: render.environment.source = probe with reflection
 // lookup, and reflection raytrace. The error is taken over the object's pixels (a primary ray
-// through the pixel centre hits the node's draws first). Throws InputError when `node` is absent.
+// through the pixel centre hits the node's draws first). `supersample` m > 1: both renders at m
+// times the size, box-filtered down (the truth's own error is then against m / 2). Throws
+// InputError when `node` is absent.
 std::vector<ReflectionErrorRow> reflectionErrorStudy(const Scene& scene,
                                                      const RenderSettings& settings,
                                                      const std::vector<float>& radii,
-                                                     const std::string& node = "mirror_ball");
+                                                     const std::string& node = "mirror_ball",
+                                                     int supersample = 1);
 
 }  // namespace moire::ref

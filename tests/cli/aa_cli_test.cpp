@@ -33,6 +33,12 @@ TEST(AaCli, GeometryQualityJson) {
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["scenes"].size(), 1u);
+  // The truth converges: from 16 x 16 it doubles while its own error (its distance to the k/2
+  // truth) is within 10 dB of the best method (CPU MSAA 16, ~47 dB): 16 -> 32 (7 dB) -> 64,
+  // where it equals the 32 x 32 truth bit for bit (measured).
+  const nlohmann::json& sc = j["scenes"][0];
+  EXPECT_EQ(sc["truth_samples"], 64);
+  EXPECT_GE(sc["truth_margin_db"].get<double>(), 10.0);
   double none = 0, msaa = 0, ordered = 0, rgss = 0, msaa16 = 0, csaa4 = 0, csaa2 = 0;
   for (const auto& m : j["scenes"][0]["methods"]) {
     const std::string name = m["method"];
@@ -65,7 +71,7 @@ TEST(AaCli, GeometryQualityJson) {
   // CSAA: the scene's pixels hold at most three surfaces (background, and the two triangles
   // of a quad along its diagonal), so 16 coverage samples with 4 stored colours equal MSAA 16,
   // which beats MSAA 4; with 2 colours the diagonal loses coverage, the edge keeps it: still
-  // better than MSAA 4 (measured 42.4 dB vs 45.2 for MSAA 16).
+  // better than MSAA 4 (measured 43.5 dB vs 47.2 for MSAA 16 and 41.0 for MSAA 4).
   EXPECT_GT(msaa16, msaa + 3.0);
   EXPECT_DOUBLE_EQ(csaa4, msaa16);
   EXPECT_GT(csaa2, msaa);
