@@ -1,8 +1,10 @@
 // The BVH (src/ref/bvh) and the ray view of a scene (src/ref/ray_scene). Expected values are
 // worked out by hand from the geometry (ray vs known triangles and boxes) or come from a brute
 // force loop over every triangle, never from the BVH itself.
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -392,6 +394,31 @@ TEST(ReflectionStudy, ErrorGrowsWithTheBallRadius) {
   // (measured at this size: see the log above; docs/techniques/reflection-probes.md has the full
   // table).
   EXPECT_GT(rows[2].rmse, 2.0 * rows[0].rmse);
+}
+
+// --supersample M renders at M times the size and box-filters down: FSAA 2 at 2x the size
+// puts its samples where FSAA 4 puts them ((i + 1/2) / 4 of the pixel), so both the images and
+// the truth's own error (FSAA 2 at 2x against 1x; FSAA 4 against FSAA 2) must agree, up to the
+// order of the float averaging.
+TEST(ReflectionStudy, SupersampleEqualsTheFsaaOfTheSameGrid) {
+  auto rowsFor = [](int fsaa, int m) {
+    const SceneFile sf =
+        loadSceneFile(test::sourceDir() + "/scenes/env_room.json",
+                      {"image.width=32", "image.height=24", "render.environment.probe_size=16",
+                       "render.aa.method=fsaa", "render.aa.fsaa_factor=" + std::to_string(fsaa)});
+    return ref::reflectionErrorStudy(loadGltf(sf.gltfPath), sf.settings, {0.5f}, "mirror_ball", m);
+  };
+  const auto a = rowsFor(2, 2), b = rowsFor(4, 1);
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(a[0].pixels, b[0].pixels);
+  EXPECT_NEAR(a[0].rmse, b[0].rmse, 1e-5);
+  EXPECT_GT(a[0].truthRmse, 0.0);
+  EXPECT_NEAR(a[0].truthRmse, b[0].truthRmse, 1e-5);
+  float worst = 0.0f;
+  for (size_t i = 0; i < a[0].raytraced.pixels.size(); ++i)
+    worst = std::max(worst, std::abs(a[0].raytraced.pixels[i] - b[0].raytraced.pixels[i]));
+  EXPECT_LT(worst, 1e-5f);
 }
 
 }  // namespace
