@@ -4,6 +4,8 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -84,30 +86,38 @@ glm::vec3 cosineHemisphere(float u1, float u2) {
   return glm::vec3(x, y, std::sqrt(std::max(0.0f, 1.0f - x * x - y * y)));
 }
 
-BakeResult bakeLightmap(const Scene& scene, const BakeOptions& opt) {
+namespace {
+
+// The baked material's name and its scene-file field, for the messages.
+struct BakeNames {
+  std::string mat, field;
+};
+
+BakeNames checkOptions(const Scene& scene, const BakeOptions& opt) {
   if (opt.material < 0 || opt.material >= static_cast<int>(scene.materials.size()))
     throw InputError(opt.file, "--material",
                      "material " + std::to_string(opt.material) +
                          " does not exist (the scene has " +
                          std::to_string(scene.materials.size()) + ")");
-  const std::string matName = scene.materials[static_cast<size_t>(opt.material)].name;
-  const std::string matField =
-      "materials." + (matName.empty() ? std::to_string(opt.material) : matName);
+  BakeNames nm;
+  nm.mat = scene.materials[static_cast<size_t>(opt.material)].name;
+  nm.field = "materials." + (nm.mat.empty() ? std::to_string(opt.material) : nm.mat);
   if (opt.size < 1 || opt.size > 8192)
     throw InputError(opt.file, "--size", std::to_string(opt.size) + " is out of range [1, 8192]");
   if (opt.samples < 1 || opt.samples > 65536)
     throw InputError(opt.file, "--samples",
                      std::to_string(opt.samples) + " is out of range [1, 65536]");
   if (opt.texcoord != 0 && opt.texcoord != 1)
-    throw InputError(opt.file, matField + ".lightmap.texcoord", "must be 0 or 1");
+    throw InputError(opt.file, nm.field + ".lightmap.texcoord", "must be 0 or 1");
   if (opt.dilate < 0 || opt.dilate > 64)
     throw InputError(opt.file, "--dilate", std::to_string(opt.dilate) + " is out of range [0, 64]");
+  return nm;
+}
 
-  const std::vector<DrawItem> items = flatten(scene);
-  const int N = opt.size;
-  const double Nd = static_cast<double>(N);
-
-  // 1. The material's triangles in world space, UVs checked.
+// Step 1: the material's triangles in world space, their UVs checked to lie in the unit square.
+std::vector<BakeTri> gatherTriangles(const Scene& scene, const std::vector<DrawItem>& items,
+                                     const BakeOptions& opt, const BakeNames& nm) {
+  const double Nd = static_cast<double>(opt.size);
   std::vector<BakeTri> tris;
   for (const DrawItem& it : items) {
     const Primitive& prim =
@@ -125,8 +135,8 @@ BakeResult bakeLightmap(const Scene& scene, const BakeOptions& opt) {
         const Vertex& v = prim.vertices[idx];
         const glm::vec2 uv = opt.texcoord == 1 ? v.uv1 : v.uv0;
         if (!(uv.x >= 0.0f && uv.x <= 1.0f && uv.y >= 0.0f && uv.y <= 1.0f))
-          throw InputError(opt.file, matField + ".lightmap",
-                           "material \"" + matName +
+          throw InputError(opt.file, nm.field + ".lightmap",
+                           "material \"" + nm.mat +
                                "\": " + uvField(it.mesh, it.primitive, opt.texcoord) + " vertex " +
                                std::to_string(idx) + " has uv (" + std::to_string(uv.x) + ", " +
                                std::to_string(uv.y) +
@@ -139,12 +149,57 @@ BakeResult bakeLightmap(const Scene& scene, const BakeOptions& opt) {
     }
   }
   if (tris.empty())
-    throw InputError(opt.file, matField,
-                     "material \"" + matName + "\" has no triangles in the scene to bake onto");
+    throw InputError(opt.file, nm.field,
+                     "material \"" + nm.mat + "\" has no triangles in the scene to bake onto");
+  return tris;
+}
 
-  // 2. Rasterize in UV space with dilation; find overlaps.
+// What texel centre p finds of the UV triangle v (twice its signed area area2, its edge lengths
+// len): inside, the barycentrics; outside, the closest point on an edge, or nothing beyond
+// `dilate` texels.
+std::optional<TexelHit> hitTexel(const glm::dvec2 (&v)[3], double area2, const double (&len)[3],
+                                 glm::dvec2 p, int dilate) {
+  // Barycentrics: l_k is the signed area opposite vertex k over the whole.
+  double l[3];
+  for (int k = 0; k < 3; ++k) {
+    const glm::dvec2 e0 = v[(k + 1) % 3], e1 = v[(k + 2) % 3];
+    l[k] = ((e1.x - e0.x) * (p.y - e0.y) - (e1.y - e0.y) * (p.x - e0.x)) / area2;
+  }
+  TexelHit h;
+  if (l[0] >= 0.0 && l[1] >= 0.0 && l[2] >= 0.0) {
+    h.dist = 0.0;
+    h.b[0] = l[0];
+    h.b[1] = l[1];
+    h.b[2] = l[2];
+    // Strictly inside: more than 1/1000 texel from every edge (l_k * area2 / |edge| is the
+    // distance to edge k's line), so texels on a shared edge are not overlaps.
+    h.strict = true;
+    for (int k = 0; k < 3; ++k)
+      if (l[k] * std::abs(area2) / len[k] <= 1e-3) h.strict = false;
+    return h;
+  }
+  // Outside: the closest point is on one of the edges.
+  for (int e = 0; e < 3; ++e) {
+    const int i0 = e, i1 = (e + 1) % 3;
+    const double s = closestOnSegment(v[i0], v[i1], p);
+    const glm::dvec2 q = v[i0] + s * (v[i1] - v[i0]);
+    const double d = glm::length(p - q);
+    if (d < h.dist) {
+      h.dist = d;
+      h.b[0] = h.b[1] = h.b[2] = 0.0;
+      h.b[i0] = 1.0 - s;
+      h.b[i1] = s;
+    }
+  }
+  if (h.dist > dilate) return std::nullopt;
+  return h;
+}
+
+// Step 2: rasterize every triangle in UV space with dilation; overlaps are refused.
+std::vector<TexelHit> rasterizeUv(const std::vector<BakeTri>& tris, const BakeOptions& opt,
+                                  const BakeNames& nm, BakeResult& res) {
+  const int N = opt.size;
   std::vector<TexelHit> texels(static_cast<size_t>(N) * static_cast<size_t>(N));
-  BakeResult res;
   for (size_t ti = 0; ti < tris.size(); ++ti) {
     const BakeTri& t = tris[ti];
     const glm::dvec2 a = t.t[0], b = t.t[1], c = t.t[2];
@@ -166,62 +221,36 @@ BakeResult bakeLightmap(const Scene& scene, const BakeOptions& opt) {
     for (int e = 0; e < 3; ++e) len[e] = glm::length(v[(e + 2) % 3] - v[(e + 1) % 3]);
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
-        const glm::dvec2 p(x + 0.5, y + 0.5);
-        // Barycentrics: l_k is the signed area opposite vertex k over the whole.
-        double l[3];
-        for (int k = 0; k < 3; ++k) {
-          const glm::dvec2 e0 = v[(k + 1) % 3], e1 = v[(k + 2) % 3];
-          l[k] = ((e1.x - e0.x) * (p.y - e0.y) - (e1.y - e0.y) * (p.x - e0.x)) / area2;
-        }
-        TexelHit h;
-        h.tri = static_cast<int>(ti);
-        if (l[0] >= 0.0 && l[1] >= 0.0 && l[2] >= 0.0) {
-          h.dist = 0.0;
-          h.b[0] = l[0];
-          h.b[1] = l[1];
-          h.b[2] = l[2];
-          // Strictly inside: more than 1/1000 texel from every edge (l_k * area2 / |edge| is
-          // the distance to edge k's line), so texels on a shared edge are not overlaps.
-          h.strict = true;
-          for (int k = 0; k < 3; ++k)
-            if (l[k] * std::abs(area2) / len[k] <= 1e-3) h.strict = false;
-        } else {
-          // Outside: the closest point is on one of the edges.
-          for (int e = 0; e < 3; ++e) {
-            const int i0 = e, i1 = (e + 1) % 3;
-            const double s = closestOnSegment(v[i0], v[i1], p);
-            const glm::dvec2 q = v[i0] + s * (v[i1] - v[i0]);
-            const double d = glm::length(p - q);
-            if (d < h.dist) {
-              h.dist = d;
-              h.b[0] = h.b[1] = h.b[2] = 0.0;
-              h.b[i0] = 1.0 - s;
-              h.b[i1] = s;
-            }
-          }
-          if (h.dist > opt.dilate) continue;
-        }
+        std::optional<TexelHit> h = hitTexel(v, area2, len, {x + 0.5, y + 0.5}, opt.dilate);
+        if (!h) continue;
+        h->tri = static_cast<int>(ti);
         TexelHit& cur =
             texels[static_cast<size_t>(y) * static_cast<size_t>(N) + static_cast<size_t>(x)];
-        if (h.strict && cur.strict)
+        if (h->strict && cur.strict)
           throw InputError(
-              opt.file, matField + ".lightmap",
-              "material \"" + matName + "\": overlapping light-map UVs (TEXCOORD_" +
+              opt.file, nm.field + ".lightmap",
+              "material \"" + nm.mat + "\": overlapping light-map UVs (TEXCOORD_" +
                   std::to_string(opt.texcoord) + "): triangles " + std::to_string(cur.tri) +
                   " and " + std::to_string(ti) + " both cover texel (" + std::to_string(x) + ", " +
                   std::to_string(y) + "); every surface point needs a texel of its own" +
                   " (an instanced mesh shares its UVs)");
         // The nearest triangle wins; ties keep the earlier one (triangle order is fixed).
-        if (h.dist < cur.dist || (h.strict && !cur.strict)) cur = h;
+        if (h->dist < cur.dist || (h->strict && !cur.strict)) cur = *h;
       }
   }
-
   if (res.triangles == 0)
-    throw InputError(opt.file, matField + ".lightmap",
-                     "material \"" + matName + "\": no triangle has an area in TEXCOORD_" +
+    throw InputError(opt.file, nm.field + ".lightmap",
+                     "material \"" + nm.mat + "\": no triangle has an area in TEXCOORD_" +
                          std::to_string(opt.texcoord) + " (does the mesh have that UV set?)");
+  return texels;
+}
 
-  // 3. Rays.
+// Step 3: per texel, stratified cosine-weighted rays from the surface point: unoccluded ones
+// count 1 (AO, within maxDistance) or the sky / environment radiance they reach.
+void traceTexels(const Scene& scene, const std::vector<DrawItem>& items,
+                 const std::vector<BakeTri>& tris, const std::vector<TexelHit>& texels,
+                 const BakeOptions& opt, BakeResult& res) {
+  const int N = opt.size;
   const Bvh bvh(sceneTriangles(scene, items));
   const Aabb bounds = worldBounds(scene);
   const float diag = bounds.valid() ? glm::length(bounds.max - bounds.min) : 1.0f;
@@ -288,6 +317,17 @@ BakeResult bakeLightmap(const Scene& scene, const BakeOptions& opt) {
     for (int y = nextRow.fetch_add(1); y < N; y = nextRow.fetch_add(1))
       for (int x = 0; x < N; ++x) shadeTexel(x, y);
   });
+}
+
+}  // namespace
+
+BakeResult bakeLightmap(const Scene& scene, const BakeOptions& opt) {
+  const BakeNames nm = checkOptions(scene, opt);
+  const std::vector<DrawItem> items = flatten(scene);
+  const std::vector<BakeTri> tris = gatherTriangles(scene, items, opt, nm);
+  BakeResult res;
+  const std::vector<TexelHit> texels = rasterizeUv(tris, opt, nm, res);
+  traceTexels(scene, items, tris, texels, opt, res);
   return res;
 }
 
