@@ -5,6 +5,8 @@
 
 #include "bindings.glsl"
 #include "filters.glsl"
+#include "emissive.glsl"
+#include "pbr.glsl"
 #include "lightmap.glsl"
 #include "mapping.glsl"
 #include "reflection.glsl"
@@ -30,6 +32,16 @@ layout(location = 12) flat in uvec4 vSpecialMode;  // special maps: mode, double
 layout(location = 13) flat in vec4 vBaseColorFactor;   // DrawData::baseColorFactor
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_TEX1D) uniform sampler1D specialTex1D;
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_TEX3D) uniform sampler3D specialTex3D;
+layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_EMISSIVE) uniform sampler2D emissiveTex;
+layout(location = 16) in vec2 vEmissiveUv;         // emissive.glsl, via mesh.vert
+layout(location = 17) flat in vec4 vEmissive;      // DrawData::emissive
+layout(location = 18) flat in uvec4 vEmissiveMode;  // DrawData::emissiveMode
+layout(location = 19) flat in vec4 vEmissiveLod;    // DrawData::emissiveLod
+layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_METAL_ROUGH) uniform sampler2D metalRoughTex;
+layout(location = 20) in vec2 vPbrUv;          // pbr.glsl, via mesh.vert
+layout(location = 21) flat in vec4 vPbr;       // DrawData::pbr
+layout(location = 22) flat in uvec4 vPbrMode;  // DrawData::pbrMode
+layout(location = 23) flat in vec4 vPbrLod;    // DrawData::pbrLod
 
 layout(location = 0) out vec4 outColor;
 
@@ -62,6 +74,10 @@ layout(constant_id = 14) const uint kShaderFilter = 15u;
 // fragment; the affine coordinate is one more interpolant), docs/PERFORMANCE.md.
 layout(constant_id = 15) const bool kAlphaMask = true;
 layout(constant_id = 16) const bool kAffine = true;
+// Emissive materials (emissive.glsl): only in the pipelines of draws that emit.
+layout(constant_id = 17) const bool kEmissive = true;
+// render.shading = pbr (pbr.glsl): only in the pipelines of draws it shades.
+layout(constant_id = 18) const bool kPbr = true;
 
 void main() {
   // The draw's constants from flat inputs (mesh.vert); the storage buffer only in the variants
@@ -83,6 +99,7 @@ void main() {
   vec2 uv1In = vUv1, uv0In = vUv0;
   vec4 mapCoordIn = vMapCoord;
   vec4 specialIn = vSpecial;
+  vec2 emissiveUvIn = vEmissiveUv, pbrUvIn = vPbrUv;
   if (kAtCentre && frame.aaOffset.z != 0.0) {
     uvP = interpolateAtOffset(vUv, frame.aaOffset.xy);
     uvA = interpolateAtOffset(vUvAffine, frame.aaOffset.xy);
@@ -95,6 +112,8 @@ void main() {
     uv0In = interpolateAtOffset(vUv0, frame.aaOffset.xy);
     mapCoordIn = interpolateAtOffset(vMapCoord, frame.aaOffset.xy);
     specialIn = interpolateAtOffset(vSpecial, frame.aaOffset.xy);
+    emissiveUvIn = interpolateAtOffset(vEmissiveUv, frame.aaOffset.xy);
+    pbrUvIn = interpolateAtOffset(vPbrUv, frame.aaOffset.xy);
   } else if (kCentroid && frame.aaOffset.w != 0.0) {
     // render.aa.centroid: the same inputs at the centroid, a point inside both the pixel and the
     // primitive (GLSL 4.50 8.13.2 interpolateAtCentroid, SPIR-V InterpolateAtCentroid, Vulkan
@@ -112,6 +131,8 @@ void main() {
     uv0In = interpolateAtCentroid(vUv0);
     mapCoordIn = interpolateAtCentroid(vMapCoord);
     specialIn = interpolateAtCentroid(vSpecial);
+    emissiveUvIn = interpolateAtCentroid(vEmissiveUv);
+    pbrUvIn = interpolateAtCentroid(vPbrUv);
   }
 #ifdef MOIRE_PER_SAMPLE
   // Sample-rate shading (render.aa.sample_shading, more than one invocation per pixel): every
@@ -128,6 +149,8 @@ void main() {
   uv0In = interpolateAtSample(vUv0, gl_SampleID);
   mapCoordIn = interpolateAtSample(vMapCoord, gl_SampleID);
   specialIn = interpolateAtSample(vSpecial, gl_SampleID);
+  emissiveUvIn = interpolateAtSample(vEmissiveUv, gl_SampleID);
+  pbrUvIn = interpolateAtSample(vPbrUv, gl_SampleID);
 #endif
   // render.debug: the triangle's distortion through the heat-map ramp, unlit, opaque.
   if (kMapping && (vMapFlat.x >> 8) != 0u) {
@@ -171,6 +194,26 @@ void main() {
                      ts, uv, ddx, ddy);
   }
   if (!mapInside) tex = vec4(0.0, 0.0, 0.0, 1.0);
+  // Emission (emissive.glsl), sampled here with the quad's coarse derivatives, before any
+  // discard; added after the lighting and the reflection below.
+  vec3 emission = vec3(0.0);
+  if (kEmissive) {
+    emission = vEmissive.rgb;
+    const vec2 eddx = dFdxCoarse(emissiveUvIn), eddy = dFdyCoarse(emissiveUvIn);
+    if (vEmissive.w != 0.0)
+      emission *= emTexel(emissiveTex, emissiveUvIn, eddx, eddy, vEmissiveMode, vEmissiveLod,
+                          kShaderPaths, kShaderFilter);
+  }
+  // render.shading = pbr: metallic (B) and roughness (G) times their factors (glTF 2.0 3.9.2),
+  // sampled here for the same reason.
+  vec2 metalRough = vec2(0.0);
+  if (kPbr) {
+    metalRough = vPbr.xy;
+    const vec2 pddx = dFdxCoarse(pbrUvIn), pddy = dFdyCoarse(pbrUvIn);
+    if (vPbr.w != 0.0)
+      metalRough *= emTexel(metalRoughTex, pbrUvIn, pddx, pddy, vPbrMode, vPbrLod, kShaderPaths,
+                            kShaderFilter).bg;
+  }
   vec4 base = vBaseColorFactor * tex * colorIn;
   // Special texture maps (special_maps.glsl), before any discard: the 1D lookups take quad
   // derivatives.
@@ -197,8 +240,16 @@ void main() {
     if ((flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) n = -n;
     vec3 l = -normalize(frame.lightDirection.xyz);
     float intensity = frame.lightColor.a;
-    const vec3 lambert = special.replaceLambert ? special.lambert : vec3(max(dot(n, l), 0.0));
-    base.rgb *= frame.lightAmbient.x + intensity * frame.lightColor.rgb * lambert;
+    if (kPbr && (flags & MOIRE_FLAG_PBR) != 0u) {
+      // The view direction: towards the eye, or against the orthographic camera's rays.
+      const vec3 v = frame.eye.w != 0.0 ? normalize(frame.eye.xyz - worldPosIn)
+                                        : -normalize(frame.viewForward.xyz);
+      base.rgb = pbrShade(base.rgb, metalRough.x, metalRough.y, n, l, v,
+                          intensity * frame.lightColor.rgb, frame.lightAmbient.x);
+    } else {
+      const vec3 lambert = special.replaceLambert ? special.lambert : vec3(max(dot(n, l), 0.0));
+      base.rgb *= frame.lightAmbient.x + intensity * frame.lightColor.rgb * lambert;
+    }
   }
   if (kEnvironment && (flags & MOIRE_FLAG_REFLECTIVE) != 0u) {
     // Environment mapping (reflection.glsl): mix in the environment along r = reflect(v, n).
@@ -206,6 +257,7 @@ void main() {
     if ((flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) nr = -nr;
     base.rgb = envReflect(base.rgb, worldPosIn, nr, draws[pc.drawIndex].envReflect);
   }
+  base.rgb += emission;
 
   if (alphaMode == MOIRE_ALPHA_BLEND) {
     outColor = base;

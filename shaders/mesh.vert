@@ -64,6 +64,19 @@ layout(std430, set = MOIRE_SET_FRAME,
 // the material is double-sided) as a flat input, which helper invocations receive too.
 layout(location = 11) out vec4 vSpecial;
 layout(location = 12) flat out uvec4 vSpecialMode;
+// Emissive materials (emissive.glsl): the emissive texture's coordinate (its own texCoord and
+// KHR_texture_transform), the emission and the texture's modes, as flat inputs for the same
+// reason as vTexMode.
+layout(location = 16) out vec2 vEmissiveUv;
+layout(location = 17) flat out vec4 vEmissive;
+layout(location = 18) flat out uvec4 vEmissiveMode;
+layout(location = 19) flat out vec4 vEmissiveLod;
+// render.shading = pbr (pbr.glsl): the metallic-roughness texture's coordinate, the factors and
+// the texture's modes, likewise.
+layout(location = 20) out vec2 vPbrUv;
+layout(location = 21) flat out vec4 vPbr;
+layout(location = 22) flat out uvec4 vPbrMode;
+layout(location = 23) flat out vec4 vPbrLod;
 // Pre-classification looks the transfer function up per vertex.
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_TEX1D) uniform sampler1D specialTex1D;
 
@@ -85,6 +98,14 @@ void main() {
   vBaseColorFactor = d.baseColorFactor;
   vTexLod = d.texLod;
   vMapCoord = d.mapMatrix * vec4(inPosition, 1.0);
+  vEmissiveUv = (mat3(d.emissiveUv) * vec3(d.emissiveMode.x == 1u ? inUv1 : inUv0, 1.0)).xy;
+  vEmissive = d.emissive;
+  vEmissiveMode = d.emissiveMode;
+  vEmissiveLod = d.emissiveLod;
+  vPbrUv = (mat3(d.pbrUv) * vec3(d.pbrMode.x == 1u ? inUv1 : inUv0, 1.0)).xy;
+  vPbr = d.pbr;
+  vPbrMode = d.pbrMode;
+  vPbrLod = d.pbrLod;
   float heat = 0.0;
   if (d.mapMode.y != 0u)
     heat = distortion[d.mapMode.z + uint(gl_VertexIndex - int(d.mapMode.w)) / 3u];

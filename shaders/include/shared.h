@@ -32,6 +32,10 @@ using mat4 = glm::mat4;
 // material block `special`; one-texel dummies for draws without.
 #define MOIRE_BINDING_TEX1D 1
 #define MOIRE_BINDING_TEX3D 2
+// Emissive materials: the emissive texture of the draw (the white texture where none).
+#define MOIRE_BINDING_EMISSIVE 6
+// render.shading = pbr: the metallic-roughness texture (UNORM; the white texture where none).
+#define MOIRE_BINDING_METAL_ROUGH 7
 
 // Vertex input locations (moire::Vertex, 56 bytes).
 #define MOIRE_LOC_POSITION 0
@@ -77,6 +81,11 @@ using mat4 = glm::mat4;
 #define MOIRE_BINDING_DISTORTION_SSBO 2
 // Environment mapping (bits 8..15): the material reflects render.environment.
 #define MOIRE_FLAG_REFLECTIVE (1u << 8)
+// Emissive materials (bit 9): the draw adds DrawData::emissive (its pipeline has mesh.frag's
+// constant_id 17 on).
+#define MOIRE_FLAG_EMISSIVE (1u << 9)
+// render.shading = pbr (bit 10): the draw is shaded by pbr.glsl (constant_id 18).
+#define MOIRE_FLAG_PBR (1u << 10)
 // Special texture maps, bits 20..23: the draw has a `special` block (its pipeline has
 // mesh.frag's constant_id 12 on).
 #define MOIRE_FLAG_SPECIAL (1u << 20)
@@ -95,7 +104,7 @@ struct FrameData {
   mat4 viewProj;        // proj * view (resolveView)
   vec4 lightDirection;  // xyz: direction the light travels (world); w: 1 when the light is enabled
   vec4 lightColor;      // rgb: light.color; a: light.intensity
-  vec4 lightAmbient;    // x: light.ambient
+  vec4 lightAmbient;    // x: light.ambient; y: 1 for render.shading = pbr
   // render.aa emulated sample locations (docs/RENDERING.md "Emulated sample locations"): xy is
   // the offset from this pass's sample back to the pixel centre, in pixels (interpolateAtOffset);
   // z is 1 when inputs are interpolated there (MSAA semantics), 0 otherwise (every other render).
@@ -147,6 +156,20 @@ struct DrawData {
   vec4 specialRange;
   vec4 specialBoxMin;
   vec4 specialBoxMax;
+  // Emissive materials (emissive.glsl): emissive.rgb is emissiveFactor x emissive strength,
+  // emissive.w 1 with an emissive texture. emissiveMode: x its texCoord, y its MOIRE_TEX_* bits,
+  // z its address modes (as texMode.y); emissiveLod as texLod; emissiveUv its
+  // KHR_texture_transform (as uvTransform).
+  vec4 emissive;
+  uvec4 emissiveMode;
+  vec4 emissiveLod;
+  mat4 emissiveUv;
+  // render.shading = pbr (pbr.glsl): pbr.x metallicFactor, y roughnessFactor, w 1 with a
+  // metallic-roughness texture; pbrMode / pbrLod / pbrUv as the emissive texture's.
+  vec4 pbr;
+  uvec4 pbrMode;
+  vec4 pbrLod;
+  mat4 pbrUv;
 };
 
 struct PushConstants {

@@ -103,6 +103,10 @@ const NameList& enumNames(ReflectionMethod) {
   static const NameList k{"lookup", "raytrace"};
   return k;
 }
+const NameList& enumNames(ShadingModel) {
+  static const NameList k{"lambert", "pbr"};
+  return k;
+}
 const NameList& enumNames(DebugView) {
   static const NameList k{"none", "distortion_angle", "distortion_area", "stretch_l2",
                           "stretch_linf"};

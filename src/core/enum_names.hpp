@@ -48,6 +48,7 @@ const NameList& enumNames(DebugView);
 const NameList& enumNames(MappingType);
 const NameList& enumNames(LightmapMode);
 const NameList& enumNames(SpecialMode);
+const NameList& enumNames(ShadingModel);
 const NameList& enumNames(HeightSpace);
 const NameList& enumNames(ScalarSource);
 const NameList& enumNames(WoodAxis);

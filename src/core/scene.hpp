@@ -86,6 +86,20 @@ struct Material {
   float alphaCutoff = 0.5f;
   bool doubleSided = false;
   bool unlit = false;  // KHR_materials_unlit: no Lambert term
+  // glTF 2.0 3.9.5 / 5.19: emitted radiance, added to the shaded colour and never lit
+  // (docs/techniques/pbr-materials.md). emissiveFactor is linear RGB; emissiveTexture sRGB RGB;
+  // KHR_materials_emissive_strength multiplies both. The scene file's materials.<name>.emissive
+  // block replaces factor / strength (io/emissive_block.hpp).
+  glm::vec3 emissiveFactor{0.0f};
+  TextureRef emissiveTexture;
+  float emissiveStrength = 1.0f;
+  glm::vec3 emission() const { return emissiveFactor * emissiveStrength; }
+  bool emissive() const { return emission() != glm::vec3(0.0f); }
+  // glTF 2.0 3.9.2 / 5.22: metallic-roughness, shaded by render.shading = pbr (Appendix B). The
+  // texture is linear (a UNORM moire::Texture): roughness in G, metallic in B.
+  float metallicFactor = 1.0f;
+  float roughnessFactor = 1.0f;
+  TextureRef metallicRoughnessTexture;
   // The glTF material's "extras": {"moire": {"texture": {...}}}: wins over render.texture.
   TextureSettings textureOverrides;
   // The `lightmap` block: precomputed lighting over a UV set (core/lightmap.hpp).

@@ -121,6 +121,11 @@ struct PostSettings {
 // CPU reference always computes and stores 32-bit floats.
 enum class TargetFormat { Rgba32f, Rgba16f };
 
+// render.shading: how lit materials respond to the light (docs/techniques/pbr-materials.md):
+// moire's Lambert term (docs/RENDERING.md "Shading"), or the glTF 2.0 metallic-roughness BRDF
+// (Appendix B). KHR_materials_unlit materials are unlit under both.
+enum class ShadingModel { Lambert, Pbr };
+
 struct RenderSettings {
   int width = 800;
   int height = 600;
@@ -137,6 +142,7 @@ struct RenderSettings {
   // scene file: render.debug (the distortion heat map)
   DebugView debug = DebugView::None;
   TargetFormat targetFormat = TargetFormat::Rgba32f;  // scene file: render.target_format
+  ShadingModel shading = ShadingModel::Lambert;       // scene file: render.shading
 };
 
 // Which route render.aa's sample positions take on a device: hardware MSAA with the standard

@@ -27,6 +27,45 @@ void fillTexture(DrawData& d, const ResolvedTexture& r) {
   d.texLod = glm::vec4(sd.mipLodBias, sd.minLod, sd.maxLod, r.shaderMaxAnisotropy);
 }
 
+// A texture slot besides the base colour's (emissive, metallic-roughness): its coordinate set,
+// transform and the modes its slot resolved to (render.texture through its own glTF sampler).
+void fillSlot(const TextureRef& ref, const ResolvedTexture& r, glm::uvec4& mode, glm::vec4& lod,
+              glm::mat4& uv) {
+  DrawData t{};
+  fillTexture(t, r);
+  mode = glm::uvec4(ref.texCoord == 1 ? 1u : 0u, t.texMode.x, t.texMode.y, 0u);
+  lod = t.texLod;
+  uv = mat4FromMat3(ref.transform.matrix());
+}
+
+// Emissive materials (emissive.glsl): the emission and its texture.
+void fillEmissive(DrawData& d, const Material& m, const MaterialPlan& plan, size_t k) {
+  d.flags |= MOIRE_FLAG_EMISSIVE;
+  d.emissive = glm::vec4(m.emission(), 0.0f);
+  const size_t slot = plan.drawEmissiveSlot[k];
+  if (slot == 0) return;
+  d.emissive.w = 1.0f;
+  fillSlot(m.emissiveTexture, plan.slotResolved[slot - 1], d.emissiveMode, d.emissiveLod,
+           d.emissiveUv);
+}
+
+// render.shading = pbr (pbr.glsl): metallic and roughness, and their texture.
+void fillPbr(DrawData& d, const Material& m, const MaterialPlan& plan, size_t k) {
+  d.flags |= MOIRE_FLAG_PBR;
+  d.pbr = glm::vec4(m.metallicFactor, m.roughnessFactor, 0.0f, 0.0f);
+  const size_t slot = plan.drawMetalRoughSlot[k];
+  if (slot == 0) return;
+  d.pbr.w = 1.0f;
+  fillSlot(m.metallicRoughnessTexture, plan.slotResolved[slot - 1], d.pbrMode, d.pbrLod, d.pbrUv);
+}
+
+// The material's slots besides the base colour: emission, and render.shading = pbr's inputs.
+void fillMaterialSlots(DrawData& d, const Material& m, const MaterialPlan& plan, size_t k,
+                       const RenderSettings& s) {
+  if (m.emissive()) fillEmissive(d, m, plan, k);
+  if (s.shading == ShadingModel::Pbr && !m.unlit) fillPbr(d, m, plan, k);
+}
+
 // Special texture maps: the parameters the shaders read (shared.h DrawData).
 void fillSpecial(DrawData& d, const SpecialMaps& sm) {
   d.flags |= MOIRE_FLAG_SPECIAL;
@@ -96,6 +135,7 @@ std::vector<DrawData> buildDrawData(const Scene& scene, const std::vector<DrawIt
     d.mapParams = glm::vec4(rm.repeat, rm.uPeriod, 0.0f);
     if (m.reflection.reflective()) fillReflection(d, m, *envMap, s, probeOfDraw[k]);
     if (m.special.mode != SpecialMode::None) fillSpecial(d, m.special);
+    fillMaterialSlots(d, m, plan, k, s);
     draws.push_back(d);
   }
   return draws;
@@ -115,7 +155,8 @@ FrameData buildFrameData(const ViewSetup& view, const RenderSettings& s, PassShi
                              s.aa.centroid && s.aa.rasterSamples() > 1 ? 1.0f : 0.0f);
   frame.lightDirection = glm::vec4(s.light.direction, s.light.enabled ? 1.0f : 0.0f);
   frame.lightColor = glm::vec4(s.light.color, s.light.intensity);
-  frame.lightAmbient = glm::vec4(s.light.ambient, 0.0f, 0.0f, 0.0f);
+  frame.lightAmbient =
+      glm::vec4(s.light.ambient, s.shading == ShadingModel::Pbr ? 1.0f : 0.0f, 0.0f, 0.0f);
   frame.eye = glm::vec4(view.eye, view.orthographic ? 0.0f : 1.0f);
   // The camera looks down its -z (glTF 3.10.1): the third row of the world -> camera rotation.
   frame.viewForward = glm::vec4(-glm::vec3(glm::transpose(view.view)[2]), 0.0f);

@@ -12,12 +12,12 @@ const Primitive& primitiveOf(const Scene& scene, const DrawItem& it) {
   return scene.meshes[static_cast<size_t>(it.mesh)].primitives[static_cast<size_t>(it.primitive)];
 }
 
-void checkTexture(const Scene& scene, const Primitive& p, int t) {
+void checkTexture(const Scene& scene, const Primitive& p, int t, const char* what) {
   if (t >= static_cast<int>(scene.textures.size()) ||
       scene.textures[static_cast<size_t>(t)].image < 0 ||
       scene.textures[static_cast<size_t>(t)].image >= static_cast<int>(scene.images.size()))
     throw InputError(scene.sourcePath, "materials[" + std::to_string(p.material) + "]",
-                     "base colour texture " + std::to_string(t) + " does not exist");
+                     std::string(what) + " texture " + std::to_string(t) + " does not exist");
 }
 
 // The slot of (scene texture t or -1 for the white texture, material), added when new.
@@ -49,11 +49,31 @@ size_t slotFor(MaterialPlan& plan, std::map<std::pair<int, int>, size_t>& slots,
   return pos->second;
 }
 
+// What slotFor needs besides the texture, for the extra slots.
+struct SlotContext {
+  MaterialPlan& plan;
+  std::map<std::pair<int, int>, size_t>& slots;
+  const Primitive& p;
+  const Material& m;
+  const ImageF* lm;
+  const Scene& scene;
+  const TextureSettings& texture;
+  const DeviceCaps& caps;
+};
+
+// The slot of a material's emissive or metallic-roughness texture; 0 (white) when the material
+// does not use it (`used` false or no texture).
+size_t extraSlot(const SlotContext& c, bool used, const TextureRef& ref, const char* what) {
+  if (!used || !ref.valid()) return 0;
+  checkTexture(c.scene, c.p, ref.texture, what);
+  return slotFor(c.plan, c.slots, ref.texture, c.p, c.m, c.lm, c.scene, c.texture, c.caps);
+}
+
 }  // namespace
 
 MaterialPlan planMaterials(const Scene& scene, const std::vector<DrawItem>& items,
                            const std::vector<int>& order, const TextureSettings& texture,
-                           const DeviceCaps& caps) {
+                           const DeviceCaps& caps, bool pbr) {
   MaterialPlan plan;
   std::map<std::pair<int, int>, size_t> slots;  // (scene texture, material) -> slot
   for (int i : order) {
@@ -66,25 +86,33 @@ MaterialPlan planMaterials(const Scene& scene, const std::vector<DrawItem>& item
     if (!m.baseColorTexture.valid() && lm)
       slot = slotFor(plan, slots, -1, p, m, lm, scene, texture, caps);
     if (m.baseColorTexture.valid()) {
-      checkTexture(scene, p, m.baseColorTexture.texture);
+      checkTexture(scene, p, m.baseColorTexture.texture, "base colour");
       slot = slotFor(plan, slots, m.baseColorTexture.texture, p, m, lm, scene, texture, caps);
     }
     plan.drawSlot.push_back(slot);
+    // The emissive and metallic-roughness textures are slots like the base colour's, through the
+    // same render.texture resolution (each its own glTF sampler), so the filtering settings apply
+    // to them too.
+    const SlotContext c{plan, slots, p, m, lm, scene, texture, caps};
+    plan.drawEmissiveSlot.push_back(extraSlot(c, m.emissive(), m.emissiveTexture, "emissive"));
+    plan.drawMetalRoughSlot.push_back(
+        extraSlot(c, pbr && !m.unlit, m.metallicRoughnessTexture, "metallic-roughness"));
   }
-  std::map<std::pair<size_t, int>, uint32_t> setOf;
+  std::map<MaterialPlan::SetKey, uint32_t> setOf;
   for (size_t k = 0; k < order.size(); ++k) {
     const Primitive& p = primitiveOf(scene, items[static_cast<size_t>(order[k])]);
     const Material& m = materialOf(scene, p);
     const int sm = m.special.mode != SpecialMode::None ? p.material : -1;
     if (sm >= 0) plan.specialOf[sm] = &m.special;
-    auto [pos, added] = setOf.emplace(std::make_pair(plan.drawSlot[k], sm),
-                                      static_cast<uint32_t>(plan.setKeys.size()));
-    if (added) plan.setKeys.emplace_back(plan.drawSlot[k], sm);
+    const MaterialPlan::SetKey key{plan.drawSlot[k], sm, plan.drawEmissiveSlot[k],
+                                   plan.drawMetalRoughSlot[k]};
+    auto [pos, added] = setOf.emplace(key, static_cast<uint32_t>(plan.setKeys.size()));
+    if (added) plan.setKeys.push_back(key);
     plan.drawSet.push_back(pos->second);
   }
   // A frame without draws still binds one material set (the environment background reads its
   // environment views): the white texture and no special maps.
-  if (plan.setKeys.empty()) plan.setKeys.emplace_back(0, -1);
+  if (plan.setKeys.empty()) plan.setKeys.push_back({});
   return plan;
 }
 
@@ -92,8 +120,8 @@ OwnedDescriptorPool createFramePool(VkContext& ctx, uint32_t materialSets, uint3
   const VkDescriptorPoolSize sizes[3] = {
       {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
       {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
-      // base colour, 1D, 3D, light map, the two environment views
-      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 6 * (materialSets + probeSets)}};
+      // base colour, 1D, 3D, light map, the two environment views, emissive, metallic-roughness
+      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 8 * (materialSets + probeSets)}};
   VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pci.maxSets = 1 + materialSets + probeSets;
   pci.poolSizeCount = 3;
@@ -161,9 +189,11 @@ std::vector<VkDescriptorSet> writeFrameSets(VkDevice dev, VkDescriptorPool pool,
                           VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
   }
   for (size_t j = 0; j < nSets; ++j) {
-    const size_t slot = plan.setKeys[j].first;
+    const size_t slot = plan.setKeys[j].slot;
     VkDescriptorSet set = sets[1 + j];
     w.image(set, MOIRE_BINDING_BASE_COLOR, &b.baseColor[slot]);
+    w.image(set, MOIRE_BINDING_EMISSIVE, &b.baseColor[plan.setKeys[j].emissive]);
+    w.image(set, MOIRE_BINDING_METAL_ROUGH, &b.baseColor[plan.setKeys[j].metalRough]);
     w.image(set, MOIRE_BINDING_TEX1D, &special[2 * j]);
     w.image(set, MOIRE_BINDING_TEX3D, &special[2 * j + 1]);
     w.image(set, MOIRE_BINDING_LIGHTMAP, &b.lightmap[slot]);
@@ -178,6 +208,8 @@ std::vector<VkDescriptorSet> writeFrameSets(VkDevice dev, VkDescriptorPool pool,
     const size_t k = b.probes[j].draw;
     VkDescriptorSet set = sets[1 + nSets + j];
     w.image(set, MOIRE_BINDING_BASE_COLOR, &b.baseColor[plan.drawSlot[k]]);
+    w.image(set, MOIRE_BINDING_EMISSIVE, &b.baseColor[plan.drawEmissiveSlot[k]]);
+    w.image(set, MOIRE_BINDING_METAL_ROUGH, &b.baseColor[plan.drawMetalRoughSlot[k]]);
     w.image(set, MOIRE_BINDING_LIGHTMAP, &b.lightmap[plan.drawSlot[k]]);
     w.image(set, MOIRE_BINDING_TEX1D, &special[2 * plan.drawSet[k]]);
     w.image(set, MOIRE_BINDING_TEX3D, &special[2 * plan.drawSet[k] + 1]);

@@ -27,23 +27,34 @@ struct MaterialPlan {
   std::vector<const ImageF*> slotLightmap;      // slot - 1 -> the material's light map or null
   std::set<std::string> notes;                  // "moire: note:" lines of resolveTexture
   std::vector<size_t> drawSlot;                 // per draw k of the order
-  // One set per (texture slot, material with a special block or -1): the special maps' 1D / 3D
-  // images are per material.
-  std::vector<std::pair<size_t, int>> setKeys;
+  std::vector<size_t> drawEmissiveSlot;         // per draw k: its emissive texture's slot (0: none)
+  std::vector<size_t> drawMetalRoughSlot;       // per draw k: render.shading = pbr's texture slot
+  // One set per (texture slot, material with a special block or -1, emissive slot): the special
+  // maps' 1D / 3D images are per material.
+  struct SetKey {
+    size_t slot = 0;
+    int special = -1;
+    size_t emissive = 0;
+    size_t metalRough = 0;
+    auto operator<=>(const SetKey&) const = default;
+  };
+  std::vector<SetKey> setKeys;
   std::vector<uint32_t> drawSet;                // per draw k: its index in setKeys
   std::map<int, const SpecialMaps*> specialOf;  // material index -> its special block
 };
 
-// Throws InputError for a base colour texture that does not exist, and for filter =
+// Throws InputError for a base colour or emissive texture that does not exist, and for filter =
 // ground_truth (the CPU reference's supersampled ideal).
+// `pbr`: render.shading = pbr (lit materials then sample their metallic-roughness texture).
 MaterialPlan planMaterials(const Scene& scene, const std::vector<DrawItem>& items,
                            const std::vector<int>& order, const TextureSettings& texture,
-                           const DeviceCaps& caps);
+                           const DeviceCaps& caps, bool pbr);
 
 // Everything the descriptor writes point at, resolved by the frame.
 struct SetBindings {
   VkBuffer frameUbo = VK_NULL_HANDLE, drawSsbo = VK_NULL_HANDLE, heatSsbo = VK_NULL_HANDLE;
-  // Per slot (0: the white texture): the base colour image and sampler, and the light map.
+  // Per slot (0: the white texture): the base colour (or emissive) image and sampler, and the
+  // light map.
   std::vector<VkDescriptorImageInfo> baseColor, lightmap;
   // Per set of MaterialPlan::setKeys: its special maps (the dummies for -1).
   std::vector<const SpecialTextures*> special;

@@ -14,6 +14,22 @@
 
 namespace moire::gpu {
 
+namespace {
+
+// A draw's extra texture slot (emissive, metallic-roughness; `textured` its w flag, `mode` its
+// DrawData mode): the shader paths when its texture is shader-filtered; kShaderFilter keeps one
+// filter only when every shader-filtered slot has that one, else the filter is chosen at run
+// time (bits 5-7 zero).
+uint32_t slotVariant(float textured, const glm::uvec4& mode, uint32_t variant) {
+  if (textured == 0.0f || (mode.y & MOIRE_TEX_SHADER) == 0u) return variant;
+  const uint32_t mine = (((mode.y >> MOIRE_TEX_FILTER_SHIFT) & 15u) + 1u) << kVarFilterShift;
+  const uint32_t filterMask = 7u << kVarFilterShift;
+  if ((variant & kVarShaderPaths) == 0u) return variant | kVarShaderPaths | mine;
+  return (variant & filterMask) == mine ? variant : variant & ~filterMask;
+}
+
+}  // namespace
+
 uint32_t drawVariant(const DrawData& d) {
   const uint32_t debugOrShader = MOIRE_TEX_SHADER | 15u << MOIRE_TEX_DEBUG_SHIFT;
   // The shader filters and debug views live only in the kShaderPaths variant.
@@ -30,6 +46,10 @@ uint32_t drawVariant(const DrawData& d) {
   if (d.alphaMode == MOIRE_ALPHA_MASK && (d.flags & MOIRE_FLAG_ALPHA_TO_COVERAGE) == 0u)
     variant |= kVarMask;
   if ((d.texMode.x & MOIRE_TEX_AFFINE) != 0u) variant |= kVarAffine;
+  if ((d.flags & MOIRE_FLAG_EMISSIVE) != 0u)
+    variant = slotVariant(d.emissive.w, d.emissiveMode, variant | kVarEmissive);
+  if ((d.flags & MOIRE_FLAG_PBR) != 0u)
+    variant = slotVariant(d.pbr.w, d.pbrMode, variant | kVarPbr);
   return variant;
 }
 
@@ -137,9 +157,10 @@ namespace {
 
 // mesh.frag's specialization constants (spec "Specialization Constants"): constant_id 0
 // kShaderPaths, 1 kAtCentre, 13 kLightmap, 11 kMapping, 10 kEnv, 12 kSpecial (VkBool32 each),
-// 14 kShaderFilter (uint32; 15: run-time dispatch), 2 kCentroid, 15 kAlphaMask, 16 kAffine.
+// 14 kShaderFilter (uint32; 15: run-time dispatch), 2 kCentroid, 15 kAlphaMask, 16 kAffine,
+// 17 kEmissive, 18 kPbr.
 struct FragSpecialization {
-  static constexpr uint32_t kCount = 10;
+  static constexpr uint32_t kCount = 12;
   uint32_t values[kCount];
   VkSpecializationMapEntry entries[kCount];
   VkSpecializationInfo info{};
@@ -155,9 +176,11 @@ struct FragSpecialization {
                                 filterBits == 0u ? 15u : filterBits - 1u,
                                 key.centroid ? VK_TRUE : VK_FALSE,
                                 on(kVarMask),
-                                on(kVarAffine)};
+                                on(kVarAffine),
+                                on(kVarEmissive),
+                                on(kVarPbr)};
     static_assert(sizeof(VkBool32) == sizeof(uint32_t));
-    constexpr uint32_t ids[kCount] = {0, 1, 13, 11, 10, 12, 14, 2, 15, 16};
+    constexpr uint32_t ids[kCount] = {0, 1, 13, 11, 10, 12, 14, 2, 15, 16, 17, 18};
     for (uint32_t i = 0; i < kCount; ++i) {
       values[i] = v[i];
       entries[i] = {ids[i], i * 4u, 4u};

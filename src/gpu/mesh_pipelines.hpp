@@ -35,6 +35,8 @@ enum Variant : uint32_t {
   kVarSpecial = 16u,     // constant_id 12: 1D/3D textures, classification
   kVarMask = 256u,       // constant_id 15: alphaMode MASK's discard (without alpha to coverage)
   kVarAffine = 512u,     // constant_id 16: render.texture.interpolation = affine
+  kVarEmissive = 1024u,  // constant_id 17: emissive materials
+  kVarPbr = 2048u,       // constant_id 18: render.shading = pbr
 };
 // Bits 5-7: the shader filter (moire::TextureFilter + 1) that mesh.frag's kShaderFilter
 // (constant_id 14) compiles in alone; 0: chosen per draw at run time (the other filters'

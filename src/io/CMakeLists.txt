@@ -31,6 +31,7 @@ target_sources(moire_io PRIVATE flip.cpp)
 target_compile_definitions(moire_io PRIVATE MOIRE_FLIP_DEFAULT="${PROJECT_SOURCE_DIR}/.venv/bin/flip")
 target_sources(moire_io PRIVATE gltf_writer.cpp)  # moire param solve output
 target_sources(moire_io PRIVATE reflection_block.cpp)  # materials: the reflection block
+target_sources(moire_io PRIVATE emissive_block.cpp)  # materials: the emissive block
 target_sources(moire_io PRIVATE mapping_block.cpp)  # material block `mapping`
 target_sources(moire_io PRIVATE special_block.cpp)  # the material block `special`
 # moire check: the manifest, tolerances, the JUnit and HTML reports.

@@ -27,6 +27,7 @@
 #include "core/error.hpp"
 #include "core/limits.hpp"
 #include "io/base64.hpp"
+#include "io/emissive_block.hpp"
 #include "io/field_schema.hpp"
 #include "io/image_io.hpp"
 #include "io/lightmap_block.hpp"
@@ -47,7 +48,8 @@ using json = nlohmann::json;
 // KHR_mesh_quantization only widens the accessor types allowed (the node transform dequantizes)
 // and EXT_texture_webp only adds an image format OpenImageIO reads, so both are implemented.
 const std::set<std::string> kSupportedExtensions = {"KHR_texture_transform", "KHR_materials_unlit",
-                                                    "KHR_mesh_quantization", "EXT_texture_webp"};
+                                                    "KHR_mesh_quantization", "EXT_texture_webp",
+                                                    "KHR_materials_emissive_strength"};
 
 struct Context {
   std::string file;     // the glTF as given, for messages
@@ -1215,6 +1217,55 @@ LightmapSettings lightmapOf(const MoireBlocks& blocks, const tg::Model& m, size_
   return lm;
 }
 
+// glTF 2.0 3.9.5 (emission) and 5.19: emissiveFactor, three numbers in [0, 1] (linear);
+// emissiveTexture, sRGB RGB (3.9.2: as base colour, the texture's alpha is ignored);
+// KHR_materials_emissive_strength's emissiveStrength (>= 0) scales both; then the `emissive`
+// block of extras.moire / the scene file (io/emissive_block.hpp).
+void convertEmissive(const tg::Model& m, const tg::Material& src, const MoireBlocks& blocks,
+                     const std::string& field, const Context& ctx, Material& mat) {
+  const std::vector<double>& e = src.emissiveFactor;
+  if (e.size() != 3) ctx.fail(field + ".emissiveFactor", "expected 3 numbers");
+  for (double v : e)
+    if (!(v >= 0.0 && v <= 1.0))
+      ctx.fail(field + ".emissiveFactor", "each component must be in [0, 1]");
+  mat.emissiveFactor = glm::vec3(e[0], e[1], e[2]);
+  mat.emissiveTexture = convertTextureRef(m, src.emissiveTexture, field + ".emissiveTexture", ctx);
+  if (auto it = src.extensions.find("KHR_materials_emissive_strength");
+      it != src.extensions.end()) {
+    const std::string f = field + ".extensions.KHR_materials_emissive_strength";
+    if (!it->second.IsObject()) ctx.fail(f, "expected an object");
+    if (it->second.Has("emissiveStrength")) {
+      const tg::Value& v = it->second.Get("emissiveStrength");
+      const double d = v.IsNumber() ? v.GetNumberAsDouble() : -1.0;
+      if (!(d >= 0.0) || !std::isfinite(d) || d > 3.4e38)
+        ctx.fail(f + ".emissiveStrength", "expected a finite number >= 0");
+      mat.emissiveStrength = static_cast<float>(d);
+    }
+  }
+  if (auto it = blocks.find("emissive"); it != blocks.end()) {
+    const EmissiveBlock b = parseEmissiveBlock(it->second.value, it->second.file, it->second.field);
+    if (b.factor) mat.emissiveFactor = *b.factor;
+    if (b.strength) mat.emissiveStrength = *b.strength;
+  }
+}
+
+// glTF 2.0 5.22 material.pbrMetallicRoughness: metallicFactor and roughnessFactor in [0, 1]
+// (default 1); metallicRoughnessTexture (linear data: roughness in G, metallic in B), whose
+// scene texture convertModel replaces by a UNORM twin.
+void convertMetallicRoughness(const tg::Model& m, const tg::Material& src, const std::string& field,
+                              const Context& ctx, Material& mat) {
+  const tg::PbrMetallicRoughness& pbr = src.pbrMetallicRoughness;
+  const std::string f = field + ".pbrMetallicRoughness";
+  if (!(pbr.metallicFactor >= 0.0 && pbr.metallicFactor <= 1.0))
+    ctx.fail(f + ".metallicFactor", "must be in [0, 1]");
+  if (!(pbr.roughnessFactor >= 0.0 && pbr.roughnessFactor <= 1.0))
+    ctx.fail(f + ".roughnessFactor", "must be in [0, 1]");
+  mat.metallicFactor = static_cast<float>(pbr.metallicFactor);
+  mat.roughnessFactor = static_cast<float>(pbr.roughnessFactor);
+  mat.metallicRoughnessTexture =
+      convertTextureRef(m, pbr.metallicRoughnessTexture, f + ".metallicRoughnessTexture", ctx);
+}
+
 Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t index,
                          const std::string& field, const Context& ctx) {
   Material mat;
@@ -1241,6 +1292,8 @@ Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t ind
   mat.alphaCutoff = static_cast<float>(src.alphaCutoff);
   mat.doubleSided = src.doubleSided;
   mat.unlit = src.extensions.count("KHR_materials_unlit") > 0;
+  convertEmissive(m, src, blocks, field, ctx, mat);
+  convertMetallicRoughness(m, src, field, ctx, mat);
   mat.textureOverrides = textureOverridesOf(blocks);
   mat.lightmap = lightmapOf(blocks, m, index, ctx);
   if (auto it = blocks.find("mapping"); it != blocks.end())
@@ -1343,10 +1396,21 @@ Texture convertTexture(const tg::Model& m, const tg::Texture& t, const std::stri
   } else {
     tex.sampler = convertSampler(tg::Sampler{}, field + ".sampler", ctx);  // glTF's defaults
   }
-  // Only baseColorTexture is sampled so far, and base colour is sRGB-encoded (3.9.2). A texture
-  // used for linear data later would become a second moire::Texture with srgb = false.
+  // Only baseColorTexture and emissiveTexture are sampled so far, both sRGB-encoded (3.9.2). A
+  // texture used for linear data later would become a second moire::Texture with srgb = false.
   tex.srgb = true;
   return tex;
+}
+
+// The UNORM twin of scene texture t (same image and sampler, srgb false), added once: data
+// textures (metallic-roughness) are linear, glTF 2.0 3.9.3.
+int unormTwin(Scene& scene, int t, std::map<int, int>& twins) {
+  auto it = twins.find(t);
+  if (it != twins.end()) return it->second;
+  Texture twin = scene.textures[static_cast<size_t>(t)];
+  twin.srgb = false;
+  scene.textures.push_back(twin);
+  return twins[t] = static_cast<int>(scene.textures.size()) - 1;
 }
 
 // `sampled`: a material samples the image. One that is not cannot change the rendering, so
@@ -1541,22 +1605,28 @@ Scene convertModel(const tg::Model& m, const Context& ctx) {
     convertSampler(m.samplers[i], idx("samplers", i), ctx);  // validate even unused samplers
   for (size_t i = 0; i < m.textures.size(); ++i)
     scene.textures.push_back(convertTexture(m, m.textures[i], idx("textures", i), ctx));
-  // moire samples base colour textures only (3.9.2); other images are decoded for their
-  // errors, which then cannot change the rendering.
+  // moire samples base colour and emissive textures only (3.9.2); other images are decoded for
+  // their errors, which then cannot change the rendering.
   std::vector<bool> sampled(m.images.size(), false);
-  for (const tg::Material& mat : m.materials) {
-    const int t = mat.pbrMetallicRoughness.baseColorTexture.index;
-    if (t >= 0 && static_cast<size_t>(t) < scene.textures.size() &&
-        scene.textures[static_cast<size_t>(t)].image >= 0)
-      sampled[static_cast<size_t>(scene.textures[static_cast<size_t>(t)].image)] = true;
-  }
+  for (const tg::Material& mat : m.materials)
+    for (const int t : {mat.pbrMetallicRoughness.baseColorTexture.index, mat.emissiveTexture.index,
+                        mat.pbrMetallicRoughness.metallicRoughnessTexture.index})
+      if (t >= 0 && static_cast<size_t>(t) < scene.textures.size() &&
+          scene.textures[static_cast<size_t>(t)].image >= 0)
+        sampled[static_cast<size_t>(scene.textures[static_cast<size_t>(t)].image)] = true;
   for (size_t i = 0; i < m.images.size(); ++i)
     scene.images.push_back(decodeGltfImage(m.images[i], i, sampled[i], ctx));
+  std::map<int, int> twins;  // scene texture -> its UNORM twin (data textures)
   for (size_t i = 0; i < m.materials.size(); ++i) {
     scene.materials.push_back(convertMaterial(m, m.materials[i], i, idx("materials", i), ctx));
     // A texture without an image (glTF 2.0 §5.29 texture.source) is left out of the material.
-    TextureRef& ref = scene.materials.back().baseColorTexture;
-    if (ref.valid() && scene.textures[static_cast<size_t>(ref.texture)].image < 0) ref = {};
+    Material& mat = scene.materials.back();
+    for (TextureRef* ref :
+         {&mat.baseColorTexture, &mat.emissiveTexture, &mat.metallicRoughnessTexture})
+      if (ref->valid() && scene.textures[static_cast<size_t>(ref->texture)].image < 0) *ref = {};
+    if (mat.metallicRoughnessTexture.valid())
+      mat.metallicRoughnessTexture.texture =
+          unormTwin(scene, mat.metallicRoughnessTexture.texture, twins);
   }
   for (size_t i = 0; i < m.meshes.size(); ++i) {
     Mesh mesh;

@@ -341,6 +341,11 @@ std::vector<Entry> environmentFields() {
        "bytes per pass for display and speed; values rounded to half precision, "
        "docs/techniques/gpu-frame.md). The CPU reference always uses 32-bit floats.",
        [](S& f, J v) { f.settings.targetFormat = enumOf<TargetFormat>(v); }},
+      {"render.shading", Type::String, dflt("lambert"), names<ShadingModel>(),
+       "How lit materials respond to the light: lambert (base colour x (ambient + n.l), "
+       "docs/RENDERING.md) or pbr (the glTF 2.0 metallic-roughness BRDF of Appendix B, "
+       "docs/techniques/pbr-materials.md). Emission and KHR_materials_unlit apply under both.",
+       [](S& f, J v) { f.settings.shading = enumOf<ShadingModel>(v); }},
   };
 }
 
@@ -629,6 +634,7 @@ const std::vector<std::string>& materialBlockNames() {
       "mapping",     // projection mappings (io/mapping_block.hpp)
       "reflection",  // environment mapping: factor, roughness (io/reflection_block.hpp)
       "special",     // special texture maps (io/special_block parseSpecialBlock)
+      "emissive",    // emission: factor, strength (io/emissive_block.hpp)
   };
   return names;
 }

@@ -37,3 +37,5 @@ target_sources(moire_ref PRIVATE mapping.cpp)
 # Special texture maps (docs/techniques/special-maps.md): 1D coordinates and lookups, the 3D wood
 # volume, classification.
 target_sources(moire_ref PRIVATE special_maps.cpp)
+# render.shading = pbr: the glTF metallic-roughness BRDF (docs/techniques/pbr-materials.md).
+target_sources(moire_ref PRIVATE pbr.cpp)

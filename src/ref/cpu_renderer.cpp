@@ -29,6 +29,7 @@
 #include "ref/mapping.hpp"
 #include "ref/mip.hpp"
 #include "ref/parallel.hpp"
+#include "ref/pbr.hpp"
 #include "ref/post.hpp"
 #include "ref/raster.hpp"
 #include "ref/ray_reflection.hpp"
@@ -59,6 +60,22 @@ static_assert(kSpecial + 4 == kNumVaryings);
 constexpr int kTileSize = 64;
 static_assert(kTileSize % 2 == 0);
 
+// What a fragment adds to the base colour from the material's other slots (materialAt):
+// emission, and render.shading = pbr's metallic and roughness.
+struct MaterialTerms {
+  glm::vec3 emission{0.0f};
+  glm::vec2 metalRough{0.0f};
+};
+
+// A texture besides the base colour's (emissive, metallic-roughness): its chain and
+// render.texture resolution, perspective-correct over its own UV set and transform.
+struct TextureSlot {
+  const MipChain* chain = nullptr;  // nullptr: none (white)
+  ResolvedTexture tex;
+  glm::mat3 uvMatrix{1.0f};
+  int texCoord = 0;
+};
+
 // What the fragment stage needs of a draw item's material.
 struct DrawState {
   glm::vec4 baseColorFactor{1.0f};
@@ -82,6 +99,15 @@ struct DrawState {
   float reflectionLod = 0.0f;
   int draw = -1;  // index into flatten(scene): the draw's probe cube (core/probe.hpp)
   const SpecialState* special = nullptr;  // the material's `special` block, or none
+  // Emissive materials (glTF 2.0 3.9.5, docs/techniques/pbr-materials.md): the emission
+  // (emissiveFactor x strength) and its texture, a chain and a render.texture resolution of its
+  // own like the base colour's; perspective-correct over its own UV set and transform.
+  glm::vec3 emission{0.0f};
+  TextureSlot emissive;
+  // render.shading = pbr (ref/pbr.hpp): metallic and roughness factors and their texture.
+  bool pbr = false;
+  glm::vec2 metalRough{1.0f};
+  TextureSlot metalRoughTex;
 };
 
 // A triangle after clipping and setup; its varyings follow the RasterTriangle's vertex order.
@@ -228,28 +254,48 @@ class Setup {
       st.special = &it->second;  // std::map nodes are stable
     }
     if (m.baseColorTexture.valid()) {
-      const int t = m.baseColorTexture.texture;
-      if (t >= static_cast<int>(scene_.textures.size()))
-        throw InputError(scene_.sourcePath, "materials." + m.name + ".baseColorTexture",
-                         "texture " + std::to_string(t) + " does not exist");
-      const Texture& tex = scene_.textures[t];
-      if (tex.image < 0 || tex.image >= static_cast<int>(scene_.images.size()))
-        throw InputError(scene_.sourcePath, "textures[" + std::to_string(t) + "].source",
-                         "image " + std::to_string(tex.image) + " does not exist");
-      auto key = std::make_pair(tex.image, tex.srgb);
-      auto it = chains.find(key);
-      if (it == chains.end())
-        it = chains
-                 .emplace(key,
-                          buildMipChain(scene_.images[tex.image], tex.srgb, mipSpec(s_.texture)))
-                 .first;
-      st.chain = &it->second;  // std::map nodes are stable
-      st.tex = resolveTexture(&tex, m, s_.texture, textureCaps_);
+      st.chain = chainFor(m, m.baseColorTexture.texture, "baseColorTexture", st.tex);
       st.sampler = st.tex.sampler;
-      if (!st.tex.note.empty()) notes.insert(st.tex.note);
       st.uvMatrix = m.baseColorTexture.transform.matrix();
     }
+    st.emission = m.emission();
+    if (m.emissive()) st.emissive = slotFor(m, m.emissiveTexture, "emissiveTexture");
+    st.pbr = s_.shading == ShadingModel::Pbr;
+    st.metalRough = glm::vec2(m.metallicFactor, m.roughnessFactor);
+    if (st.pbr && st.lit)
+      st.metalRoughTex =
+          slotFor(m, m.metallicRoughnessTexture, "pbrMetallicRoughness.metallicRoughnessTexture");
     return st;
+  }
+
+  TextureSlot slotFor(const Material& m, const TextureRef& ref, const char* field) {
+    TextureSlot slot;
+    if (!ref.valid()) return slot;
+    slot.chain = chainFor(m, ref.texture, field, slot.tex);
+    slot.uvMatrix = ref.transform.matrix();
+    slot.texCoord = ref.texCoord;
+    return slot;
+  }
+
+  // The mip chain of scene texture t (built once per image and encoding) and its render.texture
+  // resolution for material m; `slot` names the material's field in messages.
+  const MipChain* chainFor(const Material& m, int t, const char* slot, ResolvedTexture& out) {
+    if (t >= static_cast<int>(scene_.textures.size()))
+      throw InputError(scene_.sourcePath, "materials." + m.name + "." + slot,
+                       "texture " + std::to_string(t) + " does not exist");
+    const Texture& tex = scene_.textures[t];
+    if (tex.image < 0 || tex.image >= static_cast<int>(scene_.images.size()))
+      throw InputError(scene_.sourcePath, "textures[" + std::to_string(t) + "].source",
+                       "image " + std::to_string(tex.image) + " does not exist");
+    auto key = std::make_pair(tex.image, tex.srgb);
+    auto it = chains.find(key);
+    if (it == chains.end())
+      it = chains
+               .emplace(key, buildMipChain(scene_.images[tex.image], tex.srgb, mipSpec(s_.texture)))
+               .first;
+    out = resolveTexture(&tex, m, s_.texture, textureCaps_);
+    if (!out.note.empty()) notes.insert(out.note);
+    return &it->second;  // std::map nodes are stable
   }
 
   void addPrimitive(const DrawItem& item, const Primitive& prim, const Material& mat, int state) {
@@ -537,6 +583,8 @@ class TileRenderer {
     float sc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
     if (st.special)
       for (int k = 0; k < 4; ++k) sc[k] = specialCoord(t, *st.special, w[k]);
+    MaterialTerms terms[4];
+    materialAt(t, st, w, terms);
     const bool depthWrite = st.alphaMode != AlphaMode::Blend;
     for (int k = 0; k < 4; ++k) {
       if (!masks[k]) continue;
@@ -557,7 +605,7 @@ class TileRenderer {
       if (st.special)
         sp = specialShade(*st.special, sc[k], sc[(k & 2) + 1] - sc[k & 2],
                           sc[2 + (k & 1)] - sc[k & 1], interp3(t, w[k], kSpecial + 1));
-      TexFrag tf{uv[k], ddx, ddy, lambda, px, py, inside[k]};
+      TexFrag tf{uv[k], ddx, ddy, lambda, px, py, inside[k], terms[k]};
       if (mapped) {
         // Projection mappings sample with explicit derivatives (mesh.frag mapApply +
         // textureGrad), and lavapipe executes dFdxCoarse / dFdyCoarse as fine derivatives -- ddx
@@ -580,7 +628,7 @@ class TileRenderer {
       }
       truthSet_ = false;
       if (!shade(t, st, w[k], tf, src, sp)) continue;  // discarded
-      if (truthSet_ && f_.truth) recordTruth(t, st, w[k], src, sp, px, py);
+      if (truthSet_ && f_.truth) recordTruth(t, st, w[k], src, sp, px, py, terms[k]);
       const glm::vec4 before = buf_.color[base];
       if (st.alphaMode == AlphaMode::Mask && f_.alphaToCoverage) {
         // Alpha to coverage (spec "Multisample Coverage": the mask from alpha is
@@ -611,7 +659,7 @@ class TileRenderer {
           dst = src;
         }
       }
-      if (f_.env) judge(t, st, w[k], uv, k, px, py, before, buf_.color[base]);
+      if (f_.env) judge(t, st, w[k], uv, k, px, py, before, buf_.color[base], terms[k]);
     }
   }
 
@@ -620,9 +668,10 @@ class TileRenderer {
   // value + error gives the colour's error), the worst RGB channel; a blended fragment adds its
   // share to what was below in quadrature (independent estimates).
   void recordTruth(const SetupTri& t, const DrawState& st, const float w[3], const glm::vec4& src,
-                   const SpecialShade& sp, int px, int py) const {
+                   const SpecialShade& sp, int px, int py, const MaterialTerms& mt) const {
     glm::vec4 hi;
-    if (!finish(t, st, w, truth_.value + glm::vec4(static_cast<float>(truth_.stdError)), hi, sp))
+    if (!finish(t, st, w, truth_.value + glm::vec4(static_cast<float>(truth_.stdError)), hi, sp,
+                mt))
       return;
     float se = 0.0f;
     for (int c = 0; c < 3; ++c) se = std::max(se, std::abs(hi[c] - src[c]));
@@ -712,7 +761,8 @@ class TileRenderer {
   // a blended fragment is judged over the reference's destination colour (the blend of a
   // segment is not a segment; its two blended ends are used).
   void judge(const SetupTri& t, const DrawState& st, const float w[3], const glm::vec2 quadUv[4],
-             int k, int x, int y, glm::vec4 dstBefore, glm::vec4 value) const {
+             int k, int x, int y, glm::vec4 dstBefore, glm::vec4 value,
+             const MaterialTerms& mt) const {
     EnvelopeJob& e = *f_.env;
     uint8_t& v =
         e.verdict[static_cast<size_t>(y) * static_cast<size_t>(f_.width) + static_cast<size_t>(x)];
@@ -773,7 +823,9 @@ class TileRenderer {
     }
     for (const TexSegment& sg : segs) {
       glm::vec4 a, b;
-      if (!finish(t, st, w, sg.a, a) || !finish(t, st, w, sg.b, b)) continue;  // discarded
+      // The other slots' terms are the reference's (their textures' envelopes are not modelled).
+      if (!finish(t, st, w, sg.a, a, {}, mt) || !finish(t, st, w, sg.b, b, {}, mt))
+        continue;  // discarded
       if (st.alphaMode == AlphaMode::Blend) {
         a = blendOver(a, dstBefore);
         b = blendOver(b, dstBefore);
@@ -848,7 +900,8 @@ class TileRenderer {
     glm::vec2 uv, ddx, ddy;
     float lambda;
     int px, py;
-    bool inside = true;  // projective mapping: the projector reaches the fragment
+    bool inside = true;   // projective mapping: the projector reaches the fragment
+    MaterialTerms terms;  // emission, metallic / roughness (materialAt)
   };
 
   // render.texture.filter = ground_truth (ref/ground_truth.hpp): the texture coordinate at a
@@ -917,14 +970,50 @@ class TileRenderer {
       truthSet_ = true;
       return truth_.value;
     }
-    if (st.tex.impl == FilterImpl::Shader)
-      return shaderFilter(c, st.sampler, st.tex.filter, f.uv, f.ddx, f.ddy,
-                          st.tex.shaderMaxAnisotropy);
+    return filterTexture(c, st.tex, f.uv, f.ddx, f.ddy, f.lambda);
+  }
+
+  // One lookup as render.texture resolved it: the shader filter, else the hardware sampler.
+  static glm::vec4 filterTexture(const MipChain& c, const ResolvedTexture& rt, glm::vec2 uv,
+                                 glm::vec2 ddx, glm::vec2 ddy, float lambda) {
+    if (rt.impl == FilterImpl::Shader)
+      return shaderFilter(c, rt.sampler, rt.filter, uv, ddx, ddy, rt.shaderMaxAnisotropy);
     // Hardware anisotropic filtering is implementation-defined (spec "Texel Anisotropic
     // Filtering"); lavapipe's is an EWA on one level (docs/CONVENTIONS.md), modelled by filterEwa.
-    if (st.sampler.anisotropyEnable && f.lambda > 0.0f)
-      return filterEwa(c, st.sampler, f.uv, f.ddx, f.ddy, st.sampler.maxAnisotropy);
-    return sampleAtLod(c, st.sampler, f.uv, f.lambda);
+    if (rt.sampler.anisotropyEnable && lambda > 0.0f)
+      return filterEwa(c, rt.sampler, uv, ddx, ddy, rt.sampler.maxAnisotropy);
+    return sampleAtLod(c, rt.sampler, uv, lambda);
+  }
+
+  // A texture slot's lookups at the quad's four shading points (weights w), with the quad's
+  // coarse derivatives (mesh.frag's dFdxCoarse / dFdyCoarse: TR - TL, BL - TL) as the base
+  // colour's; white without a texture. The ground-truth filter integrates the base colour only;
+  // these slots then take the resolved sampler.
+  void slotAt(const SetupTri& t, const TextureSlot& slot, const float w[4][3],
+              glm::vec4 out[4]) const {
+    for (int k = 0; k < 4; ++k) out[k] = glm::vec4(1.0f);
+    if (!slot.chain) return;
+    glm::vec2 uv[4];
+    for (int k = 0; k < 4; ++k)
+      uv[k] = glm::vec2(slot.uvMatrix *
+                        glm::vec3(interp2(t, w[k], slot.texCoord == 1 ? kUv1 : kUv0), 1.0f));
+    const glm::vec2 ddx = uv[1] - uv[0], ddy = uv[2] - uv[0];
+    const MipLevel& l0 = slot.chain->levels.front();
+    const float lambda = lodFromDerivatives(slot.tex.sampler, ddx, ddy, l0.width, l0.height);
+    ResolvedTexture rt = slot.tex;
+    if (rt.groundTruth) rt.impl = FilterImpl::Hardware;
+    for (int k = 0; k < 4; ++k) out[k] = filterTexture(*slot.chain, rt, uv[k], ddx, ddy, lambda);
+  }
+
+  // Emission (glTF 2.0 3.9.5) and metallic / roughness (3.9.2: B and G of the texture times the
+  // factors) at the quad's four shading points.
+  void materialAt(const SetupTri& t, const DrawState& st, const float w[4][3],
+                  MaterialTerms out[4]) const {
+    glm::vec4 e[4], r[4];
+    slotAt(t, st.emissive, w, e);
+    slotAt(t, st.metalRoughTex, w, r);
+    for (int k = 0; k < 4; ++k)
+      out[k] = {st.emission * glm::vec3(e[k]), st.metalRough * glm::vec2(r[k].b, r[k].g)};
   }
 
   // docs/RENDERING.md "Shading". Returns false when the fragment is discarded.
@@ -956,13 +1045,13 @@ class TileRenderer {
     // Where a projector does not reach: black (docs/techniques/projection-mappings.md "Projection
     // mappings").
     return finish(t, st, w, f.inside ? sampleTexture(t, st, f) : glm::vec4(0.0f, 0.0f, 0.0f, 1.0f),
-                  out, sp);
+                  out, sp, f.terms);
   }
 
   // The shading after the texture lookup: base colour factor x texture x vertex colour, light,
   // alpha mode. Returns false when the fragment is discarded.
   bool finish(const SetupTri& t, const DrawState& st, const float w[3], const glm::vec4& tex,
-              glm::vec4& out, const SpecialShade& sp = {}) const {
+              glm::vec4& out, const SpecialShade& sp = {}, const MaterialTerms& mt = {}) const {
     const glm::vec4 color(interp(t, w, kColor), interp(t, w, kColor + 1), interp(t, w, kColor + 2),
                           interp(t, w, kColor + 3));
     glm::vec3 n(interp(t, w, kNormal), interp(t, w, kNormal + 1), interp(t, w, kNormal + 2));
@@ -989,12 +1078,17 @@ class TileRenderer {
       if (len > 0.0f) n /= len;
       if (!t.front) n = -n;  // back face of a double-sided material
       const float ndotl = std::max(glm::dot(n, f_.toLight), 0.0f);
-      // Toon shading replaces the Lambert term by its ramp.
-      const glm::vec3 lambert = sp.replaceLambert ? sp.lambert : glm::vec3(ndotl);
-      const glm::vec3 k = glm::vec3(f_.ambient) + f_.lightColor * lambert;
-      base = glm::vec4(glm::vec3(base) * k, base.a);
+      if (st.pbr) {
+        base = glm::vec4(pbrAt(t, w, glm::vec3(base), n, mt.metalRough), base.a);
+      } else {
+        // Toon shading replaces the Lambert term by its ramp.
+        const glm::vec3 lambert = sp.replaceLambert ? sp.lambert : glm::vec3(ndotl);
+        const glm::vec3 k = glm::vec3(f_.ambient) + f_.lightColor * lambert;
+        base = glm::vec4(glm::vec3(base) * k, base.a);
+      }
     }
     if (st.reflection.reflective()) base = addReflection(t, st, w, base);
+    base = glm::vec4(glm::vec3(base) + mt.emission, base.a);  // emission is not lit (3.9.5)
     switch (st.alphaMode) {
       case AlphaMode::Opaque:
         out = glm::vec4(glm::vec3(base), 1.0f);
@@ -1014,6 +1108,23 @@ class TileRenderer {
         return true;
     }
     return true;
+  }
+
+  // render.shading = pbr (ref/pbr.hpp) at weights w: the view direction towards the eye, or
+  // against the orthographic camera's rays.
+  glm::vec3 pbrAt(const SetupTri& t, const float w[3], glm::vec3 base, glm::vec3 n,
+                  glm::vec2 metalRough) const {
+    PbrInputs in;
+    in.baseColor = base;
+    in.metallic = metalRough.x;
+    in.roughness = metalRough.y;
+    in.n = n;
+    in.toLight = f_.toLight;
+    in.toEye = f_.orthographic ? -glm::normalize(f_.viewForward)
+                               : glm::normalize(f_.eye - inputsAt(t, w).worldPos);
+    in.light = f_.lightColor;
+    in.ambient = f_.ambient;
+    return pbrShade(in);
   }
 
   // Environment mapping (docs/techniques/projection-mappings.md "Environment mapping"): mix(base,

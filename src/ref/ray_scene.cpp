@@ -32,9 +32,11 @@ RayScene::RayScene(const Scene& scene, const RenderSettings& settings,
   ambient_ = settings.light.ambient;
   // Level 0 of every base-colour texture, decoded as the rasterizer's chain decodes it
   // (buildMipChain's level 0: makeLevel of the stored bytes).
-  for (const Material& m : scene.materials) {
-    if (!m.baseColorTexture.valid()) continue;
-    const int t = m.baseColorTexture.texture;
+  std::vector<int> used;
+  for (const Material& m : scene.materials)
+    for (const TextureRef* r : {&m.baseColorTexture, &m.emissiveTexture})
+      if (r->valid()) used.push_back(r->texture);
+  for (const int t : used) {
     if (t >= static_cast<int>(scene.textures.size())) continue;
     const Texture& tex = scene.textures[t];
     if (tex.image < 0 || tex.image >= static_cast<int>(scene.images.size())) continue;
@@ -100,20 +102,19 @@ SurfacePoint RayScene::surface(const Hit& hit) const {
   return sp;
 }
 
+glm::vec4 RayScene::lookup(const TextureRef& ref, const SurfacePoint& sp) const {
+  if (!ref.valid()) return glm::vec4(1.0f);
+  const Texture& texture = scene_.textures[static_cast<size_t>(ref.texture)];
+  const auto it = levels_.find(std::make_pair(texture.image, texture.srgb));
+  if (it == levels_.end()) return glm::vec4(1.0f);
+  const glm::vec2 uvN = ref.texCoord == 1 ? sp.uv1 : sp.uv0;
+  const glm::vec2 uv = glm::vec2(ref.transform.matrix() * glm::vec3(uvN, 1.0f));
+  return sampleLevel(it->second, texture.sampler, Filter::Linear, uv);
+}
+
 glm::vec4 RayScene::baseColor(const Hit& hit, const SurfacePoint& sp) const {
   const Material& m = materialOfDraw(hit.draw);
-  glm::vec4 tex(1.0f);
-  if (m.baseColorTexture.valid()) {
-    const int t = m.baseColorTexture.texture;
-    const Texture& texture = scene_.textures[static_cast<size_t>(t)];
-    const auto it = levels_.find(std::make_pair(texture.image, texture.srgb));
-    if (it != levels_.end()) {
-      const glm::vec2 uvN = m.baseColorTexture.texCoord == 1 ? sp.uv1 : sp.uv0;
-      const glm::vec2 uv = glm::vec2(m.baseColorTexture.transform.matrix() * glm::vec3(uvN, 1.0f));
-      tex = sampleLevel(it->second, texture.sampler, Filter::Linear, uv);
-    }
-  }
-  return m.baseColorFactor * tex * sp.color;
+  return m.baseColorFactor * lookup(m.baseColorTexture, sp) * sp.color;
 }
 
 glm::vec4 RayScene::shadeHit(const Hit& hit) const {
@@ -125,6 +126,10 @@ glm::vec4 RayScene::shadeHit(const Hit& hit) const {
     const float ndotl = std::max(glm::dot(sp.normal, toLight_), 0.0f);
     base = glm::vec4(glm::vec3(base) * (glm::vec3(ambient_) + lightColor_ * ndotl), base.a);
   }
+  // Emission, not lit (glTF 2.0 3.9.5), as the rasterizer adds it.
+  if (m.emissive())
+    base = glm::vec4(glm::vec3(base) + m.emission() * glm::vec3(lookup(m.emissiveTexture, sp)),
+                     base.a);
   if (m.alphaMode != AlphaMode::Blend) base.a = 1.0f;
   return base;
 }

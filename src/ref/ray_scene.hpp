@@ -51,7 +51,7 @@ class RayScene {
   SurfacePoint surface(const Hit& hit) const;
   // The colour the CPU rasterizer's fragment stage would output for this surface point
   // (base colour factor x texture (LOD 0 bilinear) x vertex colour, Lambert + ambient unless
-  // unlit or the light is off; OPAQUE and MASK alpha 1, BLEND the base alpha).
+  // unlit or the light is off, plus the emission; OPAQUE and MASK alpha 1, BLEND the base alpha).
   glm::vec4 shadeHit(const Hit& hit) const;
   // Colour along the ray: the closest hit shaded; a BLEND surface is composited (src over) on
   // what the ray sees behind it (up to 8 layers); a miss returns miss(direction).
@@ -60,6 +60,8 @@ class RayScene {
  private:
   const Material& materialOfDraw(int draw) const;
   glm::vec4 baseColor(const Hit& hit, const SurfacePoint& sp) const;
+  // A texture slot's level-0 bilinear lookup at the surface point; white without one.
+  glm::vec4 lookup(const TextureRef& ref, const SurfacePoint& sp) const;
 
   const Scene& scene_;
   std::vector<DrawItem> items_;

@@ -36,7 +36,18 @@ TEST_P(IoGltfModels, LoadsCompletely) {
   for (const Texture& t : s.textures) {
     EXPECT_GE(t.image, 0);
     EXPECT_LT(t.image, static_cast<int>(s.images.size()));
-    EXPECT_TRUE(t.srgb);
+  }
+  // Colour textures are sRGB-decoded, data textures not (glTF 2.0 3.9.2, 3.9.3).
+  for (const Material& m : s.materials) {
+    for (const TextureRef* r : {&m.baseColorTexture, &m.emissiveTexture}) {
+      if (r->valid()) {
+        EXPECT_TRUE(s.textures[static_cast<size_t>(r->texture)].srgb) << m.name;
+      }
+    }
+    if (m.metallicRoughnessTexture.valid()) {
+      EXPECT_FALSE(s.textures[static_cast<size_t>(m.metallicRoughnessTexture.texture)].srgb)
+          << m.name;
+    }
   }
   for (const Mesh& m : s.meshes)
     for (const Primitive& p : m.primitives) {
@@ -312,7 +323,8 @@ TEST(IoGltf, AvocadoAndWaterBottleCounts) {
   EXPECT_EQ(prim(a, 0).vertices.size(), 406u);
   EXPECT_EQ(prim(a, 0).indices.size(), 2046u);
   EXPECT_EQ(a.materials[0].name, "2256_Avocado_d");
-  EXPECT_EQ(a.textures.size(), 3u);
+  // Its 3 textures, and the UNORM twin of the metallic-roughness one (data, not sRGB).
+  EXPECT_EQ(a.textures.size(), 4u);
   const Scene b = loadGltf(bottle);
   EXPECT_EQ(prim(b, 0).vertices.size(), 2549u);
   EXPECT_EQ(prim(b, 0).indices.size(), 13530u);

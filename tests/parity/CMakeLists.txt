@@ -46,3 +46,8 @@ target_link_libraries(moire_probe_parity_tests PRIVATE moire_gpu moire_ref moire
 # Special texture maps, GPU vs CPU (docs/techniques/special-maps.md), its own executable.
 moire_add_gtest(moire_special_parity_tests special_maps_test.cpp parity_harness.cpp procedural.cpp)
 target_link_libraries(moire_special_parity_tests PRIVATE moire_gpu moire_ref moire_io)
+# Emissive materials and render.shading = pbr, GPU vs CPU, the BRDF's closed form and the Khronos
+# emissive test assets (docs/techniques/pbr-materials.md), its own executable.
+moire_add_gtest(moire_pbr_parity_tests emissive_test.cpp pbr_test.cpp parity_harness.cpp
+  procedural.cpp)
+target_link_libraries(moire_pbr_parity_tests PRIVATE moire_gpu moire_ref moire_io)

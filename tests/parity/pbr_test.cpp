@@ -1,0 +1,163 @@
+// render.shading = pbr (docs/techniques/pbr-materials.md): the glTF 2.0 metallic-roughness BRDF
+// (Appendix B), GPU vs CPU in linear float on spheres across metallic and roughness, and both
+// paths against the closed form of the BRDF where it has one (light, view and normal aligned).
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <glm/gtc/constants.hpp>
+
+#include "parity/parity_harness.hpp"
+#include "parity/procedural.hpp"
+
+namespace moire::test {
+namespace {
+
+constexpr double kStep = 1.0 / 255.0;  // one 8-bit step, in linear units
+
+// A UV sphere (TEXCOORD_0: u around, v pole to pole) with smooth normals.
+Primitive sphere(glm::vec3 c, float r, int material, int seg = 32, int rings = 16) {
+  Primitive p;
+  for (int j = 0; j <= rings; ++j)
+    for (int i = 0; i <= seg; ++i) {
+      const float th = glm::pi<float>() * static_cast<float>(j) / static_cast<float>(rings);
+      const float ph = 2.0f * glm::pi<float>() * static_cast<float>(i) / static_cast<float>(seg);
+      Vertex v;
+      v.normal = glm::vec3(std::sin(th) * std::cos(ph), std::cos(th), -std::sin(th) * std::sin(ph));
+      v.position = c + r * v.normal;
+      v.uv0 = v.uv1 = glm::vec2(static_cast<float>(i) / seg, static_cast<float>(j) / rings);
+      p.vertices.push_back(v);
+    }
+  for (int j = 0; j < rings; ++j)
+    for (int i = 0; i < seg; ++i) {
+      const auto a = static_cast<uint32_t>(j * (seg + 1) + i), b = a + 1,
+                 d = a + static_cast<uint32_t>(seg + 1), e = d + 1;
+      p.indices.insert(p.indices.end(), {a, d, b, b, d, e});
+    }
+  p.material = material;
+  return p;
+}
+
+// Two rows of spheres, dielectric above and metal below, roughness 0.25 .. 1 left to right, and
+// a fifth column whose roughness and metallic come from a UNORM texture (G and B) times factors.
+Scene pbrSpheresScene() {
+  Scene s;
+  s.sourcePath = "procedural:pbr-spheres";
+  SamplerDesc smp;
+  const int mr = addTexture(s,
+                            makeImage(
+                                16, 16,
+                                [](int x, int y) {
+                                  return glm::u8vec4(0, static_cast<uint8_t>(60 + 12 * x),
+                                                     static_cast<uint8_t>(y < 8 ? 0 : 255), 255);
+                                },
+                                "metal-rough"),
+                            smp, false);
+  for (int row = 0; row < 2; ++row)
+    for (int col = 0; col < 5; ++col) {
+      const int m = addMaterial(s, -1, glm::vec4(0.9f, 0.55f, 0.25f, 1.0f));
+      Material& mat = s.materials[static_cast<size_t>(m)];
+      mat.metallicFactor = col == 4 ? 1.0f : static_cast<float>(row);
+      mat.roughnessFactor = col == 4 ? 1.0f : 0.25f * static_cast<float>(col + 1);
+      if (col == 4) mat.metallicRoughnessTexture.texture = mr;
+      addPrimitive(
+          s, sphere({-4.4f + 2.2f * static_cast<float>(col), 1.1f - 2.2f * row, 0.0f}, 1.0f, m));
+    }
+  return s;
+}
+
+RenderSettings pbrSettings(int w, int h) {
+  RenderSettings s = settingsFor(w, h);
+  s.shading = ShadingModel::Pbr;
+  s.camera.position = glm::vec3(0.0f, 0.5f, 9.0f);
+  s.camera.target = glm::vec3(0.0f);
+  s.light.direction = glm::vec3(-0.5f, -0.6f, -0.6f);
+  s.light.intensity = 2.0f;
+  return s;
+}
+
+// Both paths evaluate the same formulas in float from the same interpolated normal; they differ
+// by float rounding and by llvmpipe's pow / sqrt / normalize approximations. Off the highlights
+// that is under 4 steps. The highlight centres of the smooth metals are far above 1 (roughness
+// 0.25: D = 1 / (pi alpha^2) = 81 at its peak, radiance ~100 under intensity 2), where the same
+// relative error is many absolute steps: 0.1 % of pixels may exceed 4 steps, bounded by the
+// relative check below (checkRelative), not by an absolute cap.
+constexpr ParityGate kPbrGate{4 * kStep, 0.1, 1e30,
+                              "float BRDF on both paths: 4 steps; 0.1 % of pixels (highlight "
+                              "centres, values up to ~100) held by a relative bound instead"};
+
+// Every channel within 4 steps plus 1 % of its value: at a lobe's peak d ln D / d(N.H) =
+// 4 (1 - alpha^2) / alpha^2, about 1000 at roughness 0.25, so a 1e-5 difference in the
+// interpolated, normalized n (float rounding, llvmpipe's rsqrt) is 1 % of the value (measured:
+// 0.3 % at the roughness-0.25 metal's peak).
+void checkRelative(const ParityResult& r) {
+  double worst = 0.0;
+  for (int y = 0; y < r.gpu.height; ++y)
+    for (int x = 0; x < r.gpu.width; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double g = r.gpu.at(x, y)[c], v = r.cpu.at(x, y)[c];
+        worst = std::max(worst, std::abs(g - v) / (4 * kStep + 1e-2 * std::max(g, v)));
+      }
+  EXPECT_LE(worst, 1.0) << "worst |gpu - cpu| / (4 steps + 1 % of the value)";
+  std::cout << "[parity] relative bound used: " << worst << " of 1\n";
+}
+
+TEST(ParityPbr, SpheresAcrossMetallicAndRoughness) {
+  checkRelative(expectParity(pbrSpheresScene(), pbrSettings(320, 160), kPbrGate));
+}
+
+TEST(ParityPbr, SpheresShaderFilteredTexture) {
+  RenderSettings s = pbrSettings(320, 160);
+  s.texture.filterImpl = FilterImpl::Shader;
+  s.texture.filter = TextureFilter::Trilinear;
+  checkRelative(expectParity(pbrSpheresScene(), s, kPbrGate));
+}
+
+// With n = l = v (a quad facing an orthographic camera, the light travelling down the view)
+// h = n, |V.H| = 1, so Schlick's F is F0, D = 1 / (pi alpha^2), the separable Smith V = 1 / 4,
+// and glTF's Appendix B gives f = (1 - 0.04) c_diff / pi + F0 / (4 pi alpha^2); moire scales
+// by pi x intensity (pbr.glsl) and adds ambient x (c_diff + F0). Values from that formula, not
+// from the renderers.
+// The fifth quad takes metallic and roughness from a 1x1 UNORM texture (B 255, G 128: linear
+// data, 3.9.2) times factors 1 and 0.9.
+TEST(ParityPbr, HeadOnQuadsMatchTheClosedForm) {
+  const int w = 200, h = 40;
+  Scene s;
+  s.sourcePath = "procedural:pbr-head-on";
+  const glm::vec3 c(0.6f, 0.3f, 0.1f);
+  const float metal[5] = {0.0f, 0.0f, 1.0f, 0.5f, 1.0f},
+              rough[5] = {0.5f, 1.0f, 0.7f, 0.8f, 0.9f * 128.0f / 255.0f};
+  const int mr = addTexture(s,
+                            makeImage(
+                                1, 1, [](int, int) { return glm::u8vec4(0, 128, 255, 255); }, "mr"),
+                            SamplerDesc{}, false);
+  for (int i = 0; i < 5; ++i) {
+    const int m = addMaterial(s, -1, glm::vec4(c, 1.0f));
+    s.materials[static_cast<size_t>(m)].metallicFactor = i == 4 ? 1.0f : metal[i];
+    s.materials[static_cast<size_t>(m)].roughnessFactor = i == 4 ? 0.9f : rough[i];
+    if (i == 4) s.materials[static_cast<size_t>(m)].metallicRoughnessTexture.texture = mr;
+    addPrimitive(s, quad({-100.0f + 40.0f * static_cast<float>(i) + 2.0f, -18.0f, 0.0f},
+                         {36.0f, 0.0f, 0.0f}, {0.0f, 36.0f, 0.0f}, {1, 1}, m));
+  }
+  addPixelCamera(s, w, h);
+  RenderSettings rs = settingsFor(w, h);
+  rs.shading = ShadingModel::Pbr;
+  rs.light.direction = glm::vec3(0.0f, 0.0f, -1.0f);
+  rs.light.intensity = 0.5f;
+  rs.light.ambient = 0.1f;
+  const ParityResult r = expectParity(
+      s, rs, ParityGate{1e-5, 0.0, 1e-5, "float rounding only: one normal, no texture gradient"});
+  for (int i = 0; i < 5; ++i) {
+    const double a = std::max(double(rough[i]) * rough[i], 1e-3), a2 = a * a;
+    for (int ch = 0; ch < 3; ++ch) {
+      const double cd = c[ch] * (1.0 - metal[i]);
+      const double f0 = 0.04 * (1.0 - metal[i]) + c[ch] * metal[i];
+      const double want = 0.1 * (cd + f0) + 0.5 * (0.96 * cd + f0 / (4.0 * a2));
+      for (const ImageF* img : {&r.gpu, &r.cpu})
+        EXPECT_NEAR(img->at(20 + 40 * i, h / 2)[ch], want, 2e-5 * std::max(1.0, want))
+            << "quad " << i << " channel " << ch;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace moire::test
