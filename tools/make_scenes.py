@@ -1124,6 +1124,49 @@ def special_scenes(out):
     })
 
 
+def pbr_scene(out):
+    """scenes/pbr_materials.json (docs/techniques/pbr-materials.md): render.shading = pbr on two
+    rows of spheres, dielectric above and metal below, roughness 0.2 .. 1.0 left to right, and a
+    third row that emits: a factor only, an emissive texture (a linear ramp, sRGB-stored) at
+    strength 2, and emission on a lit rough dielectric."""
+    g = Gltf()
+    for row, metallic in enumerate((0.0, 1.0)):
+        for col in range(5):
+            m = g.material("m%d r%d" % (metallic, col), factor=(0.95, 0.6, 0.25, 1))
+            pbr = g.doc["materials"][m]["pbrMetallicRoughness"]
+            pbr["metallicFactor"] = metallic
+            pbr["roughnessFactor"] = 0.2 * (col + 1)
+            g.mesh("sphere %d %d" % (row, col),
+                   uv_sphere(0.45, (-2.0 + 1.0 * col, 1.1 - 1.0 * row, 0.0)), m)
+    ramp = g.texture("emissive_ramp.png",
+                     image(64, 8, lambda x, y: (x / 63, 0.6 * x / 63, 0.2, 1)), g.sampler())
+    glow = [
+        ("emissive factor", None, [0.2, 0.8, 0.3], 1.0, (0.0, 0.0, 0.0, 1)),
+        ("emissive texture", ramp, [1.0, 1.0, 1.0], 2.0, (0.0, 0.0, 0.0, 1)),
+        ("emissive lit", None, [0.3, 0.1, 0.0], 1.0, (0.5, 0.5, 0.6, 1)),
+    ]
+    for i, (name, tex, factor, strength, base) in enumerate(glow):
+        m = g.material(name, factor=base)
+        g.doc["materials"][m]["emissiveFactor"] = factor
+        if tex is not None:
+            g.doc["materials"][m]["emissiveTexture"] = {"index": tex}
+        if strength != 1.0:
+            g.doc["materials"][m]["extensions"] = {
+                "KHR_materials_emissive_strength": {"emissiveStrength": strength}}
+            g.doc["extensionsUsed"] = ["KHR_materials_emissive_strength"]
+        g.doc["materials"][m]["pbrMetallicRoughness"]["roughnessFactor"] = 0.6
+        g.mesh(name, uv_sphere(0.45, (-1.0 + 1.0 * i, -0.9, 0.0)), m)
+    g.write(os.path.join(out, "pbr_materials"), "pbr_materials")
+    write_scene(out, "pbr_materials", {
+        "gltf": "pbr_materials/pbr_materials.gltf",
+        "image": {"width": 480, "height": 320},
+        "background": [0.08, 0.09, 0.12, 1.0],
+        "camera": {"position": [0.0, 0.1, 6.0], "target": [0.0, 0.1, 0.0], "fov": 40},
+        "light": {"direction": [-0.5, -0.6, -0.6], "intensity": 2.0, "ambient": 0.1},
+        "render": {"shading": "pbr"},
+    })
+
+
 def generate(out):
     foliage_scene(out)
     default_scene(out)
@@ -1139,6 +1182,7 @@ def generate(out):
     env_room_scene(out)
     mapping_scenes(out)
     special_scenes(out)
+    pbr_scene(out)
 
 
 def main():
