@@ -1217,6 +1217,21 @@ LightmapSettings lightmapOf(const MoireBlocks& blocks, const tg::Model& m, size_
   return lm;
 }
 
+// A texture slot moire may render without (emissive, metallic-roughness): a texture coordinate
+// set it cannot read (TEXCOORD_2 and up, valid glTF) drops the texture with a warning, so a valid
+// asset still renders; every other error stays an error.
+TextureRef optionalTextureRef(const tg::Model& m, const tg::TextureInfo& info,
+                              const std::string& field, const Context& ctx) {
+  try {
+    return convertTextureRef(m, info, field, ctx);
+  } catch (const InputError& e) {
+    if (e.field() != field + ".texCoord") throw;
+    ctx.warn(field + ".texCoord",
+             "moire reads TEXCOORD_0 and TEXCOORD_1 only; the texture is left out");
+    return {};
+  }
+}
+
 // glTF 2.0 3.9.5 (emission) and 5.19: emissiveFactor, three numbers in [0, 1] (linear);
 // emissiveTexture, sRGB RGB (3.9.2: as base colour, the texture's alpha is ignored);
 // KHR_materials_emissive_strength's emissiveStrength (>= 0) scales both; then the `emissive`
@@ -1229,7 +1244,7 @@ void convertEmissive(const tg::Model& m, const tg::Material& src, const MoireBlo
     if (!(v >= 0.0 && v <= 1.0))
       ctx.fail(field + ".emissiveFactor", "each component must be in [0, 1]");
   mat.emissiveFactor = glm::vec3(e[0], e[1], e[2]);
-  mat.emissiveTexture = convertTextureRef(m, src.emissiveTexture, field + ".emissiveTexture", ctx);
+  mat.emissiveTexture = optionalTextureRef(m, src.emissiveTexture, field + ".emissiveTexture", ctx);
   if (auto it = src.extensions.find("KHR_materials_emissive_strength");
       it != src.extensions.end()) {
     const std::string f = field + ".extensions.KHR_materials_emissive_strength";
@@ -1263,7 +1278,7 @@ void convertMetallicRoughness(const tg::Model& m, const tg::Material& src, const
   mat.metallicFactor = static_cast<float>(pbr.metallicFactor);
   mat.roughnessFactor = static_cast<float>(pbr.roughnessFactor);
   mat.metallicRoughnessTexture =
-      convertTextureRef(m, pbr.metallicRoughnessTexture, f + ".metallicRoughnessTexture", ctx);
+      optionalTextureRef(m, pbr.metallicRoughnessTexture, f + ".metallicRoughnessTexture", ctx);
 }
 
 Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t index,

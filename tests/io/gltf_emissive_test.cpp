@@ -79,10 +79,6 @@ TEST(IoGltfEmissive, BadFieldsNameTheField) {
   EXPECT_INPUT_ERROR(loadGltf(write(dir, doc)), "materials[0].emissiveTexture.index",
                      "texture 7 does not exist");
   doc = emissiveDoc();
-  doc["materials"][0]["emissiveTexture"]["texCoord"] = 3;
-  EXPECT_INPUT_ERROR(loadGltf(write(dir, doc)), "materials[0].emissiveTexture.texCoord",
-                     "TEXCOORD_3 is not supported");
-  doc = emissiveDoc();
   doc["materials"][0]["extensions"]["KHR_materials_emissive_strength"]["emissiveStrength"] = -1;
   EXPECT_INPUT_ERROR(loadGltf(write(dir, doc)),
                      "materials[0].extensions.KHR_materials_emissive_strength.emissiveStrength",
@@ -92,6 +88,17 @@ TEST(IoGltfEmissive, BadFieldsNameTheField) {
   EXPECT_INPUT_ERROR(loadGltf(write(dir, doc)),
                      "materials[0].extensions.KHR_materials_emissive_strength.emissiveStrength",
                      "expected a finite number >= 0");
+}
+
+// TEXCOORD_3 is valid glTF that moire cannot read: the emissive texture is left out (with a
+// warning) and the factor kept, so a valid asset renders (Corpus.GltfValidator).
+TEST(IoGltfEmissive, UnreadableTexCoordDropsTheTexture) {
+  TempDir dir;
+  json doc = emissiveDoc();
+  doc["materials"][0]["emissiveTexture"]["texCoord"] = 3;
+  const Scene s = loadGltf(write(dir, doc));
+  EXPECT_FALSE(s.materials[0].emissiveTexture.valid());
+  EXPECT_EQ(s.materials[0].emissiveFactor, glm::vec3(0.25f, 0.5f, 1.0f));
 }
 
 // The emissive texture's image is sampled: when it cannot be decoded the load fails (an image
