@@ -42,6 +42,10 @@ layout(location = 20) in vec2 vPbrUv;          // pbr.glsl, via mesh.vert
 layout(location = 21) flat in vec4 vPbr;       // DrawData::pbr
 layout(location = 22) flat in uvec4 vPbrMode;  // DrawData::pbrMode
 layout(location = 23) flat in vec4 vPbrLod;    // DrawData::pbrLod
+layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_OCCLUSION) uniform sampler2D occlusionTex;
+layout(location = 24) in vec2 vOcclusionUv;          // pbr.glsl, via mesh.vert
+layout(location = 25) flat in uvec4 vOcclusionMode;  // DrawData::occlusionMode
+layout(location = 26) flat in vec4 vOcclusionLod;    // DrawData::occlusionLod
 
 layout(location = 0) out vec4 outColor;
 
@@ -99,7 +103,7 @@ void main() {
   vec2 uv1In = vUv1, uv0In = vUv0;
   vec4 mapCoordIn = vMapCoord;
   vec4 specialIn = vSpecial;
-  vec2 emissiveUvIn = vEmissiveUv, pbrUvIn = vPbrUv;
+  vec2 emissiveUvIn = vEmissiveUv, pbrUvIn = vPbrUv, occlusionUvIn = vOcclusionUv;
   if (kAtCentre && frame.aaOffset.z != 0.0) {
     uvP = interpolateAtOffset(vUv, frame.aaOffset.xy);
     uvA = interpolateAtOffset(vUvAffine, frame.aaOffset.xy);
@@ -114,6 +118,7 @@ void main() {
     specialIn = interpolateAtOffset(vSpecial, frame.aaOffset.xy);
     emissiveUvIn = interpolateAtOffset(vEmissiveUv, frame.aaOffset.xy);
     pbrUvIn = interpolateAtOffset(vPbrUv, frame.aaOffset.xy);
+    occlusionUvIn = interpolateAtOffset(vOcclusionUv, frame.aaOffset.xy);
   } else if (kCentroid && frame.aaOffset.w != 0.0) {
     // render.aa.centroid: the same inputs at the centroid, a point inside both the pixel and the
     // primitive (GLSL 4.50 8.13.2 interpolateAtCentroid, SPIR-V InterpolateAtCentroid, Vulkan
@@ -133,6 +138,7 @@ void main() {
     specialIn = interpolateAtCentroid(vSpecial);
     emissiveUvIn = interpolateAtCentroid(vEmissiveUv);
     pbrUvIn = interpolateAtCentroid(vPbrUv);
+    occlusionUvIn = interpolateAtCentroid(vOcclusionUv);
   }
 #ifdef MOIRE_PER_SAMPLE
   // Sample-rate shading (render.aa.sample_shading, more than one invocation per pixel): every
@@ -151,6 +157,7 @@ void main() {
   specialIn = interpolateAtSample(vSpecial, gl_SampleID);
   emissiveUvIn = interpolateAtSample(vEmissiveUv, gl_SampleID);
   pbrUvIn = interpolateAtSample(vPbrUv, gl_SampleID);
+  occlusionUvIn = interpolateAtSample(vOcclusionUv, gl_SampleID);
 #endif
   // render.debug: the triangle's distortion through the heat-map ramp, unlit, opaque.
   if (kMapping && (vMapFlat.x >> 8) != 0u) {
@@ -206,13 +213,20 @@ void main() {
   }
   // render.shading = pbr: metallic (B) and roughness (G) times their factors (glTF 2.0 3.9.2),
   // sampled here for the same reason.
+  // The occlusion (3.9.6): 1 + strength (R - 1), for the ambient term.
   vec2 metalRough = vec2(0.0);
+  float occlusion = 1.0;
   if (kPbr) {
     metalRough = vPbr.xy;
     const vec2 pddx = dFdxCoarse(pbrUvIn), pddy = dFdyCoarse(pbrUvIn);
     if (vPbr.w != 0.0)
       metalRough *= emTexel(metalRoughTex, pbrUvIn, pddx, pddy, vPbrMode, vPbrLod, kShaderPaths,
                             kShaderFilter).bg;
+    const vec2 oddx = dFdxCoarse(occlusionUvIn), oddy = dFdyCoarse(occlusionUvIn);
+    if (vOcclusionMode.w != 0u)
+      occlusion = 1.0 + vPbr.z * (emTexel(occlusionTex, occlusionUvIn, oddx, oddy, vOcclusionMode,
+                                          vOcclusionLod, kShaderPaths, kShaderFilter).r -
+                                  1.0);
   }
   vec4 base = vBaseColorFactor * tex * colorIn;
   // Special texture maps (special_maps.glsl), before any discard: the 1D lookups take quad
@@ -245,7 +259,7 @@ void main() {
       const vec3 v = frame.eye.w != 0.0 ? normalize(frame.eye.xyz - worldPosIn)
                                         : -normalize(frame.viewForward.xyz);
       base.rgb = pbrShade(base.rgb, metalRough.x, metalRough.y, n, l, v,
-                          intensity * frame.lightColor.rgb, frame.lightAmbient.x);
+                          intensity * frame.lightColor.rgb, frame.lightAmbient.x * occlusion);
     } else {
       const vec3 lambert = special.replaceLambert ? special.lambert : vec3(max(dot(n, l), 0.0));
       base.rgb *= frame.lightAmbient.x + intensity * frame.lightColor.rgb * lambert;

@@ -77,6 +77,10 @@ layout(location = 20) out vec2 vPbrUv;
 layout(location = 21) flat out vec4 vPbr;
 layout(location = 22) flat out uvec4 vPbrMode;
 layout(location = 23) flat out vec4 vPbrLod;
+// The occlusion texture's coordinate and modes (its strength is vPbr.z).
+layout(location = 24) out vec2 vOcclusionUv;
+layout(location = 25) flat out uvec4 vOcclusionMode;
+layout(location = 26) flat out vec4 vOcclusionLod;
 // Pre-classification looks the transfer function up per vertex.
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_TEX1D) uniform sampler1D specialTex1D;
 
@@ -106,6 +110,10 @@ void main() {
   vPbr = d.pbr;
   vPbrMode = d.pbrMode;
   vPbrLod = d.pbrLod;
+  vOcclusionUv =
+      (mat3(d.occlusionUv) * vec3(d.occlusionMode.x == 1u ? inUv1 : inUv0, 1.0)).xy;
+  vOcclusionMode = d.occlusionMode;
+  vOcclusionLod = d.occlusionLod;
   float heat = 0.0;
   if (d.mapMode.y != 0u)
     heat = distortion[d.mapMode.z + uint(gl_VertexIndex - int(d.mapMode.w)) / 3u];

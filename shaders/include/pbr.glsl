@@ -26,7 +26,9 @@ float pbrV(float alpha, float nl, float nv, float hl, float hv) {
 }
 
 // Outgoing radiance towards v for light l (the direction to the light) of colour `light`
-// (intensity x colour), base colour c, metallic m, roughness r, normal n, plus the ambient term.
+// (intensity x colour), base colour c, metallic m, roughness r, normal n, plus the ambient term
+// (`ambient`: light.ambient times the material's occlusion, glTF 2.0 3.9.6: occlusion darkens
+// indirect light only).
 // Scaled by pi so that a rough dielectric's diffuse part is moire's Lambert term
 // (base x intensity x n.l): moire's light intensity is the irradiance over pi.
 vec3 pbrShade(vec3 c, float metallic, float roughness, vec3 n, vec3 l, vec3 v, vec3 light,

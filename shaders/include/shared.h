@@ -36,6 +36,8 @@ using mat4 = glm::mat4;
 #define MOIRE_BINDING_EMISSIVE 6
 // render.shading = pbr: the metallic-roughness texture (UNORM; the white texture where none).
 #define MOIRE_BINDING_METAL_ROUGH 7
+// render.shading = pbr: the occlusion texture (UNORM; the white texture where none).
+#define MOIRE_BINDING_OCCLUSION 8
 
 // Vertex input locations (moire::Vertex, 56 bytes).
 #define MOIRE_LOC_POSITION 0
@@ -164,12 +166,17 @@ struct DrawData {
   uvec4 emissiveMode;
   vec4 emissiveLod;
   mat4 emissiveUv;
-  // render.shading = pbr (pbr.glsl): pbr.x metallicFactor, y roughnessFactor, w 1 with a
-  // metallic-roughness texture; pbrMode / pbrLod / pbrUv as the emissive texture's.
+  // render.shading = pbr (pbr.glsl): pbr.x metallicFactor, y roughnessFactor, z the occlusion
+  // strength, w 1 with a metallic-roughness texture; pbrMode / pbrLod / pbrUv as the emissive
+  // texture's; occlusionMode (w 1 with an occlusion texture) / occlusionLod / occlusionUv the
+  // occlusion texture's.
   vec4 pbr;
   uvec4 pbrMode;
   vec4 pbrLod;
   mat4 pbrUv;
+  uvec4 occlusionMode;
+  vec4 occlusionLod;
+  mat4 occlusionUv;
 };
 
 struct PushConstants {

@@ -100,6 +100,10 @@ struct Material {
   float metallicFactor = 1.0f;
   float roughnessFactor = 1.0f;
   TextureRef metallicRoughnessTexture;
+  // glTF 2.0 3.9.6 / 5.23: ambient occlusion (R channel, linear: a UNORM moire::Texture), applied
+  // to the ambient term by render.shading = pbr as 1 + strength (R - 1).
+  TextureRef occlusionTexture;
+  float occlusionStrength = 1.0f;
   // The glTF material's "extras": {"moire": {"texture": {...}}}: wins over render.texture.
   TextureSettings textureOverrides;
   // The `lightmap` block: precomputed lighting over a UV set (core/lightmap.hpp).

@@ -49,14 +49,19 @@ void fillEmissive(DrawData& d, const Material& m, const MaterialPlan& plan, size
            d.emissiveUv);
 }
 
-// render.shading = pbr (pbr.glsl): metallic and roughness, and their texture.
+// render.shading = pbr (pbr.glsl): metallic and roughness, occlusion, and their textures.
 void fillPbr(DrawData& d, const Material& m, const MaterialPlan& plan, size_t k) {
   d.flags |= MOIRE_FLAG_PBR;
-  d.pbr = glm::vec4(m.metallicFactor, m.roughnessFactor, 0.0f, 0.0f);
-  const size_t slot = plan.drawMetalRoughSlot[k];
-  if (slot == 0) return;
-  d.pbr.w = 1.0f;
-  fillSlot(m.metallicRoughnessTexture, plan.slotResolved[slot - 1], d.pbrMode, d.pbrLod, d.pbrUv);
+  d.pbr = glm::vec4(m.metallicFactor, m.roughnessFactor, m.occlusionStrength, 0.0f);
+  if (const size_t slot = plan.drawMetalRoughSlot[k]; slot > 0) {
+    d.pbr.w = 1.0f;
+    fillSlot(m.metallicRoughnessTexture, plan.slotResolved[slot - 1], d.pbrMode, d.pbrLod, d.pbrUv);
+  }
+  if (const size_t slot = plan.drawOcclusionSlot[k]; slot > 0) {
+    fillSlot(m.occlusionTexture, plan.slotResolved[slot - 1], d.occlusionMode, d.occlusionLod,
+             d.occlusionUv);
+    d.occlusionMode.w = 1u;
+  }
 }
 
 // The material's slots besides the base colour: emission, and render.shading = pbr's inputs.

@@ -21,12 +21,13 @@ static_assert(offsetof(FrameData, invViewProj) == 160);
 static_assert(offsetof(FrameData, aaOffset) == 112);
 static_assert(offsetof(FrameData, lightDirection) == 64);
 static_assert(offsetof(FrameData, lightAmbient) == 96);
-static_assert(sizeof(DrawData) ==
-              3 * 64 + 16 + 16 + 2 * 16 + 16 + 64 + 2 * 16 + 16 + 5 * 16 + 2 * (3 * 16 + 64));
+static_assert(sizeof(DrawData) == 3 * 64 + 16 + 16 + 2 * 16 + 16 + 64 + 2 * 16 + 16 + 5 * 16 +
+                                      2 * (3 * 16 + 64) + 2 * 16 + 64);
 static_assert(offsetof(DrawData, emissive) == 464);  // emissive materials
 static_assert(offsetof(DrawData, emissiveUv) == 512);
 static_assert(offsetof(DrawData, pbr) == 576);  // render.shading = pbr
 static_assert(offsetof(DrawData, pbrUv) == 624);
+static_assert(offsetof(DrawData, occlusionUv) == 720);
 static_assert(offsetof(DrawData, lightmap) == 256);   // light maps
 static_assert(offsetof(DrawData, mapMatrix) == 272);  // projection mappings
 static_assert(offsetof(DrawData, mapMode) == 336);

@@ -72,13 +72,14 @@ OwnedSetLayout createFrameSetLayout(VkContext& ctx) {
 
 // Set 1: base colour; the special maps' 1D texture (also read by mesh.vert for
 // pre-classification) and 3D volume; the light map; the environment's cube and 2D-array views;
-// the emissive and metallic-roughness textures.
+// the emissive, metallic-roughness and occlusion textures.
 OwnedSetLayout createMaterialSetLayout(VkContext& ctx) {
   std::vector<VkDescriptorSetLayoutBinding> bs;
   for (uint32_t binding : {uint32_t{MOIRE_BINDING_BASE_COLOR}, uint32_t{MOIRE_BINDING_TEX1D},
                            uint32_t{MOIRE_BINDING_TEX3D}, uint32_t{MOIRE_BINDING_LIGHTMAP},
                            uint32_t{MOIRE_BINDING_ENV}, uint32_t{MOIRE_BINDING_ENV_FLAT},
-                           uint32_t{MOIRE_BINDING_EMISSIVE}, uint32_t{MOIRE_BINDING_METAL_ROUGH}}) {
+                           uint32_t{MOIRE_BINDING_EMISSIVE}, uint32_t{MOIRE_BINDING_METAL_ROUGH},
+                           uint32_t{MOIRE_BINDING_OCCLUSION}}) {
     VkDescriptorSetLayoutBinding b{};
     b.binding = binding;
     b.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
@@ -564,7 +565,7 @@ SetBindings GpuRenderer::Impl::bindings(FrameWork& f, VkCommandBuffer cmd) {
     b.lightmap[k + 1].imageView = img->view.get();
   }
   // The special maps of each set's material, baked on the CPU (or the dummies).
-  for (const auto& [slot, sm, emissive, metalRough] : plan.setKeys)
+  for (const auto& [slot, sm, emissive, metalRough, occlusion] : plan.setKeys)
     b.special.push_back(sm < 0
                             ? &specialDummies
                             : &textures.special(*ctx, cmd, *plan.specialOf.at(sm), f.uploads,

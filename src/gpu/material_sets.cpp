@@ -97,6 +97,8 @@ MaterialPlan planMaterials(const Scene& scene, const std::vector<DrawItem>& item
     plan.drawEmissiveSlot.push_back(extraSlot(c, m.emissive(), m.emissiveTexture, "emissive"));
     plan.drawMetalRoughSlot.push_back(
         extraSlot(c, pbr && !m.unlit, m.metallicRoughnessTexture, "metallic-roughness"));
+    plan.drawOcclusionSlot.push_back(
+        extraSlot(c, pbr && !m.unlit, m.occlusionTexture, "occlusion"));
   }
   std::map<MaterialPlan::SetKey, uint32_t> setOf;
   for (size_t k = 0; k < order.size(); ++k) {
@@ -105,7 +107,7 @@ MaterialPlan planMaterials(const Scene& scene, const std::vector<DrawItem>& item
     const int sm = m.special.mode != SpecialMode::None ? p.material : -1;
     if (sm >= 0) plan.specialOf[sm] = &m.special;
     const MaterialPlan::SetKey key{plan.drawSlot[k], sm, plan.drawEmissiveSlot[k],
-                                   plan.drawMetalRoughSlot[k]};
+                                   plan.drawMetalRoughSlot[k], plan.drawOcclusionSlot[k]};
     auto [pos, added] = setOf.emplace(key, static_cast<uint32_t>(plan.setKeys.size()));
     if (added) plan.setKeys.push_back(key);
     plan.drawSet.push_back(pos->second);
@@ -120,8 +122,9 @@ OwnedDescriptorPool createFramePool(VkContext& ctx, uint32_t materialSets, uint3
   const VkDescriptorPoolSize sizes[3] = {
       {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
       {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
-      // base colour, 1D, 3D, light map, the two environment views, emissive, metallic-roughness
-      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 8 * (materialSets + probeSets)}};
+      // base colour, 1D, 3D, light map, the two environment views, emissive, metallic-roughness,
+      // occlusion
+      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 9 * (materialSets + probeSets)}};
   VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pci.maxSets = 1 + materialSets + probeSets;
   pci.poolSizeCount = 3;
@@ -194,6 +197,7 @@ std::vector<VkDescriptorSet> writeFrameSets(VkDevice dev, VkDescriptorPool pool,
     w.image(set, MOIRE_BINDING_BASE_COLOR, &b.baseColor[slot]);
     w.image(set, MOIRE_BINDING_EMISSIVE, &b.baseColor[plan.setKeys[j].emissive]);
     w.image(set, MOIRE_BINDING_METAL_ROUGH, &b.baseColor[plan.setKeys[j].metalRough]);
+    w.image(set, MOIRE_BINDING_OCCLUSION, &b.baseColor[plan.setKeys[j].occlusion]);
     w.image(set, MOIRE_BINDING_TEX1D, &special[2 * j]);
     w.image(set, MOIRE_BINDING_TEX3D, &special[2 * j + 1]);
     w.image(set, MOIRE_BINDING_LIGHTMAP, &b.lightmap[slot]);
@@ -210,6 +214,7 @@ std::vector<VkDescriptorSet> writeFrameSets(VkDevice dev, VkDescriptorPool pool,
     w.image(set, MOIRE_BINDING_BASE_COLOR, &b.baseColor[plan.drawSlot[k]]);
     w.image(set, MOIRE_BINDING_EMISSIVE, &b.baseColor[plan.drawEmissiveSlot[k]]);
     w.image(set, MOIRE_BINDING_METAL_ROUGH, &b.baseColor[plan.drawMetalRoughSlot[k]]);
+    w.image(set, MOIRE_BINDING_OCCLUSION, &b.baseColor[plan.drawOcclusionSlot[k]]);
     w.image(set, MOIRE_BINDING_LIGHTMAP, &b.lightmap[plan.drawSlot[k]]);
     w.image(set, MOIRE_BINDING_TEX1D, &special[2 * plan.drawSet[k]]);
     w.image(set, MOIRE_BINDING_TEX3D, &special[2 * plan.drawSet[k] + 1]);

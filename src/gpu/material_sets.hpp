@@ -29,6 +29,7 @@ struct MaterialPlan {
   std::vector<size_t> drawSlot;                 // per draw k of the order
   std::vector<size_t> drawEmissiveSlot;         // per draw k: its emissive texture's slot (0: none)
   std::vector<size_t> drawMetalRoughSlot;       // per draw k: render.shading = pbr's texture slot
+  std::vector<size_t> drawOcclusionSlot;        // per draw k: render.shading = pbr's occlusion
   // One set per (texture slot, material with a special block or -1, emissive slot): the special
   // maps' 1D / 3D images are per material.
   struct SetKey {
@@ -36,6 +37,7 @@ struct MaterialPlan {
     int special = -1;
     size_t emissive = 0;
     size_t metalRough = 0;
+    size_t occlusion = 0;
     auto operator<=>(const SetKey&) const = default;
   };
   std::vector<SetKey> setKeys;

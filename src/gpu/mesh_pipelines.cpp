@@ -48,8 +48,10 @@ uint32_t drawVariant(const DrawData& d) {
   if ((d.texMode.x & MOIRE_TEX_AFFINE) != 0u) variant |= kVarAffine;
   if ((d.flags & MOIRE_FLAG_EMISSIVE) != 0u)
     variant = slotVariant(d.emissive.w, d.emissiveMode, variant | kVarEmissive);
-  if ((d.flags & MOIRE_FLAG_PBR) != 0u)
+  if ((d.flags & MOIRE_FLAG_PBR) != 0u) {
     variant = slotVariant(d.pbr.w, d.pbrMode, variant | kVarPbr);
+    variant = slotVariant(d.occlusionMode.w != 0u ? 1.0f : 0.0f, d.occlusionMode, variant);
+  }
   return variant;
 }
 

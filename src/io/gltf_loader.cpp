@@ -1265,8 +1265,9 @@ void convertEmissive(const tg::Model& m, const tg::Material& src, const MoireBlo
 }
 
 // glTF 2.0 5.22 material.pbrMetallicRoughness: metallicFactor and roughnessFactor in [0, 1]
-// (default 1); metallicRoughnessTexture (linear data: roughness in G, metallic in B), whose
-// scene texture convertModel replaces by a UNORM twin.
+// (default 1); metallicRoughnessTexture (linear data: roughness in G, metallic in B); and the
+// occlusionTexture (R, linear) with its strength. convertModel replaces the data textures' scene
+// textures by UNORM twins.
 void convertMetallicRoughness(const tg::Model& m, const tg::Material& src, const std::string& field,
                               const Context& ctx, Material& mat) {
   const tg::PbrMetallicRoughness& pbr = src.pbrMetallicRoughness;
@@ -1279,6 +1280,16 @@ void convertMetallicRoughness(const tg::Model& m, const tg::Material& src, const
   mat.roughnessFactor = static_cast<float>(pbr.roughnessFactor);
   mat.metallicRoughnessTexture =
       optionalTextureRef(m, pbr.metallicRoughnessTexture, f + ".metallicRoughnessTexture", ctx);
+  // 5.23 occlusionTextureInfo: the R channel (linear, a UNORM twin too), strength in [0, 1].
+  const tg::OcclusionTextureInfo& occ = src.occlusionTexture;
+  if (!(occ.strength >= 0.0 && occ.strength <= 1.0))
+    ctx.fail(field + ".occlusionTexture.strength", "must be in [0, 1]");
+  tg::TextureInfo info;
+  info.index = occ.index;
+  info.texCoord = occ.texCoord;
+  info.extensions = occ.extensions;
+  mat.occlusionTexture = optionalTextureRef(m, info, field + ".occlusionTexture", ctx);
+  mat.occlusionStrength = static_cast<float>(occ.strength);
 }
 
 Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t index,
@@ -1624,8 +1635,9 @@ Scene convertModel(const tg::Model& m, const Context& ctx) {
   // their errors, which then cannot change the rendering.
   std::vector<bool> sampled(m.images.size(), false);
   for (const tg::Material& mat : m.materials)
-    for (const int t : {mat.pbrMetallicRoughness.baseColorTexture.index, mat.emissiveTexture.index,
-                        mat.pbrMetallicRoughness.metallicRoughnessTexture.index})
+    for (const int t :
+         {mat.pbrMetallicRoughness.baseColorTexture.index, mat.emissiveTexture.index,
+          mat.pbrMetallicRoughness.metallicRoughnessTexture.index, mat.occlusionTexture.index})
       if (t >= 0 && static_cast<size_t>(t) < scene.textures.size() &&
           scene.textures[static_cast<size_t>(t)].image >= 0)
         sampled[static_cast<size_t>(scene.textures[static_cast<size_t>(t)].image)] = true;
@@ -1636,12 +1648,11 @@ Scene convertModel(const tg::Model& m, const Context& ctx) {
     scene.materials.push_back(convertMaterial(m, m.materials[i], i, idx("materials", i), ctx));
     // A texture without an image (glTF 2.0 §5.29 texture.source) is left out of the material.
     Material& mat = scene.materials.back();
-    for (TextureRef* ref :
-         {&mat.baseColorTexture, &mat.emissiveTexture, &mat.metallicRoughnessTexture})
+    for (TextureRef* ref : {&mat.baseColorTexture, &mat.emissiveTexture,
+                            &mat.metallicRoughnessTexture, &mat.occlusionTexture})
       if (ref->valid() && scene.textures[static_cast<size_t>(ref->texture)].image < 0) *ref = {};
-    if (mat.metallicRoughnessTexture.valid())
-      mat.metallicRoughnessTexture.texture =
-          unormTwin(scene, mat.metallicRoughnessTexture.texture, twins);
+    for (TextureRef* ref : {&mat.metallicRoughnessTexture, &mat.occlusionTexture})
+      if (ref->valid()) ref->texture = unormTwin(scene, ref->texture, twins);
   }
   for (size_t i = 0; i < m.meshes.size(); ++i) {
     Mesh mesh;

@@ -65,6 +65,7 @@ static_assert(kTileSize % 2 == 0);
 struct MaterialTerms {
   glm::vec3 emission{0.0f};
   glm::vec2 metalRough{0.0f};
+  float occlusion = 1.0f;  // scales the ambient term (glTF 2.0 3.9.6)
 };
 
 // A texture besides the base colour's (emissive, metallic-roughness): its chain and
@@ -108,6 +109,8 @@ struct DrawState {
   bool pbr = false;
   glm::vec2 metalRough{1.0f};
   TextureSlot metalRoughTex;
+  float occlusionStrength = 1.0f;
+  TextureSlot occlusionTex;
 };
 
 // A triangle after clipping and setup; its varyings follow the RasterTriangle's vertex order.
@@ -262,9 +265,12 @@ class Setup {
     if (m.emissive()) st.emissive = slotFor(m, m.emissiveTexture, "emissiveTexture");
     st.pbr = s_.shading == ShadingModel::Pbr;
     st.metalRough = glm::vec2(m.metallicFactor, m.roughnessFactor);
-    if (st.pbr && st.lit)
+    st.occlusionStrength = m.occlusionStrength;
+    if (st.pbr && st.lit) {
       st.metalRoughTex =
           slotFor(m, m.metallicRoughnessTexture, "pbrMetallicRoughness.metallicRoughnessTexture");
+      st.occlusionTex = slotFor(m, m.occlusionTexture, "occlusionTexture");
+    }
     return st;
   }
 
@@ -1005,15 +1011,17 @@ class TileRenderer {
     for (int k = 0; k < 4; ++k) out[k] = filterTexture(*slot.chain, rt, uv[k], ddx, ddy, lambda);
   }
 
-  // Emission (glTF 2.0 3.9.5) and metallic / roughness (3.9.2: B and G of the texture times the
-  // factors) at the quad's four shading points.
+  // Emission (glTF 2.0 3.9.5), metallic / roughness (3.9.2: B and G of the texture times the
+  // factors) and occlusion (3.9.6: 1 + strength (R - 1)) at the quad's four shading points.
   void materialAt(const SetupTri& t, const DrawState& st, const float w[4][3],
                   MaterialTerms out[4]) const {
-    glm::vec4 e[4], r[4];
+    glm::vec4 e[4], r[4], o[4];
     slotAt(t, st.emissive, w, e);
     slotAt(t, st.metalRoughTex, w, r);
+    slotAt(t, st.occlusionTex, w, o);
     for (int k = 0; k < 4; ++k)
-      out[k] = {st.emission * glm::vec3(e[k]), st.metalRough * glm::vec2(r[k].b, r[k].g)};
+      out[k] = {st.emission * glm::vec3(e[k]), st.metalRough * glm::vec2(r[k].b, r[k].g),
+                st.occlusionTex.chain ? 1.0f + st.occlusionStrength * (o[k].r - 1.0f) : 1.0f};
   }
 
   // docs/RENDERING.md "Shading". Returns false when the fragment is discarded.
@@ -1079,7 +1087,7 @@ class TileRenderer {
       if (!t.front) n = -n;  // back face of a double-sided material
       const float ndotl = std::max(glm::dot(n, f_.toLight), 0.0f);
       if (st.pbr) {
-        base = glm::vec4(pbrAt(t, w, glm::vec3(base), n, mt.metalRough), base.a);
+        base = glm::vec4(pbrAt(t, w, glm::vec3(base), n, mt), base.a);
       } else {
         // Toon shading replaces the Lambert term by its ramp.
         const glm::vec3 lambert = sp.replaceLambert ? sp.lambert : glm::vec3(ndotl);
@@ -1113,17 +1121,17 @@ class TileRenderer {
   // render.shading = pbr (ref/pbr.hpp) at weights w: the view direction towards the eye, or
   // against the orthographic camera's rays.
   glm::vec3 pbrAt(const SetupTri& t, const float w[3], glm::vec3 base, glm::vec3 n,
-                  glm::vec2 metalRough) const {
+                  const MaterialTerms& mt) const {
     PbrInputs in;
     in.baseColor = base;
-    in.metallic = metalRough.x;
-    in.roughness = metalRough.y;
+    in.metallic = mt.metalRough.x;
+    in.roughness = mt.metalRough.y;
     in.n = n;
     in.toLight = f_.toLight;
     in.toEye = f_.orthographic ? -glm::normalize(f_.viewForward)
                                : glm::normalize(f_.eye - inputsAt(t, w).worldPos);
     in.light = f_.lightColor;
-    in.ambient = f_.ambient;
+    in.ambient = f_.ambient * mt.occlusion;  // occlusion darkens indirect light only (3.9.6)
     return pbrShade(in);
   }
 

@@ -130,5 +130,25 @@ TEST(IoGltfEmissive, SceneFileBlockReplacesFactorAndStrength) {
                      "materials.glow.emissive.glow", "");
 }
 
+// Occlusion (5.23): the texture is read as linear data (a UNORM twin), strength in [0, 1].
+TEST(IoGltfPbr, OcclusionTextureAndStrength) {
+  TempDir dir;
+  json doc = emissiveDoc();
+  doc["materials"][0]["occlusionTexture"] = {{"index", 0}, {"strength", 0.25}};
+  const Scene s = loadGltf(write(dir, doc));
+  const Material& m = s.materials[0];
+  ASSERT_TRUE(m.occlusionTexture.valid());
+  EXPECT_EQ(m.occlusionStrength, 0.25f);
+  EXPECT_FALSE(s.textures[static_cast<size_t>(m.occlusionTexture.texture)].srgb);
+  EXPECT_TRUE(s.textures[static_cast<size_t>(m.emissiveTexture.texture)].srgb);  // same image
+  doc["materials"][0]["occlusionTexture"]["strength"] = 1.5;
+  EXPECT_INPUT_ERROR(loadGltf(write(dir, doc)), "materials[0].occlusionTexture.strength",
+                     "must be in [0, 1]");
+  doc["materials"][0]["occlusionTexture"] = {{"index", 0}};
+  doc["materials"][0]["pbrMetallicRoughness"] = {{"roughnessFactor", -0.5}};
+  EXPECT_INPUT_ERROR(loadGltf(write(dir, doc)), "materials[0].pbrMetallicRoughness.roughnessFactor",
+                     "must be in [0, 1]");
+}
+
 }  // namespace
 }  // namespace moire

@@ -44,9 +44,10 @@ TEST_P(IoGltfModels, LoadsCompletely) {
         EXPECT_TRUE(s.textures[static_cast<size_t>(r->texture)].srgb) << m.name;
       }
     }
-    if (m.metallicRoughnessTexture.valid()) {
-      EXPECT_FALSE(s.textures[static_cast<size_t>(m.metallicRoughnessTexture.texture)].srgb)
-          << m.name;
+    for (const TextureRef* r : {&m.metallicRoughnessTexture, &m.occlusionTexture}) {
+      if (r->valid()) {
+        EXPECT_FALSE(s.textures[static_cast<size_t>(r->texture)].srgb) << m.name;
+      }
     }
   }
   for (const Mesh& m : s.meshes)

@@ -38,7 +38,8 @@ Primitive sphere(glm::vec3 c, float r, int material, int seg = 32, int rings = 1
 }
 
 // Two rows of spheres, dielectric above and metal below, roughness 0.25 .. 1 left to right, and
-// a fifth column whose roughness and metallic come from a UNORM texture (G and B) times factors.
+// a fifth column whose roughness and metallic come from a UNORM texture (G and B) times factors,
+// with an occlusion texture (R, a ramp around the sphere).
 Scene pbrSpheresScene() {
   Scene s;
   s.sourcePath = "procedural:pbr-spheres";
@@ -52,6 +53,12 @@ Scene pbrSpheresScene() {
                                 },
                                 "metal-rough"),
                             smp, false);
+  const int ao = addTexture(
+      s,
+      makeImage(
+          16, 16, [](int x, int) { return glm::u8vec4(static_cast<uint8_t>(16 * x), 0, 0, 255); },
+          "occlusion"),
+      smp, false);
   for (int row = 0; row < 2; ++row)
     for (int col = 0; col < 5; ++col) {
       const int m = addMaterial(s, -1, glm::vec4(0.9f, 0.55f, 0.25f, 1.0f));
@@ -59,6 +66,7 @@ Scene pbrSpheresScene() {
       mat.metallicFactor = col == 4 ? 1.0f : static_cast<float>(row);
       mat.roughnessFactor = col == 4 ? 1.0f : 0.25f * static_cast<float>(col + 1);
       if (col == 4) mat.metallicRoughnessTexture.texture = mr;
+      if (col == 4) mat.occlusionTexture.texture = ao;
       addPrimitive(
           s, sphere({-4.4f + 2.2f * static_cast<float>(col), 1.1f - 2.2f * row, 0.0f}, 1.0f, m));
     }
@@ -118,24 +126,34 @@ TEST(ParityPbr, SpheresShaderFilteredTexture) {
 // by pi x intensity (pbr.glsl) and adds ambient x (c_diff + F0). Values from that formula, not
 // from the renderers.
 // The fifth quad takes metallic and roughness from a 1x1 UNORM texture (B 255, G 128: linear
-// data, 3.9.2) times factors 1 and 0.9.
+// data, 3.9.2) times factors 1 and 0.9; the sixth has an occlusion texture (R 64, strength 0.5:
+// the ambient term times 1 + 0.5 (64 / 255 - 1), 3.9.6).
 TEST(ParityPbr, HeadOnQuadsMatchTheClosedForm) {
-  const int w = 200, h = 40;
+  const int w = 240, h = 40;
   Scene s;
   s.sourcePath = "procedural:pbr-head-on";
   const glm::vec3 c(0.6f, 0.3f, 0.1f);
-  const float metal[5] = {0.0f, 0.0f, 1.0f, 0.5f, 1.0f},
-              rough[5] = {0.5f, 1.0f, 0.7f, 0.8f, 0.9f * 128.0f / 255.0f};
+  const float metal[6] = {0.0f, 0.0f, 1.0f, 0.5f, 1.0f, 0.0f},
+              rough[6] = {0.5f, 1.0f, 0.7f, 0.8f, 0.9f * 128.0f / 255.0f, 0.5f};
+  const double occlusion[6] = {1, 1, 1, 1, 1, 1.0 + 0.5 * (64.0 / 255.0 - 1.0)};
   const int mr = addTexture(s,
                             makeImage(
                                 1, 1, [](int, int) { return glm::u8vec4(0, 128, 255, 255); }, "mr"),
                             SamplerDesc{}, false);
-  for (int i = 0; i < 5; ++i) {
+  const int ao = addTexture(s,
+                            makeImage(
+                                1, 1, [](int, int) { return glm::u8vec4(64, 0, 0, 255); }, "ao"),
+                            SamplerDesc{}, false);
+  for (int i = 0; i < 6; ++i) {
     const int m = addMaterial(s, -1, glm::vec4(c, 1.0f));
     s.materials[static_cast<size_t>(m)].metallicFactor = i == 4 ? 1.0f : metal[i];
     s.materials[static_cast<size_t>(m)].roughnessFactor = i == 4 ? 0.9f : rough[i];
     if (i == 4) s.materials[static_cast<size_t>(m)].metallicRoughnessTexture.texture = mr;
-    addPrimitive(s, quad({-100.0f + 40.0f * static_cast<float>(i) + 2.0f, -18.0f, 0.0f},
+    if (i == 5) {
+      s.materials[static_cast<size_t>(m)].occlusionTexture.texture = ao;
+      s.materials[static_cast<size_t>(m)].occlusionStrength = 0.5f;
+    }
+    addPrimitive(s, quad({-120.0f + 40.0f * static_cast<float>(i) + 2.0f, -18.0f, 0.0f},
                          {36.0f, 0.0f, 0.0f}, {0.0f, 36.0f, 0.0f}, {1, 1}, m));
   }
   addPixelCamera(s, w, h);
@@ -146,12 +164,12 @@ TEST(ParityPbr, HeadOnQuadsMatchTheClosedForm) {
   rs.light.ambient = 0.1f;
   const ParityResult r = expectParity(
       s, rs, ParityGate{1e-5, 0.0, 1e-5, "float rounding only: one normal, no texture gradient"});
-  for (int i = 0; i < 5; ++i) {
+  for (int i = 0; i < 6; ++i) {
     const double a = std::max(double(rough[i]) * rough[i], 1e-3), a2 = a * a;
     for (int ch = 0; ch < 3; ++ch) {
       const double cd = c[ch] * (1.0 - metal[i]);
       const double f0 = 0.04 * (1.0 - metal[i]) + c[ch] * metal[i];
-      const double want = 0.1 * (cd + f0) + 0.5 * (0.96 * cd + f0 / (4.0 * a2));
+      const double want = 0.1 * occlusion[i] * (cd + f0) + 0.5 * (0.96 * cd + f0 / (4.0 * a2));
       for (const ImageF* img : {&r.gpu, &r.cpu})
         EXPECT_NEAR(img->at(20 + 40 * i, h / 2)[ch], want, 2e-5 * std::max(1.0, want))
             << "quad " << i << " channel " << ch;
