@@ -8,6 +8,7 @@
 #include "lightmap.glsl"
 #include "mapping.glsl"
 #include "reflection.glsl"
+#include "procedural_texture.glsl"
 #include "special_maps.glsl"
 
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_BASE_COLOR) uniform sampler2D baseColorTex;
@@ -62,6 +63,9 @@ layout(constant_id = 14) const uint kShaderFilter = 15u;
 // fragment; the affine coordinate is one more interpolant), docs/PERFORMANCE.md.
 layout(constant_id = 15) const bool kAlphaMask = true;
 layout(constant_id = 16) const bool kAffine = true;
+// True only in the pipelines of draws with a `procedural` block: elsewhere the pattern is
+// compiled out.
+layout(constant_id = 17) const bool kProcedural = false;
 
 void main() {
   // The draw's constants from flat inputs (mesh.vert); the storage buffer only in the variants
@@ -179,6 +183,20 @@ void main() {
     special = smShade(specialTex1D, specialTex3D, vSpecialMode, specialIn, normalIn, gl_FrontFacing,
                       -normalize(frame.lightDirection.xyz));
     base.rgb *= special.factor;
+  }
+  // Procedural textures (procedural_texture.glsl): the pattern multiplies the base colour. The fine
+  // derivatives of both candidate coordinates are taken here, of inputs only and in uniform control
+  // flow: storage-buffer loads read 0 in helper invocations on lavapipe, so the space is chosen
+  // after the derivatives, from the draw's data.
+  if (kProcedural) {
+    const vec3 uvc = vec3(uv, 0.0);
+    const vec3 uvDx = dFdxFine(uvc), uvDy = dFdyFine(uvc);
+    const vec3 objDx = dFdxFine(objPosIn), objDy = dFdyFine(objPosIn);
+    const DrawData pd = draws[pc.drawIndex];
+    const bool object = pd.procedural.z != 0u;
+    base.rgb *= ptColor(pd.procedural, pd.proceduralParams, pd.proceduralOffset,
+                        pd.proceduralColorA.rgb, pd.proceduralColorB.rgb, object ? objPosIn : uvc,
+                        object ? objDx : uvDx, object ? objDy : uvDy);
   }
 
   const bool lit =

@@ -1124,6 +1124,43 @@ def special_scenes(out):
     })
 
 
+# --------------------------------------------------------------------------------------------
+# Procedural textures (docs/techniques/procedural-textures.md): one glTF, a floor whose material
+# carries a `procedural` block in extras.moire and a plain cube standing on it (geometric edges
+# without texture detail); one scene file per pattern replaces the floor's block
+# (materials.floor.procedural), all point-sampled: `moire procedural-quality` switches the filter.
+
+PROCEDURAL_PATTERNS = {
+    "checker": {"pattern": "checker", "scale": 8, "color_a": [0.8, 0.8, 0.8],
+                "color_b": [0.04, 0.04, 0.04]},
+    "stripes": {"pattern": "stripes", "scale": 8, "duty": 0.3, "color_a": [0.85, 0.75, 0.2],
+                "color_b": [0.05, 0.08, 0.2]},
+    "noise": {"pattern": "noise", "scale": 4, "octaves": 7, "gain": 0.6,
+              "color_a": [0.05, 0.2, 0.05], "color_b": [0.95, 0.9, 0.7]},
+}
+
+
+def procedural_scenes(out):
+    """scenes/procedural_<pattern>.json: the grazing floor of checker_floor (0.3 units above it)
+    with a procedural pattern over its texture coordinate, and a plain grey cube on it."""
+    g = Gltf()
+    m = g.material("floor")
+    g.doc["materials"][m]["extras"] = {"moire": {"procedural": PROCEDURAL_PATTERNS["checker"]}}
+    g.mesh("floor", plane(60.0, 60.0), m)
+    g.mesh("cube", cube(0.5, (0.45, 0.25, -1.2)), g.material("cube", factor=(0.6, 0.6, 0.65, 1)),
+           rotation_y_deg=30.0)
+    g.write(os.path.join(out, "procedural"), "procedural")
+    for name, block in PROCEDURAL_PATTERNS.items():
+        write_scene(out, "procedural_" + name, {
+            "gltf": "procedural/procedural.gltf",
+            "image": {"width": 320, "height": 180},
+            "background": [0.30, 0.45, 0.70, 1.0],
+            "camera": {"position": [0.0, 0.3, 2.0], "target": [0.0, 0.0, -6.0], "fov": 50},
+            "light": {"direction": [-0.5, -1.0, -0.6], "ambient": 0.4},
+            "materials": {"floor": {"procedural": block}},
+        })
+
+
 def generate(out):
     foliage_scene(out)
     default_scene(out)
@@ -1139,6 +1176,7 @@ def generate(out):
     env_room_scene(out)
     mapping_scenes(out)
     special_scenes(out)
+    procedural_scenes(out)
 
 
 def main():

@@ -90,6 +90,12 @@ using mat4 = glm::mat4;
 #define MOIRE_SPECIAL_PRE_CLASS 5u
 #define MOIRE_SPECIAL_POST_CLASS 6u
 
+// DrawData::procedural.x: moire::ProceduralPattern (core/procedural_texture.hpp), in its order.
+#define MOIRE_PROC_NONE 0u
+#define MOIRE_PROC_CHECKER 1u
+#define MOIRE_PROC_STRIPES 2u
+#define MOIRE_PROC_NOISE 3u
+
 // Uniform buffer (std140). Every member is a vec4 or mat4 so std140 and C++ agree without padding.
 struct FrameData {
   mat4 viewProj;        // proj * view (resolveView)
@@ -147,6 +153,15 @@ struct DrawData {
   vec4 specialRange;
   vec4 specialBoxMin;
   vec4 specialBoxMax;
+  // Procedural textures (procedural_texture.glsl). procedural: x the pattern (MOIRE_PROC_*), y 1
+  // for the analytic filter, z 1 for object space (else the texture coordinate), w octaves.
+  // proceduralParams: scale, duty, lacunarity, gain. proceduralOffset: xyz the offset in cells, w
+  // the seed (an integer <= 1e6, exact in float). proceduralColorA / B: rgb.
+  uvec4 procedural;
+  vec4 proceduralParams;
+  vec4 proceduralOffset;
+  vec4 proceduralColorA;
+  vec4 proceduralColorB;
 };
 
 struct PushConstants {

@@ -10,6 +10,7 @@ target_sources(moire PRIVATE envmap_cmd.cpp)  # moire envmap ...
 target_sources(moire PRIVATE aa_quality_cmd.cpp)  # aa-quality --geometry, patterns
 target_sources(moire PRIVATE post_cmd.cpp)  # moire post, moire aa-quality (docs/techniques/fxaa.md)
 target_sources(moire PRIVATE texture_quality_cmd.cpp)  # moire texture-quality
+target_sources(moire PRIVATE procedural_quality_cmd.cpp)  # moire procedural-quality
 target_sources(moire PRIVATE bench_cmd.cpp)  # moire bench (docs/PERFORMANCE.md)
 target_sources(moire PRIVATE reliability_cmd.cpp)  # limits, --timeout, soak (docs/TESTING.md)
 target_sources(moire PRIVATE view_cmd.cpp)  # moire view (docs/techniques/viewer.md)

@@ -76,6 +76,8 @@ const std::vector<BenchConfig>& benchConfigs() {
       {"sample_shading4", "MSAA 4x with sample-rate shading, trilinear", {"render.aa.samples=4", "render.aa.sample_shading=true", MOIRE_TRILINEAR}, false},
       {"emulated_rgss4", "emulated custom sample locations (RGSS 4x), trilinear", {"render.aa.samples=4", "render.aa.sample_locations=emulated", "render.aa.pattern=rgss", MOIRE_TRILINEAR}, true},
       {"smaa", "no AA + SMAA", {"render.aa.method=none", MOIRE_TRILINEAR, "render.post.method=smaa"}, true},
+      // Procedural textures (scenes/procedural_*.json): every material's block analytically prefiltered.
+      {"procedural_analytic", "no AA, procedural patterns analytically prefiltered", {"render.aa.method=none", "materials.*.procedural.filter=analytic"}, false},
       // Environment mapping: every material reflective (factor 0.8, roughness 0.3: the
       // trilinear blurred lookup) in the shipped lat-long map, drawn as the background. The map
       // is an override, so its path is relative to the working directory: run from the checkout.

@@ -28,6 +28,7 @@
 #include "app/envmap_cmd.hpp"
 #include "app/param_cmd.hpp"
 #include "app/post_cmd.hpp"
+#include "app/procedural_quality_cmd.hpp"
 #include "app/reliability_cmd.hpp"
 #include "app/render_scene.hpp"
 #include "app/texture_quality_cmd.hpp"
@@ -317,6 +318,7 @@ int main(int argc, char** argv) {
   auto* envmap = addEnvmapCommand(app);
   addPostCommands(app);  // moire post, moire aa-quality
   auto* textureQuality = addTextureQualityCommand(app);
+  auto* proceduralQuality = addProceduralQualityCommand(app);  // moire procedural-quality
 
   addParamCommand(app);        // moire param stats|solve
   addBakeCommand(app);         // moire bake lightmap
@@ -368,6 +370,7 @@ int main(int argc, char** argv) {
     if (const int rc = runGeometryAaCommands(); rc >= 0) return rc;
     if (const int rc = runPostCommands(); rc >= 0) return rc;
     if (*textureQuality) return runTextureQualityCommand();
+    if (*proceduralQuality) return runProceduralQualityCommand();
     if (const int rc = runBenchCommand(); rc >= 0) return rc;
     if (const int rc = runViewCommand(); rc >= 0) return rc;
     if (const int rc = runParamCommand(); rc >= 0) return rc;

@@ -29,3 +29,5 @@ target_sources(moire_core PRIVATE probe.cpp)
 target_sources(moire_core PRIVATE special_maps.cpp)
 # What both renderers plan before a frame: FSAA's k-times frame, the bands of a large frame.
 target_sources(moire_core PRIVATE frame_plan.cpp)
+# Procedural textures (docs/techniques/procedural-textures.md): the material block's parameters.
+target_sources(moire_core PRIVATE procedural_texture.cpp)

@@ -16,6 +16,7 @@
 #include "core/image.hpp"
 #include "core/lightmap.hpp"
 #include "core/mapping.hpp"
+#include "core/procedural_texture.hpp"
 #include "core/sampler.hpp"
 #include "core/special_maps.hpp"
 #include "core/texture_settings.hpp"
@@ -98,6 +99,8 @@ struct Material {
   ReflectionMaterial reflection;
   // extras.moire.special: 1D / 3D special texture maps and classification.
   SpecialMaps special;
+  // extras.moire.procedural: a procedural pattern multiplying the base colour.
+  ProceduralTexture procedural;
 };
 
 // An image as sampled: which image, with which sampler, decoded as sRGB or as UNORM. The same glTF

@@ -40,6 +40,17 @@ void fillSpecial(DrawData& d, const SpecialMaps& sm) {
   d.specialBoxMax = glm::vec4(sm.boxMax, 0.0f);
 }
 
+// Procedural textures: the block's parameters (shared.h DrawData::procedural...).
+void fillProcedural(DrawData& d, const ProceduralTexture& p) {
+  d.procedural =
+      glm::uvec4(static_cast<uint32_t>(p.pattern), p.filter == ProceduralFilter::Analytic ? 1u : 0u,
+                 p.space == ProceduralSpace::Object ? 1u : 0u, static_cast<uint32_t>(p.octaves));
+  d.proceduralParams = glm::vec4(p.scale, p.duty, p.lacunarity, p.gain);
+  d.proceduralOffset = glm::vec4(p.offset, static_cast<float>(p.seed));
+  d.proceduralColorA = glm::vec4(p.colorA, 0.0f);
+  d.proceduralColorB = glm::vec4(p.colorB, 0.0f);
+}
+
 // The reflection of a reflective material: the file environment's LOD rule, or the probe cube
 // (its own LOD rule input, intensity 1 since it holds scene radiance already, z = 1, w = the
 // manual face lookup of render.environment.cube_lookup = faces).
@@ -96,6 +107,7 @@ std::vector<DrawData> buildDrawData(const Scene& scene, const std::vector<DrawIt
     d.mapParams = glm::vec4(rm.repeat, rm.uPeriod, 0.0f);
     if (m.reflection.reflective()) fillReflection(d, m, *envMap, s, probeOfDraw[k]);
     if (m.special.mode != SpecialMode::None) fillSpecial(d, m.special);
+    if (m.procedural.enabled()) fillProcedural(d, m.procedural);
     draws.push_back(d);
   }
   return draws;

@@ -21,9 +21,11 @@ static_assert(offsetof(FrameData, invViewProj) == 160);
 static_assert(offsetof(FrameData, aaOffset) == 112);
 static_assert(offsetof(FrameData, lightDirection) == 64);
 static_assert(offsetof(FrameData, lightAmbient) == 96);
-static_assert(sizeof(DrawData) == 3 * 64 + 16 + 16 + 2 * 16 + 16 + 64 + 2 * 16 + 16 + 5 * 16);
-static_assert(offsetof(DrawData, lightmap) == 256);   // light maps
-static_assert(offsetof(DrawData, mapMatrix) == 272);  // projection mappings
+static_assert(sizeof(DrawData) ==
+              3 * 64 + 16 + 16 + 2 * 16 + 16 + 64 + 2 * 16 + 16 + 5 * 16 + 5 * 16);
+static_assert(offsetof(DrawData, procedural) == 464);  // procedural textures
+static_assert(offsetof(DrawData, lightmap) == 256);    // light maps
+static_assert(offsetof(DrawData, mapMatrix) == 272);   // projection mappings
 static_assert(offsetof(DrawData, mapMode) == 336);
 static_assert(offsetof(DrawData, mapParams) == 352);
 static_assert(offsetof(DrawData, envReflect) == 368);  // environment mapping

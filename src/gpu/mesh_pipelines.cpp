@@ -30,6 +30,7 @@ uint32_t drawVariant(const DrawData& d) {
   if (d.alphaMode == MOIRE_ALPHA_MASK && (d.flags & MOIRE_FLAG_ALPHA_TO_COVERAGE) == 0u)
     variant |= kVarMask;
   if ((d.texMode.x & MOIRE_TEX_AFFINE) != 0u) variant |= kVarAffine;
+  if (d.procedural.x != MOIRE_PROC_NONE) variant |= kVarProcedural;
   return variant;
 }
 
@@ -137,9 +138,10 @@ namespace {
 
 // mesh.frag's specialization constants (spec "Specialization Constants"): constant_id 0
 // kShaderPaths, 1 kAtCentre, 13 kLightmap, 11 kMapping, 10 kEnv, 12 kSpecial (VkBool32 each),
-// 14 kShaderFilter (uint32; 15: run-time dispatch), 2 kCentroid, 15 kAlphaMask, 16 kAffine.
+// 14 kShaderFilter (uint32; 15: run-time dispatch), 2 kCentroid, 15 kAlphaMask, 16 kAffine,
+// 17 kProcedural.
 struct FragSpecialization {
-  static constexpr uint32_t kCount = 10;
+  static constexpr uint32_t kCount = 11;
   uint32_t values[kCount];
   VkSpecializationMapEntry entries[kCount];
   VkSpecializationInfo info{};
@@ -155,9 +157,10 @@ struct FragSpecialization {
                                 filterBits == 0u ? 15u : filterBits - 1u,
                                 key.centroid ? VK_TRUE : VK_FALSE,
                                 on(kVarMask),
-                                on(kVarAffine)};
+                                on(kVarAffine),
+                                on(kVarProcedural)};
     static_assert(sizeof(VkBool32) == sizeof(uint32_t));
-    constexpr uint32_t ids[kCount] = {0, 1, 13, 11, 10, 12, 14, 2, 15, 16};
+    constexpr uint32_t ids[kCount] = {0, 1, 13, 11, 10, 12, 14, 2, 15, 16, 17};
     for (uint32_t i = 0; i < kCount; ++i) {
       values[i] = v[i];
       entries[i] = {ids[i], i * 4u, 4u};

@@ -28,13 +28,14 @@ constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 // sides of a branch on a flat input for every pixel (docs/PERFORMANCE.md). A pipeline is made
 // per variant on first use.
 enum Variant : uint32_t {
-  kVarShaderPaths = 1u,  // constant_id 0: shader filters and texture debug views
-  kVarLightmap = 2u,     // constant_id 13: light maps
-  kVarMapping = 4u,      // constant_id 11: projection mappings and the heat map
-  kVarEnv = 8u,          // constant_id 10: reflection and environment background
-  kVarSpecial = 16u,     // constant_id 12: 1D/3D textures, classification
-  kVarMask = 256u,       // constant_id 15: alphaMode MASK's discard (without alpha to coverage)
-  kVarAffine = 512u,     // constant_id 16: render.texture.interpolation = affine
+  kVarShaderPaths = 1u,    // constant_id 0: shader filters and texture debug views
+  kVarLightmap = 2u,       // constant_id 13: light maps
+  kVarMapping = 4u,        // constant_id 11: projection mappings and the heat map
+  kVarEnv = 8u,            // constant_id 10: reflection and environment background
+  kVarSpecial = 16u,       // constant_id 12: 1D/3D textures, classification
+  kVarMask = 256u,         // constant_id 15: alphaMode MASK's discard (without alpha to coverage)
+  kVarAffine = 512u,       // constant_id 16: render.texture.interpolation = affine
+  kVarProcedural = 1024u,  // constant_id 17: procedural textures (procedural_texture.glsl)
 };
 // Bits 5-7: the shader filter (moire::TextureFilter + 1) that mesh.frag's kShaderFilter
 // (constant_id 14) compiles in alone; 0: chosen per draw at run time (the other filters'

@@ -33,5 +33,6 @@ target_sources(moire_io PRIVATE gltf_writer.cpp)  # moire param solve output
 target_sources(moire_io PRIVATE reflection_block.cpp)  # materials: the reflection block
 target_sources(moire_io PRIVATE mapping_block.cpp)  # material block `mapping`
 target_sources(moire_io PRIVATE special_block.cpp)  # the material block `special`
+target_sources(moire_io PRIVATE procedural_block.cpp)  # the material block `procedural`
 # moire check: the manifest, tolerances, the JUnit and HTML reports.
 target_sources(moire_io PRIVATE check_manifest.cpp tolerance.cpp junit_report.cpp html_report.cpp)

@@ -31,6 +31,7 @@
 #include "io/image_io.hpp"
 #include "io/lightmap_block.hpp"
 #include "io/mapping_block.hpp"
+#include "io/procedural_block.hpp"
 #include "io/reflection_block.hpp"
 #include "io/scene_file.hpp"
 #include "io/special_block.hpp"
@@ -1249,6 +1250,8 @@ Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t ind
     mat.reflection = parseReflectionBlock(it->second.value, it->second.file, it->second.field);
   if (auto it = blocks.find("special"); it != blocks.end())
     mat.special = parseSpecialBlock(it->second.value, it->second.file, it->second.field);
+  if (auto it = blocks.find("procedural"); it != blocks.end())
+    mat.procedural = parseProceduralBlock(it->second.value, it->second.file, it->second.field);
   return mat;
 }
 

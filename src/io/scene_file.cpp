@@ -629,6 +629,7 @@ const std::vector<std::string>& materialBlockNames() {
       "mapping",     // projection mappings (io/mapping_block.hpp)
       "reflection",  // environment mapping: factor, roughness (io/reflection_block.hpp)
       "special",     // special texture maps (io/special_block parseSpecialBlock)
+      "procedural",  // procedural textures (io/procedural_block parseProceduralBlock)
   };
   return names;
 }

@@ -37,3 +37,6 @@ target_sources(moire_ref PRIVATE mapping.cpp)
 # Special texture maps (docs/techniques/special-maps.md): 1D coordinates and lookups, the 3D wood
 # volume, classification.
 target_sources(moire_ref PRIVATE special_maps.cpp)
+# Procedural textures (docs/techniques/procedural-textures.md): checker, stripes, noise; point and
+# analytically prefiltered.
+target_sources(moire_ref PRIVATE procedural_texture.cpp)

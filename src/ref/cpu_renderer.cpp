@@ -30,6 +30,7 @@
 #include "ref/mip.hpp"
 #include "ref/parallel.hpp"
 #include "ref/post.hpp"
+#include "ref/procedural_texture.hpp"
 #include "ref/raster.hpp"
 #include "ref/ray_reflection.hpp"
 #include "ref/reflection.hpp"
@@ -81,7 +82,8 @@ struct DrawState {
   ReflectionMaterial reflection;
   float reflectionLod = 0.0f;
   int draw = -1;  // index into flatten(scene): the draw's probe cube (core/probe.hpp)
-  const SpecialState* special = nullptr;  // the material's `special` block, or none
+  const SpecialState* special = nullptr;          // the material's `special` block, or none
+  const ProceduralTexture* procedural = nullptr;  // the material's `procedural` block, or none
 };
 
 // A triangle after clipping and setup; its varyings follow the RasterTriangle's vertex order.
@@ -227,6 +229,7 @@ class Setup {
       if (it == specials.end()) it = specials.emplace(&m, makeSpecialState(m.special)).first;
       st.special = &it->second;  // std::map nodes are stable
     }
+    if (m.procedural.enabled()) st.procedural = &m.procedural;  // the scene outlives the frame
     if (m.baseColorTexture.valid()) {
       const int t = m.baseColorTexture.texture;
       if (t >= static_cast<int>(scene_.textures.size()))
@@ -537,6 +540,13 @@ class TileRenderer {
     float sc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
     if (st.special)
       for (int k = 0; k < 4; ++k) sc[k] = specialCoord(t, *st.special, w[k]);
+    // Procedural textures: the pattern's coordinate at the four shading points, for its fine
+    // derivatives (procedural_texture.glsl takes dFdxFine / dFdyFine of the same inputs).
+    glm::vec3 pc[4];
+    if (st.procedural)
+      for (int k = 0; k < 4; ++k)
+        pc[k] = st.procedural->space == ProceduralSpace::Object ? inputsAt(t, w[k]).objPos
+                                                                : glm::vec3(uv[k], 0.0f);
     const bool depthWrite = st.alphaMode != AlphaMode::Blend;
     for (int k = 0; k < 4; ++k) {
       if (!masks[k]) continue;
@@ -557,6 +567,8 @@ class TileRenderer {
       if (st.special)
         sp = specialShade(*st.special, sc[k], sc[(k & 2) + 1] - sc[k & 2],
                           sc[2 + (k & 1)] - sc[k & 1], interp3(t, w[k], kSpecial + 1));
+      // The pattern multiplies the base colour, as mesh.frag applies it after the special map.
+      if (st.procedural) sp.factor *= proceduralInQuad(*st.procedural, pc, k);
       TexFrag tf{uv[k], ddx, ddy, lambda, px, py, inside[k]};
       if (mapped) {
         // Projection mappings sample with explicit derivatives (mesh.frag mapApply +

@@ -50,3 +50,6 @@ add_test(NAME Golden.ProjectManifest
   COMMAND moire check ${PROJECT_SOURCE_DIR}/tests/golden/manifest.json
           -o ${PROJECT_BINARY_DIR}/test-output/golden)
 set_tests_properties(Golden.ProjectManifest PROPERTIES ENVIRONMENT "MOIRE_VALIDATION=1")
+# Procedural textures through moire render and moire procedural-quality
+# (docs/techniques/procedural-textures.md).
+target_sources(moire_cli_tests PRIVATE procedural_cli_test.cpp)

@@ -30,3 +30,4 @@ target_sources(moire_io_tests PRIVATE special_block_test.cpp)
 target_sources(moire_io_tests PRIVATE image_codec_test.cpp)
 target_link_libraries(moire_io_tests PRIVATE PNG::PNG JPEG::JPEG)
 target_compile_definitions(moire_io_tests PRIVATE MOIRE_OIIO_MODULE_PATH="$<TARGET_FILE:moire_oiio>")
+target_sources(moire_io_tests PRIVATE procedural_block_test.cpp)  # the material block `procedural`

@@ -46,3 +46,7 @@ target_link_libraries(moire_probe_parity_tests PRIVATE moire_gpu moire_ref moire
 # Special texture maps, GPU vs CPU (docs/techniques/special-maps.md), its own executable.
 moire_add_gtest(moire_special_parity_tests special_maps_test.cpp parity_harness.cpp procedural.cpp)
 target_link_libraries(moire_special_parity_tests PRIVATE moire_gpu moire_ref moire_io)
+# Procedural textures, GPU vs CPU (docs/techniques/procedural-textures.md), its own executable.
+moire_add_gtest(moire_procedural_parity_tests procedural_texture_test.cpp parity_harness.cpp
+  procedural.cpp)
+target_link_libraries(moire_procedural_parity_tests PRIVATE moire_gpu moire_ref moire_io)

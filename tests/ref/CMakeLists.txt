@@ -48,3 +48,4 @@ target_sources(moire_ref_tests PRIVATE mapping_test.cpp)
 target_sources(moire_ref_tests PRIVATE special_maps_test.cpp)
 # filter = ground_truth against the closed-form box integral of a bilinear checker.
 target_sources(moire_ref_tests PRIVATE ground_truth_test.cpp)
+target_sources(moire_ref_tests PRIVATE procedural_texture_test.cpp)  # procedural textures

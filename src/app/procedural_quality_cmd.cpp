@@ -1,0 +1,279 @@
+#include "app/procedural_quality_cmd.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/aa_metrics.hpp"
+#include "core/edge_mask.hpp"
+#include "core/error.hpp"
+#include "gpu/gpu_renderer.hpp"
+#include "io/flip.hpp"
+#include "io/gltf_loader.hpp"
+#include "io/image_io.hpp"
+#include "io/scene_file.hpp"
+#include "ref/cpu_renderer.hpp"
+
+namespace moire {
+namespace {
+
+struct Args {
+  std::vector<std::string> scenes;
+  bool json = false;
+  int truthK = 16;
+  int runs = 3;
+  std::string images;
+  std::string size;  // WxH instead of the scene's image size (tests, quick looks)
+};
+Args g_args;
+
+struct Method {
+  std::string name;
+  AaSettings aa;
+  PostSettings post;
+  bool analytic = false;  // every procedural block's filter = analytic
+};
+
+AaSettings fsaa(int k) {
+  AaSettings a;
+  a.method = AaMethod::Fsaa;
+  a.fsaaFactor = k;
+  return a;
+}
+
+std::vector<Method> methods() {
+  AaSettings none;
+  none.method = AaMethod::None;
+  AaSettings msaa;
+  msaa.samples = 4;  // lavapipe offers 1 and 4
+  AaSettings perSample = msaa;
+  perSample.sampleShading = true;
+  PostSettings fxaa;
+  fxaa.method = PostMethod::Fxaa;
+  PostSettings smaa;
+  smaa.method = PostMethod::Smaa;
+  smaa.smaa.preset = SmaaPreset::High;
+  return {{"none", none, {}, false},
+          {"msaa 4x", msaa, {}, false},
+          {"msaa 4x + sample shading", perSample, {}, false},
+          {"fsaa 2x", fsaa(2), {}, false},
+          {"fsaa 3x", fsaa(3), {}, false},
+          {"fxaa", none, fxaa, false},
+          {"smaa high", none, smaa, false},
+          {"analytic prefilter", none, {}, true},
+          {"analytic prefilter + msaa 4x", msaa, {}, true}};
+}
+
+Scene withFilter(Scene scene, ProceduralFilter f) {
+  for (Material& m : scene.materials) m.procedural.filter = f;
+  return scene;
+}
+
+double medianMs(int runs, const std::function<void()>& f) {
+  std::vector<double> t;
+  for (int i = 0; i < runs; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    t.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+// The masks the error is split by: geometric edges (an ID render at 4x the size, one sample per
+// pixel: pixels whose 4x4 block holds more than one primitive, dilated by one pixel), and the
+// rest split by image row into the near interior (the bottom 40 %: the floor close to the
+// camera, its pattern magnified or resolved) and the far interior (towards the horizon, where a
+// pixel covers many cells).
+struct Masks {
+  std::vector<uint8_t> edge, nearInterior, farInterior;
+};
+Masks makeMasks(const Scene& scene, const RenderSettings& base, Renderer& cpu) {
+  constexpr int kId = 4;
+  RenderSettings id = base;
+  id.width *= kId;
+  id.height *= kId;
+  id.aa = AaSettings{};
+  id.aa.method = AaMethod::None;
+  id.background = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+  Masks m;
+  m.edge = geometricEdgeMask(cpu.render(idScene(scene), id), kId, 1);
+  m.nearInterior.assign(m.edge.size(), 0);
+  m.farInterior.assign(m.edge.size(), 0);
+  const int nearRow = base.height * 3 / 5;
+  for (int y = 0; y < base.height; ++y)
+    for (int x = 0; x < base.width; ++x) {
+      const size_t i = static_cast<size_t>(y) * static_cast<size_t>(base.width) + x;
+      if (m.edge[i]) continue;
+      (y >= nearRow ? m.nearInterior : m.farInterior)[i] = 1;
+    }
+  return m;
+}
+
+size_t count(const std::vector<uint8_t>& m) {
+  return static_cast<size_t>(std::count(m.begin(), m.end(), uint8_t{1}));
+}
+
+nlohmann::json scoreRow(const ImageF& img, const ImageF& truth, const Masks& masks, bool haveFlip) {
+  nlohmann::json r;
+  r["psnr_db"] = psnrRgb(img, truth);
+  r["flip"] = haveFlip ? nlohmann::json(flipCompare(truth, img).mean) : nullptr;
+  r["edge_steps"] = maskedErrorSteps(img, truth, masks.edge);
+  r["near_interior_steps"] = maskedErrorSteps(img, truth, masks.nearInterior);
+  r["far_interior_steps"] = maskedErrorSteps(img, truth, masks.farInterior);
+  return r;
+}
+
+std::string stemOf(const std::string& path) {
+  return std::filesystem::path(path).stem().string();
+}
+
+std::string fileName(const std::string& method) {
+  std::string s = method;
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return s;
+}
+
+nlohmann::json runScene(const std::string& path, GpuRenderer& gpu, Renderer& cpu, bool haveFlip) {
+  const SceneFile sf = loadSceneOrGltf(path, {});
+  const Scene scene = withFilter(loadSceneGltf(sf), ProceduralFilter::None);
+  if (std::none_of(scene.materials.begin(), scene.materials.end(),
+                   [](const Material& m) { return m.procedural.enabled(); }))
+    throw InputError(path, "materials", "no material has a procedural block");
+  RenderSettings base = sf.settings;
+  base.post = PostSettings{};
+  if (!g_args.size.empty()) {
+    char tail = 0;
+    if (std::sscanf(g_args.size.c_str(), "%dx%d%c", &base.width, &base.height, &tail) != 2 ||
+        base.width < 8 || base.height < 8 || base.width > 4096 || base.height > 4096)
+      throw InputError("", "--size", "'" + g_args.size + "' is not WIDTHxHEIGHT in [8, 4096]");
+  }
+  const Scene analytic = withFilter(scene, ProceduralFilter::Analytic);
+  // The truth: the point-sampled pattern box-filtered over each pixel by k x k supersampling on
+  // the CPU; its own error estimated by the k/2 truth (docs/techniques/ground-truth.md).
+  const int k = g_args.truthK;
+  const ImageF truth = renderAaGroundTruth(scene, base, k);
+  const ImageF half = renderAaGroundTruth(scene, base, std::max(1, k / 2));
+  const Masks masks = makeMasks(scene, base, cpu);
+  nlohmann::json js;
+  js["scene"] = path;
+  js["width"] = base.width;
+  js["height"] = base.height;
+  js["truth_samples"] = k;
+  js["truth_error"] = scoreRow(half, truth, masks, false);
+  js["edge_pixels"] = count(masks.edge);
+  js["near_interior_pixels"] = count(masks.nearInterior);
+  js["far_interior_pixels"] = count(masks.farInterior);
+  if (!g_args.images.empty()) {
+    std::filesystem::create_directories(g_args.images);
+    writeImage(truth, g_args.images + "/" + stemOf(path) + "-truth.png");
+  }
+  for (const Method& m : methods()) {
+    RenderSettings s = base;
+    s.aa = m.aa;
+    s.post = m.post;
+    const Scene& sc = m.analytic ? analytic : scene;
+    const ImageF g = gpu.render(sc, s);  // also the warm-up of the timing
+    const ImageF c = cpu.render(sc, s);
+    nlohmann::json r = scoreRow(g, truth, masks, haveFlip);
+    r["method"] = m.name;
+    r["psnr_cpu_db"] = psnrRgb(c, truth);
+    r["gpu_ms"] = medianMs(g_args.runs, [&] { gpu.render(sc, s); });
+    js["methods"].push_back(r);
+    if (!g_args.images.empty())
+      writeImage(g, g_args.images + "/" + stemOf(path) + "-" + fileName(m.name) + ".png");
+  }
+  return js;
+}
+
+void printTable(const nlohmann::json& out) {
+  std::printf("device: %s; ground truth: %s; GPU times: median of %d runs (wall clock)\n",
+              out["device"].get<std::string>().c_str(),
+              out["ground_truth"].get<std::string>().c_str(), g_args.runs);
+  const auto flip = [](const nlohmann::json& v) {
+    char b[32];
+    if (v.is_null()) return std::string("-");
+    std::snprintf(b, sizeof b, "%.4f", v.get<double>());
+    return std::string(b);
+  };
+  for (const auto& js : out["scenes"]) {
+    const auto& te = js["truth_error"];
+    std::printf(
+        "\n## %s (%dx%d; truth %dx%d per pixel; its own error from the %dx%d truth: PSNR "
+        "%.1f dB, edge %.2f, near %.2f, far %.2f steps; pixels: %d edge, %d near, %d far)\n\n"
+        "| method | PSNR (dB) | FLIP | edge error (steps) | near interior (steps) | far "
+        "interior (steps) | PSNR CPU (dB) | GPU ms |\n|---|---|---|---|---|---|---|---|\n",
+        js["scene"].get<std::string>().c_str(), js["width"].get<int>(), js["height"].get<int>(),
+        js["truth_samples"].get<int>(), js["truth_samples"].get<int>(),
+        std::max(1, js["truth_samples"].get<int>() / 2),
+        std::max(1, js["truth_samples"].get<int>() / 2), te["psnr_db"].get<double>(),
+        te["edge_steps"].get<double>(), te["near_interior_steps"].get<double>(),
+        te["far_interior_steps"].get<double>(), js["edge_pixels"].get<int>(),
+        js["near_interior_pixels"].get<int>(), js["far_interior_pixels"].get<int>());
+    for (const auto& r : js["methods"])
+      std::printf("| %s | %.2f | %s | %.2f | %.2f | %.2f | %.2f | %.1f |\n",
+                  r["method"].get<std::string>().c_str(), r["psnr_db"].get<double>(),
+                  flip(r["flip"]).c_str(), r["edge_steps"].get<double>(),
+                  r["near_interior_steps"].get<double>(), r["far_interior_steps"].get<double>(),
+                  r["psnr_cpu_db"].get<double>(), r["gpu_ms"].get<double>());
+  }
+}
+
+}  // namespace
+
+CLI::App* addProceduralQualityCommand(CLI::App& app) {
+  CLI::App* c = app.add_subcommand(
+      "procedural-quality",
+      "Procedural textures: AA methods and the analytic prefilter vs a supersampled truth");
+  c->add_option("scenes", g_args.scenes,
+                "Scene files with a procedural material (default: "
+                "scenes/procedural_{checker,stripes,noise}.json)");
+  c->add_flag("--json", g_args.json, "Print JSON instead of the table");
+  c->add_option("--truth-samples", g_args.truthK,
+                "The ground truth's k x k samples per pixel (default 16)")
+      ->check(CLI::Range(2, 64));
+  c->add_option("--runs", g_args.runs, "Timed GPU runs per method (default 3)")
+      ->check(CLI::Range(1, 100));
+  c->add_option("--size", g_args.size, "WIDTHxHEIGHT instead of the scene's image size");
+  c->add_option("--images", g_args.images,
+                "Folder for <scene>-truth.png and <scene>-<method>.png (GPU renders)");
+  return c;
+}
+
+int runProceduralQualityCommand() {
+  std::vector<std::string> scenes = g_args.scenes;
+  if (scenes.empty())
+    scenes = {"scenes/procedural_checker.json", "scenes/procedural_stripes.json",
+              "scenes/procedural_noise.json"};
+  GpuRenderer gpu;
+  auto cpu = makeCpuRenderer();
+  const bool haveFlip = findFlip().has_value();
+  if (!haveFlip)
+    std::cerr << "moire: note: NVIDIA FLIP not found (tools/dev setup installs it into .venv/, "
+                 "or set MOIRE_FLIP): FLIP column left empty\n";
+  nlohmann::json out;
+  out["device"] = gpu.caps().name;
+  out["ground_truth"] = "CPU reference, " + std::to_string(g_args.truthK) + "x" +
+                        std::to_string(g_args.truthK) +
+                        " regular supersampling of the point-sampled pattern, box filter";
+  for (const std::string& path : scenes)
+    out["scenes"].push_back(runScene(path, gpu, *cpu, haveFlip));
+  if (g_args.json)
+    std::cout << out.dump(2) << "\n";
+  else
+    printTable(out);
+  return 0;
+}
+
+}  // namespace moire
