@@ -2,13 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -29,8 +28,7 @@ namespace {
 struct Args {
   std::vector<std::string> scenes;
   bool json = false;
-  int truthK = 16;
-  int runs = 3;
+  int truthK = 32;
   std::string images;
   std::string size;  // WxH instead of the scene's image size (tests, quick looks)
 };
@@ -78,18 +76,6 @@ Scene withFilter(Scene scene, ProceduralFilter f) {
   return scene;
 }
 
-double medianMs(int runs, const std::function<void()>& f) {
-  std::vector<double> t;
-  for (int i = 0; i < runs; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    t.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
-
 // The masks the error is split by: geometric edges (an ID render at 4x the size, one sample per
 // pixel: pixels whose 4x4 block holds more than one primitive, dilated by one pixel), and the
 // rest split by image row into the near interior (the bottom 40 %: the floor close to the
@@ -124,6 +110,29 @@ size_t count(const std::vector<uint8_t>& m) {
   return static_cast<size_t>(std::count(m.begin(), m.end(), uint8_t{1}));
 }
 
+// Detail kept in the near interior: the summed absolute differences between horizontal and
+// vertical neighbours (linear RGB) of `img` over those of the truth, on pixel pairs that both lie
+// in the near interior. 1: as much local contrast as the truth; below 1: blurred; above 1: extra
+// edges (aliasing).
+double detailRatio(const ImageF& img, const ImageF& truth, const std::vector<uint8_t>& mask) {
+  double a = 0.0, b = 0.0;
+  const auto in = [&](int x, int y) {
+    return mask[static_cast<size_t>(y) * static_cast<size_t>(img.width) + x] != 0;
+  };
+  for (int y = 0; y + 1 < img.height; ++y)
+    for (int x = 0; x + 1 < img.width; ++x) {
+      if (!in(x, y)) continue;
+      for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}}) {
+        if (!in(x + dx, y + dy)) continue;
+        const glm::vec4 gi = glm::abs(img.at(x + dx, y + dy) - img.at(x, y));
+        const glm::vec4 gt = glm::abs(truth.at(x + dx, y + dy) - truth.at(x, y));
+        a += gi.r + gi.g + gi.b;
+        b += gt.r + gt.g + gt.b;
+      }
+    }
+  return b > 0.0 ? a / b : 0.0;
+}
+
 nlohmann::json scoreRow(const ImageF& img, const ImageF& truth, const Masks& masks, bool haveFlip) {
   nlohmann::json r;
   r["psnr_db"] = psnrRgb(img, truth);
@@ -131,6 +140,7 @@ nlohmann::json scoreRow(const ImageF& img, const ImageF& truth, const Masks& mas
   r["edge_steps"] = maskedErrorSteps(img, truth, masks.edge);
   r["near_interior_steps"] = maskedErrorSteps(img, truth, masks.nearInterior);
   r["far_interior_steps"] = maskedErrorSteps(img, truth, masks.farInterior);
+  r["near_detail_ratio"] = detailRatio(img, truth, masks.nearInterior);
   return r;
 }
 
@@ -184,12 +194,12 @@ nlohmann::json runScene(const std::string& path, GpuRenderer& gpu, Renderer& cpu
     s.aa = m.aa;
     s.post = m.post;
     const Scene& sc = m.analytic ? analytic : scene;
-    const ImageF g = gpu.render(sc, s);  // also the warm-up of the timing
+    const ImageF g = gpu.render(sc, s);
     const ImageF c = cpu.render(sc, s);
     nlohmann::json r = scoreRow(g, truth, masks, haveFlip);
     r["method"] = m.name;
-    r["psnr_cpu_db"] = psnrRgb(c, truth);
-    r["gpu_ms"] = medianMs(g_args.runs, [&] { gpu.render(sc, s); });
+    r["cpu"] = scoreRow(c, truth, masks, false);
+    r["psnr_cpu_db"] = r["cpu"]["psnr_db"];
     js["methods"].push_back(r);
     if (!g_args.images.empty())
       writeImage(g, g_args.images + "/" + stemOf(path) + "-" + fileName(m.name) + ".png");
@@ -198,9 +208,9 @@ nlohmann::json runScene(const std::string& path, GpuRenderer& gpu, Renderer& cpu
 }
 
 void printTable(const nlohmann::json& out) {
-  std::printf("device: %s; ground truth: %s; GPU times: median of %d runs (wall clock)\n",
+  std::printf("device: %s; ground truth: %s; cost: moire bench (config procedural_analytic)\n",
               out["device"].get<std::string>().c_str(),
-              out["ground_truth"].get<std::string>().c_str(), g_args.runs);
+              out["ground_truth"].get<std::string>().c_str());
   const auto flip = [](const nlohmann::json& v) {
     char b[32];
     if (v.is_null()) return std::string("-");
@@ -213,7 +223,8 @@ void printTable(const nlohmann::json& out) {
         "\n## %s (%dx%d; truth %dx%d per pixel; its own error from the %dx%d truth: PSNR "
         "%.1f dB, edge %.2f, near %.2f, far %.2f steps; pixels: %d edge, %d near, %d far)\n\n"
         "| method | PSNR (dB) | FLIP | edge error (steps) | near interior (steps) | far "
-        "interior (steps) | PSNR CPU (dB) | GPU ms |\n|---|---|---|---|---|---|---|---|\n",
+        "interior (steps) | near detail (vs truth) | PSNR CPU (dB) |\n"
+        "|---|---|---|---|---|---|---|---|\n",
         js["scene"].get<std::string>().c_str(), js["width"].get<int>(), js["height"].get<int>(),
         js["truth_samples"].get<int>(), js["truth_samples"].get<int>(),
         std::max(1, js["truth_samples"].get<int>() / 2),
@@ -222,11 +233,23 @@ void printTable(const nlohmann::json& out) {
         te["far_interior_steps"].get<double>(), js["edge_pixels"].get<int>(),
         js["near_interior_pixels"].get<int>(), js["far_interior_pixels"].get<int>());
     for (const auto& r : js["methods"])
-      std::printf("| %s | %.2f | %s | %.2f | %.2f | %.2f | %.2f | %.1f |\n",
+      std::printf("| %s | %.2f | %s | %.2f | %.2f | %.2f | %.3f | %.2f |\n",
                   r["method"].get<std::string>().c_str(), r["psnr_db"].get<double>(),
                   flip(r["flip"]).c_str(), r["edge_steps"].get<double>(),
                   r["near_interior_steps"].get<double>(), r["far_interior_steps"].get<double>(),
-                  r["psnr_cpu_db"].get<double>(), r["gpu_ms"].get<double>());
+                  r["near_detail_ratio"].get<double>(), r["psnr_cpu_db"].get<double>());
+    // The reference's own renders, scored the same way (the GPU's sample-rate shading row can
+    // differ: docs/techniques/procedural-textures.md).
+    std::printf(
+        "\n| method, CPU reference | PSNR (dB) | edge error (steps) | near interior "
+        "(steps) | far interior (steps) | near detail (vs truth) |\n|---|---|---|---|---|---|\n");
+    for (const auto& r : js["methods"])
+      std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.3f |\n",
+                  r["method"].get<std::string>().c_str(), r["cpu"]["psnr_db"].get<double>(),
+                  r["cpu"]["edge_steps"].get<double>(),
+                  r["cpu"]["near_interior_steps"].get<double>(),
+                  r["cpu"]["far_interior_steps"].get<double>(),
+                  r["cpu"]["near_detail_ratio"].get<double>());
   }
 }
 
@@ -241,10 +264,8 @@ CLI::App* addProceduralQualityCommand(CLI::App& app) {
                 "scenes/procedural_{checker,stripes,noise}.json)");
   c->add_flag("--json", g_args.json, "Print JSON instead of the table");
   c->add_option("--truth-samples", g_args.truthK,
-                "The ground truth's k x k samples per pixel (default 16)")
+                "The ground truth's k x k samples per pixel (default 32)")
       ->check(CLI::Range(2, 64));
-  c->add_option("--runs", g_args.runs, "Timed GPU runs per method (default 3)")
-      ->check(CLI::Range(1, 100));
   c->add_option("--size", g_args.size, "WIDTHxHEIGHT instead of the scene's image size");
   c->add_option("--images", g_args.images,
                 "Folder for <scene>-truth.png and <scene>-<method>.png (GPU renders)");

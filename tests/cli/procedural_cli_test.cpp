@@ -41,7 +41,7 @@ TEST(ProceduralCli, QualityStudyOrdering) {
   const fs::path dir = moire::test::testOutputDir(moire::test::currentTestName());
   const moire::test::MoireRun r = moire::test::runMoire(
       dir, "procedural-quality '" + moire::test::sourceDir() +
-               "/scenes/procedural_checker.json' --size 96x54 --truth-samples 4 --runs 1 --json");
+               "/scenes/procedural_checker.json' --size 96x54 --truth-samples 4 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json js = nlohmann::json::parse(r.out);
   const nlohmann::json& rows = js["scenes"][0]["methods"];
