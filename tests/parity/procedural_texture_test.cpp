@@ -113,7 +113,10 @@ INSTANTIATE_TEST_SUITE_P(
 
 // Object space (the position, not the texture coordinate) and a noise footprint from the
 // position's derivatives; MSAA 4x with sample-rate shading evaluates at each sample with that
-// sample's derivatives in the quad.
+// sample's derivatives in the quad. Sample shading is tested in object space only: on this floor
+// the GPU's per-sample texture coordinate (interpolateAtSample(vUv)) is not perspective-correct,
+// for plain textures too (docs/techniques/procedural-textures.md, "Found on the way"), a bug
+// outside the procedural code that a uv-space case here would only repeat.
 TEST(ProceduralParity, ObjectSpaceAndSampleShading) {
   ProceduralTexture c = pattern(ProceduralPattern::Checker, ProceduralFilter::Analytic);
   c.space = ProceduralSpace::Object;
