@@ -52,6 +52,7 @@ uint32_t drawVariant(const DrawData& d) {
     variant = slotVariant(d.pbr.w, d.pbrMode, variant | kVarPbr);
     variant = slotVariant(d.occlusionMode.w != 0u ? 1.0f : 0.0f, d.occlusionMode, variant);
   }
+  if (d.procedural.x != MOIRE_PROC_NONE) variant |= kVarProcedural;
   return variant;
 }
 
@@ -160,9 +161,9 @@ namespace {
 // mesh.frag's specialization constants (spec "Specialization Constants"): constant_id 0
 // kShaderPaths, 1 kAtCentre, 13 kLightmap, 11 kMapping, 10 kEnv, 12 kSpecial (VkBool32 each),
 // 14 kShaderFilter (uint32; 15: run-time dispatch), 2 kCentroid, 15 kAlphaMask, 16 kAffine,
-// 17 kEmissive, 18 kPbr.
+// 17 kEmissive, 18 kPbr, 19 kProcedural.
 struct FragSpecialization {
-  static constexpr uint32_t kCount = 12;
+  static constexpr uint32_t kCount = 13;
   uint32_t values[kCount];
   VkSpecializationMapEntry entries[kCount];
   VkSpecializationInfo info{};
@@ -180,9 +181,10 @@ struct FragSpecialization {
                                 on(kVarMask),
                                 on(kVarAffine),
                                 on(kVarEmissive),
-                                on(kVarPbr)};
+                                on(kVarPbr),
+                                on(kVarProcedural)};
     static_assert(sizeof(VkBool32) == sizeof(uint32_t));
-    constexpr uint32_t ids[kCount] = {0, 1, 13, 11, 10, 12, 14, 2, 15, 16, 17, 18};
+    constexpr uint32_t ids[kCount] = {0, 1, 13, 11, 10, 12, 14, 2, 15, 16, 17, 18, 19};
     for (uint32_t i = 0; i < kCount; ++i) {
       values[i] = v[i];
       entries[i] = {ids[i], i * 4u, 4u};

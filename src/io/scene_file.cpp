@@ -635,6 +635,7 @@ const std::vector<std::string>& materialBlockNames() {
       "reflection",  // environment mapping: factor, roughness (io/reflection_block.hpp)
       "special",     // special texture maps (io/special_block parseSpecialBlock)
       "emissive",    // emission: factor, strength (io/emissive_block.hpp)
+      "procedural",  // procedural textures (io/procedural_block parseProceduralBlock)
   };
   return names;
 }

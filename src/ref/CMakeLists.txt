@@ -39,3 +39,6 @@ target_sources(moire_ref PRIVATE mapping.cpp)
 target_sources(moire_ref PRIVATE special_maps.cpp)
 # render.shading = pbr: the glTF metallic-roughness BRDF (docs/techniques/pbr-materials.md).
 target_sources(moire_ref PRIVATE pbr.cpp)
+# Procedural textures (docs/techniques/procedural-textures.md): checker, stripes, noise; point and
+# analytically prefiltered.
+target_sources(moire_ref PRIVATE procedural_texture.cpp)

@@ -31,6 +31,7 @@
 #include "ref/parallel.hpp"
 #include "ref/pbr.hpp"
 #include "ref/post.hpp"
+#include "ref/procedural_texture.hpp"
 #include "ref/raster.hpp"
 #include "ref/ray_reflection.hpp"
 #include "ref/reflection.hpp"
@@ -99,7 +100,8 @@ struct DrawState {
   ReflectionMaterial reflection;
   float reflectionLod = 0.0f;
   int draw = -1;  // index into flatten(scene): the draw's probe cube (core/probe.hpp)
-  const SpecialState* special = nullptr;  // the material's `special` block, or none
+  const SpecialState* special = nullptr;          // the material's `special` block, or none
+  const ProceduralTexture* procedural = nullptr;  // the material's `procedural` block, or none
   // Emissive materials (glTF 2.0 3.9.5, docs/techniques/pbr-materials.md): the emission
   // (emissiveFactor x strength) and its texture, a chain and a render.texture resolution of its
   // own like the base colour's; perspective-correct over its own UV set and transform.
@@ -256,6 +258,7 @@ class Setup {
       if (it == specials.end()) it = specials.emplace(&m, makeSpecialState(m.special)).first;
       st.special = &it->second;  // std::map nodes are stable
     }
+    if (m.procedural.enabled()) st.procedural = &m.procedural;  // the scene outlives the frame
     if (m.baseColorTexture.valid()) {
       st.chain = chainFor(m, m.baseColorTexture.texture, "baseColorTexture", st.tex);
       st.sampler = st.tex.sampler;
@@ -591,6 +594,13 @@ class TileRenderer {
       for (int k = 0; k < 4; ++k) sc[k] = specialCoord(t, *st.special, w[k]);
     MaterialTerms terms[4];
     materialAt(t, st, w, terms);
+    // Procedural textures: the pattern's coordinate at the four shading points, for its fine
+    // derivatives (procedural_texture.glsl takes dFdxFine / dFdyFine of the same inputs).
+    glm::vec3 pc[4];
+    if (st.procedural)
+      for (int k = 0; k < 4; ++k)
+        pc[k] = st.procedural->space == ProceduralSpace::Object ? inputsAt(t, w[k]).objPos
+                                                                : glm::vec3(uv[k], 0.0f);
     const bool depthWrite = st.alphaMode != AlphaMode::Blend;
     for (int k = 0; k < 4; ++k) {
       if (!masks[k]) continue;
@@ -611,6 +621,8 @@ class TileRenderer {
       if (st.special)
         sp = specialShade(*st.special, sc[k], sc[(k & 2) + 1] - sc[k & 2],
                           sc[2 + (k & 1)] - sc[k & 1], interp3(t, w[k], kSpecial + 1));
+      // The pattern multiplies the base colour, as mesh.frag applies it after the special map.
+      if (st.procedural) sp.factor *= proceduralInQuad(*st.procedural, pc, k);
       TexFrag tf{uv[k], ddx, ddy, lambda, px, py, inside[k], terms[k]};
       if (mapped) {
         // Projection mappings sample with explicit derivatives (mesh.frag mapApply +

@@ -51,3 +51,7 @@ target_link_libraries(moire_special_parity_tests PRIVATE moire_gpu moire_ref moi
 moire_add_gtest(moire_pbr_parity_tests emissive_test.cpp pbr_test.cpp parity_harness.cpp
   procedural.cpp)
 target_link_libraries(moire_pbr_parity_tests PRIVATE moire_gpu moire_ref moire_io)
+# Procedural textures, GPU vs CPU (docs/techniques/procedural-textures.md), its own executable.
+moire_add_gtest(moire_procedural_parity_tests procedural_texture_test.cpp parity_harness.cpp
+  procedural.cpp)
+target_link_libraries(moire_procedural_parity_tests PRIVATE moire_gpu moire_ref moire_io)
