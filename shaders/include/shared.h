@@ -112,7 +112,7 @@ struct FrameData {
   mat4 viewProj;        // proj * view (resolveView)
   vec4 lightDirection;  // xyz: direction the light travels (world); w: 1 when the light is enabled
   vec4 lightColor;      // rgb: light.color; a: light.intensity
-  vec4 lightAmbient;    // x: light.ambient; y: 1 for render.shading = pbr
+  vec4 lightAmbient;    // x: light.ambient
   // render.aa emulated sample locations (docs/RENDERING.md "Emulated sample locations"): xy is
   // the offset from this pass's sample back to the pixel centre, in pixels (interpolateAtOffset);
   // z is 1 when inputs are interpolated there (MSAA semantics), 0 otherwise (every other render).

@@ -172,8 +172,8 @@ FrameData buildFrameData(const ViewSetup& view, const RenderSettings& s, PassShi
                              s.aa.centroid && s.aa.rasterSamples() > 1 ? 1.0f : 0.0f);
   frame.lightDirection = glm::vec4(s.light.direction, s.light.enabled ? 1.0f : 0.0f);
   frame.lightColor = glm::vec4(s.light.color, s.light.intensity);
-  frame.lightAmbient =
-      glm::vec4(s.light.ambient, s.shading == ShadingModel::Pbr ? 1.0f : 0.0f, 0.0f, 0.0f);
+  // render.shading reaches the shader per draw (MOIRE_FLAG_PBR), not through the frame.
+  frame.lightAmbient = glm::vec4(s.light.ambient, 0.0f, 0.0f, 0.0f);
   frame.eye = glm::vec4(view.eye, view.orthographic ? 0.0f : 1.0f);
   // The camera looks down its -z (glTF 3.10.1): the third row of the world -> camera rotation.
   frame.viewForward = glm::vec4(-glm::vec3(glm::transpose(view.view)[2]), 0.0f);
