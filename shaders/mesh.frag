@@ -7,10 +7,13 @@
 #include "filters.glsl"
 #include "emissive.glsl"
 #include "pbr.glsl"
+#define MOIRE_IBL_SHADING
+#include "ibl.glsl"
 #include "lightmap.glsl"
 #include "mapping.glsl"
 #include "reflection.glsl"
 #include "procedural_texture.glsl"
+#include "relief.glsl"
 #include "special_maps.glsl"
 
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_BASE_COLOR) uniform sampler2D baseColorTex;
@@ -44,9 +47,17 @@ layout(location = 21) flat in vec4 vPbr;       // DrawData::pbr
 layout(location = 22) flat in uvec4 vPbrMode;  // DrawData::pbrMode
 layout(location = 23) flat in vec4 vPbrLod;    // DrawData::pbrLod
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_OCCLUSION) uniform sampler2D occlusionTex;
+// render.environment.lighting (ibl.glsl): placeholders when off.
+layout(set = MOIRE_SET_FRAME, binding = MOIRE_BINDING_IBL_IRRADIANCE) uniform samplerCube iblIrradianceTex;
+layout(set = MOIRE_SET_FRAME, binding = MOIRE_BINDING_IBL_SPECULAR) uniform samplerCube iblSpecularTex;
+layout(set = MOIRE_SET_FRAME, binding = MOIRE_BINDING_IBL_LUT) uniform sampler2DArray iblLutTex;
 layout(location = 24) in vec2 vOcclusionUv;          // pbr.glsl, via mesh.vert
 layout(location = 25) flat in uvec4 vOcclusionMode;  // DrawData::occlusionMode
 layout(location = 26) flat in vec4 vOcclusionLod;    // DrawData::occlusionLod
+
+layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_HEIGHT) uniform sampler2D heightTex;
+layout(location = 27) in vec4 vTangent;     // relief.glsl: world tangent, w bitangent sign
+layout(location = 28) flat in uvec4 vRelief;  // DrawData::relief
 
 layout(location = 0) out vec4 outColor;
 
@@ -86,6 +97,13 @@ layout(constant_id = 18) const bool kPbr = true;
 // True only in the pipelines of draws with a `procedural` block: elsewhere the pattern is
 // compiled out.
 layout(constant_id = 19) const bool kProcedural = false;
+// Relief mapping (relief.glsl): only in the pipelines of draws with a `relief` block, which use
+// the MOIRE_RELIEF module (it writes gl_FragDepth); pom instead of binary refinement,
+// self-shadowing and the silhouette discard as the block asks.
+layout(constant_id = 20) const bool kRelief = false;
+layout(constant_id = 21) const bool kReliefPom = false;
+layout(constant_id = 22) const bool kReliefShadow = false;
+layout(constant_id = 23) const bool kReliefSilhouette = false;
 
 void main() {
   // The draw's constants from flat inputs (mesh.vert); the storage buffer only in the variants
@@ -108,6 +126,7 @@ void main() {
   vec4 mapCoordIn = vMapCoord;
   vec4 specialIn = vSpecial;
   vec2 emissiveUvIn = vEmissiveUv, pbrUvIn = vPbrUv, occlusionUvIn = vOcclusionUv;
+  vec4 tangentIn = vTangent;
   if (kAtCentre && frame.aaOffset.z != 0.0) {
     uvP = interpolateAtOffset(vUv, frame.aaOffset.xy);
     uvA = interpolateAtOffset(vUvAffine, frame.aaOffset.xy);
@@ -123,6 +142,7 @@ void main() {
     emissiveUvIn = interpolateAtOffset(vEmissiveUv, frame.aaOffset.xy);
     pbrUvIn = interpolateAtOffset(vPbrUv, frame.aaOffset.xy);
     occlusionUvIn = interpolateAtOffset(vOcclusionUv, frame.aaOffset.xy);
+    tangentIn = interpolateAtOffset(vTangent, frame.aaOffset.xy);
   } else if (kCentroid && frame.aaOffset.w != 0.0) {
     // render.aa.centroid: the same inputs at the centroid, a point inside both the pixel and the
     // primitive (GLSL 4.50 8.13.2 interpolateAtCentroid, SPIR-V InterpolateAtCentroid, Vulkan
@@ -143,6 +163,7 @@ void main() {
     emissiveUvIn = interpolateAtCentroid(vEmissiveUv);
     pbrUvIn = interpolateAtCentroid(vPbrUv);
     occlusionUvIn = interpolateAtCentroid(vOcclusionUv);
+    tangentIn = interpolateAtCentroid(vTangent);
   }
 #ifdef MOIRE_PER_SAMPLE
   // Sample-rate shading (render.aa.sample_shading, more than one invocation per pixel): every
@@ -162,13 +183,41 @@ void main() {
   emissiveUvIn = interpolateAtSample(vEmissiveUv, gl_SampleID);
   pbrUvIn = interpolateAtSample(vPbrUv, gl_SampleID);
   occlusionUvIn = interpolateAtSample(vOcclusionUv, gl_SampleID);
+  tangentIn = interpolateAtSample(vTangent, gl_SampleID);
+#endif
+  // Relief mapping (relief.glsl): the ray through the height field from the base colour's
+  // coordinate. The texture lookups below take the undisplaced coordinate's quad derivatives
+  // (the marched one jumps where the hit moves to another step) at the marched coordinate; the
+  // shading normal becomes the height field's; the hit's depth replaces the polygon's.
+  vec2 reliefUv = kAffine && (vTexMode.x & MOIRE_TEX_AFFINE) != 0u ? uvA : uvP;
+  vec2 reliefDx = dFdxCoarse(reliefUv), reliefDy = dFdyCoarse(reliefUv);
+  float reliefShadow = 1.0;
+  bool reliefOutside = false;
+  if (kRelief) {
+    const vec3 toEye = frame.eye.w != 0.0 ? normalize(frame.eye.xyz - worldPosIn)
+                                          : -normalize(frame.viewForward.xyz);
+    const ReliefHit rh = rmApply(heightTex, reliefUv, worldPosIn, normalIn, tangentIn, toEye,
+                                 -normalize(frame.lightDirection.xyz), vRelief, kReliefPom,
+                                 kReliefShadow);
+    reliefUv = rh.uv;
+    normalIn = rh.normal;
+    reliefShadow = rh.shadow;
+    reliefOutside = kReliefSilhouette && rh.outside;
+#ifdef MOIRE_RELIEF
+    const vec4 clip = frame.viewProj * vec4(rh.position, 1.0);
+    gl_FragDepth = clamp(clip.z / clip.w, 0.0, 1.0);
+#endif
+  }
+#ifdef MOIRE_RELIEF
+  // Every path writes it (a DepthReplacing module must): the polygon's own depth otherwise.
+  if (!kRelief) gl_FragDepth = gl_FragCoord.z;
 #endif
   // render.debug: the triangle's distortion through the heat-map ramp, unlit, opaque.
   if (kMapping && (vMapFlat.x >> 8) != 0u) {
     outColor = vec4(mapDistortionColour(uintBitsToFloat(vMapFlat.w)), 1.0);
     return;
   }
-  vec2 uv = kAffine && (mode & MOIRE_TEX_AFFINE) != 0u ? uvA : uvP;
+  vec2 uv = kRelief ? reliefUv : kAffine && (mode & MOIRE_TEX_AFFINE) != 0u ? uvA : uvP;
   // The kShaderPaths variant draws only shader-filtered textures and debug views
   // (gpu_renderer.cpp picks it from MOIRE_TEX_SHADER | the debug bits), so there the hardware
   // lookup below would be overwritten or unused; it is compiled out rather than branched around
@@ -183,6 +232,10 @@ void main() {
   if (kMapping && (vMapFlat.x & 255u) != MOIRE_MAP_UV) {
     mapApply(vMapFlat, mapCoordIn, objNormalIn, uv, ddx, ddy, mapInside);
     if (!kShaderPaths) tex = textureGrad(baseColorTex, uv, ddx, ddy);
+  } else if (kRelief) {
+    if (!kShaderPaths) tex = textureGrad(baseColorTex, uv, reliefDx, reliefDy);
+    ddx = reliefDx;
+    ddy = reliefDy;
   } else {
     if (!kShaderPaths) tex = texture(baseColorTex, uv);
     ddx = dFdxCoarse(uv);
@@ -258,6 +311,8 @@ void main() {
 
   const bool lit =
       frame.lightDirection.w != 0.0 && (flags & MOIRE_FLAG_UNLIT) == 0u && !special.unlit;
+  const bool iblLit = kPbr && (flags & MOIRE_FLAG_PBR) != 0u && frame.iblParams.x != 0.0 &&
+                      (flags & MOIRE_FLAG_UNLIT) == 0u && !special.unlit;
   if (kLightmap && (flags & MOIRE_FLAG_LIGHTMAP) != 0u) {
     // Light maps (lightmap.glsl): L replaces or scales the lighting of the else branch.
     vec3 n = normalize(normalIn);
@@ -267,17 +322,22 @@ void main() {
     const vec2 lmUv = (flags & MOIRE_FLAG_LIGHTMAP_UV1) != 0u ? uv1In : uv0In;
     base.rgb =
         lightmapApply(base.rgb, flags, draws[pc.drawIndex].lightmap, lmUv, lit, frame.lightAmbient.x, lambert);
-  } else if (lit) {
+  } else if (lit || iblLit) {
+    // The environment lighting lights pbr materials with the directional light off too.
     vec3 n = normalize(normalIn);
     if ((flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) n = -n;
     vec3 l = -normalize(frame.lightDirection.xyz);
-    float intensity = frame.lightColor.a;
+    float intensity = lit ? frame.lightColor.a * reliefShadow : 0.0;  // relief self-shadowing
     if (kPbr && (flags & MOIRE_FLAG_PBR) != 0u) {
       // The view direction: towards the eye, or against the orthographic camera's rays.
       const vec3 v = frame.eye.w != 0.0 ? normalize(frame.eye.xyz - worldPosIn)
                                         : -normalize(frame.viewForward.xyz);
+      const vec3 ambientRgb =
+          iblLit ? occlusion * iblAmbient(iblIrradianceTex, iblSpecularTex, iblLutTex, base.rgb,
+                                          metalRough.x, metalRough.y, n, v)
+                 : pbrConstantAmbient(base.rgb, metalRough.x, frame.lightAmbient.x * occlusion);
       base.rgb = pbrShade(base.rgb, metalRough.x, metalRough.y, n, l, v,
-                          intensity * frame.lightColor.rgb, frame.lightAmbient.x * occlusion);
+                          intensity * frame.lightColor.rgb, ambientRgb);
     } else {
       const vec3 lambert = special.replaceLambert ? special.lambert : vec3(max(dot(n, l), 0.0));
       base.rgb *= frame.lightAmbient.x + intensity * frame.lightColor.rgb * lambert;
@@ -290,6 +350,8 @@ void main() {
     base.rgb = envReflect(base.rgb, worldPosIn, nr, draws[pc.drawIndex].envReflect);
   }
   base.rgb += emission;
+  // Relief silhouettes: after every derivative, as the alpha-test discard below.
+  if (kReliefSilhouette && reliefOutside) discard;
 
   if (alphaMode == MOIRE_ALPHA_BLEND) {
     outColor = base;

@@ -13,6 +13,7 @@ layout(location = MOIRE_LOC_NORMAL) in vec3 inNormal;
 layout(location = MOIRE_LOC_UV0) in vec2 inUv0;
 layout(location = MOIRE_LOC_UV1) in vec2 inUv1;
 layout(location = MOIRE_LOC_COLOR) in vec4 inColor;
+layout(location = MOIRE_LOC_TANGENT) in vec4 inTangent;
 
 // No `centroid`: with sample shading off the fragment is shaded once at the pixel centre
 // (docs/RENDERING.md, MSAA), which is where non-centroid inputs are interpolated;
@@ -81,6 +82,12 @@ layout(location = 23) flat out vec4 vPbrLod;
 layout(location = 24) out vec2 vOcclusionUv;
 layout(location = 25) flat out uvec4 vOcclusionMode;
 layout(location = 26) flat out vec4 vOcclusionLod;
+// Relief mapping (relief.glsl): the world-space tangent (mat3(world) * tangent: a direction in
+// the surface) with w the bitangent's sign, negated for a mirroring world matrix (there
+// cross(M n, M t) = -M cross(n, t)); and the march's parameters as a flat input, which helper
+// invocations receive too (the marched coordinate's quad derivatives need them).
+layout(location = 27) out vec4 vTangent;
+layout(location = 28) flat out uvec4 vRelief;
 // Pre-classification looks the transfer function up per vertex.
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_TEX1D) uniform sampler1D specialTex1D;
 
@@ -114,6 +121,9 @@ void main() {
       (mat3(d.occlusionUv) * vec3(d.occlusionMode.x == 1u ? inUv1 : inUv0, 1.0)).xy;
   vOcclusionMode = d.occlusionMode;
   vOcclusionLod = d.occlusionLod;
+  const float mirror = determinant(mat3(d.world)) < 0.0 ? -1.0 : 1.0;
+  vTangent = vec4(mat3(d.world) * inTangent.xyz, inTangent.w * mirror);
+  vRelief = d.relief;
   float heat = 0.0;
   if (d.mapMode.y != 0u)
     heat = distortion[d.mapMode.z + uint(gl_VertexIndex - int(d.mapMode.w)) / 3u];

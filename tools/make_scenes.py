@@ -1204,6 +1204,113 @@ def procedural_scenes(out):
         })
 
 
+def taa_scenes(out):
+    """Temporal AA's moving-camera scenes (docs/techniques/taa.md), on glTFs of other scenes:
+    scenes/taa_floor.json, the textured grazing floor of checker_floor with the camera sliding
+    sideways (parallax: near texels move several pixels a frame, far ones a fraction); and
+    scenes/taa_cube.json, the procedural floor and cube orbited slowly (the cube's silhouette
+    disoccludes floor every frame)."""
+    write_scene(out, "taa_floor", {
+        "gltf": "checker_floor/checker_floor.gltf",
+        "image": {"width": 160, "height": 90},
+        "background": [0.30, 0.45, 0.70, 1.0],
+        "camera": {"position": [0.0, 0.3, 2.0], "target": [0.0, 0.0, -6.0], "fov": 50},
+        "light": {"enabled": False},
+        "render": {
+            "post": {"method": "taa"},
+            "camera_path": {"type": "dolly", "from": [-0.2, 0.3, 2.0], "to": [0.2, 0.3, 2.0],
+                            "target": [0.0, 0.0, -6.0], "frames": 16},
+        },
+    })
+    write_scene(out, "taa_cube", {
+        "gltf": "procedural/procedural.gltf",
+        "image": {"width": 160, "height": 90},
+        "background": [0.30, 0.45, 0.70, 1.0],
+        "camera": {"fov": 50},
+        "light": {"direction": [-0.5, -1.0, -0.6], "ambient": 0.4},
+        "materials": {"floor": {"procedural": PROCEDURAL_PATTERNS["checker"]}},
+        "render": {
+            "post": {"method": "taa"},
+            "camera_path": {"type": "orbit", "center": [0.45, 0.25, -1.2], "radius": 2.0,
+                            "height": 0.6, "start_degrees": 20.0, "degrees_per_frame": 1.5},
+        },
+    })
+
+
+# --------------------------------------------------------------------------------------------
+# Relief mapping (docs/techniques/relief-mapping.md): a floor of raised tiles seen at a grazing
+# angle and a cube whose faces carry the same relief with silhouettes (each face maps [0, 1]^2),
+# the height map and its colours generated here. The relief's shader-made detail -- the tiles'
+# steps, their self-shadows, the cube's relief silhouettes -- is what MSAA does not sample.
+
+def tile_height(x, y, size, tiles):
+    """Raised tiles: 1 inside, a bevel to 0 over 0.2 of the tile, 0 (the grout) between."""
+    cell = size / tiles
+    fx, fy = (x % cell) / (cell - 1), (y % cell) / (cell - 1)
+    d = 2 * max(abs(fx - 0.5), abs(fy - 0.5))
+    return 1.0 if d < 0.7 else (0.9 - d) / 0.2 if d < 0.9 else 0.0
+
+
+def relief_height_png(size=128, tiles=4):
+    """The height map, stored linearly in red (read through a UNORM twin)."""
+    px = bytearray()
+    for y in range(size):
+        for x in range(size):
+            v = int(round(tile_height(x, y, size, tiles) * 255))
+            px += bytes((v, v, v, 255))
+    return png_bytes(size, size, bytes(px))
+
+
+def relief_colour_png(size=128, tiles=4):
+    """Each tile its own warm stone tone, the grout dark."""
+    cell = size // tiles
+
+    def fn(x, y):
+        if tile_height(x, y, size, tiles) < 0.5:
+            return (0.08, 0.07, 0.06, 1.0)
+        i = (x // cell) + tiles * (y // cell)
+        k = 0.55 + 0.35 * ((i * 37) % 11) / 10.0
+        return (0.75 * k, 0.55 * k, 0.4 * k, 1.0)
+    return image(size, size, fn)
+
+
+def relief_scene(out):
+    relief_variant(out, "relief", True)
+    relief_variant(out, "relief_plain", False)
+
+
+def relief_variant(out, name, textured):
+    """scenes/relief.json: the relief floor (16 x 16 tiles over [0, 1]^2, mapped once so that the
+    silhouette discard applies at its edges) and a relief cube (4 x 4 tiles a face) with
+    silhouettes. scenes/relief_plain.json: the same without colour textures (a plain stone
+    colour), so that its error is the relief's alone, without the colour texture's filtering."""
+    g = Gltf()
+    s = g.sampler()
+    colour = g.texture("relief_colour.png", relief_colour_png(256, 16), s) if textured else None
+    height = g.texture("relief_height.png", relief_height_png(256, 16), s)
+    block = {"height_texture": height, "method": "relief", "scale": 0.02, "linear_steps": 32,
+             "binary_steps": 6, "shadow": True, "silhouette": True}
+    stone = (1, 1, 1, 1) if textured else (0.6, 0.45, 0.33, 1)
+    m = g.material("floor", colour, factor=stone)
+    g.doc["materials"][m]["extras"] = {"moire": {"relief": block}}
+    g.mesh("floor", plane(1.5, 1.0), m)
+    cube_colour = g.texture("relief_cube_colour.png", relief_colour_png(), s) if textured else None
+    cube_height = g.texture("relief_cube_height.png", relief_height_png(), s)
+    c = g.material("cube", cube_colour, factor=stone)
+    g.doc["materials"][c]["extras"] = {"moire": {"relief": dict(block, height_texture=cube_height,
+                                                                 scale=0.08)}}
+    g.mesh("cube", cube(0.6, (0.35, 0.3, -0.3)), c, rotation_y_deg=30.0)
+    g.write(os.path.join(out, name), name)
+    write_scene(out, name, {
+        "gltf": name + "/" + name + ".gltf",
+        "image": {"width": 320, "height": 180},
+        "background": [0.30, 0.45, 0.70, 1.0],
+        "camera": {"position": [-0.2, 0.45, 2.1], "target": [0.1, 0.0, -1.0], "fov": 45},
+        "light": {"direction": [-0.8, -0.5, -0.4], "ambient": 0.3},
+        "materials": {"floor": {"relief": block}},
+    })
+
+
 def generate(out):
     foliage_scene(out)
     default_scene(out)
@@ -1221,6 +1328,8 @@ def generate(out):
     special_scenes(out)
     pbr_scene(out)
     procedural_scenes(out)
+    taa_scenes(out)
+    relief_scene(out)
 
 
 def main():

@@ -25,22 +25,26 @@ float pbrV(float alpha, float nl, float nv, float hl, float hv) {
   return 1.0 / (gl * gv);  // (2 nl / gl) (2 nv / gv) / (4 nl nv)
 }
 
+// The constant ambient term: a uniform white surrounding of `ambient` (light.ambient times the
+// material's occlusion, glTF 2.0 3.9.6: occlusion darkens indirect light only), diffuse plus F0
+// (no split sum; render.environment.lighting replaces it by ibl.glsl's iblAmbient).
+vec3 pbrConstantAmbient(vec3 c, float metallic, float ambient) {
+  return ambient * (mix(c, vec3(0.0), metallic) + mix(vec3(0.04), c, metallic));
+}
+
 // Outgoing radiance towards v for light l (the direction to the light) of colour `light`
-// (intensity x colour), base colour c, metallic m, roughness r, normal n, plus the ambient term
-// (`ambient`: light.ambient times the material's occlusion, glTF 2.0 3.9.6: occlusion darkens
-// indirect light only).
+// (intensity x colour), base colour c, metallic m, roughness r, normal n, plus the ambient term's
+// radiance `ambientRgb` (pbrConstantAmbient or iblAmbient).
 // Scaled by pi so that a rough dielectric's diffuse part is moire's Lambert term
 // (base x intensity x n.l): moire's light intensity is the irradiance over pi.
 vec3 pbrShade(vec3 c, float metallic, float roughness, vec3 n, vec3 l, vec3 v, vec3 light,
-              float ambient) {
+              vec3 ambientRgb) {
   // alpha = roughness^2 (Appendix B.3.2), kept above 1e-3: roughness 0 is a delta whose D is
   // 0 / 0 at N.H = 1 (the CPU twin clamps the same).
   const float alpha = max(roughness * roughness, 1e-3);
   const vec3 f0 = mix(vec3(0.04), c, metallic);  // Appendix B.3.5: dielectric F0 0.04 (IOR 1.5)
   const vec3 cDiff = mix(c, vec3(0.0), metallic);
-  // The constant ambient term: a uniform white surrounding, diffuse plus F0 (no split sum,
-  // image-based lighting is not in this step).
-  vec3 outRgb = ambient * (cDiff + f0);
+  vec3 outRgb = ambientRgb;
   const float nl = dot(n, l);
   const float nv = dot(n, v);
   if (nl <= 0.0 || nv <= 0.0) return outRgb;

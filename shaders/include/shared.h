@@ -38,13 +38,16 @@ using mat4 = glm::mat4;
 #define MOIRE_BINDING_METAL_ROUGH 7
 // render.shading = pbr: the occlusion texture (UNORM; the white texture where none).
 #define MOIRE_BINDING_OCCLUSION 8
+// Relief mapping: the height map (UNORM, red; the white texture where none).
+#define MOIRE_BINDING_HEIGHT 9
 
-// Vertex input locations (moire::Vertex, 56 bytes).
+// Vertex input locations (moire::Vertex, 72 bytes).
 #define MOIRE_LOC_POSITION 0
 #define MOIRE_LOC_NORMAL 1
 #define MOIRE_LOC_UV0 2
 #define MOIRE_LOC_UV1 3
 #define MOIRE_LOC_COLOR 4
+#define MOIRE_LOC_TANGENT 5  // xyz tangent, w bitangent sign (core/tangents.hpp)
 
 // DrawData::alphaMode values (moire::AlphaMode order).
 #define MOIRE_ALPHA_OPAQUE 0u
@@ -81,6 +84,11 @@ using mat4 = glm::mat4;
 // The distortion heat map (render.debug): per-triangle values (core distortionField), one float
 // each, read by mesh.vert (set 0, vertex stage only: never in the fragment shader, see vUv).
 #define MOIRE_BINDING_DISTORTION_SSBO 2
+// render.environment.lighting (docs/techniques/image-based-lighting.md): the baked maps, in set 0
+// (one per frame, not per material): the irradiance cube, the specular chain, the split-sum table.
+#define MOIRE_BINDING_IBL_IRRADIANCE 12
+#define MOIRE_BINDING_IBL_SPECULAR 13
+#define MOIRE_BINDING_IBL_LUT 14
 // Environment mapping (bits 8..15): the material reflects render.environment.
 #define MOIRE_FLAG_REFLECTIVE (1u << 8)
 // Emissive materials (bit 9): the draw adds DrawData::emissive (its pipeline has mesh.frag's
@@ -132,6 +140,12 @@ struct FrameData {
   vec4 envSphereUp;        // and sphere_up
   vec4 envViewport;        // xy: the framebuffer size in pixels (the background's view rays),
                            // zw: the band's first pixel in the frame (gpu_renderer.cpp bands)
+  // render.environment.lighting (ibl.glsl): x 1 when on, y its intensity, z the specular chain's
+  // levels - 1, w 1 for the SH irradiance (0: the cube); iblRotation.xy = cos, sin of the
+  // rotation about +y; iblSh the radiance's 9 SH coefficients (rgb).
+  vec4 iblParams;
+  vec4 iblRotation;
+  vec4 iblSh[9];
 };
 
 // One element per draw of the storage buffer (std430), indexed by PushConstants::drawIndex.
@@ -192,6 +206,11 @@ struct DrawData {
   vec4 proceduralOffset;
   vec4 proceduralColorA;
   vec4 proceduralColorB;
+  // Relief mapping (relief.glsl): relief.x linear steps, y binary steps, z scale (float bits),
+  // w world units per texture unit (float bits, core reliefWorldPerUv); reliefMode.x
+  // moire::ReliefMethod (0 none, 1 relief, 2 pom), y shadow, z silhouette (1 on).
+  uvec4 relief;
+  uvec4 reliefMode;
 };
 
 struct PushConstants {

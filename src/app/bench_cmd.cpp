@@ -29,9 +29,11 @@
 #include "core/tessellate.hpp"
 #include "gpu/envmap_gpu.hpp"
 #include "gpu/gpu_renderer.hpp"
+#include "gpu/ibl_gpu.hpp"
 #include "io/gltf_loader.hpp"
 #include "io/scene_file.hpp"
 #include "ref/cpu_renderer.hpp"
+#include "ref/ibl.hpp"
 
 extern char** environ;
 
@@ -76,6 +78,9 @@ const std::vector<BenchConfig>& benchConfigs() {
       {"sample_shading4", "MSAA 4x with sample-rate shading, trilinear", {"render.aa.samples=4", "render.aa.sample_shading=true", MOIRE_TRILINEAR}, false},
       {"emulated_rgss4", "emulated custom sample locations (RGSS 4x), trilinear", {"render.aa.samples=4", "render.aa.sample_locations=emulated", "render.aa.pattern=rgss", MOIRE_TRILINEAR}, true},
       {"smaa", "no AA + SMAA", {"render.aa.method=none", MOIRE_TRILINEAR, "render.post.method=smaa"}, true},
+      // Temporal AA (docs/techniques/taa.md): the jittered frame read back with its depth, the
+      // resolve against the device-resident history.
+      {"taa", "no AA + TAA (Halton 8, variance clip in YCoCg)", {"render.aa.method=none", MOIRE_TRILINEAR, "render.post.method=taa"}, true},
       // Procedural textures (scenes/procedural_*.json): every material's block analytically prefiltered.
       {"procedural_analytic", "no AA, procedural patterns analytically prefiltered", {"render.aa.method=none", "materials.*.procedural.filter=analytic"}, false},
       // Environment mapping: every material reflective (factor 0.8, roughness 0.3: the
@@ -103,12 +108,14 @@ struct Options {
   uint64_t bandBudgetMb = 0;
   bool noCpu = false;
   bool json = false;
-  bool scaling = false, startup = false, rss = false, mips = false, envmap = false, all = false;
+  bool scaling = false, startup = false, rss = false, mips = false, envmap = false, ibl = false,
+       all = false;
   int startupRuns = 3;
   int startupWarmRuns = 5;
   bool sectionsOnly = false;
   int mipSize = 2048;
   int envSize = 512;
+  std::vector<int> iblSizes{32, 64, 128};
   std::string rssSize = "1920x1080";
   std::optional<int> device;
 };
@@ -305,7 +312,7 @@ json benchOne(GpuRenderer& gpu, Renderer* cpu, const Loaded& l, const std::strin
   set.push_back("image.width=" + std::to_string(w));
   set.push_back("image.height=" + std::to_string(h));
   const SceneFile sf = loadSceneOrGltf(l.file.path.empty() ? l.file.gltfPath : l.file.path, set);
-  const RenderSettings& s = sf.settings;
+  RenderSettings s = sf.settings;
   r["samples_per_pixel"] = spp(s);
   const std::string label = sceneName + " " + c.name + " " + std::to_string(w) + "x" +
                             std::to_string(h) + (factor > 1 ? " x" + std::to_string(factor) : "");
@@ -329,6 +336,9 @@ json benchOne(GpuRenderer& gpu, Renderer* cpu, const Loaded& l, const std::strin
   std::vector<double> frame, wall;
   std::map<std::string, std::vector<double>> passes;
   for (int i = 0; i < g_opt.frames; ++i) {
+    // Frames of one sequence: render.post.method = taa resolves against a valid history (its
+    // frame 0 is the warm-up); the other configurations ignore the index.
+    s.frameIndex = i + 1;
     const auto t0 = Clock::now();
     gpu.render(l.scene, s);
     wall.push_back(msSince(t0));
@@ -713,6 +723,55 @@ json envmapBench(Progress& progress) {
           {"ms", stats(t)}};
 }
 
+// render.environment.lighting's bake (docs/techniques/image-based-lighting.md) per face size S
+// (source, specular S, irradiance S/4, the default sample counts) from the same 2S x S lat-long
+// map: GPU pass times (median of the runs) and the CPU reference's wall time on `threads` threads.
+json iblBench(Progress& progress, int threads) {
+  GpuOptions o;
+  o.deviceIndex = g_opt.device;
+  GpuIblBaker gpu(o);
+  gpu.setProfiling(true);
+  json out = json::array();
+  for (int size : g_opt.iblSizes) {
+    EnvMap in;
+    in.type = EnvMapType::LatLong;
+    ImageF img(2 * size, size);
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x)
+        img.set(x, y, glm::vec4(float(x % 17) / 4.0f, float(y % 13) / 12.0f, 0.5f, 1.0f));
+    in.faces.push_back(std::move(img));
+    IblSettings s;
+    s.sourceSize = s.specularSize = size;
+    s.irradianceSize = std::max(1, size / 4);
+    gpu.bake(in, s);  // warm-up: pipelines, Mesa's shader cache
+    gpu.takePassTimes();
+    std::map<std::string, std::vector<double>> passes;
+    for (int i = 0; i < 3; ++i) {
+      gpu.bake(in, s);
+      for (const GpuPassTime& p : gpu.takePassTimes()) passes[p.pass].push_back(p.ms);
+    }
+    json g = json::object();
+    double total = 0.0;
+    for (const auto& [name, t] : passes) {
+      if (name.rfind("ibl ", 0) != 0) continue;
+      g[name] = stats(t);
+      total += g[name]["median"].get<double>();
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    ref::bakeIbl(in, s, threads);
+    const double cpuMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    out.push_back({{"size", size},
+                   {"specular_samples", s.specularSamples},
+                   {"gpu_ms", g},
+                   {"gpu_total_ms", total},
+                   {"cpu_ms", cpuMs},
+                   {"cpu_threads", threads}});
+    progress.step("ibl " + std::to_string(size));
+  }
+  return out;
+}
+
 // ---------------------------------------------------------------------------------------------
 std::string fmt(double v, int prec = 1) {
   std::ostringstream o;
@@ -830,6 +889,13 @@ void printTable(const json& j) {
               << fmt(m["blit"]["ms"]["median"]) << " ms, compute box "
               << fmt(m["compute_box"]["ms"]["median"]) << " ms\n";
   }
+  if (j.contains("ibl")) {
+    std::cout << "\nibl bake (source = specular S, irradiance S/4, "
+              << j["ibl"][0]["specular_samples"] << " specular samples):\n";
+    for (const json& r : j["ibl"])
+      std::cout << "  S " << r["size"] << ": GPU " << fmt(r["gpu_total_ms"], 1) << " ms, CPU "
+                << fmt(r["cpu_ms"], 0) << " ms (" << r["cpu_threads"] << " threads)\n";
+  }
   if (j.contains("envmap")) {
     const json& e = j["envmap"];
     std::cout << "\nenvmap conversion " << e["from"].get<std::string>() << " -> "
@@ -890,7 +956,13 @@ CLI::App* addBenchCommand(CLI::App& app) {
   g_cmd->add_flag("--envmap", g_opt.envmap, "Envmap conversion lat-long 2SxS -> cube S/2");
   g_cmd->add_option("--envmap-size", g_opt.envSize, "S for --envmap (default 512)")
       ->check(CLI::Range(2, 8192));
-  g_cmd->add_flag("--all", g_opt.all, "Every section: --scaling --startup --rss --mips --envmap");
+  g_cmd->add_flag("--ibl", g_opt.ibl,
+                  "render.environment.lighting's bake on both paths per face size (--ibl-sizes)");
+  g_cmd->add_option("--ibl-sizes", g_opt.iblSizes, "Face sizes for --ibl (default 32,64,128)")
+      ->delimiter(',')
+      ->check(CLI::Range(4, 2048));
+  g_cmd->add_flag("--all", g_opt.all,
+                  "Every section: --scaling --startup --rss --mips --envmap --ibl");
   g_cmd->add_option("--device", g_opt.device, "Vulkan device index (see `moire info`)");
   return g_cmd;
 }
@@ -898,7 +970,7 @@ CLI::App* addBenchCommand(CLI::App& app) {
 int runBenchCommand() {
   if (!*g_cmd) return -1;
   Options& o = g_opt;
-  if (o.all) o.scaling = o.startup = o.rss = o.mips = o.envmap = true;
+  if (o.all) o.scaling = o.startup = o.rss = o.mips = o.envmap = o.ibl = true;
   if (o.scenes.empty()) o.scenes = {"scenes/default.json"};
   if (o.sizes.empty()) o.sizes = {"1920x1080"};
   if (o.triangles.empty()) o.triangles = {1};
@@ -963,7 +1035,8 @@ int runBenchCommand() {
                         perRun +
                     (o.scaling ? 6 : 0) +
                     (o.startup ? (2 + o.startupWarmRuns) * o.startupRuns : 0) + (o.rss ? 2 : 0) +
-                    (o.mips ? 2 : 0) + (o.envmap ? 1 : 0);
+                    (o.mips ? 2 : 0) + (o.envmap ? 1 : 0) +
+                    (o.ibl ? static_cast<int>(o.iblSizes.size()) : 0);
   Progress progress(steps, true);  // shown on a terminal only (stderr), after 1 s
 
   j["frames"] = o.frames;
@@ -987,6 +1060,10 @@ int runBenchCommand() {
   if (o.rss) j["render_rss"] = rssBench(o.scenes[0], progress);
   if (o.mips) j["mip_generation"] = mipBench(gpu, progress);
   if (o.envmap) j["envmap"] = envmapBench(progress);
+  if (o.ibl)
+    j["ibl"] =
+        iblBench(progress,
+                 o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()));
   j["machine"]["load_average_end"] = machineJson()["load_average"];
   progress.finish();
 

@@ -2,6 +2,7 @@
 //  -o OUT`.
 #include "app/envmap_cmd.hpp"
 #include "app/envmap_study_cmd.hpp"
+#include "app/ibl_study_cmd.hpp"
 
 #include <iostream>
 #include <optional>
@@ -113,12 +114,14 @@ CLI::App* addEnvmapCommand(CLI::App& app) {
       ->required();
   g_convertCmd = c;
   addEnvmapErrorStudy(env);  // moire envmap error-study (app/envmap_study_cmd.cpp)
+  addEnvmapIblStudy(env);    // moire envmap ibl-study (app/ibl_study_cmd.cpp)
   return env;
 }
 
 int runEnvmapCommand() {
   if (g_convertCmd && *g_convertCmd) return runConvert(g_convert);
   if (envmapErrorStudySelected()) return runEnvmapErrorStudy();
+  if (envmapIblStudySelected()) return runEnvmapIblStudy();
   throw InputError("", "envmap", "no envmap subcommand given");
 }
 

@@ -31,6 +31,7 @@
 #include "app/procedural_quality_cmd.hpp"
 #include "app/reliability_cmd.hpp"
 #include "app/render_scene.hpp"
+#include "app/taa_quality_cmd.hpp"
 #include "app/texture_quality_cmd.hpp"
 #include "app/view_cmd.hpp"
 #include "core/error.hpp"
@@ -126,10 +127,37 @@ void reportTruthError(const Renderer& renderer) {
   writeImage(se, g_truthError);
 }
 
+// moire render --frames N: the frame sequence on one renderer (its TAA history,
+// render.camera_path); with --all-frames, -o is a folder and every frame is written as
+// FOLDER/frame_NNNN.<format>.
+struct FrameOptions {
+  int frames = 1;
+  bool all = false;
+  std::string format = "png";
+};
+FrameOptions g_frames;
+
+std::string framePath(const std::string& folder, int frame) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%04d.", frame);
+  return (fs::path(folder) / (name + g_frames.format)).string();
+}
+
+void checkFramesFolder(const std::string& output) {
+  if (output.empty() || output.back() != '/')
+    throw InputError(output, "-o",
+                     "with --all-frames, a folder ending in / (FOLDER/frame_NNNN.png)");
+  if (!fs::is_directory(output))
+    throw InputError(output, "-o", "output folder '" + output + "' does not exist");
+}
+
 int cmdRender(const std::string& input, const std::string& output, const std::string& backend,
               const std::string& size, std::optional<int> device,
               std::vector<std::string> overrides, int threads) {
-  checkOutputPath(output, "-o");
+  if (g_frames.all)
+    checkFramesFolder(output);
+  else
+    checkOutputPath(output, "-o");
   checkTruthErrorPath();
   if (!size.empty()) {
     const auto s = sizeOverrides(size);
@@ -139,14 +167,19 @@ int cmdRender(const std::string& input, const std::string& output, const std::st
   const LoadedScene loaded = loadSceneForRender(input, overrides);
   timingMark("scene_loaded");
   auto renderer = makeRenderer(backend, device, threads);
-  timingMark("renderer_ready");  // device, shader modules (the SPIR-V cache)
-  const ImageF image = renderLoadedScene(*renderer, loaded);  // pipelines, the frame
+  timingMark("renderer_ready");                         // device, shader modules (the SPIR-V cache)
+  ImageF image = renderLoadedScene(*renderer, loaded);  // pipelines, the frame
+  for (int k = 1; k < g_frames.frames; ++k) {
+    if (g_frames.all) writeImage(image, framePath(output, k - 1));
+    image = renderLoadedFrame(*renderer, loaded, k);
+  }
   timingMark("image_rendered");
   if (!g_truthError.empty() && !groundTruthError(*renderer))
     reportTruthError(*renderer);  // throws before any output is written
-  writeImage(image, output);
+  const std::string last = g_frames.all ? framePath(output, g_frames.frames - 1) : output;
+  writeImage(image, last);
   timingMark("image_written");
-  std::cout << output << "\n";
+  std::cout << last << "\n";
   reportTruthError(*renderer);  // docs/techniques/ground-truth.md
   return 0;
 }
@@ -155,6 +188,15 @@ int cmdRender(const std::string& input, const std::string& output, const std::st
 int cmdRenderAny(const std::vector<std::string>& inputs, const std::string& output,
                  const std::string& format, const std::string& backend, const std::string& size,
                  std::optional<int> device, std::vector<std::string> overrides, int threads) {
+  if (g_frames.all || g_frames.frames > 1) {
+    if (inputs.size() > 1)
+      throw InputError(inputs[1], g_frames.all ? "--all-frames" : "--frames",
+                       "renders one scene's frame sequence, not a batch");
+    if (!g_frames.all && !format.empty())
+      throw InputError(output, "--format", "only for a batch or --all-frames");
+    if (!format.empty()) g_frames.format = format;
+    return cmdRender(inputs.front(), output, backend, size, device, overrides, threads);
+  }
   if (!isBatchRender(inputs.size(), output)) {
     if (!format.empty())
       throw InputError(output, "--format",
@@ -287,6 +329,14 @@ int main(int argc, char** argv) {
   render->add_option("--set", overrides, "Override a scene-file field: key=value (repeatable)");
   render->add_option("--threads", threads, "CPU reference threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
+  render
+      ->add_option("--frames", g_frames.frames,
+                   "Render a sequence of N frames on one renderer (render.camera_path, "
+                   "render.post.method = taa's history); -o gets the last")
+      ->check(CLI::Range(1, 100000));
+  render->add_flag("--all-frames", g_frames.all,
+                   "With --frames: -o is a folder (ending in /) receiving every frame as "
+                   "frame_NNNN.png (or --format)");
   render->add_option("--truth-error", g_truthError,
                      "With filter = ground_truth on the CPU: write each pixel's standard error "
                      "(linear, grey; -1: not a ground-truth pixel) to this .exr");
@@ -319,6 +369,7 @@ int main(int argc, char** argv) {
   addPostCommands(app);  // moire post, moire aa-quality
   auto* textureQuality = addTextureQualityCommand(app);
   auto* proceduralQuality = addProceduralQualityCommand(app);  // moire procedural-quality
+  auto* taaQuality = addTaaQualityCommand(app);                // moire taa-quality
 
   addParamCommand(app);        // moire param stats|solve
   addBakeCommand(app);         // moire bake lightmap
@@ -371,6 +422,7 @@ int main(int argc, char** argv) {
     if (const int rc = runPostCommands(); rc >= 0) return rc;
     if (*textureQuality) return runTextureQualityCommand();
     if (*proceduralQuality) return runProceduralQualityCommand();
+    if (*taaQuality) return runTaaQualityCommand();
     if (const int rc = runBenchCommand(); rc >= 0) return rc;
     if (const int rc = runViewCommand(); rc >= 0) return rc;
     if (const int rc = runParamCommand(); rc >= 0) return rc;

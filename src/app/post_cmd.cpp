@@ -59,6 +59,10 @@ int runPost(const PostArgs& a) {
   if (ext != ".png" && ext != ".exr")
     throw InputError(a.output, "-o", "unsupported output format '" + ext + "' (use .png or .exr)");
   const PostSettings s = postSettingsFrom(a.overrides);
+  if (s.method == PostMethod::Taa)
+    throw InputError("", "render.post.method",
+                     "taa resolves a frame sequence against its history and depth: use "
+                     "moire render SCENE --frames N (docs/techniques/taa.md)");
   const ImageF in = readImageLinear(a.input);
   // SMAA depth edges: the depth image's red channel (an .exr keeps it as written).
   const bool needDepth = s.method == PostMethod::Smaa && s.smaa.edgeMode == SmaaEdgeMode::Depth;

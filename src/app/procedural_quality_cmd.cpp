@@ -158,9 +158,12 @@ std::string fileName(const std::string& method) {
 nlohmann::json runScene(const std::string& path, GpuRenderer& gpu, Renderer& cpu, bool haveFlip) {
   const SceneFile sf = loadSceneOrGltf(path, {});
   const Scene scene = withFilter(loadSceneGltf(sf), ProceduralFilter::None);
-  if (std::none_of(scene.materials.begin(), scene.materials.end(),
-                   [](const Material& m) { return m.procedural.enabled(); }))
-    throw InputError(path, "materials", "no material has a procedural block");
+  const auto has = [&](bool (*f)(const Material&)) {
+    return std::any_of(scene.materials.begin(), scene.materials.end(), f);
+  };
+  const bool procedural = has([](const Material& m) { return m.procedural.enabled(); });
+  if (!procedural && !has([](const Material& m) { return m.relief.enabled(); }))
+    throw InputError(path, "materials", "no material has a procedural or relief block");
   RenderSettings base = sf.settings;
   base.post = PostSettings{};
   if (!g_args.size.empty()) {
@@ -190,6 +193,8 @@ nlohmann::json runScene(const std::string& path, GpuRenderer& gpu, Renderer& cpu
     writeImage(truth, g_args.images + "/" + stemOf(path) + "-truth.png");
   }
   for (const Method& m : methods()) {
+    // The analytic prefilter is the procedural patterns'; a relief-only scene has none to switch.
+    if (m.analytic && !procedural) continue;
     RenderSettings s = base;
     s.aa = m.aa;
     s.post = m.post;
@@ -258,9 +263,10 @@ void printTable(const nlohmann::json& out) {
 CLI::App* addProceduralQualityCommand(CLI::App& app) {
   CLI::App* c = app.add_subcommand(
       "procedural-quality",
-      "Procedural textures: AA methods and the analytic prefilter vs a supersampled truth");
+      "Procedural textures and relief mapping: AA methods and the analytic prefilter vs a "
+      "supersampled truth");
   c->add_option("scenes", g_args.scenes,
-                "Scene files with a procedural material (default: "
+                "Scene files with a procedural or relief material (default: "
                 "scenes/procedural_{checker,stripes,noise}.json)");
   c->add_flag("--json", g_args.json, "Print JSON instead of the table");
   c->add_option("--truth-samples", g_args.truthK,

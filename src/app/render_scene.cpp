@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "core/camera_path.hpp"
 #include "core/error.hpp"
 #include "core/limits.hpp"
 #include "gpu/gpu_renderer.hpp"
@@ -39,8 +40,12 @@ LoadedScene loadSceneForRender(const std::string& input,
 }
 
 ImageF renderLoadedScene(Renderer& renderer, const LoadedScene& loaded) {
+  return renderLoadedFrame(renderer, loaded, 0);
+}
+
+ImageF renderLoadedFrame(Renderer& renderer, const LoadedScene& loaded, int frame) {
   try {
-    return renderer.render(loaded.scene, loaded.file.settings);
+    return renderer.render(loaded.scene, settingsAtFrame(loaded.file.settings, frame));
   } catch (const InputError& e) {
     // Settings the device cannot do are reported against the scene file (or the glTF given).
     if (e.file().empty())

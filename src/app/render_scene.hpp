@@ -32,6 +32,9 @@ LoadedScene loadSceneForRender(const std::string& input, const std::vector<std::
 // Renders a loaded scene; an InputError about settings the device cannot do (which names no
 // file) is reported against the scene file.
 ImageF renderLoadedScene(Renderer& renderer, const LoadedScene& loaded);
+// Frame `frame` of a sequence (render.camera_path's camera of that frame, frameIndex = frame;
+// render.post.method = taa keeps its history in `renderer` between frames).
+ImageF renderLoadedFrame(Renderer& renderer, const LoadedScene& loaded, int frame);
 
 // "gpu" (Vulkan, device `device`) or "cpu" (the reference, `threads` threads, 0: all cores).
 std::unique_ptr<Renderer> makeRenderer(const std::string& backend, std::optional<int> device,

@@ -31,3 +31,12 @@ target_sources(moire_core PRIVATE special_maps.cpp)
 target_sources(moire_core PRIVATE frame_plan.cpp)
 # Procedural textures (docs/techniques/procedural-textures.md): the material block's parameters.
 target_sources(moire_core PRIVATE procedural_texture.cpp)
+# Image-based lighting (docs/techniques/image-based-lighting.md): the bake's settings and level rules.
+target_sources(moire_core PRIVATE ibl.cpp)
+# Temporal AA's shared contract (jitter sequence, reprojection matrices) and the camera paths of
+# frame sequences (docs/techniques/taa.md).
+target_sources(moire_core PRIVATE taa.cpp camera_path.cpp)
+# Tangent frames (docs/techniques/relief-mapping.md): generated when glTF gives no TANGENT.
+target_sources(moire_core PRIVATE tangents.cpp)
+# Relief mapping (docs/techniques/relief-mapping.md): the material block's parameters.
+target_sources(moire_core PRIVATE relief_mapping.cpp)

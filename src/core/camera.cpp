@@ -37,7 +37,9 @@ glm::mat4 orthographicVk(float xmag, float ymag, float znear, float zfar) {
   return m;
 }
 
-ViewSetup resolveView(const Scene& scene, const RenderSettings& s) {
+namespace {
+
+ViewSetup resolveCentred(const Scene& scene, const RenderSettings& s) {
   ViewSetup v;
   const float aspect = static_cast<float>(s.width) / static_cast<float>(s.height);
   const CameraSettings& c = s.camera;
@@ -109,6 +111,22 @@ ViewSetup resolveView(const Scene& scene, const RenderSettings& s) {
   lookAtCamera(centre + dir * dist, centre, glm::vec3(0, 1, 0),
                std::max(1e-4f, dist - 1.5f * radius) * 0.5f, dist + 2.0f * radius);
   v.source = "framing";
+  return v;
+}
+
+}  // namespace
+
+ViewSetup resolveView(const Scene& scene, const RenderSettings& s) {
+  ViewSetup v = resolveCentred(scene, s);
+  if (s.jitter == glm::vec2(0.0f)) return v;
+  // render.post.method = taa's jitter: x_fb = (x_clip / w + 1) * W / 2, so adding -2 j / W times
+  // w_clip to x_clip moves the scene by -j px and the pixel centre samples the scene at
+  // centre + j (the emulated sample locations' offset, gpu/draw_data.cpp); likewise y (the
+  // projection already points y down). Both paths transform by this one matrix.
+  glm::mat4 offset(1.0f);
+  offset[3][0] = -2.0f * s.jitter.x / static_cast<float>(s.width);
+  offset[3][1] = -2.0f * s.jitter.y / static_cast<float>(s.height);
+  v.proj = offset * v.proj;
   return v;
 }
 

@@ -17,11 +17,31 @@ const NameList& enumNames(SamplePattern) {
   return samplePatternNames();
 }
 const NameList& enumNames(PostMethod) {
-  static const NameList k{"none", "fxaa", "smaa"};
+  static const NameList k{"none", "fxaa", "smaa", "taa"};
   return k;
 }
 const NameList& enumNames(FxaaLuma) {
   static const NameList k{"alpha", "green"};
+  return k;
+}
+const NameList& enumNames(TaaSequence) {
+  static const NameList k{"halton", "pattern"};
+  return k;
+}
+const NameList& enumNames(TaaClip) {
+  static const NameList k{"clamp", "variance"};
+  return k;
+}
+const NameList& enumNames(TaaSpace) {
+  static const NameList k{"rgb", "ycocg"};
+  return k;
+}
+const NameList& enumNames(TaaDebug) {
+  static const NameList k{"none", "history", "motion", "rejected"};
+  return k;
+}
+const NameList& enumNames(CameraPathType) {
+  static const NameList k{"none", "orbit", "dolly"};
   return k;
 }
 const NameList& enumNames(SmaaPreset) {
@@ -93,6 +113,10 @@ const NameList& enumNames(EnvMapType) {
 }
 const NameList& enumNames(CubeLookup) {
   static const NameList k{"native", "faces"};
+  return k;
+}
+const NameList& enumNames(IrradianceMode) {
+  static const NameList k{"cube", "sh9"};
   return k;
 }
 const NameList& enumNames(EnvSource) {

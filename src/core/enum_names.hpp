@@ -9,6 +9,7 @@
 
 #include "core/environment.hpp"
 #include "core/envmap.hpp"
+#include "core/ibl.hpp"
 #include "core/lightmap.hpp"
 #include "core/mapping.hpp"
 #include "core/probe.hpp"
@@ -27,6 +28,11 @@ const NameList& enumNames(SamplePattern);
 const NameList& enumNames(PostMethod);
 const NameList& enumNames(FxaaLuma);
 const NameList& enumNames(SmaaPreset);
+const NameList& enumNames(TaaSequence);
+const NameList& enumNames(TaaClip);
+const NameList& enumNames(TaaSpace);
+const NameList& enumNames(TaaDebug);
+const NameList& enumNames(CameraPathType);
 const NameList& enumNames(SmaaEdgeMode);
 const NameList& enumNames(TargetFormat);
 const NameList& enumNames(Filter);
@@ -42,6 +48,7 @@ const NameList& enumNames(MipGeneration);
 const NameList& enumNames(MipFilter);
 const NameList& enumNames(EnvMapType);
 const NameList& enumNames(CubeLookup);
+const NameList& enumNames(IrradianceMode);
 const NameList& enumNames(EnvSource);
 const NameList& enumNames(ReflectionMethod);
 const NameList& enumNames(DebugView);

@@ -13,6 +13,7 @@
 #include <glm/vec3.hpp>
 
 #include "core/envmap.hpp"
+#include "core/ibl.hpp"
 
 namespace moire {
 
@@ -32,7 +33,8 @@ struct EnvironmentSettings {
   float intensity = 1.0f;             // multiplies every environment lookup (linear)
   bool background = false;            // draw the map instead of the clear colour
   CubeLookup cubeLookup = CubeLookup::Native;
-  SphereFrame sphere;  // render.environment.sphere_direction / sphere_up
+  SphereFrame sphere;    // render.environment.sphere_direction / sphere_up
+  IblSettings lighting;  // render.environment.lighting (render.shading = pbr only)
 };
 
 // A material's mirror reflection (Blinn & Newell 1976): colour = mix(shaded base colour,

@@ -51,6 +51,8 @@ std::string postLabel(const PostSettings& s) {
       return std::string("SMAA ") + kPresets[static_cast<int>(s.smaa.preset)] +
              (s.smaa.debugEdges ? " EDGES" : "");
     }
+    case PostMethod::Taa:
+      return "TAA";
   }
   return "?";
 }

@@ -17,6 +17,7 @@
 #include "core/lightmap.hpp"
 #include "core/mapping.hpp"
 #include "core/procedural_texture.hpp"
+#include "core/relief_mapping.hpp"
 #include "core/sampler.hpp"
 #include "core/special_maps.hpp"
 #include "core/texture_settings.hpp"
@@ -42,8 +43,13 @@ struct Vertex {
   glm::vec2 uv0{0.0f};
   glm::vec2 uv1{0.0f};
   glm::vec4 color{1.0f};
+  // Tangent-space techniques (relief mapping): xyz the unit tangent, w the bitangent's sign,
+  // bitangent = w * cross(normal, tangent) (glTF 2.0 3.7.2.1 TANGENT). glTF's TANGENT when given,
+  // else core generateTangents for the primitives whose material needs a frame; (1, 0, 0, 1)
+  // elsewhere (never read there).
+  glm::vec4 tangent{1.0f, 0.0f, 0.0f, 1.0f};
 };
-static_assert(sizeof(Vertex) == 56, "Vertex layout is shared with the GPU vertex input");
+static_assert(sizeof(Vertex) == 72, "Vertex layout is shared with the GPU vertex input");
 
 // A triangle list. Non-indexed glTF primitives, strips and fans are converted to indexed lists by
 // the loader, so every consumer sees one topology.
@@ -52,6 +58,8 @@ struct Primitive {
   std::vector<uint32_t> indices;  // 3 per triangle
   int material = -1;              // -1: glTF's default material
   Aabb bounds;                    // object space
+  // Vertex::tangent holds a tangent frame: glTF's TANGENT, or core generateTangents.
+  bool hasTangents = false;
 };
 
 struct Mesh {
@@ -119,6 +127,8 @@ struct Material {
   SpecialMaps special;
   // extras.moire.procedural: a procedural pattern multiplying the base colour.
   ProceduralTexture procedural;
+  // extras.moire.relief: relief mapping / parallax occlusion mapping of a height map.
+  ReliefMapping relief;
 };
 
 // An image as sampled: which image, with which sampler, decoded as sRGB or as UNORM. The same glTF

@@ -19,6 +19,22 @@
 
 namespace moire {
 
+// render.camera_path (core/camera_path.hpp): how the look-at camera moves over the frames of
+// `moire render --frames N`. none: every frame sees `camera` as given.
+enum class CameraPathType { None, Orbit, Dolly };
+struct CameraPath {
+  CameraPathType type = CameraPathType::None;
+  glm::vec3 center{0.0f};     // orbit: the point circled (and looked at)
+  float radius = 3.0f;        // orbit: horizontal distance from center
+  float height = 1.0f;        // orbit: eye height above center
+  float startDegrees = 0.0f;  // orbit: the first frame's azimuth (0: on +z)
+  float degreesPerFrame = 1.0f;
+  glm::vec3 from{0.0f, 1.0f, 4.0f};  // dolly: the eye moves from `from` to `to` over `frames`
+  glm::vec3 to{0.0f, 1.0f, 2.0f};
+  glm::vec3 target{0.0f};  // dolly: the point looked at
+  int frames = 16;
+};
+
 struct CameraSettings {
   // A glTF camera by index. Without it and without `position`: the glTF's first camera, else a
   // camera that frames the scene's bounds.
@@ -83,7 +99,7 @@ struct AaSettings {
 // Post-processing anti-aliasing (scene file: render.post). Runs on the renderer's output after
 // rasterization (and MSAA resolve); docs/techniques/fxaa.md "What it is" says where the colour
 // space changes. method None leaves the image exactly as rendered.
-enum class PostMethod { None, Fxaa, Smaa };
+enum class PostMethod { None, Fxaa, Smaa, Taa };
 enum class FxaaLuma { Alpha, Green };  // FXAA 3.11: luma in alpha (computed first) or green
 
 struct FxaaSettings {
@@ -108,10 +124,32 @@ struct SmaaSettings {
   bool debugEdges = false;  // show the detected edges (left red, top green) instead
 };
 
+// Temporal AA (core/taa.hpp, docs/techniques/taa.md): a sub-pixel projection jitter per frame
+// from a sequence, the history reprojected by the camera's motion (depth + the previous frame's
+// view-projection), fetched with a Catmull-Rom filter, clamped or variance-clipped to the current
+// 3x3 neighbourhood in RGB or YCoCg, and blended exponentially; rejected on disocclusion.
+enum class TaaSequence { Halton, Pattern };  // Halton(2, 3), or a render.aa-style sample pattern
+enum class TaaClip { Clamp, Variance };      // min/max clamp, or clip to mean +- gamma sigma
+enum class TaaSpace { Rgb, Ycocg };
+enum class TaaDebug { None, History, Motion, Rejected };
+struct TaaSettings {
+  TaaSequence sequence = TaaSequence::Halton;
+  int length = 8;                               // frames before the jitter sequence repeats
+  SamplePattern pattern = SamplePattern::Rgss;  // sequence pattern: its positions in order
+  uint32_t seed = 1;                            // the random patterns' seed
+  float alpha = 0.1f;  // weight of the current frame in the exponential blend
+  TaaClip clip = TaaClip::Variance;
+  TaaSpace space = TaaSpace::Ycocg;
+  float gamma = 1.0f;            // variance clipping: the box is mean +- gamma sigma
+  float depthTolerance = 0.05f;  // disocclusion: relative linear-depth slack
+  TaaDebug debug = TaaDebug::None;
+};
+
 struct PostSettings {
   PostMethod method = PostMethod::None;
   FxaaSettings fxaa;
   SmaaSettings smaa;
+  TaaSettings taa;
   bool overlay = false;  // a HUD label composited after the AA pass (never blurred by it)
 };
 
@@ -143,6 +181,13 @@ struct RenderSettings {
   DebugView debug = DebugView::None;
   TargetFormat targetFormat = TargetFormat::Rgba32f;  // scene file: render.target_format
   ShadingModel shading = ShadingModel::Lambert;       // scene file: render.shading
+  CameraPath cameraPath;                              // scene file: render.camera_path
+  // The frame of a sequence (moire render --frames, the viewer): render.post.method = taa takes
+  // its jitter from it, and frame 0 starts a new history. Set by the caller, not the file.
+  int frameIndex = 0;
+  // A sub-pixel offset of the projection, in pixels (x right, y down): the scene is sampled at
+  // pixel centre + jitter (core/camera.cpp). Set by the TAA frame (core/taa.hpp), else zero.
+  glm::vec2 jitter{0.0f};
 };
 
 // Which route render.aa's sample positions take on a device: hardware MSAA with the standard

@@ -8,6 +8,8 @@ target_sources(moire_gpu PRIVATE vk_check.cpp vk_context.cpp shader_compiler.cpp
 # shared.h (bindings and push constants) is included by both the C++ side and the shaders.
 target_include_directories(moire_gpu PRIVATE ${PROJECT_SOURCE_DIR}/shaders/include)
 target_sources(moire_gpu PRIVATE envmap_gpu.cpp)  # envmap convert --backend gpu
+# Image-based lighting (docs/techniques/image-based-lighting.md): the bake on the device.
+target_sources(moire_gpu PRIVATE compute_kernel.cpp ibl_bake.cpp ibl_gpu.cpp)
 target_sources(moire_gpu PRIVATE mip_compute.cpp)  # render.texture.mip_generation = compute
 target_sources(moire_gpu PRIVATE mixed_samples_vk.cpp)  # render.aa.method = csaa
 # Environment images shared by the converter and the renderer (docs/techniques/environment-maps.md).
@@ -26,3 +28,5 @@ target_sources(moire_gpu PRIVATE shader_module.cpp mesh_pipelines.cpp frame_targ
 # constants frozen into its SPIR-V (SPIRV-Tools' optimizer, which glslang::SPIRV links), and the
 # cache-file helpers both use.
 target_sources(moire_gpu PRIVATE mip_disk_cache.cpp spec_freeze.cpp cache_file.cpp)
+# Temporal AA's resolve (docs/techniques/taa.md): shaders/taa_motion.comp, taa_resolve.comp.
+target_sources(moire_gpu PRIVATE taa_pass.cpp)

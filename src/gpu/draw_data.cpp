@@ -1,7 +1,11 @@
 #include "gpu/draw_data.hpp"
 
+#include <cmath>
+
+#include <glm/common.hpp>
 #include "core/environment.hpp"
 #include "core/mapping.hpp"
+#include "core/relief_mapping.hpp"
 
 namespace moire::gpu {
 
@@ -84,6 +88,18 @@ void fillSpecial(DrawData& d, const SpecialMaps& sm) {
   d.specialBoxMax = glm::vec4(sm.boxMax, 0.0f);
 }
 
+// Relief mapping: the march's parameters (shared.h DrawData::relief, reliefMode); the height
+// map is the draw's material set binding MOIRE_BINDING_HEIGHT.
+void fillRelief(DrawData& d, const ReliefMapping& r, const Primitive& p, const Material& m,
+                const DrawItem& it) {
+  const float worldPerUv = reliefWorldPerUv(p, m.baseColorTexture.texCoord,
+                                            m.baseColorTexture.transform.matrix(), it.world);
+  d.relief = glm::uvec4(static_cast<uint32_t>(r.linearSteps), static_cast<uint32_t>(r.binarySteps),
+                        glm::floatBitsToUint(r.scale), glm::floatBitsToUint(worldPerUv));
+  d.reliefMode =
+      glm::uvec4(static_cast<uint32_t>(r.method), r.shadow ? 1u : 0u, r.silhouette ? 1u : 0u, 0u);
+}
+
 // Procedural textures: the block's parameters (shared.h DrawData::procedural...).
 void fillProcedural(DrawData& d, const ProceduralTexture& p) {
   d.procedural =
@@ -93,6 +109,12 @@ void fillProcedural(DrawData& d, const ProceduralTexture& p) {
   d.proceduralOffset = glm::vec4(p.offset, static_cast<float>(p.seed));
   d.proceduralColorA = glm::vec4(p.colorA, 0.0f);
   d.proceduralColorB = glm::vec4(p.colorB, 0.0f);
+}
+
+// mesh.frag's material blocks beside the texture slots: the procedural pattern, relief mapping.
+void fillShaderBlocks(DrawData& d, const Material& m, const Primitive& p, const DrawItem& it) {
+  if (m.procedural.enabled()) fillProcedural(d, m.procedural);
+  if (m.relief.enabled()) fillRelief(d, m.relief, p, m, it);
 }
 
 // The reflection of a reflective material: the file environment's LOD rule, or the probe cube
@@ -152,7 +174,7 @@ std::vector<DrawData> buildDrawData(const Scene& scene, const std::vector<DrawIt
     if (m.reflection.reflective()) fillReflection(d, m, *envMap, s, probeOfDraw[k]);
     if (m.special.mode != SpecialMode::None) fillSpecial(d, m.special);
     fillMaterialSlots(d, m, plan, k, s);
-    if (m.procedural.enabled()) fillProcedural(d, m.procedural);
+    fillShaderBlocks(d, m, p, it);
     draws.push_back(d);
   }
   return draws;
@@ -190,6 +212,16 @@ FrameData buildFrameData(const ViewSetup& view, const RenderSettings& s, PassShi
   }
   frame.envViewport = glm::vec4(static_cast<float>(s.width), static_cast<float>(s.height), 0, 0);
   return frame;
+}
+
+void setIblFrameData(FrameData& frame, const IblSettings& s, uint32_t specularLevels,
+                     const glm::vec4* sh) {
+  frame.iblParams = glm::vec4(1.0f, s.intensity, static_cast<float>(specularLevels) - 1.0f,
+                              s.irradiance == IrradianceMode::Sh9 ? 1.0f : 0.0f);
+  const double t = static_cast<double>(s.rotationDeg) * 3.14159265358979323846 / 180.0;
+  frame.iblRotation =
+      glm::vec4(static_cast<float>(std::cos(t)), static_cast<float>(std::sin(t)), 0.0f, 0.0f);
+  for (int k = 0; k < 9; ++k) frame.iblSh[k] = sh[k];
 }
 
 }  // namespace moire::gpu

@@ -29,5 +29,9 @@ struct PassShift {
 // `envMap` and `envLevels`: the environment in use (null: none).
 FrameData buildFrameData(const ViewSetup& view, const RenderSettings& s, PassShift pass,
                          const EnvMap* envMap, uint32_t envLevels);
+// render.environment.lighting's frame data (FrameData::iblParams, iblRotation, iblSh): the
+// specular chain's level count and the 9 SH coefficients of the bake (rgb of each vec4).
+void setIblFrameData(FrameData& frame, const IblSettings& s, uint32_t specularLevels,
+                     const glm::vec4* sh);
 
 }  // namespace moire::gpu

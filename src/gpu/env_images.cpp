@@ -66,6 +66,41 @@ void checkEnvMap(const EnvMap& in) {
     throw InputError("", "envmap", "cube faces must be square");
 }
 
+void recordBlitChain(VkCommandBuffer cmd, VkImage im, uint32_t sw, uint32_t sh, uint32_t layers,
+                     uint32_t levels, VkPipelineStageFlags2 dstStage) {
+  constexpr VkPipelineStageFlags2 kCopy = VK_PIPELINE_STAGE_2_COPY_BIT;
+  constexpr VkPipelineStageFlags2 kBlit = VK_PIPELINE_STAGE_2_BLIT_BIT;
+  // Level l from level l - 1 by a LINEAR blit over all layers (each face on its own, spec
+  // "Image Copies with Scaling"), then level l - 1 to the shader.
+  for (uint32_t l = 1; l < levels; ++l) {
+    layersBarrier(cmd, im, kCopy | kBlit, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kBlit, VK_ACCESS_2_TRANSFER_READ_BIT,
+                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, l - 1, 1);
+    VkImageBlit2 region{VK_STRUCTURE_TYPE_IMAGE_BLIT_2};
+    region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, l - 1, 0, layers};
+    region.srcOffsets[1] = {int32_t(std::max(1u, sw >> (l - 1))),
+                            int32_t(std::max(1u, sh >> (l - 1))), 1};
+    region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, l, 0, layers};
+    region.dstOffsets[1] = {int32_t(std::max(1u, sw >> l)), int32_t(std::max(1u, sh >> l)), 1};
+    VkBlitImageInfo2 bi{VK_STRUCTURE_TYPE_BLIT_IMAGE_INFO_2};
+    bi.srcImage = im;
+    bi.srcImageLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    bi.dstImage = im;
+    bi.dstImageLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+    bi.regionCount = 1;
+    bi.pRegions = &region;
+    bi.filter = VK_FILTER_LINEAR;
+    vkCmdBlitImage2(cmd, &bi);
+    layersBarrier(cmd, im, kBlit, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dstStage,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                  l - 1, 1);
+  }
+  // The last level (level 0 without a chain): the copy's or the blit's writes -> the shader.
+  layersBarrier(cmd, im, kCopy | kBlit, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, dstStage, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, levels - 1, 1);
+}
+
 GpuEnvironment recordEnvironmentUpload(VkContext& c, VkCommandBuffer cmd, const EnvMap& in,
                                        bool mipChain, VkPipelineStageFlags2 dstStage,
                                        std::vector<Buffer>& staging, const std::string& name) {
@@ -130,35 +165,7 @@ GpuEnvironment recordEnvironmentUpload(VkContext& c, VkCommandBuffer cmd, const 
   up.imageExtent = {sw, sh, 1};
   vkCmdCopyBufferToImage(cmd, upload.buffer.get(), im, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
                          &up);
-  // Level l from level l - 1 by a LINEAR blit over all layers (each face on its own, spec
-  // "Image Copies with Scaling"), then level l - 1 to the shader.
-  for (uint32_t l = 1; l < levels; ++l) {
-    layersBarrier(cmd, im, kCopy | kBlit, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kBlit, VK_ACCESS_2_TRANSFER_READ_BIT,
-                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, l - 1, 1);
-    VkImageBlit2 region{VK_STRUCTURE_TYPE_IMAGE_BLIT_2};
-    region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, l - 1, 0, layers};
-    region.srcOffsets[1] = {int32_t(std::max(1u, sw >> (l - 1))),
-                            int32_t(std::max(1u, sh >> (l - 1))), 1};
-    region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, l, 0, layers};
-    region.dstOffsets[1] = {int32_t(std::max(1u, sw >> l)), int32_t(std::max(1u, sh >> l)), 1};
-    VkBlitImageInfo2 bi{VK_STRUCTURE_TYPE_BLIT_IMAGE_INFO_2};
-    bi.srcImage = im;
-    bi.srcImageLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-    bi.dstImage = im;
-    bi.dstImageLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-    bi.regionCount = 1;
-    bi.pRegions = &region;
-    bi.filter = VK_FILTER_LINEAR;
-    vkCmdBlitImage2(cmd, &bi);
-    layersBarrier(cmd, im, kBlit, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dstStage,
-                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                  l - 1, 1);
-  }
-  // The last level (level 0 without a chain): the copy's or the blit's writes -> the shader.
-  layersBarrier(cmd, im, kCopy | kBlit, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, dstStage, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, levels - 1, 1);
+  recordBlitChain(cmd, im, sw, sh, layers, levels, dstStage);
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <vulkan/vulkan.h>
+#include <glm/vec4.hpp>
 
 #include "core/envmap.hpp"
 #include "gpu/resources.hpp"
@@ -19,6 +20,30 @@ namespace moire::gpu {
 // The format of every environment image (float: lavapipe's float filtering path, no 8-bit
 // fixed-point weights; docs/CONVENTIONS.md "Texture filtering").
 constexpr VkFormat kEnvFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+
+// The push constants of shaders/envmap_convert.comp (std430: six 16-byte members), used by the
+// converter (gpu/envmap_gpu.cpp) and the IBL bake's source cube (gpu/ibl_bake.cpp).
+struct EnvConvertPush {
+  glm::ivec4 types;  // source type, destination type, destination width, height
+  glm::vec4 srcToViewer, srcUp, dstToViewer, dstUp;
+  glm::vec4 lod;  // x: the explicit source LOD; y: 1 = manual cube lookup into the six faces
+};
+static_assert(sizeof(EnvConvertPush) == 96, "EnvConvertPush must match its push constant block");
+
+// MOIRE_ENV_* of shaders/include/envmap.glsl.
+inline int envShaderType(EnvMapType t) {
+  switch (t) {
+    case EnvMapType::LatLong:
+      return 0;
+    case EnvMapType::Sphere:
+      return 1;
+    case EnvMapType::Cube:
+      return 2;
+    case EnvMapType::Paraboloid:
+      return 3;
+  }
+  return 0;
+}
 
 // An image with `layers` array layers and `levels` mip levels: cube-compatible with a CUBE view
 // when `cube`, else with a 2D array view.
@@ -36,6 +61,14 @@ void layersBarrier(VkCommandBuffer cmd, VkImage image, VkPipelineStageFlags2 src
 // SHADER_READ_ONLY_OPTIMAL for `dstStage`: a descriptor that is never read on the taken branch
 // must still be valid (spec 14.2.4), so unused environment bindings get one.
 void recordPlaceholderClear(VkCommandBuffer cmd, VkImage image, VkPipelineStageFlags2 dstStage);
+
+// Records the LINEAR blit chain of `im` (`layers` layers, `levels` levels, level 0 sw x sh): every
+// level must be in TRANSFER_DST_OPTIMAL with level 0 written by a copy or blit (or made visible to
+// them); each level ends SHADER_READ_ONLY_OPTIMAL, visible to `dstStage`. What
+// recordEnvironmentUpload does after its copy, and what the IBL bake does after writing its
+// source cube (gpu/ibl_gpu.cpp).
+void recordBlitChain(VkCommandBuffer cmd, VkImage im, uint32_t sw, uint32_t sh, uint32_t layers,
+                     uint32_t levels, VkPipelineStageFlags2 dstStage);
 
 // Throws InputError when `in` is not a well-formed map of its type (image count, equal sizes,
 // square cube faces).

@@ -21,30 +21,7 @@ using namespace gpu;
 
 namespace {
 
-// The push constants of shaders/envmap_convert.comp (std430: five 16-byte members).
-struct ConvertPush {
-  glm::ivec4 types;  // source type, destination type, destination width, height
-  glm::vec4 srcToViewer, srcUp, dstToViewer, dstUp;
-  glm::vec4 lod;  // x: the explicit source LOD; y: 1 = manual cube lookup into the six faces
-};
-static_assert(sizeof(ConvertPush) == 96, "ConvertPush must match its push constant block");
-
 constexpr uint32_t kGroup = 8;  // local_size_x and _y of envmap_convert.comp
-
-// MOIRE_ENV_* in shaders/include/envmap.glsl.
-int shaderType(EnvMapType t) {
-  switch (t) {
-    case EnvMapType::LatLong:
-      return 0;
-    case EnvMapType::Sphere:
-      return 1;
-    case EnvMapType::Cube:
-      return 2;
-    case EnvMapType::Paraboloid:
-      return 3;
-  }
-  return 0;
-}
 
 int faceCount(EnvMapType t) {
   return t == EnvMapType::Cube ? 6 : t == EnvMapType::Paraboloid ? 2 : 1;
@@ -97,7 +74,7 @@ struct GpuEnvmapConverter::Impl {
                                      {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
                                       {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
                                       {2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE}},
-                                     sizeof(ConvertPush), "envmap convert");
+                                     sizeof(EnvConvertPush), "envmap convert");
     setLayout = std::move(cl.set);
     layout = std::move(cl.layout);
 
@@ -213,8 +190,8 @@ struct GpuEnvmapConverter::Impl {
     }
     vkUpdateDescriptorSets(dev, 3, w, 0, nullptr);
 
-    ConvertPush push{};
-    push.types = glm::ivec4(shaderType(in.type), shaderType(to), int(dw), int(dh));
+    EnvConvertPush push{};
+    push.types = glm::ivec4(envShaderType(in.type), envShaderType(to), int(dw), int(dh));
     push.srcToViewer = glm::vec4(in.sphere.toViewer, 0.0f);
     push.srcUp = glm::vec4(in.sphere.up, 0.0f);
     push.dstToViewer = glm::vec4(frame.toViewer, 0.0f);

@@ -13,7 +13,10 @@ using shared::DrawData;
 using shared::FrameData;
 using shared::PushConstants;
 
-static_assert(sizeof(FrameData) == 64 + 4 * 16 + 2 * 16 + 64 + 4 * 16);  // + environment
+static_assert(sizeof(FrameData) ==
+              64 + 4 * 16 + 2 * 16 + 64 + 4 * 16 + 11 * 16);  // + environment, + lighting
+static_assert(offsetof(FrameData, iblParams) == 288);         // render.environment.lighting
+static_assert(offsetof(FrameData, iblSh) == 320);
 static_assert(offsetof(FrameData, envParams) == 224);
 static_assert(offsetof(FrameData, envViewport) == 272);
 static_assert(offsetof(FrameData, eye) == 128);
@@ -22,13 +25,14 @@ static_assert(offsetof(FrameData, aaOffset) == 112);
 static_assert(offsetof(FrameData, lightDirection) == 64);
 static_assert(offsetof(FrameData, lightAmbient) == 96);
 static_assert(sizeof(DrawData) == 3 * 64 + 16 + 16 + 2 * 16 + 16 + 64 + 2 * 16 + 16 + 5 * 16 +
-                                      2 * (3 * 16 + 64) + 2 * 16 + 64 + 5 * 16);
+                                      2 * (3 * 16 + 64) + 2 * 16 + 64 + 5 * 16 + 2 * 16);
 static_assert(offsetof(DrawData, emissive) == 464);  // emissive materials
 static_assert(offsetof(DrawData, emissiveUv) == 512);
 static_assert(offsetof(DrawData, pbr) == 576);  // render.shading = pbr
 static_assert(offsetof(DrawData, pbrUv) == 624);
 static_assert(offsetof(DrawData, occlusionUv) == 720);
 static_assert(offsetof(DrawData, procedural) == 784);  // procedural textures
+static_assert(offsetof(DrawData, relief) == 864);      // relief mapping
 static_assert(offsetof(DrawData, lightmap) == 256);    // light maps
 static_assert(offsetof(DrawData, mapMatrix) == 272);   // projection mappings
 static_assert(offsetof(DrawData, mapMode) == 336);
@@ -51,13 +55,14 @@ static_assert(sizeof(PushConstants) == 4);
 static_assert(sizeof(PushConstants) <= 128);
 
 // moire::Vertex as the vertex input reads it (docs: position@0, normal@12, uv0@24, uv1@32,
-// color@40, stride 56).
+// color@40, tangent@56, stride 72).
 static_assert(offsetof(Vertex, position) == 0);
 static_assert(offsetof(Vertex, normal) == 12);
 static_assert(offsetof(Vertex, uv0) == 24);
 static_assert(offsetof(Vertex, uv1) == 32);
 static_assert(offsetof(Vertex, color) == 40);
-static_assert(sizeof(Vertex) == 56);
+static_assert(offsetof(Vertex, tangent) == 56);
+static_assert(sizeof(Vertex) == 72);
 
 static_assert(static_cast<unsigned>(AlphaMode::Opaque) == MOIRE_ALPHA_OPAQUE);
 static_assert(static_cast<unsigned>(AlphaMode::Mask) == MOIRE_ALPHA_MASK);

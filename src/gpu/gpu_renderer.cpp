@@ -15,10 +15,12 @@
 #include "core/camera.hpp"
 #include "core/error.hpp"
 #include "core/frame_plan.hpp"
+#include "core/ibl_key.hpp"
 #include "core/mixed_samples.hpp"
 #include "core/post.hpp"
 #include "core/sample_patterns.hpp"
 #include "core/smaa.hpp"
+#include "core/taa.hpp"
 #include "gpu/display_image.hpp"
 #include "gpu/draw_data.hpp"
 #include "gpu/env_images.hpp"
@@ -27,6 +29,7 @@
 #include "gpu/geometry_pass.hpp"
 #include "gpu/gpu_layout.hpp"
 #include "gpu/gpu_renderer_internals.hpp"
+#include "gpu/ibl_bake.hpp"
 #include "gpu/lightmap_gpu.hpp"
 #include "gpu/material_sets.hpp"
 #include "gpu/mesh_pipelines.hpp"
@@ -36,6 +39,7 @@
 #include "gpu/resources.hpp"
 #include "gpu/shader_compiler.hpp"
 #include "gpu/special_maps_gpu.hpp"
+#include "gpu/taa_pass.hpp"
 #include "gpu/texture_cache.hpp"
 #include "gpu/vk_check.hpp"
 #include "gpu/vk_context.hpp"
@@ -66,20 +70,27 @@ OwnedSetLayout createFrameSetLayout(VkContext& ctx) {
       {{MOIRE_BINDING_FRAME_UBO, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, both, nullptr},
        {MOIRE_BINDING_DRAW_SSBO, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, both, nullptr},
        {MOIRE_BINDING_DISTORTION_SSBO, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
-        VK_SHADER_STAGE_VERTEX_BIT, nullptr}},
+        VK_SHADER_STAGE_VERTEX_BIT, nullptr},
+       // render.environment.lighting's maps (placeholders when off).
+       {MOIRE_BINDING_IBL_IRRADIANCE, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+        VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+       {MOIRE_BINDING_IBL_SPECULAR, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+        VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+       {MOIRE_BINDING_IBL_LUT, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+        VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}},
       "set 0: frame + draws");
 }
 
 // Set 1: base colour; the special maps' 1D texture (also read by mesh.vert for
 // pre-classification) and 3D volume; the light map; the environment's cube and 2D-array views;
-// the emissive, metallic-roughness and occlusion textures.
+// the emissive, metallic-roughness, occlusion and relief height textures.
 OwnedSetLayout createMaterialSetLayout(VkContext& ctx) {
   std::vector<VkDescriptorSetLayoutBinding> bs;
   for (uint32_t binding : {uint32_t{MOIRE_BINDING_BASE_COLOR}, uint32_t{MOIRE_BINDING_TEX1D},
                            uint32_t{MOIRE_BINDING_TEX3D}, uint32_t{MOIRE_BINDING_LIGHTMAP},
                            uint32_t{MOIRE_BINDING_ENV}, uint32_t{MOIRE_BINDING_ENV_FLAT},
                            uint32_t{MOIRE_BINDING_EMISSIVE}, uint32_t{MOIRE_BINDING_METAL_ROUGH},
-                           uint32_t{MOIRE_BINDING_OCCLUSION}}) {
+                           uint32_t{MOIRE_BINDING_OCCLUSION}, uint32_t{MOIRE_BINDING_HEIGHT}}) {
     VkDescriptorSetLayoutBinding b{};
     b.binding = binding;
     b.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
@@ -136,6 +147,7 @@ struct FrameWork {
   // material reflects it or it is the background.
   bool useEnv = false, envBackground = false;
   std::shared_ptr<const EnvMap> envMap;
+  bool useIbl = false;  // render.environment.lighting under render.shading = pbr
   // Probe cubes (render.environment.source = probe): per capture, and per draw k its capture.
   std::vector<GpuEnvironment> probeImages;
   std::vector<int> probeOfDraw;
@@ -200,6 +212,13 @@ struct GpuRenderer::Impl {
   OwnedSampler envRepeatU, envClamp;
   std::shared_ptr<const EnvMap> envSource;
   GpuEnvironment envImage;
+  // render.environment.lighting: the bake (gpu/ibl_bake.hpp, made on first use) and its maps,
+  // kept while the settings hold the same map and bake settings.
+  std::unique_ptr<IblBake> iblBake;
+  std::shared_ptr<const EnvMap> iblSource;
+  IblSettings iblKey;
+  uint64_t iblHash = 0;  // iblBakeKey of the bake held (0: none)
+  GpuIblImages iblImages;
   std::unique_ptr<MipCompute> mips;  // render.texture.mip_generation = compute, on first use
   // The most bytes the render targets of one band may take (setFrameBandBudget; 0: the
   // default). 96 MiB: a 1080p MSAA 4x frame in three bands (77 MB of targets instead of 232 MB,
@@ -217,10 +236,14 @@ struct GpuRenderer::Impl {
   // and sets postDone. Null, or a frame of several bands: the host path (PostPass::run).
   const PostSettings* devicePost = nullptr;
   bool postDone = false;
+  // render.post.method = taa: the camera of the frame before and the device-resident history.
+  TaaTracker taaTracker;
+  std::unique_ptr<TaaPass> taa;
 
   explicit Impl(const GpuOptions& o);
   void createPlaceholders();
   ImageF render(const Scene& scene, const RenderSettings& s);
+  ImageF renderTaa(const Scene& scene, const RenderSettings& s);
   // The frame before render.post; `depth` (when not null) receives the depth of sample 0 of
   // each pixel in red (docs/techniques/smaa.md "Depth edges").
   ImageF renderFrame(const Scene& scene, const RenderSettings& s, ImageF* depth);
@@ -230,6 +253,7 @@ struct GpuRenderer::Impl {
   // The stages of renderDirect, in order.
   void prepareTextures(FrameWork& f, const Scene& scene, const RenderSettings& s);
   void prepareEnvironment(FrameWork& f, const Scene& scene, const RenderSettings& s);
+  void prepareIbl(FrameWork& f, const RenderSettings& s);
   void prepareProbes(FrameWork& f, const RenderSettings& s);
   void recordUploads(FrameWork& f, const Scene& scene, const MipSpec& mip, VkCommandBuffer cmd);
   // One texture and its mip chain (the blit chain through the disk cache, mip_disk_cache.hpp).
@@ -334,6 +358,7 @@ void GpuRenderer::Impl::createPlaceholders() {
 ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   // The synchronous path records into slot 0: whatever is in flight completes first.
   finishAll();
+  if (s.post.method == PostMethod::Taa) return renderTaa(scene, s);
   // render.post.smaa.edge_detection = depth: the frame's depth goes with it; otherwise none is
   // read back (no extra work on the ordinary path).
   ImageF depth;
@@ -357,6 +382,22 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   // 1080p float image was 33 MB of peak RSS).
   if (!postActive(s.post) || postDone) return frame;
   return postPass().run(frame, s.post, want);  // render.post (post_pass.cpp)
+}
+
+// render.post.method = taa: the frame rasterized with this frame's jitter, read back with its
+// depth (sample 0's, as for SMAA's depth edges), then resolved against the history on the device
+// (gpu/taa_pass.hpp); the HUD after it.
+ImageF GpuRenderer::Impl::renderTaa(const Scene& scene, const RenderSettings& s) {
+  ImageF depth;
+  const ImageF frame = renderFrame(scene, taaFrameSettings(s), &depth);
+  RenderSettings centred = s;
+  centred.jitter = glm::vec2(0.0f);
+  const ViewSetup view = resolveView(scene, centred);
+  const TaaParams p = taaTracker.begin(view, s);
+  if (!taa) taa = std::make_unique<TaaPass>(*ctx, shaderDir, cacheDir);
+  ImageF out = taa->resolve(frame, depth, p);
+  taaTracker.end(view, s);
+  return s.post.overlay ? postPass().run(out, s.post) : out;
 }
 
 void GpuRenderer::Impl::checkSupported(const RenderSettings& s) const {
@@ -474,6 +515,36 @@ void GpuRenderer::Impl::prepareEnvironment(FrameWork& f, const Scene& scene,
   envSource = f.envMap;
 }
 
+void GpuRenderer::Impl::prepareIbl(FrameWork& f, const RenderSettings& s) {
+  const EnvironmentSettings& es = s.environment;
+  f.useIbl = s.shading == ShadingModel::Pbr && es.lighting.enabled && es.map != nullptr;
+  if (!f.useIbl) return;
+  const IblSettings& k = es.lighting;
+  if (iblSource == es.map && iblSameBake(iblKey, k)) return;
+  // Another map object (a reload, another scene file): the same texels keep the bake.
+  const uint64_t hash = iblBakeKey(*es.map, k);
+  if (iblHash != 0 && hash == iblHash) {
+    iblSource = es.map;
+    iblKey = k;
+    return;
+  }
+  finishAll();  // a frame in flight may still read the old maps
+  { GpuIblImages old = std::move(iblImages); }
+  iblSource.reset();
+  if (!iblBake) iblBake = std::make_unique<IblBake>(*ctx, shaderDir, cacheDir);
+  // Baked on the device by compute shaders and kept there (docs/techniques/
+  // image-based-lighting.md); only the 9 SH coefficients are read by the host, into FrameData.
+  std::vector<Buffer> staging;
+  ctx->submitNow([&](VkCommandBuffer cmd) {
+    iblImages = iblBake->record(cmd, *es.map, k, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, staging);
+  });
+  iblBake->resetSets();
+  { GpuEnvironment input = std::move(iblImages.input); }  // the upload is no longer read
+  iblSource = es.map;
+  iblKey = k;
+  iblHash = hash;
+}
+
 void GpuRenderer::Impl::prepareProbes(FrameWork& f, const RenderSettings& s) {
   // Each capture (core/probe.hpp) uploaded as a cube with its blit chain (read back from the six
   // face renders and uploaded again: the faces come from GpuRenderer::render like any image);
@@ -565,7 +636,7 @@ SetBindings GpuRenderer::Impl::bindings(FrameWork& f, VkCommandBuffer cmd) {
     b.lightmap[k + 1].imageView = img->view.get();
   }
   // The special maps of each set's material, baked on the CPU (or the dummies).
-  for (const auto& [slot, sm, emissive, metalRough, occlusion] : plan.setKeys)
+  for (const auto& [slot, sm, emissive, metalRough, occlusion, height] : plan.setKeys)
     b.special.push_back(sm < 0
                             ? &specialDummies
                             : &textures.special(*ctx, cmd, *plan.specialOf.at(sm), f.uploads,
@@ -577,6 +648,13 @@ SetBindings GpuRenderer::Impl::bindings(FrameWork& f, VkCommandBuffer cmd) {
       VkDescriptorImageInfo{
           f.useEnv && f.envMap->type == EnvMapType::LatLong ? envRepeatU.get() : envClamp.get(),
           f.useEnv ? envImage.arrayView() : envDummyFlat.view.get(), ro}};
+  b.ibl = {
+      VkDescriptorImageInfo{
+          envClamp.get(), f.useIbl ? iblImages.irradiance.view.get() : envDummyCube.view.get(), ro},
+      VkDescriptorImageInfo{envClamp.get(),
+                            f.useIbl ? iblImages.specular.view.get() : envDummyCube.view.get(), ro},
+      VkDescriptorImageInfo{envClamp.get(),
+                            f.useIbl ? iblImages.lut.view.get() : envDummyFlat.view.get(), ro}};
   for (size_t k = 0; k < f.order.size(); ++k) {
     if (f.probeOfDraw[k] < 0) continue;
     const GpuEnvironment& pe = f.probeImages[static_cast<size_t>(f.probeOfDraw[k])];
@@ -654,12 +732,16 @@ void GpuRenderer::Impl::prepareFrame(FrameWork& f, const Scene& scene, const Ren
   // 2. What the device already holds: textures, environment, probes.
   prepareTextures(f, scene, s);
   prepareEnvironment(f, scene, s);
+  prepareIbl(f, s);
   prepareProbes(f, s);
   // 3. The shader data, the geometry buffers (kept while unchanged; a frame in flight may read
   //    the old ones, so it completes first), the draw calls.
   f.draws = buildDrawData(scene, f.items, f.order, f.plan, f.geometry, s,
                           f.useEnv ? f.envMap.get() : nullptr, f.probeOfDraw);
   f.frame = buildFrameData(f.view, s, pass, f.useEnv ? f.envMap.get() : nullptr, envImage.levels);
+  if (f.useIbl)
+    setIblFrameData(f.frame, s.environment.lighting, iblImages.specularLevels,
+                    static_cast<const glm::vec4*>(iblImages.sh.mapped));
   const uint64_t geometryHash = GeometryBuffers::hashOf(f.geometry);
   if (!geometry.holds(geometryHash)) {
     finishAll();
@@ -837,7 +919,7 @@ bool GpuRenderer::Impl::asyncEligible(const RenderSettings& s) const {
   // probe captures) or needing the depth on the host (SMAA depth edges) are rendered whole.
   return s.aa.method != AaMethod::Fsaa &&
          locationsPath(s.aa, ctx->caps(), "") != LocationsPath::Emulated && !probesWanted(s) &&
-         !smaaNeedsDepth(s.post);
+         !smaaNeedsDepth(s.post) && s.post.method != PostMethod::Taa;
 }
 
 uint64_t GpuRenderer::Impl::submitFrame(const Scene& scene, const RenderSettings& s,
@@ -986,8 +1068,13 @@ void GpuRenderer::Impl::releaseCaches() {
   }
   textures.clear();  // each configuration's first frame uploads its textures again
   geometry.release();
+  taa.reset();
+  taaTracker.reset();
   { GpuEnvironment old = std::move(envImage); }  // handles before memory
   envSource.reset();
+  { GpuIblImages old = std::move(iblImages); }
+  iblSource.reset();
+  iblHash = 0;
 }
 
 void GpuRenderer::Impl::reloadShaders() {
@@ -997,6 +1084,8 @@ void GpuRenderer::Impl::reloadShaders() {
   MOIRE_VK_CHECK(vkDeviceWaitIdle(ctx->device()));
   pipes->reload();
   for (FrameSlot& slot : slots) slot.post.reset();
+  taa.reset();  // its history goes with it: the next TAA frame starts a new one
+  taaTracker.reset();
   mips.reset();
   textures.clear();  // chains made by the old mip compute shader
 }

@@ -32,8 +32,9 @@ struct GpuOptions {
 // takePassTimes. Passes: "submission" (whole command buffers), "texture upload",
 // "mip generation", "geometry", "resolve", "readback" (absent when render.post runs on the
 // device image), "post input" (the frame copied into the post pass on the device) or "post
-// upload" (from the host), "fxaa", "smaa", "overlay", "post readback", "display" (a frame in
-// flight without readback copied into the presenter's image), "envmap conversion".
+// upload" (from the host), "fxaa", "smaa", "overlay", "post readback", "taa upload", "taa",
+// "taa readback" (render.post.method = taa), "display" (a frame in flight without readback
+// copied into the presenter's image), "envmap conversion".
 struct GpuPassTime {
   std::string pass;
   double ms = 0.0;
@@ -64,7 +65,7 @@ class GpuRenderer : public Renderer {
   // for the frame two submissions back, whose slot it reuses (two frames in flight). With
   // `readback`, waitFrame returns the frame's pixels (render()'s image, post pass included);
   // without, the frame stays on the device (waitFrame returns an empty image). Frames made on
-  // the host from several renders (FSAA, emulated sample locations, probe captures, SMAA depth
+  // the host from several renders (FSAA, emulated sample locations, probe captures, TAA, SMAA depth
   // edges) or rendered in bands are rendered before submitFrame returns. waitFrame throws
   // std::invalid_argument for a frame that is no longer kept (only the last two are).
   // render() waits for every frame in flight first. Frames in flight are timed like renders:

@@ -99,6 +99,9 @@ MaterialPlan planMaterials(const Scene& scene, const std::vector<DrawItem>& item
         extraSlot(c, pbr && !m.unlit, m.metallicRoughnessTexture, "metallic-roughness"));
     plan.drawOcclusionSlot.push_back(
         extraSlot(c, pbr && !m.unlit, m.occlusionTexture, "occlusion"));
+    TextureRef height;  // relief mapping's height map (its UNORM twin)
+    height.texture = m.relief.heightTexture;
+    plan.drawHeightSlot.push_back(extraSlot(c, m.relief.enabled(), height, "relief height"));
   }
   std::map<MaterialPlan::SetKey, uint32_t> setOf;
   for (size_t k = 0; k < order.size(); ++k) {
@@ -106,8 +109,9 @@ MaterialPlan planMaterials(const Scene& scene, const std::vector<DrawItem>& item
     const Material& m = materialOf(scene, p);
     const int sm = m.special.mode != SpecialMode::None ? p.material : -1;
     if (sm >= 0) plan.specialOf[sm] = &m.special;
-    const MaterialPlan::SetKey key{plan.drawSlot[k], sm, plan.drawEmissiveSlot[k],
-                                   plan.drawMetalRoughSlot[k], plan.drawOcclusionSlot[k]};
+    const MaterialPlan::SetKey key{plan.drawSlot[k],          sm,
+                                   plan.drawEmissiveSlot[k],  plan.drawMetalRoughSlot[k],
+                                   plan.drawOcclusionSlot[k], plan.drawHeightSlot[k]};
     auto [pos, added] = setOf.emplace(key, static_cast<uint32_t>(plan.setKeys.size()));
     if (added) plan.setKeys.push_back(key);
     plan.drawSet.push_back(pos->second);
@@ -123,8 +127,8 @@ OwnedDescriptorPool createFramePool(VkContext& ctx, uint32_t materialSets, uint3
       {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
       {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
       // base colour, 1D, 3D, light map, the two environment views, emissive, metallic-roughness,
-      // occlusion
-      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 9 * (materialSets + probeSets)}};
+      // occlusion, height; and set 0's three image-based-lighting maps
+      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 10 * (materialSets + probeSets) + 3}};
   VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pci.maxSets = 1 + materialSets + probeSets;
   pci.poolSizeCount = 3;
@@ -182,6 +186,9 @@ std::vector<VkDescriptorSet> writeFrameSets(VkDevice dev, VkDescriptorPool pool,
   w.buffer(sets[0], MOIRE_BINDING_FRAME_UBO, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, &ubo);
   w.buffer(sets[0], MOIRE_BINDING_DRAW_SSBO, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &ssbo);
   w.buffer(sets[0], MOIRE_BINDING_DISTORTION_SSBO, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &heat);
+  w.image(sets[0], MOIRE_BINDING_IBL_IRRADIANCE, &b.ibl[0]);
+  w.image(sets[0], MOIRE_BINDING_IBL_SPECULAR, &b.ibl[1]);
+  w.image(sets[0], MOIRE_BINDING_IBL_LUT, &b.ibl[2]);
   // Bindings 1 and 2 (special maps) of every set: the material's images or the dummies.
   std::vector<VkDescriptorImageInfo> special(2 * nSets);
   for (size_t j = 0; j < nSets; ++j) {
@@ -198,6 +205,7 @@ std::vector<VkDescriptorSet> writeFrameSets(VkDevice dev, VkDescriptorPool pool,
     w.image(set, MOIRE_BINDING_EMISSIVE, &b.baseColor[plan.setKeys[j].emissive]);
     w.image(set, MOIRE_BINDING_METAL_ROUGH, &b.baseColor[plan.setKeys[j].metalRough]);
     w.image(set, MOIRE_BINDING_OCCLUSION, &b.baseColor[plan.setKeys[j].occlusion]);
+    w.image(set, MOIRE_BINDING_HEIGHT, &b.baseColor[plan.setKeys[j].height]);
     w.image(set, MOIRE_BINDING_TEX1D, &special[2 * j]);
     w.image(set, MOIRE_BINDING_TEX3D, &special[2 * j + 1]);
     w.image(set, MOIRE_BINDING_LIGHTMAP, &b.lightmap[slot]);
@@ -215,6 +223,7 @@ std::vector<VkDescriptorSet> writeFrameSets(VkDevice dev, VkDescriptorPool pool,
     w.image(set, MOIRE_BINDING_EMISSIVE, &b.baseColor[plan.drawEmissiveSlot[k]]);
     w.image(set, MOIRE_BINDING_METAL_ROUGH, &b.baseColor[plan.drawMetalRoughSlot[k]]);
     w.image(set, MOIRE_BINDING_OCCLUSION, &b.baseColor[plan.drawOcclusionSlot[k]]);
+    w.image(set, MOIRE_BINDING_HEIGHT, &b.baseColor[plan.drawHeightSlot[k]]);
     w.image(set, MOIRE_BINDING_LIGHTMAP, &b.lightmap[plan.drawSlot[k]]);
     w.image(set, MOIRE_BINDING_TEX1D, &special[2 * plan.drawSet[k]]);
     w.image(set, MOIRE_BINDING_TEX3D, &special[2 * plan.drawSet[k] + 1]);

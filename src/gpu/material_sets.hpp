@@ -30,6 +30,7 @@ struct MaterialPlan {
   std::vector<size_t> drawEmissiveSlot;         // per draw k: its emissive texture's slot (0: none)
   std::vector<size_t> drawMetalRoughSlot;       // per draw k: render.shading = pbr's texture slot
   std::vector<size_t> drawOcclusionSlot;        // per draw k: render.shading = pbr's occlusion
+  std::vector<size_t> drawHeightSlot;           // per draw k: relief mapping's height map
   // One set per (texture slot, material with a special block or -1, emissive slot): the special
   // maps' 1D / 3D images are per material.
   struct SetKey {
@@ -38,6 +39,7 @@ struct MaterialPlan {
     size_t emissive = 0;
     size_t metalRough = 0;
     size_t occlusion = 0;
+    size_t height = 0;
     auto operator<=>(const SetKey&) const = default;
   };
   std::vector<SetKey> setKeys;
@@ -62,6 +64,8 @@ struct SetBindings {
   std::vector<const SpecialTextures*> special;
   // The environment's cube view and 2D-array view (placeholders where unused).
   std::array<VkDescriptorImageInfo, 2> env{};
+  // render.environment.lighting's irradiance cube, specular cube and table (set 0).
+  std::array<VkDescriptorImageInfo, 3> ibl{};
   // Draws with a probe cube (render.environment.source = probe) get sets of their own, in
   // order after the material sets: per probe set, its draw k and the cube's two views.
   struct Probe {

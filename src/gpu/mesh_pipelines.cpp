@@ -28,6 +28,16 @@ uint32_t slotVariant(float textured, const glm::uvec4& mode, uint32_t variant) {
   return (variant & filterMask) == mine ? variant : variant & ~filterMask;
 }
 
+// Relief mapping: the method, shadow and silhouette compiled in (constant_ids 20-23).
+uint32_t reliefVariant(const DrawData& d) {
+  if (d.reliefMode.x == 0u) return 0u;
+  uint32_t v = kVarRelief;
+  if (d.reliefMode.x == 2u) v |= kVarReliefPom;
+  if (d.reliefMode.y != 0u) v |= kVarReliefShadow;
+  if (d.reliefMode.z != 0u) v |= kVarReliefSilhouette;
+  return v;
+}
+
 }  // namespace
 
 uint32_t drawVariant(const DrawData& d) {
@@ -53,7 +63,7 @@ uint32_t drawVariant(const DrawData& d) {
     variant = slotVariant(d.occlusionMode.w != 0u ? 1.0f : 0.0f, d.occlusionMode, variant);
   }
   if (d.procedural.x != MOIRE_PROC_NONE) variant |= kVarProcedural;
-  return variant;
+  return variant | reliefVariant(d);
 }
 
 void attachMixedSamples(VkContext& ctx, int samples, int colorSamples, MixedSampleState& mixed,
@@ -110,8 +120,10 @@ void MeshPipelines::reload() {
   vert_ = std::move(v);
   frag_ = std::move(f);
   fragSpirv_ = std::move(fs);
-  fragPerSample_ = OwnedShaderModule{};
-  fragPerSampleSpirv_.clear();
+  for (int i = 1; i < 4; ++i) {
+    fragVariant_[i] = OwnedShaderModule{};
+    fragVariantSpirv_[i].clear();
+  }
   if (bv) bgVert_ = std::move(bv);
   if (bf) bgFrag_ = std::move(bf);
   pipelines_.clear();
@@ -119,15 +131,33 @@ void MeshPipelines::reload() {
   frozen_.clear();
 }
 
-VkShaderModule MeshPipelines::frozenFrag(bool perSample,
+VkShaderModule MeshPipelines::fragModule(int which) {
+  if (which == 0) return frag_.get();
+  if (!fragVariant_[which]) {
+    // Separate modules: any static use of SampleId forces sample shading (spec "Sample
+    // Shading"), and a static write of FragDepth gives the module DepthReplacing, which costs
+    // every draw llvmpipe's early depth test, whether or not a specialization removes the write.
+    const std::string preamble = std::string((which & 1) ? "#define MOIRE_PER_SAMPLE 1\n" : "") +
+                                 ((which & 2) ? "#define MOIRE_RELIEF 1\n" : "");
+    fragVariantSpirv_[which] =
+        loadShaderSpirv(shaderDir_, cacheDir_, "mesh.frag", ShaderStage::Fragment, preamble);
+    fragVariant_[which] =
+        createShaderModule(ctx_, fragVariantSpirv_[which],
+                           (which & 2) ? "mesh.frag (relief)" : "mesh.frag (per sample)");
+  }
+  return fragVariant_[which].get();
+}
+
+VkShaderModule MeshPipelines::frozenFrag(int which,
                                          const std::vector<std::pair<uint32_t, uint32_t>>& v) {
-  std::vector<uint32_t> key{perSample ? 1u : 0u};
+  std::vector<uint32_t> key{static_cast<uint32_t>(which)};
   for (const auto& [id, value] : v) key.insert(key.end(), {id, value});
   OwnedShaderModule& m = frozen_[key];
   // From the SPIR-V of the modules in use: a shader file edited since is not read here.
   if (!m)
     m = createShaderModule(
-        ctx_, freezeSpecialization(perSample ? fragPerSampleSpirv_ : fragSpirv_, v, cacheDir_),
+        ctx_,
+        freezeSpecialization(which == 0 ? fragSpirv_ : fragVariantSpirv_[which], v, cacheDir_),
         "mesh.frag (frozen)");
   return m.get();
 }
@@ -161,9 +191,10 @@ namespace {
 // mesh.frag's specialization constants (spec "Specialization Constants"): constant_id 0
 // kShaderPaths, 1 kAtCentre, 13 kLightmap, 11 kMapping, 10 kEnv, 12 kSpecial (VkBool32 each),
 // 14 kShaderFilter (uint32; 15: run-time dispatch), 2 kCentroid, 15 kAlphaMask, 16 kAffine,
-// 17 kEmissive, 18 kPbr, 19 kProcedural.
+// 17 kEmissive, 18 kPbr, 19 kProcedural, 20 kRelief, 21 kReliefPom, 22 kReliefShadow,
+// 23 kReliefSilhouette.
 struct FragSpecialization {
-  static constexpr uint32_t kCount = 13;
+  static constexpr uint32_t kCount = 17;
   uint32_t values[kCount];
   VkSpecializationMapEntry entries[kCount];
   VkSpecializationInfo info{};
@@ -182,9 +213,14 @@ struct FragSpecialization {
                                 on(kVarAffine),
                                 on(kVarEmissive),
                                 on(kVarPbr),
-                                on(kVarProcedural)};
+                                on(kVarProcedural),
+                                on(kVarRelief),
+                                on(kVarReliefPom),
+                                on(kVarReliefShadow),
+                                on(kVarReliefSilhouette)};
     static_assert(sizeof(VkBool32) == sizeof(uint32_t));
-    constexpr uint32_t ids[kCount] = {0, 1, 13, 11, 10, 12, 14, 2, 15, 16, 17, 18, 19};
+    constexpr uint32_t ids[kCount] = {0,  1,  13, 11, 10, 12, 14, 2, 15,
+                                      16, 17, 18, 19, 20, 21, 22, 23};
     for (uint32_t i = 0; i < kCount; ++i) {
       values[i] = v[i];
       entries[i] = {ids[i], i * 4u, 4u};
@@ -262,11 +298,9 @@ OwnedPipeline MeshPipelines::make(const MeshPipeKey& key, BlendKind kind, uint32
   // lavapipe takes the centre for every sample, which makes the N shadings identical.
   const bool perSample = key.minSampleShading > 0.0f &&
                          std::ceil(static_cast<float>(key.samples) * key.minSampleShading) > 1.0f;
-  if (perSample && !fragPerSample_) {
-    fragPerSampleSpirv_ = loadShaderSpirv(shaderDir_, cacheDir_, "mesh.frag", ShaderStage::Fragment,
-                                          "#define MOIRE_PER_SAMPLE 1\n");
-    fragPerSample_ = createShaderModule(ctx_, fragPerSampleSpirv_, "mesh.frag (per sample)");
-  }
+  // Relief mapping writes FragDepth: its own module (fragModule).
+  const int which = (perSample ? 1 : 0) | ((variant & kVarRelief) != 0u ? 2 : 0);
+  fragModule(which);
   const FragSpecialization spec(key, variant);
   VkPipelineShaderStageCreateInfo stages[2]{};
   stages[0].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
@@ -275,7 +309,7 @@ OwnedPipeline MeshPipelines::make(const MeshPipeKey& key, BlendKind kind, uint32
   stages[0].pName = "main";
   stages[1] = stages[0];
   stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-  stages[1].module = perSample ? fragPerSample_.get() : frag_.get();
+  stages[1].module = fragModule(which);
   stages[1].pSpecializationInfo = &spec.info;
   static const bool freeze = [] {
     const char* e = std::getenv("MOIRE_SPEC_FREEZE");
@@ -285,23 +319,24 @@ OwnedPipeline MeshPipelines::make(const MeshPipeKey& key, BlendKind kind, uint32
     std::vector<std::pair<uint32_t, uint32_t>> values;
     for (uint32_t i = 0; i < FragSpecialization::kCount; ++i)
       values.emplace_back(spec.entries[i].constantID, spec.values[i]);
-    stages[1].module = frozenFrag(perSample, values);
+    stages[1].module = frozenFrag(which, values);
     stages[1].pSpecializationInfo = nullptr;
   }
 
   const VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
-  const VkVertexInputAttributeDescription attrs[5] = {
+  const VkVertexInputAttributeDescription attrs[6] = {
       {MOIRE_LOC_POSITION, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
       {MOIRE_LOC_NORMAL, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
       {MOIRE_LOC_UV0, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv0)},
       {MOIRE_LOC_UV1, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv1)},
       {MOIRE_LOC_COLOR, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(Vertex, color)},
+      {MOIRE_LOC_TANGENT, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(Vertex, tangent)},
   };
   VkPipelineVertexInputStateCreateInfo vi{
       VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
   vi.vertexBindingDescriptionCount = 1;
   vi.pVertexBindingDescriptions = &binding;
-  vi.vertexAttributeDescriptionCount = 5;
+  vi.vertexAttributeDescriptionCount = 6;
   vi.pVertexAttributeDescriptions = attrs;
   VkPipelineInputAssemblyStateCreateInfo ia{
       VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};

@@ -2,6 +2,7 @@
 // The pipeline cache of the geometry pass: mesh.vert / mesh.frag pipelines by the frame's
 // multisample state (MeshPipeKey) and the draw's shader variant, and the environment
 // background's full-screen pipelines; each made on first use and kept until the shaders change.
+#include <array>
 #include <compare>
 #include <map>
 #include <string>
@@ -38,6 +39,13 @@ enum Variant : uint32_t {
   kVarEmissive = 1024u,    // constant_id 17: emissive materials
   kVarPbr = 2048u,         // constant_id 18: render.shading = pbr
   kVarProcedural = 4096u,  // constant_id 19: procedural textures (procedural_texture.glsl)
+  // Relief mapping (relief.glsl): constant_id 20, and the mesh.frag module with MOIRE_RELIEF
+  // (it writes FragDepth); 21 pom instead of binary refinement, 22 self-shadowing, 23 the
+  // silhouette discard.
+  kVarRelief = 8192u,
+  kVarReliefPom = 16384u,
+  kVarReliefShadow = 32768u,
+  kVarReliefSilhouette = 65536u,
 };
 // Bits 5-7: the shader filter (moire::TextureFilter + 1) that mesh.frag's kShaderFilter
 // (constant_id 14) compiles in alone; 0: chosen per draw at run time (the other filters'
@@ -88,17 +96,19 @@ class MeshPipelines {
   std::string shaderDir_, cacheDir_;
   VkPipelineLayout layout_;
   OwnedShaderModule vert_, frag_;
-  // mesh.frag with MOIRE_PER_SAMPLE: inputs at gl_SampleID's position, for sample shading (made
-  // on first use; a separate module because any static use of SampleId forces sample shading,
-  // spec "Sample Shading").
-  OwnedShaderModule fragPerSample_;
+  // mesh.frag's other modules, made on first use, by `which`: bit 0 MOIRE_PER_SAMPLE (inputs at
+  // gl_SampleID's position, for sample shading), bit 1 MOIRE_RELIEF (writes FragDepth); 0 is
+  // frag_.
+  VkShaderModule fragModule(int which);
+  std::array<OwnedShaderModule, 4> fragVariant_;
+  std::array<std::vector<uint32_t>, 4> fragVariantSpirv_;
   OwnedShaderModule bgVert_, bgFrag_;
   // mesh.frag with a pipeline's specialization constants frozen into it (gpu/spec_freeze.hpp),
-  // by [per-sample, the constants' values]; $MOIRE_SPEC_FREEZE=0 passes them as a
+  // by [which module, the constants' values]; $MOIRE_SPEC_FREEZE=0 passes them as a
   // VkSpecializationInfo instead.
-  VkShaderModule frozenFrag(bool perSample, const std::vector<std::pair<uint32_t, uint32_t>>& v);
+  VkShaderModule frozenFrag(int which, const std::vector<std::pair<uint32_t, uint32_t>>& v);
   std::map<std::vector<uint32_t>, OwnedShaderModule> frozen_;
-  std::vector<uint32_t> fragSpirv_, fragPerSampleSpirv_;  // the SPIR-V of frag_, fragPerSample_
+  std::vector<uint32_t> fragSpirv_;  // the SPIR-V of frag_
   std::map<MeshPipeKey, Set> pipelines_;
   std::map<std::tuple<int, int, VkFormat>, OwnedPipeline> background_;
 };

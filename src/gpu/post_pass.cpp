@@ -74,17 +74,7 @@ struct PostPass::Impl {
   }
 
   OwnedPipeline makePipeline(VkShaderModule module, const char* name) {
-    VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-    ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    ci.stage.module = module;
-    ci.stage.pName = "main";
-    ci.layout = layout.get();
-    VkPipeline raw = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(
-        vkCreateComputePipelines(ctx.device(), ctx.pipelineCache(), 1, &ci, nullptr, &raw));
-    ctx.name(VK_OBJECT_TYPE_PIPELINE, raw, name);
-    return OwnedPipeline(ctx.device(), raw);
+    return createComputePipeline(ctx, layout.get(), module, name);
   }
 
   // The depth attachment (the edge marks) in one FXAA pipeline: absent, present but unused,

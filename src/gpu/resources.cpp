@@ -87,6 +87,21 @@ GpuImage createImage(VkContext& ctx, const ImageDesc& d, const std::string& name
   return img;
 }
 
+OwnedPipeline createComputePipeline(VkContext& ctx, VkPipelineLayout layout, VkShaderModule module,
+                                    const std::string& name) {
+  VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  ci.stage.module = module;
+  ci.stage.pName = "main";
+  ci.layout = layout;
+  VkPipeline raw = VK_NULL_HANDLE;
+  MOIRE_VK_CHECK(
+      vkCreateComputePipelines(ctx.device(), ctx.pipelineCache(), 1, &ci, nullptr, &raw));
+  ctx.name(VK_OBJECT_TYPE_PIPELINE, raw, name);
+  return OwnedPipeline(ctx.device(), raw);
+}
+
 PassLayout createPassLayout(VkContext& ctx,
                             const std::vector<std::pair<uint32_t, VkDescriptorType>>& bindings,
                             uint32_t pushSize, const std::string& name, VkShaderStageFlags stages) {

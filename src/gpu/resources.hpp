@@ -95,6 +95,11 @@ GpuImage recordTextureUpload(VkContext& ctx, VkCommandBuffer cmd, const Image& i
                              const std::string& name, MipCompute* compute = nullptr,
                              MipFilter filter = MipFilter::Box);
 
+// A compute pipeline of `module`'s "main" with `layout`, through the context's pipeline cache,
+// named `name` (the post pass, TAA, the IBL bake).
+OwnedPipeline createComputePipeline(VkContext& ctx, VkPipelineLayout layout, VkShaderModule module,
+                                    const std::string& name);
+
 // A pass's layouts: one descriptor set with `bindings` (binding number, type; each one
 // descriptor visible to `stages`) and `pushSize` bytes of push constants for `stages`: the
 // compute passes, and the full-screen fragment passes (FXAA, the viewer's composite).

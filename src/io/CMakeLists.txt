@@ -35,5 +35,6 @@ target_sources(moire_io PRIVATE emissive_block.cpp)  # materials: the emissive b
 target_sources(moire_io PRIVATE mapping_block.cpp)  # material block `mapping`
 target_sources(moire_io PRIVATE special_block.cpp)  # the material block `special`
 target_sources(moire_io PRIVATE procedural_block.cpp)  # the material block `procedural`
+target_sources(moire_io PRIVATE relief_block.cpp)  # the material block `relief`
 # moire check: the manifest, tolerances, the JUnit and HTML reports.
 target_sources(moire_io PRIVATE check_manifest.cpp tolerance.cpp junit_report.cpp html_report.cpp)

@@ -26,6 +26,7 @@
 
 #include "core/error.hpp"
 #include "core/limits.hpp"
+#include "core/tangents.hpp"
 #include "io/base64.hpp"
 #include "io/emissive_block.hpp"
 #include "io/field_schema.hpp"
@@ -34,6 +35,7 @@
 #include "io/mapping_block.hpp"
 #include "io/procedural_block.hpp"
 #include "io/reflection_block.hpp"
+#include "io/relief_block.hpp"
 #include "io/scene_file.hpp"
 #include "io/special_block.hpp"
 
@@ -936,6 +938,8 @@ void checkAttributeComponents(const tg::Model& m, const tg::Primitive& src, cons
                       : "float or normalized unsigned byte/short");
   require("COLOR_0", FloatOrNormUnsigned, FloatOrNormUnsigned,
           "float or normalized unsigned byte/short");
+  require("TANGENT", FloatOnly, NormSigned,
+          quantized ? "float or normalized signed byte/short" : "float");
 }
 
 // Converts one primitive; false when it is skipped (not triangles, or no positions).
@@ -985,6 +989,11 @@ bool convertPrimitive(const tg::Model& m, const tg::Primitive& src, const std::s
   const AccessorData uv0 = optional("TEXCOORD_0", {TINYGLTF_TYPE_VEC2});
   const AccessorData uv1 = optional("TEXCOORD_1", {TINYGLTF_TYPE_VEC2});
   const AccessorData col = optional("COLOR_0", {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4});
+  // 3.7.2.1 TANGENT: VEC4, xyz a unit vector, w = +1 or -1 the bitangent's sign.
+  const AccessorData tan = optional("TANGENT", {TINYGLTF_TYPE_VEC4});
+  for (size_t i = 0; i < tan.v.size(); ++i)
+    if (!std::isfinite(tan.v[i]))
+      ctx.fail(af + "TANGENT", "vertex " + std::to_string(i / 4) + " has a non-finite tangent");
 
   std::vector<Vertex> verts(n);
   for (size_t i = 0; i < n; ++i) {
@@ -993,6 +1002,9 @@ bool convertPrimitive(const tg::Model& m, const tg::Primitive& src, const std::s
     if (nrm.count) v.normal = glm::vec3(nrm.v[i * 3], nrm.v[i * 3 + 1], nrm.v[i * 3 + 2]);
     if (uv0.count) v.uv0 = glm::vec2(uv0.v[i * 2], uv0.v[i * 2 + 1]);
     if (uv1.count) v.uv1 = glm::vec2(uv1.v[i * 2], uv1.v[i * 2 + 1]);
+    if (tan.count)  // w's sign only: a w that is not exactly +-1 is read as its sign
+      v.tangent = glm::vec4(tan.v[i * 4], tan.v[i * 4 + 1], tan.v[i * 4 + 2],
+                            tan.v[i * 4 + 3] < 0.0 ? -1.0 : 1.0);
     if (col.count) {
       const auto c = static_cast<size_t>(col.comps);
       v.color = glm::vec4(col.v[i * c], col.v[i * c + 1], col.v[i * c + 2],
@@ -1048,6 +1060,7 @@ bool convertPrimitive(const tg::Model& m, const tg::Primitive& src, const std::s
     }
   }
   for (const Vertex& v : dst.vertices) dst.bounds.extend(v.position);
+  dst.hasTangents = tan.count > 0;
   return true;
 }
 
@@ -1331,6 +1344,19 @@ Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t ind
     mat.special = parseSpecialBlock(it->second.value, it->second.file, it->second.field);
   if (auto it = blocks.find("procedural"); it != blocks.end())
     mat.procedural = parseProceduralBlock(it->second.value, it->second.file, it->second.field);
+  if (auto it = blocks.find("relief"); it != blocks.end()) {
+    mat.relief = parseReliefBlock(it->second.value, it->second.file, it->second.field);
+    // The height map must be one of the glTF's textures, with an image (3.8, 5.29).
+    const int t = mat.relief.heightTexture;
+    if (mat.relief.enabled() && (static_cast<size_t>(t) >= m.textures.size() ||
+                                 m.textures[static_cast<size_t>(t)].source < 0))
+      throw InputError(
+          it->second.file, it->second.field + ".height_texture",
+          "texture " + std::to_string(t) +
+              (static_cast<size_t>(t) >= m.textures.size()
+                   ? " does not exist (the glTF has " + std::to_string(m.textures.size()) + ")"
+                   : " has no image"));
+  }
   return mat;
 }
 
@@ -1656,6 +1682,9 @@ Scene convertModel(const tg::Model& m, const Context& ctx) {
       if (ref->valid() && scene.textures[static_cast<size_t>(ref->texture)].image < 0) *ref = {};
     for (TextureRef* ref : {&mat.metallicRoughnessTexture, &mat.occlusionTexture})
       if (ref->valid()) ref->texture = unormTwin(scene, ref->texture, twins);
+    // The height map is data too (linear).
+    if (mat.relief.enabled())
+      mat.relief.heightTexture = unormTwin(scene, mat.relief.heightTexture, twins);
   }
   for (size_t i = 0; i < m.meshes.size(); ++i) {
     Mesh mesh;
@@ -1663,8 +1692,15 @@ Scene convertModel(const tg::Model& m, const Context& ctx) {
     for (size_t p = 0; p < m.meshes[i].primitives.size(); ++p) {
       Primitive prim;
       const std::string field = idx("meshes", i) + "." + idx("primitives", p);
-      if (convertPrimitive(m, m.meshes[i].primitives[p], field, ctx, prim))
-        mesh.primitives.push_back(std::move(prim));
+      if (!convertPrimitive(m, m.meshes[i].primitives[p], field, ctx, prim)) continue;
+      // Tangent frames where a material needs one and the asset gives none (core/tangents.hpp),
+      // over the texture coordinate the relief is marched in (the base colour's).
+      const Material& pm = materialOf(scene, prim);
+      if (!prim.hasTangents && pm.relief.enabled()) {
+        generateTangents(prim, pm.baseColorTexture.texCoord);
+        prim.hasTangents = true;
+      }
+      mesh.primitives.push_back(std::move(prim));
     }
     scene.meshes.push_back(std::move(mesh));
   }

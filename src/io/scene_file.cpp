@@ -18,6 +18,7 @@
 
 #include "core/error.hpp"
 #include "core/sample_patterns.hpp"
+#include "core/taa.hpp"
 #include "io/envmap_io.hpp"
 #include "io/field_schema.hpp"
 
@@ -206,6 +207,71 @@ std::vector<Entry> postFields() {
        "Show the edges SMAA detects instead of the image: left edges red, top edges green, both "
        "yellow, the rest dimmed.",
        [](S& f, J v) { f.settings.post.smaa.debugEdges = v.get<bool>(); }},
+      {"render.post.taa.sequence", Type::String, dflt("halton"), names<TaaSequence>(),
+       "TAA jitter sequence: Halton(2, 3) points 1..length, or the positions of "
+       "render.post.taa.pattern with length samples, one per frame (docs/techniques/taa.md).",
+       [](S& f, J v) { f.settings.post.taa.sequence = enumOf<TaaSequence>(v); }},
+      {"render.post.taa.length", Type::Int, dflt(8), closed(1, 256),
+       "Frames before the jitter sequence repeats.",
+       [](S& f, J v) { f.settings.post.taa.length = v.get<int>(); }},
+      {"render.post.taa.pattern", Type::String, dflt("rgss"), names<SamplePattern>(),
+       "sequence pattern: a render.aa.pattern (not custom) whose length positions are the jitter "
+       "sequence.",
+       [](S& f, J v) { f.settings.post.taa.pattern = enumOf<SamplePattern>(v); }},
+      {"render.post.taa.seed", Type::Int, dflt(1), atLeast(0),
+       "Seed of the random sequence patterns (n_rooks, jittered, poisson).",
+       [](S& f, J v) { f.settings.post.taa.seed = static_cast<uint32_t>(v.get<int>()); }},
+      {"render.post.taa.alpha", Type::Number, dflt(0.1), closed(0.01, 1),
+       "Weight of the current frame in the exponential blend (out = mix(history, current, "
+       "alpha)); the first frame and rejected pixels take the current frame.",
+       [](S& f, J v) { f.settings.post.taa.alpha = v.get<float>(); }},
+      {"render.post.taa.clip", Type::String, dflt("variance"), names<TaaClip>(),
+       "How the history is held to the current 3x3 neighbourhood: clamp (per-channel min / max) "
+       "or variance (clip towards the centre of mean +- gamma sigma).",
+       [](S& f, J v) { f.settings.post.taa.clip = enumOf<TaaClip>(v); }},
+      {"render.post.taa.color_space", Type::String, dflt("ycocg"), names<TaaSpace>(),
+       "Colour space of the clamp / clip: rgb or ycocg.",
+       [](S& f, J v) { f.settings.post.taa.space = enumOf<TaaSpace>(v); }},
+      {"render.post.taa.gamma", Type::Number, dflt(1.0), above(0),
+       "clip variance: the box is mean +- gamma standard deviations.",
+       [](S& f, J v) { f.settings.post.taa.gamma = v.get<float>(); }},
+      {"render.post.taa.depth_tolerance", Type::Number, dflt(0.05), closed(0, 1),
+       "Disocclusion: the history is rejected when the reprojected depth lies outside the "
+       "previous depths of its 2x2 footprint by more than this fraction.",
+       [](S& f, J v) { f.settings.post.taa.depthTolerance = v.get<float>(); }},
+      {"render.post.taa.debug", Type::String, dflt("none"), names<TaaDebug>(),
+       "Show instead of the resolve: the reprojected history (history), the motion in pixels in "
+       "red / green (motion), or the rejected pixels in red (rejected).",
+       [](S& f, J v) { f.settings.post.taa.debug = enumOf<TaaDebug>(v); }},
+      {"render.camera_path.type", Type::String, dflt("none"), names<CameraPathType>(),
+       "How the look-at camera moves over the frames of `moire render --frames N`: none, orbit "
+       "(around center) or dolly (from -> to, looking at target).",
+       [](S& f, J v) { f.settings.cameraPath.type = enumOf<CameraPathType>(v); }},
+      {"render.camera_path.center", Type::Vec3, dflt({0.0, 0.0, 0.0}), any(),
+       "orbit: the point circled and looked at.",
+       [](S& f, J v) { f.settings.cameraPath.center = vec3(v); }},
+      {"render.camera_path.radius", Type::Number, dflt(3.0), above(0),
+       "orbit: horizontal distance of the eye from center.",
+       [](S& f, J v) { f.settings.cameraPath.radius = v.get<float>(); }},
+      {"render.camera_path.height", Type::Number, dflt(1.0), any(),
+       "orbit: eye height above center.",
+       [](S& f, J v) { f.settings.cameraPath.height = v.get<float>(); }},
+      {"render.camera_path.start_degrees", Type::Number, dflt(0.0), any(),
+       "orbit: azimuth of frame 0 (0: the eye on +z of center).",
+       [](S& f, J v) { f.settings.cameraPath.startDegrees = v.get<float>(); }},
+      {"render.camera_path.degrees_per_frame", Type::Number, dflt(1.0), any(),
+       "orbit: azimuth step per frame.",
+       [](S& f, J v) { f.settings.cameraPath.degreesPerFrame = v.get<float>(); }},
+      {"render.camera_path.from", Type::Vec3, dflt({0.0, 1.0, 4.0}), any(),
+       "dolly: the eye at frame 0.", [](S& f, J v) { f.settings.cameraPath.from = vec3(v); }},
+      {"render.camera_path.to", Type::Vec3, dflt({0.0, 1.0, 2.0}), any(),
+       "dolly: the eye at frame frames - 1 and after.",
+       [](S& f, J v) { f.settings.cameraPath.to = vec3(v); }},
+      {"render.camera_path.target", Type::Vec3, dflt({0.0, 0.0, 0.0}), any(),
+       "dolly: the point looked at.", [](S& f, J v) { f.settings.cameraPath.target = vec3(v); }},
+      {"render.camera_path.frames", Type::Int, dflt(16), atLeast(1),
+       "dolly: frames from `from` to `to`.",
+       [](S& f, J v) { f.settings.cameraPath.frames = v.get<int>(); }},
       {"render.post.overlay", Type::Bool, dflt(false), any(),
        "A HUD label naming the post method, composited after the AA pass so it is not blurred.",
        [](S& f, J v) { f.settings.post.overlay = v.get<bool>(); }},
@@ -329,6 +395,41 @@ std::vector<Entry> environmentFields() {
        "spec's face selection written out in the shader, then a 2D fetch clamped at each face's "
        "edges: shows the math, seams visible when blurred).",
        [](S& f, J v) { f.settings.environment.cubeLookup = enumOf<CubeLookup>(v); }},
+      // render.environment.lighting (docs/techniques/image-based-lighting.md).
+      {"render.environment.lighting.enabled", Type::Bool, dflt(false), any(),
+       "Light render.shading = pbr materials with the environment: diffuse irradiance and "
+       "GGX-prefiltered specular with the split-sum table, baked from render.environment.map on "
+       "each path; replaces light.ambient's constant term (the directional light stays).",
+       [](S& f, J v) { f.settings.environment.lighting.enabled = v.get<bool>(); }},
+      {"render.environment.lighting.intensity", Type::Number, dflt(1.0), nonNegative(),
+       "Multiplies the precomputed lighting (linear).",
+       [](S& f, J v) { f.settings.environment.lighting.intensity = v.get<float>(); }},
+      {"render.environment.lighting.rotation", Type::Number, dflt(0.0), any(),
+       "Turns the environment about +y by this many degrees (right-handed) for the lighting.",
+       [](S& f, J v) { f.settings.environment.lighting.rotationDeg = v.get<float>(); }},
+      {"render.environment.lighting.irradiance", Type::String, dflt("sh9"), names<IrradianceMode>(),
+       "The diffuse term's irradiance: sh9 (9 spherical-harmonic coefficients, Ramamoorthi & "
+       "Hanrahan 2001) or cube (the irradiance cube map, an exact quadrature).",
+       [](S& f, J v) { f.settings.environment.lighting.irradiance = enumOf<IrradianceMode>(v); }},
+      {"render.environment.lighting.source_size", Type::Int, dflt(128), closed(1, 2048),
+       "Face size of the source cube the map is resampled to (a power of two).",
+       [](S& f, J v) { f.settings.environment.lighting.sourceSize = v.get<int>(); }},
+      {"render.environment.lighting.irradiance_size", Type::Int, dflt(32), closed(1, 256),
+       "Face size of the irradiance cube (a power of two).",
+       [](S& f, J v) { f.settings.environment.lighting.irradianceSize = v.get<int>(); }},
+      {"render.environment.lighting.specular_size", Type::Int, dflt(128), closed(4, 2048),
+       "Face size of the specular chain's level 0 (a power of two); one roughness per level "
+       "down to 4 x 4.",
+       [](S& f, J v) { f.settings.environment.lighting.specularSize = v.get<int>(); }},
+      {"render.environment.lighting.specular_samples", Type::Int, dflt(128), closed(1, 65536),
+       "GGX importance samples per specular texel (filtered importance sampling).",
+       [](S& f, J v) { f.settings.environment.lighting.specularSamples = v.get<int>(); }},
+      {"render.environment.lighting.lut_size", Type::Int, dflt(64), closed(2, 1024),
+       "The split-sum table is lut_size x lut_size (n.v by roughness).",
+       [](S& f, J v) { f.settings.environment.lighting.lutSize = v.get<int>(); }},
+      {"render.environment.lighting.lut_samples", Type::Int, dflt(512), closed(1, 65536),
+       "GGX importance samples per table texel.",
+       [](S& f, J v) { f.settings.environment.lighting.lutSamples = v.get<int>(); }},
       // The distortion heat map.
       {"render.debug", Type::String, dflt("none"), names<DebugView>(),
        "Paint every triangle by the distortion of its UV set (the base colour texture's "
@@ -469,7 +570,10 @@ void loadEnvironment(EnvironmentSettings& env, const fs::path& base, const Conte
   const SphereFrame& sf = env.sphere;
   if (glm::length(glm::cross(glm::normalize(sf.up), glm::normalize(sf.toViewer))) < 1e-4f)
     ctx.fail("render.environment.sphere_up", "must not be parallel to sphere_direction");
+  checkIblSettings(env.lighting, ctx.file);  // the power-of-two sizes, as one InputError
   if (env.file.empty()) {
+    if (env.lighting.enabled)
+      ctx.fail("render.environment.lighting.enabled", "needs render.environment.map");
     if (env.background) ctx.fail("render.environment.background", "needs render.environment.map");
     if (env.type) ctx.fail("render.environment.type", "needs render.environment.map");
     return;
@@ -535,6 +639,19 @@ void checkMaterials(const json& materials, const Context& ctx) {
 
 // `gltfBase`: the folder a relative, file-given "gltf" is relative to. Override-given paths are
 // command-line paths, relative to the working directory like every other argument.
+// render.post.taa.sequence = pattern: the pattern must have `length` positions of its own.
+void checkTaa(const TaaSettings& taa, const Context& ctx) {
+  if (taa.sequence != TaaSequence::Pattern) return;
+  if (taa.pattern == SamplePattern::Custom)
+    ctx.fail("render.post.taa.pattern", "custom has no positions of its own for the sequence");
+  try {
+    (void)taaSequence(taa);
+  } catch (const std::invalid_argument& e) {
+    ctx.fail("render.post.taa.pattern", std::string(e.what()) + " (render.post.taa.length = " +
+                                            std::to_string(taa.length) + ")");
+  }
+}
+
 SceneFile parseDocument(json doc, const std::string& file, const fs::path& gltfBase,
                         const std::vector<std::string>& overrides) {
   Context ctx{file, {}};
@@ -608,6 +725,8 @@ SceneFile parseDocument(json doc, const std::string& file, const fs::path& gltfB
              std::string(e.what()) + " (render.aa.samples = " + std::to_string(aa.samples) + ")");
   }
 
+  checkTaa(out.settings.post.taa, ctx);
+
   loadEnvironment(out.settings.environment, gltfBase, ctx);
 
   // Not lexically normalised: "a/../b" differs from "b" when a is a symlink.
@@ -636,6 +755,7 @@ const std::vector<std::string>& materialBlockNames() {
       "special",     // special texture maps (io/special_block parseSpecialBlock)
       "emissive",    // emission: factor, strength (io/emissive_block.hpp)
       "procedural",  // procedural textures (io/procedural_block parseProceduralBlock)
+      "relief",      // relief mapping (io/relief_block parseReliefBlock)
   };
   return names;
 }

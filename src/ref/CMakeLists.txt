@@ -39,6 +39,14 @@ target_sources(moire_ref PRIVATE mapping.cpp)
 target_sources(moire_ref PRIVATE special_maps.cpp)
 # render.shading = pbr: the glTF metallic-roughness BRDF (docs/techniques/pbr-materials.md).
 target_sources(moire_ref PRIVATE pbr.cpp)
+# Image-based lighting (docs/techniques/image-based-lighting.md): source cube, irradiance (cube and
+# SH9), GGX-prefiltered specular levels and the split-sum LUT.
+target_sources(moire_ref PRIVATE ibl.cpp ibl_study.cpp)
 # Procedural textures (docs/techniques/procedural-textures.md): checker, stripes, noise; point and
 # analytically prefiltered.
 target_sources(moire_ref PRIVATE procedural_texture.cpp)
+# Temporal AA's resolve (docs/techniques/taa.md): motion, disocclusion, Catmull-Rom history,
+# clamp / variance clip, blend.
+target_sources(moire_ref PRIVATE taa.cpp)
+# Relief mapping (docs/techniques/relief-mapping.md): the height-field march, binary or pom.
+target_sources(moire_ref PRIVATE relief_mapping.cpp)

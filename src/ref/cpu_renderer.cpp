@@ -22,9 +22,11 @@
 #include "core/probe.hpp"
 #include "core/sample_patterns.hpp"
 #include "core/smaa.hpp"
+#include "core/taa.hpp"
 #include "ref/envelope.hpp"
 #include "ref/filters.hpp"
 #include "ref/ground_truth.hpp"
+#include "ref/ibl.hpp"
 #include "ref/lightmap.hpp"
 #include "ref/mapping.hpp"
 #include "ref/mip.hpp"
@@ -35,9 +37,11 @@
 #include "ref/raster.hpp"
 #include "ref/ray_reflection.hpp"
 #include "ref/reflection.hpp"
+#include "ref/relief_mapping.hpp"
 #include "ref/sampler.hpp"
 #include "ref/special_maps.hpp"
 #include "ref/supersample.hpp"
+#include "ref/taa.hpp"
 
 namespace moire {
 
@@ -55,7 +59,9 @@ constexpr int kUv0 = 20;
 // Special texture maps, mesh.vert's vSpecial: x the per-vertex 1D coordinate, yzw the
 // wood volume's coordinate.
 constexpr int kSpecial = 22;
-static_assert(kSpecial + 4 == kNumVaryings);
+// Relief mapping: mesh.vert's vTangent, the world tangent and the bitangent's sign.
+constexpr int kTangent = 26;
+static_assert(kSpecial + 4 == kTangent && kTangent + 4 == kNumVaryings);
 
 // Tiles are multiples of 2 px wide and high, so a 2x2 quad never straddles two tiles.
 constexpr int kTileSize = 64;
@@ -67,6 +73,11 @@ struct MaterialTerms {
   glm::vec3 emission{0.0f};
   glm::vec2 metalRough{0.0f};
   float occlusion = 1.0f;  // scales the ambient term (glTF 2.0 3.9.6)
+  // Relief mapping: the height field's normal replaces the interpolated one; the shadow scales
+  // the direct light.
+  bool relief = false;
+  glm::vec3 reliefNormal{0.0f};
+  float shadow = 1.0f;
 };
 
 // A texture besides the base colour's (emissive, metallic-roughness): its chain and
@@ -89,6 +100,7 @@ struct DrawState {
   float alphaCutoff = 0.5f;
   bool doubleSided = false;
   bool lit = true;
+  bool unlit = false;  // KHR_materials_unlit: neither the light nor the environment lighting
   // The material's light map (core/lightmap.hpp); null: none.
   const ImageF* lightmap = nullptr;
   LightmapMode lightmapMode = LightmapMode::Multiply;
@@ -113,6 +125,11 @@ struct DrawState {
   TextureSlot metalRoughTex;
   float occlusionStrength = 1.0f;
   TextureSlot occlusionTex;
+  // Relief mapping (ref/relief_mapping.hpp): the block, its height map, and the draw's world
+  // units per texture unit (core reliefWorldPerUv).
+  const ReliefMapping* relief = nullptr;
+  TextureSlot height;
+  float reliefWorldPerUv = 1.0f;
 };
 
 // A triangle after clipping and setup; its varyings follow the RasterTriangle's vertex order.
@@ -163,6 +180,10 @@ struct Frame {
   glm::vec3 toLight{0.0f};  // l = -normalize(light.direction)
   glm::vec3 lightColor{1.0f};
   float ambient = 0.0f;
+  // render.environment.lighting under render.shading = pbr (ref/ibl.hpp): the baked maps, null
+  // when off.
+  std::shared_ptr<const IblMaps> ibl;
+  IblSettings iblSettings;
   DebugView debug = DebugView::None;  // render.debug (distortion heat map)
   // Environment probes and the ray-traced reflection (ref/ray_reflection.hpp): per
   // draw, the probe cubes, and the ray tracer of render.environment.reflection = raytrace.
@@ -173,6 +194,7 @@ struct Frame {
   bool orthographic = false;
   glm::vec3 viewForward{0.0f, 0.0f, -1.0f};
   glm::mat4 invViewProj{1.0f};
+  glm::mat4 viewProj{1.0f};  // relief mapping's written depth
   // render.environment: the map's lookup chain when a material reflects it or it is
   // the background (ref/reflection.hpp), and whether it replaces the clear colour.
   EnvironmentLookup environment;
@@ -218,6 +240,7 @@ class Setup {
     f_.orthographic = view.orthographic;
     f_.viewForward = -glm::vec3(glm::transpose(view.view)[2]);  // the camera looks down -z
     f_.invViewProj = glm::inverse(view.proj * view.view);
+    f_.viewProj = view.proj * view.view;
     const std::vector<DrawItem> items = flatten(scene_);
     for (int idx : drawOrder(scene_, items, view.view)) {
       if (s_.probe.hidden(idx)) continue;  // a probe capture leaves its object out (core/probe)
@@ -227,6 +250,7 @@ class Setup {
       f_.states.push_back(makeState(mat));
       f_.states.back().mapping = resolveMapping(mat.mapping, prim.bounds, item.world);
       f_.states.back().draw = idx;
+      if (mat.relief.enabled()) addRelief(f_.states.back(), item, prim, mat);
       addPrimitive(item, prim, mat, static_cast<int>(f_.states.size()) - 1);
     }
     bin();
@@ -244,6 +268,7 @@ class Setup {
     st.alphaCutoff = m.alphaCutoff;
     st.doubleSided = m.doubleSided;
     st.lit = s_.light.enabled && !m.unlit;
+    st.unlit = m.unlit;
     if (m.lightmap.enabled) {
       st.lightmap = &m.lightmap.require();  // the read error, if the image could not be read
       st.lightmapMode = m.lightmap.mode;
@@ -269,12 +294,23 @@ class Setup {
     st.pbr = s_.shading == ShadingModel::Pbr;
     st.metalRough = glm::vec2(m.metallicFactor, m.roughnessFactor);
     st.occlusionStrength = m.occlusionStrength;
-    if (st.pbr && st.lit) {
+    // Also with the light off: render.environment.lighting still lights the material (as the
+    // GPU path's plan, which keeps the slots for every pbr material that is not unlit).
+    if (st.pbr && !m.unlit) {
       st.metalRoughTex =
           slotFor(m, m.metallicRoughnessTexture, "pbrMetallicRoughness.metallicRoughnessTexture");
       st.occlusionTex = slotFor(m, m.occlusionTexture, "occlusionTexture");
     }
     return st;
+  }
+
+  void addRelief(DrawState& st, const DrawItem& item, const Primitive& prim, const Material& m) {
+    st.relief = &m.relief;  // the scene outlives the frame
+    TextureRef height;
+    height.texture = m.relief.heightTexture;
+    st.height = slotFor(m, height, "relief.height_texture");
+    st.reliefWorldPerUv = reliefWorldPerUv(prim, m.baseColorTexture.texCoord,
+                                           m.baseColorTexture.transform.matrix(), item.world);
   }
 
   TextureSlot slotFor(const Material& m, const TextureRef& ref, const char* field) {
@@ -313,6 +349,7 @@ class Setup {
     const int texCoord = mat.baseColorTexture.texCoord;
     const SpecialState* special = f_.states[static_cast<size_t>(state)].special;
     verts_.resize(prim.vertices.size());
+    const bool mirror = glm::determinant(glm::mat3(item.world)) < 0.0f;
     for (size_t i = 0; i < prim.vertices.size(); ++i) {
       const Vertex& in = prim.vertices[i];
       ClipVertex& o = verts_[i];
@@ -324,11 +361,14 @@ class Setup {
       if (len > 0.0f) n /= len;
       const glm::vec2 uv = texCoord == 1 ? in.uv1 : in.uv0;
       const glm::vec3 wp = glm::vec3(item.world * glm::vec4(in.position, 1.0f));
+      // mesh.vert's vTangent: mat3(world) * tangent, w negated under a mirroring world matrix.
+      const glm::vec3 tw = glm::mat3(item.world) * glm::vec3(in.tangent);
+      const float tsign = in.tangent.w * (mirror ? -1.0f : 1.0f);
       o.v = {n.x,           n.y,           n.z,           uv.x,        uv.y,        in.color.r,
              in.color.g,    in.color.b,    in.color.a,    wp.x,        wp.y,        wp.z,
              in.position.x, in.position.y, in.position.z, in.normal.x, in.normal.y, in.normal.z,
              in.uv1.x,      in.uv1.y,      in.uv0.x,      in.uv0.y,    0.0f,        0.0f,
-             0.0f,          0.0f};
+             0.0f,          0.0f,          tw.x,          tw.y,        tw.z,        tsign};
       if (special) specialVertex(*special, in, wp, o);
     }
     const size_t n = prim.indices.size() / 3 * 3;
@@ -586,6 +626,15 @@ class TileRenderer {
       const MipLevel& base = st.chain->levels.front();
       lambda = lodFromDerivatives(st.sampler, ddx, ddy, base.width, base.height);
     }
+    // Relief mapping: the march at the four shading points (helpers too: the marched coordinate
+    // feeds the procedural pattern's fine derivatives); the texture keeps the undisplaced
+    // coordinate's derivatives above, as mesh.frag's textureGrad does.
+    ReliefHit relief[4];
+    if (st.relief)
+      for (int k = 0; k < 4; ++k) {
+        relief[k] = reliefAt(t, st, w[k], uv[k]);
+        uv[k] = relief[k].uv;
+      }
     // Special texture maps: the 1D coordinate at the four shading points, for its fine
     // derivatives: along the pixel's own row and column of the quad (special_maps.glsl
     // smSample1D takes dFdxFine / dFdyFine).
@@ -594,6 +643,12 @@ class TileRenderer {
       for (int k = 0; k < 4; ++k) sc[k] = specialCoord(t, *st.special, w[k]);
     MaterialTerms terms[4];
     materialAt(t, st, w, terms);
+    if (st.relief)
+      for (int k = 0; k < 4; ++k) {
+        terms[k].relief = true;
+        terms[k].reliefNormal = relief[k].normal;
+        terms[k].shadow = relief[k].shadow;
+      }
     // Procedural textures: the pattern's coordinate at the four shading points, for its fine
     // derivatives (procedural_texture.glsl takes dFdxFine / dFdyFine of the same inputs).
     glm::vec3 pc[4];
@@ -608,12 +663,22 @@ class TileRenderer {
       const size_t base = (static_cast<size_t>(py - y0_) * static_cast<size_t>(tw_) +
                            static_cast<size_t>(px - x0_)) *
                           static_cast<size_t>(f_.samples);
+      // Relief: the silhouette discard, and the hit's depth for every sample the invocation
+      // covers (spec "Fragment Shader Output": FragDepth replaces the fragment's depth).
+      float reliefDepth[kMaxSamples];
+      const float* fragDepth = depth[k];
+      if (st.relief) {
+        if (st.relief->silhouette && relief[k].outside) continue;
+        const float z = reliefClipDepth(relief[k].position);
+        for (int s = 0; s < f_.samples; ++s) reliefDepth[s] = z;
+        fragDepth = reliefDepth;
+      }
       // Depth test LESS per covered sample (spec "Depth Test"). No side effects happen before
       // the shader runs, so testing first and shading only if a sample passes is equivalent.
       uint32_t pass = 0;
       const uint32_t only = sample >= 0 ? 1u << sample : ~0u;
       for (int s = 0; s < f_.samples; ++s)
-        if ((masks[k] & only) >> s & 1u && depth[k][s] < buf_.depth[base + static_cast<size_t>(s)])
+        if ((masks[k] & only) >> s & 1u && fragDepth[s] < buf_.depth[base + static_cast<size_t>(s)])
           pass |= 1u << s;
       if (!pass) continue;
       glm::vec4 src;
@@ -624,26 +689,7 @@ class TileRenderer {
       // The pattern multiplies the base colour, as mesh.frag applies it after the special map.
       if (st.procedural) sp.factor *= proceduralInQuad(*st.procedural, pc, k);
       TexFrag tf{uv[k], ddx, ddy, lambda, px, py, inside[k], terms[k]};
-      if (mapped) {
-        // Projection mappings sample with explicit derivatives (mesh.frag mapApply +
-        // textureGrad), and lavapipe executes dFdxCoarse / dFdyCoarse as fine derivatives -- ddx
-        // per row of the quad, ddy per column (measured, docs/techniques/projection-mappings.md) --
-        // and takes the LOD of explicit derivatives per pixel: modelled so. u is wrapped across the
-        // cylinder's or sphere's seam; the cube takes the position differences through this pixel's
-        // face.
-        const int r = k >> 1, c = k & 1;
-        tf.ddx = wrapDerivative(uv[2 * r + 1] - uv[2 * r], st.mapping.uPeriod);
-        tf.ddy = wrapDerivative(uv[2 + c] - uv[c], st.mapping.uPeriod);
-        if (st.mapping.type == MappingType::Cube) {
-          const int face = cubeFace(normal[k]);
-          tf.ddx = cubeDerivative(st.mapping, face, proxy[2 * r + 1] - proxy[2 * r]);
-          tf.ddy = cubeDerivative(st.mapping, face, proxy[2 + c] - proxy[c]);
-        }
-        if (st.chain) {
-          const MipLevel& l0 = st.chain->levels.front();
-          tf.lambda = lodFromDerivatives(st.sampler, tf.ddx, tf.ddy, l0.width, l0.height);
-        }
-      }
+      if (mapped) mappedDerivatives(st, uv, proxy, normal, k, tf);
       truthSet_ = false;
       if (!shade(t, st, w[k], tf, src, sp)) continue;  // discarded
       if (truthSet_ && f_.truth) recordTruth(t, st, w[k], src, sp, px, py, terms[k]);
@@ -659,13 +705,13 @@ class TileRenderer {
         if (!pass) continue;
       }
       if (f_.colorSlots > 0) {
-        writeShared(base, pass, src, depth[k], depthWrite, st.alphaMode == AlphaMode::Blend);
+        writeShared(base, pass, src, fragDepth, depthWrite, st.alphaMode == AlphaMode::Blend);
         continue;
       }
       for (int s = 0; s < f_.samples; ++s) {
         if (!(pass >> s & 1u)) continue;
         const size_t i = base + static_cast<size_t>(s);
-        if (depthWrite) buf_.depth[i] = depth[k][s];
+        if (depthWrite) buf_.depth[i] = fragDepth[s];
         glm::vec4& dst = buf_.color[i];
         if (st.alphaMode == AlphaMode::Blend) {
           // VK_BLEND_FACTOR_SRC_ALPHA / ONE_MINUS_SRC_ALPHA for colour, ONE / ONE_MINUS_SRC_ALPHA
@@ -679,6 +725,30 @@ class TileRenderer {
       }
       if (f_.env) judge(t, st, w[k], uv, k, px, py, before, buf_.color[base], terms[k]);
     }
+  }
+
+  // The relief march (ref/relief_mapping.hpp) at perspective-correct weights w, from the base
+  // colour's coordinate uv: the tangent frame and position interpolated as mesh.vert passes them.
+  ReliefHit reliefAt(const SetupTri& t, const DrawState& st, const float w[3], glm::vec2 uv) const {
+    ReliefInputs in;
+    in.uv = uv;
+    in.position = interp3(t, w, kWorldPos);
+    in.normal = interp3(t, w, kNormal);
+    in.tangent = interp3(t, w, kTangent);
+    in.sign = interp(t, w, kTangent + 3);
+    in.toEye =
+        f_.orthographic ? -glm::normalize(f_.viewForward) : glm::normalize(f_.eye - in.position);
+    in.toLight = f_.toLight;
+    if (!st.height.chain) return {uv, glm::normalize(in.normal), in.position, 1.0f, false};
+    return marchRelief(*st.relief, *st.height.chain, st.height.tex.sampler, st.reliefWorldPerUv,
+                       in);
+  }
+
+  // The depth a world-space point has in the framebuffer: clip z / w (the projection maps depth
+  // to [0, 1]), clamped to the depth range.
+  float reliefClipDepth(glm::vec3 p) const {
+    const glm::vec4 clip = f_.viewProj * glm::vec4(p, 1.0f);
+    return std::clamp(clip.z / clip.w, 0.0f, 1.0f);
   }
 
   // filter = ground_truth: the texture estimate's standard error carried through the rest of the
@@ -922,6 +992,27 @@ class TileRenderer {
     MaterialTerms terms;  // emission, metallic / roughness (materialAt)
   };
 
+  // Projection mappings sample with explicit derivatives (mesh.frag mapApply + textureGrad), and
+  // lavapipe executes dFdxCoarse / dFdyCoarse as fine derivatives -- ddx per row of the quad, ddy
+  // per column (measured, docs/techniques/projection-mappings.md) -- and takes the LOD of explicit
+  // derivatives per pixel: modelled so for pixel k of the quad. u is wrapped across the cylinder's
+  // or sphere's seam; the cube takes the position differences through this pixel's face.
+  void mappedDerivatives(const DrawState& st, const glm::vec2 uv[4], const glm::vec3 proxy[4],
+                         const glm::vec3 normal[4], int k, TexFrag& tf) const {
+    const int r = k >> 1, c = k & 1;
+    tf.ddx = wrapDerivative(uv[2 * r + 1] - uv[2 * r], st.mapping.uPeriod);
+    tf.ddy = wrapDerivative(uv[2 + c] - uv[c], st.mapping.uPeriod);
+    if (st.mapping.type == MappingType::Cube) {
+      const int face = cubeFace(normal[k]);
+      tf.ddx = cubeDerivative(st.mapping, face, proxy[2 * r + 1] - proxy[2 * r]);
+      tf.ddy = cubeDerivative(st.mapping, face, proxy[2 + c] - proxy[c]);
+    }
+    if (st.chain) {
+      const MipLevel& l0 = st.chain->levels.front();
+      tf.lambda = lodFromDerivatives(st.sampler, tf.ddx, tf.ddy, l0.width, l0.height);
+    }
+  }
+
   // render.texture.filter = ground_truth (ref/ground_truth.hpp): the texture coordinate at a
   // point of the framebuffer given in pixels, all in double and unsnapped: the barycentrics of
   // the point in the triangle's unsnapped vertices (SetupTri::exact), then uvAt's formulas. False
@@ -1075,6 +1166,8 @@ class TileRenderer {
     const glm::vec4 color(interp(t, w, kColor), interp(t, w, kColor + 1), interp(t, w, kColor + 2),
                           interp(t, w, kColor + 3));
     glm::vec3 n(interp(t, w, kNormal), interp(t, w, kNormal + 1), interp(t, w, kNormal + 2));
+    if (mt.relief) n = mt.reliefNormal;  // the height field's normal (relief mapping)
+    const glm::vec3 direct = f_.lightColor * mt.shadow;  // relief self-shadowing
     glm::vec4 base = st.baseColorFactor * tex * color;
     base = glm::vec4(glm::vec3(base) * sp.factor, base.a);  // special maps
     const bool lit = st.lit && !sp.unlit;                   // as mesh.frag's `lit`
@@ -1093,21 +1186,23 @@ class TileRenderer {
       }
       const glm::vec3 k = lightmapFactor(st.lightmapMode, L, lit, f_.ambient, lambert);
       base = glm::vec4(st.lightmapMode == LightmapMode::Only ? k : glm::vec3(base) * k, base.a);
-    } else if (lit) {
+    } else if (lit || (st.pbr && f_.ibl && !st.unlit && !sp.unlit)) {
+      // The environment lighting lights pbr materials with the directional light off too (as
+      // mesh.frag's iblLit).
       const float len = glm::length(n);
       if (len > 0.0f) n /= len;
       if (!t.front) n = -n;  // back face of a double-sided material
       const float ndotl = std::max(glm::dot(n, f_.toLight), 0.0f);
       if (st.pbr) {
-        base = glm::vec4(pbrAt(t, w, glm::vec3(base), n, mt), base.a);
+        base = glm::vec4(pbrAt(t, w, glm::vec3(base), n, mt, lit), base.a);
       } else {
         // Toon shading replaces the Lambert term by its ramp.
         const glm::vec3 lambert = sp.replaceLambert ? sp.lambert : glm::vec3(ndotl);
-        const glm::vec3 k = glm::vec3(f_.ambient) + f_.lightColor * lambert;
+        const glm::vec3 k = glm::vec3(f_.ambient) + direct * lambert;
         base = glm::vec4(glm::vec3(base) * k, base.a);
       }
     }
-    if (st.reflection.reflective()) base = addReflection(t, st, w, base);
+    if (st.reflection.reflective()) base = addReflection(t, st, w, base, mt);
     base = glm::vec4(glm::vec3(base) + mt.emission, base.a);  // emission is not lit (3.9.5)
     switch (st.alphaMode) {
       case AlphaMode::Opaque:
@@ -1133,7 +1228,7 @@ class TileRenderer {
   // render.shading = pbr (ref/pbr.hpp) at weights w: the view direction towards the eye, or
   // against the orthographic camera's rays.
   glm::vec3 pbrAt(const SetupTri& t, const float w[3], glm::vec3 base, glm::vec3 n,
-                  const MaterialTerms& mt) const {
+                  const MaterialTerms& mt, bool lit) const {
     PbrInputs in;
     in.baseColor = base;
     in.metallic = mt.metalRough.x;
@@ -1142,8 +1237,11 @@ class TileRenderer {
     in.toLight = f_.toLight;
     in.toEye = f_.orthographic ? -glm::normalize(f_.viewForward)
                                : glm::normalize(f_.eye - inputsAt(t, w).worldPos);
-    in.light = f_.lightColor;
+    in.light = lit ? f_.lightColor * mt.shadow : glm::vec3(0.0f);  // relief self-shadowing
     in.ambient = f_.ambient * mt.occlusion;  // occlusion darkens indirect light only (3.9.6)
+    if (f_.ibl)
+      in.ambientRgb = mt.occlusion * iblAmbient(*f_.ibl, f_.iblSettings, base, in.metallic,
+                                                in.roughness, n, in.toEye);
     return pbrShade(in);
   }
 
@@ -1152,9 +1250,10 @@ class TileRenderer {
   // view direction), n the shading normal (negated on a back face). The environment is the draw's
   // probe cube, else the file's; with reflection = raytrace r is traced into the scene, the file
   // environment answering a miss (ref/ray_reflection.hpp).
-  glm::vec4 addReflection(const SetupTri& t, const DrawState& st, const float w[3],
-                          glm::vec4 base) const {
+  glm::vec4 addReflection(const SetupTri& t, const DrawState& st, const float w[3], glm::vec4 base,
+                          const MaterialTerms& mt) const {
     glm::vec3 n(interp(t, w, kNormal), interp(t, w, kNormal + 1), interp(t, w, kNormal + 2));
+    if (mt.relief) n = mt.reliefNormal;  // mesh.frag's normalIn: the height field's normal
     const float len = glm::length(n);
     if (len > 0.0f) n /= len;
     if (!t.front) n = -n;
@@ -1247,6 +1346,7 @@ class CpuRenderer final : public Renderer {
     // render.environment.source = probe: the cubes are captured with this renderer first (six
     // renders per reflective object, core/probe.hpp), every call.
     if (probesWanted(settings)) return render(scene, resolveProbes(*this, scene, settings), env);
+    if (settings.post.method == PostMethod::Taa) return renderTaa(scene, settings, env);
     // render.post.smaa.edge_detection = depth: the frame's depth goes to the post pass, as
     // `moire post --depth` hands it in; otherwise none is kept.
     ImageF depth;
@@ -1258,6 +1358,20 @@ class CpuRenderer final : public Renderer {
   }
 
  private:
+  // render.post.method = taa: the frame rasterized with this frame's jitter and its depth, then
+  // the resolve against the history kept here (ref/taa.hpp); the HUD after it.
+  ImageF renderTaa(const Scene& scene, const RenderSettings& settings, EnvelopeJob* env) {
+    ImageF depth;
+    const ImageF frame = renderFrame(scene, taaFrameSettings(settings), &depth, env);
+    RenderSettings centred = settings;
+    centred.jitter = glm::vec2(0.0f);
+    const ViewSetup view = resolveView(scene, centred);
+    const TaaParams p = taaTracker_.begin(view, settings);
+    ImageF out = taaHistory_.resolve(frame, depth, p);
+    taaTracker_.end(view, settings);
+    return settings.post.overlay ? postProcess(out, settings.post, nullptr) : out;
+  }
+
   ImageF renderFrame(const Scene& scene, const RenderSettings& settings, ImageF* depth,
                      EnvelopeJob* env) {
     if (const FsaaPlan fsaa = planFsaa(settings); fsaa.active()) {
@@ -1307,6 +1421,14 @@ class CpuRenderer final : public Renderer {
     f.toLight = glm::length(d) > 0.0f ? -glm::normalize(d) : glm::vec3(0.0f);
     f.lightColor = settings.light.intensity * settings.light.color;
     f.ambient = settings.light.ambient;
+    const EnvironmentSettings& es = settings.environment;
+    if (settings.shading == ShadingModel::Pbr && es.lighting.enabled && es.map) {
+      f.ibl =
+          cachedIbl(es.map, es.lighting,
+                    options_.threads > 0 ? options_.threads
+                                         : static_cast<int>(std::thread::hardware_concurrency()));
+      f.iblSettings = es.lighting;
+    }
     // render.environment: built only when something reads it (a reflective material or the
     // background), once per render.
     f.envBackground = settings.environment.background && settings.environment.map != nullptr;
@@ -1363,6 +1485,9 @@ class CpuRenderer final : public Renderer {
   CpuOptions options_;
   DeviceCaps caps_;
   std::optional<TruthErrorReport> truth_;
+  // render.post.method = taa: the camera and the history of the frame before.
+  TaaTracker taaTracker_;
+  ref::TaaHistory taaHistory_;
 };
 
 }  // namespace

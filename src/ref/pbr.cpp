@@ -44,7 +44,7 @@ glm::vec3 pbrShade(const PbrInputs& in) {
   const glm::vec3 c = in.baseColor;
   const float m = in.metallic;
   const glm::vec3 f0 = glm::vec3(0.04f) * (1.0f - m) + c * m;
-  glm::vec3 out = in.ambient * (c * (1.0f - m) + f0);
+  glm::vec3 out = in.ambientRgb ? *in.ambientRgb : in.ambient * (c * (1.0f - m) + f0);
   const float nl = glm::dot(in.n, in.toLight), nv = glm::dot(in.n, in.toEye);
   if (!(nl > 0.0f) || !(nv > 0.0f)) return out;
   const glm::vec3 h = glm::normalize(in.toLight + in.toEye);

@@ -30,7 +30,7 @@ const std::vector<glm::ivec2>& standardSampleLocationsFixed(int samples);
 // fragment stage interpolates (world normal xyz, uv xy, colour rgba, world position xyz,
 // object-space position xyz and normal xyz, raw TEXCOORD_1 xy, raw TEXCOORD_0 xy for light maps,
 // special maps' coordinates xyzw; layout in cpu_renderer.cpp).
-inline constexpr int kNumVaryings = 26;
+inline constexpr int kNumVaryings = 30;
 struct ClipVertex {
   glm::vec4 clip{0.0f};
   std::array<float, kNumVaryings> v{};

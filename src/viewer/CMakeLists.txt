@@ -7,6 +7,7 @@ find_package(PkgConfig REQUIRED)
 # in one static library.
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET GLOBAL imgui)
 add_library(moire_viewer STATIC viewer.cpp presenter.cpp schema_panel.cpp shader_watch.cpp cpu_worker.cpp
+            material_panel.cpp
   orbit_camera.cpp)
 moire_target_defaults(moire_viewer)
 target_include_directories(moire_viewer SYSTEM PRIVATE /usr/include/imgui/backends)

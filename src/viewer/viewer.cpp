@@ -50,7 +50,9 @@
 #include "io/image_io.hpp"
 #include "io/scene_file.hpp"
 #include "ref/envmap.hpp"
+#include "ref/ibl.hpp"
 #include "viewer/cpu_worker.hpp"
+#include "viewer/material_panel.hpp"
 #include "viewer/orbit_camera.hpp"
 #include "viewer/presenter.hpp"
 #include "viewer/schema_panel.hpp"
@@ -67,7 +69,10 @@ namespace {
 constexpr float kPanelWidth = 400.0f;
 
 enum class ViewMode { A = 0, Wipe = 1, Heat = 2, B = 3 };
-enum class BSource { SettingsB = 0, CpuReference = 1 };
+// B: the settings of set B on the GPU, the CPU reference with A's settings, or the ground truth
+// of A's settings: the CPU reference's k x k FSAA, what `moire procedural-quality` and the AA
+// studies judge against (ref renderAaGroundTruth).
+enum class BSource { SettingsB = 0, CpuReference = 1, GroundTruth = 2 };
 
 std::string glfwErrorText;
 void glfwError(int code, const char* what) {
@@ -138,6 +143,7 @@ class Viewer {
   void loadInput(const std::string& path);
   void reloadScene();
   void setEnvMap(const std::string& path);
+  ImageF envDisplay();
   bool parseDocs();
   RenderSettings withCamera(RenderSettings s) const;
   void resetCamera();
@@ -155,9 +161,18 @@ class Viewer {
     cpuKey_.clear();
     dirty_ = true;
   }
+  // A's settings as the ground truth renders them: k x k FSAA, no post pass.
+  RenderSettings truthSettings(RenderSettings s) const {
+    s.aa = AaSettings{};
+    s.aa.method = AaMethod::Fsaa;
+    s.aa.fsaaFactor = truthSamples_;
+    s.post = PostSettings{};
+    return s;
+  }
   void handleInput();
   void buildPanel();
   void renderImages();
+  RenderSettings nextTaaFrame(RenderSettings s);
   void renderA(const RenderSettings& sa);
   void showA(ImageF host);
   bool drawFrame(bool captureWindow);
@@ -181,6 +196,7 @@ class Viewer {
   bool imguiReady_ = false;
   std::vector<std::string> pendingShots_;  // `screenshot` commands of this frame
   int sceneReloads_ = 0;
+  int sceneLoads_ = 0;    // every load of the glTF (the first, file changes, materials edits)
   int settleFrames_ = 3;  // frames drawn after an event before the loop sleeps again
 
   // Scene state.
@@ -198,6 +214,10 @@ class Viewer {
   bool editB_ = false;
   std::optional<EnvMap> env_;  // a dropped environment map, shown by "view environment"
   ImageF envImage_;            // env_ as one lat-long image (converted when it is another type)
+  // What "show environment map" shows: the map, or render.environment.lighting's irradiance,
+  // specular level envLevel_ or split-sum table (the CPU reference's bake, ref::cachedIbl).
+  int envShow_ = 0;
+  int envLevel_ = 0;
   std::string envPath_;
   bool showEnv_ = false;
 
@@ -208,6 +228,9 @@ class Viewer {
   // Rendering and compare.
   bool dirty_ = true;
   bool continuous_ = false;
+  // render.post.method = taa: the frame of the sequence, and the settings it belongs to.
+  int taaFrame_ = 0;
+  uint64_t taaDoc_ = 0;
   ImageF imageA_, imageB_;
   // A is presented from the renderer's device image (no host copy) unless the frame had to be
   // made on the host (FSAA, emulated locations, bands): then imageA_ holds it. settingsA_ is
@@ -218,6 +241,7 @@ class Viewer {
   bool haveB_ = false;
   ViewMode view_ = ViewMode::A;
   BSource bSource_ = BSource::SettingsB;
+  int truthSamples_ = 8;  // BSource::GroundTruth: k x k samples per pixel
   float wipe_ = 0.5f, heatScale_ = 0.05f;
   std::unique_ptr<CpuWorker> cpu_;
   uint64_t cpuJob_ = 0;
@@ -272,8 +296,10 @@ void Viewer::initWindow(int w, int h) {
 }
 
 // Drag and drop: a glTF replaces the model of both settings sets, a scene file replaces
-// everything, an environment map is loaded and shown (the render block has no environment
-// lighting field; the map is displayed as image A until "show environment map" is switched off).
+// everything, an environment map is loaded and shown (as image A until "show environment map" is
+// switched off) and lights the scene: both settings sets get it as render.environment.map with
+// render.environment.lighting on and render.shading = pbr (docs/techniques/
+// image-based-lighting.md); the panel's render.environment.lighting fields then tune it.
 void Viewer::processDrops() {
   std::vector<std::string> drops;
   drops.swap(drops_);
@@ -292,6 +318,14 @@ void Viewer::processDrops() {
         showEnv_ = false;
       } else if (isEnvMap(p)) {
         setEnvMap(p);
+        const std::string abs = fs::absolute(p).string();
+        for (nlohmann::json* doc : {&docA_, &docB_}) {
+          jsonSet(*doc, "render.environment.map", abs);
+          jsonSet(*doc, "render.environment.lighting.enabled", true);
+          jsonSet(*doc, "render.shading", "pbr");
+        }
+        ++docVersion_;
+        if (!parseDocs()) throw InputError(p, "render.environment.map", settingsError_);
       } else {
         throw InputError(p, "", "dropped file is not a scene file, a glTF or an environment map");
       }
@@ -442,6 +476,23 @@ void Viewer::setEnvMap(const std::string& path) {
   dirty_ = true;
 }
 
+// The image "show environment map" shows (envShow_): the lat-long map, or a map of
+// render.environment.lighting's bake for settings set A, resampled to lat-long (cubes) or as it
+// is (the table: r = A, g = B, b = the diffuse Fresnel weight; x n.v, y roughness).
+ImageF Viewer::envDisplay() {
+  const EnvironmentSettings& es = fileA_.settings.environment;
+  if (envShow_ == 0 || !es.map) return envImage_;
+  const auto m =
+      ref::cachedIbl(es.map, es.lighting, static_cast<int>(std::thread::hardware_concurrency()));
+  if (envShow_ == 3) return m->lut;
+  const EnvMap& cube = envShow_ == 1
+                           ? m->irradiance
+                           : m->specular[static_cast<size_t>(std::clamp(
+                                 envLevel_, 0, static_cast<int>(m->specular.size()) - 1))];
+  const int size = std::max(16, cube.faces.front().width);
+  return ref::convertEnv(cube, EnvMapType::LatLong, size).faces.front();
+}
+
 // (Re)loads the glTF of settings set A; keeps the previous scene on error.
 void Viewer::reloadScene() {
   const std::string gltf = fileA_.gltfPath;
@@ -458,6 +509,7 @@ void Viewer::reloadScene() {
   }
   loadedGltf_ = gltf;
   loadedMaterials_ = fileA_.materials.json;
+  ++sceneLoads_;
   resetCamera();
   dirty_ = true;
 }
@@ -634,7 +686,16 @@ void Viewer::pollCommands() {
                                : ViewMode::A;
       dirty_ = true;  // B is rendered only while a view needs it
     } else if (c == "compare") {
-      setBSource(rest == "cpu" ? BSource::CpuReference : BSource::SettingsB);
+      // "compare truth [k]": the ground truth, k x k samples per pixel (2 to 16).
+      if (rest.rfind("truth", 0) == 0) {
+        int k = truthSamples_;
+        std::istringstream(rest.substr(5)) >> k;
+        if (k != truthSamples_) cpuKey_.clear();
+        truthSamples_ = std::clamp(k, 2, 16);
+      }
+      setBSource(rest == "cpu"                 ? BSource::CpuReference
+                 : rest.rfind("truth", 0) == 0 ? BSource::GroundTruth
+                                               : BSource::SettingsB);
     } else if (c == "setb") {
       try {
         applySet(docB_, rest);
@@ -785,8 +846,12 @@ void Viewer::buildPanel() {
     ImGui::RadioButton("settings set B", &b, 0);
     ImGui::SameLine();
     ImGui::RadioButton("CPU reference", &b, 1);
+    ImGui::RadioButton("ground truth (CPU reference, k x k FSAA)", &b, 2);
     setBSource(static_cast<BSource>(b));
-    if (bSource_ == BSource::CpuReference) {
+    if (bSource_ == BSource::GroundTruth &&
+        ImGui::SliderInt("truth k x k (CPU FSAA)", &truthSamples_, 2, 16))
+      cpuKey_.clear();
+    if (bSource_ != BSource::SettingsB) {
       if (cpu_ && cpu_->busy())
         ImGui::TextColored(ImVec4(1, 1, 0.4f, 1), "CPU reference rendering...");
       else if (!cpuError_.empty())
@@ -811,6 +876,16 @@ void Viewer::buildPanel() {
       if (ImGui::Checkbox("show environment map", &showEnv_)) dirty_ = true;
       ImGui::SameLine();
       ImGui::TextDisabled("%s", fs::path(envPath_).filename().string().c_str());
+      if (showEnv_ && fileA_.settings.environment.map) {
+        if (ImGui::Combo("show", &envShow_,
+                         "map\0irradiance (bake)\0specular level (bake)\0split-sum table\0"))
+          dirty_ = true;
+        if (envShow_ == 2 &&
+            ImGui::SliderInt(
+                "level", &envLevel_, 0,
+                iblSpecularLevels(fileA_.settings.environment.lighting.specularSize) - 1))
+          dirty_ = true;
+      }
     }
   }
 
@@ -851,6 +926,10 @@ void Viewer::buildPanel() {
       changed |= schemaWidgets(doc, schema_, "background", why);
       ImGui::TreePop();
     }
+    if (ImGui::TreeNode("materials: procedural, relief")) {
+      changed |= materialWidgets(doc);
+      ImGui::TreePop();
+    }
     if (changed) ++docVersion_;
   }
   ImGui::End();
@@ -886,17 +965,29 @@ void Viewer::showA(ImageF host) {
   presenter_->showDevice(0, d.view, d.width, d.height);
 }
 
+// render.post.method = taa runs live: every presented frame is the next of the jitter sequence,
+// resolved against the history (camera moves are reprojected; an edit of the settings starts a
+// new history), so the viewer keeps rendering while it is on.
+RenderSettings Viewer::nextTaaFrame(RenderSettings s) {
+  if (s.post.method != PostMethod::Taa) return s;
+  if (taaDoc_ != docVersion_) taaFrame_ = 0;
+  taaDoc_ = docVersion_;
+  s.frameIndex = taaFrame_++;
+  dirty_ = true;
+  return s;
+}
+
 void Viewer::renderImages() {
   const bool parsed = parseDocs();
   if (!dirty_ && !continuous_) return;
   dirty_ = false;
   if (!parsed && fileA_.path.empty() && fileA_.gltfPath.empty() && !scene_) return;
-  const RenderSettings sa = withCamera(fileA_.settings);
+  const RenderSettings sa = nextTaaFrame(withCamera(fileA_.settings));
   const auto t0 = std::chrono::steady_clock::now();
   try {
     if (showEnv_ && env_) {
       if (inFlightA_ != 0) gpu_->waitFrame(std::exchange(inFlightA_, 0));
-      imageA_ = envImage_;
+      imageA_ = envDisplay();
       aOnDevice_ = false;
       passTimes_.clear();
       presenter_->upload(0, imageA_);
@@ -930,11 +1021,12 @@ void Viewer::renderImages() {
                                                      sa.camera.position->z}
                                 : std::vector<float>{})
             .dump() +
-        docA_.dump() + std::to_string(reinterpret_cast<uintptr_t>(scene_.get()));
+        docA_.dump() + std::to_string(reinterpret_cast<uintptr_t>(scene_.get())) + " " +
+        std::to_string(static_cast<int>(bSource_)) + " " + std::to_string(truthSamples_);
     if (key != cpuKey_) {
       if (!cpu_) cpu_ = std::make_unique<CpuWorker>(opt_.cpuThreads);
       cpuKey_ = key;
-      cpuJob_ = cpu_->request(scene_, sa);
+      cpuJob_ = cpu_->request(scene_, bSource_ == BSource::GroundTruth ? truthSettings(sa) : sa);
       haveB_ = false;
     }
     return;  // B arrives later (renderImages is not waiting for it)
@@ -1034,10 +1126,13 @@ void Viewer::writeStatus() {
             {"presented_from_device", aOnDevice_},
             {"scene", scenePath_},
             {"scene_reloads", sceneReloads_},
+            {"scene_loads", sceneLoads_},
             {"gltf", loadedGltf_},
             {"showing_environment", showEnv_ && env_.has_value()},
             {"camera_eye", {orbit_.eye().x, orbit_.eye().y, orbit_.eye().z}},
             {"cpu_reference_ready", haveB_ && bSource_ == BSource::CpuReference},
+            {"ground_truth_ready", haveB_ && bSource_ == BSource::GroundTruth},
+            {"truth_samples", truthSamples_},
             {"validation", gpu_->validationEnabled()},
             {"validation_messages", gpu_->validationMessages().size()},
             {"unsupported", unsupported()},

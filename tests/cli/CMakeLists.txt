@@ -53,3 +53,6 @@ set_tests_properties(Golden.ProjectManifest PROPERTIES ENVIRONMENT "MOIRE_VALIDA
 # Procedural textures through moire render and moire procedural-quality
 # (docs/techniques/procedural-textures.md).
 target_sources(moire_cli_tests PRIVATE procedural_cli_test.cpp)
+target_sources(moire_cli_tests PRIVATE taa_cli_test.cpp)  # render --frames, taa-quality
+# Relief mapping through moire render (docs/techniques/relief-mapping.md).
+target_sources(moire_cli_tests PRIVATE relief_cli_test.cpp)

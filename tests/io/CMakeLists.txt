@@ -33,3 +33,4 @@ target_compile_definitions(moire_io_tests PRIVATE MOIRE_OIIO_MODULE_PATH="$<TARG
 # Emissive materials (docs/techniques/pbr-materials.md).
 target_sources(moire_io_tests PRIVATE gltf_emissive_test.cpp)
 target_sources(moire_io_tests PRIVATE procedural_block_test.cpp)  # the material block `procedural`
+target_sources(moire_io_tests PRIVATE gltf_tangent_test.cpp)  # tangent frames, the relief block

@@ -290,3 +290,37 @@ TEST(IoSceneFile, NumberOutOfRangeIsAnInputError) {
 }
 }  // namespace
 }  // namespace moire
+
+namespace moire {
+namespace {
+
+// render.post.method = taa and render.camera_path (docs/techniques/taa.md): the fields reach the
+// settings; bad values name the file and the field.
+TEST(IoSceneFile, TaaAndCameraPath) {
+  const SceneFile f = parse(R"({"gltf": "a.gltf", "render": {"post": {"method": "taa",
+      "taa": {"alpha": 0.2, "clip": "clamp", "color_space": "rgb", "sequence": "pattern",
+              "pattern": "rgss", "length": 4, "debug": "motion"}},
+      "camera_path": {"type": "orbit", "radius": 2.5, "degrees_per_frame": 3}}})");
+  const TaaSettings& t = f.settings.post.taa;
+  EXPECT_EQ(f.settings.post.method, PostMethod::Taa);
+  EXPECT_FLOAT_EQ(t.alpha, 0.2f);
+  EXPECT_EQ(t.clip, TaaClip::Clamp);
+  EXPECT_EQ(t.space, TaaSpace::Rgb);
+  EXPECT_EQ(t.sequence, TaaSequence::Pattern);
+  EXPECT_EQ(t.length, 4);
+  EXPECT_EQ(t.debug, TaaDebug::Motion);
+  EXPECT_EQ(f.settings.cameraPath.type, CameraPathType::Orbit);
+  EXPECT_FLOAT_EQ(f.settings.cameraPath.radius, 2.5f);
+  EXPECT_INPUT_ERROR(parse(R"({"gltf": "a", "render": {"post": {"taa": {"alpha": 0}}}})"),
+                     "render.post.taa.alpha", "");
+  EXPECT_INPUT_ERROR(parse(R"({"gltf": "a", "render": {"post": {"taa": {"clip": "box"}}}})"),
+                     "render.post.taa.clip", "");
+  EXPECT_INPUT_ERROR(parse(R"({"gltf": "a", "render": {"post": {"taa": {"sequence": "pattern",
+                         "pattern": "queens8", "length": 4}}}})"),
+                     "render.post.taa.pattern", "length = 4");
+  EXPECT_INPUT_ERROR(parse(R"({"gltf": "a", "render": {"camera_path": {"type": "spiral"}}})"),
+                     "render.camera_path.type", "");
+}
+
+}  // namespace
+}  // namespace moire

@@ -55,3 +55,14 @@ target_link_libraries(moire_pbr_parity_tests PRIVATE moire_gpu moire_ref moire_i
 moire_add_gtest(moire_procedural_parity_tests procedural_texture_test.cpp parity_harness.cpp
   procedural.cpp)
 target_link_libraries(moire_procedural_parity_tests PRIVATE moire_gpu moire_ref moire_io)
+# Image-based lighting's bake, GPU vs CPU (docs/techniques/image-based-lighting.md), its own
+# executable.
+moire_add_gtest(moire_ibl_parity_tests ibl_parity_test.cpp)
+target_link_libraries(moire_ibl_parity_tests PRIVATE moire_gpu moire_ref moire_io)
+# Temporal AA parity: the jitter, the reprojection and the resolve over short sequences, and the
+# resolve alone on the same input (docs/techniques/taa.md), its own executable.
+moire_add_gtest(moire_taa_parity_tests taa_parity_test.cpp parity_harness.cpp procedural.cpp)
+target_link_libraries(moire_taa_parity_tests PRIVATE moire_gpu moire_ref moire_io)
+# Relief mapping, GPU vs CPU (docs/techniques/relief-mapping.md), its own executable.
+moire_add_gtest(moire_relief_parity_tests relief_test.cpp parity_harness.cpp procedural.cpp)
+target_link_libraries(moire_relief_parity_tests PRIVATE moire_gpu moire_ref moire_io)

@@ -2,12 +2,16 @@
 // (Appendix B), GPU vs CPU in linear float on spheres across metallic and roughness, and both
 // paths against the closed form of the BRDF where it has one (light, view and normal aligned).
 #include <cmath>
+#include <memory>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <glm/gtc/constants.hpp>
 
+#include "io/envmap_io.hpp"
 #include "parity/parity_harness.hpp"
 #include "parity/procedural.hpp"
+#include "support/test_env.hpp"
 
 namespace moire::test {
 namespace {
@@ -175,6 +179,52 @@ TEST(ParityPbr, HeadOnQuadsMatchTheClosedForm) {
             << "quad " << i << " channel " << ch;
     }
   }
+}
+
+// render.environment.lighting (docs/techniques/image-based-lighting.md): the spheres lit by the
+// shared Poly Haven venice_sunset_1k.hdr at full HDR range, each path baking its own maps (small
+// sizes: a 32 source cube, 64 specular samples). The bakes agree to 1e-4 (IblParity.*); what is
+// left is the shading's float math, the same as under the directional light, so the same gate:
+// 4 steps off the highlights, 4 steps + 1 % of the value at the smooth metals' reflections of the
+// sun (values up to ~40).
+RenderSettings iblSettings(const std::string& map, IrradianceMode mode, bool light,
+                           float rotation) {
+  RenderSettings s = pbrSettings(320, 160);
+  s.environment.file = map;
+  s.environment.map = std::make_shared<const EnvMap>(readEnvMap(map));
+  IblSettings& l = s.environment.lighting;
+  l.enabled = true;
+  l.irradiance = mode;
+  l.rotationDeg = rotation;
+  l.sourceSize = 32;
+  l.irradianceSize = 8;
+  l.specularSize = 32;
+  l.specularSamples = 64;
+  l.lutSize = 16;
+  l.lutSamples = 256;
+  s.light.enabled = light;
+  return s;
+}
+
+TEST(ParityIbl, SpheresLitByTheEnvironmentSh9AndTheLight) {
+  MOIRE_REQUIRE_ASSET(map, "env/polyhaven/venice_sunset_1k.hdr");
+  const ParityResult r =
+      expectParity(pbrSpheresScene(), iblSettings(map, IrradianceMode::Sh9, true, 0.0f), kPbrGate);
+  checkRelative(r);
+  // Not the constant ambient: the environment's light differs from light.ambient's grey 0.25
+  // (the sky is blue-orange and brighter).
+  const RenderSettings constant = pbrSettings(320, 160);
+  const ParityResult c = expectParity(pbrSpheresScene(), constant, kPbrGate);
+  double diff = 0.0;
+  for (size_t i = 0; i < r.cpu.pixels.size(); ++i)
+    diff += std::abs(r.cpu.pixels[i] - c.cpu.pixels[i]);
+  EXPECT_GT(diff / double(r.cpu.pixels.size()), 0.01);
+}
+
+TEST(ParityIbl, SpheresLitByTheIrradianceCubeRotatedLightOff) {
+  MOIRE_REQUIRE_ASSET(map, "env/polyhaven/venice_sunset_1k.hdr");
+  checkRelative(expectParity(pbrSpheresScene(),
+                             iblSettings(map, IrradianceMode::Cube, false, 90.0f), kPbrGate));
 }
 
 }  // namespace

@@ -40,6 +40,8 @@ target_link_libraries(moire_param_tests PRIVATE moire_ref moire_io)
 # brute-force comparison on a mesh.
 moire_add_gtest(moire_ray_tests bvh_test.cpp probe_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../parity/procedural.cpp)
 target_link_libraries(moire_ray_tests PRIVATE moire_ref moire_io)
+# Image-based lighting's bake against closed forms (docs/techniques/image-based-lighting.md).
+target_sources(moire_ref_tests PRIVATE ibl_test.cpp)
 # Projection mappings and the distortion heat map's values (docs/techniques/projection-mappings.md).
 target_sources(moire_ref_tests PRIVATE mapping_test.cpp)
 
@@ -49,3 +51,5 @@ target_sources(moire_ref_tests PRIVATE special_maps_test.cpp)
 # filter = ground_truth against the closed-form box integral of a bilinear checker.
 target_sources(moire_ref_tests PRIVATE ground_truth_test.cpp)
 target_sources(moire_ref_tests PRIVATE procedural_texture_test.cpp)  # procedural textures
+target_sources(moire_ref_tests PRIVATE taa_test.cpp)  # temporal AA's resolve (docs/techniques/taa.md)
+target_sources(moire_ref_tests PRIVATE relief_mapping_test.cpp)  # relief mapping's march

@@ -503,3 +503,79 @@ TEST_F(Viewer, OpensAnEnvironmentMapAsLatLong) {
   const moire::CompareMetrics m = moire::compareImages(a, b, 0.0);
   EXPECT_EQ(m.maxAbs, 0.0) << m.toText();  // same function, same input: identical
 }
+
+// render.post.method = taa runs live: every presented frame is the next frame of the sequence
+// (docs/techniques/taa.md), so after 6 frames the viewer's exact-frame screenshot is frame 5 of
+// `moire render --frames 6` (the same renderer code and device: gate 0), and not frame 4 or 6.
+// The debug views (history, motion, rejected) render without a validation message.
+TEST_F(Viewer, TaaRunsLiveAndItsDebugViewsRender) {
+  const std::string scene = moire::test::sourceDir() + "/scenes/taa_cube.json";
+  const std::string still = " --set render.camera_path.type=none";
+  auto v = moire("view '" + scene + "'" + still +
+                 " --frames 6 --no-vsync --no-panel --screenshot view.exr");
+  ASSERT_EQ(v.code, 0) << v.err;
+  EXPECT_TRUE(noValidationMessages(v.err)) << v.err;
+  const moire::ImageF shot = moire::readImageLinear((dir_ / "view.exr").string());
+  for (int frames : {5, 6, 7}) {
+    const std::string out = "render" + std::to_string(frames) + ".exr";
+    auto r = moire("render '" + scene + "'" + still + " --frames " + std::to_string(frames) +
+                   " -o " + out);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const double d =
+        moire::compareImages(shot, moire::readImageLinear((dir_ / out).string()), 0.0).maxAbs;
+    if (frames == 6)
+      EXPECT_EQ(d, 0.0);
+    else
+      EXPECT_GT(d, 0.1) << "the screenshot is frame " << frames - 1;
+  }
+  for (const char* view : {"history", "motion", "rejected"}) {
+    auto d = moire("view '" + scene + "' --set render.post.taa.debug=" + view +
+                   " --frames 3 --no-vsync --no-panel");
+    EXPECT_EQ(d.code, 0) << view << ": " << d.err;
+    EXPECT_TRUE(noValidationMessages(d.err)) << d.err;
+  }
+}
+
+// Relief mapping in the viewer (docs/techniques/relief-mapping.md): a live edit of the scene's
+// materials block (the floor's self-shadowing off, what the panel's "materials: procedural,
+// relief" section writes) reloads the glTF with it, and B = the ground truth of A's settings
+// (`compare truth 4`: the CPU reference's 4 x 4 FSAA) is the image `moire render --backend cpu`
+// makes with render.aa.method = fsaa, factor 4, and the same edit.
+TEST_F(Viewer, ReliefEditAndGroundTruthCompare) {
+  const std::string scene = moire::test::sourceDir() + "/scenes/relief.json";
+  const std::string size = "--set image.width=160 --set image.height=90";
+  auto r = moire("render '" + scene + "' " + size +
+                 " --backend cpu --set render.aa.method=fsaa --set render.aa.fsaa_factor=4"
+                 " --set materials.floor.relief.shadow=false -o truth.png");
+  ASSERT_EQ(r.code, 0) << r.err;
+  Background v(dir_, "view '" + scene + "' " + size +
+                         " --no-vsync --no-panel --window 160x90 --status status.json"
+                         " --commands commands.txt --timeout 60 --threads 2");
+  ASSERT_TRUE(v.waitStatus([](const json& s) { return s["frame"].get<int>() >= 1; }, 30.0))
+      << v.err();
+  const int loads = v.status()["scene_loads"].get<int>();
+  ASSERT_TRUE(v.command("set materials.floor.relief.shadow=false"));
+  ASSERT_TRUE(
+      v.waitStatus([&](const json& s) { return s["scene_loads"].get<int>() > loads; }, 30.0))
+      << v.status().dump();
+  ASSERT_TRUE(v.command("compare truth 4"));
+  ASSERT_TRUE(v.command("view b"));
+  ASSERT_TRUE(v.waitStatus([](const json& s) { return s["ground_truth_ready"].get<bool>(); }, 60.0))
+      << v.status().dump();
+  EXPECT_EQ(v.status()["truth_samples"].get<int>(), 4);
+  ASSERT_TRUE(v.command("screenshot-window b.png"));
+  ASSERT_TRUE(waitFor([&] { return fs::exists(dir_ / "b.png"); }, 10.0));
+  ASSERT_TRUE(v.command("quit"));
+  EXPECT_EQ(v.wait(30.0), 0) << v.err();
+  EXPECT_TRUE(noValidationMessages(v.err())) << v.err();
+  // The composite's sRGB encoding and the PNG writer's differ by 1 step at most (see above).
+  const moire::Image w = moire::readImage8((dir_ / "b.png").string());
+  const moire::Image t = moire::readImage8((dir_ / "truth.png").string());
+  ASSERT_EQ(w.width, t.width);
+  ASSERT_EQ(w.height, t.height);
+  int worst = 0;
+  for (int y = 0; y < t.height; ++y)
+    for (int x = 0; x < t.width; ++x)
+      worst = std::max(worst, maxByteDiff(rgb(w, x, y), rgb(t, x, y)));
+  EXPECT_LE(worst, 1);
+}
