@@ -14,6 +14,7 @@
 #include "reflection.glsl"
 #include "procedural_texture.glsl"
 #include "relief.glsl"
+#include "normal_map.glsl"
 #include "special_maps.glsl"
 
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_BASE_COLOR) uniform sampler2D baseColorTex;
@@ -58,6 +59,10 @@ layout(location = 26) flat in vec4 vOcclusionLod;    // DrawData::occlusionLod
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_HEIGHT) uniform sampler2D heightTex;
 layout(location = 27) in vec4 vTangent;     // relief.glsl: world tangent, w bitangent sign
 layout(location = 28) flat in uvec4 vRelief;  // DrawData::relief
+layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_NORMAL) uniform sampler2D normalTex;
+layout(location = 29) in vec2 vNormalUv;          // normal_map.glsl, via mesh.vert
+layout(location = 30) flat in uvec4 vNormalMode;  // x the scale (float bits), yzw normalMode's
+layout(location = 31) flat in vec4 vNormalLod;    // DrawData::normalLod
 
 layout(location = 0) out vec4 outColor;
 
@@ -104,6 +109,8 @@ layout(constant_id = 20) const bool kRelief = false;
 layout(constant_id = 21) const bool kReliefPom = false;
 layout(constant_id = 22) const bool kReliefShadow = false;
 layout(constant_id = 23) const bool kReliefSilhouette = false;
+// Normal mapping (normal_map.glsl): only in the pipelines of draws with a normal texture.
+layout(constant_id = 24) const bool kNormalMap = false;
 
 void main() {
   // The draw's constants from flat inputs (mesh.vert); the storage buffer only in the variants
@@ -127,6 +134,7 @@ void main() {
   vec4 specialIn = vSpecial;
   vec2 emissiveUvIn = vEmissiveUv, pbrUvIn = vPbrUv, occlusionUvIn = vOcclusionUv;
   vec4 tangentIn = vTangent;
+  vec2 normalUvIn = vNormalUv;
   if (kAtCentre && frame.aaOffset.z != 0.0) {
     uvP = interpolateAtOffset(vUv, frame.aaOffset.xy);
     uvA = interpolateAtOffset(vUvAffine, frame.aaOffset.xy);
@@ -143,6 +151,7 @@ void main() {
     pbrUvIn = interpolateAtOffset(vPbrUv, frame.aaOffset.xy);
     occlusionUvIn = interpolateAtOffset(vOcclusionUv, frame.aaOffset.xy);
     tangentIn = interpolateAtOffset(vTangent, frame.aaOffset.xy);
+    normalUvIn = interpolateAtOffset(vNormalUv, frame.aaOffset.xy);
   } else if (kCentroid && frame.aaOffset.w != 0.0) {
     // render.aa.centroid: the same inputs at the centroid, a point inside both the pixel and the
     // primitive (GLSL 4.50 8.13.2 interpolateAtCentroid, SPIR-V InterpolateAtCentroid, Vulkan
@@ -164,6 +173,7 @@ void main() {
     pbrUvIn = interpolateAtCentroid(vPbrUv);
     occlusionUvIn = interpolateAtCentroid(vOcclusionUv);
     tangentIn = interpolateAtCentroid(vTangent);
+    normalUvIn = interpolateAtCentroid(vNormalUv);
   }
 #ifdef MOIRE_PER_SAMPLE
   // Sample-rate shading (render.aa.sample_shading, more than one invocation per pixel): every
@@ -184,6 +194,7 @@ void main() {
   pbrUvIn = interpolateAtSample(vPbrUv, gl_SampleID);
   occlusionUvIn = interpolateAtSample(vOcclusionUv, gl_SampleID);
   tangentIn = interpolateAtSample(vTangent, gl_SampleID);
+  normalUvIn = interpolateAtSample(vNormalUv, gl_SampleID);
 #endif
   // Relief mapping (relief.glsl): the ray through the height field from the base colour's
   // coordinate. The texture lookups below take the undisplaced coordinate's quad derivatives
@@ -285,6 +296,18 @@ void main() {
                                           vOcclusionLod, kShaderPaths, kShaderFilter).r -
                                   1.0);
   }
+  // Normal mapping (normal_map.glsl, glTF 2.0 3.9.3): the shading normal from the tangent-space
+  // normal map, sampled here with the quad's coarse derivatives like the other slots, before any
+  // discard. Special maps below still read the geometric normal (their CPU twin does too).
+  vec3 shadingNormal = normalIn;
+  if (kNormalMap) {
+    const vec2 nddx = dFdxCoarse(normalUvIn), nddy = dFdyCoarse(normalUvIn);
+    if (vNormalMode.w != 0u)
+      shadingNormal = nmPerturb(normalIn, tangentIn,
+                                emTexel(normalTex, normalUvIn, nddx, nddy, vNormalMode, vNormalLod,
+                                        kShaderPaths, kShaderFilter),
+                                uintBitsToFloat(vNormalMode.x));
+  }
   vec4 base = vBaseColorFactor * tex * colorIn;
   // Special texture maps (special_maps.glsl), before any discard: the 1D lookups take quad
   // derivatives.
@@ -315,7 +338,7 @@ void main() {
                       (flags & MOIRE_FLAG_UNLIT) == 0u && !special.unlit;
   if (kLightmap && (flags & MOIRE_FLAG_LIGHTMAP) != 0u) {
     // Light maps (lightmap.glsl): L replaces or scales the lighting of the else branch.
-    vec3 n = normalize(normalIn);
+    vec3 n = normalize(shadingNormal);
     if ((flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) n = -n;
     const vec3 lambert = frame.lightColor.a * frame.lightColor.rgb *
                          max(dot(n, -normalize(frame.lightDirection.xyz)), 0.0);
@@ -324,7 +347,7 @@ void main() {
         lightmapApply(base.rgb, flags, draws[pc.drawIndex].lightmap, lmUv, lit, frame.lightAmbient.x, lambert);
   } else if (lit || iblLit) {
     // The environment lighting lights pbr materials with the directional light off too.
-    vec3 n = normalize(normalIn);
+    vec3 n = normalize(shadingNormal);
     if ((flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) n = -n;
     vec3 l = -normalize(frame.lightDirection.xyz);
     float intensity = lit ? frame.lightColor.a * reliefShadow : 0.0;  // relief self-shadowing
@@ -345,7 +368,7 @@ void main() {
   }
   if (kEnvironment && (flags & MOIRE_FLAG_REFLECTIVE) != 0u) {
     // Environment mapping (reflection.glsl): mix in the environment along r = reflect(v, n).
-    vec3 nr = normalize(normalIn);
+    vec3 nr = normalize(shadingNormal);
     if ((flags & MOIRE_FLAG_DOUBLE_SIDED) != 0u && !gl_FrontFacing) nr = -nr;
     base.rgb = envReflect(base.rgb, worldPosIn, nr, draws[pc.drawIndex].envReflect);
   }

@@ -88,6 +88,12 @@ layout(location = 26) flat out vec4 vOcclusionLod;
 // invocations receive too (the marched coordinate's quad derivatives need them).
 layout(location = 27) out vec4 vTangent;
 layout(location = 28) flat out uvec4 vRelief;
+// Normal mapping (normal_map.glsl): the normal texture's coordinate, its modes with x the scale
+// (float bits: the fragment shader needs no texCoord) and its LOD state, as vOcclusion*. These
+// take the last of lavapipe's 32 locations.
+layout(location = 29) out vec2 vNormalUv;
+layout(location = 30) flat out uvec4 vNormalMode;
+layout(location = 31) flat out vec4 vNormalLod;
 // Pre-classification looks the transfer function up per vertex.
 layout(set = MOIRE_SET_MATERIAL, binding = MOIRE_BINDING_TEX1D) uniform sampler1D specialTex1D;
 
@@ -124,6 +130,9 @@ void main() {
   const float mirror = determinant(mat3(d.world)) < 0.0 ? -1.0 : 1.0;
   vTangent = vec4(mat3(d.world) * inTangent.xyz, inTangent.w * mirror);
   vRelief = d.relief;
+  vNormalUv = (mat3(d.normalUv) * vec3(d.normalMode.x == 1u ? inUv1 : inUv0, 1.0)).xy;
+  vNormalMode = uvec4(floatBitsToUint(d.normalMap.x), d.normalMode.yzw);
+  vNormalLod = d.normalLod;
   float heat = 0.0;
   if (d.mapMode.y != 0u)
     heat = distortion[d.mapMode.z + uint(gl_VertexIndex - int(d.mapMode.w)) / 3u];

@@ -1,7 +1,8 @@
 #!/bin/sh
 # Regenerates the pictures of docs/techniques/image-based-lighting.md: the shipped scene
 # scenes/pbr_materials.json lit by a Poly Haven map (GPU path beside the CPU reference), and the
-# shared Khronos models Avocado, SheenChair and ToyCar under the three shared Poly Haven maps, GPU
+# shared Khronos models WaterBottle, Avocado, SheenChair and ToyCar under the three shared Poly
+# Haven maps, GPU
 # then CPU per map. The maps and models are read from ../shared/assets (never copied into the repo).
 # Usage: tools/make_ibl_pictures.sh [path/to/moire]   (default build/release/moire)
 set -eu
@@ -24,7 +25,7 @@ for b in gpu cpu; do
 done
 oiiotool "$tmp/spheres-gpu.png" "$tmp/spheres-cpu.png" --mosaic 2x1 -o "$out/ibl_spheres-pair.png"
 tiles=""
-for model in Avocado SheenChair ToyCar; do
+for model in WaterBottle Avocado SheenChair ToyCar; do
   for map in venice_sunset potsdamer_platz studio_small_03; do
     for b in gpu cpu; do
       # shellcheck disable=SC2086
@@ -37,5 +38,5 @@ for model in Avocado SheenChair ToyCar; do
   done
 done
 # shellcheck disable=SC2086
-oiiotool $tiles --mosaic 6x3 -o "$out/ibl_models.png"
+oiiotool $tiles --mosaic 6x4 -o "$out/ibl_models.png"
 echo "wrote $out/ibl_spheres-pair.png $out/ibl_models.png"

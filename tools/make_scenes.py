@@ -1311,6 +1311,56 @@ def relief_variant(out, name, textured):
     })
 
 
+# --------------------------------------------------------------------------------------------
+# Normal mapping (docs/techniques/pbr-materials.md "Normal mapping").
+
+
+def normal_map_png(size=128, tiles=4, strength=6.0):
+    """The relief tiles' height field as a glTF tangent-space normal map (glTF 2.0 3.9.3: linear
+    RGB = (n + 1) / 2, +X along u, +Y up the image, i.e. towards -v), from central differences of
+    tile_height in texels (periodic), `strength` the height's scale in texel units."""
+    px = bytearray()
+    for y in range(size):
+        for x in range(size):
+            du = (tile_height((x + 1) % size, y, size, tiles) -
+                  tile_height((x - 1) % size, y, size, tiles)) * 0.5 * strength
+            dv = (tile_height(x, (y + 1) % size, size, tiles) -
+                  tile_height(x, (y - 1) % size, size, tiles)) * 0.5 * strength
+            # The surface z = h(u, v): normal (-dh/du, -dh/dv, 1) in (u, v, z); +Y is -v.
+            nx, ny, nz = _norm((-du, dv, 1.0))
+            px += bytes((int(round((nx + 1) * 127.5)), int(round((ny + 1) * 127.5)),
+                         int(round((nz + 1) * 127.5)), 255))
+    return png_bytes(size, size, bytes(px))
+
+
+def normal_map_scene(out):
+    """scenes/normal_map.json: the relief scene's tiles as a normal map instead of a height
+    field -- a floor (16 x 16 tiles) and a sphere (8 x 4 tiles around it), both without TANGENT
+    (the loader generates them), a rough stone dielectric, render.shading = pbr under a low light;
+    compare with --set render.normal_maps=false."""
+    g = Gltf()
+    s = g.sampler()
+    floor_map = g.texture("normal_floor.png", normal_map_png(256, 16), s)
+    sphere_map = g.texture("normal_sphere.png", normal_map_png(256, 8), s)
+    stone = (0.6, 0.45, 0.33, 1)
+    for name, tex, geom in (("floor", floor_map, plane(1.5, 1.0)),
+                            ("sphere", sphere_map, uv_sphere(0.35, (0.25, 0.35, -0.2)))):
+        m = g.material(name, None, factor=stone)
+        g.doc["materials"][m]["normalTexture"] = {"index": tex}
+        g.doc["materials"][m]["pbrMetallicRoughness"]["metallicFactor"] = 0.0
+        g.doc["materials"][m]["pbrMetallicRoughness"]["roughnessFactor"] = 0.6
+        g.mesh(name, geom, m)
+    g.write(os.path.join(out, "normal_map"), "normal_map")
+    write_scene(out, "normal_map", {
+        "gltf": "normal_map/normal_map.gltf",
+        "image": {"width": 320, "height": 180},
+        "background": [0.30, 0.45, 0.70, 1.0],
+        "camera": {"position": [-0.2, 0.6, 2.0], "target": [0.1, 0.05, -0.6], "fov": 45},
+        "light": {"direction": [-0.8, -0.5, -0.4], "ambient": 0.3},
+        "render": {"shading": "pbr"},
+    })
+
+
 def generate(out):
     foliage_scene(out)
     default_scene(out)
@@ -1330,6 +1380,7 @@ def generate(out):
     procedural_scenes(out)
     taa_scenes(out)
     relief_scene(out)
+    normal_map_scene(out)
 
 
 def main():

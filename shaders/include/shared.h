@@ -40,6 +40,8 @@ using mat4 = glm::mat4;
 #define MOIRE_BINDING_OCCLUSION 8
 // Relief mapping: the height map (UNORM, red; the white texture where none).
 #define MOIRE_BINDING_HEIGHT 9
+// Normal mapping: the material's normalTexture (UNORM RGB; the white texture where none).
+#define MOIRE_BINDING_NORMAL 10
 
 // Vertex input locations (moire::Vertex, 72 bytes).
 #define MOIRE_LOC_POSITION 0
@@ -211,6 +213,12 @@ struct DrawData {
   // moire::ReliefMethod (0 none, 1 relief, 2 pom), y shadow, z silhouette (1 on).
   uvec4 relief;
   uvec4 reliefMode;
+  // Normal mapping (normal_map.glsl, glTF 2.0 3.9.3): normalMap.x the normalTexture's scale;
+  // normalMode (w 1 with a normal texture) / normalLod / normalUv as the occlusion texture's.
+  vec4 normalMap;
+  uvec4 normalMode;
+  vec4 normalLod;
+  mat4 normalUv;
 };
 
 struct PushConstants {

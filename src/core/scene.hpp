@@ -113,6 +113,12 @@ struct Material {
   // to the ambient term by render.shading = pbr as 1 + strength (R - 1).
   TextureRef occlusionTexture;
   float occlusionStrength = 1.0f;
+  // glTF 2.0 3.9.3 / 5.24: the tangent-space normal map (linear RGB: a UNORM moire::Texture),
+  // n = normalize((2 rgb - 1) * (scale, scale, 1)) in the frame (T, B, N) of Vertex::tangent,
+  // under both shading models (docs/techniques/pbr-materials.md "Normal mapping"); ignored where
+  // the material is unlit or relief-mapped (the relief's height field gives the normal there).
+  TextureRef normalTexture;
+  float normalScale = 1.0f;
   // The glTF material's "extras": {"moire": {"texture": {...}}}: wins over render.texture.
   TextureSettings textureOverrides;
   // The `lightmap` block: precomputed lighting over a UV set (core/lightmap.hpp).

@@ -181,7 +181,10 @@ struct RenderSettings {
   DebugView debug = DebugView::None;
   TargetFormat targetFormat = TargetFormat::Rgba32f;  // scene file: render.target_format
   ShadingModel shading = ShadingModel::Lambert;       // scene file: render.shading
-  CameraPath cameraPath;                              // scene file: render.camera_path
+  // scene file: render.normal_maps -- glTF normalTexture on (glTF 2.0 3.9.3) or left out, to see
+  // what the normal map adds (and aliases).
+  bool normalMaps = true;
+  CameraPath cameraPath;  // scene file: render.camera_path
   // The frame of a sequence (moire render --frames, the viewer): render.post.method = taa takes
   // its jitter from it, and frame 0 starts a new history. Set by the caller, not the file.
   int frameIndex = 0;

@@ -68,11 +68,17 @@ void fillPbr(DrawData& d, const Material& m, const MaterialPlan& plan, size_t k)
   }
 }
 
-// The material's slots besides the base colour: emission, and render.shading = pbr's inputs.
+// The material's slots besides the base colour: emission, render.shading = pbr's inputs, and
+// the normal texture (planMaterials gives it a slot under either shading model).
 void fillMaterialSlots(DrawData& d, const Material& m, const MaterialPlan& plan, size_t k,
                        const RenderSettings& s) {
   if (m.emissive()) fillEmissive(d, m, plan, k);
   if (s.shading == ShadingModel::Pbr && !m.unlit) fillPbr(d, m, plan, k);
+  if (const size_t slot = plan.drawNormalSlot[k]; slot > 0) {
+    d.normalMap = glm::vec4(m.normalScale, 0.0f, 0.0f, 0.0f);
+    fillSlot(m.normalTexture, plan.slotResolved[slot - 1], d.normalMode, d.normalLod, d.normalUv);
+    d.normalMode.w = 1u;
+  }
 }
 
 // Special texture maps: the parameters the shaders read (shared.h DrawData).

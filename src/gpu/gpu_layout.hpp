@@ -25,7 +25,8 @@ static_assert(offsetof(FrameData, aaOffset) == 112);
 static_assert(offsetof(FrameData, lightDirection) == 64);
 static_assert(offsetof(FrameData, lightAmbient) == 96);
 static_assert(sizeof(DrawData) == 3 * 64 + 16 + 16 + 2 * 16 + 16 + 64 + 2 * 16 + 16 + 5 * 16 +
-                                      2 * (3 * 16 + 64) + 2 * 16 + 64 + 5 * 16 + 2 * 16);
+                                      2 * (3 * 16 + 64) + 2 * 16 + 64 + 5 * 16 + 2 * 16 + 3 * 16 +
+                                      64);           // + normal mapping
 static_assert(offsetof(DrawData, emissive) == 464);  // emissive materials
 static_assert(offsetof(DrawData, emissiveUv) == 512);
 static_assert(offsetof(DrawData, pbr) == 576);  // render.shading = pbr
@@ -33,8 +34,10 @@ static_assert(offsetof(DrawData, pbrUv) == 624);
 static_assert(offsetof(DrawData, occlusionUv) == 720);
 static_assert(offsetof(DrawData, procedural) == 784);  // procedural textures
 static_assert(offsetof(DrawData, relief) == 864);      // relief mapping
-static_assert(offsetof(DrawData, lightmap) == 256);    // light maps
-static_assert(offsetof(DrawData, mapMatrix) == 272);   // projection mappings
+static_assert(offsetof(DrawData, normalMap) == 896);   // normal mapping
+static_assert(offsetof(DrawData, normalUv) == 944);
+static_assert(offsetof(DrawData, lightmap) == 256);   // light maps
+static_assert(offsetof(DrawData, mapMatrix) == 272);  // projection mappings
 static_assert(offsetof(DrawData, mapMode) == 336);
 static_assert(offsetof(DrawData, mapParams) == 352);
 static_assert(offsetof(DrawData, envReflect) == 368);  // environment mapping

@@ -83,14 +83,15 @@ OwnedSetLayout createFrameSetLayout(VkContext& ctx) {
 
 // Set 1: base colour; the special maps' 1D texture (also read by mesh.vert for
 // pre-classification) and 3D volume; the light map; the environment's cube and 2D-array views;
-// the emissive, metallic-roughness, occlusion and relief height textures.
+// the emissive, metallic-roughness, occlusion, relief height and normal textures.
 OwnedSetLayout createMaterialSetLayout(VkContext& ctx) {
   std::vector<VkDescriptorSetLayoutBinding> bs;
   for (uint32_t binding : {uint32_t{MOIRE_BINDING_BASE_COLOR}, uint32_t{MOIRE_BINDING_TEX1D},
                            uint32_t{MOIRE_BINDING_TEX3D}, uint32_t{MOIRE_BINDING_LIGHTMAP},
                            uint32_t{MOIRE_BINDING_ENV}, uint32_t{MOIRE_BINDING_ENV_FLAT},
                            uint32_t{MOIRE_BINDING_EMISSIVE}, uint32_t{MOIRE_BINDING_METAL_ROUGH},
-                           uint32_t{MOIRE_BINDING_OCCLUSION}, uint32_t{MOIRE_BINDING_HEIGHT}}) {
+                           uint32_t{MOIRE_BINDING_OCCLUSION}, uint32_t{MOIRE_BINDING_HEIGHT},
+                           uint32_t{MOIRE_BINDING_NORMAL}}) {
     VkDescriptorSetLayoutBinding b{};
     b.binding = binding;
     b.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
@@ -636,11 +637,12 @@ SetBindings GpuRenderer::Impl::bindings(FrameWork& f, VkCommandBuffer cmd) {
     b.lightmap[k + 1].imageView = img->view.get();
   }
   // The special maps of each set's material, baked on the CPU (or the dummies).
-  for (const auto& [slot, sm, emissive, metalRough, occlusion, height] : plan.setKeys)
-    b.special.push_back(sm < 0
-                            ? &specialDummies
-                            : &textures.special(*ctx, cmd, *plan.specialOf.at(sm), f.uploads,
-                                                "materials[" + std::to_string(sm) + "] special"));
+  for (const MaterialPlan::SetKey& key : plan.setKeys)
+    b.special.push_back(
+        key.special < 0
+            ? &specialDummies
+            : &textures.special(*ctx, cmd, *plan.specialOf.at(key.special), f.uploads,
+                                "materials[" + std::to_string(key.special) + "] special"));
   const bool cube = f.useEnv && f.envMap->type == EnvMapType::Cube;
   b.env = {
       VkDescriptorImageInfo{envClamp.get(),
@@ -728,7 +730,7 @@ void GpuRenderer::Impl::prepareFrame(FrameWork& f, const Scene& scene, const Ren
     std::erase_if(f.order, [&](int i) { return s.probe.hidden(i); });
   f.geometry = buildFrameGeometry(scene, f.items, f.order, s.debug);
   f.plan = planMaterials(scene, f.items, f.order, s.texture, ctx->caps(),
-                         s.shading == ShadingModel::Pbr);
+                         s.shading == ShadingModel::Pbr, s.normalMaps);
   // 2. What the device already holds: textures, environment, probes.
   prepareTextures(f, scene, s);
   prepareEnvironment(f, scene, s);

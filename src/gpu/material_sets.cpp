@@ -73,7 +73,7 @@ size_t extraSlot(const SlotContext& c, bool used, const TextureRef& ref, const c
 
 MaterialPlan planMaterials(const Scene& scene, const std::vector<DrawItem>& items,
                            const std::vector<int>& order, const TextureSettings& texture,
-                           const DeviceCaps& caps, bool pbr) {
+                           const DeviceCaps& caps, bool pbr, bool normalMaps) {
   MaterialPlan plan;
   std::map<std::pair<int, int>, size_t> slots;  // (scene texture, material) -> slot
   for (int i : order) {
@@ -102,6 +102,9 @@ MaterialPlan planMaterials(const Scene& scene, const std::vector<DrawItem>& item
     TextureRef height;  // relief mapping's height map (its UNORM twin)
     height.texture = m.relief.heightTexture;
     plan.drawHeightSlot.push_back(extraSlot(c, m.relief.enabled(), height, "relief height"));
+    // Normal mapping under either shading model; a relief's height field gives the normal instead.
+    plan.drawNormalSlot.push_back(
+        extraSlot(c, normalMaps && !m.unlit && !m.relief.enabled(), m.normalTexture, "normal"));
   }
   std::map<MaterialPlan::SetKey, uint32_t> setOf;
   for (size_t k = 0; k < order.size(); ++k) {
@@ -111,7 +114,8 @@ MaterialPlan planMaterials(const Scene& scene, const std::vector<DrawItem>& item
     if (sm >= 0) plan.specialOf[sm] = &m.special;
     const MaterialPlan::SetKey key{plan.drawSlot[k],          sm,
                                    plan.drawEmissiveSlot[k],  plan.drawMetalRoughSlot[k],
-                                   plan.drawOcclusionSlot[k], plan.drawHeightSlot[k]};
+                                   plan.drawOcclusionSlot[k], plan.drawHeightSlot[k],
+                                   plan.drawNormalSlot[k]};
     auto [pos, added] = setOf.emplace(key, static_cast<uint32_t>(plan.setKeys.size()));
     if (added) plan.setKeys.push_back(key);
     plan.drawSet.push_back(pos->second);
@@ -127,8 +131,8 @@ OwnedDescriptorPool createFramePool(VkContext& ctx, uint32_t materialSets, uint3
       {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
       {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
       // base colour, 1D, 3D, light map, the two environment views, emissive, metallic-roughness,
-      // occlusion, height; and set 0's three image-based-lighting maps
-      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 10 * (materialSets + probeSets) + 3}};
+      // occlusion, height, normal; and set 0's three image-based-lighting maps
+      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 11 * (materialSets + probeSets) + 3}};
   VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pci.maxSets = 1 + materialSets + probeSets;
   pci.poolSizeCount = 3;
@@ -206,6 +210,7 @@ std::vector<VkDescriptorSet> writeFrameSets(VkDevice dev, VkDescriptorPool pool,
     w.image(set, MOIRE_BINDING_METAL_ROUGH, &b.baseColor[plan.setKeys[j].metalRough]);
     w.image(set, MOIRE_BINDING_OCCLUSION, &b.baseColor[plan.setKeys[j].occlusion]);
     w.image(set, MOIRE_BINDING_HEIGHT, &b.baseColor[plan.setKeys[j].height]);
+    w.image(set, MOIRE_BINDING_NORMAL, &b.baseColor[plan.setKeys[j].normal]);
     w.image(set, MOIRE_BINDING_TEX1D, &special[2 * j]);
     w.image(set, MOIRE_BINDING_TEX3D, &special[2 * j + 1]);
     w.image(set, MOIRE_BINDING_LIGHTMAP, &b.lightmap[slot]);
@@ -224,6 +229,7 @@ std::vector<VkDescriptorSet> writeFrameSets(VkDevice dev, VkDescriptorPool pool,
     w.image(set, MOIRE_BINDING_METAL_ROUGH, &b.baseColor[plan.drawMetalRoughSlot[k]]);
     w.image(set, MOIRE_BINDING_OCCLUSION, &b.baseColor[plan.drawOcclusionSlot[k]]);
     w.image(set, MOIRE_BINDING_HEIGHT, &b.baseColor[plan.drawHeightSlot[k]]);
+    w.image(set, MOIRE_BINDING_NORMAL, &b.baseColor[plan.drawNormalSlot[k]]);
     w.image(set, MOIRE_BINDING_LIGHTMAP, &b.lightmap[plan.drawSlot[k]]);
     w.image(set, MOIRE_BINDING_TEX1D, &special[2 * plan.drawSet[k]]);
     w.image(set, MOIRE_BINDING_TEX3D, &special[2 * plan.drawSet[k] + 1]);

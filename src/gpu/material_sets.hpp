@@ -31,6 +31,7 @@ struct MaterialPlan {
   std::vector<size_t> drawMetalRoughSlot;       // per draw k: render.shading = pbr's texture slot
   std::vector<size_t> drawOcclusionSlot;        // per draw k: render.shading = pbr's occlusion
   std::vector<size_t> drawHeightSlot;           // per draw k: relief mapping's height map
+  std::vector<size_t> drawNormalSlot;           // per draw k: its normal texture's slot
   // One set per (texture slot, material with a special block or -1, emissive slot): the special
   // maps' 1D / 3D images are per material.
   struct SetKey {
@@ -40,6 +41,7 @@ struct MaterialPlan {
     size_t metalRough = 0;
     size_t occlusion = 0;
     size_t height = 0;
+    size_t normal = 0;
     auto operator<=>(const SetKey&) const = default;
   };
   std::vector<SetKey> setKeys;
@@ -49,10 +51,11 @@ struct MaterialPlan {
 
 // Throws InputError for a base colour or emissive texture that does not exist, and for filter =
 // ground_truth (the CPU reference's supersampled ideal).
-// `pbr`: render.shading = pbr (lit materials then sample their metallic-roughness texture).
+// `pbr`: render.shading = pbr (lit materials then sample their metallic-roughness texture);
+// `normalMaps`: render.normal_maps (lit materials sample their normal texture).
 MaterialPlan planMaterials(const Scene& scene, const std::vector<DrawItem>& items,
                            const std::vector<int>& order, const TextureSettings& texture,
-                           const DeviceCaps& caps, bool pbr);
+                           const DeviceCaps& caps, bool pbr, bool normalMaps);
 
 // Everything the descriptor writes point at, resolved by the frame.
 struct SetBindings {

@@ -63,6 +63,7 @@ uint32_t drawVariant(const DrawData& d) {
     variant = slotVariant(d.occlusionMode.w != 0u ? 1.0f : 0.0f, d.occlusionMode, variant);
   }
   if (d.procedural.x != MOIRE_PROC_NONE) variant |= kVarProcedural;
+  if (d.normalMode.w != 0u) variant = slotVariant(1.0f, d.normalMode, variant | kVarNormalMap);
   return variant | reliefVariant(d);
 }
 
@@ -192,9 +193,9 @@ namespace {
 // kShaderPaths, 1 kAtCentre, 13 kLightmap, 11 kMapping, 10 kEnv, 12 kSpecial (VkBool32 each),
 // 14 kShaderFilter (uint32; 15: run-time dispatch), 2 kCentroid, 15 kAlphaMask, 16 kAffine,
 // 17 kEmissive, 18 kPbr, 19 kProcedural, 20 kRelief, 21 kReliefPom, 22 kReliefShadow,
-// 23 kReliefSilhouette.
+// 23 kReliefSilhouette, 24 kNormalMap.
 struct FragSpecialization {
-  static constexpr uint32_t kCount = 17;
+  static constexpr uint32_t kCount = 18;
   uint32_t values[kCount];
   VkSpecializationMapEntry entries[kCount];
   VkSpecializationInfo info{};
@@ -217,10 +218,11 @@ struct FragSpecialization {
                                 on(kVarRelief),
                                 on(kVarReliefPom),
                                 on(kVarReliefShadow),
-                                on(kVarReliefSilhouette)};
+                                on(kVarReliefSilhouette),
+                                on(kVarNormalMap)};
     static_assert(sizeof(VkBool32) == sizeof(uint32_t));
-    constexpr uint32_t ids[kCount] = {0,  1,  13, 11, 10, 12, 14, 2, 15,
-                                      16, 17, 18, 19, 20, 21, 22, 23};
+    constexpr uint32_t ids[kCount] = {0,  1,  13, 11, 10, 12, 14, 2,  15,
+                                      16, 17, 18, 19, 20, 21, 22, 23, 24};
     for (uint32_t i = 0; i < kCount; ++i) {
       values[i] = v[i];
       entries[i] = {ids[i], i * 4u, 4u};

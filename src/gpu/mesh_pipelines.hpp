@@ -46,6 +46,7 @@ enum Variant : uint32_t {
   kVarReliefPom = 16384u,
   kVarReliefShadow = 32768u,
   kVarReliefSilhouette = 65536u,
+  kVarNormalMap = 131072u,  // constant_id 24: normal mapping (normal_map.glsl)
 };
 // Bits 5-7: the shader filter (moire::TextureFilter + 1) that mesh.frag's kShaderFilter
 // (constant_id 14) compiles in alone; 0: chosen per draw at run time (the other filters'

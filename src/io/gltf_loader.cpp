@@ -1304,6 +1304,16 @@ void convertMetallicRoughness(const tg::Model& m, const tg::Material& src, const
   info.extensions = occ.extensions;
   mat.occlusionTexture = optionalTextureRef(m, info, field + ".occlusionTexture", ctx);
   mat.occlusionStrength = static_cast<float>(occ.strength);
+  // 5.24 normalTextureInfo: linear RGB (a UNORM twin), scale any finite number (3.9.3: it
+  // scales X and Y of the tangent-space normal).
+  const tg::NormalTextureInfo& nrm = src.normalTexture;
+  if (!std::isfinite(nrm.scale))
+    ctx.fail(field + ".normalTexture.scale", "must be a finite number");
+  info.index = nrm.index;
+  info.texCoord = nrm.texCoord;
+  info.extensions = nrm.extensions;
+  mat.normalTexture = optionalTextureRef(m, info, field + ".normalTexture", ctx);
+  mat.normalScale = static_cast<float>(nrm.scale);
 }
 
 Material convertMaterial(const tg::Model& m, const tg::Material& src, size_t index,
@@ -1660,13 +1670,14 @@ Scene convertModel(const tg::Model& m, const Context& ctx) {
     convertSampler(m.samplers[i], idx("samplers", i), ctx);  // validate even unused samplers
   for (size_t i = 0; i < m.textures.size(); ++i)
     scene.textures.push_back(convertTexture(m, m.textures[i], idx("textures", i), ctx));
-  // moire samples base colour and emissive textures only (3.9.2); other images are decoded for
-  // their errors, which then cannot change the rendering.
+  // The images moire samples: base colour, emissive, metallic-roughness, occlusion and normal
+  // textures (3.9.2-3.9.6); other images are decoded for their errors, which then cannot change
+  // the rendering.
   std::vector<bool> sampled(m.images.size(), false);
   for (const tg::Material& mat : m.materials)
-    for (const int t :
-         {mat.pbrMetallicRoughness.baseColorTexture.index, mat.emissiveTexture.index,
-          mat.pbrMetallicRoughness.metallicRoughnessTexture.index, mat.occlusionTexture.index})
+    for (const int t : {mat.pbrMetallicRoughness.baseColorTexture.index, mat.emissiveTexture.index,
+                        mat.pbrMetallicRoughness.metallicRoughnessTexture.index,
+                        mat.occlusionTexture.index, mat.normalTexture.index})
       if (t >= 0 && static_cast<size_t>(t) < scene.textures.size() &&
           scene.textures[static_cast<size_t>(t)].image >= 0)
         sampled[static_cast<size_t>(scene.textures[static_cast<size_t>(t)].image)] = true;
@@ -1677,10 +1688,12 @@ Scene convertModel(const tg::Model& m, const Context& ctx) {
     scene.materials.push_back(convertMaterial(m, m.materials[i], i, idx("materials", i), ctx));
     // A texture without an image (glTF 2.0 §5.29 texture.source) is left out of the material.
     Material& mat = scene.materials.back();
-    for (TextureRef* ref : {&mat.baseColorTexture, &mat.emissiveTexture,
-                            &mat.metallicRoughnessTexture, &mat.occlusionTexture})
+    for (TextureRef* ref :
+         {&mat.baseColorTexture, &mat.emissiveTexture, &mat.metallicRoughnessTexture,
+          &mat.occlusionTexture, &mat.normalTexture})
       if (ref->valid() && scene.textures[static_cast<size_t>(ref->texture)].image < 0) *ref = {};
-    for (TextureRef* ref : {&mat.metallicRoughnessTexture, &mat.occlusionTexture})
+    for (TextureRef* ref :
+         {&mat.metallicRoughnessTexture, &mat.occlusionTexture, &mat.normalTexture})
       if (ref->valid()) ref->texture = unormTwin(scene, ref->texture, twins);
     // The height map is data too (linear).
     if (mat.relief.enabled())
@@ -1694,10 +1707,14 @@ Scene convertModel(const tg::Model& m, const Context& ctx) {
       const std::string field = idx("meshes", i) + "." + idx("primitives", p);
       if (!convertPrimitive(m, m.meshes[i].primitives[p], field, ctx, prim)) continue;
       // Tangent frames where a material needs one and the asset gives none (core/tangents.hpp),
-      // over the texture coordinate the relief is marched in (the base colour's).
+      // over the texture coordinate the relief is marched in (the base colour's), else the
+      // normal map's (glTF 2.0 3.7.2.1: "When tangents are not specified, client
+      // implementations SHOULD calculate tangents using default MikkTSpace algorithms").
       const Material& pm = materialOf(scene, prim);
-      if (!prim.hasTangents && pm.relief.enabled()) {
-        generateTangents(prim, pm.baseColorTexture.texCoord);
+      const bool normalMapped = pm.normalTexture.valid() && !pm.unlit;
+      if (!prim.hasTangents && (pm.relief.enabled() || normalMapped)) {
+        generateTangents(
+            prim, pm.relief.enabled() ? pm.baseColorTexture.texCoord : pm.normalTexture.texCoord);
         prim.hasTangents = true;
       }
       mesh.primitives.push_back(std::move(prim));

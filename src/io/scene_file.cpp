@@ -447,6 +447,11 @@ std::vector<Entry> environmentFields() {
        "docs/RENDERING.md) or pbr (the glTF 2.0 metallic-roughness BRDF of Appendix B, "
        "docs/techniques/pbr-materials.md). Emission and KHR_materials_unlit apply under both.",
        [](S& f, J v) { f.settings.shading = enumOf<ShadingModel>(v); }},
+      {"render.normal_maps", Type::Bool, dflt(true), any(),
+       "Shade lit materials with their glTF normalTexture (tangent-space normal mapping, glTF or "
+       "generated tangents, under both shading models; docs/techniques/pbr-materials.md), or "
+       "leave it out to see what it adds.",
+       [](S& f, J v) { f.settings.normalMaps = v.get<bool>(); }},
   };
 }
 

@@ -50,3 +50,4 @@ target_sources(moire_ref PRIVATE procedural_texture.cpp)
 target_sources(moire_ref PRIVATE taa.cpp)
 # Relief mapping (docs/techniques/relief-mapping.md): the height-field march, binary or pom.
 target_sources(moire_ref PRIVATE relief_mapping.cpp)
+target_sources(moire_ref PRIVATE normal_map.cpp)

@@ -30,6 +30,7 @@
 #include "ref/lightmap.hpp"
 #include "ref/mapping.hpp"
 #include "ref/mip.hpp"
+#include "ref/normal_map.hpp"
 #include "ref/parallel.hpp"
 #include "ref/pbr.hpp"
 #include "ref/post.hpp"
@@ -78,6 +79,14 @@ struct MaterialTerms {
   bool relief = false;
   glm::vec3 reliefNormal{0.0f};
   float shadow = 1.0f;
+  // Normal mapping (ref/normal_map.hpp): the mapped normal replaces the interpolated one in the
+  // lighting and the reflection (mesh.frag's shadingNormal).
+  bool normalMapped = false;
+  glm::vec3 mappedNormal{0.0f};
+  // The shading normal: the relief's, else the normal map's, else the interpolated `n`.
+  glm::vec3 shadingNormal(glm::vec3 n) const {
+    return relief ? reliefNormal : normalMapped ? mappedNormal : n;
+  }
 };
 
 // A texture besides the base colour's (emissive, metallic-roughness): its chain and
@@ -130,6 +139,10 @@ struct DrawState {
   const ReliefMapping* relief = nullptr;
   TextureSlot height;
   float reliefWorldPerUv = 1.0f;
+  // Normal mapping: the material's normalTexture and its scale; none where the material is unlit
+  // or relief-mapped, or render.normal_maps is false (the GPU path's plan, gpu/material_sets.cpp).
+  TextureSlot normalTex;
+  float normalScale = 1.0f;
 };
 
 // A triangle after clipping and setup; its varyings follow the RasterTriangle's vertex order.
@@ -300,6 +313,10 @@ class Setup {
       st.metalRoughTex =
           slotFor(m, m.metallicRoughnessTexture, "pbrMetallicRoughness.metallicRoughnessTexture");
       st.occlusionTex = slotFor(m, m.occlusionTexture, "occlusionTexture");
+    }
+    if (s_.normalMaps && !m.unlit && !m.relief.enabled()) {
+      st.normalTex = slotFor(m, m.normalTexture, "normalTexture");
+      st.normalScale = m.normalScale;
     }
     return st;
   }
@@ -1118,13 +1135,22 @@ class TileRenderer {
   // factors) and occlusion (3.9.6: 1 + strength (R - 1)) at the quad's four shading points.
   void materialAt(const SetupTri& t, const DrawState& st, const float w[4][3],
                   MaterialTerms out[4]) const {
-    glm::vec4 e[4], r[4], o[4];
+    glm::vec4 e[4], r[4], o[4], nm[4];
     slotAt(t, st.emissive, w, e);
     slotAt(t, st.metalRoughTex, w, r);
     slotAt(t, st.occlusionTex, w, o);
-    for (int k = 0; k < 4; ++k)
+    slotAt(t, st.normalTex, w, nm);
+    for (int k = 0; k < 4; ++k) {
       out[k] = {st.emission * glm::vec3(e[k]), st.metalRough * glm::vec2(r[k].b, r[k].g),
                 st.occlusionTex.chain ? 1.0f + st.occlusionStrength * (o[k].r - 1.0f) : 1.0f};
+      // Normal mapping (glTF 2.0 3.9.3) in the interpolated frame (mesh.vert's vNormal, vTangent).
+      if (st.normalTex.chain) {
+        out[k].normalMapped = true;
+        out[k].mappedNormal =
+            mappedNormal(interp3(t, w[k], kNormal), interp3(t, w[k], kTangent),
+                         interp(t, w[k], kTangent + 3), glm::vec3(nm[k]), st.normalScale);
+      }
+    }
   }
 
   // docs/RENDERING.md "Shading". Returns false when the fragment is discarded.
@@ -1166,7 +1192,7 @@ class TileRenderer {
     const glm::vec4 color(interp(t, w, kColor), interp(t, w, kColor + 1), interp(t, w, kColor + 2),
                           interp(t, w, kColor + 3));
     glm::vec3 n(interp(t, w, kNormal), interp(t, w, kNormal + 1), interp(t, w, kNormal + 2));
-    if (mt.relief) n = mt.reliefNormal;  // the height field's normal (relief mapping)
+    n = mt.shadingNormal(n);  // the height field's (relief mapping) or the normal map's
     const glm::vec3 direct = f_.lightColor * mt.shadow;  // relief self-shadowing
     glm::vec4 base = st.baseColorFactor * tex * color;
     base = glm::vec4(glm::vec3(base) * sp.factor, base.a);  // special maps
@@ -1253,7 +1279,7 @@ class TileRenderer {
   glm::vec4 addReflection(const SetupTri& t, const DrawState& st, const float w[3], glm::vec4 base,
                           const MaterialTerms& mt) const {
     glm::vec3 n(interp(t, w, kNormal), interp(t, w, kNormal + 1), interp(t, w, kNormal + 2));
-    if (mt.relief) n = mt.reliefNormal;  // mesh.frag's normalIn: the height field's normal
+    n = mt.shadingNormal(n);  // mesh.frag's shadingNormal: the relief's or the normal map's
     const float len = glm::length(n);
     if (len > 0.0f) n /= len;
     if (!t.front) n = -n;

@@ -124,8 +124,8 @@ TEST(GpuShader, FrozenSpecializationKeepsOneVariant) {
       test::sourceDir() + "/shaders", (d / "spirv").string(), "mesh.frag", ShaderStage::Fragment);
   // The hardware-sampler variant of an opaque draw (mesh_pipelines.cpp FragSpecialization).
   const std::vector<std::pair<uint32_t, uint32_t>> values = {
-      {0, 0},  {1, 1},  {13, 0}, {11, 0}, {10, 0}, {12, 0}, {14, 15}, {2, 1}, {15, 0},
-      {16, 0}, {17, 0}, {18, 0}, {19, 0}, {20, 0}, {21, 0}, {22, 0},  {23, 0}};
+      {0, 0},  {1, 1},  {13, 0}, {11, 0}, {10, 0}, {12, 0}, {14, 15}, {2, 1},  {15, 0},
+      {16, 0}, {17, 0}, {18, 0}, {19, 0}, {20, 0}, {21, 0}, {22, 0},  {23, 0}, {24, 0}};
   const fs::path cache = d / "frozen";
   const std::vector<uint32_t> frozen = gpu::freezeSpecialization(spirv, values, cache.string());
   ASSERT_GT(frozen.size(), 5u);

@@ -1,7 +1,10 @@
 // The glTF loader's emissive fields (glTF 2.0 5.19 material.emissiveFactor / emissiveTexture,
 // KHR_materials_emissive_strength) and the `emissive` material block
 // (docs/techniques/pbr-materials.md): what is read, and one clear error per bad field.
+#include <cmath>
+
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include "expect_input_error.hpp"
 #include "gltf_test_util.hpp"
@@ -148,6 +151,39 @@ TEST(IoGltfPbr, OcclusionTextureAndStrength) {
   doc["materials"][0]["pbrMetallicRoughness"] = {{"roughnessFactor", -0.5}};
   EXPECT_INPUT_ERROR(loadGltf(write(dir, doc)), "materials[0].pbrMetallicRoughness.roughnessFactor",
                      "must be in [0, 1]");
+}
+
+// Normal textures (5.24): read as linear data (a UNORM twin) with scale and texCoord; a
+// primitive without TANGENT gets generated tangents (3.7.2.1), an unlit material none (it is not
+// normal mapped); a dangling index and a texCoord moire does not read are reported by field.
+TEST(IoGltfPbr, NormalTextureScaleAndTangents) {
+  TempDir dir;
+  json doc = emissiveDoc();
+  doc["materials"][0]["normalTexture"] = {{"index", 0}, {"scale", -0.5}, {"texCoord", 1}};
+  Scene s = loadGltf(write(dir, doc));
+  const Material& m = s.materials[0];
+  ASSERT_TRUE(m.normalTexture.valid());
+  EXPECT_EQ(m.normalScale, -0.5f);
+  EXPECT_EQ(m.normalTexture.texCoord, 1);
+  EXPECT_FALSE(s.textures[static_cast<size_t>(m.normalTexture.texture)].srgb);
+  EXPECT_TRUE(s.textures[static_cast<size_t>(m.emissiveTexture.texture)].srgb);  // same image
+  EXPECT_TRUE(s.meshes[0].primitives[0].hasTangents);
+  for (const Vertex& v : s.meshes[0].primitives[0].vertices) {
+    EXPECT_NEAR(glm::length(glm::vec3(v.tangent)), 1.0f, 1e-5f);  // finite, unit
+    EXPECT_EQ(std::abs(v.tangent.w), 1.0f);
+  }
+  doc["materials"][0]["normalTexture"].erase("scale");
+  s = loadGltf(write(dir, doc));
+  EXPECT_EQ(s.materials[0].normalScale, 1.0f);  // 5.24: scale defaults to 1
+  doc["materials"][0]["extensions"]["KHR_materials_unlit"] = json::object();
+  doc["extensionsUsed"].push_back("KHR_materials_unlit");
+  EXPECT_FALSE(loadGltf(write(dir, doc)).meshes[0].primitives[0].hasTangents);
+  doc = emissiveDoc();
+  doc["materials"][0]["normalTexture"] = {{"index", 3}};
+  EXPECT_INPUT_ERROR(loadGltf(write(dir, doc)), "materials[0].normalTexture.index",
+                     "does not exist");
+  doc["materials"][0]["normalTexture"] = {{"index", 0}, {"texCoord", 2}};
+  EXPECT_FALSE(loadGltf(write(dir, doc)).materials[0].normalTexture.valid());
 }
 
 }  // namespace

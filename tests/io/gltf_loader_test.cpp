@@ -209,7 +209,10 @@ TEST(IoGltf, SheenChairTexCoordOverrideAndRequiredExtension) {
   EXPECT_EQ(r.transform.offset, glm::vec2(-3.0f, 3.0f));
   EXPECT_EQ(r.transform.scale, glm::vec2(7.0f));
   EXPECT_NEAR(s.materials[0].baseColorFactor.r, 0.883f, 1e-6f);
-  EXPECT_EQ(prim(s, 0).vertices.size(), 14350u);
+  // 14350 vertices in the file; its material is normal-mapped and the primitive has no TANGENT,
+  // so generateTangents splits the 279 vertices whose corners disagree on handedness (UV mirror
+  // seams, IoGltfTangent.MirrorSeamSplitsTheVertex). The index count is the file's.
+  EXPECT_EQ(prim(s, 0).vertices.size(), 14629u);
   EXPECT_EQ(prim(s, 0).indices.size(), 78528u);
   // Sampler 0: minFilter 9987 LINEAR_MIPMAP_LINEAR.
   EXPECT_EQ(s.textures[2].sampler.mipmapMode, MipmapMode::Linear);
@@ -324,8 +327,8 @@ TEST(IoGltf, AvocadoAndWaterBottleCounts) {
   EXPECT_EQ(prim(a, 0).vertices.size(), 406u);
   EXPECT_EQ(prim(a, 0).indices.size(), 2046u);
   EXPECT_EQ(a.materials[0].name, "2256_Avocado_d");
-  // Its 3 textures, and the UNORM twin of the metallic-roughness one (data, not sRGB).
-  EXPECT_EQ(a.textures.size(), 4u);
+  // Its 3 textures, and the UNORM twins of the metallic-roughness and normal ones (data, not sRGB).
+  EXPECT_EQ(a.textures.size(), 5u);
   const Scene b = loadGltf(bottle);
   EXPECT_EQ(prim(b, 0).vertices.size(), 2549u);
   EXPECT_EQ(prim(b, 0).indices.size(), 13530u);

@@ -48,7 +48,8 @@ moire_add_gtest(moire_special_parity_tests special_maps_test.cpp parity_harness.
 target_link_libraries(moire_special_parity_tests PRIVATE moire_gpu moire_ref moire_io)
 # Emissive materials and render.shading = pbr, GPU vs CPU, the BRDF's closed form and the Khronos
 # emissive test assets (docs/techniques/pbr-materials.md), its own executable.
-moire_add_gtest(moire_pbr_parity_tests emissive_test.cpp pbr_test.cpp parity_harness.cpp
+moire_add_gtest(moire_pbr_parity_tests emissive_test.cpp pbr_test.cpp normal_map_test.cpp
+  parity_harness.cpp
   procedural.cpp)
 target_link_libraries(moire_pbr_parity_tests PRIVATE moire_gpu moire_ref moire_io)
 # Procedural textures, GPU vs CPU (docs/techniques/procedural-textures.md), its own executable.

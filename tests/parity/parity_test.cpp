@@ -193,9 +193,14 @@ constexpr ParityGate kNearestModelGate{4 * kStep, 0.25, 1.0,
 // AlphaBlendModeTest: MASK materials discard where the sampled alpha crosses the cutoff, and a
 // JPEG-textured stand minified 6x: pixels at the cutoff flip between background and surface
 // (measured 0.34 %).
-constexpr ParityGate kAlphaModelGate{4 * kStep, 0.5, 1.0,
-                                     "alpha cutoff: 4 steps; 0.5 % of pixels where the sampled "
-                                     "alpha is at the cutoff may flip"};
+// Its wall is normal-mapped (glTF 2.0 3.9.3): the normal map's hardware trilinear lookup differs
+// by up to the texture gate's 4 steps (lavapipe's 8-bit filter weights), and decoding
+// (2 rgb - 1) doubles that before it tilts the normal, so the lit marble gets 8 steps (measured:
+// 1.6 % of pixels over 4 steps, 0.17 % over 6, 0.01 % over 8 -- the cutoff pixels).
+constexpr ParityGate kAlphaModelGate{8 * kStep, 0.5, 1.0,
+                                     "alpha cutoff, normal-mapped wall: 8 steps (the normal "
+                                     "map's 4-step lookup, doubled by its decode); 0.5 % of "
+                                     "pixels where the sampled alpha is at the cutoff may flip"};
 
 INSTANTIATE_TEST_SUITE_P(
     Models, ParityModel,

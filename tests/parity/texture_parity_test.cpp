@@ -538,7 +538,11 @@ TEST_P(TextureModel, ShaderTrilinearAndHardwareAnisotropy) {
   // The models' own glTF samplers on the hardware path, judged by the filtering envelope.
   // Measured: TextureEncodingTest has 3 pixels on a quad's edge that the GPU leaves background
   // (coverage, as the foundation's model gates allow at silhouettes).
-  expectEnvelope(scene, settingsFor(320, 240),
+  // The envelope bounds the base colour's sampler only; a normal map's lookup moves the lighting
+  // by its own filter difference (ParityNormalMap.* gate that), so it is left out here.
+  Scene flat = scene;
+  for (Material& m : flat.materials) m.normalTexture = {};
+  expectEnvelope(flat, settingsFor(320, 240),
                  {5 * kStep,
                   "the models' samplers, sRGB: 4 + 1 steps, then the envelope; up to 4 px of "
                   "silhouette coverage",
