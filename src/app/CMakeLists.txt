@@ -20,4 +20,5 @@ target_sources(moire PRIVATE param_cmd.cpp)  # moire param stats|solve
 target_sources(moire PRIVATE bake_cmd.cpp)  # moire bake lightmap (docs/techniques/light-maps.md)
 target_sources(moire PRIVATE envmap_study_cmd.cpp)  # moire envmap error-study
 target_sources(moire PRIVATE ibl_study_cmd.cpp)  # moire envmap ibl-study
+target_sources(moire PRIVATE ibl_compare_cmd.cpp)  # moire envmap ibl-compare (KTX2 cubes)
 target_sources(moire PRIVATE render_scene.cpp batch_render.cpp check_cmd.cpp)  # batches, moire check

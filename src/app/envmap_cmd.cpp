@@ -2,6 +2,7 @@
 //  -o OUT`.
 #include "app/envmap_cmd.hpp"
 #include "app/envmap_study_cmd.hpp"
+#include "app/ibl_compare_cmd.hpp"
 #include "app/ibl_study_cmd.hpp"
 
 #include <iostream>
@@ -115,6 +116,7 @@ CLI::App* addEnvmapCommand(CLI::App& app) {
   g_convertCmd = c;
   addEnvmapErrorStudy(env);  // moire envmap error-study (app/envmap_study_cmd.cpp)
   addEnvmapIblStudy(env);    // moire envmap ibl-study (app/ibl_study_cmd.cpp)
+  addEnvmapIblCompare(env);  // moire envmap ibl-compare (app/ibl_compare_cmd.cpp)
   return env;
 }
 
@@ -122,6 +124,7 @@ int runEnvmapCommand() {
   if (g_convertCmd && *g_convertCmd) return runConvert(g_convert);
   if (envmapErrorStudySelected()) return runEnvmapErrorStudy();
   if (envmapIblStudySelected()) return runEnvmapIblStudy();
+  if (envmapIblCompareSelected()) return runEnvmapIblCompare();
   throw InputError("", "envmap", "no envmap subcommand given");
 }
 

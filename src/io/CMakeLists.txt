@@ -38,3 +38,4 @@ target_sources(moire_io PRIVATE procedural_block.cpp)  # the material block `pro
 target_sources(moire_io PRIVATE relief_block.cpp)  # the material block `relief`
 # moire check: the manifest, tolerances, the JUnit and HTML reports.
 target_sources(moire_io PRIVATE check_manifest.cpp tolerance.cpp junit_report.cpp html_report.cpp)
+target_sources(moire_io PRIVATE ktx2_reader.cpp)  # KTX2 cube maps (moire envmap ibl-compare)

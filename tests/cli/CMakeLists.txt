@@ -56,3 +56,4 @@ target_sources(moire_cli_tests PRIVATE procedural_cli_test.cpp)
 target_sources(moire_cli_tests PRIVATE taa_cli_test.cpp)  # render --frames, taa-quality
 # Relief mapping through moire render (docs/techniques/relief-mapping.md).
 target_sources(moire_cli_tests PRIVATE relief_cli_test.cpp)
+target_sources(moire_cli_tests PRIVATE ibl_compare_cli_test.cpp)  # moire envmap ibl-compare

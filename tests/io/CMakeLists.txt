@@ -34,3 +34,4 @@ target_compile_definitions(moire_io_tests PRIVATE MOIRE_OIIO_MODULE_PATH="$<TARG
 target_sources(moire_io_tests PRIVATE gltf_emissive_test.cpp)
 target_sources(moire_io_tests PRIVATE procedural_block_test.cpp)  # the material block `procedural`
 target_sources(moire_io_tests PRIVATE gltf_tangent_test.cpp)  # tangent frames, the relief block
+target_sources(moire_io_tests PRIVATE ktx2_reader_test.cpp)  # KTX2 cube maps
