@@ -138,8 +138,10 @@ TEST(ParamCli, SolveRefusesMeshesThatAreNotDisks) {
   EXPECT_NE(missing.err.find("nothere.gltf"), std::string::npos) << missing.err;
 }
 
-// A real model: ToyCar's "Fabric" primitive (meshes[1], 17605 triangles) is a disk once its 14 seam
-// duplicates are welded. LSCM is near conformal on it (a conformal map gives exactly 1; the
+// A real model: ToyCar's "Fabric" primitive (meshes[1], 17605 triangles) is a disk once its seam
+// duplicates are welded: the file's 14, and 12 more that the loader makes (the material is
+// normal-mapped and the primitive has no TANGENT, so generateTangents splits the vertices whose
+// corners disagree on handedness, core/tangents.hpp; the same positions, welded again here). LSCM is near conformal on it (a conformal map gives exactly 1; the
 // triangulation leaves a few percent) and beats the artist's UVs, which have one flipped triangle.
 TEST(ParamCli, LscmOnARealModel) {
   MOIRE_REQUIRE_ASSET(model, "models/ToyCar/glTF/ToyCar.gltf");
@@ -147,7 +149,7 @@ TEST(ParamCli, LscmOnARealModel) {
   const json r = parse(moire::test::runMoire(
       dir, "param solve '" + model + "' --mesh 1 --method lscm --json -o fabric.gltf"));
   ASSERT_EQ(r.size(), 1u);
-  EXPECT_EQ(r[0]["welded_vertices"].get<int>(), 14);
+  EXPECT_EQ(r[0]["welded_vertices"].get<int>(), 14 + 12);
   EXPECT_EQ(r[0]["before"]["flipped"].get<int>(), 1);
   EXPECT_EQ(r[0]["after"]["flipped"].get<int>(), 0);
   EXPECT_LT(r[0]["after"]["angle_mean"].get<double>(), 1.1);
