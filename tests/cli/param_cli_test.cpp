@@ -141,8 +141,9 @@ TEST(ParamCli, SolveRefusesMeshesThatAreNotDisks) {
 // A real model: ToyCar's "Fabric" primitive (meshes[1], 17605 triangles) is a disk once its seam
 // duplicates are welded: the file's 14, and 12 more that the loader makes (the material is
 // normal-mapped and the primitive has no TANGENT, so generateTangents splits the vertices whose
-// corners disagree on handedness, core/tangents.hpp; the same positions, welded again here). LSCM is near conformal on it (a conformal map gives exactly 1; the
-// triangulation leaves a few percent) and beats the artist's UVs, which have one flipped triangle.
+// corners disagree on handedness, core/tangents.hpp; the same positions, welded again here).
+// LSCM is near conformal on it (a conformal map gives exactly 1; the triangulation leaves a few
+// percent) and beats the artist's UVs, which have one flipped triangle.
 TEST(ParamCli, LscmOnARealModel) {
   MOIRE_REQUIRE_ASSET(model, "models/ToyCar/glTF/ToyCar.gltf");
   const fs::path dir = moire::test::testOutputDir(moire::test::currentTestName());
