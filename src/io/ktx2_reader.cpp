@@ -160,7 +160,9 @@ Ktx2Cube parseKtx2Cube(const std::vector<uint8_t>& bytes, const std::string& nam
       throw InputError(
           name, field + ".byteOffset",
           std::to_string(offset) + " is not a multiple of the texel size " + std::to_string(texel));
-    if (offset < kIndexEnd + levels * kLevelEntry || offset + length > bytes.size())
+    // Written so that a crafted offset near 2^64 cannot wrap offset + length into the file.
+    if (offset < kIndexEnd + levels * kLevelEntry || offset > bytes.size() ||
+        length > bytes.size() - offset)
       throw InputError(name, field + ".byteOffset",
                        std::to_string(offset) + " + " + std::to_string(length) +
                            " lies outside the file's data (" + std::to_string(bytes.size()) +

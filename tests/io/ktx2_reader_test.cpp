@@ -210,6 +210,12 @@ TEST(Ktx2Reader, RefusesWhatItDoesNotRead) {
   cut.resize(cut.size() - 64);
   EXPECT_INPUT_ERROR(readKtx2Cube(writeFile(dir, "cut.ktx2", cut)), "levelIndex[0].byteOffset",
                      "cut.ktx2");
+  // An offset near 2^64 (a multiple of the texel size) whose sum with the length wraps around
+  // into the file must not pass the bounds check.
+  std::vector<uint8_t> wrap = build(floatCube());
+  put64(wrap, 80, ~uint64_t{0} - 15);
+  EXPECT_INPUT_ERROR(readKtx2Cube(writeFile(dir, "wrap.ktx2", wrap)), "levelIndex[0].byteOffset",
+                     "wrap.ktx2");
   std::vector<uint8_t> notKtx = build(floatCube());
   notKtx[5] = '1';  // «KTX 11»
   EXPECT_INPUT_ERROR(readKtx2Cube(writeFile(dir, "ktx1.ktx2", notKtx)), "identifier", "ktx1.ktx2");
