@@ -106,26 +106,9 @@ TEST(ParityNormalMap, HeadOnQuadsMatchTheClosedForm) {
   EXPECT_NEAR(at(4), at(0), 1e-6);
 }
 
-// A UV sphere (TEXCOORD_0: u around, v pole to pole) with smooth normals and generated tangents.
-Primitive bumpySphere(glm::vec3 centre, float r, int material, int seg = 48, int rings = 24) {
-  Primitive p;
-  for (int j = 0; j <= rings; ++j)
-    for (int i = 0; i <= seg; ++i) {
-      const float th = glm::pi<float>() * static_cast<float>(j) / static_cast<float>(rings);
-      const float ph = 2.0f * glm::pi<float>() * static_cast<float>(i) / static_cast<float>(seg);
-      Vertex v;
-      v.normal = glm::vec3(std::sin(th) * std::cos(ph), std::cos(th), -std::sin(th) * std::sin(ph));
-      v.position = centre + r * v.normal;
-      v.uv0 = v.uv1 = glm::vec2(static_cast<float>(i) / seg, static_cast<float>(j) / rings);
-      p.vertices.push_back(v);
-    }
-  for (int j = 0; j < rings; ++j)
-    for (int i = 0; i < seg; ++i) {
-      const auto a = static_cast<uint32_t>(j * (seg + 1) + i), b = a + 1,
-                 d = a + static_cast<uint32_t>(seg + 1), e = d + 1;
-      p.indices.insert(p.indices.end(), {a, d, b, b, d, e});
-    }
-  p.material = material;
+// A UV sphere with generated tangents (core/tangents.hpp, as the loader makes them).
+Primitive bumpySphere(glm::vec3 centre, float r, int material) {
+  Primitive p = uvSphere(centre, r, material, 48, 24);
   generateTangents(p);
   p.hasTangents = true;
   return p;

@@ -18,29 +18,6 @@ namespace {
 
 constexpr double kStep = 1.0 / 255.0;  // one 8-bit step, in linear units
 
-// A UV sphere (TEXCOORD_0: u around, v pole to pole) with smooth normals.
-Primitive sphere(glm::vec3 c, float r, int material, int seg = 32, int rings = 16) {
-  Primitive p;
-  for (int j = 0; j <= rings; ++j)
-    for (int i = 0; i <= seg; ++i) {
-      const float th = glm::pi<float>() * static_cast<float>(j) / static_cast<float>(rings);
-      const float ph = 2.0f * glm::pi<float>() * static_cast<float>(i) / static_cast<float>(seg);
-      Vertex v;
-      v.normal = glm::vec3(std::sin(th) * std::cos(ph), std::cos(th), -std::sin(th) * std::sin(ph));
-      v.position = c + r * v.normal;
-      v.uv0 = v.uv1 = glm::vec2(static_cast<float>(i) / seg, static_cast<float>(j) / rings);
-      p.vertices.push_back(v);
-    }
-  for (int j = 0; j < rings; ++j)
-    for (int i = 0; i < seg; ++i) {
-      const auto a = static_cast<uint32_t>(j * (seg + 1) + i), b = a + 1,
-                 d = a + static_cast<uint32_t>(seg + 1), e = d + 1;
-      p.indices.insert(p.indices.end(), {a, d, b, b, d, e});
-    }
-  p.material = material;
-  return p;
-}
-
 // Two rows of spheres, dielectric above and metal below, roughness 0.25 .. 1 left to right, and
 // a fifth column whose roughness and metallic come from a UNORM texture (G and B) times factors,
 // with an occlusion texture (R, a ramp around the sphere).
@@ -72,7 +49,7 @@ Scene pbrSpheresScene() {
       if (col == 4) mat.metallicRoughnessTexture.texture = mr;
       if (col == 4) mat.occlusionTexture.texture = ao;
       addPrimitive(
-          s, sphere({-4.4f + 2.2f * static_cast<float>(col), 1.1f - 2.2f * row, 0.0f}, 1.0f, m));
+          s, uvSphere({-4.4f + 2.2f * static_cast<float>(col), 1.1f - 2.2f * row, 0.0f}, 1.0f, m));
     }
   return s;
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <glm/gtc/constants.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace moire::test {
@@ -89,6 +90,28 @@ Primitive quad(glm::vec3 origin, glm::vec3 edgeU, glm::vec3 edgeV, glm::vec2 uvS
     p.vertices.push_back(v);
   }
   p.indices = {0, 1, 2, 0, 2, 3};
+  p.material = material;
+  return p;
+}
+
+Primitive uvSphere(glm::vec3 centre, float r, int material, int seg, int rings) {
+  Primitive p;
+  for (int j = 0; j <= rings; ++j)
+    for (int i = 0; i <= seg; ++i) {
+      const float th = glm::pi<float>() * static_cast<float>(j) / static_cast<float>(rings);
+      const float ph = 2.0f * glm::pi<float>() * static_cast<float>(i) / static_cast<float>(seg);
+      Vertex v;
+      v.normal = glm::vec3(std::sin(th) * std::cos(ph), std::cos(th), -std::sin(th) * std::sin(ph));
+      v.position = centre + r * v.normal;
+      v.uv0 = v.uv1 = glm::vec2(static_cast<float>(i) / seg, static_cast<float>(j) / rings);
+      p.vertices.push_back(v);
+    }
+  for (int j = 0; j < rings; ++j)
+    for (int i = 0; i < seg; ++i) {
+      const auto a = static_cast<uint32_t>(j * (seg + 1) + i), b = a + 1,
+                 d = a + static_cast<uint32_t>(seg + 1), e = d + 1;
+      p.indices.insert(p.indices.end(), {a, d, b, b, d, e});
+    }
   p.material = material;
   return p;
 }

@@ -21,6 +21,9 @@ int addMaterial(Scene& s, int texture, glm::vec4 factor = glm::vec4(1.0f),
 // Adds a mesh with one primitive and a root node with the given transform.
 void addPrimitive(Scene& s, Primitive p, const glm::mat4& world = glm::mat4(1.0f));
 Primitive quad(glm::vec3 origin, glm::vec3 edgeU, glm::vec3 edgeV, glm::vec2 uvScale, int material);
+// A UV sphere (TEXCOORD_0 = TEXCOORD_1: u around, v pole to pole) with smooth normals, `seg`
+// segments around and `rings` from pole to pole.
+Primitive uvSphere(glm::vec3 centre, float r, int material, int seg = 32, int rings = 16);
 
 // Orthographic glTF camera looking down -z from z = 10 with one world unit per pixel over a
 // width x height image: world (x, y) is framebuffer (x + w/2, h/2 - y).
