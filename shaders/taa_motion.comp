@@ -9,9 +9,10 @@
 
 #include "taa_common.glsl"
 
-layout(set = 0, binding = MOIRE_TAA_BINDING_DEPTH, rgba32f) uniform readonly image2D depthImg;
-layout(set = 0, binding = MOIRE_TAA_BINDING_PREV_DEPTH,
-       rgba32f) uniform readonly image2D prevDepthImg;
+// The depths are one float a texel (R32_SFLOAT): the depth attachment's copy format, so the
+// renderer copies a frame's depth in on the device (gpu/taa_pass.hpp).
+layout(set = 0, binding = MOIRE_TAA_BINDING_DEPTH, r32f) uniform readonly image2D depthImg;
+layout(set = 0, binding = MOIRE_TAA_BINDING_PREV_DEPTH, r32f) uniform readonly image2D prevDepthImg;
 layout(set = 0, binding = MOIRE_TAA_BINDING_MOTION, rgba32f) uniform writeonly image2D motionImg;
 
 vec2 ndcOf(vec2 px) {

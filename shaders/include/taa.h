@@ -15,7 +15,7 @@ using ivec4 = glm::ivec4;
 
 // One descriptor set; every image is rgba32f, in GENERAL.
 #define MOIRE_TAA_BINDING_COLOR 0       // this frame, jittered, linear RGBA
-#define MOIRE_TAA_BINDING_DEPTH 1       // its depth buffer in r (1: nothing drawn)
+#define MOIRE_TAA_BINDING_DEPTH 1       // its depth buffer, R32_SFLOAT (1: nothing drawn)
 #define MOIRE_TAA_BINDING_PREV_DEPTH 2  // the previous frame's
 #define MOIRE_TAA_BINDING_HISTORY 3     // the previous output
 #define MOIRE_TAA_BINDING_MOTION 4      // rg: the centre's previous position (px), b: rejected

@@ -137,9 +137,12 @@ void ensureTargets(VkContext& ctx, Targets& t, const TargetSpec& s) {
   if (s.depthOut) {
     if (s.samples > 1) makeDepthResolve(ctx, t, d);
     // The depth aspect of D32_SFLOAT copies as one 32-bit float per texel (spec "Copying Data
-    // Between Buffers and Images", depth/stencil aspect copies).
-    t.depthReadback = createBuffer(ctx, VkDeviceSize{s.width} * s.height * 4,
-                                   VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "depth readback");
+    // Between Buffers and Images", depth/stencil aspect copies); a transfer source too, for the
+    // temporal AA pass's copy of it on the device (gpu/taa_pass.hpp).
+    t.depthReadback =
+        createBuffer(ctx, VkDeviceSize{s.width} * s.height * 4,
+                     VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true,
+                     "depth readback");
   }
   t.readback = createBuffer(ctx, VkDeviceSize{s.width} * s.height * s.texelBytes(),
                             VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "readback");

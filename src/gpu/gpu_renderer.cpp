@@ -240,6 +240,12 @@ struct GpuRenderer::Impl {
   // render.post.method = taa: the camera of the frame before and the device-resident history.
   TaaTracker taaTracker;
   std::unique_ptr<TaaPass> taa;
+  // Set by renderTaa for the frame it renders: a frame of one band with an RGBA32F target
+  // records the resolve in its own command buffer on the colour target and the depth (no host
+  // copy) and sets taaDone. Null, or any other frame: the host path (TaaPass::resolve).
+  const TaaParams* deviceTaa = nullptr;
+  bool taaDone = false;
+  bool taaThisFrame = false;  // renderDirect's decision for the frame it records
 
   explicit Impl(const GpuOptions& o);
   void createPlaceholders();
@@ -385,18 +391,33 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   return postPass().run(frame, s.post, want);  // render.post (post_pass.cpp)
 }
 
-// render.post.method = taa: the frame rasterized with this frame's jitter, read back with its
-// depth (sample 0's, as for SMAA's depth edges), then resolved against the history on the device
-// (gpu/taa_pass.hpp); the HUD after it.
+// render.post.method = taa: the frame rasterized with this frame's jitter and resolved against the
+// history (gpu/taa_pass.hpp): on the device in the frame's command buffer from its colour target
+// and depth (sample 0's, as for SMAA's depth edges) when renderDirect can (one band, RGBA32F),
+// else from the frame and depth read back; the HUD after it.
 ImageF GpuRenderer::Impl::renderTaa(const Scene& scene, const RenderSettings& s) {
-  ImageF depth;
-  const ImageF frame = renderFrame(scene, taaFrameSettings(s), &depth);
   RenderSettings centred = s;
   centred.jitter = glm::vec2(0.0f);
   const ViewSetup view = resolveView(scene, centred);
   const TaaParams p = taaTracker.begin(view, s);
   if (!taa) taa = std::make_unique<TaaPass>(*ctx, shaderDir, cacheDir);
-  ImageF out = taa->resolve(frame, depth, p);
+  const RenderSettings fs = taaFrameSettings(s);
+  // On the device unless the frame is made on the host from several renders (as render.post).
+  const bool onDevice = fs.aa.method != AaMethod::Fsaa &&
+                        locationsPath(fs.aa, ctx->caps(), "") != LocationsPath::Emulated;
+  deviceTaa = onDevice ? &p : nullptr;
+  taaDone = false;
+  ImageF depth, frame;
+  try {
+    frame = renderFrame(scene, fs, &depth);
+  } catch (...) {
+    deviceTaa = nullptr;
+    taaThisFrame = false;
+    throw;
+  }
+  deviceTaa = nullptr;
+  taaThisFrame = false;
+  ImageF out = taaDone ? std::move(frame) : taa->resolve(frame, depth, p);
   taaTracker.end(view, s);
   return s.post.overlay ? postPass().run(out, s.post) : out;
 }
@@ -802,12 +823,15 @@ ImageF GpuRenderer::Impl::renderDirect(const Scene& scene, const RenderSettings&
   gp.indices = geometry.indices();
   gp.draws = &f.draws;
   gp.calls = &f.calls;
-  // render.post on the device: one band only (the post pass needs the whole frame).
+  // render.post on the device: one band only (the post pass needs the whole frame); temporal AA
+  // likewise, from an RGBA32F target (its input is copied, not converted).
   const bool post = devicePost && bands.count == 1 && fsaaDown == 1;
+  taaThisFrame = deviceTaa && bands.count == 1 && fsaaDown == 1 && !async &&
+                 key.colorFormat == VK_FORMAT_R32G32B32A32_SFLOAT;
   // In flight (submitFrame, one band): read back only when asked; a frame in bands is made on
   // the host from its bands' readbacks.
   const bool inFlight = async && bands.count == 1;
-  gp.readColor = !post && (!inFlight || slot.readback);
+  gp.readColor = !post && !taaThisFrame && (!inFlight || slot.readback);
   if (post) postPass(slot).plan(W, H, *devicePost);
   if (inFlight) {
     submitInFlight(std::move(work), scene, s, gp, post);
@@ -857,8 +881,10 @@ void GpuRenderer::Impl::recordBands(FrameWork& f, const Scene& scene, const Rend
   const uint32_t H = gp.height;
   const MipSpec mip = mipSpec(s.texture);
   const int outW = s.width / fsaaDown, outH = s.height / fsaaDown;
-  if (!post) out = ImageF(outW, outH);
-  if (depth) *depth = ImageF(outW, outH, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  // The device passes' results replace `out`; the depth stays on the device with them.
+  const bool onDevice = post || taaThisFrame;
+  if (!onDevice) out = ImageF(outW, outH);
+  if (depth && !onDevice) *depth = ImageF(outW, outH, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
   // Band by band: the previous band's submission has completed (submitNow waits) before the
   // next reuses the targets and rewrites the frame UBO. The background shader adds the band's
   // first row back (envViewport.w) to find the full frame's pixel.
@@ -876,6 +902,9 @@ void GpuRenderer::Impl::recordBands(FrameWork& f, const Scene& scene, const Rend
       recordGeometryBand(*ctx, cmd, gp, y0, rows);
       if (post)
         postPass(slot).recordFromImage(cmd, slot.targets.color.image.get(), gp.key->colorFormat);
+      if (taaThisFrame)
+        taa->record(cmd, slot.targets.color.image.get(), slot.targets.depthReadback.buffer.get(),
+                    *deviceTaa);
     });
     if (y0 == 0) {
       if (mips && !anyInFlight()) mips->releaseRecorded();  // the submission has completed
@@ -884,6 +913,11 @@ void GpuRenderer::Impl::recordBands(FrameWork& f, const Scene& scene, const Rend
     if (post) {
       postDone = true;
       out = postPass(slot).result();
+      return;
+    }
+    if (taaThisFrame) {
+      taaDone = true;
+      out = taa->result();
       return;
     }
     copyBandToHost(slot.targets, y0, rows, fsaaDown, out, depth);

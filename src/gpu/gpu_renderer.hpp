@@ -32,8 +32,9 @@ struct GpuOptions {
 // takePassTimes. Passes: "submission" (whole command buffers), "texture upload",
 // "mip generation", "geometry", "resolve", "readback" (absent when render.post runs on the
 // device image), "post input" (the frame copied into the post pass on the device) or "post
-// upload" (from the host), "fxaa", "smaa", "overlay", "post readback", "taa upload", "taa",
-// "taa readback" (render.post.method = taa), "display" (a frame in flight without readback
+// upload" (from the host), "fxaa", "smaa", "overlay", "post readback", "taa input" (the frame
+// copied into the TAA pass on the device) or "taa upload" (from the host), "taa", "taa readback"
+// (render.post.method = taa), "display" (a frame in flight without readback
 // copied into the presenter's image), "envmap conversion".
 struct GpuPassTime {
   std::string pass;

@@ -21,6 +21,10 @@ static_assert(static_cast<int>(TaaDebug::Motion) == MOIRE_TAA_DEBUG_MOTION);
 static_assert(static_cast<int>(TaaDebug::Rejected) == MOIRE_TAA_DEBUG_REJECTED);
 
 constexpr VkFormat kTaaFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+// The depths: one float a texel, the format a depth attachment copies out as (spec "Copying Data
+// Between Buffers and Images": the depth aspect of D32_SFLOAT), so a frame's depth reaches the
+// pass through a buffer copy on the device.
+constexpr VkFormat kDepthFormat = VK_FORMAT_R32_SFLOAT;
 
 // Every access of the pass to every image, in one barrier: the images stay in GENERAL and the
 // pass is a short chain of copies and dispatches.
@@ -102,11 +106,14 @@ struct TaaPass::Impl {
                            &t.motion, &t.out,   &t.view};
     const char* names[7] = {"taa colour", "taa depth",  "taa previous depth", "taa history",
                             "taa motion", "taa output", "taa debug view"};
-    for (int i = 0; i < 7; ++i) *images[i] = createImage(ctx, d, names[i]);
+    for (int i = 0; i < 7; ++i) {
+      d.format = images[i] == &t.depth || images[i] == &t.prevDepth ? kDepthFormat : kTaaFormat;
+      *images[i] = createImage(ctx, d, names[i]);
+    }
     const VkDeviceSize bytes = VkDeviceSize{16} * w * h;
     t.colorUpload = createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "taa upload");
     t.depthUpload =
-        createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "taa depth upload");
+        createBuffer(ctx, bytes / 4, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "taa depth upload");
     t.readback = createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "taa readback");
     t.uniforms = createBuffer(ctx, sizeof(TaaUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true,
                               "taa uniforms");
@@ -193,18 +200,32 @@ struct TaaPass::Impl {
              VK_IMAGE_LAYOUT_GENERAL});
   }
 
-  void recordUpload(VkCommandBuffer cmd) {
+  // This frame's colour and depth into the pass's images: from the host's upload buffers, or
+  // (frameColor set) from the frame's colour target and depth buffer on the device.
+  void recordInput(VkCommandBuffer cmd, VkImage frameColor, VkBuffer frameDepth) {
     constexpr VkImageLayout kDst = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-    ctx.passBegin(cmd, "taa upload");
+    const char* pass = frameColor ? "taa input" : "taa upload";
+    ctx.passBegin(cmd, pass);
     VkBufferImageCopy copy{};
     copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     copy.imageExtent = {t.width, t.height, 1};
-    for (auto [buffer, image] : {std::pair{&t.colorUpload, &t.color}, {&t.depthUpload, &t.depth}}) {
-      toTransfer(cmd, *image, kDst, false);
-      vkCmdCopyBufferToImage(cmd, buffer->buffer.get(), image->image.get(), kDst, 1, &copy);
-      toGeneral(cmd, *image, kDst);
+    toTransfer(cmd, t.color, kDst, false);
+    toTransfer(cmd, t.depth, kDst, false);
+    if (frameColor) {
+      VkImageCopy c{};
+      c.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      c.dstSubresource = c.srcSubresource;
+      c.extent = {t.width, t.height, 1};
+      vkCmdCopyImage(cmd, frameColor, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.color.image.get(),
+                     kDst, 1, &c);
+    } else {
+      vkCmdCopyBufferToImage(cmd, t.colorUpload.buffer.get(), t.color.image.get(), kDst, 1, &copy);
     }
-    ctx.passEnd(cmd, "taa upload");
+    vkCmdCopyBufferToImage(cmd, frameColor ? frameDepth : t.depthUpload.buffer.get(),
+                           t.depth.image.get(), kDst, 1, &copy);
+    toGeneral(cmd, t.color, kDst);
+    toGeneral(cmd, t.depth, kDst);
+    ctx.passEnd(cmd, pass);
   }
 
   void recordDispatches(VkCommandBuffer cmd) {
@@ -248,7 +269,8 @@ struct TaaPass::Impl {
     ctx.passEnd(cmd, "taa readback");
   }
 
-  void record(VkCommandBuffer cmd, bool debugView) {
+  void record(VkCommandBuffer cmd, bool debugView, VkImage frameColor = VK_NULL_HANDLE,
+              VkBuffer frameDepth = VK_NULL_HANDLE) {
     if (t.fresh) {
       for (const GpuImage* im :
            {&t.color, &t.depth, &t.prevDepth, &t.history, &t.motion, &t.out, &t.view})
@@ -259,11 +281,12 @@ struct TaaPass::Impl {
                       VK_IMAGE_LAYOUT_GENERAL});
       t.fresh = false;
     }
-    // The previous run (an earlier submission, waited for) before this one's accesses.
+    // The previous run (an earlier submission, waited for) and, on the device path, the frame's
+    // depth copy into its buffer, before this one's accesses.
     memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
                   VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                   VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
-    recordUpload(cmd);
+    recordInput(cmd, frameColor, frameDepth);
     recordDispatches(cmd);
     memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                   VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
@@ -277,9 +300,22 @@ struct TaaPass::Impl {
     const TaaUniforms u = uniformsFor(p);
     std::memcpy(t.uniforms.mapped, &u, sizeof u);
     std::memcpy(t.colorUpload.mapped, color.pixels.data(), color.pixels.size() * sizeof(float));
-    std::memcpy(t.depthUpload.mapped, depth.pixels.data(), depth.pixels.size() * sizeof(float));
+    auto* z = static_cast<float*>(t.depthUpload.mapped);
+    for (size_t i = 0; i < size_t{w} * h; ++i) z[i] = depth.pixels[4 * i];  // red: the depth
     ctx.submitNow([&](VkCommandBuffer cmd) { record(cmd, p.settings.debug != TaaDebug::None); });
-    ImageF out(p.width, p.height);
+    return result();
+  }
+
+  void recordDevice(VkCommandBuffer cmd, VkImage color, VkBuffer depth, const TaaParams& p) {
+    if (!layout) init();
+    ensureTargets(static_cast<uint32_t>(p.width), static_cast<uint32_t>(p.height));
+    const TaaUniforms u = uniformsFor(p);
+    std::memcpy(t.uniforms.mapped, &u, sizeof u);
+    record(cmd, p.settings.debug != TaaDebug::None, color, depth);
+  }
+
+  ImageF result() const {
+    ImageF out(static_cast<int>(t.width), static_cast<int>(t.height));
     std::memcpy(out.pixels.data(), t.readback.mapped, out.pixels.size() * sizeof(float));
     return out;
   }
@@ -291,6 +327,14 @@ TaaPass::~TaaPass() = default;
 
 ImageF TaaPass::resolve(const ImageF& color, const ImageF& depth, const TaaParams& p) {
   return impl_->resolve(color, depth, p);
+}
+
+void TaaPass::record(VkCommandBuffer cmd, VkImage color, VkBuffer depth, const TaaParams& p) {
+  impl_->recordDevice(cmd, color, depth, p);
+}
+
+ImageF TaaPass::result() const {
+  return impl_->result();
 }
 
 }  // namespace moire::gpu

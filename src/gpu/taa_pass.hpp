@@ -3,8 +3,9 @@
 // dispatches, shaders/taa_motion.comp (motion of each pixel centre from the depth, the
 // disocclusion test) and taa_resolve.comp (Catmull-Rom history fetch, clamp / variance clip,
 // exponential blend, the debug view). The history and the previous depth stay in device images
-// between runs; this frame's colour and depth come from the host (the renderer reads the
-// jittered frame back with its depth, as for SMAA's depth edges).
+// between runs. This frame's colour and depth come from the renderer's targets on the device
+// (record, in the frame's own command buffer), or from the host (resolve: frames the renderer
+// makes on the host, FSAA, bands, emulated locations).
 #include <memory>
 #include <string>
 
@@ -21,6 +22,12 @@ class TaaPass {
   // ref::TaaHistory::resolve's contract: `color` and `depth` (red) of p's size; returns the
   // resolved frame or the debug view; the resolved frame becomes the history.
   ImageF resolve(const ImageF& color, const ImageF& depth, const TaaParams& p);
+  // The same on the device, recorded into `cmd` after the frame's geometry pass: `color` the
+  // frame's RGBA32F colour target in TRANSFER_SRC_OPTIMAL (its writes available to transfers),
+  // `depth` sample 0's depth as one float a texel, row by row (written by a transfer), both of
+  // p's size. result() gives the output once the submission has completed.
+  void record(VkCommandBuffer cmd, VkImage color, VkBuffer depth, const TaaParams& p);
+  ImageF result() const;
 
  private:
   struct Impl;

@@ -163,6 +163,41 @@ TEST(TaaParity, ResolveOverAMovingSequence) {
   EXPECT_EQ(d.overPercent, 0.0);
 }
 
+// The GPU's two routes: a frame of one band resolves on the device, in the frame's own command
+// buffer (pass "taa input": the colour target and the depth copied in, no frame readback); the
+// same sequence rendered in bands (a tiny band budget) takes the host route (the frame read back,
+// "taa upload"). The same dispatches; the inputs differ only by the banded frame's rasterization
+// (each band's projection offset by its rows: float rounding in the interpolants), so 1e-4, well
+// under an 8-bit step (measured 1.5e-5); a route that lost the history or the depth would be off
+// by whole steps.
+TEST(TaaParity, DeviceRouteEqualsTheHostRoute) {
+  const Scene scene = multiTextureCubeScene();
+  const RenderSettings s = orbiting(cubeSettings());
+  auto& gpu = dynamic_cast<GpuRenderer&>(gpuRenderer());
+  const auto sequence = [&](const char* wantPass, const char* notPass) {
+    gpu.releaseCachedTargets();  // a new history: the sequence starts at frame 0 either way
+    gpu.setProfiling(true);
+    const ImageF out = renderSequence(gpu, scene, s, 3);
+    gpu.setProfiling(false);
+    bool want = false, other = false;
+    for (const GpuPassTime& t : gpu.takePassTimes()) {
+      want = want || t.pass == wantPass;
+      other = other || t.pass == notPass;
+    }
+    EXPECT_TRUE(want) << "no pass \"" << wantPass << "\"";
+    EXPECT_FALSE(other) << "a pass \"" << notPass << "\"";
+    return out;
+  };
+  const ImageF device = sequence("taa input", "taa upload");
+  gpu.setFrameBandBudget(uint64_t{40} * 4 * (16 + 16 + 16));  // about four rows a band
+  const ImageF host = sequence("taa upload", "taa input");
+  gpu.setFrameBandBudget(0);
+  const Diff d = diffOf(device, host, 1e-4);
+  std::cout << "device vs host route: worst " << d.worst << "\n";
+  EXPECT_EQ(d.overPercent, 0.0);
+  for (const std::string& m : takeValidationMessages()) ADD_FAILURE() << "validation: " << m;
+}
+
 // The resolve alone: the GPU pass and the CPU reference fed the same colour and depth images
 // (random colours; depths at 3 and 4 units, near 0.01, far 100: a step between two planes) over
 // three frames of a camera sliding 0.1 units a frame (0.8 px at 3 units). Only float rounding
