@@ -242,10 +242,10 @@ struct GpuRenderer::Impl {
   std::unique_ptr<TaaPass> taa;
   // Set by renderTaa for the frame it renders: a frame of one band with an RGBA32F target
   // records the resolve in its own command buffer on the colour target and the depth (no host
-  // copy) and sets taaDone. Null, or any other frame: the host path (TaaPass::resolve).
+  // copy; renderDirect sets taaThisFrame). Null, or any other frame: the host path
+  // (TaaPass::resolve).
   const TaaParams* deviceTaa = nullptr;
-  bool taaDone = false;
-  bool taaThisFrame = false;  // renderDirect's decision for the frame it records
+  bool taaThisFrame = false;
 
   explicit Impl(const GpuOptions& o);
   void createPlaceholders();
@@ -289,6 +289,13 @@ struct GpuRenderer::Impl {
   uint64_t submitFrame(const Scene& scene, const RenderSettings& s, bool readback);
   ImageF waitFrame(uint64_t id);
   bool asyncEligible(const RenderSettings& s) const;
+  // Whether the frame is made on the host from several renders: FSAA's filter applied per band
+  // as it is read back, emulated sample locations' passes averaged there. The device-side passes
+  // (render.post, TAA) and frames in flight need one render on the device.
+  bool composedOnHost(const RenderSettings& s) const {
+    return s.aa.method == AaMethod::Fsaa ||
+           locationsPath(s.aa, ctx->caps(), "") == LocationsPath::Emulated;
+  }
   // Waits for the slot's frame (if any), commits its uploads, and takes its pixels.
   void finishSlot(FrameSlot& slot);
   void finishAll();
@@ -373,8 +380,7 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
   // The post pass on the device image unless SMAA's depth edges need the depth on the host, or
   // the frame is made on the host from several renders (FSAA's filter is applied per band as
   // it is read back; emulated locations average their passes there).
-  const bool onDevice = postActive(s.post) && !want && s.aa.method != AaMethod::Fsaa &&
-                        locationsPath(s.aa, ctx->caps(), "") != LocationsPath::Emulated;
+  const bool onDevice = postActive(s.post) && !want && !composedOnHost(s);
   devicePost = onDevice ? &s.post : nullptr;
   postDone = false;
   ImageF frame;
@@ -403,10 +409,8 @@ ImageF GpuRenderer::Impl::renderTaa(const Scene& scene, const RenderSettings& s)
   if (!taa) taa = std::make_unique<TaaPass>(*ctx, shaderDir, cacheDir);
   const RenderSettings fs = taaFrameSettings(s);
   // On the device unless the frame is made on the host from several renders (as render.post).
-  const bool onDevice = fs.aa.method != AaMethod::Fsaa &&
-                        locationsPath(fs.aa, ctx->caps(), "") != LocationsPath::Emulated;
-  deviceTaa = onDevice ? &p : nullptr;
-  taaDone = false;
+  deviceTaa = composedOnHost(fs) ? nullptr : &p;
+  taaThisFrame = false;
   ImageF depth, frame;
   try {
     frame = renderFrame(scene, fs, &depth);
@@ -416,8 +420,9 @@ ImageF GpuRenderer::Impl::renderTaa(const Scene& scene, const RenderSettings& s)
     throw;
   }
   deviceTaa = nullptr;
+  const bool resolved = taaThisFrame;  // the frame is the resolve's output
   taaThisFrame = false;
-  ImageF out = taaDone ? std::move(frame) : taa->resolve(frame, depth, p);
+  ImageF out = resolved ? std::move(frame) : taa->resolve(frame, depth, p);
   taaTracker.end(view, s);
   return s.post.overlay ? postPass().run(out, s.post) : out;
 }
@@ -916,7 +921,6 @@ void GpuRenderer::Impl::recordBands(FrameWork& f, const Scene& scene, const Rend
       return;
     }
     if (taaThisFrame) {
-      taaDone = true;
       out = taa->result();
       return;
     }
@@ -953,9 +957,8 @@ void GpuRenderer::Impl::finishAll() {
 bool GpuRenderer::Impl::asyncEligible(const RenderSettings& s) const {
   // Frames made of several renders on the host (FSAA's filter, emulated locations' passes,
   // probe captures) or needing the depth on the host (SMAA depth edges) are rendered whole.
-  return s.aa.method != AaMethod::Fsaa &&
-         locationsPath(s.aa, ctx->caps(), "") != LocationsPath::Emulated && !probesWanted(s) &&
-         !smaaNeedsDepth(s.post) && s.post.method != PostMethod::Taa;
+  return !composedOnHost(s) && !probesWanted(s) && !smaaNeedsDepth(s.post) &&
+         s.post.method != PostMethod::Taa;
 }
 
 uint64_t GpuRenderer::Impl::submitFrame(const Scene& scene, const RenderSettings& s,

@@ -74,19 +74,14 @@ struct MaterialTerms {
   glm::vec3 emission{0.0f};
   glm::vec2 metalRough{0.0f};
   float occlusion = 1.0f;  // scales the ambient term (glTF 2.0 3.9.6)
-  // Relief mapping: the height field's normal replaces the interpolated one; the shadow scales
-  // the direct light.
-  bool relief = false;
-  glm::vec3 reliefNormal{0.0f};
+  // The shadow of relief mapping scales the direct light.
   float shadow = 1.0f;
-  // Normal mapping (ref/normal_map.hpp): the mapped normal replaces the interpolated one in the
-  // lighting and the reflection (mesh.frag's shadingNormal).
-  bool normalMapped = false;
-  glm::vec3 mappedNormal{0.0f};
-  // The shading normal: the relief's, else the normal map's, else the interpolated `n`.
-  glm::vec3 shadingNormal(glm::vec3 n) const {
-    return relief ? reliefNormal : normalMapped ? mappedNormal : n;
-  }
+  // A shading normal that replaces the interpolated one in the lighting and the reflection
+  // (mesh.frag's shadingNormal): the relief's height field's, or the normal map's
+  // (ref/normal_map.hpp); a material has at most one of them.
+  bool replacesNormal = false;
+  glm::vec3 normal{0.0f};
+  glm::vec3 shadingNormal(glm::vec3 n) const { return replacesNormal ? normal : n; }
 };
 
 // A texture besides the base colour's (emissive, metallic-roughness): its chain and
@@ -662,8 +657,8 @@ class TileRenderer {
     materialAt(t, st, w, terms);
     if (st.relief)
       for (int k = 0; k < 4; ++k) {
-        terms[k].relief = true;
-        terms[k].reliefNormal = relief[k].normal;
+        terms[k].replacesNormal = true;
+        terms[k].normal = relief[k].normal;
         terms[k].shadow = relief[k].shadow;
       }
     // Procedural textures: the pattern's coordinate at the four shading points, for its fine
@@ -1145,8 +1140,8 @@ class TileRenderer {
                 st.occlusionTex.chain ? 1.0f + st.occlusionStrength * (o[k].r - 1.0f) : 1.0f};
       // Normal mapping (glTF 2.0 3.9.3) in the interpolated frame (mesh.vert's vNormal, vTangent).
       if (st.normalTex.chain) {
-        out[k].normalMapped = true;
-        out[k].mappedNormal =
+        out[k].replacesNormal = true;
+        out[k].normal =
             mappedNormal(interp3(t, w[k], kNormal), interp3(t, w[k], kTangent),
                          interp(t, w[k], kTangent + 3), glm::vec3(nm[k]), st.normalScale);
       }
