@@ -37,6 +37,9 @@ struct DeviceCaps {
     int subPixelBits = 0;                          // sampleLocationSubPixelBits
     bool variable = false;                         // variableSampleLocations
   } sampleLocationLimits;
+  // VkPhysicalDeviceSubgroupProperties: quad operations in fragment shaders (FXAA's detect pass
+  // shares neighbours across each 2x2 quad with them, shaders/fxaa_detect.frag).
+  bool fragmentQuadOps = false;
   bool samplerAnisotropy = false;
   float maxSamplerAnisotropy = 1.0f;
   int subPixelPrecisionBits = 8;

@@ -2,6 +2,7 @@
 #include "gpu/shader_module.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -122,7 +123,14 @@ struct PostPass::Impl {
 
     fullscreenModule = load("post_fullscreen.vert", ShaderStage::Vertex);
     prepareModule = load("post_prepare.frag", ShaderStage::Fragment);
-    detectModule = load("fxaa_detect.frag", ShaderStage::Fragment);
+    // Quad operations in fragment shaders are optional (Vulkan 1.1 subgroup properties): without
+    // them, or with MOIRE_FXAA_QUAD=0 (the test that both variants mark the same pixels),
+    // detect fetches all five values of the cross itself.
+    const char* quadEnv = std::getenv("MOIRE_FXAA_QUAD");
+    const bool quad = ctx.caps().fragmentQuadOps && !(quadEnv && std::string(quadEnv) == "0");
+    detectModule =
+        loadShaderModule(ctx, shaderDir, cacheDir, "fxaa_detect.frag", ShaderStage::Fragment,
+                         quad ? "#define MOIRE_FXAA_QUAD 1\n" : "");
     fxaaModule = load("fxaa.frag", ShaderStage::Fragment);
     constexpr VkColorComponentFlags kRgb =
         VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT;

@@ -108,7 +108,10 @@ PhysicalInfo describe(VkInstance instance, VkPhysicalDevice pd) {
   info.handle = pd;
   // Driver name/ID are core 1.2 (VkPhysicalDeviceDriverProperties); every device the loader
   // reports through a 1.3 instance answers vkGetPhysicalDeviceProperties2.
-  VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
+  VkPhysicalDeviceSubgroupProperties subgroup{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+  VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES,
+                                          &subgroup};
   VkPhysicalDeviceProperties2 props2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &driver};
   vkGetPhysicalDeviceProperties2(pd, &props2);
   VkPhysicalDeviceFeatures features{};
@@ -124,6 +127,8 @@ PhysicalInfo describe(VkInstance instance, VkPhysicalDevice pd) {
   c.deviceType = deviceTypeName(props2.properties.deviceType);
   c.colorSampleCounts = sampleCountList(l.framebufferColorSampleCounts);
   c.depthSampleCounts = sampleCountList(l.framebufferDepthSampleCounts);
+  c.fragmentQuadOps = (subgroup.supportedStages & VK_SHADER_STAGE_FRAGMENT_BIT) != 0 &&
+                      (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_QUAD_BIT) != 0;
   const auto exts = enumerate<VkExtensionProperties>([&](uint32_t* n, VkExtensionProperties* p) {
     return vkEnumerateDeviceExtensionProperties(pd, nullptr, n, p);
   });

@@ -5,8 +5,10 @@
 // min/max.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -172,6 +174,38 @@ TEST(PostGpu, AlphaPassesThroughAtOddSizes) {
   }
   expectNoValidationMessages();
   expectPostParity(in, fxaaSettings(), "67x33, varying alpha");
+}
+
+// fxaa_detect.frag's two variants mark the same edge pixels: the cross shared across each 2x2
+// quad with quad swaps (devices with fragment quad operations, lavapipe included) and the five
+// fetches of devices without them (MOIRE_FXAA_QUAD=0 here). The outputs must be bit-identical:
+// a swap returns its partner's value exactly, and both variants then run the same test. Odd
+// sizes put helper invocations in the last column and row; both presets and both luma sources.
+TEST(PostGpu, QuadSharedCrossMarksTheSamePixelsAsFiveFetches) {
+  // Each renderer makes its FXAA passes on its first FXAA run: the shared one before the
+  // variable is set, the other while it is.
+  const ImageF first = randomShapesImage(8, 8, 1);
+  (void)gpu().postProcess(first, fxaaSettings());
+  ASSERT_EQ(::setenv("MOIRE_FXAA_QUAD", "0", 1), 0);
+  GpuOptions o;
+  o.validation = true;
+  GpuRenderer fiveFetches{o};
+  (void)fiveFetches.postProcess(first, fxaaSettings());
+  ::unsetenv("MOIRE_FXAA_QUAD");
+  for (const auto& [w, h] : {std::pair{67, 33}, std::pair{160, 120}, std::pair{1, 1}})
+    for (int preset : {12, 39})
+      for (FxaaLuma l : {FxaaLuma::Alpha, FxaaLuma::Green}) {
+        const ImageF in = randomShapesImage(w, h, static_cast<uint32_t>(w + preset));
+        const PostSettings s = fxaaSettings(preset, l);
+        const ImageF quad = gpu().postProcess(in, s), five = fiveFetches.postProcess(in, s);
+        EXPECT_EQ(quad.pixels, five.pixels) << w << "x" << h << " preset " << preset;
+        if (w > 1) {
+          EXPECT_GT(changedPixels(quad, in), 0) << "no edge: the test would see nothing";
+        }
+      }
+  expectNoValidationMessages();
+  for (const std::string& m : fiveFetches.validationMessages())
+    ADD_FAILURE() << "validation: " << m;
 }
 
 TEST(PostGpu, ContrastBelowThresholdIsUnchanged) {
