@@ -1,5 +1,6 @@
 #include "gpu/display_image.hpp"
 
+#include <cstring>
 #include <utility>
 
 #include "gpu/vk_check.hpp"
@@ -17,7 +18,9 @@ void recordToDisplay(VkContext& ctx, VkCommandBuffer cmd, VkImage src, VkFormat 
     d.width = w;
     d.height = h;
     d.format = VK_FORMAT_R32G32B32A32_SFLOAT;
-    d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    // TRANSFER_SRC: readDisplay (screenshots of the presented frame).
+    d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+              VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     display = createImage(ctx, d, "display image");
   }
   // Earlier: a presenter sampled it (FRAGMENT_SHADER reads: WAR) or a frame copied into it
@@ -48,6 +51,32 @@ void recordToDisplay(VkContext& ctx, VkCommandBuffer cmd, VkImage src, VkFormat 
                 VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+}
+
+ImageF readDisplay(VkContext& ctx, const GpuImage& display) {
+  ImageF out(static_cast<int>(display.width), static_cast<int>(display.height));
+  const VkDeviceSize bytes = out.pixels.size() * sizeof(float);
+  Buffer rb = createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "display readback");
+  ctx.submitNow([&](VkCommandBuffer cmd) {
+    // After the copy that filled it and a presenter's sampled reads (earlier submissions).
+    barrier(cmd, {display.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                  VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.imageExtent = {display.width, display.height, 1};
+    vkCmdCopyImageToBuffer(cmd, display.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                           rb.buffer.get(), 1, &copy);
+    transferToHostBarrier(cmd, rb.buffer.get());
+    barrier(cmd, {display.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
+                  VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_NONE,
+                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+  });
+  std::memcpy(out.pixels.data(), rb.mapped, bytes);
+  return out;
 }
 
 }  // namespace moire::gpu

@@ -6,6 +6,7 @@
 // Barriers"). No host copy.
 #include <cstdint>
 
+#include "core/image.hpp"
 #include "gpu/resources.hpp"
 
 namespace moire::gpu {
@@ -15,5 +16,9 @@ namespace moire::gpu {
 // presenter's sampled reads, another frame's copy) is ordered before the copy.
 void recordToDisplay(VkContext& ctx, VkCommandBuffer cmd, VkImage src, VkFormat srcFormat,
                      uint32_t w, uint32_t h, GpuImage& display);
+// The pixels of `display` (as recordToDisplay left it), waited for: what a presenter shows, for a
+// screenshot of a frame that cannot be rendered again (a TAA frame would advance the history).
+// The image is left as it was for the presenter.
+ImageF readDisplay(VkContext& ctx, const GpuImage& display);
 
 }  // namespace moire::gpu

@@ -177,6 +177,7 @@ struct FrameSlot {
   bool readback = false;      // its pixels go to the host when it completes
   uint32_t height = 0;        // the frame's rows
   bool postOnDevice = false;  // they are the post pass's result
+  bool taaOnDevice = false;   // they are the TAA resolve's (TaaPass::result of this slot)
   bool hasResult = false;
   ImageF result;
   // Frames without readback (submitFrame(..., false)) leave their image here for a presenter.
@@ -251,6 +252,10 @@ struct GpuRenderer::Impl {
   void createPlaceholders();
   ImageF render(const Scene& scene, const RenderSettings& s);
   ImageF renderTaa(const Scene& scene, const RenderSettings& s);
+  // The same frame recorded into the current slot by submitFrame and left in flight (its resolve
+  // in the frame's command buffer); a frame made in bands is resolved on the host as there.
+  ImageF submitTaa(const Scene& scene, const RenderSettings& s);
+  int slotIndex(const FrameSlot& slot) const { return static_cast<int>(&slot - slots.data()); }
   // The frame before render.post; `depth` (when not null) receives the depth of sample 0 of
   // each pixel in red (docs/techniques/smaa.md "Depth edges").
   ImageF renderFrame(const Scene& scene, const RenderSettings& s, ImageF* depth);
@@ -831,7 +836,7 @@ ImageF GpuRenderer::Impl::renderDirect(const Scene& scene, const RenderSettings&
   // render.post on the device: one band only (the post pass needs the whole frame); temporal AA
   // likewise, from an RGBA32F target (its input is copied, not converted).
   const bool post = devicePost && bands.count == 1 && fsaaDown == 1;
-  taaThisFrame = deviceTaa && bands.count == 1 && fsaaDown == 1 && !async &&
+  taaThisFrame = deviceTaa && bands.count == 1 && fsaaDown == 1 &&
                  key.colorFormat == VK_FORMAT_R32G32B32A32_SFLOAT;
   // In flight (submitFrame, one band): read back only when asked; a frame in bands is made on
   // the host from its bands' readbacks.
@@ -862,6 +867,13 @@ void GpuRenderer::Impl::submitInFlight(std::unique_ptr<FrameWork> work, const Sc
     gp.frameSet = f.sets[0];
     gp.firstMaterialSet = f.sets[1];
     recordGeometryBand(*ctx, cmd, gp, 0, gp.height);
+    if (taaThisFrame) {
+      // The resolve reads back or fills the presenter's image itself (its own output image).
+      taa->record(cmd, slot.targets.color.image.get(), slot.targets.depthReadback.buffer.get(),
+                  *deviceTaa,
+                  {slotIndex(slot), slot.readback, slot.readback ? nullptr : &slot.display});
+      return;
+    }
     if (post) postPass(slot).recordFromImage(cmd, slot.targets.color.image.get(), format);
     if (slot.readback) return;
     // For a presenter: the final image, copied on the device.
@@ -875,6 +887,7 @@ void GpuRenderer::Impl::submitInFlight(std::unique_ptr<FrameWork> work, const Sc
   slot.displayed = !slot.readback;
   slot.work = std::move(work);
   slot.postOnDevice = post;
+  slot.taaOnDevice = taaThisFrame;
   slot.height = gp.height;
   postDone = post;
 }
@@ -909,7 +922,7 @@ void GpuRenderer::Impl::recordBands(FrameWork& f, const Scene& scene, const Rend
         postPass(slot).recordFromImage(cmd, slot.targets.color.image.get(), gp.key->colorFormat);
       if (taaThisFrame)
         taa->record(cmd, slot.targets.color.image.get(), slot.targets.depthReadback.buffer.get(),
-                    *deviceTaa);
+                    *deviceTaa, {slotIndex(slot), true, nullptr});
     });
     if (y0 == 0) {
       if (mips && !anyInFlight()) mips->releaseRecorded();  // the submission has completed
@@ -921,7 +934,7 @@ void GpuRenderer::Impl::recordBands(FrameWork& f, const Scene& scene, const Rend
       return;
     }
     if (taaThisFrame) {
-      out = taa->result();
+      out = taa->result(slotIndex(slot));
       return;
     }
     copyBandToHost(slot.targets, y0, rows, fsaaDown, out, depth);
@@ -942,6 +955,8 @@ void GpuRenderer::Impl::finishSlot(FrameSlot& slot) {
   if (slot.postOnDevice) {
     ImageF img = postPass(slot).result();
     if (slot.readback) slot.result = std::move(img);
+  } else if (slot.taaOnDevice) {
+    if (slot.readback) slot.result = taa->result(slotIndex(slot));
   } else if (slot.readback) {
     slot.result = ImageF(static_cast<int>(slot.targets.spec.width), static_cast<int>(slot.height));
     copyBandToHost(slot.targets, 0, slot.height, 1, slot.result, nullptr);
@@ -957,8 +972,11 @@ void GpuRenderer::Impl::finishAll() {
 bool GpuRenderer::Impl::asyncEligible(const RenderSettings& s) const {
   // Frames made of several renders on the host (FSAA's filter, emulated locations' passes,
   // probe captures) or needing the depth on the host (SMAA depth edges) are rendered whole.
-  return !composedOnHost(s) && !probesWanted(s) && !smaaNeedsDepth(s.post) &&
-         s.post.method != PostMethod::Taa;
+  // Temporal AA: on the device (renderTaa's rule) and without the HUD, which renderTaa draws
+  // on the host image.
+  const bool taaOk =
+      s.post.method != PostMethod::Taa || (!composedOnHost(taaFrameSettings(s)) && !s.post.overlay);
+  return !composedOnHost(s) && !probesWanted(s) && !smaaNeedsDepth(s.post) && taaOk;
 }
 
 uint64_t GpuRenderer::Impl::submitFrame(const Scene& scene, const RenderSettings& s,
@@ -969,6 +987,7 @@ uint64_t GpuRenderer::Impl::submitFrame(const Scene& scene, const RenderSettings
   slot.result = ImageF{};
   slot.hasResult = false;
   slot.postOnDevice = false;
+  slot.taaOnDevice = false;
   slot.displayed = false;  // its display image is the frame before's until this one is in flight
   slot.id = nextId++;
   slot.readback = readback;
@@ -980,7 +999,8 @@ uint64_t GpuRenderer::Impl::submitFrame(const Scene& scene, const RenderSettings
   }
   cur = &slot;
   async = true;
-  devicePost = postActive(s.post) ? &s.post : nullptr;
+  const bool taaFrame = s.post.method == PostMethod::Taa;
+  devicePost = postActive(s.post) && !taaFrame ? &s.post : nullptr;
   postDone = false;
   const auto restore = [&] {
     cur = &slots[0];
@@ -990,7 +1010,7 @@ uint64_t GpuRenderer::Impl::submitFrame(const Scene& scene, const RenderSettings
   ImageF img;
   try {
     checkSupported(s);
-    img = renderDirect(scene, s, nullptr);
+    img = taaFrame ? submitTaa(scene, s) : renderDirect(scene, s, nullptr);
   } catch (...) {
     restore();
     slot.id = 0;
@@ -998,12 +1018,38 @@ uint64_t GpuRenderer::Impl::submitFrame(const Scene& scene, const RenderSettings
   }
   restore();
   if (!slot.inFlight.pending()) {
-    // Rendered in bands, waited for band by band: the pixels are here already.
-    slot.result =
-        postActive(s.post) && !postDone ? postPass(slot).run(img, s.post) : std::move(img);
+    // Rendered in bands, waited for band by band: the pixels are here already (TAA's resolved).
+    slot.result = postActive(s.post) && !postDone && !taaFrame ? postPass(slot).run(img, s.post)
+                                                               : std::move(img);
     slot.hasResult = true;
   }
   return slot.id;
+}
+
+ImageF GpuRenderer::Impl::submitTaa(const Scene& scene, const RenderSettings& s) {
+  RenderSettings centred = s;
+  centred.jitter = glm::vec2(0.0f);
+  const ViewSetup view = resolveView(scene, centred);
+  const TaaParams p = taaTracker.begin(view, s);
+  if (!taa) taa = std::make_unique<TaaPass>(*ctx, shaderDir, cacheDir);
+  // asyncEligible: the frame settings are not made on the host, so the resolve is on the device
+  // whenever the frame is one band.
+  deviceTaa = &p;
+  taaThisFrame = false;
+  ImageF depth, frame;
+  try {
+    frame = renderDirect(scene, taaFrameSettings(s), &depth);
+  } catch (...) {
+    deviceTaa = nullptr;
+    taaThisFrame = false;
+    throw;
+  }
+  deviceTaa = nullptr;
+  const bool resolved = taaThisFrame;
+  taaThisFrame = false;
+  if (!resolved) frame = taa->resolve(frame, depth, p);  // in bands, waited for: on the host
+  taaTracker.end(view, s);
+  return frame;
 }
 
 ImageF GpuRenderer::Impl::waitFrame(uint64_t id) {
@@ -1233,6 +1279,12 @@ GpuRenderer::Internals::Display GpuRenderer::Internals::display(GpuRenderer& r) 
   const FrameSlot* s = r.impl_->lastDisplay;
   if (!s || !s->display.image) return {};
   return {s->display.image.get(), s->display.view.get(), s->display.width, s->display.height};
+}
+
+ImageF GpuRenderer::Internals::readDisplay(GpuRenderer& r) {
+  const FrameSlot* s = r.impl_->lastDisplay;
+  if (!s || !s->display.image) return {};
+  return gpu::readDisplay(*r.impl_->ctx, s->display);
 }
 
 std::vector<DeviceCaps> enumerateDevices() {

@@ -65,9 +65,12 @@ class GpuRenderer : public Renderer {
   // device, so the host prepares the next frame while the device runs this one; it waits only
   // for the frame two submissions back, whose slot it reuses (two frames in flight). With
   // `readback`, waitFrame returns the frame's pixels (render()'s image, post pass included);
-  // without, the frame stays on the device (waitFrame returns an empty image). Frames made on
-  // the host from several renders (FSAA, emulated sample locations, probe captures, TAA, SMAA depth
-  // edges) or rendered in bands are rendered before submitFrame returns. waitFrame throws
+  // without, the frame stays on the device (waitFrame returns an empty image). Temporal AA
+  // frames stay in flight too, their resolve recorded with the frame against the history the
+  // frame before left on the device (in queue order). Frames made on the host from several
+  // renders (FSAA, emulated sample locations, probe captures, SMAA depth edges, TAA under the
+  // HUD or over such frames) or rendered in bands are rendered before submitFrame returns.
+  // waitFrame throws
   // std::invalid_argument for a frame that is no longer kept (only the last two are).
   // render() waits for every frame in flight first. Frames in flight are timed like renders:
   // waitFrame (or the wait for a slot) adds their passes to takePassTimes.

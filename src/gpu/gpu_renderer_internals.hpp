@@ -19,6 +19,8 @@ struct GpuRenderer::Internals {
     uint32_t width = 0, height = 0;
   };
   static Display display(GpuRenderer& r);
+  // That image's pixels (gpu/display_image readDisplay); empty when there is none.
+  static ImageF readDisplay(GpuRenderer& r);
 };
 
 }  // namespace moire

@@ -1,8 +1,11 @@
 #include "gpu/taa_pass.hpp"
 
 #include <cstring>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
+#include "gpu/display_image.hpp"
 #include "gpu/resources.hpp"
 #include "gpu/shader_module.hpp"
 #include "gpu/vk_check.hpp"
@@ -47,7 +50,10 @@ struct TaaTargets {
   uint32_t width = 0, height = 0;
   bool fresh = true;  // still in UNDEFINED
   GpuImage color, depth, prevDepth, history, motion, out, view;
-  Buffer colorUpload, depthUpload, readback, uniforms;
+  Buffer colorUpload, depthUpload;
+  // One per frame slot (TaaPass::kSlots): a frame in flight keeps its uniforms and its pixels
+  // while the next one is recorded.
+  Buffer readback[TaaPass::kSlots], uniforms[TaaPass::kSlots];
 };
 
 }  // namespace
@@ -60,7 +66,7 @@ struct TaaPass::Impl {
   OwnedShaderModule motionModule, resolveModule;
   OwnedPipeline motion, resolvePipe;
   OwnedDescriptorPool pool;
-  VkDescriptorSet set = VK_NULL_HANDLE;
+  VkDescriptorSet sets[kSlots] = {};  // the same images, each slot's uniforms
   TaaTargets t;
 
   Impl(VkContext& c, std::string sd, std::string cd)
@@ -114,28 +120,35 @@ struct TaaPass::Impl {
     t.colorUpload = createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "taa upload");
     t.depthUpload =
         createBuffer(ctx, bytes / 4, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "taa depth upload");
-    t.readback = createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "taa readback");
-    t.uniforms = createBuffer(ctx, sizeof(TaaUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true,
-                              "taa uniforms");
-    writeSet();
+    for (int i = 0; i < kSlots; ++i) {
+      t.readback[i] =
+          createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "taa readback");
+      t.uniforms[i] = createBuffer(ctx, sizeof(TaaUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                   true, "taa uniforms");
+    }
+    for (int i = 0; i < kSlots; ++i) writeSet(i);
   }
 
-  void writeSet() {
+  // Slot 0 makes the pool (both slots' sets); every slot's set names the same images.
+  void writeSet(int slot) {
     VkDevice dev = ctx.device();
-    const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 7},
-                                           {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}};
-    VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pci.maxSets = 1;
-    pci.poolSizeCount = 2;
-    pci.pPoolSizes = sizes;
-    VkDescriptorPool rawPool = VK_NULL_HANDLE;
-    MOIRE_VK_CHECK(vkCreateDescriptorPool(dev, &pci, nullptr, &rawPool));
-    pool = OwnedDescriptorPool(dev, rawPool);
+    if (slot == 0) {
+      const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 7 * kSlots},
+                                             {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kSlots}};
+      VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+      pci.maxSets = kSlots;
+      pci.poolSizeCount = 2;
+      pci.pPoolSizes = sizes;
+      VkDescriptorPool rawPool = VK_NULL_HANDLE;
+      MOIRE_VK_CHECK(vkCreateDescriptorPool(dev, &pci, nullptr, &rawPool));
+      pool = OwnedDescriptorPool(dev, rawPool);
+    }
     VkDescriptorSetAllocateInfo dai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    dai.descriptorPool = rawPool;
+    dai.descriptorPool = pool.get();
     dai.descriptorSetCount = 1;
     const VkDescriptorSetLayout sl = setLayout.get();
     dai.pSetLayouts = &sl;
+    VkDescriptorSet& set = sets[slot];
     MOIRE_VK_CHECK(vkAllocateDescriptorSets(dev, &dai, &set));
     const GpuImage* images[7] = {&t.color,  &t.depth, &t.prevDepth, &t.history,
                                  &t.motion, &t.out,   &t.view};
@@ -150,7 +163,7 @@ struct TaaPass::Impl {
       w[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
       w[i].pImageInfo = &infos[i];
     }
-    const VkDescriptorBufferInfo ubo{t.uniforms.buffer.get(), 0, sizeof(TaaUniforms)};
+    const VkDescriptorBufferInfo ubo{t.uniforms[slot].buffer.get(), 0, sizeof(TaaUniforms)};
     w[7].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
     w[7].dstSet = set;
     w[7].dstBinding = MOIRE_TAA_BINDING_UBO;
@@ -228,11 +241,11 @@ struct TaaPass::Impl {
     ctx.passEnd(cmd, pass);
   }
 
-  void recordDispatches(VkCommandBuffer cmd) {
+  void recordDispatches(VkCommandBuffer cmd, int slot) {
     ctx.passBegin(cmd, "taa");
     const uint32_t gx = (t.width + MOIRE_TAA_GROUP - 1) / MOIRE_TAA_GROUP;
     const uint32_t gy = (t.height + MOIRE_TAA_GROUP - 1) / MOIRE_TAA_GROUP;
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout.get(), 0, 1, &set, 0,
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout.get(), 0, 1, &sets[slot], 0,
                             nullptr);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, motion.get());
     vkCmdDispatch(cmd, gx, gy, 1);
@@ -244,8 +257,9 @@ struct TaaPass::Impl {
   }
 
   // The output becomes the history and this depth the previous one, on the device; the output
-  // (or the debug view) goes to the host. Every image ends in GENERAL again.
-  void recordKeepAndReadback(VkCommandBuffer cmd, bool debugView) {
+  // (or the debug view) goes to the slot's readback buffer and/or a presenter's display image.
+  // Every image ends in GENERAL again.
+  void recordKeepAndReadback(VkCommandBuffer cmd, bool debugView, const Run& run) {
     constexpr VkImageLayout kSrc = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
     constexpr VkImageLayout kDst = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
     ctx.passBegin(cmd, "taa readback");
@@ -260,8 +274,13 @@ struct TaaPass::Impl {
     VkBufferImageCopy copy{};
     copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     copy.imageExtent = {t.width, t.height, 1};
-    vkCmdCopyImageToBuffer(cmd, shown.image.get(), kSrc, t.readback.buffer.get(), 1, &copy);
-    transferToHostBarrier(cmd, t.readback.buffer.get());
+    if (run.readback) {
+      const VkBuffer rb = t.readback[run.slot].buffer.get();
+      vkCmdCopyImageToBuffer(cmd, shown.image.get(), kSrc, rb, 1, &copy);
+      transferToHostBarrier(cmd, rb);
+    }
+    if (run.display)
+      recordToDisplay(ctx, cmd, shown.image.get(), kTaaFormat, t.width, t.height, *run.display);
     for (const GpuImage* im : {&t.history, &t.prevDepth}) toGeneral(cmd, *im, kDst);
     toGeneral(cmd, t.out, kSrc);
     toGeneral(cmd, t.depth, kSrc);
@@ -269,8 +288,8 @@ struct TaaPass::Impl {
     ctx.passEnd(cmd, "taa readback");
   }
 
-  void record(VkCommandBuffer cmd, bool debugView, VkImage frameColor = VK_NULL_HANDLE,
-              VkBuffer frameDepth = VK_NULL_HANDLE) {
+  void record(VkCommandBuffer cmd, bool debugView, const Run& run,
+              VkImage frameColor = VK_NULL_HANDLE, VkBuffer frameDepth = VK_NULL_HANDLE) {
     if (t.fresh) {
       for (const GpuImage* im :
            {&t.color, &t.depth, &t.prevDepth, &t.history, &t.motion, &t.out, &t.view})
@@ -281,16 +300,17 @@ struct TaaPass::Impl {
                       VK_IMAGE_LAYOUT_GENERAL});
       t.fresh = false;
     }
-    // The previous run (an earlier submission, waited for) and, on the device path, the frame's
-    // depth copy into its buffer, before this one's accesses.
+    // The previous run (an earlier submission: waited for, or still in flight on the same queue,
+    // whose commands this barrier's first scope includes in submission order) and, on the device
+    // path, the frame's depth copy into its buffer, before this one's accesses.
     memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
                   VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                   VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
     recordInput(cmd, frameColor, frameDepth);
-    recordDispatches(cmd);
+    recordDispatches(cmd, run.slot);
     memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                   VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
-    recordKeepAndReadback(cmd, debugView);
+    recordKeepAndReadback(cmd, debugView, run);
   }
 
   ImageF resolve(const ImageF& color, const ImageF& depth, const TaaParams& p) {
@@ -298,25 +318,29 @@ struct TaaPass::Impl {
     const auto w = static_cast<uint32_t>(p.width), h = static_cast<uint32_t>(p.height);
     ensureTargets(w, h);
     const TaaUniforms u = uniformsFor(p);
-    std::memcpy(t.uniforms.mapped, &u, sizeof u);
+    std::memcpy(t.uniforms[0].mapped, &u, sizeof u);
     std::memcpy(t.colorUpload.mapped, color.pixels.data(), color.pixels.size() * sizeof(float));
     auto* z = static_cast<float*>(t.depthUpload.mapped);
     for (size_t i = 0; i < size_t{w} * h; ++i) z[i] = depth.pixels[4 * i];  // red: the depth
-    ctx.submitNow([&](VkCommandBuffer cmd) { record(cmd, p.settings.debug != TaaDebug::None); });
-    return result();
+    ctx.submitNow(
+        [&](VkCommandBuffer cmd) { record(cmd, p.settings.debug != TaaDebug::None, Run{}); });
+    return result(0);
   }
 
-  void recordDevice(VkCommandBuffer cmd, VkImage color, VkBuffer depth, const TaaParams& p) {
+  void recordDevice(VkCommandBuffer cmd, VkImage color, VkBuffer depth, const TaaParams& p,
+                    const Run& run) {
+    if (run.slot < 0 || run.slot >= kSlots)
+      throw std::invalid_argument("TaaPass::record: slot " + std::to_string(run.slot));
     if (!layout) init();
     ensureTargets(static_cast<uint32_t>(p.width), static_cast<uint32_t>(p.height));
     const TaaUniforms u = uniformsFor(p);
-    std::memcpy(t.uniforms.mapped, &u, sizeof u);
-    record(cmd, p.settings.debug != TaaDebug::None, color, depth);
+    std::memcpy(t.uniforms[run.slot].mapped, &u, sizeof u);
+    record(cmd, p.settings.debug != TaaDebug::None, run, color, depth);
   }
 
-  ImageF result() const {
+  ImageF result(int slot) const {
     ImageF out(static_cast<int>(t.width), static_cast<int>(t.height));
-    std::memcpy(out.pixels.data(), t.readback.mapped, out.pixels.size() * sizeof(float));
+    std::memcpy(out.pixels.data(), t.readback[slot].mapped, out.pixels.size() * sizeof(float));
     return out;
   }
 };
@@ -329,12 +353,15 @@ ImageF TaaPass::resolve(const ImageF& color, const ImageF& depth, const TaaParam
   return impl_->resolve(color, depth, p);
 }
 
-void TaaPass::record(VkCommandBuffer cmd, VkImage color, VkBuffer depth, const TaaParams& p) {
-  impl_->recordDevice(cmd, color, depth, p);
+void TaaPass::record(VkCommandBuffer cmd, VkImage color, VkBuffer depth, const TaaParams& p,
+                     const Run& run) {
+  impl_->recordDevice(cmd, color, depth, p, run);
 }
 
-ImageF TaaPass::result() const {
-  return impl_->result();
+ImageF TaaPass::result(int slot) const {
+  if (slot < 0 || slot >= kSlots)
+    throw std::invalid_argument("TaaPass::result: slot " + std::to_string(slot));
+  return impl_->result(slot);
 }
 
 }  // namespace moire::gpu

@@ -233,10 +233,8 @@ class Viewer {
   uint64_t taaDoc_ = 0;
   ImageF imageA_, imageB_;
   // A is presented from the renderer's device image (no host copy) unless the frame had to be
-  // made on the host (FSAA, emulated locations, bands): then imageA_ holds it. settingsA_ is
-  // what A was rendered with (a screenshot renders it again with readback).
+  // made on the host (FSAA, emulated locations, bands): then imageA_ holds it.
   bool aOnDevice_ = false;
-  RenderSettings settingsA_;
   uint64_t inFlightA_ = 0;  // "render every frame": the frame rendering while the last is shown
   bool haveB_ = false;
   ViewMode view_ = ViewMode::A;
@@ -939,7 +937,6 @@ void Viewer::buildPanel() {
 // frames are in flight: this frame renders while the one before it is shown (one frame of
 // latency, the device never idle while the host records); otherwise the frame is shown at once.
 void Viewer::renderA(const RenderSettings& sa) {
-  settingsA_ = sa;
   if (!continuous_ && inFlightA_ != 0) gpu_->waitFrame(std::exchange(inFlightA_, 0));
   const uint64_t id = gpu_->submitFrame(*scene_, sa, false);
   if (!continuous_) {
@@ -1087,9 +1084,9 @@ void Viewer::writeRenderScreenshot(const std::string& path) {
     return;
   }
   try {
-    // A presented from the device has no host copy: the same frame rendered again, read back
-    // (the renderer is deterministic: the same settings give the same pixels).
-    const ImageF shot = aOnDevice_ ? gpu_->render(*scene_, settingsA_) : imageA_;
+    // A presented from the device has no host copy: the presented image itself, read back (a
+    // TAA frame could not be rendered again: that would advance its history).
+    const ImageF shot = aOnDevice_ ? GpuRenderer::Internals::readDisplay(*gpu_) : imageA_;
     writeImage(shot, path);  // linear float: EXR exact, PNG the same encode as `moire render`
     lastMessage_ = "wrote " + path;
     std::cout << "moire: wrote " << path << std::endl;

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <random>
 
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "core/camera_path.hpp"
@@ -195,6 +197,50 @@ TEST(TaaParity, DeviceRouteEqualsTheHostRoute) {
   const Diff d = diffOf(device, host, 1e-4);
   std::cout << "device vs host route: worst " << d.worst << "\n";
   EXPECT_EQ(d.overPercent, 0.0);
+  for (const std::string& m : takeValidationMessages()) ADD_FAILURE() << "validation: " << m;
+}
+
+// Frames in flight (submitFrame, two at once): the resolve of frame k is recorded while frame
+// k-1 may still run, against the history k-1 leaves on the device; the frames must be those of
+// the synchronous sequence, bit for bit (the same passes on the same inputs, in queue order).
+// Every third frame goes to a presenter's image instead of the host (readback off), so the
+// history also carries on through frames nobody reads back; both slots read back frames.
+TEST(TaaParity, FramesInFlightEqualTheSynchronousSequence) {
+  const Scene scene = multiTextureCubeScene();
+  const RenderSettings s = orbiting(cubeSettings());
+  auto& gpu = dynamic_cast<GpuRenderer&>(gpuRenderer());
+  ASSERT_TRUE(gpu.keepsInFlight(settingsAtFrame(s, 0)));
+  constexpr int kFrames = 6;
+  gpu.releaseCachedTargets();
+  std::vector<ImageF> sync;
+  for (int k = 0; k < kFrames; ++k) sync.push_back(gpu.render(scene, settingsAtFrame(s, k)));
+  gpu.releaseCachedTargets();  // a new history
+  gpu.setProfiling(true);
+  std::vector<uint64_t> ids;
+  std::vector<ImageF> flight(kFrames);
+  for (int k = 0; k < kFrames; ++k) {
+    ids.push_back(gpu.submitFrame(scene, settingsAtFrame(s, k), k % 3 != 2));
+    if (k > 0) flight[static_cast<size_t>(k - 1)] = gpu.waitFrame(ids[static_cast<size_t>(k - 1)]);
+  }
+  flight.back() = gpu.waitFrame(ids.back());
+  gpu.setProfiling(false);
+  bool deviceRoute = false, hostRoute = false;
+  for (const GpuPassTime& t : gpu.takePassTimes()) {
+    deviceRoute = deviceRoute || t.pass == "taa input";
+    hostRoute = hostRoute || t.pass == "taa upload";
+  }
+  EXPECT_TRUE(deviceRoute);
+  EXPECT_FALSE(hostRoute);
+  for (int k = 0; k < kFrames; ++k) {
+    const auto i = static_cast<size_t>(k);
+    if (k % 3 == 2) {
+      EXPECT_TRUE(flight[i].pixels.empty()) << "frame " << k << " was not to be read back";
+      continue;
+    }
+    ASSERT_EQ(flight[i].pixels.size(), sync[i].pixels.size()) << "frame " << k;
+    EXPECT_TRUE(flight[i].pixels == sync[i].pixels)
+        << "frame " << k << ": worst " << diffOf(flight[i], sync[i], 0.0).worst;
+  }
   for (const std::string& m : takeValidationMessages()) ADD_FAILURE() << "validation: " << m;
 }
 
