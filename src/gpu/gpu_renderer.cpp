@@ -972,10 +972,13 @@ void GpuRenderer::Impl::finishAll() {
 bool GpuRenderer::Impl::asyncEligible(const RenderSettings& s) const {
   // Frames made of several renders on the host (FSAA's filter, emulated locations' passes,
   // probe captures) or needing the depth on the host (SMAA depth edges) are rendered whole.
-  // Temporal AA: on the device (renderTaa's rule) and without the HUD, which renderTaa draws
-  // on the host image.
-  const bool taaOk =
-      s.post.method != PostMethod::Taa || (!composedOnHost(taaFrameSettings(s)) && !s.post.overlay);
+  // Temporal AA: where its resolve runs on the device (renderDirect's taaThisFrame: not made on
+  // the host, an RGBA32F target; a frame in bands is waited for band by band and resolved on the
+  // host there) and without the HUD, which renderTaa draws on the host image. A 16-bit target
+  // would leave the frame in flight with no resolve recorded, so it is rendered whole.
+  const bool taaOk = s.post.method != PostMethod::Taa ||
+                     (!composedOnHost(taaFrameSettings(s)) && !s.post.overlay &&
+                      s.targetFormat == TargetFormat::Rgba32f);
   return !composedOnHost(s) && !probesWanted(s) && !smaaNeedsDepth(s.post) && taaOk;
 }
 

@@ -244,6 +244,49 @@ TEST(TaaParity, FramesInFlightEqualTheSynchronousSequence) {
   for (const std::string& m : takeValidationMessages()) ADD_FAILURE() << "validation: " << m;
 }
 
+// Frames submitFrame cannot resolve on the device take the host route and still equal the
+// synchronous sequence: a 16-bit target (not kept in flight: a frame left in flight without its
+// resolve would have nothing to resolve on the host) and a frame in bands (waited for band by
+// band inside submitFrame, then resolved on the host). Bit for bit: the same passes either way.
+TEST(TaaParity, HostRouteFramesThroughSubmitFrameEqualTheSynchronousSequence) {
+  const Scene scene = multiTextureCubeScene();
+  auto& gpu = dynamic_cast<GpuRenderer&>(gpuRenderer());
+  const auto check = [&](const RenderSettings& s, const char* what) {
+    constexpr int kFrames = 4;
+    gpu.releaseCachedTargets();
+    std::vector<ImageF> sync;
+    for (int k = 0; k < kFrames; ++k) sync.push_back(gpu.render(scene, settingsAtFrame(s, k)));
+    gpu.releaseCachedTargets();
+    gpu.setProfiling(true);
+    std::vector<uint64_t> ids;
+    std::vector<ImageF> flight(kFrames);
+    for (int k = 0; k < kFrames; ++k) {  // at most two kept: frame k-1 taken after k is submitted
+      ids.push_back(gpu.submitFrame(scene, settingsAtFrame(s, k)));
+      if (k > 0)
+        flight[static_cast<size_t>(k - 1)] = gpu.waitFrame(ids[static_cast<size_t>(k - 1)]);
+    }
+    flight.back() = gpu.waitFrame(ids.back());
+    for (int k = 0; k < kFrames; ++k) {
+      const auto i = static_cast<size_t>(k);
+      ASSERT_EQ(flight[i].pixels.size(), sync[i].pixels.size()) << what << ": frame " << k;
+      EXPECT_TRUE(flight[i].pixels == sync[i].pixels) << what << ": frame " << k;
+    }
+    gpu.setProfiling(false);
+    bool hostRoute = false;
+    for (const GpuPassTime& t : gpu.takePassTimes())
+      hostRoute = hostRoute || t.pass == "taa upload";
+    EXPECT_TRUE(hostRoute) << what;
+  };
+  RenderSettings half = orbiting(cubeSettings());
+  half.targetFormat = TargetFormat::Rgba16f;
+  EXPECT_FALSE(gpu.keepsInFlight(settingsAtFrame(half, 0)));
+  check(half, "rgba16f");
+  gpu.setFrameBandBudget(uint64_t{40} * 4 * (16 + 16 + 16));  // about four rows a band
+  check(orbiting(cubeSettings()), "bands");
+  gpu.setFrameBandBudget(0);
+  for (const std::string& m : takeValidationMessages()) ADD_FAILURE() << "validation: " << m;
+}
+
 // The resolve alone: the GPU pass and the CPU reference fed the same colour and depth images
 // (random colours; depths at 3 and 4 units, near 0.01, far 100: a step between two planes) over
 // three frames of a camera sliding 0.1 units a frame (0.8 px at 3 units). Only float rounding
