@@ -252,9 +252,10 @@ struct GpuRenderer::Impl {
   void createPlaceholders();
   ImageF render(const Scene& scene, const RenderSettings& s);
   ImageF renderTaa(const Scene& scene, const RenderSettings& s);
-  // The same frame recorded into the current slot by submitFrame and left in flight (its resolve
-  // in the frame's command buffer); a frame made in bands is resolved on the host as there.
-  ImageF submitTaa(const Scene& scene, const RenderSettings& s);
+  // renderTaa without the HUD: also submitFrame's TAA frame, recorded into the current slot and
+  // left in flight with its resolve (an empty image returned); a frame in bands is resolved on
+  // the host as in render().
+  ImageF resolveTaa(const Scene& scene, const RenderSettings& s);
   int slotIndex(const FrameSlot& slot) const { return static_cast<int>(&slot - slots.data()); }
   // The frame before render.post; `depth` (when not null) receives the depth of sample 0 of
   // each pixel in red (docs/techniques/smaa.md "Depth edges").
@@ -407,6 +408,11 @@ ImageF GpuRenderer::Impl::render(const Scene& scene, const RenderSettings& s) {
 // and depth (sample 0's, as for SMAA's depth edges) when renderDirect can (one band, RGBA32F),
 // else from the frame and depth read back; the HUD after it.
 ImageF GpuRenderer::Impl::renderTaa(const Scene& scene, const RenderSettings& s) {
+  ImageF out = resolveTaa(scene, s);
+  return s.post.overlay ? postPass().run(out, s.post) : out;
+}
+
+ImageF GpuRenderer::Impl::resolveTaa(const Scene& scene, const RenderSettings& s) {
   RenderSettings centred = s;
   centred.jitter = glm::vec2(0.0f);
   const ViewSetup view = resolveView(scene, centred);
@@ -429,7 +435,7 @@ ImageF GpuRenderer::Impl::renderTaa(const Scene& scene, const RenderSettings& s)
   taaThisFrame = false;
   ImageF out = resolved ? std::move(frame) : taa->resolve(frame, depth, p);
   taaTracker.end(view, s);
-  return s.post.overlay ? postPass().run(out, s.post) : out;
+  return out;
 }
 
 void GpuRenderer::Impl::checkSupported(const RenderSettings& s) const {
@@ -1013,7 +1019,7 @@ uint64_t GpuRenderer::Impl::submitFrame(const Scene& scene, const RenderSettings
   ImageF img;
   try {
     checkSupported(s);
-    img = taaFrame ? submitTaa(scene, s) : renderDirect(scene, s, nullptr);
+    img = taaFrame ? resolveTaa(scene, s) : renderDirect(scene, s, nullptr);
   } catch (...) {
     restore();
     slot.id = 0;
@@ -1027,32 +1033,6 @@ uint64_t GpuRenderer::Impl::submitFrame(const Scene& scene, const RenderSettings
     slot.hasResult = true;
   }
   return slot.id;
-}
-
-ImageF GpuRenderer::Impl::submitTaa(const Scene& scene, const RenderSettings& s) {
-  RenderSettings centred = s;
-  centred.jitter = glm::vec2(0.0f);
-  const ViewSetup view = resolveView(scene, centred);
-  const TaaParams p = taaTracker.begin(view, s);
-  if (!taa) taa = std::make_unique<TaaPass>(*ctx, shaderDir, cacheDir);
-  // asyncEligible: the frame settings are not made on the host, so the resolve is on the device
-  // whenever the frame is one band.
-  deviceTaa = &p;
-  taaThisFrame = false;
-  ImageF depth, frame;
-  try {
-    frame = renderDirect(scene, taaFrameSettings(s), &depth);
-  } catch (...) {
-    deviceTaa = nullptr;
-    taaThisFrame = false;
-    throw;
-  }
-  deviceTaa = nullptr;
-  const bool resolved = taaThisFrame;
-  taaThisFrame = false;
-  if (!resolved) frame = taa->resolve(frame, depth, p);  // in bands, waited for: on the host
-  taaTracker.end(view, s);
-  return frame;
 }
 
 ImageF GpuRenderer::Impl::waitFrame(uint64_t id) {
