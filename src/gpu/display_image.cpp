@@ -30,23 +30,7 @@ void recordToDisplay(VkContext& ctx, VkCommandBuffer cmd, VkImage src, VkFormat 
                 VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                 VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL});
-  if (srcFormat == VK_FORMAT_R32G32B32A32_SFLOAT) {
-    VkImageCopy c{};
-    c.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    c.dstSubresource = c.srcSubresource;
-    c.extent = {w, h, 1};
-    vkCmdCopyImage(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, display.image.get(),
-                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &c);
-  } else {
-    // A 16-bit float target: a 1:1 NEAREST blit widens each texel exactly.
-    VkImageBlit b{};
-    b.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    b.dstSubresource = b.srcSubresource;
-    b.srcOffsets[1] = {static_cast<int32_t>(w), static_cast<int32_t>(h), 1};
-    b.dstOffsets[1] = b.srcOffsets[1];
-    vkCmdBlitImage(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, display.image.get(),
-                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &b, VK_FILTER_NEAREST);
-  }
+  recordCopyImage(cmd, src, srcFormat, display, w, h);  // a 16-bit target widened exactly
   barrier(cmd, {display.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, 0, 1,
                 VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,

@@ -516,25 +516,8 @@ struct PostPass::Impl {
   void recordCopyIn(VkCommandBuffer cmd, VkImage image, VkFormat format) {
     ctx.passBegin(cmd, "post input");
     srcToTransferDst(cmd);
-    if (format == kPostFormat) {
-      VkImageCopy c{};
-      c.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-      c.dstSubresource = c.srcSubresource;
-      c.extent = {r.width, r.height, 1};
-      vkCmdCopyImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.src.image.get(),
-                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &c);
-    } else {
-      // Another float format (render.target_format = rgba16f): a blit of the same size converts
-      // each texel exactly (every half is a float; spec "Image Copies with Scaling": NEAREST at
-      // scale 1 reads the texel itself), and BLIT_SRC / BLIT_DST are required for both formats.
-      VkImageBlit b{};
-      b.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-      b.dstSubresource = b.srcSubresource;
-      b.srcOffsets[1] = {static_cast<int32_t>(r.width), static_cast<int32_t>(r.height), 1};
-      b.dstOffsets[1] = b.srcOffsets[1];
-      vkCmdBlitImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.src.image.get(),
-                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &b, VK_FILTER_NEAREST);
-    }
+    // Another float format (render.target_format = rgba16f) is widened exactly.
+    recordCopyImage(cmd, image, format, t.src, r.width, r.height);
     inputToPasses(cmd);
     ctx.passEnd(cmd, "post input");
   }

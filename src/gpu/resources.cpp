@@ -188,6 +188,27 @@ void transferToHostBarrier(VkCommandBuffer cmd, VkBuffer buffer) {
                 VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
 }
 
+void recordCopyImage(VkCommandBuffer cmd, VkImage src, VkFormat srcFormat, const GpuImage& dst,
+                     uint32_t w, uint32_t h) {
+  constexpr VkImageSubresourceLayers kLevel0 = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  if (srcFormat == dst.format) {
+    VkImageCopy c{};
+    c.srcSubresource = kLevel0;
+    c.dstSubresource = kLevel0;
+    c.extent = {w, h, 1};
+    vkCmdCopyImage(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst.image.get(),
+                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &c);
+    return;
+  }
+  VkImageBlit b{};
+  b.srcSubresource = kLevel0;
+  b.dstSubresource = kLevel0;
+  b.srcOffsets[1] = {static_cast<int32_t>(w), static_cast<int32_t>(h), 1};
+  b.dstOffsets[1] = b.srcOffsets[1];
+  vkCmdBlitImage(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst.image.get(),
+                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &b, VK_FILTER_NEAREST);
+}
+
 uint32_t mipLevelCount(uint32_t w, uint32_t h) {
   uint32_t n = 1;
   for (uint32_t m = std::max(w, h); m > 1; m >>= 1) ++n;

@@ -74,6 +74,13 @@ void barrier(VkCommandBuffer cmd, const ImageBarrier& b);
 void bufferBarrier(VkCommandBuffer cmd, VkBuffer buffer, VkPipelineStageFlags2 srcStage,
                    VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
                    VkAccessFlags2 dstAccess);
+// Level 0 of `src` (TRANSFER_SRC_OPTIMAL, format `srcFormat`), w x h texels, into `dst`
+// (TRANSFER_DST_OPTIMAL): vkCmdCopyImage when the formats are the same; otherwise (a 16-bit float
+// target into an RGBA32F image) a blit of the same size, which converts each texel exactly
+// (every half is a float; spec "Image Copies with Scaling": NEAREST at scale 1 reads the texel
+// itself; BLIT_SRC / BLIT_DST are required of both formats).
+void recordCopyImage(VkCommandBuffer cmd, VkImage src, VkFormat srcFormat, const GpuImage& dst,
+                     uint32_t w, uint32_t h);
 // A buffer barrier from transfer writes to host reads, before the host reads a readback buffer.
 void transferToHostBarrier(VkCommandBuffer cmd, VkBuffer buffer);
 

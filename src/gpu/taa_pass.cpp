@@ -187,12 +187,7 @@ struct TaaPass::Impl {
   }
 
   void copyImage(VkCommandBuffer cmd, const GpuImage& from, const GpuImage& to) const {
-    VkImageCopy c{};
-    c.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    c.dstSubresource = c.srcSubresource;
-    c.extent = {t.width, t.height, 1};
-    vkCmdCopyImage(cmd, from.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, to.image.get(),
-                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &c);
+    recordCopyImage(cmd, from.image.get(), from.format, to, t.width, t.height);
   }
 
   // Between the images' resting layout (GENERAL, what the dispatches need) and a transfer one.
@@ -224,16 +219,10 @@ struct TaaPass::Impl {
     copy.imageExtent = {t.width, t.height, 1};
     toTransfer(cmd, t.color, kDst, false);
     toTransfer(cmd, t.depth, kDst, false);
-    if (frameColor) {
-      VkImageCopy c{};
-      c.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-      c.dstSubresource = c.srcSubresource;
-      c.extent = {t.width, t.height, 1};
-      vkCmdCopyImage(cmd, frameColor, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.color.image.get(),
-                     kDst, 1, &c);
-    } else {
+    if (frameColor)
+      recordCopyImage(cmd, frameColor, kTaaFormat, t.color, t.width, t.height);  // RGBA32F
+    else
       vkCmdCopyBufferToImage(cmd, t.colorUpload.buffer.get(), t.color.image.get(), kDst, 1, &copy);
-    }
     vkCmdCopyBufferToImage(cmd, frameColor ? frameDepth : t.depthUpload.buffer.get(),
                            t.depth.image.get(), kDst, 1, &copy);
     toGeneral(cmd, t.color, kDst);
